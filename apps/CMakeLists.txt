@@ -1,0 +1,12 @@
+# The one command-line program, `tread`. Each command lives in src/cmd_<name>.cpp and registers itself;
+# commands only parse arguments, call the modules and print.
+file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_executable(tread ${app_srcs})
+set(tread_app_deps tread::core tread::io CLI11::CLI11)
+foreach(m calib features svdd sim runtime terrain)
+  if(TARGET tread_${m})
+    list(APPEND tread_app_deps tread::${m})
+  endif()
+endforeach()
+target_link_libraries(tread PRIVATE ${tread_app_deps})
+target_compile_definitions(tread PRIVATE TREAD_VERSION="${PROJECT_VERSION}")

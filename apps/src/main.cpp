@@ -1,0 +1,62 @@
+// tread: terrain traversability from a tilted 2D lidar. This file only dispatches to the commands.
+#include <iostream>
+
+#include "Command.hpp"
+
+namespace tread::app {
+
+std::vector<CommandFactory>& commandFactories() {
+  static std::vector<CommandFactory> factories;
+  return factories;
+}
+
+bool registerCommand(CommandFactory factory) {
+  commandFactories().push_back(std::move(factory));
+  return true;
+}
+
+int reportStatus(const Status& status) {
+  if (status.isOk()) return kExitOk;
+  std::cerr << "tread: " << status.message() << "\n";
+  const bool bad_input = status.code() == StatusCode::BadInput || status.code() == StatusCode::NotFound ||
+                         status.code() == StatusCode::Unsupported;
+  return bad_input ? kExitBadInput : kExitInternal;
+}
+
+}  // namespace tread::app
+
+int main(int argc, char** argv) {
+  using namespace tread::app;
+  CLI::App app{"tread: terrain traversability for mobile robots from a tilted 2D lidar"};
+  app.set_version_flag("--version", std::string("tread ") + TREAD_VERSION);
+  app.require_subcommand(1);
+  std::vector<std::pair<std::unique_ptr<Command>, CLI::App*>> commands;
+  for (auto& factory : commandFactories()) {
+    auto cmd = factory();
+    CLI::App* sub = app.add_subcommand(cmd->name(), cmd->description());
+    cmd->setup(*sub);
+    commands.emplace_back(std::move(cmd), sub);
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "tread: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  try {
+    for (auto& [cmd, sub] : commands)
+      if (sub->parsed()) return cmd->run(*sub);
+  } catch (const tread::StatusError& e) {
+    return reportStatus(e.status());
+  } catch (const std::exception& e) {
+    std::cerr << "tread: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+  return kExitInternal;
+}

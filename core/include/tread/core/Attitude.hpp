@@ -1,0 +1,25 @@
+#pragma once
+/// @file Attitude.hpp
+/// Chassis attitude relative to the support plane, from an IMU orientation.
+
+#include <optional>
+
+#include <Eigen/Geometry>
+
+namespace tread {
+
+/// Roll and pitch of the robot base relative to the support plane [rad] (REP 103, R = Ry(pitch) Rx(roll)).
+struct Attitude {
+  double roll = 0.0;
+  double pitch = 0.0;
+  Eigen::Matrix3d rotation() const {
+    return (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+        .toRotationMatrix();
+  }
+};
+
+/// Attitude from an IMU quaternion (x, y, z, w), yaw dropped. An all-zero, non-finite or far from unit
+/// quaternion is invalid (drivers publish zeros when they have no estimate) and gives std::nullopt.
+std::optional<Attitude> attitudeFromQuaternion(double x, double y, double z, double w);
+
+}  // namespace tread

@@ -1,0 +1,110 @@
+#pragma once
+/// @file SensorModel.hpp
+/// A range sensor as a fixed table of beams plus its mount pose on the robot base.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tread/core/MountPose.hpp"
+#include "tread/core/Status.hpp"
+
+namespace tread {
+
+/// Geometry of the beam table.
+enum class SensorKind {
+  Planar,  ///< a 2D lidar: beams in the sensor's x-y plane
+  Ring     ///< one ring of a multi-beam 3D lidar: a cone of fixed elevation
+};
+
+/// Datasheet figures of a sensor model, the defaults of a SensorModel built from a preset.
+struct SensorPreset {
+  std::string name;          ///< e.g. "lms111", "urg04lx", "vlp16_ring"
+  SensorKind kind = SensorKind::Planar;
+  double angle_min = 0.0;        ///< first beam angle [rad]
+  double angle_increment = 0.0;  ///< angular step [rad]
+  int beam_count = 0;            ///< beams per scan
+  double rate_hz = 0.0;          ///< scans per second
+  double range_min = 0.0;        ///< [m]
+  double range_max = 0.0;        ///< [m]
+  double range_noise_sigma = 0.0;  ///< 1-sigma range noise from the datasheet [m]
+  std::vector<double> ring_elevations;  ///< Ring presets: elevation of each ring [rad]
+  std::string datasheet;         ///< where the figures come from
+};
+
+/// The built-in presets (Hokuyo URG-04LX, Neato XV-11, SICK LMS-111, SLAMTEC RPLIDAR C1,
+/// Velodyne VLP-16 ring, Velodyne HDL-64E ring).
+const std::vector<SensorPreset>& sensorPresets();
+/// @return the preset of that name, or NotFound listing the known names.
+Expected<SensorPreset> findSensorPreset(const std::string& name);
+
+/// A fixed table of beams (scan angle and unit direction in the sensor frame) and a mount pose.
+/// Beam identity is the index into this table (the "bin"); scans are binned onto it.
+class SensorModel {
+ public:
+  SensorModel() = default;
+
+  /// Builds a planar sensor whose beam i has angle angle_min + i * angle_increment.
+  /// @throw std::invalid_argument if beam_count <= 0 or angle_increment is not finite and non-zero.
+  static SensorModel planar(std::string id, double angle_min, double angle_increment, int beam_count);
+  /// Builds one ring (cone of fixed elevation) of a multi-beam lidar, azimuths as for planar().
+  /// @throw std::invalid_argument as planar().
+  static SensorModel ring(std::string id, double elevation, double angle_min, double angle_increment,
+                          int beam_count);
+  /// Builds a sensor from a preset; `ring` selects the ring of a Ring preset.
+  /// @throw std::invalid_argument if the ring index is out of range.
+  static SensorModel fromPreset(const SensorPreset& preset, std::string id, int ring = 0);
+
+  const std::string& id() const { return id_; }
+  const std::string& presetName() const { return preset_; }
+  SensorKind kind() const { return kind_; }
+  int beamCount() const { return static_cast<int>(angles_.size()); }
+  double angleMin() const { return angle_min_; }
+  double angleIncrement() const { return angle_increment_; }
+  double elevation() const { return elevation_; }
+  /// True when the table spans a full turn, so angles wrap.
+  bool fullTurn() const;
+  const std::vector<double>& angles() const { return angles_; }
+  /// Unit direction of beam i in the sensor frame.
+  const Eigen::Vector3d& direction(int i) const { return directions_[static_cast<size_t>(i)]; }
+
+  /// Bin of a measured beam angle: the nearest table entry within half a step, else -1.
+  int binOf(double angle) const;
+
+  double rangeMin() const { return range_min_; }
+  double rangeMax() const { return range_max_; }
+  double rangeNoiseSigma() const { return range_noise_sigma_; }
+  double rateHz() const { return rate_hz_; }
+  const MountPose& mount() const { return mount_; }
+  /// Standard deviation of the operator's measurement of the mount height [m].
+  double mountHeightSigma() const { return mount_height_sigma_; }
+
+  void setPresetName(std::string name) { preset_ = std::move(name); }
+  void setRangeLimits(double range_min, double range_max);
+  void setRangeNoiseSigma(double sigma) { range_noise_sigma_ = sigma; }
+  void setRateHz(double hz) { rate_hz_ = hz; }
+  void setMount(const MountPose& mount) { mount_ = mount; }
+  void setMountHeightSigma(double sigma) { mount_height_sigma_ = sigma; }
+
+  /// Unit direction of beam i in the base frame for a given mount.
+  Eigen::Vector3d directionInBase(int i, const MountPose& mount) const { return mount.rotation() * direction(i); }
+
+ private:
+  std::string id_;
+  std::string preset_;
+  SensorKind kind_ = SensorKind::Planar;
+  double angle_min_ = 0.0;
+  double angle_increment_ = 0.0;
+  double elevation_ = 0.0;
+  std::vector<double> angles_;
+  std::vector<Eigen::Vector3d> directions_;
+  double range_min_ = 0.0;
+  double range_max_ = 1e9;
+  double range_noise_sigma_ = 0.01;
+  double rate_hz_ = 10.0;
+  double mount_height_sigma_ = 0.002;
+  MountPose mount_;
+};
+
+}  // namespace tread

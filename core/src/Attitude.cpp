@@ -1,0 +1,17 @@
+#include "tread/core/Attitude.hpp"
+
+#include <cmath>
+
+#include "tread/core/MountPose.hpp"
+
+namespace tread {
+
+std::optional<Attitude> attitudeFromQuaternion(double x, double y, double z, double w) {
+  const double n2 = x * x + y * y + z * z + w * w;
+  if (!std::isfinite(n2) || std::abs(n2 - 1.0) > 0.05) return std::nullopt;
+  const Eigen::Quaterniond q(w, x, y, z);
+  const Eigen::Vector3d rpy = rollPitchYaw(q.normalized().toRotationMatrix());
+  return Attitude{rpy.x(), rpy.y()};
+}
+
+}  // namespace tread

@@ -1,0 +1,80 @@
+#pragma once
+/// @file Bag.hpp
+/// One reader and one writer interface for ROS 2 bags in both storages (sqlite3 `.db3` and MCAP).
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tread/core/Status.hpp"
+
+namespace tread {
+
+/// Storage plugin of a bag.
+enum class BagStorage { Sqlite3, Mcap };
+
+/// A topic as the bag declares it.
+struct BagTopic {
+  std::string name;                 ///< e.g. "/scan"
+  std::string type;                 ///< e.g. "sensor_msgs/msg/LaserScan"
+  std::string serialization_format = "cdr";
+  std::string offered_qos_profiles;  ///< verbatim, as rosbag2 stores it
+  std::string type_description_hash;  ///< metadata version >= 8, may be empty
+  int64_t message_count = 0;
+};
+
+/// One serialized message: topic, receive time and the CDR payload (with its 4-byte encapsulation header).
+struct BagMessage {
+  std::string topic;
+  int64_t log_time_ns = 0;
+  std::vector<uint8_t> data;
+};
+
+/// Reads a bag folder (metadata.yaml + files) or a single `.db3` / `.mcap` file, read-only: inputs are
+/// never modified (sqlite is opened immutable, so a WAL-mode file creates nothing beside it).
+class BagReader {
+ public:
+  virtual ~BagReader() = default;
+
+  /// Opens a bag; detects the storage from metadata.yaml or the file extension / magic.
+  /// A folder without metadata.yaml is rebuilt from its files (as `ros2 bag reindex` does).
+  /// @return BadInput naming the file and what is wrong for missing, truncated or corrupt bags.
+  static Expected<std::unique_ptr<BagReader>> open(const std::string& path);
+
+  virtual BagStorage storage() const = 0;
+  /// Topics with their message counts (counted from the data, not trusted from metadata).
+  virtual const std::vector<BagTopic>& topics() const = 0;
+  /// Paths of the storage files, in order.
+  virtual const std::vector<std::string>& files() const = 0;
+  /// Metadata version of metadata.yaml, 0 when rebuilt.
+  virtual int metadataVersion() const = 0;
+  /// True when the bag had no metadata.yaml and it was rebuilt from the files.
+  virtual bool reindexed() const = 0;
+  /// Next message in log-time order across all files.
+  /// @return true and fills `msg`, false at the end, or BadInput on corrupt data.
+  virtual Expected<bool> next(BagMessage& msg) = 0;
+  /// Restarts from the first message.
+  virtual Status rewind() = 0;
+};
+
+/// Writes a bag folder as `ros2 bag record` does: `<folder>/<folder>_0.db3` or `.mcap` plus metadata.yaml.
+/// Writes go to a temporary folder renamed into place on close(), so an interrupted write leaves nothing.
+class BagWriter {
+ public:
+  virtual ~BagWriter() = default;
+
+  /// @param path the bag folder to create; it must not exist. @param storage the storage plugin.
+  /// @param mcap_compression "none", "lz4" or "zstd" (MCAP only).
+  static Expected<std::unique_ptr<BagWriter>> create(const std::string& path, BagStorage storage,
+                                                     const std::string& mcap_compression = "zstd");
+
+  /// Declares a topic before writing to it.
+  virtual Status addTopic(const BagTopic& topic) = 0;
+  /// Appends one message to a declared topic.
+  virtual Status write(const BagMessage& msg) = 0;
+  /// Finishes the files, writes metadata.yaml and moves the bag into place.
+  virtual Status close() = 0;
+};
+
+}  // namespace tread

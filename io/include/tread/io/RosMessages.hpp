@@ -1,0 +1,119 @@
+#pragma once
+/// @file RosMessages.hpp
+/// CDR (XCDR1, little-endian, as rosbag2 writes) encoding and decoding of the ROS 2 messages tread uses.
+/// Decoders check every length against the payload and never read past it.
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "tread/core/LaserScan.hpp"
+#include "tread/core/Status.hpp"
+
+namespace tread {
+
+/// sensor_msgs/msg/Imu
+struct ImuMessage {
+  int64_t stamp_ns = 0;
+  std::string frame_id;
+  std::array<double, 4> orientation{0, 0, 0, 0};  ///< x, y, z, w (all zero = no estimate)
+  std::array<double, 9> orientation_covariance{};
+  std::array<double, 3> angular_velocity{};
+  std::array<double, 9> angular_velocity_covariance{};
+  std::array<double, 3> linear_acceleration{};
+  std::array<double, 9> linear_acceleration_covariance{};
+};
+
+/// nav_msgs/msg/Odometry
+struct OdometryMessage {
+  int64_t stamp_ns = 0;
+  std::string frame_id;
+  std::string child_frame_id;
+  std::array<double, 3> position{};
+  std::array<double, 4> orientation{0, 0, 0, 1};  ///< x, y, z, w
+  std::array<double, 36> pose_covariance{};
+  std::array<double, 3> linear_velocity{};
+  std::array<double, 3> angular_velocity{};
+  std::array<double, 36> twist_covariance{};
+};
+
+/// geometry_msgs/msg/TransformStamped
+struct TransformMessage {
+  int64_t stamp_ns = 0;
+  std::string frame_id;
+  std::string child_frame_id;
+  std::array<double, 3> translation{};
+  std::array<double, 4> rotation{0, 0, 0, 1};  ///< x, y, z, w
+};
+
+/// tf2_msgs/msg/TFMessage
+struct TfMessage {
+  std::vector<TransformMessage> transforms;
+};
+
+/// sensor_msgs/msg/PointField
+struct PointFieldMessage {
+  std::string name;
+  uint32_t offset = 0;
+  uint8_t datatype = 0;  ///< 7 = FLOAT32, 8 = FLOAT64, ...
+  uint32_t count = 1;
+};
+
+/// sensor_msgs/msg/PointCloud2
+struct PointCloud2Message {
+  int64_t stamp_ns = 0;
+  std::string frame_id;
+  uint32_t height = 0;
+  uint32_t width = 0;
+  std::vector<PointFieldMessage> fields;
+  bool is_bigendian = false;
+  uint32_t point_step = 0;
+  uint32_t row_step = 0;
+  std::vector<uint8_t> data;
+  bool is_dense = false;
+};
+
+/// nav_msgs/msg/OccupancyGrid
+struct OccupancyGridMessage {
+  int64_t stamp_ns = 0;
+  std::string frame_id;
+  int64_t map_load_time_ns = 0;
+  float resolution = 0.0f;  ///< [m/cell]
+  uint32_t width = 0;
+  uint32_t height = 0;
+  std::array<double, 3> origin_position{};
+  std::array<double, 4> origin_orientation{0, 0, 0, 1};
+  std::vector<int8_t> data;  ///< row-major, -1 unknown, 0..100 occupancy
+};
+
+// Decoders: BadInput ("CDR payload ...") when the payload is shorter than its declared lengths.
+Expected<LaserScan> decodeLaserScan(std::span<const uint8_t> cdr);
+Expected<ImuMessage> decodeImu(std::span<const uint8_t> cdr);
+Expected<OdometryMessage> decodeOdometry(std::span<const uint8_t> cdr);
+Expected<TfMessage> decodeTf(std::span<const uint8_t> cdr);
+Expected<int32_t> decodeInt32(std::span<const uint8_t> cdr);
+Expected<PointCloud2Message> decodePointCloud2(std::span<const uint8_t> cdr);
+Expected<OccupancyGridMessage> decodeOccupancyGrid(std::span<const uint8_t> cdr);
+
+std::vector<uint8_t> encodeLaserScan(const LaserScan& msg);
+std::vector<uint8_t> encodeImu(const ImuMessage& msg);
+std::vector<uint8_t> encodeOdometry(const OdometryMessage& msg);
+std::vector<uint8_t> encodeTf(const TfMessage& msg);
+std::vector<uint8_t> encodeInt32(int32_t value);
+std::vector<uint8_t> encodePointCloud2(const PointCloud2Message& msg);
+std::vector<uint8_t> encodeOccupancyGrid(const OccupancyGridMessage& msg);
+
+/// Type names as ROS 2 spells them ("sensor_msgs/msg/LaserScan", ...).
+namespace ros_types {
+inline constexpr const char* kLaserScan = "sensor_msgs/msg/LaserScan";
+inline constexpr const char* kImu = "sensor_msgs/msg/Imu";
+inline constexpr const char* kOdometry = "nav_msgs/msg/Odometry";
+inline constexpr const char* kTf = "tf2_msgs/msg/TFMessage";
+inline constexpr const char* kInt32 = "std_msgs/msg/Int32";
+inline constexpr const char* kPointCloud2 = "sensor_msgs/msg/PointCloud2";
+inline constexpr const char* kOccupancyGrid = "nav_msgs/msg/OccupancyGrid";
+}  // namespace ros_types
+
+}  // namespace tread

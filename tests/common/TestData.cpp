@@ -1,0 +1,65 @@
+#include "TestData.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace tread::test {
+
+std::filesystem::path sharedDataDir() {
+  if (const char* env = std::getenv("TREAD_SHARED_DATA")) return env;
+  return TREAD_SHARED_DATA_DIR;
+}
+
+bool haveSharedData(const std::string& sub) { return std::filesystem::exists(sharedDataDir() / sub); }
+
+bool inCi() {
+  const char* ci = std::getenv("CI");
+  return ci != nullptr && std::string(ci) == "true";
+}
+
+std::filesystem::path sourceDir() { return TREAD_SOURCE_DIR; }
+std::filesystem::path treadExecutable() { return TREAD_EXECUTABLE; }
+
+TempDir::TempDir() {
+  static std::atomic<int> counter{0};
+  std::random_device rd;
+  path_ = std::filesystem::temp_directory_path() /
+          ("tread-test-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + "-" + std::to_string(rd()));
+  std::filesystem::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
+namespace {
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+RunResult runTread(const std::string& args) {
+  TempDir tmp;
+  const auto out = tmp / "out.txt";
+  const auto err = tmp / "err.txt";
+  const std::string cmd =
+      "'" + treadExecutable().string() + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const int rc = std::system(cmd.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+}  // namespace tread::test

@@ -1,0 +1,52 @@
+#pragma once
+/// @file TestData.hpp
+/// Where tests find the shared real recordings, the source tree and scratch folders.
+
+#include <filesystem>
+#include <string>
+
+namespace tread::test {
+
+/// ../shared/data beside the checkout.
+std::filesystem::path sharedDataDir();
+/// True if `sharedDataDir()/sub` exists.
+bool haveSharedData(const std::string& sub);
+/// True when running in CI (environment CI=true): then missing shared data is a failure, not a skip.
+bool inCi();
+/// The repository's source folder.
+std::filesystem::path sourceDir();
+/// Path of the built `tread` program.
+std::filesystem::path treadExecutable();
+/// A fresh empty folder under the system temp dir, removed by the destructor.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// Result of running the `tread` program.
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+/// Runs `tread <args>` (args are shell-quoted by the caller), capturing stdout and stderr.
+RunResult runTread(const std::string& args);
+
+}  // namespace tread::test
+
+/// Skips the test when the shared data folder is absent, or fails it in CI (where it must be present).
+#define TREAD_REQUIRE_SHARED_DATA(sub)                                                  \
+  do {                                                                                  \
+    if (!::tread::test::haveSharedData(sub)) {                                          \
+      if (::tread::test::inCi()) FAIL() << "shared data missing in CI: " << (sub);      \
+      GTEST_SKIP() << "shared data not present: " << (sub);                             \
+    }                                                                                   \
+  } while (0)
