@@ -59,7 +59,7 @@ function(tread_module name)
 endfunction()
 
 add_subdirectory(core)
-foreach(module io calib features svdd sim runtime terrain)
+foreach(module io sim calib features baseline eval svdd runtime terrain)
   if(EXISTS ${CMAKE_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

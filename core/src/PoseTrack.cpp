@@ -1,0 +1,61 @@
+#include "tread/core/PoseTrack.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace tread {
+
+Eigen::Isometry2d PlanarPose::transform() const {
+  Eigen::Isometry2d t = Eigen::Isometry2d::Identity();
+  t.linear() = Eigen::Rotation2Dd(yaw).toRotationMatrix();
+  t.translation() = Eigen::Vector2d(x, y);
+  return t;
+}
+
+void PoseTrack::add(const PlanarPose& p) {
+  if (!poses_.empty() && p.stamp_ns < poses_.back().stamp_ns) {
+    ++dropped_;
+    return;
+  }
+  const double d = poses_.empty() ? 0.0 : std::hypot(p.x - poses_.back().x, p.y - poses_.back().y);
+  cumulative_.push_back(poses_.empty() ? 0.0 : cumulative_.back() + d);
+  poses_.push_back(p);
+}
+
+namespace {
+size_t upperIndex(const std::vector<PlanarPose>& poses, int64_t t) {
+  auto it = std::upper_bound(poses.begin(), poses.end(), t,
+                             [](int64_t v, const PlanarPose& p) { return v < p.stamp_ns; });
+  return static_cast<size_t>(it - poses.begin());
+}
+}  // namespace
+
+std::optional<PlanarPose> PoseTrack::at(int64_t t, int64_t max_extrapolation_ns) const {
+  if (poses_.empty()) return std::nullopt;
+  if (t < poses_.front().stamp_ns - max_extrapolation_ns || t > poses_.back().stamp_ns + max_extrapolation_ns)
+    return std::nullopt;
+  if (t <= poses_.front().stamp_ns) return PlanarPose{t, poses_.front().x, poses_.front().y, poses_.front().yaw};
+  if (t >= poses_.back().stamp_ns) return PlanarPose{t, poses_.back().x, poses_.back().y, poses_.back().yaw};
+  const size_t j = upperIndex(poses_, t);
+  const PlanarPose& a = poses_[j - 1];
+  const PlanarPose& b = poses_[j];
+  const double span = static_cast<double>(b.stamp_ns - a.stamp_ns);
+  const double u = span > 0 ? static_cast<double>(t - a.stamp_ns) / span : 0.0;
+  const double dyaw = std::remainder(b.yaw - a.yaw, 2.0 * std::numbers::pi);
+  return PlanarPose{t, a.x + u * (b.x - a.x), a.y + u * (b.y - a.y), std::remainder(a.yaw + u * dyaw, 2.0 * std::numbers::pi)};
+}
+
+double PoseTrack::distanceAt(int64_t t) const {
+  if (poses_.empty()) return 0.0;
+  if (t <= poses_.front().stamp_ns) return 0.0;
+  if (t >= poses_.back().stamp_ns) return cumulative_.back();
+  const size_t j = upperIndex(poses_, t);
+  const PlanarPose& a = poses_[j - 1];
+  const PlanarPose& b = poses_[j];
+  const double span = static_cast<double>(b.stamp_ns - a.stamp_ns);
+  const double u = span > 0 ? static_cast<double>(t - a.stamp_ns) / span : 0.0;
+  return cumulative_[j - 1] + u * (cumulative_[j] - cumulative_[j - 1]);
+}
+
+}  // namespace tread

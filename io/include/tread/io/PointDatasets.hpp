@@ -1,0 +1,45 @@
+#pragma once
+/// @file PointDatasets.hpp
+/// Readers of labelled 3D lidar datasets: KITTI / SemanticKITTI and the CASIA VLP-16 frames.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tread/core/Status.hpp"
+
+namespace tread {
+
+/// One lidar point of a dataset frame, in the sensor frame (x forward, y left, z up) [m].
+struct DatasetPoint {
+  Eigen::Vector3f xyz;
+  float intensity = 0.0f;  ///< remission (KITTI 0..1) or intensity (CASIA 0..~120)
+  int ring = -1;           ///< laser ring when the format carries it (CASIA), else -1
+};
+
+/// A frame with optional per-point labels.
+struct DatasetFrame {
+  std::string path;
+  std::vector<DatasetPoint> points;
+  std::vector<int32_t> labels;  ///< one per point when a label file was read, else empty
+};
+
+/// Reads a KITTI velodyne `.bin` (float32 x, y, z, remission). @return BadInput if the size is not a whole
+/// number of points.
+Expected<DatasetFrame> readKittiScan(const std::string& bin_path);
+/// Adds SemanticKITTI labels (uint32 per point; the lower 16 bits are the class id, stored in labels).
+/// @return BadInput naming the file if the count differs from the frame's points.
+Status readSemanticKittiLabels(const std::string& label_path, DatasetFrame& frame);
+
+/// Reads a CASIA frame (float32 x, y, z, intensity, ring). @return BadInput on a partial point or a ring
+/// outside 0..15.
+Expected<DatasetFrame> readCasiaFrame(const std::string& bin_path);
+/// Adds CASIA labels (int8: -1 unlabelled, 0 road, 1 curb, 2 noise). @return BadInput on a count mismatch.
+Status readCasiaLabels(const std::string& label_path, DatasetFrame& frame);
+
+/// CASIA label values.
+enum class CasiaLabel : int32_t { Unlabelled = -1, Road = 0, Curb = 1, Noise = 2 };
+
+}  // namespace tread

@@ -1,0 +1,68 @@
+#pragma once
+/// @file SensorLog.hpp
+/// Decoded robot logs: the LaserScan, Imu and Odometry messages of a bag, in log-time order.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tread/core/LaserScan.hpp"
+#include "tread/core/Status.hpp"
+#include "tread/io/Bag.hpp"
+#include "tread/io/RosMessages.hpp"
+
+namespace tread {
+
+/// Which topics to decode. An empty imu / odom topic means "detect": the first topic of that type.
+struct SensorLogTopics {
+  std::string scan = "/scan";
+  std::string imu;
+  std::string odom;
+};
+
+/// One decoded message.
+struct SensorLogEvent {
+  enum class Kind { Scan, Imu, Odometry };
+  Kind kind = Kind::Scan;
+  int64_t log_time_ns = 0;
+  int64_t message_index = 0;  ///< index of the message in the bag (for error messages)
+  LaserScan scan;
+  ImuMessage imu;
+  OdometryMessage odom;
+};
+
+/// Streams the decoded scan, IMU and odometry messages of a bag.
+class SensorLogReader {
+ public:
+  /// @return BadInput if the bag cannot be opened, or the scan topic is absent or not a LaserScan
+  ///   (the message names the bag and the topics it has).
+  static Expected<std::unique_ptr<SensorLogReader>> open(const std::string& bag_path, const SensorLogTopics& topics);
+  /// @return true with the next event, false at the end, BadInput naming the bag, topic and message index
+  ///   for an undecodable payload.
+  Expected<bool> next(SensorLogEvent& event);
+  const std::string& scanTopic() const { return topics_.scan; }
+  const std::string& imuTopic() const { return topics_.imu; }
+  const std::string& odomTopic() const { return topics_.odom; }
+  /// Number of scan messages the bag declares.
+  int64_t scanCount() const { return scan_count_; }
+
+ private:
+  std::string path_;
+  SensorLogTopics topics_;
+  std::unique_ptr<BagReader> bag_;
+  BagMessage msg_;
+  int64_t index_ = 0;
+  int64_t scan_count_ = 0;
+};
+
+/// A whole decoded log in memory.
+struct SensorLog {
+  std::vector<LaserScan> scans;
+  std::vector<ImuMessage> imu;
+  std::vector<OdometryMessage> odom;
+};
+/// Reads every scan, IMU and odometry message of a bag.
+Expected<SensorLog> loadSensorLog(const std::string& bag_path, const SensorLogTopics& topics);
+
+}  // namespace tread

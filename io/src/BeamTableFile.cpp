@@ -1,0 +1,216 @@
+#include "tread/io/BeamTableFile.hpp"
+
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "tread/io/AtomicFile.hpp"
+
+namespace tread {
+namespace {
+
+constexpr char kMagic[8] = {'T', 'R', 'D', 'B', 'E', 'A', 'M', '1'};
+
+size_t typeSize(BeamColumnType t) { return t == BeamColumnType::U8 ? 1 : 4; }
+
+size_t recordSize(const BeamTableHeader& h) {
+  size_t s = 8;
+  for (const auto& c : h.columns) s += typeSize(c.type) * static_cast<size_t>(h.beam_count);
+  return s;
+}
+
+std::string headerYaml(const BeamTableHeader& h) {
+  YAML::Emitter out;
+  out << YAML::BeginMap << YAML::Key << "kind" << YAML::Value << h.kind << YAML::Key << "beam_count"
+      << YAML::Value << h.beam_count << YAML::Key << "columns" << YAML::Value << YAML::BeginSeq;
+  for (const auto& c : h.columns)
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << c.name << YAML::Key << "type"
+        << YAML::Value << (c.type == BeamColumnType::U8 ? "u8" : "f32") << YAML::EndMap;
+  out << YAML::EndSeq << YAML::Key << "meta" << YAML::Value << YAML::BeginMap;
+  for (const auto& [k, v] : h.meta) out << YAML::Key << k << YAML::Value << v;
+  out << YAML::EndMap << YAML::EndMap;
+  return out.c_str();
+}
+
+void encodeRecord(const BeamTableHeader& h, const BeamTableRecord& r, std::vector<uint8_t>& buf) {
+  buf.resize(recordSize(h));
+  uint8_t* p = buf.data();
+  std::memcpy(p, &r.stamp_ns, 8);
+  p += 8;
+  for (size_t c = 0; c < h.columns.size(); ++c) {
+    const auto& col = r.columns[c];
+    if (h.columns[c].type == BeamColumnType::U8) {
+      for (int i = 0; i < h.beam_count; ++i) {
+        const float v = col[static_cast<size_t>(i)];
+        *p++ = static_cast<uint8_t>(v >= 0.0f && v <= 255.0f ? v : 0.0f);
+      }
+    } else {
+      std::memcpy(p, col.data(), 4 * static_cast<size_t>(h.beam_count));
+      p += 4 * static_cast<size_t>(h.beam_count);
+    }
+  }
+}
+
+}  // namespace
+
+int BeamTableHeader::columnIndex(const std::string& name) const {
+  for (size_t i = 0; i < columns.size(); ++i)
+    if (columns[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+int BeamTable::find(int64_t stamp_ns) const {
+  auto it = by_stamp.find(stamp_ns);
+  return it == by_stamp.end() ? -1 : it->second;
+}
+
+BeamTableWriter::~BeamTableWriter() {
+  if (file_) {
+    std::fclose(file_);
+    std::error_code ec;
+    std::filesystem::remove(tmp_, ec);
+  }
+}
+
+BeamTableWriter::BeamTableWriter(BeamTableWriter&& o) noexcept { *this = std::move(o); }
+
+BeamTableWriter& BeamTableWriter::operator=(BeamTableWriter&& o) noexcept {
+  if (this != &o) {
+    path_ = std::move(o.path_);
+    tmp_ = std::move(o.tmp_);
+    header_ = std::move(o.header_);
+    file_ = o.file_;
+    o.file_ = nullptr;
+  }
+  return *this;
+}
+
+Expected<BeamTableWriter> BeamTableWriter::create(const std::string& path, const BeamTableHeader& header) {
+  BeamTableWriter w;
+  w.path_ = path;
+  w.header_ = header;
+  std::random_device rd;
+  const std::filesystem::path target(path);
+  w.tmp_ = (target.has_parent_path() ? target.parent_path() : std::filesystem::path(".")) /
+           ("." + target.filename().string() + ".tmp" + std::to_string(getpid()) + "_" + std::to_string(rd()));
+  w.file_ = std::fopen(w.tmp_.c_str(), "wb");
+  if (!w.file_) return Status::ioError(path + ": cannot create");
+  const std::string yaml = headerYaml(header);
+  const auto len = static_cast<uint32_t>(yaml.size());
+  std::fwrite(kMagic, 1, 8, w.file_);
+  std::fwrite(&len, 4, 1, w.file_);
+  std::fwrite(yaml.data(), 1, yaml.size(), w.file_);
+  return w;
+}
+
+Status BeamTableWriter::append(const BeamTableRecord& r) {
+  if (!file_) return Status::internal(path_ + ": writer is closed");
+  if (r.columns.size() != header_.columns.size())
+    return Status::badInput(path_ + ": record has " + std::to_string(r.columns.size()) + " columns, header " +
+                            std::to_string(header_.columns.size()));
+  for (const auto& c : r.columns)
+    if (static_cast<int>(c.size()) != header_.beam_count)
+      return Status::badInput(path_ + ": record column has " + std::to_string(c.size()) + " bins, header " +
+                              std::to_string(header_.beam_count));
+  encodeRecord(header_, r, buf_);
+  if (std::fwrite(buf_.data(), 1, buf_.size(), file_) != buf_.size()) return Status::ioError(path_ + ": write failed");
+  return Status::ok();
+}
+
+Status BeamTableWriter::close() {
+  if (!file_) return Status::ok();
+  const bool ok = std::fflush(file_) == 0 && ::fsync(fileno(file_)) == 0;
+  std::fclose(file_);
+  file_ = nullptr;
+  std::error_code ec;
+  if (!ok) {
+    std::filesystem::remove(tmp_, ec);
+    return Status::ioError(path_ + ": flush failed");
+  }
+  std::filesystem::rename(tmp_, path_, ec);
+  if (ec) return Status::ioError(path_ + ": cannot rename into place: " + ec.message());
+  return Status::ok();
+}
+
+Expected<BeamTable> readBeamTable(const std::string& path) {
+  auto bytes = readFile(path);
+  if (!bytes) return bytes.status();
+  const std::string& b = *bytes;
+  if (b.size() < 12 || std::memcmp(b.data(), kMagic, 8) != 0)
+    return Status::badInput(path + ": not a tread beam table (bad magic)");
+  uint32_t len = 0;
+  std::memcpy(&len, b.data() + 8, 4);
+  if (12 + static_cast<size_t>(len) > b.size()) return Status::badInput(path + ": truncated header");
+  BeamTable t;
+  try {
+    const YAML::Node h = YAML::Load(b.substr(12, len));
+    t.header.kind = h["kind"].as<std::string>();
+    t.header.beam_count = h["beam_count"].as<int>();
+    for (const auto& c : h["columns"]) {
+      const auto type = c["type"].as<std::string>();
+      if (type != "u8" && type != "f32") return Status::badInput(path + ": unknown column type " + type);
+      t.header.columns.push_back({c["name"].as<std::string>(), type == "u8" ? BeamColumnType::U8 : BeamColumnType::F32});
+    }
+    if (h["meta"])
+      for (const auto& kv : h["meta"]) t.header.meta[kv.first.as<std::string>()] = kv.second.as<std::string>();
+  } catch (const YAML::Exception& e) {
+    return Status::badInput(path + ": bad header: " + e.what());
+  }
+  if (t.header.beam_count < 0) return Status::badInput(path + ": negative beam_count");
+  const size_t rs = recordSize(t.header);
+  const size_t body = b.size() - 12 - len;
+  if (body % rs != 0)
+    return Status::badInput(path + ": truncated: " + std::to_string(body % rs) + " bytes after the last whole scan");
+  const size_t n = body / rs;
+  t.records.resize(n);
+  const auto* p = reinterpret_cast<const uint8_t*>(b.data()) + 12 + len;
+  const auto nb = static_cast<size_t>(t.header.beam_count);
+  for (size_t k = 0; k < n; ++k) {
+    auto& r = t.records[k];
+    std::memcpy(&r.stamp_ns, p, 8);
+    p += 8;
+    r.columns.resize(t.header.columns.size());
+    for (size_t c = 0; c < t.header.columns.size(); ++c) {
+      r.columns[c].resize(nb);
+      if (t.header.columns[c].type == BeamColumnType::U8) {
+        for (size_t i = 0; i < nb; ++i) r.columns[c][i] = static_cast<float>(*p++);
+      } else {
+        std::memcpy(r.columns[c].data(), p, 4 * nb);
+        p += 4 * nb;
+      }
+    }
+    if (!t.by_stamp.emplace(r.stamp_ns, static_cast<int>(k)).second)
+      return Status::badInput(path + ": scan " + std::to_string(k) + ": duplicate stamp " + std::to_string(r.stamp_ns));
+  }
+  return t;
+}
+
+Status writeBeamTable(const std::string& path, const BeamTable& table) {
+  auto w = BeamTableWriter::create(path, table.header);
+  if (!w) return w.status();
+  for (const auto& r : table.records)
+    if (Status s = w->append(r); !s.isOk()) return s;
+  return w->close();
+}
+
+Status writeBeamTableCsv(const std::string& path, const BeamTable& table) {
+  std::ostringstream out;
+  out << "stamp_ns,bin";
+  for (const auto& c : table.header.columns) out << "," << c.name;
+  out << "\n";
+  for (const auto& r : table.records)
+    for (int i = 0; i < table.header.beam_count; ++i) {
+      out << r.stamp_ns << "," << i;
+      for (const auto& c : r.columns) out << "," << c[static_cast<size_t>(i)];
+      out << "\n";
+    }
+  return writeFileAtomic(path, out.str());
+}
+
+}  // namespace tread

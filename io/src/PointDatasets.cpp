@@ -1,0 +1,85 @@
+#include "tread/io/PointDatasets.hpp"
+
+#include <cstring>
+
+#include "tread/io/AtomicFile.hpp"
+
+namespace tread {
+namespace {
+
+Expected<std::string> readSized(const std::string& path, size_t record, const char* what) {
+  auto bytes = readFile(path);
+  if (!bytes) return bytes.status();
+  if (bytes->size() % record != 0)
+    return Status::badInput(path + ": size " + std::to_string(bytes->size()) + " is not a whole number of " + what +
+                            " (" + std::to_string(record) + " bytes each)");
+  return bytes;
+}
+
+}  // namespace
+
+Expected<DatasetFrame> readKittiScan(const std::string& path) {
+  auto bytes = readSized(path, 16, "points");
+  if (!bytes) return bytes.status();
+  DatasetFrame f;
+  f.path = path;
+  const size_t n = bytes->size() / 16;
+  f.points.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    float v[4];
+    std::memcpy(v, bytes->data() + 16 * i, 16);
+    f.points[i].xyz = {v[0], v[1], v[2]};
+    f.points[i].intensity = v[3];
+  }
+  return f;
+}
+
+Status readSemanticKittiLabels(const std::string& path, DatasetFrame& f) {
+  auto bytes = readSized(path, 4, "labels");
+  if (!bytes) return bytes.status();
+  const size_t n = bytes->size() / 4;
+  if (n != f.points.size())
+    return Status::badInput(path + ": " + std::to_string(n) + " labels for " + std::to_string(f.points.size()) +
+                            " points");
+  f.labels.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    uint32_t v;
+    std::memcpy(&v, bytes->data() + 4 * i, 4);
+    f.labels[i] = static_cast<int32_t>(v & 0xFFFFu);
+  }
+  return Status::ok();
+}
+
+Expected<DatasetFrame> readCasiaFrame(const std::string& path) {
+  auto bytes = readSized(path, 20, "points");
+  if (!bytes) return bytes.status();
+  DatasetFrame f;
+  f.path = path;
+  const size_t n = bytes->size() / 20;
+  f.points.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    float v[5];
+    std::memcpy(v, bytes->data() + 20 * i, 20);
+    f.points[i].xyz = {v[0], v[1], v[2]};
+    f.points[i].intensity = v[3];
+    const int ring = static_cast<int>(v[4] + 0.5f);
+    if (!(v[4] >= -0.5f && v[4] < 15.5f))
+      return Status::badInput(path + ": point " + std::to_string(i) + ": ring " + std::to_string(v[4]) +
+                              " outside 0..15");
+    f.points[i].ring = ring;
+  }
+  return f;
+}
+
+Status readCasiaLabels(const std::string& path, DatasetFrame& f) {
+  auto bytes = readFile(path);
+  if (!bytes) return bytes.status();
+  if (bytes->size() != f.points.size())
+    return Status::badInput(path + ": " + std::to_string(bytes->size()) + " labels for " +
+                            std::to_string(f.points.size()) + " points");
+  f.labels.resize(bytes->size());
+  for (size_t i = 0; i < bytes->size(); ++i) f.labels[i] = static_cast<int8_t>((*bytes)[i]);
+  return Status::ok();
+}
+
+}  // namespace tread
