@@ -47,5 +47,5 @@ foreach(module core io sim calib features baseline eval svdd runtime terrain app
   target_link_libraries(test_${module} PRIVATE ${deps})
   # Tests that run the CLI need the program built first.
   add_dependencies(test_${module} tread)
-  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 ENVIRONMENT "CI=$ENV{CI}")
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)
 endforeach()
