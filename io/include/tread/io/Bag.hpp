@@ -22,6 +22,10 @@ struct BagTopic {
   std::string offered_qos_profiles;  ///< verbatim, as rosbag2 stores it
   std::string type_description_hash;  ///< metadata version >= 8, may be empty
   int64_t message_count = 0;
+  /// Message definition text as the bag carries it (MCAP Schema data, sqlite3 `message_definitions`);
+  /// may be empty. Carried through conversions so a converted bag stays self-describing.
+  std::string message_definition;
+  std::string definition_encoding;  ///< e.g. "ros2msg"; empty when there is no definition
 };
 
 /// One serialized message: topic, receive time and the CDR payload (with its 4-byte encapsulation header).

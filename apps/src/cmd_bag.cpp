@@ -1,0 +1,206 @@
+// `tread bag info` and `tread bag convert`: inspect ROS 2 bags (sqlite3, MCAP) and CARMEN logs, convert bags.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "Command.hpp"
+#include "Progress.hpp"
+#include "tread/io/Bag.hpp"
+#include "tread/io/BagInfo.hpp"
+#include "tread/io/CarmenLog.hpp"
+
+namespace tread::app {
+
+namespace {
+
+std::string jsonString(const std::string& s) {
+  std::string out = "\"";
+  for (unsigned char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += static_cast<char>(c);
+    } else if (c < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof(buf), "\\u%04x", c);
+      out += buf;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out + "\"";
+}
+
+std::string storageName(BagStorage s) { return s == BagStorage::Mcap ? "mcap" : "sqlite3"; }
+
+bool isCarmen(const std::string& path) {
+  auto ends = [&](const std::string& suf) {
+    return path.size() >= suf.size() && path.compare(path.size() - suf.size(), suf.size(), suf) == 0;
+  };
+  return ends(".log.gz") || ends(".log");
+}
+
+std::string scanJson(const ScanStats& s) {
+  std::ostringstream o;
+  o << "{\"scans\": " << s.scans << ", \"empty_scans\": " << s.empty_scans << ", \"beams_min\": " << s.beams_min
+    << ", \"beams_median\": " << s.beams_median << ", \"beams_max\": " << s.beams_max << ", \"ranges\": " << s.ranges
+    << ", \"invalid\": " << s.invalid() << ", \"invalid_fraction\": " << s.invalidFraction() << ", \"nan\": " << s.nan
+    << ", \"inf\": " << s.inf << ", \"negative\": " << s.negative << ", \"below_range_min\": " << s.below_min
+    << ", \"above_range_max\": " << s.above_max << ", \"distinct_angle_increments\": " << s.distinct_increments
+    << "}";
+  return o.str();
+}
+
+std::string scanText(const ScanStats& s) {
+  char buf[512];
+  std::snprintf(buf, sizeof(buf),
+                "    beams min/median/max %lld/%lld/%lld, %lld empty scans, %lld distinct angle_increment values\n"
+                "    ranges %lld, invalid %lld (%.2f %%): nan %lld, inf %lld, negative %lld, below range_min %lld, "
+                "above range_max %lld\n",
+                static_cast<long long>(s.beams_min), static_cast<long long>(s.beams_median),
+                static_cast<long long>(s.beams_max), static_cast<long long>(s.empty_scans),
+                static_cast<long long>(s.distinct_increments), static_cast<long long>(s.ranges),
+                static_cast<long long>(s.invalid()), 100.0 * s.invalidFraction(), static_cast<long long>(s.nan),
+                static_cast<long long>(s.inf), static_cast<long long>(s.negative),
+                static_cast<long long>(s.below_min), static_cast<long long>(s.above_max));
+  return buf;
+}
+
+int carmenInfo(const std::string& path, bool json) {
+  auto log = loadCarmenLog(path);
+  if (!log) return reportStatus(log.status());
+  ScanStatsAccumulator acc;
+  for (const auto& s : log->scans) acc.add(s.scan);
+  const ScanStats st = acc.finish();
+  const double start = log->scans.empty() ? 0.0 : log->scans.front().ipc_timestamp;
+  const double end = log->scans.empty() ? 0.0 : log->scans.back().ipc_timestamp;
+  if (json) {
+    std::cout << "{\"path\": " << jsonString(path) << ", \"storage\": \"carmen\", \"scans\": " << st.scans
+              << ", \"other_records\": " << log->other_records << ", \"max_range_sentinel\": " << log->max_range_sentinel
+              << ", \"duration_s\": " << (end - start) << ", \"flaser\": " << scanJson(st) << "}\n";
+  } else {
+    std::cout << "log: " << path << "\nstorage: carmen (gzip text)\nFLASER scans: " << st.scans
+              << "\nother records skipped: " << log->other_records << "\nmax-range sentinel: " << log->max_range_sentinel
+              << " m\nduration: " << (end - start) << " s\n"
+              << scanText(st);
+  }
+  return kExitOk;
+}
+
+int bagInfo(const std::string& path, const std::string& topic, bool json) {
+  if (isCarmen(path)) return carmenInfo(path, json);
+  auto info = inspectBag(path, topic);
+  if (!info) return reportStatus(info.status());
+  const double duration = static_cast<double>(info->end_ns - info->start_ns) * 1e-9;
+  if (json) {
+    std::ostringstream o;
+    o.precision(17);
+    o << "{\"path\": " << jsonString(path) << ", \"storage\": \"" << storageName(info->storage) << "\", \"files\": [";
+    for (size_t i = 0; i < info->files.size(); ++i) o << (i ? ", " : "") << jsonString(info->files[i]);
+    o << "], \"metadata_version\": " << info->metadata_version << ", \"reindexed\": "
+      << (info->reindexed ? "true" : "false") << ", \"message_count\": " << info->message_count
+      << ", \"start_ns\": " << info->start_ns << ", \"end_ns\": " << info->end_ns << ", \"duration_s\": " << duration
+      << ", \"topics\": [";
+    for (size_t i = 0; i < info->topics.size(); ++i) {
+      const auto& t = info->topics[i];
+      o << (i ? ", " : "") << "{\"name\": " << jsonString(t.topic.name) << ", \"type\": " << jsonString(t.topic.type)
+        << ", \"serialization_format\": " << jsonString(t.topic.serialization_format)
+        << ", \"message_count\": " << t.topic.message_count;
+      if (t.scan) o << ", \"scan\": " << scanJson(*t.scan);
+      o << "}";
+    }
+    o << "]}\n";
+    std::cout << o.str();
+    return kExitOk;
+  }
+  std::cout << "bag: " << path << "\nstorage: " << storageName(info->storage) << "\nfiles: " << info->files.size()
+            << "\n";
+  for (const auto& f : info->files) std::cout << "  " << f << "\n";
+  if (info->reindexed)
+    std::cout << "metadata: none (no metadata.yaml: index rebuilt from the files)\n";
+  else if (info->metadata_version > 0)
+    std::cout << "metadata version: " << info->metadata_version << "\n";
+  std::printf("messages: %lld\nduration: %.3f s\ntopics: %zu\n", static_cast<long long>(info->message_count),
+              duration, info->topics.size());
+  std::fflush(stdout);
+  for (const auto& t : info->topics) {
+    std::cout << "  " << t.topic.name << "  " << (t.topic.type.empty() ? "(no type)" : t.topic.type) << "  "
+              << t.topic.message_count << " messages\n";
+    if (t.scan) std::cout << scanText(*t.scan);
+  }
+  return kExitOk;
+}
+
+int bagConvert(const std::string& in, const std::string& out, const std::string& storage_name,
+               const std::string& compression) {
+  auto reader = BagReader::open(in);
+  if (!reader) return reportStatus(reader.status());
+  BagStorage storage;
+  if (storage_name == "db3" || storage_name == "sqlite3") {
+    storage = BagStorage::Sqlite3;
+  } else if (storage_name == "mcap") {
+    storage = BagStorage::Mcap;
+  } else {
+    storage = (*reader)->storage() == BagStorage::Mcap ? BagStorage::Sqlite3 : BagStorage::Mcap;
+  }
+  auto writer = BagWriter::create(out, storage, compression);
+  if (!writer) return reportStatus(writer.status());
+  int64_t total = 0;
+  for (const auto& t : (*reader)->topics()) {
+    total += t.message_count;
+    if (Status s = (*writer)->addTopic(t); !s) return reportStatus(s);
+  }
+  Progress progress("convert " + in, total);
+  BagMessage msg;
+  int64_t done = 0;
+  while (true) {
+    auto got = (*reader)->next(msg);
+    if (!got) return reportStatus(got.status());
+    if (!*got) break;
+    if (Status s = (*writer)->write(msg); !s) return reportStatus(s);
+    progress.update(++done);
+  }
+  if (Status s = (*writer)->close(); !s) return reportStatus(s);
+  progress.finish();
+  std::cout << "wrote " << out << " (" << storageName(storage) << ", " << done << " messages)\n";
+  return kExitOk;
+}
+
+class BagCommand : public Command {
+ public:
+  std::string name() const override { return "bag"; }
+  std::string description() const override {
+    return "Inspect ROS 2 bags (sqlite3 .db3, MCAP) and CARMEN logs; convert bags between storages";
+  }
+  void setup(CLI::App& sub) override {
+    sub.require_subcommand(1);
+    info_ = sub.add_subcommand("info", "Storage, files, topics with counts, duration, LaserScan beam counts and "
+                                       "invalid ranges of a bag folder, .db3, .mcap or CARMEN .log.gz");
+    info_->add_option("PATH", path_, "bag folder, .db3, .mcap, or CARMEN .log.gz")->required();
+    info_->add_option("--topic", topic_, "report only this topic");
+    info_->add_flag("--json", json_, "machine-readable output");
+    convert_ = sub.add_subcommand("convert", "Copy every message of a bag byte for byte into a new bag folder");
+    convert_->add_option("IN", in_, "input bag")->required();
+    convert_->add_option("OUT", out_, "output bag folder (must not exist)")->required();
+    convert_->add_option("--storage", storage_, "db3 or mcap (default: the other storage)")
+        ->check(CLI::IsMember({"db3", "sqlite3", "mcap"}));
+    convert_->add_option("--compression", compression_, "MCAP chunk compression: none, lz4, zstd")
+        ->check(CLI::IsMember({"none", "lz4", "zstd"}));
+  }
+  int run(CLI::App&) override {
+    if (info_->parsed()) return bagInfo(path_, topic_, json_);
+    return bagConvert(in_, out_, storage_, compression_);
+  }
+
+ private:
+  CLI::App* info_ = nullptr;
+  CLI::App* convert_ = nullptr;
+  std::string path_, topic_, in_, out_, storage_, compression_ = "zstd";
+  bool json_ = false;
+};
+
+const bool registered = registerCommand([] { return std::make_unique<BagCommand>(); });
+
+}  // namespace
+
+}  // namespace tread::app

@@ -1,0 +1,90 @@
+// tread eval: scores predictions files against ground truth, side by side (doc/eval.md).
+#include <filesystem>
+#include <iostream>
+
+#include "Command.hpp"
+#include "tread/eval/EvalReport.hpp"
+#include "tread/eval/Evaluator.hpp"
+#include "tread/eval/LabelMap.hpp"
+#include "tread/eval/TruthLoader.hpp"
+#include "tread/io/AtomicFile.hpp"
+#include "tread/io/PredictionsFile.hpp"
+
+namespace tread::app {
+namespace {
+
+class EvalCommand : public Command {
+ public:
+  std::string name() const override { return "eval"; }
+  std::string description() const override {
+    return "Precision, recall, specificity (traversable = positive), coverage, per obstacle type and height, ROC/AUC";
+  }
+
+  void setup(CLI::App& sub) override {
+    sub.add_option("--pred", preds_, "Predictions file (repeat for side-by-side columns)")->required();
+    sub.add_option("--truth", truth_,
+                   "Simulator truth folder (BAG/truth or BAG) or a labelled dataset folder (with --label-map)")
+        ->required();
+    sub.add_option("--label-map", label_map_, "Label-map YAML for a real dataset (data/label_maps/)");
+    sub.add_option("--json", json_, "Also write the figures as JSON to this file");
+    sub.add_option("--roc", roc_, "Write the ROC curves of the scored predictions as a PNG");
+  }
+
+  int run(CLI::App&) override {
+    Expected<TruthSet> truth = Status::internal("no truth");
+    if (!label_map_.empty()) {
+      auto map = LabelMap::load(label_map_);
+      if (!map) return reportStatus(map.status());
+      truth = loadDatasetTruth(truth_, *map);
+    } else if (isSimTruthFolder(truth_)) {
+      truth = loadSimTruth(truth_);
+    } else {
+      return reportStatus(Status::badInput(truth_ +
+                                           ": not a simulator truth folder (no labels.tbt or truth/labels.tbt); a "
+                                           "labelled dataset needs --label-map"));
+    }
+    if (!truth) return reportStatus(truth.status());
+    std::vector<EvalResult> results;
+    for (const auto& p : preds_) {
+      auto pred = readPredictions(p);
+      if (!pred) return reportStatus(pred.status());
+      auto r = Evaluator::evaluate(*pred, p, *truth);
+      if (!r) return reportStatus(r.status());
+      results.push_back(std::move(*r));
+    }
+    // Same method twice (baseline at two k, say): tell the columns apart by file.
+    for (size_t a = 0; a < results.size(); ++a)
+      for (size_t b = 0; b < results.size(); ++b)
+        if (a != b && results[a].name == results[b].name) {
+          for (auto& r : results) r.name = std::filesystem::path(r.pred_file).filename().string();
+          a = results.size();
+          break;
+        }
+    const EvalReport report(*truth, results);
+    if (!roc_.empty()) {
+      std::vector<RocCurve> curves;
+      std::vector<std::string> names;
+      for (const auto& r : report.results())
+        if (r.roc && r.roc->points().size() > 1) {
+          curves.push_back(*r.roc);
+          names.push_back(r.name);
+        }
+      if (curves.empty())
+        return reportStatus(Status::badInput(roc_ + ": no predictions carry scores on both classes, no ROC to draw"));
+      if (Status s = writeRocPng(roc_, curves, names); !s.isOk()) return reportStatus(s);
+    }
+    if (!json_.empty())
+      if (Status s = writeFileAtomic(json_, report.json()); !s.isOk()) return reportStatus(s);
+    std::cout << report.text();
+    return kExitOk;
+  }
+
+ private:
+  std::vector<std::string> preds_;
+  std::string truth_, label_map_, json_, roc_;
+};
+
+const bool registered = registerCommand([] { return std::make_unique<EvalCommand>(); });
+
+}  // namespace
+}  // namespace tread::app

@@ -1,0 +1,58 @@
+// tread simulate: a scene YAML into a ROS 2 bag with per-beam ground truth (doc/simulator.md).
+#include <iostream>
+
+#include "Command.hpp"
+#include "tread/sim/Scene.hpp"
+#include "tread/sim/Simulator.hpp"
+
+namespace {
+
+class SimulateCommand : public tread::app::Command {
+ public:
+  std::string name() const override { return "simulate"; }
+  std::string description() const override {
+    return "Simulate a tilted 2D lidar on a moving robot: SCENE.yaml -> ROS 2 bag (/scan, /odom, /imu, /tf) "
+           "plus BAG/truth/";
+  }
+  void setup(CLI::App& sub) override {
+    sub.add_option("--scene", scene_, "scene YAML (doc/simulator.md)")->required();
+    sub.add_option("--out", out_, "bag folder to create (must not exist)")->required();
+    sub.add_option("--seed", seed_, "noise seed; same scene and seed give a byte-identical bag")->capture_default_str();
+    sub.add_option("--storage", storage_, "bag storage: db3 or mcap")
+        ->check(CLI::IsMember({"db3", "mcap"}))
+        ->capture_default_str();
+    sub.add_flag("--json", json_, "print a JSON summary on stdout");
+  }
+  int run(CLI::App&) override {
+    auto scene = tread::loadScene(scene_);
+    if (!scene) return tread::app::reportStatus(scene.status());
+    const tread::BagStorage storage = storage_ == "mcap" ? tread::BagStorage::Mcap : tread::BagStorage::Sqlite3;
+    int64_t frames = 0;
+    int beams = 0;
+    {
+      tread::Simulator probe(*scene, seed_);
+      frames = probe.frameCount();
+      beams = probe.sensor().beamCount();
+    }
+    if (tread::Status s = tread::writeSimulation(*scene, seed_, out_, storage); !s.isOk())
+      return tread::app::reportStatus(s);
+    if (json_) {
+      std::cout << "{\"scene\": \"" << scene->name << "\", \"bag\": \"" << out_ << "\", \"scans\": " << frames
+                << ", \"beams\": " << beams << ", \"seed\": " << seed_ << ", \"storage\": \"" << storage_
+                << "\"}\n";
+    } else {
+      std::cout << "simulated " << frames << " scans of " << beams << " beams from " << scene_ << " into " << out_
+                << "\n";
+    }
+    return tread::app::kExitOk;
+  }
+
+ private:
+  std::string scene_, out_, storage_ = "db3";
+  uint64_t seed_ = 1;
+  bool json_ = false;
+};
+
+const bool registered = tread::app::registerCommand([] { return std::make_unique<SimulateCommand>(); });
+
+}  // namespace

@@ -1,0 +1,65 @@
+#pragma once
+/// @file FloorCalibrator.hpp
+/// Flat-floor calibration of one sensor from static scans: mount pitch and roll (Ceres, MountFitter) and per-beam
+/// range bias (scalar Kalman filters, BeamBiasFilter), SVDD paper section 2; doc/calibration.md.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "tread/calib/MountFitter.hpp"
+#include "tread/calib/StaticSegmentFinder.hpp"
+#include "tread/core/BinnedScan.hpp"
+#include "tread/core/SensorCalibration.hpp"
+#include "tread/core/SensorModel.hpp"
+#include "tread/core/Status.hpp"
+
+namespace tread {
+
+/// Thresholds of the flat-floor calibration.
+struct FloorCalibrationOptions {
+  double min_valid_fraction = 0.5;  ///< a floor beam must be valid in this share of the static scans
+  double min_down = 0.02;           ///< a floor beam's direction must point down by at least this |d_z|
+  double range_std_sigmas = 3.0;    ///< gate: a beam whose range spread exceeds this many noise sigmas sees motion
+  double gate_sigmas = 4.0;         ///< gate: |height - median| over this many robust sigmas is not floor
+  double min_gate = 0.015;          ///< gate never tighter than this height [m]
+  double robust_scale = 0.02;       ///< Cauchy scale of the robust mount pass [m]
+  double prior_variance = 1.0;      ///< Kalman prior variance of each beam's height error [m^2]
+  bool estimate_noise = true;       ///< use the noise estimated from the data (else the sensor's datasheet sigma)
+  double max_rejected_fraction = 0.1;  ///< more rejected floor beams than this share gives a flatness warning
+};
+
+/// Everything the calibration found, beyond what CALIB.yaml stores.
+struct FloorCalibrationReport {
+  SensorCalibration calibration;     ///< mount, range_bias (measured - true), noise, residuals (input_hash empty)
+  MountFitResult fit;                ///< the final least-squares mount fit
+  std::vector<uint8_t> floor;        ///< per bin: 1 if calibrated on the floor
+  std::vector<int> rejected;         ///< bins that point at the floor but were gated out (wall, person, step)
+  int rejected_by_spread = 0;        ///< of those, rejected for their range spread (something moving)
+  std::vector<double> height_before;  ///< per-bin mean floor height, nominal mount, no bias [m]; NaN if no data
+  std::vector<double> height_after;   ///< per-bin mean floor height, calibrated [m]; NaN off the floor
+  double preset_noise_sigma = 0.0;   ///< the datasheet range sigma [m]
+  double pitch_sigma_with_height = 0.0;  ///< pitch sigma including the operator's height sigma [rad]
+  std::vector<std::string> warnings;  ///< e.g. a floor that is not flat
+};
+
+/// Runs the calibration over the static scans of one sensor.
+class FloorCalibrator {
+ public:
+  /// @param sensor beam table, nominal mount (start of the fit; its height is held), noise and height sigma.
+  explicit FloorCalibrator(const SensorModel& sensor, FloorCalibrationOptions options = {})
+      : sensor_(&sensor), options_(options) {}
+
+  /// @param scans binned scans. @param segments the static stretches of `scans` to use.
+  /// @return the report, or BadInput when too few scans or beams see the floor (the message says why).
+  Expected<FloorCalibrationReport> calibrate(std::span<const BinnedScan> scans,
+                                             std::span<const StaticSegment> segments) const;
+  /// Same, with every scan static.
+  Expected<FloorCalibrationReport> calibrate(std::span<const BinnedScan> scans) const;
+
+ private:
+  const SensorModel* sensor_;
+  FloorCalibrationOptions options_;
+};
+
+}  // namespace tread

@@ -1,0 +1,62 @@
+#pragma once
+/// @file DatasetScanLines.hpp
+/// A labelled 3D lidar dataset folder (CASIA, SemanticKITTI) seen as tilted 2D scan lines: each ring of a frame
+/// is one scan, its points binned by azimuth onto the ring preset's beam table.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tread/core/SensorModel.hpp"
+#include "tread/core/Status.hpp"
+
+namespace tread {
+
+/// One frame file of a dataset folder.
+struct DatasetFrameFile {
+  int64_t stamp_ns = 0;  ///< frame time (CASIA: the file name in microseconds; KITTI: times.txt)
+  std::string bin;       ///< point file
+  std::string label;     ///< label file, empty when the frame is unlabelled
+};
+
+/// One ring of one frame on the azimuth bin grid.
+struct DatasetScanLine {
+  int64_t stamp_ns = 0;  ///< frame stamp + ring (ns): unique per scan line, documented in doc/eval.md
+  int ring = 0;
+  std::vector<Eigen::Vector3f> point;  ///< sensor frame [m]; NaN where no point fell in the bin
+  std::vector<uint8_t> valid;          ///< 1 where the bin holds a point
+  std::vector<int32_t> label;          ///< dataset class id, or kNoLabel
+  static constexpr int32_t kNoLabel = INT32_MIN;
+};
+
+/// Lists a dataset folder and reads its frames as scan lines.
+class DatasetScanLines {
+ public:
+  /// @param dir the dataset folder (CASIA: frames/ and labels/; SemanticKITTI: velodyne/, labels/, times.txt).
+  /// @param kind "casia" or "semantickitti".
+  /// @return BadInput naming the folder when it holds no frames or the kind is unknown.
+  static Expected<DatasetScanLines> open(const std::string& dir, const std::string& kind);
+
+  const std::string& dir() const { return dir_; }
+  const std::string& kind() const { return kind_; }
+  const std::vector<DatasetFrameFile>& frames() const { return frames_; }
+  /// The azimuth bin table (beam count and angles) every scan line is binned onto.
+  const SensorModel& grid() const { return grid_; }
+  /// Rings used as scan lines (CASIA: 0-6, the labelled low rings; SemanticKITTI: all 64).
+  int ringCount() const { return ring_count_; }
+
+  /// Reads frame k as scan lines.
+  /// @param k frame index. @param with_labels also read the label file (when the frame has one).
+  /// @return BadInput naming the file for a malformed frame or label file.
+  Expected<std::vector<DatasetScanLine>> read(size_t k, bool with_labels) const;
+
+ private:
+  std::string dir_, kind_;
+  std::vector<DatasetFrameFile> frames_;
+  SensorModel grid_;
+  int ring_count_ = 0;
+};
+
+}  // namespace tread

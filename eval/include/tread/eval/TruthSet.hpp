@@ -1,0 +1,44 @@
+#pragma once
+/// @file TruthSet.hpp
+/// Per-beam ground truth in memory, from a simulator `truth/` folder or a labelled real dataset.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace tread {
+
+/// Ground-truth class of one beam, as scored by `tread eval`.
+enum class TruthLabel : uint8_t {
+  Traversable = 0,  ///< the positive class
+  Obstacle = 1,
+  Ignored = 2  ///< no return (simulator) or an ignored / unlabelled class (datasets): left out of all figures
+};
+
+/// One scan's truth, one entry per beam bin.
+struct TruthScan {
+  int64_t stamp_ns = 0;
+  std::vector<uint8_t> cls;    ///< TruthLabel values
+  std::vector<uint8_t> type;   ///< obstacle type id (names in TruthSet::type_names); 0 = none
+  std::vector<float> height;   ///< obstacle height [m]: the simulator's nominal obstacle height (negative = depth), else the hit height; NaN when unknown
+};
+
+/// Ground truth of a whole log or dataset.
+struct TruthSet {
+  std::string source;  ///< the folder it was read from (used in messages)
+  bool dataset = false;  ///< true for a real labelled dataset: predictions may then hold extra, unlabelled scans
+  int beam_count = 0;
+  std::vector<TruthScan> scans;
+  std::map<int64_t, int> by_stamp;
+  std::map<int, std::string> type_names;  ///< obstacle type id -> name
+
+  /// @return the index of the scan with this stamp, or -1.
+  int find(int64_t stamp_ns) const;
+  /// Name of an obstacle type ("type N" when unnamed).
+  std::string typeName(int type) const;
+  /// Rebuilds by_stamp from scans. @return false if a stamp repeats.
+  bool index();
+};
+
+}  // namespace tread

@@ -1,0 +1,151 @@
+#include "tread/eval/DatasetScanLines.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "tread/io/PointDatasets.hpp"
+
+namespace tread {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kCasiaRings = 7;  // rings 0-6 carry labels (data README)
+constexpr int kKittiRings = 64;
+// A KITTI ring is one full turn (~2,083 points); a turn shorter than this is a gap inside a ring, not a new ring.
+constexpr size_t kKittiMinRingPoints = 1200;
+
+std::vector<std::string> filesWithExtension(const fs::path& dir, const std::string& ext) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return out;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_regular_file() && e.path().extension() == ext) out.push_back(e.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// KITTI files carry no ring: the HDL-64E writes ring after ring, each a counter-clockwise turn from azimuth 0,
+// so a ring ends where the azimuth crosses 0 again after passing the back of the vehicle.
+void assignKittiRings(std::vector<DatasetPoint>& pts) {
+  int ring = 0;
+  bool passed_back = false;
+  size_t start = 0;
+  float prev = 0.0f;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const float az = std::atan2(pts[i].xyz.y(), pts[i].xyz.x());
+    if (i > 0 && prev < 0.0f && az >= 0.0f && passed_back && i - start >= kKittiMinRingPoints) {
+      ring = std::min(ring + 1, kKittiRings - 1);
+      passed_back = false;
+      start = i;
+    }
+    if (std::abs(az) > 2.5f) passed_back = true;
+    pts[i].ring = ring;
+    prev = az;
+  }
+}
+
+}  // namespace
+
+Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const std::string& kind) {
+  DatasetScanLines d;
+  d.dir_ = dir;
+  d.kind_ = kind;
+  const fs::path root(dir);
+  if (kind == "casia") {
+    auto preset = findSensorPreset("vlp16_ring");
+    if (!preset) return preset.status();
+    d.grid_ = SensorModel::fromPreset(*preset, "casia", 0);
+    d.ring_count_ = kCasiaRings;
+    for (const auto& bin : filesWithExtension(root / "frames", ".bin")) {
+      DatasetFrameFile f;
+      const std::string stem = fs::path(bin).stem().string();
+      try {
+        f.stamp_ns = std::stoll(stem) * 1000;
+      } catch (const std::exception&) {
+        return Status::badInput(bin + ": CASIA frame names are <timestamp_us>.bin");
+      }
+      f.bin = bin;
+      const fs::path label = root / "labels" / (stem + ".label");
+      if (fs::exists(label)) f.label = label.string();
+      d.frames_.push_back(f);
+    }
+  } else if (kind == "semantickitti") {
+    auto preset = findSensorPreset("hdl64e_ring");
+    if (!preset) return preset.status();
+    d.grid_ = SensorModel::fromPreset(*preset, "kitti", 0);
+    d.ring_count_ = kKittiRings;
+    std::vector<double> times;
+    std::ifstream tin(root / "times.txt");
+    for (double t; tin >> t;) times.push_back(t);
+    const auto bins = filesWithExtension(root / "velodyne", ".bin");
+    for (const auto& bin : bins) {
+      DatasetFrameFile f;
+      const std::string stem = fs::path(bin).stem().string();
+      size_t index = 0;
+      try {
+        index = static_cast<size_t>(std::stoul(stem));
+      } catch (const std::exception&) {
+        return Status::badInput(bin + ": KITTI scan names are NNNNNN.bin");
+      }
+      // Without times.txt, KITTI's nominal 10 Hz.
+      const double t = index < times.size() ? times[index] : 0.1 * static_cast<double>(index);
+      f.stamp_ns = static_cast<int64_t>(std::llround(t * 1e9));
+      f.bin = bin;
+      const fs::path label = root / "labels" / (stem + ".label");
+      if (fs::exists(label)) f.label = label.string();
+      d.frames_.push_back(f);
+    }
+  } else {
+    return Status::badInput(dir + ": unknown dataset kind '" + kind + "' (known: casia, semantickitti)");
+  }
+  if (d.frames_.empty()) return Status::badInput(dir + ": no " + kind + " frames found");
+  return d;
+}
+
+Expected<std::vector<DatasetScanLine>> DatasetScanLines::read(size_t k, bool with_labels) const {
+  const DatasetFrameFile& f = frames_.at(k);
+  auto frame = kind_ == "casia" ? readCasiaFrame(f.bin) : readKittiScan(f.bin);
+  if (!frame) return frame.status();
+  if (with_labels && !f.label.empty()) {
+    Status s = kind_ == "casia" ? readCasiaLabels(f.label, *frame) : readSemanticKittiLabels(f.label, *frame);
+    if (!s.isOk()) return s;
+  }
+  if (kind_ == "semantickitti") assignKittiRings(frame->points);
+  const int n = grid_.beamCount();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<DatasetScanLine> lines(static_cast<size_t>(ring_count_));
+  std::vector<std::vector<float>> best(static_cast<size_t>(ring_count_),
+                                       std::vector<float>(static_cast<size_t>(n), 1e9f));
+  for (int r = 0; r < ring_count_; ++r) {
+    auto& l = lines[static_cast<size_t>(r)];
+    l.stamp_ns = f.stamp_ns + r;
+    l.ring = r;
+    l.point.assign(static_cast<size_t>(n), Eigen::Vector3f(nan, nan, nan));
+    l.valid.assign(static_cast<size_t>(n), 0);
+    l.label.assign(static_cast<size_t>(n), DatasetScanLine::kNoLabel);
+  }
+  const bool labelled = !frame->labels.empty();
+  for (size_t i = 0; i < frame->points.size(); ++i) {
+    const DatasetPoint& p = frame->points[i];
+    if (p.ring < 0 || p.ring >= ring_count_ || !p.xyz.allFinite()) continue;
+    const double az = std::atan2(p.xyz.y(), p.xyz.x());
+    const int bin = grid_.binOf(az);
+    if (bin < 0) continue;
+    // Two points in one bin: keep the one nearer the bin centre, as ScanBinner does for raw scans.
+    const auto off = static_cast<float>(std::abs(std::remainder(az - grid_.angles()[static_cast<size_t>(bin)], 2 * M_PI)));
+    auto& l = lines[static_cast<size_t>(p.ring)];
+    auto& b = best[static_cast<size_t>(p.ring)][static_cast<size_t>(bin)];
+    if (off >= b) continue;
+    b = off;
+    l.point[static_cast<size_t>(bin)] = p.xyz;
+    l.valid[static_cast<size_t>(bin)] = 1;
+    l.label[static_cast<size_t>(bin)] = labelled ? frame->labels[i] : DatasetScanLine::kNoLabel;
+  }
+  return lines;
+}
+
+}  // namespace tread

@@ -1,0 +1,186 @@
+#include "tread/eval/EvalReport.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <set>
+#include <sstream>
+
+namespace tread {
+namespace {
+
+constexpr int kLabelWidth = 30;
+constexpr int kColumnWidth = 24;
+
+std::string fixed(double v, int digits = 4) {
+  if (!std::isfinite(v)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string ratioCell(double v, int64_t num, int64_t den) {
+  return fixed(v) + " (" + std::to_string(num) + "/" + std::to_string(den) + ")";
+}
+
+std::string jsonNumber(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream s;
+  s << std::setprecision(10) << v;
+  return s.str();
+}
+
+std::string jsonString(const std::string& in) {
+  std::string out = "\"";
+  for (char c : in) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string confusionJson(const Confusion& c) {
+  std::ostringstream s;
+  s << "{\"tp\": " << c.tp << ", \"fn\": " << c.fn << ", \"fp\": " << c.fp << ", \"tn\": " << c.tn
+    << ", \"unknown_traversable\": " << c.unknown_traversable << ", \"unknown_obstacle\": " << c.unknown_obstacle
+    << ", \"precision\": " << jsonNumber(c.precision()) << ", \"recall\": " << jsonNumber(c.recall())
+    << ", \"specificity\": " << jsonNumber(c.specificity()) << ", \"balanced_accuracy\": "
+    << jsonNumber(c.balancedAccuracy()) << ", \"coverage\": " << jsonNumber(c.coverage()) << "}";
+  return s.str();
+}
+
+class Table {
+ public:
+  explicit Table(size_t columns) : columns_(columns) {}
+  void row(const std::string& label, const std::vector<std::string>& cells) {
+    out_ << std::left << std::setw(kLabelWidth) << label;
+    for (const auto& c : cells) out_ << std::left << std::setw(kColumnWidth) << c;
+    out_ << "\n";
+  }
+  void heading(const std::string& h) { out_ << h << "\n"; }
+  std::string str() const { return out_.str(); }
+  size_t columns() const { return columns_; }
+
+ private:
+  size_t columns_;
+  std::ostringstream out_;
+};
+
+}  // namespace
+
+EvalReport::EvalReport(const TruthSet& truth, std::vector<EvalResult> results)
+    : truth_(&truth), results_(std::move(results)) {}
+
+std::string EvalReport::text() const {
+  Table t(results_.size());
+  auto each = [&](auto f) {
+    std::vector<std::string> cells;
+    for (const auto& r : results_) cells.push_back(f(r));
+    return cells;
+  };
+  t.heading("truth: " + truth_->source + " (" + std::to_string(truth_->scans.size()) + " scans, " +
+            std::to_string(truth_->beam_count) + " beams); positive class = traversable");
+  t.row("", each([](const EvalResult& r) { return r.name; }));
+  t.row("scans scored", each([](const EvalResult& r) { return std::to_string(r.scans); }));
+  if (truth_->dataset)
+    t.row("unlabelled scans (not scored)", each([](const EvalResult& r) { return std::to_string(r.unlabelled_scans); }));
+  t.row("beams scored", each([](const EvalResult& r) { return std::to_string(r.pooled.scored()); }));
+  t.row("beams ignored (no return)", each([](const EvalResult& r) { return std::to_string(r.ignored_beams); }));
+  t.row("coverage (known / scored)", each([](const EvalResult& r) {
+          const auto& c = r.pooled;
+          return ratioCell(c.coverage(), c.tp + c.fn + c.fp + c.tn, c.scored());
+        }));
+  t.row("precision TP/(TP+FP)", each([](const EvalResult& r) {
+          const auto& c = r.pooled;
+          return ratioCell(c.precision(), c.tp, c.tp + c.fp);
+        }));
+  t.row("recall TP/(TP+FN)", each([](const EvalResult& r) {
+          const auto& c = r.pooled;
+          return ratioCell(c.recall(), c.tp, c.tp + c.fn);
+        }));
+  t.row("specificity TN/(TN+FP)", each([](const EvalResult& r) {
+          const auto& c = r.pooled;
+          return ratioCell(c.specificity(), c.tn, c.tn + c.fp);
+        }));
+  t.row("balanced accuracy", each([](const EvalResult& r) { return fixed(r.pooled.balancedAccuracy()); }));
+  t.row("AUC (beams with a score)", each([](const EvalResult& r) {
+          return r.roc ? fixed(r.roc->auc()) + " (" + std::to_string(r.scored_with_score) + ")" : std::string("-");
+        }));
+  t.heading("confusion (truth -> predicted traversable / obstacle / unknown)");
+  t.row("  traversable", each([](const EvalResult& r) {
+          const auto& c = r.pooled;
+          return std::to_string(c.tp) + " / " + std::to_string(c.fn) + " / " + std::to_string(c.unknown_traversable);
+        }));
+  t.row("  obstacle", each([](const EvalResult& r) {
+          const auto& c = r.pooled;
+          return std::to_string(c.fp) + " / " + std::to_string(c.tn) + " / " + std::to_string(c.unknown_obstacle);
+        }));
+  t.heading("specificity by obstacle type (detected / obstacles with a known prediction)");
+  std::set<int> types;
+  for (const auto& r : results_)
+    for (const auto& [ty, c] : r.by_type) types.insert(ty);
+  for (int ty : types)
+    t.row("  " + truth_->typeName(ty), each([&](const EvalResult& r) {
+            auto it = r.by_type.find(ty);
+            if (it == r.by_type.end()) return std::string("-");
+            return ratioCell(it->second.specificity(), it->second.tn, it->second.tn + it->second.fp);
+          }));
+  t.heading("specificity by true obstacle height");
+  const auto& bins = Evaluator::heightBins();
+  for (size_t b = 0; b <= bins.size(); ++b) {
+    bool any = false;
+    for (const auto& r : results_) any = any || r.by_height[b].obstacles() > 0;
+    if (!any) continue;
+    t.row("  " + (b < bins.size() ? bins[b].name : std::string("height unknown")), each([&](const EvalResult& r) {
+            const auto& c = r.by_height[b];
+            return ratioCell(c.specificity(), c.tn, c.tn + c.fp);
+          }));
+  }
+  return t.str();
+}
+
+std::string EvalReport::json() const {
+  std::ostringstream s;
+  s << "{\n  \"truth\": " << jsonString(truth_->source) << ",\n  \"truth_scans\": " << truth_->scans.size()
+    << ",\n  \"beam_count\": " << truth_->beam_count << ",\n  \"positive_class\": \"traversable\",\n"
+    << "  \"predictions\": [";
+  const auto& bins = Evaluator::heightBins();
+  for (size_t k = 0; k < results_.size(); ++k) {
+    const EvalResult& r = results_[k];
+    s << (k ? ",\n" : "\n") << "    {\"name\": " << jsonString(r.name) << ", \"file\": " << jsonString(r.pred_file)
+      << ", \"scans\": " << r.scans << ", \"unlabelled_scans\": " << r.unlabelled_scans
+      << ", \"ignored_beams\": " << r.ignored_beams << ",\n     \"pooled\": " << confusionJson(r.pooled)
+      << ",\n     \"auc\": " << (r.roc ? jsonNumber(r.roc->auc()) : "null")
+      << ", \"scored_with_score\": " << r.scored_with_score << ",\n     \"by_type\": [";
+    bool first = true;
+    for (const auto& [ty, c] : r.by_type) {
+      s << (first ? "\n" : ",\n") << "       {\"type\": " << ty << ", \"name\": " << jsonString(truth_->typeName(ty))
+        << ", \"confusion\": " << confusionJson(c) << "}";
+      first = false;
+    }
+    s << "],\n     \"by_height\": [";
+    first = true;
+    for (size_t b = 0; b <= bins.size(); ++b) {
+      if (r.by_height[b].obstacles() == 0) continue;
+      s << (first ? "\n" : ",\n") << "       {\"bin\": "
+        << jsonString(b < bins.size() ? bins[b].name : std::string("height unknown"))
+        << ", \"lo\": " << (b < bins.size() ? jsonNumber(bins[b].lo) : "null")
+        << ", \"hi\": " << (b < bins.size() ? jsonNumber(bins[b].hi) : "null")
+        << ", \"confusion\": " << confusionJson(r.by_height[b]) << "}";
+      first = false;
+    }
+    s << "]}";
+  }
+  s << "\n  ]\n}\n";
+  return s.str();
+}
+
+}  // namespace tread

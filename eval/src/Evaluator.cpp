@@ -1,0 +1,80 @@
+#include "tread/eval/Evaluator.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+namespace tread {
+
+const std::vector<HeightBin>& Evaluator::heightBins() {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // Edges at the robots' step limits (1 and 4 cm) and the scene obstacle sizes (1, 2, 4, 10 cm): beams near a
+  // step but on the floor fall in the middle bin, so it shows what a step's surroundings cost.
+  static const std::vector<HeightBin> bins = {
+      {-kInf, -0.10, "< -10 cm"},     {-0.10, -0.04, "-10..-4 cm"}, {-0.04, -0.01, "-4..-1 cm"},
+      {-0.01, 0.01, "-1..1 cm"},      {0.01, 0.02, "1..2 cm"},      {0.02, 0.04, "2..4 cm"},
+      {0.04, 0.10, "4..10 cm"},       {0.10, 0.30, "10..30 cm"},    {0.30, kInf, ">= 30 cm"},
+  };
+  return bins;
+}
+
+Expected<EvalResult> Evaluator::evaluate(const Predictions& pred, const std::string& pred_file,
+                                         const TruthSet& truth) {
+  const std::string both = pred_file + " vs " + truth.source;
+  if (pred.beam_count != truth.beam_count)
+    return Status::badInput(both + ": beam count " + std::to_string(pred.beam_count) + " vs " +
+                            std::to_string(truth.beam_count));
+  if (!truth.dataset && pred.scans.size() != truth.scans.size())
+    return Status::badInput(both + ": scan count " + std::to_string(pred.scans.size()) + " vs " +
+                            std::to_string(truth.scans.size()));
+  EvalResult r;
+  r.pred_file = pred_file;
+  auto m = pred.meta.find("method");
+  r.name = m != pred.meta.end() ? m->second : std::filesystem::path(pred_file).stem().string();
+  const auto& bins = heightBins();
+  r.by_height.resize(bins.size() + 1);
+  std::vector<std::pair<float, bool>> samples;
+  // Every truth scan must be predicted (by stamp); for simulator truth the converse too (counts are equal).
+  for (size_t k = 0; k < truth.scans.size(); ++k) {
+    const TruthScan& ts = truth.scans[k];
+    const int pi = pred.find(ts.stamp_ns);
+    if (pi < 0)
+      return Status::badInput(both + ": truth scan " + std::to_string(k) + " (stamp " + std::to_string(ts.stamp_ns) +
+                              ") has no prediction");
+    const PredictionScan& ps = pred.scans[static_cast<size_t>(pi)];
+    ++r.scans;
+    for (int i = 0; i < truth.beam_count; ++i) {
+      const auto b = static_cast<size_t>(i);
+      const auto tc = static_cast<TruthLabel>(ts.cls[b]);
+      if (tc == TruthLabel::Ignored) {
+        ++r.ignored_beams;
+        continue;
+      }
+      const auto pl = static_cast<PredictedLabel>(ps.label[b]);
+      r.pooled.add(tc, pl);
+      if (tc == TruthLabel::Obstacle) {
+        r.by_type[ts.type[b]].add(tc, pl);
+        const float h = ts.height[b];
+        size_t hb = bins.size();
+        if (std::isfinite(h))
+          for (size_t j = 0; j < bins.size(); ++j)
+            if (h >= bins[j].lo && h < bins[j].hi) hb = j;
+        r.by_height[hb].add(tc, pl);
+      }
+      if (std::isfinite(ps.score[b])) samples.emplace_back(ps.score[b], tc == TruthLabel::Traversable);
+    }
+  }
+  if (!truth.dataset) {
+    for (size_t k = 0; k < pred.scans.size(); ++k)
+      if (truth.find(pred.scans[k].stamp_ns) < 0)
+        return Status::badInput(both + ": predicted scan " + std::to_string(k) + " (stamp " +
+                                std::to_string(pred.scans[k].stamp_ns) + ") is not in the truth");
+  } else {
+    r.unlabelled_scans = static_cast<int64_t>(pred.scans.size()) - r.scans;
+  }
+  r.scored_with_score = static_cast<int64_t>(samples.size());
+  if (!samples.empty()) r.roc = RocCurve::compute(std::move(samples));
+  return r;
+}
+
+}  // namespace tread

@@ -1,0 +1,142 @@
+#include "tread/eval/TruthLoader.hpp"
+
+#include <filesystem>
+#include <limits>
+
+#include <yaml-cpp/yaml.h>
+
+#include "tread/eval/DatasetScanLines.hpp"
+#include "tread/io/BeamTableFile.hpp"
+#include "tread/io/YamlFile.hpp"
+
+namespace tread {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path truthDir(const std::string& dir) {
+  const fs::path d(dir);
+  if (fs::exists(d / "labels.tbt")) return d;
+  return d / "truth";
+}
+
+// classes.yaml names obstacle types either as a list (index = id) or as a map {id: name}, under
+// `obstacle_types`; anything else in the file (materials, ...) is not needed here.
+Status readTypeNames(const fs::path& file, std::map<int, std::string>& names) {
+  auto root = loadYamlFile(file.string());
+  if (!root) return root.status();
+  const YAML::Node types = (*root)["obstacle_types"];
+  if (!types) return Status::ok();
+  try {
+    if (types.IsSequence()) {
+      for (size_t i = 0; i < types.size(); ++i) {
+        const YAML::Node e = types[i];
+        if (e.IsScalar()) {
+          names[static_cast<int>(i)] = e.as<std::string>();
+        } else if (e.IsMap() && e["id"] && e["name"]) {
+          names[e["id"].as<int>()] = e["name"].as<std::string>();
+        }
+      }
+    } else if (types.IsMap()) {
+      for (const auto& kv : types) {
+        if (kv.second.IsScalar()) {
+          // {id: name} or {name: id}
+          int id = 0;
+          if (YAML::convert<int>::decode(kv.first, id))
+            names[id] = kv.second.as<std::string>();
+          else
+            names[kv.second.as<int>()] = kv.first.as<std::string>();
+        }
+      }
+    }
+  } catch (const YAML::Exception& e) {
+    return Status::badInput(file.string() + ": obstacle_types: " + e.what());
+  }
+  return Status::ok();
+}
+
+}  // namespace
+
+bool isSimTruthFolder(const std::string& dir) { return fs::exists(truthDir(dir) / "labels.tbt"); }
+
+Expected<TruthSet> loadSimTruth(const std::string& dir) {
+  const fs::path td = truthDir(dir);
+  const std::string file = (td / "labels.tbt").string();
+  auto table = readBeamTable(file);
+  if (!table) return table.status();
+  const BeamTableHeader& h = table->header;
+  if (h.kind != "truth") return Status::badInput(file + ": beam table of kind '" + h.kind + "', expected 'truth'");
+  const int c_cls = h.columnIndex("class");
+  const int c_type = h.columnIndex("obstacle_type");
+  // Height bins use the obstacle's nominal height (a box's 4 cm, a stair's depth) when the simulator gives it: a hit
+  // on a box's side or beside it has a smaller hit height but belongs to the 4 cm obstacle.
+  const int c_height = h.columnIndex("obstacle_height") >= 0 ? h.columnIndex("obstacle_height") : h.columnIndex("height");
+  if (c_cls < 0) return Status::badInput(file + ": no column 'class'");
+  TruthSet t;
+  t.source = td.string();
+  t.beam_count = h.beam_count;
+  t.scans.resize(table->records.size());
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (size_t k = 0; k < table->records.size(); ++k) {
+    const auto& r = table->records[k];
+    TruthScan& s = t.scans[k];
+    s.stamp_ns = r.stamp_ns;
+    const auto nb = static_cast<size_t>(h.beam_count);
+    s.cls.resize(nb);
+    s.type.assign(nb, 0);
+    s.height.assign(nb, nan);
+    for (size_t i = 0; i < nb; ++i) {
+      const float c = r.columns[static_cast<size_t>(c_cls)][i];
+      if (c > 2.0f)
+        return Status::badInput(file + ": scan " + std::to_string(k) + " beam " + std::to_string(i) + ": class " +
+                                std::to_string(static_cast<int>(c)) + " is not 0, 1 or 2");
+      s.cls[i] = static_cast<uint8_t>(c);
+      if (c_type >= 0) s.type[i] = static_cast<uint8_t>(r.columns[static_cast<size_t>(c_type)][i]);
+      if (c_height >= 0) s.height[i] = r.columns[static_cast<size_t>(c_height)][i];
+    }
+  }
+  t.by_stamp = std::move(table->by_stamp);
+  if (fs::exists(td / "classes.yaml"))
+    if (Status s = readTypeNames(td / "classes.yaml", t.type_names); !s.isOk()) return s;
+  return t;
+}
+
+Expected<TruthSet> loadDatasetTruth(const std::string& dir, const LabelMap& map) {
+  auto ds = DatasetScanLines::open(dir, map.dataset());
+  if (!ds) return ds.status();
+  TruthSet t;
+  t.source = dir;
+  t.dataset = true;
+  t.beam_count = ds->grid().beamCount();
+  t.type_names = map.obstacleTypeNames();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (size_t k = 0; k < ds->frames().size(); ++k) {
+    const DatasetFrameFile& f = ds->frames()[k];
+    if (f.label.empty()) continue;  // unlabelled frames are not truth
+    auto lines = ds->read(k, true);
+    if (!lines) return lines.status();
+    for (const DatasetScanLine& l : *lines) {
+      TruthScan s;
+      s.stamp_ns = l.stamp_ns;
+      const auto nb = l.valid.size();
+      s.cls.assign(nb, static_cast<uint8_t>(TruthLabel::Ignored));
+      s.type.assign(nb, 0);
+      s.height.assign(nb, nan);
+      for (size_t i = 0; i < nb; ++i) {
+        if (!l.valid[i] || l.label[i] == DatasetScanLine::kNoLabel) continue;
+        const auto cls = map.classify(l.label[i]);
+        if (!cls)
+          return Status::badInput(map.file() + ": no entry for class " + std::to_string(l.label[i]) + " found in " +
+                                  f.label);
+        s.cls[i] = static_cast<uint8_t>(*cls);
+        s.type[i] = map.obstacleType(l.label[i]);
+      }
+      t.scans.push_back(std::move(s));
+    }
+  }
+  if (t.scans.empty()) return Status::badInput(dir + ": no labelled frames");
+  if (!t.index()) return Status::badInput(dir + ": two frames share a timestamp");
+  return t;
+}
+
+}  // namespace tread

@@ -1,0 +1,77 @@
+#pragma once
+/// @file FeatureExtractor.hpp
+/// Per-scan terrain features [d_i, r_i] (SVDD paper section 3.1) from a scan's base-frame points.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tread/core/BeamPoints.hpp"
+#include "tread/features/BeamFeatures.hpp"
+#include "tread/features/FeatureConfig.hpp"
+#include "tread/features/GroundSurfaceGp.hpp"
+#include "tread/features/RollingWindow.hpp"
+#include "tread/features/SplitAndMerge.hpp"
+
+namespace tread {
+
+/// Which ground-surface GP computes r.
+enum class GpMode { Fast, Exact };
+
+/// Computes d (rolling window, Eq. 4) and r (guarded GPR ground residual, Eq. 5) for every valid beam.
+///
+/// r: the valid points are laid out as a height profile (arc length s along the scan line in x-y, height z),
+/// segmented by split-and-merge; segments that are near-horizontal, near the expected floor height and long
+/// enough are ground. The GP (prior mean: median ground height) is fit to the ground points and e_i = z_i -
+/// mean_i with the guard of GroundSurfaceGp. m_t and s_t are the median and 1.4826 x MAD of e over the ground
+/// points (robust to the few obstacle points a ground segment may hold), s_t floored at residual_sigma_floor.
+/// Without enough ground points r is unavailable (reason NoGround) and the beam is invalid.
+class FeatureExtractor {
+ public:
+  /// @param beam_count bins per scan. @param config parameters.
+  /// @throw std::invalid_argument as RollingWindow.
+  FeatureExtractor(int beam_count, const FeatureConfig& config);
+
+  /// Computes the features of a scan; the rolling window is read, not advanced.
+  /// @param points the scan (base frame). @param out receives the features (buffers reused).
+  void compute(const BeamPoints& points, BeamFeatures& out, GpMode mode = GpMode::Fast);
+  /// Advances the rolling window with this scan. @param travelled odometry path length [m].
+  /// @param keep_out optional per-bin mask of values to keep out (the runtime's obstacle hook).
+  /// @return true if the window advanced.
+  bool commit(const BeamPoints& points, double travelled, std::span<const uint8_t> keep_out = {});
+  /// compute() then commit() without keep-out.
+  void process(const BeamPoints& points, double travelled, BeamFeatures& out, GpMode mode = GpMode::Fast);
+
+  const FeatureConfig& config() const { return cfg_; }
+  RollingWindow& window() { return window_; }
+  GroundSurfaceGp& surface() { return surface_; }
+  void setHyperparameters(const GpHyperparameters& hyper);
+  /// Declares the scan line closed (a full-turn ring): the guard then wraps where the line closes.
+  void setFullTurn(bool full_turn) { full_turn_ = full_turn; }
+  /// Segments of the last scan (indices into its compacted valid points).
+  const std::vector<LineSegment>& segments() const { return segments_; }
+  /// Selects ground segments by the configured thresholds.
+  static bool isGroundSegment(const LineSegment& seg, std::span<const Eigen::Vector2d> profile,
+                              const GroundSelectionConfig& cfg);
+
+ private:
+  void computeArcLength();
+
+  FeatureConfig cfg_;
+  bool full_turn_ = false;
+  RollingWindow window_;
+  SplitAndMerge splitter_;
+  GroundSurfaceGp surface_;
+  std::vector<LineSegment> segments_;
+  std::vector<int> index_;
+  std::vector<Eigen::Vector3d> pts_;
+  std::vector<double> s_;
+  std::vector<Eigen::Vector2d> profile_;
+  std::vector<uint8_t> ground_;
+  std::vector<double> mean_;
+  std::vector<double> scratch_;
+};
+
+}  // namespace tread

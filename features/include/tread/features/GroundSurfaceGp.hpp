@@ -1,0 +1,90 @@
+#pragma once
+/// @file GroundSurfaceGp.hpp
+/// The ground surface of one scan line: GPR z = f(x, y) on the ground-segment points, predicted at every valid
+/// beam WITHOUT the ground points near that beam (the guard), exactly or by the fast local path.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tread/features/FeatureConfig.hpp"
+#include "tread/features/SquaredExponentialGp.hpp"
+
+namespace tread {
+
+/// Guard: the scan line (arc length s along the valid points) is cut into blocks of at least guard_factor * l.
+/// The surface at a beam in block b is predicted from the ground points outside blocks b-1..b+1, so every ground
+/// point within one block length (>= one length scale) of the beam is left out and a small obstacle lying
+/// inside a ground segment cannot pull the surface onto itself. A closed scan line (a full-turn ring) can be
+/// declared cyclic: block distances then wrap.
+///
+/// Exact path: one Cholesky over all ground points; leave-out means by the Schur complement of the precision
+/// matrix (SquaredExponentialGp::leaveOutMeans). O(n^3).
+/// Fast path: per block b a local DTC (projected-process) GP whose inducing points lie every l /
+/// inducing_per_block along the scan line within window_blocks of b, trained on the ground points of that
+/// window outside the guard. Kernel values beyond window_blocks blocks (>= 4 l by default, k < 3e-4 sf^2) are
+/// dropped, so each point's kernel row and each block's Gram sum are computed once per scan: O(n) per scan.
+class GroundSurfaceGp {
+ public:
+  explicit GroundSurfaceGp(const GroundGpConfig& config);
+
+  void setHyperparameters(const GpHyperparameters& hyper);
+  const GroundGpConfig& config() const { return cfg_; }
+
+  /// @param period arc length of a closed scan line [m] (its points' s span plus the closing gap), or 0 for
+  /// an open one.
+  void setCyclic(double period) { period_ = period; }
+
+  /// @param points valid beams of the scan in scan order (base frame).
+  /// @param s their arc length along the scan line (non-decreasing, starting at 0) [m].
+  /// @param ground 1 for ground-segment points (the training set).
+  /// @param prior_mean constant prior mean of the surface height [m].
+  /// @param mean receives the guarded surface height at every point.
+  /// @return false if there are fewer than min_ground_points ground points (mean left untouched).
+  bool predictFast(std::span<const Eigen::Vector3d> points, std::span<const double> s, std::span<const uint8_t> ground,
+                   double prior_mean, std::span<double> mean);
+  /// Same with the exact reference GP.
+  bool predictExact(std::span<const Eigen::Vector3d> points, std::span<const double> s,
+                    std::span<const uint8_t> ground, double prior_mean, std::span<double> mean);
+
+  /// Guard block length actually used in the last call [m] (>= guard_factor * l).
+  double blockLength() const { return block_length_; }
+
+ private:
+  int countGround(std::span<const uint8_t> ground) const;
+  /// Blocks of the original points; returns the block count.
+  int assignBlocks(std::span<const double> s);
+  bool guarded(int block, int target) const;
+
+  GroundGpConfig cfg_;
+  double period_ = 0.0;
+  bool cyclic_ = false;
+  double block_length_ = 0.0;
+  int blocks_ = 0;
+  int win_ = 0;
+  double inv_two_l2_ = 0.0;
+  double sf2_ = 0.0;
+  std::vector<int> block_;  ///< per original point
+  // Extended (cyclically padded) sequence used by the fast path.
+  std::vector<Eigen::Vector2d> exy_;
+  std::vector<double> ez_, es_;
+  std::vector<int> eblock_, eorig_;
+  std::vector<uint8_t> eground_;
+  std::vector<int> block_begin_, inducing_, inducing_begin_;
+  std::vector<double> krow_;      ///< per extended point: kernel to the inducing points of its band
+  std::vector<int> krow_offset_;  ///< per extended point
+  std::vector<double> gram_, gvec_;  ///< per block: sum of k k^T and k y over its ground points
+  std::vector<int> gram_offset_, gvec_offset_;
+  std::vector<double> kuu_;  ///< banded K_uu
+  std::vector<double> a_, w_;
+  // Exact path scratch.
+  SquaredExponentialGp exact_;
+  std::vector<Eigen::Vector2d> xy_, q_;
+  std::vector<double> z_, out_;
+  std::vector<uint8_t> excluded_;
+  std::vector<int> ground_index_;
+};
+
+}  // namespace tread

@@ -1,0 +1,270 @@
+#include "tread/features/GroundSurfaceGp.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+namespace tread {
+
+namespace {
+/// Relative jitter on K_uu: inducing points l/3 apart make it nearly singular.
+constexpr double kJitter = 1e-8;
+}  // namespace
+
+GroundSurfaceGp::GroundSurfaceGp(const GroundGpConfig& config) : cfg_(config), exact_(config.hyper) {
+  setHyperparameters(config.hyper);
+}
+
+void GroundSurfaceGp::setHyperparameters(const GpHyperparameters& hyper) {
+  cfg_.hyper = hyper;
+  exact_.setHyperparameters(hyper);
+  inv_two_l2_ = 0.5 / (hyper.length_scale * hyper.length_scale);
+  sf2_ = hyper.signal_sigma * hyper.signal_sigma;
+}
+
+int GroundSurfaceGp::countGround(std::span<const uint8_t> ground) const {
+  int c = 0;
+  for (uint8_t g : ground) c += g ? 1 : 0;
+  return c;
+}
+
+int GroundSurfaceGp::assignBlocks(std::span<const double> s) {
+  const size_t n = s.size();
+  const double len = std::max(cfg_.guard_factor * cfg_.hyper.length_scale, 1e-6);
+  win_ = std::max(cfg_.window_blocks, 2);
+  cyclic_ = false;
+  if (period_ > 0.0 && n > 0 && period_ >= s[n - 1]) {
+    const int nb = static_cast<int>(std::floor(period_ / len));
+    // A closed line needs at least the guard plus one block each side to be worth wrapping.
+    if (nb >= 5) {
+      cyclic_ = true;
+      blocks_ = nb;
+      block_length_ = period_ / nb;
+      win_ = std::min(win_, (nb - 1) / 2);
+    }
+  }
+  if (!cyclic_) {
+    block_length_ = len;
+    blocks_ = n > 0 ? static_cast<int>(std::floor(s[n - 1] / len)) + 1 : 0;
+  }
+  block_.resize(n);
+  for (size_t i = 0; i < n; ++i)
+    block_[i] = std::clamp(static_cast<int>(std::floor(s[i] / block_length_)), 0, blocks_ - 1);
+  return blocks_;
+}
+
+bool GroundSurfaceGp::guarded(int block, int target) const {
+  int d = std::abs(block - target);
+  if (cyclic_) d = std::min(d, blocks_ - d);
+  return d <= 1;
+}
+
+bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<const double> s,
+                                  std::span<const uint8_t> ground, double prior_mean, std::span<double> mean) {
+  if (countGround(ground) < std::max(cfg_.min_ground_points, 1)) return false;
+  const size_t n = p.size();
+  const int nb = assignBlocks(s);
+  const int k = win_;
+  // Extended sequence: with wrap, the last k+1 blocks are copied before the start and the first k+1 after the
+  // end (arc length shifted by the period), so every window is a contiguous run. Block ids are offset by pad.
+  const int pad = cyclic_ ? std::min(k + 1, nb) : 0;
+  exy_.clear();
+  ez_.clear();
+  es_.clear();
+  eblock_.clear();
+  eorig_.clear();
+  eground_.clear();
+  auto add = [&](size_t i, double shift, int block_shift) {
+    exy_.emplace_back(p[i].x(), p[i].y());
+    ez_.push_back(p[i].z() - prior_mean);
+    es_.push_back(s[i] + shift);
+    eblock_.push_back(block_[i] + block_shift + pad);
+    eorig_.push_back(static_cast<int>(i));
+    eground_.push_back(ground[i]);
+  };
+  if (pad > 0)
+    for (size_t i = 0; i < n; ++i)
+      if (block_[i] >= nb - pad) add(i, -period_, -nb);
+  for (size_t i = 0; i < n; ++i) add(i, 0.0, 0);
+  if (pad > 0)
+    for (size_t i = 0; i < n; ++i)
+      if (block_[i] < pad) add(i, period_, nb);
+  const size_t ne = exy_.size();
+  const int neb = nb + 2 * pad;
+  block_begin_.assign(static_cast<size_t>(neb) + 1, static_cast<int>(ne));
+  for (size_t i = ne; i-- > 0;) block_begin_[static_cast<size_t>(eblock_[i])] = static_cast<int>(i);
+  for (int b = neb - 1; b >= 0; --b)
+    block_begin_[static_cast<size_t>(b)] =
+        std::min(block_begin_[static_cast<size_t>(b)], block_begin_[static_cast<size_t>(b) + 1]);
+  // Inducing points: the first point at or past each step of l / inducing_per_block along the line.
+  const double step = cfg_.hyper.length_scale / std::max(cfg_.inducing_per_block, 1);
+  inducing_.clear();
+  double next = -1e300;
+  for (size_t i = 0; i < ne; ++i) {
+    if (es_[i] < next) continue;
+    inducing_.push_back(static_cast<int>(i));
+    next = es_[i] + step;
+  }
+  inducing_begin_.assign(static_cast<size_t>(neb) + 1, 0);
+  {
+    size_t u = 0;
+    for (int b = 0; b <= neb; ++b) {
+      while (u < inducing_.size() && eblock_[static_cast<size_t>(inducing_[u])] < b) ++u;
+      inducing_begin_[static_cast<size_t>(b)] = static_cast<int>(u);
+    }
+  }
+  auto band_lo = [&](int b) { return inducing_begin_[static_cast<size_t>(std::max(0, b - k))]; };
+  auto band_hi = [&](int b) { return inducing_begin_[static_cast<size_t>(std::min(neb, b + k + 1))]; };
+  // Kernel rows: each point against the inducing points within k blocks of its own block.
+  krow_offset_.resize(ne + 1);
+  size_t total = 0;
+  for (size_t i = 0; i < ne; ++i) {
+    krow_offset_[i] = static_cast<int>(total);
+    total += static_cast<size_t>(band_hi(eblock_[i]) - band_lo(eblock_[i]));
+  }
+  krow_offset_[ne] = static_cast<int>(total);
+  if (krow_.size() < total) krow_.resize(total);
+  for (size_t i = 0; i < ne; ++i) {
+    const int lo = band_lo(eblock_[i]), hi = band_hi(eblock_[i]);
+    double* row = krow_.data() + krow_offset_[i];
+    for (int u = lo; u < hi; ++u)
+      row[u - lo] = (exy_[i] - exy_[static_cast<size_t>(inducing_[static_cast<size_t>(u)])]).squaredNorm() * -inv_two_l2_;
+    Eigen::Map<Eigen::ArrayXd> r(row, hi - lo);
+    r = sf2_ * r.exp();
+  }
+  // Per-block Gram sums over its ground points (every point of a block shares the block's band).
+  gram_offset_.resize(static_cast<size_t>(neb) + 1);
+  gvec_offset_.resize(static_cast<size_t>(neb) + 1);
+  size_t gtotal = 0, vtotal = 0;
+  for (int b = 0; b < neb; ++b) {
+    const size_t w = static_cast<size_t>(band_hi(b) - band_lo(b));
+    gram_offset_[static_cast<size_t>(b)] = static_cast<int>(gtotal);
+    gvec_offset_[static_cast<size_t>(b)] = static_cast<int>(vtotal);
+    gtotal += w * w;
+    vtotal += w;
+  }
+  if (gram_.size() < gtotal) gram_.resize(gtotal);
+  if (gvec_.size() < vtotal) gvec_.resize(vtotal);
+  std::fill(gram_.begin(), gram_.begin() + static_cast<std::ptrdiff_t>(gtotal), 0.0);
+  std::fill(gvec_.begin(), gvec_.begin() + static_cast<std::ptrdiff_t>(vtotal), 0.0);
+  for (int b = 0; b < neb; ++b) {
+    const auto w = static_cast<Eigen::Index>(band_hi(b) - band_lo(b));
+    Eigen::Map<Eigen::MatrixXd> g(gram_.data() + gram_offset_[static_cast<size_t>(b)], w, w);
+    Eigen::Map<Eigen::VectorXd> v(gvec_.data() + gvec_offset_[static_cast<size_t>(b)], w);
+    // The kernel rows of a block's points are consecutive columns of one w x n_b matrix: add each run of
+    // consecutive ground points with one symmetric rank-k update.
+    const int i1 = block_begin_[static_cast<size_t>(b) + 1];
+    for (int i = block_begin_[static_cast<size_t>(b)]; i < i1;) {
+      if (!eground_[static_cast<size_t>(i)]) {
+        ++i;
+        continue;
+      }
+      int j = i;
+      while (j < i1 && eground_[static_cast<size_t>(j)]) ++j;
+      Eigen::Map<const Eigen::MatrixXd> kr(krow_.data() + krow_offset_[static_cast<size_t>(i)], w, j - i);
+      Eigen::Map<const Eigen::VectorXd> yr(ez_.data() + i, j - i);
+      g.selfadjointView<Eigen::Lower>().rankUpdate(kr);
+      v.noalias() += kr * yr;
+      i = j;
+    }
+  }
+  // Banded K_uu: each inducing point against the following ones up to the widest band.
+  int band = 0;
+  for (int b = 0; b < neb; ++b) band = std::max(band, band_hi(b) - band_lo(b));
+  const size_t nu = inducing_.size();
+  if (kuu_.size() < nu * static_cast<size_t>(band)) kuu_.resize(nu * static_cast<size_t>(band));
+  for (size_t u = 0; u < nu; ++u) {
+    double* row = kuu_.data() + u * static_cast<size_t>(band);
+    const Eigen::Vector2d& pu = exy_[static_cast<size_t>(inducing_[u])];
+    const size_t hi = std::min(nu, u + static_cast<size_t>(band));
+    for (size_t v = u; v < hi; ++v)
+      row[v - u] = (exy_[static_cast<size_t>(inducing_[v])] - pu).squaredNorm() * -inv_two_l2_;
+    for (size_t v = hi; v < u + static_cast<size_t>(band); ++v) row[v - u] = -1e300;
+    Eigen::Map<Eigen::ArrayXd> r(row, band);
+    r = sf2_ * r.exp();
+  }
+  const double sn2 = cfg_.hyper.noise_sigma * cfg_.hyper.noise_sigma;
+  for (int b = pad; b < pad + nb; ++b) {
+    const int q0 = block_begin_[static_cast<size_t>(b)], q1 = block_begin_[static_cast<size_t>(b) + 1];
+    if (q0 == q1) continue;
+    const int u0 = band_lo(b), u1 = band_hi(b);
+    const auto m = static_cast<Eigen::Index>(u1 - u0);
+    if (a_.size() < static_cast<size_t>(m * m)) a_.resize(static_cast<size_t>(m * m));
+    if (w_.size() < static_cast<size_t>(m)) w_.resize(static_cast<size_t>(m));
+    Eigen::Map<Eigen::MatrixXd> a(a_.data(), m, m);
+    Eigen::Map<Eigen::VectorXd> wv(w_.data(), m);
+    // DTC / projected-process mean: mu(x) = k_u(x)^T (sn^2 K_uu + K_ud K_du)^-1 K_ud y (lower triangle only).
+    const double sn2sf2 = sn2 * (1.0 + kJitter);
+    for (Eigen::Index u = 0; u < m; ++u) {
+      const double* row = kuu_.data() + static_cast<size_t>(u0 + u) * static_cast<size_t>(band);
+      a.col(u).tail(m - u) = sn2 * Eigen::Map<const Eigen::VectorXd>(row, m - u);
+      a(u, u) = sn2sf2 * row[0];
+    }
+    wv.setZero();
+    bool any = false;
+    for (int c = std::max(0, b - k); c <= std::min(neb - 1, b + k); ++c) {
+      if (std::abs(c - b) <= 1) continue;
+      if (block_begin_[static_cast<size_t>(c)] == block_begin_[static_cast<size_t>(c) + 1]) continue;
+      const int c0 = band_lo(c), c1 = band_hi(c);
+      const int lo = std::max(c0, u0), hi = std::min(c1, u1);
+      if (hi <= lo) continue;
+      const auto wc = static_cast<Eigen::Index>(c1 - c0);
+      Eigen::Map<const Eigen::MatrixXd> g(gram_.data() + gram_offset_[static_cast<size_t>(c)], wc, wc);
+      Eigen::Map<const Eigen::VectorXd> gv(gvec_.data() + gvec_offset_[static_cast<size_t>(c)], wc);
+      const auto len = static_cast<Eigen::Index>(hi - lo);
+      a.block(lo - u0, lo - u0, len, len).triangularView<Eigen::Lower>() +=
+          g.block(lo - c0, lo - c0, len, len);
+      wv.segment(lo - u0, len) += gv.segment(lo - c0, len);
+      any = true;
+    }
+    if (!any) {
+      for (int i = q0; i < q1; ++i) mean[static_cast<size_t>(eorig_[static_cast<size_t>(i)])] = prior_mean;
+      continue;
+    }
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(a);
+    if (llt.info() != Eigen::Success) {
+      for (int i = q0; i < q1; ++i) mean[static_cast<size_t>(eorig_[static_cast<size_t>(i)])] = prior_mean;
+      continue;
+    }
+    llt.solveInPlace(wv);
+    for (int i = q0; i < q1; ++i) {
+      Eigen::Map<const Eigen::VectorXd> kr(krow_.data() + krow_offset_[static_cast<size_t>(i)], m);
+      mean[static_cast<size_t>(eorig_[static_cast<size_t>(i)])] = prior_mean + kr.dot(wv);
+    }
+  }
+  return true;
+}
+
+bool GroundSurfaceGp::predictExact(std::span<const Eigen::Vector3d> p, std::span<const double> s,
+                                   std::span<const uint8_t> ground, double prior_mean, std::span<double> mean) {
+  if (countGround(ground) < std::max(cfg_.min_ground_points, 1)) return false;
+  const int nb = assignBlocks(s);
+  xy_.clear();
+  z_.clear();
+  ground_index_.clear();
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (!ground[i]) continue;
+    xy_.emplace_back(p[i].x(), p[i].y());
+    z_.push_back(p[i].z());
+    ground_index_.push_back(static_cast<int>(i));
+  }
+  if (!exact_.fit(xy_, z_, prior_mean)) return false;
+  for (int b = 0; b < nb; ++b) {
+    q_.clear();
+    for (size_t i = 0; i < p.size(); ++i)
+      if (block_[i] == b) q_.emplace_back(p[i].x(), p[i].y());
+    if (q_.empty()) continue;
+    excluded_.assign(ground_index_.size(), 0);
+    for (size_t g = 0; g < ground_index_.size(); ++g)
+      excluded_[g] = guarded(block_[static_cast<size_t>(ground_index_[g])], b) ? 1 : 0;
+    out_.assign(q_.size(), 0.0);
+    exact_.leaveOutMeans(excluded_, q_, out_);
+    size_t j = 0;
+    for (size_t i = 0; i < p.size(); ++i)
+      if (block_[i] == b) mean[i] = out_[j++];
+  }
+  return true;
+}
+
+}  // namespace tread

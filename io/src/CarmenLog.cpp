@@ -1,0 +1,158 @@
+#include "tread/io/CarmenLog.hpp"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <string_view>
+
+namespace tread {
+
+namespace {
+
+// Max-range values CARMEN laser drivers write (SICK 8 m/32 m/80 m modes as logged).
+constexpr double kSentinels[] = {50.0, 51.2, 81.9};
+constexpr double kSentinelTolerance = 0.2;
+constexpr float kRangeMin = 0.01f;
+constexpr size_t kPoseFields = 6;
+
+std::vector<std::string_view> split(std::string_view line) {
+  std::vector<std::string_view> out;
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    size_t j = i;
+    while (j < line.size() && !std::isspace(static_cast<unsigned char>(line[j]))) ++j;
+    if (j > i) out.push_back(line.substr(i, j - i));
+    i = j;
+  }
+  return out;
+}
+
+bool toDouble(std::string_view s, double& v) {
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+Status parseFlaser(const std::vector<std::string_view>& tok, const std::string& where, CarmenScan& out) {
+  double n_d = 0;
+  if (tok.size() < 2 || !toDouble(tok[1], n_d) || n_d < 1 || n_d > 100000 || n_d != std::floor(n_d))
+    return Status::badInput(where + ": FLASER beam count is missing or not a positive integer");
+  const auto n = static_cast<size_t>(n_d);
+  // n ranges + 6 pose values + at least the ipc timestamp.
+  if (tok.size() < 2 + n + kPoseFields + 1)
+    return Status::badInput(where + ": FLASER declares " + std::to_string(n) + " beams but the line has only " +
+                            std::to_string(tok.size()) + " fields (needs at least " +
+                            std::to_string(2 + n + kPoseFields + 1) + ")");
+  LaserScan& s = out.scan;
+  s.ranges.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    double r;
+    if (!toDouble(tok[2 + i], r)) return Status::badInput(where + ": FLASER range " + std::to_string(i) + " is not a number");
+    s.ranges[i] = static_cast<float>(r);
+  }
+  double v[kPoseFields];
+  for (size_t k = 0; k < kPoseFields; ++k)
+    if (!toDouble(tok[2 + n + k], v[k]))
+      return Status::badInput(where + ": FLASER pose field " + std::to_string(k + 1) + " is not a number");
+  out.pose = {v[0], v[1], v[2]};
+  out.odom_pose = {v[3], v[4], v[5]};
+  size_t k = 2 + n + kPoseFields;
+  if (!toDouble(tok[k], out.ipc_timestamp))
+    return Status::badInput(where + ": FLASER ipc_timestamp is not a number");
+  out.logger_timestamp = out.ipc_timestamp;
+  ++k;
+  // Optional: hostname, then logger timestamp; some logs have only the logger timestamp.
+  if (k < tok.size()) {
+    double t;
+    if (toDouble(tok[k], t)) {
+      out.logger_timestamp = t;
+    } else {
+      out.hostname = std::string(tok[k]);
+      if (k + 1 < tok.size() && !toDouble(tok[k + 1], out.logger_timestamp))
+        return Status::badInput(where + ": FLASER logger_timestamp is not a number");
+    }
+  }
+  // 180 deg field of view: 181/361 beams include both ends, 180/360 beams are 1 or 0.5 deg steps from -90 deg.
+  const double fov = std::numbers::pi;
+  s.angle_min = static_cast<float>(-fov / 2);
+  s.angle_increment = static_cast<float>(n % 2 == 1 && n > 1 ? fov / static_cast<double>(n - 1) : fov / static_cast<double>(n));
+  s.angle_max = s.angle_min + s.angle_increment * static_cast<float>(n - 1);
+  s.range_min = kRangeMin;
+  s.stamp_ns = static_cast<int64_t>(std::llround(out.ipc_timestamp * 1e9));
+  s.frame_id = "laser";
+  return Status::ok();
+}
+
+}  // namespace
+
+Expected<CarmenLog> loadCarmenLog(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return Status::notFound(path + ": no such CARMEN log");
+  gzFile gz = gzopen(path.c_str(), "rb");
+  if (!gz) return Status::ioError(path + ": cannot open");
+  CarmenLog log;
+  std::string pending;
+  std::vector<char> buf(1 << 16);
+  int64_t line_no = 0;
+  Status status;
+  auto handle = [&](std::string_view line) -> Status {
+    ++line_no;
+    const auto tok = split(line);
+    if (tok.empty()) return Status::ok();
+    if (tok[0] != "FLASER") {
+      log.other_records++;
+      return Status::ok();
+    }
+    CarmenScan scan;
+    scan.line = line_no;
+    if (Status s = parseFlaser(tok, path + ":" + std::to_string(line_no), scan); !s) return s;
+    log.scans.push_back(std::move(scan));
+    return Status::ok();
+  };
+  while (status.isOk()) {
+    const int got = gzread(gz, buf.data(), static_cast<unsigned>(buf.size()));
+    if (got < 0) {
+      int err = 0;
+      const char* msg = gzerror(gz, &err);
+      status = Status::badInput(path + ": corrupt gzip data after line " + std::to_string(line_no) + ": " + msg);
+      break;
+    }
+    if (got == 0) break;
+    pending.append(buf.data(), static_cast<size_t>(got));
+    size_t start = 0, nl;
+    while (status.isOk() && (nl = pending.find('\n', start)) != std::string::npos) {
+      status = handle(std::string_view(pending).substr(start, nl - start));
+      start = nl + 1;
+    }
+    pending.erase(0, start);
+  }
+  // A truncated gzip stream reads as a short file without error; zlib reports it here.
+  int err = Z_OK;
+  if (status.isOk()) {
+    gzerror(gz, &err);
+    if (err != Z_OK && err != Z_BUF_ERROR)
+      status = Status::badInput(path + ": corrupt gzip data after line " + std::to_string(line_no));
+  }
+  gzclose(gz);
+  if (status.isOk() && !pending.empty()) status = handle(pending);
+  if (!status) return status;
+
+  float largest = 0.0f;
+  for (const auto& s : log.scans)
+    for (float r : s.scan.ranges)
+      if (std::isfinite(r)) largest = std::max(largest, r);
+  double range_max = largest;
+  for (double sentinel : kSentinels)
+    if (std::abs(largest - sentinel) <= kSentinelTolerance) {
+      log.max_range_sentinel = sentinel;
+      range_max = sentinel - kSentinelTolerance;
+    }
+  for (auto& s : log.scans) s.scan.range_max = static_cast<float>(range_max);
+  return log;
+}
+
+}  // namespace tread

@@ -1,0 +1,82 @@
+#include "ChunkCodec.hpp"
+
+#include <lz4frame.h>
+#include <zstd.h>
+
+namespace tread {
+
+namespace {
+// A chunk claiming more than this is treated as corrupt rather than allocated (rosbag2 chunks are ~1 MB).
+constexpr uint64_t kMaxChunkBytes = uint64_t{4} << 30;
+}  // namespace
+
+Expected<std::vector<uint8_t>> compressChunk(std::span<const uint8_t> raw, const std::string& compression) {
+  if (compression.empty()) return std::vector<uint8_t>(raw.begin(), raw.end());
+  if (compression == "lz4") {
+    LZ4F_preferences_t prefs{};
+    prefs.frameInfo.contentSize = raw.size();
+    std::vector<uint8_t> out(LZ4F_compressFrameBound(raw.size(), &prefs));
+    const size_t n = LZ4F_compressFrame(out.data(), out.size(), raw.data(), raw.size(), &prefs);
+    if (LZ4F_isError(n)) return Status::internal(std::string("lz4 compression failed: ") + LZ4F_getErrorName(n));
+    out.resize(n);
+    return out;
+  }
+  if (compression == "zstd") {
+    std::vector<uint8_t> out(ZSTD_compressBound(raw.size()));
+    const size_t n = ZSTD_compress(out.data(), out.size(), raw.data(), raw.size(), ZSTD_CLEVEL_DEFAULT);
+    if (ZSTD_isError(n)) return Status::internal(std::string("zstd compression failed: ") + ZSTD_getErrorName(n));
+    out.resize(n);
+    return out;
+  }
+  return Status::unsupported("unknown chunk compression '" + compression + "' (none, lz4, zstd)");
+}
+
+Expected<std::vector<uint8_t>> decompressChunk(std::span<const uint8_t> packed, const std::string& compression,
+                                               uint64_t uncompressed_size) {
+  if (uncompressed_size > kMaxChunkBytes)
+    return Status::badInput("chunk claims " + std::to_string(uncompressed_size) + " uncompressed bytes");
+  if (compression.empty()) {
+    if (packed.size() != uncompressed_size)
+      return Status::badInput("uncompressed chunk holds " + std::to_string(packed.size()) + " bytes, header says " +
+                              std::to_string(uncompressed_size));
+    return std::vector<uint8_t>(packed.begin(), packed.end());
+  }
+  std::vector<uint8_t> out(static_cast<size_t>(uncompressed_size));
+  if (compression == "zstd") {
+    const size_t n = ZSTD_decompress(out.data(), out.size(), packed.data(), packed.size());
+    if (ZSTD_isError(n)) return Status::badInput(std::string("zstd chunk is corrupt: ") + ZSTD_getErrorName(n));
+    if (n != uncompressed_size)
+      return Status::badInput("zstd chunk decompressed to " + std::to_string(n) + " bytes, header says " +
+                              std::to_string(uncompressed_size));
+    return out;
+  }
+  if (compression == "lz4") {
+    LZ4F_dctx* ctx = nullptr;
+    if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION)))
+      return Status::internal("cannot create an lz4 decompression context");
+    size_t in_pos = 0, out_pos = 0;
+    size_t hint = 1;
+    while (hint != 0 && in_pos < packed.size()) {
+      size_t in_n = packed.size() - in_pos;
+      size_t out_n = out.size() - out_pos;
+      hint = LZ4F_decompress(ctx, out.data() + out_pos, &out_n, packed.data() + in_pos, &in_n, nullptr);
+      if (LZ4F_isError(hint)) {
+        LZ4F_freeDecompressionContext(ctx);
+        return Status::badInput(std::string("lz4 chunk is corrupt: ") + LZ4F_getErrorName(hint));
+      }
+      in_pos += in_n;
+      out_pos += out_n;
+      // No progress with room left means the frame wants more output than the header declared.
+      if (in_n == 0 && out_n == 0) break;
+    }
+    LZ4F_freeDecompressionContext(ctx);
+    if (hint != 0 || out_pos != uncompressed_size)
+      return Status::badInput("lz4 chunk decompressed to " + std::to_string(out_pos) + " bytes (frame " +
+                              (hint != 0 ? "incomplete" : "complete") + "), header says " +
+                              std::to_string(uncompressed_size));
+    return out;
+  }
+  return Status::unsupported("unknown chunk compression '" + compression + "'");
+}
+
+}  // namespace tread

@@ -1,0 +1,63 @@
+#include "MergedBagReader.hpp"
+
+#include <algorithm>
+
+namespace tread {
+
+MergedBagReader::MergedBagReader(BagStorage storage, std::vector<std::string> files,
+                                 std::vector<std::unique_ptr<BagFileReader>> readers, int metadata_version,
+                                 bool reindexed)
+    : storage_(storage),
+      files_(std::move(files)),
+      readers_(std::move(readers)),
+      metadata_version_(metadata_version),
+      reindexed_(reindexed),
+      heads_(readers_.size()) {
+  for (const auto& r : readers_) {
+    for (const auto& t : r->topics()) {
+      auto it = std::find_if(topics_.begin(), topics_.end(), [&](const BagTopic& x) { return x.name == t.name; });
+      if (it == topics_.end()) {
+        topics_.push_back(t);
+      } else {
+        it->message_count += t.message_count;
+        if (it->message_definition.empty()) {
+          it->message_definition = t.message_definition;
+          it->definition_encoding = t.definition_encoding;
+        }
+      }
+    }
+  }
+}
+
+Status MergedBagReader::refill(size_t i) {
+  auto got = readers_[i]->next(heads_[i].msg);
+  if (!got) return got.status();
+  heads_[i].valid = *got;
+  return Status::ok();
+}
+
+Expected<bool> MergedBagReader::next(BagMessage& msg) {
+  if (!primed_) {
+    for (size_t i = 0; i < readers_.size(); ++i)
+      if (Status s = refill(i); !s) return s;
+    primed_ = true;
+  }
+  size_t best = heads_.size();
+  for (size_t i = 0; i < heads_.size(); ++i)
+    if (heads_[i].valid && (best == heads_.size() || heads_[i].msg.log_time_ns < heads_[best].msg.log_time_ns))
+      best = i;
+  if (best == heads_.size()) return false;
+  msg = std::move(heads_[best].msg);
+  if (Status s = refill(best); !s) return s;
+  return true;
+}
+
+Status MergedBagReader::rewind() {
+  for (auto& r : readers_)
+    if (Status s = r->rewind(); !s) return s;
+  for (auto& h : heads_) h.valid = false;
+  primed_ = false;
+  return Status::ok();
+}
+
+}  // namespace tread

@@ -1,0 +1,47 @@
+#pragma once
+/// @file MergedBagReader.hpp
+/// BagReader over the storage files of one bag, merged in log-time order (private to the io module).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "BagFileReader.hpp"
+#include "tread/io/Bag.hpp"
+
+namespace tread {
+
+/// Merges the per-file message streams (each already in log-time order) by log time; equal times keep
+/// file order. Topics are the union over files, in first-seen order, with counts summed.
+class MergedBagReader : public BagReader {
+ public:
+  MergedBagReader(BagStorage storage, std::vector<std::string> files,
+                  std::vector<std::unique_ptr<BagFileReader>> readers, int metadata_version, bool reindexed);
+
+  BagStorage storage() const override { return storage_; }
+  const std::vector<BagTopic>& topics() const override { return topics_; }
+  const std::vector<std::string>& files() const override { return files_; }
+  int metadataVersion() const override { return metadata_version_; }
+  bool reindexed() const override { return reindexed_; }
+  Expected<bool> next(BagMessage& msg) override;
+  Status rewind() override;
+
+ private:
+  /// The next unread message of one file.
+  struct Head {
+    bool valid = false;
+    BagMessage msg;
+  };
+  Status refill(size_t i);
+
+  BagStorage storage_;
+  std::vector<std::string> files_;
+  std::vector<std::unique_ptr<BagFileReader>> readers_;
+  int metadata_version_;
+  bool reindexed_;
+  std::vector<BagTopic> topics_;
+  std::vector<Head> heads_;
+  bool primed_ = false;
+};
+
+}  // namespace tread

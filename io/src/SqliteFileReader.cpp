@@ -1,0 +1,165 @@
+#include "SqliteFileReader.hpp"
+
+#include <sqlite3.h>
+
+#include <filesystem>
+
+namespace tread {
+
+namespace {
+
+/// `file:` URI of a path: characters with a meaning in URIs are percent-encoded.
+std::string fileUri(const std::string& path) {
+  static const char* hex = "0123456789ABCDEF";
+  std::string out = "file:";
+  for (unsigned char c : std::filesystem::absolute(path).string()) {
+    if (std::isalnum(c) || c == '/' || c == '-' || c == '_' || c == '.' || c == '~') {
+      out.push_back(static_cast<char>(c));
+    } else {
+      out.push_back('%');
+      out.push_back(hex[c >> 4]);
+      out.push_back(hex[c & 15]);
+    }
+  }
+  return out + "?immutable=1";
+}
+
+std::string columnText(sqlite3_stmt* st, int col) {
+  const unsigned char* t = sqlite3_column_text(st, col);
+  return t ? reinterpret_cast<const char*>(t) : "";
+}
+
+/// Finalizes a statement when leaving scope.
+struct Statement {
+  sqlite3_stmt* st = nullptr;
+  ~Statement() { sqlite3_finalize(st); }
+};
+
+}  // namespace
+
+Expected<std::unique_ptr<SqliteFileReader>> SqliteFileReader::open(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return Status::notFound(path + ": no such bag file");
+  std::unique_ptr<SqliteFileReader> r(new SqliteFileReader(path));
+  if (sqlite3_open_v2(fileUri(path).c_str(), &r->db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr) != SQLITE_OK)
+    return r->error("cannot open as sqlite3");
+  if (Status s = r->load(); !s) return s;
+  return r;
+}
+
+SqliteFileReader::~SqliteFileReader() {
+  sqlite3_finalize(iter_);
+  sqlite3_close(db_);
+}
+
+Status SqliteFileReader::error(const std::string& what) const {
+  const int code = db_ ? sqlite3_errcode(db_) : SQLITE_ERROR;
+  const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
+  if (code == SQLITE_IOERR || code == SQLITE_NOMEM) return Status::ioError(path_ + ": " + what + ": " + msg);
+  return Status::badInput(path_ + ": " + what + ": " + msg);
+}
+
+Status SqliteFileReader::load() {
+  // Which optional columns and tables exist (they changed across rosbag2 releases).
+  bool has_hash = false, has_definitions = false, has_topics = false, has_messages = false;
+  {
+    Statement st;
+    if (sqlite3_prepare_v2(db_, "SELECT name FROM sqlite_master WHERE type='table'", -1, &st.st, nullptr) !=
+        SQLITE_OK)
+      return error("not a readable sqlite3 database");
+    int rc;
+    while ((rc = sqlite3_step(st.st)) == SQLITE_ROW) {
+      const std::string name = columnText(st.st, 0);
+      has_topics |= name == "topics";
+      has_messages |= name == "messages";
+      has_definitions |= name == "message_definitions";
+    }
+    if (rc != SQLITE_DONE) return error("cannot list tables");
+  }
+  if (!has_topics || !has_messages)
+    return Status::badInput(path_ + ": sqlite3 file is not a rosbag2 bag (no 'topics' and 'messages' tables)");
+  {
+    Statement st;
+    if (sqlite3_prepare_v2(db_, "PRAGMA table_info(topics)", -1, &st.st, nullptr) != SQLITE_OK)
+      return error("cannot read the topics table");
+    while (sqlite3_step(st.st) == SQLITE_ROW) has_hash |= columnText(st.st, 1) == "type_description_hash";
+  }
+  {
+    Statement st;
+    const std::string sql = std::string("SELECT id, name, type, serialization_format, offered_qos_profiles") +
+                            (has_hash ? ", type_description_hash" : "") + " FROM topics ORDER BY id";
+    if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st.st, nullptr) != SQLITE_OK)
+      return error("cannot read the topics table");
+    int rc;
+    while ((rc = sqlite3_step(st.st)) == SQLITE_ROW) {
+      BagTopic t;
+      t.name = columnText(st.st, 1);
+      t.type = columnText(st.st, 2);
+      t.serialization_format = columnText(st.st, 3);
+      t.offered_qos_profiles = columnText(st.st, 4);
+      if (has_hash) t.type_description_hash = columnText(st.st, 5);
+      topic_of_id_[sqlite3_column_int64(st.st, 0)] = topics_.size();
+      topics_.push_back(std::move(t));
+    }
+    if (rc != SQLITE_DONE) return error("cannot read the topics table");
+  }
+  if (has_definitions) {
+    Statement st;
+    if (sqlite3_prepare_v2(db_, "SELECT topic_type, encoding, encoded_message_definition FROM message_definitions",
+                           -1, &st.st, nullptr) == SQLITE_OK) {
+      while (sqlite3_step(st.st) == SQLITE_ROW) {
+        const std::string type = columnText(st.st, 0);
+        for (auto& t : topics_)
+          if (t.type == type && t.message_definition.empty()) {
+            t.definition_encoding = columnText(st.st, 1);
+            t.message_definition = columnText(st.st, 2);
+          }
+      }
+    }
+  }
+  {
+    // Counted from the data: metadata.yaml counts are not trusted.
+    Statement st;
+    if (sqlite3_prepare_v2(db_, "SELECT topic_id, COUNT(*) FROM messages GROUP BY topic_id", -1, &st.st, nullptr) !=
+        SQLITE_OK)
+      return error("cannot read the messages table");
+    int rc;
+    while ((rc = sqlite3_step(st.st)) == SQLITE_ROW) {
+      const int64_t id = sqlite3_column_int64(st.st, 0);
+      auto it = topic_of_id_.find(id);
+      if (it == topic_of_id_.end())
+        return Status::badInput(path_ + ": messages refer to topic_id " + std::to_string(id) +
+                                " which the topics table does not declare");
+      topics_[it->second].message_count = sqlite3_column_int64(st.st, 1);
+    }
+    if (rc != SQLITE_DONE) return error("cannot count messages");
+  }
+  return rewind();
+}
+
+Status SqliteFileReader::rewind() {
+  sqlite3_finalize(iter_);
+  iter_ = nullptr;
+  // rosbag2 reads in timestamp order; the id breaks ties in insertion order.
+  if (sqlite3_prepare_v2(db_, "SELECT topic_id, timestamp, data FROM messages ORDER BY timestamp, id", -1, &iter_,
+                         nullptr) != SQLITE_OK)
+    return error("cannot read the messages table");
+  return Status::ok();
+}
+
+Expected<bool> SqliteFileReader::next(BagMessage& msg) {
+  if (!iter_) return false;
+  const int rc = sqlite3_step(iter_);
+  if (rc == SQLITE_DONE) return false;
+  if (rc != SQLITE_ROW) return error("cannot read the next message");
+  auto it = topic_of_id_.find(sqlite3_column_int64(iter_, 0));
+  if (it == topic_of_id_.end()) return Status::badInput(path_ + ": message refers to an undeclared topic_id");
+  msg.topic = topics_[it->second].name;
+  msg.log_time_ns = sqlite3_column_int64(iter_, 1);
+  const auto* blob = static_cast<const uint8_t*>(sqlite3_column_blob(iter_, 2));
+  const int n = sqlite3_column_bytes(iter_, 2);
+  msg.data.assign(blob, blob + (blob ? n : 0));
+  return true;
+}
+
+}  // namespace tread

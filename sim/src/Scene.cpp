@@ -1,0 +1,300 @@
+#include "tread/sim/Scene.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <stdexcept>
+
+#include "tread/io/DescriptionYaml.hpp"
+#include "tread/io/YamlFile.hpp"
+#include "tread/sim/SceneGeometry.hpp"
+
+namespace tread {
+namespace {
+
+// The paper's robots move at most this fast (issue 3); faster paths are a scene error.
+constexpr double kMaxSpeed = 1.2;
+
+SceneMaterial readMaterial(YamlMapReader& r) {
+  SceneMaterial m;
+  m.name = r.requireString("name");
+  m.bias_offset = r.getDouble("bias_offset", m.bias_offset);
+  m.bias_incidence = r.getDouble("bias_incidence", m.bias_incidence);
+  m.noise_sigma = r.getNonNegative("noise_sigma", m.noise_sigma);
+  m.intensity = r.getNonNegative("intensity", m.intensity);
+  m.roughness = r.getNonNegative("roughness", m.roughness);
+  m.dropout = r.getNonNegative("dropout", m.dropout);
+  m.specular = r.getNonNegative("specular", m.specular);
+  m.vegetation_height = r.getNonNegative("vegetation_height", m.vegetation_height);
+  m.vegetation_cell = r.getNonNegative("vegetation_cell", m.vegetation_cell);
+  if (m.dropout > 1.0) r.fail("dropout", "must be a probability in [0, 1]");
+  if (m.specular > 1.0) r.fail("specular", "must be in [0, 1]");
+  if (m.vegetation_height > 0.0 && m.vegetation_cell <= 0.0) r.fail("vegetation_cell", "must be positive");
+  return m;
+}
+
+SceneObstacle readObstacle(YamlMapReader& r) {
+  SceneObstacle o;
+  o.type = r.requireString("type");
+  if (r.status().isOk() && (SceneGeometry::obstacleTypeIndex(o.type) <= 0 || o.type == "slope"))
+    r.fail("type", "'" + o.type +
+                       "' is not an obstacle type (box, curb_up, curb_down, stairs_down, drain, hole, wall, pole, "
+                       "ramp, strip)");
+  o.x = r.getDouble("x", o.x);
+  o.y = r.getDouble("y", o.y);
+  o.yaw = r.getDouble("yaw", o.yaw);
+  o.length = r.getNonNegative("length", o.length);
+  o.width = r.getNonNegative("width", o.width);
+  o.height = r.getNonNegative("height", o.height);
+  o.depth = r.getNonNegative("depth", o.depth);
+  o.radius = r.getNonNegative("radius", o.radius);
+  o.steps = r.getInt("steps", o.steps);
+  o.bar_width = r.getNonNegative("bar_width", o.bar_width);
+  o.bar_pitch = r.getNonNegative("bar_pitch", o.bar_pitch);
+  o.material = r.requireString("material");
+  if (o.steps < 1) r.fail("steps", "must be at least 1");
+  if (o.type == "strip" && (o.bar_pitch <= 0.0 || o.bar_width > o.bar_pitch))
+    r.fail("bar_pitch", "must be positive and at least bar_width");
+  return o;
+}
+
+}  // namespace
+
+int Scene::materialIndex(const std::string& n) const {
+  for (size_t i = 0; i < materials.size(); ++i)
+    if (materials[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+double presetTimeIncrement(const SensorModel& sensor) {
+  const double per_turn = 2.0 * std::numbers::pi / std::abs(sensor.angleIncrement());
+  if (sensor.rateHz() <= 0.0) return 0.0;
+  return 1.0 / (sensor.rateHz() * per_turn);
+}
+
+std::string presetNoReturn(const std::string& preset) {
+  // What the usual ROS drivers publish for a beam without an echo: urg_node passes the URG's error codes
+  // (a few millimetres, below range_min), the XV-11 driver writes 0, sick_scan and rplidar_ros write +inf.
+  if (preset == "urg04lx") return "below_min";
+  if (preset == "xv11") return "zero";
+  return "inf";
+}
+
+Status validateScene(const Scene& s) {
+  const std::string where = s.file.empty() ? "scene '" + s.name + "'" : s.file;
+  if (s.materials.empty()) return Status::badInput(where + ": no materials");
+  if (s.materialIndex(s.floor_material) < 0)
+    return Status::badInput(where + ": floor material '" + s.floor_material + "' is not defined");
+  for (const auto& r : s.regions)
+    if (s.materialIndex(r.material) < 0)
+      return Status::badInput(where + ": region material '" + r.material + "' is not defined");
+  for (const auto& o : s.obstacles)
+    if (s.materialIndex(o.material) < 0)
+      return Status::badInput(where + ": obstacle material '" + o.material + "' is not defined");
+  if (s.path.size() < 2) return Status::badInput(where + ": the path needs at least two waypoints");
+  for (size_t i = 1; i < s.path.size(); ++i)
+    if (!(s.path[i].speed > 0.0 && s.path[i].speed <= kMaxSpeed))
+      return Status::badInput(where + ": waypoint " + std::to_string(i) + " speed must be in (0, 1.2] m/s");
+  if (s.sensor.model.beamCount() <= 0) return Status::badInput(where + ": sensor has no beams");
+  if (s.sensor.no_return != "inf" && s.sensor.no_return != "zero" && s.sensor.no_return != "below_min")
+    return Status::badInput(where + ": sensor no_return must be inf, zero or below_min");
+  if (s.duration < 0.0) return Status::badInput(where + ": duration must not be negative");
+  return Status::ok();
+}
+
+Expected<Scene> loadScene(const std::string& path) {
+  auto doc = loadYamlFile(path);
+  if (!doc) return doc.status();
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  YamlMapReader r(*doc, path);
+  Scene s;
+  s.file = path;
+  s.name = r.getString("name", std::filesystem::path(path).stem().string());
+  s.duration = r.getNonNegative("duration", 0.0);
+
+  // Materials first: everything else names them.
+  YAML::Node mats = r.child("materials");
+  if (!mats || !mats.IsSequence() || mats.size() == 0) {
+    r.fail("materials", "must be a non-empty list of materials");
+    return r.status();
+  }
+  for (size_t i = 0; i < mats.size(); ++i) {
+    YamlMapReader mr(mats[i], path, "materials[" + std::to_string(i) + "]");
+    SceneMaterial m = readMaterial(mr);
+    if (Status st = mr.finish(); !st.isOk()) return st;
+    if (s.materialIndex(m.name) >= 0) {
+      mr.fail("name", "repeats material '" + m.name + "'");
+      return mr.status();
+    }
+    s.materials.push_back(m);
+  }
+  auto needMaterial = [&s](YamlMapReader& rr, const std::string& key, const std::string& name) {
+    if (rr.status().isOk() && s.materialIndex(name) < 0) rr.fail(key, "names material '" + name + "' that is not in materials");
+  };
+
+  {
+    YamlMapReader fr = r.childReader("floor");
+    s.floor_material = fr.requireString("material");
+    needMaterial(fr, "material", s.floor_material);
+    s.terrain.slope_x = fr.getDouble("slope_x", 0.0);
+    s.terrain.slope_y = fr.getDouble("slope_y", 0.0);
+    s.terrain.undulation_amplitude = fr.getNonNegative("undulation_amplitude", 0.0);
+    s.terrain.undulation_wavelength = fr.getNonNegative("undulation_wavelength", 4.0);
+    if (s.terrain.undulation_amplitude > 0.0 && s.terrain.undulation_wavelength <= 0.0)
+      fr.fail("undulation_wavelength", "must be positive");
+    YAML::Node regs = fr.child("regions");
+    if (regs && !regs.IsSequence()) fr.fail("regions", "must be a list");
+    if (Status st = fr.status(); !st.isOk()) return st;
+    if (regs) {
+      for (size_t i = 0; i < regs.size(); ++i) {
+        YamlMapReader rr(regs[i], path, "floor.regions[" + std::to_string(i) + "]");
+        SceneRegion g;
+        g.material = rr.requireString("material");
+        needMaterial(rr, "material", g.material);
+        g.x_min = rr.requireDouble("x_min");
+        g.x_max = rr.requireDouble("x_max");
+        g.y_min = rr.requireDouble("y_min");
+        g.y_max = rr.requireDouble("y_max");
+        if (g.x_max < g.x_min) rr.fail("x_max", "must not be below x_min (negative size)");
+        if (g.y_max < g.y_min) rr.fail("y_max", "must not be below y_min (negative size)");
+        if (Status st = rr.finish(); !st.isOk()) return st;
+        s.regions.push_back(g);
+      }
+    }
+    if (Status st = fr.finish(); !st.isOk()) return st;
+  }
+
+  YAML::Node obs = r.child("obstacles");
+  if (obs && !obs.IsSequence()) r.fail("obstacles", "must be a list");
+  if (obs && obs.IsSequence()) {
+    for (size_t i = 0; i < obs.size(); ++i) {
+      YamlMapReader orr(obs[i], path, "obstacles[" + std::to_string(i) + "]");
+      SceneObstacle o = readObstacle(orr);
+      needMaterial(orr, "material", o.material);
+      if (Status st = orr.finish(); !st.isOk()) return st;
+      s.obstacles.push_back(o);
+    }
+  }
+
+  {
+    YamlMapReader pr = r.childReader("path");
+    s.yaw_rate = pr.getNonNegative("yaw_rate", 1.0);
+    s.start_yaw = pr.getDouble("start_yaw", 0.0);
+    YAML::Node wps = pr.child("waypoints");
+    if (!wps || !wps.IsSequence() || wps.size() < 2) {
+      pr.fail("waypoints", "must list at least two waypoints (a static robot: two at the same place with a wait)");
+      return pr.status();
+    }
+    for (size_t i = 0; i < wps.size(); ++i) {
+      YamlMapReader wr(wps[i], path, "path.waypoints[" + std::to_string(i) + "]");
+      SceneWaypoint w;
+      w.x = wr.requireDouble("x");
+      w.y = wr.requireDouble("y");
+      w.speed = wr.getNonNegative("speed", w.speed);
+      w.wait = wr.getNonNegative("wait", 0.0);
+      if (i > 0 && !(w.speed > 0.0 && w.speed <= kMaxSpeed)) wr.fail("speed", "must be in (0, 1.2] m/s");
+      if (Status st = wr.finish(); !st.isOk()) return st;
+      s.path.push_back(w);
+    }
+    if (s.yaw_rate <= 0.0) pr.fail("yaw_rate", "must be positive");
+    if (Status st = pr.finish(); !st.isOk()) return st;
+  }
+
+  {
+    YamlMapReader vr = r.childReader("vibration");
+    s.vibration.pitch_sigma = vr.getNonNegative("pitch_sigma", 0.0);
+    s.vibration.roll_sigma = vr.getNonNegative("roll_sigma", 0.0);
+    s.vibration.frequency = vr.getNonNegative("frequency", 8.0);
+    s.vibration.imu_noise = vr.getNonNegative("imu_noise", 0.0);
+    if (Status st = vr.finish(); !st.isOk()) return st;
+    YamlMapReader odr = r.childReader("odometry");
+    s.odometry.scale_error = odr.getDouble("scale_error", 0.0);
+    s.odometry.yaw_drift = odr.getDouble("yaw_drift", 0.0);
+    s.odometry.noise = odr.getNonNegative("noise", 0.0);
+    if (Status st = odr.finish(); !st.isOk()) return st;
+  }
+
+  {
+    YamlMapReader sr = r.childReader("sensor");
+    const std::string preset_name = sr.requireString("preset");
+    if (Status st = sr.status(); !st.isOk()) return st;
+    auto preset = findSensorPreset(preset_name);
+    if (!preset) {
+      sr.fail("preset", preset.status().message());
+      return sr.status();
+    }
+    const int ring = sr.getInt("ring", 0);
+    if (preset->kind == SensorKind::Ring && (ring < 0 || ring >= static_cast<int>(preset->ring_elevations.size())))
+      sr.fail("ring", "out of range for preset " + preset_name);
+    if (Status st = sr.status(); !st.isOk()) return st;
+    s.sensor.model = SensorModel::fromPreset(*preset, sr.getString("id", preset_name), ring);
+    s.sensor.model.setPresetName(preset_name);
+    auto mr = sr.childReader("mount");
+    s.sensor.model.setMount(readMountPose(mr));
+    if (Status st = mr.finish(); !st.isOk()) return st;
+    const int serial = sr.getInt("serial", 1);
+    if (serial < 0) sr.fail("serial", "must not be negative");
+    s.sensor.serial = static_cast<uint64_t>(serial);
+    s.sensor.intrinsic_bias = sr.getNonNegative("intrinsic_bias", 0.03);
+    s.sensor.noise_sigma = sr.getNonNegative("noise_sigma", preset->range_noise_sigma);
+    s.sensor.model.setRangeNoiseSigma(s.sensor.noise_sigma);
+    s.sensor.no_return = sr.getString("no_return", presetNoReturn(preset_name));
+    if (s.sensor.no_return != "inf" && s.sensor.no_return != "zero" && s.sensor.no_return != "below_min")
+      sr.fail("no_return", "must be inf, zero or below_min");
+    s.sensor.mixed_pixel_probability = sr.getNonNegative("mixed_pixel_probability", 0.5);
+    if (s.sensor.mixed_pixel_probability > 1.0) sr.fail("mixed_pixel_probability", "must be in [0, 1]");
+    s.sensor.mixed_pixel_gap = sr.getNonNegative("mixed_pixel_gap", 0.05);
+    s.sensor.time_increment = sr.getNonNegative("time_increment", presetTimeIncrement(s.sensor.model));
+    s.sensor.frame_id = sr.getString("frame_id", "laser");
+    if (Status st = sr.finish(); !st.isOk()) return st;
+  }
+
+  {
+    const std::string robot_file = r.requireString("robot");
+    if (Status st = r.status(); !st.isOk()) return st;
+    const std::filesystem::path rp =
+        std::filesystem::path(robot_file).is_absolute() ? std::filesystem::path(robot_file) : dir / robot_file;
+    auto robot = loadRobotDescription(rp.string());
+    if (!robot) {
+      r.fail("robot", "cannot be loaded: " + robot.status().message());
+      return r.status();
+    }
+    s.robot = *robot;
+  }
+  if (Status st = r.finish(); !st.isOk()) return st;
+  if (Status st = validateScene(s); !st.isOk()) return st;
+  return s;
+}
+
+Scene flatFloorScene(const std::string& preset, double mount_height, double tilt, double seconds,
+                     uint64_t sensor_serial) {
+  auto p = findSensorPreset(preset);
+  if (!p) throw std::invalid_argument(p.status().message());
+  Scene s;
+  s.name = "flat_" + preset;
+  SceneMaterial floor;
+  floor.name = "floor";
+  floor.intensity = 0.6;
+  s.materials.push_back(floor);
+  s.floor_material = "floor";
+  SceneWaypoint w;
+  w.wait = seconds;
+  s.path = {w, w};
+  s.duration = seconds;
+  s.sensor.model = SensorModel::fromPreset(*p, preset);
+  s.sensor.model.setPresetName(preset);
+  MountPose m;
+  m.x = 0.2;
+  m.z = mount_height;
+  m.pitch = tilt;
+  s.sensor.model.setMount(m);
+  s.sensor.serial = sensor_serial;
+  s.sensor.noise_sigma = p->range_noise_sigma;
+  s.sensor.no_return = presetNoReturn(preset);
+  s.sensor.time_increment = presetTimeIncrement(s.sensor.model);
+  s.robot.name = "static";
+  s.robot.footprint = {{-0.3, -0.25}, {0.3, -0.25}, {0.3, 0.25}, {-0.3, 0.25}};
+  return s;
+}
+
+}  // namespace tread
