@@ -20,7 +20,7 @@ neighbour_radius: 0.0
 max_neighbour_bins: 64
 # Filter 3: slope to the neighbour nearest slope_baseline away > max_slope (plus noise).
 slope_filter: true
-# [m]; 0 = twice the wheel radius.
+# [m]; 0 = the neighbour radius.
 slope_baseline: 0.0
 # Range noise sigma [m] behind sigma_h; 0 = the sensor description's (datasheet) figure.
 range_noise_sigma: 0.0

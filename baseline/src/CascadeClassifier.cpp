@@ -21,7 +21,7 @@ CascadeClassifier::CascadeClassifier(const RobotModel& robot, const CascadeParam
     throw std::invalid_argument(
         "cascade parameters: k, radius, baseline, sigma and smoothing must be >= 0, neighbour bins >= 1");
   radius_ = params.neighbour_radius > 0.0 ? params.neighbour_radius : robot.wheel_radius;
-  baseline_ = params.slope_baseline > 0.0 ? params.slope_baseline : 2.0 * robot.wheel_radius;
+  baseline_ = params.slope_baseline > 0.0 ? params.slope_baseline : radius_;
 }
 
 std::vector<float> CascadeClassifier::heightSigmas(const SensorModel& sensor, const MountPose& mount, double sigma) {

@@ -147,8 +147,9 @@ Expected<FloorCalibrationReport> FloorCalibrator::calibrate(std::span<const Binn
   for (int i = 0; i < n; ++i) {
     const auto ii = static_cast<size_t>(i);
     if (!use[ii]) continue;
-    const double h = robust->mount.z + mean_range[ii] * fitter.directionZ(i, robust->mount);
-    if (std::abs(h - med) > gate) {
+    const double dzr = fitter.directionZ(i, robust->mount);
+    const double h = robust->mount.z + mean_range[ii] * dzr;
+    if (std::abs(h - med) > gate || std::abs(h / dzr) > options_.max_range_bias) {
       use[ii] = 0;
       rep.rejected.push_back(i);
     }

@@ -133,6 +133,21 @@ std::string EvalReport::text() const {
             if (it == r.by_type.end()) return std::string("-");
             return ratioCell(it->second.specificity(), it->second.tn, it->second.tn + it->second.fp);
           }));
+  if (!truth_->material_names.empty()) {
+    t.heading("recall by material hit (traversable beams kept / all, with a known prediction)");
+    std::set<int> mats;
+    for (const auto& r : results_)
+      for (const auto& [m, c] : r.by_material) mats.insert(m);
+    for (int m : mats) {
+      auto nm = truth_->material_names.find(m);
+      t.row("  " + (nm == truth_->material_names.end() ? "material " + std::to_string(m) : nm->second),
+            each([&](const EvalResult& r) {
+              auto it = r.by_material.find(m);
+              if (it == r.by_material.end()) return std::string("-");
+              return ratioCell(it->second.recall(), it->second.tp, it->second.tp + it->second.fn);
+            }));
+    }
+  }
   t.heading("specificity by true obstacle height");
   const auto& bins = Evaluator::heightBins();
   for (size_t b = 0; b <= bins.size(); ++b) {
@@ -166,13 +181,23 @@ std::string EvalReport::json() const {
         << ", \"confusion\": " << confusionJson(c) << "}";
       first = false;
     }
+    s << "],\n     \"by_material\": [";
+    first = true;
+    for (const auto& [m, c] : r.by_material) {
+      auto nm = truth_->material_names.find(m);
+      s << (first ? "\n" : ",\n") << "       {\"material\": " << m << ", \"name\": "
+        << jsonString(nm == truth_->material_names.end() ? "material " + std::to_string(m) : nm->second)
+        << ", \"confusion\": " << confusionJson(c) << "}";
+      first = false;
+    }
     s << "],\n     \"by_height\": [";
     first = true;
     for (size_t b = 0; b <= bins.size(); ++b) {
       if (r.by_height[b].obstacles() == 0) continue;
       s << (first ? "\n" : ",\n") << "       {\"bin\": "
         << jsonString(b < bins.size() ? bins[b].name : std::string("height unknown"))
-        << ", \"lo\": " << (b < bins.size() ? jsonNumber(bins[b].lo) : "null")
+        << ", \"sign\": " << (b < bins.size() ? std::to_string(bins[b].sign) : "null")
+        << ", \"lo\": " << (b < bins.size() ? jsonNumber(std::max(0.0, bins[b].lo)) : "null")
         << ", \"hi\": " << (b < bins.size() ? jsonNumber(bins[b].hi) : "null")
         << ", \"confusion\": " << confusionJson(r.by_height[b]) << "}";
       first = false;

@@ -6,14 +6,23 @@
 
 namespace tread {
 
+bool HeightBin::contains(double h) const {
+  constexpr double kSlack = 1e-6;
+  if (sign > 0 && h <= 0.0) return false;
+  if (sign < 0 && h >= 0.0) return false;
+  const double a = std::abs(h);
+  return a > lo + kSlack && a <= hi + kSlack;
+}
+
 const std::vector<HeightBin>& Evaluator::heightBins() {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  // Edges at the robots' step limits (1 and 4 cm) and the scene obstacle sizes (1, 2, 4, 10 cm): beams near a
-  // step but on the floor fall in the middle bin, so it shows what a step's surroundings cost.
+  // Edges at the robots' step limits (1 and 4 cm) and the scene obstacle sizes (1, 2, 4, 10 cm). Beams beside a
+  // step but on the floor carry the step's nominal height in simulator truth; without it they fall near zero.
   static const std::vector<HeightBin> bins = {
-      {-kInf, -0.10, "< -10 cm"},     {-0.10, -0.04, "-10..-4 cm"}, {-0.04, -0.01, "-4..-1 cm"},
-      {-0.01, 0.01, "-1..1 cm"},      {0.01, 0.02, "1..2 cm"},      {0.02, 0.04, "2..4 cm"},
-      {0.04, 0.10, "4..10 cm"},       {0.10, 0.30, "10..30 cm"},    {0.30, kInf, ">= 30 cm"},
+      {0.30, kInf, -1, "depth > 30 cm"},     {0.10, 0.30, -1, "depth 10-30 cm"}, {0.04, 0.10, -1, "depth 4-10 cm"},
+      {0.02, 0.04, -1, "depth 2-4 cm"},      {0.01, 0.02, -1, "depth 1-2 cm"},   {-1.0, 0.01, 0, "within 1 cm"},
+      {0.01, 0.02, 1, "height 1-2 cm"},      {0.02, 0.04, 1, "height 2-4 cm"},   {0.04, 0.10, 1, "height 4-10 cm"},
+      {0.10, 0.30, 1, "height 10-30 cm"},    {0.30, kInf, 1, "height > 30 cm"},
   };
   return bins;
 }
@@ -52,13 +61,14 @@ Expected<EvalResult> Evaluator::evaluate(const Predictions& pred, const std::str
       }
       const auto pl = static_cast<PredictedLabel>(ps.label[b]);
       r.pooled.add(tc, pl);
+      if (!ts.material.empty()) r.by_material[ts.material[b]].add(tc, pl);
       if (tc == TruthLabel::Obstacle) {
         r.by_type[ts.type[b]].add(tc, pl);
         const float h = ts.height[b];
         size_t hb = bins.size();
         if (std::isfinite(h))
           for (size_t j = 0; j < bins.size(); ++j)
-            if (h >= bins[j].lo && h < bins[j].hi) hb = j;
+            if (bins[j].contains(h)) hb = j;
         r.by_height[hb].add(tc, pl);
       }
       if (std::isfinite(ps.score[b])) samples.emplace_back(ps.score[b], tc == TruthLabel::Traversable);

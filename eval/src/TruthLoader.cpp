@@ -22,10 +22,10 @@ fs::path truthDir(const std::string& dir) {
 
 // classes.yaml names obstacle types either as a list (index = id) or as a map {id: name}, under
 // `obstacle_types`; anything else in the file (materials, ...) is not needed here.
-Status readTypeNames(const fs::path& file, std::map<int, std::string>& names) {
+Status readNames(const fs::path& file, const char* key, std::map<int, std::string>& names) {
   auto root = loadYamlFile(file.string());
   if (!root) return root.status();
-  const YAML::Node types = (*root)["obstacle_types"];
+  const YAML::Node types = (*root)[key];
   if (!types) return Status::ok();
   try {
     if (types.IsSequence()) {
@@ -50,7 +50,7 @@ Status readTypeNames(const fs::path& file, std::map<int, std::string>& names) {
       }
     }
   } catch (const YAML::Exception& e) {
-    return Status::badInput(file.string() + ": obstacle_types: " + e.what());
+    return Status::badInput(file.string() + ": " + key + ": " + e.what());
   }
   return Status::ok();
 }
@@ -71,6 +71,7 @@ Expected<TruthSet> loadSimTruth(const std::string& dir) {
   // Height bins use the obstacle's nominal height (a box's 4 cm, a stair's depth) when the simulator gives it: a hit
   // on a box's side or beside it has a smaller hit height but belongs to the 4 cm obstacle.
   const int c_height = h.columnIndex("obstacle_height") >= 0 ? h.columnIndex("obstacle_height") : h.columnIndex("height");
+  const int c_material = h.columnIndex("material");
   if (c_cls < 0) return Status::badInput(file + ": no column 'class'");
   TruthSet t;
   t.source = td.string();
@@ -84,8 +85,10 @@ Expected<TruthSet> loadSimTruth(const std::string& dir) {
     const auto nb = static_cast<size_t>(h.beam_count);
     s.cls.resize(nb);
     s.type.assign(nb, 0);
+    s.material.assign(nb, 0);
     s.height.assign(nb, nan);
     for (size_t i = 0; i < nb; ++i) {
+      if (c_material >= 0) s.material[i] = static_cast<uint8_t>(r.columns[static_cast<size_t>(c_material)][i]);
       const float c = r.columns[static_cast<size_t>(c_cls)][i];
       if (c > 2.0f)
         return Status::badInput(file + ": scan " + std::to_string(k) + " beam " + std::to_string(i) + ": class " +
@@ -97,7 +100,10 @@ Expected<TruthSet> loadSimTruth(const std::string& dir) {
   }
   t.by_stamp = std::move(table->by_stamp);
   if (fs::exists(td / "classes.yaml"))
-    if (Status s = readTypeNames(td / "classes.yaml", t.type_names); !s.isOk()) return s;
+  {
+    if (Status s = readNames(td / "classes.yaml", "obstacle_types", t.type_names); !s.isOk()) return s;
+    if (Status s = readNames(td / "classes.yaml", "materials", t.material_names); !s.isOk()) return s;
+  }
   return t;
 }
 
@@ -121,6 +127,7 @@ Expected<TruthSet> loadDatasetTruth(const std::string& dir, const LabelMap& map)
       const auto nb = l.valid.size();
       s.cls.assign(nb, static_cast<uint8_t>(TruthLabel::Ignored));
       s.type.assign(nb, 0);
+      s.material.assign(nb, 0);
       s.height.assign(nb, nan);
       for (size_t i = 0; i < nb; ++i) {
         if (!l.valid[i] || l.label[i] == DatasetScanLine::kNoLabel) continue;

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include <Eigen/Cholesky>
 
 namespace tread {
 
@@ -29,8 +32,14 @@ FeatureExtractor::FeatureExtractor(int beam_count, const FeatureConfig& config)
   profile_.reserve(n);
   ground_.reserve(n);
   mean_.reserve(n);
+  mean_right_.reserve(n);
   scratch_.reserve(n);
   segments_.reserve(n);
+}
+
+void FeatureExtractor::configureFor(const SensorModel& sensor) {
+  setFullTurn(sensor.fullTurn());
+  setCone(sensor.kind() == SensorKind::Ring);
 }
 
 void FeatureExtractor::setHyperparameters(const GpHyperparameters& hyper) {
@@ -71,6 +80,15 @@ void FeatureExtractor::compute(const BeamPoints& points, BeamFeatures& out, GpMo
   // Ground segments of the height profile.
   splitter_.segment(profile_, segments_);
   ground_.assign(m, 0);
+  for (size_t j = 0; j < m; ++j) out.slope[static_cast<size_t>(index_[j])] = static_cast<float>(M_PI / 2);
+  for (const LineSegment& seg : segments_) {
+    // A corner point shared by two segments takes the flatter one.
+    const auto sl = static_cast<float>(std::abs(seg.slopeAngle()));
+    for (int j = seg.first; j <= seg.last; ++j) {
+      float& o = out.slope[static_cast<size_t>(index_[static_cast<size_t>(j)])];
+      o = std::min(o, sl);
+    }
+  }
   for (const LineSegment& seg : segments_) {
     if (!isGroundSegment(seg, profile_, cfg_.ground)) continue;
     for (int j = seg.first; j <= seg.last; ++j) ground_[static_cast<size_t>(j)] = 1;
@@ -81,10 +99,22 @@ void FeatureExtractor::compute(const BeamPoints& points, BeamFeatures& out, GpMo
   out.ground_count = static_cast<int>(scratch_.size());
   bool have_r = false;
   mean_.assign(m, 0.0);
-  if (out.ground_count >= std::max(cfg_.gp.min_ground_points, 1)) {
-    const double prior = median(scratch_);
-    have_r = mode == GpMode::Fast ? surface_.predictFast(pts_, s_, ground_, prior, mean_)
-                                  : surface_.predictExact(pts_, s_, ground_, prior, mean_);
+  if (out.ground_count >= std::max(cfg_.gp.min_ground_points, 1) && fitPlane()) {
+    auto predict = [&](std::vector<double>& into, int side) {
+      into.assign(m, 0.0);
+      return mode == GpMode::Fast ? surface_.predictFast(pts_, s_, ground_, plane_, into, side)
+                                  : surface_.predictExact(pts_, s_, ground_, plane_, into, side);
+    };
+    if (cfg_.gp.one_sided) {
+      have_r = predict(mean_, -1) && predict(mean_right_, +1);
+      // Keep the side that explains the point better; a side without ground data predicts the prior, which the
+      // other side then normally beats.
+      if (have_r)
+        for (size_t j = 0; j < m; ++j)
+          if (std::abs(pts_[j].z() - mean_right_[j]) < std::abs(pts_[j].z() - mean_[j])) mean_[j] = mean_right_[j];
+    } else {
+      have_r = predict(mean_, 0);
+    }
   }
   if (have_r) {
     scratch_.clear();
@@ -128,6 +158,51 @@ void FeatureExtractor::compute(const BeamPoints& points, BeamFeatures& out, GpMo
       out.d_valid[b] = 0;
     }
   }
+}
+
+bool FeatureExtractor::fitPlane() {
+  // Least-squares plane through the ground points, refit once without points beyond 3 robust sigmas; a
+  // degenerate layout (a straight scan line leaves the cross slope undetermined) falls back to a level plane.
+  const size_t m = pts_.size();
+  plane_ = Eigen::Vector3d::Zero();
+  double level = 0.0;
+  {
+    scratch_.clear();
+    for (size_t j = 0; j < m; ++j)
+      if (ground_[j]) scratch_.push_back(pts_[j].z());
+    level = median(scratch_);
+  }
+  plane_(0) = level;
+  const bool use_plane =
+      cfg_.gp.prior == SurfacePrior::Plane || (cfg_.gp.prior == SurfacePrior::Auto && cone_);
+  if (!use_plane) return std::isfinite(level);
+  double cutoff = std::numeric_limits<double>::infinity();
+  for (int pass = 0; pass < 2; ++pass) {
+    Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+    int used = 0;
+    for (size_t j = 0; j < m; ++j) {
+      if (!ground_[j]) continue;
+      const Eigen::Vector3d& p = pts_[j];
+      const double res = p.z() - (plane_(0) + plane_(1) * p.x() + plane_(2) * p.y());
+      if (std::abs(res) > cutoff) continue;
+      const Eigen::Vector3d a(1.0, p.x(), p.y());
+      ata.noalias() += a * a.transpose();
+      atb += a * p.z();
+      ++used;
+    }
+    if (used < 3) break;
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(ata);
+    // Condition check: the smallest pivot relative to the largest.
+    const Eigen::Vector3d piv = ldlt.vectorD().cwiseAbs();
+    if (ldlt.info() != Eigen::Success || piv.minCoeff() < 1e-9 * piv.maxCoeff()) break;
+    plane_ = ldlt.solve(atb);
+    scratch_.clear();
+    for (size_t j = 0; j < m; ++j)
+      if (ground_[j]) scratch_.push_back(std::abs(pts_[j].z() - (plane_(0) + plane_(1) * pts_[j].x() + plane_(2) * pts_[j].y())));
+    cutoff = 3.0 * kMadToSigma * median(scratch_) + 1e-6;
+  }
+  return plane_.allFinite();
 }
 
 void FeatureExtractor::computeArcLength() {

@@ -10,6 +10,9 @@ namespace tread {
 namespace {
 /// Relative jitter on K_uu: inducing points l/3 apart make it nearly singular.
 constexpr double kJitter = 1e-8;
+double planeAt(const Eigen::Vector3d& plane, const Eigen::Vector3d& p) {
+  return plane(0) + plane(1) * p.x() + plane(2) * p.y();
+}
 }  // namespace
 
 GroundSurfaceGp::GroundSurfaceGp(const GroundGpConfig& config) : cfg_(config), exact_(config.hyper) {
@@ -31,13 +34,14 @@ int GroundSurfaceGp::countGround(std::span<const uint8_t> ground) const {
 
 int GroundSurfaceGp::assignBlocks(std::span<const double> s) {
   const size_t n = s.size();
-  const double len = std::max(cfg_.guard_factor * cfg_.hyper.length_scale, 1e-6);
-  win_ = std::max(cfg_.window_blocks, 2);
+  gb_ = std::max(cfg_.guard_blocks, 1);
+  const double len = std::max(cfg_.guard_radius * cfg_.hyper.length_scale / gb_, 1e-6);
+  win_ = std::max(gb_ + 1, static_cast<int>(std::ceil(cfg_.window_length * gb_ / std::max(cfg_.guard_radius, 1e-6))));
   cyclic_ = false;
   if (period_ > 0.0 && n > 0 && period_ >= s[n - 1]) {
     const int nb = static_cast<int>(std::floor(period_ / len));
     // A closed line needs at least the guard plus one block each side to be worth wrapping.
-    if (nb >= 5) {
+    if (nb >= 2 * gb_ + 3) {
       cyclic_ = true;
       blocks_ = nb;
       block_length_ = period_ / nb;
@@ -54,14 +58,23 @@ int GroundSurfaceGp::assignBlocks(std::span<const double> s) {
   return blocks_;
 }
 
-bool GroundSurfaceGp::guarded(int block, int target) const {
-  int d = std::abs(block - target);
-  if (cyclic_) d = std::min(d, blocks_ - d);
-  return d <= 1;
+bool GroundSurfaceGp::guarded(int block, int target, int side) const {
+  int delta = block - target;
+  if (cyclic_) {
+    // Signed cyclic difference in (-blocks/2, blocks/2].
+    delta = ((delta % blocks_) + blocks_) % blocks_;
+    if (delta > blocks_ / 2) delta -= blocks_;
+  }
+  if (std::abs(delta) <= gb_) return true;
+  if (side < 0 && delta > 0) return true;
+  if (side > 0 && delta < 0) return true;
+  // The fast path's window: beyond it the kernel is dropped (exp(-12.5) at 5 l); the exact path keeps all.
+  return false;
 }
 
 bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<const double> s,
-                                  std::span<const uint8_t> ground, double prior_mean, std::span<double> mean) {
+                                  std::span<const uint8_t> ground, const Eigen::Vector3d& plane, std::span<double> mean,
+                                  int side) {
   if (countGround(ground) < std::max(cfg_.min_ground_points, 1)) return false;
   const size_t n = p.size();
   const int nb = assignBlocks(s);
@@ -77,7 +90,7 @@ bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<
   eground_.clear();
   auto add = [&](size_t i, double shift, int block_shift) {
     exy_.emplace_back(p[i].x(), p[i].y());
-    ez_.push_back(p[i].z() - prior_mean);
+    ez_.push_back(p[i].z() - planeAt(plane, p[i]));
     es_.push_back(s[i] + shift);
     eblock_.push_back(block_[i] + block_shift + pad);
     eorig_.push_back(static_cast<int>(i));
@@ -97,8 +110,8 @@ bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<
   for (int b = neb - 1; b >= 0; --b)
     block_begin_[static_cast<size_t>(b)] =
         std::min(block_begin_[static_cast<size_t>(b)], block_begin_[static_cast<size_t>(b) + 1]);
-  // Inducing points: the first point at or past each step of l / inducing_per_block along the line.
-  const double step = cfg_.hyper.length_scale / std::max(cfg_.inducing_per_block, 1);
+  // Inducing points: the first point at or past each inducing_spacing * l along the line.
+  const double step = cfg_.hyper.length_scale * std::max(cfg_.inducing_spacing, 0.01);
   inducing_.clear();
   double next = -1e300;
   for (size_t i = 0; i < ne; ++i) {
@@ -204,7 +217,7 @@ bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<
     wv.setZero();
     bool any = false;
     for (int c = std::max(0, b - k); c <= std::min(neb - 1, b + k); ++c) {
-      if (std::abs(c - b) <= 1) continue;
+      if (std::abs(c - b) <= gb_ || (side < 0 && c > b) || (side > 0 && c < b)) continue;
       if (block_begin_[static_cast<size_t>(c)] == block_begin_[static_cast<size_t>(c) + 1]) continue;
       const int c0 = band_lo(c), c1 = band_hi(c);
       const int lo = std::max(c0, u0), hi = std::min(c1, u1);
@@ -219,25 +232,33 @@ bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<
       any = true;
     }
     if (!any) {
-      for (int i = q0; i < q1; ++i) mean[static_cast<size_t>(eorig_[static_cast<size_t>(i)])] = prior_mean;
+      for (int i = q0; i < q1; ++i) {
+        const auto o = static_cast<size_t>(eorig_[static_cast<size_t>(i)]);
+        mean[o] = planeAt(plane, p[o]);
+      }
       continue;
     }
     Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(a);
     if (llt.info() != Eigen::Success) {
-      for (int i = q0; i < q1; ++i) mean[static_cast<size_t>(eorig_[static_cast<size_t>(i)])] = prior_mean;
+      for (int i = q0; i < q1; ++i) {
+        const auto o = static_cast<size_t>(eorig_[static_cast<size_t>(i)]);
+        mean[o] = planeAt(plane, p[o]);
+      }
       continue;
     }
     llt.solveInPlace(wv);
     for (int i = q0; i < q1; ++i) {
       Eigen::Map<const Eigen::VectorXd> kr(krow_.data() + krow_offset_[static_cast<size_t>(i)], m);
-      mean[static_cast<size_t>(eorig_[static_cast<size_t>(i)])] = prior_mean + kr.dot(wv);
+      const auto o = static_cast<size_t>(eorig_[static_cast<size_t>(i)]);
+      mean[o] = planeAt(plane, p[o]) + kr.dot(wv);
     }
   }
   return true;
 }
 
 bool GroundSurfaceGp::predictExact(std::span<const Eigen::Vector3d> p, std::span<const double> s,
-                                   std::span<const uint8_t> ground, double prior_mean, std::span<double> mean) {
+                                   std::span<const uint8_t> ground, const Eigen::Vector3d& plane,
+                                   std::span<double> mean, int side) {
   if (countGround(ground) < std::max(cfg_.min_ground_points, 1)) return false;
   const int nb = assignBlocks(s);
   xy_.clear();
@@ -246,10 +267,10 @@ bool GroundSurfaceGp::predictExact(std::span<const Eigen::Vector3d> p, std::span
   for (size_t i = 0; i < p.size(); ++i) {
     if (!ground[i]) continue;
     xy_.emplace_back(p[i].x(), p[i].y());
-    z_.push_back(p[i].z());
+    z_.push_back(p[i].z() - planeAt(plane, p[i]));
     ground_index_.push_back(static_cast<int>(i));
   }
-  if (!exact_.fit(xy_, z_, prior_mean)) return false;
+  if (!exact_.fit(xy_, z_, 0.0)) return false;
   for (int b = 0; b < nb; ++b) {
     q_.clear();
     for (size_t i = 0; i < p.size(); ++i)
@@ -257,12 +278,12 @@ bool GroundSurfaceGp::predictExact(std::span<const Eigen::Vector3d> p, std::span
     if (q_.empty()) continue;
     excluded_.assign(ground_index_.size(), 0);
     for (size_t g = 0; g < ground_index_.size(); ++g)
-      excluded_[g] = guarded(block_[static_cast<size_t>(ground_index_[g])], b) ? 1 : 0;
+      excluded_[g] = guarded(block_[static_cast<size_t>(ground_index_[g])], b, side) ? 1 : 0;
     out_.assign(q_.size(), 0.0);
     exact_.leaveOutMeans(excluded_, q_, out_);
     size_t j = 0;
     for (size_t i = 0; i < p.size(); ++i)
-      if (block_[i] == b) mean[i] = out_[j++];
+      if (block_[i] == b) mean[i] = planeAt(plane, p[i]) + out_[j++];
   }
   return true;
 }

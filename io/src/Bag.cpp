@@ -51,12 +51,14 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
   BagStorage storage = BagStorage::Sqlite3;
   int version = 0;
   bool reindexed = false;
+  std::vector<BagTopic> declared;
   if (fs::is_directory(p, ec)) {
     const fs::path meta_path = p / "metadata.yaml";
     if (fs::exists(meta_path, ec)) {
       auto meta = readBagMetadata(meta_path.string());
       if (!meta) return meta.status();
       version = meta->version;
+      declared = meta->topics;
       if (meta->storage_identifier == "sqlite3") {
         storage = BagStorage::Sqlite3;
       } else if (meta->storage_identifier == "mcap") {
@@ -115,7 +117,7 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
     }
   }
   return std::unique_ptr<BagReader>(
-      std::make_unique<MergedBagReader>(storage, std::move(names), std::move(readers), version, reindexed));
+      std::make_unique<MergedBagReader>(storage, std::move(names), std::move(readers), version, reindexed, declared));
 }
 
 Expected<std::unique_ptr<BagWriter>> BagWriter::create(const std::string& path, BagStorage storage,

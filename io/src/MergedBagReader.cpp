@@ -6,7 +6,7 @@ namespace tread {
 
 MergedBagReader::MergedBagReader(BagStorage storage, std::vector<std::string> files,
                                  std::vector<std::unique_ptr<BagFileReader>> readers, int metadata_version,
-                                 bool reindexed)
+                                 bool reindexed, const std::vector<BagTopic>& declared)
     : storage_(storage),
       files_(std::move(files)),
       readers_(std::move(readers)),
@@ -25,6 +25,12 @@ MergedBagReader::MergedBagReader(BagStorage storage, std::vector<std::string> fi
           it->definition_encoding = t.definition_encoding;
         }
       }
+    }
+  }
+  for (const auto& t : declared) {
+    if (std::none_of(topics_.begin(), topics_.end(), [&](const BagTopic& x) { return x.name == t.name; })) {
+      topics_.push_back(t);
+      topics_.back().message_count = 0;
     }
   }
 }

@@ -12,11 +12,14 @@
 namespace tread {
 
 /// Merges the per-file message streams (each already in log-time order) by log time; equal times keep
-/// file order. Topics are the union over files, in first-seen order, with counts summed.
+/// file order. Topics are the union over files, in first-seen order, with counts summed, plus topics that
+/// metadata.yaml declares but no file holds (an MCAP writer records no channel for a topic without messages),
+/// with count 0.
 class MergedBagReader : public BagReader {
  public:
   MergedBagReader(BagStorage storage, std::vector<std::string> files,
-                  std::vector<std::unique_ptr<BagFileReader>> readers, int metadata_version, bool reindexed);
+                  std::vector<std::unique_ptr<BagFileReader>> readers, int metadata_version, bool reindexed,
+                  const std::vector<BagTopic>& declared = {});
 
   BagStorage storage() const override { return storage_; }
   const std::vector<BagTopic>& topics() const override { return topics_; }

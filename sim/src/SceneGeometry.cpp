@@ -486,7 +486,9 @@ RayHit SceneGeometry::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
   double ta = 0.0;
   for (size_t e = 0; e <= events_.size(); ++e) {
     const double tb = e < events_.size() ? events_[e].t : t_max;
-    if (tb <= ta) continue;
+    // Abutting pieces give boundary events a rounding error apart: merge the sliver into the next interval so
+    // its midpoint never falls between the two pieces.
+    if (tb <= ta + 1e-9 && e < events_.size()) continue;
     const double tm = 0.5 * (ta + tb);
     const Eigen::Vector2d pm(o.x() + tm * d.x(), o.y() + tm * d.y());
     int piece = -1;
@@ -548,6 +550,25 @@ HitTruth SceneGeometry::classify(const RayHit& hit, const RobotModel& robot) con
     out.obstacle_type = wall;
     out.obstacle_height = pieces_[static_cast<size_t>(hit.piece)].nominal;
     return out;
+  }
+  // A raised or sunk piece the robot does not fit on (a box top, a stair tread, a drain) is an obstacle all
+  // over, not only within a wheel of its edges: the robot can never stand on it.
+  if (hit.piece >= 0 && !robot.footprint.empty()) {
+    const ScenePiece& pc = pieces_[static_cast<size_t>(hit.piece)];
+    Eigen::Vector2d lo = robot.footprint.front(), hi = lo;
+    for (const auto& v : robot.footprint) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    const double robot_size = (hi - lo).minCoeff();
+    const double piece_size = pc.disc ? 2.0 * pc.half_x : 2.0 * std::min(pc.half_x, pc.half_y);
+    const bool too_high = pc.slope == 0.0 && (pc.offset > robot.max_step_up || -pc.offset > robot.max_step_down);
+    if (too_high && piece_size < robot_size) {
+      out.obstacle = true;
+      out.obstacle_type = pc.type;
+      out.obstacle_height = pc.nominal;
+      return out;
+    }
   }
   Eigen::Vector2d c(hit.point.x(), hit.point.y());
   if (hit.face) {

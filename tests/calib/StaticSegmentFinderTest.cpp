@@ -1,5 +1,7 @@
 #include "tread/calib/StaticSegmentFinder.hpp"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "FlatFloorWorld.hpp"
@@ -21,9 +23,11 @@ SensorModel urg() {
 
 // A room: the robot stands 12 s, drives 4 s at 0.3 m/s, stands 3 s. Boxes and walls make motion visible.
 std::vector<BinnedScan> roomLog(FlatFloorWorld& w) {
-  w.addBox({2.0, 2.2, -3.0, 3.0, 1.0});
-  w.addBox({-3.0, 3.0, 1.2, 1.4, 1.0});
-  w.addBox({-3.0, 3.0, -1.4, -1.2, 1.0});
+  // A ring of tall pillars 1.3 m around the start: their ranges change as soon as the robot moves.
+  for (int k = 0; k < 24; ++k) {
+    const double a = k * 6.283185307179586 / 24.0, cx = 1.3 * std::cos(a), cy = 1.3 * std::sin(a);
+    w.addBox({cx - 0.125, cx + 0.125, cy - 0.125, cy + 0.125, 3.0});
+  }
   std::vector<BinnedScan> scans;
   int64_t t = 0;
   const int64_t period = 100'000'000;
@@ -75,7 +79,8 @@ TEST(StaticSegmentFinder, PrefersOdometry) {
   ASSERT_TRUE(r) << r.status().message();
   EXPECT_EQ(r->source, MotionSource::Odometry);
   ASSERT_EQ(r->segments.size(), 1u);
-  EXPECT_NEAR(r->segments[0].durationS(), 5.7, 0.15);  // the window of +-0.25 s trims the end
+  // Judged over +-0.25 s: the first scan lacks odometry before it, the last still one is at 5.75 s.
+  EXPECT_NEAR(r->segments[0].durationS(), 5.5, 0.01);
 }
 
 TEST(StaticSegmentFinder, UsesAValidImuAndDistrustsZeroQuaternions) {

@@ -24,6 +24,7 @@ struct CasiaSample {
   double d = 0.0;
   bool d_valid = false;
   bool r_valid = false;
+  double slope = 0.0;
   double neighbour_step = 0.0;  ///< plain feature: largest |dz| to ring neighbours within 0.5 m
 };
 
@@ -75,7 +76,7 @@ inline FeatureConfig casiaFeatureConfig() {
   // Rings reach 13 m: a fraction of a degree of vehicle pitch moves the far road by several cm.
   cfg.ground.height_tolerance = 0.3;
   // VLP-16 range noise (+-3 cm) on the lowest ring puts ~8 mm on the height.
-  cfg.gp.hyper = {0.05, 1.0, 0.01};
+  cfg.gp.hyper = {0.05, 0.4, 0.01};
   cfg.segmentation.tolerance = 0.03;
   // The vehicle stands still: let d see the frames as if it moved, to show what d carries here.
   cfg.window.advance_distance = 0.0;
@@ -101,6 +102,7 @@ inline CasiaResult evaluateCasia(const std::filesystem::path& dir, const Feature
     rings.push_back(SensorModel::ring("casia", (-15.0 + 2.0 * r) * M_PI / 180.0, -M_PI, 2.0 * M_PI / kBins, kBins));
     fx.emplace_back(kBins, cfg);
     fx.back().setFullTurn(true);
+    fx.back().setCone(true);
   }
   BeamPoints bp;
   BeamFeatures out;
@@ -160,6 +162,7 @@ inline CasiaResult evaluateCasia(const std::filesystem::path& dir, const Feature
         s.abs_residual = std::abs(out.residual[static_cast<size_t>(b)] - out.residual_median);
         s.d_valid = out.d_valid[static_cast<size_t>(b)] != 0;
         s.d = out.d[static_cast<size_t>(b)];
+        s.slope = out.slope[static_cast<size_t>(b)];
         const Eigen::Vector3f& pb = bp.point[static_cast<size_t>(b)];
         double step = 0.0;
         for (int dir : {-1, 1}) {

@@ -29,7 +29,8 @@ struct CascadeParams {
   bool difference_filter = true;
   /// Filter 3: slope to the neighbour nearest `slope_baseline` away exceeds the slope limit (plus noise).
   bool slope_filter = true;
-  /// Horizontal distance [m] over which the slope is measured; 0 = twice the wheel radius.
+  /// Horizontal distance [m] over which the slope is measured; 0 = the neighbour radius (a longer baseline would
+  /// flag the floor beyond a wheel radius of a step, which the ground truth calls traversable).
   double slope_baseline = 0.0;
   /// Range noise sigma [m] behind sigma_h = sigma * |d_z|; 0 = the sensor's datasheet figure.
   double range_noise_sigma = 0.0;

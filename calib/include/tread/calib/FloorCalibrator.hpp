@@ -19,11 +19,14 @@ namespace tread {
 /// Thresholds of the flat-floor calibration.
 struct FloorCalibrationOptions {
   double min_valid_fraction = 0.5;  ///< a floor beam must be valid in this share of the static scans
-  double min_down = 0.02;           ///< a floor beam's direction must point down by at least this |d_z|
+  double min_down = 0.05;  ///< a floor beam must point down by this |d_z| (grazing beams are ill-conditioned)
   double range_std_sigmas = 3.0;    ///< gate: a beam whose range spread exceeds this many noise sigmas sees motion
   double gate_sigmas = 4.0;         ///< gate: |height - median| over this many robust sigmas is not floor
   double min_gate = 0.015;          ///< gate never tighter than this height [m]
-  double robust_scale = 0.02;       ///< Cauchy scale of the robust mount pass [m]
+  double robust_scale = 0.005;      ///< Cauchy scale of the robust mount pass [m]
+  /// gate: a beam whose floor error, as a range, exceeds this is not floor. Cheap lidars' per-beam biases are
+  /// centimetres (SVDD paper, Fig. 5); a step, a ramp or a wall near the floor line shows up as more.
+  double max_range_bias = 0.05;
   double prior_variance = 1.0;      ///< Kalman prior variance of each beam's height error [m^2]
   bool estimate_noise = true;       ///< use the noise estimated from the data (else the sensor's datasheet sigma)
   double max_rejected_fraction = 0.1;  ///< more rejected floor beams than this share gives a flatness warning

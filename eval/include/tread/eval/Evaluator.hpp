@@ -17,11 +17,15 @@
 
 namespace tread {
 
-/// A range of true obstacle heights [lo, hi) in metres.
+/// A range of true obstacle heights: lo < |h| <= hi [m] on one side of the support surface (a millimetre's
+/// thousandth of slack, so a nominal 4 cm stored as float lands in the bin ending at 4 cm).
 struct HeightBin {
   double lo = 0.0;
   double hi = 0.0;
+  int sign = 1;  ///< +1 above the surface, -1 below, 0 both (the bin around zero)
   std::string name;
+  /// @return true if the signed height h falls in this bin.
+  bool contains(double h) const;
 };
 
 /// Figures of one predictions file.
@@ -30,6 +34,7 @@ struct EvalResult {
   std::string pred_file;
   Confusion pooled;
   std::map<int, Confusion> by_type;  ///< truth obstacle beams by obstacle type
+  std::map<int, Confusion> by_material;  ///< all scored beams by the material hit (simulator truth)
   std::vector<Confusion> by_height;  ///< truth obstacle beams by Evaluator::heightBins(), last = height unknown
   int64_t scans = 0;                 ///< scans scored
   int64_t unlabelled_scans = 0;      ///< prediction scans without truth (datasets only: unlabelled frames)

@@ -21,6 +21,7 @@ struct TruthScan {
   int64_t stamp_ns = 0;
   std::vector<uint8_t> cls;    ///< TruthLabel values
   std::vector<uint8_t> type;   ///< obstacle type id (names in TruthSet::type_names); 0 = none
+  std::vector<uint8_t> material;  ///< material id of the surface hit (names in TruthSet::material_names); 0 if none
   std::vector<float> height;   ///< obstacle height [m]: the simulator's nominal obstacle height (negative = depth), else the hit height; NaN when unknown
 };
 
@@ -32,6 +33,7 @@ struct TruthSet {
   std::vector<TruthScan> scans;
   std::map<int64_t, int> by_stamp;
   std::map<int, std::string> type_names;  ///< obstacle type id -> name
+  std::map<int, std::string> material_names;  ///< material id -> name (simulator truth only; empty for datasets)
 
   /// @return the index of the scan with this stamp, or -1.
   int find(int64_t stamp_ns) const;

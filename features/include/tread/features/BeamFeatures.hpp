@@ -23,6 +23,7 @@ struct BeamFeatures {
   std::vector<float> d;          ///< rolling-window Mahalanobis distance (Eq. 4)
   std::vector<float> r;          ///< normalised ground-surface residual (Eq. 5)
   std::vector<float> residual;   ///< e_i = z_i - GP mean at the beam [m]
+  std::vector<float> slope;      ///< |slope angle| of the beam's split-and-merge segment [rad] (pi/2: none)
   std::vector<float> height;     ///< height above the support plane [m]
   std::vector<Eigen::Vector3f> point;  ///< hit point, base frame [m] (0 where invalid)
   std::vector<uint8_t> valid;    ///< 1: range valid and r available (the classifier can use the beam)

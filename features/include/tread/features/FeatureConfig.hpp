@@ -36,12 +36,26 @@ struct GpHyperparameters {
   double noise_sigma = 0.005;  ///< sn [m]
 };
 
+/// Prior mean of the ground surface.
+enum class SurfacePrior {
+  Auto,      ///< Plane for ring (cone) sensors, Constant for planar ones
+  Constant,  ///< median ground height
+  Plane      ///< robust least-squares plane through the ground points
+};
+
 /// The ground-surface GP and its fast path.
 struct GroundGpConfig {
   GpHyperparameters hyper;
-  double guard_factor = 1.0;   ///< leave-out block length, in length scales (guard radius >= one block)
-  int window_blocks = 5;       ///< local window: blocks each side of a beam's block used by the fast path
-  int inducing_per_block = 3;  ///< inducing points per block in the fast path
+  /// A planar lidar's points are coplanar by construction: its own scan plane fits every point, obstacles
+  /// included, so a plane prior would explain them away. A ring's cone is not coplanar.
+  SurfacePrior prior = SurfacePrior::Auto;
+  double guard_radius = 0.5;   ///< ground points at least this near a beam are left out of its mean [l]
+  int guard_blocks = 2;        ///< blocks per guard radius (the guard leaves out between 1 and 1 + 1/this radii)
+  double window_length = 5.0;  ///< fast path: ground points and inducing points within this of a beam [l]
+  double inducing_spacing = 1.0 / 3.0;  ///< fast path: inducing points every this along the scan line [l]
+  /// e_i is the smaller (in magnitude) of the residuals against the surface predicted from the ground before
+  /// the guard only and after it only: at a step (a kerb) the floor beside it is compared with its own side.
+  bool one_sided = false;
   int min_ground_points = 8;   ///< fewer ground points: no surface, r unavailable
   double residual_sigma_floor = 0.003;  ///< lower bound on s_t [m]
 };

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "tread/core/BeamPoints.hpp"
+#include "tread/core/SensorModel.hpp"
 #include "tread/features/BeamFeatures.hpp"
 #include "tread/features/FeatureConfig.hpp"
 #include "tread/features/GroundSurfaceGp.hpp"
@@ -24,8 +25,8 @@ enum class GpMode { Fast, Exact };
 ///
 /// r: the valid points are laid out as a height profile (arc length s along the scan line in x-y, height z),
 /// segmented by split-and-merge; segments that are near-horizontal, near the expected floor height and long
-/// enough are ground. The GP (prior mean: median ground height) is fit to the ground points and e_i = z_i -
-/// mean_i with the guard of GroundSurfaceGp. m_t and s_t are the median and 1.4826 x MAD of e over the ground
+/// enough are ground. The GP (prior mean: a robust least-squares plane through the ground points) is fit to the
+/// ground points and e_i = z_i - mean_i with the guard of GroundSurfaceGp. m_t and s_t are the median and 1.4826 x MAD of e over the ground
 /// points (robust to the few obstacle points a ground segment may hold), s_t floored at residual_sigma_floor.
 /// Without enough ground points r is unavailable (reason NoGround) and the beam is invalid.
 class FeatureExtractor {
@@ -50,6 +51,10 @@ class FeatureExtractor {
   void setHyperparameters(const GpHyperparameters& hyper);
   /// Declares the scan line closed (a full-turn ring): the guard then wraps where the line closes.
   void setFullTurn(bool full_turn) { full_turn_ = full_turn; }
+  /// Declares the scan a cone (ring sensor) rather than a plane: resolves SurfacePrior::Auto.
+  void setCone(bool cone) { cone_ = cone; }
+  /// setFullTurn(sensor.fullTurn()) and setCone(sensor is a ring).
+  void configureFor(const SensorModel& sensor);
   /// Segments of the last scan (indices into its compacted valid points).
   const std::vector<LineSegment>& segments() const { return segments_; }
   /// Selects ground segments by the configured thresholds.
@@ -58,9 +63,11 @@ class FeatureExtractor {
 
  private:
   void computeArcLength();
+  bool fitPlane();
 
   FeatureConfig cfg_;
   bool full_turn_ = false;
+  bool cone_ = false;
   RollingWindow window_;
   SplitAndMerge splitter_;
   GroundSurfaceGp surface_;
@@ -70,8 +77,9 @@ class FeatureExtractor {
   std::vector<double> s_;
   std::vector<Eigen::Vector2d> profile_;
   std::vector<uint8_t> ground_;
-  std::vector<double> mean_;
+  std::vector<double> mean_, mean_right_;
   std::vector<double> scratch_;
+  Eigen::Vector3d plane_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace tread

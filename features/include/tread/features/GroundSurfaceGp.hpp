@@ -14,18 +14,19 @@
 
 namespace tread {
 
-/// Guard: the scan line (arc length s along the valid points) is cut into blocks of at least guard_factor * l.
-/// The surface at a beam in block b is predicted from the ground points outside blocks b-1..b+1, so every ground
-/// point within one block length (>= one length scale) of the beam is left out and a small obstacle lying
-/// inside a ground segment cannot pull the surface onto itself. A closed scan line (a full-turn ring) can be
+/// Guard: the scan line (arc length s along the valid points) is cut into blocks of guard_radius * l /
+/// guard_blocks. The surface at a beam in block b is predicted from the ground points outside blocks
+/// b-guard_blocks..b+guard_blocks, so every ground point within guard_radius * l of the beam (and none farther
+/// than (1 + 1/guard_blocks) guard radii) is left out: a small obstacle lying inside a ground segment cannot pull
+/// the surface onto itself. A closed scan line (a full-turn ring) can be
 /// declared cyclic: block distances then wrap.
 ///
 /// Exact path: one Cholesky over all ground points; leave-out means by the Schur complement of the precision
 /// matrix (SquaredExponentialGp::leaveOutMeans). O(n^3).
-/// Fast path: per block b a local DTC (projected-process) GP whose inducing points lie every l /
-/// inducing_per_block along the scan line within window_blocks of b, trained on the ground points of that
-/// window outside the guard. Kernel values beyond window_blocks blocks (>= 4 l by default, k < 3e-4 sf^2) are
-/// dropped, so each point's kernel row and each block's Gram sum are computed once per scan: O(n) per scan.
+/// Fast path: per block b a local DTC (projected-process) GP whose inducing points lie every inducing_spacing * l
+/// along the scan line within window_length * l of b, trained on the ground points of that window outside the
+/// guard. Kernel values between points more than the window apart (5 l by default, k < 4e-6 sf^2) are dropped,
+/// so each point's kernel row and each block's Gram sum are computed once per scan: O(n) per scan.
 class GroundSurfaceGp {
  public:
   explicit GroundSurfaceGp(const GroundGpConfig& config);
@@ -40,23 +41,27 @@ class GroundSurfaceGp {
   /// @param points valid beams of the scan in scan order (base frame).
   /// @param s their arc length along the scan line (non-decreasing, starting at 0) [m].
   /// @param ground 1 for ground-segment points (the training set).
-  /// @param prior_mean constant prior mean of the surface height [m].
+  /// @param plane prior mean of the surface, z = plane(0) + plane(1) x + plane(2) y [m] (the GP models the
+  ///   departure from this plane, so a tilted vehicle or a road's cross slope is not a residual).
   /// @param mean receives the guarded surface height at every point.
+  /// @param side 0: from the ground on both sides of the guard; -1: only from before it (smaller s); +1: only
+  ///   from after it.
   /// @return false if there are fewer than min_ground_points ground points (mean left untouched).
   bool predictFast(std::span<const Eigen::Vector3d> points, std::span<const double> s, std::span<const uint8_t> ground,
-                   double prior_mean, std::span<double> mean);
+                   const Eigen::Vector3d& plane, std::span<double> mean, int side = 0);
   /// Same with the exact reference GP.
   bool predictExact(std::span<const Eigen::Vector3d> points, std::span<const double> s,
-                    std::span<const uint8_t> ground, double prior_mean, std::span<double> mean);
+                    std::span<const uint8_t> ground, const Eigen::Vector3d& plane, std::span<double> mean,
+                    int side = 0);
 
-  /// Guard block length actually used in the last call [m] (>= guard_factor * l).
+  /// Guard block length used in the last call [m].
   double blockLength() const { return block_length_; }
 
  private:
   int countGround(std::span<const uint8_t> ground) const;
   /// Blocks of the original points; returns the block count.
   int assignBlocks(std::span<const double> s);
-  bool guarded(int block, int target) const;
+  bool guarded(int block, int target, int side) const;
 
   GroundGpConfig cfg_;
   double period_ = 0.0;
@@ -64,6 +69,7 @@ class GroundSurfaceGp {
   double block_length_ = 0.0;
   int blocks_ = 0;
   int win_ = 0;
+  int gb_ = 1;
   double inv_two_l2_ = 0.0;
   double sf2_ = 0.0;
   std::vector<int> block_;  ///< per original point

@@ -1,0 +1,6 @@
+# The CASIA car's Velodyne VLP-16 (../shared/data/casia-curb-vlp16/README.md): the road is about 0.68 m below
+# the sensor origin, so the base frame (on the road) is 0.68 m below the sensor. Used by
+# `tread classify --casia` to put the dataset's sensor-frame points on the road (scripts/eval-baseline).
+preset: vlp16_ring
+id: casia-vlp16
+mount: {x: 0.0, y: 0.0, z: 0.68, roll: 0.0, pitch: 0.0, yaw: 0.0}

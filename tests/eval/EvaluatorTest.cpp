@@ -1,0 +1,80 @@
+#include "tread/eval/Evaluator.hpp"
+
+#include <gtest/gtest.h>
+
+#include "EvalFixtures.hpp"
+
+namespace tread {
+namespace {
+
+TEST(Evaluator, CountsPooledPerTypeAndPerHeight) {
+  const TruthSet t = test::smallTruth(3);
+  // beam 0 trav -> trav, beam 1 box -> obstacle, beam 2 stairs -> traversable (missed), beam 3 no return.
+  const Predictions p = test::smallPredictions(3, {0, 1, 0, 2}, {1.0f, -1.0f, 0.5f, std::nanf("")}, "baseline");
+  auto r = Evaluator::evaluate(p, "pred.tbt", t);
+  ASSERT_TRUE(r) << r.status().message();
+  EXPECT_EQ(r->name, "baseline");
+  EXPECT_EQ(r->scans, 3);
+  EXPECT_EQ(r->ignored_beams, 3) << "no-return truth is left out";
+  EXPECT_EQ(r->pooled.tp, 3);
+  EXPECT_EQ(r->pooled.tn, 3);
+  EXPECT_EQ(r->pooled.fp, 3);
+  EXPECT_EQ(r->pooled.fn, 0);
+  EXPECT_DOUBLE_EQ(r->pooled.specificity(), 0.5);
+  EXPECT_DOUBLE_EQ(r->by_type.at(1).specificity(), 1.0);
+  EXPECT_DOUBLE_EQ(r->by_type.at(2).specificity(), 0.0);
+  const auto& bins = Evaluator::heightBins();
+  for (size_t b = 0; b < bins.size(); ++b) {
+    if (bins[b].name == "height 2-4 cm") EXPECT_EQ(r->by_height[b].tn, 3) << "a nominal 4 cm box";
+    if (bins[b].name == "depth 10-30 cm") EXPECT_EQ(r->by_height[b].fp, 3) << "a 15 cm stair";
+    if (bins[b].name == "height 4-10 cm") EXPECT_EQ(r->by_height[b].obstacles(), 0);
+  }
+  ASSERT_TRUE(r->roc.has_value());
+  EXPECT_EQ(r->scored_with_score, 9);
+  // Positive scores 1.0; obstacles -1.0 and 0.5: every traversable outranks every obstacle.
+  EXPECT_DOUBLE_EQ(r->roc->auc(), 1.0);
+}
+
+TEST(Evaluator, UnknownPredictionsAreCoverage) {
+  const TruthSet t = test::smallTruth(2);
+  const Predictions p = test::smallPredictions(2, {2, 1, 2, 2}, {NAN, NAN, NAN, NAN}, "svdd");
+  auto r = Evaluator::evaluate(p, "pred.tbt", t);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->pooled.scored(), 6);
+  EXPECT_NEAR(r->pooled.coverage(), 2.0 / 6.0, 1e-12);
+  EXPECT_EQ(r->pooled.unknown_traversable, 2);
+  EXPECT_EQ(r->pooled.unknown_obstacle, 2);
+  EXPECT_FALSE(r->roc.has_value()) << "no scores, no ROC";
+}
+
+TEST(Evaluator, MismatchesNameBothFiles) {
+  const TruthSet t = test::smallTruth(3);
+  auto beams = Evaluator::evaluate(test::smallPredictions(3, {0, 0, 0}, {1, 1, 1}, "b"), "pred.tbt", t);
+  ASSERT_FALSE(beams);
+  EXPECT_EQ(beams.status().code(), StatusCode::BadInput);
+  EXPECT_NE(beams.status().message().find("pred.tbt"), std::string::npos);
+  EXPECT_NE(beams.status().message().find("truth-dir"), std::string::npos);
+  EXPECT_NE(beams.status().message().find("beam count"), std::string::npos);
+  auto scans = Evaluator::evaluate(test::smallPredictions(2, {0, 0, 0, 0}, {1, 1, 1, 1}, "b"), "pred.tbt", t);
+  ASSERT_FALSE(scans);
+  EXPECT_NE(scans.status().message().find("scan count"), std::string::npos);
+  Predictions shifted = test::smallPredictions(3, {0, 0, 0, 0}, {1, 1, 1, 1}, "b");
+  shifted.scans[1].stamp_ns += 7;
+  shifted.by_stamp.clear();
+  for (size_t k = 0; k < shifted.scans.size(); ++k) shifted.by_stamp[shifted.scans[k].stamp_ns] = static_cast<int>(k);
+  auto stamps = Evaluator::evaluate(shifted, "pred.tbt", t);
+  ASSERT_FALSE(stamps);
+  EXPECT_NE(stamps.status().message().find("stamp 1100"), std::string::npos);
+}
+
+TEST(Evaluator, DatasetTruthMayBeASubsetOfThePredictions) {
+  TruthSet t = test::smallTruth(2);
+  t.dataset = true;
+  auto r = Evaluator::evaluate(test::smallPredictions(5, {0, 1, 1, 0}, {1, -1, -1, 1}, "b"), "pred.tbt", t);
+  ASSERT_TRUE(r) << r.status().message();
+  EXPECT_EQ(r->scans, 2);
+  EXPECT_EQ(r->unlabelled_scans, 3);
+}
+
+}  // namespace
+}  // namespace tread

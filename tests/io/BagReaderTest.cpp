@@ -1,0 +1,362 @@
+// BagReader on real bags written by `ros2 bag` (both storages) and on damaged copies.
+#include "tread/io/Bag.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <tuple>
+
+#include "TestData.hpp"
+
+namespace tread {
+namespace {
+
+namespace fs = std::filesystem;
+using Record = std::tuple<std::string, int64_t, std::vector<uint8_t>>;
+
+const char* kTestBags = "rosbag2-test-bags";
+const char* kTurboslam = "turboslam-tilted-rplidar";
+
+std::string bagPath(const std::string& sub) { return (test::sharedDataDir() / sub).string(); }
+
+std::vector<Record> readAll(const std::string& path) {
+  auto bag = BagReader::open(path);
+  EXPECT_TRUE(bag) << bag.status().message();
+  std::vector<Record> out;
+  if (!bag) return out;
+  BagMessage m;
+  while (true) {
+    auto got = (*bag)->next(m);
+    EXPECT_TRUE(got) << got.status().message();
+    if (!got || !*got) break;
+    out.emplace_back(m.topic, m.log_time_ns, m.data);
+  }
+  return out;
+}
+
+int64_t countOf(const BagReader& bag, const std::string& topic) {
+  for (const auto& t : bag.topics())
+    if (t.name == topic) return t.message_count;
+  return -1;
+}
+
+std::vector<uint8_t> slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+void spit(const fs::path& p, const std::vector<uint8_t>& b) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+}
+std::set<std::string> listing(const fs::path& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) out.insert(e.path().filename().string());
+  return out;
+}
+
+TEST(BagReaderTest, TurboslamScanCountsMatchTheReadme) {
+  TREAD_REQUIRE_SHARED_DATA(kTurboslam);
+  const std::vector<std::pair<std::string, int64_t>> want = {{"lidar_imu_servo_ultrasonic", 194},
+                                                             {"lidar_servoAngle_2.5hz_5hz", 179},
+                                                             {"lidar_servoAngle_imu_3hz_8hz_8hz", 204},
+                                                             {"lidar_scan", 420},
+                                                             {"lidar_scan_microros", 353}};
+  for (const auto& [name, scans] : want) {
+    auto bag = BagReader::open(bagPath(std::string(kTurboslam) + "/" + name));
+    ASSERT_TRUE(bag) << bag.status().message();
+    EXPECT_EQ((*bag)->storage(), BagStorage::Sqlite3);
+    EXPECT_EQ(countOf(**bag, "/scan"), scans) << name;
+  }
+}
+
+struct TestBag {
+  std::string name;
+  int version;
+  size_t files;
+  size_t topics;
+  int64_t messages;
+};
+
+TEST(BagReaderTest, Rosbag2TestBagsMatchTheReadmeInBothStorages) {
+  TREAD_REQUIRE_SHARED_DATA(kTestBags);
+  const std::vector<TestBag> bags = {{"talker", 4, 1, 3, 20},        {"wbag", 4, 5, 8, 6074},
+                                     {"cdr_test", 7, 1, 2, 7},       {"bag_with_topics_and_service_events", 8, 1, 5, 10},
+                                     {"convert_a", 5, 1, 2, 150},    {"convert_b", 5, 1, 2, 75},
+                                     {"multiple_files_no_metadata", 0, 3, 1, 1324 + 1324 + 529}};
+  for (const std::string storage : {"sqlite3", "mcap"}) {
+    for (const auto& b : bags) {
+      SCOPED_TRACE(storage + "/" + b.name);
+      auto bag = BagReader::open(bagPath(std::string(kTestBags) + "/" + storage + "/" + b.name));
+      ASSERT_TRUE(bag) << bag.status().message();
+      EXPECT_EQ((*bag)->storage(), storage == "mcap" ? BagStorage::Mcap : BagStorage::Sqlite3);
+      EXPECT_EQ((*bag)->metadataVersion(), b.version);
+      EXPECT_EQ((*bag)->reindexed(), b.version == 0);
+      EXPECT_EQ((*bag)->files().size(), b.files);
+      EXPECT_EQ((*bag)->topics().size(), b.topics);
+      int64_t total = 0;
+      for (const auto& t : (*bag)->topics()) total += t.message_count;
+      EXPECT_EQ(total, b.messages);
+      EXPECT_EQ(static_cast<int64_t>(readAll(bagPath(std::string(kTestBags) + "/" + storage + "/" + b.name)).size()),
+                b.messages);
+    }
+  }
+}
+
+TEST(BagReaderTest, TalkerListsATopicWithoutMessagesAndUnknownTypes) {
+  TREAD_REQUIRE_SHARED_DATA(kTestBags);
+  for (const std::string storage : {"sqlite3", "mcap"}) {
+    auto bag = BagReader::open(bagPath(std::string(kTestBags) + "/" + storage + "/talker"));
+    ASSERT_TRUE(bag) << bag.status().message();
+    EXPECT_EQ(countOf(**bag, "/parameter_events"), 0) << storage;
+    EXPECT_EQ(countOf(**bag, "/rosout"), 10) << storage;
+    EXPECT_EQ(countOf(**bag, "/topic"), 10) << storage;
+    for (const auto& t : (*bag)->topics()) {
+      if (t.name == "/rosout") {
+        EXPECT_EQ(t.type, "rcl_interfaces/msg/Log");
+      }
+    }
+  }
+}
+
+TEST(BagReaderTest, SplitSqliteFilesWithoutMetadataHaveTheReadmeCounts) {
+  TREAD_REQUIRE_SHARED_DATA(kTestBags);
+  const std::string dir = bagPath(std::string(kTestBags) + "/sqlite3/multiple_files_no_metadata");
+  const int64_t want[] = {1324, 1324, 529};
+  for (int i = 0; i < 3; ++i) {
+    auto bag = BagReader::open(dir + "/multiple_files_" + std::to_string(i) + ".db3");
+    ASSERT_TRUE(bag) << bag.status().message();
+    int64_t total = 0;
+    for (const auto& t : (*bag)->topics()) total += t.message_count;
+    EXPECT_EQ(total, want[i]) << i;
+  }
+}
+
+TEST(BagReaderTest, SqliteAndMcapCopiesHoldTheSameMessagesByteForByte) {
+  TREAD_REQUIRE_SHARED_DATA(kTestBags);
+  for (const std::string name : {"talker", "wbag", "cdr_test", "convert_a", "convert_b"}) {
+    const auto a = readAll(bagPath(std::string(kTestBags) + "/sqlite3/" + name));
+    const auto b = readAll(bagPath(std::string(kTestBags) + "/mcap/" + name));
+    ASSERT_FALSE(a.empty()) << name;
+    EXPECT_EQ(a, b) << name;
+  }
+}
+
+TEST(BagReaderTest, SplitBagMessagesComeOutInLogTimeOrder) {
+  TREAD_REQUIRE_SHARED_DATA(kTestBags);
+  for (const std::string storage : {"sqlite3", "mcap"}) {
+    const auto all = readAll(bagPath(std::string(kTestBags) + "/" + storage + "/wbag"));
+    ASSERT_EQ(all.size(), 6074u);
+    for (size_t i = 1; i < all.size(); ++i)
+      ASSERT_LE(std::get<1>(all[i - 1]), std::get<1>(all[i])) << storage << " message " << i;
+  }
+}
+
+TEST(BagReaderTest, RewindRestartsFromTheFirstMessage) {
+  TREAD_REQUIRE_SHARED_DATA(kTestBags);
+  auto bag = BagReader::open(bagPath(std::string(kTestBags) + "/mcap/convert_a"));
+  ASSERT_TRUE(bag);
+  BagMessage first, m;
+  ASSERT_TRUE(*(*bag)->next(first));
+  while (*(*bag)->next(m)) {
+  }
+  ASSERT_TRUE((*bag)->rewind());
+  ASSERT_TRUE(*(*bag)->next(m));
+  EXPECT_EQ(m.data, first.data);
+  EXPECT_EQ(m.log_time_ns, first.log_time_ns);
+}
+
+TEST(BagReaderTest, EmptyBagHasTopicsAndNoMessages) {
+  TREAD_REQUIRE_SHARED_DATA(kTestBags);
+  auto bag = BagReader::open(bagPath(std::string(kTestBags) + "/sqlite3/empty_bag"));
+  ASSERT_TRUE(bag) << bag.status().message();
+  EXPECT_EQ((*bag)->topics().size(), 2u);
+  BagMessage m;
+  auto got = (*bag)->next(m);
+  ASSERT_TRUE(got);
+  EXPECT_FALSE(*got);
+}
+
+TEST(BagReaderTest, WalModeFileIsReadWithoutCreatingFilesBesideIt) {
+  TREAD_REQUIRE_SHARED_DATA(kTestBags);
+  const fs::path shared = test::sharedDataDir() / kTestBags / "sqlite3" / "empty_bag";
+  const auto db = slurp(shared / "empty_bag_0.db3");
+  ASSERT_GT(db.size(), 20u);
+  ASSERT_EQ(db[18], 2) << "the shared file should ask for WAL mode";
+  const auto before = listing(shared);
+  ASSERT_TRUE(BagReader::open(shared.string()));
+  EXPECT_EQ(listing(shared), before);
+  // The same in a writable folder, where a read-write open would create -shm/-wal files.
+  test::TempDir tmp;
+  fs::copy(shared, tmp / "empty_bag");
+  const auto copy_before = listing(tmp / "empty_bag");
+  {
+    auto bag = BagReader::open((tmp / "empty_bag").string());
+    ASSERT_TRUE(bag) << bag.status().message();
+    BagMessage m;
+    EXPECT_FALSE(*(*bag)->next(m));
+    EXPECT_EQ(listing(tmp / "empty_bag"), copy_before);
+  }
+  EXPECT_EQ(listing(tmp / "empty_bag"), copy_before);
+}
+
+TEST(BagReaderTest, FolderWithoutMetadataOrFilesIsBadInput) {
+  test::TempDir tmp;
+  fs::create_directory(tmp / "bag");
+  auto bag = BagReader::open((tmp / "bag").string());
+  ASSERT_FALSE(bag);
+  EXPECT_EQ(bag.status().code(), StatusCode::BadInput);
+  EXPECT_NE(bag.status().message().find("no metadata.yaml"), std::string::npos) << bag.status().message();
+}
+
+TEST(BagReaderTest, MissingBagIsNotFound) {
+  auto bag = BagReader::open("/nonexistent/bag");
+  ASSERT_FALSE(bag);
+  EXPECT_EQ(bag.status().code(), StatusCode::NotFound);
+}
+
+TEST(BagReaderTest, MetadataListingAMissingFileIsBadInput) {
+  TREAD_REQUIRE_SHARED_DATA(kTestBags);
+  test::TempDir tmp;
+  fs::create_directory(tmp / "bag");
+  fs::copy(test::sharedDataDir() / kTestBags / "sqlite3" / "wbag" / "metadata.yaml", tmp / "bag" / "metadata.yaml");
+  auto bag = BagReader::open((tmp / "bag").string());
+  ASSERT_FALSE(bag);
+  EXPECT_EQ(bag.status().code(), StatusCode::BadInput);
+  EXPECT_NE(bag.status().message().find("wbag_0.db3"), std::string::npos) << bag.status().message();
+}
+
+TEST(BagReaderTest, MalformedMetadataIsBadInputNamingTheLine) {
+  test::TempDir tmp;
+  fs::create_directory(tmp / "bag");
+  std::ofstream(tmp / "bag" / "metadata.yaml") << "rosbag2_bagfile_information:\n  version: [4\n";
+  auto bag = BagReader::open((tmp / "bag").string());
+  ASSERT_FALSE(bag);
+  EXPECT_EQ(bag.status().code(), StatusCode::BadInput);
+  EXPECT_NE(bag.status().message().find("metadata.yaml:"), std::string::npos) << bag.status().message();
+}
+
+/// Opens and reads a damaged bag to the end: the only acceptable failure is a BadInput status.
+Status openAndDrain(const std::string& path) {
+  auto bag = BagReader::open(path);
+  if (!bag) return bag.status();
+  BagMessage m;
+  while (true) {
+    auto got = (*bag)->next(m);
+    if (!got) return got.status();
+    if (!*got) return Status::ok();
+  }
+}
+
+TEST(BagReaderTest, TruncatedSqliteFileIsBadInput) {
+  TREAD_REQUIRE_SHARED_DATA(kTestBags);
+  test::TempDir tmp;
+  const auto full = slurp(test::sharedDataDir() / kTestBags / "sqlite3" / "wbag" / "wbag_0.db3");
+  for (size_t cut : {size_t{0}, size_t{50}, size_t{4096}, full.size() / 2, full.size() - 4096}) {
+    const fs::path p = tmp / ("cut" + std::to_string(cut) + ".db3");
+    spit(p, std::vector<uint8_t>(full.begin(), full.begin() + static_cast<std::ptrdiff_t>(cut)));
+    const Status s = openAndDrain(p.string());
+    ASSERT_FALSE(s) << "cut at " << cut;
+    EXPECT_EQ(s.code(), StatusCode::BadInput) << s.message();
+    EXPECT_NE(s.message().find(p.string()), std::string::npos) << s.message();
+  }
+}
+
+TEST(BagReaderTest, GarbageDb3IsBadInput) {
+  test::TempDir tmp;
+  spit(tmp / "x.db3", std::vector<uint8_t>(8192, 0xAB));
+  const Status s = openAndDrain((tmp / "x.db3").string());
+  ASSERT_FALSE(s);
+  EXPECT_EQ(s.code(), StatusCode::BadInput);
+}
+
+TEST(BagReaderTest, TruncatedMcapIsBadInputAtEveryCut) {
+  TREAD_REQUIRE_SHARED_DATA(kTestBags);
+  test::TempDir tmp;
+  for (const std::string name : {"talker/talker.mcap", "cdr_test/cdr_test_0.mcap"}) {
+    const auto full = slurp(test::sharedDataDir() / kTestBags / "mcap" / name);
+    ASSERT_GT(full.size(), 100u);
+    const size_t step = std::max<size_t>(1, full.size() / 97);
+    for (size_t cut = 0; cut < full.size(); cut += step) {
+      const fs::path p = tmp / "cut.mcap";
+      spit(p, std::vector<uint8_t>(full.begin(), full.begin() + static_cast<std::ptrdiff_t>(cut)));
+      const Status s = openAndDrain(p.string());
+      ASSERT_FALSE(s) << name << " cut at " << cut;
+      EXPECT_EQ(s.code(), StatusCode::BadInput) << s.message();
+    }
+  }
+}
+
+TEST(BagReaderTest, CorruptMcapBytesAreDetected) {
+  TREAD_REQUIRE_SHARED_DATA(kTestBags);
+  test::TempDir tmp;
+  // cdr_test was written without chunk CRCs but with a summary CRC: damage the summary.
+  const auto bytes = slurp(test::sharedDataDir() / kTestBags / "mcap" / "cdr_test" / "cdr_test_0.mcap");
+  uint64_t summary_start = 0;
+  std::memcpy(&summary_start, bytes.data() + bytes.size() - 8 - 20, sizeof(summary_start));
+  ASSERT_GT(summary_start, 0u);
+  ASSERT_LT(summary_start + 12, bytes.size());
+  auto flipped = bytes;
+  flipped[summary_start + 12] ^= 0x5A;
+  spit(tmp / "flip.mcap", flipped);
+  Status s = openAndDrain((tmp / "flip.mcap").string());
+  ASSERT_FALSE(s);
+  EXPECT_EQ(s.code(), StatusCode::BadInput);
+  EXPECT_NE(s.message().find("summary CRC"), std::string::npos) << s.message();
+  // A record length far beyond the file.
+  auto longlen = bytes;
+  uint64_t header_len = 0;
+  std::memcpy(&header_len, longlen.data() + 9, sizeof(header_len));
+  const size_t chunk_len_at = 8 + 9 + header_len + 1;  // after magic and Header: the first record's length
+  for (int i = 0; i < 8; ++i) longlen[chunk_len_at + i] = 0x7F;
+  spit(tmp / "len.mcap", longlen);
+  s = openAndDrain((tmp / "len.mcap").string());
+  ASSERT_FALSE(s);
+  EXPECT_EQ(s.code(), StatusCode::BadInput);
+  EXPECT_NE(s.message().find("more than the file holds"), std::string::npos) << s.message();
+  // talker's chunks are zstd with CRCs: damage the compressed bytes.
+  auto z = slurp(test::sharedDataDir() / kTestBags / "mcap" / "talker" / "talker.mcap");
+  for (size_t i = 150; i < 170; ++i) z[i] ^= 0xFF;
+  spit(tmp / "z.mcap", z);
+  s = openAndDrain((tmp / "z.mcap").string());
+  ASSERT_FALSE(s);
+  EXPECT_EQ(s.code(), StatusCode::BadInput);
+}
+
+TEST(BagReaderTest, FlippedPayloadByteInAnUncompressedChunkFailsItsCrc) {
+  test::TempDir tmp;
+  {
+    auto w = BagWriter::create((tmp / "bag").string(), BagStorage::Mcap, "none");
+    ASSERT_TRUE(w) << w.status().message();
+    BagTopic topic;
+    topic.name = "/n";
+    topic.type = "std_msgs/msg/Int32";
+    ASSERT_TRUE((*w)->addTopic(topic));
+    for (int i = 0; i < 10; ++i) ASSERT_TRUE((*w)->write({"/n", 1000 + i, std::vector<uint8_t>(64, 0x11)}));
+    ASSERT_TRUE((*w)->close());
+  }
+  auto bytes = slurp(tmp / "bag" / "bag_0.mcap");
+  const std::vector<uint8_t> payload(64, 0x11);
+  auto it = std::search(bytes.begin(), bytes.end(), payload.begin(), payload.end());
+  ASSERT_NE(it, bytes.end());
+  *(it + 10) = 0x12;
+  spit(tmp / "bag" / "bag_0.mcap", bytes);
+  const Status s = openAndDrain((tmp / "bag").string());
+  ASSERT_FALSE(s);
+  EXPECT_EQ(s.code(), StatusCode::BadInput);
+  EXPECT_NE(s.message().find("CRC"), std::string::npos) << s.message();
+}
+
+TEST(BagReaderTest, FileThatIsNeitherStorageIsBadInput) {
+  test::TempDir tmp;
+  std::ofstream(tmp / "notes.txt") << "hello";
+  auto bag = BagReader::open((tmp / "notes.txt").string());
+  ASSERT_FALSE(bag);
+  EXPECT_EQ(bag.status().code(), StatusCode::BadInput);
+}
+
+}  // namespace
+}  // namespace tread

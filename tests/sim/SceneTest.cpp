@@ -1,0 +1,126 @@
+#include "tread/sim/Scene.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "TestData.hpp"
+
+namespace tread {
+namespace {
+
+const char* kGood = R"(name: t
+robot: ROBOT
+materials:
+  - {name: pvc}
+  - {name: grass, vegetation_height: 0.05}
+floor:
+  material: pvc
+  regions:
+    - {material: grass, x_min: 1, x_max: 2, y_min: -1, y_max: 1}
+obstacles:
+  - {type: box, x: 1, y: 0, length: 0.1, width: 0.1, height: 0.01, material: pvc}
+path:
+  waypoints:
+    - {x: 0, y: 0}
+    - {x: 1, y: 0, speed: 0.5}
+sensor:
+  preset: urg04lx
+  mount: {x: 0.2, z: 0.6, pitch: 1.2}
+)";
+
+std::string writeScene(const test::TempDir& dir, std::string text) {
+  const std::string robot = (test::sourceDir() / "data/robots/tetra_ds.yaml").string();
+  text.replace(text.find("ROBOT"), 5, robot);
+  const std::string path = (dir / "scene.yaml").string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(Scene, LoadsAGoodScene) {
+  test::TempDir dir;
+  auto s = loadScene(writeScene(dir, kGood));
+  ASSERT_TRUE(s) << s.status().message();
+  EXPECT_EQ(s->materials.size(), 2u);
+  EXPECT_EQ(s->obstacles.size(), 1u);
+  EXPECT_EQ(s->path.size(), 2u);
+  EXPECT_EQ(s->sensor.model.beamCount(), 682);
+  EXPECT_DOUBLE_EQ(s->sensor.noise_sigma, 0.010);  // the preset's datasheet figure
+  EXPECT_EQ(s->sensor.no_return, "below_min");
+  EXPECT_EQ(s->robot.name, "tetra-ds");
+  EXPECT_NEAR(s->sensor.model.mount().pitch, 1.2, 1e-12);
+}
+
+void expectBad(const std::string& text, const std::string& key, int line) {
+  test::TempDir dir;
+  auto s = loadScene(writeScene(dir, text));
+  ASSERT_FALSE(s);
+  EXPECT_EQ(s.status().code(), StatusCode::BadInput);
+  const std::string m = s.status().message();
+  EXPECT_NE(m.find("scene.yaml"), std::string::npos) << m;
+  EXPECT_NE(m.find(key), std::string::npos) << m;
+  EXPECT_NE(m.find("line " + std::to_string(line)), std::string::npos) << m;
+}
+
+TEST(Scene, UnknownKeyNamesKeyAndLine) {
+  expectBad(replaced(kGood, "height: 0.01,", "height: 0.01, colour: red,"), "obstacles[0].colour", 11);
+}
+
+TEST(Scene, NegativeSizeNamesKeyAndLine) {
+  expectBad(replaced(kGood, "height: 0.01", "height: -0.01"), "obstacles[0].height", 11);
+}
+
+TEST(Scene, OneWaypointIsRejected) {
+  expectBad(replaced(kGood, "    - {x: 1, y: 0, speed: 0.5}\n", ""), "path.waypoints", 14);
+}
+
+TEST(Scene, MissingMaterialNamesKeyAndLine) {
+  expectBad(replaced(kGood, "height: 0.01, material: pvc", "height: 0.01, material: marble"), "obstacles[0].material",
+            11);
+  expectBad(replaced(kGood, "{material: grass,", "{material: moss,"), "floor.regions[0].material", 9);
+}
+
+TEST(Scene, SpeedAboveTheModelledLimitIsRejected) {
+  expectBad(replaced(kGood, "speed: 0.5", "speed: 3.0"), "path.waypoints[1].speed", 15);
+}
+
+TEST(Scene, ShippedScenesLoad) {
+  const auto dir = test::sourceDir() / "data/scenes";
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    auto s = loadScene(e.path().string());
+    EXPECT_TRUE(s) << e.path() << ": " << s.status().message();
+    ++n;
+  }
+  EXPECT_GE(n, 8);
+}
+
+TEST(Scene, CommandLineExitsTwoOnBadScene) {
+  test::TempDir dir;
+  const std::string path = writeScene(dir, replaced(kGood, "height: 0.01", "height: -0.01"));
+  const auto r = test::runTread("simulate --scene '" + path + "' --out '" + (dir / "bag").string() + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("obstacles[0].height"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("line 11"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bag"));
+}
+
+TEST(Scene, FlatFloorSceneIsStatic) {
+  const Scene s = flatFloorScene("lms111", 0.8, 0.96, 2.0, 7);
+  EXPECT_TRUE(validateScene(s).isOk());
+  EXPECT_EQ(s.sensor.model.beamCount(), 541);
+  EXPECT_DOUBLE_EQ(s.sensor.model.mount().z, 0.8);
+  EXPECT_EQ(s.path.front().x, s.path.back().x);
+  EXPECT_THROW(flatFloorScene("nope", 0.8, 0.9, 1.0, 1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tread
