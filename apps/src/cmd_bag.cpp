@@ -31,7 +31,9 @@ std::string jsonString(const std::string& s) {
   return out + "\"";
 }
 
-std::string storageName(BagStorage s) { return s == BagStorage::Mcap ? "mcap" : "sqlite3"; }
+std::string storageName(BagStorage s) {
+  return s == BagStorage::Mcap ? "mcap" : "sqlite3";
+}
 
 bool isCarmen(const std::string& path) {
   auto ends = [&](const std::string& suf) {
@@ -42,27 +44,29 @@ bool isCarmen(const std::string& path) {
 
 std::string scanJson(const ScanStats& s) {
   std::ostringstream o;
-  o << "{\"scans\": " << s.scans << ", \"empty_scans\": " << s.empty_scans << ", \"beams_min\": " << s.beams_min
-    << ", \"beams_median\": " << s.beams_median << ", \"beams_max\": " << s.beams_max << ", \"ranges\": " << s.ranges
-    << ", \"invalid\": " << s.invalid() << ", \"invalid_fraction\": " << s.invalidFraction() << ", \"nan\": " << s.nan
-    << ", \"inf\": " << s.inf << ", \"negative\": " << s.negative << ", \"below_range_min\": " << s.below_min
-    << ", \"above_range_max\": " << s.above_max << ", \"distinct_angle_increments\": " << s.distinct_increments
-    << "}";
+  o << "{\"scans\": " << s.scans << ", \"empty_scans\": " << s.empty_scans
+    << ", \"beams_min\": " << s.beams_min << ", \"beams_median\": " << s.beams_median
+    << ", \"beams_max\": " << s.beams_max << ", \"ranges\": " << s.ranges << ", \"invalid\": " << s.invalid()
+    << ", \"invalid_fraction\": " << s.invalidFraction() << ", \"nan\": " << s.nan << ", \"inf\": " << s.inf
+    << ", \"negative\": " << s.negative << ", \"below_range_min\": " << s.below_min
+    << ", \"above_range_max\": " << s.above_max
+    << ", \"distinct_angle_increments\": " << s.distinct_increments << "}";
   return o.str();
 }
 
 std::string scanText(const ScanStats& s) {
   char buf[512];
-  std::snprintf(buf, sizeof(buf),
-                "    beams min/median/max %lld/%lld/%lld, %lld empty scans, %lld distinct angle_increment values\n"
-                "    ranges %lld, invalid %lld (%.2f %%): nan %lld, inf %lld, negative %lld, below range_min %lld, "
-                "above range_max %lld\n",
-                static_cast<long long>(s.beams_min), static_cast<long long>(s.beams_median),
-                static_cast<long long>(s.beams_max), static_cast<long long>(s.empty_scans),
-                static_cast<long long>(s.distinct_increments), static_cast<long long>(s.ranges),
-                static_cast<long long>(s.invalid()), 100.0 * s.invalidFraction(), static_cast<long long>(s.nan),
-                static_cast<long long>(s.inf), static_cast<long long>(s.negative),
-                static_cast<long long>(s.below_min), static_cast<long long>(s.above_max));
+  std::snprintf(
+      buf, sizeof(buf),
+      "    beams min/median/max %lld/%lld/%lld, %lld empty scans, %lld distinct angle_increment values\n"
+      "    ranges %lld, invalid %lld (%.2f %%): nan %lld, inf %lld, negative %lld, below range_min %lld, "
+      "above range_max %lld\n",
+      static_cast<long long>(s.beams_min), static_cast<long long>(s.beams_median),
+      static_cast<long long>(s.beams_max), static_cast<long long>(s.empty_scans),
+      static_cast<long long>(s.distinct_increments), static_cast<long long>(s.ranges),
+      static_cast<long long>(s.invalid()), 100.0 * s.invalidFraction(), static_cast<long long>(s.nan),
+      static_cast<long long>(s.inf), static_cast<long long>(s.negative), static_cast<long long>(s.below_min),
+      static_cast<long long>(s.above_max));
   return buf;
 }
 
@@ -76,12 +80,14 @@ int carmenInfo(const std::string& path, bool json) {
   const double end = log->scans.empty() ? 0.0 : log->scans.back().ipc_timestamp;
   if (json) {
     std::cout << "{\"path\": " << jsonString(path) << ", \"storage\": \"carmen\", \"scans\": " << st.scans
-              << ", \"other_records\": " << log->other_records << ", \"max_range_sentinel\": " << log->max_range_sentinel
+              << ", \"other_records\": " << log->other_records
+              << ", \"max_range_sentinel\": " << log->max_range_sentinel
               << ", \"duration_s\": " << (end - start) << ", \"flaser\": " << scanJson(st) << "}\n";
   } else {
     std::cout << "log: " << path << "\nstorage: carmen (gzip text)\nFLASER scans: " << st.scans
-              << "\nother records skipped: " << log->other_records << "\nmax-range sentinel: " << log->max_range_sentinel
-              << " m\nduration: " << (end - start) << " s\n"
+              << "\nother records skipped: " << log->other_records
+              << "\nmax-range sentinel: " << log->max_range_sentinel << " m\nduration: " << (end - start)
+              << " s\n"
               << scanText(st);
   }
   return kExitOk;
@@ -95,15 +101,17 @@ int bagInfo(const std::string& path, const std::string& topic, bool json) {
   if (json) {
     std::ostringstream o;
     o.precision(17);
-    o << "{\"path\": " << jsonString(path) << ", \"storage\": \"" << storageName(info->storage) << "\", \"files\": [";
+    o << "{\"path\": " << jsonString(path) << ", \"storage\": \"" << storageName(info->storage)
+      << "\", \"files\": [";
     for (size_t i = 0; i < info->files.size(); ++i) o << (i ? ", " : "") << jsonString(info->files[i]);
-    o << "], \"metadata_version\": " << info->metadata_version << ", \"reindexed\": "
-      << (info->reindexed ? "true" : "false") << ", \"message_count\": " << info->message_count
-      << ", \"start_ns\": " << info->start_ns << ", \"end_ns\": " << info->end_ns << ", \"duration_s\": " << duration
-      << ", \"topics\": [";
+    o << "], \"metadata_version\": " << info->metadata_version
+      << ", \"reindexed\": " << (info->reindexed ? "true" : "false")
+      << ", \"message_count\": " << info->message_count << ", \"start_ns\": " << info->start_ns
+      << ", \"end_ns\": " << info->end_ns << ", \"duration_s\": " << duration << ", \"topics\": [";
     for (size_t i = 0; i < info->topics.size(); ++i) {
       const auto& t = info->topics[i];
-      o << (i ? ", " : "") << "{\"name\": " << jsonString(t.topic.name) << ", \"type\": " << jsonString(t.topic.type)
+      o << (i ? ", " : "") << "{\"name\": " << jsonString(t.topic.name)
+        << ", \"type\": " << jsonString(t.topic.type)
         << ", \"serialization_format\": " << jsonString(t.topic.serialization_format)
         << ", \"message_count\": " << t.topic.message_count;
       if (t.scan) o << ", \"scan\": " << scanJson(*t.scan);
@@ -113,8 +121,8 @@ int bagInfo(const std::string& path, const std::string& topic, bool json) {
     std::cout << o.str();
     return kExitOk;
   }
-  std::cout << "bag: " << path << "\nstorage: " << storageName(info->storage) << "\nfiles: " << info->files.size()
-            << "\n";
+  std::cout << "bag: " << path << "\nstorage: " << storageName(info->storage)
+            << "\nfiles: " << info->files.size() << "\n";
   for (const auto& f : info->files) std::cout << "  " << f << "\n";
   if (info->reindexed)
     std::cout << "metadata: none (no metadata.yaml: index rebuilt from the files)\n";
@@ -174,12 +182,14 @@ class BagCommand : public Command {
   }
   void setup(CLI::App& sub) override {
     sub.require_subcommand(1);
-    info_ = sub.add_subcommand("info", "Storage, files, topics with counts, duration, LaserScan beam counts and "
-                                       "invalid ranges of a bag folder, .db3, .mcap or CARMEN .log.gz");
+    info_ = sub.add_subcommand("info",
+                               "Storage, files, topics with counts, duration, LaserScan beam counts and "
+                               "invalid ranges of a bag folder, .db3, .mcap or CARMEN .log.gz");
     info_->add_option("PATH", path_, "bag folder, .db3, .mcap, or CARMEN .log.gz")->required();
     info_->add_option("--topic", topic_, "report only this topic");
     info_->add_flag("--json", json_, "machine-readable output");
-    convert_ = sub.add_subcommand("convert", "Copy every message of a bag byte for byte into a new bag folder");
+    convert_ =
+        sub.add_subcommand("convert", "Copy every message of a bag byte for byte into a new bag folder");
     convert_->add_option("IN", in_, "input bag")->required();
     convert_->add_option("OUT", out_, "output bag folder (must not exist)")->required();
     convert_->add_option("--storage", storage_, "db3 or mcap (default: the other storage)")

@@ -3,8 +3,9 @@
 # Thresholds are the robot's limits (robot YAML) plus k times the beams' height noise sigma_h = sigma * |d_z|.
 
 # Noise multiplier of every threshold. The only tuned value: chosen once on data/scenes/tuning.yaml (never
-# scored) as the k of highest balanced accuracy, see doc/baseline.md and scripts/eval-baseline --tune.
-k: 2.0
+# scored): the smallest k whose recall on the hard floor (pvc) is >= 0.99, with the scene sensor's true mount
+# and range bias (doc/baseline.md; scripts/eval-baseline prints the sweep).
+k: 3.0
 # Filter 0: median of heights over +-smoothing_bins bins along the scan (0 = off).
 smoothing_bins: 2
 # Filter 1: |height above the support plane| > step limit (up or down by sign) + k sigma_h.

@@ -149,12 +149,23 @@ Expected<FloorCalibrationReport> FloorCalibrator::calibrate(std::span<const Binn
     if (!use[ii]) continue;
     const double dzr = fitter.directionZ(i, robust->mount);
     const double h = robust->mount.z + mean_range[ii] * dzr;
-    if (std::abs(h - med) > gate || std::abs(h / dzr) > options_.max_range_bias) {
+    // The range test is for steep beams; at grazing beams tiny mount differences are large ranges, so it needs a
+    // height error of a third of the gate as well.
+    const bool implausible = std::abs(h / dzr) > options_.max_range_bias && std::abs(h - med) > options_.min_gate / 3;
+    if (std::abs(h - med) > gate || implausible) {
       use[ii] = 0;
       rep.rejected.push_back(i);
     }
   }
   std::sort(rep.rejected.begin(), rep.rejected.end());
+  if (static_cast<double>(rep.rejected.size()) > options_.refuse_rejected_fraction * candidates) {
+    std::ostringstream m;
+    m << "only " << candidates - static_cast<int>(rep.rejected.size()) << " of the " << candidates
+      << " beams that should see the floor with the nominal mount do (" << rep.rejected_by_spread
+      << " see motion): the floor is not flat and clear, or the nominal mount (pitch "
+      << nominal.pitch * 180.0 / std::numbers::pi << " deg, height " << nominal.z << " m) is wrong";
+    return Status::badInput(m.str());
+  }
 
   // Final least-squares pass over the floor beams; its covariance is scaled by the noise of a per-beam mean height.
   double mean_var = 0.0;

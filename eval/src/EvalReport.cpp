@@ -93,7 +93,7 @@ std::string EvalReport::text() const {
   if (truth_->dataset)
     t.row("unlabelled scans (not scored)", each([](const EvalResult& r) { return std::to_string(r.unlabelled_scans); }));
   t.row("beams scored", each([](const EvalResult& r) { return std::to_string(r.pooled.scored()); }));
-  t.row("beams ignored (no return)", each([](const EvalResult& r) { return std::to_string(r.ignored_beams); }));
+  t.row(truth_->dataset ? "beams ignored (unlabelled)" : "beams ignored (no return)", each([](const EvalResult& r) { return std::to_string(r.ignored_beams); }));
   t.row("coverage (known / scored)", each([](const EvalResult& r) {
           const auto& c = r.pooled;
           return ratioCell(c.coverage(), c.tp + c.fn + c.fp + c.tn, c.scored());

@@ -73,7 +73,8 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
       for (const auto& rel : meta->relative_file_paths) {
         fs::path f = p / rel;
         // rosbag2 of some releases records paths with the bag folder name in front.
-        if (!fs::exists(f, ec) && fs::exists(p / fs::path(rel).filename(), ec)) f = p / fs::path(rel).filename();
+        if (!fs::exists(f, ec) && fs::exists(p / fs::path(rel).filename(), ec))
+          f = p / fs::path(rel).filename();
         if (!fs::exists(f, ec))
           return Status::badInput(meta_path.string() + ": lists " + rel + " which does not exist in " + path);
         files.push_back(f);
@@ -90,7 +91,8 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
       if (db3.empty() && mcap.empty())
         return Status::badInput(path + ": no metadata.yaml and no .db3 or .mcap files to rebuild it from");
       if (!db3.empty() && !mcap.empty())
-        return Status::badInput(path + ": no metadata.yaml, and both .db3 and .mcap files: cannot tell the storage");
+        return Status::badInput(path +
+                                ": no metadata.yaml, and both .db3 and .mcap files: cannot tell the storage");
       storage = db3.empty() ? BagStorage::Mcap : BagStorage::Sqlite3;
       files = db3.empty() ? mcap : db3;
       std::sort(files.begin(), files.end(), splitOrder);
@@ -116,8 +118,8 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
       readers.push_back(std::move(*r));
     }
   }
-  return std::unique_ptr<BagReader>(
-      std::make_unique<MergedBagReader>(storage, std::move(names), std::move(readers), version, reindexed, declared));
+  return std::unique_ptr<BagReader>(std::make_unique<MergedBagReader>(
+      storage, std::move(names), std::move(readers), version, reindexed, declared));
 }
 
 Expected<std::unique_ptr<BagWriter>> BagWriter::create(const std::string& path, BagStorage storage,

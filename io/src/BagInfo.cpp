@@ -63,7 +63,8 @@ Expected<BagInfo> inspectBag(const std::string& path, const std::string& only_to
   if (!only_topic.empty() && info.topics.empty()) {
     std::string names;
     for (const auto& t : r.topics()) names += (names.empty() ? "" : ", ") + t.name;
-    return Status::badInput(path + ": no topic " + only_topic + " (topics: " + (names.empty() ? "none" : names) + ")");
+    return Status::badInput(path + ": no topic " + only_topic +
+                            " (topics: " + (names.empty() ? "none" : names) + ")");
   }
   BagMessage msg;
   int64_t index = 0;
@@ -77,8 +78,8 @@ Expected<BagInfo> inspectBag(const std::string& path, const std::string& only_to
     if (auto it = scans.find(msg.topic); it != scans.end()) {
       auto scan = decodeLaserScan(msg.data);
       if (!scan)
-        return Status(scan.status().code(), path + ": topic " + msg.topic + " message " + std::to_string(index) +
-                                                ": " + scan.status().message());
+        return Status(scan.status().code(), path + ": topic " + msg.topic + " message " +
+                                                std::to_string(index) + ": " + scan.status().message());
       it->second.add(*scan);
     }
     ++index;

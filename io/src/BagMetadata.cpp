@@ -16,13 +16,15 @@ template <typename T>
 T get(const YAML::Node& map, const char* key, const std::string& path, T fallback, bool required) {
   const YAML::Node n = map[key];
   if (!n || n.IsNull()) {
-    if (required) throw StatusError(Status::badInput(path + lineOf(map) + ": metadata.yaml lacks key '" + key + "'"));
+    if (required)
+      throw StatusError(Status::badInput(path + lineOf(map) + ": metadata.yaml lacks key '" + key + "'"));
     return fallback;
   }
   try {
     return n.as<T>();
   } catch (const YAML::Exception&) {
-    throw StatusError(Status::badInput(path + lineOf(n) + ": metadata.yaml key '" + key + "' has a bad value"));
+    throw StatusError(
+        Status::badInput(path + lineOf(n) + ": metadata.yaml key '" + key + "' has a bad value"));
   }
 }
 
@@ -62,7 +64,8 @@ Expected<BagMetadata> readBagMetadata(const std::string& path) {
       for (const auto& t : topics) {
         const YAML::Node tm = t["topic_metadata"];
         if (!tm || !tm.IsMap())
-          return Status::badInput(path + lineOf(t) + ": topics_with_message_count entry lacks 'topic_metadata'");
+          return Status::badInput(path + lineOf(t) +
+                                  ": topics_with_message_count entry lacks 'topic_metadata'");
         BagTopic topic;
         topic.name = get<std::string>(tm, "name", path, "", true);
         topic.type = get<std::string>(tm, "type", path, "", true);
@@ -101,8 +104,8 @@ std::string renderBagMetadata(const BagMetadata& m) {
   out << YAML::Key << "storage_identifier" << YAML::Value << m.storage_identifier;
   out << YAML::Key << "duration" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds" << YAML::Value
       << m.duration_ns << YAML::EndMap;
-  out << YAML::Key << "starting_time" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds_since_epoch"
-      << YAML::Value << m.start_ns << YAML::EndMap;
+  out << YAML::Key << "starting_time" << YAML::Value << YAML::BeginMap << YAML::Key
+      << "nanoseconds_since_epoch" << YAML::Value << m.start_ns << YAML::EndMap;
   out << YAML::Key << "message_count" << YAML::Value << m.message_count;
   out << YAML::Key << "topics_with_message_count" << YAML::Value << YAML::BeginSeq;
   for (const auto& t : m.topics) {
@@ -111,7 +114,8 @@ std::string renderBagMetadata(const BagMetadata& m) {
     out << YAML::Key << "type" << YAML::Value << t.type;
     out << YAML::Key << "serialization_format" << YAML::Value << t.serialization_format;
     out << YAML::Key << "offered_qos_profiles" << YAML::Value << YAML::DoubleQuoted << t.offered_qos_profiles;
-    out << YAML::Key << "type_description_hash" << YAML::Value << YAML::DoubleQuoted << t.type_description_hash;
+    out << YAML::Key << "type_description_hash" << YAML::Value << YAML::DoubleQuoted
+        << t.type_description_hash;
     out << YAML::EndMap << YAML::Key << "message_count" << YAML::Value << t.message_count << YAML::EndMap;
   }
   out << YAML::EndSeq;
@@ -123,10 +127,10 @@ std::string renderBagMetadata(const BagMetadata& m) {
   out << YAML::Key << "files" << YAML::Value << YAML::BeginSeq;
   for (const auto& f : m.files) {
     out << YAML::BeginMap << YAML::Key << "path" << YAML::Value << f.path;
-    out << YAML::Key << "starting_time" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds_since_epoch"
-        << YAML::Value << f.start_ns << YAML::EndMap;
-    out << YAML::Key << "duration" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds" << YAML::Value
-        << f.duration_ns << YAML::EndMap;
+    out << YAML::Key << "starting_time" << YAML::Value << YAML::BeginMap << YAML::Key
+        << "nanoseconds_since_epoch" << YAML::Value << f.start_ns << YAML::EndMap;
+    out << YAML::Key << "duration" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds"
+        << YAML::Value << f.duration_ns << YAML::EndMap;
     out << YAML::Key << "message_count" << YAML::Value << f.message_count << YAML::EndMap;
   }
   out << YAML::EndSeq;

@@ -4,8 +4,9 @@ namespace tread {
 
 std::span<const uint8_t> ByteCursor::bytes(uint64_t n) {
   if (n > remaining())
-    throw StatusError(Status::badInput(what_ + " truncated: needs " + std::to_string(n) + " bytes at offset " +
-                                       std::to_string(pos_) + ", has " + std::to_string(remaining())));
+    throw StatusError(Status::badInput(what_ + " truncated: needs " + std::to_string(n) +
+                                       " bytes at offset " + std::to_string(pos_) + ", has " +
+                                       std::to_string(remaining())));
   auto out = data_.subspan(pos_, static_cast<size_t>(n));
   pos_ += static_cast<size_t>(n);
   return out;

@@ -44,14 +44,15 @@ Status parseFlaser(const std::vector<std::string_view>& tok, const std::string& 
   const auto n = static_cast<size_t>(n_d);
   // n ranges + 6 pose values + at least the ipc timestamp.
   if (tok.size() < 2 + n + kPoseFields + 1)
-    return Status::badInput(where + ": FLASER declares " + std::to_string(n) + " beams but the line has only " +
-                            std::to_string(tok.size()) + " fields (needs at least " +
-                            std::to_string(2 + n + kPoseFields + 1) + ")");
+    return Status::badInput(where + ": FLASER declares " + std::to_string(n) +
+                            " beams but the line has only " + std::to_string(tok.size()) +
+                            " fields (needs at least " + std::to_string(2 + n + kPoseFields + 1) + ")");
   LaserScan& s = out.scan;
   s.ranges.resize(n);
   for (size_t i = 0; i < n; ++i) {
     double r;
-    if (!toDouble(tok[2 + i], r)) return Status::badInput(where + ": FLASER range " + std::to_string(i) + " is not a number");
+    if (!toDouble(tok[2 + i], r))
+      return Status::badInput(where + ": FLASER range " + std::to_string(i) + " is not a number");
     s.ranges[i] = static_cast<float>(r);
   }
   double v[kPoseFields];
@@ -76,10 +77,12 @@ Status parseFlaser(const std::vector<std::string_view>& tok, const std::string& 
         return Status::badInput(where + ": FLASER logger_timestamp is not a number");
     }
   }
-  // 180 deg field of view: 181/361 beams include both ends, 180/360 beams are 1 or 0.5 deg steps from -90 deg.
+  // 180 deg field of view: 181/361 beams include both ends, 180/360 beams are 1 or 0.5 deg steps from -90
+  // deg.
   const double fov = std::numbers::pi;
   s.angle_min = static_cast<float>(-fov / 2);
-  s.angle_increment = static_cast<float>(n % 2 == 1 && n > 1 ? fov / static_cast<double>(n - 1) : fov / static_cast<double>(n));
+  s.angle_increment = static_cast<float>(n % 2 == 1 && n > 1 ? fov / static_cast<double>(n - 1)
+                                                             : fov / static_cast<double>(n));
   s.angle_max = s.angle_min + s.angle_increment * static_cast<float>(n - 1);
   s.range_min = kRangeMin;
   s.stamp_ns = static_cast<int64_t>(std::llround(out.ipc_timestamp * 1e9));
@@ -118,7 +121,8 @@ Expected<CarmenLog> loadCarmenLog(const std::string& path) {
     if (got < 0) {
       int err = 0;
       const char* msg = gzerror(gz, &err);
-      status = Status::badInput(path + ": corrupt gzip data after line " + std::to_string(line_no) + ": " + msg);
+      status =
+          Status::badInput(path + ": corrupt gzip data after line " + std::to_string(line_no) + ": " + msg);
       break;
     }
     if (got == 0) break;

@@ -27,9 +27,9 @@ void CdrReader::align(size_t n) {
 
 void CdrReader::require(size_t n) const {
   if (n > data_.size() - pos_)
-    throw StatusError(Status::badInput("CDR payload truncated: needs " + std::to_string(n) + " bytes at offset " +
-                                       std::to_string(pos_) + " but only " + std::to_string(data_.size() - pos_) +
-                                       " remain of " + std::to_string(data_.size())));
+    throw StatusError(Status::badInput(
+        "CDR payload truncated: needs " + std::to_string(n) + " bytes at offset " + std::to_string(pos_) +
+        " but only " + std::to_string(data_.size() - pos_) + " remain of " + std::to_string(data_.size())));
 }
 
 uint8_t CdrReader::u8() {
@@ -37,7 +37,9 @@ uint8_t CdrReader::u8() {
   return data_[pos_++];
 }
 
-bool CdrReader::boolean() { return u8() != 0; }
+bool CdrReader::boolean() {
+  return u8() != 0;
+}
 
 std::string CdrReader::string() {
   const uint32_t n = u32();
@@ -59,7 +61,8 @@ uint32_t CdrReader::sequenceLength(size_t min_element_bytes) {
   // Checked before any allocation, so a corrupt count cannot request gigabytes.
   if (min_element_bytes > 0 && static_cast<uint64_t>(n) * min_element_bytes > remaining())
     throw StatusError(Status::badInput("CDR payload declares a sequence of " + std::to_string(n) +
-                                       " elements but only " + std::to_string(remaining()) + " bytes remain"));
+                                       " elements but only " + std::to_string(remaining()) +
+                                       " bytes remain"));
   return n;
 }
 

@@ -17,34 +17,37 @@ Expected<std::vector<uint8_t>> compressChunk(std::span<const uint8_t> raw, const
     prefs.frameInfo.contentSize = raw.size();
     std::vector<uint8_t> out(LZ4F_compressFrameBound(raw.size(), &prefs));
     const size_t n = LZ4F_compressFrame(out.data(), out.size(), raw.data(), raw.size(), &prefs);
-    if (LZ4F_isError(n)) return Status::internal(std::string("lz4 compression failed: ") + LZ4F_getErrorName(n));
+    if (LZ4F_isError(n))
+      return Status::internal(std::string("lz4 compression failed: ") + LZ4F_getErrorName(n));
     out.resize(n);
     return out;
   }
   if (compression == "zstd") {
     std::vector<uint8_t> out(ZSTD_compressBound(raw.size()));
     const size_t n = ZSTD_compress(out.data(), out.size(), raw.data(), raw.size(), ZSTD_CLEVEL_DEFAULT);
-    if (ZSTD_isError(n)) return Status::internal(std::string("zstd compression failed: ") + ZSTD_getErrorName(n));
+    if (ZSTD_isError(n))
+      return Status::internal(std::string("zstd compression failed: ") + ZSTD_getErrorName(n));
     out.resize(n);
     return out;
   }
   return Status::unsupported("unknown chunk compression '" + compression + "' (none, lz4, zstd)");
 }
 
-Expected<std::vector<uint8_t>> decompressChunk(std::span<const uint8_t> packed, const std::string& compression,
-                                               uint64_t uncompressed_size) {
+Expected<std::vector<uint8_t>> decompressChunk(std::span<const uint8_t> packed,
+                                               const std::string& compression, uint64_t uncompressed_size) {
   if (uncompressed_size > kMaxChunkBytes)
     return Status::badInput("chunk claims " + std::to_string(uncompressed_size) + " uncompressed bytes");
   if (compression.empty()) {
     if (packed.size() != uncompressed_size)
-      return Status::badInput("uncompressed chunk holds " + std::to_string(packed.size()) + " bytes, header says " +
-                              std::to_string(uncompressed_size));
+      return Status::badInput("uncompressed chunk holds " + std::to_string(packed.size()) +
+                              " bytes, header says " + std::to_string(uncompressed_size));
     return std::vector<uint8_t>(packed.begin(), packed.end());
   }
   std::vector<uint8_t> out(static_cast<size_t>(uncompressed_size));
   if (compression == "zstd") {
     const size_t n = ZSTD_decompress(out.data(), out.size(), packed.data(), packed.size());
-    if (ZSTD_isError(n)) return Status::badInput(std::string("zstd chunk is corrupt: ") + ZSTD_getErrorName(n));
+    if (ZSTD_isError(n))
+      return Status::badInput(std::string("zstd chunk is corrupt: ") + ZSTD_getErrorName(n));
     if (n != uncompressed_size)
       return Status::badInput("zstd chunk decompressed to " + std::to_string(n) + " bytes, header says " +
                               std::to_string(uncompressed_size));

@@ -15,7 +15,7 @@ namespace tread {
 Expected<std::vector<uint8_t>> compressChunk(std::span<const uint8_t> raw, const std::string& compression);
 /// Decompresses to exactly `uncompressed_size` bytes. @return BadInput if the data is corrupt or does not
 /// decompress to that size, Unsupported for an unknown compression.
-Expected<std::vector<uint8_t>> decompressChunk(std::span<const uint8_t> packed, const std::string& compression,
-                                               uint64_t uncompressed_size);
+Expected<std::vector<uint8_t>> decompressChunk(std::span<const uint8_t> packed,
+                                               const std::string& compression, uint64_t uncompressed_size);
 
 }  // namespace tread

@@ -13,7 +13,8 @@ namespace tread {
 
 namespace fs = std::filesystem;
 
-Expected<std::unique_ptr<FolderBagWriter>> FolderBagWriter::create(const std::string& path, BagStorage storage,
+Expected<std::unique_ptr<FolderBagWriter>> FolderBagWriter::create(const std::string& path,
+                                                                   BagStorage storage,
                                                                    const std::string& mcap_compression) {
   std::error_code ec;
   fs::path target = fs::absolute(path, ec);
@@ -29,7 +30,8 @@ Expected<std::unique_ptr<FolderBagWriter>> FolderBagWriter::create(const std::st
   const std::string name = target.filename().string();
   w->tmp_ = (parent / ("." + name + ".partial-" + std::to_string(::getpid()))).string();
   fs::remove_all(w->tmp_, ec);
-  if (!fs::create_directory(w->tmp_, ec)) return Status::ioError(w->tmp_ + ": cannot create temporary folder");
+  if (!fs::create_directory(w->tmp_, ec))
+    return Status::ioError(w->tmp_ + ": cannot create temporary folder");
   w->file_name_ = name + "_0" + (storage == BagStorage::Mcap ? ".mcap" : ".db3");
   const std::string file = (fs::path(w->tmp_) / w->file_name_).string();
   if (storage == BagStorage::Mcap) {
@@ -54,7 +56,8 @@ FolderBagWriter::~FolderBagWriter() {
 
 Status FolderBagWriter::addTopic(const BagTopic& topic) {
   if (closed_) return Status::internal(path_ + ": bag already closed");
-  if (id_of_topic_.count(topic.name)) return Status::badInput(path_ + ": topic " + topic.name + " declared twice");
+  if (id_of_topic_.count(topic.name))
+    return Status::badInput(path_ + ": topic " + topic.name + " declared twice");
   if (topics_.size() >= 65535) return Status::unsupported(path_ + ": more than 65535 topics");
   const auto id = static_cast<uint16_t>(topics_.size() + 1);
   if (Status s = file_->addTopic(topic, id); !s) return s;

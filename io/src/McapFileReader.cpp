@@ -50,7 +50,8 @@ Status McapFileReader::fail(uint64_t offset, const std::string& what) const {
 }
 
 Status McapFileReader::readAt(uint64_t offset, uint64_t size, std::vector<uint8_t>& out) {
-  if (offset > file_size_ || size > file_size_ - offset) return fail(offset, "record runs past the end of the file");
+  if (offset > file_size_ || size > file_size_ - offset)
+    return fail(offset, "record runs past the end of the file");
   out.resize(static_cast<size_t>(size));
   in_.clear();
   in_.seekg(static_cast<std::streamoff>(offset));
@@ -64,13 +65,15 @@ Status McapFileReader::scan() {
   if (file_size_ < 2 * sizeof(kMagic) + kRecordPrefix + kFooterBytes)
     return fail(0, "file too short to be MCAP (truncated?)");
   if (Status s = readAt(0, sizeof(kMagic), buf); !s) return s;
-  if (std::memcmp(buf.data(), kMagic, sizeof(kMagic)) != 0) return fail(0, "magic bytes missing: not an MCAP file");
+  if (std::memcmp(buf.data(), kMagic, sizeof(kMagic)) != 0)
+    return fail(0, "magic bytes missing: not an MCAP file");
   uint32_t data_crc = crcOf(0, buf);
   bool in_data = true, saw_header = false;
   uint64_t pos = sizeof(kMagic);
   try {
     while (true) {
-      if (file_size_ - pos < kRecordPrefix) return fail(pos, "file ends inside a record prefix (truncated, no Footer)");
+      if (file_size_ - pos < kRecordPrefix)
+        return fail(pos, "file ends inside a record prefix (truncated, no Footer)");
       std::vector<uint8_t> prefix;
       if (Status s = readAt(pos, kRecordPrefix, prefix); !s) return s;
       const uint8_t op = prefix[0];
@@ -96,10 +99,12 @@ Status McapFileReader::scan() {
         const uint32_t summary_crc = c.u32();
         (void)summary_offset_start;
         const uint64_t end = content_offset + len;
-        if (file_size_ - end != sizeof(kMagic)) return fail(end, "Footer is not followed by the closing magic only");
+        if (file_size_ - end != sizeof(kMagic))
+          return fail(end, "Footer is not followed by the closing magic only");
         std::vector<uint8_t> magic;
         if (Status s = readAt(end, sizeof(kMagic), magic); !s) return s;
-        if (std::memcmp(magic.data(), kMagic, sizeof(kMagic)) != 0) return fail(end, "closing magic bytes missing");
+        if (std::memcmp(magic.data(), kMagic, sizeof(kMagic)) != 0)
+          return fail(end, "closing magic bytes missing");
         if (summary_crc != 0 && summary_start != 0) {
           // From the summary start through the footer's summary_offset_start field.
           const uint64_t crc_end = content_offset + 16;
@@ -191,7 +196,8 @@ void McapFileReader::parseRecord(uint8_t op, std::span<const uint8_t> content, i
     t.offered_qos_profiles = meta["offered_qos_profiles"];
     t.type_description_hash = meta["topic_type_hash"];
     if (topic_of_channel_.count(id)) return;  // a repeated channel record
-    auto same = std::find_if(topics_.begin(), topics_.end(), [&](const BagTopic& x) { return x.name == t.name; });
+    auto same =
+        std::find_if(topics_.begin(), topics_.end(), [&](const BagTopic& x) { return x.name == t.name; });
     if (same != topics_.end()) {
       topic_of_channel_[id] = static_cast<size_t>(same - topics_.begin());
     } else {
@@ -200,7 +206,8 @@ void McapFileReader::parseRecord(uint8_t op, std::span<const uint8_t> content, i
     }
   } else if (op == kOpMessage) {
     if (content.size() < kMessageFixedBytes)
-      throw StatusError(Status::badInput(path_ + ": MCAP Message record of " + std::to_string(content.size()) +
+      throw StatusError(Status::badInput(path_ + ": MCAP Message record of " +
+                                         std::to_string(content.size()) +
                                          " bytes is shorter than its fixed fields"));
     ByteCursor c(content, path_ + ": MCAP Message record");
     Entry e;

@@ -60,7 +60,8 @@ class McapFileReader : public BagFileReader {
   std::ifstream in_;
   uint64_t file_size_ = 0;
   std::string profile_;
-  std::map<uint16_t, std::pair<std::string, std::pair<std::string, std::string>>> schemas_;  // name, (enc, data)
+  std::map<uint16_t, std::pair<std::string, std::pair<std::string, std::string>>>
+      schemas_;  // name, (enc, data)
   std::map<uint16_t, size_t> topic_of_channel_;
   std::vector<BagTopic> topics_;
   std::vector<ChunkLocation> chunks_;

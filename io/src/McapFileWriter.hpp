@@ -22,7 +22,8 @@ class McapFileWriter : public BagFileWriter {
  public:
   /// @param compression "none" or "" (uncompressed), "lz4" or "zstd".
   /// @return Unsupported for another compression, IoError if the file cannot be created.
-  static Expected<std::unique_ptr<McapFileWriter>> create(const std::string& path, const std::string& compression);
+  static Expected<std::unique_ptr<McapFileWriter>> create(const std::string& path,
+                                                          const std::string& compression);
 
   Status addTopic(const BagTopic& topic, uint16_t id) override;
   Status write(const BagMessage& msg, uint16_t topic_id) override;
@@ -33,7 +34,8 @@ class McapFileWriter : public BagFileWriter {
     uint64_t start = 0, end = 0, offset = 0, length = 0, index_length = 0, compressed = 0, uncompressed = 0;
     std::map<uint16_t, uint64_t> index_offsets;
   };
-  McapFileWriter(std::string path, std::string compression) : path_(std::move(path)), compression_(std::move(compression)) {}
+  McapFileWriter(std::string path, std::string compression)
+      : path_(std::move(path)), compression_(std::move(compression)) {}
   Status emit(const std::vector<uint8_t>& bytes);
   Status flushChunk();
 
@@ -43,7 +45,8 @@ class McapFileWriter : public BagFileWriter {
   uint64_t pos_ = 0;
   uint32_t crc_ = 0;  ///< of the data section, then restarted for the summary
   std::vector<uint8_t> chunk_;
-  std::map<uint16_t, std::vector<std::pair<uint64_t, uint64_t>>> chunk_messages_;  // channel -> (time, offset)
+  std::map<uint16_t, std::vector<std::pair<uint64_t, uint64_t>>>
+      chunk_messages_;  // channel -> (time, offset)
   uint64_t chunk_start_ = 0, chunk_end_ = 0;
   bool chunk_has_messages_ = false;
   std::vector<std::vector<uint8_t>> schema_records_, channel_records_;  // contents, repeated in the summary

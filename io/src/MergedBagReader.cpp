@@ -15,7 +15,8 @@ MergedBagReader::MergedBagReader(BagStorage storage, std::vector<std::string> fi
       heads_(readers_.size()) {
   for (const auto& r : readers_) {
     for (const auto& t : r->topics()) {
-      auto it = std::find_if(topics_.begin(), topics_.end(), [&](const BagTopic& x) { return x.name == t.name; });
+      auto it =
+          std::find_if(topics_.begin(), topics_.end(), [&](const BagTopic& x) { return x.name == t.name; });
       if (it == topics_.end()) {
         topics_.push_back(t);
       } else {
@@ -50,7 +51,8 @@ Expected<bool> MergedBagReader::next(BagMessage& msg) {
   }
   size_t best = heads_.size();
   for (size_t i = 0; i < heads_.size(); ++i)
-    if (heads_[i].valid && (best == heads_.size() || heads_[i].msg.log_time_ns < heads_[best].msg.log_time_ns))
+    if (heads_[i].valid &&
+        (best == heads_.size() || heads_[i].msg.log_time_ns < heads_[best].msg.log_time_ns))
       best = i;
   if (best == heads_.size()) return false;
   msg = std::move(heads_[best].msg);

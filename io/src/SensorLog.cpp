@@ -14,14 +14,15 @@ std::string topicList(const BagReader& bag) {
 }
 
 /// Resolves a wanted topic: named (must exist with `type`) or empty (the first topic of `type`, if any).
-Status resolve(const BagReader& bag, const std::string& path, const char* what, const char* type, bool required,
-               std::string& name) {
+Status resolve(const BagReader& bag, const std::string& path, const char* what, const char* type,
+               bool required, std::string& name) {
   const auto& topics = bag.topics();
   if (name.empty()) {
     auto it = std::find_if(topics.begin(), topics.end(), [&](const BagTopic& t) { return t.type == type; });
     if (it != topics.end()) name = it->name;
     if (name.empty() && required)
-      return Status::badInput(path + ": no " + what + " topic of type " + type + " (topics: " + topicList(bag) + ")");
+      return Status::badInput(path + ": no " + what + " topic of type " + type +
+                              " (topics: " + topicList(bag) + ")");
     return Status::ok();
   }
   auto it = std::find_if(topics.begin(), topics.end(), [&](const BagTopic& t) { return t.name == name; });
@@ -45,7 +46,8 @@ Expected<std::unique_ptr<SensorLogReader>> SensorLogReader::open(const std::stri
     return Status::badInput(bag_path + ": no scan topic given (topics: " + topicList(**bag) + ")");
   if (Status s = resolve(**bag, bag_path, "scan", ros_types::kLaserScan, true, r->topics_.scan); !s) return s;
   if (Status s = resolve(**bag, bag_path, "IMU", ros_types::kImu, false, r->topics_.imu); !s) return s;
-  if (Status s = resolve(**bag, bag_path, "odometry", ros_types::kOdometry, false, r->topics_.odom); !s) return s;
+  if (Status s = resolve(**bag, bag_path, "odometry", ros_types::kOdometry, false, r->topics_.odom); !s)
+    return s;
   for (const auto& t : (*bag)->topics())
     if (t.name == r->topics_.scan) r->scan_count_ = t.message_count;
   r->bag_ = std::move(*bag);

@@ -41,7 +41,8 @@ Expected<std::unique_ptr<SqliteFileReader>> SqliteFileReader::open(const std::st
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return Status::notFound(path + ": no such bag file");
   std::unique_ptr<SqliteFileReader> r(new SqliteFileReader(path));
-  if (sqlite3_open_v2(fileUri(path).c_str(), &r->db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr) != SQLITE_OK)
+  if (sqlite3_open_v2(fileUri(path).c_str(), &r->db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr) !=
+      SQLITE_OK)
     return r->error("cannot open as sqlite3");
   if (Status s = r->load(); !s) return s;
   return r;
@@ -77,7 +78,8 @@ Status SqliteFileReader::load() {
     if (rc != SQLITE_DONE) return error("cannot list tables");
   }
   if (!has_topics || !has_messages)
-    return Status::badInput(path_ + ": sqlite3 file is not a rosbag2 bag (no 'topics' and 'messages' tables)");
+    return Status::badInput(path_ +
+                            ": sqlite3 file is not a rosbag2 bag (no 'topics' and 'messages' tables)");
   {
     Statement st;
     if (sqlite3_prepare_v2(db_, "PRAGMA table_info(topics)", -1, &st.st, nullptr) != SQLITE_OK)
@@ -105,7 +107,8 @@ Status SqliteFileReader::load() {
   }
   if (has_definitions) {
     Statement st;
-    if (sqlite3_prepare_v2(db_, "SELECT topic_type, encoding, encoded_message_definition FROM message_definitions",
+    if (sqlite3_prepare_v2(db_,
+                           "SELECT topic_type, encoding, encoded_message_definition FROM message_definitions",
                            -1, &st.st, nullptr) == SQLITE_OK) {
       while (sqlite3_step(st.st) == SQLITE_ROW) {
         const std::string type = columnText(st.st, 0);
@@ -120,8 +123,8 @@ Status SqliteFileReader::load() {
   {
     // Counted from the data: metadata.yaml counts are not trusted.
     Statement st;
-    if (sqlite3_prepare_v2(db_, "SELECT topic_id, COUNT(*) FROM messages GROUP BY topic_id", -1, &st.st, nullptr) !=
-        SQLITE_OK)
+    if (sqlite3_prepare_v2(db_, "SELECT topic_id, COUNT(*) FROM messages GROUP BY topic_id", -1, &st.st,
+                           nullptr) != SQLITE_OK)
       return error("cannot read the messages table");
     int rc;
     while ((rc = sqlite3_step(st.st)) == SQLITE_ROW) {
@@ -141,8 +144,8 @@ Status SqliteFileReader::rewind() {
   sqlite3_finalize(iter_);
   iter_ = nullptr;
   // rosbag2 reads in timestamp order; the id breaks ties in insertion order.
-  if (sqlite3_prepare_v2(db_, "SELECT topic_id, timestamp, data FROM messages ORDER BY timestamp, id", -1, &iter_,
-                         nullptr) != SQLITE_OK)
+  if (sqlite3_prepare_v2(db_, "SELECT topic_id, timestamp, data FROM messages ORDER BY timestamp, id", -1,
+                         &iter_, nullptr) != SQLITE_OK)
     return error("cannot read the messages table");
   return Status::ok();
 }

@@ -17,7 +17,8 @@ void bindText(sqlite3_stmt* st, int i, const std::string& s) {
 
 Expected<std::unique_ptr<SqliteFileWriter>> SqliteFileWriter::create(const std::string& path) {
   std::unique_ptr<SqliteFileWriter> w(new SqliteFileWriter(path));
-  if (sqlite3_open_v2(path.c_str(), &w->db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK)
+  if (sqlite3_open_v2(path.c_str(), &w->db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+      SQLITE_OK)
     return Status::ioError(path + ": cannot create sqlite3 database");
   // The bag is written in a private temporary folder renamed into place, so sqlite's own journal adds
   // nothing; the file is fsynced in finish().
@@ -25,10 +26,13 @@ Expected<std::unique_ptr<SqliteFileWriter>> SqliteFileWriter::create(const std::
       "PRAGMA journal_mode=OFF;"
       "PRAGMA synchronous=OFF;"
       "CREATE TABLE schema(schema_version INTEGER PRIMARY KEY,ros_distro TEXT NOT NULL);"
-      "CREATE TABLE metadata(id INTEGER PRIMARY KEY,metadata_version INTEGER NOT NULL,metadata TEXT NOT NULL);"
+      "CREATE TABLE metadata(id INTEGER PRIMARY KEY,metadata_version INTEGER NOT NULL,metadata TEXT NOT "
+      "NULL);"
       "CREATE TABLE topics(id INTEGER PRIMARY KEY,name TEXT NOT NULL,type TEXT NOT NULL,"
-      "serialization_format TEXT NOT NULL,offered_qos_profiles TEXT NOT NULL,type_description_hash TEXT NOT NULL);"
-      "CREATE TABLE message_definitions(id INTEGER PRIMARY KEY,topic_type TEXT NOT NULL,encoding TEXT NOT NULL,"
+      "serialization_format TEXT NOT NULL,offered_qos_profiles TEXT NOT NULL,type_description_hash TEXT NOT "
+      "NULL);"
+      "CREATE TABLE message_definitions(id INTEGER PRIMARY KEY,topic_type TEXT NOT NULL,encoding TEXT NOT "
+      "NULL,"
       "encoded_message_definition TEXT NOT NULL,type_description_hash TEXT NOT NULL);"
       "CREATE TABLE messages(id INTEGER PRIMARY KEY,topic_id INTEGER NOT NULL,timestamp INTEGER NOT NULL,"
       " data BLOB NOT NULL);"
@@ -36,8 +40,8 @@ Expected<std::unique_ptr<SqliteFileWriter>> SqliteFileWriter::create(const std::
       "INSERT INTO schema VALUES(4,'');"
       "BEGIN;";
   if (Status s = w->exec(schema); !s) return s;
-  if (sqlite3_prepare_v2(w->db_, "INSERT INTO messages(timestamp,topic_id,data) VALUES(?,?,?)", -1, &w->insert_,
-                         nullptr) != SQLITE_OK)
+  if (sqlite3_prepare_v2(w->db_, "INSERT INTO messages(timestamp,topic_id,data) VALUES(?,?,?)", -1,
+                         &w->insert_, nullptr) != SQLITE_OK)
     return w->error("cannot prepare message insert");
   return w;
 }
@@ -102,8 +106,8 @@ Status SqliteFileWriter::write(const BagMessage& msg, uint16_t topic_id) {
 
 Status SqliteFileWriter::finish(const std::string& metadata_yaml) {
   sqlite3_stmt* st = nullptr;
-  if (sqlite3_prepare_v2(db_, "INSERT INTO metadata(metadata_version,metadata) VALUES(?,?)", -1, &st, nullptr) !=
-      SQLITE_OK)
+  if (sqlite3_prepare_v2(db_, "INSERT INTO metadata(metadata_version,metadata) VALUES(?,?)", -1, &st,
+                         nullptr) != SQLITE_OK)
     return error("cannot prepare metadata insert");
   sqlite3_bind_int(st, 1, 8);
   bindText(st, 2, metadata_yaml);

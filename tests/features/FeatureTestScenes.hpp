@@ -118,3 +118,20 @@ inline SensorModel tiltedSensor(const std::string& preset) {
 }
 
 }  // namespace tread::test
+
+namespace tread::test {
+
+/// The benchmark scans: a gently waved floor (1 cm amplitude) with a 1 cm box where the scan line meets the
+/// floor straight ahead.
+inline BeamPoints benchmarkScan(const SensorModel& sensor, std::vector<uint8_t>* truth_box = nullptr) {
+  SyntheticScene sc;
+  sc.floor_wave = 0.01;
+  const MountPose& m = sensor.mount();
+  const double ahead = sensor.kind() == SensorKind::Ring ? m.z / std::tan(-sensor.elevation()) : m.z / std::tan(m.pitch);
+  const double floor = syntheticFloorZ(sc, ahead, 0.0);
+  sc.box = Eigen::AlignedBox3d(Eigen::Vector3d(ahead - 0.1, -0.1, floor - 0.05),
+                               Eigen::Vector3d(ahead + 0.1, 0.1, floor + 0.01));
+  return renderScan(sensor, sc, truth_box);
+}
+
+}  // namespace tread::test

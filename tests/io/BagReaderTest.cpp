@@ -21,7 +21,9 @@ using Record = std::tuple<std::string, int64_t, std::vector<uint8_t>>;
 const char* kTestBags = "rosbag2-test-bags";
 const char* kTurboslam = "turboslam-tilted-rplidar";
 
-std::string bagPath(const std::string& sub) { return (test::sharedDataDir() / sub).string(); }
+std::string bagPath(const std::string& sub) {
+  return (test::sharedDataDir() / sub).string();
+}
 
 std::vector<Record> readAll(const std::string& path) {
   auto bag = BagReader::open(path);
@@ -83,9 +85,12 @@ struct TestBag {
 
 TEST(BagReaderTest, Rosbag2TestBagsMatchTheReadmeInBothStorages) {
   TREAD_REQUIRE_SHARED_DATA(kTestBags);
-  const std::vector<TestBag> bags = {{"talker", 4, 1, 3, 20},        {"wbag", 4, 5, 8, 6074},
-                                     {"cdr_test", 7, 1, 2, 7},       {"bag_with_topics_and_service_events", 8, 1, 5, 10},
-                                     {"convert_a", 5, 1, 2, 150},    {"convert_b", 5, 1, 2, 75},
+  const std::vector<TestBag> bags = {{"talker", 4, 1, 3, 20},
+                                     {"wbag", 4, 5, 8, 6074},
+                                     {"cdr_test", 7, 1, 2, 7},
+                                     {"bag_with_topics_and_service_events", 8, 1, 5, 10},
+                                     {"convert_a", 5, 1, 2, 150},
+                                     {"convert_b", 5, 1, 2, 75},
                                      {"multiple_files_no_metadata", 0, 3, 1, 1324 + 1324 + 529}};
   for (const std::string storage : {"sqlite3", "mcap"}) {
     for (const auto& b : bags) {
@@ -100,7 +105,8 @@ TEST(BagReaderTest, Rosbag2TestBagsMatchTheReadmeInBothStorages) {
       int64_t total = 0;
       for (const auto& t : (*bag)->topics()) total += t.message_count;
       EXPECT_EQ(total, b.messages);
-      EXPECT_EQ(static_cast<int64_t>(readAll(bagPath(std::string(kTestBags) + "/" + storage + "/" + b.name)).size()),
+      EXPECT_EQ(static_cast<int64_t>(
+                    readAll(bagPath(std::string(kTestBags) + "/" + storage + "/" + b.name)).size()),
                 b.messages);
     }
   }
@@ -222,7 +228,8 @@ TEST(BagReaderTest, MetadataListingAMissingFileIsBadInput) {
   TREAD_REQUIRE_SHARED_DATA(kTestBags);
   test::TempDir tmp;
   fs::create_directory(tmp / "bag");
-  fs::copy(test::sharedDataDir() / kTestBags / "sqlite3" / "wbag" / "metadata.yaml", tmp / "bag" / "metadata.yaml");
+  fs::copy(test::sharedDataDir() / kTestBags / "sqlite3" / "wbag" / "metadata.yaml",
+           tmp / "bag" / "metadata.yaml");
   auto bag = BagReader::open((tmp / "bag").string());
   ASSERT_FALSE(bag);
   EXPECT_EQ(bag.status().code(), StatusCode::BadInput);

@@ -8,7 +8,7 @@ namespace tread {
 /// value (fixed once on the simulator's tuning scene, doc/baseline.md). The defaults are the shipped values.
 struct CascadeParams {
   /// Noise multiplier k of every threshold: limit + k * sigma_h. Tuned on the `tuning` scene.
-  double k = 2.0;
+  double k = 3.0;
   /// Horizontal radius [m] within which neighbours along the scan are compared; 0 = the robot's wheel radius
   /// (the ground truth's "wheel-sized disc").
   double neighbour_radius = 0.0;

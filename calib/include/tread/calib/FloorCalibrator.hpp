@@ -23,13 +23,14 @@ struct FloorCalibrationOptions {
   double range_std_sigmas = 3.0;    ///< gate: a beam whose range spread exceeds this many noise sigmas sees motion
   double gate_sigmas = 4.0;         ///< gate: |height - median| over this many robust sigmas is not floor
   double min_gate = 0.015;          ///< gate never tighter than this height [m]
-  double robust_scale = 0.005;      ///< Cauchy scale of the robust mount pass [m]
+  double robust_scale = 0.01;       ///< Cauchy scale of the robust mount pass [m]
   /// gate: a beam whose floor error, as a range, exceeds this is not floor. Cheap lidars' per-beam biases are
   /// centimetres (SVDD paper, Fig. 5); a step, a ramp or a wall near the floor line shows up as more.
   double max_range_bias = 0.05;
   double prior_variance = 1.0;      ///< Kalman prior variance of each beam's height error [m^2]
   bool estimate_noise = true;       ///< use the noise estimated from the data (else the sensor's datasheet sigma)
   double max_rejected_fraction = 0.1;  ///< more rejected floor beams than this share gives a flatness warning
+  double refuse_rejected_fraction = 0.5;  ///< more than this share rejected: refuse (floor or nominal mount wrong)
 };
 
 /// Everything the calibration found, beyond what CALIB.yaml stores.

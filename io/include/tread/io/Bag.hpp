@@ -16,10 +16,10 @@ enum class BagStorage { Sqlite3, Mcap };
 
 /// A topic as the bag declares it.
 struct BagTopic {
-  std::string name;                 ///< e.g. "/scan"
-  std::string type;                 ///< e.g. "sensor_msgs/msg/LaserScan"
+  std::string name;  ///< e.g. "/scan"
+  std::string type;  ///< e.g. "sensor_msgs/msg/LaserScan"
   std::string serialization_format = "cdr";
-  std::string offered_qos_profiles;  ///< verbatim, as rosbag2 stores it
+  std::string offered_qos_profiles;   ///< verbatim, as rosbag2 stores it
   std::string type_description_hash;  ///< metadata version >= 8, may be empty
   int64_t message_count = 0;
   /// Message definition text as the bag carries it (MCAP Schema data, sqlite3 `message_definitions`);

@@ -12,7 +12,8 @@
 
 namespace tread {
 
-/// One `FLASER n r1..rn x y theta odom_x odom_y odom_theta ipc_timestamp [hostname] [logger_timestamp]` record.
+/// One `FLASER n r1..rn x y theta odom_x odom_y odom_theta ipc_timestamp [hostname] [logger_timestamp]`
+/// record.
 struct CarmenScan {
   LaserScan scan;                     ///< ranges [m]; beams over 180 deg starting at -90 deg
   std::array<double, 3> pose{};       ///< corrected x, y [m], theta [rad]
@@ -26,7 +27,7 @@ struct CarmenScan {
 /// The laser scans of a CARMEN log.
 struct CarmenLog {
   std::vector<CarmenScan> scans;
-  int64_t other_records = 0;   ///< ODOM, PARAM, NEFF, comments, ...: skipped
+  int64_t other_records = 0;        ///< ODOM, PARAM, NEFF, comments, ...: skipped
   double max_range_sentinel = 0.0;  ///< 50, 51.2 or 81.9 when the log uses one, else 0
 };
 

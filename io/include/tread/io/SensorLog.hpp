@@ -37,7 +37,8 @@ class SensorLogReader {
  public:
   /// @return BadInput if the bag cannot be opened, or the scan topic is absent or not a LaserScan
   ///   (the message names the bag and the topics it has).
-  static Expected<std::unique_ptr<SensorLogReader>> open(const std::string& bag_path, const SensorLogTopics& topics);
+  static Expected<std::unique_ptr<SensorLogReader>> open(const std::string& bag_path,
+                                                         const SensorLogTopics& topics);
   /// @return true with the next event, false at the end, BadInput naming the bag, topic and message index
   ///   for an undecodable payload.
   Expected<bool> next(SensorLogEvent& event);

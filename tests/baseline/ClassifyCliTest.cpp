@@ -1,0 +1,114 @@
+// `tread classify` end to end on a small simulated bag, and its bad-input paths.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "TestData.hpp"
+#include "tread/io/PredictionsFile.hpp"
+#include "tread/sim/Scene.hpp"
+#include "tread/sim/Simulator.hpp"
+
+namespace tread {
+namespace {
+
+std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+// A static URG-04LX in front of a 4 cm box for `seconds`.
+void writeBoxBag(const std::string& bag, double seconds) {
+  Scene scene = flatFloorScene("urg04lx", 0.6, 1.2217305, seconds, 11);
+  scene.robot.wheel_radius = 0.075;
+  scene.robot.max_step_up = 0.01;
+  scene.robot.max_step_down = 0.01;
+  SceneObstacle box;
+  box.type = "box";
+  box.x = 0.42;
+  box.length = 0.3;
+  box.width = 0.1;
+  box.height = 0.04;
+  box.material = "floor";
+  scene.obstacles.push_back(box);
+  ASSERT_TRUE(writeSimulation(scene, 1, bag, BagStorage::Sqlite3).isOk());
+}
+
+class ClassifyCli : public ::testing::Test {
+ protected:
+  test::TempDir tmp;
+  const std::string robot = q(test::sourceDir() / "data/robots/tetra_ds.yaml");
+  const std::string sensor = q(test::sourceDir() / "data/sensors/urg04lx.yaml");
+};
+
+TEST_F(ClassifyCli, BagToPredictionsKeyedByStamp) {
+  const auto bag = tmp / "bag";
+  writeBoxBag(bag.string(), 0.5);
+  const auto out = tmp / "pred.tbt";
+  auto r = test::runTread("classify --method baseline --bag " + q(bag) + " --robot " + robot + " --sensor " + sensor +
+                          " --out " + q(out) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"scans\": 5"), std::string::npos) << r.out;
+  auto p = readPredictions(out.string());
+  ASSERT_TRUE(p) << p.status().message();
+  EXPECT_EQ(p->meta.at("method"), "baseline");
+  EXPECT_EQ(p->beam_count, 682);
+  ASSERT_EQ(p->scans.size(), 5u);
+  int obstacles = 0;
+  for (uint8_t l : p->scans[2].label) obstacles += l == 1;
+  EXPECT_GT(obstacles, 10) << "the box is seen";
+  // The shipped configuration file holds exactly the built-in defaults.
+  const auto out2 = tmp / "pred2.tbt";
+  r = test::runTread("classify --method baseline --bag " + q(bag) + " --robot " + robot + " --sensor " + sensor +
+                     " --config " + q(test::sourceDir() / "baseline/config/baseline.yaml") + " --out " + q(out2));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto p2 = readPredictions(out2.string());
+  ASSERT_TRUE(p2);
+  for (size_t k = 0; k < p->scans.size(); ++k) EXPECT_EQ(p->scans[k].label, p2->scans[k].label) << k;
+}
+
+TEST_F(ClassifyCli, UnknownMethodIsBadInput) {
+  auto r = test::runTread("classify --method svm --bag x --robot " + robot + " --sensor " + sensor + " --out " +
+                          q(tmp / "p.tbt"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown method 'svm'"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "p.tbt"));
+}
+
+TEST_F(ClassifyCli, BadInputsExitTwoWithOneLine) {
+  // Missing bag.
+  auto r = test::runTread("classify --method baseline --bag " + q(tmp / "nobag") + " --robot " + robot +
+                          " --sensor " + sensor + " --out " + q(tmp / "p.tbt"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("nobag"), std::string::npos) << r.err;
+  // Two inputs.
+  r = test::runTread("classify --method baseline --bag a --casia b --robot " + robot + " --out " + q(tmp / "p.tbt"));
+  EXPECT_EQ(r.exit_code, 2);
+  // A configuration with an unknown key names the file and the key.
+  const auto cfg = tmp / "cfg.yaml";
+  std::ofstream(cfg) << "k: 2\nkk: 3\n";
+  r = test::runTread("classify --method baseline --bag a --robot " + robot + " --sensor " + sensor + " --config " +
+                     q(cfg) + " --out " + q(tmp / "p.tbt"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cfg.yaml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("kk"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // Negative k.
+  r = test::runTread("classify --method baseline --bag a --robot " + robot + " --sensor " + sensor +
+                     " --k -1 --out " + q(tmp / "p.tbt"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(tmp / "p.tbt"));
+}
+
+TEST_F(ClassifyCli, CasiaFramesAsScanLines) {
+  TREAD_REQUIRE_SHARED_DATA("casia-curb-vlp16");
+  const auto out = tmp / "casia.tbt";
+  auto r = test::runTread("classify --method baseline --casia " + q(test::sharedDataDir() / "casia-curb-vlp16") +
+                          " --robot " + q(test::sourceDir() / "data/robots/isr_m1.yaml") + " --sensor " +
+                          q(test::sourceDir() / "baseline/config/casia-vlp16.yaml") + " --out " + q(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto p = readPredictions(out.string());
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->scans.size(), 73u * 7u) << "73 frames, rings 0-6";
+  EXPECT_EQ(p->beam_count, 1800);
+}
+
+}  // namespace
+}  // namespace tread

@@ -1,0 +1,108 @@
+// loadCarmenLog: FLASER records of gzip CARMEN logs.
+#include "tread/io/CarmenLog.hpp"
+
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "TestData.hpp"
+
+namespace tread {
+namespace {
+
+void writeGz(const std::string& path, const std::string& text) {
+  gzFile f = gzopen(path.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  gzwrite(f, text.data(), static_cast<unsigned>(text.size()));
+  gzclose(f);
+}
+
+TEST(CarmenLogTest, RadishLogsHaveTheReadmeCounts) {
+  TREAD_REQUIRE_SHARED_DATA("carmen-radish");
+  const std::vector<std::tuple<std::string, size_t, size_t>> want = {
+      {"intel", 910, 180},         {"aces", 440, 180},    {"csail", 406, 361},
+      {"freiburg-079", 4791, 360}, {"seattle", 241, 361}, {"fhw", 488, 180}};
+  for (const auto& [name, scans, beams] : want) {
+    auto log =
+        loadCarmenLog((test::sharedDataDir() / "carmen-radish" / (name + "-corrected.log.gz")).string());
+    ASSERT_TRUE(log) << log.status().message();
+    EXPECT_EQ(log->scans.size(), scans) << name;
+    for (const auto& s : log->scans) ASSERT_EQ(s.scan.ranges.size(), beams) << name << " line " << s.line;
+    EXPECT_GT(log->other_records, 0) << name;
+    EXPECT_GT(log->max_range_sentinel, 0.0) << name;
+  }
+}
+
+TEST(CarmenLogTest, ParsesFieldsAndToleratesAMissingHostname) {
+  test::TempDir tmp;
+  const std::string p = (tmp / "x.log.gz").string();
+  writeGz(p,
+          "# comment\n"
+          "PARAM robot_use_laser on nohost 0\n"
+          "FLASER 3 1.0 2.0 81.91 0.5 0.25 0.1 0.6 0.3 0.2 12.5 pippo 12.6\n"
+          "ODOM 0 0 0 0 0 0 12.7 pippo 12.7\n"
+          "FLASER 3 1.5 2.5 3.5 0 0 0 0 0 0 11.0 11.1\n");  // no hostname, time going backwards
+  auto log = loadCarmenLog(p);
+  ASSERT_TRUE(log) << log.status().message();
+  ASSERT_EQ(log->scans.size(), 2u);
+  EXPECT_EQ(log->other_records, 3);
+  const auto& a = log->scans[0];
+  EXPECT_EQ(a.scan.ranges, (std::vector<float>{1.0f, 2.0f, 81.91f}));
+  EXPECT_DOUBLE_EQ(a.pose[1], 0.25);
+  EXPECT_DOUBLE_EQ(a.odom_pose[2], 0.2);
+  EXPECT_EQ(a.hostname, "pippo");
+  EXPECT_DOUBLE_EQ(a.logger_timestamp, 12.6);
+  EXPECT_EQ(a.line, 3);
+  EXPECT_EQ(a.scan.stamp_ns, 12'500'000'000LL);
+  EXPECT_GT(81.91f, a.scan.range_max);  // the sentinel reading counts as invalid
+  EXPECT_LT(3.5f, a.scan.range_max);
+  EXPECT_NEAR(a.scan.angle_min, -M_PI / 2, 1e-6);
+  EXPECT_NEAR(a.scan.angle_max, M_PI / 2, 1e-5);  // 3 beams include both ends
+  const auto& b = log->scans[1];
+  EXPECT_TRUE(b.hostname.empty());
+  EXPECT_DOUBLE_EQ(b.logger_timestamp, 11.1);
+  EXPECT_DOUBLE_EQ(b.ipc_timestamp, 11.0);
+}
+
+TEST(CarmenLogTest, ShortFlaserLineIsBadInputNamingFileAndLine) {
+  test::TempDir tmp;
+  const std::string p = (tmp / "bad.log.gz").string();
+  writeGz(p, "ODOM 0 0 0 0 0 0 1 h 1\nFLASER 180 1.0 2.0 3.0\n");
+  auto log = loadCarmenLog(p);
+  ASSERT_FALSE(log);
+  EXPECT_EQ(log.status().code(), StatusCode::BadInput);
+  EXPECT_NE(log.status().message().find(p + ":2"), std::string::npos) << log.status().message();
+}
+
+TEST(CarmenLogTest, NonNumericRangeIsBadInput) {
+  test::TempDir tmp;
+  const std::string p = (tmp / "bad.log.gz").string();
+  writeGz(p, "FLASER 2 1.0 abc 0 0 0 0 0 0 1.0 host 1.0\n");
+  auto log = loadCarmenLog(p);
+  ASSERT_FALSE(log);
+  EXPECT_EQ(log.status().code(), StatusCode::BadInput);
+  EXPECT_NE(log.status().message().find(":1"), std::string::npos);
+}
+
+TEST(CarmenLogTest, TruncatedGzipIsBadInput) {
+  TREAD_REQUIRE_SHARED_DATA("carmen-radish");
+  std::ifstream in(test::sharedDataDir() / "carmen-radish" / "aces-corrected.log.gz", std::ios::binary);
+  std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  test::TempDir tmp;
+  const std::string p = (tmp / "cut.log.gz").string();
+  std::ofstream(p, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  auto log = loadCarmenLog(p);
+  ASSERT_FALSE(log);
+  EXPECT_EQ(log.status().code(), StatusCode::BadInput);
+}
+
+TEST(CarmenLogTest, MissingFileIsNotFound) {
+  auto log = loadCarmenLog("/nonexistent.log.gz");
+  ASSERT_FALSE(log);
+  EXPECT_EQ(log.status().code(), StatusCode::NotFound);
+}
+
+}  // namespace
+}  // namespace tread
