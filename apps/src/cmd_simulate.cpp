@@ -17,7 +17,8 @@ class SimulateCommand : public tread::app::Command {
   void setup(CLI::App& sub) override {
     sub.add_option("--scene", scene_, "scene YAML (doc/simulator.md)")->required();
     sub.add_option("--out", out_, "bag folder to create (must not exist)")->required();
-    sub.add_option("--seed", seed_, "noise seed; same scene and seed give a byte-identical bag")->capture_default_str();
+    sub.add_option("--seed", seed_, "noise seed; same scene and seed give a byte-identical bag")
+        ->capture_default_str();
     sub.add_option("--storage", storage_, "bag storage: db3 or mcap")
         ->check(CLI::IsMember({"db3", "mcap"}))
         ->capture_default_str();
@@ -26,7 +27,8 @@ class SimulateCommand : public tread::app::Command {
   int run(CLI::App&) override {
     auto scene = tread::loadScene(scene_);
     if (!scene) return tread::app::reportStatus(scene.status());
-    const tread::BagStorage storage = storage_ == "mcap" ? tread::BagStorage::Mcap : tread::BagStorage::Sqlite3;
+    const tread::BagStorage storage =
+        storage_ == "mcap" ? tread::BagStorage::Mcap : tread::BagStorage::Sqlite3;
     int64_t frames = 0;
     int beams = 0;
     {
@@ -41,8 +43,8 @@ class SimulateCommand : public tread::app::Command {
                 << ", \"beams\": " << beams << ", \"seed\": " << seed_ << ", \"storage\": \"" << storage_
                 << "\"}\n";
     } else {
-      std::cout << "simulated " << frames << " scans of " << beams << " beams from " << scene_ << " into " << out_
-                << "\n";
+      std::cout << "simulated " << frames << " scans of " << beams << " beams from " << scene_ << " into "
+                << out_ << "\n";
     }
     return tread::app::kExitOk;
   }

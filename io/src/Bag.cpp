@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 

@@ -37,9 +37,10 @@ SceneObstacle readObstacle(YamlMapReader& r) {
   SceneObstacle o;
   o.type = r.requireString("type");
   if (r.status().isOk() && (SceneGeometry::obstacleTypeIndex(o.type) <= 0 || o.type == "slope"))
-    r.fail("type", "'" + o.type +
-                       "' is not an obstacle type (box, curb_up, curb_down, stairs_down, drain, hole, wall, pole, "
-                       "ramp, strip)");
+    r.fail("type",
+           "'" + o.type +
+               "' is not an obstacle type (box, curb_up, curb_down, stairs_down, drain, hole, wall, pole, "
+               "ramp, strip)");
   o.x = r.getDouble("x", o.x);
   o.y = r.getDouble("y", o.y);
   o.yaw = r.getDouble("yaw", o.yaw);
@@ -129,7 +130,8 @@ Expected<Scene> loadScene(const std::string& path) {
     s.materials.push_back(m);
   }
   auto needMaterial = [&s](YamlMapReader& rr, const std::string& key, const std::string& name) {
-    if (rr.status().isOk() && s.materialIndex(name) < 0) rr.fail(key, "names material '" + name + "' that is not in materials");
+    if (rr.status().isOk() && s.materialIndex(name) < 0)
+      rr.fail(key, "names material '" + name + "' that is not in materials");
   };
 
   {
@@ -182,7 +184,8 @@ Expected<Scene> loadScene(const std::string& path) {
     s.start_yaw = pr.getDouble("start_yaw", 0.0);
     YAML::Node wps = pr.child("waypoints");
     if (!wps || !wps.IsSequence() || wps.size() < 2) {
-      pr.fail("waypoints", "must list at least two waypoints (a static robot: two at the same place with a wait)");
+      pr.fail("waypoints",
+              "must list at least two waypoints (a static robot: two at the same place with a wait)");
       return pr.status();
     }
     for (size_t i = 0; i < wps.size(); ++i) {
@@ -224,7 +227,8 @@ Expected<Scene> loadScene(const std::string& path) {
       return sr.status();
     }
     const int ring = sr.getInt("ring", 0);
-    if (preset->kind == SensorKind::Ring && (ring < 0 || ring >= static_cast<int>(preset->ring_elevations.size())))
+    if (preset->kind == SensorKind::Ring &&
+        (ring < 0 || ring >= static_cast<int>(preset->ring_elevations.size())))
       sr.fail("ring", "out of range for preset " + preset_name);
     if (Status st = sr.status(); !st.isOk()) return st;
     s.sensor.model = SensorModel::fromPreset(*preset, sr.getString("id", preset_name), ring);
@@ -252,8 +256,9 @@ Expected<Scene> loadScene(const std::string& path) {
   {
     const std::string robot_file = r.requireString("robot");
     if (Status st = r.status(); !st.isOk()) return st;
-    const std::filesystem::path rp =
-        std::filesystem::path(robot_file).is_absolute() ? std::filesystem::path(robot_file) : dir / robot_file;
+    const std::filesystem::path rp = std::filesystem::path(robot_file).is_absolute()
+                                         ? std::filesystem::path(robot_file)
+                                         : dir / robot_file;
     auto robot = loadRobotDescription(rp.string());
     if (!robot) {
       r.fail("robot", "cannot be loaded: " + robot.status().message());

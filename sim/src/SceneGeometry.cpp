@@ -25,7 +25,8 @@ uint64_t mix64(uint64_t x) {
 }
 
 double latticeValue(int64_t ix, int64_t iy, uint64_t seed) {
-  const uint64_t h = mix64(seed ^ mix64(static_cast<uint64_t>(ix) * 0x100000001B3ull ^ static_cast<uint64_t>(iy)));
+  const uint64_t h =
+      mix64(seed ^ mix64(static_cast<uint64_t>(ix) * 0x100000001B3ull ^ static_cast<uint64_t>(iy)));
   return static_cast<double>(h >> 11) * 0x1.0p-53;
 }
 
@@ -60,8 +61,9 @@ double ScenePiece::offsetAt(const Eigen::Vector2d& p) const {
 }
 
 const std::vector<std::string>& SceneGeometry::obstacleTypeNames() {
-  static const std::vector<std::string> names = {"none",  "box",  "curb_up", "curb_down", "stairs_down", "drain",
-                                                 "hole",  "wall", "pole",    "ramp",      "strip",       "slope"};
+  static const std::vector<std::string> names = {"none",        "box",   "curb_up", "curb_down",
+                                                 "stairs_down", "drain", "hole",    "wall",
+                                                 "pole",        "ramp",  "strip",   "slope"};
   return names;
 }
 
@@ -128,7 +130,8 @@ SceneGeometry::SceneGeometry(const Scene& scene) : scene_(&scene), terrain_(scen
         pieces_.push_back(p);
       }
     } else if (o.type == "strip") {
-      const int bars = std::max(1, static_cast<int>(std::floor((o.length - o.bar_width) / o.bar_pitch + 1e-9)) + 1);
+      const int bars =
+          std::max(1, static_cast<int>(std::floor((o.length - o.bar_width) / o.bar_pitch + 1e-9)) + 1);
       for (int b = 0; b < bars; ++b) {
         ScenePiece p = base;
         p.half_x = o.bar_width / 2.0;
@@ -178,7 +181,8 @@ void SceneGeometry::buildGrid() {
   grid_ny_ = std::max(1, static_cast<int>(std::ceil((y1 - grid_y0_) / cell_ + 1e-9)));
   cells_.assign(static_cast<size_t>(grid_nx_) * grid_ny_, {});
   region_cells_.assign(cells_.size(), {});
-  auto insert = [&](std::vector<std::vector<int>>& into, int idx, double ax, double ay, double bx, double by) {
+  auto insert = [&](std::vector<std::vector<int>>& into, int idx, double ax, double ay, double bx,
+                    double by) {
     int cx0, cy0, cx1, cy1;
     cellRange(ax, ay, bx, by, cx0, cy0, cx1, cy1);
     for (int cy = cy0; cy <= cy1; ++cy)
@@ -251,7 +255,8 @@ int SceneGeometry::materialAt(const Eigen::Vector2d& p) const {
   int best = -1;
   for (int idx : region_cells_[static_cast<size_t>(cy0) * grid_nx_ + cx0]) {
     const SceneRegion& r = regions_[static_cast<size_t>(idx)];
-    if (idx > best && p.x() >= r.x_min && p.x() <= r.x_max && p.y() >= r.y_min && p.y() <= r.y_max) best = idx;
+    if (idx > best && p.x() >= r.x_min && p.x() <= r.x_max && p.y() >= r.y_min && p.y() <= r.y_max)
+      best = idx;
   }
   return best >= 0 ? region_material_[static_cast<size_t>(best)] : floor_material_;
 }
@@ -280,9 +285,9 @@ double SceneGeometry::distanceToPieceBoundary(int piece, const Eigen::Vector2d& 
 
 bool SceneGeometry::solveInterval(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double ta, double tb,
                                   int piece, int material, double& t_hit) const {
-  // f(t) = ray z - surface z. Its linear part (ray against the sloped plane plus the piece's own linear offset)
-  // is solved analytically; undulation and grass add a bounded term N in [n_min, n_max], so marching is only
-  // needed where the linear part lies inside that band.
+  // f(t) = ray z - surface z. Its linear part (ray against the sloped plane plus the piece's own linear
+  // offset) is solved analytically; undulation and grass add a bounded term N in [n_min, n_max], so marching
+  // is only needed where the linear part lies inside that band.
   const ScenePiece* pc = piece >= 0 ? &pieces_[static_cast<size_t>(piece)] : nullptr;
   double a = o.z() - terrain_.slope_x * o.x() - terrain_.slope_y * o.y();
   double b = d.z() - terrain_.slope_x * d.x() - terrain_.slope_y * d.y();
@@ -389,12 +394,14 @@ RayHit SceneGeometry::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
     const double gx1 = grid_x0_ + grid_nx_ * cell_, gy1 = grid_y0_ + grid_ny_ * cell_;
     double t0 = 0.0, t1 = t_max, s0, s1;
     bool inside = true;
-    if (!slab(o.x() - (grid_x0_ + gx1) / 2, d.x(), (gx1 - grid_x0_) / 2, s0, s1)) inside = false;
+    if (!slab(o.x() - (grid_x0_ + gx1) / 2, d.x(), (gx1 - grid_x0_) / 2, s0, s1))
+      inside = false;
     else {
       t0 = std::max(t0, s0);
       t1 = std::min(t1, s1);
     }
-    if (inside && !slab(o.y() - (grid_y0_ + gy1) / 2, d.y(), (gy1 - grid_y0_) / 2, s0, s1)) inside = false;
+    if (inside && !slab(o.y() - (grid_y0_ + gy1) / 2, d.y(), (gy1 - grid_y0_) / 2, s0, s1))
+      inside = false;
     else if (inside) {
       t0 = std::max(t0, s0);
       t1 = std::min(t1, s1);
@@ -406,12 +413,10 @@ RayHit SceneGeometry::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
       const int sx = d.x() > 0 ? 1 : -1, sy = d.y() > 0 ? 1 : -1;
       const double ddx = std::abs(d.x()) > 1e-15 ? cell_ / std::abs(d.x()) : kInf;
       const double ddy = std::abs(d.y()) > 1e-15 ? cell_ / std::abs(d.y()) : kInf;
-      double nx = std::abs(d.x()) > 1e-15
-                      ? ((grid_x0_ + (cx + (sx > 0 ? 1 : 0)) * cell_) - o.x()) / d.x()
-                      : kInf;
-      double ny = std::abs(d.y()) > 1e-15
-                      ? ((grid_y0_ + (cy + (sy > 0 ? 1 : 0)) * cell_) - o.y()) / d.y()
-                      : kInf;
+      double nx =
+          std::abs(d.x()) > 1e-15 ? ((grid_x0_ + (cx + (sx > 0 ? 1 : 0)) * cell_) - o.x()) / d.x() : kInf;
+      double ny =
+          std::abs(d.y()) > 1e-15 ? ((grid_y0_ + (cy + (sy > 0 ? 1 : 0)) * cell_) - o.y()) / d.y() : kInf;
       for (;;) {
         const size_t c = static_cast<size_t>(cy) * grid_nx_ + cx;
         for (int idx : cells_[c])
@@ -446,7 +451,8 @@ RayHit SceneGeometry::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
     double ta, tb;
     Eigen::Vector2d na, nb;
     if (p.disc) {
-      const double A = ldx * ldx + ldy * ldy, B = lox * ldx + loy * ldy, C = lox * lox + loy * loy - p.half_x * p.half_x;
+      const double A = ldx * ldx + ldy * ldy, B = lox * ldx + loy * ldy,
+                   C = lox * lox + loy * loy - p.half_x * p.half_x;
       if (A < 1e-18) continue;
       const double disc = B * B - A * C;
       if (disc < 0.0) continue;
@@ -478,8 +484,10 @@ RayHit SceneGeometry::cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
       continue;
     const double ta = std::max(x0, y0), tb = std::min(x1, y1);
     if (ta > tb) continue;
-    if (ta > 0.0 && ta < t_max) events_.push_back({ta, -2, x0 >= y0 ? Eigen::Vector2d::UnitX() : Eigen::Vector2d::UnitY()});
-    if (tb > 0.0 && tb < t_max) events_.push_back({tb, -2, x1 <= y1 ? Eigen::Vector2d::UnitX() : Eigen::Vector2d::UnitY()});
+    if (ta > 0.0 && ta < t_max)
+      events_.push_back({ta, -2, x0 >= y0 ? Eigen::Vector2d::UnitX() : Eigen::Vector2d::UnitY()});
+    if (tb > 0.0 && tb < t_max)
+      events_.push_back({tb, -2, x1 <= y1 ? Eigen::Vector2d::UnitX() : Eigen::Vector2d::UnitY()});
   }
   std::sort(events_.begin(), events_.end(), [](const Event& a, const Event& b) { return a.t < b.t; });
 
@@ -562,7 +570,8 @@ HitTruth SceneGeometry::classify(const RayHit& hit, const RobotModel& robot) con
     }
     const double robot_size = (hi - lo).minCoeff();
     const double piece_size = pc.disc ? 2.0 * pc.half_x : 2.0 * std::min(pc.half_x, pc.half_y);
-    const bool too_high = pc.slope == 0.0 && (pc.offset > robot.max_step_up || -pc.offset > robot.max_step_down);
+    const bool too_high =
+        pc.slope == 0.0 && (pc.offset > robot.max_step_up || -pc.offset > robot.max_step_down);
     if (too_high && piece_size < robot_size) {
       out.obstacle = true;
       out.obstacle_type = pc.type;
@@ -593,7 +602,8 @@ HitTruth SceneGeometry::classify(const RayHit& hit, const RobotModel& robot) con
         for (int idx : cells_[static_cast<size_t>(cy) * grid_nx_ + cx])
           if (visit_mark_[static_cast<size_t>(idx)] != visit_stamp_) {
             visit_mark_[static_cast<size_t>(idx)] = visit_stamp_;
-            if (distanceToPieceBoundary(idx, c) <= radius + 1e-9 || pieces_[static_cast<size_t>(idx)].contains(c))
+            if (distanceToPieceBoundary(idx, c) <= radius + 1e-9 ||
+                pieces_[static_cast<size_t>(idx)].contains(c))
               near.push_back(idx);
           }
   }
@@ -632,7 +642,8 @@ HitTruth SceneGeometry::classify(const RayHit& hit, const RobotModel& robot) con
     }
     return out;
   }
-  // Steps: sum the discontinuities of the piece offsets along radial lines (a ramp's own incline is not a step).
+  // Steps: sum the discontinuities of the piece offsets along radial lines (a ramp's own incline is not a
+  // step).
   double rise = 0.0, drop = 0.0;
   int rise_piece = -1, drop_piece = -1;
   const int samples = std::max(2, static_cast<int>(std::ceil(radius / kDiscSpacing)));
@@ -661,8 +672,10 @@ HitTruth SceneGeometry::classify(const RayHit& hit, const RobotModel& robot) con
   }
   const double eps = 1e-9;
   int cause = -2;
-  if (rise > robot.max_step_up + eps) cause = rise_piece;
-  else if (drop > robot.max_step_down + eps) cause = drop_piece;
+  if (rise > robot.max_step_up + eps)
+    cause = rise_piece;
+  else if (drop > robot.max_step_down + eps)
+    cause = drop_piece;
   if (cause == -2 && steepest > max_grad) {
     out.obstacle = true;
     out.obstacle_type = steep_piece >= 0 ? pieces_[static_cast<size_t>(steep_piece)].type : slope_type;

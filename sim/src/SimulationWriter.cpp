@@ -20,10 +20,10 @@ BeamTableHeader truthHeader(const Scene& scene, uint64_t seed, const Simulator& 
   BeamTableHeader h;
   h.kind = "truth";
   h.beam_count = sim.sensor().beamCount();
-  h.columns = {{"class", BeamColumnType::U8},  {"obstacle_type", BeamColumnType::U8},
+  h.columns = {{"class", BeamColumnType::U8},    {"obstacle_type", BeamColumnType::U8},
                {"material", BeamColumnType::U8}, {"height", BeamColumnType::F32},
-               {"hit_x", BeamColumnType::F32},  {"hit_y", BeamColumnType::F32},
-               {"hit_z", BeamColumnType::F32},  {"obstacle_height", BeamColumnType::F32},
+               {"hit_x", BeamColumnType::F32},   {"hit_y", BeamColumnType::F32},
+               {"hit_z", BeamColumnType::F32},   {"obstacle_height", BeamColumnType::F32},
                {"mixed", BeamColumnType::U8}};
   h.meta["scene"] = scene.name;
   h.meta["seed"] = std::to_string(seed);
@@ -90,8 +90,8 @@ std::string classesYaml(const Simulator& sim) {
   return std::string(out.c_str()) + "\n";
 }
 
-TransformMessage transform(int64_t stamp, const std::string& parent, const std::string& child, double x, double y,
-                           double z, const Eigen::Quaterniond& q) {
+TransformMessage transform(int64_t stamp, const std::string& parent, const std::string& child, double x,
+                           double y, double z, const Eigen::Quaterniond& q) {
   TransformMessage t;
   t.stamp_ns = stamp;
   t.frame_id = parent;
@@ -103,19 +103,23 @@ TransformMessage transform(int64_t stamp, const std::string& parent, const std::
 
 Status simulateInto(const Scene& scene, uint64_t seed, BagWriter& bag, const std::string& truth_dir) {
   Simulator sim(scene, seed);
-  for (const auto& [name, type] : std::vector<std::pair<std::string, std::string>>{
-           {"/scan", ros_types::kLaserScan}, {"/odom", ros_types::kOdometry}, {"/imu", ros_types::kImu},
-           {"/tf", ros_types::kTf}}) {
+  for (const auto& [name, type] :
+       std::vector<std::pair<std::string, std::string>>{{"/scan", ros_types::kLaserScan},
+                                                        {"/odom", ros_types::kOdometry},
+                                                        {"/imu", ros_types::kImu},
+                                                        {"/tf", ros_types::kTf}}) {
     BagTopic t;
     t.name = name;
     t.type = type;
     if (Status s = bag.addTopic(t); !s.isOk()) return s;
   }
-  auto writer = BeamTableWriter::create((fs::path(truth_dir) / "labels.tbt").string(), truthHeader(scene, seed, sim));
+  auto writer =
+      BeamTableWriter::create((fs::path(truth_dir) / "labels.tbt").string(), truthHeader(scene, seed, sim));
   if (!writer) return writer.status();
   if (Status s = writeFileAtomic((fs::path(truth_dir) / "sensor.yaml").string(), sensorYaml(scene, sim)); !s)
     return s;
-  if (Status s = writeFileAtomic((fs::path(truth_dir) / "classes.yaml").string(), classesYaml(sim)); !s) return s;
+  if (Status s = writeFileAtomic((fs::path(truth_dir) / "classes.yaml").string(), classesYaml(sim)); !s)
+    return s;
 
   const MountPose& mount = sim.sensor().mount();
   const Eigen::Quaterniond mount_q(mount.rotation());
@@ -127,7 +131,8 @@ Status simulateInto(const Scene& scene, uint64_t seed, BagWriter& bag, const std
     TfMessage tf;
     const Eigen::Quaterniond oq(f.odom.orientation[3], f.odom.orientation[0], f.odom.orientation[1],
                                 f.odom.orientation[2]);
-    tf.transforms.push_back(transform(t, "odom", "base_link", f.odom.position[0], f.odom.position[1], 0.0, oq));
+    tf.transforms.push_back(
+        transform(t, "odom", "base_link", f.odom.position[0], f.odom.position[1], 0.0, oq));
     tf.transforms.push_back(
         transform(t, "base_link", scene.sensor.frame_id, mount.x, mount.y, mount.z, mount_q));
     const std::pair<const char*, std::vector<uint8_t>> out[] = {
@@ -158,9 +163,11 @@ Status writeSimulation(const Scene& scene, uint64_t seed, const std::string& bag
   const fs::path target(bag_path);
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   if (!fs::is_directory(parent, ec)) return Status::badInput(bag_path + ": parent folder does not exist");
-  const fs::path truth_tmp = parent / ("." + target.filename().string() + ".truth-partial-" + std::to_string(::getpid()));
+  const fs::path truth_tmp =
+      parent / ("." + target.filename().string() + ".truth-partial-" + std::to_string(::getpid()));
   fs::remove_all(truth_tmp, ec);
-  if (!fs::create_directory(truth_tmp, ec)) return Status::ioError(truth_tmp.string() + ": cannot create folder");
+  if (!fs::create_directory(truth_tmp, ec))
+    return Status::ioError(truth_tmp.string() + ": cannot create folder");
   auto cleanup = [&] { fs::remove_all(truth_tmp, ec); };
   auto bag = BagWriter::create(bag_path, storage);
   if (!bag) {
@@ -178,7 +185,8 @@ Status writeSimulation(const Scene& scene, uint64_t seed, const std::string& bag
   if (s.isOk()) {
     fs::rename(truth_tmp, target / "truth", ec);
     if (ec) {
-      s = Status::ioError((target / "truth").string() + ": cannot move the truth folder into place: " + ec.message());
+      s = Status::ioError((target / "truth").string() +
+                          ": cannot move the truth folder into place: " + ec.message());
       fs::remove_all(target, ec);
     }
   }

@@ -18,7 +18,8 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr double kGravity = 9.80665;
 // Scans start at a fixed, wall-clock-free epoch (2023-11-14 22:13:20 UTC) so bags look like real recordings.
 constexpr int64_t kEpochNs = 1'700'000'000'000'000'000;
-// Vibration components: golden-ratio spaced multiples of the main frequency, so the sum never repeats exactly.
+// Vibration components: golden-ratio spaced multiples of the main frequency, so the sum never repeats
+// exactly.
 constexpr double kVibrationRatios[3] = {1.0, 1.618, 2.414};
 
 double wrapAngle(double a) {
@@ -37,7 +38,8 @@ struct Leg {
 };
 
 Eigen::Quaterniond rpyQuaternion(double roll, double pitch, double yaw) {
-  return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+  return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
 }
 
@@ -78,7 +80,8 @@ std::vector<double> intrinsicBiasTable(uint64_t serial, int beam_count, double m
     peak = std::max(peak, std::abs(s));
   }
   for (int i = 0; i < n; ++i)
-    out[static_cast<size_t>(i)] = max_abs * (0.6 * smooth[static_cast<size_t>(i)] / peak + 0.3 * rng.uniform(-1.0, 1.0));
+    out[static_cast<size_t>(i)] =
+        max_abs * (0.6 * smooth[static_cast<size_t>(i)] / peak + 0.3 * rng.uniform(-1.0, 1.0));
   out.resize(static_cast<size_t>(std::max(beam_count, 0)));
   return out;
 }
@@ -239,15 +242,33 @@ Simulator::Simulator(const Scene& scene, uint64_t seed) {
 
 Simulator::~Simulator() = default;
 
-const SensorModel& Simulator::sensor() const { return impl_->sensor; }
-const std::vector<double>& Simulator::trueRangeBias() const { return impl_->true_bias; }
-const std::vector<double>& Simulator::intrinsicRangeBias() const { return impl_->intrinsic; }
-int64_t Simulator::frameCount() const { return impl_->frames; }
-const std::vector<std::string>& Simulator::obstacleTypeNames() const { return SceneGeometry::obstacleTypeNames(); }
-const std::vector<std::string>& Simulator::materialNames() const { return impl_->materials; }
-const SceneGeometry& Simulator::geometry() const { return impl_->geometry; }
-const Scene& Simulator::scene() const { return impl_->scene; }
-PlanarPose Simulator::poseAt(double t) const { return impl_->poseAt(t); }
+const SensorModel& Simulator::sensor() const {
+  return impl_->sensor;
+}
+const std::vector<double>& Simulator::trueRangeBias() const {
+  return impl_->true_bias;
+}
+const std::vector<double>& Simulator::intrinsicRangeBias() const {
+  return impl_->intrinsic;
+}
+int64_t Simulator::frameCount() const {
+  return impl_->frames;
+}
+const std::vector<std::string>& Simulator::obstacleTypeNames() const {
+  return SceneGeometry::obstacleTypeNames();
+}
+const std::vector<std::string>& Simulator::materialNames() const {
+  return impl_->materials;
+}
+const SceneGeometry& Simulator::geometry() const {
+  return impl_->geometry;
+}
+const Scene& Simulator::scene() const {
+  return impl_->scene;
+}
+PlanarPose Simulator::poseAt(double t) const {
+  return impl_->poseAt(t);
+}
 
 bool Simulator::next(SimulatedFrame& f) {
   Impl& m = *impl_;
@@ -318,7 +339,8 @@ bool Simulator::next(SimulatedFrame& f) {
     const SceneMaterial& mat = sc.materials[static_cast<size_t>(h.material)];
     const double cos_a = incidence[si];
     const double sigma = mat.noise_sigma > 0.0 ? mat.noise_sigma : m.sensor.rangeNoiseSigma();
-    double r = h.t + m.intrinsic[si] + mat.bias_offset + mat.bias_incidence * (1.0 - cos_a) + sigma * m.rng.normal();
+    double r =
+        h.t + m.intrinsic[si] + mat.bias_offset + mat.bias_incidence * (1.0 - cos_a) + sigma * m.rng.normal();
     // Surface micro-relief moves the echo along the normal: along the beam that is 1 / cos(incidence) longer.
     if (mat.roughness > 0.0) r += mat.roughness * m.rng.normal() / std::max(cos_a, 0.2);
     const double p_lost = mat.dropout + mat.specular * (1.0 - cos_a);

@@ -12,7 +12,13 @@
 namespace tread {
 namespace {
 
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+// Shell-quoted path (built by appending: GCC 12 warns falsely on "'" + string).
+std::string q(const std::filesystem::path& p) {
+  std::string s(1, '\'');
+  s += p.string();
+  s += '\'';
+  return s;
+}
 
 // A static URG-04LX in front of a 4 cm box for `seconds`.
 void writeBoxBag(const std::string& bag, double seconds) {

@@ -11,7 +11,13 @@
 namespace tread {
 namespace {
 
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+// Shell-quoted path (built by appending: GCC 12 warns falsely on "'" + string).
+std::string q(const std::filesystem::path& p) {
+  std::string s(1, '\'');
+  s += p.string();
+  s += '\'';
+  return s;
+}
 
 // Writes smallTruth(scans) as a simulator truth folder.
 void writeTruthFolder(const std::filesystem::path& dir, int scans) {

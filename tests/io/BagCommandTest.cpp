@@ -1,6 +1,7 @@
 // `tread bag info` / `tread bag convert` through the command line: output, exit codes, one-line errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 

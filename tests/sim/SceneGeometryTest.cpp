@@ -32,7 +32,9 @@ RobotModel robot(double step, double slope, double wheel) {
 }
 
 // A hit straight down at (x, y).
-RayHit down(const SceneGeometry& g, double x, double y) { return g.cast({x, y, 2.0}, {0, 0, -1}, 5.0); }
+RayHit down(const SceneGeometry& g, double x, double y) {
+  return g.cast({x, y, 2.0}, {0, 0, -1}, 5.0);
+}
 
 TEST(SceneGeometry, CurbIsAnObstacleNearItsEdgeOnlyForALowStepRobot) {
   Scene s = baseScene();
@@ -46,8 +48,8 @@ TEST(SceneGeometry, CurbIsAnObstacleNearItsEdgeOnlyForALowStepRobot) {
   s.obstacles.push_back(curb);
   const SceneGeometry g(s);
   const RobotModel indoor = robot(0.01, 0.15, 0.05), outdoor = robot(0.04, 0.25, 0.05);
-  const RayHit on_top_edge = down(g, 1.52, 0.0), on_top_mid = down(g, 2.0, 0.0), floor_near = down(g, 1.47, 0.0),
-               floor_far = down(g, 1.0, 0.0);
+  const RayHit on_top_edge = down(g, 1.52, 0.0), on_top_mid = down(g, 2.0, 0.0),
+               floor_near = down(g, 1.47, 0.0), floor_far = down(g, 1.0, 0.0);
   ASSERT_TRUE(on_top_edge.hit);
   EXPECT_NEAR(on_top_edge.point.z(), 0.03, 1e-9);
   EXPECT_NEAR(floor_far.point.z(), 0.0, 1e-9);
@@ -55,9 +57,9 @@ TEST(SceneGeometry, CurbIsAnObstacleNearItsEdgeOnlyForALowStepRobot) {
   EXPECT_TRUE(a.obstacle);
   EXPECT_EQ(SceneGeometry::obstacleTypeNames()[static_cast<size_t>(a.obstacle_type)], "curb_up");
   EXPECT_NEAR(a.obstacle_height, 0.03, 1e-12);
-  EXPECT_TRUE(g.classify(floor_near, indoor).obstacle);   // the wheel disc reaches the curb
-  EXPECT_FALSE(g.classify(floor_far, indoor).obstacle);   // 0.5 m away: flat
-  EXPECT_FALSE(g.classify(on_top_mid, indoor).obstacle);  // the middle of a wide curb top is flat
+  EXPECT_TRUE(g.classify(floor_near, indoor).obstacle);     // the wheel disc reaches the curb
+  EXPECT_FALSE(g.classify(floor_far, indoor).obstacle);     // 0.5 m away: flat
+  EXPECT_FALSE(g.classify(on_top_mid, indoor).obstacle);    // the middle of a wide curb top is flat
   EXPECT_FALSE(g.classify(on_top_edge, outdoor).obstacle);  // 3 cm < the outdoor robot's 4 cm
 }
 
@@ -147,7 +149,8 @@ TEST(SceneGeometry, HitsLieOnTheSurfaceTheyName) {
         }
       } else {
         ++tops;
-        EXPECT_LT(std::abs(h.point.z() - g.visibleHeight(xy.x(), xy.y())), 1e-3) << name << " at " << xy.transpose();
+        EXPECT_LT(std::abs(h.point.z() - g.visibleHeight(xy.x(), xy.y())), 1e-3)
+            << name << " at " << xy.transpose();
         EXPECT_EQ(h.material, g.materialAt(xy)) << name;
       }
     }

@@ -82,8 +82,8 @@ TEST(Scene, OneWaypointIsRejected) {
 }
 
 TEST(Scene, MissingMaterialNamesKeyAndLine) {
-  expectBad(replaced(kGood, "height: 0.01, material: pvc", "height: 0.01, material: marble"), "obstacles[0].material",
-            11);
+  expectBad(replaced(kGood, "height: 0.01, material: pvc", "height: 0.01, material: marble"),
+            "obstacles[0].material", 11);
   expectBad(replaced(kGood, "{material: grass,", "{material: moss,"), "floor.regions[0].material", 9);
 }
 

@@ -79,7 +79,8 @@ TEST(Simulator, RangesRespectThePresetLimits) {
       }
     }
     EXPECT_GT(valid, 0) << name;
-    EXPECT_GT(no_return, 0) << name << " valid " << valid;  // beams pointing up or backwards find nothing within range
+    EXPECT_GT(no_return, 0) << name << " valid "
+                            << valid;  // beams pointing up or backwards find nothing within range
   }
 }
 
@@ -143,15 +144,17 @@ TEST(Simulator, StaticFloorRangesCarryTheTrueBias) {
     const auto si = static_cast<size_t>(i);
     if (count[si] < 20) continue;
     ++floor_beams;
-    EXPECT_NEAR(sum[si] / count[si], sim.trueRangeBias()[si], 5.0 * sigma / std::sqrt(count[si])) << "beam " << i;
+    EXPECT_NEAR(sum[si] / count[si], sim.trueRangeBias()[si], 5.0 * sigma / std::sqrt(count[si]))
+        << "beam " << i;
   }
   EXPECT_GT(floor_beams, 150);
 }
 
 TEST(Simulator, OneCentimetreBoxIsHitByTheBeamsTheGeometryPredicts) {
   // URG-04LX tilted 70 deg at 0.6 m driving at 0.5 m/s toward a 10 x 10 x 1 cm box. A planar lidar pitched by
-  // theta meets the plane z = c along the line x = x_m + (h - c) / tan(theta), y = (h - c) tan(phi) / sin(theta),
-  // whatever the beam angle phi; each beam fires at its own time, so the robot has moved on by then.
+  // theta meets the plane z = c along the line x = x_m + (h - c) / tan(theta), y = (h - c) tan(phi) /
+  // sin(theta), whatever the beam angle phi; each beam fires at its own time, so the robot has moved on by
+  // then.
   const double h = 0.6, theta = 70.0 * M_PI / 180.0, v = 0.5, c = 0.01;
   const double bx = 2.0237, by = 0.1, half = 0.05;  // the front edge falls between two scans' sweep lines
   Scene s = flatFloorScene("urg04lx", h, theta, 0.0, 9);

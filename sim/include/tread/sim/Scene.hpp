@@ -1,6 +1,7 @@
 #pragma once
 /// @file Scene.hpp
-/// A simulated world: materials, floor, obstacles, robot path and the sensor (doc/simulator.md lists every key).
+/// A simulated world: materials, floor, obstacles, robot path and the sensor (doc/simulator.md lists every
+/// key).
 
 #include <cstdint>
 #include <string>
@@ -15,21 +16,22 @@ namespace tread {
 /// How a surface answers the laser.
 struct SceneMaterial {
   std::string name;
-  double bias_offset = 0.0;     ///< range bias offset of this material [m] (measured - true)
-  double bias_incidence = 0.0;  ///< range bias added at grazing incidence: bias_incidence * (1 - cos(alpha)) [m]
-  double noise_sigma = 0.0;     ///< range noise [m]; 0 = the sensor preset's datasheet figure
-  double intensity = 0.5;       ///< reflectivity, scales the published intensity
-  double roughness = 0.0;       ///< RMS micro-height of the surface [m] (added to the hit along the normal)
-  double dropout = 0.0;         ///< probability that a beam hitting it returns nothing (dark surface)
-  double specular = 0.0;        ///< extra no-return probability at grazing incidence: specular * (1 - cos alpha)
+  double bias_offset = 0.0;  ///< range bias offset of this material [m] (measured - true)
+  double bias_incidence =
+      0.0;                   ///< range bias added at grazing incidence: bias_incidence * (1 - cos(alpha)) [m]
+  double noise_sigma = 0.0;  ///< range noise [m]; 0 = the sensor preset's datasheet figure
+  double intensity = 0.5;    ///< reflectivity, scales the published intensity
+  double roughness = 0.0;    ///< RMS micro-height of the surface [m] (added to the hit along the normal)
+  double dropout = 0.0;      ///< probability that a beam hitting it returns nothing (dark surface)
+  double specular = 0.0;     ///< extra no-return probability at grazing incidence: specular * (1 - cos alpha)
   double vegetation_height = 0.0;  ///< grass: tops stand up to this above the load-bearing surface [m]
   double vegetation_cell = 0.02;   ///< grass: horizontal size of the random height field's cells [m]
 };
 
 /// Base terrain: z = slope_x * x + slope_y * y + A sin(2 pi x / w) sin(2 pi y / w).
 struct SceneTerrain {
-  double slope_x = 0.0;  ///< dz/dx
-  double slope_y = 0.0;  ///< dz/dy
+  double slope_x = 0.0;                ///< dz/dx
+  double slope_y = 0.0;                ///< dz/dy
   double undulation_amplitude = 0.0;   ///< A [m]
   double undulation_wavelength = 4.0;  ///< w [m]
 };
@@ -40,9 +42,9 @@ struct SceneRegion {
   double x_min = 0.0, x_max = 0.0, y_min = 0.0, y_max = 0.0;
 };
 
-/// An obstacle. Every type is a 2.5D prism over the terrain in a local frame centred at (x, y), rotated by yaw:
-/// local x in [-length/2, length/2], local y in [-width/2, width/2] (pole: a disc of `radius`).
-/// box, wall, curb_up, pole: top at terrain + height. curb_down, drain, hole: bottom at terrain - depth.
+/// An obstacle. Every type is a 2.5D prism over the terrain in a local frame centred at (x, y), rotated by
+/// yaw: local x in [-length/2, length/2], local y in [-width/2, width/2] (pole: a disc of `radius`). box,
+/// wall, curb_up, pole: top at terrain + height. curb_down, drain, hole: bottom at terrain - depth.
 /// stairs_down: `steps` treads of length / steps, each `depth` lower than the previous.
 /// ramp: rises linearly from 0 at local x = -length/2 to `height` at +length/2.
 /// strip: bars of `bar_width` every `bar_pitch` along local x, `height` high (a braille strip).
@@ -53,12 +55,12 @@ struct SceneObstacle {
   double yaw = 0.0;
   double length = 0.1;
   double width = 0.1;
-  double height = 0.0;  ///< positive obstacles [m]
-  double depth = 0.0;   ///< negative obstacles (curb_down, drain, hole, each stair) [m]
-  double radius = 0.05;  ///< pole
-  int steps = 3;         ///< stairs_down
-  double bar_width = 0.02;   ///< strip
-  double bar_pitch = 0.05;   ///< strip
+  double height = 0.0;      ///< positive obstacles [m]
+  double depth = 0.0;       ///< negative obstacles (curb_down, drain, hole, each stair) [m]
+  double radius = 0.05;     ///< pole
+  int steps = 3;            ///< stairs_down
+  double bar_width = 0.02;  ///< strip
+  double bar_pitch = 0.05;  ///< strip
   std::string material;
 };
 
@@ -87,14 +89,14 @@ struct SceneOdometry {
 
 /// The simulated sensor: a preset, its TRUE mount and its intrinsic bias table.
 struct SceneSensor {
-  SensorModel model;            ///< beam table from the preset, mount = the true mount
-  uint64_t serial = 1;          ///< seeds the per-beam intrinsic bias table
-  double intrinsic_bias = 0.03;  ///< largest |intrinsic bias| [m]
-  double noise_sigma = 0.0;     ///< range noise [m] (frozen: the preset's datasheet figure)
-  std::string no_return = "inf";  ///< how a no-return is published: "inf", "zero" or "below_min"
+  SensorModel model;                     ///< beam table from the preset, mount = the true mount
+  uint64_t serial = 1;                   ///< seeds the per-beam intrinsic bias table
+  double intrinsic_bias = 0.03;          ///< largest |intrinsic bias| [m]
+  double noise_sigma = 0.0;              ///< range noise [m] (frozen: the preset's datasheet figure)
+  std::string no_return = "inf";         ///< how a no-return is published: "inf", "zero" or "below_min"
   double mixed_pixel_probability = 0.5;  ///< chance a beam at a depth edge returns a mixed range
   double mixed_pixel_gap = 0.05;         ///< depth jump to a neighbour that makes an edge [m]
-  double time_increment = 0.0;  ///< time between beams [s] (preset: scan period / beams per turn)
+  double time_increment = 0.0;           ///< time between beams [s] (preset: scan period / beams per turn)
   std::string frame_id = "laser";
 };
 
@@ -107,9 +109,10 @@ struct Scene {
   SceneTerrain terrain;
   std::vector<SceneRegion> regions;
   std::vector<SceneObstacle> obstacles;
-  std::vector<SceneWaypoint> path;  ///< at least two waypoints (a static robot: two at the same place, a wait)
-  double yaw_rate = 1.0;            ///< turning rate in place at waypoints [rad/s]
-  double start_yaw = 0.0;           ///< heading at the first waypoint [rad]
+  std::vector<SceneWaypoint>
+      path;                ///< at least two waypoints (a static robot: two at the same place, a wait)
+  double yaw_rate = 1.0;   ///< turning rate in place at waypoints [rad/s]
+  double start_yaw = 0.0;  ///< heading at the first waypoint [rad]
   SceneVibration vibration;
   SceneOdometry odometry;
   SceneSensor sensor;

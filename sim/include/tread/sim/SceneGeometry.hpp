@@ -16,32 +16,32 @@ namespace tread {
 /// Where a ray met the world.
 struct RayHit {
   bool hit = false;
-  double t = 0.0;            ///< distance along the unit ray [m]
+  double t = 0.0;                   ///< distance along the unit ray [m]
   Eigen::Vector3d point{0, 0, 0};   ///< world frame
   Eigen::Vector3d normal{0, 0, 1};  ///< unit surface normal at the hit
-  int piece = -1;            ///< index into pieces(), -1 = the terrain (floor)
-  int material = 0;          ///< index into Scene::materials
-  bool face = false;         ///< true for a vertical face (a step edge), false for a top surface
+  int piece = -1;                   ///< index into pieces(), -1 = the terrain (floor)
+  int material = 0;                 ///< index into Scene::materials
+  bool face = false;                ///< true for a vertical face (a step edge), false for a top surface
 };
 
 /// Traversability of one hit point for a robot.
 struct HitTruth {
   bool obstacle = false;
-  int obstacle_type = 0;        ///< index into obstacleTypeNames() (0 = "none")
+  int obstacle_type = 0;         ///< index into obstacleTypeNames() (0 = "none")
   double obstacle_height = 0.0;  ///< nominal height (+) or depth (-) of the obstacle [m], 0 when none
 };
 
 /// One analytic piece of the height field (an obstacle, or one bar/step of one).
 struct ScenePiece {
-  int type = 0;       ///< index into obstacleTypeNames()
-  int obstacle = 0;   ///< index into Scene::obstacles
+  int type = 0;      ///< index into obstacleTypeNames()
+  int obstacle = 0;  ///< index into Scene::obstacles
   int material = 0;
   bool disc = false;  ///< pole: a disc of `half_x` radius instead of a rectangle
   Eigen::Vector2d centre{0, 0};
   double cos_yaw = 1.0, sin_yaw = 0.0;
   double half_x = 0.0, half_y = 0.0;
-  double offset = 0.0;  ///< height above (+) or below (-) the terrain [m]
-  double slope = 0.0;   ///< ramp: extra height per metre of local x (offset is at local x = 0)
+  double offset = 0.0;   ///< height above (+) or below (-) the terrain [m]
+  double slope = 0.0;    ///< ramp: extra height per metre of local x (offset is at local x = 0)
   double nominal = 0.0;  ///< the obstacle's nominal height (+) or depth (-) [m]
   bool contains(const Eigen::Vector2d& p) const;
   /// Height above the terrain at a point inside the piece.

@@ -28,7 +28,7 @@ struct BeamTruth {
   std::vector<uint8_t> cls;            ///< TruthClass; NoReturn when the published range is invalid
   std::vector<uint8_t> obstacle_type;  ///< index into Simulator::obstacleTypeNames()
   std::vector<uint8_t> material;       ///< index into Simulator::materialNames() (of the surface hit)
-  std::vector<float> height;           ///< true hit height above the support surface (terrain) [m]; NaN if no hit
+  std::vector<float> height;  ///< true hit height above the support surface (terrain) [m]; NaN if no hit
   std::vector<Eigen::Vector3f> hit;    ///< true hit point, world frame [m]; NaN if no hit
   std::vector<float> obstacle_height;  ///< nominal height (+) / depth (-) of the obstacle [m], 0 when none
   std::vector<uint8_t> mixed;          ///< 1 where the published range is a mixed pixel
