@@ -61,10 +61,14 @@ Expected<FeatureConfig> loadFeatureConfig(const std::string& path) {
     positive(r, "length_scale", c.gp.hyper.length_scale);
     positive(r, "noise_sigma", c.gp.hyper.noise_sigma);
     const std::string prior = r.getString("prior", "auto");
-    if (prior == "auto") c.gp.prior = SurfacePrior::Auto;
-    else if (prior == "constant") c.gp.prior = SurfacePrior::Constant;
-    else if (prior == "plane") c.gp.prior = SurfacePrior::Plane;
-    else r.fail("prior", "must be auto, constant or plane");
+    if (prior == "auto")
+      c.gp.prior = SurfacePrior::Auto;
+    else if (prior == "constant")
+      c.gp.prior = SurfacePrior::Constant;
+    else if (prior == "plane")
+      c.gp.prior = SurfacePrior::Plane;
+    else
+      r.fail("prior", "must be auto, constant or plane");
     c.gp.one_sided = r.getBool("one_sided", c.gp.one_sided);
     c.gp.guard_radius = r.getDouble("guard_radius", c.gp.guard_radius);
     c.gp.guard_blocks = r.getInt("guard_blocks", c.gp.guard_blocks);
@@ -84,10 +88,13 @@ Expected<FeatureConfig> loadFeatureConfig(const std::string& path) {
 }
 
 Status saveFeatureConfig(const std::string& path, const FeatureConfig& c) {
-  const char* prior = c.gp.prior == SurfacePrior::Plane ? "plane" : c.gp.prior == SurfacePrior::Constant ? "constant" : "auto";
+  const char* prior = c.gp.prior == SurfacePrior::Plane      ? "plane"
+                      : c.gp.prior == SurfacePrior::Constant ? "constant"
+                                                             : "auto";
   std::ostringstream o;
   o.precision(9);
-  o << "# tread per-beam feature parameters (doc/features.md; features/config/features.yaml documents each key)\n"
+  o << "# tread per-beam feature parameters (doc/features.md; features/config/features.yaml documents each "
+       "key)\n"
     << "window:\n"
     << "  size: " << c.window.size << "\n"
     << "  min_entries: " << c.window.min_entries << "\n"

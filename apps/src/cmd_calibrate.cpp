@@ -75,10 +75,12 @@ class CalibrateCommand : public Command {
  public:
   std::string name() const override { return "calibrate"; }
   std::string description() const override {
-    return "Flat-floor calibration: fit the sensor's pitch and roll and each beam's range bias from a static bag";
+    return "Flat-floor calibration: fit the sensor's pitch and roll and each beam's range bias from a static "
+           "bag";
   }
   void setup(CLI::App& sub) override {
-    sub.add_option("--bag", bag_, "Bag recorded standing still on a flat floor (folder, .db3 or .mcap)")->required();
+    sub.add_option("--bag", bag_, "Bag recorded standing still on a flat floor (folder, .db3 or .mcap)")
+        ->required();
     sub.add_option("--robot", robot_, "Robot description YAML")->required();
     sub.add_option("--sensor", sensor_, "Sensor description YAML (preset, nominal mount, measured height)")
         ->required();
@@ -114,7 +116,8 @@ class CalibrateCommand : public Command {
         if (ev.kind == SensorLogEvent::Kind::Scan) {
           BinnedScan b;
           if (Status s = binner.bin(ev.scan, b); !s.isOk())
-            return reportStatus(s.withContext(bag_ + ": " + topic_ + " message " + std::to_string(ev.message_index)));
+            return reportStatus(
+                s.withContext(bag_ + ": " + topic_ + " message " + std::to_string(ev.message_index)));
           if (b.stamp_ns == 0) b.stamp_ns = ev.log_time_ns;
           // Only ranges and validity are needed; dropping the rest keeps long bags in memory.
           b.intensity = {};
@@ -127,7 +130,8 @@ class CalibrateCommand : public Command {
           s.stamp_ns = ev.imu.stamp_ns != 0 ? ev.imu.stamp_ns : ev.log_time_ns;
           const auto& q = ev.imu.orientation;
           s.attitude = attitudeFromQuaternion(q[0], q[1], q[2], q[3]);
-          s.angular_velocity = {ev.imu.angular_velocity[0], ev.imu.angular_velocity[1], ev.imu.angular_velocity[2]};
+          s.angular_velocity = {ev.imu.angular_velocity[0], ev.imu.angular_velocity[1],
+                                ev.imu.angular_velocity[2]};
           imu.push_back(s);
         } else {
           PlanarPose p;
@@ -167,7 +171,8 @@ class CalibrateCommand : public Command {
     if (!plot_.empty()) {
       auto png = CalibrationPlot().render(*sensor, report->height_before, report->height_after);
       if (!png) return reportStatus(png.status());
-      if (Status s = writeFileAtomic(plot_, std::span<const uint8_t>(*png)); !s.isOk()) return reportStatus(s);
+      if (Status s = writeFileAtomic(plot_, std::span<const uint8_t>(*png)); !s.isOk())
+        return reportStatus(s);
     }
     if (Status s = saveCalibration(out_, calib); !s.isOk()) return reportStatus(s);
 
@@ -176,15 +181,18 @@ class CalibrateCommand : public Command {
     for (const auto& seg : segments->segments) static_s += seg.durationS();
     if (json_) {
       std::ostringstream o;
-      o << "{\"out\":" << jsonString(out_) << ",\"motion_source\":" << jsonString(motionSourceName(segments->source))
-        << ",\"motion_note\":" << jsonString(segments->source_note) << ",\"static_segments\":" << segments->segments.size()
+      o << "{\"out\":" << jsonString(out_)
+        << ",\"motion_source\":" << jsonString(motionSourceName(segments->source))
+        << ",\"motion_note\":" << jsonString(segments->source_note)
+        << ",\"static_segments\":" << segments->segments.size()
         << ",\"static_seconds\":" << jsonNumber(static_s) << ",\"scans_used\":" << calib.scans_used
         << ",\"mount\":{\"x\":" << jsonNumber(calib.mount.x) << ",\"y\":" << jsonNumber(calib.mount.y)
         << ",\"z\":" << jsonNumber(calib.mount.z) << ",\"roll\":" << jsonNumber(calib.mount.roll)
         << ",\"pitch\":" << jsonNumber(calib.mount.pitch) << ",\"yaw\":" << jsonNumber(calib.mount.yaw) << "}"
         << ",\"held\":[";
       for (size_t k = 0; k < calib.held.size(); ++k) o << (k ? "," : "") << jsonString(calib.held[k]);
-      o << "],\"pitch_sigma\":" << jsonNumber(calib.pitch_sigma) << ",\"roll_sigma\":" << jsonNumber(calib.roll_sigma)
+      o << "],\"pitch_sigma\":" << jsonNumber(calib.pitch_sigma)
+        << ",\"roll_sigma\":" << jsonNumber(calib.roll_sigma)
         << ",\"pitch_sigma_with_height\":" << jsonNumber(report->pitch_sigma_with_height)
         << ",\"height_over_sin_tilt\":" << jsonNumber(report->fit.height_over_sin_tilt)
         << ",\"height_over_sin_tilt_sigma\":" << jsonNumber(calib.height_over_sin_tilt_sigma)
@@ -194,11 +202,13 @@ class CalibrateCommand : public Command {
         << ",\"preset_noise_sigma\":" << jsonNumber(report->preset_noise_sigma)
         << ",\"height_noise_sigma\":" << jsonNumber(calib.height_noise_sigma)
         << ",\"residual_rms_before\":" << jsonNumber(calib.residual_rms_before)
-        << ",\"residual_rms_after\":" << jsonNumber(calib.residual_rms_after) << ",\"floor_beams\":" << floor_beams
-        << ",\"uncalibrated\":" << calib.uncalibrated.size() << ",\"rejected\":" << report->rejected.size()
+        << ",\"residual_rms_after\":" << jsonNumber(calib.residual_rms_after)
+        << ",\"floor_beams\":" << floor_beams << ",\"uncalibrated\":" << calib.uncalibrated.size()
+        << ",\"rejected\":" << report->rejected.size()
         << ",\"rejected_by_spread\":" << report->rejected_by_spread << ",\"faulty_beams\":" << faults.total()
         << ",\"input_hash\":" << jsonString(calib.input_hash) << ",\"warnings\":[";
-      for (size_t k = 0; k < report->warnings.size(); ++k) o << (k ? "," : "") << jsonString(report->warnings[k]);
+      for (size_t k = 0; k < report->warnings.size(); ++k)
+        o << (k ? "," : "") << jsonString(report->warnings[k]);
       o << "]}";
       std::cout << o.str() << "\n";
     } else {
@@ -214,11 +224,13 @@ class CalibrateCommand : public Command {
       std::printf("  h/sin(tilt) = %.4f m +- %.5f; d tilt/d h = %.3f deg per cm of height error\n",
                   report->fit.height_over_sin_tilt, calib.height_over_sin_tilt_sigma,
                   calib.dtilt_dh * 0.01 * kRadToDeg);
-      std::printf("  range noise %.2f mm (datasheet %.2f mm), floor height noise %.2f mm\n", calib.noise_sigma * 1e3,
-                  report->preset_noise_sigma * 1e3, calib.height_noise_sigma * 1e3);
-      std::printf("  floor height RMS %.2f mm before, %.2f mm after; %d floor beams, %zu uncalibrated, %zu rejected\n",
-                  calib.residual_rms_before * 1e3, calib.residual_rms_after * 1e3, floor_beams,
-                  calib.uncalibrated.size(), report->rejected.size());
+      std::printf("  range noise %.2f mm (datasheet %.2f mm), floor height noise %.2f mm\n",
+                  calib.noise_sigma * 1e3, report->preset_noise_sigma * 1e3, calib.height_noise_sigma * 1e3);
+      std::printf(
+          "  floor height RMS %.2f mm before, %.2f mm after; %d floor beams, %zu uncalibrated, %zu "
+          "rejected\n",
+          calib.residual_rms_before * 1e3, calib.residual_rms_after * 1e3, floor_beams,
+          calib.uncalibrated.size(), report->rejected.size());
       for (const auto& w : report->warnings) std::printf("  warning: %s\n", w.c_str());
       std::printf("  wrote %s\n", out_.c_str());
     }

@@ -1,5 +1,6 @@
-// tread classify: per-beam traversable / obstacle predictions from a bag or a labelled dataset (doc/baseline.md,
-// doc/eval.md for the predictions file). Methods: baseline (the conventional cascade); svdd comes later.
+// tread classify: per-beam traversable / obstacle predictions from a bag or a labelled dataset
+// (doc/baseline.md, doc/eval.md for the predictions file). Methods: baseline (the conventional cascade); svdd
+// comes later.
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -78,7 +79,8 @@ class ClassifyCommand : public Command {
  public:
   std::string name() const override { return "classify"; }
   std::string description() const override {
-    return "Classify every beam of a bag (or of a CASIA / SemanticKITTI folder) as traversable, obstacle or unknown";
+    return "Classify every beam of a bag (or of a CASIA / SemanticKITTI folder) as traversable, obstacle or "
+           "unknown";
   }
 
   void setup(CLI::App& sub) override {
@@ -86,12 +88,15 @@ class ClassifyCommand : public Command {
         ->required();
     sub.add_option("--bag", bag_, "Input ROS 2 bag (folder, .db3 or .mcap)");
     sub.add_option("--casia", casia_, "Input CASIA frames folder (rings 0-6 as scan lines) instead of a bag");
-    sub.add_option("--semantickitti", kitti_, "Input SemanticKITTI folder (velodyne/, times.txt) instead of a bag");
-    sub.add_option("--robot", robot_, "Robot description YAML (step and slope limits, wheel radius)")->required();
+    sub.add_option("--semantickitti", kitti_,
+                   "Input SemanticKITTI folder (velodyne/, times.txt) instead of a bag");
+    sub.add_option("--robot", robot_, "Robot description YAML (step and slope limits, wheel radius)")
+        ->required();
     sub.add_option("--sensor", sensor_, "Sensor description YAML (beam table, nominal mount, noise)");
     sub.add_option("--calib", calib_, "CALIB.yaml: calibrated mount and per-beam range bias (bags only)");
-    sub.add_option("--config", config_, "Baseline parameters YAML (default: the built-in values of "
-                                        "baseline/config/baseline.yaml)");
+    sub.add_option("--config", config_,
+                   "Baseline parameters YAML (default: the built-in values of "
+                   "baseline/config/baseline.yaml)");
     sub.add_option("--k", k_, "Override the noise multiplier k of the configuration (for tuning sweeps)");
     sub.add_option("--scan-topic", scan_topic_, "LaserScan topic")->capture_default_str();
     sub.add_option("--out", out_, "Output predictions file (doc/eval.md)")->required();
@@ -104,8 +109,10 @@ class ClassifyCommand : public Command {
     const int inputs = !bag_.empty() + !casia_.empty() + !kitti_.empty();
     if (inputs != 1)
       return reportStatus(Status::badInput("give exactly one input: --bag, --casia or --semantickitti"));
-    if (!calib_.empty() && bag_.empty()) return reportStatus(Status::badInput("--calib applies to --bag input only"));
-    if (!bag_.empty() && sensor_.empty()) return reportStatus(Status::badInput("--bag needs --sensor SENSOR.yaml"));
+    if (!calib_.empty() && bag_.empty())
+      return reportStatus(Status::badInput("--calib applies to --bag input only"));
+    if (!bag_.empty() && sensor_.empty())
+      return reportStatus(Status::badInput("--bag needs --sensor SENSOR.yaml"));
     ClassifyConfig config;
     if (!config_.empty()) {
       auto c = loadConfig(config_);
@@ -136,8 +143,8 @@ class ClassifyCommand : public Command {
       }
     if (json_) {
       std::cout << "{\"out\": \"" << out_ << "\", \"method\": \"baseline\", \"k\": " << config.cascade.k
-                << ", \"scans\": " << pred.scans.size() << ", \"beams\": " << beams << ", \"obstacle\": " << obstacles
-                << ", \"unknown\": " << unknown << "}\n";
+                << ", \"scans\": " << pred.scans.size() << ", \"beams\": " << beams
+                << ", \"obstacle\": " << obstacles << ", \"unknown\": " << unknown << "}\n";
     } else {
       std::cout << "classify: " << pred.scans.size() << " scans, " << beams << " beams: " << obstacles
                 << " obstacle, " << unknown << " unknown -> " << out_ << "\n";
@@ -197,7 +204,8 @@ class ClassifyCommand : public Command {
           mean = a;
         } else {
           const double dt = std::max(0.0, 1e-9 * static_cast<double>(ev.imu.stamp_ns - last_imu_ns));
-          const double w = config.imu_time_constant > 0.0 ? 1.0 - std::exp(-dt / config.imu_time_constant) : 1.0;
+          const double w =
+              config.imu_time_constant > 0.0 ? 1.0 - std::exp(-dt / config.imu_time_constant) : 1.0;
           mean->roll += w * (a->roll - mean->roll);
           mean->pitch += w * (a->pitch - mean->pitch);
         }
@@ -228,7 +236,8 @@ class ClassifyCommand : public Command {
     const std::string dir = casia ? casia_ : kitti_;
     auto ds = DatasetScanLines::open(dir, casia ? "casia" : "semantickitti");
     if (!ds) return ds.status();
-    // Dataset points are in the sensor frame; the sensor description gives the mount that puts them on the road.
+    // Dataset points are in the sensor frame; the sensor description gives the mount that puts them on the
+    // road.
     MountPose mount;
     double sigma = ds->grid().rangeNoiseSigma();
     if (!sensor_.empty()) {
@@ -274,7 +283,8 @@ class ClassifyCommand : public Command {
           points.range[i] = range;
           points.valid[i] = range > 0.0f ? 1 : 0;
           // sigma_h = sigma |d_z| with d_z the beam direction's vertical component in the base frame.
-          sigma_h[i] = range > 0.0f ? static_cast<float>(sigma * std::abs((rot * l.point[i]).z() / range)) : 0.0f;
+          sigma_h[i] =
+              range > 0.0f ? static_cast<float>(sigma * std::abs((rot * l.point[i]).z() / range)) : 0.0f;
         }
         PredictionScan ps;
         ps.stamp_ns = l.stamp_ns;

@@ -17,13 +17,15 @@ class EvalCommand : public Command {
  public:
   std::string name() const override { return "eval"; }
   std::string description() const override {
-    return "Precision, recall, specificity (traversable = positive), coverage, per obstacle type and height, ROC/AUC";
+    return "Precision, recall, specificity (traversable = positive), coverage, per obstacle type and height, "
+           "ROC/AUC";
   }
 
   void setup(CLI::App& sub) override {
     sub.add_option("--pred", preds_, "Predictions file (repeat for side-by-side columns)")->required();
-    sub.add_option("--truth", truth_,
-                   "Simulator truth folder (BAG/truth or BAG) or a labelled dataset folder (with --label-map)")
+    sub.add_option(
+           "--truth", truth_,
+           "Simulator truth folder (BAG/truth or BAG) or a labelled dataset folder (with --label-map)")
         ->required();
     sub.add_option("--label-map", label_map_, "Label-map YAML for a real dataset (data/label_maps/)");
     sub.add_option("--json", json_, "Also write the figures as JSON to this file");
@@ -39,9 +41,9 @@ class EvalCommand : public Command {
     } else if (isSimTruthFolder(truth_)) {
       truth = loadSimTruth(truth_);
     } else {
-      return reportStatus(Status::badInput(truth_ +
-                                           ": not a simulator truth folder (no labels.tbt or truth/labels.tbt); a "
-                                           "labelled dataset needs --label-map"));
+      return reportStatus(
+          Status::badInput(truth_ + ": not a simulator truth folder (no labels.tbt or truth/labels.tbt); a "
+                                    "labelled dataset needs --label-map"));
     }
     if (!truth) return reportStatus(truth.status());
     std::vector<EvalResult> results;
@@ -70,7 +72,8 @@ class EvalCommand : public Command {
           names.push_back(r.name);
         }
       if (curves.empty())
-        return reportStatus(Status::badInput(roc_ + ": no predictions carry scores on both classes, no ROC to draw"));
+        return reportStatus(
+            Status::badInput(roc_ + ": no predictions carry scores on both classes, no ROC to draw"));
       if (Status s = writeRocPng(roc_, curves, names); !s.isOk()) return reportStatus(s);
     }
     if (!json_.empty())

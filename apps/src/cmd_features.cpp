@@ -65,7 +65,8 @@ class ScanPipeline {
     return Status::ok();
   }
 
-  /// Calls fn(points, travelled) for every scan. @return BadInput naming the bag and message on a bad message.
+  /// Calls fn(points, travelled) for every scan. @return BadInput naming the bag and message on a bad
+  /// message.
   template <typename Fn>
   Status run(Fn fn) {
     ScanBinner binner(sensor_);
@@ -92,7 +93,8 @@ class ScanPipeline {
         odom.add(p);
       } else {
         if (Status s = binner.bin(ev.scan, binned); !s)
-          return Status::badInput(bag_ + ": message " + std::to_string(ev.message_index) + ": " + s.message());
+          return Status::badInput(bag_ + ": message " + std::to_string(ev.message_index) + ": " +
+                                  s.message());
         projector_->project(binned, attitude, points);
         points.stamp_ns = ev.scan.stamp_ns;
         // Without odometry the travelled distance stays 0: d never becomes available (r still works).
@@ -116,13 +118,18 @@ class ScanPipeline {
   std::string bag_;
 };
 
-void addInputs(CLI::App& sub, FeatureInputs& in, bool need_calib) {
-  sub.add_option("--bag", in.bag, "ROS 2 bag (sqlite3 or MCAP) with LaserScan, Odometry and optionally Imu")
-      ->required();
-  auto* c = sub.add_option("--calib", in.calib, "CALIB.yaml from `tread calibrate` (mount and range bias)");
-  if (need_calib) c->required();
+/// @param required whether --bag and --sensor are required by the parser (the parent command checks them
+/// itself so that `features fit-gp` does not need them twice).
+void addInputs(CLI::App& sub, FeatureInputs& in, bool required) {
+  auto* bag = sub.add_option("--bag", in.bag,
+                             "ROS 2 bag (sqlite3 or MCAP) with LaserScan, Odometry and optionally Imu");
+  sub.add_option("--calib", in.calib, "CALIB.yaml from `tread calibrate` (mount and range bias)");
   sub.add_option("--robot", in.robot, "robot description YAML");
-  sub.add_option("--sensor", in.sensor, "sensor description YAML")->required();
+  auto* sensor = sub.add_option("--sensor", in.sensor, "sensor description YAML");
+  if (required) {
+    bag->required();
+    sensor->required();
+  }
   sub.add_option("--scan-topic", in.scan_topic, "LaserScan topic")->capture_default_str();
 }
 
@@ -140,17 +147,19 @@ class FeaturesCommand : public Command {
     sub.add_flag("--exact", exact_, "use the exact GP reference instead of the fast path (slow)");
     sub.add_flag("--json", json_, "print a JSON summary on stdout");
     fit_ = sub.add_subcommand("fit-gp", "learn the GP hyperparameters by maximum marginal likelihood");
-    addInputs(*fit_, fin_, false);
+    addInputs(*fit_, fin_, true);
     fit_->add_option("--config", fin_.config, "features.yaml to start from (default: built-in defaults)");
     fit_->add_option("--out", fit_out_, "features.yaml to write (default: --config)");
     fit_->add_option("--max-scans", max_scans_, "scans used (spread over the bag)")->capture_default_str();
-    fit_->add_option("--max-points", max_points_, "ground points per scan (subsampled)")->capture_default_str();
+    fit_->add_option("--max-points", max_points_, "ground points per scan (subsampled)")
+        ->capture_default_str();
     fit_->add_flag("--json", json_, "print the result as JSON");
   }
 
   int run(CLI::App& sub) override {
     if (fit_->parsed()) return runFit();
-    if (out_.empty()) return reportStatus(Status::badInput("features: --out is required"));
+    if (in_.bag.empty() || in_.sensor.empty() || out_.empty())
+      return reportStatus(Status::badInput("features: --bag, --sensor and --out are required (see --help)"));
     ScanPipeline pipe;
     if (Status s = pipe.open(in_); !s) return reportStatus(s);
     const SensorModel& sensor = pipe.sensor();
@@ -159,8 +168,10 @@ class FeaturesCommand : public Command {
     BeamTableHeader header;
     header.kind = "features";
     header.beam_count = sensor.beamCount();
-    for (const char* n : {"d", "r", "residual", "height", "x", "y", "z"}) header.columns.push_back({n, BeamColumnType::F32});
-    for (const char* n : {"valid", "d_valid", "ground", "reason"}) header.columns.push_back({n, BeamColumnType::U8});
+    for (const char* n : {"d", "r", "residual", "height", "x", "y", "z"})
+      header.columns.push_back({n, BeamColumnType::F32});
+    for (const char* n : {"valid", "d_valid", "ground", "reason"})
+      header.columns.push_back({n, BeamColumnType::U8});
     header.meta["bag"] = in_.bag;
     header.meta["sensor"] = sensor.id();
     header.meta["gp"] = exact_ ? "exact" : "fast";
@@ -203,10 +214,11 @@ class FeaturesCommand : public Command {
     }
     if (json_) {
       std::cout << "{\"scans\":" << scans << ",\"beams\":" << sensor.beamCount() << ",\"valid\":" << valid
-                << ",\"d_valid\":" << d_valid << ",\"no_ground\":" << no_ground << ",\"out\":\"" << out_ << "\"}\n";
+                << ",\"d_valid\":" << d_valid << ",\"no_ground\":" << no_ground << ",\"out\":\"" << out_
+                << "\"}\n";
     } else {
-      std::cerr << "features: " << scans << " scans, " << valid << " beams with r, " << d_valid << " with d -> "
-                << out_ << "\n";
+      std::cerr << "features: " << scans << " scans, " << valid << " beams with r, " << d_valid
+                << " with d -> " << out_ << "\n";
     }
     return kExitOk;
   }
@@ -238,16 +250,19 @@ class FeaturesCommand : public Command {
       return Status::ok();
     });
     if (!st) return reportStatus(st);
-    if (sets.empty()) return reportStatus(Status::badInput(fin_.bag + ": no scan with ground points to fit the GP on"));
+    if (sets.empty())
+      return reportStatus(Status::badInput(fin_.bag + ": no scan with ground points to fit the GP on"));
     const GpFitResult res = GpHyperparameterFit::fit(sets, pipe.config().gp.hyper);
     if (!res.converged) return reportStatus(Status::internal("features fit-gp: the optimiser failed"));
     FeatureConfig cfg = pipe.config();
     cfg.gp.hyper = res.hyper;
     if (Status s = saveFeatureConfig(out, cfg); !s) return reportStatus(s);
     if (json_) {
-      std::cout << "{\"signal_sigma\":" << res.hyper.signal_sigma << ",\"length_scale\":" << res.hyper.length_scale
-                << ",\"noise_sigma\":" << res.hyper.noise_sigma << ",\"log_likelihood\":" << res.log_likelihood
-                << ",\"scans\":" << sets.size() << ",\"out\":\"" << out << "\"}\n";
+      std::cout << "{\"signal_sigma\":" << res.hyper.signal_sigma
+                << ",\"length_scale\":" << res.hyper.length_scale
+                << ",\"noise_sigma\":" << res.hyper.noise_sigma
+                << ",\"log_likelihood\":" << res.log_likelihood << ",\"scans\":" << sets.size()
+                << ",\"out\":\"" << out << "\"}\n";
     } else {
       std::cerr << "fit-gp: sf " << res.hyper.signal_sigma << " m, l " << res.hyper.length_scale << " m, sn "
                 << res.hyper.noise_sigma << " m from " << sets.size() << " scans -> " << out << "\n";

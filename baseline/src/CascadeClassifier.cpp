@@ -24,15 +24,16 @@ CascadeClassifier::CascadeClassifier(const RobotModel& robot, const CascadeParam
   baseline_ = params.slope_baseline > 0.0 ? params.slope_baseline : radius_;
 }
 
-std::vector<float> CascadeClassifier::heightSigmas(const SensorModel& sensor, const MountPose& mount, double sigma) {
+std::vector<float> CascadeClassifier::heightSigmas(const SensorModel& sensor, const MountPose& mount,
+                                                   double sigma) {
   std::vector<float> out(static_cast<size_t>(sensor.beamCount()));
   for (int i = 0; i < sensor.beamCount(); ++i)
     out[static_cast<size_t>(i)] = static_cast<float>(sigma * std::abs(sensor.directionInBase(i, mount).z()));
   return out;
 }
 
-void CascadeClassifier::classify(const BeamPoints& pts, std::span<const float> sigma_h, std::vector<uint8_t>& label,
-                                 std::vector<float>& score) const {
+void CascadeClassifier::classify(const BeamPoints& pts, std::span<const float> sigma_h,
+                                 std::vector<uint8_t>& label, std::vector<float>& score) const {
   const int n = pts.size();
   if (static_cast<int>(sigma_h.size()) != n)
     throw std::invalid_argument("CascadeClassifier: " + std::to_string(sigma_h.size()) + " sigmas for " +
@@ -53,13 +54,15 @@ void CascadeClassifier::classify(const BeamPoints& pts, std::span<const float> s
     auto mid = window.begin() + static_cast<std::ptrdiff_t>(window.size() / 2);
     std::nth_element(window.begin(), mid, window.end());
     h[bi] = window.size() >= 3 ? *mid : static_cast<double>(pts.height[bi]);
-    sig[bi] = window.size() >= 3 ? sigma_h[bi] * kMedianSigmaFactor / std::sqrt(static_cast<double>(window.size()))
-                                 : static_cast<double>(sigma_h[bi]);
+    sig[bi] = window.size() >= 3
+                  ? sigma_h[bi] * kMedianSigmaFactor / std::sqrt(static_cast<double>(window.size()))
+                  : static_cast<double>(sigma_h[bi]);
   }
   const double k = params_.k;
   const double step = std::min(robot_.max_step_up, robot_.max_step_down);
   const double tan_slope = std::tan(robot_.max_slope);
-  const double reach = std::max(params_.difference_filter ? radius_ : 0.0, params_.slope_filter ? baseline_ : 0.0);
+  const double reach =
+      std::max(params_.difference_filter ? radius_ : 0.0, params_.slope_filter ? baseline_ : 0.0);
   for (int i = 0; i < n; ++i) {
     const auto bi = static_cast<size_t>(i);
     if (!pts.valid[bi]) continue;
@@ -75,7 +78,7 @@ void CascadeClassifier::classify(const BeamPoints& pts, std::span<const float> s
     }
     if (reach > 0.0) {
       for (int dir = -1; dir <= 1; dir += 2) {
-        int far_j = -1;  // farthest valid neighbour within the wheel radius
+        int far_j = -1;    // farthest valid neighbour within the wheel radius
         int slope_j = -1;  // neighbour whose distance is nearest the slope baseline
         double slope_gap = std::numeric_limits<double>::infinity();
         double slope_d = 0.0;

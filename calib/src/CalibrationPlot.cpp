@@ -11,7 +11,8 @@
 
 namespace tread {
 
-Expected<std::vector<uint8_t>> CalibrationPlot::render(const SensorModel& sensor, std::span<const double> before,
+Expected<std::vector<uint8_t>> CalibrationPlot::render(const SensorModel& sensor,
+                                                       std::span<const double> before,
                                                        std::span<const double> after) const {
   const int n = sensor.beamCount();
   if (static_cast<int>(before.size()) != n || static_cast<int>(after.size()) != n)
@@ -28,9 +29,12 @@ Expected<std::vector<uint8_t>> CalibrationPlot::render(const SensorModel& sensor
   lim = std::ceil(lim * 1000.0 / 5.0) * 5.0 / 1000.0;  // round the axis up to 5 mm
   const double a0 = sensor.angles().front(), a1 = sensor.angles().back();
   auto px = [&](double angle) {
-    return left + static_cast<int>(std::lround((angle - a0) / (a1 - a0 == 0.0 ? 1.0 : a1 - a0) * (w - left - right)));
+    return left + static_cast<int>(
+                      std::lround((angle - a0) / (a1 - a0 == 0.0 ? 1.0 : a1 - a0) * (w - left - right)));
   };
-  auto py = [&](double z) { return top + static_cast<int>(std::lround((lim - z) / (2.0 * lim) * (h - top - bottom))); };
+  auto py = [&](double z) {
+    return top + static_cast<int>(std::lround((lim - z) / (2.0 * lim) * (h - top - bottom)));
+  };
   cv::rectangle(img, {left, top}, {w - right, h - bottom}, cv::Scalar(0, 0, 0), 1);
   cv::line(img, {left, py(0.0)}, {w - right, py(0.0)}, cv::Scalar(160, 160, 160), 1);
   const auto font = cv::FONT_HERSHEY_SIMPLEX;
@@ -45,8 +49,8 @@ Expected<std::vector<uint8_t>> CalibrationPlot::render(const SensorModel& sensor
     cv::putText(img, buf, {px(a) - 12, h - bottom + 18}, font, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   }
   cv::putText(img, "beam angle [deg]", {w / 2 - 60, h - 10}, font, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  cv::putText(img, "floor height [mm]: before (red), after (blue)", {left, 20}, font, 0.5, cv::Scalar(0, 0, 0), 1,
-              cv::LINE_AA);
+  cv::putText(img, "floor height [mm]: before (red), after (blue)", {left, 20}, font, 0.5,
+              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   auto curve = [&](std::span<const double> z, const cv::Scalar& colour) {
     for (int i = 0; i < n; ++i) {
       const auto ii = static_cast<size_t>(i);

@@ -79,7 +79,8 @@ Expected<FloorCalibrationReport> FloorCalibrator::calibrate(std::span<const Binn
       if (s.valid(i)) stats[static_cast<size_t>(i)].add(s.range[static_cast<size_t>(i)]);
   });
   if (used_scans < 2)
-    return Status::badInput("only " + std::to_string(used_scans) + " static scans with data, need at least 2");
+    return Status::badInput("only " + std::to_string(used_scans) +
+                            " static scans with data, need at least 2");
 
   FloorCalibrationReport rep;
   rep.preset_noise_sigma = sensor.rangeNoiseSigma();
@@ -100,7 +101,8 @@ Expected<FloorCalibrationReport> FloorCalibrator::calibrate(std::span<const Binn
     }
     if (dz > -options_.min_down) continue;
     if (-nominal.z / dz > sensor.rangeMax()) continue;
-    if (static_cast<double>(stats[ii].n) < options_.min_valid_fraction * static_cast<double>(used_scans)) continue;
+    if (static_cast<double>(stats[ii].n) < options_.min_valid_fraction * static_cast<double>(used_scans))
+      continue;
     candidate[ii] = 1;
     ++candidates;
   }
@@ -112,10 +114,12 @@ Expected<FloorCalibrationReport> FloorCalibrator::calibrate(std::span<const Binn
     return Status::badInput(m.str());
   }
 
-  // Range noise from the data: the median per-beam spread over the floor beams (robust to a few moving things).
+  // Range noise from the data: the median per-beam spread over the floor beams (robust to a few moving
+  // things).
   std::vector<double> spreads;
   for (int i = 0; i < n; ++i)
-    if (candidate[static_cast<size_t>(i)]) spreads.push_back(std::sqrt(stats[static_cast<size_t>(i)].variance()));
+    if (candidate[static_cast<size_t>(i)])
+      spreads.push_back(std::sqrt(stats[static_cast<size_t>(i)].variance()));
   double sigma = median(spreads);
   if (!(sigma > 0.0)) sigma = sensor.rangeNoiseSigma();
   const double noise_sigma = options_.estimate_noise ? sigma : sensor.rangeNoiseSigma();
@@ -131,7 +135,8 @@ Expected<FloorCalibrationReport> FloorCalibrator::calibrate(std::span<const Binn
     }
   }
 
-  // Robust pass from the nominal mount, then gate 2: beams whose height is far off the fitted floor are not floor.
+  // Robust pass from the nominal mount, then gate 2: beams whose height is far off the fitted floor are not
+  // floor.
   MountFitOptions fo;
   fo.robust_scale = options_.robust_scale;
   auto robust = fitter.fit(mean_range, use, nominal, fo);
@@ -139,7 +144,8 @@ Expected<FloorCalibrationReport> FloorCalibrator::calibrate(std::span<const Binn
   std::vector<double> heights;
   for (int i = 0; i < n; ++i)
     if (use[static_cast<size_t>(i)])
-      heights.push_back(robust->mount.z + mean_range[static_cast<size_t>(i)] * fitter.directionZ(i, robust->mount));
+      heights.push_back(robust->mount.z +
+                        mean_range[static_cast<size_t>(i)] * fitter.directionZ(i, robust->mount));
   const double med = median(heights);
   std::vector<double> dev;
   for (double h : heights) dev.push_back(std::abs(h - med));
@@ -149,9 +155,10 @@ Expected<FloorCalibrationReport> FloorCalibrator::calibrate(std::span<const Binn
     if (!use[ii]) continue;
     const double dzr = fitter.directionZ(i, robust->mount);
     const double h = robust->mount.z + mean_range[ii] * dzr;
-    // The range test is for steep beams; at grazing beams tiny mount differences are large ranges, so it needs a
-    // height error of a third of the gate as well.
-    const bool implausible = std::abs(h / dzr) > options_.max_range_bias && std::abs(h - med) > options_.min_gate / 3;
+    // The range test is for steep beams; at grazing beams tiny mount differences are large ranges, so it
+    // needs a height error of a third of the gate as well.
+    const bool implausible =
+        std::abs(h / dzr) > options_.max_range_bias && std::abs(h - med) > options_.min_gate / 3;
     if (std::abs(h - med) > gate || implausible) {
       use[ii] = 0;
       rep.rejected.push_back(i);
@@ -167,7 +174,8 @@ Expected<FloorCalibrationReport> FloorCalibrator::calibrate(std::span<const Binn
     return Status::badInput(m.str());
   }
 
-  // Final least-squares pass over the floor beams; its covariance is scaled by the noise of a per-beam mean height.
+  // Final least-squares pass over the floor beams; its covariance is scaled by the noise of a per-beam mean
+  // height.
   double mean_var = 0.0;
   int floor_beams = 0;
   for (int i = 0; i < n; ++i) {
@@ -223,7 +231,8 @@ Expected<FloorCalibrationReport> FloorCalibrator::calibrate(std::span<const Binn
       continue;
     }
     rep.floor[ii] = 1;
-    // A hit that appears h_i too high measured too short a range: range_bias = measured - true = h_i / d_z (< 0).
+    // A hit that appears h_i too high measured too short a range: range_bias = measured - true = h_i / d_z (<
+    // 0).
     c.range_bias[ii] = filter.height(i) / dz[ii];
     c.range_bias_variance[ii] = filter.variance(i) / (dz[ii] * dz[ii]);
     const double nb = static_cast<double>(stats[ii].n);
@@ -250,8 +259,9 @@ Expected<FloorCalibrationReport> FloorCalibrator::calibrate(std::span<const Binn
   const int rejected = static_cast<int>(rep.rejected.size());
   if (rejected > options_.max_rejected_fraction * candidates) {
     std::ostringstream w;
-    w << rejected << " of " << candidates << " floor beams rejected as not floor (bins " << binList(rep.rejected)
-      << "; " << rep.rejected_by_spread << " for range spread): is the floor flat and clear?";
+    w << rejected << " of " << candidates << " floor beams rejected as not floor (bins "
+      << binList(rep.rejected) << "; " << rep.rejected_by_spread
+      << " for range spread): is the floor flat and clear?";
     rep.warnings.push_back(w.str());
   }
   return rep;

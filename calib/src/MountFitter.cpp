@@ -47,7 +47,8 @@ Expected<MountFitResult> MountFitter::fit(std::span<const double> range, std::sp
     if (!use[ii] || !std::isfinite(range[ii])) continue;
     auto* cost = new ceres::AutoDiffCostFunction<FloorResidual, 1, 2, 1>(
         new FloorResidual(sensor_->direction(i), range[ii]));
-    ceres::LossFunction* loss = options.robust_scale > 0.0 ? new ceres::CauchyLoss(options.robust_scale) : nullptr;
+    ceres::LossFunction* loss =
+        options.robust_scale > 0.0 ? new ceres::CauchyLoss(options.robust_scale) : nullptr;
     problem.AddResidualBlock(cost, loss, angles, &height);
     ++used;
   }
@@ -89,7 +90,8 @@ Expected<MountFitResult> MountFitter::fit(std::span<const double> range, std::sp
   // Covariance of the unit-weight problem times the variance of one residual.
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;  // a rank-deficient problem (e.g. a ring whose height is weakly seen) must not fail
+  co.null_space_rank =
+      -1;  // a rank-deficient problem (e.g. a ring whose height is weakly seen) must not fail
   ceres::Covariance cov(co);
   std::vector<std::pair<const double*, const double*>> blocks = {{angles, angles}};
   if (options.fit_height) blocks.emplace_back(&height, &height);

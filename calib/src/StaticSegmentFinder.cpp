@@ -11,7 +11,9 @@ namespace {
 constexpr int64_t kMoving = -1;
 constexpr int64_t kIgnore = -2;
 
-double wrapAngle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
+double wrapAngle(double a) {
+  return std::remainder(a, 2.0 * std::numbers::pi);
+}
 
 }  // namespace
 
@@ -94,10 +96,11 @@ std::vector<int64_t> StaticSegmentFinder::runsFromImu(std::span<const BinnedScan
 
 std::vector<int64_t> StaticSegmentFinder::runsFromScans(std::span<const BinnedScan> scans) const {
   std::vector<int64_t> runs(scans.size(), kMoving);
-  // A robust count rather than a mean: a standing robot sees a few bins change (a person walking by), a moving one
-  // sees many (walls and objects shift); on a featureless flat floor motion is invisible, and harmless.
-  const double threshold = std::max(options_.min_scan_change,
-                                    options_.scan_change_sigmas * std::sqrt(2.0) * sensor_->rangeNoiseSigma());
+  // A robust count rather than a mean: a standing robot sees a few bins change (a person walking by), a
+  // moving one sees many (walls and objects shift); on a featureless flat floor motion is invisible, and
+  // harmless.
+  const double threshold = std::max(
+      options_.min_scan_change, options_.scan_change_sigmas * std::sqrt(2.0) * sensor_->rangeNoiseSigma());
   int64_t run = 0;
   const BinnedScan* anchor = nullptr;
   for (size_t k = 0; k < scans.size(); ++k) {
@@ -113,11 +116,12 @@ std::vector<int64_t> StaticSegmentFinder::runsFromScans(std::span<const BinnedSc
       for (int i = 0; i < n; ++i) {
         if (!s.valid(i) || !anchor->valid(i)) continue;
         ++common;
-        if (std::abs(s.range[static_cast<size_t>(i)] - anchor->range[static_cast<size_t>(i)]) > threshold) ++changed;
+        if (std::abs(s.range[static_cast<size_t>(i)] - anchor->range[static_cast<size_t>(i)]) > threshold)
+          ++changed;
       }
       const int valid = std::max(s.validCount(), anchor->validCount());
-      same = common >= options_.min_common_fraction * valid &&
-             changed <= options_.max_changed_fraction * common;
+      same =
+          common >= options_.min_common_fraction * valid && changed <= options_.max_changed_fraction * common;
     }
     // A scan unlike the anchor starts a new candidate stretch with itself as the anchor.
     if (!same) {
@@ -129,14 +133,16 @@ std::vector<int64_t> StaticSegmentFinder::runsFromScans(std::span<const BinnedSc
   return runs;
 }
 
-Expected<StaticSegmentResult> StaticSegmentFinder::find(std::span<const BinnedScan> scans, const PoseTrack& odometry,
+Expected<StaticSegmentResult> StaticSegmentFinder::find(std::span<const BinnedScan> scans,
+                                                        const PoseTrack& odometry,
                                                         std::span<const ImuSample> imu) const {
   StaticSegmentResult result;
   if (scans.empty()) return Status::badInput("no scans to look for a static stretch in");
   std::vector<int64_t> runs;
   size_t valid_imu = 0;
   for (const auto& s : imu) valid_imu += s.attitude ? 1 : 0;
-  const double imu_fraction = imu.empty() ? 0.0 : static_cast<double>(valid_imu) / static_cast<double>(imu.size());
+  const double imu_fraction =
+      imu.empty() ? 0.0 : static_cast<double>(valid_imu) / static_cast<double>(imu.size());
   std::ostringstream note;
   if (odometry.size() >= 2) {
     result.source = MotionSource::Odometry;
@@ -144,7 +150,8 @@ Expected<StaticSegmentResult> StaticSegmentFinder::find(std::span<const BinnedSc
     runs = runsFromOdometry(scans, odometry);
   } else if (!imu.empty() && imu_fraction >= options_.min_valid_imu_fraction) {
     result.source = MotionSource::Imu;
-    note << "no odometry; IMU with " << static_cast<int>(std::lround(100.0 * imu_fraction)) << " % valid orientations";
+    note << "no odometry; IMU with " << static_cast<int>(std::lround(100.0 * imu_fraction))
+         << " % valid orientations";
     runs = runsFromImu(scans, imu);
   } else {
     result.source = MotionSource::Scans;

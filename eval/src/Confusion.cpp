@@ -5,7 +5,8 @@
 namespace tread {
 namespace {
 double ratio(int64_t num, int64_t den) {
-  return den > 0 ? static_cast<double>(num) / static_cast<double>(den) : std::numeric_limits<double>::quiet_NaN();
+  return den > 0 ? static_cast<double>(num) / static_cast<double>(den)
+                 : std::numeric_limits<double>::quiet_NaN();
 }
 }  // namespace
 
@@ -35,11 +36,23 @@ Confusion& Confusion::operator+=(const Confusion& o) {
   return *this;
 }
 
-double Confusion::precision() const { return ratio(tp, tp + fp); }
-double Confusion::recall() const { return ratio(tp, tp + fn); }
-double Confusion::specificity() const { return ratio(tn, tn + fp); }
-double Confusion::accuracy() const { return ratio(tp + tn, tp + fn + fp + tn); }
-double Confusion::balancedAccuracy() const { return 0.5 * (recall() + specificity()); }
-double Confusion::coverage() const { return ratio(tp + fn + fp + tn, scored()); }
+double Confusion::precision() const {
+  return ratio(tp, tp + fp);
+}
+double Confusion::recall() const {
+  return ratio(tp, tp + fn);
+}
+double Confusion::specificity() const {
+  return ratio(tn, tn + fp);
+}
+double Confusion::accuracy() const {
+  return ratio(tp + tn, tp + fn + fp + tn);
+}
+double Confusion::balancedAccuracy() const {
+  return 0.5 * (recall() + specificity());
+}
+double Confusion::coverage() const {
+  return ratio(tp + fn + fp + tn, scored());
+}
 
 }  // namespace tread

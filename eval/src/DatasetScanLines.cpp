@@ -15,7 +15,8 @@ namespace fs = std::filesystem;
 
 constexpr int kCasiaRings = 7;  // rings 0-6 carry labels (data README)
 constexpr int kKittiRings = 64;
-// A KITTI ring is one full turn (~2,083 points); a turn shorter than this is a gap inside a ring, not a new ring.
+// A KITTI ring is one full turn (~2,083 points); a turn shorter than this is a gap inside a ring, not a new
+// ring.
 constexpr size_t kKittiMinRingPoints = 1200;
 
 std::vector<std::string> filesWithExtension(const fs::path& dir, const std::string& ext) {
@@ -28,8 +29,8 @@ std::vector<std::string> filesWithExtension(const fs::path& dir, const std::stri
   return out;
 }
 
-// KITTI files carry no ring: the HDL-64E writes ring after ring, each a counter-clockwise turn from azimuth 0,
-// so a ring ends where the azimuth crosses 0 again after passing the back of the vehicle.
+// KITTI files carry no ring: the HDL-64E writes ring after ring, each a counter-clockwise turn from azimuth
+// 0, so a ring ends where the azimuth crosses 0 again after passing the back of the vehicle.
 void assignKittiRings(std::vector<DatasetPoint>& pts) {
   int ring = 0;
   bool passed_back = false;
@@ -136,7 +137,8 @@ Expected<std::vector<DatasetScanLine>> DatasetScanLines::read(size_t k, bool wit
     const int bin = grid_.binOf(az);
     if (bin < 0) continue;
     // Two points in one bin: keep the one nearer the bin centre, as ScanBinner does for raw scans.
-    const auto off = static_cast<float>(std::abs(std::remainder(az - grid_.angles()[static_cast<size_t>(bin)], 2 * M_PI)));
+    const auto off =
+        static_cast<float>(std::abs(std::remainder(az - grid_.angles()[static_cast<size_t>(bin)], 2 * M_PI)));
     auto& l = lines[static_cast<size_t>(p.ring)];
     auto& b = best[static_cast<size_t>(p.ring)][static_cast<size_t>(bin)];
     if (off >= b) continue;

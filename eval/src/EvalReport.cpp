@@ -1,5 +1,6 @@
 #include "tread/eval/EvalReport.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -10,7 +11,7 @@ namespace tread {
 namespace {
 
 constexpr int kLabelWidth = 30;
-constexpr int kColumnWidth = 24;
+constexpr size_t kColumnWidth = 24;
 
 std::string fixed(double v, int digits = 4) {
   if (!std::isfinite(v)) return "-";
@@ -50,19 +51,20 @@ std::string jsonString(const std::string& in) {
 std::string confusionJson(const Confusion& c) {
   std::ostringstream s;
   s << "{\"tp\": " << c.tp << ", \"fn\": " << c.fn << ", \"fp\": " << c.fp << ", \"tn\": " << c.tn
-    << ", \"unknown_traversable\": " << c.unknown_traversable << ", \"unknown_obstacle\": " << c.unknown_obstacle
-    << ", \"precision\": " << jsonNumber(c.precision()) << ", \"recall\": " << jsonNumber(c.recall())
-    << ", \"specificity\": " << jsonNumber(c.specificity()) << ", \"balanced_accuracy\": "
-    << jsonNumber(c.balancedAccuracy()) << ", \"coverage\": " << jsonNumber(c.coverage()) << "}";
+    << ", \"unknown_traversable\": " << c.unknown_traversable
+    << ", \"unknown_obstacle\": " << c.unknown_obstacle << ", \"precision\": " << jsonNumber(c.precision())
+    << ", \"recall\": " << jsonNumber(c.recall()) << ", \"specificity\": " << jsonNumber(c.specificity())
+    << ", \"balanced_accuracy\": " << jsonNumber(c.balancedAccuracy())
+    << ", \"coverage\": " << jsonNumber(c.coverage()) << "}";
   return s.str();
 }
 
 class Table {
  public:
-  explicit Table(size_t columns) : columns_(columns) {}
+  Table(size_t columns, size_t width) : columns_(columns), width_(width) {}
   void row(const std::string& label, const std::vector<std::string>& cells) {
     out_ << std::left << std::setw(kLabelWidth) << label;
-    for (const auto& c : cells) out_ << std::left << std::setw(kColumnWidth) << c;
+    for (const auto& c : cells) out_ << std::left << std::setw(static_cast<int>(width_)) << c;
     out_ << "\n";
   }
   void heading(const std::string& h) { out_ << h << "\n"; }
@@ -71,6 +73,7 @@ class Table {
 
  private:
   size_t columns_;
+  size_t width_;
   std::ostringstream out_;
 };
 
@@ -80,7 +83,10 @@ EvalReport::EvalReport(const TruthSet& truth, std::vector<EvalResult> results)
     : truth_(&truth), results_(std::move(results)) {}
 
 std::string EvalReport::text() const {
-  Table t(results_.size());
+  // Columns wide enough for the longest title (file names when methods repeat).
+  size_t width = kColumnWidth;
+  for (const auto& r : results_) width = std::max(width, r.name.size() + 2);
+  Table t(results_.size(), width);
   auto each = [&](auto f) {
     std::vector<std::string> cells;
     for (const auto& r : results_) cells.push_back(f(r));
@@ -91,9 +97,11 @@ std::string EvalReport::text() const {
   t.row("", each([](const EvalResult& r) { return r.name; }));
   t.row("scans scored", each([](const EvalResult& r) { return std::to_string(r.scans); }));
   if (truth_->dataset)
-    t.row("unlabelled scans (not scored)", each([](const EvalResult& r) { return std::to_string(r.unlabelled_scans); }));
+    t.row("unlabelled scans (not scored)",
+          each([](const EvalResult& r) { return std::to_string(r.unlabelled_scans); }));
   t.row("beams scored", each([](const EvalResult& r) { return std::to_string(r.pooled.scored()); }));
-  t.row(truth_->dataset ? "beams ignored (unlabelled)" : "beams ignored (no return)", each([](const EvalResult& r) { return std::to_string(r.ignored_beams); }));
+  t.row(truth_->dataset ? "beams ignored (unlabelled)" : "beams ignored (no return)",
+        each([](const EvalResult& r) { return std::to_string(r.ignored_beams); }));
   t.row("coverage (known / scored)", each([](const EvalResult& r) {
           const auto& c = r.pooled;
           return ratioCell(c.coverage(), c.tp + c.fn + c.fp + c.tn, c.scored());
@@ -112,16 +120,19 @@ std::string EvalReport::text() const {
         }));
   t.row("balanced accuracy", each([](const EvalResult& r) { return fixed(r.pooled.balancedAccuracy()); }));
   t.row("AUC (beams with a score)", each([](const EvalResult& r) {
-          return r.roc ? fixed(r.roc->auc()) + " (" + std::to_string(r.scored_with_score) + ")" : std::string("-");
+          return r.roc ? fixed(r.roc->auc()) + " (" + std::to_string(r.scored_with_score) + ")"
+                       : std::string("-");
         }));
   t.heading("confusion (truth -> predicted traversable / obstacle / unknown)");
   t.row("  traversable", each([](const EvalResult& r) {
           const auto& c = r.pooled;
-          return std::to_string(c.tp) + " / " + std::to_string(c.fn) + " / " + std::to_string(c.unknown_traversable);
+          return std::to_string(c.tp) + " / " + std::to_string(c.fn) + " / " +
+                 std::to_string(c.unknown_traversable);
         }));
   t.row("  obstacle", each([](const EvalResult& r) {
           const auto& c = r.pooled;
-          return std::to_string(c.fp) + " / " + std::to_string(c.tn) + " / " + std::to_string(c.unknown_obstacle);
+          return std::to_string(c.fp) + " / " + std::to_string(c.tn) + " / " +
+                 std::to_string(c.unknown_obstacle);
         }));
   t.heading("specificity by obstacle type (detected / obstacles with a known prediction)");
   std::set<int> types;
@@ -154,7 +165,8 @@ std::string EvalReport::text() const {
     bool any = false;
     for (const auto& r : results_) any = any || r.by_height[b].obstacles() > 0;
     if (!any) continue;
-    t.row("  " + (b < bins.size() ? bins[b].name : std::string("height unknown")), each([&](const EvalResult& r) {
+    t.row("  " + (b < bins.size() ? bins[b].name : std::string("height unknown")),
+          each([&](const EvalResult& r) {
             const auto& c = r.by_height[b];
             return ratioCell(c.specificity(), c.tn, c.tn + c.fp);
           }));
@@ -170,15 +182,17 @@ std::string EvalReport::json() const {
   const auto& bins = Evaluator::heightBins();
   for (size_t k = 0; k < results_.size(); ++k) {
     const EvalResult& r = results_[k];
-    s << (k ? ",\n" : "\n") << "    {\"name\": " << jsonString(r.name) << ", \"file\": " << jsonString(r.pred_file)
-      << ", \"scans\": " << r.scans << ", \"unlabelled_scans\": " << r.unlabelled_scans
-      << ", \"ignored_beams\": " << r.ignored_beams << ",\n     \"pooled\": " << confusionJson(r.pooled)
+    s << (k ? ",\n" : "\n") << "    {\"name\": " << jsonString(r.name)
+      << ", \"file\": " << jsonString(r.pred_file) << ", \"scans\": " << r.scans
+      << ", \"unlabelled_scans\": " << r.unlabelled_scans << ", \"ignored_beams\": " << r.ignored_beams
+      << ",\n     \"pooled\": " << confusionJson(r.pooled)
       << ",\n     \"auc\": " << (r.roc ? jsonNumber(r.roc->auc()) : "null")
       << ", \"scored_with_score\": " << r.scored_with_score << ",\n     \"by_type\": [";
     bool first = true;
     for (const auto& [ty, c] : r.by_type) {
-      s << (first ? "\n" : ",\n") << "       {\"type\": " << ty << ", \"name\": " << jsonString(truth_->typeName(ty))
-        << ", \"confusion\": " << confusionJson(c) << "}";
+      s << (first ? "\n" : ",\n") << "       {\"type\": " << ty
+        << ", \"name\": " << jsonString(truth_->typeName(ty)) << ", \"confusion\": " << confusionJson(c)
+        << "}";
       first = false;
     }
     s << "],\n     \"by_material\": [";
@@ -194,8 +208,8 @@ std::string EvalReport::json() const {
     first = true;
     for (size_t b = 0; b <= bins.size(); ++b) {
       if (r.by_height[b].obstacles() == 0) continue;
-      s << (first ? "\n" : ",\n") << "       {\"bin\": "
-        << jsonString(b < bins.size() ? bins[b].name : std::string("height unknown"))
+      s << (first ? "\n" : ",\n")
+        << "       {\"bin\": " << jsonString(b < bins.size() ? bins[b].name : std::string("height unknown"))
         << ", \"sign\": " << (b < bins.size() ? std::to_string(bins[b].sign) : "null")
         << ", \"lo\": " << (b < bins.size() ? jsonNumber(std::max(0.0, bins[b].lo)) : "null")
         << ", \"hi\": " << (b < bins.size() ? jsonNumber(bins[b].hi) : "null")

@@ -16,13 +16,16 @@ bool HeightBin::contains(double h) const {
 
 const std::vector<HeightBin>& Evaluator::heightBins() {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  // Edges at the robots' step limits (1 and 4 cm) and the scene obstacle sizes (1, 2, 4, 10 cm). Beams beside a
-  // step but on the floor carry the step's nominal height in simulator truth; without it they fall near zero.
+  // Edges at the robots' step limits (1 and 4 cm) and the scene obstacle sizes (1, 2, 4, 10 cm). Beams beside
+  // a step but on the floor carry the step's nominal height in simulator truth; without it they fall near
+  // zero.
   static const std::vector<HeightBin> bins = {
-      {0.30, kInf, -1, "depth > 30 cm"},     {0.10, 0.30, -1, "depth 10-30 cm"}, {0.04, 0.10, -1, "depth 4-10 cm"},
-      {0.02, 0.04, -1, "depth 2-4 cm"},      {0.01, 0.02, -1, "depth 1-2 cm"},   {-1.0, 0.01, 0, "within 1 cm"},
-      {0.01, 0.02, 1, "height 1-2 cm"},      {0.02, 0.04, 1, "height 2-4 cm"},   {0.04, 0.10, 1, "height 4-10 cm"},
-      {0.10, 0.30, 1, "height 10-30 cm"},    {0.30, kInf, 1, "height > 30 cm"},
+      {0.30, kInf, -1, "depth > 30 cm"}, {0.10, 0.30, -1, "depth 10-30 cm"},
+      {0.04, 0.10, -1, "depth 4-10 cm"}, {0.02, 0.04, -1, "depth 2-4 cm"},
+      {0.01, 0.02, -1, "depth 1-2 cm"},  {-1.0, 0.01, 0, "within 1 cm"},
+      {0.01, 0.02, 1, "height 1-2 cm"},  {0.02, 0.04, 1, "height 2-4 cm"},
+      {0.04, 0.10, 1, "height 4-10 cm"}, {0.10, 0.30, 1, "height 10-30 cm"},
+      {0.30, kInf, 1, "height > 30 cm"},
   };
   return bins;
 }
@@ -48,8 +51,8 @@ Expected<EvalResult> Evaluator::evaluate(const Predictions& pred, const std::str
     const TruthScan& ts = truth.scans[k];
     const int pi = pred.find(ts.stamp_ns);
     if (pi < 0)
-      return Status::badInput(both + ": truth scan " + std::to_string(k) + " (stamp " + std::to_string(ts.stamp_ns) +
-                              ") has no prediction");
+      return Status::badInput(both + ": truth scan " + std::to_string(k) + " (stamp " +
+                              std::to_string(ts.stamp_ns) + ") has no prediction");
     const PredictionScan& ps = pred.scans[static_cast<size_t>(pi)];
     ++r.scans;
     for (int i = 0; i < truth.beam_count; ++i) {

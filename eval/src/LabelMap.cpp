@@ -16,8 +16,9 @@ Expected<LabelMap> LabelMap::load(const std::string& path) {
   m.dataset_ = r.requireString("dataset");
   if (r.status().isOk() && m.dataset_ != "casia" && m.dataset_ != "semantickitti")
     r.fail("dataset", "unknown dataset '" + m.dataset_ + "' (known: casia, semantickitti)");
-  const std::pair<const char*, TruthLabel> lists[] = {
-      {"traversable", TruthLabel::Traversable}, {"obstacle", TruthLabel::Obstacle}, {"ignored", TruthLabel::Ignored}};
+  const std::pair<const char*, TruthLabel> lists[] = {{"traversable", TruthLabel::Traversable},
+                                                      {"obstacle", TruthLabel::Obstacle},
+                                                      {"ignored", TruthLabel::Ignored}};
   for (const auto& [key, cls] : lists) {
     for (double v : r.getDoubles(key)) {
       if (!r.status().isOk()) break;

@@ -45,7 +45,8 @@ RocCurve RocCurve::compute(std::vector<std::pair<float, bool>> samples) {
   return c;
 }
 
-Status writeRocPng(const std::string& path, const std::vector<RocCurve>& curves, const std::vector<std::string>& names) {
+Status writeRocPng(const std::string& path, const std::vector<RocCurve>& curves,
+                   const std::vector<std::string>& names) {
   if (curves.size() != names.size()) return Status::badInput(path + ": one name per ROC curve needed");
   constexpr int kSize = 640;
   constexpr int kMargin = 60;
@@ -64,22 +65,26 @@ Status writeRocPng(const std::string& path, const std::vector<RocCurve>& curves,
     char buf[16];
     std::snprintf(buf, sizeof buf, "%.1f", v);
     if (t % 2 == 0) {
-      cv::putText(img, buf, px(v, 0) + cv::Point(-12, 20), cv::FONT_HERSHEY_SIMPLEX, 0.4, black, 1, cv::LINE_AA);
-      cv::putText(img, buf, px(0, v) + cv::Point(-35, 5), cv::FONT_HERSHEY_SIMPLEX, 0.4, black, 1, cv::LINE_AA);
+      cv::putText(img, buf, px(v, 0) + cv::Point(-12, 20), cv::FONT_HERSHEY_SIMPLEX, 0.4, black, 1,
+                  cv::LINE_AA);
+      cv::putText(img, buf, px(0, v) + cv::Point(-35, 5), cv::FONT_HERSHEY_SIMPLEX, 0.4, black, 1,
+                  cv::LINE_AA);
     }
   }
   cv::rectangle(img, px(0, 1), px(1, 0), black, 1);
   cv::line(img, px(0, 0), px(1, 1), cv::Scalar(160, 160, 160), 1, cv::LINE_AA);
   cv::putText(img, "false positive rate (1 - specificity: obstacles missed)", cv::Point(kMargin, kSize - 18),
               cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
-  cv::putText(img, "true positive rate (recall, traversable)", cv::Point(kMargin, 30), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-              black, 1, cv::LINE_AA);
-  const cv::Scalar colours[] = {{200, 80, 0}, {0, 0, 200}, {0, 150, 0}, {150, 0, 150}, {0, 140, 200}, {90, 90, 90}};
+  cv::putText(img, "true positive rate (recall, traversable)", cv::Point(kMargin, 30),
+              cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
+  const cv::Scalar colours[] = {{200, 80, 0},  {0, 0, 200},   {0, 150, 0},
+                                {150, 0, 150}, {0, 140, 200}, {90, 90, 90}};
   for (size_t c = 0; c < curves.size(); ++c) {
     const cv::Scalar col = colours[c % std::size(colours)];
     const auto& pts = curves[c].points();
     for (size_t i = 1; i < pts.size(); ++i)
-      cv::line(img, px(pts[i - 1].first, pts[i - 1].second), px(pts[i].first, pts[i].second), col, 2, cv::LINE_AA);
+      cv::line(img, px(pts[i - 1].first, pts[i - 1].second), px(pts[i].first, pts[i].second), col, 2,
+               cv::LINE_AA);
     char buf[64];
     std::snprintf(buf, sizeof buf, "AUC %.4f", curves[c].auc());
     const cv::Point at = px(0.45, 0.05) + cv::Point(0, -22 * static_cast<int>(curves.size() - 1 - c));

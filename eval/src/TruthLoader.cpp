@@ -57,7 +57,9 @@ Status readNames(const fs::path& file, const char* key, std::map<int, std::strin
 
 }  // namespace
 
-bool isSimTruthFolder(const std::string& dir) { return fs::exists(truthDir(dir) / "labels.tbt"); }
+bool isSimTruthFolder(const std::string& dir) {
+  return fs::exists(truthDir(dir) / "labels.tbt");
+}
 
 Expected<TruthSet> loadSimTruth(const std::string& dir) {
   const fs::path td = truthDir(dir);
@@ -65,12 +67,14 @@ Expected<TruthSet> loadSimTruth(const std::string& dir) {
   auto table = readBeamTable(file);
   if (!table) return table.status();
   const BeamTableHeader& h = table->header;
-  if (h.kind != "truth") return Status::badInput(file + ": beam table of kind '" + h.kind + "', expected 'truth'");
+  if (h.kind != "truth")
+    return Status::badInput(file + ": beam table of kind '" + h.kind + "', expected 'truth'");
   const int c_cls = h.columnIndex("class");
   const int c_type = h.columnIndex("obstacle_type");
-  // Height bins use the obstacle's nominal height (a box's 4 cm, a stair's depth) when the simulator gives it: a hit
-  // on a box's side or beside it has a smaller hit height but belongs to the 4 cm obstacle.
-  const int c_height = h.columnIndex("obstacle_height") >= 0 ? h.columnIndex("obstacle_height") : h.columnIndex("height");
+  // Height bins use the obstacle's nominal height (a box's 4 cm, a stair's depth) when the simulator gives
+  // it: a hit on a box's side or beside it has a smaller hit height but belongs to the 4 cm obstacle.
+  const int c_height =
+      h.columnIndex("obstacle_height") >= 0 ? h.columnIndex("obstacle_height") : h.columnIndex("height");
   const int c_material = h.columnIndex("material");
   if (c_cls < 0) return Status::badInput(file + ": no column 'class'");
   TruthSet t;
@@ -88,19 +92,19 @@ Expected<TruthSet> loadSimTruth(const std::string& dir) {
     s.material.assign(nb, 0);
     s.height.assign(nb, nan);
     for (size_t i = 0; i < nb; ++i) {
-      if (c_material >= 0) s.material[i] = static_cast<uint8_t>(r.columns[static_cast<size_t>(c_material)][i]);
+      if (c_material >= 0)
+        s.material[i] = static_cast<uint8_t>(r.columns[static_cast<size_t>(c_material)][i]);
       const float c = r.columns[static_cast<size_t>(c_cls)][i];
       if (c > 2.0f)
-        return Status::badInput(file + ": scan " + std::to_string(k) + " beam " + std::to_string(i) + ": class " +
-                                std::to_string(static_cast<int>(c)) + " is not 0, 1 or 2");
+        return Status::badInput(file + ": scan " + std::to_string(k) + " beam " + std::to_string(i) +
+                                ": class " + std::to_string(static_cast<int>(c)) + " is not 0, 1 or 2");
       s.cls[i] = static_cast<uint8_t>(c);
       if (c_type >= 0) s.type[i] = static_cast<uint8_t>(r.columns[static_cast<size_t>(c_type)][i]);
       if (c_height >= 0) s.height[i] = r.columns[static_cast<size_t>(c_height)][i];
     }
   }
   t.by_stamp = std::move(table->by_stamp);
-  if (fs::exists(td / "classes.yaml"))
-  {
+  if (fs::exists(td / "classes.yaml")) {
     if (Status s = readNames(td / "classes.yaml", "obstacle_types", t.type_names); !s.isOk()) return s;
     if (Status s = readNames(td / "classes.yaml", "materials", t.material_names); !s.isOk()) return s;
   }
@@ -133,8 +137,8 @@ Expected<TruthSet> loadDatasetTruth(const std::string& dir, const LabelMap& map)
         if (!l.valid[i] || l.label[i] == DatasetScanLine::kNoLabel) continue;
         const auto cls = map.classify(l.label[i]);
         if (!cls)
-          return Status::badInput(map.file() + ": no entry for class " + std::to_string(l.label[i]) + " found in " +
-                                  f.label);
+          return Status::badInput(map.file() + ": no entry for class " + std::to_string(l.label[i]) +
+                                  " found in " + f.label);
         s.cls[i] = static_cast<uint8_t>(*cls);
         s.type[i] = map.obstacleType(l.label[i]);
       }

@@ -50,7 +50,8 @@ void FeatureExtractor::setHyperparameters(const GpHyperparameters& hyper) {
 bool FeatureExtractor::isGroundSegment(const LineSegment& seg, std::span<const Eigen::Vector2d> profile,
                                        const GroundSelectionConfig& cfg) {
   if (seg.count() < cfg.min_points) return false;
-  const double length = profile[static_cast<size_t>(seg.last)].x() - profile[static_cast<size_t>(seg.first)].x();
+  const double length =
+      profile[static_cast<size_t>(seg.last)].x() - profile[static_cast<size_t>(seg.first)].x();
   if (length < cfg.min_length) return false;
   if (std::abs(seg.slopeAngle()) > cfg.max_slope) return false;
   return std::abs(seg.centroid.y() - cfg.expected_height) <= cfg.height_tolerance;
@@ -107,11 +108,12 @@ void FeatureExtractor::compute(const BeamPoints& points, BeamFeatures& out, GpMo
     };
     if (cfg_.gp.one_sided) {
       have_r = predict(mean_, -1) && predict(mean_right_, +1);
-      // Keep the side that explains the point better; a side without ground data predicts the prior, which the
-      // other side then normally beats.
+      // Keep the side that explains the point better; a side without ground data predicts the prior, which
+      // the other side then normally beats.
       if (have_r)
         for (size_t j = 0; j < m; ++j)
-          if (std::abs(pts_[j].z() - mean_right_[j]) < std::abs(pts_[j].z() - mean_[j])) mean_[j] = mean_right_[j];
+          if (std::abs(pts_[j].z() - mean_right_[j]) < std::abs(pts_[j].z() - mean_[j]))
+            mean_[j] = mean_right_[j];
     } else {
       have_r = predict(mean_, 0);
     }
@@ -199,15 +201,17 @@ bool FeatureExtractor::fitPlane() {
     plane_ = ldlt.solve(atb);
     scratch_.clear();
     for (size_t j = 0; j < m; ++j)
-      if (ground_[j]) scratch_.push_back(std::abs(pts_[j].z() - (plane_(0) + plane_(1) * pts_[j].x() + plane_(2) * pts_[j].y())));
+      if (ground_[j])
+        scratch_.push_back(
+            std::abs(pts_[j].z() - (plane_(0) + plane_(1) * pts_[j].x() + plane_(2) * pts_[j].y())));
     cutoff = 3.0 * kMadToSigma * median(scratch_) + 1e-6;
   }
   return plane_.allFinite();
 }
 
 void FeatureExtractor::computeArcLength() {
-  // Arc length along a 5-point moving average of the x-y positions: summing raw steps would add the range noise
-  // to every step and stretch s by ~20 % on a dense scan, shrinking the guard below one length scale.
+  // Arc length along a 5-point moving average of the x-y positions: summing raw steps would add the range
+  // noise to every step and stretch s by ~20 % on a dense scan, shrinking the guard below one length scale.
   const size_t m = pts_.size();
   s_.assign(m, 0.0);
   Eigen::Vector2d prev = Eigen::Vector2d::Zero();

@@ -40,7 +40,8 @@ class NegativeLogLikelihood final : public ceres::FirstOrderFunction {
 
 }  // namespace
 
-GpFitResult GpHyperparameterFit::fit(const std::vector<GpTrainingSet>& sets_in, const GpHyperparameters& start) {
+GpFitResult GpHyperparameterFit::fit(const std::vector<GpTrainingSet>& sets_in,
+                                     const GpHyperparameters& start) {
   GpFitResult res;
   res.hyper = start;
   std::vector<GpTrainingSet> sets;

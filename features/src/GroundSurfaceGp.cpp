@@ -36,7 +36,8 @@ int GroundSurfaceGp::assignBlocks(std::span<const double> s) {
   const size_t n = s.size();
   gb_ = std::max(cfg_.guard_blocks, 1);
   const double len = std::max(cfg_.guard_radius * cfg_.hyper.length_scale / gb_, 1e-6);
-  win_ = std::max(gb_ + 1, static_cast<int>(std::ceil(cfg_.window_length * gb_ / std::max(cfg_.guard_radius, 1e-6))));
+  win_ = std::max(gb_ + 1,
+                  static_cast<int>(std::ceil(cfg_.window_length * gb_ / std::max(cfg_.guard_radius, 1e-6))));
   cyclic_ = false;
   if (period_ > 0.0 && n > 0 && period_ >= s[n - 1]) {
     const int nb = static_cast<int>(std::floor(period_ / len));
@@ -73,8 +74,8 @@ bool GroundSurfaceGp::guarded(int block, int target, int side) const {
 }
 
 bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<const double> s,
-                                  std::span<const uint8_t> ground, const Eigen::Vector3d& plane, std::span<double> mean,
-                                  int side) {
+                                  std::span<const uint8_t> ground, const Eigen::Vector3d& plane,
+                                  std::span<double> mean, int side) {
   if (countGround(ground) < std::max(cfg_.min_ground_points, 1)) return false;
   const size_t n = p.size();
   const int nb = assignBlocks(s);
@@ -142,7 +143,8 @@ bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<
     const int lo = band_lo(eblock_[i]), hi = band_hi(eblock_[i]);
     double* row = krow_.data() + krow_offset_[i];
     for (int u = lo; u < hi; ++u)
-      row[u - lo] = (exy_[i] - exy_[static_cast<size_t>(inducing_[static_cast<size_t>(u)])]).squaredNorm() * -inv_two_l2_;
+      row[u - lo] = (exy_[i] - exy_[static_cast<size_t>(inducing_[static_cast<size_t>(u)])]).squaredNorm() *
+                    -inv_two_l2_;
     Eigen::Map<Eigen::ArrayXd> r(row, hi - lo);
     r = sf2_ * r.exp();
   }

@@ -6,7 +6,8 @@
 
 namespace tread {
 
-RollingWindow::RollingWindow(int beam_count, const RollingWindowConfig& config) : beams_(beam_count), cfg_(config) {
+RollingWindow::RollingWindow(int beam_count, const RollingWindowConfig& config)
+    : beams_(beam_count), cfg_(config) {
   if (beam_count <= 0) throw std::invalid_argument("RollingWindow: beam_count must be positive");
   if (config.size < 2) throw std::invalid_argument("RollingWindow: size must be at least 2");
   if (config.min_entries < 2 || config.min_entries > config.size)
@@ -37,7 +38,8 @@ double RollingWindow::sigma(int beam) const {
   return std::max(std::sqrt(std::max(var, 0.0)), cfg_.sigma_floor);
 }
 
-void RollingWindow::evaluate(const BeamPoints& points, std::span<float> d, std::span<uint8_t> available) const {
+void RollingWindow::evaluate(const BeamPoints& points, std::span<float> d,
+                             std::span<uint8_t> available) const {
   const int n = std::min(points.size(), beams_);
   for (int i = 0; i < n; ++i) {
     const auto b = static_cast<size_t>(i);
@@ -104,7 +106,8 @@ void RollingWindow::recompute(size_t b) {
   const int c = count_[b];
   // The filled slots are the c before head (mod k).
   double sum = 0.0;
-  for (int j = 0; j < c; ++j) sum += slots[(static_cast<size_t>(head_[b]) + k - 1 - static_cast<size_t>(j)) % k];
+  for (int j = 0; j < c; ++j)
+    sum += slots[(static_cast<size_t>(head_[b]) + k - 1 - static_cast<size_t>(j)) % k];
   const double mean = c > 0 ? sum / c : 0.0;
   double m2 = 0.0;
   for (int j = 0; j < c; ++j) {

@@ -5,9 +5,12 @@
 
 namespace tread {
 
-double LineSegment::slopeAngle() const { return std::atan2(direction.y(), direction.x()); }
+double LineSegment::slopeAngle() const {
+  return std::atan2(direction.y(), direction.x());
+}
 
-double SplitAndMerge::maxDistanceToChord(std::span<const Eigen::Vector2d> p, int first, int last, int* where) {
+double SplitAndMerge::maxDistanceToChord(std::span<const Eigen::Vector2d> p, int first, int last,
+                                         int* where) {
   const Eigen::Vector2d a = p[static_cast<size_t>(first)];
   const Eigen::Vector2d ab = p[static_cast<size_t>(last)] - a;
   const double len = ab.norm();

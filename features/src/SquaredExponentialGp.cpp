@@ -11,7 +11,8 @@ double SquaredExponentialGp::kernel(const Eigen::Vector2d& a, const Eigen::Vecto
   return hyper_.signal_sigma * hyper_.signal_sigma * std::exp(-0.5 * (a - b).squaredNorm() / l2);
 }
 
-bool SquaredExponentialGp::fit(std::span<const Eigen::Vector2d> x, std::span<const double> z, double prior_mean) {
+bool SquaredExponentialGp::fit(std::span<const Eigen::Vector2d> x, std::span<const double> z,
+                               double prior_mean) {
   have_precision_ = false;
   const auto n = static_cast<Eigen::Index>(x.size());
   if (n == 0 || z.size() != x.size()) {
@@ -90,7 +91,8 @@ void SquaredExponentialGp::ensurePrecision() const {
   have_precision_ = true;
 }
 
-void SquaredExponentialGp::leaveOutMeans(std::span<const uint8_t> excluded, std::span<const Eigen::Vector2d> queries,
+void SquaredExponentialGp::leaveOutMeans(std::span<const uint8_t> excluded,
+                                         std::span<const Eigen::Vector2d> queries,
                                          std::span<double> out) const {
   const Eigen::Index n = x_.rows();
   Eigen::VectorXd beta = alpha_;
@@ -104,7 +106,8 @@ void SquaredExponentialGp::leaveOutMeans(std::span<const uint8_t> excluded, std:
     Eigen::VectorXd as(m);
     for (Eigen::Index a = 0; a < m; ++a) {
       as(a) = alpha_(s[static_cast<size_t>(a)]);
-      for (Eigen::Index b = 0; b < m; ++b) pss(a, b) = precision_(s[static_cast<size_t>(a)], s[static_cast<size_t>(b)]);
+      for (Eigen::Index b = 0; b < m; ++b)
+        pss(a, b) = precision_(s[static_cast<size_t>(a)], s[static_cast<size_t>(b)]);
     }
     const Eigen::VectorXd v = pss.ldlt().solve(as);
     for (Eigen::Index a = 0; a < m; ++a) beta -= precision_.col(s[static_cast<size_t>(a)]) * v(a);

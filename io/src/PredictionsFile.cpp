@@ -23,7 +23,8 @@ Status writePredictions(const std::string& path, const Predictions& predictions)
   std::map<int64_t, int> seen;
   for (size_t k = 0; k < predictions.scans.size(); ++k) {
     const auto& s = predictions.scans[k];
-    const std::string where = path + ": scan " + std::to_string(k) + " (stamp " + std::to_string(s.stamp_ns) + ")";
+    const std::string where =
+        path + ": scan " + std::to_string(k) + " (stamp " + std::to_string(s.stamp_ns) + ")";
     if (static_cast<int>(s.label.size()) != predictions.beam_count ||
         static_cast<int>(s.score.size()) != predictions.beam_count)
       return Status::badInput(where + ": " + std::to_string(s.label.size()) + " labels and " +
@@ -31,8 +32,8 @@ Status writePredictions(const std::string& path, const Predictions& predictions)
                               std::to_string(predictions.beam_count));
     for (size_t i = 0; i < s.label.size(); ++i)
       if (s.label[i] > kMaxLabel)
-        return Status::badInput(where + ": beam " + std::to_string(i) + ": label " + std::to_string(s.label[i]) +
-                                " is not 0, 1 or 2");
+        return Status::badInput(where + ": beam " + std::to_string(i) + ": label " +
+                                std::to_string(s.label[i]) + " is not 0, 1 or 2");
     if (!seen.emplace(s.stamp_ns, static_cast<int>(k)).second)
       return Status::badInput(where + ": duplicate stamp");
   }
@@ -73,8 +74,9 @@ Expected<Predictions> readPredictions(const std::string& path) {
     s.label.resize(labels.size());
     for (size_t i = 0; i < labels.size(); ++i) {
       if (labels[i] > kMaxLabel)
-        return Status::badInput(path + ": scan " + std::to_string(k) + " beam " + std::to_string(i) + ": label " +
-                                std::to_string(static_cast<int>(labels[i])) + " is not 0, 1 or 2");
+        return Status::badInput(path + ": scan " + std::to_string(k) + " beam " + std::to_string(i) +
+                                ": label " + std::to_string(static_cast<int>(labels[i])) +
+                                " is not 0, 1 or 2");
       s.label[i] = static_cast<uint8_t>(labels[i]);
     }
     s.score = r.columns[static_cast<size_t>(score_col)];

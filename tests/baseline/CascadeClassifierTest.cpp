@@ -67,7 +67,8 @@ TEST(CascadeClassifier, DetectsFourCentimetreBoxAndKeepsFloorAway) {
   std::vector<float> score;
   c.classify(p, sigma, label, score);
   for (int i = 485; i < 515; ++i) EXPECT_EQ(label[static_cast<size_t>(i)], 1) << "box beam " << i;
-  // Beyond a wheel radius (75 mm = 38 bins) plus the smoothing window from the box, the floor stays traversable.
+  // Beyond a wheel radius (75 mm = 38 bins) plus the smoothing window from the box, the floor stays
+  // traversable.
   int far_obstacles = 0;
   for (int i = 0; i < 1000; ++i)
     if (i < 485 - 45 || i >= 515 + 45) far_obstacles += label[static_cast<size_t>(i)] == 1;

@@ -48,8 +48,8 @@ TEST_F(ClassifyCli, BagToPredictionsKeyedByStamp) {
   const auto bag = tmp / "bag";
   writeBoxBag(bag.string(), 0.5);
   const auto out = tmp / "pred.tbt";
-  auto r = test::runTread("classify --method baseline --bag " + q(bag) + " --robot " + robot + " --sensor " + sensor +
-                          " --out " + q(out) + " --json");
+  auto r = test::runTread("classify --method baseline --bag " + q(bag) + " --robot " + robot + " --sensor " +
+                          sensor + " --out " + q(out) + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("\"scans\": 5"), std::string::npos) << r.out;
   auto p = readPredictions(out.string());
@@ -62,8 +62,9 @@ TEST_F(ClassifyCli, BagToPredictionsKeyedByStamp) {
   EXPECT_GT(obstacles, 10) << "the box is seen";
   // The shipped configuration file holds exactly the built-in defaults.
   const auto out2 = tmp / "pred2.tbt";
-  r = test::runTread("classify --method baseline --bag " + q(bag) + " --robot " + robot + " --sensor " + sensor +
-                     " --config " + q(test::sourceDir() / "baseline/config/baseline.yaml") + " --out " + q(out2));
+  r = test::runTread("classify --method baseline --bag " + q(bag) + " --robot " + robot + " --sensor " +
+                     sensor + " --config " + q(test::sourceDir() / "baseline/config/baseline.yaml") +
+                     " --out " + q(out2));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto p2 = readPredictions(out2.string());
   ASSERT_TRUE(p2);
@@ -71,8 +72,8 @@ TEST_F(ClassifyCli, BagToPredictionsKeyedByStamp) {
 }
 
 TEST_F(ClassifyCli, UnknownMethodIsBadInput) {
-  auto r = test::runTread("classify --method svm --bag x --robot " + robot + " --sensor " + sensor + " --out " +
-                          q(tmp / "p.tbt"));
+  auto r = test::runTread("classify --method svm --bag x --robot " + robot + " --sensor " + sensor +
+                          " --out " + q(tmp / "p.tbt"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("unknown method 'svm'"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(tmp / "p.tbt"));
@@ -85,13 +86,14 @@ TEST_F(ClassifyCli, BadInputsExitTwoWithOneLine) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("nobag"), std::string::npos) << r.err;
   // Two inputs.
-  r = test::runTread("classify --method baseline --bag a --casia b --robot " + robot + " --out " + q(tmp / "p.tbt"));
+  r = test::runTread("classify --method baseline --bag a --casia b --robot " + robot + " --out " +
+                     q(tmp / "p.tbt"));
   EXPECT_EQ(r.exit_code, 2);
   // A configuration with an unknown key names the file and the key.
   const auto cfg = tmp / "cfg.yaml";
   std::ofstream(cfg) << "k: 2\nkk: 3\n";
-  r = test::runTread("classify --method baseline --bag a --robot " + robot + " --sensor " + sensor + " --config " +
-                     q(cfg) + " --out " + q(tmp / "p.tbt"));
+  r = test::runTread("classify --method baseline --bag a --robot " + robot + " --sensor " + sensor +
+                     " --config " + q(cfg) + " --out " + q(tmp / "p.tbt"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("cfg.yaml"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("kk"), std::string::npos) << r.err;
@@ -106,9 +108,10 @@ TEST_F(ClassifyCli, BadInputsExitTwoWithOneLine) {
 TEST_F(ClassifyCli, CasiaFramesAsScanLines) {
   TREAD_REQUIRE_SHARED_DATA("casia-curb-vlp16");
   const auto out = tmp / "casia.tbt";
-  auto r = test::runTread("classify --method baseline --casia " + q(test::sharedDataDir() / "casia-curb-vlp16") +
-                          " --robot " + q(test::sourceDir() / "data/robots/isr_m1.yaml") + " --sensor " +
-                          q(test::sourceDir() / "baseline/config/casia-vlp16.yaml") + " --out " + q(out));
+  auto r =
+      test::runTread("classify --method baseline --casia " + q(test::sharedDataDir() / "casia-curb-vlp16") +
+                     " --robot " + q(test::sourceDir() / "data/robots/isr_m1.yaml") + " --sensor " +
+                     q(test::sourceDir() / "baseline/config/casia-vlp16.yaml") + " --out " + q(out));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto p = readPredictions(out.string());
   ASSERT_TRUE(p);

@@ -1,7 +1,8 @@
 #pragma once
 /// @file FlatFloorWorld.hpp
-/// Test helper: an analytic flat floor with boxes, seen by a tilted lidar with known mount, per-beam range bias and
-/// Gaussian noise (ray / plane and ray / box intersection). Truth is exact, so calibration results can be scored.
+/// Test helper: an analytic flat floor with boxes, seen by a tilted lidar with known mount, per-beam range
+/// bias and Gaussian noise (ray / plane and ray / box intersection). Truth is exact, so calibration results
+/// can be scored.
 
 #include <cmath>
 #include <cstdint>
@@ -64,7 +65,8 @@ class FlatFloorWorld {
     out.scan.stamp_ns = stamp_ns;
     out.kind.assign(static_cast<size_t>(n), HitKind::None);
     out.true_range.assign(static_cast<size_t>(n), std::numeric_limits<double>::quiet_NaN());
-    out.true_point.assign(static_cast<size_t>(n), Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+    out.true_point.assign(static_cast<size_t>(n),
+                          Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
     const Eigen::Matrix3d r = sensor_.mount().rotation();
     const Eigen::Vector3d o = sensor_.mount().translation() + Eigen::Vector3d(robot_x, 0.0, 0.0);
     std::normal_distribution<double> noise(0.0, sigma_);
@@ -107,8 +109,8 @@ class FlatFloorWorld {
   }
 
  private:
-  // Slab test against the box [x0,x1] x [y0,y1] x [-1, height]; the bottom lies below the floor so the floor hit
-  // wins outside it. `top` is true when the ray enters through the top face.
+  // Slab test against the box [x0,x1] x [y0,y1] x [-1, height]; the bottom lies below the floor so the floor
+  // hit wins outside it. `top` is true when the ray enters through the top face.
   static bool hitBox(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const TestBox& b, double& t_enter,
                      bool& top) {
     const double lo[3] = {b.x0, b.y0, -1.0}, hi[3] = {b.x1, b.y1, b.height};

@@ -37,7 +37,9 @@ SensorModel withMount(const std::string& preset, double z, double pitch, double 
   return s;
 }
 
-int scanCount(const SensorModel& s) { return static_cast<int>(std::lround(kSeconds * s.rateHz())); }
+int scanCount(const SensorModel& s) {
+  return static_cast<int>(std::lround(kSeconds * s.rateHz()));
+}
 
 double rms(const std::vector<double>& v) {
   double ss = 0.0;
@@ -45,13 +47,13 @@ double rms(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::sqrt(ss / static_cast<double>(v.size()));
 }
 
-// The gauge-equivalent truth: the least-squares mount over the calibrated floor beams for the noise-free biased
-// floor ranges, i.e. the true mount plus the projection of the true bias onto the mount's range sensitivities,
-// and the true bias with that projection removed (relative to the gauge mount).
+// The gauge-equivalent truth: the least-squares mount over the calibrated floor beams for the noise-free
+// biased floor ranges, i.e. the true mount plus the projection of the true bias onto the mount's range
+// sensitivities, and the true bias with that projection removed (relative to the gauge mount).
 struct Gauge {
   MountPose mount;
-  std::vector<double> bias;        ///< per floor beam, relative to the gauge mount
-  double projection_norm = 0.0;    ///< RMS over floor beams of the bias part the mount explains [m]
+  std::vector<double> bias;      ///< per floor beam, relative to the gauge mount
+  double projection_norm = 0.0;  ///< RMS over floor beams of the bias part the mount explains [m]
 };
 
 Gauge gaugeTruth(const SensorModel& truth, const std::vector<double>& bias, const std::vector<uint8_t>& floor,
@@ -79,8 +81,10 @@ Gauge gaugeTruth(const SensorModel& truth, const std::vector<double>& bias, cons
   return g;
 }
 
-// Heights of every hit of a scan with a calibration applied (ScanProjector: corrected range = L - range_bias).
-void calibratedHeights(const SensorModel& sensor, const SensorCalibration& c, const BinnedScan& s, BeamPoints& out) {
+// Heights of every hit of a scan with a calibration applied (ScanProjector: corrected range = L -
+// range_bias).
+void calibratedHeights(const SensorModel& sensor, const SensorCalibration& c, const BinnedScan& s,
+                       BeamPoints& out) {
   ScanProjector p(sensor);
   p.setMount(c.mount);
   p.setRangeBias(c.range_bias);
@@ -112,8 +116,9 @@ TEST_P(FloorCalibratorPreset, MeetsTheAccuracyFigures) {
   const double N = scans_n;
   std::cout << "[ calib    ] " << GetParam() << ": N " << scans_n << ", floor beams "
             << std::count(rep->floor.begin(), rep->floor.end(), 1) << ", gauge projection norm "
-            << g.projection_norm * 1e3 << " mm, pitch err " << (c.mount.pitch - g.mount.pitch) / kDeg << " deg +- "
-            << c.pitch_sigma / kDeg << ", roll err " << (c.mount.roll - g.mount.roll) / kDeg << " deg\n";
+            << g.projection_norm * 1e3 << " mm, pitch err " << (c.mount.pitch - g.mount.pitch) / kDeg
+            << " deg +- " << c.pitch_sigma / kDeg << ", roll err " << (c.mount.roll - g.mount.roll) / kDeg
+            << " deg\n";
   EXPECT_LE(std::abs(c.mount.pitch - g.mount.pitch), 0.1 * kDeg);
   EXPECT_LE(std::abs(c.mount.roll - g.mount.roll), 0.1 * kDeg);
   // The reported sigma is the noise-only uncertainty: the errors are within a few of it.
@@ -132,8 +137,9 @@ TEST_P(FloorCalibratorPreset, MeetsTheAccuracyFigures) {
   }
   const double sigma_h = std::sqrt(sh2 / static_cast<double>(err.size()));
   const double bias_tol = 1.5 * sigma / std::sqrt(N) + 0.5e-3;
-  std::cout << "[ calib    ] " << GetParam() << ": bias RMS err " << rms(err) * 1e3 << " mm (limit " << bias_tol * 1e3
-            << "), residual " << c.residual_rms_before * 1e3 << " -> " << c.residual_rms_after * 1e3 << " mm\n";
+  std::cout << "[ calib    ] " << GetParam() << ": bias RMS err " << rms(err) * 1e3 << " mm (limit "
+            << bias_tol * 1e3 << "), residual " << c.residual_rms_before * 1e3 << " -> "
+            << c.residual_rms_after * 1e3 << " mm\n";
   EXPECT_LE(rms(err), bias_tol);
   EXPECT_LT(c.residual_rms_after, 1.2 * sigma_h);
   EXPECT_GT(c.residual_rms_before, 2.0 * c.residual_rms_after);
@@ -154,10 +160,11 @@ TEST_P(FloorCalibratorPreset, MeetsTheAccuracyFigures) {
   }
   std::vector<double> means;
   for (int i = 0; i < n; ++i)
-    if (cnt[static_cast<size_t>(i)] > 0) means.push_back(sum[static_cast<size_t>(i)] / cnt[static_cast<size_t>(i)]);
+    if (cnt[static_cast<size_t>(i)] > 0)
+      means.push_back(sum[static_cast<size_t>(i)] / cnt[static_cast<size_t>(i)]);
   const double held_tol = 1.3 * sigma_h / std::sqrt(N) + 0.5e-3;
-  std::cout << "[ calib    ] " << GetParam() << ": held-out mean height RMS " << rms(means) * 1e3 << " mm (limit "
-            << held_tol * 1e3 << ")\n";
+  std::cout << "[ calib    ] " << GetParam() << ": held-out mean height RMS " << rms(means) * 1e3
+            << " mm (limit " << held_tol * 1e3 << ")\n";
   EXPECT_LE(rms(means), held_tol);
 
   // A 10 mm box of the floor's material in front of the robot: the mean height of its top hits.
@@ -175,12 +182,13 @@ TEST_P(FloorCalibratorPreset, MeetsTheAccuracyFigures) {
       }
   }
   ASSERT_GT(box_hits, 0);
-  std::cout << "[ calib    ] " << GetParam() << ": 10 mm box measured " << box_sum / box_hits * 1e3 << " mm over "
-            << box_hits << " hits\n";
+  std::cout << "[ calib    ] " << GetParam() << ": 10 mm box measured " << box_sum / box_hits * 1e3
+            << " mm over " << box_hits << " hits\n";
   EXPECT_NEAR(box_sum / box_hits, 0.010, 0.001);
 }
 
-INSTANTIATE_TEST_SUITE_P(Presets, FloorCalibratorPreset, ::testing::Values("urg04lx", "xv11", "lms111", "rplidar_c1"));
+INSTANTIATE_TEST_SUITE_P(Presets, FloorCalibratorPreset,
+                         ::testing::Values("urg04lx", "xv11", "lms111", "rplidar_c1"));
 
 TEST(FloorCalibrator, AWrongNominalHeightCostsTheTiltTheGeometryPredicts) {
   const SensorModel truth = withMount("lms111", kHeight, kPitch, kRoll);
@@ -231,8 +239,8 @@ TEST(FloorCalibrator, GatesAWallAndAPersonInsteadOfCalibratingThemIntoTheFloor) 
     const bool a_floor = ta.kind[ii] == HitKind::Floor, b_floor = tb.kind[ii] == HitKind::Floor;
     if (!a_floor && ta.kind[ii] != HitKind::None) ++wall;
     if (a_floor && !b_floor && tb.kind[ii] != HitKind::None) ++moving;
-    // A wall hit just above the floor line is indistinguishable from a floor hit with a bias: only hits more than
-    // max_range_bias * |d_z| above the floor can be told apart.
+    // A wall hit just above the floor line is indistinguishable from a floor hit with a bias: only hits more
+    // than max_range_bias * |d_z| above the floor can be told apart.
     const double zmax = std::max(ta.kind[ii] == HitKind::None ? 0.0 : ta.true_point[ii].z(),
                                  tb.kind[ii] == HitKind::None ? 0.0 : tb.true_point[ii].z());
     if (rep->floor[ii] && zmax > 0.05 * std::abs(f.directionZ(i, truth.mount())) + 0.003) ++wrongly;
@@ -252,9 +260,9 @@ TEST(FloorCalibrator, ReportsAStepUnderPartOfTheFieldOfView) {
   const int n = truth.beamCount();
   const auto bias = FlatFloorWorld::biasTable(n, 0.03, 11);
   FlatFloorWorld world(truth, bias, truth.rangeNoiseSigma(), 1);
-  // A 5 cm platform (a curb) under the left third of the scan line. A step of 2-3 cm under that much of the field
-  // of view is partly absorbed by roll and pitch: its floor error is within what mount plus bias can explain
-  // (doc/calibration.md, "What a flat floor can tell").
+  // A 5 cm platform (a curb) under the left third of the scan line. A step of 2-3 cm under that much of the
+  // field of view is partly absorbed by roll and pitch: its floor error is within what mount plus bias can
+  // explain (doc/calibration.md, "What a flat floor can tell").
   world.addBox({-5.0, 5.0, 0.25, 5.0, 0.05});
   auto rep = FloorCalibrator(withMount("lms111", kHeight, kPitch, 0.0)).calibrate(world.staticScans(100));
   ASSERT_TRUE(rep) << rep.status().message();
@@ -280,12 +288,14 @@ TEST(FloorCalibrator, RefusesASensorThatDoesNotSeeTheFloor) {
   auto rep = FloorCalibrator(level).calibrate(world.staticScans(20));
   ASSERT_FALSE(rep);
   EXPECT_EQ(rep.status().code(), StatusCode::BadInput);
-  EXPECT_NE(rep.status().message().find("tilted toward a flat floor"), std::string::npos) << rep.status().message();
+  EXPECT_NE(rep.status().message().find("tilted toward a flat floor"), std::string::npos)
+      << rep.status().message();
 }
 
-// The SVDD paper's Fig. 8: a 1 cm box on PVC, the robot driving toward it, every hit projected on the y-z plane:
-// before calibration (nominal mount, raw ranges) the box does not stand out of the floor, after it does. Scored as
-// an obstacle detector sees it: the best balanced accuracy of one height threshold between box-top and floor hits.
+// The SVDD paper's Fig. 8: a 1 cm box on PVC, the robot driving toward it, every hit projected on the y-z
+// plane: before calibration (nominal mount, raw ranges) the box does not stand out of the floor, after it
+// does. Scored as an obstacle detector sees it: the best balanced accuracy of one height threshold between
+// box-top and floor hits.
 double quantile(std::vector<double> v, double q) {
   auto k = v.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
   std::nth_element(v.begin(), k, v.end());
@@ -299,8 +309,10 @@ double bestBalancedAccuracy(std::vector<double> box, std::vector<double> floor) 
   double best = 0.0;
   for (size_t k = 0; k < all.size(); k += std::max<size_t>(1, all.size() / 400)) {
     const double t = all[k];
-    const double tp = static_cast<double>(std::count_if(box.begin(), box.end(), [&](double z) { return z > t; }));
-    const double tn = static_cast<double>(std::count_if(floor.begin(), floor.end(), [&](double z) { return z <= t; }));
+    const double tp =
+        static_cast<double>(std::count_if(box.begin(), box.end(), [&](double z) { return z > t; }));
+    const double tn =
+        static_cast<double>(std::count_if(floor.begin(), floor.end(), [&](double z) { return z <= t; }));
     best = std::max(best, 0.5 * (tp / box.size() + tn / floor.size()));
   }
   return best;
@@ -344,12 +356,13 @@ TEST(FloorCalibrator, Fig8OneCentimetreBoxSeparableOnlyAfterCalibration) {
   const double after = bestBalancedAccuracy(box_after, floor_after);
   std::cout << "[ calib    ] Fig. 8: best balanced accuracy before " << before << ", after " << after << " ("
             << box_after.size() << " box, " << floor_after.size() << " floor hits)\n";
-  // After: box and floor heights differ by 10 mm against a hit noise of sigma |d_z| (~4.4 mm), so a threshold halfway
-  // classifies about Phi(5 / 4.4) = 87 % of each correctly; the floor sits at 0 and the box at 1 cm.
+  // After: box and floor heights differ by 10 mm against a hit noise of sigma |d_z| (~4.4 mm), so a threshold
+  // halfway classifies about Phi(5 / 4.4) = 87 % of each correctly; the floor sits at 0 and the box at 1 cm.
   EXPECT_GE(after, 0.85);
   EXPECT_NEAR(quantile(floor_after, 0.5), 0.0, 0.002);
   EXPECT_NEAR(quantile(box_after, 0.5), 0.010, 0.002);
-  // Before: the box hides inside the floor's own spread of heights (its median lies within the floor's 5-95 % band).
+  // Before: the box hides inside the floor's own spread of heights (its median lies within the floor's 5-95 %
+  // band).
   const double box_median = quantile(box_before, 0.5);
   EXPECT_GT(box_median, quantile(floor_before, 0.05));
   EXPECT_LT(box_median, quantile(floor_before, 0.95));

@@ -72,8 +72,8 @@ TEST(MountFitter, RecoversPitchAndRollFromExactFloorRanges) {
 }
 
 TEST(MountFitter, HeightAndTiltAreNotSeparableForAPlanarLidar) {
-  // Data from (h, t); a fit holding a wrong height h' lands on the tilt with h' / sin t' = h / sin t, and fits the
-  // floor exactly: the floor alone cannot tell the two apart.
+  // Data from (h, t); a fit holding a wrong height h' lands on the tilt with h' / sin t' = h / sin t, and
+  // fits the floor exactly: the floor alone cannot tell the two apart.
   const SensorModel truth = lms(0.40, 0.0, 0.40);
   std::vector<uint8_t> use;
   const auto r = floorRanges(truth, use);

@@ -62,8 +62,10 @@ TEST(StaticSegmentFinder, RefusesALogThatNeverStandsStill) {
   auto r = StaticSegmentFinder(w.sensor(), o).find(scans, PoseTrack(), {});
   ASSERT_FALSE(r);
   EXPECT_EQ(r.status().code(), StatusCode::BadInput);
-  EXPECT_NE(r.status().message().find("never stands still for 20 s"), std::string::npos) << r.status().message();
-  EXPECT_NE(r.status().message().find("longest still stretch 11.9"), std::string::npos) << r.status().message();
+  EXPECT_NE(r.status().message().find("never stands still for 20 s"), std::string::npos)
+      << r.status().message();
+  EXPECT_NE(r.status().message().find("longest still stretch 11.9"), std::string::npos)
+      << r.status().message();
 }
 
 TEST(StaticSegmentFinder, PrefersOdometry) {
@@ -100,7 +102,8 @@ TEST(StaticSegmentFinder, UsesAValidImuAndDistrustsZeroQuaternions) {
   ASSERT_EQ(r->segments.size(), 1u);
   EXPECT_NEAR(r->segments[0].durationS(), 6.7, 0.15);
 
-  // Two thirds all-zero quaternions (as in the shared RPLIDAR bags): the IMU is not trusted, the scans decide.
+  // Two thirds all-zero quaternions (as in the shared RPLIDAR bags): the IMU is not trusted, the scans
+  // decide.
   for (size_t k = 0; k < imu.size(); ++k)
     if (k % 3 != 0) imu[k].attitude.reset();
   auto s = StaticSegmentFinder(w.sensor()).find(scans, PoseTrack(), imu);

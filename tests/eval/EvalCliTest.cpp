@@ -26,14 +26,19 @@ void writeTruthFolder(const std::filesystem::path& dir, int scans) {
   BeamTable table;
   table.header.kind = "truth";
   table.header.beam_count = 4;
-  table.header.columns = {{"class", BeamColumnType::U8}, {"obstacle_type", BeamColumnType::U8},
-                          {"material", BeamColumnType::U8}, {"height", BeamColumnType::F32},
+  table.header.columns = {{"class", BeamColumnType::U8},
+                          {"obstacle_type", BeamColumnType::U8},
+                          {"material", BeamColumnType::U8},
+                          {"height", BeamColumnType::F32},
                           {"obstacle_height", BeamColumnType::F32}};
   for (const auto& s : t.scans) {
     BeamTableRecord r;
     r.stamp_ns = s.stamp_ns;
-    r.columns = {std::vector<float>(s.cls.begin(), s.cls.end()), std::vector<float>(s.type.begin(), s.type.end()),
-                 {0, 1, 1, 0}, s.height, s.height};
+    r.columns = {std::vector<float>(s.cls.begin(), s.cls.end()),
+                 std::vector<float>(s.type.begin(), s.type.end()),
+                 {0, 1, 1, 0},
+                 s.height,
+                 s.height};
     table.records.push_back(r);
   }
   ASSERT_TRUE(writeBeamTable((dir / "truth/labels.tbt").string(), table).isOk());
@@ -48,9 +53,9 @@ class EvalCli : public ::testing::Test {
     ASSERT_TRUE(writePredictions((tmp / "a.tbt").string(),
                                  test::smallPredictions(3, {0, 1, 0, 2}, {1, -1, 0.5f, NAN}, "baseline"))
                     .isOk());
-    ASSERT_TRUE(
-        writePredictions((tmp / "b.tbt").string(), test::smallPredictions(3, {0, 1, 1, 2}, {1, -1, -1, NAN}, "svdd"))
-            .isOk());
+    ASSERT_TRUE(writePredictions((tmp / "b.tbt").string(),
+                                 test::smallPredictions(3, {0, 1, 1, 2}, {1, -1, -1, NAN}, "svdd"))
+                    .isOk());
   }
   test::TempDir tmp;
 };
@@ -86,10 +91,11 @@ TEST_F(EvalCli, BadInputs) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--label-map"), std::string::npos) << r.err;
   // Predictions without scores: no ROC to draw.
-  ASSERT_TRUE(
-      writePredictions((tmp / "c.tbt").string(), test::smallPredictions(3, {0, 1, 1, 2}, {NAN, NAN, NAN, NAN}, "x"))
-          .isOk());
-  r = test::runTread("eval --pred " + q(tmp / "c.tbt") + " --truth " + q(tmp / "bag") + " --roc " + q(tmp / "r.png"));
+  ASSERT_TRUE(writePredictions((tmp / "c.tbt").string(),
+                               test::smallPredictions(3, {0, 1, 1, 2}, {NAN, NAN, NAN, NAN}, "x"))
+                  .isOk());
+  r = test::runTread("eval --pred " + q(tmp / "c.tbt") + " --truth " + q(tmp / "bag") + " --roc " +
+                     q(tmp / "r.png"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(tmp / "r.png"));
   // A corrupt predictions file.
@@ -109,7 +115,8 @@ TEST_F(EvalCli, CasiaTruthWithLabelMap) {
   EXPECT_NE(r.err.find("beam count"), std::string::npos) << r.err;
   // A label map that forgets the curb class is an error, not a silent skip.
   std::ofstream(tmp / "map.yaml") << "dataset: casia\ntraversable: [0]\nignored: [-1, 2]\n";
-  r = test::runTread("eval --pred " + q(tmp / "a.tbt") + " --truth " + q(casia) + " --label-map " + q(tmp / "map.yaml"));
+  r = test::runTread("eval --pred " + q(tmp / "a.tbt") + " --truth " + q(casia) + " --label-map " +
+                     q(tmp / "map.yaml"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("class 1"), std::string::npos) << r.err;
 }

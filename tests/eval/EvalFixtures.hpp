@@ -7,8 +7,8 @@
 
 namespace tread::test {
 
-/// Truth of `scans` scans x 4 beams: beam 0 traversable, 1 obstacle (type 1, 4 cm), 2 obstacle (type 2, -15 cm),
-/// 3 no return.
+/// Truth of `scans` scans x 4 beams: beam 0 traversable, 1 obstacle (type 1, 4 cm), 2 obstacle (type 2, -15
+/// cm), 3 no return.
 inline TruthSet smallTruth(int scans) {
   TruthSet t;
   t.source = "truth-dir";

@@ -9,7 +9,8 @@ namespace {
 
 TEST(EvalReport, SideBySideColumnsAndJson) {
   const TruthSet t = test::smallTruth(2);
-  auto a = Evaluator::evaluate(test::smallPredictions(2, {0, 1, 0, 2}, {1, -1, 1, NAN}, "baseline"), "a.tbt", t);
+  auto a =
+      Evaluator::evaluate(test::smallPredictions(2, {0, 1, 0, 2}, {1, -1, 1, NAN}, "baseline"), "a.tbt", t);
   auto b = Evaluator::evaluate(test::smallPredictions(2, {0, 1, 1, 2}, {1, -1, -1, NAN}, "svdd"), "b.tbt", t);
   ASSERT_TRUE(a && b);
   const EvalReport rep(t, {*a, *b});

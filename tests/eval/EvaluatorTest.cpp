@@ -10,7 +10,8 @@ namespace {
 TEST(Evaluator, CountsPooledPerTypeAndPerHeight) {
   const TruthSet t = test::smallTruth(3);
   // beam 0 trav -> trav, beam 1 box -> obstacle, beam 2 stairs -> traversable (missed), beam 3 no return.
-  const Predictions p = test::smallPredictions(3, {0, 1, 0, 2}, {1.0f, -1.0f, 0.5f, std::nanf("")}, "baseline");
+  const Predictions p =
+      test::smallPredictions(3, {0, 1, 0, 2}, {1.0f, -1.0f, 0.5f, std::nanf("")}, "baseline");
   auto r = Evaluator::evaluate(p, "pred.tbt", t);
   ASSERT_TRUE(r) << r.status().message();
   EXPECT_EQ(r->name, "baseline");
@@ -61,7 +62,8 @@ TEST(Evaluator, MismatchesNameBothFiles) {
   Predictions shifted = test::smallPredictions(3, {0, 0, 0, 0}, {1, 1, 1, 1}, "b");
   shifted.scans[1].stamp_ns += 7;
   shifted.by_stamp.clear();
-  for (size_t k = 0; k < shifted.scans.size(); ++k) shifted.by_stamp[shifted.scans[k].stamp_ns] = static_cast<int>(k);
+  for (size_t k = 0; k < shifted.scans.size(); ++k)
+    shifted.by_stamp[shifted.scans[k].stamp_ns] = static_cast<int>(k);
   auto stamps = Evaluator::evaluate(shifted, "pred.tbt", t);
   ASSERT_FALSE(stamps);
   EXPECT_NE(stamps.status().message().find("stamp 1100"), std::string::npos);

@@ -30,7 +30,8 @@ TEST(RocCurve, AllTiedIsHalf) {
   EXPECT_DOUBLE_EQ(c.auc(), 0.5);
 }
 
-// Mann-Whitney by hand: positives {0.9, 0.4, 0.4}, negatives {0.4, 0.1}: pairs won 1+1 + 0.5+1 + 0.5+1 = 5 of 6.
+// Mann-Whitney by hand: positives {0.9, 0.4, 0.4}, negatives {0.4, 0.1}: pairs won 1+1 + 0.5+1 + 0.5+1 = 5
+// of 6.
 TEST(RocCurve, MixedEqualsMannWhitney) {
   auto c = RocCurve::compute({{0.9f, true}, {0.4f, true}, {0.4f, true}, {0.4f, false}, {0.1f, false}});
   EXPECT_NEAR(c.auc(), 5.0 / 6.0, 1e-12);

@@ -88,7 +88,8 @@ inline FeatureConfig casiaFeatureConfig() {
 inline constexpr double kCasiaSensorHeight = 0.68;
 
 /// Computes the features of every labelled point of the first `max_frames` labelled frames.
-inline CasiaResult evaluateCasia(const std::filesystem::path& dir, const FeatureConfig& cfg, int max_frames = 10) {
+inline CasiaResult evaluateCasia(const std::filesystem::path& dir, const FeatureConfig& cfg,
+                                 int max_frames = 10) {
   namespace fs = std::filesystem;
   CasiaResult res;
   std::vector<fs::path> frames;
@@ -99,7 +100,8 @@ inline CasiaResult evaluateCasia(const std::filesystem::path& dir, const Feature
   std::vector<SensorModel> rings;
   std::vector<FeatureExtractor> fx;
   for (int r = 0; r < kRings; ++r) {
-    rings.push_back(SensorModel::ring("casia", (-15.0 + 2.0 * r) * M_PI / 180.0, -M_PI, 2.0 * M_PI / kBins, kBins));
+    rings.push_back(
+        SensorModel::ring("casia", (-15.0 + 2.0 * r) * M_PI / 180.0, -M_PI, 2.0 * M_PI / kBins, kBins));
     fx.emplace_back(kBins, cfg);
     fx.back().setFullTurn(true);
     fx.back().setCone(true);

@@ -17,12 +17,12 @@ namespace tread::test {
 
 /// What the synthetic world holds.
 struct SyntheticScene {
-  double floor_curvature = 0.0;  ///< floor z = curvature * (x^2 + y^2) [1/m]
-  double floor_wave = 0.0;       ///< amplitude of a gentle sinusoidal floor wave [m] (period 3 m)
+  double floor_curvature = 0.0;            ///< floor z = curvature * (x^2 + y^2) [1/m]
+  double floor_wave = 0.0;                 ///< amplitude of a gentle sinusoidal floor wave [m] (period 3 m)
   std::optional<Eigen::AlignedBox3d> box;  ///< an obstacle on the floor
-  std::optional<double> wall_x;  ///< a wall across the path at this x [m]
-  double range_noise = 0.005;    ///< 1-sigma range noise [m]
-  double max_range = 8.0;        ///< beams hitting nothing nearer are invalid
+  std::optional<double> wall_x;            ///< a wall across the path at this x [m]
+  double range_noise = 0.005;              ///< 1-sigma range noise [m]
+  double max_range = 8.0;                  ///< beams hitting nothing nearer are invalid
   unsigned seed = 1;
 };
 
@@ -127,7 +127,8 @@ inline BeamPoints benchmarkScan(const SensorModel& sensor, std::vector<uint8_t>*
   SyntheticScene sc;
   sc.floor_wave = 0.01;
   const MountPose& m = sensor.mount();
-  const double ahead = sensor.kind() == SensorKind::Ring ? m.z / std::tan(-sensor.elevation()) : m.z / std::tan(m.pitch);
+  const double ahead =
+      sensor.kind() == SensorKind::Ring ? m.z / std::tan(-sensor.elevation()) : m.z / std::tan(m.pitch);
   const double floor = syntheticFloorZ(sc, ahead, 0.0);
   sc.box = Eigen::AlignedBox3d(Eigen::Vector3d(ahead - 0.1, -0.1, floor - 0.05),
                                Eigen::Vector3d(ahead + 0.1, 0.1, floor + 0.01));

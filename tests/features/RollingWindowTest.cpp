@@ -101,7 +101,7 @@ TEST(RollingWindow, RunningMomentsMatchARecomputationAfterLongUse) {
   std::vector<float> last;
   for (int k = 0; k < 20000; ++k) {
     const float z = 0.5f + n(rng);
-    w.advance(flatScan(1, z), 0.1 * k);
+    ASSERT_TRUE(w.advance(flatScan(1, z), 1.0 * k));
     last.push_back(z);
   }
   double mean = 0.0;

@@ -15,8 +15,9 @@
 
 namespace tread {
 
-/// Labels each valid beam traversable (0) or obstacle (1), invalid beams unknown (2), with a score: the smallest
-/// margin [m] by which the beam passes its filters (positive = traversable; obstacle exactly where score < 0).
+/// Labels each valid beam traversable (0) or obstacle (1), invalid beams unknown (2), with a score: the
+/// smallest margin [m] by which the beam passes its filters (positive = traversable; obstacle exactly where
+/// score < 0).
 class CascadeClassifier {
  public:
   /// @param robot step and slope limits, wheel radius. @param params the cascade's parameters.

@@ -9,8 +9,9 @@
 namespace tread {
 
 /// Per-bin estimate h_i of the height at which beam i sees a flat floor (true height 0) and its variance v_i.
-/// Each measurement z with noise variance s^2 updates bin i as k = v / (v + s^2), h += k (z - h), v = (1 - k) v:
-/// the paper's Eqs. (1)-(2), whose OCR copy is garbled. With a large prior variance h tends to the mean of z.
+/// Each measurement z with noise variance s^2 updates bin i as k = v / (v + s^2), h += k (z - h), v = (1 - k)
+/// v: the paper's Eqs. (1)-(2), whose OCR copy is garbled. With a large prior variance h tends to the mean of
+/// z.
 class BeamBiasFilter {
  public:
   /// @param bins number of beam bins. @param prior_variance initial v of every bin [m^2] (prior h = 0).

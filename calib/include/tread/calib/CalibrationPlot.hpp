@@ -17,7 +17,8 @@ class CalibrationPlot {
   /// @param width, height image size in pixels (at least 200 x 150).
   CalibrationPlot(int width = 900, int height = 500) : width_(width), height_(height) {}
 
-  /// @param sensor beam angles for the x axis. @param before, after per-bin heights [m]; NaN bins are not drawn.
+  /// @param sensor beam angles for the x axis. @param before, after per-bin heights [m]; NaN bins are not
+  /// drawn.
   /// @return the PNG bytes, or BadInput on mismatched sizes / Internal if encoding fails.
   Expected<std::vector<uint8_t>> render(const SensorModel& sensor, std::span<const double> before,
                                         std::span<const double> after) const;

@@ -1,7 +1,7 @@
 #pragma once
 /// @file FloorCalibrator.hpp
-/// Flat-floor calibration of one sensor from static scans: mount pitch and roll (Ceres, MountFitter) and per-beam
-/// range bias (scalar Kalman filters, BeamBiasFilter), SVDD paper section 2; doc/calibration.md.
+/// Flat-floor calibration of one sensor from static scans: mount pitch and roll (Ceres, MountFitter) and
+/// per-beam range bias (scalar Kalman filters, BeamBiasFilter), SVDD paper section 2; doc/calibration.md.
 
 #include <span>
 #include <string>
@@ -20,31 +20,35 @@ namespace tread {
 struct FloorCalibrationOptions {
   double min_valid_fraction = 0.5;  ///< a floor beam must be valid in this share of the static scans
   double min_down = 0.05;  ///< a floor beam must point down by this |d_z| (grazing beams are ill-conditioned)
-  double range_std_sigmas = 3.0;    ///< gate: a beam whose range spread exceeds this many noise sigmas sees motion
-  double gate_sigmas = 4.0;         ///< gate: |height - median| over this many robust sigmas is not floor
-  double min_gate = 0.015;          ///< gate never tighter than this height [m]
-  double robust_scale = 0.01;       ///< Cauchy scale of the robust mount pass [m]
+  double range_std_sigmas =
+      3.0;                     ///< gate: a beam whose range spread exceeds this many noise sigmas sees motion
+  double gate_sigmas = 4.0;    ///< gate: |height - median| over this many robust sigmas is not floor
+  double min_gate = 0.015;     ///< gate never tighter than this height [m]
+  double robust_scale = 0.01;  ///< Cauchy scale of the robust mount pass [m]
   /// gate: a beam whose floor error, as a range, exceeds this is not floor. Cheap lidars' per-beam biases are
   /// centimetres (SVDD paper, Fig. 5); a step, a ramp or a wall near the floor line shows up as more.
   double max_range_bias = 0.05;
-  double prior_variance = 1.0;      ///< Kalman prior variance of each beam's height error [m^2]
-  bool estimate_noise = true;       ///< use the noise estimated from the data (else the sensor's datasheet sigma)
+  double prior_variance = 1.0;  ///< Kalman prior variance of each beam's height error [m^2]
+  bool estimate_noise = true;   ///< use the noise estimated from the data (else the sensor's datasheet sigma)
   double max_rejected_fraction = 0.1;  ///< more rejected floor beams than this share gives a flatness warning
-  double refuse_rejected_fraction = 0.5;  ///< more than this share rejected: refuse (floor or nominal mount wrong)
+  double refuse_rejected_fraction =
+      0.5;  ///< more than this share rejected: refuse (floor or nominal mount wrong)
 };
 
 /// Everything the calibration found, beyond what CALIB.yaml stores.
 struct FloorCalibrationReport {
-  SensorCalibration calibration;     ///< mount, range_bias (measured - true), noise, residuals (input_hash empty)
-  MountFitResult fit;                ///< the final least-squares mount fit
-  std::vector<uint8_t> floor;        ///< per bin: 1 if calibrated on the floor
-  std::vector<int> rejected;         ///< bins that point at the floor but were gated out (wall, person, step)
-  int rejected_by_spread = 0;        ///< of those, rejected for their range spread (something moving)
-  std::vector<double> height_before;  ///< per-bin mean floor height, nominal mount, no bias [m]; NaN if no data
-  std::vector<double> height_after;   ///< per-bin mean floor height, calibrated [m]; NaN off the floor
-  double preset_noise_sigma = 0.0;   ///< the datasheet range sigma [m]
+  SensorCalibration
+      calibration;             ///< mount, range_bias (measured - true), noise, residuals (input_hash empty)
+  MountFitResult fit;          ///< the final least-squares mount fit
+  std::vector<uint8_t> floor;  ///< per bin: 1 if calibrated on the floor
+  std::vector<int> rejected;   ///< bins that point at the floor but were gated out (wall, person, step)
+  int rejected_by_spread = 0;  ///< of those, rejected for their range spread (something moving)
+  std::vector<double>
+      height_before;  ///< per-bin mean floor height, nominal mount, no bias [m]; NaN if no data
+  std::vector<double> height_after;      ///< per-bin mean floor height, calibrated [m]; NaN off the floor
+  double preset_noise_sigma = 0.0;       ///< the datasheet range sigma [m]
   double pitch_sigma_with_height = 0.0;  ///< pitch sigma including the operator's height sigma [rad]
-  std::vector<std::string> warnings;  ///< e.g. a floor that is not flat
+  std::vector<std::string> warnings;     ///< e.g. a floor that is not flat
 };
 
 /// Runs the calibration over the static scans of one sensor.

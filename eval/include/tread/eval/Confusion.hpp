@@ -9,9 +9,10 @@
 
 namespace tread {
 
-/// Counts of scored beams. Positive = traversable: TP traversable predicted traversable, FN traversable predicted
-/// obstacle, FP obstacle predicted traversable (a missed obstacle), TN obstacle predicted obstacle. Unknown
-/// predictions are counted apart and enter only the coverage figure. Ignored truth is not counted at all.
+/// Counts of scored beams. Positive = traversable: TP traversable predicted traversable, FN traversable
+/// predicted obstacle, FP obstacle predicted traversable (a missed obstacle), TN obstacle predicted obstacle.
+/// Unknown predictions are counted apart and enter only the coverage figure. Ignored truth is not counted at
+/// all.
 struct Confusion {
   int64_t tp = 0;
   int64_t fn = 0;

@@ -1,7 +1,7 @@
 #pragma once
 /// @file DatasetScanLines.hpp
-/// A labelled 3D lidar dataset folder (CASIA, SemanticKITTI) seen as tilted 2D scan lines: each ring of a frame
-/// is one scan, its points binned by azimuth onto the ring preset's beam table.
+/// A labelled 3D lidar dataset folder (CASIA, SemanticKITTI) seen as tilted 2D scan lines: each ring of a
+/// frame is one scan, its points binned by azimuth onto the ring preset's beam table.
 
 #include <cstdint>
 #include <string>
@@ -34,7 +34,8 @@ struct DatasetScanLine {
 /// Lists a dataset folder and reads its frames as scan lines.
 class DatasetScanLines {
  public:
-  /// @param dir the dataset folder (CASIA: frames/ and labels/; SemanticKITTI: velodyne/, labels/, times.txt).
+  /// @param dir the dataset folder (CASIA: frames/ and labels/; SemanticKITTI: velodyne/, labels/,
+  /// times.txt).
   /// @param kind "casia" or "semantickitti".
   /// @return BadInput naming the folder when it holds no frames or the kind is unknown.
   static Expected<DatasetScanLines> open(const std::string& dir, const std::string& kind);

@@ -1,7 +1,7 @@
 #pragma once
 /// @file Evaluator.hpp
-/// Scores one predictions file against ground truth: pooled confusion, per obstacle type, per obstacle height,
-/// coverage and, where scores exist, the ROC curve.
+/// Scores one predictions file against ground truth: pooled confusion, per obstacle type, per obstacle
+/// height, coverage and, where scores exist, the ROC curve.
 
 #include <cstdint>
 #include <map>
@@ -30,26 +30,29 @@ struct HeightBin {
 
 /// Figures of one predictions file.
 struct EvalResult {
-  std::string name;       ///< column title (the method, or the file stem)
+  std::string name;  ///< column title (the method, or the file stem)
   std::string pred_file;
   Confusion pooled;
-  std::map<int, Confusion> by_type;  ///< truth obstacle beams by obstacle type
+  std::map<int, Confusion> by_type;      ///< truth obstacle beams by obstacle type
   std::map<int, Confusion> by_material;  ///< all scored beams by the material hit (simulator truth)
-  std::vector<Confusion> by_height;  ///< truth obstacle beams by Evaluator::heightBins(), last = height unknown
-  int64_t scans = 0;                 ///< scans scored
-  int64_t unlabelled_scans = 0;      ///< prediction scans without truth (datasets only: unlabelled frames)
-  int64_t ignored_beams = 0;         ///< truth no-return / ignored beams left out
-  int64_t scored_with_score = 0;     ///< scored beams with a finite score (the ROC's samples)
-  std::optional<RocCurve> roc;       ///< when at least one scored beam has a score
+  std::vector<Confusion>
+      by_height;                  ///< truth obstacle beams by Evaluator::heightBins(), last = height unknown
+  int64_t scans = 0;              ///< scans scored
+  int64_t unlabelled_scans = 0;   ///< prediction scans without truth (datasets only: unlabelled frames)
+  int64_t ignored_beams = 0;      ///< truth no-return / ignored beams left out
+  int64_t scored_with_score = 0;  ///< scored beams with a finite score (the ROC's samples)
+  std::optional<RocCurve> roc;    ///< when at least one scored beam has a score
 };
 
 /// Scores predictions against truth.
 class Evaluator {
  public:
   /// @param pred predictions. @param pred_file its path (for messages). @param truth the ground truth.
-  /// @return BadInput naming both files when the beam counts differ, the scan counts differ, or a stamp of one
+  /// @return BadInput naming both files when the beam counts differ, the scan counts differ, or a stamp of
+  /// one
   ///   has no counterpart in the other (a dataset's truth need only be a subset of the predictions).
-  static Expected<EvalResult> evaluate(const Predictions& pred, const std::string& pred_file, const TruthSet& truth);
+  static Expected<EvalResult> evaluate(const Predictions& pred, const std::string& pred_file,
+                                       const TruthSet& truth);
 
   /// The obstacle height bins, by signed true height (negative = below the support surface).
   static const std::vector<HeightBin>& heightBins();

@@ -12,14 +12,15 @@
 
 namespace tread {
 
-/// A label-map YAML: `dataset` (casia | semantickitti), lists `traversable`, `obstacle`, `ignored` of class ids,
-/// optional `names` {id: name}. Every class found in the data must be listed: an unlisted class is an error, not
-/// silently ignored.
+/// A label-map YAML: `dataset` (casia | semantickitti), lists `traversable`, `obstacle`, `ignored` of class
+/// ids, optional `names` {id: name}. Every class found in the data must be listed: an unlisted class is an
+/// error, not silently ignored.
 class LabelMap {
  public:
   /// Loads and checks a label map.
   /// @param path the YAML file.
-  /// @return BadInput naming the file, line and key for an unknown key, a non-integer id, an id in two lists or an
+  /// @return BadInput naming the file, line and key for an unknown key, a non-integer id, an id in two lists
+  /// or an
   ///   unknown dataset; NotFound if absent.
   static Expected<LabelMap> load(const std::string& path);
 

@@ -10,9 +10,9 @@
 
 namespace tread {
 
-/// A ROC curve: false positive rate (1 - specificity) against true positive rate (recall) as the score threshold
-/// falls from +inf to -inf. Tied scores move along a diagonal, so the AUC equals the Mann-Whitney statistic
-/// P(score of a traversable beam > score of an obstacle) + 0.5 P(equal).
+/// A ROC curve: false positive rate (1 - specificity) against true positive rate (recall) as the score
+/// threshold falls from +inf to -inf. Tied scores move along a diagonal, so the AUC equals the Mann-Whitney
+/// statistic P(score of a traversable beam > score of an obstacle) + 0.5 P(equal).
 class RocCurve {
  public:
   /// @param samples (score, truth is traversable) pairs; NaN scores must be removed by the caller.
@@ -36,6 +36,7 @@ class RocCurve {
 /// Draws one or more ROC curves with a legend (name and AUC) into a PNG (OpenCV), written atomically.
 /// @param path target PNG. @param curves the curves. @param names one legend entry per curve.
 /// @return IoError naming the file when it cannot be written; BadInput if the sizes differ.
-Status writeRocPng(const std::string& path, const std::vector<RocCurve>& curves, const std::vector<std::string>& names);
+Status writeRocPng(const std::string& path, const std::vector<RocCurve>& curves,
+                   const std::vector<std::string>& names);
 
 }  // namespace tread

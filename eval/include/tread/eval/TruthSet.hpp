@@ -19,21 +19,25 @@ enum class TruthLabel : uint8_t {
 /// One scan's truth, one entry per beam bin.
 struct TruthScan {
   int64_t stamp_ns = 0;
-  std::vector<uint8_t> cls;    ///< TruthLabel values
-  std::vector<uint8_t> type;   ///< obstacle type id (names in TruthSet::type_names); 0 = none
-  std::vector<uint8_t> material;  ///< material id of the surface hit (names in TruthSet::material_names); 0 if none
-  std::vector<float> height;   ///< obstacle height [m]: the simulator's nominal obstacle height (negative = depth), else the hit height; NaN when unknown
+  std::vector<uint8_t> cls;   ///< TruthLabel values
+  std::vector<uint8_t> type;  ///< obstacle type id (names in TruthSet::type_names); 0 = none
+  std::vector<uint8_t>
+      material;  ///< material id of the surface hit (names in TruthSet::material_names); 0 if none
+  std::vector<float> height;  ///< obstacle height [m]: the simulator's nominal obstacle height (negative =
+                              ///< depth), else the hit height; NaN when unknown
 };
 
 /// Ground truth of a whole log or dataset.
 struct TruthSet {
   std::string source;  ///< the folder it was read from (used in messages)
-  bool dataset = false;  ///< true for a real labelled dataset: predictions may then hold extra, unlabelled scans
+  bool dataset =
+      false;  ///< true for a real labelled dataset: predictions may then hold extra, unlabelled scans
   int beam_count = 0;
   std::vector<TruthScan> scans;
   std::map<int64_t, int> by_stamp;
   std::map<int, std::string> type_names;  ///< obstacle type id -> name
-  std::map<int, std::string> material_names;  ///< material id -> name (simulator truth only; empty for datasets)
+  std::map<int, std::string>
+      material_names;  ///< material id -> name (simulator truth only; empty for datasets)
 
   /// @return the index of the scan with this stamp, or -1.
   int find(int64_t stamp_ns) const;

@@ -14,21 +14,21 @@ enum class FeatureReason : uint8_t {
   Ok = 0,            ///< d and r available
   InvalidRange = 1,  ///< the beam has no usable range: no feature at all
   NoGround = 2,      ///< the scan has too few ground points (e.g. facing a wall): r unavailable
-  WindowCold = 3,    ///< the beam's rolling window holds too few entries (cold start, not moved): d unavailable
+  WindowCold = 3,  ///< the beam's rolling window holds too few entries (cold start, not moved): d unavailable
 };
 
 /// Features of one scan, one entry per bin. Unavailable values are 0, never NaN.
 struct BeamFeatures {
   int64_t stamp_ns = 0;
-  std::vector<float> d;          ///< rolling-window Mahalanobis distance (Eq. 4)
-  std::vector<float> r;          ///< normalised ground-surface residual (Eq. 5)
-  std::vector<float> residual;   ///< e_i = z_i - GP mean at the beam [m]
-  std::vector<float> slope;      ///< |slope angle| of the beam's split-and-merge segment [rad] (pi/2: none)
-  std::vector<float> height;     ///< height above the support plane [m]
+  std::vector<float> d;         ///< rolling-window Mahalanobis distance (Eq. 4)
+  std::vector<float> r;         ///< normalised ground-surface residual (Eq. 5)
+  std::vector<float> residual;  ///< e_i = z_i - GP mean at the beam [m]
+  std::vector<float> slope;     ///< |slope angle| of the beam's split-and-merge segment [rad] (pi/2: none)
+  std::vector<float> height;    ///< height above the support plane [m]
   std::vector<Eigen::Vector3f> point;  ///< hit point, base frame [m] (0 where invalid)
-  std::vector<uint8_t> valid;    ///< 1: range valid and r available (the classifier can use the beam)
-  std::vector<uint8_t> d_valid;  ///< 1: d available as well
-  std::vector<uint8_t> ground;   ///< 1: the beam lies on a selected ground segment
+  std::vector<uint8_t> valid;          ///< 1: range valid and r available (the classifier can use the beam)
+  std::vector<uint8_t> d_valid;        ///< 1: d available as well
+  std::vector<uint8_t> ground;         ///< 1: the beam lies on a selected ground segment
   std::vector<FeatureReason> reason;
   double residual_median = 0.0;  ///< m_t of this scan [m]
   double residual_sigma = 0.0;   ///< s_t of this scan [m]

@@ -6,11 +6,12 @@ namespace tread {
 
 /// Rolling window of past heights per beam (paper Eq. 4).
 struct RollingWindowConfig {
-  int size = 20;                 ///< k: entries kept per beam
-  int min_entries = 10;          ///< d is available once a beam's window holds this many entries
+  int size = 20;                   ///< k: entries kept per beam
+  int min_entries = 10;            ///< d is available once a beam's window holds this many entries
   double advance_distance = 0.02;  ///< delta-s: one entry per this much odometry travel [m]
-  double sigma_floor = 0.003;    ///< lower bound on s_i [m] (sensor height noise) so a flat history stays finite
-  int recompute_every = 64;      ///< pushes between exact recomputations of the running moments (drift guard)
+  double sigma_floor =
+      0.003;                 ///< lower bound on s_i [m] (sensor height noise) so a flat history stays finite
+  int recompute_every = 64;  ///< pushes between exact recomputations of the running moments (drift guard)
 };
 
 /// Split-and-merge of the (arc length, height) profile of a scan line.
@@ -22,11 +23,11 @@ struct SegmentationConfig {
 
 /// Which segments are ground.
 struct GroundSelectionConfig {
-  double max_slope = 0.15;        ///< largest |slope| of a ground segment [rad]
-  double expected_height = 0.0;   ///< floor height in the base frame [m]
+  double max_slope = 0.15;         ///< largest |slope| of a ground segment [rad]
+  double expected_height = 0.0;    ///< floor height in the base frame [m]
   double height_tolerance = 0.05;  ///< largest |mean height - expected_height| [m]
-  double min_length = 0.10;       ///< shortest ground segment (arc length) [m]
-  int min_points = 5;             ///< fewest points of a ground segment
+  double min_length = 0.10;        ///< shortest ground segment (arc length) [m]
+  int min_points = 5;              ///< fewest points of a ground segment
 };
 
 /// Squared-exponential GP hyperparameters: k(a, b) = sf^2 exp(-|a - b|^2 / (2 l^2)) + sn^2 [a == b].
@@ -49,14 +50,14 @@ struct GroundGpConfig {
   /// A planar lidar's points are coplanar by construction: its own scan plane fits every point, obstacles
   /// included, so a plane prior would explain them away. A ring's cone is not coplanar.
   SurfacePrior prior = SurfacePrior::Auto;
-  double guard_radius = 0.5;   ///< ground points at least this near a beam are left out of its mean [l]
-  int guard_blocks = 2;        ///< blocks per guard radius (the guard leaves out between 1 and 1 + 1/this radii)
+  double guard_radius = 0.5;  ///< ground points at least this near a beam are left out of its mean [l]
+  int guard_blocks = 2;  ///< blocks per guard radius (the guard leaves out between 1 and 1 + 1/this radii)
   double window_length = 5.0;  ///< fast path: ground points and inducing points within this of a beam [l]
   double inducing_spacing = 1.0 / 3.0;  ///< fast path: inducing points every this along the scan line [l]
   /// e_i is the smaller (in magnitude) of the residuals against the surface predicted from the ground before
   /// the guard only and after it only: at a step (a kerb) the floor beside it is compared with its own side.
   bool one_sided = false;
-  int min_ground_points = 8;   ///< fewer ground points: no surface, r unavailable
+  int min_ground_points = 8;            ///< fewer ground points: no surface, r unavailable
   double residual_sigma_floor = 0.003;  ///< lower bound on s_t [m]
 };
 

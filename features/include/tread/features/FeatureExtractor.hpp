@@ -25,10 +25,11 @@ enum class GpMode { Fast, Exact };
 ///
 /// r: the valid points are laid out as a height profile (arc length s along the scan line in x-y, height z),
 /// segmented by split-and-merge; segments that are near-horizontal, near the expected floor height and long
-/// enough are ground. The GP (prior mean: a robust least-squares plane through the ground points) is fit to the
-/// ground points and e_i = z_i - mean_i with the guard of GroundSurfaceGp. m_t and s_t are the median and 1.4826 x MAD of e over the ground
-/// points (robust to the few obstacle points a ground segment may hold), s_t floored at residual_sigma_floor.
-/// Without enough ground points r is unavailable (reason NoGround) and the beam is invalid.
+/// enough are ground. The GP (prior mean: a robust least-squares plane through the ground points) is fit to
+/// the ground points and e_i = z_i - mean_i with the guard of GroundSurfaceGp. m_t and s_t are the median
+/// and 1.4826 x MAD of e over the ground points (robust to the few obstacle points a ground segment may
+/// hold), s_t floored at residual_sigma_floor. Without enough ground points r is unavailable (reason
+/// NoGround) and the beam is invalid.
 class FeatureExtractor {
  public:
   /// @param beam_count bins per scan. @param config parameters.

@@ -1,7 +1,7 @@
 #pragma once
 /// @file GroundSurfaceGp.hpp
-/// The ground surface of one scan line: GPR z = f(x, y) on the ground-segment points, predicted at every valid
-/// beam WITHOUT the ground points near that beam (the guard), exactly or by the fast local path.
+/// The ground surface of one scan line: GPR z = f(x, y) on the ground-segment points, predicted at every
+/// valid beam WITHOUT the ground points near that beam (the guard), exactly or by the fast local path.
 
 #include <cstdint>
 #include <span>
@@ -16,17 +16,17 @@ namespace tread {
 
 /// Guard: the scan line (arc length s along the valid points) is cut into blocks of guard_radius * l /
 /// guard_blocks. The surface at a beam in block b is predicted from the ground points outside blocks
-/// b-guard_blocks..b+guard_blocks, so every ground point within guard_radius * l of the beam (and none farther
-/// than (1 + 1/guard_blocks) guard radii) is left out: a small obstacle lying inside a ground segment cannot pull
-/// the surface onto itself. A closed scan line (a full-turn ring) can be
-/// declared cyclic: block distances then wrap.
+/// b-guard_blocks..b+guard_blocks, so every ground point within guard_radius * l of the beam (and none
+/// farther than (1 + 1/guard_blocks) guard radii) is left out: a small obstacle lying inside a ground segment
+/// cannot pull the surface onto itself. A closed scan line (a full-turn ring) can be declared cyclic: block
+/// distances then wrap.
 ///
 /// Exact path: one Cholesky over all ground points; leave-out means by the Schur complement of the precision
 /// matrix (SquaredExponentialGp::leaveOutMeans). O(n^3).
-/// Fast path: per block b a local DTC (projected-process) GP whose inducing points lie every inducing_spacing * l
-/// along the scan line within window_length * l of b, trained on the ground points of that window outside the
-/// guard. Kernel values between points more than the window apart (5 l by default, k < 4e-6 sf^2) are dropped,
-/// so each point's kernel row and each block's Gram sum are computed once per scan: O(n) per scan.
+/// Fast path: per block b a local DTC (projected-process) GP whose inducing points lie every inducing_spacing
+/// * l along the scan line within window_length * l of b, trained on the ground points of that window outside
+/// the guard. Kernel values between points more than the window apart (5 l by default, k < 4e-6 sf^2) are
+/// dropped, so each point's kernel row and each block's Gram sum are computed once per scan: O(n) per scan.
 class GroundSurfaceGp {
  public:
   explicit GroundSurfaceGp(const GroundGpConfig& config);
@@ -47,8 +47,9 @@ class GroundSurfaceGp {
   /// @param side 0: from the ground on both sides of the guard; -1: only from before it (smaller s); +1: only
   ///   from after it.
   /// @return false if there are fewer than min_ground_points ground points (mean left untouched).
-  bool predictFast(std::span<const Eigen::Vector3d> points, std::span<const double> s, std::span<const uint8_t> ground,
-                   const Eigen::Vector3d& plane, std::span<double> mean, int side = 0);
+  bool predictFast(std::span<const Eigen::Vector3d> points, std::span<const double> s,
+                   std::span<const uint8_t> ground, const Eigen::Vector3d& plane, std::span<double> mean,
+                   int side = 0);
   /// Same with the exact reference GP.
   bool predictExact(std::span<const Eigen::Vector3d> points, std::span<const double> s,
                     std::span<const uint8_t> ground, const Eigen::Vector3d& plane, std::span<double> mean,
@@ -79,8 +80,8 @@ class GroundSurfaceGp {
   std::vector<int> eblock_, eorig_;
   std::vector<uint8_t> eground_;
   std::vector<int> block_begin_, inducing_, inducing_begin_;
-  std::vector<double> krow_;      ///< per extended point: kernel to the inducing points of its band
-  std::vector<int> krow_offset_;  ///< per extended point
+  std::vector<double> krow_;         ///< per extended point: kernel to the inducing points of its band
+  std::vector<int> krow_offset_;     ///< per extended point
   std::vector<double> gram_, gvec_;  ///< per block: sum of k k^T and k y over its ground points
   std::vector<int> gram_offset_, gvec_offset_;
   std::vector<double> kuu_;  ///< banded K_uu

@@ -14,8 +14,8 @@ namespace tread {
 /// For each bin, the heights of its previous k entries in a ring buffer with running moments (Welford add and
 /// remove, recomputed exactly every `recompute_every` pushes so rounding cannot drift). The window advances
 /// with distance travelled, one entry per `advance_distance` of odometry, not per scan: a robot that stands
-/// still (in front of a drop, say) never learns what it sees as normal. Invalid ranges neither enter nor get a
-/// d. d is available once a bin holds `min_entries` entries; until then the classifier works from r alone.
+/// still (in front of a drop, say) never learns what it sees as normal. Invalid ranges neither enter nor get
+/// a d. d is available once a bin holds `min_entries` entries; until then the classifier works from r alone.
 class RollingWindow {
  public:
   /// @param beam_count bins per scan. @param config window parameters.

@@ -1,7 +1,7 @@
 #pragma once
 /// @file SquaredExponentialGp.hpp
-/// Exact Gaussian process regression z = f(x, y) with a squared-exponential kernel plus noise (Cholesky over all
-/// training points): the reference for the fast ground surface and the marginal likelihood for fitting.
+/// Exact Gaussian process regression z = f(x, y) with a squared-exponential kernel plus noise (Cholesky over
+/// all training points): the reference for the fast ground surface and the marginal likelihood for fitting.
 
 #include <cstdint>
 #include <span>
@@ -13,7 +13,8 @@
 
 namespace tread {
 
-/// k(a, b) = sf^2 exp(-|a - b|^2 / (2 l^2)); observations z = m0 + f + N(0, sn^2) with a constant prior mean m0.
+/// k(a, b) = sf^2 exp(-|a - b|^2 / (2 l^2)); observations z = m0 + f + N(0, sn^2) with a constant prior mean
+/// m0.
 class SquaredExponentialGp {
  public:
   explicit SquaredExponentialGp(const GpHyperparameters& hyper = {}) : hyper_(hyper) {}

@@ -3,8 +3,8 @@
 /// Per-beam classification results written by `tread classify` and read by `tread eval` (doc/eval.md).
 ///
 /// A BeamTableFile of kind "predictions" with two columns: `label` (u8: 0 traversable, 1 obstacle, 2 unknown)
-/// and `score` (f32: positive = traversable, larger = more confident, NaN = no score). Scans are keyed by their
-/// stamp, never by index (empty scans shift indices). Header meta carries `method` and provenance.
+/// and `score` (f32: positive = traversable, larger = more confident, NaN = no score). Scans are keyed by
+/// their stamp, never by index (empty scans shift indices). Header meta carries `method` and provenance.
 
 #include <cstdint>
 #include <map>
@@ -38,12 +38,14 @@ struct Predictions {
 
 /// Writes predictions atomically (nothing appears at the path on failure).
 /// @param path target file. @param predictions scans whose label/score sizes equal beam_count.
-/// @return BadInput naming the scan for a wrong size, a label above 2 or a duplicate stamp; IoError on write failure.
+/// @return BadInput naming the scan for a wrong size, a label above 2 or a duplicate stamp; IoError on write
+/// failure.
 Status writePredictions(const std::string& path, const Predictions& predictions);
 
 /// Reads a predictions file.
 /// @param path the file.
-/// @return BadInput naming the file when it is not a beam table of kind "predictions", lacks the label or score
+/// @return BadInput naming the file when it is not a beam table of kind "predictions", lacks the label or
+/// score
 ///   column, holds a label above 2 (naming scan and beam) or repeats a stamp.
 Expected<Predictions> readPredictions(const std::string& path);
 
