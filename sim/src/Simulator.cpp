@@ -355,6 +355,9 @@ bool Simulator::next(SimulatedFrame& f) {
       double best_gap = 0.0, other = 0.0;
       for (int j : {i - 1, i + 1}) {
         if (j < 0 || j >= n || !m.hits[static_cast<size_t>(j)].hit) continue;
+        // A depth edge is a jump between two surfaces; a continuous floor seen at grazing incidence also has
+        // large range steps between neighbouring beams but no edge for the footprint to straddle.
+        if (m.hits[static_cast<size_t>(j)].piece == m.hits[si].piece) continue;
         const double gap = m.hits[static_cast<size_t>(j)].t - m.hits[si].t;
         if (std::abs(gap) > std::abs(best_gap)) {
           best_gap = gap;

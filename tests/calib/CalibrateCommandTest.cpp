@@ -101,15 +101,9 @@ TEST(CalibrateCommand, RecoversTheSimulatorsTruthFromAStaticBag) {
   int m = 0;
   for (int i = 0; i < n; ++i) {
     const auto ii = static_cast<size_t>(i);
-    // Scored over the steep beams (floor within 2 m): at grazing beams the simulator's floor ranges currently
-    // differ from true range + truth range_bias by up to ~1 cm (reported to the simulator engineer); the
-    // analytic tests in FloorCalibratorTest score every floor beam.
-    if (!floor[ii] || f.directionZ(i, truth.mount()) > -0.2) continue;
+    if (!floor[ii]) continue;
     const double gauge_bias = range[ii] + g->mount.z / f.directionZ(i, g->mount);
     ss += std::pow(calib->range_bias[ii] - gauge_bias, 2);
-    if (std::getenv("CALIB_DEBUG") && i % 20 == 0)
-      std::cout << i << " calib " << calib->range_bias[ii] << " gauge " << gauge_bias << " true "
-                << true_bias[ii] << " dz " << f.directionZ(i, truth.mount()) << "\n";
     ++m;
   }
   const double N = static_cast<double>(calib->scans_used);

@@ -26,9 +26,15 @@ TEST(Evaluator, CountsPooledPerTypeAndPerHeight) {
   EXPECT_DOUBLE_EQ(r->by_type.at(2).specificity(), 0.0);
   const auto& bins = Evaluator::heightBins();
   for (size_t b = 0; b < bins.size(); ++b) {
-    if (bins[b].name == "height 2-4 cm") EXPECT_EQ(r->by_height[b].tn, 3) << "a nominal 4 cm box";
-    if (bins[b].name == "depth 10-30 cm") EXPECT_EQ(r->by_height[b].fp, 3) << "a 15 cm stair";
-    if (bins[b].name == "height 4-10 cm") EXPECT_EQ(r->by_height[b].obstacles(), 0);
+    if (bins[b].name == "height 2-4 cm") {
+      EXPECT_EQ(r->by_height[b].tn, 3) << "a nominal 4 cm box";
+    }
+    if (bins[b].name == "depth 10-30 cm") {
+      EXPECT_EQ(r->by_height[b].fp, 3) << "a 15 cm stair";
+    }
+    if (bins[b].name == "height 4-10 cm") {
+      EXPECT_EQ(r->by_height[b].obstacles(), 0);
+    }
   }
   ASSERT_TRUE(r->roc.has_value());
   EXPECT_EQ(r->scored_with_score, 9);
