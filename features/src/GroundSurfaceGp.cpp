@@ -10,6 +10,8 @@ namespace tread {
 namespace {
 /// Relative jitter on K_uu: inducing points l/3 apart make it nearly singular.
 constexpr double kJitter = 1e-8;
+/// Windows between rebuilds of the sliding Gram sums from zero (bounds add/remove round-off).
+constexpr int kRebuildEvery = 32;
 double planeAt(const Eigen::Vector3d& plane, const Eigen::Vector3d& p) {
   return plane(0) + plane(1) * p.x() + plane(2) * p.y();
 }
@@ -200,9 +202,60 @@ bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<
     r = sf2_ * r.exp();
   }
   const double sn2 = cfg_.hyper.noise_sigma * cfg_.hyper.noise_sigma;
+  // The Gram sums of the blocks a window uses, accumulated in global (banded, lower) inducing coordinates:
+  // as b advances the used blocks are two sliding runs (left and right of the guard), so each step adds and
+  // removes a few blocks' sums instead of re-adding the whole window (the assembly cost m^2 per used block).
+  block_ground_.assign(static_cast<size_t>(neb), 0);
+  for (size_t i = 0; i < ne; ++i) block_ground_[static_cast<size_t>(eblock_[i])] += eground_[i] ? 1 : 0;
+  const size_t acc_size = nu * static_cast<size_t>(band);
+  if (acc_.size() < acc_size) acc_.resize(acc_size);
+  if (accv_.size() < nu) accv_.resize(nu);
+  int used_ground = 0;
+  auto addBlock = [&](int c, double sign) {
+    const int cg = block_ground_[static_cast<size_t>(c)];
+    if (cg == 0) return;
+    used_ground += sign > 0 ? cg : -cg;
+    const int c0 = band_lo(c);
+    const auto wc = static_cast<Eigen::Index>(band_hi(c) - c0);
+    const double* g = gram_.data() + gram_offset_[static_cast<size_t>(c)];
+    const double* gv = gvec_.data() + gvec_offset_[static_cast<size_t>(c)];
+    for (Eigen::Index j = 0; j < wc; ++j) {
+      double* dst = acc_.data() + static_cast<size_t>(c0 + j) * static_cast<size_t>(band);
+      Eigen::Map<Eigen::VectorXd>(dst, wc - j) +=
+          sign * Eigen::Map<const Eigen::VectorXd>(g + j * wc + j, wc - j);
+      accv_[static_cast<size_t>(c0 + j)] += sign * gv[j];
+    }
+  };
+  // Used runs [lo, hi) of the current window; moved to those of each new block.
+  int left_lo = 0, left_hi = 0, right_lo = 0, right_hi = 0;
+  auto moveRun = [&](int& lo, int& hi, int new_lo, int new_hi) {
+    new_hi = std::max(new_lo, new_hi);
+    if (new_lo >= hi || new_hi <= lo) {
+      for (int c = lo; c < hi; ++c) addBlock(c, -1.0);
+      for (int c = new_lo; c < new_hi; ++c) addBlock(c, 1.0);
+    } else {
+      for (int c = lo; c < new_lo; ++c) addBlock(c, -1.0);
+      for (int c = new_lo; c < lo; ++c) addBlock(c, 1.0);
+      for (int c = new_hi; c < hi; ++c) addBlock(c, -1.0);
+      for (int c = hi; c < new_hi; ++c) addBlock(c, 1.0);
+    }
+    lo = new_lo;
+    hi = new_hi;
+  };
+  int steps = 0;
   for (int b = pad; b < pad + nb; ++b) {
     const int q0 = block_begin_[static_cast<size_t>(b)], q1 = block_begin_[static_cast<size_t>(b) + 1];
     if (q0 == q1) continue;
+    // Add/remove drift: rebuild the sums from zero every kRebuildEvery windows.
+    if (steps++ % kRebuildEvery == 0) {
+      std::fill(acc_.begin(), acc_.begin() + static_cast<std::ptrdiff_t>(acc_size), 0.0);
+      std::fill(accv_.begin(), accv_.begin() + static_cast<std::ptrdiff_t>(nu), 0.0);
+      used_ground = 0;
+      left_lo = left_hi = right_lo = right_hi = 0;
+    }
+    moveRun(left_lo, left_hi, std::max(0, b - k), side > 0 ? std::max(0, b - k) : std::max(0, b - gb_));
+    moveRun(right_lo, right_hi, side < 0 ? std::min(neb, b + k + 1) : std::min(neb, b + gb_ + 1),
+            std::min(neb, b + k + 1));
     const int u0 = band_lo(b), u1 = band_hi(b);
     const auto m = static_cast<Eigen::Index>(u1 - u0);
     if (a_.size() < static_cast<size_t>(m * m)) a_.resize(static_cast<size_t>(m * m));
@@ -212,27 +265,13 @@ bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<
     // DTC / projected-process mean: mu(x) = k_u(x)^T (sn^2 K_uu + K_ud K_du)^-1 K_ud y (lower triangle only).
     const double sn2sf2 = sn2 * (1.0 + kJitter);
     for (Eigen::Index u = 0; u < m; ++u) {
-      const double* row = kuu_.data() + static_cast<size_t>(u0 + u) * static_cast<size_t>(band);
-      a.col(u).tail(m - u) = sn2 * Eigen::Map<const Eigen::VectorXd>(row, m - u);
-      a(u, u) = sn2sf2 * row[0];
+      const size_t off = static_cast<size_t>(u0 + u) * static_cast<size_t>(band);
+      a.col(u).tail(m - u) = sn2 * Eigen::Map<const Eigen::VectorXd>(kuu_.data() + off, m - u) +
+                             Eigen::Map<const Eigen::VectorXd>(acc_.data() + off, m - u);
+      a(u, u) = sn2sf2 * kuu_[off] + acc_[off];
     }
-    wv.setZero();
-    bool any = false;
-    for (int c = std::max(0, b - k); c <= std::min(neb - 1, b + k); ++c) {
-      if (std::abs(c - b) <= gb_ || (side < 0 && c > b) || (side > 0 && c < b)) continue;
-      if (block_begin_[static_cast<size_t>(c)] == block_begin_[static_cast<size_t>(c) + 1]) continue;
-      const int c0 = band_lo(c), c1 = band_hi(c);
-      const int lo = std::max(c0, u0), hi = std::min(c1, u1);
-      if (hi <= lo) continue;
-      const auto wc = static_cast<Eigen::Index>(c1 - c0);
-      Eigen::Map<const Eigen::MatrixXd> g(gram_.data() + gram_offset_[static_cast<size_t>(c)], wc, wc);
-      Eigen::Map<const Eigen::VectorXd> gv(gvec_.data() + gvec_offset_[static_cast<size_t>(c)], wc);
-      const auto len = static_cast<Eigen::Index>(hi - lo);
-      a.block(lo - u0, lo - u0, len, len).triangularView<Eigen::Lower>() +=
-          g.block(lo - c0, lo - c0, len, len);
-      wv.segment(lo - u0, len) += gv.segment(lo - c0, len);
-      any = true;
-    }
+    wv = Eigen::Map<const Eigen::VectorXd>(accv_.data() + u0, m);
+    const bool any = used_ground > 0;
     if (!any) {
       for (int i = q0; i < q1; ++i) {
         const auto o = static_cast<size_t>(eorig_[static_cast<size_t>(i)]);

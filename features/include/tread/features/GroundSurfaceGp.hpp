@@ -86,6 +86,8 @@ class GroundSurfaceGp {
   std::vector<int> gram_offset_, gvec_offset_;
   std::vector<double> kuu_;  ///< banded K_uu
   std::vector<double> a_, w_;
+  std::vector<double> acc_, accv_;  ///< sliding Gram sums of the used blocks, global banded coordinates
+  std::vector<int> block_ground_;   ///< ground points per extended block
   // Exact path scratch.
   SquaredExponentialGp exact_;
   std::vector<Eigen::Vector2d> xy_, q_;

@@ -1,0 +1,116 @@
+// The separation test: d and r on the simulator's indoor hall (URG-04LX tilted 70 deg) tell a 1 cm
+// box from the PVC floor. Projected with the TRUE mount and range bias, so only the features are under test.
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "../common/TestData.hpp"
+#include "tread/core/Attitude.hpp"
+#include "tread/core/ScanBinner.hpp"
+#include "tread/core/ScanProjector.hpp"
+#include "tread/features/FeatureExtractor.hpp"
+#include "tread/sim/Simulator.hpp"
+
+namespace tread {
+namespace {
+
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1));
+  return v[i];
+}
+
+/// Best balanced accuracy (mean of the two class recalls) of one threshold "obstacle if value > t": 0.5 means
+/// the two distributions overlap completely, 1.0 that they are disjoint.
+double bestBalancedAccuracy(const std::vector<double>& obstacle, const std::vector<double>& floor) {
+  std::vector<std::pair<double, int>> all;
+  for (double v : obstacle) all.emplace_back(v, 1);
+  for (double v : floor) all.emplace_back(v, 0);
+  std::sort(all.begin(), all.end());
+  const auto no = static_cast<double>(obstacle.size()), nf = static_cast<double>(floor.size());
+  double below_obstacle = 0.0, below_floor = 0.0, best = 0.5;
+  for (size_t i = 0; i < all.size(); ++i) {
+    (all[i].second ? below_obstacle : below_floor) += 1.0;
+    // Threshold between distinct values only.
+    if (i + 1 < all.size() && all[i + 1].first == all[i].first) continue;
+    best = std::max(best, 0.5 * (below_floor / nf + (no - below_obstacle) / no));
+  }
+  return best;
+}
+
+TEST(FeatureExtractorSimulation, DAndRSeparateAOneCentimetreBoxFromThePvcFloor) {
+  auto scene = loadScene((test::sourceDir() / "data/scenes/indoor_hall.yaml").string());
+  ASSERT_TRUE(scene) << scene.status().message();
+  // The robot waits 1 s, then drives at 0.4 m/s; the 1 cm boxes at x = 1.5 and 2.5 m come into view at
+  // about 3.7 s and 6.2 s (the beams meet the floor ~0.4 m ahead of the base).
+#ifdef TREAD_SANITIZE_BUILD
+  scene->duration = 5.0;
+#else
+  scene->duration = 8.0;
+#endif
+  Simulator sim(*scene, 7);
+  const SensorModel& sensor = sim.sensor();
+  ScanBinner binner(sensor);
+  ScanProjector projector(sensor);  // the true mount
+  projector.setRangeBias(sim.trueRangeBias());
+  FeatureExtractor fx(sensor.beamCount(), FeatureConfig{});
+  fx.configureFor(sensor);
+  const auto& types = sim.obstacleTypeNames();
+  const int box = static_cast<int>(std::find(types.begin(), types.end(), "box") - types.begin());
+  const int pvc = scene->materialIndex("pvc");
+  ASSERT_LT(box, static_cast<int>(types.size()));
+  ASSERT_GE(pvc, 0);
+
+  std::vector<double> r_box, r_floor, d_box, d_floor;
+  SimulatedFrame frame;
+  BinnedScan binned;
+  BeamPoints points;
+  BeamFeatures f;
+  double travelled = 0.0;
+  std::optional<Eigen::Vector2d> last;
+  while (sim.next(frame)) {
+    const Eigen::Vector2d pos(frame.odom.position[0], frame.odom.position[1]);
+    if (last) travelled += (pos - *last).norm();
+    last = pos;
+    ASSERT_TRUE(binner.bin(frame.scan, binned));
+    const auto& q = frame.imu.orientation;
+    projector.project(binned, attitudeFromQuaternion(q[0], q[1], q[2], q[3]), points);
+    fx.process(points, travelled, f);
+    const BeamTruth& t = frame.truth;
+    for (int i = 0; i < f.size(); ++i) {
+      const auto b = static_cast<size_t>(i);
+      if (t.cls[b] == static_cast<uint8_t>(TruthClass::NoReturn) || t.mixed[b]) continue;
+      const bool is_box = t.cls[b] == static_cast<uint8_t>(TruthClass::Obstacle) &&
+                          t.obstacle_type[b] == box && std::abs(t.obstacle_height[b] - 0.01f) < 1e-4f;
+      const bool is_floor = t.cls[b] == static_cast<uint8_t>(TruthClass::Traversable) && t.piece[b] == -1 &&
+                            t.material[b] == pvc;
+      if (!is_box && !is_floor) continue;
+      if (f.valid[b]) (is_box ? r_box : r_floor).push_back(f.r[b]);
+      if (f.d_valid[b]) (is_box ? d_box : d_floor).push_back(f.d[b]);
+    }
+  }
+  ASSERT_GE(r_box.size(), 20u);
+  ASSERT_GE(d_box.size(), 20u);
+  ASSERT_GE(r_floor.size(), 1000u);
+  ASSERT_GE(d_floor.size(), 1000u);
+  const double acc_r = bestBalancedAccuracy(r_box, r_floor);
+  const double acc_d = bestBalancedAccuracy(d_box, d_floor);
+  const double r_box_median = quantile(r_box, 0.5), r_floor_p95 = quantile(r_floor, 0.95);
+  const double d_box_median = quantile(d_box, 0.5), d_floor_p95 = quantile(d_floor, 0.95);
+  std::printf(
+      "1 cm box vs PVC floor: r: %zu/%zu beams, balanced accuracy %.3f, box median %.1f, floor p95 %.1f\n",
+      r_box.size(), r_floor.size(), acc_r, r_box_median, r_floor_p95);
+  std::printf(
+      "                       d: %zu/%zu beams, balanced accuracy %.3f, box median %.1f, floor p95 %.1f\n",
+      d_box.size(), d_floor.size(), acc_d, d_box_median, d_floor_p95);
+  EXPECT_GT(r_box_median, r_floor_p95);
+  EXPECT_GE(acc_r, 0.90);
+  EXPECT_GT(d_box_median, d_floor_p95);
+  EXPECT_GE(acc_d, 0.80);
+}
+
+}  // namespace
+}  // namespace tread
