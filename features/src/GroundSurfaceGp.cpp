@@ -153,9 +153,13 @@ bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<
   // Per-block Gram sums over its ground points (every point of a block shares the block's band).
   gram_offset_.resize(static_cast<size_t>(neb) + 1);
   gvec_offset_.resize(static_cast<size_t>(neb) + 1);
+  block_ground_.assign(static_cast<size_t>(neb), 0);
+  for (size_t i = 0; i < ne; ++i) block_ground_[static_cast<size_t>(eblock_[i])] += eground_[i] ? 1 : 0;
+  // Only blocks with ground points have a Gram sum (the others would be zero).
   size_t gtotal = 0, vtotal = 0;
   for (int b = 0; b < neb; ++b) {
-    const size_t w = static_cast<size_t>(band_hi(b) - band_lo(b));
+    const size_t w =
+        block_ground_[static_cast<size_t>(b)] > 0 ? static_cast<size_t>(band_hi(b) - band_lo(b)) : 0;
     gram_offset_[static_cast<size_t>(b)] = static_cast<int>(gtotal);
     gvec_offset_[static_cast<size_t>(b)] = static_cast<int>(vtotal);
     gtotal += w * w;
@@ -166,6 +170,7 @@ bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<
   std::fill(gram_.begin(), gram_.begin() + static_cast<std::ptrdiff_t>(gtotal), 0.0);
   std::fill(gvec_.begin(), gvec_.begin() + static_cast<std::ptrdiff_t>(vtotal), 0.0);
   for (int b = 0; b < neb; ++b) {
+    if (block_ground_[static_cast<size_t>(b)] == 0) continue;
     const auto w = static_cast<Eigen::Index>(band_hi(b) - band_lo(b));
     Eigen::Map<Eigen::MatrixXd> g(gram_.data() + gram_offset_[static_cast<size_t>(b)], w, w);
     Eigen::Map<Eigen::VectorXd> v(gvec_.data() + gvec_offset_[static_cast<size_t>(b)], w);
@@ -205,8 +210,6 @@ bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<
   // The Gram sums of the blocks a window uses, accumulated in global (banded, lower) inducing coordinates:
   // as b advances the used blocks are two sliding runs (left and right of the guard), so each step adds and
   // removes a few blocks' sums instead of re-adding the whole window (the assembly cost m^2 per used block).
-  block_ground_.assign(static_cast<size_t>(neb), 0);
-  for (size_t i = 0; i < ne; ++i) block_ground_[static_cast<size_t>(eblock_[i])] += eground_[i] ? 1 : 0;
   const size_t acc_size = nu * static_cast<size_t>(band);
   if (acc_.size() < acc_size) acc_.resize(acc_size);
   if (accv_.size() < nu) accv_.resize(nu);
