@@ -16,7 +16,9 @@ option(TREAD_BUILD_BENCH "Build the benchmarks in bench/" ON)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(TREAD_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -O1 with line tables only: the sanitizer build is for finding faults, and full debug info of Eigen, Ceres and
+  # CLI11 templates doubles its compile time on a 2-core CI machine.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(TREAD_SANITIZE_BUILD=1)
 endif()

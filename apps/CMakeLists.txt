@@ -9,4 +9,6 @@ foreach(m sim calib features baseline eval svdd runtime terrain)
   endif()
 endforeach()
 target_link_libraries(tread PRIVATE ${tread_app_deps} tread_opencv)
+# CLI11 is header-only and in every command file.
+target_precompile_headers(tread PRIVATE <CLI/CLI.hpp> <Eigen/Core> <yaml-cpp/yaml.h> <string> <vector>)
 target_compile_definitions(tread PRIVATE TREAD_VERSION="${PROJECT_VERSION}")

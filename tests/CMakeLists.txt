@@ -45,6 +45,8 @@ foreach(module core io sim calib features baseline eval svdd runtime terrain app
   endif()
   add_executable(test_${module} ${test_srcs})
   target_link_libraries(test_${module} PRIVATE ${deps})
+  # GoogleTest and Eigen are in nearly every test file: precompile them once per test binary.
+  target_precompile_headers(test_${module} PRIVATE <gtest/gtest.h> <Eigen/Core> <vector> <string>)
   # Tests that run the CLI need the program built first.
   add_dependencies(test_${module} tread)
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)

@@ -24,6 +24,6 @@ gp:                        # GPR ground surface, r_i (Eq. 5); `tread features fi
   guard_radius: 0.5        # ground points within this many l of a beam are left out of its mean
   guard_blocks: 2          # blocks per guard radius (leave-out radius between 1 and 1 + 1/this guard radii)
   window_length: 5.0       # fast path: data and inducing points within this many l [l]
-  inducing_spacing: 0.333333333  # fast path: inducing points every this many l along the scan line
+  inducing_spacing: 0.4    # fast path: inducing points every this many l along the scan line
   min_ground_points: 8     # fewer ground points: no surface, r unavailable (reason no_ground)
   residual_sigma_floor: 0.003  # lower bound on s_t [m]

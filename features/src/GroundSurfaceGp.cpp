@@ -167,8 +167,6 @@ bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<
   }
   if (gram_.size() < gtotal) gram_.resize(gtotal);
   if (gvec_.size() < vtotal) gvec_.resize(vtotal);
-  std::fill(gram_.begin(), gram_.begin() + static_cast<std::ptrdiff_t>(gtotal), 0.0);
-  std::fill(gvec_.begin(), gvec_.begin() + static_cast<std::ptrdiff_t>(vtotal), 0.0);
   for (int b = 0; b < neb; ++b) {
     if (block_ground_[static_cast<size_t>(b)] == 0) continue;
     const auto w = static_cast<Eigen::Index>(band_hi(b) - band_lo(b));
@@ -176,6 +174,8 @@ bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<
     Eigen::Map<Eigen::VectorXd> v(gvec_.data() + gvec_offset_[static_cast<size_t>(b)], w);
     // The kernel rows of a block's points are consecutive columns of one w x n_b matrix: add each run of
     // consecutive ground points with one symmetric rank-k update.
+    g.triangularView<Eigen::Lower>().setZero();
+    v.setZero();
     const int i1 = block_begin_[static_cast<size_t>(b) + 1];
     for (int i = block_begin_[static_cast<size_t>(b)]; i < i1;) {
       if (!eground_[static_cast<size_t>(i)]) {

@@ -82,7 +82,8 @@ TEST(FeaturesCommand, SimulatedBagGivesACompleteFiniteTable) {
   const std::string bag = simulateBag(dir, seconds);
   ASSERT_FALSE(bag.empty());
   const std::string out = (dir / "features.tbt").string(), csv = (dir / "features.csv").string();
-  const auto run = test::runTread("features --bag " + bag + " --sensor " + bag + "/truth/sensor.yaml --out " +
+  const auto run = test::runTread("features --bag " + bag + " --sensor " +
+                                  (test::sourceDir() / "data/sensors/urg04lx.yaml").string() + " --out " +
                                   out + " --csv " + csv + " --json");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   auto table = readBeamTable(out);
@@ -105,9 +106,9 @@ TEST(FeaturesCommand, FitGpWritesALoadableConfigWithPositiveHyperparameters) {
   const std::string bag = simulateBag(dir, 3.0);
   ASSERT_FALSE(bag.empty());
   const std::string cfg = (dir / "fitted.yaml").string();
-  const auto run =
-      test::runTread("features fit-gp --bag " + bag + " --sensor " + bag +
-                     "/truth/sensor.yaml --max-scans 5 --max-points 150 --out " + cfg + " --json");
+  const auto run = test::runTread("features fit-gp --bag " + bag + " --sensor " +
+                                  (test::sourceDir() / "data/sensors/urg04lx.yaml").string() +
+                                  " --max-scans 5 --max-points 150 --out " + cfg + " --json");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   auto loaded = app::loadFeatureConfig(cfg);
   ASSERT_TRUE(loaded) << loaded.status().message();

@@ -52,8 +52,8 @@ struct GroundGpConfig {
   SurfacePrior prior = SurfacePrior::Auto;
   double guard_radius = 0.5;  ///< ground points at least this near a beam are left out of its mean [l]
   int guard_blocks = 2;  ///< blocks per guard radius (the guard leaves out between 1 and 1 + 1/this radii)
-  double window_length = 5.0;  ///< fast path: ground points and inducing points within this of a beam [l]
-  double inducing_spacing = 1.0 / 3.0;  ///< fast path: inducing points every this along the scan line [l]
+  double window_length = 5.0;     ///< fast path: ground points and inducing points within this of a beam [l]
+  double inducing_spacing = 0.4;  ///< fast path: inducing points every this along the scan line [l]
   /// e_i is the smaller (in magnitude) of the residuals against the surface predicted from the ground before
   /// the guard only and after it only: at a step (a kerb) the floor beside it is compared with its own side.
   bool one_sided = false;
