@@ -54,7 +54,8 @@ class SquaredExponentialGp {
   Eigen::MatrixX2d x_;
   Eigen::VectorXd y_;  ///< targets minus the prior mean
   double prior_mean_ = 0.0;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  // Built from a 1x1 identity so that copying an unfitted GP never reads Eigen's uninitialised info flag.
+  Eigen::LLT<Eigen::MatrixXd> llt_{Eigen::MatrixXd::Identity(1, 1)};
   Eigen::VectorXd alpha_;
   mutable Eigen::MatrixXd precision_;
   mutable bool have_precision_ = false;
