@@ -11,7 +11,9 @@ Progress::Progress(std::string label, int64_t total)
   start_ = last_ = std::chrono::steady_clock::now();
 }
 
-Progress::~Progress() { finish(); }
+Progress::~Progress() {
+  finish();
+}
 
 void Progress::update(int64_t done) {
   done_ = done;

@@ -35,7 +35,8 @@ std::optional<PlanarPose> PoseTrack::at(int64_t t, int64_t max_extrapolation_ns)
   if (poses_.empty()) return std::nullopt;
   if (t < poses_.front().stamp_ns - max_extrapolation_ns || t > poses_.back().stamp_ns + max_extrapolation_ns)
     return std::nullopt;
-  if (t <= poses_.front().stamp_ns) return PlanarPose{t, poses_.front().x, poses_.front().y, poses_.front().yaw};
+  if (t <= poses_.front().stamp_ns)
+    return PlanarPose{t, poses_.front().x, poses_.front().y, poses_.front().yaw};
   if (t >= poses_.back().stamp_ns) return PlanarPose{t, poses_.back().x, poses_.back().y, poses_.back().yaw};
   const size_t j = upperIndex(poses_, t);
   const PlanarPose& a = poses_[j - 1];
@@ -43,7 +44,8 @@ std::optional<PlanarPose> PoseTrack::at(int64_t t, int64_t max_extrapolation_ns)
   const double span = static_cast<double>(b.stamp_ns - a.stamp_ns);
   const double u = span > 0 ? static_cast<double>(t - a.stamp_ns) / span : 0.0;
   const double dyaw = std::remainder(b.yaw - a.yaw, 2.0 * std::numbers::pi);
-  return PlanarPose{t, a.x + u * (b.x - a.x), a.y + u * (b.y - a.y), std::remainder(a.yaw + u * dyaw, 2.0 * std::numbers::pi)};
+  return PlanarPose{t, a.x + u * (b.x - a.x), a.y + u * (b.y - a.y),
+                    std::remainder(a.yaw + u * dyaw, 2.0 * std::numbers::pi)};
 }
 
 double PoseTrack::distanceAt(int64_t t) const {

@@ -1,8 +1,8 @@
 #include "tread/core/ScanBinner.hpp"
 
 #include <cmath>
-#include <numbers>
 #include <limits>
+#include <numbers>
 #include <string>
 
 namespace tread {
@@ -68,12 +68,23 @@ Status ScanBinner::bin(const LaserScan& scan, BinnedScan& out) const {
   }
   for (auto f : out.fault) {
     switch (f) {
-      case BeamFault::NotANumber: ++out.faults.nan; break;
-      case BeamFault::Infinite: ++out.faults.inf; break;
-      case BeamFault::Negative: ++out.faults.negative; break;
-      case BeamFault::BelowMin: ++out.faults.below_min; break;
-      case BeamFault::AboveMax: ++out.faults.above_max; break;
-      default: break;
+      case BeamFault::NotANumber:
+        ++out.faults.nan;
+        break;
+      case BeamFault::Infinite:
+        ++out.faults.inf;
+        break;
+      case BeamFault::Negative:
+        ++out.faults.negative;
+        break;
+      case BeamFault::BelowMin:
+        ++out.faults.below_min;
+        break;
+      case BeamFault::AboveMax:
+        ++out.faults.above_max;
+        break;
+      default:
+        break;
     }
   }
   return Status::ok();

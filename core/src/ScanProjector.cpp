@@ -6,13 +6,16 @@
 
 namespace tread {
 
-ScanProjector::ScanProjector(const SensorModel& sensor) : sensor_(&sensor) { setMount(sensor.mount()); }
+ScanProjector::ScanProjector(const SensorModel& sensor) : sensor_(&sensor) {
+  setMount(sensor.mount());
+}
 
 void ScanProjector::setMount(const MountPose& mount) {
   mount_ = mount;
   dir_base_.resize(static_cast<size_t>(sensor_->beamCount()));
   const Eigen::Matrix3d r = mount.rotation();
-  for (int i = 0; i < sensor_->beamCount(); ++i) dir_base_[static_cast<size_t>(i)] = r * sensor_->direction(i);
+  for (int i = 0; i < sensor_->beamCount(); ++i)
+    dir_base_[static_cast<size_t>(i)] = r * sensor_->direction(i);
 }
 
 void ScanProjector::setRangeBias(std::vector<double> bias) {

@@ -10,8 +10,8 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::vector<double> hdl64Elevations() {
-  // Nominal HDL-64E S2 layout: upper block of 32 lasers from +2.0 deg down in 1/3 deg steps, lower block of 32
-  // from -8.83 deg down in 1/2 deg steps (datasheet: vertical field of view +2 to -24.9 deg).
+  // Nominal HDL-64E S2 layout: upper block of 32 lasers from +2.0 deg down in 1/3 deg steps, lower block of
+  // 32 from -8.83 deg down in 1/2 deg steps (datasheet: vertical field of view +2 to -24.9 deg).
   std::vector<double> e;
   for (int i = 0; i < 32; ++i) e.push_back((2.0 - i / 3.0) * kDeg);
   for (int i = 0; i < 32; ++i) e.push_back((-8.83 - 0.5 * i) * kDeg);
@@ -28,18 +28,57 @@ std::vector<double> vlp16Elevations() {
 
 const std::vector<SensorPreset>& sensorPresets() {
   static const std::vector<SensorPreset> presets = {
-      {"urg04lx", SensorKind::Planar, -120.0 * kDeg, 360.0 / 1024.0 * kDeg, 682, 10.0, 0.02, 5.6, 0.010, {},
+      {"urg04lx",
+       SensorKind::Planar,
+       -120.0 * kDeg,
+       360.0 / 1024.0 * kDeg,
+       682,
+       10.0,
+       0.02,
+       5.6,
+       0.010,
+       {},
        "Hokuyo URG-04LX: 240 deg, 0.352 deg step, 10 Hz, 0.02-5.6 m, accuracy +-10 mm"},
-      {"xv11", SensorKind::Planar, 0.0, 1.0 * kDeg, 360, 5.0, 0.06, 5.0, 0.015, {},
+      {"xv11",
+       SensorKind::Planar,
+       0.0,
+       1.0 * kDeg,
+       360,
+       5.0,
+       0.06,
+       5.0,
+       0.015,
+       {},
        "Neato XV-11: 360 deg, 1 deg step, 5 Hz, 0.06-5 m, about 1.5 cm noise"},
-      {"lms111", SensorKind::Planar, -135.0 * kDeg, 0.5 * kDeg, 541, 50.0, 0.5, 20.0, 0.012, {},
+      {"lms111",
+       SensorKind::Planar,
+       -135.0 * kDeg,
+       0.5 * kDeg,
+       541,
+       50.0,
+       0.5,
+       20.0,
+       0.012,
+       {},
        "SICK LMS-111: 270 deg, 0.5 deg step, 50 Hz, 0.5-20 m, statistical error 12 mm (1 sigma)"},
-      {"rplidar_c1", SensorKind::Planar, 0.0, 0.72 * kDeg, 500, 10.0, 0.05, 12.0, 0.015, {},
+      {"rplidar_c1",
+       SensorKind::Planar,
+       0.0,
+       0.72 * kDeg,
+       500,
+       10.0,
+       0.05,
+       12.0,
+       0.015,
+       {},
        "SLAMTEC RPLIDAR C1: 360 deg, 0.72 deg step, 10 Hz, 0.05-12 m, accuracy +-30 mm"},
-      {"vlp16_ring", SensorKind::Ring, -180.0 * kDeg, 0.2 * kDeg, 1800, 10.0, 0.5, 100.0, 0.015, vlp16Elevations(),
+      {"vlp16_ring", SensorKind::Ring, -180.0 * kDeg, 0.2 * kDeg, 1800, 10.0, 0.5, 100.0, 0.015,
+       vlp16Elevations(),
        "Velodyne VLP-16: 16 rings -15..+15 deg, 0.2 deg azimuth at 10 Hz, 100 m, accuracy +-3 cm"},
-      {"hdl64e_ring", SensorKind::Ring, -180.0 * kDeg, 0.1728 * kDeg, 2083, 10.0, 0.9, 120.0, 0.02, hdl64Elevations(),
-       "Velodyne HDL-64E: 64 rings +2..-24.9 deg, 0.17 deg azimuth at 10 Hz, 120 m, accuracy < 2 cm (1 sigma)"},
+      {"hdl64e_ring", SensorKind::Ring, -180.0 * kDeg, 0.1728 * kDeg, 2083, 10.0, 0.9, 120.0, 0.02,
+       hdl64Elevations(),
+       "Velodyne HDL-64E: 64 rings +2..-24.9 deg, 0.17 deg azimuth at 10 Hz, 120 m, accuracy < 2 cm (1 "
+       "sigma)"},
   };
   return presets;
 }

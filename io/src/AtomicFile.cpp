@@ -48,7 +48,8 @@ Status writeFileAtomic(const std::string& path, std::span<const uint8_t> bytes) 
 }
 
 Status writeFileAtomic(const std::string& path, const std::string& text) {
-  return writeFileAtomic(path, std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
+  return writeFileAtomic(
+      path, std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
 }
 
 Expected<std::string> readFile(const std::string& path) {

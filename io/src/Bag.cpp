@@ -2,8 +2,8 @@
 #include "tread/io/Bag.hpp"
 
 #include <algorithm>
-#include <cstring>
 #include <cctype>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 

@@ -17,7 +17,9 @@ namespace {
 
 constexpr char kMagic[8] = {'T', 'R', 'D', 'B', 'E', 'A', 'M', '1'};
 
-size_t typeSize(BeamColumnType t) { return t == BeamColumnType::U8 ? 1 : 4; }
+size_t typeSize(BeamColumnType t) {
+  return t == BeamColumnType::U8 ? 1 : 4;
+}
 
 size_t recordSize(const BeamTableHeader& h) {
   size_t s = 8;
@@ -78,7 +80,9 @@ BeamTableWriter::~BeamTableWriter() {
   }
 }
 
-BeamTableWriter::BeamTableWriter(BeamTableWriter&& o) noexcept { *this = std::move(o); }
+BeamTableWriter::BeamTableWriter(BeamTableWriter&& o) noexcept {
+  *this = std::move(o);
+}
 
 BeamTableWriter& BeamTableWriter::operator=(BeamTableWriter&& o) noexcept {
   if (this != &o) {
@@ -97,8 +101,9 @@ Expected<BeamTableWriter> BeamTableWriter::create(const std::string& path, const
   w.header_ = header;
   std::random_device rd;
   const std::filesystem::path target(path);
-  w.tmp_ = (target.has_parent_path() ? target.parent_path() : std::filesystem::path(".")) /
-           ("." + target.filename().string() + ".tmp" + std::to_string(getpid()) + "_" + std::to_string(rd()));
+  w.tmp_ =
+      (target.has_parent_path() ? target.parent_path() : std::filesystem::path(".")) /
+      ("." + target.filename().string() + ".tmp" + std::to_string(getpid()) + "_" + std::to_string(rd()));
   w.file_ = std::fopen(w.tmp_.c_str(), "wb");
   if (!w.file_) return Status::ioError(path + ": cannot create");
   const std::string yaml = headerYaml(header);
@@ -119,7 +124,8 @@ Status BeamTableWriter::append(const BeamTableRecord& r) {
       return Status::badInput(path_ + ": record column has " + std::to_string(c.size()) + " bins, header " +
                               std::to_string(header_.beam_count));
   encodeRecord(header_, r, buf_);
-  if (std::fwrite(buf_.data(), 1, buf_.size(), file_) != buf_.size()) return Status::ioError(path_ + ": write failed");
+  if (std::fwrite(buf_.data(), 1, buf_.size(), file_) != buf_.size())
+    return Status::ioError(path_ + ": write failed");
   return Status::ok();
 }
 
@@ -155,10 +161,12 @@ Expected<BeamTable> readBeamTable(const std::string& path) {
     for (const auto& c : h["columns"]) {
       const auto type = c["type"].as<std::string>();
       if (type != "u8" && type != "f32") return Status::badInput(path + ": unknown column type " + type);
-      t.header.columns.push_back({c["name"].as<std::string>(), type == "u8" ? BeamColumnType::U8 : BeamColumnType::F32});
+      t.header.columns.push_back(
+          {c["name"].as<std::string>(), type == "u8" ? BeamColumnType::U8 : BeamColumnType::F32});
     }
     if (h["meta"])
-      for (const auto& kv : h["meta"]) t.header.meta[kv.first.as<std::string>()] = kv.second.as<std::string>();
+      for (const auto& kv : h["meta"])
+        t.header.meta[kv.first.as<std::string>()] = kv.second.as<std::string>();
   } catch (const YAML::Exception& e) {
     return Status::badInput(path + ": bad header: " + e.what());
   }
@@ -166,7 +174,8 @@ Expected<BeamTable> readBeamTable(const std::string& path) {
   const size_t rs = recordSize(t.header);
   const size_t body = b.size() - 12 - len;
   if (body % rs != 0)
-    return Status::badInput(path + ": truncated: " + std::to_string(body % rs) + " bytes after the last whole scan");
+    return Status::badInput(path + ": truncated: " + std::to_string(body % rs) +
+                            " bytes after the last whole scan");
   const size_t n = body / rs;
   t.records.resize(n);
   const auto* p = reinterpret_cast<const uint8_t*>(b.data()) + 12 + len;
@@ -186,7 +195,8 @@ Expected<BeamTable> readBeamTable(const std::string& path) {
       }
     }
     if (!t.by_stamp.emplace(r.stamp_ns, static_cast<int>(k)).second)
-      return Status::badInput(path + ": scan " + std::to_string(k) + ": duplicate stamp " + std::to_string(r.stamp_ns));
+      return Status::badInput(path + ": scan " + std::to_string(k) + ": duplicate stamp " +
+                              std::to_string(r.stamp_ns));
   }
   return t;
 }

@@ -89,12 +89,14 @@ Expected<SensorCalibration> loadCalibration(const std::string& path) {
 
 Status checkCalibrationMatches(const SensorCalibration& c, const SensorModel& s, const std::string& file) {
   if (c.beam_count != s.beamCount())
-    return Status::badInput(file + ": calibration has " + std::to_string(c.beam_count) + " beams, sensor '" + s.id() +
-                            "' has " + std::to_string(s.beamCount()));
-  if (std::abs(c.angle_min - s.angleMin()) > 1e-6 || std::abs(c.angle_increment - s.angleIncrement()) > 1e-9) {
+    return Status::badInput(file + ": calibration has " + std::to_string(c.beam_count) + " beams, sensor '" +
+                            s.id() + "' has " + std::to_string(s.beamCount()));
+  if (std::abs(c.angle_min - s.angleMin()) > 1e-6 ||
+      std::abs(c.angle_increment - s.angleIncrement()) > 1e-9) {
     std::ostringstream m;
     m << file << ": calibration angle table (min " << c.angle_min << ", step " << c.angle_increment
-      << ") differs from sensor '" << s.id() << "' (min " << s.angleMin() << ", step " << s.angleIncrement() << ")";
+      << ") differs from sensor '" << s.id() << "' (min " << s.angleMin() << ", step " << s.angleIncrement()
+      << ")";
     return Status::badInput(m.str());
   }
   return Status::ok();

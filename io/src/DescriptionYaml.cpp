@@ -16,9 +16,10 @@ MountPose readMountPose(YamlMapReader& r) {
 }
 
 void emitMountPose(YAML::Emitter& out, const MountPose& m) {
-  out << YAML::Flow << YAML::BeginMap << YAML::Key << "x" << YAML::Value << m.x << YAML::Key << "y" << YAML::Value
-      << m.y << YAML::Key << "z" << YAML::Value << m.z << YAML::Key << "roll" << YAML::Value << m.roll << YAML::Key
-      << "pitch" << YAML::Value << m.pitch << YAML::Key << "yaw" << YAML::Value << m.yaw << YAML::EndMap;
+  out << YAML::Flow << YAML::BeginMap << YAML::Key << "x" << YAML::Value << m.x << YAML::Key << "y"
+      << YAML::Value << m.y << YAML::Key << "z" << YAML::Value << m.z << YAML::Key << "roll" << YAML::Value
+      << m.roll << YAML::Key << "pitch" << YAML::Value << m.pitch << YAML::Key << "yaw" << YAML::Value
+      << m.yaw << YAML::EndMap;
 }
 
 Expected<SensorModel> parseSensorDescription(const YAML::Node& node, const std::string& file) {

@@ -11,8 +11,8 @@ Expected<std::string> readSized(const std::string& path, size_t record, const ch
   auto bytes = readFile(path);
   if (!bytes) return bytes.status();
   if (bytes->size() % record != 0)
-    return Status::badInput(path + ": size " + std::to_string(bytes->size()) + " is not a whole number of " + what +
-                            " (" + std::to_string(record) + " bytes each)");
+    return Status::badInput(path + ": size " + std::to_string(bytes->size()) + " is not a whole number of " +
+                            what + " (" + std::to_string(record) + " bytes each)");
   return bytes;
 }
 
@@ -39,8 +39,8 @@ Status readSemanticKittiLabels(const std::string& path, DatasetFrame& f) {
   if (!bytes) return bytes.status();
   const size_t n = bytes->size() / 4;
   if (n != f.points.size())
-    return Status::badInput(path + ": " + std::to_string(n) + " labels for " + std::to_string(f.points.size()) +
-                            " points");
+    return Status::badInput(path + ": " + std::to_string(n) + " labels for " +
+                            std::to_string(f.points.size()) + " points");
   f.labels.resize(n);
   for (size_t i = 0; i < n; ++i) {
     uint32_t v;

@@ -29,7 +29,9 @@ std::string YamlMapReader::lineOf(const YAML::Node& n) const {
   return "line " + std::to_string(n.Mark().line + 1) + ": ";
 }
 
-bool YamlMapReader::has(const std::string& key) const { return node_ && node_.IsMap() && node_[key]; }
+bool YamlMapReader::has(const std::string& key) const {
+  return node_ && node_.IsMap() && node_[key];
+}
 
 void YamlMapReader::fail(const std::string& key, const std::string& what) {
   if (!status_.isOk()) return;

@@ -16,21 +16,27 @@ std::filesystem::path sharedDataDir() {
   return TREAD_SHARED_DATA_DIR;
 }
 
-bool haveSharedData(const std::string& sub) { return std::filesystem::exists(sharedDataDir() / sub); }
+bool haveSharedData(const std::string& sub) {
+  return std::filesystem::exists(sharedDataDir() / sub);
+}
 
 bool inCi() {
   const char* ci = std::getenv("CI");
   return ci != nullptr && std::string(ci) == "true";
 }
 
-std::filesystem::path sourceDir() { return TREAD_SOURCE_DIR; }
-std::filesystem::path treadExecutable() { return TREAD_EXECUTABLE; }
+std::filesystem::path sourceDir() {
+  return TREAD_SOURCE_DIR;
+}
+std::filesystem::path treadExecutable() {
+  return TREAD_EXECUTABLE;
+}
 
 TempDir::TempDir() {
   static std::atomic<int> counter{0};
   std::random_device rd;
-  path_ = std::filesystem::temp_directory_path() /
-          ("tread-test-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + "-" + std::to_string(rd()));
+  path_ = std::filesystem::temp_directory_path() / ("tread-test-" + std::to_string(getpid()) + "-" +
+                                                    std::to_string(counter++) + "-" + std::to_string(rd()));
   std::filesystem::create_directories(path_);
 }
 

@@ -43,10 +43,10 @@ RunResult runTread(const std::string& args);
 }  // namespace tread::test
 
 /// Skips the test when the shared data folder is absent, or fails it in CI (where it must be present).
-#define TREAD_REQUIRE_SHARED_DATA(sub)                                                  \
-  do {                                                                                  \
-    if (!::tread::test::haveSharedData(sub)) {                                          \
-      if (::tread::test::inCi()) FAIL() << "shared data missing in CI: " << (sub);      \
-      GTEST_SKIP() << "shared data not present: " << (sub);                             \
-    }                                                                                   \
+#define TREAD_REQUIRE_SHARED_DATA(sub)                                             \
+  do {                                                                             \
+    if (!::tread::test::haveSharedData(sub)) {                                     \
+      if (::tread::test::inCi()) FAIL() << "shared data missing in CI: " << (sub); \
+      GTEST_SKIP() << "shared data not present: " << (sub);                        \
+    }                                                                              \
   } while (0)

@@ -67,7 +67,8 @@ TEST(ScanBinner, FinerScanKeepsNearestBeamPerBin) {
   auto sensor = SensorModel::planar("p", 0.0, 0.1, 3);
   ScanBinner binner(sensor);
   BinnedScan out;
-  // Beams at 0, 0.06, 0.12, 0.18: 0 -> bin0, 0.06 -> bin1 (off 0.4), 0.12 -> bin1 (off 0.2, wins), 0.18 -> bin2.
+  // Beams at 0, 0.06, 0.12, 0.18: 0 -> bin0, 0.06 -> bin1 (off 0.4), 0.12 -> bin1 (off 0.2, wins), 0.18 ->
+  // bin2.
   ASSERT_TRUE(binner.bin(makeScan(0.0f, 0.06f, {1, 2, 3, 4}), out).isOk());
   EXPECT_FLOAT_EQ(out.range[1], 3.0f);
   EXPECT_EQ(out.faults.unbinned, 1);

@@ -13,7 +13,8 @@ struct Attitude {
   double roll = 0.0;
   double pitch = 0.0;
   Eigen::Matrix3d rotation() const {
-    return (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+    return (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+            Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
         .toRotationMatrix();
   }
 };

@@ -10,13 +10,13 @@ namespace tread {
 
 /// Why a bin holds no usable range in this scan.
 enum class BeamFault : uint8_t {
-  None = 0,     ///< valid
-  NoBeam,       ///< no measured beam fell within half a step of this bin
-  NotANumber,   ///< NaN range
-  Infinite,     ///< +-inf range (no return)
-  Negative,     ///< negative range
-  BelowMin,     ///< below range_min (often 0: no return)
-  AboveMax,     ///< above range_max
+  None = 0,    ///< valid
+  NoBeam,      ///< no measured beam fell within half a step of this bin
+  NotANumber,  ///< NaN range
+  Infinite,    ///< +-inf range (no return)
+  Negative,    ///< negative range
+  BelowMin,    ///< below range_min (often 0: no return)
+  AboveMax,    ///< above range_max
 };
 
 /// Counts of faulty beams of one scan (or summed over many), by reason.
@@ -42,12 +42,12 @@ struct BeamFaultCounts {
 /// One scan on the sensor's bin grid. Invalid bins hold range NaN and a fault reason.
 struct BinnedScan {
   int64_t stamp_ns = 0;
-  std::vector<float> range;       ///< [m], NaN where invalid
-  std::vector<float> intensity;   ///< device units, NaN where absent
+  std::vector<float> range;        ///< [m], NaN where invalid
+  std::vector<float> intensity;    ///< device units, NaN where absent
   std::vector<float> time_offset;  ///< seconds after stamp at which the beam fired
-  std::vector<BeamFault> fault;   ///< BeamFault::None where valid
-  BeamFaultCounts faults;         ///< raw-beam fault counts of this scan
-  int raw_beam_count = 0;         ///< beams in the recorded scan
+  std::vector<BeamFault> fault;    ///< BeamFault::None where valid
+  BeamFaultCounts faults;          ///< raw-beam fault counts of this scan
+  int raw_beam_count = 0;          ///< beams in the recorded scan
 
   bool valid(int i) const { return fault[static_cast<size_t>(i)] == BeamFault::None; }
   int size() const { return static_cast<int>(range.size()); }

@@ -20,12 +20,12 @@ struct SensorMount {
 
 /// Platform description (robot YAML): the limits that define "traversable" for this robot.
 struct RobotModel {
-  std::string name;                      ///< e.g. "tetra-ds"
+  std::string name;                        ///< e.g. "tetra-ds"
   std::vector<Eigen::Vector2d> footprint;  ///< polygon in the base frame, counter-clockwise [m]
-  double wheel_radius = 0.05;            ///< [m]
-  double max_step_up = 0.01;             ///< largest traversable step up [m]
-  double max_step_down = 0.01;           ///< largest traversable drop [m]
-  double max_slope = 0.15;               ///< largest traversable slope [rad]
+  double wheel_radius = 0.05;              ///< [m]
+  double max_step_up = 0.01;               ///< largest traversable step up [m]
+  double max_step_down = 0.01;             ///< largest traversable drop [m]
+  double max_slope = 0.15;                 ///< largest traversable slope [rad]
   std::vector<SensorMount> sensors;
 
   /// True if the base-frame point lies inside the footprint polygon (even-odd rule).

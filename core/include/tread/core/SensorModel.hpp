@@ -20,17 +20,17 @@ enum class SensorKind {
 
 /// Datasheet figures of a sensor model, the defaults of a SensorModel built from a preset.
 struct SensorPreset {
-  std::string name;          ///< e.g. "lms111", "urg04lx", "vlp16_ring"
+  std::string name;  ///< e.g. "lms111", "urg04lx", "vlp16_ring"
   SensorKind kind = SensorKind::Planar;
-  double angle_min = 0.0;        ///< first beam angle [rad]
-  double angle_increment = 0.0;  ///< angular step [rad]
-  int beam_count = 0;            ///< beams per scan
-  double rate_hz = 0.0;          ///< scans per second
-  double range_min = 0.0;        ///< [m]
-  double range_max = 0.0;        ///< [m]
-  double range_noise_sigma = 0.0;  ///< 1-sigma range noise from the datasheet [m]
+  double angle_min = 0.0;               ///< first beam angle [rad]
+  double angle_increment = 0.0;         ///< angular step [rad]
+  int beam_count = 0;                   ///< beams per scan
+  double rate_hz = 0.0;                 ///< scans per second
+  double range_min = 0.0;               ///< [m]
+  double range_max = 0.0;               ///< [m]
+  double range_noise_sigma = 0.0;       ///< 1-sigma range noise from the datasheet [m]
   std::vector<double> ring_elevations;  ///< Ring presets: elevation of each ring [rad]
-  std::string datasheet;         ///< where the figures come from
+  std::string datasheet;                ///< where the figures come from
 };
 
 /// The built-in presets (Hokuyo URG-04LX, Neato XV-11, SICK LMS-111, SLAMTEC RPLIDAR C1,
@@ -88,7 +88,9 @@ class SensorModel {
   void setMountHeightSigma(double sigma) { mount_height_sigma_ = sigma; }
 
   /// Unit direction of beam i in the base frame for a given mount.
-  Eigen::Vector3d directionInBase(int i, const MountPose& mount) const { return mount.rotation() * direction(i); }
+  Eigen::Vector3d directionInBase(int i, const MountPose& mount) const {
+    return mount.rotation() * direction(i);
+  }
 
  private:
   std::string id_;

@@ -58,7 +58,7 @@ class StatusError : public std::runtime_error {
 template <typename T>
 class Expected {
  public:
-  Expected(T value) : data_(std::move(value)) {}  // NOLINT: implicit by design
+  Expected(T value) : data_(std::move(value)) {}        // NOLINT: implicit by design
   Expected(Status status) : data_(std::move(status)) {  // NOLINT: implicit by design
     if (std::get<Status>(data_).isOk()) data_ = Status::internal("Expected built from an Ok status");
   }

@@ -3,8 +3,9 @@
 /// The per-scan, per-bin table file used for ground truth, predictions and features (doc/formats.md).
 ///
 /// Layout (little-endian): magic "TRDBEAM1"; uint32 header length; header as YAML text
-/// {kind, beam_count, columns: [{name, type}], meta: {string: string}}; then fixed-size records, one per scan:
-/// int64 stamp_ns, then for each column beam_count values of its type (u8 or f32). Scans are keyed by stamp.
+/// {kind, beam_count, columns: [{name, type}], meta: {string: string}}; then fixed-size records, one per
+/// scan: int64 stamp_ns, then for each column beam_count values of its type (u8 or f32). Scans are keyed by
+/// stamp.
 
 #include <cstdint>
 #include <cstdio>

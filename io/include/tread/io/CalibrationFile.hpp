@@ -16,6 +16,7 @@ Status saveCalibration(const std::string& path, const SensorCalibration& calib);
 Expected<SensorCalibration> loadCalibration(const std::string& path);
 /// Checks that a calibration belongs to this beam table.
 /// @return BadInput naming both beam counts / angle tables when they differ.
-Status checkCalibrationMatches(const SensorCalibration& calib, const SensorModel& sensor, const std::string& file);
+Status checkCalibrationMatches(const SensorCalibration& calib, const SensorModel& sensor,
+                               const std::string& file);
 
 }  // namespace tread
