@@ -45,6 +45,11 @@ foreach(module core io sim calib features baseline eval svdd runtime terrain app
   endif()
   add_executable(test_${module} ${test_srcs})
   target_link_libraries(test_${module} PRIVATE ${deps})
+  if(module STREQUAL "features")
+    # features.yaml is read and written by the program's FeatureConfigFile: compile it into the test, not #include it.
+    target_sources(test_features PRIVATE ${CMAKE_SOURCE_DIR}/apps/src/FeatureConfigFile.cpp)
+    target_include_directories(test_features PRIVATE ${CMAKE_SOURCE_DIR}/apps/src)
+  endif()
   # GoogleTest and Eigen are in nearly every test file: precompile them once per test binary.
   target_precompile_headers(test_${module} PRIVATE <gtest/gtest.h> <Eigen/Core> <vector> <string>)
   # Tests that run the CLI need the program built first.

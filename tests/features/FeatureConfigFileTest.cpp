@@ -1,6 +1,5 @@
-// features.yaml load/save (apps/src/FeatureConfigFile.cpp). The apps sources are not a library, so the one
-// source under test is compiled into this test binary here.
-#include "../../apps/src/FeatureConfigFile.cpp"
+// features.yaml load/save (apps/src/FeatureConfigFile.cpp, compiled into test_features by tests/CMakeLists.txt).
+#include "FeatureConfigFile.hpp"
 
 #include <fstream>
 

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "../../apps/src/FeatureConfigFile.hpp"
 #include "../common/TestData.hpp"
+#include "FeatureConfigFile.hpp"
 #include "tread/io/BeamTableFile.hpp"
 #include "tread/sim/Simulator.hpp"
 

@@ -10,13 +10,14 @@
 #include <set>
 #include <tuple>
 
+#include "BagRecords.hpp"
 #include "TestData.hpp"
 
 namespace tread {
 namespace {
 
 namespace fs = std::filesystem;
-using Record = std::tuple<std::string, int64_t, std::vector<uint8_t>>;
+using Record = test::BagRecord;
 
 const char* kTestBags = "rosbag2-test-bags";
 const char* kTurboslam = "turboslam-tilted-rplidar";
@@ -26,18 +27,7 @@ std::string bagPath(const std::string& sub) {
 }
 
 std::vector<Record> readAll(const std::string& path) {
-  auto bag = BagReader::open(path);
-  EXPECT_TRUE(bag) << bag.status().message();
-  std::vector<Record> out;
-  if (!bag) return out;
-  BagMessage m;
-  while (true) {
-    auto got = (*bag)->next(m);
-    EXPECT_TRUE(got) << got.status().message();
-    if (!got || !*got) break;
-    out.emplace_back(m.topic, m.log_time_ns, m.data);
-  }
-  return out;
+  return test::readAllRecords(path);
 }
 
 int64_t countOf(const BagReader& bag, const std::string& topic) {

@@ -9,6 +9,7 @@
 #include <map>
 #include <tuple>
 
+#include "BagRecords.hpp"
 #include "TestData.hpp"
 #include "tread/io/RosMessages.hpp"
 
@@ -16,22 +17,11 @@ namespace tread {
 namespace {
 
 namespace fs = std::filesystem;
-using Record = std::tuple<std::string, int64_t, std::vector<uint8_t>>;
+using Record = test::BagRecord;
 using TopicKey = std::tuple<std::string, std::string, std::string, std::string, std::string>;
 
 std::vector<Record> readAll(const std::string& path) {
-  auto bag = BagReader::open(path);
-  EXPECT_TRUE(bag) << bag.status().message();
-  std::vector<Record> out;
-  if (!bag) return out;
-  BagMessage m;
-  while (true) {
-    auto got = (*bag)->next(m);
-    EXPECT_TRUE(got) << got.status().message();
-    if (!got || !*got) break;
-    out.emplace_back(m.topic, m.log_time_ns, m.data);
-  }
-  return out;
+  return test::readAllRecords(path);
 }
 
 std::map<std::string, TopicKey> topicsOf(const std::string& path) {
