@@ -83,6 +83,11 @@ Expected<FeatureConfig> loadFeatureConfig(const std::string& path) {
     positive(r, "residual_sigma_floor", c.gp.residual_sigma_floor);
     if (Status s = r.finish(); !s) return s;
   }
+  {
+    auto r = root.childReader("step");
+    c.step.radius = r.getNonNegative("radius", c.step.radius);
+    if (Status s = r.finish(); !s) return s;
+  }
   if (Status s = root.finish(); !s) return s;
   return c;
 }
@@ -122,7 +127,9 @@ Status saveFeatureConfig(const std::string& path, const FeatureConfig& c) {
     << "  window_length: " << c.gp.window_length << "\n"
     << "  inducing_spacing: " << c.gp.inducing_spacing << "\n"
     << "  min_ground_points: " << c.gp.min_ground_points << "\n"
-    << "  residual_sigma_floor: " << c.gp.residual_sigma_floor << "\n";
+    << "  residual_sigma_floor: " << c.gp.residual_sigma_floor << "\n"
+    << "step:\n"
+    << "  radius: " << c.step.radius << "\n";
   return writeFileAtomic(path, o.str());
 }
 

@@ -168,7 +168,7 @@ class FeaturesCommand : public Command {
     BeamTableHeader header;
     header.kind = "features";
     header.beam_count = sensor.beamCount();
-    for (const char* n : {"d", "r", "residual", "height", "x", "y", "z"})
+    for (const char* n : {"d", "r", "residual", "height", "x", "y", "z", "step", "score"})
       header.columns.push_back({n, BeamColumnType::F32});
     for (const char* n : {"valid", "d_valid", "ground", "reason"})
       header.columns.push_back({n, BeamColumnType::U8});
@@ -194,10 +194,12 @@ class FeaturesCommand : public Command {
         rec.columns[4][b] = f.point[b].x();
         rec.columns[5][b] = f.point[b].y();
         rec.columns[6][b] = f.point[b].z();
-        rec.columns[7][b] = f.valid[b];
-        rec.columns[8][b] = f.d_valid[b];
-        rec.columns[9][b] = f.ground[b];
-        rec.columns[10][b] = static_cast<float>(f.reason[b]);
+        rec.columns[7][b] = f.step[b];
+        rec.columns[8][b] = f.score[b];
+        rec.columns[9][b] = f.valid[b];
+        rec.columns[10][b] = f.d_valid[b];
+        rec.columns[11][b] = f.ground[b];
+        rec.columns[12][b] = static_cast<float>(f.reason[b]);
         valid += f.valid[b];
         d_valid += f.d_valid[b];
         no_ground += f.reason[b] == FeatureReason::NoGround;

@@ -22,8 +22,10 @@ gp:                        # GPR ground surface, r_i (Eq. 5); `tread features fi
   prior: auto              # prior mean: auto (plane for ring sensors, constant for planar), constant, plane
   one_sided: false         # residual against the better of the before-only / after-only surfaces
   guard_radius: 0.5        # ground points within this many l of a beam are left out of its mean
-  guard_blocks: 2          # blocks per guard radius (leave-out radius between 1 and 1 + 1/this guard radii)
+  guard_blocks: 1          # blocks per guard radius (leave-out radius between 1 and 1 + 1/this guard radii)
   window_length: 5.0       # fast path: data and inducing points within this many l [l]
-  inducing_spacing: 0.4    # fast path: inducing points every this many l along the scan line
+  inducing_spacing: 0.45   # fast path: inducing points every this many l along the scan line
   min_ground_points: 8     # fewer ground points: no surface, r unavailable (reason no_ground)
   residual_sigma_floor: 0.003  # lower bound on s_t [m]
+step:                      # local height step h_i and the score c_i = sqrt(|e_i - m_t| h_i)
+  radius: 0.4              # half width of the arc-length window [m]: longer than a kerb's rise

@@ -7,6 +7,8 @@ void BeamFeatures::reset(int n) {
   d.assign(sz, 0.0f);
   r.assign(sz, 0.0f);
   residual.assign(sz, 0.0f);
+  step.assign(sz, 0.0f);
+  score.assign(sz, 0.0f);
   slope.assign(sz, 0.0f);
   height.assign(sz, 0.0f);
   point.assign(sz, Eigen::Vector3f::Zero());

@@ -34,6 +34,8 @@ FeatureExtractor::FeatureExtractor(int beam_count, const FeatureConfig& config)
   mean_.reserve(n);
   mean_right_.reserve(n);
   scratch_.reserve(n);
+  z_.reserve(n);
+  h_.reserve(n);
   segments_.reserve(n);
 }
 
@@ -78,6 +80,12 @@ void FeatureExtractor::compute(const BeamPoints& points, BeamFeatures& out, GpMo
   const size_t m = pts_.size();
   computeArcLength();
   for (size_t j = 0; j < m; ++j) profile_.emplace_back(s_[j], pts_[j].z());
+  // Local height step of every valid beam (needs no ground).
+  z_.resize(m);
+  h_.resize(m);
+  for (size_t j = 0; j < m; ++j) z_[j] = pts_[j].z();
+  step_.compute(s_, z_, cfg_.step.radius, period_, h_);
+  for (size_t j = 0; j < m; ++j) out.step[static_cast<size_t>(index_[j])] = h_[j];
   // Ground segments of the height profile.
   splitter_.segment(profile_, segments_);
   ground_.assign(m, 0);
@@ -134,6 +142,7 @@ void FeatureExtractor::compute(const BeamPoints& points, BeamFeatures& out, GpMo
       if (!std::isfinite(rr)) continue;
       out.residual[b] = static_cast<float>(e);
       out.r[b] = static_cast<float>(rr);
+      out.score[b] = static_cast<float>(std::sqrt(std::abs(e - mt) * h_[j]));
       out.valid[b] = 1;
       out.ground[b] = ground_[j];
     }
@@ -229,10 +238,11 @@ void FeatureExtractor::computeArcLength() {
   }
   if (full_turn_ && m > 2) {
     const double closing = (pts_[m - 1].head<2>() - pts_[0].head<2>()).norm();
-    surface_.setCyclic(closing <= cfg_.segmentation.max_gap ? s_[m - 1] + closing : 0.0);
+    period_ = closing <= cfg_.segmentation.max_gap ? s_[m - 1] + closing : 0.0;
   } else {
-    surface_.setCyclic(0.0);
+    period_ = 0.0;
   }
+  surface_.setCyclic(period_);
 }
 
 bool FeatureExtractor::commit(const BeamPoints& points, double travelled, std::span<const uint8_t> keep_out) {

@@ -141,14 +141,20 @@ bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<
   }
   krow_offset_[ne] = static_cast<int>(total);
   if (krow_.size() < total) krow_.resize(total);
+  if (kexp_.size() < total) kexp_.resize(total);
   for (size_t i = 0; i < ne; ++i) {
     const int lo = band_lo(eblock_[i]), hi = band_hi(eblock_[i]);
-    double* row = krow_.data() + krow_offset_[i];
+    float* arg = kexp_.data() + krow_offset_[i];
     for (int u = lo; u < hi; ++u)
-      row[u - lo] = (exy_[i] - exy_[static_cast<size_t>(inducing_[static_cast<size_t>(u)])]).squaredNorm() *
-                    -inv_two_l2_;
-    Eigen::Map<Eigen::ArrayXd> r(row, hi - lo);
-    r = sf2_ * r.exp();
+      arg[u - lo] = static_cast<float>(
+          (exy_[i] - exy_[static_cast<size_t>(inducing_[static_cast<size_t>(u)])]).squaredNorm() * -inv_two_l2_);
+  }
+  // The data-to-inducing kernel values in single precision (relative error ~1e-7, far below what the mean
+  // needs: it only changes the basis functions slightly); Eigen's float exp runs four lanes per SSE register.
+  {
+    Eigen::Map<Eigen::ArrayXf> arg(kexp_.data(), static_cast<Eigen::Index>(total));
+    arg = arg.exp();
+    Eigen::Map<Eigen::ArrayXd>(krow_.data(), static_cast<Eigen::Index>(total)) = sf2_ * arg.cast<double>();
   }
   // Per-block Gram sums over its ground points (every point of a block shares the block's band).
   gram_offset_.resize(static_cast<size_t>(neb) + 1);

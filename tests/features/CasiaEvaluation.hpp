@@ -25,6 +25,8 @@ struct CasiaSample {
   bool d_valid = false;
   bool r_valid = false;
   double slope = 0.0;
+  double step = 0.0;            ///< h_i (LocalHeightStep)
+  double score = 0.0;           ///< c_i = sqrt(|e_i - m_t| h_i), the single-scan score
   double neighbour_step = 0.0;  ///< plain feature: largest |dz| to ring neighbours within 0.5 m
 };
 
@@ -165,6 +167,8 @@ inline CasiaResult evaluateCasia(const std::filesystem::path& dir, const Feature
         s.d_valid = out.d_valid[static_cast<size_t>(b)] != 0;
         s.d = out.d[static_cast<size_t>(b)];
         s.slope = out.slope[static_cast<size_t>(b)];
+        s.step = out.step[static_cast<size_t>(b)];
+        s.score = out.score[static_cast<size_t>(b)];
         const Eigen::Vector3f& pb = bp.point[static_cast<size_t>(b)];
         double step = 0.0;
         for (int dir : {-1, 1}) {

@@ -8,28 +8,33 @@
 namespace tread {
 namespace {
 
-TEST(CasiaFeatures, GroundResidualBeatsThePlainNeighbourStepInAuc) {
+// The single-scan score c = sqrt(|e - m_t| h) is what the classifier uses while d is unavailable (the vehicle
+// stands still here). It must beat the plain neighbour step in AUC and in specificity at road recall 0.98.
+TEST(CasiaFeatures, SingleScanScoreBeatsThePlainNeighbourStep) {
   TREAD_REQUIRE_SHARED_DATA("casia-curb-vlp16");
   const auto res =
       test::evaluateCasia(test::sharedDataDir() / "casia-curb-vlp16", test::casiaFeatureConfig());
   EXPECT_EQ(res.frames, 10);
   EXPECT_EQ(res.lost_binning, 0);
   ASSERT_EQ(res.labelled, 2717);  // README: 2,336 road + 381 curb
+  int without_r = 0;
+  for (const auto& s : res.samples) without_r += s.r_valid ? 0 : 1;
+  EXPECT_EQ(without_r, 0);  // every labelled point lies on a ring with a ground surface
   const auto r = [](const test::CasiaSample& s) { return s.r; };
   const auto e = [](const test::CasiaSample& s) { return s.abs_residual; };
+  const auto h = [](const test::CasiaSample& s) { return s.step; };
+  const auto c = [](const test::CasiaSample& s) { return s.score; };
   const auto d = [](const test::CasiaSample& s) { return s.d; };
-  const auto step = [](const test::CasiaSample& s) { return s.neighbour_step; };
-  const double auc_e = test::rocAuc(res.samples, e), auc_step = test::rocAuc(res.samples, step);
-  std::printf(
-      "CASIA AUC / specificity at road recall 0.98:\n  r %.4f / %.4f\n  |e - m_t| %.4f / %.4f\n"
-      "  d %.4f / %.4f\n  neighbour step %.4f / %.4f\n",
-      test::rocAuc(res.samples, r), test::specificityAtRecall(res.samples, r, 0.98), auc_e,
-      test::specificityAtRecall(res.samples, e, 0.98), test::rocAuc(res.samples, d),
-      test::specificityAtRecall(res.samples, d, 0.98), auc_step,
-      test::specificityAtRecall(res.samples, step, 0.98));
-  EXPECT_GT(auc_e, auc_step);
-  EXPECT_GT(test::specificityAtRecall(res.samples, e, 0.98),
-            test::specificityAtRecall(res.samples, step, 0.98));
+  const auto plain = [](const test::CasiaSample& s) { return s.neighbour_step; };
+  std::printf("CASIA ROC AUC / specificity at road recall 0.98:\n");
+  const std::pair<const char*, double (*)(const test::CasiaSample&)> rows[] = {
+      {"r (Eq. 5)", +r}, {"|e - m_t|", +e}, {"h (local step)", +h}, {"c = sqrt(|e - m_t| h)", +c},
+      {"d (standing vehicle)", +d}, {"plain neighbour step", +plain}};
+  for (const auto& [name, f] : rows)
+    std::printf("  %-24s %.4f / %.3f\n", name, test::rocAuc(res.samples, f),
+                test::specificityAtRecall(res.samples, f, 0.98));
+  EXPECT_GT(test::rocAuc(res.samples, c), test::rocAuc(res.samples, plain));
+  EXPECT_GT(test::specificityAtRecall(res.samples, c, 0.98), test::specificityAtRecall(res.samples, plain, 0.98));
 }
 
 }  // namespace

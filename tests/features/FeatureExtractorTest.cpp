@@ -47,7 +47,25 @@ TEST(FeatureExtractor, HandComputedResidualOfABumpOnAFlatFloor) {
   EXPECT_NEAR(f.residual_sigma, 0.003, 1e-12);
   EXPECT_NEAR(f.residual[100], 0.01, 1e-6);
   EXPECT_NEAR(f.r[100], (0.01 / 0.003) * (0.01 / 0.003), 0.05);
-  EXPECT_LT(f.r[20], 0.1);  // a floor point: |e - m_t| under 1 mm
+  // A floor beam within one guard radius (0.15 m) of the bump has the bump left out of its mean: every ground
+  // point its mean sees is 0, so its residual is exactly 0.
+  for (int i = 86; i <= 114; ++i)
+    if (i != 100) {
+      EXPECT_NEAR(f.residual[static_cast<size_t>(i)], 0.0, 1e-9) << "beam " << i;
+    }
+  // Farther away the bump is seen across the guard gap and rings through it a little (the GP's equivalent
+  // kernel at this density), but stays a fraction of the bump.
+  for (int i = 0; i <= 200; ++i)
+    if (i != 100) {
+      EXPECT_LT(std::abs(f.residual[static_cast<size_t>(i)]), 0.2 * 0.01) << "beam " << i;
+    }
+  // Local step: the bump stands 1 cm above every point within step.radius (0.4 m) of it, and so do they
+  // below it; beyond 0.4 m the floor is flat. Score at the bump: sqrt(|0.01 - 0| * 0.01) = 0.01 m.
+  EXPECT_NEAR(f.step[100], 0.01, 1e-6);
+  EXPECT_NEAR(f.step[70], 0.01, 1e-6);
+  EXPECT_EQ(f.step[20], 0.0f);
+  EXPECT_NEAR(f.score[100], 0.01, 1e-6);
+  EXPECT_LT(f.score[70], 0.2 * 0.01);
   fx.compute(lineScan(z), f, GpMode::Fast);
   EXPECT_NEAR(f.r[100], (0.01 / 0.003) * (0.01 / 0.003), 0.05);
 }

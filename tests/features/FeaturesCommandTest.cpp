@@ -38,10 +38,12 @@ TableCounts checkFeatureTable(const BeamTable& t, int beams) {
   const int col_d = t.header.columnIndex("d"), col_r = t.header.columnIndex("r");
   const int col_valid = t.header.columnIndex("valid"), col_dv = t.header.columnIndex("d_valid");
   const int col_reason = t.header.columnIndex("reason");
+  const int col_step = t.header.columnIndex("step"), col_score = t.header.columnIndex("score");
   for (const char* n :
-       {"d", "r", "residual", "height", "x", "y", "z", "valid", "d_valid", "ground", "reason"})
+       {"d", "r", "residual", "height", "x", "y", "z", "step", "score", "valid", "d_valid", "ground", "reason"})
     EXPECT_GE(t.header.columnIndex(n), 0) << n;
-  if (col_d < 0 || col_r < 0 || col_valid < 0 || col_dv < 0 || col_reason < 0) return c;
+  if (col_d < 0 || col_r < 0 || col_valid < 0 || col_dv < 0 || col_reason < 0 || col_step < 0 || col_score < 0)
+    return c;
   c.scans = static_cast<int64_t>(t.records.size());
   for (const BeamTableRecord& rec : t.records) {
     EXPECT_EQ(rec.columns.size(), t.header.columns.size());
@@ -61,11 +63,31 @@ TableCounts checkFeatureTable(const BeamTable& t, int beams) {
       c.valid += valid;
       c.d_valid += dv;
       c.invalid_range += reason == 1;
-      if (valid) EXPECT_GE(rec.columns[static_cast<size_t>(col_r)][b], 0.0f);
-      if (dv) EXPECT_GE(rec.columns[static_cast<size_t>(col_d)][b], 0.0f);
-      if (!dv) EXPECT_EQ(rec.columns[static_cast<size_t>(col_d)][b], 0.0f);
-      if (reason == 1) EXPECT_FALSE(valid || dv) << "beam " << i;
-      if (reason == 0) EXPECT_TRUE(valid && dv) << "beam " << i;
+      if (valid) {
+        EXPECT_GE(rec.columns[static_cast<size_t>(col_r)][b], 0.0f);
+      }
+      if (dv) {
+        EXPECT_GE(rec.columns[static_cast<size_t>(col_d)][b], 0.0f);
+      }
+      if (!dv) {
+        EXPECT_EQ(rec.columns[static_cast<size_t>(col_d)][b], 0.0f);
+      }
+      const float step = rec.columns[static_cast<size_t>(col_step)][b];
+      const float score = rec.columns[static_cast<size_t>(col_score)][b];
+      EXPECT_GE(step, 0.0f);
+      EXPECT_GE(score, 0.0f);
+      if (!valid) {
+        EXPECT_EQ(score, 0.0f) << "beam " << i;
+      }
+      if (reason == 1) {
+        EXPECT_EQ(step, 0.0f) << "beam " << i;
+      }
+      if (reason == 1) {
+        EXPECT_FALSE(valid || dv) << "beam " << i;
+      }
+      if (reason == 0) {
+        EXPECT_TRUE(valid && dv) << "beam " << i;
+      }
       EXPECT_TRUE(reason >= 0 && reason <= 3);
     }
   }

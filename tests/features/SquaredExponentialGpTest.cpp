@@ -44,7 +44,7 @@ TEST(SquaredExponentialGp, MeanAndVarianceMatchTheDirectFormula) {
     }
   }
   const Eigen::MatrixXd kinv = k.inverse();
-  for (const Eigen::Vector2d q : {Eigen::Vector2d(0.1, 0.05), Eigen::Vector2d(1.5, -0.2)}) {
+  for (const Eigen::Vector2d& q : {Eigen::Vector2d(0.1, 0.05), Eigen::Vector2d(1.5, -0.2)}) {
     Eigen::VectorXd ks(n);
     for (int i = 0; i < n; ++i) ks(i) = gp.kernel(q, d.x[static_cast<size_t>(i)]);
     const double mean = 0.1 + ks.dot(kinv * y);

@@ -23,6 +23,11 @@ struct BeamFeatures {
   std::vector<float> d;         ///< rolling-window Mahalanobis distance (Eq. 4)
   std::vector<float> r;         ///< normalised ground-surface residual (Eq. 5)
   std::vector<float> residual;  ///< e_i = z_i - GP mean at the beam [m]
+  /// h_i: largest |z_j - z_i| over the valid beams within step.radius of arc length [m] (every valid beam)
+  std::vector<float> step;
+  /// c_i = sqrt(|e_i - m_t| h_i): the single-scan obstacle score [m] (where r is available, else 0). A beam
+  /// must both leave the guarded ground surface and sit at a height change: doc/features.md, "Score".
+  std::vector<float> score;
   std::vector<float> slope;     ///< |slope angle| of the beam's split-and-merge segment [rad] (pi/2: none)
   std::vector<float> height;    ///< height above the support plane [m]
   std::vector<Eigen::Vector3f> point;  ///< hit point, base frame [m] (0 where invalid)

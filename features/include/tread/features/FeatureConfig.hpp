@@ -30,6 +30,13 @@ struct GroundSelectionConfig {
   int min_points = 5;              ///< fewest points of a ground segment
 };
 
+/// Local height step h_i of a beam (a single-scan feature beside r).
+struct StepConfig {
+  /// Half width of the arc-length window along the scan line [m]: longer than a kerb's rise (10-20 cm), so the
+  /// whole step height is seen, and short enough that a beam in the middle of a floor is judged by its floor.
+  double radius = 0.4;
+};
+
 /// Squared-exponential GP hyperparameters: k(a, b) = sf^2 exp(-|a - b|^2 / (2 l^2)) + sn^2 [a == b].
 struct GpHyperparameters {
   double signal_sigma = 0.02;  ///< sf [m]
@@ -51,9 +58,9 @@ struct GroundGpConfig {
   /// included, so a plane prior would explain them away. A ring's cone is not coplanar.
   SurfacePrior prior = SurfacePrior::Auto;
   double guard_radius = 0.5;  ///< ground points at least this near a beam are left out of its mean [l]
-  int guard_blocks = 2;  ///< blocks per guard radius (the guard leaves out between 1 and 1 + 1/this radii)
+  int guard_blocks = 1;  ///< blocks per guard radius (the guard leaves out between 1 and 1 + 1/this radii)
   double window_length = 5.0;     ///< fast path: ground points and inducing points within this of a beam [l]
-  double inducing_spacing = 0.4;  ///< fast path: inducing points every this along the scan line [l]
+  double inducing_spacing = 0.45;  ///< fast path: inducing points every this along the scan line [l]
   /// e_i is the smaller (in magnitude) of the residuals against the surface predicted from the ground before
   /// the guard only and after it only: at a step (a kerb) the floor beside it is compared with its own side.
   bool one_sided = false;
@@ -67,6 +74,7 @@ struct FeatureConfig {
   SegmentationConfig segmentation;
   GroundSelectionConfig ground;
   GroundGpConfig gp;
+  StepConfig step;
 };
 
 }  // namespace tread

@@ -13,6 +13,7 @@
 #include "tread/features/BeamFeatures.hpp"
 #include "tread/features/FeatureConfig.hpp"
 #include "tread/features/GroundSurfaceGp.hpp"
+#include "tread/features/LocalHeightStep.hpp"
 #include "tread/features/RollingWindow.hpp"
 #include "tread/features/SplitAndMerge.hpp"
 
@@ -72,6 +73,7 @@ class FeatureExtractor {
   RollingWindow window_;
   SplitAndMerge splitter_;
   GroundSurfaceGp surface_;
+  LocalHeightStep step_;
   std::vector<LineSegment> segments_;
   std::vector<int> index_;
   std::vector<Eigen::Vector3d> pts_;
@@ -79,7 +81,9 @@ class FeatureExtractor {
   std::vector<Eigen::Vector2d> profile_;
   std::vector<uint8_t> ground_;
   std::vector<double> mean_, mean_right_;
-  std::vector<double> scratch_;
+  std::vector<double> scratch_, z_;
+  std::vector<float> h_;
+  double period_ = 0.0;  ///< arc length of the closed scan line, 0 if open
   Eigen::Vector3d plane_ = Eigen::Vector3d::Zero();
 };
 

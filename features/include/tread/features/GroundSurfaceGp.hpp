@@ -82,6 +82,7 @@ class GroundSurfaceGp {
   std::vector<int> block_begin_, inducing_, inducing_begin_;
   std::vector<double> krow_;         ///< per extended point: kernel to the inducing points of its band
   std::vector<int> krow_offset_;     ///< per extended point
+  std::vector<float> kexp_;          ///< exponent scratch for krow_
   std::vector<double> gram_, gvec_;  ///< per block: sum of k k^T and k y over its ground points
   std::vector<int> gram_offset_, gvec_offset_;
   std::vector<double> kuu_;  ///< banded K_uu

@@ -1,0 +1,25 @@
+#pragma once
+/// @file LocalHeightStep.hpp
+/// h_i, the local height step of each point of a scan line: the largest |z_j - z_i| over the points within a
+/// radius of arc length. O(n) per scan by two monotonic queues (sliding maximum and minimum).
+
+#include <span>
+#include <vector>
+
+namespace tread {
+
+/// Sliding-window height range along a scan line. Holds its scratch so a scan allocates nothing once warm.
+class LocalHeightStep {
+ public:
+  /// @param s arc length of the points (non-decreasing) [m]. @param z their heights [m].
+  /// @param radius half width of the window [m] (>= 0).
+  /// @param period arc length of a closed line (window wraps where it closes), or 0 for an open line [m].
+  /// @param out receives h_i = max(max_W z - z_i, z_i - min_W z) per point (same length as s).
+  void compute(std::span<const double> s, std::span<const double> z, double radius, double period,
+               std::span<float> out);
+
+ private:
+  std::vector<int> max_queue_, min_queue_;
+};
+
+}  // namespace tread

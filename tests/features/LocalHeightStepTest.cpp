@@ -1,0 +1,79 @@
+#include "tread/features/LocalHeightStep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace tread {
+namespace {
+
+/// The definition, O(n^2): largest |z_j - z_i| over j with arc-length distance <= radius (wrapping if closed).
+std::vector<float> bruteForce(const std::vector<double>& s, const std::vector<double>& z, double radius,
+                              double period) {
+  std::vector<float> h(s.size(), 0.0f);
+  for (size_t i = 0; i < s.size(); ++i) {
+    double best = 0.0;
+    for (size_t j = 0; j < s.size(); ++j) {
+      double ds = std::abs(s[j] - s[i]);
+      if (period > 0.0) ds = std::min(ds, period - ds);
+      if (ds <= radius) best = std::max(best, std::abs(z[j] - z[i]));
+    }
+    h[i] = static_cast<float>(best);
+  }
+  return h;
+}
+
+TEST(LocalHeightStep, AKerbIsSeenFullHeightWithinTheRadiusAndNotBeyond) {
+  // Points every 5 cm; the height steps from 0 to 0.1 m at s = 1 m; radius 0.22 m (no point at the edge).
+  std::vector<double> s, z;
+  for (int i = 0; i <= 40; ++i) {
+    s.push_back(0.05 * i);
+    z.push_back(i >= 20 ? 0.1 : 0.0);
+  }
+  std::vector<float> h(s.size());
+  LocalHeightStep step;
+  step.compute(s, z, 0.22, 0.0, h);
+  for (int i = 0; i <= 40; ++i) {
+    // s_i lies within 0.22 m of the other side of the step: i in [16, 19] sees 0.1 ahead, [20, 23] behind.
+    const bool near = i >= 16 && i <= 23;
+    EXPECT_NEAR(h[static_cast<size_t>(i)], near ? 0.1 : 0.0, 1e-7) << "point " << i;
+  }
+}
+
+TEST(LocalHeightStep, MatchesTheDefinitionOnIrregularOpenAndClosedLines) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> gap(0.0, 0.08), height(-0.05, 0.05);
+  std::vector<double> s{0.0}, z{height(rng)};
+  for (int i = 1; i < 400; ++i) {
+    s.push_back(s.back() + (i % 97 == 0 ? 0.6 : gap(rng)));  // a few gaps wider than the window
+    z.push_back(height(rng));
+  }
+  LocalHeightStep step;
+  std::vector<float> h(s.size());
+  for (double radius : {0.0, 0.05, 0.4, 1.5}) {
+    for (double period : {0.0, s.back() + 0.03}) {
+      step.compute(s, z, radius, period, h);
+      const auto ref = bruteForce(s, z, radius, period);
+      for (size_t i = 0; i < s.size(); ++i)
+        ASSERT_FLOAT_EQ(h[i], ref[i]) << "radius " << radius << " period " << period << " point " << i;
+    }
+  }
+}
+
+TEST(LocalHeightStep, EmptyAndSinglePointLines) {
+  LocalHeightStep step;
+  std::vector<double> s, z;
+  std::vector<float> h;
+  step.compute(s, z, 0.4, 0.0, h);  // nothing to do, no crash
+  s = {0.0};
+  z = {0.3};
+  h = {-1.0f};
+  step.compute(s, z, 0.4, 1.0, h);
+  EXPECT_EQ(h[0], 0.0f);
+}
+
+}  // namespace
+}  // namespace tread
