@@ -63,7 +63,7 @@ TEST(FeatureExtractorSimulation, DAndRSeparateAOneCentimetreBoxFromThePvcFloor) 
   ASSERT_LT(box, static_cast<int>(types.size()));
   ASSERT_GE(pvc, 0);
 
-  std::vector<double> r_box, r_floor, d_box, d_floor, joint_box, joint_floor;
+  std::vector<double> c_box, c_floor, r_box, r_floor, d_box, d_floor, joint_box, joint_floor;
   SimulatedFrame frame;
   BinnedScan binned;
   BeamPoints points;
@@ -94,6 +94,7 @@ TEST(FeatureExtractorSimulation, DAndRSeparateAOneCentimetreBoxFromThePvcFloor) 
       if (is_box) ++labelled_box;
       if (!is_box && !is_floor) continue;
       if (f.valid[b]) (is_box ? r_box : r_floor).push_back(f.r[b]);
+      if (f.valid[b]) (is_box ? c_box : c_floor).push_back(f.score[b]);
       if (f.valid[b] && f.d_valid[b]) (is_box ? joint_box : joint_floor).push_back(f.r[b] + f.d[b]);
       if (f.d_valid[b]) (is_box ? d_box : d_floor).push_back(f.d[b]);
     }
@@ -106,6 +107,7 @@ TEST(FeatureExtractorSimulation, DAndRSeparateAOneCentimetreBoxFromThePvcFloor) 
   const double acc_r = bestBalancedAccuracy(r_box, r_floor);
   const double acc_d = bestBalancedAccuracy(d_box, d_floor);
   const double acc_joint = bestBalancedAccuracy(joint_box, joint_floor);
+  const double acc_c = bestBalancedAccuracy(c_box, c_floor);
   const double r_box_median = quantile(r_box, 0.5), r_floor_median = quantile(r_floor, 0.5);
   const double d_box_median = quantile(d_box, 0.5), d_floor_median = quantile(d_floor, 0.5);
   std::printf("1 cm box vs PVC floor (box / floor beams, best one-threshold balanced accuracy, medians):\n");
@@ -114,14 +116,16 @@ TEST(FeatureExtractorSimulation, DAndRSeparateAOneCentimetreBoxFromThePvcFloor) 
   std::printf("  d: %zu / %zu, %.3f, %.2f / %.2f\n", d_box.size(), d_floor.size(), acc_d, d_box_median,
               d_floor_median);
   std::printf("  r + d: %zu / %zu, %.3f\n", joint_box.size(), joint_floor.size(), acc_joint);
+  std::printf("  c (single-scan score): %zu / %zu, %.3f\n", c_box.size(), c_floor.size(), acc_c);
   // The URG-04LX's range noise (10 mm) is as large as the box: one beam separates it only partly (measured
-  // 0.67 for r, 0.69 for d, 0.70 for r + d with seed 7). The bounds hold the measured separation with some
-  // margin; chance is 0.5.
+  // 0.63 for r, 0.69 for d, 0.67 for r + d, 0.64 for c with seed 7 and the default guard). The bounds hold
+  // the measured separation with a little margin; chance is 0.5.
   EXPECT_GT(r_box_median, 2.0 * r_floor_median);
   EXPECT_GT(d_box_median, 2.0 * d_floor_median);
   EXPECT_GE(acc_r, 0.62);
   EXPECT_GE(acc_d, 0.62);
   EXPECT_GE(acc_joint, 0.62);
+  EXPECT_GE(acc_c, 0.62);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "tread/features/GroundSurfaceGp.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -27,6 +28,7 @@ double maxFastExactDifference(const std::string& preset) {
     ++compared;
   }
   EXPECT_GT(compared, 100) << preset;
+  std::printf("%s: max |mean_fast - mean_exact| = %.3f mm over %d beams\n", preset.c_str(), worst * 1e3, compared);
   return worst;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 /// @file FeatureExtractor.hpp
-/// Per-scan terrain features [d_i, r_i] (SVDD paper section 3.1) from a scan's base-frame points.
+/// Per-scan terrain features [d_i, r_i] (SVDD paper section 3.1), the local height step h_i and the
+/// single-scan score c_i from a scan's base-frame points.
 
 #include <cstdint>
 #include <span>
@@ -31,6 +32,10 @@ enum class GpMode { Fast, Exact };
 /// and 1.4826 x MAD of e over the ground points (robust to the few obstacle points a ground segment may
 /// hold), s_t floored at residual_sigma_floor. Without enough ground points r is unavailable (reason
 /// NoGround) and the beam is invalid.
+///
+/// h_i (every valid beam): the largest height difference to the valid beams within step.radius of arc length
+/// (LocalHeightStep). c_i = sqrt(|e_i - m_t| h_i) where r is available: the score a single scan classifies
+/// with while d is unavailable (doc/features.md, "Single-scan score").
 class FeatureExtractor {
  public:
   /// @param beam_count bins per scan. @param config parameters.
