@@ -1,6 +1,7 @@
 // tread features: per-beam terrain features [d, r] of every scan of a bag (doc/features.md), and
 // tread features fit-gp: learns the ground GP's hyperparameters from a bag by maximum marginal likelihood.
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -10,6 +11,7 @@
 #include "Progress.hpp"
 #include "tread/core/Attitude.hpp"
 #include "tread/core/PoseTrack.hpp"
+#include "tread/core/RobotModel.hpp"
 #include "tread/core/ScanBinner.hpp"
 #include "tread/core/ScanProjector.hpp"
 #include "tread/features/FeatureExtractor.hpp"
@@ -35,13 +37,28 @@ struct FeatureInputs {
 class ScanPipeline {
  public:
   Status open(const FeatureInputs& in) {
-    auto sensor = loadSensorDescription(in.sensor);
+    std::optional<RobotModel> robot;
+    if (!in.robot.empty()) {
+      auto loaded = loadRobotDescription(in.robot);
+      if (!loaded) return loaded.status();
+      robot = std::move(*loaded);
+    }
+    // The sensor: --sensor, else the one sensor the robot description lists (placed at the robot's mount).
+    std::string sensor_path = in.sensor;
+    std::optional<MountPose> robot_mount;
+    if (sensor_path.empty()) {
+      if (!robot) return Status::badInput("features: give --sensor SENSOR.yaml or --robot ROBOT.yaml");
+      if (robot->sensors.size() != 1)
+        return Status::badInput(in.robot + ": lists " + std::to_string(robot->sensors.size()) +
+                                " sensors; name the one to use with --sensor SENSOR.yaml");
+      const SensorMount& sm = robot->sensors.front();
+      sensor_path = (std::filesystem::path(in.robot).parent_path() / sm.sensor).string();
+      robot_mount = sm.pose;
+    }
+    auto sensor = loadSensorDescription(sensor_path);
     if (!sensor) return sensor.status();
     sensor_ = std::move(*sensor);
-    if (!in.robot.empty()) {
-      auto robot = loadRobotDescription(in.robot);
-      if (!robot) return robot.status();
-    }
+    if (robot_mount) sensor_.setMount(*robot_mount);
     projector_.emplace(sensor_);
     if (!in.calib.empty()) {
       auto calib = loadCalibration(in.calib);
@@ -118,18 +135,16 @@ class ScanPipeline {
   std::string bag_;
 };
 
-/// @param required whether --bag and --sensor are required by the parser (the parent command checks them
+/// @param required whether --bag is required by the parser (the parent command checks them
 /// itself so that `features fit-gp` does not need them twice).
 void addInputs(CLI::App& sub, FeatureInputs& in, bool required) {
   auto* bag = sub.add_option("--bag", in.bag,
                              "ROS 2 bag (sqlite3 or MCAP) with LaserScan, Odometry and optionally Imu");
   sub.add_option("--calib", in.calib, "CALIB.yaml from `tread calibrate` (mount and range bias)");
   sub.add_option("--robot", in.robot, "robot description YAML");
-  auto* sensor = sub.add_option("--sensor", in.sensor, "sensor description YAML");
-  if (required) {
-    bag->required();
-    sensor->required();
-  }
+  sub.add_option("--sensor", in.sensor,
+                 "sensor description YAML (default: the one sensor --robot lists, at the robot's mount)");
+  if (required) bag->required();
   sub.add_option("--scan-topic", in.scan_topic, "LaserScan topic")->capture_default_str();
 }
 
@@ -158,8 +173,8 @@ class FeaturesCommand : public Command {
 
   int run(CLI::App& sub) override {
     if (fit_->parsed()) return runFit();
-    if (in_.bag.empty() || in_.sensor.empty() || out_.empty())
-      return reportStatus(Status::badInput("features: --bag, --sensor and --out are required (see --help)"));
+    if (in_.bag.empty() || out_.empty())
+      return reportStatus(Status::badInput("features: --bag and --out are required (see --help)"));
     ScanPipeline pipe;
     if (Status s = pipe.open(in_); !s) return reportStatus(s);
     const SensorModel& sensor = pipe.sensor();

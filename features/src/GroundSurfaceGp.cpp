@@ -147,7 +147,8 @@ bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<
     float* arg = kexp_.data() + krow_offset_[i];
     for (int u = lo; u < hi; ++u)
       arg[u - lo] = static_cast<float>(
-          (exy_[i] - exy_[static_cast<size_t>(inducing_[static_cast<size_t>(u)])]).squaredNorm() * -inv_two_l2_);
+          (exy_[i] - exy_[static_cast<size_t>(inducing_[static_cast<size_t>(u)])]).squaredNorm() *
+          -inv_two_l2_);
   }
   // The data-to-inducing kernel values in single precision (relative error ~1e-7, far below what the mean
   // needs: it only changes the basis functions slightly); Eigen's float exp runs four lanes per SSE register.

@@ -28,13 +28,18 @@ TEST(CasiaFeatures, SingleScanScoreBeatsThePlainNeighbourStep) {
   const auto plain = [](const test::CasiaSample& s) { return s.neighbour_step; };
   std::printf("CASIA ROC AUC / specificity at road recall 0.98:\n");
   const std::pair<const char*, double (*)(const test::CasiaSample&)> rows[] = {
-      {"r (Eq. 5)", +r}, {"|e - m_t|", +e}, {"h (local step)", +h}, {"c = sqrt(|e - m_t| h)", +c},
-      {"d (standing vehicle)", +d}, {"plain neighbour step", +plain}};
+      {"r (Eq. 5)", +r},
+      {"|e - m_t|", +e},
+      {"h (local step)", +h},
+      {"c = sqrt(|e - m_t| h)", +c},
+      {"d (standing vehicle)", +d},
+      {"plain neighbour step", +plain}};
   for (const auto& [name, f] : rows)
     std::printf("  %-24s %.4f / %.3f\n", name, test::rocAuc(res.samples, f),
                 test::specificityAtRecall(res.samples, f, 0.98));
   EXPECT_GT(test::rocAuc(res.samples, c), test::rocAuc(res.samples, plain));
-  EXPECT_GT(test::specificityAtRecall(res.samples, c, 0.98), test::specificityAtRecall(res.samples, plain, 0.98));
+  EXPECT_GT(test::specificityAtRecall(res.samples, c, 0.98),
+            test::specificityAtRecall(res.samples, plain, 0.98));
 }
 
 }  // namespace

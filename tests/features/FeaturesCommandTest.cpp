@@ -1,7 +1,9 @@
 // `tread features` and `tread features fit-gp` end to end on a simulated bag and on a real one.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 
@@ -39,10 +41,11 @@ TableCounts checkFeatureTable(const BeamTable& t, int beams) {
   const int col_valid = t.header.columnIndex("valid"), col_dv = t.header.columnIndex("d_valid");
   const int col_reason = t.header.columnIndex("reason");
   const int col_step = t.header.columnIndex("step"), col_score = t.header.columnIndex("score");
-  for (const char* n :
-       {"d", "r", "residual", "height", "x", "y", "z", "step", "score", "valid", "d_valid", "ground", "reason"})
+  for (const char* n : {"d", "r", "residual", "height", "x", "y", "z", "step", "score", "valid", "d_valid",
+                        "ground", "reason"})
     EXPECT_GE(t.header.columnIndex(n), 0) << n;
-  if (col_d < 0 || col_r < 0 || col_valid < 0 || col_dv < 0 || col_reason < 0 || col_step < 0 || col_score < 0)
+  if (col_d < 0 || col_r < 0 || col_valid < 0 || col_dv < 0 || col_reason < 0 || col_step < 0 ||
+      col_score < 0)
     return c;
   c.scans = static_cast<int64_t>(t.records.size());
   for (const BeamTableRecord& rec : t.records) {
@@ -121,6 +124,41 @@ TEST(FeaturesCommand, SimulatedBagGivesACompleteFiniteTable) {
   EXPECT_LT(c.d_valid, c.valid + c.scans * 682);
   EXPECT_NE(run.out.find("\"scans\":" + std::to_string(c.scans)), std::string::npos) << run.out;
   EXPECT_TRUE(fs::exists(csv));
+}
+
+TEST(FeaturesCommand, TheSensorCanComeFromTheRobotDescription) {
+  // `tread features --bag BAG --robot ROBOT.yaml --out F`: the Tetra-DS lists one sensor (the URG-04LX at the
+  // same mount as urg04lx.yaml), so the table equals the one made with --sensor, byte for byte.
+  test::TempDir dir;
+  const std::string bag = simulateBag(dir, 2.0);
+  ASSERT_FALSE(bag.empty());
+  const std::string with_sensor = (dir / "a.tbt").string(), from_robot = (dir / "b.tbt").string();
+  const std::string robot = (test::sourceDir() / "data/robots/tetra_ds.yaml").string();
+  auto a =
+      test::runTread("features --bag " + bag + " --robot " + robot + " --sensor " +
+                     (test::sourceDir() / "data/sensors/urg04lx.yaml").string() + " --out " + with_sensor);
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  auto b = test::runTread("features --bag " + bag + " --robot " + robot + " --out " + from_robot);
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  std::ifstream fa(with_sensor, std::ios::binary), fb(from_robot, std::ios::binary);
+  const std::string ba((std::istreambuf_iterator<char>(fa)), {}),
+      bb((std::istreambuf_iterator<char>(fb)), {});
+  EXPECT_GT(ba.size(), 1000u);
+  EXPECT_TRUE(ba == bb);
+
+  // A robot with two sensors needs --sensor: one line naming the robot file, exit 2, no output.
+  const std::string two = (dir / "two.yaml").string();
+  std::ofstream(two)
+      << "name: two\nfootprint: [[-0.2, -0.2], [0.2, -0.2], [0.2, 0.2], [-0.2, 0.2]]\n"
+         "sensors:\n"
+         "  - {name: a, sensor: a.yaml, mount: {x: 0, y: 0, z: 0.5, roll: 0, pitch: 1, yaw: 0}}\n"
+         "  - {name: b, sensor: b.yaml, mount: {x: 0, y: 0, z: 0.5, roll: 0, pitch: 1, yaw: 0}}\n";
+  const std::string out = (dir / "c.tbt").string();
+  auto c = test::runTread("features --bag " + bag + " --robot " + two + " --out " + out);
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_NE(c.err.find(two), std::string::npos) << c.err;
+  EXPECT_EQ(std::count(c.err.begin(), c.err.end(), '\n'), 1) << c.err;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(FeaturesCommand, FitGpWritesALoadableConfigWithPositiveHyperparameters) {

@@ -28,7 +28,8 @@ double maxFastExactDifference(const std::string& preset) {
     ++compared;
   }
   EXPECT_GT(compared, 100) << preset;
-  std::printf("%s: max |mean_fast - mean_exact| = %.3f mm over %d beams\n", preset.c_str(), worst * 1e3, compared);
+  std::printf("%s: max |mean_fast - mean_exact| = %.3f mm over %d beams\n", preset.c_str(), worst * 1e3,
+              compared);
   return worst;
 }
 

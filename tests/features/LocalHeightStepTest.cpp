@@ -10,7 +10,8 @@
 namespace tread {
 namespace {
 
-/// The definition, O(n^2): largest |z_j - z_i| over j with arc-length distance <= radius (wrapping if closed).
+/// The definition, O(n^2): largest |z_j - z_i| over j with arc-length distance <= radius (wrapping if
+/// closed).
 std::vector<float> bruteForce(const std::vector<double>& s, const std::vector<double>& z, double radius,
                               double period) {
   std::vector<float> h(s.size(), 0.0f);

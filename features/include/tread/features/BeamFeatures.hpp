@@ -28,8 +28,8 @@ struct BeamFeatures {
   /// c_i = sqrt(|e_i - m_t| h_i): the single-scan obstacle score [m] (where r is available, else 0). A beam
   /// must both leave the guarded ground surface and sit at a height change: doc/features.md, "Score".
   std::vector<float> score;
-  std::vector<float> slope;     ///< |slope angle| of the beam's split-and-merge segment [rad] (pi/2: none)
-  std::vector<float> height;    ///< height above the support plane [m]
+  std::vector<float> slope;   ///< |slope angle| of the beam's split-and-merge segment [rad] (pi/2: none)
+  std::vector<float> height;  ///< height above the support plane [m]
   std::vector<Eigen::Vector3f> point;  ///< hit point, base frame [m] (0 where invalid)
   std::vector<uint8_t> valid;          ///< 1: range valid and r available (the classifier can use the beam)
   std::vector<uint8_t> d_valid;        ///< 1: d available as well

@@ -32,8 +32,9 @@ struct GroundSelectionConfig {
 
 /// Local height step h_i of a beam (a single-scan feature beside r).
 struct StepConfig {
-  /// Half width of the arc-length window along the scan line [m]: longer than a kerb's rise (10-20 cm), so the
-  /// whole step height is seen, and short enough that a beam in the middle of a floor is judged by its floor.
+  /// Half width of the arc-length window along the scan line [m]: longer than a kerb's rise (10-20 cm), so
+  /// the whole step height is seen, and short enough that a beam in the middle of a floor is judged by its
+  /// floor.
   double radius = 0.4;
 };
 
@@ -59,7 +60,7 @@ struct GroundGpConfig {
   SurfacePrior prior = SurfacePrior::Auto;
   double guard_radius = 0.5;  ///< ground points at least this near a beam are left out of its mean [l]
   int guard_blocks = 1;  ///< blocks per guard radius (the guard leaves out between 1 and 1 + 1/this radii)
-  double window_length = 5.0;     ///< fast path: ground points and inducing points within this of a beam [l]
+  double window_length = 5.0;      ///< fast path: ground points and inducing points within this of a beam [l]
   double inducing_spacing = 0.45;  ///< fast path: inducing points every this along the scan line [l]
   /// e_i is the smaller (in magnitude) of the residuals against the surface predicted from the ground before
   /// the guard only and after it only: at a step (a kerb) the floor beside it is compared with its own side.
