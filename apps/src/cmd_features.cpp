@@ -43,7 +43,8 @@ class ScanPipeline {
       if (!loaded) return loaded.status();
       robot = std::move(*loaded);
     }
-    // The sensor: --sensor, else the one sensor the robot description lists (placed at the robot's mount).
+    // The sensor: --sensor, else the one sensor the robot description lists, placed at the robot's mount if
+    // it gives one (else at the sensor file's own).
     std::string sensor_path = in.sensor;
     std::optional<MountPose> robot_mount;
     if (sensor_path.empty()) {
@@ -52,8 +53,10 @@ class ScanPipeline {
         return Status::badInput(in.robot + ": lists " + std::to_string(robot->sensors.size()) +
                                 " sensors; name the one to use with --sensor SENSOR.yaml");
       const SensorMount& sm = robot->sensors.front();
+      if (sm.sensor.empty())
+        return Status::badInput(in.robot + ": sensors[0] names no sensor file; give --sensor SENSOR.yaml");
       sensor_path = (std::filesystem::path(in.robot).parent_path() / sm.sensor).string();
-      robot_mount = sm.pose;
+      if (sm.has_pose) robot_mount = sm.pose;
     }
     auto sensor = loadSensorDescription(sensor_path);
     if (!sensor) return sensor.status();
@@ -152,7 +155,9 @@ class FeaturesCommand : public Command {
  public:
   std::string name() const override { return "features"; }
   std::string description() const override {
-    return "per-beam terrain features d (rolling window) and r (GPR ground residual) of every scan";
+    return "per-beam terrain features of every scan: d (rolling window), r (GPR ground residual), h (local "
+           "step), "
+           "c (single-scan score)";
   }
   void setup(CLI::App& sub) override {
     addInputs(sub, in_, false);

@@ -91,6 +91,7 @@ Expected<RobotModel> parseRobotDescription(const YAML::Node& node, const std::st
       SensorMount sm;
       sm.name = sr.requireString("name");
       sm.sensor = sr.getString("sensor", "");
+      sm.has_pose = sr.has("mount");
       auto mr = sr.childReader("mount");
       sm.pose = readMountPose(mr);
       if (Status st = mr.finish(); !st.isOk()) return st;

@@ -1,7 +1,9 @@
-// features.yaml load/save (apps/src/FeatureConfigFile.cpp, compiled into test_features by tests/CMakeLists.txt).
+// features.yaml load/save (apps/src/FeatureConfigFile.cpp, compiled into test_features by
+// tests/CMakeLists.txt).
 #include "FeatureConfigFile.hpp"
 
 #include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 
@@ -29,6 +31,7 @@ TEST(FeatureConfigFile, SaveThenLoadGivesBackEveryKey) {
   c.gp.inducing_spacing = 0.3;
   c.gp.min_ground_points = 9;
   c.gp.residual_sigma_floor = 0.0025;
+  c.step.radius = 0.35;
   const std::string path = (dir / "features.yaml").string();
   ASSERT_TRUE(app::saveFeatureConfig(path, c));
   auto l = app::loadFeatureConfig(path);
@@ -57,17 +60,23 @@ TEST(FeatureConfigFile, SaveThenLoadGivesBackEveryKey) {
   EXPECT_DOUBLE_EQ(l->gp.inducing_spacing, 0.3);
   EXPECT_EQ(l->gp.min_ground_points, 9);
   EXPECT_DOUBLE_EQ(l->gp.residual_sigma_floor, 0.0025);
+  EXPECT_DOUBLE_EQ(l->step.radius, 0.35);
 }
 
 TEST(FeatureConfigFile, TheShippedConfigLoadsAndEqualsTheDefaults) {
   auto l = app::loadFeatureConfig((test::sourceDir() / "features/config/features.yaml").string());
   ASSERT_TRUE(l) << l.status().message();
-  const FeatureConfig d;
-  EXPECT_EQ(l->window.size, d.window.size);
-  EXPECT_DOUBLE_EQ(l->gp.hyper.length_scale, d.gp.hyper.length_scale);
-  EXPECT_DOUBLE_EQ(l->gp.guard_radius, d.gp.guard_radius);
-  EXPECT_NEAR(l->gp.inducing_spacing, d.gp.inducing_spacing, 1e-8);
-  EXPECT_DOUBLE_EQ(l->gp.window_length, d.gp.window_length);
+  // Every key: the loaded config and the built-in defaults save to the same text (the save writes every key,
+  // as SaveThenLoadGivesBackEveryKey checks).
+  test::TempDir dir;
+  const std::string shipped = (dir / "shipped.yaml").string(), defaults = (dir / "defaults.yaml").string();
+  ASSERT_TRUE(app::saveFeatureConfig(shipped, *l));
+  ASSERT_TRUE(app::saveFeatureConfig(defaults, FeatureConfig{}));
+  std::ifstream a(shipped), b(defaults);
+  const std::string ta((std::istreambuf_iterator<char>(a)), {}), tb((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_EQ(ta, tb);
+  EXPECT_NE(ta.find("guard_blocks: 1"), std::string::npos);
+  EXPECT_NE(ta.find("radius: 0.4"), std::string::npos);
 }
 
 TEST(FeatureConfigFile, UnknownKeyIsBadInputNamingFileLineAndKey) {

@@ -27,7 +27,8 @@ void expectNoNaN(const BeamFeatures& f) {
   for (int i = 0; i < f.size(); ++i) {
     const auto b = static_cast<size_t>(i);
     EXPECT_TRUE(std::isfinite(f.d[b]) && std::isfinite(f.r[b]) && std::isfinite(f.residual[b]) &&
-                std::isfinite(f.height[b]) && f.point[b].allFinite())
+                std::isfinite(f.height[b]) && f.point[b].allFinite() && std::isfinite(f.step[b]) &&
+                std::isfinite(f.score[b]))
         << "beam " << i;
   }
 }

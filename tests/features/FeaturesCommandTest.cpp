@@ -126,34 +126,51 @@ TEST(FeaturesCommand, SimulatedBagGivesACompleteFiniteTable) {
   EXPECT_TRUE(fs::exists(csv));
 }
 
+std::string fileBytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), {});
+}
+
 TEST(FeaturesCommand, TheSensorCanComeFromTheRobotDescription) {
-  // `tread features --bag BAG --robot ROBOT.yaml --out F`: the Tetra-DS lists one sensor (the URG-04LX at the
-  // same mount as urg04lx.yaml), so the table equals the one made with --sensor, byte for byte.
+  // `tread features --bag BAG --robot ROBOT.yaml --out F`: the robot's one sensor, its file relative to the
+  // robot YAML, placed at the robot's mount when the robot gives one.
   test::TempDir dir;
   const std::string bag = simulateBag(dir, 2.0);
   ASSERT_FALSE(bag.empty());
-  const std::string with_sensor = (dir / "a.tbt").string(), from_robot = (dir / "b.tbt").string();
-  const std::string robot = (test::sourceDir() / "data/robots/tetra_ds.yaml").string();
-  auto a =
-      test::runTread("features --bag " + bag + " --robot " + robot + " --sensor " +
-                     (test::sourceDir() / "data/sensors/urg04lx.yaml").string() + " --out " + with_sensor);
-  ASSERT_EQ(a.exit_code, 0) << a.err;
-  auto b = test::runTread("features --bag " + bag + " --robot " + robot + " --out " + from_robot);
-  ASSERT_EQ(b.exit_code, 0) << b.err;
-  std::ifstream fa(with_sensor, std::ios::binary), fb(from_robot, std::ios::binary);
-  const std::string ba((std::istreambuf_iterator<char>(fa)), {}),
-      bb((std::istreambuf_iterator<char>(fb)), {});
-  EXPECT_GT(ba.size(), 1000u);
-  EXPECT_TRUE(ba == bb);
+  const std::string urg = (test::sourceDir() / "data/sensors/urg04lx.yaml").string();
+  auto features = [&](const std::string& args, const std::string& name) {
+    const std::string out = (dir / name).string();
+    auto run = test::runTread("features --bag " + bag + " " + args + " --out " + out);
+    EXPECT_EQ(run.exit_code, 0) << args << ": " << run.err;
+    return fileBytes(out);
+  };
+  const std::string by_sensor = features("--sensor " + urg, "a.tbt");
+  EXPECT_GT(by_sensor.size(), 1000u);
+  // The Tetra-DS lists the URG-04LX (../sensors/urg04lx.yaml) at the mount the sensor file gives too.
+  EXPECT_TRUE(by_sensor ==
+              features("--robot " + (test::sourceDir() / "data/robots/tetra_ds.yaml").string(), "b.tbt"));
+  // A robot that mounts it 4 deg flatter: the robot's mount wins, as a sensor file with that mount would
+  // give.
+  const std::string footprint = "footprint: [[-0.2, -0.2], [0.2, -0.2], [0.2, 0.2], [-0.2, 0.2]]\n";
+  const std::string flatter = "{x: 0.2, y: 0.0, z: 0.6, roll: 0.0, pitch: 1.15, yaw: 0.0}";
+  std::ofstream(dir / "flatter_robot.yaml")
+      << "name: flatter\n"
+      << footprint << "sensors:\n  - {name: front, sensor: " << urg << ", mount: " << flatter << "}\n";
+  std::ofstream(dir / "flatter_sensor.yaml") << "preset: urg04lx\nid: urg04lx\nmount: " << flatter << "\n";
+  const std::string by_robot = features("--robot " + (dir / "flatter_robot.yaml").string(), "c.tbt");
+  EXPECT_FALSE(by_robot == by_sensor);
+  EXPECT_TRUE(by_robot == features("--sensor " + (dir / "flatter_sensor.yaml").string(), "d.tbt"));
+  // A robot entry without a mount leaves the sensor file's.
+  std::ofstream(dir / "no_mount.yaml") << "name: bare\n"
+                                       << footprint << "sensors:\n  - {name: front, sensor: " << urg << "}\n";
+  EXPECT_TRUE(by_sensor == features("--robot " + (dir / "no_mount.yaml").string(), "e.tbt"));
 
   // A robot with two sensors needs --sensor: one line naming the robot file, exit 2, no output.
   const std::string two = (dir / "two.yaml").string();
-  std::ofstream(two)
-      << "name: two\nfootprint: [[-0.2, -0.2], [0.2, -0.2], [0.2, 0.2], [-0.2, 0.2]]\n"
-         "sensors:\n"
-         "  - {name: a, sensor: a.yaml, mount: {x: 0, y: 0, z: 0.5, roll: 0, pitch: 1, yaw: 0}}\n"
-         "  - {name: b, sensor: b.yaml, mount: {x: 0, y: 0, z: 0.5, roll: 0, pitch: 1, yaw: 0}}\n";
-  const std::string out = (dir / "c.tbt").string();
+  std::ofstream(two) << "name: two\n"
+                     << footprint << "sensors:\n  - {name: a, sensor: " << urg << "}\n"
+                     << "  - {name: b, sensor: " << urg << "}\n";
+  const std::string out = (dir / "f.tbt").string();
   auto c = test::runTread("features --bag " + bag + " --robot " + two + " --out " + out);
   EXPECT_EQ(c.exit_code, 2);
   EXPECT_NE(c.err.find(two), std::string::npos) << c.err;

@@ -64,6 +64,27 @@ TEST(LocalHeightStep, MatchesTheDefinitionOnIrregularOpenAndClosedLines) {
   }
 }
 
+TEST(LocalHeightStep, EdgeCasesMatchTheDefinition) {
+  LocalHeightStep step;
+  auto check = [&](const std::vector<double>& s, const std::vector<double>& z, double radius, double period,
+                   double ref_period, const char* what) {
+    std::vector<float> h(s.size());
+    step.compute(s, z, radius, period, h);
+    const auto ref = bruteForce(s, z, radius, ref_period);
+    for (size_t i = 0; i < s.size(); ++i) EXPECT_FLOAT_EQ(h[i], ref[i]) << what << ", point " << i;
+  };
+  // Repeated arc lengths (points that project onto the same place) are all inside each other's window.
+  check({0.0, 0.0, 0.0, 0.1, 0.1, 0.5}, {0.0, 0.02, -0.01, 0.05, 0.0, 0.3}, 0.05, 0.0, 0.0, "duplicates");
+  check({0.0, 0.0, 0.0, 0.1, 0.1, 0.5}, {0.0, 0.02, -0.01, 0.05, 0.0, 0.3}, 0.0, 0.0, 0.0, "duplicates, r 0");
+  // A ring closing exactly at its last point, and one whose window is wider than half the ring.
+  const std::vector<double> ring_s{0.0, 0.3, 0.6, 0.9}, ring_z{0.0, 0.1, 0.4, -0.2};
+  check(ring_s, ring_z, 0.35, 0.9, 0.9, "period = last s");
+  check(ring_s, ring_z, 0.7, 1.2, 1.2, "radius > period / 2");
+  check({0.0, 0.5}, {0.0, 0.2}, 0.4, 0.8, 0.8, "two-point ring");
+  // A period shorter than the line is no closed line: the window does not wrap.
+  check(ring_s, ring_z, 0.35, 0.5, 0.0, "period < last s");
+}
+
 TEST(LocalHeightStep, EmptyAndSinglePointLines) {
   LocalHeightStep step;
   std::vector<double> s, z;

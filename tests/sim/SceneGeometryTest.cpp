@@ -155,7 +155,9 @@ TEST(SceneGeometry, HitsLieOnTheSurfaceTheyName) {
       }
     }
     EXPECT_GT(tops, 1000) << name;
-    if (std::string(name) != "mixed_street") EXPECT_GT(faces, 10) << name;
+    if (std::string(name) != "mixed_street") {
+      EXPECT_GT(faces, 10) << name;
+    }
   }
 }
 

@@ -73,9 +73,15 @@ TEST(Simulator, RangesRespectThePresetLimits) {
         ++no_return;
         EXPECT_EQ(f.truth.cls[i], static_cast<uint8_t>(TruthClass::NoReturn)) << name << " beam " << i;
         // As the real drivers publish it.
-        if (s.sensor.no_return == "inf") EXPECT_TRUE(std::isinf(r)) << name;
-        if (s.sensor.no_return == "zero") EXPECT_EQ(r, 0.0f) << name;
-        if (s.sensor.no_return == "below_min") EXPECT_TRUE(std::isinf(r) || (r >= 0.0f && r < lo)) << name;
+        if (s.sensor.no_return == "inf") {
+          EXPECT_TRUE(std::isinf(r)) << name;
+        }
+        if (s.sensor.no_return == "zero") {
+          EXPECT_EQ(r, 0.0f) << name;
+        }
+        if (s.sensor.no_return == "below_min") {
+          EXPECT_TRUE(std::isinf(r) || (r >= 0.0f && r < lo)) << name;
+        }
       }
     }
     EXPECT_GT(valid, 0) << name;

@@ -14,8 +14,9 @@ namespace tread {
 /// A named sensor mount on the robot.
 struct SensorMount {
   std::string name;    ///< e.g. "front_lidar"
-  std::string sensor;  ///< sensor description file or preset
+  std::string sensor;  ///< sensor description file (relative to the robot YAML), or empty
   MountPose pose;
+  bool has_pose = false;  ///< the robot YAML gives the mount (else pose is all zero)
 };
 
 /// Platform description (robot YAML): the limits that define "traversable" for this robot.

@@ -11,9 +11,10 @@ namespace tread {
 /// Sliding-window height range along a scan line. Holds its scratch so a scan allocates nothing once warm.
 class LocalHeightStep {
  public:
-  /// @param s arc length of the points (non-decreasing) [m]. @param z their heights [m].
+  /// @param s arc length of the points (non-decreasing, starting at 0) [m]. @param z their heights [m].
   /// @param radius half width of the window [m] (>= 0).
-  /// @param period arc length of a closed line (window wraps where it closes), or 0 for an open line [m].
+  /// @param period arc length of a closed line, its points' span plus the closing gap (the window wraps where
+  ///   it closes), or 0 for an open line [m]. A period shorter than s.back() is taken as an open line.
   /// @param out receives h_i = max(max_W z - z_i, z_i - min_W z) per point (same length as s).
   void compute(std::span<const double> s, std::span<const double> z, double radius, double period,
                std::span<float> out);
