@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -32,8 +33,11 @@ struct CasiaSample {
 
 struct CasiaResult {
   std::vector<CasiaSample> samples;
-  int labelled = 0;      ///< road + curb points on rings 0-6
-  int lost_binning = 0;  ///< labelled points that lost their azimuth bin to a nearer point
+  int labelled = 0;        ///< road + curb points on rings 0-6 that were scored
+  int label_total = 0;     ///< road + curb labels on rings 0-6, counted straight from the label files
+  int road = 0, curb = 0;  ///< scored points by class
+  int lost_binning =
+      0;  ///< labelled points not scored: bin taken by a nearer point, or no bin / no finite xyz
   int frames = 0;
 };
 
@@ -89,14 +93,17 @@ inline FeatureConfig casiaFeatureConfig() {
 /// Sensor height above the road [m] (README: road z is about -0.68 m).
 inline constexpr double kCasiaSensorHeight = 0.68;
 
-/// Computes the features of every labelled point of the first `max_frames` labelled frames.
+/// Computes the features of every labelled point of the first `max_frames` labelled frames (default: all;
+/// frames after the last labelled one are not read).
 inline CasiaResult evaluateCasia(const std::filesystem::path& dir, const FeatureConfig& cfg,
-                                 int max_frames = 10) {
+                                 int max_frames = std::numeric_limits<int>::max()) {
   namespace fs = std::filesystem;
   CasiaResult res;
   std::vector<fs::path> frames;
   for (const auto& e : fs::directory_iterator(dir / "frames")) frames.push_back(e.path());
   std::sort(frames.begin(), frames.end());
+  while (!frames.empty() && !fs::exists(dir / "labels" / (frames.back().stem().string() + ".label")))
+    frames.pop_back();
   constexpr int kRings = 7;
   constexpr int kBins = 3600;  // 0.1 deg: finer than the ~0.2 deg firing step, so few points share a bin
   std::vector<SensorModel> rings;
@@ -116,16 +123,25 @@ inline CasiaResult evaluateCasia(const std::filesystem::path& dir, const Feature
     auto frame = readCasiaFrame(f.string());
     if (!frame) continue;
     const bool labelled = fs::exists(label) && readCasiaLabels(label.string(), *frame).isOk();
+    if (labelled)
+      for (size_t i = 0; i < frame->points.size(); ++i)
+        if (frame->points[i].ring >= 0 && frame->points[i].ring < kRings &&
+            (frame->labels[i] == 0 || frame->labels[i] == 1))
+          ++res.label_total;
     for (int r = 0; r < kRings; ++r) {
       bp.reset(kBins);
       std::vector<int> owner(kBins, -1);
       std::vector<double> off(kBins, 1e9);
       for (size_t i = 0; i < frame->points.size(); ++i) {
         const auto& p = frame->points[i];
-        if (p.ring != r || !p.xyz.allFinite()) continue;
+        if (p.ring != r) continue;
+        const bool scored_label = labelled && (frame->labels[i] == 0 || frame->labels[i] == 1);
         const double az = std::atan2(p.xyz.y(), p.xyz.x());
-        const int b = rings[static_cast<size_t>(r)].binOf(az);
-        if (b < 0) continue;
+        const int b = p.xyz.allFinite() ? rings[static_cast<size_t>(r)].binOf(az) : -1;
+        if (b < 0) {
+          if (scored_label) ++res.lost_binning;
+          continue;
+        }
         const double o = std::abs(az - rings[static_cast<size_t>(r)].angles()[static_cast<size_t>(b)]);
         if (owner[static_cast<size_t>(b)] >= 0 && o >= off[static_cast<size_t>(b)]) {
           if (labelled && (frame->labels[i] == 0 || frame->labels[i] == 1)) ++res.lost_binning;
@@ -161,6 +177,7 @@ inline CasiaResult evaluateCasia(const std::filesystem::path& dir, const Feature
         ++res.labelled;
         CasiaSample s;
         s.curb = l == 1;
+        ++(s.curb ? res.curb : res.road);
         s.r_valid = out.valid[static_cast<size_t>(b)] != 0;
         s.r = out.r[static_cast<size_t>(b)];
         s.abs_residual = std::abs(out.residual[static_cast<size_t>(b)] - out.residual_median);

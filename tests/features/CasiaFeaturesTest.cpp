@@ -14,9 +14,15 @@ TEST(CasiaFeatures, SingleScanScoreBeatsThePlainNeighbourStep) {
   TREAD_REQUIRE_SHARED_DATA("casia-curb-vlp16");
   const auto res =
       test::evaluateCasia(test::sharedDataDir() / "casia-curb-vlp16", test::casiaFeatureConfig());
-  EXPECT_EQ(res.frames, 10);
-  EXPECT_EQ(res.lost_binning, 0);
-  ASSERT_EQ(res.labelled, 2717);  // README: 2,336 road + 381 curb
+  // Counted from the data, not hard-coded, so the test runs on any folder of labelled CASIA frames (set
+  // TREAD_SHARED_DATA); the shared folder gives the README's 10 frames, 2,336 road + 381 curb points.
+  std::printf("%d labelled frames, %d road + %d curb points scored, %d lost to binning\n", res.frames,
+              res.road, res.curb, res.lost_binning);
+  ASSERT_GE(res.frames, 1);
+  ASSERT_GT(res.road, 0);
+  ASSERT_GT(res.curb, 0);
+  EXPECT_EQ(res.labelled + res.lost_binning, res.label_total);
+  EXPECT_LE(res.lost_binning, res.label_total / 100);  // 0.1 deg bins: two points rarely share one
   int without_r = 0;
   for (const auto& s : res.samples) without_r += s.r_valid ? 0 : 1;
   EXPECT_EQ(without_r, 0);  // every labelled point lies on a ring with a ground surface
