@@ -88,21 +88,63 @@ struct OccupancyGridMessage {
   std::vector<int8_t> data;  ///< row-major, -1 unknown, 0..100 occupancy
 };
 
-// Decoders: BadInput ("CDR payload ...") when the payload is shorter than its declared lengths.
+// CDR (XCDR1, little-endian encapsulation, as rosbag2 stores it) decoders and encoders, one pair per type.
+/// Decodes a serialized sensor_msgs/msg/LaserScan.
+/// @param cdr the message bytes, encapsulation header included.
+/// @return the message, or BadInput ("CDR payload ...") when the bytes are shorter than their declared
+///   lengths or the encapsulation is not little-endian CDR.
 Expected<LaserScan> decodeLaserScan(std::span<const uint8_t> cdr);
+/// Decodes a serialized sensor_msgs/msg/Imu.
+/// @param cdr the message bytes, encapsulation header included.
+/// @return the message, or BadInput ("CDR payload ...") when the bytes are shorter than their declared
+///   lengths or the encapsulation is not little-endian CDR.
 Expected<ImuMessage> decodeImu(std::span<const uint8_t> cdr);
+/// Decodes a serialized nav_msgs/msg/Odometry.
+/// @param cdr the message bytes, encapsulation header included.
+/// @return the message, or BadInput ("CDR payload ...") when the bytes are shorter than their declared
+///   lengths or the encapsulation is not little-endian CDR.
 Expected<OdometryMessage> decodeOdometry(std::span<const uint8_t> cdr);
+/// Decodes a serialized tf2_msgs/msg/TFMessage.
+/// @param cdr the message bytes, encapsulation header included.
+/// @return the message, or BadInput ("CDR payload ...") when the bytes are shorter than their declared
+///   lengths or the encapsulation is not little-endian CDR.
 Expected<TfMessage> decodeTf(std::span<const uint8_t> cdr);
+/// Decodes a serialized std_msgs/msg/Int32.
+/// @param cdr the message bytes, encapsulation header included.
+/// @return the message, or BadInput ("CDR payload ...") when the bytes are shorter than their declared
+///   lengths or the encapsulation is not little-endian CDR.
 Expected<int32_t> decodeInt32(std::span<const uint8_t> cdr);
+/// Decodes a serialized sensor_msgs/msg/PointCloud2.
+/// @param cdr the message bytes, encapsulation header included.
+/// @return the message, or BadInput ("CDR payload ...") when the bytes are shorter than their declared
+///   lengths or the encapsulation is not little-endian CDR.
 Expected<PointCloud2Message> decodePointCloud2(std::span<const uint8_t> cdr);
+/// Decodes a serialized nav_msgs/msg/OccupancyGrid.
+/// @param cdr the message bytes, encapsulation header included.
+/// @return the message, or BadInput ("CDR payload ...") when the bytes are shorter than their declared
+///   lengths or the encapsulation is not little-endian CDR.
 Expected<OccupancyGridMessage> decodeOccupancyGrid(std::span<const uint8_t> cdr);
 
+/// Serializes a sensor_msgs/msg/LaserScan as rosbag2 writes it. @param msg the message.
+/// @return the bytes, encapsulation header included.
 std::vector<uint8_t> encodeLaserScan(const LaserScan& msg);
+/// Serializes a sensor_msgs/msg/Imu as rosbag2 writes it. @param msg the message.
+/// @return the bytes, encapsulation header included.
 std::vector<uint8_t> encodeImu(const ImuMessage& msg);
+/// Serializes a nav_msgs/msg/Odometry as rosbag2 writes it. @param msg the message.
+/// @return the bytes, encapsulation header included.
 std::vector<uint8_t> encodeOdometry(const OdometryMessage& msg);
+/// Serializes a tf2_msgs/msg/TFMessage as rosbag2 writes it. @param msg the message.
+/// @return the bytes, encapsulation header included.
 std::vector<uint8_t> encodeTf(const TfMessage& msg);
+/// Serializes a std_msgs/msg/Int32 as rosbag2 writes it. @param value the message.
+/// @return the bytes, encapsulation header included.
 std::vector<uint8_t> encodeInt32(int32_t value);
+/// Serializes a sensor_msgs/msg/PointCloud2 as rosbag2 writes it. @param msg the message.
+/// @return the bytes, encapsulation header included.
 std::vector<uint8_t> encodePointCloud2(const PointCloud2Message& msg);
+/// Serializes a nav_msgs/msg/OccupancyGrid as rosbag2 writes it. @param msg the message.
+/// @return the bytes, encapsulation header included.
 std::vector<uint8_t> encodeOccupancyGrid(const OccupancyGridMessage& msg);
 
 /// Type names as ROS 2 spells them ("sensor_msgs/msg/LaserScan", ...).

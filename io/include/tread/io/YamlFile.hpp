@@ -22,15 +22,28 @@ class YamlMapReader {
   /// @param node the map. @param file path used in messages. @param where dotted key path ("" for the root).
   YamlMapReader(const YAML::Node& node, std::string file, std::string where = "");
 
+  /// @return true if the map holds `key` (does not mark it as read).
   bool has(const std::string& key) const;
+  /// @param key the key. @param fallback returned when the key is absent.
+  /// @return the value; records BadInput (file, line, key) if it is not a finite number.
   double getDouble(const std::string& key, double fallback);
+  /// Like getDouble, but an absent key is an error. @param key the key. @return the value (0 on error).
   double requireDouble(const std::string& key);
   /// A double that must be >= 0 (sizes, sigmas).
   double getNonNegative(const std::string& key, double fallback);
+  /// @param key the key. @param fallback returned when absent. @return the value; records BadInput if not an
+  /// int.
   int getInt(const std::string& key, int fallback);
+  /// @param key the key. @param fallback returned when absent. @return the value; records BadInput if not a
+  /// bool.
   bool getBool(const std::string& key, bool fallback);
+  /// @param key the key. @param fallback returned when absent. @return the value; records BadInput if not a
+  /// scalar.
   std::string getString(const std::string& key, const std::string& fallback);
+  /// Like getString, but an absent key is an error. @param key the key. @return the value ("" on error).
   std::string requireString(const std::string& key);
+  /// @param key the key. @return the sequence of numbers (empty when absent); records BadInput if it is not
+  /// one.
   std::vector<double> getDoubles(const std::string& key);
   /// The child node (marked as known); an undefined node when absent.
   YAML::Node child(const std::string& key);
