@@ -1,7 +1,6 @@
-// tread features: per-beam terrain features [d, r] of every scan of a bag (doc/features.md), and
+// tread features: per-beam terrain features [d, r, h, c] of every scan of a bag (doc/features.md), and
 // tread features fit-gp: learns the ground GP's hyperparameters from a bag by maximum marginal likelihood.
 #include <cmath>
-#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -43,25 +42,12 @@ class ScanPipeline {
       if (!loaded) return loaded.status();
       robot = std::move(*loaded);
     }
-    // The sensor: --sensor, else the one sensor the robot description lists, placed at the robot's mount if
-    // it gives one (else at the sensor file's own).
-    std::string sensor_path = in.sensor;
-    std::optional<MountPose> robot_mount;
-    if (sensor_path.empty()) {
-      if (!robot) return Status::badInput("features: give --sensor SENSOR.yaml or --robot ROBOT.yaml");
-      if (robot->sensors.size() != 1)
-        return Status::badInput(in.robot + ": lists " + std::to_string(robot->sensors.size()) +
-                                " sensors; name the one to use with --sensor SENSOR.yaml");
-      const SensorMount& sm = robot->sensors.front();
-      if (sm.sensor.empty())
-        return Status::badInput(in.robot + ": sensors[0] names no sensor file; give --sensor SENSOR.yaml");
-      sensor_path = (std::filesystem::path(in.robot).parent_path() / sm.sensor).string();
-      if (sm.has_pose) robot_mount = sm.pose;
-    }
-    auto sensor = loadSensorDescription(sensor_path);
+    // The sensor: --sensor, else the one sensor the robot description lists.
+    if (in.sensor.empty() && !robot)
+      return Status::badInput("features: give --sensor SENSOR.yaml or --robot ROBOT.yaml");
+    auto sensor = in.sensor.empty() ? loadRobotSensor(in.robot, *robot) : loadSensorDescription(in.sensor);
     if (!sensor) return sensor.status();
     sensor_ = std::move(*sensor);
-    if (robot_mount) sensor_.setMount(*robot_mount);
     projector_.emplace(sensor_);
     if (!in.calib.empty()) {
       auto calib = loadCalibration(in.calib);
@@ -155,9 +141,8 @@ class FeaturesCommand : public Command {
  public:
   std::string name() const override { return "features"; }
   std::string description() const override {
-    return "per-beam terrain features of every scan: d (rolling window), r (GPR ground residual), h (local "
-           "step), "
-           "c (single-scan score)";
+    return "per-beam terrain features of every scan: d (rolling window), r (GPR ground residual), "
+           "h (local step), c (single-scan score)";
   }
   void setup(CLI::App& sub) override {
     addInputs(sub, in_, false);

@@ -34,7 +34,6 @@ FeatureExtractor::FeatureExtractor(int beam_count, const FeatureConfig& config)
   mean_.reserve(n);
   mean_right_.reserve(n);
   scratch_.reserve(n);
-  z_.reserve(n);
   h_.reserve(n);
   segments_.reserve(n);
 }
@@ -81,10 +80,8 @@ void FeatureExtractor::compute(const BeamPoints& points, BeamFeatures& out, GpMo
   computeArcLength();
   for (size_t j = 0; j < m; ++j) profile_.emplace_back(s_[j], pts_[j].z());
   // Local height step of every valid beam (needs no ground).
-  z_.resize(m);
   h_.resize(m);
-  for (size_t j = 0; j < m; ++j) z_[j] = pts_[j].z();
-  step_.compute(s_, z_, cfg_.step.radius, period_, h_);
+  step_.compute(profile_, cfg_.step.radius, period_, h_);
   for (size_t j = 0; j < m; ++j) out.step[static_cast<size_t>(index_[j])] = h_[j];
   // Ground segments of the height profile.
   splitter_.segment(profile_, segments_);

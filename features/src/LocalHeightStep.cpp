@@ -5,18 +5,18 @@
 
 namespace tread {
 
-void LocalHeightStep::compute(std::span<const double> s, std::span<const double> z, double radius,
-                              double period, std::span<float> out) {
-  const auto n = static_cast<long>(s.size());
+void LocalHeightStep::compute(std::span<const Eigen::Vector2d> profile, double radius, double period,
+                              std::span<float> out) {
+  const auto n = static_cast<long>(profile.size());
   if (n == 0) return;
   // A closed line is walked as virtual indices v in (-n, 2n): point v mod n at arc length s + period * turns.
-  const bool cyclic = period > 0.0 && period >= s.back();
+  const bool cyclic = period > 0.0 && period >= profile.back().x();
   const long lo_v = cyclic ? -n + 1 : 0, hi_v = cyclic ? 2 * n - 1 : n;
   auto vs = [&](long v) {
     const long q = v < 0 ? -1 : (v >= n ? 1 : 0);
-    return s[static_cast<size_t>(v - q * n)] + static_cast<double>(q) * period;
+    return profile[static_cast<size_t>(v - q * n)].x() + static_cast<double>(q) * period;
   };
-  auto vz = [&](long v) { return z[static_cast<size_t>(((v % n) + n) % n)]; };
+  auto vz = [&](long v) { return profile[static_cast<size_t>(((v % n) + n) % n)].y(); };
   // Each queue holds virtual indices whose heights are monotone (decreasing for the maximum, increasing for
   // the minimum); every index enters and leaves each queue once, so the whole line costs O(n).
   const auto cap = static_cast<size_t>(hi_v - lo_v);
@@ -24,9 +24,9 @@ void LocalHeightStep::compute(std::span<const double> s, std::span<const double>
   min_queue_.resize(cap);
   size_t max_head = 0, max_tail = 0, min_head = 0, min_tail = 0;
   long next = lo_v;  // next virtual index to enter the window
-  while (next < 0 && vs(next) < s[0] - radius) ++next;
+  while (next < 0 && vs(next) < profile[0].x() - radius) ++next;
   for (long i = 0; i < n; ++i) {
-    const double si = s[static_cast<size_t>(i)];
+    const double si = profile[static_cast<size_t>(i)].x();
     while (next < hi_v && vs(next) <= si + radius) {
       const double zn = vz(next);
       while (max_tail > max_head && vz(max_queue_[max_tail - 1] + lo_v) <= zn) --max_tail;
@@ -37,7 +37,7 @@ void LocalHeightStep::compute(std::span<const double> s, std::span<const double>
     }
     while (vs(max_queue_[max_head] + lo_v) < si - radius) ++max_head;
     while (vs(min_queue_[min_head] + lo_v) < si - radius) ++min_head;
-    const double zi = z[static_cast<size_t>(i)];
+    const double zi = profile[static_cast<size_t>(i)].y();
     const double hmax = vz(max_queue_[max_head] + lo_v), hmin = vz(min_queue_[min_head] + lo_v);
     out[static_cast<size_t>(i)] = static_cast<float>(std::max(hmax - zi, zi - hmin));
   }

@@ -1,6 +1,7 @@
 #include "tread/io/DescriptionYaml.hpp"
 
 #include <cmath>
+#include <filesystem>
 
 namespace tread {
 
@@ -55,6 +56,18 @@ Expected<SensorModel> parseSensorDescription(const YAML::Node& node, const std::
   s.setMount(mount);
   s.setMountHeightSigma(height_sigma);
   return s;
+}
+
+Expected<SensorModel> loadRobotSensor(const std::string& robot_path, const RobotModel& robot) {
+  if (robot.sensors.size() != 1)
+    return Status::badInput(robot_path + ": lists " + std::to_string(robot.sensors.size()) +
+                            " sensors; name the one to use with --sensor SENSOR.yaml");
+  const SensorMount& sm = robot.sensors.front();
+  if (sm.sensor.empty())
+    return Status::badInput(robot_path + ": sensors[0] names no sensor file; give --sensor SENSOR.yaml");
+  auto sensor = loadSensorDescription((std::filesystem::path(robot_path).parent_path() / sm.sensor).string());
+  if (sensor && sm.has_pose) sensor->setMount(sm.pose);
+  return sensor;
 }
 
 Expected<SensorModel> loadSensorDescription(const std::string& path) {

@@ -33,9 +33,8 @@ struct CasiaSample {
 
 struct CasiaResult {
   std::vector<CasiaSample> samples;
-  int labelled = 0;        ///< road + curb points on rings 0-6 that were scored
   int label_total = 0;     ///< road + curb labels on rings 0-6, counted straight from the label files
-  int road = 0, curb = 0;  ///< scored points by class
+  int road = 0, curb = 0;  ///< scored points by class (road + curb: all that were scored)
   int lost_binning =
       0;  ///< labelled points not scored: bin taken by a nearer point, or no bin / no finite xyz
   int frames = 0;
@@ -123,11 +122,10 @@ inline CasiaResult evaluateCasia(const std::filesystem::path& dir, const Feature
     auto frame = readCasiaFrame(f.string());
     if (!frame) continue;
     const bool labelled = fs::exists(label) && readCasiaLabels(label.string(), *frame).isOk();
-    if (labelled)
-      for (size_t i = 0; i < frame->points.size(); ++i)
-        if (frame->points[i].ring >= 0 && frame->points[i].ring < kRings &&
-            (frame->labels[i] == 0 || frame->labels[i] == 1))
-          ++res.label_total;
+    // Road (0) and curb (1) are scored; not labelled (-1) and noise (2) are not.
+    auto scored = [&](size_t i) { return labelled && (frame->labels[i] == 0 || frame->labels[i] == 1); };
+    for (size_t i = 0; i < frame->points.size(); ++i)
+      if (frame->points[i].ring >= 0 && frame->points[i].ring < kRings && scored(i)) ++res.label_total;
     for (int r = 0; r < kRings; ++r) {
       bp.reset(kBins);
       std::vector<int> owner(kBins, -1);
@@ -135,22 +133,19 @@ inline CasiaResult evaluateCasia(const std::filesystem::path& dir, const Feature
       for (size_t i = 0; i < frame->points.size(); ++i) {
         const auto& p = frame->points[i];
         if (p.ring != r) continue;
-        const bool scored_label = labelled && (frame->labels[i] == 0 || frame->labels[i] == 1);
         const double az = std::atan2(p.xyz.y(), p.xyz.x());
         const int b = p.xyz.allFinite() ? rings[static_cast<size_t>(r)].binOf(az) : -1;
         if (b < 0) {
-          if (scored_label) ++res.lost_binning;
+          if (scored(i)) ++res.lost_binning;
           continue;
         }
         const double o = std::abs(az - rings[static_cast<size_t>(r)].angles()[static_cast<size_t>(b)]);
         if (owner[static_cast<size_t>(b)] >= 0 && o >= off[static_cast<size_t>(b)]) {
-          if (labelled && (frame->labels[i] == 0 || frame->labels[i] == 1)) ++res.lost_binning;
+          if (scored(i)) ++res.lost_binning;
           continue;
         }
-        if (owner[static_cast<size_t>(b)] >= 0 && labelled) {
-          const int l = frame->labels[static_cast<size_t>(owner[static_cast<size_t>(b)])];
-          if (l == 0 || l == 1) ++res.lost_binning;
-        }
+        if (owner[static_cast<size_t>(b)] >= 0 && scored(static_cast<size_t>(owner[static_cast<size_t>(b)])))
+          ++res.lost_binning;
         owner[static_cast<size_t>(b)] = static_cast<int>(i);
         off[static_cast<size_t>(b)] = o;
         Eigen::Vector3f q = p.xyz;
@@ -171,12 +166,10 @@ inline CasiaResult evaluateCasia(const std::filesystem::path& dir, const Feature
       const int n = static_cast<int>(order.size());
       for (int k = 0; k < n; ++k) {
         const int b = order[static_cast<size_t>(k)];
-        const int i = owner[static_cast<size_t>(b)];
-        const int l = frame->labels[static_cast<size_t>(i)];
-        if (l != 0 && l != 1) continue;
-        ++res.labelled;
+        const auto i = static_cast<size_t>(owner[static_cast<size_t>(b)]);
+        if (!scored(i)) continue;
         CasiaSample s;
-        s.curb = l == 1;
+        s.curb = frame->labels[i] == 1;
         ++(s.curb ? res.curb : res.road);
         s.r_valid = out.valid[static_cast<size_t>(b)] != 0;
         s.r = out.r[static_cast<size_t>(b)];

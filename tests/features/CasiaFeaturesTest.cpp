@@ -21,7 +21,7 @@ TEST(CasiaFeatures, SingleScanScoreBeatsThePlainNeighbourStep) {
   ASSERT_GE(res.frames, 1);
   ASSERT_GT(res.road, 0);
   ASSERT_GT(res.curb, 0);
-  EXPECT_EQ(res.labelled + res.lost_binning, res.label_total);
+  EXPECT_EQ(res.road + res.curb + res.lost_binning, res.label_total);
   EXPECT_LE(res.lost_binning, res.label_total / 100);  // 0.1 deg bins: two points rarely share one
   int without_r = 0;
   for (const auto& s : res.samples) without_r += s.r_valid ? 0 : 1;

@@ -10,6 +10,13 @@
 namespace tread {
 namespace {
 
+/// (s, z) pairs as the extractor's height profile holds them.
+std::vector<Eigen::Vector2d> profileOf(const std::vector<double>& s, const std::vector<double>& z) {
+  std::vector<Eigen::Vector2d> p;
+  for (size_t i = 0; i < s.size(); ++i) p.emplace_back(s[i], z[i]);
+  return p;
+}
+
 /// The definition, O(n^2): largest |z_j - z_i| over j with arc-length distance <= radius (wrapping if
 /// closed).
 std::vector<float> bruteForce(const std::vector<double>& s, const std::vector<double>& z, double radius,
@@ -36,7 +43,7 @@ TEST(LocalHeightStep, AKerbIsSeenFullHeightWithinTheRadiusAndNotBeyond) {
   }
   std::vector<float> h(s.size());
   LocalHeightStep step;
-  step.compute(s, z, 0.22, 0.0, h);
+  step.compute(profileOf(s, z), 0.22, 0.0, h);
   for (int i = 0; i <= 40; ++i) {
     // s_i lies within 0.22 m of the other side of the step: i in [16, 19] sees 0.1 ahead, [20, 23] behind.
     const bool near = i >= 16 && i <= 23;
@@ -56,7 +63,7 @@ TEST(LocalHeightStep, MatchesTheDefinitionOnIrregularOpenAndClosedLines) {
   std::vector<float> h(s.size());
   for (double radius : {0.0, 0.05, 0.4, 1.5}) {
     for (double period : {0.0, s.back() + 0.03}) {
-      step.compute(s, z, radius, period, h);
+      step.compute(profileOf(s, z), radius, period, h);
       const auto ref = bruteForce(s, z, radius, period);
       for (size_t i = 0; i < s.size(); ++i)
         ASSERT_FLOAT_EQ(h[i], ref[i]) << "radius " << radius << " period " << period << " point " << i;
@@ -69,7 +76,7 @@ TEST(LocalHeightStep, EdgeCasesMatchTheDefinition) {
   auto check = [&](const std::vector<double>& s, const std::vector<double>& z, double radius, double period,
                    double ref_period, const char* what) {
     std::vector<float> h(s.size());
-    step.compute(s, z, radius, period, h);
+    step.compute(profileOf(s, z), radius, period, h);
     const auto ref = bruteForce(s, z, radius, ref_period);
     for (size_t i = 0; i < s.size(); ++i) EXPECT_FLOAT_EQ(h[i], ref[i]) << what << ", point " << i;
   };
@@ -89,11 +96,11 @@ TEST(LocalHeightStep, EmptyAndSinglePointLines) {
   LocalHeightStep step;
   std::vector<double> s, z;
   std::vector<float> h;
-  step.compute(s, z, 0.4, 0.0, h);  // nothing to do, no crash
+  step.compute(profileOf(s, z), 0.4, 0.0, h);  // nothing to do, no crash
   s = {0.0};
   z = {0.3};
   h = {-1.0f};
-  step.compute(s, z, 0.4, 1.0, h);
+  step.compute(profileOf(s, z), 0.4, 1.0, h);
   EXPECT_EQ(h[0], 0.0f);
 }
 

@@ -86,7 +86,7 @@ class FeatureExtractor {
   std::vector<Eigen::Vector2d> profile_;
   std::vector<uint8_t> ground_;
   std::vector<double> mean_, mean_right_;
-  std::vector<double> scratch_, z_;
+  std::vector<double> scratch_;
   std::vector<float> h_;
   double period_ = 0.0;  ///< arc length of the closed scan line, 0 if open
   Eigen::Vector3d plane_ = Eigen::Vector3d::Zero();

@@ -6,18 +6,19 @@
 #include <span>
 #include <vector>
 
+#include <Eigen/Core>
+
 namespace tread {
 
 /// Sliding-window height range along a scan line. Holds its scratch so a scan allocates nothing once warm.
 class LocalHeightStep {
  public:
-  /// @param s arc length of the points (non-decreasing, starting at 0) [m]. @param z their heights [m].
+  /// @param profile (arc length s, height z) of the points in scan order; s non-decreasing from 0 [m].
   /// @param radius half width of the window [m] (>= 0).
   /// @param period arc length of a closed line, its points' span plus the closing gap (the window wraps where
-  ///   it closes), or 0 for an open line [m]. A period shorter than s.back() is taken as an open line.
-  /// @param out receives h_i = max(max_W z - z_i, z_i - min_W z) per point (same length as s).
-  void compute(std::span<const double> s, std::span<const double> z, double radius, double period,
-               std::span<float> out);
+  ///   it closes), or 0 for an open line [m]. A period shorter than the last s is taken as an open line.
+  /// @param out receives h_i = max(max_W z - z_i, z_i - min_W z) per point (same length as profile).
+  void compute(std::span<const Eigen::Vector2d> profile, double radius, double period, std::span<float> out);
 
  private:
   std::vector<int> max_queue_, min_queue_;

@@ -22,6 +22,12 @@ Expected<SensorModel> parseSensorDescription(const YAML::Node& node, const std::
 /// Loads a robot description. @return BadInput naming the file, line and key on any error.
 Expected<RobotModel> loadRobotDescription(const std::string& path);
 Expected<RobotModel> parseRobotDescription(const YAML::Node& node, const std::string& file);
+/// The one sensor a robot description lists, loaded from its file (relative to the robot YAML) and placed at
+/// the robot's mount for it when the robot gives one (else at the sensor file's own mount).
+/// @param robot_path the robot YAML (for relative paths and messages). @param robot its parsed contents.
+/// @return BadInput naming the robot file if it lists no sensor or several, or a sensor without a file; the
+///   sensor file's own errors otherwise.
+Expected<SensorModel> loadRobotSensor(const std::string& robot_path, const RobotModel& robot);
 
 /// Reads `{x, y, z, roll, pitch, yaw}` (metres, radians); missing entries are 0.
 MountPose readMountPose(YamlMapReader& reader);
