@@ -1,5 +1,7 @@
 #include "tread/features/FeatureConfigFile.hpp"
 
+#include "tread/io/ContentHash.hpp"
+
 #include <sstream>
 
 #include "tread/io/AtomicFile.hpp"
@@ -81,7 +83,7 @@ Expected<FeatureConfig> loadFeatureConfig(const std::string& path) {
   return c;
 }
 
-Status saveFeatureConfig(const std::string& path, const FeatureConfig& c) {
+std::string formatFeatureConfig(const FeatureConfig& c) {
   const char* prior = c.gp.prior == SurfacePrior::Plane      ? "plane"
                       : c.gp.prior == SurfacePrior::Constant ? "constant"
                                                              : "auto";
@@ -119,7 +121,13 @@ Status saveFeatureConfig(const std::string& path, const FeatureConfig& c) {
     << "  residual_sigma_floor: " << c.gp.residual_sigma_floor << "\n"
     << "step:\n"
     << "  radius: " << c.step.radius << "\n";
-  return writeFileAtomic(path, o.str());
+  return o.str();
 }
+
+Status saveFeatureConfig(const std::string& path, const FeatureConfig& config) {
+  return writeFileAtomic(path, formatFeatureConfig(config));
+}
+
+std::string featureConfigHash(const FeatureConfig& config) { return contentHash(formatFeatureConfig(config)); }
 
 }  // namespace tread

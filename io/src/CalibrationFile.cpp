@@ -1,4 +1,5 @@
 #include "tread/io/CalibrationFile.hpp"
+#include "tread/io/ContentHash.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -137,6 +138,16 @@ Status checkCalibrationMatches(const SensorCalibration& c, const SensorModel& s,
     return Status::badInput(m.str());
   }
   return Status::ok();
+}
+
+std::string calibrationHash(const SensorCalibration& c) {
+  std::ostringstream o;
+  o.precision(17);
+  o << c.sensor_id << ' ' << c.beam_count << ' ' << c.angle_min << ' ' << c.angle_increment << ' '
+    << c.mount.x << ' ' << c.mount.y << ' ' << c.mount.z << ' ' << c.mount.roll << ' ' << c.mount.pitch << ' '
+    << c.mount.yaw;
+  for (const double b : c.range_bias) o << ' ' << b;
+  return contentHash(o.str());
 }
 
 }  // namespace tread

@@ -11,4 +11,7 @@ stamps:
 deskew:
   enabled: true           # project each beam with the odometry pose at its own firing time
   max_extrapolation: 0.25 # [s] odometry is extrapolated at constant velocity at most this far past its newest pose
+keep_out:
+  residual_sigmas: 4.0    # a beam more than this many robust sigmas off its scan's ground (r > 16) stays out of the
+                          # d window (0 = none); collect and classify share this rule, so both see the same d
 angle_offset_warning: 0.25  # [bins] report once when the scans' mean angle offset from the bin centres exceeds this

@@ -243,10 +243,22 @@ void ScanPipeline::finishScan(ScanResult& out) {
   if (!config_.compute_features) return;
   extractor_.compute(out.points, out.features, config_.gp_mode);
   out.features.stamp_ns = out.stamp_ns;
-  std::fill(keep_out_.begin(), keep_out_.end(), 0);
+  markKeptOut(out.features);
   if (keep_out_hook_) keep_out_hook_(out, keep_out_);
-  extractor_.commit(out.points, out.travelled,
-                    keep_out_hook_ ? std::span<const uint8_t>(keep_out_) : std::span<const uint8_t>());
+  extractor_.commit(out.points, out.travelled, keep_out_);
+}
+
+void ScanPipeline::markKeptOut(const BeamFeatures& f) {
+  std::fill(keep_out_.begin(), keep_out_.end(), 0);
+  const double k = config_.keep_out.residual_sigmas;
+  if (k <= 0.0) return;
+  const auto limit = static_cast<float>(k * k);
+  for (int b = 0; b < f.size(); ++b) {
+    if (f.valid[b] && f.r[b] > limit) {
+      keep_out_[b] = 1;
+      ++stats_.kept_out;
+    }
+  }
 }
 
 Status ScanPipeline::onSensorPoints(int64_t stamp_ns, std::span<const Eigen::Vector3f> points,

@@ -31,6 +31,11 @@ Status readDeskew(YamlMapReader r, DeskewPolicy& p) {
   return r.finish();
 }
 
+Status readKeepOut(YamlMapReader r, KeepOutPolicy& p) {
+  p.residual_sigmas = r.getDouble("residual_sigmas", p.residual_sigmas, closedRange(0.0, 100.0));
+  return r.finish();
+}
+
 }  // namespace
 
 const char* imuModeName(ImuMode mode) {
@@ -51,7 +56,8 @@ Expected<ScanPipelineConfig> loadScanPipelineConfig(const std::string& path, Sca
   YamlMapReader r(*root, path);
   // An absent section reads as an empty map (defaults); a section that is not a map fails in its reader.
   for (Status sub : {readImu(r.childReader("imu"), c.imu), readStamps(r.childReader("stamps"), c.stamps),
-                     readDeskew(r.childReader("deskew"), c.deskew)})
+                     readDeskew(r.childReader("deskew"), c.deskew),
+                     readKeepOut(r.childReader("keep_out"), c.keep_out)})
     if (!sub) return sub;
   c.angle_offset_warning = r.getDouble("angle_offset_warning", c.angle_offset_warning, closedRange(0.0, 0.5));
   if (Status s = r.finish(); !s) return s;

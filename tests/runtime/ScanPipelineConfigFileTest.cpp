@@ -23,6 +23,8 @@ stamps:
 deskew:
   enabled: false
   max_extrapolation: 0.1
+keep_out:
+  residual_sigmas: 5.5
 angle_offset_warning: 0.4
 )";
 
@@ -38,6 +40,7 @@ TEST(ScanPipelineConfigFile, TheShippedConfigHoldsTheDefaults) {
   EXPECT_EQ(c->stamps.repeated, d.stamps.repeated);
   EXPECT_EQ(c->deskew.enabled, d.deskew.enabled);
   EXPECT_EQ(c->deskew.max_extrapolation, d.deskew.max_extrapolation);
+  EXPECT_EQ(c->keep_out.residual_sigmas, d.keep_out.residual_sigmas);
   EXPECT_EQ(c->angle_offset_warning, d.angle_offset_warning);
 }
 
@@ -57,6 +60,7 @@ TEST(ScanPipelineConfigFile, EveryKeyIsReadAndTheFeaturesAreKept) {
   EXPECT_EQ(c->stamps.repeated, RepeatedStamp::Skip);
   EXPECT_FALSE(c->deskew.enabled);
   EXPECT_DOUBLE_EQ(c->deskew.max_extrapolation, 0.1);
+  EXPECT_DOUBLE_EQ(c->keep_out.residual_sigmas, 5.5);
   EXPECT_DOUBLE_EQ(c->angle_offset_warning, 0.4);
   EXPECT_EQ(c->features.window.size, 7);
 }
@@ -73,6 +77,7 @@ TEST(ScanPipelineConfigFile, ValuesOutsideTheirDocumentedRangeAreRefused) {
                                    {"stamps: {repeated: ignore}\n", "stamps.repeated"},
                                    {"deskew: {max_extrapolation: 11}\n", "deskew.max_extrapolation"},
                                    {"deskew: 3\n", "deskew"},
+                                   {"keep_out: {residual_sigmas: -1}\n", "keep_out.residual_sigmas"},
                                    {"angle_offset_warning: 0.6\n", "angle_offset_warning"},
                                    {"imu: {mdoe: raw}\n", "imu.mdoe"},
                                },

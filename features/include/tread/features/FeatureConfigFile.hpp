@@ -17,5 +17,10 @@ namespace tread {
 Expected<FeatureConfig> loadFeatureConfig(const std::string& path);
 /// Writes features.yaml atomically (every key). @return IoError naming the path on failure.
 Status saveFeatureConfig(const std::string& path, const FeatureConfig& config);
+/// The features.yaml text of a configuration, every key (what saveFeatureConfig writes).
+std::string formatFeatureConfig(const FeatureConfig& config);
+/// contentHash of formatFeatureConfig: samples and boundaries record it, so that features computed with
+/// different parameters are never mixed (doc/svdd.md).
+std::string featureConfigHash(const FeatureConfig& config);
 
 }  // namespace tread

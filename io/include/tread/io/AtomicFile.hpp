@@ -15,6 +15,9 @@ namespace tread {
 Status writeFileAtomic(const std::string& path, std::span<const uint8_t> bytes);
 /// Same for text.
 Status writeFileAtomic(const std::string& path, const std::string& text);
+/// fsyncs a file or a folder (a folder after a rename in it, so the rename survives a power cut).
+/// @return IoError naming the path.
+Status syncPath(const std::string& path);
 /// Reads a whole file. @return NotFound / IoError naming the path.
 Expected<std::string> readFile(const std::string& path);
 

@@ -14,6 +14,9 @@ namespace tread {
 Status saveCalibration(const std::string& path, const SensorCalibration& calib);
 /// Reads CALIB.yaml. @return BadInput naming the file, line and key.
 Expected<SensorCalibration> loadCalibration(const std::string& path);
+/// A hash of what the calibration changes in the data (sensor, mount, range bias): samples and boundaries
+/// record it, and loading a boundary made under another calibration warns (doc/svdd.md).
+std::string calibrationHash(const SensorCalibration& calib);
 /// Checks that a calibration belongs to this beam table.
 /// @return BadInput naming both beam counts / angle tables when they differ.
 Status checkCalibrationMatches(const SensorCalibration& calib, const SensorModel& sensor,

@@ -74,6 +74,7 @@ struct PipelineStats {
   int64_t scans_without_pose = 0;      ///< no odometry covered the scan
   int64_t scans_without_attitude = 0;  ///< IMU policy not Off, but no valid attitude at the scan
   BeamFaultCounts faults;              ///< summed over the scans
+  int64_t kept_out = 0;                ///< beams kept out of the d window by the KeepOutPolicy
 };
 
 /// The per-scan pipeline: owns its sensor model, mount, range bias, IMU policy, stamp policy and feature
@@ -83,8 +84,8 @@ struct PipelineStats {
 class ScanPipeline {
  public:
   /// Called with each scan's result after the features are computed and before the rolling window advances:
-  /// set keep_out[i] = 1 for beams to keep out of the d window (the runtime's obstacle policy; the footprint
-  /// collector must use the same one).
+  /// keep_out arrives with the KeepOutPolicy's beams already set; the hook may add more (an extension point:
+  /// anything it adds must be the same at collection and at run time, or the two see a different d).
   using KeepOutHook = std::function<void(const ScanResult& result, std::vector<uint8_t>& keep_out)>;
   using ProblemCallback = std::function<void(const PipelineProblem& problem)>;
 
@@ -141,6 +142,8 @@ class ScanPipeline {
   void deskew(ScanResult& out, double duration_s);
   void checkAngleOffsets(const LaserScan& scan, ScanResult& out);
   void finishScan(ScanResult& out);
+  /// Marks the beams the KeepOutPolicy keeps out of the d window (before the hook adds its own).
+  void markKeptOut(const BeamFeatures& features);
   void report(PipelineProblem::Kind kind, int64_t stamp_ns, std::string message);
 
   ScanPipelineConfig config_;

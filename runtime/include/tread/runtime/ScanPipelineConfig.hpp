@@ -51,11 +51,22 @@ struct DeskewPolicy {
   double max_extrapolation = 0.25;
 };
 
+/// Which beams stay out of the rolling d window. The window must describe the ground as the robot saw it, so
+/// obstacle-like beams are kept out; training (`tread collect`) and run time (`tread classify`) use this same
+/// geometric rule, never the classifier's own decision, so that both see the same d (doc/pipeline.md).
+struct KeepOutPolicy {
+  /// A beam whose ground residual lies more than this many robust sigmas s_t from its scan's median m_t
+  /// (r > residual_sigmas^2, Eq. 5) is kept out; 0 keeps every beam in. At 4 sigma a Gaussian floor loses
+  /// 6e-5 of its beams, so the window's spread is not truncated measurably.
+  double residual_sigmas = 4.0;
+};
+
 /// Everything the pipeline needs beyond the sensor, its calibration and the feature parameters.
 struct ScanPipelineConfig {
   ImuPolicy imu;
   StampPolicy stamps;
   DeskewPolicy deskew;
+  KeepOutPolicy keep_out;
   bool compute_features = true;  ///< false: stop after projection (calibration, the baseline)
   GpMode gp_mode = GpMode::Fast;
   /// A scan whose beams lie on average more than this many bins off the bin centres is reported once

@@ -1,0 +1,37 @@
+#pragma once
+/// @file BoundaryInputs.hpp
+/// The options that name a boundary the way every other command names a robot and sensor: --robot ROBOT.yaml
+/// [--sensor S.yaml] and a terrain. The store keys are the robot YAML's `name`, the sensor description's `id`
+/// and the terrain name (doc/svdd.md).
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "tread/core/SensorModel.hpp"
+#include "tread/core/Status.hpp"
+#include "tread/svdd/BoundaryStore.hpp"
+
+namespace tread::app {
+
+/// --robot and --sensor as given.
+struct RobotSensorOptions {
+  std::string robot, sensor;
+
+  /// Declares --robot (required) and --sensor.
+  void addOptions(CLI::App& sub);
+};
+
+/// The robot's name and the sensor's model, loaded from the options.
+struct RobotSensor {
+  std::string robot_name;
+  SensorModel sensor;
+};
+
+/// Loads the robot YAML and the sensor (--sensor, else the robot's one sensor). @return BadInput naming the
+/// file.
+Expected<RobotSensor> loadRobotSensorOptions(const RobotSensorOptions& options);
+/// The store key of a robot, sensor and terrain. @return BadInput when a part cannot name a folder.
+Expected<BoundaryKey> boundaryKeyOf(const RobotSensor& rs, const std::string& terrain);
+
+}  // namespace tread::app

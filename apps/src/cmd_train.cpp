@@ -1,0 +1,157 @@
+// tread train: footprint samples -> a robot / sensor / terrain boundary (two libsvm models) in the boundary
+// store (doc/svdd.md).
+#include <iostream>
+
+#include "BoundaryInputs.hpp"
+#include "Command.hpp"
+#include "tread/io/JsonWriter.hpp"
+#include "tread/io/SamplesFile.hpp"
+#include "tread/svdd/BoundaryTrainer.hpp"
+
+namespace tread::app {
+namespace {
+
+std::vector<std::string> splitList(const std::string& list) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : list + ",") {
+    if (c == ',' || c == ' ') {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  return out;
+}
+
+Expected<SampleSet> readAllSamples(const std::vector<std::string>& files) {
+  std::vector<SampleSet> sets;
+  for (const std::string& f : files) {
+    auto s = readSamplesFile(f);
+    if (!s) return s.status();
+    sets.push_back(std::move(*s));
+  }
+  return mergeSampleSets(std::move(sets), files);
+}
+
+/// The samples must come from this robot and this sensor's beam table.
+Status checkSamplesMatch(const SamplesHeader& h, const BoundaryKey& key, const SensorModel& sensor,
+                         const std::string& files) {
+  if (h.robot != key.robot)
+    return Status::badInput(files + ": samples of robot '" + h.robot + "', not of '" + key.robot + "'");
+  const bool same_table = h.sensor_id == sensor.id() && h.beam_count == sensor.beamCount() &&
+                          std::abs(h.angle_min - sensor.angleMin()) < 1e-6 &&
+                          std::abs(h.angle_increment - sensor.angleIncrement()) < 1e-9;
+  if (!same_table)
+    return Status::badInput(files + ": samples of sensor '" + h.sensor_id + "' (" + std::to_string(h.beam_count) +
+                            " beams), not of '" + sensor.id() + "' (" + std::to_string(sensor.beamCount()) +
+                            " beams)");
+  return Status::ok();
+}
+
+void printSummary(const TrainedBoundary& t, const std::string& dir) {
+  const BoundaryManifest& m = t.manifest;
+  std::cout << t.cv_report;
+  for (BoundaryKind kind : kBoundaryKinds) {
+    const BoundaryModelEntry& e = m.entry(kind);
+    std::cout << boundaryKindName(kind) << ": ";
+    if (!e.present) {
+      std::cout << "not trained (" << e.absent_reason << ")\n";
+      continue;
+    }
+    std::cout << "gamma " << e.gamma << ", nu " << e.nu << ", R^2 " << e.radius_squared << ", "
+              << e.support_vectors << " support vectors, " << e.samples_used << " of " << e.samples_available
+              << " samples" << (e.criterion_met ? "" : " (acceptance criterion NOT met)") << "\n";
+    for (const std::string& w : e.warnings) std::cerr << "warning: " << boundaryKindName(kind) << ": " << w << "\n";
+  }
+  std::cout << "boundary " << m.key.str() << " written to " << dir << "\n";
+}
+
+std::string summaryJson(const TrainedBoundary& t, const std::string& dir) {
+  const BoundaryManifest& m = t.manifest;
+  JsonWriter j;
+  j.beginObject().field("robot", m.key.robot).field("sensor", m.key.sensor).field("terrain", m.key.terrain);
+  j.field("version_dir", dir).field("samples", m.samples_total).field("samples_with_d", m.samples_with_d);
+  for (BoundaryKind kind : kBoundaryKinds) {
+    const BoundaryModelEntry& e = m.entry(kind);
+    j.key(boundaryKindName(kind)).beginObject().field("present", e.present);
+    if (e.present) {
+      j.field("gamma", e.gamma).field("nu", e.nu).field("radius_squared", e.radius_squared);
+      j.field("support_vectors", e.support_vectors).field("samples_used", e.samples_used);
+      j.field("criterion_met", e.criterion_met);
+    } else {
+      j.field("absent_reason", e.absent_reason);
+    }
+    j.endObject();
+  }
+  j.endObject();
+  return j.str();
+}
+
+class TrainCommand : public Command {
+ public:
+  std::string name() const override { return "train"; }
+  std::string description() const override {
+    return "Train the SVDD boundary of a robot, sensor and terrain from footprint samples into a boundary store";
+  }
+  void setup(CLI::App& sub) override {
+    sub.add_option("--samples", samples_, "samples files of `tread collect` (several drives merge)")
+        ->required()
+        ->expected(1, -1);
+    rs_.addOptions(sub);
+    sub.add_option("--terrain", terrain_, "terrain material to train (the samples' material name)")->required();
+    sub.add_option("--store", store_, "boundary store folder (created if absent)")->required();
+    sub.add_option("--features", moving_, "moving model's features, comma separated (default: training config)");
+    sub.add_option("--single-scan-features", single_, "single_scan model's features (no d)");
+    sub.add_option("--config", config_, "training parameters YAML (default: svdd/config/training.yaml values)");
+    sub.add_option("--subsample", subsample_, "samples per model after seeded subsampling");
+    sub.add_option("--seed", seed_, "seed of the subsampling, the folds' volume points");
+    sub.add_flag("--json", json_, "print a JSON summary on stdout");
+  }
+  int run(CLI::App&) override {
+    auto rs = loadRobotSensorOptions(rs_);
+    if (!rs) return reportStatus(rs.status());
+    auto key = boundaryKeyOf(*rs, terrain_);
+    if (!key) return reportStatus(key.status());
+    auto cfg = config_.empty() ? Expected<BoundaryTrainingConfig>(BoundaryTrainingConfig{})
+                               : loadBoundaryTrainingConfig(config_);
+    if (!cfg) return reportStatus(cfg.status());
+    if (!moving_.empty()) cfg->moving_features = splitList(moving_);
+    if (!single_.empty()) cfg->single_scan_features = splitList(single_);
+    if (subsample_ > 0) cfg->subsample = subsample_;
+    if (seed_) cfg->selection.seed = *seed_;
+    auto store = BoundaryStore::open(store_, true);
+    if (!store) return reportStatus(store.status());
+    auto samples = readAllSamples(samples_);
+    if (!samples) return reportStatus(samples.status());
+    if (Status s = checkSamplesMatch(samples->header, *key, rs->sensor, samples_.front()); !s)
+      return reportStatus(s);
+    auto trained = trainBoundary(*samples, samples_, *key, *cfg);
+    if (!trained) return reportStatus(trained.status());
+    auto dir = store->publish(*key, [&](const std::string& staging) { return writeTrainedBoundary(*trained, staging); });
+    if (!dir) return reportStatus(dir.status());
+    if (json_) {
+      std::cout << summaryJson(*trained, *dir) << "\n";
+      for (BoundaryKind kind : kBoundaryKinds)
+        for (const std::string& w : trained->manifest.entry(kind).warnings)
+          std::cerr << "warning: " << boundaryKindName(kind) << ": " << w << "\n";
+    } else {
+      printSummary(*trained, *dir);
+    }
+    return kExitOk;
+  }
+
+ private:
+  std::vector<std::string> samples_;
+  RobotSensorOptions rs_;
+  std::string terrain_, store_, moving_, single_, config_;
+  int64_t subsample_ = 0;
+  std::optional<uint64_t> seed_;
+  bool json_ = false;
+};
+
+const bool registered = registerCommand([] { return std::make_unique<TrainCommand>(); });
+
+}  // namespace
+}  // namespace tread::app

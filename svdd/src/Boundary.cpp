@@ -1,0 +1,103 @@
+#include "tread/svdd/Boundary.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "tread/io/SamplesFile.hpp"
+
+namespace tread {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The beam table must be the sensor's: a boundary trained on other bins scores the wrong beams.
+Status checkBeamTable(const BoundaryManifest& m, const BoundaryExpectations& e, const std::string& file) {
+  if (e.beam_count == 0) return Status::ok();
+  const bool same = m.beam_count == e.beam_count && std::abs(m.angle_min - e.angle_min) < 1e-6 &&
+                    std::abs(m.angle_increment - e.angle_increment) < 1e-9;
+  if (same) return Status::ok();
+  return Status::badInput(file + ": the boundary was trained on a beam table of " +
+                          std::to_string(m.beam_count) + " beams from " + std::to_string(m.angle_min) +
+                          " rad, the sensor has " + std::to_string(e.beam_count) + " from " +
+                          std::to_string(e.angle_min) + " rad");
+}
+
+}  // namespace
+
+int beamFeatureColumn(const std::string& name) {
+  for (size_t i = 0; i < kSampleFeatureNames.size(); ++i)
+    if (name == kSampleFeatureNames[i]) return static_cast<int>(i);
+  return -1;
+}
+
+Expected<Boundary::Part> Boundary::loadPart(const std::string& dir, const BoundaryModelEntry& entry) {
+  Part p;
+  const std::string file = (fs::path(dir) / entry.file).string();
+  if (entry.file.empty() || entry.file.find('/') != std::string::npos)
+    return Status::badInput(dir + "/boundary.yaml: model file '" + entry.file + "' must be a plain file name");
+  auto size_crc = fileSizeAndCrc(file);
+  if (!size_crc) return Status::badInput(file + ": the model file is missing or unreadable");
+  if (size_crc->first != entry.bytes || size_crc->second != entry.crc32)
+    return Status::badInput(file + ": truncated or corrupt (" + std::to_string(size_crc->first) +
+                            " bytes, the manifest says " + std::to_string(entry.bytes) +
+                            (size_crc->first == entry.bytes ? "; CRC-32 differs)" : ")"));
+  auto scaler = FeatureScaler::fromScales(entry.scales);
+  if (!scaler) return Status::badInput(dir + "/boundary.yaml: " + scaler.status().message());
+  p.scaler = std::move(*scaler);
+  for (const FeatureScale& s : entry.scales) p.columns.push_back(beamFeatureColumn(s.name));
+  auto model = SvddModel::load(file, p.scaler.dimension());
+  if (!model) return model.status();
+  p.model = std::make_shared<const SvddModel>(std::move(*model));
+  FeatureBox box;
+  box.lower = Eigen::Map<const Eigen::VectorXd>(entry.box_lower.data(), static_cast<Eigen::Index>(entry.box_lower.size()));
+  box.upper = Eigen::Map<const Eigen::VectorXd>(entry.box_upper.data(), static_cast<Eigen::Index>(entry.box_upper.size()));
+  for (uint8_t nonneg : p.scaler.nonnegativeFlags()) box.lower_is_face.push_back(nonneg ? 0 : 1);
+  p.table = std::make_shared<const DecisionTable>(DecisionTable::build(p.model, box));
+  return p;
+}
+
+Expected<Boundary> Boundary::load(const std::string& version_dir, const BoundaryKey& key,
+                                  const BoundaryExpectations& expect) {
+  const std::string file = (fs::path(version_dir) / "boundary.yaml").string();
+  auto manifest = readBoundaryManifest(file);
+  if (!manifest) return manifest.status();
+  if (!(manifest->key == key))
+    return Status::badInput(file + ": holds the boundary of " + manifest->key.str() + ", not " + key.str());
+  if (Status s = checkBeamTable(*manifest, expect, file); !s) return s;
+  if (!expect.feature_config_hash.empty() && manifest->feature_config_hash != expect.feature_config_hash)
+    return Status::badInput(file + ": trained with another feature configuration (hash " +
+                            manifest->feature_config_hash + ", this run's is " + expect.feature_config_hash +
+                            "): the features would not mean the same; pass the --config it was trained with");
+  if (manifest->calibration_hash != expect.calibration_hash && expect.warn)
+    expect.warn(file + ": trained under another calibration (hash '" + manifest->calibration_hash +
+                "', this run's is '" + expect.calibration_hash + "'); its scores may be shifted");
+  Boundary b;
+  b.manifest_ = std::move(*manifest);
+  b.dir_ = version_dir;
+  for (BoundaryKind kind : kBoundaryKinds) {
+    const BoundaryModelEntry& entry = b.manifest_.entry(kind);
+    if (!entry.present) continue;
+    auto part = loadPart(version_dir, entry);
+    if (!part) return part.status();
+    (kind == BoundaryKind::Moving ? b.moving_ : b.single_scan_) = std::move(*part);
+  }
+  if (!b.has(BoundaryKind::Moving) && !b.has(BoundaryKind::SingleScan))
+    return Status::badInput(file + ": holds no model");
+  return b;
+}
+
+void Boundary::scaled(BoundaryKind kind, const BeamFeatureRow& beam, double* out) const {
+  const Part& p = part(kind);
+  double raw[kSampleFeatureNames.size()];
+  for (size_t i = 0; i < p.columns.size(); ++i) raw[i] = beam[static_cast<size_t>(p.columns[i])];
+  p.scaler.apply(raw, out);
+}
+
+double Boundary::score(BoundaryKind kind, const BeamFeatureRow& beam) const {
+  double z[kSampleFeatureNames.size()];
+  scaled(kind, beam, z);
+  return part(kind).table->score(z);
+}
+
+}  // namespace tread

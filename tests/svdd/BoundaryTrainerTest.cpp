@@ -1,0 +1,176 @@
+#include "tread/svdd/BoundaryTrainer.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "SyntheticSamples.hpp"
+#include "TestData.hpp"
+#include "tread/svdd/Boundary.hpp"
+
+namespace tread {
+namespace {
+
+namespace fs = std::filesystem;
+
+const BoundaryKey kKey{"isr-m1", "test-sensor", "asphalt"};
+
+SensorModel testSensor() { return SensorModel::planar("test-sensor", -1.0, 0.01, 201); }
+
+BoundaryTrainingConfig quickConfig() {
+  BoundaryTrainingConfig c;
+  c.subsample = 2000;
+  c.min_samples = 300;
+  c.selection.volume_points = 20000;
+  c.selection.min_heldout = 1000;
+  return c;
+}
+
+BoundaryExpectations expectationsOf(const SensorModel& s) {
+  BoundaryExpectations e;
+  e.beam_count = s.beamCount();
+  e.angle_min = s.angleMin();
+  e.angle_increment = s.angleIncrement();
+  e.feature_config_hash = "0123456789abcdef";
+  return e;
+}
+
+class TrainedBoundaryFixture : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    sensor_ = testSensor();
+    auto t = trainBoundary(test::syntheticSamples(sensor_, "isr-m1", 4000, 7), {"s.smp"}, kKey, quickConfig());
+    ASSERT_TRUE(t) << t.status().message();
+    trained_ = std::move(*t);
+    dir_ = tmp_ / "v";
+    fs::create_directory(dir_);
+    ASSERT_TRUE(writeTrainedBoundary(trained_, dir_.string()));
+  }
+  SensorModel sensor_ = testSensor();
+  TrainedBoundary trained_;
+  test::TempDir tmp_;
+  fs::path dir_;
+};
+
+TEST_F(TrainedBoundaryFixture, BothModelsAreTrainedAndAcceptTheFloorTheyCameFrom) {
+  EXPECT_TRUE(trained_.manifest.moving.present);
+  EXPECT_TRUE(trained_.manifest.single_scan.present);
+  EXPECT_EQ(trained_.manifest.moving.samples_used, 2000);
+  EXPECT_EQ(trained_.manifest.samples_total, 4000);
+  auto b = Boundary::load(dir_.string(), kKey, expectationsOf(sensor_));
+  ASSERT_TRUE(b) << b.status().message();
+  // Fresh draws of the same floor: nearly all accepted; an obvious obstacle (10 cm residual and step) not.
+  const SampleSet fresh = test::syntheticSamples(sensor_, "isr-m1", 2000, 99);
+  int accepted = 0;
+  for (const Sample& s : fresh.samples) accepted += b->score(BoundaryKind::Moving, s.features) >= 0.0;
+  EXPECT_GT(accepted, 0.98 * 2000);
+  const BeamFeatureRow obstacle = {40.0f, 400.0f, 0.1f, 0.1f, 0.1f};
+  EXPECT_LT(b->score(BoundaryKind::Moving, obstacle), 0.0);
+  EXPECT_LT(b->score(BoundaryKind::SingleScan, obstacle), 0.0);
+}
+
+TEST_F(TrainedBoundaryFixture, LoadingRefusesATruncatedOrCorruptModelNamingTheFile) {
+  const fs::path model = dir_ / "moving.svm";
+  const std::string bytes = test::readBytes(model);
+  for (size_t cut : {size_t{0}, bytes.size() / 3, bytes.size() - 2}) {
+    test::writeBytes(model, bytes.substr(0, cut));
+    auto b = Boundary::load(dir_.string(), kKey, expectationsOf(sensor_));
+    ASSERT_FALSE(b) << "cut at " << cut;
+    EXPECT_EQ(b.status().code(), StatusCode::BadInput);
+    EXPECT_NE(b.status().message().find(model.string()), std::string::npos) << b.status().message();
+  }
+  std::string flipped = bytes;
+  flipped[flipped.size() / 2] = flipped[flipped.size() / 2] == '1' ? '2' : '1';
+  test::writeBytes(model, flipped);
+  auto b = Boundary::load(dir_.string(), kKey, expectationsOf(sensor_));
+  ASSERT_FALSE(b);
+  EXPECT_NE(b.status().message().find("corrupt"), std::string::npos);
+}
+
+TEST_F(TrainedBoundaryFixture, LoadingValidatesKeysFormatBeamTableAndFeatureConfig) {
+  BoundaryExpectations e = expectationsOf(sensor_);
+  EXPECT_EQ(Boundary::load(dir_.string(), {"isr-m1", "test-sensor", "granite"}, e).status().code(),
+            StatusCode::BadInput);
+  BoundaryExpectations other_table = e;
+  other_table.beam_count = 541;
+  EXPECT_EQ(Boundary::load(dir_.string(), kKey, other_table).status().code(), StatusCode::BadInput);
+  BoundaryExpectations other_config = e;
+  other_config.feature_config_hash = "ffffffffffffffff";
+  auto b = Boundary::load(dir_.string(), kKey, other_config);
+  ASSERT_FALSE(b);
+  EXPECT_NE(b.status().message().find("feature configuration"), std::string::npos);
+  // Another calibration only warns.
+  std::string warning;
+  BoundaryExpectations other_calib = e;
+  other_calib.calibration_hash = "abc";
+  other_calib.warn = [&](const std::string& w) { warning = w; };
+  EXPECT_TRUE(Boundary::load(dir_.string(), kKey, other_calib));
+  EXPECT_NE(warning.find("calibration"), std::string::npos);
+  // A manifest from a newer tread.
+  const fs::path manifest = dir_ / "boundary.yaml";
+  std::string text = test::readBytes(manifest);
+  text.replace(text.find("format_version: 1"), 17, "format_version: 2");
+  test::writeBytes(manifest, text);
+  auto newer = Boundary::load(dir_.string(), kKey, e);
+  ASSERT_FALSE(newer);
+  EXPECT_NE(newer.status().message().find("newer"), std::string::npos);
+}
+
+TEST(BoundaryTrainer, AModelWithTooFewSamplesIsAbsentAndRecorded) {
+  const SensorModel sensor = testSensor();
+  // 3000 samples, but only about 5 % with d: the moving model cannot be trained, the single-scan one can.
+  auto t = trainBoundary(test::syntheticSamples(sensor, "isr-m1", 3000, 3, 0.05), {"s"}, kKey, quickConfig());
+  ASSERT_TRUE(t) << t.status().message();
+  EXPECT_FALSE(t->manifest.moving.present);
+  EXPECT_NE(t->manifest.moving.absent_reason.find("minimum is 300"), std::string::npos);
+  EXPECT_TRUE(t->manifest.single_scan.present);
+}
+
+TEST(BoundaryTrainer, RefusesTooFewIdenticalOrNaNSamplesAndUnknownTerrainsOrFeatures) {
+  const SensorModel sensor = testSensor();
+  auto few = trainBoundary(test::syntheticSamples(sensor, "isr-m1", 100, 3), {"s"}, kKey, quickConfig());
+  ASSERT_FALSE(few);
+  EXPECT_NE(few.status().message().find("100 samples"), std::string::npos) << few.status().message();
+  EXPECT_NE(few.status().message().find("minimum is 300"), std::string::npos);
+
+  SampleSet same = test::syntheticSamples(sensor, "isr-m1", 1000, 3);
+  for (Sample& s : same.samples) s.features = same.samples[0].features;
+  auto identical = trainBoundary(same, {"s"}, kKey, quickConfig());
+  ASSERT_FALSE(identical);
+  EXPECT_EQ(identical.status().code(), StatusCode::BadInput);
+
+  SampleSet nan = test::syntheticSamples(sensor, "isr-m1", 1000, 3);
+  nan.samples[500].features[4] = NAN;
+  auto with_nan = trainBoundary(nan, {"s"}, kKey, quickConfig());
+  ASSERT_FALSE(with_nan);
+  EXPECT_NE(with_nan.status().message().find("NaN"), std::string::npos) << with_nan.status().message();
+
+  auto terrain = trainBoundary(test::syntheticSamples(sensor, "isr-m1", 1000, 3), {"s"},
+                               {"isr-m1", "test-sensor", "grass"}, quickConfig());
+  ASSERT_FALSE(terrain);
+  EXPECT_NE(terrain.status().message().find("asphalt"), std::string::npos);
+
+  BoundaryTrainingConfig bad = quickConfig();
+  bad.moving_features = {"d", "colour"};
+  auto feature = trainBoundary(test::syntheticSamples(sensor, "isr-m1", 1000, 3), {"s"}, kKey, bad);
+  ASSERT_FALSE(feature);
+  EXPECT_NE(feature.status().message().find("colour"), std::string::npos);
+}
+
+TEST(BoundaryTrainer, TheShippedTrainingConfigHoldsTheDefaults) {
+  auto c = loadBoundaryTrainingConfig((test::sourceDir() / "svdd/config/training.yaml").string());
+  ASSERT_TRUE(c) << c.status().message();
+  const BoundaryTrainingConfig d;
+  EXPECT_EQ(c->moving_features, d.moving_features);
+  EXPECT_EQ(c->single_scan_features, d.single_scan_features);
+  EXPECT_EQ(c->subsample, d.subsample);
+  EXPECT_EQ(c->min_samples, d.min_samples);
+  EXPECT_EQ(c->selection.gammas, d.selection.gammas);
+  EXPECT_EQ(c->selection.nus, d.selection.nus);
+  EXPECT_EQ(c->selection.min_acceptance, d.selection.min_acceptance);
+  EXPECT_EQ(c->selection.volume_points, d.selection.volume_points);
+}
+
+}  // namespace
+}  // namespace tread
