@@ -12,7 +12,11 @@
 #include "tread/io/JsonWriter.hpp"
 #include "tread/io/PredictionsFile.hpp"
 #include "tread/runtime/BagReplay.hpp"
+#include "tread/features/FeatureConfigFile.hpp"
+#include "tread/io/CalibrationFile.hpp"
 #include "tread/runtime/BaselineBeamClassifier.hpp"
+#include "tread/runtime/MaterialMap.hpp"
+#include "tread/runtime/SvddBeamClassifier.hpp"
 #include "tread/runtime/DatasetReplay.hpp"
 
 namespace tread::app {
@@ -43,8 +47,15 @@ class ClassifyCommand : public Command {
   }
 
   void setup(CLI::App& sub) override {
-    sub.add_option("--method", method_, "Classifier: baseline (the conventional cascade of height filters)")
+    sub.add_option("--method", method_,
+                   "Classifier: svdd (the stored boundaries, doc/svdd.md) or baseline (the conventional cascade "
+                   "of height filters)")
         ->required();
+    sub.add_option("--store", store_, "svdd: boundary store folder");
+    sub.add_option("--terrain", terrain_, "svdd: one terrain for the whole run");
+    sub.add_option("--material-map", material_map_, "svdd: material polygons in the odometry frame");
+    sub.add_option("--features-config", in_.features_config,
+                   "svdd: features.yaml the boundaries were trained with (default: the built-in values)");
     in_.addOptions(sub, InputOptions{true, false, true});
     sub.add_option("--casia", casia_, "Input CASIA frames folder (rings 0-6 as scan lines) instead of a bag");
     sub.add_option("--semantickitti", kitti_,
@@ -58,8 +69,10 @@ class ClassifyCommand : public Command {
   }
 
   int run(CLI::App&) override {
-    if (method_ != "baseline")
-      return reportStatus(Status::badInput("--method: unknown method '" + method_ + "' (known: baseline)"));
+    if (method_ != "baseline" && method_ != "svdd")
+      return reportStatus(Status::badInput("--method: unknown method '" + method_ + "' (known: svdd, baseline)"));
+    if (method_ == "svdd" && (store_.empty() || terrain_.empty() == material_map_.empty()))
+      return reportStatus(Status::badInput("--method svdd needs --store and one of --terrain or --material-map"));
     const int inputs = !in_.bag.empty() + !casia_.empty() + !kitti_.empty();
     if (inputs != 1)
       return reportStatus(Status::badInput("give exactly one input: --bag, --casia or --semantickitti"));
@@ -77,16 +90,25 @@ class ClassifyCommand : public Command {
     }
     auto loaded = loadInputs(in_, "classify", true);
     if (!loaded) return reportStatus(loaded.status());
-    loaded->config.compute_features = false;  // the baseline reads heights only
+    std::unique_ptr<BeamClassifier> classifier;
     Predictions pred;
-    pred.meta["method"] = "baseline";
+    if (method_ == "svdd") {
+      auto svdd = makeSvddClassifier(*loaded);
+      if (!svdd) return reportStatus(svdd.status());
+      classifier = std::move(*svdd);
+      pred.meta["store"] = store_;
+      pred.meta[terrain_.empty() ? "material_map" : "terrain"] = terrain_.empty() ? material_map_ : terrain_;
+    } else {
+      loaded->config.compute_features = false;  // the baseline reads heights only
+      classifier = std::make_unique<BaselineBeamClassifier>(*loaded->robot, params, loaded->sensor.rangeNoiseSigma());
+    }
+    pred.meta["method"] = method_;
     pred.meta["robot"] = in_.robot;
     pred.meta["k"] = fmt(params.k);
     if (!config_.empty()) pred.meta["config"] = config_;
     if (!in_.sensor.empty()) pred.meta["sensor"] = in_.sensor;
-    BaselineBeamClassifier classifier(*loaded->robot, params, loaded->sensor.rangeNoiseSigma());
-    Status s = !in_.bag.empty() ? classifyBag(*loaded, classifier, pred)
-                                : classifyDataset(*loaded, classifier, pred);
+    Status s = !in_.bag.empty() ? classifyBag(*loaded, *classifier, pred)
+                                : classifyDataset(*loaded, *classifier, pred);
     if (!s.isOk()) return reportStatus(s);
     if (Status w = writePredictions(out_, pred); !w.isOk()) return reportStatus(w);
     int64_t obstacles = 0, unknown = 0, beams = 0;
@@ -100,7 +122,7 @@ class ClassifyCommand : public Command {
       JsonWriter j;
       j.beginObject()
           .field("out", out_)
-          .field("method", "baseline")
+          .field("method", method_)
           .field("k", params.k)
           .field("scans", pred.scans.size())
           .field("beams", beams)
@@ -116,6 +138,38 @@ class ClassifyCommand : public Command {
   }
 
  private:
+  /// The boundaries of the run's terrain(s), validated against this run's sensor, features and calibration.
+  Expected<std::unique_ptr<BeamClassifier>> makeSvddClassifier(const LoadedInputs& inputs) {
+    auto store = BoundaryStore::open(store_, false);
+    if (!store) return store.status();
+    std::vector<std::string> materials{terrain_};
+    SvddBeamClassifier::MaterialLookup lookup;
+    if (!material_map_.empty()) {
+      auto map = MaterialMap::load(material_map_);
+      if (!map) return map.status();
+      materials = map->names();
+      lookup = [m = std::move(*map)](double x, double y) { return m.materialAt(x, y); };
+    }
+    BoundaryExpectations expect;
+    expect.beam_count = inputs.sensor.beamCount();
+    expect.angle_min = inputs.sensor.angleMin();
+    expect.angle_increment = inputs.sensor.angleIncrement();
+    expect.feature_config_hash = featureConfigHash(inputs.config.features);
+    expect.calibration_hash = inputs.calibration ? calibrationHash(*inputs.calibration) : "";
+    expect.warn = [](const std::string& w) { std::cerr << "warning: " << w << "\n"; };
+    std::vector<Boundary> boundaries;
+    for (const std::string& material : materials) {
+      const BoundaryKey key{inputs.robot->name, inputs.sensor.id(), material};
+      auto dir = store->currentDir(key);
+      // Never borrow another material's boundary silently (the SVDD paper's Fig. 11 failure).
+      if (!dir) return Status::badInput(dir.status().message() + " (needed for terrain '" + material + "')");
+      auto b = Boundary::load(*dir, key, expect);
+      if (!b) return b.status();
+      boundaries.push_back(std::move(*b));
+    }
+    return std::unique_ptr<BeamClassifier>(std::make_unique<SvddBeamClassifier>(std::move(boundaries), lookup));
+  }
+
   Status classifyBag(const LoadedInputs& inputs, BeamClassifier& classifier, Predictions& pred) {
     auto replay = BagReplay::open(in_.bag, in_.topics());
     if (!replay) return replay.status();
@@ -159,7 +213,7 @@ class ClassifyCommand : public Command {
   }
 
   PipelineInputs in_;
-  std::string method_, casia_, kitti_, config_, out_;
+  std::string method_, casia_, kitti_, config_, out_, store_, terrain_, material_map_;
   std::optional<double> k_;
   bool json_ = false;
 };

@@ -5,7 +5,7 @@ single_scan_features: [residual, step]  # the single_scan model (no d: cold star
 subsample: 5000        # samples per model after seeded subsampling (uniform over the drive, kept in time order)
 min_samples: 500       # a model with fewer samples is not trained; the manifest records why
 selection:
-  gammas: [0.05, 0.13, 0.32, 0.8, 2.0]     # RBF widths in scaled units (each feature's robust sigma is 1)
+  gammas: [0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 2.0]  # RBF widths in scaled units (each feature's robust sigma is 1)
   nus: [0.0005, 0.001, 0.002, 0.003, 0.01] # held-out acceptance is at most about 1 - nu, so values <= 0.003
   folds: 5               # contiguous blocks of time: neighbouring scans are correlated
   min_acceptance: 0.997  # held-out acceptance a cell needs; among those the smallest volume wins (Tax and Duin)

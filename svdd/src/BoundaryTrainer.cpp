@@ -1,6 +1,7 @@
 #include "tread/svdd/BoundaryTrainer.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -134,6 +135,21 @@ Expected<ModelResult> trainModel(const SampleSet& set, int material, BoundaryKin
   return out;
 }
 
+/// A NaN or infinite feature anywhere in the terrain's samples is bad input, whether or not subsampling
+/// would have drawn it: the file is broken.
+Status checkFiniteFeatures(const SampleSet& set, int material) {
+  for (size_t i = 0; i < set.samples.size(); ++i) {
+    const Sample& s = set.samples[i];
+    if (s.material != material) continue;
+    for (size_t k = 0; k < s.features.size(); ++k)
+      if (!std::isfinite(s.features[k]))
+        return Status::badInput("sample " + std::to_string(i) + " (stamp " + std::to_string(s.stamp_ns) +
+                                ", bin " + std::to_string(s.bin) + ") has a NaN or infinite feature '" +
+                                kSampleFeatureNames[k] + "'");
+  }
+  return Status::ok();
+}
+
 }  // namespace
 
 Expected<TrainedBoundary> trainBoundary(const SampleSet& samples, const std::vector<std::string>& sample_files,
@@ -146,6 +162,7 @@ Expected<TrainedBoundary> trainBoundary(const SampleSet& samples, const std::vec
     return Status::badInput("no samples of terrain '" + key.terrain + "' (the samples hold: " +
                             (known.empty() ? "none" : known) + ")");
   const int material = static_cast<int>(it - mats.begin());
+  if (Status s = checkFiniteFeatures(samples, material); !s) return s;
   TrainedBoundary out;
   BoundaryManifest& m = out.manifest;
   m.key = key;

@@ -77,7 +77,7 @@ TEST(BoundaryStore, RefusesAFileAsStoreAndKeysThatCannotNameAFolder) {
   EXPECT_EQ(BoundaryStore::open((tmp / "absent").string(), false).status().code(), StatusCode::NotFound);
   auto store = BoundaryStore::open((tmp / "store").string(), true);
   ASSERT_TRUE(store);
-  for (const std::string bad : {"", "..", ".hidden", "a/b", "has space", std::string(65, 'x')}) {
+  for (const std::string& bad : std::vector<std::string>{"", "..", ".hidden", "a/b", "has space", std::string(65, 'x')}) {
     auto r = store->publish({"robot", "sensor", bad}, taggedWriter("x"));
     ASSERT_FALSE(r) << "'" << bad << "'";
     EXPECT_EQ(r.status().code(), StatusCode::BadInput);

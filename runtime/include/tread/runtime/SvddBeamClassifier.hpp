@@ -1,0 +1,41 @@
+#pragma once
+/// @file SvddBeamClassifier.hpp
+/// Labels every beam with the stored SVDD boundary of the material under its hit point (SVDD paper, 3.3):
+/// the `moving` model where d is available, `single_scan` elsewhere; the score is R^2 - F(z) (Eq. 8),
+/// positive = traversable. No grid fusion: that is the obstacle grid's job.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "tread/runtime/BeamClassifier.hpp"
+#include "tread/svdd/Boundary.hpp"
+
+namespace tread {
+
+class SvddBeamClassifier : public BeamClassifier {
+ public:
+  /// The material index of an odometry-frame point (-1: unknown); nullptr: always material 0.
+  using MaterialLookup = std::function<int(double x, double y)>;
+
+  /// @param boundaries one per material index (a material without a boundary is not allowed here: the
+  ///   caller decides what unknown terrain gets). @param lookup the material at a hit point.
+  SvddBeamClassifier(std::vector<Boundary> boundaries, MaterialLookup lookup);
+
+  std::string method() const override { return "svdd"; }
+  bool needsFeatures() const override { return true; }
+  void classify(const ScanResult& scan, BeamDecisions& out) override;
+
+  /// Beams whose hit point lay on no known material (labelled unknown), summed over the scans.
+  int64_t unknownMaterialBeams() const { return unknown_material_; }
+  /// Beams decided by each model.
+  int64_t movingDecisions() const { return moving_; }
+  int64_t singleScanDecisions() const { return single_scan_; }
+
+ private:
+  std::vector<Boundary> boundaries_;
+  MaterialLookup lookup_;
+  int64_t unknown_material_ = 0, moving_ = 0, single_scan_ = 0;
+};
+
+}  // namespace tread

@@ -1,0 +1,39 @@
+#include "tread/runtime/SvddBeamClassifier.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace tread {
+
+SvddBeamClassifier::SvddBeamClassifier(std::vector<Boundary> boundaries, MaterialLookup lookup)
+    : boundaries_(std::move(boundaries)), lookup_(std::move(lookup)) {}
+
+void SvddBeamClassifier::classify(const ScanResult& scan, BeamDecisions& out) {
+  const BeamFeatures& f = scan.features;
+  const int n = f.size();
+  out.label.assign(static_cast<size_t>(n), labelCode(PredictedLabel::Unknown));
+  out.score.assign(static_cast<size_t>(n), std::numeric_limits<float>::quiet_NaN());
+  for (int b = 0; b < n; ++b) {
+    if (!f.valid[b]) continue;
+    int material = 0;
+    if (lookup_) {
+      const Eigen::Vector3f& p = scan.point_odom[static_cast<size_t>(b)];
+      material = std::isfinite(p.x()) ? lookup_(p.x(), p.y()) : -1;
+    }
+    if (material < 0 || material >= static_cast<int>(boundaries_.size())) {
+      ++unknown_material_;
+      continue;
+    }
+    const Boundary& boundary = boundaries_[static_cast<size_t>(material)];
+    const bool moving = f.d_valid[b] && boundary.has(BoundaryKind::Moving);
+    if (!moving && !boundary.has(BoundaryKind::SingleScan)) continue;  // no model for this beam: unknown
+    const BeamFeatureRow row = {f.d[b], f.r[b], f.residual[b], f.step[b], f.score[b]};
+    const double s = boundary.score(moving ? BoundaryKind::Moving : BoundaryKind::SingleScan, row);
+    ++(moving ? moving_ : single_scan_);
+    out.score[static_cast<size_t>(b)] = static_cast<float>(s);
+    out.label[static_cast<size_t>(b)] =
+        labelCode(s >= 0.0 ? PredictedLabel::Traversable : PredictedLabel::Obstacle);
+  }
+}
+
+}  // namespace tread

@@ -1,0 +1,148 @@
+// tread train, boundaries and plot-boundary from the command line, including kills mid-training.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <random>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "SyntheticSamples.hpp"
+#include "TestData.hpp"
+#include "tread/io/DescriptionYaml.hpp"
+#include "tread/svdd/Boundary.hpp"
+#include "tread/svdd/BoundaryStore.hpp"
+
+namespace tread {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Fixture {
+  test::TempDir tmp;
+  std::string robot = (test::sourceDir() / "data/robots/isr_m1.yaml").string();
+  SensorModel sensor;
+  std::string samples = (tmp / "drive.smp").string();
+  std::string store = (tmp / "store").string();
+
+  explicit Fixture(int n = 6000, double with_d = 1.0) {
+    auto r = loadRobotDescription(robot);
+    EXPECT_TRUE(r);
+    auto s = loadRobotSensor(robot, *r);
+    EXPECT_TRUE(s);
+    sensor = *s;
+    EXPECT_TRUE(writeSamplesFile(samples, test::syntheticSamples(sensor, r->name, n, 5, with_d)));
+  }
+  std::string trainArgs(const std::string& extra = "") const {
+    return "train --samples " + test::shellQuote(samples) + " --robot " + test::shellQuote(robot) +
+           " --terrain asphalt --store " + test::shellQuote(store) + " " + extra;
+  }
+  /// A small grid and volume: the kill test is about the store, not about the search (and runs under ASan).
+  std::string quickTrainArgs() const {
+    const std::string cfg = (tmp / "quick.yaml").string();
+    test::writeBytes(cfg, "subsample: 1500\nselection: {gammas: [0.1, 0.5], nus: [0.002, 0.01], volume_points: 20000}\n");
+    return trainArgs("--config " + test::shellQuote(cfg));
+  }
+  BoundaryKey key() const { return {"isr-m1", sensor.id(), "asphalt"}; }
+};
+
+TEST(TrainCommand, TrainsListsShowsPlotsAndRemoves) {
+  Fixture f;
+  const test::RunResult t = test::runTread(f.trainArgs("--json"));
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("\"moving\":{\"present\":true"), std::string::npos) << t.out;
+  const test::RunResult list = test::runTread("boundaries list --store " + test::shellQuote(f.store));
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  EXPECT_NE(list.out.find("isr-m1/" + f.sensor.id() + "/asphalt"), std::string::npos) << list.out;
+  const std::string key_args = " --store " + test::shellQuote(f.store) + " --robot " + test::shellQuote(f.robot) +
+                               " --terrain asphalt";
+  const test::RunResult show = test::runTread("boundaries show" + key_args);
+  ASSERT_EQ(show.exit_code, 0) << show.err;
+  EXPECT_NE(show.out.find("<- chosen"), std::string::npos) << show.out;
+  const std::string png = (f.tmp / "b.png").string();
+  const test::RunResult plot = test::runTread("plot-boundary --store " + test::shellQuote(f.store) + " --robot " +
+                                              test::shellQuote(f.robot) + " --terrain asphalt --out " +
+                                              test::shellQuote(png) + " --samples " + test::shellQuote(f.samples));
+  ASSERT_EQ(plot.exit_code, 0) << plot.err;
+  EXPECT_EQ(test::readBytes(png).substr(1, 3), "PNG");
+  const test::RunResult rm = test::runTread("boundaries remove" + key_args);
+  ASSERT_EQ(rm.exit_code, 0) << rm.err;
+  EXPECT_EQ(test::runTread("boundaries show" + key_args).exit_code, 2);
+}
+
+TEST(TrainCommand, BadInputExitsTwoAndWritesNoBoundary) {
+  Fixture f(200);
+  const test::RunResult few = test::runTread(f.trainArgs());
+  EXPECT_EQ(few.exit_code, 2);
+  EXPECT_NE(few.err.find("200 samples"), std::string::npos) << few.err;
+  EXPECT_NE(few.err.find("minimum is 500"), std::string::npos) << few.err;
+  test::writeBytes(f.tmp / "file", "x");
+  const test::RunResult file_store =
+      test::runTread("train --samples " + test::shellQuote(f.samples) + " --robot " + test::shellQuote(f.robot) +
+                     " --terrain asphalt --store " + test::shellQuote((f.tmp / "file").string()));
+  EXPECT_EQ(file_store.exit_code, 2);
+  EXPECT_NE(file_store.err.find("not a folder"), std::string::npos) << file_store.err;
+  const test::RunResult terrain = test::runTread(
+      "train --samples " + test::shellQuote(f.samples) + " --robot " + test::shellQuote(f.robot) +
+      " --terrain grass --store " + test::shellQuote(f.store));
+  EXPECT_EQ(terrain.exit_code, 2);
+  EXPECT_NE(terrain.err.find("grass"), std::string::npos);
+  // Samples of another sensor's beam table.
+  const std::string other = (f.tmp / "other.smp").string();
+  ASSERT_TRUE(writeSamplesFile(other, test::syntheticSamples(SensorModel::planar("x", -1, 0.01, 100), "isr-m1", 2000, 1)));
+  const test::RunResult mixed = test::runTread("train --samples " + test::shellQuote(other) + " --robot " +
+                                               test::shellQuote(f.robot) + " --terrain asphalt --store " +
+                                               test::shellQuote(f.store));
+  EXPECT_EQ(mixed.exit_code, 2);
+  EXPECT_NE(mixed.err.find("sensor"), std::string::npos) << mixed.err;
+  EXPECT_TRUE(!fs::exists(f.store) || BoundaryStore::open(f.store, false)->list().empty());
+}
+
+/// Runs `tread train` in a child and kills it with SIGKILL after `delay`.
+void trainAndKill(const Fixture& f, std::chrono::microseconds delay) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + test::shellQuote(test::treadExecutable()) + " " + f.quickTrainArgs() +
+                                    " >/dev/null 2>&1").c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::this_thread::sleep_for(delay);
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+}
+
+TEST(TrainCommand, AKillAtAnyMomentLeavesThePreviousBoundaryLoadable) {
+  Fixture f;
+  ASSERT_EQ(test::runTread(f.quickTrainArgs()).exit_code, 0);
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(test::runTread(f.quickTrainArgs()).exit_code, 0);
+  const auto full = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start);
+  auto store = BoundaryStore::open(f.store, false);
+  ASSERT_TRUE(store);
+  BoundaryExpectations expect;
+  expect.beam_count = f.sensor.beamCount();
+  expect.angle_min = f.sensor.angleMin();
+  expect.angle_increment = f.sensor.angleIncrement();
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int64_t> when(0, full.count() * 11 / 10);
+  for (int kill = 0; kill < 24; ++kill) {
+    trainAndKill(f, std::chrono::microseconds(when(rng)));
+    auto dir = store->currentDir(f.key());
+    ASSERT_TRUE(dir) << "kill " << kill << ": " << dir.status().message();
+    auto b = Boundary::load(*dir, f.key(), expect);
+    ASSERT_TRUE(b) << "kill " << kill << ": " << b.status().message();
+  }
+  // The next run cleans what the killed ones left and publishes normally.
+  ASSERT_EQ(test::runTread(f.quickTrainArgs()).exit_code, 0);
+  for (const auto& e : fs::directory_iterator(store->combinationDir(f.key()))) {
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(name == "current" || (name.size() == 7 && name[0] == 'v')) << "stray " << name;
+  }
+}
+
+}  // namespace
+}  // namespace tread
