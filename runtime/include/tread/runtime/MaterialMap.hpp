@@ -1,0 +1,54 @@
+#pragma once
+/// @file MaterialMap.hpp
+/// Terrain materials as polygons in the odometry frame (`tread collect --material-map`, doc/collect.md): one
+/// drive over several surfaces gives samples of each, labelled by where they lie.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tread/core/Status.hpp"
+#include "tread/runtime/FootprintCollector.hpp"
+
+namespace tread {
+
+/// One polygon of a material.
+struct MaterialRegion {
+  int material = 0;                      ///< index into MaterialMap::names()
+  std::vector<Eigen::Vector2d> polygon;  ///< odometry frame [m], either orientation
+};
+
+/// Polygons of materials; later polygons win where they overlap.
+class MaterialMap {
+ public:
+  /// Loads `{default: NAME (optional), materials: [{name, frame: odom, polygon: [[x, y], ...]}, ...]}`.
+  /// @return BadInput naming the file, line and key: unknown keys, a frame other than odom, a polygon of
+  /// fewer
+  ///   than three points, more than 256 materials; NotFound when the file is missing.
+  [[nodiscard]] static Expected<MaterialMap> load(const std::string& path);
+
+  /// Adds a polygon (later ones win). @return the material's index (names are merged).
+  int add(const std::string& name, std::vector<Eigen::Vector2d> polygon);
+  /// Sets the material of points outside every polygon (none by default: such samples are dropped).
+  void setDefault(const std::string& name);
+
+  /// Material index at an odometry-frame point, the default outside all polygons, else -1.
+  int materialAt(double x, double y) const;
+  /// materialAt as a collector's material source (the map is copied into it).
+  MaterialSource source() const;
+  /// Distinct material names, in order of first appearance (the default's included).
+  const std::vector<std::string>& names() const { return names_; }
+  const std::vector<MaterialRegion>& regions() const { return regions_; }
+  std::optional<int> defaultMaterial() const { return default_; }
+
+ private:
+  int indexOf(const std::string& name);
+
+  std::vector<std::string> names_;
+  std::vector<MaterialRegion> regions_;
+  std::optional<int> default_;
+};
+
+}  // namespace tread

@@ -1,0 +1,92 @@
+#include "tread/runtime/MaterialMap.hpp"
+
+#include "tread/yaml/YamlMapReader.hpp"
+
+namespace tread {
+namespace {
+
+// Polygon corners further out than this are a typo (odometry frames of one drive span kilometres at most).
+constexpr double kMaxCoordinate = 1e6;
+constexpr size_t kMaxMaterials = 256;  // Sample::material is a uint8
+
+/// Even-odd point in polygon.
+bool contains(const std::vector<Eigen::Vector2d>& poly, double x, double y) {
+  bool inside = false;
+  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Eigen::Vector2d& a = poly[i];
+    const Eigen::Vector2d& b = poly[j];
+    if ((a.y() > y) != (b.y() > y) && x < (b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x())
+      inside = !inside;
+  }
+  return inside;
+}
+
+/// Reads one `{name, frame, polygon}` entry into the map. @return the reader's first error.
+Status readRegion(const YAML::Node& node, const std::string& path, size_t i, MaterialMap& map) {
+  YamlMapReader r(node, path, "materials[" + std::to_string(i) + "]");
+  const std::string name = r.requireString("name");
+  r.getChoice("frame", "odom", {"odom"});
+  if (!r.has("polygon")) r.fail("polygon", "is missing");
+  std::vector<Eigen::Vector2d> poly;
+  for (const auto& t : r.getDoubleTuples("polygon", 2, closedRange(-kMaxCoordinate, kMaxCoordinate)))
+    poly.emplace_back(t[0], t[1]);
+  if (r.status().isOk() && poly.size() < 3)
+    r.fail("polygon", "must list at least three [x, y] points (has " + std::to_string(poly.size()) + ")");
+  if (Status s = r.finish(); !s) return s;
+  map.add(name, std::move(poly));
+  if (map.names().size() > kMaxMaterials) {
+    r.fail("name", "is material number 257: at most 256 materials");
+    return r.status();
+  }
+  return Status::ok();
+}
+
+}  // namespace
+
+Expected<MaterialMap> MaterialMap::load(const std::string& path) {
+  auto doc = loadYamlFile(path);
+  if (!doc) return doc.status();
+  YamlMapReader r(*doc, path);
+  MaterialMap map;
+  const std::string def = r.getString("default", "");
+  YAML::Node mats = r.child("materials");
+  if (!mats || !mats.IsSequence() || mats.size() == 0) {
+    r.fail("materials", "must be a non-empty list of {name, frame: odom, polygon: [[x, y], ...]}");
+    return r.status();
+  }
+  if (Status s = r.finish(); !s) return s;
+  for (size_t i = 0; i < mats.size(); ++i)
+    if (Status s = readRegion(mats[i], path, i, map); !s) return s;
+  if (!def.empty()) map.setDefault(def);
+  return map;
+}
+
+int MaterialMap::indexOf(const std::string& name) {
+  for (size_t i = 0; i < names_.size(); ++i)
+    if (names_[i] == name) return static_cast<int>(i);
+  names_.push_back(name);
+  return static_cast<int>(names_.size()) - 1;
+}
+
+int MaterialMap::add(const std::string& name, std::vector<Eigen::Vector2d> polygon) {
+  const int m = indexOf(name);
+  regions_.push_back({m, std::move(polygon)});
+  return m;
+}
+
+void MaterialMap::setDefault(const std::string& name) {
+  default_ = indexOf(name);
+}
+
+int MaterialMap::materialAt(double x, double y) const {
+  // Later polygons win: search from the back.
+  for (auto it = regions_.rbegin(); it != regions_.rend(); ++it)
+    if (contains(it->polygon, x, y)) return it->material;
+  return default_.value_or(-1);
+}
+
+MaterialSource MaterialMap::source() const {
+  return [map = *this](double x, double y) { return map.materialAt(x, y); };
+}
+
+}  // namespace tread
