@@ -270,7 +270,8 @@ class CollectCommand : public Command {
     auto replay = DatasetReplay::open(casia_, "casia", loaded.sensor.mount(), loaded.config);
     if (!replay) return replay.status();
     const SensorModel& grid = (*replay)->sensor();
-    set.header.sensor_id = grid.id();
+    // The store key is the description's id; the bin table is the dataset grid the rings are binned on.
+    set.header.sensor_id = loaded.sensor.id();
     set.header.beam_count = grid.beamCount();
     set.header.angle_min = grid.angleMin();
     set.header.angle_increment = grid.angleIncrement();
