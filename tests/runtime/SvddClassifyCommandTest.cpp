@@ -1,0 +1,91 @@
+// collect -> train -> classify --method svdd on a short simulated drive, and the refusals of classify.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "TestData.hpp"
+#include "tread/io/PredictionsFile.hpp"
+
+namespace tread {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The indoor hall shortened to `seconds`, its robot path made absolute.
+fs::path hallScene(const test::TempDir& dir, double seconds) {
+  std::ifstream in(test::sourceDir() / "data/scenes/indoor_hall.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::string key = "robot: ../robots/";
+  text.replace(text.find(key), key.size(), "robot: " + (test::sourceDir() / "data/robots").string() + "/");
+  text += "\nduration: " + std::to_string(seconds) + "\n";
+  const fs::path p = dir / "hall.yaml";
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string q(const fs::path& p) { return test::shellQuote(p); }
+
+TEST(SvddClassifyCommand, CollectTrainClassifyLabelsEveryValidBeam) {
+  test::TempDir dir;
+  const std::string robot = q(test::sourceDir() / "data/robots/tetra_ds.yaml");
+  for (const auto& [seed, bag] : {std::pair{"4", "train"}, {"5", "test"}}) {
+    auto sim = test::runTread("simulate --scene " + q(hallScene(dir, 20.0)) + " --seed " + seed + " --out " +
+                              q(dir / bag));
+    ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  }
+  auto collect = test::runTread("collect --bag " + q(dir / "train") + " --robot " + robot +
+                                " --terrain pvc --out " + q(dir / "s.smp"));
+  ASSERT_EQ(collect.exit_code, 0) << collect.err;
+  auto train = test::runTread("train --samples " + q(dir / "s.smp") + " --robot " + robot +
+                              " --terrain pvc --store " + q(dir / "store") + " --subsample 2000");
+  ASSERT_EQ(train.exit_code, 0) << train.err;
+  auto classify = test::runTread("classify --method svdd --bag " + q(dir / "test") + " --robot " + robot +
+                                 " --store " + q(dir / "store") + " --terrain pvc --out " + q(dir / "p.tbt"));
+  ASSERT_EQ(classify.exit_code, 0) << classify.err;
+  auto pred = readPredictions((dir / "p.tbt").string());
+  ASSERT_TRUE(pred) << pred.status().message();
+  EXPECT_EQ(pred->meta.at("method"), "svdd");
+  int64_t traversable = 0, obstacle = 0;
+  for (const auto& scan : pred->scans)
+    for (size_t b = 0; b < scan.label.size(); ++b) {
+      traversable += scan.label[b] == labelCode(PredictedLabel::Traversable);
+      obstacle += scan.label[b] == labelCode(PredictedLabel::Obstacle);
+      if (scan.label[b] != labelCode(PredictedLabel::Unknown))
+        EXPECT_EQ(scan.score[b] >= 0.0f, scan.label[b] == labelCode(PredictedLabel::Traversable));
+    }
+  EXPECT_GT(traversable, 10000);
+  EXPECT_GT(obstacle, 10000);
+  // Against the simulator's truth (a development figure: 0.963 / 0.968 here, the walls make most obstacles).
+  auto eval = test::runTread("eval --pred " + q(dir / "p.tbt") + " --truth " + q(dir / "test") + " --json");
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  auto number = [&](const std::string& key) {
+    const size_t at = eval.out.find("\"" + key + "\": ");
+    return at == std::string::npos ? -1.0 : std::stod(eval.out.substr(at + key.size() + 4));
+  };
+  EXPECT_GT(number("recall"), 0.9) << eval.out.substr(0, 600);
+  EXPECT_GT(number("specificity"), 0.9) << eval.out.substr(0, 600);
+  // A terrain without a boundary is refused, never borrowed from another.
+  auto granite = test::runTread("classify --method svdd --bag " + q(dir / "test") + " --robot " + robot +
+                                " --store " + q(dir / "store") + " --terrain granite --out " + q(dir / "g.tbt"));
+  EXPECT_EQ(granite.exit_code, 2);
+  EXPECT_NE(granite.err.find("granite"), std::string::npos) << granite.err;
+  EXPECT_FALSE(fs::exists(dir / "g.tbt"));
+  // Features computed with another configuration would not mean the same.
+  const fs::path cfg = dir / "features.yaml";
+  std::ofstream(cfg) << "window:\n  size: 7\n  min_entries: 5\n";
+  auto other = test::runTread("classify --method svdd --bag " + q(dir / "test") + " --robot " + robot +
+                              " --store " + q(dir / "store") + " --terrain pvc --features-config " + q(cfg) +
+                              " --out " + q(dir / "o.tbt"));
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("feature configuration"), std::string::npos) << other.err;
+  auto usage = test::runTread("classify --method svdd --bag " + q(dir / "test") + " --robot " + robot +
+                              " --out " + q(dir / "u.tbt"));
+  EXPECT_EQ(usage.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace tread
