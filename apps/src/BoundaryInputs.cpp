@@ -19,8 +19,7 @@ Expected<RobotSensor> loadRobotSensorOptions(const RobotSensorOptions& o) {
 
 Expected<BoundaryKey> boundaryKeyOf(const RobotSensor& rs, const std::string& terrain) {
   BoundaryKey key{rs.robot_name, rs.sensor.id(), terrain};
-  for (const auto& [part, what] : {std::pair{&key.robot, "robot"}, {&key.sensor, "sensor"}, {&key.terrain, "terrain"}})
-    if (Status s = checkBoundaryKeyPart(*part, what); !s) return s;
+  if (Status s = checkBoundaryKey(key); !s) return s;
   return key;
 }
 

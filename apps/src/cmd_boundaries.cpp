@@ -9,7 +9,9 @@
 namespace tread::app {
 namespace {
 
-std::string manifestPath(const std::string& dir) { return dir + "/boundary.yaml"; }
+std::string manifestPath(const std::string& dir) {
+  return dir + "/boundary.yaml";
+}
 
 void modelJson(JsonWriter& j, const BoundaryModelEntry& e, bool with_cv) {
   j.beginObject().field("present", e.present).field("samples_available", e.samples_available);
@@ -28,7 +30,8 @@ void modelJson(JsonWriter& j, const BoundaryModelEntry& e, bool with_cv) {
     for (const SvddCvCell& c : e.cv) {
       j.beginObject().field("gamma", c.gamma).field("nu", c.nu).field("acceptance", c.acceptance);
       j.field("heldout", c.heldout).field("volume", c.volume).field("volume_se", c.volume_se);
-      j.field("accepts_face", c.accepts_face).field("support_vectors", c.support_vectors);
+      j.field("folds", c.folds_evaluated).field("accepts_face", c.accepts_face);
+      j.field("support_vectors", c.support_vectors);
       j.field("eligible", c.eligible).endObject();
     }
     j.endArray();
@@ -56,21 +59,12 @@ std::string modelLine(const BoundaryModelEntry& e) {
          std::to_string(e.support_vectors) + " SVs" + (e.criterion_met ? "" : ", criterion not met");
 }
 
-void printCv(const BoundaryModelEntry& e) {
-  std::printf("  %9s %8s %10s %8s %18s %5s %5s %s\n", "gamma", "nu", "acceptance", "heldout", "volume", "face",
-              "SVs", "eligible");
-  for (const SvddCvCell& c : e.cv) {
-    const bool chosen = c.gamma == e.gamma && c.nu == e.nu;
-    std::printf("  %9.4g %8.4g %10.5f %8lld %9.5f+-%-7.5f %5s %5d %s%s\n", c.gamma, c.nu, c.acceptance,
-                static_cast<long long>(c.heldout), c.volume, c.volume_se, c.accepts_face ? "yes" : "no",
-                c.support_vectors, c.eligible ? "yes" : "no", chosen ? "  <- chosen" : "");
-  }
-}
-
 class BoundariesCommand : public Command {
  public:
   std::string name() const override { return "boundaries"; }
-  std::string description() const override { return "List, show or remove the boundaries of a boundary store"; }
+  std::string description() const override {
+    return "List, show or remove the boundaries of a boundary store";
+  }
   void setup(CLI::App& sub) override {
     sub.require_subcommand(1);
     list_ = sub.add_subcommand("list", "every robot / sensor / terrain combination with a current boundary");
@@ -91,8 +85,10 @@ class BoundariesCommand : public Command {
     if (!key) return reportStatus(key.status());
     if (remove_->parsed()) {
       if (Status s = store->remove(*key); !s) return reportStatus(s);
-      if (json_) std::cout << JsonWriter().beginObject().field("removed", key->str()).endObject().str() << "\n";
-      else std::cout << "removed " << key->str() << " from " << store_ << "\n";
+      if (json_)
+        std::cout << JsonWriter().beginObject().field("removed", key->str()).endObject().str() << "\n";
+      else
+        std::cout << "removed " << key->str() << " from " << store_ << "\n";
       return kExitOk;
     }
     return runShow(*store, *key);
@@ -142,7 +138,8 @@ class BoundariesCommand : public Command {
               << m->sources.size() << " source(s)\n";
     for (BoundaryKind kind : kBoundaryKinds) {
       std::cout << boundaryKindName(kind) << ": " << modelLine(m->entry(kind)) << "\n";
-      if (m->entry(kind).present) printCv(m->entry(kind));
+      const BoundaryModelEntry& e = m->entry(kind);
+      if (e.present) std::cout << formatCvTable(e.cv, e.gamma, e.nu);
     }
     return kExitOk;
   }

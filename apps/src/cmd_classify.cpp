@@ -9,24 +9,19 @@
 #include "PipelineInputs.hpp"
 #include "Progress.hpp"
 #include "tread/baseline/CascadeConfigFile.hpp"
+#include "tread/core/NumberText.hpp"
+#include "tread/features/FeatureConfigFile.hpp"
+#include "tread/io/CalibrationFile.hpp"
 #include "tread/io/JsonWriter.hpp"
 #include "tread/io/PredictionsFile.hpp"
 #include "tread/runtime/BagReplay.hpp"
-#include "tread/features/FeatureConfigFile.hpp"
-#include "tread/io/CalibrationFile.hpp"
 #include "tread/runtime/BaselineBeamClassifier.hpp"
+#include "tread/runtime/DatasetReplay.hpp"
 #include "tread/runtime/MaterialMap.hpp"
 #include "tread/runtime/SvddBeamClassifier.hpp"
-#include "tread/runtime/DatasetReplay.hpp"
 
 namespace tread::app {
 namespace {
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 /// Appends one scan's decisions to the predictions (stamps are unique: the pipeline rejects repeats).
 void addScan(Predictions& pred, int64_t stamp_ns, const BeamDecisions& d) {
@@ -47,9 +42,10 @@ class ClassifyCommand : public Command {
   }
 
   void setup(CLI::App& sub) override {
-    sub.add_option("--method", method_,
-                   "Classifier: svdd (the stored boundaries, doc/svdd.md) or baseline (the conventional cascade "
-                   "of height filters)")
+    sub.add_option(
+           "--method", method_,
+           "Classifier: svdd (the stored boundaries, doc/svdd.md) or baseline (the conventional cascade "
+           "of height filters)")
         ->required();
     sub.add_option("--store", store_, "svdd: boundary store folder");
     sub.add_option("--terrain", terrain_, "svdd: one terrain for the whole run");
@@ -70,9 +66,11 @@ class ClassifyCommand : public Command {
 
   int run(CLI::App&) override {
     if (method_ != "baseline" && method_ != "svdd")
-      return reportStatus(Status::badInput("--method: unknown method '" + method_ + "' (known: svdd, baseline)"));
+      return reportStatus(
+          Status::badInput("--method: unknown method '" + method_ + "' (known: svdd, baseline)"));
     if (method_ == "svdd" && (store_.empty() || terrain_.empty() == material_map_.empty()))
-      return reportStatus(Status::badInput("--method svdd needs --store and one of --terrain or --material-map"));
+      return reportStatus(
+          Status::badInput("--method svdd needs --store and one of --terrain or --material-map"));
     const int inputs = !in_.bag.empty() + !casia_.empty() + !kitti_.empty();
     if (inputs != 1)
       return reportStatus(Status::badInput("give exactly one input: --bag, --casia or --semantickitti"));
@@ -100,11 +98,12 @@ class ClassifyCommand : public Command {
       pred.meta[terrain_.empty() ? "material_map" : "terrain"] = terrain_.empty() ? material_map_ : terrain_;
     } else {
       loaded->config.compute_features = false;  // the baseline reads heights only
-      classifier = std::make_unique<BaselineBeamClassifier>(*loaded->robot, params, loaded->sensor.rangeNoiseSigma());
+      classifier =
+          std::make_unique<BaselineBeamClassifier>(*loaded->robot, params, loaded->sensor.rangeNoiseSigma());
     }
     pred.meta["method"] = method_;
     pred.meta["robot"] = in_.robot;
-    pred.meta["k"] = fmt(params.k);
+    pred.meta["k"] = messageText(params.k);
     if (!config_.empty()) pred.meta["config"] = config_;
     if (!in_.sensor.empty()) pred.meta["sensor"] = in_.sensor;
     Status s = !in_.bag.empty() ? classifyBag(*loaded, *classifier, pred)
@@ -143,12 +142,12 @@ class ClassifyCommand : public Command {
     auto store = BoundaryStore::open(store_, false);
     if (!store) return store.status();
     std::vector<std::string> materials{terrain_};
-    SvddBeamClassifier::MaterialLookup lookup;
+    MaterialSource lookup;
     if (!material_map_.empty()) {
       auto map = MaterialMap::load(material_map_);
       if (!map) return map.status();
       materials = map->names();
-      lookup = [m = std::move(*map)](double x, double y) { return m.materialAt(x, y); };
+      lookup = map->source();
     }
     BoundaryExpectations expect;
     expect.beam_count = inputs.sensor.beamCount();
@@ -167,7 +166,8 @@ class ClassifyCommand : public Command {
       if (!b) return b.status();
       boundaries.push_back(std::move(*b));
     }
-    return std::unique_ptr<BeamClassifier>(std::make_unique<SvddBeamClassifier>(std::move(boundaries), lookup));
+    return std::unique_ptr<BeamClassifier>(
+        std::make_unique<SvddBeamClassifier>(std::move(boundaries), lookup));
   }
 
   Status classifyBag(const LoadedInputs& inputs, BeamClassifier& classifier, Predictions& pred) {

@@ -12,9 +12,11 @@
 #include "Command.hpp"
 #include "PipelineInputs.hpp"
 #include "Progress.hpp"
+#include "tread/core/NumberText.hpp"
 #include "tread/features/FeatureConfigFile.hpp"
 #include "tread/io/CalibrationFile.hpp"
 #include "tread/io/JsonWriter.hpp"
+#include "tread/io/OutputPath.hpp"
 #include "tread/io/SamplesFile.hpp"
 #include "tread/runtime/BagReplay.hpp"
 #include "tread/runtime/CorridorCollector.hpp"
@@ -42,37 +44,6 @@ struct CollectSummary {
   double distance = 0.0;
   bool has_distance = true;  ///< false for a dataset (the vehicle stands still)
 };
-
-/// Every file an input option names (and, for a folder, the files in it), to keep --out off them.
-std::vector<std::string> inputFiles(const std::vector<std::string>& given) {
-  std::vector<std::string> files;
-  for (const auto& g : given) {
-    if (g.empty()) continue;
-    files.push_back(g);
-    std::error_code ec;
-    if (!fs::is_directory(g, ec)) continue;
-    for (auto it = fs::recursive_directory_iterator(g, ec); !ec && it != fs::recursive_directory_iterator();
-         it.increment(ec))
-      files.push_back(it->path().string());
-  }
-  return files;
-}
-
-/// BadInput when --out names an input file, is an existing non-regular file, or lies in a missing folder.
-Status checkOutput(const std::string& out, const std::vector<std::string>& inputs) {
-  std::error_code ec;
-  if (fs::exists(out, ec)) {
-    if (!fs::is_regular_file(out, ec))
-      return Status::badInput("--out " + out + ": exists and is not a regular file");
-    for (const auto& in : inputs)
-      if (fs::equivalent(out, in, ec))
-        return Status::badInput("--out " + out + ": is the input file " + in + " (give a new samples path)");
-  }
-  const fs::path parent = fs::path(out).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent, ec))
-    return Status::badInput("--out " + out + ": folder " + parent.string() + " does not exist");
-  return Status::ok();
-}
 
 /// Distinct (source, stamp) pairs among the samples (they are sorted by source, then stamp).
 int64_t distinctScans(const std::vector<Sample>& samples) {
@@ -140,7 +111,8 @@ class CollectCommand : public Command {
     if (Status s = checkOptions(); !s) return reportStatus(s);
     auto loaded = loadInputs(in_, "collect", true);
     if (!loaded) return reportStatus(loaded.status());
-    if (Status s = checkOutput(out_, inputFiles(inputList(*loaded))); !s) return reportStatus(s);
+    if (Status s = checkOutputPath("--out", out_, expandInputFiles(inputList(*loaded))); !s)
+      return reportStatus(s);
     SampleSet set;
     set.header = baseHeader(*loaded);
     CollectSummary sum;
@@ -248,7 +220,8 @@ class CollectCommand : public Command {
       return Status::badInput(in_.bag + ": has no odometry messages: collect needs the robot's motion");
     if (st.distance < kMinDistance)
       return Status::badInput(in_.bag + ": the robot never moves (drove " + std::to_string(st.distance) +
-                              " m, less than 0.05 m): it drove over nothing it saw");
+                              " m, less than " + messageText(kMinDistance) +
+                              " m): it drove over nothing it saw");
     set.samples = collector.takeSamples();
     sum.scans = st.scans + st.scans_without_pose;
     sum.beams_hit = st.beams_hit;

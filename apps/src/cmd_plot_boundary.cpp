@@ -4,6 +4,7 @@
 
 #include "BoundaryInputs.hpp"
 #include "Command.hpp"
+#include "tread/io/OutputPath.hpp"
 #include "tread/io/SamplesFile.hpp"
 #include "tread/svdd/BoundaryPlot.hpp"
 
@@ -14,7 +15,8 @@ class PlotBoundaryCommand : public Command {
  public:
   std::string name() const override { return "plot-boundary"; }
   std::string description() const override {
-    return "Draw stored boundaries and their samples in the feature plane (PNG, like the SVDD paper's Fig. 9)";
+    return "Draw stored boundaries and their samples in the feature plane (PNG, like the SVDD paper's Fig. "
+           "9)";
   }
   void setup(CLI::App& sub) override {
     sub.add_option("--store", store_, "boundary store folder")->required();
@@ -31,6 +33,8 @@ class PlotBoundaryCommand : public Command {
     if (!rs) return reportStatus(rs.status());
     auto store = BoundaryStore::open(store_, false);
     if (!store) return reportStatus(store.status());
+    if (Status s = checkOutputPath("--out", out_, expandInputFiles({samples_, rs_.robot, rs_.sensor})); !s)
+      return reportStatus(s);
     const BoundaryKind kind = model_ == "moving" ? BoundaryKind::Moving : BoundaryKind::SingleScan;
     std::vector<Boundary> boundaries;
     for (const std::string& t : terrains_) {

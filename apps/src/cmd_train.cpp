@@ -11,20 +11,6 @@
 namespace tread::app {
 namespace {
 
-std::vector<std::string> splitList(const std::string& list) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : list + ",") {
-    if (c == ',' || c == ' ') {
-      if (!cur.empty()) out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  return out;
-}
-
 Expected<SampleSet> readAllSamples(const std::vector<std::string>& files) {
   std::vector<SampleSet> sets;
   for (const std::string& f : files) {
@@ -44,9 +30,9 @@ Status checkSamplesMatch(const SamplesHeader& h, const BoundaryKey& key, const S
                           std::abs(h.angle_min - sensor.angleMin()) < 1e-6 &&
                           std::abs(h.angle_increment - sensor.angleIncrement()) < 1e-9;
   if (!same_table)
-    return Status::badInput(files + ": samples of sensor '" + h.sensor_id + "' (" + std::to_string(h.beam_count) +
-                            " beams), not of '" + sensor.id() + "' (" + std::to_string(sensor.beamCount()) +
-                            " beams)");
+    return Status::badInput(files + ": samples of sensor '" + h.sensor_id + "' (" +
+                            std::to_string(h.beam_count) + " beams), not of '" + sensor.id() + "' (" +
+                            std::to_string(sensor.beamCount()) + " beams)");
   return Status::ok();
 }
 
@@ -63,7 +49,8 @@ void printSummary(const TrainedBoundary& t, const std::string& dir) {
     std::cout << "gamma " << e.gamma << ", nu " << e.nu << ", R^2 " << e.radius_squared << ", "
               << e.support_vectors << " support vectors, " << e.samples_used << " of " << e.samples_available
               << " samples" << (e.criterion_met ? "" : " (acceptance criterion NOT met)") << "\n";
-    for (const std::string& w : e.warnings) std::cerr << "warning: " << boundaryKindName(kind) << ": " << w << "\n";
+    for (const std::string& w : e.warnings)
+      std::cerr << "warning: " << boundaryKindName(kind) << ": " << w << "\n";
   }
   std::cout << "boundary " << m.key.str() << " written to " << dir << "\n";
 }
@@ -93,18 +80,24 @@ class TrainCommand : public Command {
  public:
   std::string name() const override { return "train"; }
   std::string description() const override {
-    return "Train the SVDD boundary of a robot, sensor and terrain from footprint samples into a boundary store";
+    return "Train the SVDD boundary of a robot, sensor and terrain from footprint samples into a boundary "
+           "store";
   }
   void setup(CLI::App& sub) override {
     sub.add_option("--samples", samples_, "samples files of `tread collect` (several drives merge)")
         ->required()
         ->expected(1, -1);
     rs_.addOptions(sub);
-    sub.add_option("--terrain", terrain_, "terrain material to train (the samples' material name)")->required();
+    sub.add_option("--terrain", terrain_, "terrain material to train (the samples' material name)")
+        ->required();
     sub.add_option("--store", store_, "boundary store folder (created if absent)")->required();
-    sub.add_option("--features", moving_, "moving model's features, comma separated (default: training config)");
-    sub.add_option("--single-scan-features", single_, "single_scan model's features (no d)");
-    sub.add_option("--config", config_, "training parameters YAML (default: svdd/config/training.yaml values)");
+    sub.add_option("--features", moving_,
+                   "moving model's features, comma separated (default: training config)")
+        ->delimiter(',');
+    sub.add_option("--single-scan-features", single_, "single_scan model's features (no d), comma separated")
+        ->delimiter(',');
+    sub.add_option("--config", config_,
+                   "training parameters YAML (default: svdd/config/training.yaml values)");
     sub.add_option("--subsample", subsample_, "samples per model after seeded subsampling");
     sub.add_option("--seed", seed_, "seed of the subsampling, the folds' volume points");
     sub.add_flag("--json", json_, "print a JSON summary on stdout");
@@ -117,8 +110,8 @@ class TrainCommand : public Command {
     auto cfg = config_.empty() ? Expected<BoundaryTrainingConfig>(BoundaryTrainingConfig{})
                                : loadBoundaryTrainingConfig(config_);
     if (!cfg) return reportStatus(cfg.status());
-    if (!moving_.empty()) cfg->moving_features = splitList(moving_);
-    if (!single_.empty()) cfg->single_scan_features = splitList(single_);
+    if (!moving_.empty()) cfg->moving_features = moving_;
+    if (!single_.empty()) cfg->single_scan_features = single_;
     if (subsample_ > 0) cfg->subsample = subsample_;
     if (seed_) cfg->selection.seed = *seed_;
     auto store = BoundaryStore::open(store_, true);
@@ -129,7 +122,8 @@ class TrainCommand : public Command {
       return reportStatus(s);
     auto trained = trainBoundary(*samples, samples_, *key, *cfg);
     if (!trained) return reportStatus(trained.status());
-    auto dir = store->publish(*key, [&](const std::string& staging) { return writeTrainedBoundary(*trained, staging); });
+    auto dir = store->publish(
+        *key, [&](const std::string& staging) { return writeTrainedBoundary(*trained, staging); });
     if (!dir) return reportStatus(dir.status());
     if (json_) {
       std::cout << summaryJson(*trained, *dir) << "\n";
@@ -145,7 +139,8 @@ class TrainCommand : public Command {
  private:
   std::vector<std::string> samples_;
   RobotSensorOptions rs_;
-  std::string terrain_, store_, moving_, single_, config_;
+  std::string terrain_, store_, config_;
+  std::vector<std::string> moving_, single_;
   int64_t subsample_ = 0;
   std::optional<uint64_t> seed_;
   bool json_ = false;

@@ -1,12 +1,9 @@
 #include "tread/io/BeamTableFile.hpp"
 
-#include <unistd.h>
-
 #include <charconv>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -73,87 +70,38 @@ int BeamTable::find(int64_t stamp_ns) const {
   return it == by_stamp.end() ? -1 : it->second;
 }
 
-BeamTableWriter::~BeamTableWriter() {
-  if (file_) {
-    std::fclose(file_);
-    std::error_code ec;
-    std::filesystem::remove(tmp_, ec);
-  }
-}
-
-BeamTableWriter::BeamTableWriter(BeamTableWriter&& o) noexcept {
-  *this = std::move(o);
-}
-
-BeamTableWriter& BeamTableWriter::operator=(BeamTableWriter&& o) noexcept {
-  if (this != &o) {
-    // A writer still open here is abandoned: drop its temporary as the destructor would.
-    if (file_) {
-      std::fclose(file_);
-      std::error_code ec;
-      std::filesystem::remove(tmp_, ec);
-    }
-    path_ = std::move(o.path_);
-    tmp_ = std::move(o.tmp_);
-    header_ = std::move(o.header_);
-    file_ = o.file_;
-    o.file_ = nullptr;
-  }
-  return *this;
-}
-
 Expected<BeamTableWriter> BeamTableWriter::create(const std::string& path, const BeamTableHeader& header) {
+  auto file = AtomicFileWriter::create(path);
+  if (!file) return file.status();
   BeamTableWriter w;
-  w.path_ = path;
+  w.file_ = std::move(*file);
   w.header_ = header;
-  std::random_device rd;
-  const std::filesystem::path target(path);
-  w.tmp_ =
-      (target.has_parent_path() ? target.parent_path() : std::filesystem::path(".")) /
-      ("." + target.filename().string() + ".tmp" + std::to_string(getpid()) + "_" + std::to_string(rd()));
-  w.file_ = std::fopen(w.tmp_.c_str(), "wb");
-  if (!w.file_) return Status::ioError(path + ": cannot create");
   const std::string yaml = headerYaml(header);
   const auto len = static_cast<uint32_t>(yaml.size());
-  std::fwrite(kMagic, 1, 8, w.file_);
-  std::fwrite(&len, 4, 1, w.file_);
-  std::fwrite(yaml.data(), 1, yaml.size(), w.file_);
+  // A short write here surfaces in close(): the writer checks the stream's error state before renaming.
+  const bool ok =
+      w.file_.write(kMagic, 8) && w.file_.write(&len, 4) && w.file_.write(yaml.data(), yaml.size());
+  if (!ok) return Status::ioError(path + ": write failed");
   return w;
 }
 
 Status BeamTableWriter::append(const BeamTableRecord& r) {
-  if (!file_) return Status::internal(path_ + ": writer is closed");
+  if (!file_.isOpen()) return Status::internal(file_.path() + ": writer is closed");
   if (r.columns.size() != header_.columns.size())
-    return Status::badInput(path_ + ": record has " + std::to_string(r.columns.size()) + " columns, header " +
-                            std::to_string(header_.columns.size()));
+    return Status::badInput(file_.path() + ": record has " + std::to_string(r.columns.size()) +
+                            " columns, header " + std::to_string(header_.columns.size()));
   for (const auto& c : r.columns)
     if (static_cast<int>(c.size()) != header_.beam_count)
-      return Status::badInput(path_ + ": record column has " + std::to_string(c.size()) + " bins, header " +
-                              std::to_string(header_.beam_count));
+      return Status::badInput(file_.path() + ": record column has " + std::to_string(c.size()) +
+                              " bins, header " + std::to_string(header_.beam_count));
   encodeRecord(header_, r, buf_);
-  if (std::fwrite(buf_.data(), 1, buf_.size(), file_) != buf_.size())
-    return Status::ioError(path_ + ": write failed");
+  if (!file_.write(buf_.data(), buf_.size())) return Status::ioError(file_.path() + ": write failed");
   return Status::ok();
 }
 
 Status BeamTableWriter::close() {
-  if (!file_) return Status::ok();
-  // ferror: an earlier failed write (a partial record) must not be renamed into place as a table.
-  const bool ok = std::fflush(file_) == 0 && std::ferror(file_) == 0 && ::fsync(fileno(file_)) == 0;
-  const bool closed = std::fclose(file_) == 0;
-  file_ = nullptr;
-  std::error_code ec;
-  if (!ok || !closed) {
-    std::filesystem::remove(tmp_, ec);
-    return Status::ioError(path_ + ": write failed");
-  }
-  std::filesystem::rename(tmp_, path_, ec);
-  if (ec) {
-    const std::string why = ec.message();
-    std::filesystem::remove(tmp_, ec);
-    return Status::ioError(path_ + ": cannot rename into place: " + why);
-  }
-  return Status::ok();
+  if (!file_.isOpen()) return Status::ok();
+  return file_.commit();
 }
 
 Expected<BeamTable> readBeamTable(const std::string& path) {

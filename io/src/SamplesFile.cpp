@@ -1,8 +1,5 @@
 #include "tread/io/SamplesFile.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <bit>
 #include <cerrno>
 #include <cmath>
@@ -10,11 +7,11 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
-#include <random>
 #include <set>
 
 #include <yaml-cpp/yaml.h>
 
+#include "tread/io/AtomicFile.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
 
 namespace tread {
@@ -99,52 +96,6 @@ Status checkIndices(const std::string& path, const SamplesHeader& h, const std::
   }
   return Status::ok();
 }
-
-/// A temporary file beside the target, removed unless commit() renames it into place.
-class TempFile {
- public:
-  explicit TempFile(const std::string& path) : path_(path) {
-    const std::filesystem::path target(path);
-    const auto dir = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
-    std::random_device rd;
-    tmp_ = (dir / ("." + target.filename().string() + ".tmp" + std::to_string(getpid()) + "_" +
-                   std::to_string(rd())))
-               .string();
-    const int fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-    if (fd >= 0) file_ = ::fdopen(fd, "wb");
-    if (fd >= 0 && !file_) ::close(fd);
-  }
-  ~TempFile() {
-    if (file_) std::fclose(file_);
-    if (!committed_) {
-      std::error_code ec;
-      std::filesystem::remove(tmp_, ec);
-    }
-  }
-  TempFile(const TempFile&) = delete;
-  TempFile& operator=(const TempFile&) = delete;
-
-  bool isOpen() const { return file_ != nullptr; }
-  bool write(const void* data, size_t n) { return std::fwrite(data, 1, n, file_) == n; }
-  /// Flushes, syncs and renames into place.
-  Status commit() {
-    // ferror: an earlier short write must not be renamed into place as a whole file.
-    const bool ok = std::fflush(file_) == 0 && std::ferror(file_) == 0 && ::fsync(fileno(file_)) == 0;
-    const bool closed = std::fclose(file_) == 0;
-    file_ = nullptr;
-    if (!ok || !closed) return Status::ioError(path_ + ": write failed");
-    std::error_code ec;
-    std::filesystem::rename(tmp_, path_, ec);
-    if (ec) return Status::ioError(path_ + ": cannot rename into place: " + ec.message());
-    committed_ = true;
-    return Status::ok();
-  }
-
- private:
-  std::string path_, tmp_;
-  std::FILE* file_ = nullptr;
-  bool committed_ = false;
-};
 
 using FilePtr = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
 
@@ -271,8 +222,9 @@ Status writeSamplesFile(const std::string& path, const SampleSet& set) {
   const SamplesHeader& h = set.header;
   if (h.materials.size() > kMaxMaterials) return Status::badInput(path + ": more than 256 materials");
   if (Status s = checkIndices(path, h, set.samples); !s) return s;
-  TempFile out(path);
-  if (!out.isOpen()) return Status::ioError(path + ": cannot create (does the folder exist?)");
+  auto file = AtomicFileWriter::create(path);
+  if (!file) return file.status();
+  AtomicFileWriter& out = *file;
   const std::string yaml = headerYaml(h, set.samples.size());
   const auto len = static_cast<uint32_t>(yaml.size());
   bool ok = out.write(kMagic, 8) && out.write(&len, 4) && out.write(yaml.data(), yaml.size());

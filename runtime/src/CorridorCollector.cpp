@@ -58,7 +58,7 @@ void CorridorCollector::addLine(const ScanResult& r, const DatasetScanLine& line
     s.bin = static_cast<uint16_t>(b);
     s.material = material_;
     s.d_valid = f.d_valid[b];
-    s.features = {f.d_valid[b] ? f.d[b] : 0.0f, f.r[b], f.residual[b], f.step[b], f.score[b]};
+    s.features = sampleFeatures(f, b);
     // Odometry-frame point where the dataset gives one (a moving dataset), else NaN.
     const bool odom = b < r.point_odom.size() && r.has_pose;
     s.x = odom ? r.point_odom[b].x() : nan;

@@ -1,5 +1,7 @@
 #include "tread/runtime/FootprintCollector.hpp"
 
+#include "tread/core/Polygon.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -15,14 +17,6 @@ constexpr int kMaxSubSteps = 2000;
 
 double wrapAngle(double a) {
   return std::remainder(a, 2.0 * std::numbers::pi);
-}
-
-/// Distance from p to the segment ab.
-double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double u = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + u * ab)).norm();
 }
 
 }  // namespace
@@ -50,26 +44,13 @@ bool FootprintCollector::coversBase(const Eigen::Vector2d& p) const {
   // The footprint shrunk by margin is its erosion by a disc: the points inside the polygon whose distance to
   // the boundary is at least margin. That is exact for convex and non-convex polygons alike (no offset
   // polygon to construct, and no self-intersections where a concave corner would fold an offset polygon).
-  const auto& poly = config_.footprint;
-  bool inside = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Eigen::Vector2d& a = poly[i];
-    const Eigen::Vector2d& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      inside = !inside;
-  }
-  if (!inside) return false;
-  if (config_.margin <= 0.0) return true;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
-    if (segmentDistance(p, poly[j], poly[i]) < config_.margin) return false;
-  return true;
+  if (!polygonContains(config_.footprint, p)) return false;
+  return config_.margin <= 0.0 || distanceToPolygonEdges(config_.footprint, p) >= config_.margin;
 }
 
 int64_t FootprintCollector::cellKey(double x, double y) const {
-  const auto ix = static_cast<int64_t>(std::floor(x / config_.cell));
-  const auto iy = static_cast<int64_t>(std::floor(y / config_.cell));
-  return (ix << 32) ^ (iy & 0xffffffffLL);
+  return cellKeyOf(static_cast<int64_t>(std::floor(x / config_.cell)),
+                   static_cast<int64_t>(std::floor(y / config_.cell)));
 }
 
 void FootprintCollector::addScan(const ScanResult& r, uint32_t source) {
@@ -94,7 +75,7 @@ void FootprintCollector::addScan(const ScanResult& r, uint32_t source) {
     s.source = source;
     s.bin = static_cast<uint16_t>(b);
     s.d_valid = f.d_valid[b];
-    s.features = {f.d_valid[b] ? f.d[b] : 0.0f, f.r[b], f.residual[b], f.step[b], f.score[b]};
+    s.features = sampleFeatures(f, b);
     s.x = p.x();
     s.y = p.y();
     q.travelled = r.travelled;
@@ -147,7 +128,7 @@ void FootprintCollector::testPose(double x, double y, double yaw, double travell
   hits.clear();
   for (int64_t ix = x0; ix <= x1; ++ix)
     for (int64_t iy = y0; iy <= y1; ++iy) {
-      auto it = buckets_.find((ix << 32) ^ (iy & 0xffffffffLL));
+      auto it = buckets_.find(cellKeyOf(ix, iy));
       if (it == buckets_.end()) continue;
       for (uint64_t id : it->second) {
         const Pending& q = queue_[static_cast<size_t>(id - front_id_)];

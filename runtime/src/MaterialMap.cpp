@@ -1,5 +1,6 @@
 #include "tread/runtime/MaterialMap.hpp"
 
+#include "tread/core/Polygon.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
 
 namespace tread {
@@ -8,18 +9,6 @@ namespace {
 // Polygon corners further out than this are a typo (odometry frames of one drive span kilometres at most).
 constexpr double kMaxCoordinate = 1e6;
 constexpr size_t kMaxMaterials = 256;  // Sample::material is a uint8
-
-/// Even-odd point in polygon.
-bool contains(const std::vector<Eigen::Vector2d>& poly, double x, double y) {
-  bool inside = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Eigen::Vector2d& a = poly[i];
-    const Eigen::Vector2d& b = poly[j];
-    if ((a.y() > y) != (b.y() > y) && x < (b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x())
-      inside = !inside;
-  }
-  return inside;
-}
 
 /// Reads one `{name, frame, polygon}` entry into the map. @return the reader's first error.
 Status readRegion(const YAML::Node& node, const std::string& path, size_t i, MaterialMap& map) {
@@ -81,7 +70,7 @@ void MaterialMap::setDefault(const std::string& name) {
 int MaterialMap::materialAt(double x, double y) const {
   // Later polygons win: search from the back.
   for (auto it = regions_.rbegin(); it != regions_.rend(); ++it)
-    if (contains(it->polygon, x, y)) return it->material;
+    if (polygonContains(it->polygon, {x, y})) return it->material;
   return default_.value_or(-1);
 }
 

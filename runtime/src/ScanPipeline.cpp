@@ -1,5 +1,7 @@
 #include "tread/runtime/ScanPipeline.hpp"
 
+#include "tread/core/NumberText.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -22,12 +24,6 @@ int64_t secondsToNs(double s) {
 
 Attitude lerp(const Attitude& a, const Attitude& b, double u) {
   return {a.roll + u * (b.roll - a.roll), a.pitch + u * (b.pitch - a.pitch)};
-}
-
-std::string fmt(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
 }
 
 }  // namespace
@@ -225,12 +221,13 @@ void ScanPipeline::checkAngleOffsets(const LaserScan& scan, ScanResult& out) {
   if (angle_offset_reported_ || out.mean_angle_offset_bins <= config_.angle_offset_warning) return;
   angle_offset_reported_ = true;
   report(PipelineProblem::Kind::AngleGridOffset, out.stamp_ns,
-         "the scans' beams lie a mean " + fmt(out.mean_angle_offset_bins) + " bins off the bin centres of " +
-             sensor().id() + " (measured angle_min " + fmt(scan.angle_min) + " rad, angle_increment " +
-             fmt(scan.angle_increment) + " rad, " + std::to_string(scan.ranges.size()) +
+         "the scans' beams lie a mean " + messageText(out.mean_angle_offset_bins) +
+             " bins off the bin centres of " + sensor().id() + " (measured angle_min " +
+             messageText(scan.angle_min) + " rad, angle_increment " + messageText(scan.angle_increment) +
+             " rad, " + std::to_string(scan.ranges.size()) +
              " beams); beams are projected at their measured angles, but to bin them on their own grid put "
              "these lines in the sensor YAML: 'angle_min: " +
-             fmt(scan.angle_min) + "', 'angle_increment: " + fmt(scan.angle_increment) +
+             messageText(scan.angle_min) + "', 'angle_increment: " + messageText(scan.angle_increment) +
              "', 'beam_count: " + std::to_string(scan.ranges.size()) + "' (or run tread sensor init)");
 }
 

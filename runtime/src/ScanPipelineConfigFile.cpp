@@ -55,9 +55,9 @@ Expected<ScanPipelineConfig> loadScanPipelineConfig(const std::string& path, Sca
   if (!root) return root.status();
   YamlMapReader r(*root, path);
   // An absent section reads as an empty map (defaults); a section that is not a map fails in its reader.
-  for (Status sub : {readImu(r.childReader("imu"), c.imu), readStamps(r.childReader("stamps"), c.stamps),
-                     readDeskew(r.childReader("deskew"), c.deskew),
-                     readKeepOut(r.childReader("keep_out"), c.keep_out)})
+  for (Status sub :
+       {readImu(r.childReader("imu"), c.imu), readStamps(r.childReader("stamps"), c.stamps),
+        readDeskew(r.childReader("deskew"), c.deskew), readKeepOut(r.childReader("keep_out"), c.keep_out)})
     if (!sub) return sub;
   c.angle_offset_warning = r.getDouble("angle_offset_warning", c.angle_offset_warning, closedRange(0.0, 0.5));
   if (Status s = r.finish(); !s) return s;

@@ -5,8 +5,8 @@
 
 namespace tread {
 
-SvddBeamClassifier::SvddBeamClassifier(std::vector<Boundary> boundaries, MaterialLookup lookup)
-    : boundaries_(std::move(boundaries)), lookup_(std::move(lookup)) {}
+SvddBeamClassifier::SvddBeamClassifier(std::vector<Boundary> boundaries, MaterialSource material)
+    : boundaries_(std::move(boundaries)), material_(std::move(material)) {}
 
 void SvddBeamClassifier::classify(const ScanResult& scan, BeamDecisions& out) {
   const BeamFeatures& f = scan.features;
@@ -16,9 +16,9 @@ void SvddBeamClassifier::classify(const ScanResult& scan, BeamDecisions& out) {
   for (int b = 0; b < n; ++b) {
     if (!f.valid[b]) continue;
     int material = 0;
-    if (lookup_) {
+    if (material_) {
       const Eigen::Vector3f& p = scan.point_odom[static_cast<size_t>(b)];
-      material = std::isfinite(p.x()) ? lookup_(p.x(), p.y()) : -1;
+      material = std::isfinite(p.x()) ? material_(p.x(), p.y()) : -1;
     }
     if (material < 0 || material >= static_cast<int>(boundaries_.size())) {
       ++unknown_material_;
@@ -27,8 +27,8 @@ void SvddBeamClassifier::classify(const ScanResult& scan, BeamDecisions& out) {
     const Boundary& boundary = boundaries_[static_cast<size_t>(material)];
     const bool moving = f.d_valid[b] && boundary.has(BoundaryKind::Moving);
     if (!moving && !boundary.has(BoundaryKind::SingleScan)) continue;  // no model for this beam: unknown
-    const BeamFeatureRow row = {f.d[b], f.r[b], f.residual[b], f.step[b], f.score[b]};
-    const double s = boundary.score(moving ? BoundaryKind::Moving : BoundaryKind::SingleScan, row);
+    const double s = boundary.score(moving ? BoundaryKind::Moving : BoundaryKind::SingleScan,
+                                    sampleFeatures(f, static_cast<size_t>(b)));
     ++(moving ? moving_ : single_scan_);
     out.score[static_cast<size_t>(b)] = static_cast<float>(s);
     out.label[static_cast<size_t>(b)] =

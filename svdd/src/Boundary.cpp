@@ -35,7 +35,8 @@ Expected<Boundary::Part> Boundary::loadPart(const std::string& dir, const Bounda
   Part p;
   const std::string file = (fs::path(dir) / entry.file).string();
   if (entry.file.empty() || entry.file.find('/') != std::string::npos)
-    return Status::badInput(dir + "/boundary.yaml: model file '" + entry.file + "' must be a plain file name");
+    return Status::badInput(dir + "/boundary.yaml: model file '" + entry.file +
+                            "' must be a plain file name");
   auto size_crc = fileSizeAndCrc(file);
   if (!size_crc) return Status::badInput(file + ": the model file is missing or unreadable");
   if (size_crc->first != entry.bytes || size_crc->second != entry.crc32)
@@ -50,8 +51,10 @@ Expected<Boundary::Part> Boundary::loadPart(const std::string& dir, const Bounda
   if (!model) return model.status();
   p.model = std::make_shared<const SvddModel>(std::move(*model));
   FeatureBox box;
-  box.lower = Eigen::Map<const Eigen::VectorXd>(entry.box_lower.data(), static_cast<Eigen::Index>(entry.box_lower.size()));
-  box.upper = Eigen::Map<const Eigen::VectorXd>(entry.box_upper.data(), static_cast<Eigen::Index>(entry.box_upper.size()));
+  box.lower = Eigen::Map<const Eigen::VectorXd>(entry.box_lower.data(),
+                                                static_cast<Eigen::Index>(entry.box_lower.size()));
+  box.upper = Eigen::Map<const Eigen::VectorXd>(entry.box_upper.data(),
+                                                static_cast<Eigen::Index>(entry.box_upper.size()));
   for (uint8_t nonneg : p.scaler.nonnegativeFlags()) box.lower_is_face.push_back(nonneg ? 0 : 1);
   p.table = std::make_shared<const DecisionTable>(DecisionTable::build(p.model, box));
   return p;

@@ -13,7 +13,9 @@ namespace tread {
 
 namespace {
 
-const char* transformName(FeatureTransform t) { return t == FeatureTransform::Sqrt ? "sqrt" : "identity"; }
+const char* transformName(FeatureTransform t) {
+  return t == FeatureTransform::Sqrt ? "sqrt" : "identity";
+}
 
 void emitCv(YAML::Emitter& out, const std::vector<SvddCvCell>& cv) {
   out << YAML::BeginSeq;
@@ -22,12 +24,18 @@ void emitCv(YAML::Emitter& out, const std::vector<SvddCvCell>& cv) {
     out << YAML::Key << "gamma" << YAML::Value << c.gamma << YAML::Key << "nu" << YAML::Value << c.nu;
     out << YAML::Key << "acceptance" << YAML::Value << c.acceptance;
     out << YAML::Key << "heldout" << YAML::Value << c.heldout << YAML::Key << "accepted" << YAML::Value
-        << c.accepted;
+        << c.accepted << YAML::Key << "folds" << YAML::Value << c.folds_evaluated;
     // An unmeasured volume (the cell failed acceptance first) is written as null, not NaN.
     out << YAML::Key << "volume" << YAML::Value;
-    if (std::isfinite(c.volume)) out << c.volume; else out << YAML::Null;
+    if (std::isfinite(c.volume))
+      out << c.volume;
+    else
+      out << YAML::Null;
     out << YAML::Key << "volume_se" << YAML::Value;
-    if (std::isfinite(c.volume_se)) out << c.volume_se; else out << YAML::Null;
+    if (std::isfinite(c.volume_se))
+      out << c.volume_se;
+    else
+      out << YAML::Null;
     out << YAML::Key << "accepts_face" << YAML::Value << c.accepts_face;
     out << YAML::Key << "support_vectors" << YAML::Value << c.support_vectors;
     out << YAML::Key << "eligible" << YAML::Value << c.eligible;
@@ -85,6 +93,7 @@ std::vector<SvddCvCell> readCv(YamlMapReader& r, const std::string& file) {
     cell.acceptance = c.requireDouble("acceptance");
     cell.heldout = static_cast<int64_t>(c.requireDouble("heldout"));
     cell.accepted = static_cast<int64_t>(c.requireDouble("accepted"));
+    cell.folds_evaluated = c.getInt("folds", 0, 0, 1000);
     const YAML::Node v = c.child("volume");
     cell.volume = v && !v.IsNull() ? v.as<double>(NAN) : NAN;
     const YAML::Node se = c.child("volume_se");
@@ -109,8 +118,9 @@ std::vector<FeatureScale> readScales(YamlMapReader& r, const std::string& file) 
     YamlMapReader f(seq[i], file, r.path("features[" + std::to_string(i) + "]"));
     FeatureScale s;
     s.name = f.requireString("name");
-    s.transform = f.getChoice("transform", "identity", {"identity", "sqrt"}) == "sqrt" ? FeatureTransform::Sqrt
-                                                                                      : FeatureTransform::Identity;
+    s.transform = f.getChoice("transform", "identity", {"identity", "sqrt"}) == "sqrt"
+                      ? FeatureTransform::Sqrt
+                      : FeatureTransform::Identity;
     s.scale = f.requireDouble("scale", positiveRange(1e300));
     s.nonnegative = FeatureScaler::isNonnegative(s.name);
     if (Status st = f.finish(); !st) r.failWith("features", st.message());

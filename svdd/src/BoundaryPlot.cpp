@@ -13,10 +13,10 @@ namespace tread {
 
 namespace {
 
-constexpr int kPanel = 520;   ///< panel side [px]
-constexpr int kMargin = 70;   ///< room for the axis labels [px]
-constexpr int kTitle = 40;    ///< room for the panel title [px]
-constexpr int kGrid = 200;    ///< boundary evaluation grid per axis
+constexpr int kPanel = 520;  ///< panel side [px]
+constexpr int kMargin = 70;  ///< room for the axis labels [px]
+constexpr int kTitle = 40;   ///< room for the panel title [px]
+constexpr int kGrid = 200;   ///< boundary evaluation grid per axis
 
 const cv::Scalar kColours[] = {{200, 60, 20}, {30, 120, 230}, {40, 160, 40}, {150, 40, 160}, {20, 170, 200}};
 const cv::Scalar kBlack{0, 0, 0};
@@ -71,25 +71,27 @@ void drawAxes(cv::Mat& img, const Panel& p, const Axis& ax, const Axis& ay, cons
   for (int i = 0; i <= 4; ++i) {
     const double fx = ax.lo + (ax.hi - ax.lo) * i / 4.0;
     std::snprintf(buf, sizeof buf, "%.2g", fx);
-    cv::putText(img, buf, p.origin + cv::Point(i * kPanel / 4 - 10, kPanel + 18), cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                kBlack, 1, cv::LINE_AA);
+    cv::putText(img, buf, p.origin + cv::Point(i * kPanel / 4 - 10, kPanel + 18), cv::FONT_HERSHEY_SIMPLEX,
+                0.4, kBlack, 1, cv::LINE_AA);
     if (p.fy < 0) continue;
     const double fy = ay.lo + (ay.hi - ay.lo) * i / 4.0;
     std::snprintf(buf, sizeof buf, "%.2g", fy);
-    cv::putText(img, buf, p.origin + cv::Point(-44, kPanel - i * kPanel / 4 + 4), cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                kBlack, 1, cv::LINE_AA);
+    cv::putText(img, buf, p.origin + cv::Point(-44, kPanel - i * kPanel / 4 + 4), cv::FONT_HERSHEY_SIMPLEX,
+                0.4, kBlack, 1, cv::LINE_AA);
   }
-  cv::putText(img, xl, p.origin + cv::Point(kPanel / 2 - 90, kPanel + 40), cv::FONT_HERSHEY_SIMPLEX, 0.5, kBlack,
-              1, cv::LINE_AA);
+  cv::putText(img, xl, p.origin + cv::Point(kPanel / 2 - 90, kPanel + 40), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              kBlack, 1, cv::LINE_AA);
   if (p.fy >= 0) {
     // A vertical label: draw horizontally on a strip, then rotate it into place.
     cv::Mat strip(22, kPanel, CV_8UC3, cv::Scalar(255, 255, 255));
-    cv::putText(strip, yl, cv::Point(kPanel / 2 - 90, 16), cv::FONT_HERSHEY_SIMPLEX, 0.5, kBlack, 1, cv::LINE_AA);
+    cv::putText(strip, yl, cv::Point(kPanel / 2 - 90, 16), cv::FONT_HERSHEY_SIMPLEX, 0.5, kBlack, 1,
+                cv::LINE_AA);
     cv::Mat rotated;
     cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
     rotated.copyTo(img(cv::Rect(p.origin.x - kMargin + 2, p.origin.y, rotated.cols, rotated.rows)));
   }
-  cv::putText(img, title, p.origin + cv::Point(0, -12), cv::FONT_HERSHEY_SIMPLEX, 0.45, kBlack, 1, cv::LINE_AA);
+  cv::putText(img, title, p.origin + cv::Point(0, -12), cv::FONT_HERSHEY_SIMPLEX, 0.45, kBlack, 1,
+              cv::LINE_AA);
 }
 
 /// The boundary R^2 - F = 0 as the cells of a grid where the sign changes.
@@ -156,7 +158,8 @@ void drawLegend(cv::Mat& img, const std::vector<BoundaryPlotLayer>& layers) {
   for (size_t i = 0; i < layers.size(); ++i) {
     const cv::Point row = at + cv::Point(10, 20 + 22 * static_cast<int>(i));
     cv::line(img, row + cv::Point(0, -5), row + cv::Point(26, -5), kColours[i % 5], 3);
-    cv::putText(img, layers[i].label, row + cv::Point(34, 0), cv::FONT_HERSHEY_SIMPLEX, 0.5, kBlack, 1, cv::LINE_AA);
+    cv::putText(img, layers[i].label, row + cv::Point(34, 0), cv::FONT_HERSHEY_SIMPLEX, 0.5, kBlack, 1,
+                cv::LINE_AA);
   }
 }
 
@@ -166,8 +169,9 @@ Status checkLayers(const std::vector<BoundaryPlotLayer>& layers, BoundaryKind ki
     if (!l.boundary || !l.boundary->has(kind))
       return Status::badInput(l.label + ": the boundary has no " + boundaryKindName(kind) + " model");
     if (l.boundary->scaler(kind).names() != layers[0].boundary->scaler(kind).names())
-      return Status::badInput(l.label + ": its " + boundaryKindName(kind) + " model uses other features than " +
-                              layers[0].label + "'s; they cannot share a plane");
+      return Status::badInput(l.label + ": its " + boundaryKindName(kind) +
+                              " model uses other features than " + layers[0].label +
+                              "'s; they cannot share a plane");
   }
   return Status::ok();
 }
@@ -197,11 +201,14 @@ Status plotBoundaries(const std::string& png, const std::vector<BoundaryPlotLaye
     const Axis ax = axisOf(first, kind, p.fx);
     const Axis ay = p.fy < 0 ? Axis{} : axisOf(first, kind, p.fy);
     for (const auto& s : samples) {
-      const double x = display(scales[static_cast<size_t>(p.fx)], s[static_cast<size_t>(cidx[static_cast<size_t>(p.fx)])]);
+      const double x =
+          display(scales[static_cast<size_t>(p.fx)], s[static_cast<size_t>(cidx[static_cast<size_t>(p.fx)])]);
       const double y = p.fy < 0 ? 0.0
-                                : display(scales[static_cast<size_t>(p.fy)], s[static_cast<size_t>(cidx[static_cast<size_t>(p.fy)])]);
+                                : display(scales[static_cast<size_t>(p.fy)],
+                                          s[static_cast<size_t>(cidx[static_cast<size_t>(p.fy)])]);
       const cv::Point px = toPixel(p, ax, ay, x, y);
-      if (cv::Rect(p.origin, cv::Size(kPanel, kPanel)).contains(px)) cv::circle(img, px, 1, cv::Scalar(150, 150, 150), cv::FILLED);
+      if (cv::Rect(p.origin, cv::Size(kPanel, kPanel)).contains(px))
+        cv::circle(img, px, 1, cv::Scalar(150, 150, 150), cv::FILLED);
     }
     for (size_t l = 0; l < layers.size(); ++l)
       drawBoundary(img, p, ax, ay, *layers[l].boundary, kind, held, kColours[l % 5]);

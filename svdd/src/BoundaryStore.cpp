@@ -62,7 +62,8 @@ void removeStaleTemporaries(const fs::path& dir) {
 int highestVersion(const fs::path& dir) {
   int best = 0;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec)) best = std::max(best, versionNumber(e.path().filename()));
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    best = std::max(best, versionNumber(e.path().filename()));
   return best;
 }
 
@@ -82,8 +83,8 @@ Expected<fs::path> claimVersion(const fs::path& combo, const fs::path& staging) 
     const fs::path target = combo / versionName(highestVersion(combo) + 1);
     if (::rename(staging.c_str(), target.c_str()) == 0) return target;
     if (errno != EEXIST && errno != ENOTEMPTY)
-      return Status::ioError(target.string() + ": cannot rename the staged version into place: " +
-                             std::strerror(errno));
+      return Status::ioError(target.string() +
+                             ": cannot rename the staged version into place: " + std::strerror(errno));
   }
   return Status::ioError(combo.string() + ": no free version number after 1000 attempts");
 }
@@ -105,7 +106,9 @@ Status swapCurrent(const fs::path& combo, const std::string& version) {
 
 }  // namespace
 
-std::string BoundaryKey::str() const { return robot + "/" + sensor + "/" + terrain; }
+std::string BoundaryKey::str() const {
+  return robot + "/" + sensor + "/" + terrain;
+}
 
 Status checkBoundaryKeyPart(const std::string& part, const std::string& what) {
   const bool chars_ok = std::all_of(part.begin(), part.end(), [](char c) {
@@ -116,6 +119,13 @@ Status checkBoundaryKeyPart(const std::string& part, const std::string& what) {
     return Status::badInput(what + " key '" + part +
                             "' cannot name a boundary folder: use 1-64 of A-Z a-z 0-9 . _ - (not starting "
                             "with '.')");
+  return Status::ok();
+}
+
+Status checkBoundaryKey(const BoundaryKey& key) {
+  for (const auto& [part, what] :
+       {std::pair{&key.robot, "robot"}, {&key.sensor, "sensor"}, {&key.terrain, "terrain"}})
+    if (Status s = checkBoundaryKeyPart(*part, what); !s) return s;
   return Status::ok();
 }
 
@@ -137,8 +147,7 @@ std::string BoundaryStore::combinationDir(const BoundaryKey& key) const {
 }
 
 Expected<std::string> BoundaryStore::publish(const BoundaryKey& key, const FileWriter& write) const {
-  for (const auto& [part, what] : {std::pair{&key.robot, "robot"}, {&key.sensor, "sensor"}, {&key.terrain, "terrain"}})
-    if (Status s = checkBoundaryKeyPart(*part, what); !s) return s;
+  if (Status s = checkBoundaryKey(key); !s) return s;
   const fs::path combo = combinationDir(key);
   std::error_code ec;
   fs::create_directories(combo, ec);
@@ -146,8 +155,7 @@ Expected<std::string> BoundaryStore::publish(const BoundaryKey& key, const FileW
     return Status::ioError(combo.string() + ": cannot create the combination folder");
   removeStaleTemporaries(combo);
   std::random_device rd;
-  const fs::path staging =
-      combo / (kStagingPrefix + std::to_string(::getpid()) + "-" + std::to_string(rd()));
+  const fs::path staging = combo / (kStagingPrefix + std::to_string(::getpid()) + "-" + std::to_string(rd()));
   fs::create_directory(staging, ec);
   if (ec) return Status::ioError(staging.string() + ": cannot create the staging folder: " + ec.message());
   Status written = write(staging.string());
@@ -191,7 +199,8 @@ std::vector<BoundaryKey> BoundaryStore::list() const {
       }
     }
   }
-  std::sort(keys.begin(), keys.end(), [](const BoundaryKey& a, const BoundaryKey& b) { return a.str() < b.str(); });
+  std::sort(keys.begin(), keys.end(),
+            [](const BoundaryKey& a, const BoundaryKey& b) { return a.str() < b.str(); });
   return keys;
 }
 
@@ -212,17 +221,18 @@ std::vector<BoundaryVersion> BoundaryStore::versions(const BoundaryKey& key) con
 }
 
 Status BoundaryStore::remove(const BoundaryKey& key) const {
-  for (const auto& [part, what] : {std::pair{&key.robot, "robot"}, {&key.sensor, "sensor"}, {&key.terrain, "terrain"}})
-    if (Status s = checkBoundaryKeyPart(*part, what); !s) return s;
+  if (Status s = checkBoundaryKey(key); !s) return s;
   const fs::path combo = combinationDir(key);
   std::error_code ec;
-  if (!fs::is_directory(combo, ec)) return Status::notFound("no boundary for " + key.str() + " in the store " + root_);
+  if (!fs::is_directory(combo, ec))
+    return Status::notFound("no boundary for " + key.str() + " in the store " + root_);
   std::random_device rd;
   const fs::path aside = combo.parent_path() / (kRemovedPrefix + key.terrain + "-" + std::to_string(rd()));
   if (::rename(combo.c_str(), aside.c_str()) != 0)
     return Status::ioError(combo.string() + ": cannot remove: " + std::strerror(errno));
   fs::remove_all(aside, ec);
-  if (ec) return Status::ioError(aside.string() + ": removed from the store, but cannot delete: " + ec.message());
+  if (ec)
+    return Status::ioError(aside.string() + ": removed from the store, but cannot delete: " + ec.message());
   return syncPath(combo.parent_path().string());
 }
 

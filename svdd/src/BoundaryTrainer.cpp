@@ -1,8 +1,8 @@
 #include "tread/svdd/BoundaryTrainer.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <filesystem>
 #include <numeric>
@@ -23,6 +23,12 @@ std::string utcNow() {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
 }
 
 /// A seeded subset of at most n of `rows`, back in their original (time) order: the CV folds are
@@ -126,12 +132,8 @@ Expected<ModelResult> trainModel(const SampleSet& set, int material, BoundaryKin
   e.box_upper.assign(selection->box.upper.data(), selection->box.upper.data() + selection->box.upper.size());
   e.cv = selection->table;
   out.model = selection->model;
-  out.report = std::string(kind_name) + " model [" + [&] {
-    std::string s;
-    for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-    return s;
-  }() + "] on " + std::to_string(rows.size()) + " of " + std::to_string(all.size()) + " samples:\n" +
-               formatCvTable(*selection);
+  out.report = std::string(kind_name) + " model [" + joined(names) + "] on " + std::to_string(rows.size()) +
+               " of " + std::to_string(all.size()) + " samples:\n" + formatCvTable(*selection);
   return out;
 }
 
@@ -152,15 +154,14 @@ Status checkFiniteFeatures(const SampleSet& set, int material) {
 
 }  // namespace
 
-Expected<TrainedBoundary> trainBoundary(const SampleSet& samples, const std::vector<std::string>& sample_files,
-                                        const BoundaryKey& key, const BoundaryTrainingConfig& config) {
+Expected<TrainedBoundary> trainBoundary(const SampleSet& samples,
+                                        const std::vector<std::string>& sample_files, const BoundaryKey& key,
+                                        const BoundaryTrainingConfig& config) {
   const auto& mats = samples.header.materials;
   const auto it = std::find(mats.begin(), mats.end(), key.terrain);
-  std::string known;
-  for (const auto& m : mats) known += (known.empty() ? "" : ", ") + m;
   if (it == mats.end())
-    return Status::badInput("no samples of terrain '" + key.terrain + "' (the samples hold: " +
-                            (known.empty() ? "none" : known) + ")");
+    return Status::badInput("no samples of terrain '" + key.terrain +
+                            "' (the samples hold: " + (mats.empty() ? "none" : joined(mats)) + ")");
   const int material = static_cast<int>(it - mats.begin());
   if (Status s = checkFiniteFeatures(samples, material); !s) return s;
   TrainedBoundary out;
@@ -191,8 +192,9 @@ Expected<TrainedBoundary> trainBoundary(const SampleSet& samples, const std::vec
     if (!r->report.empty()) out.cv_report += r->report + "\n";
   }
   if (!m.moving.present && !m.single_scan.present)
-    return Status::badInput("too few samples of terrain '" + key.terrain + "' to train either model: moving " +
-                            m.moving.absent_reason + "; single_scan " + m.single_scan.absent_reason);
+    return Status::badInput("too few samples of terrain '" + key.terrain +
+                            "' to train either model: moving " + m.moving.absent_reason + "; single_scan " +
+                            m.single_scan.absent_reason);
   return out;
 }
 
@@ -211,7 +213,8 @@ Status writeTrainedBoundary(const TrainedBoundary& boundary, const std::string& 
   return writeBoundaryManifest((std::filesystem::path(dir) / "boundary.yaml").string(), manifest);
 }
 
-Expected<BoundaryTrainingConfig> loadBoundaryTrainingConfig(const std::string& path, BoundaryTrainingConfig c) {
+Expected<BoundaryTrainingConfig> loadBoundaryTrainingConfig(const std::string& path,
+                                                            BoundaryTrainingConfig c) {
   auto root = loadYamlFile(path);
   if (!root) return root.status();
   YamlMapReader r(*root, path);
@@ -223,8 +226,10 @@ Expected<BoundaryTrainingConfig> loadBoundaryTrainingConfig(const std::string& p
   if (sel.has("gammas")) c.selection.gammas = sel.getDoubles("gammas", positiveRange(1e6));
   if (sel.has("nus")) c.selection.nus = sel.getDoubles("nus", ValueRange{0.0, 1.0, true});
   c.selection.folds = sel.getInt("folds", c.selection.folds, 2, 20);
-  c.selection.min_acceptance = sel.getDouble("min_acceptance", c.selection.min_acceptance, closedRange(0.5, 1.0));
-  c.selection.min_heldout = sel.getInt("min_heldout", static_cast<int>(c.selection.min_heldout), 0, 100000000);
+  c.selection.min_acceptance =
+      sel.getDouble("min_acceptance", c.selection.min_acceptance, closedRange(0.5, 1.0));
+  c.selection.min_heldout =
+      sel.getInt("min_heldout", static_cast<int>(c.selection.min_heldout), 0, 100000000);
   c.selection.volume_points = sel.getInt("volume_points", c.selection.volume_points, 1000, 100000000);
   c.selection.box_quantile = sel.getDouble("box_quantile", c.selection.box_quantile, closedRange(0.9, 1.0));
   c.selection.box_widen = sel.getDouble("box_widen", c.selection.box_widen, closedRange(0.0, 10.0));

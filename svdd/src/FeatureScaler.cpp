@@ -1,5 +1,7 @@
 #include "tread/svdd/FeatureScaler.hpp"
 
+#include "tread/core/NumberText.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -28,12 +30,6 @@ double median(std::vector<double> v) {
   const double upper = v[mid];
   if (v.size() % 2 == 1) return upper;
   return 0.5 * (upper + *std::max_element(v.begin(), v.begin() + static_cast<long>(mid)));
-}
-
-std::string formatNumber(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
 }
 
 /// Robust spread of one transformed column; 0 when the column is constant (tested exactly: the mean of a
@@ -72,7 +68,7 @@ Status checkFinite(const std::vector<std::string>& names, const Eigen::MatrixXd&
     for (Eigen::Index k = 0; k < raw.cols(); ++k)
       if (!std::isfinite(raw(i, k)))
         return Status::badInput("feature '" + names[static_cast<size_t>(k)] + "' is " +
-                                formatNumber(raw(i, k)) + " in sample row " + std::to_string(i));
+                                messageText(raw(i, k)) + " in sample row " + std::to_string(i));
   return Status::ok();
 }
 
@@ -117,7 +113,7 @@ Expected<FeatureScaler> FeatureScaler::fit(const std::vector<std::string>& names
       y[static_cast<size_t>(i)] = transformed(fs.transform, raw(i, col));
     fs.scale = robustScale(y);
     if (!(fs.scale > 0.0))
-      return Status::badInput("feature '" + names[k] + "' is constant (" + formatNumber(raw(0, col)) +
+      return Status::badInput("feature '" + names[k] + "' is constant (" + messageText(raw(0, col)) +
                               ") over all " + std::to_string(raw.rows()) + " samples");
     scales.push_back(std::move(fs));
   }
@@ -130,7 +126,7 @@ Expected<FeatureScaler> FeatureScaler::fromScales(std::vector<FeatureScale> scal
   if (Status s = checkNames(names); !s) return s;
   for (auto& s : scales) {
     if (!std::isfinite(s.scale) || !(s.scale > 0.0))
-      return Status::badInput("feature '" + s.name + "' has scale " + formatNumber(s.scale) +
+      return Status::badInput("feature '" + s.name + "' has scale " + messageText(s.scale) +
                               ", expected a finite value > 0");
     if (s.transform != transformFor(s.name))
       return Status::badInput("feature '" + s.name + "' has transform " +

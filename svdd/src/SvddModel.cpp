@@ -1,5 +1,7 @@
 #include "tread/svdd/SvddModel.hpp"
 
+#include "tread/core/NumberText.hpp"
+
 #include <svm.h>
 
 #include <charconv>
@@ -37,6 +39,8 @@ struct SvddModel::Impl {
   svm_model view{};
 
   void finish();
+  /// sum_i w_i K(z, x_i) over the support vectors.
+  double kernelSum(const double* z, const Eigen::VectorXd& weights) const;
 };
 
 namespace {
@@ -61,12 +65,6 @@ double rbf(const double* a, const double* b, int dims, double gamma) {
     d2 += t * t;
   }
   return std::exp(-gamma * d2);
-}
-
-std::string formatNumber(double x) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, res.ptr);
 }
 
 svm_parameter oneClassParameter(const SvddParams& params, Eigen::Index rows) {
@@ -124,9 +122,9 @@ Expected<SvddModel> SvddModel::train(const Eigen::MatrixXd& scaled, const SvddPa
   if (scaled.cols() < 1) return Status::badInput("samples have no features");
   if (!scaled.allFinite()) return Status::badInput("a training sample is NaN or infinite");
   if (!std::isfinite(params.gamma) || !(params.gamma > 0.0))
-    return Status::badInput("gamma must be finite and > 0, got " + formatNumber(params.gamma));
+    return Status::badInput("gamma must be finite and > 0, got " + roundTripText(params.gamma));
   if (!(params.nu > 0.0 && params.nu <= 1.0))
-    return Status::badInput("nu must be in (0, 1], got " + formatNumber(params.nu));
+    return Status::badInput("nu must be in (0, 1], got " + roundTripText(params.nu));
   silenceLibsvm();
 
   const auto rows = scaled.rows();
@@ -165,19 +163,20 @@ Expected<SvddModel> SvddModel::train(const Eigen::MatrixXd& scaled, const SvddPa
   return SvddModel(std::move(impl));
 }
 
-double SvddModel::decisionValue(const double* z) const {
-  const Impl& m = *impl_;
+double SvddModel::Impl::kernelSum(const double* z, const Eigen::VectorXd& weights) const {
   double sum = 0.0;
-  for (Eigen::Index i = 0; i < m.sv.rows(); ++i)
-    sum += m.coef(i) * rbf(z, m.sv.row(i).data(), m.dims, m.params.gamma);
-  return sum - m.rho;
+  for (Eigen::Index i = 0; i < sv.rows(); ++i)
+    sum += weights(i) * rbf(z, sv.row(i).data(), dims, params.gamma);
+  return sum;
+}
+
+double SvddModel::decisionValue(const double* z) const {
+  return impl_->kernelSum(z, impl_->coef) - impl_->rho;
 }
 
 double SvddModel::score(const double* z) const {
   const Impl& m = *impl_;
-  double cross = 0.0;  // sum_i beta_i K(z, x_i)
-  for (Eigen::Index i = 0; i < m.sv.rows(); ++i)
-    cross += m.beta(i) * rbf(z, m.sv.row(i).data(), m.dims, m.params.gamma);
+  const double cross = m.kernelSum(z, m.beta);           // sum_i beta_i K(z, x_i)
   const double f_eq8 = 1.0 - 2.0 * cross + m.beta_quad;  // eq. 8, with K(z, z) = 1
   return m.radius2 - f_eq8;
 }
@@ -232,11 +231,11 @@ const SvddParams& SvddModel::params() const {
 Status SvddModel::save(const std::string& path) const {
   const Impl& m = *impl_;
   std::ostringstream text;
-  text << "svm_type one_class\nkernel_type rbf\ngamma " << formatNumber(m.params.gamma)
-       << "\nnr_class 2\ntotal_sv " << m.sv.rows() << "\nrho " << formatNumber(m.rho) << "\nSV\n";
+  text << "svm_type one_class\nkernel_type rbf\ngamma " << roundTripText(m.params.gamma)
+       << "\nnr_class 2\ntotal_sv " << m.sv.rows() << "\nrho " << roundTripText(m.rho) << "\nSV\n";
   for (Eigen::Index i = 0; i < m.sv.rows(); ++i) {
-    text << formatNumber(m.coef(i));
-    for (int k = 0; k < m.dims; ++k) text << ' ' << (k + 1) << ':' << formatNumber(m.sv(i, k));
+    text << roundTripText(m.coef(i));
+    for (int k = 0; k < m.dims; ++k) text << ' ' << (k + 1) << ':' << roundTripText(m.sv(i, k));
     text << '\n';
   }
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -291,10 +291,14 @@ Expected<SvddSelection> selectSvdd(const Eigen::MatrixXd& scaled, const std::vec
 }
 
 std::string formatCvTable(const SvddSelection& selection) {
+  return formatCvTable(selection.table, selection.chosen.gamma, selection.chosen.nu);
+}
+
+std::string formatCvTable(const std::vector<SvddCvCell>& table, double chosen_gamma, double chosen_nu) {
   std::string out =
       "     gamma        nu  acceptance  held-out  folds          volume +- se  face   SVs  eligible\n";
-  for (const auto& c : selection.table) {
-    const bool is_chosen = c.gamma == selection.chosen.gamma && c.nu == selection.chosen.nu;
+  for (const auto& c : table) {
+    const bool is_chosen = c.gamma == chosen_gamma && c.nu == chosen_nu;
     char line[200];
     std::snprintf(line, sizeof line, "%10.4g %9.4g  %10.5f  %8lld  %5d  %10.5f +- %7.5f  %4s  %4d  %8s%s\n",
                   c.gamma, c.nu, c.acceptance, static_cast<long long>(c.heldout), c.folds_evaluated, c.volume,

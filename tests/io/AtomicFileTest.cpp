@@ -166,5 +166,48 @@ TEST(AtomicFile, ReadFileErrorsNameThePath) {
   EXPECT_NE(d.status().message().find(tmp.path().string()), std::string::npos);
 }
 
+TEST(AtomicFileWriter, PiecesAppearOnlyOnCommitAndAnAbandonedWriterLeavesNothing) {
+  test::TempDir tmp;
+  const auto path = (tmp / "f.bin").string();
+  ASSERT_TRUE(writeFileAtomic(path, std::string("old")).isOk());
+  {
+    auto w = AtomicFileWriter::create(path);
+    ASSERT_TRUE(w) << w.status().message();
+    ASSERT_TRUE(w->write("ne", 2));
+    EXPECT_EQ(test::readBytes(path), "old");  // nothing visible before commit
+    // Dropped without commit (a failed or killed run): the old file stays, no temporary is left.
+  }
+  EXPECT_EQ(test::readBytes(path), "old");
+  EXPECT_EQ(test::strayEntries(tmp.path(), {"f.bin"}), std::vector<std::string>{});
+  auto w = AtomicFileWriter::create(path);
+  ASSERT_TRUE(w);
+  AtomicFileWriter moved = std::move(*w);  // ownership of the temporary moves with the writer
+  ASSERT_TRUE(moved.write("ne", 2) && moved.write("w", 1));
+  ASSERT_TRUE(moved.commit().isOk());
+  EXPECT_EQ(test::readBytes(path), "new");
+  EXPECT_FALSE(moved.isOpen());
+  EXPECT_EQ(moved.commit().code(), StatusCode::IoError);
+  EXPECT_EQ(test::strayEntries(tmp.path(), {"f.bin"}), std::vector<std::string>{});
+}
+
+TEST(AtomicFileWriter, AShortWriteFailsTheCommitAndKeepsTheOldFile) {
+  test::TempDir tmp;
+  const auto path = (tmp / "f.bin").string();
+  ASSERT_TRUE(writeFileAtomic(path, std::string(100, 'o')).isOk());
+  Status s;
+  {
+    FileSizeLimit limit(4096);
+    ASSERT_TRUE(limit.ok());
+    auto w = AtomicFileWriter::create(path);
+    ASSERT_TRUE(w);
+    const std::string big(64 * 1024, 'n');
+    (void)w->write(big.data(), big.size());  // fails part way; commit must notice
+    s = w->commit();
+  }
+  EXPECT_EQ(s.code(), StatusCode::IoError);
+  EXPECT_EQ(test::readBytes(path), std::string(100, 'o'));
+  EXPECT_EQ(test::strayEntries(tmp.path(), {"f.bin"}), std::vector<std::string>{});
+}
+
 }  // namespace
 }  // namespace tread

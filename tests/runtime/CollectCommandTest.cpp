@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tread/core/Polygon.hpp"
+
 #include "../common/TestData.hpp"
 #include "tread/io/BeamTableFile.hpp"
 #include "tread/io/SamplesFile.hpp"
@@ -43,19 +45,7 @@ fs::path shortScene(const test::TempDir& dir, const std::string& name, double se
 
 /// Distance by which a base-frame point lies outside a polygon (0 inside).
 double outside(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
-  bool inside = false;
-  double best = INFINITY;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Eigen::Vector2d& a = poly[i];
-    const Eigen::Vector2d& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      inside = !inside;
-    const Eigen::Vector2d ab = b - a;
-    const double u = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-    best = std::min(best, (p - (a + u * ab)).norm());
-  }
-  return inside ? 0.0 : best;
+  return polygonContains(poly, p) ? 0.0 : distanceToPolygonEdges(poly, p);
 }
 
 /// The true path: poses every kPoseStep seconds with the true distance travelled.

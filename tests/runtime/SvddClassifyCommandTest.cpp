@@ -27,7 +27,9 @@ fs::path hallScene(const test::TempDir& dir, double seconds) {
   return p;
 }
 
-std::string q(const fs::path& p) { return test::shellQuote(p); }
+std::string q(const fs::path& p) {
+  return test::shellQuote(p);
+}
 
 TEST(SvddClassifyCommand, CollectTrainClassifyLabelsEveryValidBeam) {
   test::TempDir dir;
@@ -54,8 +56,9 @@ TEST(SvddClassifyCommand, CollectTrainClassifyLabelsEveryValidBeam) {
     for (size_t b = 0; b < scan.label.size(); ++b) {
       traversable += scan.label[b] == labelCode(PredictedLabel::Traversable);
       obstacle += scan.label[b] == labelCode(PredictedLabel::Obstacle);
-      if (scan.label[b] != labelCode(PredictedLabel::Unknown))
+      if (scan.label[b] != labelCode(PredictedLabel::Unknown)) {
         EXPECT_EQ(scan.score[b] >= 0.0f, scan.label[b] == labelCode(PredictedLabel::Traversable));
+      }
     }
   EXPECT_GT(traversable, 10000);
   EXPECT_GT(obstacle, 10000);
@@ -69,8 +72,9 @@ TEST(SvddClassifyCommand, CollectTrainClassifyLabelsEveryValidBeam) {
   EXPECT_GT(number("recall"), 0.9) << eval.out.substr(0, 600);
   EXPECT_GT(number("specificity"), 0.9) << eval.out.substr(0, 600);
   // A terrain without a boundary is refused, never borrowed from another.
-  auto granite = test::runTread("classify --method svdd --bag " + q(dir / "test") + " --robot " + robot +
-                                " --store " + q(dir / "store") + " --terrain granite --out " + q(dir / "g.tbt"));
+  auto granite =
+      test::runTread("classify --method svdd --bag " + q(dir / "test") + " --robot " + robot + " --store " +
+                     q(dir / "store") + " --terrain granite --out " + q(dir / "g.tbt"));
   EXPECT_EQ(granite.exit_code, 2);
   EXPECT_NE(granite.err.find("granite"), std::string::npos) << granite.err;
   EXPECT_FALSE(fs::exists(dir / "g.tbt"));

@@ -27,7 +27,9 @@ BoundaryStore::FileWriter taggedWriter(const std::string& tag) {
   };
 }
 
-std::string readTag(const std::string& dir, const std::string& file) { return test::readBytes(dir + "/" + file); }
+std::string readTag(const std::string& dir, const std::string& file) {
+  return test::readBytes(dir + "/" + file);
+}
 
 TEST(BoundaryStore, PublishMakesANewCompleteVersionCurrent) {
   test::TempDir tmp;
@@ -77,7 +79,8 @@ TEST(BoundaryStore, RefusesAFileAsStoreAndKeysThatCannotNameAFolder) {
   EXPECT_EQ(BoundaryStore::open((tmp / "absent").string(), false).status().code(), StatusCode::NotFound);
   auto store = BoundaryStore::open((tmp / "store").string(), true);
   ASSERT_TRUE(store);
-  for (const std::string& bad : std::vector<std::string>{"", "..", ".hidden", "a/b", "has space", std::string(65, 'x')}) {
+  for (const std::string& bad :
+       std::vector<std::string>{"", "..", ".hidden", "a/b", "has space", std::string(65, 'x')}) {
     auto r = store->publish({"robot", "sensor", bad}, taggedWriter("x"));
     ASSERT_FALSE(r) << "'" << bad << "'";
     EXPECT_EQ(r.status().code(), StatusCode::BadInput);
@@ -117,7 +120,8 @@ TEST(BoundaryStore, ConcurrentWritersEachPublishAWholeVersion) {
   b.join();
   const auto versions = store->versions(kKey);
   ASSERT_EQ(versions.size(), 2u * kEach);
-  for (const BoundaryVersion& v : versions) EXPECT_EQ(readTag(v.dir, "a.txt"), readTag(v.dir, "b.txt")) << v.dir;
+  for (const BoundaryVersion& v : versions)
+    EXPECT_EQ(readTag(v.dir, "a.txt"), readTag(v.dir, "b.txt")) << v.dir;
   auto current = store->currentDir(kKey);
   ASSERT_TRUE(current);
   EXPECT_EQ(readTag(*current, "a.txt"), readTag(*current, "b.txt"));

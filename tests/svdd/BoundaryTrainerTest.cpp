@@ -16,7 +16,9 @@ namespace fs = std::filesystem;
 
 const BoundaryKey kKey{"isr-m1", "test-sensor", "asphalt"};
 
-SensorModel testSensor() { return SensorModel::planar("test-sensor", -1.0, 0.01, 201); }
+SensorModel testSensor() {
+  return SensorModel::planar("test-sensor", -1.0, 0.01, 201);
+}
 
 BoundaryTrainingConfig quickConfig() {
   BoundaryTrainingConfig c;
@@ -40,7 +42,8 @@ class TrainedBoundaryFixture : public ::testing::Test {
  protected:
   void SetUp() override {
     sensor_ = testSensor();
-    auto t = trainBoundary(test::syntheticSamples(sensor_, "isr-m1", 4000, 7), {"s.smp"}, kKey, quickConfig());
+    auto t =
+        trainBoundary(test::syntheticSamples(sensor_, "isr-m1", 4000, 7), {"s.smp"}, kKey, quickConfig());
     ASSERT_TRUE(t) << t.status().message();
     trained_ = std::move(*t);
     dir_ = tmp_ / "v";

@@ -43,7 +43,8 @@ struct Fixture {
   /// A small grid and volume: the kill test is about the store, not about the search (and runs under ASan).
   std::string quickTrainArgs() const {
     const std::string cfg = (tmp / "quick.yaml").string();
-    test::writeBytes(cfg, "subsample: 1500\nselection: {gammas: [0.1, 0.5], nus: [0.002, 0.01], volume_points: 20000}\n");
+    test::writeBytes(
+        cfg, "subsample: 1500\nselection: {gammas: [0.1, 0.5], nus: [0.002, 0.01], volume_points: 20000}\n");
     return trainArgs("--config " + test::shellQuote(cfg));
   }
   BoundaryKey key() const { return {"isr-m1", sensor.id(), "asphalt"}; }
@@ -57,15 +58,15 @@ TEST(TrainCommand, TrainsListsShowsPlotsAndRemoves) {
   const test::RunResult list = test::runTread("boundaries list --store " + test::shellQuote(f.store));
   ASSERT_EQ(list.exit_code, 0) << list.err;
   EXPECT_NE(list.out.find("isr-m1/" + f.sensor.id() + "/asphalt"), std::string::npos) << list.out;
-  const std::string key_args = " --store " + test::shellQuote(f.store) + " --robot " + test::shellQuote(f.robot) +
-                               " --terrain asphalt";
+  const std::string key_args = " --store " + test::shellQuote(f.store) + " --robot " +
+                               test::shellQuote(f.robot) + " --terrain asphalt";
   const test::RunResult show = test::runTread("boundaries show" + key_args);
   ASSERT_EQ(show.exit_code, 0) << show.err;
   EXPECT_NE(show.out.find("<- chosen"), std::string::npos) << show.out;
   const std::string png = (f.tmp / "b.png").string();
-  const test::RunResult plot = test::runTread("plot-boundary --store " + test::shellQuote(f.store) + " --robot " +
-                                              test::shellQuote(f.robot) + " --terrain asphalt --out " +
-                                              test::shellQuote(png) + " --samples " + test::shellQuote(f.samples));
+  const test::RunResult plot = test::runTread(
+      "plot-boundary --store " + test::shellQuote(f.store) + " --robot " + test::shellQuote(f.robot) +
+      " --terrain asphalt --out " + test::shellQuote(png) + " --samples " + test::shellQuote(f.samples));
   ASSERT_EQ(plot.exit_code, 0) << plot.err;
   EXPECT_EQ(test::readBytes(png).substr(1, 3), "PNG");
   const test::RunResult rm = test::runTread("boundaries remove" + key_args);
@@ -80,22 +81,23 @@ TEST(TrainCommand, BadInputExitsTwoAndWritesNoBoundary) {
   EXPECT_NE(few.err.find("200 samples"), std::string::npos) << few.err;
   EXPECT_NE(few.err.find("minimum is 500"), std::string::npos) << few.err;
   test::writeBytes(f.tmp / "file", "x");
-  const test::RunResult file_store =
-      test::runTread("train --samples " + test::shellQuote(f.samples) + " --robot " + test::shellQuote(f.robot) +
-                     " --terrain asphalt --store " + test::shellQuote((f.tmp / "file").string()));
+  const test::RunResult file_store = test::runTread(
+      "train --samples " + test::shellQuote(f.samples) + " --robot " + test::shellQuote(f.robot) +
+      " --terrain asphalt --store " + test::shellQuote((f.tmp / "file").string()));
   EXPECT_EQ(file_store.exit_code, 2);
   EXPECT_NE(file_store.err.find("not a folder"), std::string::npos) << file_store.err;
-  const test::RunResult terrain = test::runTread(
-      "train --samples " + test::shellQuote(f.samples) + " --robot " + test::shellQuote(f.robot) +
-      " --terrain grass --store " + test::shellQuote(f.store));
+  const test::RunResult terrain =
+      test::runTread("train --samples " + test::shellQuote(f.samples) + " --robot " +
+                     test::shellQuote(f.robot) + " --terrain grass --store " + test::shellQuote(f.store));
   EXPECT_EQ(terrain.exit_code, 2);
   EXPECT_NE(terrain.err.find("grass"), std::string::npos);
   // Samples of another sensor's beam table.
   const std::string other = (f.tmp / "other.smp").string();
-  ASSERT_TRUE(writeSamplesFile(other, test::syntheticSamples(SensorModel::planar("x", -1, 0.01, 100), "isr-m1", 2000, 1)));
-  const test::RunResult mixed = test::runTread("train --samples " + test::shellQuote(other) + " --robot " +
-                                               test::shellQuote(f.robot) + " --terrain asphalt --store " +
-                                               test::shellQuote(f.store));
+  ASSERT_TRUE(writeSamplesFile(
+      other, test::syntheticSamples(SensorModel::planar("x", -1, 0.01, 100), "isr-m1", 2000, 1)));
+  const test::RunResult mixed =
+      test::runTread("train --samples " + test::shellQuote(other) + " --robot " + test::shellQuote(f.robot) +
+                     " --terrain asphalt --store " + test::shellQuote(f.store));
   EXPECT_EQ(mixed.exit_code, 2);
   EXPECT_NE(mixed.err.find("sensor"), std::string::npos) << mixed.err;
   EXPECT_TRUE(!fs::exists(f.store) || BoundaryStore::open(f.store, false)->list().empty());
@@ -105,9 +107,11 @@ TEST(TrainCommand, BadInputExitsTwoAndWritesNoBoundary) {
 void trainAndKill(const Fixture& f, std::chrono::microseconds delay) {
   const pid_t pid = ::fork();
   if (pid == 0) {
-    ::execl("/bin/sh", "sh", "-c", ("exec " + test::shellQuote(test::treadExecutable()) + " " + f.quickTrainArgs() +
-                                    " >/dev/null 2>&1").c_str(),
-            static_cast<char*>(nullptr));
+    ::execl(
+        "/bin/sh", "sh", "-c",
+        ("exec " + test::shellQuote(test::treadExecutable()) + " " + f.quickTrainArgs() + " >/dev/null 2>&1")
+            .c_str(),
+        static_cast<char*>(nullptr));
     ::_exit(127);
   }
   std::this_thread::sleep_for(delay);
@@ -120,7 +124,8 @@ TEST(TrainCommand, AKillAtAnyMomentLeavesThePreviousBoundaryLoadable) {
   ASSERT_EQ(test::runTread(f.quickTrainArgs()).exit_code, 0);
   const auto start = std::chrono::steady_clock::now();
   ASSERT_EQ(test::runTread(f.quickTrainArgs()).exit_code, 0);
-  const auto full = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start);
+  const auto full =
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start);
   auto store = BoundaryStore::open(f.store, false);
   ASSERT_TRUE(store);
   BoundaryExpectations expect;

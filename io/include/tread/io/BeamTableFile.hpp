@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "tread/core/Status.hpp"
+#include "tread/io/AtomicFile.hpp"
 
 namespace tread {
 
@@ -46,9 +47,6 @@ struct BeamTableRecord {
 class BeamTableWriter {
  public:
   BeamTableWriter() = default;
-  ~BeamTableWriter();
-  BeamTableWriter(BeamTableWriter&&) noexcept;
-  BeamTableWriter& operator=(BeamTableWriter&&) noexcept;
 
   /// @return IoError if the folder does not exist or the file cannot be created.
   static Expected<BeamTableWriter> create(const std::string& path, const BeamTableHeader& header);
@@ -58,9 +56,8 @@ class BeamTableWriter {
   Status close();
 
  private:
-  std::string path_, tmp_;
+  AtomicFileWriter file_;
   BeamTableHeader header_;
-  std::FILE* file_ = nullptr;
   std::vector<uint8_t> buf_;
 };
 

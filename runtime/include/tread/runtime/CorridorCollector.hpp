@@ -15,6 +15,7 @@
 #include "tread/core/Status.hpp"
 #include "tread/eval/DatasetScanLines.hpp"
 #include "tread/io/SamplesFile.hpp"
+#include "tread/runtime/BeamSamples.hpp"
 #include "tread/runtime/ScanPipeline.hpp"
 
 namespace tread {

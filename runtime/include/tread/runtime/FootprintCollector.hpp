@@ -13,14 +13,10 @@
 #include <Eigen/Core>
 
 #include "tread/io/SamplesFile.hpp"
+#include "tread/runtime/BeamSamples.hpp"
 #include "tread/runtime/ScanPipeline.hpp"
 
 namespace tread {
-
-/// Material index at an odometry-frame point, or -1 when the point has no material (the sample is dropped).
-using MaterialSource = std::function<int(double x, double y)>;
-/// A MaterialSource that gives `index` everywhere (one terrain per drive: `tread collect --terrain`).
-MaterialSource fixedMaterial(int index);
 
 /// Parameters of the footprint rule.
 struct FootprintCollectorConfig {
@@ -88,6 +84,7 @@ class FootprintCollector {
   };
 
   int64_t cellKey(double x, double y) const;
+  static int64_t cellKeyOf(int64_t ix, int64_t iy) { return (ix << 32) ^ (iy & 0xffffffffLL); }
   void testPose(double x, double y, double yaw, double travelled);
   void collect(uint64_t id);
   void removeFromBucket(int64_t key, uint64_t id);

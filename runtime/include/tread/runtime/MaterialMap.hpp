@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 
 #include "tread/core/Status.hpp"
-#include "tread/runtime/FootprintCollector.hpp"
+#include "tread/runtime/BeamSamples.hpp"
 
 namespace tread {
 

@@ -9,18 +9,17 @@
 #include <vector>
 
 #include "tread/runtime/BeamClassifier.hpp"
+#include "tread/runtime/BeamSamples.hpp"
 #include "tread/svdd/Boundary.hpp"
 
 namespace tread {
 
 class SvddBeamClassifier : public BeamClassifier {
  public:
-  /// The material index of an odometry-frame point (-1: unknown); nullptr: always material 0.
-  using MaterialLookup = std::function<int(double x, double y)>;
-
   /// @param boundaries one per material index (a material without a boundary is not allowed here: the
-  ///   caller decides what unknown terrain gets). @param lookup the material at a hit point.
-  SvddBeamClassifier(std::vector<Boundary> boundaries, MaterialLookup lookup);
+  ///   caller decides what unknown terrain gets). @param material the material index at a hit point (-1:
+  ///   unknown); empty: always material 0.
+  SvddBeamClassifier(std::vector<Boundary> boundaries, MaterialSource material);
 
   std::string method() const override { return "svdd"; }
   bool needsFeatures() const override { return true; }
@@ -34,7 +33,7 @@ class SvddBeamClassifier : public BeamClassifier {
 
  private:
   std::vector<Boundary> boundaries_;
-  MaterialLookup lookup_;
+  MaterialSource material_;
   int64_t unknown_material_ = 0, moving_ = 0, single_scan_ = 0;
 };
 

@@ -1,9 +1,10 @@
 #pragma once
 /// @file BoundaryManifest.hpp
 /// boundary.yaml: everything a stored boundary version says about itself (doc/svdd.md, "Boundary store"):
-/// keys, format version, sensor beam table, feature list and scaling per model, gamma / nu / R^2, the CV table,
-/// sample counts with their sources, the feature-config and calibration hashes, creation time, tool version,
-/// and the size and CRC-32 of each model file (so a truncated or corrupt model is caught before libsvm reads it).
+/// keys, format version, sensor beam table, feature list and scaling per model, gamma / nu / R^2, the CV
+/// table, sample counts with their sources, the feature-config and calibration hashes, creation time, tool
+/// version, and the size and CRC-32 of each model file (so a truncated or corrupt model is caught before
+/// libsvm reads it).
 
 #include <cstdint>
 #include <string>
@@ -29,16 +30,16 @@ const char* boundaryKindName(BoundaryKind kind);
 /// One model of a boundary, or why it is absent.
 struct BoundaryModelEntry {
   bool present = false;
-  std::string absent_reason;           ///< e.g. "12 samples with d, the minimum is 500"
-  std::string file;                    ///< "moving.svm"
-  uint64_t bytes = 0;                  ///< size of the model file
-  uint32_t crc32 = 0;                  ///< zlib CRC-32 of the model file
-  std::vector<FeatureScale> scales;    ///< the feature list (in order) and its scaling
-  double gamma = 0.0, nu = 0.0;        ///< RBF width and libsvm nu of the chosen cell
-  double radius_squared = 0.0;         ///< R^2 of Eq. 8
+  std::string absent_reason;         ///< e.g. "12 samples with d, the minimum is 500"
+  std::string file;                  ///< "moving.svm"
+  uint64_t bytes = 0;                ///< size of the model file
+  uint32_t crc32 = 0;                ///< zlib CRC-32 of the model file
+  std::vector<FeatureScale> scales;  ///< the feature list (in order) and its scaling
+  double gamma = 0.0, nu = 0.0;      ///< RBF width and libsvm nu of the chosen cell
+  double radius_squared = 0.0;       ///< R^2 of Eq. 8
   double rho = 0.0, sum_coefficients = 0.0;
   int support_vectors = 0;
-  bool criterion_met = false;          ///< some cell reached the held-out acceptance (doc/svdd.md)
+  bool criterion_met = false;  ///< some cell reached the held-out acceptance (doc/svdd.md)
   std::vector<std::string> warnings;
   std::vector<double> box_lower, box_upper;  ///< the volume box B, scaled units
   std::vector<SvddCvCell> cv;                ///< the whole CV table

@@ -35,6 +35,8 @@ struct BoundaryKey {
 /// Checks that a key part can name a folder: 1-64 characters of [A-Za-z0-9._-], not starting with '.'.
 /// @param what "robot", "sensor" or "terrain", for the message. @return BadInput naming the part.
 Status checkBoundaryKeyPart(const std::string& part, const std::string& what);
+/// checkBoundaryKeyPart of the robot, sensor and terrain parts. @return the first BadInput.
+Status checkBoundaryKey(const BoundaryKey& key);
 
 /// One stored version of a combination.
 struct BoundaryVersion {

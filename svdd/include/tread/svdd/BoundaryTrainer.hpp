@@ -1,8 +1,9 @@
 #pragma once
 /// @file BoundaryTrainer.hpp
 /// Trains the two models of one robot / sensor / terrain boundary from footprint samples (SVDD paper, 3.3):
-/// picks the terrain's samples, subsamples them (seeded), keeps them in time order for the contiguous CV folds,
-/// scales the features, chooses (gamma, nu) by selectSvdd and fills the manifest (doc/svdd.md, "Training").
+/// picks the terrain's samples, subsamples them (seeded), keeps them in time order for the contiguous CV
+/// folds, scales the features, chooses (gamma, nu) by selectSvdd and fills the manifest (doc/svdd.md,
+/// "Training").
 
 #include <memory>
 #include <string>
@@ -40,8 +41,9 @@ struct TrainedBoundary {
 /// @param sample_files the files the samples came from (for the manifest).
 /// @return BadInput when the terrain has no samples, when neither model reaches the minimum (with the counts
 ///   and the minimum), for NaN features, all-identical samples, or an unknown feature name.
-Expected<TrainedBoundary> trainBoundary(const SampleSet& samples, const std::vector<std::string>& sample_files,
-                                        const BoundaryKey& key, const BoundaryTrainingConfig& config);
+Expected<TrainedBoundary> trainBoundary(const SampleSet& samples,
+                                        const std::vector<std::string>& sample_files, const BoundaryKey& key,
+                                        const BoundaryTrainingConfig& config);
 
 /// Writes the model files and boundary.yaml (with the files' sizes and CRCs) into `dir`: the store's staging
 /// folder. @return IoError naming the file.

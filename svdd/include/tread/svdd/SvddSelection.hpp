@@ -74,5 +74,7 @@ Expected<SvddSelection> selectSvdd(const Eigen::MatrixXd& scaled, const std::vec
 /// The CV table as text lines: gamma, nu, acceptance, held-out, folds, volume +- se, face, SVs, eligible,
 /// chosen mark.
 std::string formatCvTable(const SvddSelection& selection);
+/// The same for a stored table (boundary.yaml), marking the cell with the chosen gamma and nu.
+std::string formatCvTable(const std::vector<SvddCvCell>& table, double chosen_gamma, double chosen_nu);
 
 }  // namespace tread
