@@ -128,6 +128,8 @@ Status saveFeatureConfig(const std::string& path, const FeatureConfig& config) {
   return writeFileAtomic(path, formatFeatureConfig(config));
 }
 
-std::string featureConfigHash(const FeatureConfig& config) { return contentHash(formatFeatureConfig(config)); }
+std::string featureConfigHash(const FeatureConfig& config) {
+  return contentHash(formatFeatureConfig(config));
+}
 
 }  // namespace tread
