@@ -32,6 +32,7 @@ set(tread_test_extra_calib tread_yaml tread_opencv)
 set(tread_test_extra_features tread_yaml)
 set(tread_test_extra_baseline tread_yaml)
 set(tread_test_extra_runtime tread_yaml)
+set(tread_test_extra_terrain tread_yaml)
 
 foreach(module core io sim calib features baseline eval svdd runtime terrain apps)
   file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)

@@ -36,7 +36,10 @@ using CommandFactory = std::function<std::unique_ptr<Command>()>;
 bool registerCommand(CommandFactory factory);
 std::vector<CommandFactory>& commandFactories();
 
-/// Prints a Status as one line on stderr and maps it to an exit code (BadInput/NotFound -> 2, else 1).
+/// Prints a Status as one line on stderr (line breaks in the message folded) and maps it to an exit code
+/// (BadInput/NotFound -> 2, else 1).
 int reportStatus(const Status& status);
+/// `message` with its line breaks (and the indentation after them) folded into single spaces.
+std::string oneLine(const std::string& message);
 
 }  // namespace tread::app

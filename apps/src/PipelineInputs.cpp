@@ -1,5 +1,6 @@
 #include "PipelineInputs.hpp"
 
+#include <filesystem>
 #include <iostream>
 
 #include "tread/features/FeatureConfigFile.hpp"
@@ -32,6 +33,20 @@ SensorLogTopics PipelineInputs::topics() const {
   SensorLogTopics t;
   t.scan = scan_topic;
   return t;
+}
+
+void PipelineInputs::addTo(PathCheck& check, const std::string& features_option) const {
+  check.input("--bag", bag, InputKind::FileOrBag)
+      .input("--robot", robot)
+      .input("--sensor", sensor)
+      .input("--calib", calib)
+      .input("--pipeline", pipeline_config);
+  if (!features_option.empty()) check.input(features_option, features_config);
+}
+
+std::string robotSensorFile(const std::string& robot_path, const RobotModel& robot) {
+  if (robot.sensors.size() != 1 || robot.sensors.front().sensor.empty()) return "";
+  return (std::filesystem::path(robot_path).parent_path() / robot.sensors.front().sensor).string();
 }
 
 Expected<LoadedInputs> loadInputs(const PipelineInputs& in, const std::string& command, bool robot_required) {

@@ -14,6 +14,7 @@
 #include "tread/core/SensorCalibration.hpp"
 #include "tread/core/SensorModel.hpp"
 #include "tread/core/Status.hpp"
+#include "tread/io/OutputPath.hpp"
 #include "tread/io/SensorLog.hpp"
 #include "tread/runtime/ScanPipeline.hpp"
 
@@ -34,6 +35,10 @@ struct PipelineInputs {
   /// Declares the options on a command. @return the --bag option (so the caller can make it required).
   CLI::Option* addOptions(CLI::App& sub, const InputOptions& which = {});
   SensorLogTopics topics() const;
+  /// Adds the given options to the command's input/output check (io/OutputPath.hpp).
+  /// @param features_option the option features_config comes from ("--config"; classify:
+  ///   "--features-config"), "" to leave it out (fit-gp, which may rewrite it).
+  void addTo(PathCheck& check, const std::string& features_option = "--config") const;
 };
 
 /// The loaded inputs.
@@ -49,6 +54,9 @@ struct LoadedInputs {
 /// @return BadInput naming the file and the problem, or naming the options when neither --sensor nor --robot
 ///   is given.
 Expected<LoadedInputs> loadInputs(const PipelineInputs& in, const std::string& command, bool robot_required);
+
+/// The sensor file a robot description names (relative to the robot YAML), "" when it names none or several.
+std::string robotSensorFile(const std::string& robot_path, const RobotModel& robot);
 
 /// A pipeline on the loaded sensor with the calibration applied and problems printed as warnings on stderr.
 std::unique_ptr<ScanPipeline> makePipeline(const LoadedInputs& inputs);

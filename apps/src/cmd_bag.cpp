@@ -10,6 +10,7 @@
 #include "tread/io/BagInfo.hpp"
 #include "tread/io/CarmenLog.hpp"
 #include "tread/io/JsonWriter.hpp"
+#include "tread/io/OutputPath.hpp"
 
 namespace tread::app {
 
@@ -186,7 +187,15 @@ class BagCommand : public Command {
         ->check(CLI::IsMember({"none", "lz4", "zstd"}));
   }
   int run(CLI::App&) override {
-    if (info_->parsed()) return bagInfo(path_, topic_, json_);
+    // The input (and the output) before anything is opened or written (io/OutputPath.hpp).
+    PathCheck paths;
+    if (info_->parsed()) {
+      paths.input("PATH", path_, InputKind::FileOrBag);
+      if (Status s = paths.check(); !s) return reportStatus(s);
+      return bagInfo(path_, topic_, json_);
+    }
+    paths.input("IN", in_, InputKind::FileOrBag).output("OUT", out_, OutputKind::NewFolder);
+    if (Status s = paths.check(); !s) return reportStatus(s);
     return bagConvert(in_, out_, storage_, compression_);
   }
 

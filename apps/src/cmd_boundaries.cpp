@@ -4,6 +4,7 @@
 #include "BoundaryInputs.hpp"
 #include "Command.hpp"
 #include "tread/io/JsonWriter.hpp"
+#include "tread/io/OutputPath.hpp"
 #include "tread/svdd/BoundaryManifest.hpp"
 
 namespace tread::app {
@@ -79,6 +80,9 @@ class BoundariesCommand : public Command {
     auto store = BoundaryStore::open(store_, false);
     if (!store) return reportStatus(store.status());
     if (list_->parsed()) return runList(*store);
+    PathCheck paths;  // the descriptions are regular files (io/OutputPath.hpp)
+    paths.input("--robot", rs_.robot).input("--sensor", rs_.sensor);
+    if (Status s = paths.check(); !s) return reportStatus(s);
     auto rs = loadRobotSensorOptions(rs_);
     if (!rs) return reportStatus(rs.status());
     auto key = boundaryKeyOf(*rs, terrain_);

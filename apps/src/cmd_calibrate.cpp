@@ -59,8 +59,17 @@ class CalibrateCommand : public Command {
   }
 
   int run(CLI::App&) override {
+    // Every input and both outputs, before anything is opened or written (io/OutputPath.hpp).
+    PathCheck paths;
+    in_.addTo(paths);
+    paths.output("--out", out_).output("--plot", plot_);
+    if (Status s = paths.check(); !s) return reportStatus(s);
     auto inputs = loadInputs(in_, "calibrate", false);
     if (!inputs) return reportStatus(inputs.status());
+    if (inputs->robot && in_.sensor.empty()) {
+      paths.impliedInput("sensor file of --robot", robotSensorFile(in_.robot, *inputs->robot));
+      if (Status s = paths.check(); !s) return reportStatus(s);
+    }
     inputs->config.compute_features = false;
     const SensorModel& sensor = inputs->sensor;
     auto replay = BagReplay::open(in_.bag, in_.topics());

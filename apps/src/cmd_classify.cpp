@@ -2,6 +2,7 @@
 // (doc/baseline.md, doc/eval.md for the predictions file). Methods: baseline (the conventional cascade); svdd
 // comes with the SVDD issue. Every scan goes through the shared ScanPipeline (doc/pipeline.md).
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -23,14 +24,24 @@
 namespace tread::app {
 namespace {
 
-/// Appends one scan's decisions to the predictions (stamps are unique: the pipeline rejects repeats).
-void addScan(Predictions& pred, int64_t stamp_ns, const BeamDecisions& d) {
+/// Appends one scan's decisions to the predictions (stamps are unique: the pipeline rejects repeats), with
+/// each beam's height noise sigma_h,i = noise_sigma |d_z,i| for `tread eval`'s sigma bins.
+void addScan(Predictions& pred, const ScanResult& r, const BeamDecisions& d, double noise_sigma) {
   PredictionScan ps;
-  ps.stamp_ns = stamp_ns;
+  ps.stamp_ns = r.stamp_ns;
   ps.label = d.label;
   ps.score = d.score;
-  pred.by_stamp[stamp_ns] = static_cast<int>(pred.scans.size());
+  ps.sigma_h.resize(d.label.size(), std::numeric_limits<float>::quiet_NaN());
+  for (size_t b = 0; b < ps.sigma_h.size() && b < r.vertical_component.size(); ++b)
+    ps.sigma_h[b] = static_cast<float>(noise_sigma * r.vertical_component[b]);
+  pred.by_stamp[r.stamp_ns] = static_cast<int>(pred.scans.size());
   pred.scans.push_back(std::move(ps));
+}
+
+/// The range noise behind sigma_h: the calibrated estimate when there is one, else the sensor's datasheet.
+double heightNoiseRangeSigma(const LoadedInputs& inputs) {
+  if (inputs.calibration && inputs.calibration->noise_sigma > 0.0) return inputs.calibration->noise_sigma;
+  return inputs.sensor.rangeNoiseSigma();
 }
 
 class ClassifyCommand : public Command {
@@ -50,6 +61,10 @@ class ClassifyCommand : public Command {
     sub.add_option("--store", store_, "svdd: boundary store folder");
     sub.add_option("--terrain", terrain_, "svdd: one terrain for the whole run");
     sub.add_option("--material-map", material_map_, "svdd: material polygons in the odometry frame");
+    sub.add_option(
+        "--model", model_,
+        "svdd: which model decides: auto (moving where d is available, else single_scan), moving or "
+        "single_scan (that model alone; beams it cannot decide are unknown)");
     sub.add_option("--features-config", in_.features_config,
                    "svdd: features.yaml the boundaries were trained with (default: the built-in values)");
     in_.addOptions(sub, InputOptions{true, false, true});
@@ -68,6 +83,10 @@ class ClassifyCommand : public Command {
     if (method_ != "baseline" && method_ != "svdd")
       return reportStatus(
           Status::badInput("--method: unknown method '" + method_ + "' (known: svdd, baseline)"));
+    auto model = parseSvddModelChoice(model_);
+    if (!model) return reportStatus(model.status());
+    if (method_ != "svdd" && model_ != "auto")
+      return reportStatus(Status::badInput("--model applies to --method svdd only"));
     if (method_ == "svdd" && (store_.empty() || terrain_.empty() == material_map_.empty()))
       return reportStatus(
           Status::badInput("--method svdd needs --store and one of --terrain or --material-map"));
@@ -76,6 +95,16 @@ class ClassifyCommand : public Command {
       return reportStatus(Status::badInput("give exactly one input: --bag, --casia or --semantickitti"));
     if (!in_.calib.empty() && in_.bag.empty())
       return reportStatus(Status::badInput("--calib applies to --bag input only"));
+    // Every input and the output, before anything is opened or written (io/OutputPath.hpp).
+    PathCheck paths;
+    in_.addTo(paths, "--features-config");
+    paths.input("--casia", casia_, InputKind::Folder)
+        .input("--semantickitti", kitti_, InputKind::Folder)
+        .input("--config", config_)
+        .input("--store", store_, InputKind::Folder)
+        .input("--material-map", material_map_)
+        .output("--out", out_);
+    if (Status s = paths.check(); !s) return reportStatus(s);
     CascadeParams params;
     if (!config_.empty()) {
       auto c = loadCascadeConfig(config_);
@@ -88,13 +117,19 @@ class ClassifyCommand : public Command {
     }
     auto loaded = loadInputs(in_, "classify", true);
     if (!loaded) return reportStatus(loaded.status());
+    if (in_.sensor.empty()) {
+      // The sensor file the robot names is an input too.
+      paths.impliedInput("sensor file of --robot", robotSensorFile(in_.robot, *loaded->robot));
+      if (Status s = paths.check(); !s) return reportStatus(s);
+    }
     std::unique_ptr<BeamClassifier> classifier;
     Predictions pred;
     if (method_ == "svdd") {
-      auto svdd = makeSvddClassifier(*loaded);
+      auto svdd = makeSvddClassifier(*loaded, *model);
       if (!svdd) return reportStatus(svdd.status());
       classifier = std::move(*svdd);
       pred.meta["store"] = store_;
+      pred.meta["model"] = model_;
       pred.meta[terrain_.empty() ? "material_map" : "terrain"] = terrain_.empty() ? material_map_ : terrain_;
     } else {
       loaded->config.compute_features = false;  // the baseline reads heights only
@@ -138,7 +173,8 @@ class ClassifyCommand : public Command {
 
  private:
   /// The boundaries of the run's terrain(s), validated against this run's sensor, features and calibration.
-  Expected<std::unique_ptr<BeamClassifier>> makeSvddClassifier(const LoadedInputs& inputs) {
+  Expected<std::unique_ptr<BeamClassifier>> makeSvddClassifier(const LoadedInputs& inputs,
+                                                               SvddModelChoice model) {
     auto store = BoundaryStore::open(store_, false);
     if (!store) return store.status();
     std::vector<std::string> materials{terrain_};
@@ -167,7 +203,7 @@ class ClassifyCommand : public Command {
       boundaries.push_back(std::move(*b));
     }
     return std::unique_ptr<BeamClassifier>(
-        std::make_unique<SvddBeamClassifier>(std::move(boundaries), lookup));
+        std::make_unique<SvddBeamClassifier>(std::move(boundaries), lookup, model));
   }
 
   Status classifyBag(const LoadedInputs& inputs, BeamClassifier& classifier, Predictions& pred) {
@@ -176,13 +212,14 @@ class ClassifyCommand : public Command {
     auto pipeline = makePipeline(inputs);
     if (!in_.calib.empty()) pred.meta["calib"] = in_.calib;
     pred.beam_count = inputs.sensor.beamCount();
+    pred.has_sigma_h = true;
     pred.meta["input"] = in_.bag;
     Progress progress("classify", (*replay)->scanCount());
     (*replay)->onProgress([&](int64_t done, int64_t) { progress.update(done); });
     BeamDecisions d;
     Status s = (*replay)->run(*pipeline, [&](const ScanResult& r, const SensorLogEvent&) {
       classifier.classify(r, d);
-      addScan(pred, r.stamp_ns, d);
+      addScan(pred, r, d, heightNoiseRangeSigma(inputs));
       return Status::ok();
     });
     progress.finish();
@@ -197,6 +234,7 @@ class ClassifyCommand : public Command {
         DatasetReplay::open(dir, casia ? "casia" : "semantickitti", inputs.sensor.mount(), inputs.config);
     if (!replay) return replay.status();
     pred.beam_count = (*replay)->sensor().beamCount();
+    pred.has_sigma_h = true;
     pred.meta["input"] = dir;
     Progress progress("classify", static_cast<int64_t>((*replay)->dataset().frames().size()));
     (*replay)->onProgress([&](int64_t done, int64_t) { progress.update(done); });
@@ -204,7 +242,7 @@ class ClassifyCommand : public Command {
     Status s = (*replay)->run(
         [&](const ScanResult& r, const DatasetScanLine&) {
           classifier.classify(r, d);
-          addScan(pred, r.stamp_ns, d);
+          addScan(pred, r, d, heightNoiseRangeSigma(inputs));
           return Status::ok();
         },
         false);
@@ -213,6 +251,7 @@ class ClassifyCommand : public Command {
   }
 
   PipelineInputs in_;
+  std::string model_ = "auto";
   std::string method_, casia_, kitti_, config_, out_, store_, terrain_, material_map_;
   std::optional<double> k_;
   bool json_ = false;

@@ -109,10 +109,21 @@ class CollectCommand : public Command {
 
   int run(CLI::App&) override {
     if (Status s = checkOptions(); !s) return reportStatus(s);
+    // Every input and the output, before anything is opened or written (io/OutputPath.hpp).
+    PathCheck paths;
+    in_.addTo(paths);
+    paths.input("--material-map", material_map_)
+        .input("--corridor", corridor_)
+        .input("--casia", casia_, InputKind::Folder)
+        .output("--out", out_);
+    if (Status s = paths.check(); !s) return reportStatus(s);
     auto loaded = loadInputs(in_, "collect", true);
     if (!loaded) return reportStatus(loaded.status());
-    if (Status s = checkOutputPath("--out", out_, expandInputFiles(inputList(*loaded))); !s)
-      return reportStatus(s);
+    // The sensor files the robot YAML points to (relative to the robot YAML) are inputs too.
+    for (const auto& m : loaded->robot->sensors)
+      if (!m.sensor.empty())
+        paths.impliedInput("sensor file of --robot", (fs::path(in_.robot).parent_path() / m.sensor).string());
+    if (Status s = paths.check(); !s) return reportStatus(s);
     SampleSet set;
     set.header = baseHeader(*loaded);
     CollectSummary sum;
@@ -143,16 +154,6 @@ class CollectCommand : public Command {
     if (!(horizon_ > 0.0 && horizon_ <= 1000.0))
       return Status::badInput("--horizon: must lie in (0, 1000] m");
     return Status::ok();
-  }
-
-  std::vector<std::string> inputList(const LoadedInputs& loaded) const {
-    std::vector<std::string> v = {in_.bag,       in_.robot,           in_.sensor,
-                                  in_.calib,     in_.features_config, in_.pipeline_config,
-                                  material_map_, corridor_,           casia_};
-    // The sensor file the robot YAML points to (relative to the robot YAML).
-    for (const auto& m : loaded.robot->sensors)
-      if (!m.sensor.empty()) v.push_back((fs::path(in_.robot).parent_path() / m.sensor).string());
-    return v;
   }
 
   SamplesHeader baseHeader(const LoadedInputs& loaded) const {

@@ -8,6 +8,7 @@
 #include "tread/eval/LabelMap.hpp"
 #include "tread/eval/TruthLoader.hpp"
 #include "tread/io/AtomicFile.hpp"
+#include "tread/io/OutputPath.hpp"
 #include "tread/io/PredictionsFile.hpp"
 
 namespace tread::app {
@@ -34,6 +35,14 @@ class EvalCommand : public Command {
   }
 
   int run(CLI::App&) override {
+    // Every input and both outputs, before anything is opened or written (io/OutputPath.hpp).
+    PathCheck paths;
+    for (const auto& p : preds_) paths.input("--pred", p);
+    paths.input("--truth", truth_, InputKind::Folder)
+        .input("--label-map", label_map_)
+        .output("--json-out", json_)
+        .output("--roc", roc_);
+    if (Status s = paths.check(); !s) return reportStatus(s);
     Expected<TruthSet> truth = Status::internal("no truth");
     if (!label_map_.empty()) {
       auto map = LabelMap::load(label_map_);

@@ -82,8 +82,17 @@ class FeaturesCommand : public Command {
     if (fit_->parsed()) return runFit();
     if (in_.bag.empty() || out_.empty())
       return reportStatus(Status::badInput("features: --bag and --out are required (see --help)"));
+    // Every input and both outputs, before anything is opened or written (io/OutputPath.hpp).
+    PathCheck paths;
+    in_.addTo(paths);
+    paths.output("--out", out_).output("--csv", csv_);
+    if (Status s = paths.check(); !s) return reportStatus(s);
     auto inputs = loadInputs(in_, "features", false);
     if (!inputs) return reportStatus(inputs.status());
+    if (inputs->robot && in_.sensor.empty()) {
+      paths.impliedInput("sensor file of --robot", robotSensorFile(in_.robot, *inputs->robot));
+      if (Status s = paths.check(); !s) return reportStatus(s);
+    }
     inputs->config.gp_mode = exact_ ? GpMode::Exact : GpMode::Fast;
     const SensorModel& sensor = inputs->sensor;
     const std::map<std::string, std::string> meta = {
@@ -133,10 +142,18 @@ class FeaturesCommand : public Command {
 
  private:
   int runFit() {
-    auto inputs = loadInputs(fin_, "features fit-gp", false);
-    if (!inputs) return reportStatus(inputs.status());
     const std::string out = fit_out_.empty() ? fin_.features_config : fit_out_;
     if (out.empty()) return reportStatus(Status::badInput("features fit-gp: give --out or --config"));
+    // --config may be rewritten in place (the documented default of --out); every other input may not.
+    PathCheck config_kind;
+    config_kind.input("--config", fin_.features_config);
+    if (Status s = config_kind.check(); !s) return reportStatus(s);
+    PathCheck paths;
+    fin_.addTo(paths, "");
+    paths.output("--out", out);
+    if (Status s = paths.check(); !s) return reportStatus(s);
+    auto inputs = loadInputs(fin_, "features fit-gp", false);
+    if (!inputs) return reportStatus(inputs.status());
     std::vector<GpTrainingSet> sets;
     int64_t k = 0;
     Status st = replayFeatures(*inputs, fin_, "fit-gp", [&](const ScanResult& r) {

@@ -29,12 +29,18 @@ class PlotBoundaryCommand : public Command {
         ->capture_default_str();
   }
   int run(CLI::App&) override {
+    // Every input and the output, before anything is opened or written (io/OutputPath.hpp).
+    PathCheck paths;
+    paths.input("--store", store_, InputKind::Folder)
+        .input("--robot", rs_.robot)
+        .input("--sensor", rs_.sensor)
+        .input("--samples", samples_)
+        .output("--out", out_);
+    if (Status s = paths.check(); !s) return reportStatus(s);
     auto rs = loadRobotSensorOptions(rs_);
     if (!rs) return reportStatus(rs.status());
     auto store = BoundaryStore::open(store_, false);
     if (!store) return reportStatus(store.status());
-    if (Status s = checkOutputPath("--out", out_, expandInputFiles({samples_, rs_.robot, rs_.sensor})); !s)
-      return reportStatus(s);
     const BoundaryKind kind = model_ == "moving" ? BoundaryKind::Moving : BoundaryKind::SingleScan;
     std::vector<Boundary> boundaries;
     for (const std::string& t : terrains_) {

@@ -12,6 +12,7 @@
 #include "tread/io/AtomicFile.hpp"
 #include "tread/io/DescriptionYaml.hpp"
 #include "tread/io/JsonWriter.hpp"
+#include "tread/io/OutputPath.hpp"
 #include "tread/io/SensorLog.hpp"
 
 namespace tread::app {
@@ -83,6 +84,9 @@ class SensorCommand : public Command {
   int run(CLI::App&) override {
     auto preset = findSensorPreset(preset_);
     if (!preset) return reportStatus(Status::badInput("--preset: " + preset.status().message()));
+    PathCheck paths;
+    paths.input("--bag", bag_, InputKind::FileOrBag).output("--out", out_);
+    if (Status s = paths.check(); !s) return reportStatus(s);
     SensorLogTopics topics;
     topics.scan = topic_;
     auto reader = SensorLogReader::open(bag_, topics);

@@ -3,6 +3,7 @@
 
 #include "Command.hpp"
 #include "tread/io/JsonWriter.hpp"
+#include "tread/io/OutputPath.hpp"
 #include "tread/sim/Scene.hpp"
 #include "tread/sim/Simulator.hpp"
 
@@ -18,6 +19,9 @@ class SimulateCommand : public tread::app::Command {
   void setup(CLI::App& sub) override {
     sub.add_option("--scene", scene_, "scene YAML (doc/simulator.md)")->required();
     sub.add_option("--out", out_, "bag folder to create (must not exist)")->required();
+    sub.add_option("--path", path_,
+                   "drive file: replaces the scene's path (its `path:` block: yaw_rate, waypoints), e.g. a "
+                   "training drive of data/drives/");
     sub.add_option("--seed", seed_, "noise seed; same scene and seed give a byte-identical bag")
         ->capture_default_str();
     sub.add_option("--storage", storage_, "bag storage: db3 or mcap")
@@ -26,8 +30,15 @@ class SimulateCommand : public tread::app::Command {
     sub.add_flag("--json", json_, "print a JSON summary on stdout");
   }
   int run(CLI::App&) override {
+    // The scene and the bag folder before anything is opened or written (io/OutputPath.hpp).
+    tread::PathCheck paths;
+    paths.input("--scene", scene_).input("--path", path_).output("--out", out_, tread::OutputKind::NewFolder);
+    if (tread::Status s = paths.check(); !s) return tread::app::reportStatus(s);
     auto scene = tread::loadScene(scene_);
     if (!scene) return tread::app::reportStatus(scene.status());
+    if (!path_.empty())
+      if (tread::Status s = tread::loadScenePath(path_, *scene); !s.isOk())
+        return tread::app::reportStatus(s);
     const tread::BagStorage storage =
         storage_ == "mcap" ? tread::BagStorage::Mcap : tread::BagStorage::Sqlite3;
     int64_t frames = 0;
@@ -58,6 +69,7 @@ class SimulateCommand : public tread::app::Command {
   }
 
  private:
+  std::string path_;
   std::string scene_, out_, storage_ = "db3";
   uint64_t seed_ = 1;
   bool json_ = false;

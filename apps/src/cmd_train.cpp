@@ -5,6 +5,7 @@
 #include "BoundaryInputs.hpp"
 #include "Command.hpp"
 #include "tread/io/JsonWriter.hpp"
+#include "tread/io/OutputPath.hpp"
 #include "tread/io/SamplesFile.hpp"
 #include "tread/svdd/BoundaryTrainer.hpp"
 
@@ -103,6 +104,11 @@ class TrainCommand : public Command {
     sub.add_flag("--json", json_, "print a JSON summary on stdout");
   }
   int run(CLI::App&) override {
+    // The inputs before anything is opened; the store is checked by BoundaryStore::open (io/OutputPath.hpp).
+    PathCheck paths;
+    for (const std::string& f : samples_) paths.input("--samples", f);
+    paths.input("--robot", rs_.robot).input("--sensor", rs_.sensor).input("--config", config_);
+    if (Status s = paths.check(); !s) return reportStatus(s);
     auto rs = loadRobotSensorOptions(rs_);
     if (!rs) return reportStatus(rs.status());
     auto key = boundaryKeyOf(*rs, terrain_);

@@ -15,9 +15,28 @@ bool registerCommand(CommandFactory factory) {
   return true;
 }
 
+std::string oneLine(const std::string& message) {
+  // Some libraries (sqlite's "malformed database schema") report over several lines; the promise is one
+  // line per error, so line breaks and the indentation after them fold into one space.
+  std::string out;
+  out.reserve(message.size());
+  bool gap = false;
+  for (const char c : message) {
+    if (c == '\n' || c == '\r') {
+      gap = true;
+      continue;
+    }
+    if (gap && (c == ' ' || c == '\t')) continue;
+    if (gap && !out.empty()) out += ' ';
+    gap = false;
+    out += c;
+  }
+  return out;
+}
+
 int reportStatus(const Status& status) {
   if (status.isOk()) return kExitOk;
-  std::cerr << "tread: " << status.message() << "\n";
+  std::cerr << "tread: " << oneLine(status.message()) << "\n";
   const bool bad_input = status.code() == StatusCode::BadInput || status.code() == StatusCode::NotFound ||
                          status.code() == StatusCode::Unsupported;
   return bad_input ? kExitBadInput : kExitInternal;
@@ -55,7 +74,7 @@ int main(int argc, char** argv) {
   } catch (const tread::StatusError& e) {
     return reportStatus(e.status());
   } catch (const std::exception& e) {
-    std::cerr << "tread: internal error: " << e.what() << "\n";
+    std::cerr << "tread: internal error: " << oneLine(e.what()) << "\n";
     return kExitInternal;
   }
   return kExitInternal;

@@ -160,6 +160,18 @@ std::string EvalReport::text() const {
             return ratioCell(c.specificity(), c.tn, c.tn + c.fp);
           }));
   }
+  const auto& sbins = Evaluator::sigmaBins();
+  bool any_sigma = false;
+  for (const auto& r : results_) any_sigma = any_sigma || !r.by_sigma.empty();
+  if (any_sigma) {
+    t.heading("specificity by own obstacle height |h| / sigma_h (sigma_h = noise sigma x |d_z| of the beam)");
+    for (size_t b = 0; b < sbins.size(); ++b)
+      t.row("  " + sbins[b].name, each([&](const EvalResult& r) {
+              if (r.by_sigma.empty()) return std::string("-");
+              const auto& c = r.by_sigma[b];
+              return ratioCell(c.specificity(), c.tn, c.tn + c.fp);
+            }));
+  }
   return t.str();
 }
 
@@ -205,6 +217,13 @@ std::string EvalReport::json() const {
         << ", \"confusion\": " << confusionJson(r.by_height[b]) << "}";
       first = false;
     }
+    s << "],\n     \"by_sigma\": [";
+    const auto& sbins = Evaluator::sigmaBins();
+    for (size_t b = 0; b < r.by_sigma.size(); ++b)
+      s << (b ? ",\n" : "\n") << "       {\"bin\": " << jsonString(sbins[b].name)
+        << ", \"lo\": " << jsonNumber(sbins[b].lo)
+        << ", \"hi\": " << (std::isfinite(sbins[b].hi) ? jsonNumber(sbins[b].hi) : "null")
+        << ", \"confusion\": " << confusionJson(r.by_sigma[b]) << "}";
     s << "]}";
   }
   s << "\n  ]\n}\n";

@@ -30,6 +30,31 @@ const std::vector<HeightBin>& Evaluator::heightBins() {
   return bins;
 }
 
+const std::vector<SigmaBin>& Evaluator::sigmaBins() {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  static const std::vector<SigmaBin> bins = {
+      {0.0, 1.0, "below 1 sigma_h (floor beside a step)"},
+      {1.0, 3.0, "1-3 sigma_h"},
+      {3.0, 5.0, "3-5 sigma_h"},
+      {5.0, kInf, "at least 5 sigma_h"},
+  };
+  return bins;
+}
+
+namespace {
+
+/// Index of the sigma bin of |h| / sigma, or -1 when either is not finite or sigma is not positive.
+int sigmaBinOf(float h, float sigma) {
+  if (!std::isfinite(h) || !(sigma > 0.0f) || !std::isfinite(sigma)) return -1;
+  const double z = std::abs(static_cast<double>(h)) / static_cast<double>(sigma);
+  const auto& bins = Evaluator::sigmaBins();
+  for (size_t j = 0; j < bins.size(); ++j)
+    if (z >= bins[j].lo && z < bins[j].hi) return static_cast<int>(j);
+  return -1;
+}
+
+}  // namespace
+
 Expected<EvalResult> Evaluator::evaluate(const Predictions& pred, const std::string& pred_file,
                                          const TruthSet& truth) {
   const std::string both = pred_file + " vs " + truth.source;
@@ -45,6 +70,9 @@ Expected<EvalResult> Evaluator::evaluate(const Predictions& pred, const std::str
   r.name = m != pred.meta.end() ? m->second : std::filesystem::path(pred_file).stem().string();
   const auto& bins = heightBins();
   r.by_height.resize(bins.size() + 1);
+  // Own heights exist in simulator truth only; datasets label classes, not heights.
+  const bool own_heights = !truth.scans.empty() && !truth.scans.front().own_height.empty();
+  if (pred.has_sigma_h && own_heights) r.by_sigma.resize(sigmaBins().size());
   std::vector<std::pair<float, bool>> samples;
   // Every truth scan must be predicted (by stamp); for simulator truth the converse too (counts are equal).
   for (size_t k = 0; k < truth.scans.size(); ++k) {
@@ -73,6 +101,9 @@ Expected<EvalResult> Evaluator::evaluate(const Predictions& pred, const std::str
           for (size_t j = 0; j < bins.size(); ++j)
             if (bins[j].contains(h)) hb = j;
         r.by_height[hb].add(tc, pl);
+        if (!r.by_sigma.empty() && !ts.own_height.empty())
+          if (const int sb = sigmaBinOf(ts.own_height[b], ps.sigma_h[b]); sb >= 0)
+            r.by_sigma[static_cast<size_t>(sb)].add(tc, pl);
       }
       if (std::isfinite(ps.score[b])) samples.emplace_back(ps.score[b], tc == TruthLabel::Traversable);
     }

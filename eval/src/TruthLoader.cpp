@@ -110,6 +110,7 @@ Expected<TruthSet> loadSimTruth(const std::string& dir) {
   // it: a hit on a box's side or beside it has a smaller hit height but belongs to the 4 cm obstacle.
   const int c_height =
       h.columnIndex("obstacle_height") >= 0 ? h.columnIndex("obstacle_height") : h.columnIndex("height");
+  const int c_own_height = h.columnIndex("height");
   const int c_material = h.columnIndex("material");
   if (c_cls < 0) return Status::badInput(file + ": no column 'class'");
   TruthSet t;
@@ -126,6 +127,7 @@ Expected<TruthSet> loadSimTruth(const std::string& dir) {
     s.type.assign(nb, 0);
     s.material.assign(nb, 0);
     s.height.assign(nb, nan);
+    if (c_own_height >= 0) s.own_height = r.columns[static_cast<size_t>(c_own_height)];
     for (size_t i = 0; i < nb; ++i) {
       if (c_material >= 0)
         s.material[i] = static_cast<uint8_t>(r.columns[static_cast<size_t>(c_material)][i]);

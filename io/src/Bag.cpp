@@ -12,6 +12,7 @@
 #include "McapFileReader.hpp"
 #include "MergedBagReader.hpp"
 #include "SqliteFileReader.hpp"
+#include "tread/core/InputFile.hpp"
 
 namespace tread {
 
@@ -47,7 +48,7 @@ bool splitOrder(const fs::path& a, const fs::path& b) {
 Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
   std::error_code ec;
   const fs::path p(path);
-  if (!fs::exists(p, ec)) return Status::notFound(path + ": no such bag");
+  if (!fs::exists(fs::symlink_status(p, ec))) return Status::notFound(path + ": no such bag");
   std::vector<fs::path> files;
   BagStorage storage = BagStorage::Sqlite3;
   int version = 0;
@@ -55,7 +56,9 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
   std::vector<BagTopic> declared;
   if (fs::is_directory(p, ec)) {
     const fs::path meta_path = p / "metadata.yaml";
-    if (fs::exists(meta_path, ec)) {
+    // Present is anything but "no such entry": a metadata.yaml that is a folder or a link loop is refused by
+    // readBagMetadata by name, not taken for a bag without metadata.
+    if (fs::exists(fs::symlink_status(meta_path, ec))) {
       auto meta = readBagMetadata(meta_path.string());
       if (!meta) return meta.status();
       version = meta->version;
@@ -76,7 +79,7 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
         // rosbag2 of some releases records paths with the bag folder name in front.
         if (!fs::exists(f, ec) && fs::exists(p / fs::path(rel).filename(), ec))
           f = p / fs::path(rel).filename();
-        if (!fs::exists(f, ec))
+        if (!fs::exists(fs::symlink_status(f, ec)))
           return Status::badInput(meta_path.string() + ": lists " + rel + " which does not exist in " + path);
         files.push_back(f);
       }
@@ -85,9 +88,11 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
       // As `ros2 bag reindex`: the storage files found in the folder, in split order.
       std::vector<fs::path> db3, mcap;
       for (const auto& e : fs::directory_iterator(p, ec)) {
-        if (!e.is_regular_file()) continue;
-        if (e.path().extension() == ".db3") db3.push_back(e.path());
-        if (e.path().extension() == ".mcap") mcap.push_back(e.path());
+        const fs::path ext = e.path().extension();
+        if (ext != ".db3" && ext != ".mcap") continue;
+        // A storage file that is a folder, a FIFO or a link loop is refused below by name, not skipped.
+        if (ext == ".db3") db3.push_back(e.path());
+        if (ext == ".mcap") mcap.push_back(e.path());
       }
       if (db3.empty() && mcap.empty())
         return Status::badInput(path + ": no metadata.yaml and no .db3 or .mcap files to rebuild it from");
@@ -100,6 +105,7 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
       reindexed = true;
     }
   } else {
+    if (Status s = checkInputFile(path); !s) return s;
     auto s = storageOfFile(p);
     if (!s) return s.status();
     storage = *s;
@@ -108,6 +114,7 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
   std::vector<std::unique_ptr<BagFileReader>> readers;
   std::vector<std::string> names;
   for (const auto& f : files) {
+    if (Status s = checkInputFile(f.string()); !s) return s;
     names.push_back(f.string());
     if (storage == BagStorage::Sqlite3) {
       auto r = SqliteFileReader::open(f.string());

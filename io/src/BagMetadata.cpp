@@ -2,6 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "tread/core/InputFile.hpp"
+#include "tread/core/Limits.hpp"
+
 namespace tread {
 
 namespace {
@@ -38,10 +41,12 @@ int64_t nested(const YAML::Node& map, const char* key, const char* sub, const st
 
 Expected<BagMetadata> readBagMetadata(const std::string& path) {
   YAML::Node root;
+  // Read through the input-file rule: a metadata.yaml that is a folder, a FIFO or a link loop is refused by
+  // name, and the size bound holds before the parser allocates.
+  auto text = readInputFile(path, kMaxYamlBytes);
+  if (!text) return text.status();
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    return Status::notFound(path + ": cannot read metadata.yaml");
+    root = YAML::Load(*text);
   } catch (const YAML::Exception& e) {
     return Status::badInput(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
   }

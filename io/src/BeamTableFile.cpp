@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "tread/core/Limits.hpp"
 #include "tread/io/AtomicFile.hpp"
 
 namespace tread {
@@ -131,6 +132,9 @@ Expected<BeamTable> readBeamTable(const std::string& path) {
     return Status::badInput(path + ": bad header: " + e.what());
   }
   if (t.header.beam_count < 0) return Status::badInput(path + ": negative beam_count");
+  if (t.header.beam_count > kMaxBeamCount)
+    return Status::badInput(path + ": beam_count " + std::to_string(t.header.beam_count) + " above the " +
+                            std::to_string(kMaxBeamCount) + " accepted");
   const size_t rs = recordSize(t.header);
   const size_t body = b.size() - 12 - len;
   if (body % rs != 0)

@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "tread/core/Limits.hpp"
 #include "tread/io/AtomicFile.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
 
@@ -18,7 +19,6 @@ namespace {
 // refuse a corrupted or hand-edited file (a bias of 4294967296 m, a negative sigma) before it reaches the
 // projection.
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-constexpr int kMaxBeamCount = 100000;
 constexpr double kMaxRangeBias = 1.0;            // [m]; the calibrator itself rejects beams beyond 5 cm
 constexpr double kMaxRangeBiasVariance = 400.0;  // [m^2]: prior 1 m^2 over the shallowest floor beam's d_z^2
 constexpr double kMaxAngleSigma = std::numbers::pi;    // [rad]

@@ -1,5 +1,7 @@
 #include "CdrReader.hpp"
 
+#include "tread/core/Limits.hpp"
+
 namespace tread {
 
 namespace {
@@ -43,6 +45,9 @@ bool CdrReader::boolean() {
 
 std::string CdrReader::string() {
   const uint32_t n = u32();
+  if (n > kMaxMessageStringBytes)
+    throw StatusError(Status::badInput("CDR string of " + std::to_string(n) + " bytes, more than the " +
+                                       std::to_string(kMaxMessageStringBytes) + " bytes accepted"));
   require(n);
   std::string s(reinterpret_cast<const char*>(data_.data() + pos_), n);
   pos_ += n;

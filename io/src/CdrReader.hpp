@@ -38,9 +38,14 @@ class CdrReader {
   /// Reads a sequence length and checks that `count * min_element_bytes` bytes remain.
   uint32_t sequenceLength(size_t min_element_bytes);
   /// A sequence of a fixed-size primitive (float32[], uint8[], ...).
+  /// @param max_count the largest accepted length (core/Limits.hpp), checked before allocating.
   template <typename T>
-  std::vector<T> primitiveSequence() {
+  std::vector<T> primitiveSequence(uint64_t max_count = UINT64_MAX) {
     const uint32_t n = sequenceLength(sizeof(T));
+    if (n > max_count)
+      throw StatusError(Status::badInput("CDR sequence of " + std::to_string(n) +
+                                         " elements, more than the " + std::to_string(max_count) +
+                                         " accepted"));
     if (n == 0) return {};
     align(sizeof(T));
     require(static_cast<size_t>(n) * sizeof(T));

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <numbers>
 
+#include "tread/core/Limits.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
 
 namespace tread {
@@ -13,7 +14,6 @@ namespace {
 // sensor or platform this toolkit is meant for, narrow enough that a typo (a value in mm, a sign slip, 1e300)
 // is refused on load instead of producing nonsense geometry or an exception deep in the pipeline.
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-constexpr int kMaxBeamCount = 100000;
 constexpr double kMaxRateHz = 1000.0;
 constexpr double kMaxRange = 1000.0;          // [m]
 constexpr double kMaxSigma = 1.0;             // range noise, height measurement [m]

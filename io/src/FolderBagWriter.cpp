@@ -1,6 +1,10 @@
 #include "FolderBagWriter.hpp"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
 
 #include <filesystem>
 
@@ -12,6 +16,29 @@
 namespace tread {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+/// Removes ".<name>.partial-<pid>" folders of writers that were killed (their process is gone): a killed
+/// `bag convert` or `simulate` must not leave its partial bag beside the output for good.
+void removeStalePartials(const fs::path& parent, const std::string& name) {
+  const std::string prefix = "." + name + ".partial-";
+  std::error_code ec;
+  for (auto it = fs::directory_iterator(parent, ec); !ec && it != fs::directory_iterator();
+       it.increment(ec)) {
+    const std::string entry = it->path().filename().string();
+    if (entry.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string pid_text = entry.substr(prefix.size());
+    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      std::error_code rm;
+      fs::remove_all(it->path(), rm);
+    }
+  }
+}
+
+}  // namespace
 
 Expected<std::unique_ptr<FolderBagWriter>> FolderBagWriter::create(const std::string& path,
                                                                    BagStorage storage,
@@ -29,9 +56,16 @@ Expected<std::unique_ptr<FolderBagWriter>> FolderBagWriter::create(const std::st
   w->storage_ = storage;
   const std::string name = target.filename().string();
   w->tmp_ = (parent / ("." + name + ".partial-" + std::to_string(::getpid()))).string();
+  removeStalePartials(parent, name);
   fs::remove_all(w->tmp_, ec);
-  if (!fs::create_directory(w->tmp_, ec))
-    return Status::ioError(w->tmp_ + ": cannot create temporary folder");
+  if (!fs::create_directory(w->tmp_, ec)) {
+    const std::string why = w->tmp_ + ": cannot create temporary folder: " + ec.message();
+    // A read-only or full file system is the user's to fix, not an internal error.
+    const int err = ec.value();
+    return err == EACCES || err == EPERM || err == EROFS || err == ENOSPC || err == EDQUOT
+               ? Status::badInput(why)
+               : Status::ioError(why);
+  }
   w->file_name_ = name + "_0" + (storage == BagStorage::Mcap ? ".mcap" : ".db3");
   const std::string file = (fs::path(w->tmp_) / w->file_name_).string();
   if (storage == BagStorage::Mcap) {

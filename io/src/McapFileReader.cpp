@@ -8,6 +8,7 @@
 
 #include "ByteCursor.hpp"
 #include "ChunkCodec.hpp"
+#include "tread/core/Limits.hpp"
 
 namespace tread {
 
@@ -84,6 +85,10 @@ Status McapFileReader::scan() {
         return fail(pos, "record (opcode " + std::to_string(op) + ") declares " + std::to_string(len) +
                              " bytes, more than the file holds (truncated or corrupt)");
       if (!saw_header && op != kOpHeader) return fail(pos, "first record is not a Header");
+      // Checked before the record is read into memory (the same bound holds inside chunks, below).
+      if (op == kOpMessage && len > kMaxMessageBytes + kMessageFixedBytes)
+        return fail(pos, "Message record of " + std::to_string(len) + " bytes, more than the " +
+                             std::to_string(kMaxMessageBytes) + " bytes accepted for one message");
       std::vector<uint8_t> content;
       if (Status s = readAt(pos + kRecordPrefix, len, content); !s) return s;
       const uint64_t content_offset = pos + kRecordPrefix;
@@ -223,6 +228,10 @@ void McapFileReader::parseRecord(uint8_t op, std::span<const uint8_t> content, i
     e.chunk = chunk;
     e.offset = content_offset + kMessageFixedBytes;
     e.size = content.size() - kMessageFixedBytes;
+    if (e.size > kMaxMessageBytes)
+      throw StatusError(Status::badInput(path_ + ": MCAP Message of " + std::to_string(e.size) +
+                                         " bytes, more than the " + std::to_string(kMaxMessageBytes) +
+                                         " bytes accepted for one message"));
     entries_.push_back(e);
   }
 }

@@ -1,38 +1,184 @@
 #include "tread/io/OutputPath.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
+
+#include "tread/core/InputFile.hpp"
 
 namespace tread {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> expandInputFiles(const std::vector<std::string>& inputs) {
-  std::vector<std::string> files;
-  for (const auto& g : inputs) {
-    if (g.empty()) continue;
-    files.push_back(g);
-    std::error_code ec;
-    if (!fs::is_directory(g, ec)) continue;
-    for (auto it = fs::recursive_directory_iterator(g, ec); !ec && it != fs::recursive_directory_iterator();
-         it.increment(ec))
-      files.push_back(it->path().string());
-  }
-  return files;
+namespace {
+
+/// A file's identity: the same file under any name (link, hard link, "a/../b") has the same one.
+struct FileId {
+  dev_t dev = 0;
+  ino_t ino = 0;
+  bool operator==(const FileId&) const = default;
+};
+
+/// stat (links followed). @return false when the path cannot be examined; errno says why.
+bool identify(const std::string& path, FileId& id, mode_t* mode = nullptr) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return false;
+  id = {st.st_dev, st.st_ino};
+  if (mode) *mode = st.st_mode;
+  return true;
 }
 
-Status checkOutputPath(const std::string& option, const std::string& out,
-                       const std::vector<std::string>& inputs) {
-  std::error_code ec;
-  if (fs::exists(out, ec)) {
-    if (!fs::is_regular_file(out, ec))
-      return Status::badInput(option + " " + out + ": exists and is not a regular file");
-    for (const auto& in : inputs)
-      if (fs::equivalent(out, in, ec))
-        return Status::badInput(option + " " + out + ": is the input file " + in + " (give a new path)");
+std::string typeText(mode_t mode) {
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+/// One file an input names, with the input it belongs to (for messages).
+struct InputFileId {
+  FileId id;
+  std::string path;         ///< the file (the input itself or a file below it)
+  std::string option;       ///< the input's option
+  std::string input;        ///< the input's path
+  bool bag_folder = false;  ///< the input is a bag folder (InputKind::FileOrBag naming a folder)
+};
+
+}  // namespace
+
+PathCheck& PathCheck::input(std::string option, std::string path, InputKind kind) {
+  inputs_.push_back({std::move(option), std::move(path), static_cast<int>(kind), false});
+  return *this;
+}
+
+PathCheck& PathCheck::impliedInput(std::string what, std::string path) {
+  inputs_.push_back({std::move(what), std::move(path), static_cast<int>(InputKind::File), true});
+  return *this;
+}
+
+PathCheck& PathCheck::output(std::string option, std::string path, OutputKind kind) {
+  outputs_.push_back({std::move(option), std::move(path), static_cast<int>(kind), false});
+  return *this;
+}
+
+Status PathCheck::check() const {
+  // 1. Each input is what its option expects. An absent input is left to its loader, whose message knows
+  // what the file is for ("no such bag").
+  for (const Entry& in : inputs_) {
+    if (in.path.empty() || in.implied) continue;
+    const auto kind = static_cast<InputKind>(in.kind);
+    struct stat st {};
+    if (::stat(in.path.c_str(), &st) != 0) {
+      if (errno == ENOENT) continue;
+      return checkInputFile(in.path).withContext(in.option);
+    }
+    const bool dir = S_ISDIR(st.st_mode);
+    if (kind == InputKind::Folder && !dir)
+      return Status::badInput(in.option + " " + in.path + ": is " +
+                              (S_ISREG(st.st_mode) ? std::string("a file") : typeText(st.st_mode)) +
+                              ", not a folder");
+    if (kind == InputKind::File && dir)
+      return Status::badInput(in.option + " " + in.path + ": is a folder, not a file");
+    if (!dir && !S_ISREG(st.st_mode))
+      return Status::badInput(in.option + " " + in.path + ": is " + typeText(st.st_mode) +
+                              ", not a regular file");
   }
-  const fs::path parent = fs::path(out).parent_path();
-  if (!parent.empty() && !fs::is_directory(parent, ec))
-    return Status::badInput(option + " " + out + ": folder " + parent.string() + " does not exist");
+  if (outputs_.empty()) return Status::ok();
+
+  // 2. Every file the inputs name, by identity; folders with every file below them.
+  std::vector<InputFileId> files;
+  for (const Entry& in : inputs_) {
+    if (in.path.empty()) continue;
+    FileId id;
+    mode_t mode = 0;
+    if (!identify(in.path, id, &mode)) continue;
+    const bool bag = static_cast<InputKind>(in.kind) == InputKind::FileOrBag && S_ISDIR(mode);
+    files.push_back({id, in.path, in.option, in.path, bag});
+    if (!S_ISDIR(mode)) continue;
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(in.path, ec);
+         !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      FileId fid;
+      if (identify(it->path().string(), fid)) files.push_back({fid, it->path().string(), in.option, in.path});
+    }
+  }
+
+  for (size_t k = 0; k < outputs_.size(); ++k) {
+    const Entry& out = outputs_[k];
+    if (out.path.empty()) continue;
+    const auto kind = static_cast<OutputKind>(out.kind);
+    const std::string name = out.option + " " + out.path;
+    FileId id;
+    mode_t mode = 0;
+    const bool exists = identify(out.path, id, &mode);
+    if (!exists && errno != ENOENT) {
+      const Status s = checkInputFile(out.path);
+      return Status::badInput(out.option + " " +
+                              (s.isOk() ? out.path + ": cannot be examined" : s.message()));
+    }
+    if (exists) {
+      // The atomic rename would swap a device node, FIFO or socket for a regular file (and cannot replace
+      // a folder): said first, as it holds whatever else the path is.
+      if (kind == OutputKind::File && !S_ISREG(mode))
+        return Status::badInput(name + ": exists and is " + typeText(mode) +
+                                ", not a regular file (give a new path)");
+      for (const InputFileId& f : files)
+        if (f.id == id) {
+          if (f.path == f.input)
+            return Status::badInput(name + ": is the input " + f.option + " " + f.input +
+                                    " (give a new path)");
+          return Status::badInput(name + ": is " + f.path + " inside the input " + f.option + " " + f.input +
+                                  " (give a new path)");
+        }
+    }
+    // 3. Not inside an input folder: a bag written into the input bag, a file among its storage files.
+    std::error_code ec;
+    const fs::path absolute = fs::absolute(out.path, ec).lexically_normal();
+    for (fs::path up = absolute.parent_path(); !up.empty(); up = up.parent_path()) {
+      FileId uid;
+      if (identify(up.string(), uid))
+        for (const InputFileId& f : files)
+          // Only bag folders are protected this way: a file in a bag folder becomes part of the bag (and a
+          // bag in it a nested bag), a report beside a dataset's frames is harmless.
+          if (f.bag_folder && f.id == uid)
+            return Status::badInput(name + ": is inside the input bag folder " + f.option + " " + f.input +
+                                    " (write it elsewhere)");
+      // A new bag inside any bag folder (one with a metadata.yaml) nests one bag in another, input or not
+      // (`simulate --out B/sub`).
+      std::error_code mec;
+      if (kind == OutputKind::NewFolder && fs::exists(fs::symlink_status(up / "metadata.yaml", mec)))
+        return Status::badInput(name + ": is inside the bag folder " + up.string() + " (write it elsewhere)");
+      if (up == up.parent_path()) break;
+    }
+    // 4. Not another output of the same run.
+    const std::string canonical = fs::weakly_canonical(absolute, ec).string();
+    for (size_t j = 0; j < k; ++j) {
+      const Entry& other = outputs_[j];
+      if (other.path.empty()) continue;
+      FileId oid;
+      const bool same_file = exists && identify(other.path, oid) && oid == id;
+      std::error_code oec;
+      const bool same_path =
+          fs::weakly_canonical(fs::absolute(other.path, oec).lexically_normal(), oec).string() == canonical;
+      if (same_file || same_path)
+        return Status::badInput(name + ": is also " + other.option + " " + other.path +
+                                " (each output needs its own path)");
+    }
+    // 5. A folder to go into, writable.
+    fs::path parent = fs::path(out.path).parent_path();
+    if (parent.empty()) parent = ".";
+    struct stat pst {};
+    if (::stat(parent.c_str(), &pst) != 0)
+      return Status::badInput(name + ": folder " + parent.string() + " does not exist");
+    if (!S_ISDIR(pst.st_mode)) return Status::badInput(name + ": " + parent.string() + " is not a folder");
+    if (::access(parent.c_str(), W_OK | X_OK) != 0)
+      return Status::badInput(name + ": folder " + parent.string() + " is not writable (" +
+                              std::strerror(errno) + ")");
+  }
   return Status::ok();
 }
 

@@ -2,13 +2,15 @@
 
 #include <cstring>
 
+#include "tread/core/Limits.hpp"
 #include "tread/io/AtomicFile.hpp"
 
 namespace tread {
 namespace {
 
 Expected<std::string> readSized(const std::string& path, size_t record, const char* what) {
-  auto bytes = readFile(path);
+  // At most kMaxPointsPerCloud records, checked on the file's size before it is read.
+  auto bytes = readFile(path, static_cast<uint64_t>(kMaxPointsPerCloud) * record);
   if (!bytes) return bytes.status();
   if (bytes->size() % record != 0)
     return Status::badInput(path + ": size " + std::to_string(bytes->size()) + " is not a whole number of " +
@@ -72,7 +74,7 @@ Expected<DatasetFrame> readCasiaFrame(const std::string& path) {
 }
 
 Status readCasiaLabels(const std::string& path, DatasetFrame& f) {
-  auto bytes = readFile(path);
+  auto bytes = readFile(path, static_cast<uint64_t>(kMaxPointsPerCloud));
   if (!bytes) return bytes.status();
   if (bytes->size() != f.points.size())
     return Status::badInput(path + ": " + std::to_string(bytes->size()) + " labels for " +

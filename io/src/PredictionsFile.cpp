@@ -19,6 +19,7 @@ Status writePredictions(const std::string& path, const Predictions& predictions)
   header.kind = "predictions";
   header.beam_count = predictions.beam_count;
   header.columns = {{"label", BeamColumnType::U8}, {"score", BeamColumnType::F32}};
+  if (predictions.has_sigma_h) header.columns.push_back({"sigma_h", BeamColumnType::F32});
   header.meta = predictions.meta;
   std::map<int64_t, int> seen;
   for (size_t k = 0; k < predictions.scans.size(); ++k) {
@@ -30,6 +31,9 @@ Status writePredictions(const std::string& path, const Predictions& predictions)
       return Status::badInput(where + ": " + std::to_string(s.label.size()) + " labels and " +
                               std::to_string(s.score.size()) + " scores, expected " +
                               std::to_string(predictions.beam_count));
+    if (predictions.has_sigma_h && static_cast<int>(s.sigma_h.size()) != predictions.beam_count)
+      return Status::badInput(where + ": " + std::to_string(s.sigma_h.size()) + " sigma_h values, expected " +
+                              std::to_string(predictions.beam_count));
     for (size_t i = 0; i < s.label.size(); ++i)
       if (s.label[i] > kMaxLabel)
         return Status::badInput(where + ": beam " + std::to_string(i) + ": label " +
@@ -40,11 +44,12 @@ Status writePredictions(const std::string& path, const Predictions& predictions)
   auto writer = BeamTableWriter::create(path, header);
   if (!writer) return writer.status();
   BeamTableRecord record;
-  record.columns.resize(2);
+  record.columns.resize(header.columns.size());
   for (const auto& s : predictions.scans) {
     record.stamp_ns = s.stamp_ns;
     record.columns[0].assign(s.label.begin(), s.label.end());
     record.columns[1] = s.score;
+    if (predictions.has_sigma_h) record.columns[2] = s.sigma_h;
     if (Status st = writer->append(record); !st.isOk()) return st;
   }
   return writer->close();
@@ -62,7 +67,11 @@ Expected<Predictions> readPredictions(const std::string& path) {
     return Status::badInput(path + ": no u8 column 'label'");
   if (score_col < 0 || h.columns[static_cast<size_t>(score_col)].type != BeamColumnType::F32)
     return Status::badInput(path + ": no f32 column 'score'");
+  const int sigma_col = h.columnIndex("sigma_h");
+  if (sigma_col >= 0 && h.columns[static_cast<size_t>(sigma_col)].type != BeamColumnType::F32)
+    return Status::badInput(path + ": column 'sigma_h' is not f32");
   Predictions p;
+  p.has_sigma_h = sigma_col >= 0;
   p.beam_count = h.beam_count;
   p.meta = h.meta;
   p.scans.resize(table->records.size());
@@ -80,6 +89,7 @@ Expected<Predictions> readPredictions(const std::string& path) {
       s.label[i] = static_cast<uint8_t>(labels[i]);
     }
     s.score = r.columns[static_cast<size_t>(score_col)];
+    if (sigma_col >= 0) s.sigma_h = r.columns[static_cast<size_t>(sigma_col)];
   }
   p.by_stamp = std::move(table->by_stamp);
   return p;

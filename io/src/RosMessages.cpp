@@ -4,6 +4,7 @@
 
 #include "CdrReader.hpp"
 #include "CdrWriter.hpp"
+#include "tread/core/Limits.hpp"
 
 namespace tread {
 
@@ -47,8 +48,8 @@ Expected<LaserScan> decodeLaserScan(std::span<const uint8_t> cdr) {
     m.scan_time = r.f32();
     m.range_min = r.f32();
     m.range_max = r.f32();
-    m.ranges = r.primitiveSequence<float>();
-    m.intensities = r.primitiveSequence<float>();
+    m.ranges = r.primitiveSequence<float>(kMaxRangesPerScan);
+    m.intensities = r.primitiveSequence<float>(kMaxRangesPerScan);
     return m;
   });
 }

@@ -5,6 +5,8 @@
 #include <cctype>
 #include <filesystem>
 
+#include "tread/core/Limits.hpp"
+
 namespace tread {
 
 namespace {
@@ -162,6 +164,9 @@ Expected<bool> SqliteFileReader::next(BagMessage& msg) {
   msg.log_time_ns = sqlite3_column_int64(iter_, 1);
   const auto* blob = static_cast<const uint8_t*>(sqlite3_column_blob(iter_, 2));
   const int n = sqlite3_column_bytes(iter_, 2);
+  if (static_cast<uint64_t>(n) > kMaxMessageBytes)
+    return Status::badInput(path_ + ": message of " + std::to_string(n) + " bytes, more than the " +
+                            std::to_string(kMaxMessageBytes) + " bytes accepted for one message");
   msg.data.assign(blob, blob + (blob ? n : 0));
   return true;
 }

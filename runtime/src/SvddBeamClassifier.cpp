@@ -5,8 +5,16 @@
 
 namespace tread {
 
-SvddBeamClassifier::SvddBeamClassifier(std::vector<Boundary> boundaries, MaterialSource material)
-    : boundaries_(std::move(boundaries)), material_(std::move(material)) {}
+Expected<SvddModelChoice> parseSvddModelChoice(const std::string& name) {
+  if (name == "auto") return SvddModelChoice::Auto;
+  if (name == "moving") return SvddModelChoice::MovingOnly;
+  if (name == "single_scan") return SvddModelChoice::SingleScanOnly;
+  return Status::badInput("--model: unknown model '" + name + "' (known: auto, moving, single_scan)");
+}
+
+SvddBeamClassifier::SvddBeamClassifier(std::vector<Boundary> boundaries, MaterialSource material,
+                                       SvddModelChoice choice)
+    : boundaries_(std::move(boundaries)), material_(std::move(material)), choice_(choice) {}
 
 void SvddBeamClassifier::classify(const ScanResult& scan, BeamDecisions& out) {
   const BeamFeatures& f = scan.features;
@@ -25,8 +33,10 @@ void SvddBeamClassifier::classify(const ScanResult& scan, BeamDecisions& out) {
       continue;
     }
     const Boundary& boundary = boundaries_[static_cast<size_t>(material)];
-    const bool moving = f.d_valid[b] && boundary.has(BoundaryKind::Moving);
-    if (!moving && !boundary.has(BoundaryKind::SingleScan)) continue;  // no model for this beam: unknown
+    const bool moving =
+        choice_ != SvddModelChoice::SingleScanOnly && f.d_valid[b] && boundary.has(BoundaryKind::Moving);
+    if (!moving && (choice_ == SvddModelChoice::MovingOnly || !boundary.has(BoundaryKind::SingleScan)))
+      continue;  // no model for this beam: unknown
     const double s = boundary.score(moving ? BoundaryKind::Moving : BoundaryKind::SingleScan,
                                     sampleFeatures(f, static_cast<size_t>(b)));
     ++(moving ? moving_ : single_scan_);

@@ -14,6 +14,10 @@ namespace {
 
 // The paper's robots move at most this fast (issue 3); faster paths are a scene error.
 constexpr double kMaxSpeed = 1.2;
+// Upper bounds of what a scene may ask for (doc/formats.md, "Bounds"): an hour of simulated time (36 000
+// scans at 10 Hz) and a flight of 1000 steps.
+constexpr double kMaxSimulatedSeconds = 3600.0;
+constexpr int kMaxStairSteps = 1000;
 
 SceneMaterial readMaterial(YamlMapReader& r) {
   SceneMaterial m;
@@ -118,8 +122,58 @@ Status validateScene(const Scene& s) {
   if (s.sensor.no_return != "inf" && s.sensor.no_return != "zero" && s.sensor.no_return != "below_min")
     return Status::badInput(where + ": sensor no_return must be inf, zero or below_min");
   if (s.duration < 0.0) return Status::badInput(where + ": duration must not be negative");
+  // The simulated time bounds the frames the simulator allocates and writes (doc/formats.md, "Bounds"): the
+  // duration, or the path's (legs at their speed, waits, turns at yaw_rate).
+  double path_time = 0.0;
+  for (size_t i = 0; i < s.path.size(); ++i) {
+    path_time += s.path[i].wait;
+    if (i > 0)
+      path_time +=
+          std::hypot(s.path[i].x - s.path[i - 1].x, s.path[i].y - s.path[i - 1].y) / s.path[i].speed +
+          (s.yaw_rate > 0.0 ? std::numbers::pi / s.yaw_rate : 0.0);  // a turn of at most pi
+  }
+  const double simulated = s.duration > 0.0 ? s.duration : path_time;
+  if (!(simulated <= kMaxSimulatedSeconds))
+    return Status::badInput(where + ": simulates " + std::to_string(simulated) + " s, more than the " +
+                            std::to_string(static_cast<int>(kMaxSimulatedSeconds)) + " s accepted");
+  for (const auto& o : s.obstacles)
+    if (o.steps > kMaxStairSteps)
+      return Status::badInput(where + ": stairs of " + std::to_string(o.steps) + " steps, more than the " +
+                              std::to_string(kMaxStairSteps) + " accepted");
   return Status::ok();
 }
+
+namespace {
+
+// The `path:` block (drive waypoints) of a scene or of a drive file given to `simulate --path`.
+Status readPath(YamlMapReader& r, const std::string& path, Scene& s) {
+  YamlMapReader pr = r.childReader("path");
+  s.yaw_rate = pr.getNonNegative("yaw_rate", 1.0);
+  s.start_yaw = pr.getDouble("start_yaw", 0.0);
+  YAML::Node wps = pr.child("waypoints");
+  if (!wps || !wps.IsSequence() || wps.size() < 2) {
+    pr.fail("waypoints",
+            "must list at least two waypoints (a static robot: two at the same place with a wait)");
+    return pr.status();
+  }
+  s.path.clear();
+  for (size_t i = 0; i < wps.size(); ++i) {
+    YamlMapReader wr(wps[i], path, "path.waypoints[" + std::to_string(i) + "]");
+    SceneWaypoint w;
+    w.x = wr.requireDouble("x");
+    w.y = wr.requireDouble("y");
+    w.speed = wr.getNonNegative("speed", w.speed);
+    w.wait = wr.getNonNegative("wait", 0.0);
+    if (i > 0 && !(w.speed > 0.0 && w.speed <= kMaxSpeed)) wr.fail("speed", "must be in (0, 1.2] m/s");
+    if (Status st = wr.finish(); !st.isOk()) return st;
+    s.path.push_back(w);
+  }
+  if (s.yaw_rate <= 0.0) pr.fail("yaw_rate", "must be positive");
+  if (Status st = pr.finish(); !st.isOk()) return st;
+  return Status::ok();
+}
+
+}  // namespace
 
 Expected<Scene> loadScene(const std::string& path) {
   auto doc = loadYamlFile(path);
@@ -196,30 +250,7 @@ Expected<Scene> loadScene(const std::string& path) {
     }
   }
 
-  {
-    YamlMapReader pr = r.childReader("path");
-    s.yaw_rate = pr.getNonNegative("yaw_rate", 1.0);
-    s.start_yaw = pr.getDouble("start_yaw", 0.0);
-    YAML::Node wps = pr.child("waypoints");
-    if (!wps || !wps.IsSequence() || wps.size() < 2) {
-      pr.fail("waypoints",
-              "must list at least two waypoints (a static robot: two at the same place with a wait)");
-      return pr.status();
-    }
-    for (size_t i = 0; i < wps.size(); ++i) {
-      YamlMapReader wr(wps[i], path, "path.waypoints[" + std::to_string(i) + "]");
-      SceneWaypoint w;
-      w.x = wr.requireDouble("x");
-      w.y = wr.requireDouble("y");
-      w.speed = wr.getNonNegative("speed", w.speed);
-      w.wait = wr.getNonNegative("wait", 0.0);
-      if (i > 0 && !(w.speed > 0.0 && w.speed <= kMaxSpeed)) wr.fail("speed", "must be in (0, 1.2] m/s");
-      if (Status st = wr.finish(); !st.isOk()) return st;
-      s.path.push_back(w);
-    }
-    if (s.yaw_rate <= 0.0) pr.fail("yaw_rate", "must be positive");
-    if (Status st = pr.finish(); !st.isOk()) return st;
-  }
+  if (Status st = readPath(r, path, s); !st.isOk()) return st;
 
   {
     YamlMapReader vr = r.childReader("vibration");
@@ -318,6 +349,17 @@ Scene flatFloorScene(const std::string& preset, double mount_height, double tilt
   s.robot.name = "static";
   s.robot.footprint = {{-0.3, -0.25}, {0.3, -0.25}, {0.3, 0.25}, {-0.3, 0.25}};
   return s;
+}
+
+Status loadScenePath(const std::string& path, Scene& scene) {
+  auto doc = loadYamlFile(path);
+  if (!doc) return doc.status();
+  YamlMapReader r(*doc, path);
+  Scene s = scene;
+  if (Status st = readPath(r, path, s); !st.isOk()) return st;
+  if (Status st = r.finish(); !st.isOk()) return st;
+  scene = std::move(s);
+  return Status::ok();
 }
 
 }  // namespace tread

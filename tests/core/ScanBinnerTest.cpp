@@ -94,5 +94,29 @@ TEST(ScanBinner, IncrementFittingNoGridIsBadInput) {
   EXPECT_EQ(binner.bin(makeScan(0.0f, 1.0f, {1, 2}), out).code(), StatusCode::BadInput);
 }
 
+// Some drivers sweep clockwise: a negative angle_increment is a legitimate beam table (issue 13). Bin i of
+// such a table is the beam at angle_min + i * angle_increment, whichever way a scan is published.
+TEST(ScanBinner, ANegativeAngleIncrementBinsByAngle) {
+  auto sensor = SensorModel::planar("cw", 0.5, -0.1, 11);
+  ScanBinner binner(sensor);
+  std::vector<float> ranges;
+  for (int i = 0; i < 11; ++i) ranges.push_back(1.0f + 0.1f * static_cast<float>(i));
+  BinnedScan same, reversed;
+  ASSERT_TRUE(binner.bin(makeScan(0.5f, -0.1f, ranges), same).isOk());
+  // The same beams published counter-clockwise: the first range is now the beam at -0.5 rad.
+  ASSERT_TRUE(
+      binner.bin(makeScan(-0.5f, 0.1f, std::vector<float>(ranges.rbegin(), ranges.rend())), reversed).isOk());
+  for (int i = 0; i < 11; ++i) {
+    const auto b = static_cast<size_t>(i);
+    EXPECT_NEAR(sensor.angles()[b], 0.5 - 0.1 * i, 1e-12);
+    ASSERT_TRUE(same.valid(i) && reversed.valid(i)) << i;
+    EXPECT_FLOAT_EQ(same.range[b], ranges[b]) << i;
+    EXPECT_FLOAT_EQ(reversed.range[b], ranges[b]) << i;
+  }
+  EXPECT_EQ(sensor.binOf(0.5), 0);
+  EXPECT_EQ(sensor.binOf(-0.5), 10);
+  EXPECT_EQ(same.faults.total() + reversed.faults.total(), 0);
+}
+
 }  // namespace
 }  // namespace tread

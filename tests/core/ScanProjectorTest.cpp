@@ -55,5 +55,30 @@ TEST(ScanProjector, AttitudeLevelsThePoints) {
   EXPECT_NEAR(pts.height[0], -2.0 * std::sin(0.1), 1e-6);
 }
 
+// A clockwise beam table (negative angle_increment): bin 0 is the leftmost beam and projects to +y.
+TEST(ScanProjector, ANegativeAngleIncrementProjectsEachBinAtItsAngle) {
+  auto sensor = SensorModel::planar("cw", 0.5, -0.5, 3);  // +0.5, 0, -0.5 rad
+  sensor.setMount({0.0, 0.0, 1.0, 0.0, 0.0, 0.0});
+  ScanProjector proj(sensor);
+  BinnedScan scan;
+  scan.reset(3);
+  for (size_t i = 0; i < 3; ++i) {
+    scan.fault[i] = BeamFault::None;
+    scan.range[i] = 2.0f;
+  }
+  BeamPoints pts;
+  proj.project(scan, std::nullopt, pts);
+  for (int i = 0; i < 3; ++i) {
+    const auto b = static_cast<size_t>(i);
+    ASSERT_TRUE(pts.valid[b]);
+    const double a = 0.5 - 0.5 * i;
+    EXPECT_NEAR(pts.point[b].x(), 2.0 * std::cos(a), 1e-6) << i;
+    EXPECT_NEAR(pts.point[b].y(), 2.0 * std::sin(a), 1e-6) << i;
+    EXPECT_NEAR(pts.height[b], 1.0, 1e-6) << i;
+  }
+  EXPECT_GT(pts.point[0].y(), 0.0f);
+  EXPECT_LT(pts.point[2].y(), 0.0f);
+}
+
 }  // namespace
 }  // namespace tread

@@ -42,6 +42,35 @@ TEST(Evaluator, CountsPooledPerTypeAndPerHeight) {
   EXPECT_DOUBLE_EQ(r->roc->auc(), 1.0);
 }
 
+TEST(Evaluator, SigmaBinsUseTheBeamsOwnHeightAndNoise) {
+  TruthSet t = test::smallTruth(2);
+  // Beam 1 is a box side hit 2 mm up (the box is nominally 4 cm), beam 2 a stair hit 15 cm down.
+  for (auto& s : t.scans) s.own_height = {0.0f, 0.002f, -0.15f, std::nanf("")};
+  Predictions p = test::smallPredictions(2, {0, 0, 1, 2}, {1.0f, 0.5f, -1.0f, std::nanf("")}, "svdd");
+  auto plain = Evaluator::evaluate(p, "pred.tbt", t);
+  ASSERT_TRUE(plain);
+  EXPECT_TRUE(plain->by_sigma.empty()) << "no sigma_h column, no sigma bins";
+  p.has_sigma_h = true;
+  for (auto& s : p.scans) s.sigma_h = {0.01f, 0.01f, 0.01f, 0.01f};
+  auto r = Evaluator::evaluate(p, "pred.tbt", t);
+  ASSERT_TRUE(r) << r.status().message();
+  const auto& bins = Evaluator::sigmaBins();
+  ASSERT_EQ(r->by_sigma.size(), bins.size());
+  EXPECT_EQ(bins.front().lo, 0.0);
+  EXPECT_EQ(bins.back().lo, 5.0);
+  // 0.2 sigma: the floor beside a step, missed; 15 sigma: at least 5 sigma_h, detected.
+  EXPECT_EQ(r->by_sigma.front().fp, 2);
+  EXPECT_EQ(r->by_sigma.front().tn, 0);
+  EXPECT_EQ(r->by_sigma.back().tn, 2);
+  EXPECT_EQ(r->by_sigma.back().fp, 0);
+  for (size_t b = 1; b + 1 < bins.size(); ++b) EXPECT_EQ(r->by_sigma[b].obstacles(), 0);
+  // Traversable beams never enter the sigma bins; a beam without sigma_h is left out of them.
+  for (auto& s : p.scans) s.sigma_h[2] = std::nanf("");
+  auto no_sigma = Evaluator::evaluate(p, "pred.tbt", t);
+  ASSERT_TRUE(no_sigma);
+  EXPECT_EQ(no_sigma->by_sigma.back().obstacles(), 0);
+}
+
 TEST(Evaluator, UnknownPredictionsAreCoverage) {
   const TruthSet t = test::smallTruth(2);
   const Predictions p = test::smallPredictions(2, {2, 1, 2, 2}, {NAN, NAN, NAN, NAN}, "svdd");

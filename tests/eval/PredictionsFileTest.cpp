@@ -30,6 +30,30 @@ TEST(PredictionsFile, RoundTripKeyedByStamp) {
   EXPECT_TRUE(std::isnan(r->scans[1].score[2]));
 }
 
+TEST(PredictionsFile, SigmaHColumnIsOptionalAndRoundTrips) {
+  test::TempDir tmp;
+  const auto path = (tmp / "p.tbt").string();
+  Predictions p = test::smallPredictions(2, {0, 1, 2, 0}, {0.5f, -0.25f, NAN, 2.0f}, "svdd");
+  ASSERT_TRUE(writePredictions(path, p).isOk());
+  auto without = readPredictions(path);
+  ASSERT_TRUE(without);
+  EXPECT_FALSE(without->has_sigma_h);
+  EXPECT_TRUE(without->scans[0].sigma_h.empty());
+  p.has_sigma_h = true;
+  for (auto& s : p.scans) s.sigma_h = {0.01f, 0.002f, NAN, 0.0094f};
+  ASSERT_TRUE(writePredictions(path, p).isOk());
+  auto with = readPredictions(path);
+  ASSERT_TRUE(with) << with.status().message();
+  EXPECT_TRUE(with->has_sigma_h);
+  EXPECT_FLOAT_EQ(with->scans[1].sigma_h[1], 0.002f);
+  EXPECT_TRUE(std::isnan(with->scans[1].sigma_h[2]));
+  p.scans[1].sigma_h.pop_back();
+  const Status bad = writePredictions((tmp / "q.tbt").string(), p);
+  EXPECT_EQ(bad.code(), StatusCode::BadInput);
+  EXPECT_NE(bad.message().find("sigma_h"), std::string::npos) << bad.message();
+  EXPECT_FALSE(std::filesystem::exists(tmp / "q.tbt"));
+}
+
 TEST(PredictionsFile, RejectsBadShapesAndLeavesNothing) {
   test::TempDir tmp;
   const auto path = (tmp / "p.tbt").string();

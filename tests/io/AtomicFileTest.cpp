@@ -1,6 +1,8 @@
 #include "tread/io/AtomicFile.hpp"
 
 #include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -101,11 +103,12 @@ TEST(AtomicFile, ReadersSeeTheOldOrTheNewFileNeverAMix) {
   EXPECT_EQ(test::readBytes(path), a);  // the last write, k = 39
 }
 
-TEST(AtomicFile, AMissingFolderIsAnIoErrorNamingThePath) {
+TEST(AtomicFile, AMissingFolderIsBadInputNamingThePath) {
   test::TempDir tmp;
   const auto path = (tmp / "no-such-folder" / "f.txt").string();
   const Status s = writeFileAtomic(path, std::string("x"));
-  EXPECT_EQ(s.code(), StatusCode::IoError);
+  // The user's mistake (issue 13): exit 2, not an internal error.
+  EXPECT_EQ(s.code(), StatusCode::BadInput);
   EXPECT_NE(s.message().find(path), std::string::npos) << s.message();
   EXPECT_FALSE(fs::exists(tmp / "no-such-folder"));
   EXPECT_EQ(test::strayEntries(tmp.path(), {}), std::vector<std::string>{});
@@ -123,19 +126,20 @@ TEST(AtomicFile, AFailedWriteKeepsTheOldFileAndLeavesNoTemporary) {
     ASSERT_TRUE(limit.ok());
     s = writeFileAtomic(path, std::string(64 * 1024, 'n'));
   }
-  EXPECT_EQ(s.code(), StatusCode::IoError);
+  EXPECT_EQ(s.code(), StatusCode::BadInput);  // EFBIG: the user's limit, exit 2
+  EXPECT_NE(s.message().find("too large"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find(path), std::string::npos) << s.message();
   EXPECT_EQ(test::readBytes(path), old);
   EXPECT_EQ(test::strayEntries(tmp.path(), {"f.bin"}), std::vector<std::string>{});
 }
 
-TEST(AtomicFile, AFailedRenameKeepsTheTargetAndLeavesNoTemporary) {
+TEST(AtomicFile, AFolderAtTheTargetIsRefusedAndLeavesNoTemporary) {
   test::TempDir tmp;
-  // A non-empty folder at the target path: the rename into place fails.
+  // A non-empty folder at the target path: refused before anything is written.
   const auto target = tmp / "taken";
   fs::create_directories(target / "inside");
   const Status s = writeFileAtomic(target.string(), std::string("data"));
-  EXPECT_EQ(s.code(), StatusCode::IoError);
+  EXPECT_EQ(s.code(), StatusCode::BadInput);
   EXPECT_NE(s.message().find(target.string()), std::string::npos) << s.message();
   EXPECT_TRUE(fs::is_directory(target / "inside"));
   EXPECT_EQ(test::strayEntries(tmp.path(), {"taken"}), std::vector<std::string>{});
@@ -162,7 +166,7 @@ TEST(AtomicFile, ReadFileErrorsNameThePath) {
   // A folder is not a file: an error, not an empty string.
   auto d = readFile(tmp.path().string());
   ASSERT_FALSE(d) << "read " << d->size() << " bytes from a folder";
-  EXPECT_EQ(d.status().code(), StatusCode::IoError);
+  EXPECT_EQ(d.status().code(), StatusCode::BadInput);
   EXPECT_NE(d.status().message().find(tmp.path().string()), std::string::npos);
 }
 
@@ -204,9 +208,47 @@ TEST(AtomicFileWriter, AShortWriteFailsTheCommitAndKeepsTheOldFile) {
     (void)w->write(big.data(), big.size());  // fails part way; commit must notice
     s = w->commit();
   }
-  EXPECT_EQ(s.code(), StatusCode::IoError);
+  EXPECT_EQ(s.code(), StatusCode::BadInput);
   EXPECT_EQ(test::readBytes(path), std::string(100, 'o'));
   EXPECT_EQ(test::strayEntries(tmp.path(), {"f.bin"}), std::vector<std::string>{});
+}
+
+TEST(AtomicFile, ANonRegularTargetIsNeverReplaced) {
+  test::TempDir tmp;
+  const auto fifo = tmp / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  const Status s = writeFileAtomic(fifo.string(), std::string("x"));
+  EXPECT_EQ(s.code(), StatusCode::BadInput);
+  EXPECT_NE(s.message().find("not a regular file"), std::string::npos) << s.message();
+  EXPECT_EQ(fs::status(fifo).type(), fs::file_type::fifo);
+  EXPECT_EQ(test::strayEntries(tmp.path(), {"fifo"}), std::vector<std::string>{});
+}
+
+TEST(AtomicFileWriter, AKilledWriterLeavesNoTemporaryAndStaleOnesAreRemoved) {
+  test::TempDir tmp;
+  const auto path = (tmp / "f.bin").string();
+  ASSERT_TRUE(writeFileAtomic(path, std::string("old")).isOk());
+  const pid_t child = ::fork();
+  if (child == 0) {
+    auto w = AtomicFileWriter::create(path);
+    if (!w || !w->write("partial", 7)) ::_exit(1);
+    ::kill(::getpid(), SIGKILL);  // dies with the writer open
+    ::_exit(2);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_EQ(test::readBytes(path), "old");
+  EXPECT_EQ(test::strayEntries(tmp.path(), {"f.bin"}), std::vector<std::string>{});
+  // A named temporary of a process that is gone (a writer without O_TMPFILE, killed) is removed by the next
+  // writer of the same path; one of a live process (this one) is not.
+  const std::string stale = ".f.bin.tmp" + std::to_string(child) + "_1";
+  const std::string live = ".f.bin.tmp" + std::to_string(::getpid()) + "_1";
+  test::writeBytes(tmp / stale, "x");
+  test::writeBytes(tmp / live, "x");
+  ASSERT_TRUE(writeFileAtomic(path, std::string("new")).isOk());
+  EXPECT_EQ(test::readBytes(path), "new");
+  EXPECT_EQ(test::strayEntries(tmp.path(), {"f.bin"}), std::vector<std::string>{live});
 }
 
 }  // namespace

@@ -122,7 +122,8 @@ TEST(BeamTableFile, TheStreamingWriterShowsNothingUntilClose) {
     ASSERT_TRUE(w) << w.status().message();
     for (const auto& rec : t.records) ASSERT_TRUE(w->append(rec).isOk());
     EXPECT_FALSE(fs::exists(path));
-    EXPECT_EQ(test::strayEntries(tmp.path(), {}).size(), 1u);  // the temporary, beside the target
+    // The temporary is an unnamed O_TMPFILE file (or, without it, one named entry beside the target).
+    EXPECT_LE(test::strayEntries(tmp.path(), {}).size(), 1u);
     ASSERT_TRUE(w->close().isOk());
     EXPECT_TRUE(w->close().isOk());  // a second close does nothing
     EXPECT_EQ(w->append(t.records[0]).code(), StatusCode::Internal);
@@ -179,18 +180,18 @@ TEST(BeamTableFile, AppendRefusesARecordOfTheWrongShape) {
   EXPECT_EQ(r->records.size(), 1u);
 }
 
-TEST(BeamTableFile, AMissingFolderOrATakenPathIsAnIoError) {
+TEST(BeamTableFile, AMissingFolderOrATakenPathIsBadInput) {
   test::TempDir tmp;
   const BeamTable t = sampleTable(2);
   const auto missing = (tmp / "nope" / "t.tbt").string();
   auto w = BeamTableWriter::create(missing, t.header);
   ASSERT_FALSE(w);
-  EXPECT_EQ(w.status().code(), StatusCode::IoError);
+  EXPECT_EQ(w.status().code(), StatusCode::BadInput);
   EXPECT_NE(w.status().message().find(missing), std::string::npos);
   // A non-empty folder at the target: close() cannot rename into place and must not leave the temporary.
   fs::create_directories(tmp / "taken" / "inside");
   const Status s = writeBeamTable((tmp / "taken").string(), t);
-  EXPECT_EQ(s.code(), StatusCode::IoError);
+  EXPECT_EQ(s.code(), StatusCode::BadInput);
   EXPECT_NE(s.message().find((tmp / "taken").string()), std::string::npos) << s.message();
   EXPECT_EQ(test::strayEntries(tmp.path(), {"taken"}), std::vector<std::string>{});
 }

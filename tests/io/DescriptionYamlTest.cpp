@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "../common/TestData.hpp"
+#include "tread/core/Limits.hpp"
 
 namespace tread {
 namespace {
@@ -152,6 +153,21 @@ TEST(DescriptionYaml, FootprintMustBeASimplePolygon) {
     EXPECT_NE(r.status().message().find("'footprint'"), std::string::npos) << r.status().message();
     EXPECT_NE(r.status().message().find(why), std::string::npos) << r.status().message();
   }
+}
+
+// A description above the YAML size bound (doc/formats.md, "Bounds") is refused on its size, before the
+// parser sees a byte: a sparse file holds the claim without using the disk.
+TEST(DescriptionYaml, AFileAboveTheYamlBoundIsRefusedBeforeParsing) {
+  test::TempDir tmp;
+  const auto path = tmp / "huge.yaml";
+  test::writeBytes(path, "preset: urg04lx\n");
+  std::filesystem::resize_file(path, kMaxYamlBytes + 1);
+  auto s = loadSensorDescription(path.string());
+  ASSERT_FALSE(s);
+  EXPECT_EQ(s.status().code(), StatusCode::BadInput);
+  EXPECT_NE(s.status().message().find(path.string()), std::string::npos) << s.status().message();
+  EXPECT_NE(s.status().message().find(std::to_string(kMaxYamlBytes)), std::string::npos)
+      << s.status().message();
 }
 
 }  // namespace

@@ -259,7 +259,7 @@ TEST(FeaturesFile, NothingAppearsWithoutCloseOrInAMissingFolder) {
   const auto missing = (tmp / "nope" / "f.tbt").string();
   auto w = FeaturesFileWriter::create(missing, 2, kMeta);
   ASSERT_FALSE(w);
-  EXPECT_EQ(w.status().code(), StatusCode::IoError);
+  EXPECT_EQ(w.status().code(), StatusCode::BadInput);
   EXPECT_NE(w.status().message().find(missing), std::string::npos);
   // An empty table (no scans) is a valid file.
   auto e = FeaturesFileWriter::create(path, 2, {});

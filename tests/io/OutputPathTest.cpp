@@ -1,5 +1,11 @@
 #include "tread/io/OutputPath.hpp"
 
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cstring>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -11,34 +17,143 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST(OutputPath, RefusesAnInputItsLinksAndFilesInsideAnInputFolder) {
+struct Tree {
   test::TempDir tmp;
-  fs::create_directory(tmp / "bag");
-  test::writeBytes(tmp / "bag" / "bag_0.db3", "db");
-  test::writeBytes(tmp / "robot.yaml", "r");
-  fs::create_symlink(tmp / "bag" / "bag_0.db3", tmp / "link.db3");
-  const auto inputs = expandInputFiles({(tmp / "bag").string(), (tmp / "robot.yaml").string(), ""});
-  EXPECT_EQ(inputs.size(), 3u);  // the folder, the file in it, the robot; the empty option is skipped
-  for (const fs::path& out : {tmp / "robot.yaml", tmp / "bag" / "bag_0.db3", tmp / "link.db3"}) {
-    const Status s = checkOutputPath("--out", out.string(), inputs);
+  fs::path bag = tmp / "bag";
+  fs::path db3 = tmp / "bag" / "bag_0.db3";
+  fs::path sensor = tmp / "sensor.yaml";
+  Tree() {
+    fs::create_directory(bag);
+    test::writeBytes(db3, "db");
+    test::writeBytes(sensor, "s");
+  }
+  PathCheck inputs() const {
+    PathCheck c;
+    c.input("--bag", bag.string(), InputKind::FileOrBag).input("--sensor", sensor.string());
+    return c;
+  }
+};
+
+TEST(PathCheck, RefusesAnInputByLinkHardLinkOrAnotherSpelling) {
+  Tree t;
+  fs::create_symlink(t.sensor, t.tmp / "link.yaml");
+  fs::create_hard_link(t.sensor, t.tmp / "hard.yaml");
+  const fs::path spelled = t.tmp / "bag" / ".." / "sensor.yaml";
+  for (const fs::path& out : {t.sensor, t.tmp / "link.yaml", t.tmp / "hard.yaml", spelled, t.db3}) {
+    const Status s = t.inputs().output("--out", out.string()).check();
     EXPECT_EQ(s.code(), StatusCode::BadInput) << out;
     EXPECT_NE(s.message().find("--out " + out.string()), std::string::npos) << s.message();
-    EXPECT_NE(s.message().find("input file"), std::string::npos) << s.message();
+    EXPECT_NE(s.message().find("input"), std::string::npos) << s.message();
   }
-  EXPECT_TRUE(checkOutputPath("--out", (tmp / "new.smp").string(), inputs).isOk());
-  EXPECT_EQ(test::readBytes(tmp / "bag" / "bag_0.db3"), "db");
+  EXPECT_TRUE(t.inputs().output("--out", (t.tmp / "new").string()).check().isOk());
+  EXPECT_EQ(test::readBytes(t.sensor), "s");
 }
 
-TEST(OutputPath, RefusesAFolderADeviceAndAMissingParent) {
-  test::TempDir tmp;
-  const Status folder = checkOutputPath("--out", tmp.path().string(), {});
-  EXPECT_EQ(folder.code(), StatusCode::BadInput);
-  EXPECT_NE(folder.message().find("not a regular file"), std::string::npos);
-  EXPECT_EQ(checkOutputPath("--out", "/dev/null", {}).code(), StatusCode::BadInput);
-  const Status parent = checkOutputPath("--plot", (tmp / "absent" / "p.png").string(), {});
-  EXPECT_EQ(parent.code(), StatusCode::BadInput);
-  EXPECT_NE(parent.message().find("--plot"), std::string::npos);
-  EXPECT_NE(parent.message().find("does not exist"), std::string::npos);
+TEST(PathCheck, RefusesAnOutputInsideAnInputBagButNotBesideADataset) {
+  Tree t;
+  for (const auto kind : {OutputKind::File, OutputKind::NewFolder}) {
+    const Status s = t.inputs().output("OUT", (t.bag / "out").string(), kind).check();
+    EXPECT_EQ(s.code(), StatusCode::BadInput);
+    EXPECT_NE(s.message().find("inside the input bag folder --bag " + t.bag.string()), std::string::npos)
+        << s.message();
+  }
+  const Status same = t.inputs().output("OUT", t.bag.string(), OutputKind::NewFolder).check();
+  EXPECT_EQ(same.code(), StatusCode::BadInput);
+  PathCheck dataset;
+  dataset.input("--casia", t.bag.string(), InputKind::Folder).output("--out", (t.bag / "p.tbt").string());
+  EXPECT_TRUE(dataset.check().isOk());
+}
+
+TEST(PathCheck, RefusesANewBagInsideAnyBagFolder) {
+  Tree t;
+  test::writeBytes(t.bag / "metadata.yaml", "m");
+  fs::create_directory(t.bag / "truth");
+  // `simulate --out B/sub`: B is no input of simulate, but a bag in a bag is not a bag any more.
+  for (const fs::path& out : {t.bag / "sub", t.bag / "truth" / "sub"}) {
+    const Status s = PathCheck().output("--out", out.string(), OutputKind::NewFolder).check();
+    EXPECT_EQ(s.code(), StatusCode::BadInput) << out;
+    EXPECT_NE(s.message().find("inside the bag folder " + t.bag.string()), std::string::npos) << s.message();
+  }
+  EXPECT_TRUE(PathCheck().output("--out", (t.tmp / "b2").string(), OutputKind::NewFolder).check().isOk());
+}
+
+TEST(PathCheck, RefusesTheSameOutputTwice) {
+  Tree t;
+  const std::string f = (t.tmp / "f.tbt").string();
+  const Status fresh = t.inputs().output("--out", f).output("--csv", f).check();
+  EXPECT_EQ(fresh.code(), StatusCode::BadInput);
+  EXPECT_NE(fresh.message().find("--csv " + f + ": is also --out " + f), std::string::npos)
+      << fresh.message();
+  test::writeBytes(f, "x");
+  fs::create_symlink(f, t.tmp / "g.tbt");
+  EXPECT_EQ(t.inputs().output("--out", f).output("--csv", (t.tmp / "g.tbt").string()).check().code(),
+            StatusCode::BadInput);
+  EXPECT_TRUE(t.inputs().output("--out", f).output("--csv", (t.tmp / "f.csv").string()).check().isOk());
+}
+
+TEST(PathCheck, RefusesAnOutputThatIsNotARegularFile) {
+  Tree t;
+  const fs::path fifo = t.tmp / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  // A socket bound in the folder.
+  const fs::path sock = t.tmp / "sock";
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  const bool have_socket = sock.string().size() < sizeof(addr.sun_path);
+  if (have_socket) {
+    std::strncpy(addr.sun_path, sock.c_str(), sizeof(addr.sun_path) - 1);
+    ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
+  }
+  std::vector<fs::path> outs = {fifo, t.tmp.path(), "/dev/null"};
+  if (have_socket) outs.push_back(sock);
+  for (const fs::path& out : outs) {
+    const Status s = t.inputs().output("--out", out.string()).check();
+    EXPECT_EQ(s.code(), StatusCode::BadInput) << out;
+    EXPECT_NE(s.message().find("not a regular file"), std::string::npos) << s.message();
+  }
+  ::close(fd);
+  EXPECT_EQ(fs::status(fifo).type(), fs::file_type::fifo);
+}
+
+TEST(PathCheck, RefusesAnInputThatIsNotWhatItsOptionExpects) {
+  Tree t;
+  const fs::path fifo = t.tmp / "fifo.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  fs::create_symlink("loop.yaml", t.tmp / "loop.yaml");
+  const std::vector<std::tuple<PathCheck, std::string, std::string>> cases = {
+      {PathCheck().input("--sensor", fifo.string()), fifo.string(), "FIFO"},
+      {PathCheck().input("--sensor", "/dev/null"), "/dev/null", "device"},
+      {PathCheck().input("--sensor", t.bag.string()), t.bag.string(), "folder, not a file"},
+      {PathCheck().input("--bag", fifo.string(), InputKind::FileOrBag), fifo.string(), "FIFO"},
+      {PathCheck().input("--casia", t.sensor.string(), InputKind::Folder), t.sensor.string(), "not a folder"},
+      {PathCheck().input("--calib", (t.tmp / "loop.yaml").string()), "loop.yaml", "symbolic link loop"},
+  };
+  for (const auto& [check, path, what] : cases) {
+    const Status s = check.check();
+    EXPECT_EQ(s.code(), StatusCode::BadInput) << path;
+    EXPECT_NE(s.message().find(path), std::string::npos) << s.message();
+    EXPECT_NE(s.message().find(what), std::string::npos) << s.message();
+  }
+  // An absent input is left to its loader (which knows what the file is for); a bag may be a folder.
+  EXPECT_TRUE(PathCheck().input("--sensor", (t.tmp / "absent").string()).check().isOk());
+  EXPECT_TRUE(t.inputs().check().isOk());
+}
+
+TEST(PathCheck, RefusesAnOutputWithoutAWritableFolder) {
+  Tree t;
+  const Status missing = t.inputs().output("--plot", (t.tmp / "absent" / "p.png").string()).check();
+  EXPECT_EQ(missing.code(), StatusCode::BadInput);
+  EXPECT_NE(missing.message().find("does not exist"), std::string::npos) << missing.message();
+  const Status file = t.inputs().output("--plot", (t.sensor / "p.png").string()).check();
+  EXPECT_EQ(file.code(), StatusCode::BadInput);
+  if (::geteuid() != 0) {  // root writes anyway
+    fs::create_directory(t.tmp / "ro");
+    fs::permissions(t.tmp / "ro", fs::perms::owner_read | fs::perms::owner_exec);
+    const Status ro = t.inputs().output("--out", (t.tmp / "ro" / "o").string()).check();
+    EXPECT_NE(ro.message().find("not writable"), std::string::npos) << ro.message();
+    fs::permissions(t.tmp / "ro", fs::perms::owner_all);
+  }
 }
 
 }  // namespace

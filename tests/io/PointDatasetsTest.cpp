@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "TestData.hpp"
+#include "tread/core/Limits.hpp"
 
 namespace tread {
 namespace {
@@ -273,6 +274,20 @@ TEST(PointDatasets, MalformedCasiaFilesAreRefusedNamingTheFile) {
   EXPECT_EQ(s.code(), StatusCode::BadInput);
   EXPECT_NE(s.message().find(label.string()), std::string::npos);
   EXPECT_NE(s.message().find("3 labels for 2 points"), std::string::npos) << s.message();
+}
+
+// More points than the documented bound (doc/formats.md, "Bounds") is refused on the file's size, before a
+// byte is read: a sparse file holds the claim without using the disk.
+TEST(PointDatasets, ACloudAboveThePointBoundIsRefusedBeforeReading) {
+  test::TempDir tmp;
+  const auto bin = tmp / "huge.bin";
+  { std::ofstream(bin, std::ios::binary).put('\0'); }
+  std::filesystem::resize_file(bin, static_cast<uintmax_t>(kMaxPointsPerCloud + 1) * 16);
+  auto f = readKittiScan(bin.string());
+  ASSERT_FALSE(f);
+  EXPECT_EQ(f.status().code(), StatusCode::BadInput);
+  EXPECT_NE(f.status().message().find(bin.string()), std::string::npos) << f.status().message();
+  EXPECT_NE(f.status().message().find("accepted"), std::string::npos) << f.status().message();
 }
 
 }  // namespace

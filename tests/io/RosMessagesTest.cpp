@@ -7,6 +7,8 @@
 #include <cstring>
 #include <limits>
 
+#include "tread/core/Limits.hpp"
+
 namespace tread {
 namespace {
 
@@ -273,6 +275,25 @@ TEST(RosMessagesTest, DecodingAnotherTypeAsLaserScanFails) {
   auto r = decodeLaserScan(encodeInt32(90));
   ASSERT_FALSE(r);
   EXPECT_EQ(r.status().code(), StatusCode::BadInput);
+}
+
+// The documented bounds (doc/formats.md, "Bounds"): a scan of more ranges, a longer string is refused before
+// its vector or string is allocated.
+TEST(RosMessagesTest, ScansAndStringsAboveTheirBoundsAreRefused) {
+  LaserScan s;
+  s.ranges.assign(static_cast<size_t>(kMaxRangesPerScan), 1.0f);
+  ASSERT_TRUE(decodeLaserScan(encodeLaserScan(s)));
+  s.ranges.push_back(1.0f);
+  auto big = decodeLaserScan(encodeLaserScan(s));
+  ASSERT_FALSE(big);
+  EXPECT_EQ(big.status().code(), StatusCode::BadInput);
+  EXPECT_NE(big.status().message().find(std::to_string(kMaxRangesPerScan)), std::string::npos)
+      << big.status().message();
+  LaserScan named;
+  named.frame_id.assign(static_cast<size_t>(kMaxMessageStringBytes), 'f');
+  auto longer = decodeLaserScan(encodeLaserScan(named));
+  ASSERT_FALSE(longer);
+  EXPECT_NE(longer.status().message().find("CDR string"), std::string::npos) << longer.status().message();
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // collect -> train -> classify --method svdd on a short simulated drive, and the refusals of classify.
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -71,6 +72,50 @@ TEST(SvddClassifyCommand, CollectTrainClassifyLabelsEveryValidBeam) {
   };
   EXPECT_GT(number("recall"), 0.9) << eval.out.substr(0, 600);
   EXPECT_GT(number("specificity"), 0.9) << eval.out.substr(0, 600);
+  // Each model alone: auto is moving where moving decides, else single_scan; sigma_h = 1 cm x |d_z|.
+  std::map<std::string, Predictions> by_model;
+  for (const std::string model : {"moving", "single_scan"}) {
+    auto run = test::runTread("classify --method svdd --model " + model + " --bag " + q(dir / "test") +
+                              " --robot " + robot + " --store " + q(dir / "store") + " --terrain pvc --out " +
+                              q(dir / (model + ".tbt")));
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    auto read = readPredictions((dir / (model + ".tbt")).string());
+    ASSERT_TRUE(read) << read.status().message();
+    EXPECT_EQ(read->meta.at("model"), model);
+    by_model.emplace(model, std::move(*read));
+  }
+  ASSERT_TRUE(pred->has_sigma_h);
+  const auto unknown = labelCode(PredictedLabel::Unknown);
+  int64_t moving_only_unknown = 0;
+  for (size_t k = 0; k < pred->scans.size(); ++k) {
+    const auto& a = pred->scans[k];
+    const auto& m = by_model.at("moving").scans[k];
+    const auto& s1 = by_model.at("single_scan").scans[k];
+    for (size_t b = 0; b < a.label.size(); ++b) {
+      if (m.label[b] != unknown) {
+        EXPECT_EQ(a.label[b], m.label[b]) << "scan " << k << " beam " << b;
+      } else if (a.label[b] != unknown) {
+        ++moving_only_unknown;
+        EXPECT_EQ(a.label[b], s1.label[b]) << "scan " << k << " beam " << b;
+      }
+      if (a.label[b] != unknown) {
+        EXPECT_NE(s1.label[b], unknown) << "single_scan decides every beam with features";
+        EXPECT_GT(a.sigma_h[b], 0.0f);
+        EXPECT_LE(a.sigma_h[b], 0.01f + 1e-6f) << "noise 1 cm times |d_z| <= 1";
+      }
+    }
+  }
+  EXPECT_GT(moving_only_unknown, 1000) << "the moving model leaves cold-window beams undecided";
+  EXPECT_EQ(
+      test::runTread("classify --method svdd --model any --bag " + q(dir / "test") + " --robot " + robot +
+                     " --store " + q(dir / "store") + " --terrain pvc --out " + q(dir / "x.tbt"))
+          .exit_code,
+      2);
+  EXPECT_EQ(test::runTread("classify --method baseline --model moving --bag " + q(dir / "test") +
+                           " --robot " + robot + " --out " + q(dir / "x.tbt"))
+                .exit_code,
+            2);
+  EXPECT_FALSE(fs::exists(dir / "x.tbt"));
   // A terrain without a boundary is refused, never borrowed from another.
   auto granite =
       test::runTread("classify --method svdd --bag " + q(dir / "test") + " --robot " + robot + " --store " +

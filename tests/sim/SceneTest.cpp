@@ -113,6 +113,48 @@ TEST(Scene, CommandLineExitsTwoOnBadScene) {
   EXPECT_FALSE(std::filesystem::exists(dir / "bag"));
 }
 
+TEST(Scene, ADriveFileReplacesThePathOnly) {
+  test::TempDir dir;
+  auto s = loadScene(writeScene(dir, kGood));
+  ASSERT_TRUE(s) << s.status().message();
+  const std::string drive = (dir / "drive.yaml").string();
+  std::ofstream(drive) << "path:\n  yaw_rate: 0.5\n  waypoints:\n    - {x: 0, y: 1, wait: 2}\n"
+                          "    - {x: 2, y: 1, speed: 0.3}\n    - {x: 2, y: -1, speed: 0.4}\n";
+  Scene driven = *s;
+  ASSERT_TRUE(loadScenePath(drive, driven).isOk());
+  ASSERT_EQ(driven.path.size(), 3u);
+  EXPECT_DOUBLE_EQ(driven.path[0].y, 1.0);
+  EXPECT_DOUBLE_EQ(driven.path[0].wait, 2.0);
+  EXPECT_DOUBLE_EQ(driven.path[2].speed, 0.4);
+  EXPECT_DOUBLE_EQ(driven.yaw_rate, 0.5);
+  EXPECT_EQ(driven.obstacles.size(), s->obstacles.size()) << "the world is unchanged";
+  EXPECT_TRUE(validateScene(driven).isOk());
+  // A bad drive names the file and key and leaves the scene as it was.
+  std::ofstream(drive) << "path:\n  waypoints:\n    - {x: 0, y: 0}\n    - {x: 1, y: 0, speed: 9}\n";
+  Scene kept = *s;
+  const Status bad = loadScenePath(drive, kept);
+  EXPECT_EQ(bad.code(), StatusCode::BadInput);
+  EXPECT_NE(bad.message().find("path.waypoints[1].speed"), std::string::npos) << bad.message();
+  EXPECT_EQ(kept.path.size(), s->path.size());
+  std::ofstream(drive) << "path:\n  waypoints: [{x: 0, y: 0}, {x: 1, y: 0}]\nextra: 1\n";
+  EXPECT_EQ(loadScenePath(drive, kept).code(), StatusCode::BadInput) << "unknown keys are refused";
+}
+
+TEST(Scene, ShippedDrivesLoadOnTheirScenes) {
+  const auto dir = test::sourceDir() / "data/drives";
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string stem = e.path().stem().string();
+    const auto cut = stem.rfind("_train");
+    ASSERT_NE(cut, std::string::npos) << e.path() << ": drives are named SCENE_train.yaml";
+    auto s = loadScene((test::sourceDir() / "data/scenes" / (stem.substr(0, cut) + ".yaml")).string());
+    ASSERT_TRUE(s) << s.status().message();
+    EXPECT_TRUE(loadScenePath(e.path().string(), *s).isOk()) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 2);
+}
+
 TEST(Scene, FlatFloorSceneIsStatic) {
   const Scene s = flatFloorScene("lms111", 0.8, 0.96, 2.0, 7);
   EXPECT_TRUE(validateScene(s).isOk());

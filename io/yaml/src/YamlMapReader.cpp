@@ -7,6 +7,9 @@
 #include <numbers>
 #include <sstream>
 
+#include "tread/core/InputFile.hpp"
+#include "tread/core/Limits.hpp"
+
 namespace tread {
 namespace {
 
@@ -29,10 +32,12 @@ std::string ValueRange::describe() const {
 }
 
 Expected<YAML::Node> loadYamlFile(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return Status::notFound(path + ": no such file");
+  // Read here, not by YAML::LoadFile: a folder, a FIFO or a link loop is refused by name instead of
+  // failing inside the stream (or blocking), and the size bound holds before the parser allocates.
+  auto text = readInputFile(path, kMaxYamlBytes);
+  if (!text) return text.status();
   try {
-    return YAML::LoadFile(path);
+    return YAML::Load(*text);
   } catch (const YAML::ParserException& e) {
     return Status::badInput(path + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   } catch (const YAML::Exception& e) {

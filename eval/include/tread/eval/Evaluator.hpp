@@ -28,6 +28,13 @@ struct HeightBin {
   bool contains(double h) const;
 };
 
+/// A range of true obstacle heights in units of the beam's own height noise: lo <= |h| / sigma_h,i < hi.
+struct SigmaBin {
+  double lo = 0.0;
+  double hi = 0.0;
+  std::string name;
+};
+
 /// Figures of one predictions file.
 struct EvalResult {
   std::string name;  ///< column title (the method, or the file stem)
@@ -36,7 +43,10 @@ struct EvalResult {
   std::map<int, Confusion> by_type;      ///< truth obstacle beams by obstacle type
   std::map<int, Confusion> by_material;  ///< all scored beams by the material hit (simulator truth)
   std::vector<Confusion>
-      by_height;                  ///< truth obstacle beams by Evaluator::heightBins(), last = height unknown
+      by_height;  ///< truth obstacle beams by Evaluator::heightBins(), last = height unknown
+  /// Truth obstacle beams by Evaluator::sigmaBins() (own height |h| over the prediction's sigma_h); empty
+  /// when the predictions carry no sigma_h column.
+  std::vector<Confusion> by_sigma;
   int64_t scans = 0;              ///< scans scored
   int64_t unlabelled_scans = 0;   ///< prediction scans without truth (datasets only: unlabelled frames)
   int64_t ignored_beams = 0;      ///< truth no-return / ignored beams left out
@@ -56,6 +66,10 @@ class Evaluator {
 
   /// The obstacle height bins, by signed true height (negative = below the support surface).
   static const std::vector<HeightBin>& heightBins();
+  /// The bins of own obstacle height in sigma_h units. The first holds obstacle beams at floor level (the
+  /// floor beside a step the truth counts as obstacle: no per-beam feature can flag them); the last, at
+  /// least 5 sigma_h, is where the SVDD issue's specificity target applies.
+  static const std::vector<SigmaBin>& sigmaBins();
 };
 
 }  // namespace tread

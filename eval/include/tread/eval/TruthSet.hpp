@@ -25,6 +25,9 @@ struct TruthScan {
       material;  ///< material id of the surface hit (names in TruthSet::material_names); 0 if none
   std::vector<float> height;  ///< obstacle height [m]: the simulator's nominal obstacle height (negative =
                               ///< depth), else the hit height; NaN when unknown
+  /// The beam's own hit height above the local support surface [m] (simulator truth `height`): what a
+  /// per-beam feature can see, unlike the nominal height of the obstacle beside it. Empty when unknown.
+  std::vector<float> own_height;
 };
 
 /// Ground truth of a whole log or dataset.

@@ -1,7 +1,10 @@
 #pragma once
 /// @file OutputPath.hpp
-/// The check every command makes before it writes: an output must not be one of its inputs, must not
-/// replace something that is not a regular file, and must have a folder to go into.
+/// The one check every command makes before it opens an input or writes an output (doc/conventions.md,
+/// "Inputs and outputs"): an input is a regular file or, where a folder is expected, a folder; an output is
+/// none of the inputs (nor inside an input bag folder), not another output, not something that is not a
+/// regular file, and has a folder to go into. Files are compared by device and inode after resolving links,
+/// so a link, a hard link or another spelling of an input is recognised.
 
 #include <string>
 #include <vector>
@@ -10,13 +13,46 @@
 
 namespace tread {
 
-/// The files the inputs name: each path itself and, for a folder (a bag), every file below it.
-std::vector<std::string> expandInputFiles(const std::vector<std::string>& inputs);
+/// What an input option names.
+enum class InputKind {
+  File,       ///< a regular file
+  FileOrBag,  ///< a regular file or a folder (a bag); an output inside the folder is refused
+  Folder      ///< a folder (a dataset, a truth folder, a boundary store)
+};
 
-/// @param option the output's option, for the message (e.g. "--out"). @param inputs from expandInputFiles.
-/// @return BadInput naming both paths when `out` is an input (the same file after resolving links), naming
-///   `out` when it exists and is not a regular file, or when its folder does not exist.
-Status checkOutputPath(const std::string& option, const std::string& out,
-                       const std::vector<std::string>& inputs);
+/// What an output option names.
+enum class OutputKind {
+  File,      ///< a file, written atomically; an existing regular file is replaced
+  NewFolder  ///< a folder the command creates (a bag); it must not exist yet
+};
+
+/// The inputs and outputs of one command run, checked together before anything is read or written:
+/// `PathCheck().input("--bag", bag, InputKind::FileOrBag).output("--out", out).check()`.
+/// An empty path (an option not given) is skipped.
+class PathCheck {
+ public:
+  /// Adds an input. @param option the option's name for messages ("--sensor"; "IN" for a positional).
+  PathCheck& input(std::string option, std::string path, InputKind kind = InputKind::File);
+  /// Adds a file a command reads without an option of its own (a robot's sensor file): only compared with
+  /// the outputs, its own problems are reported by its loader.
+  PathCheck& impliedInput(std::string what, std::string path);
+  /// Adds an output. @param option the option's name for messages.
+  PathCheck& output(std::string option, std::string path, OutputKind kind = OutputKind::File);
+
+  /// @return BadInput (NotFound for an absent input) naming the option and the path: an input that is not
+  ///   what its kind says (a FIFO, a device, a folder where a file is expected, a link loop); an output that
+  ///   is an input, lies inside an input folder, is another output, exists and is not a regular file (a
+  ///   device, FIFO, socket or folder), exists although it must be new, or whose folder does not exist or is
+  ///   not writable.
+  [[nodiscard]] Status check() const;
+
+ private:
+  struct Entry {
+    std::string option, path;
+    int kind = 0;
+    bool implied = false;
+  };
+  std::vector<Entry> inputs_, outputs_;
+};
 
 }  // namespace tread

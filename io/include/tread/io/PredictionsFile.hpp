@@ -5,6 +5,8 @@
 /// A BeamTableFile of kind "predictions" with two columns: `label` (u8: 0 traversable, 1 obstacle, 2 unknown)
 /// and `score` (f32: positive = traversable, larger = more confident, NaN = no score). Scans are keyed by
 /// their stamp, never by index (empty scans shift indices). Header meta carries `method` and provenance.
+/// An optional third column `sigma_h` (f32) holds each beam's height noise sigma_h,i = sigma |d_z,i| [m], so
+/// that `tread eval` can score obstacles by their height in units of the beam's own noise.
 
 #include <cstdint>
 #include <map>
@@ -21,12 +23,14 @@ struct PredictionScan {
   int64_t stamp_ns = 0;
   std::vector<uint8_t> label;  ///< PredictedLabel values
   std::vector<float> score;    ///< NaN where the method gives no score
+  std::vector<float> sigma_h;  ///< empty, or per beam height noise [m] (NaN: none)
 };
 
 /// A whole predictions file in memory.
 struct Predictions {
   int beam_count = 0;
   std::map<std::string, std::string> meta;  ///< "method" (baseline, svdd, ...), inputs, parameters
+  bool has_sigma_h = false;                 ///< every scan carries sigma_h (the optional column)
   std::vector<PredictionScan> scans;
   std::map<int64_t, int> by_stamp;  ///< filled by readPredictions()
 

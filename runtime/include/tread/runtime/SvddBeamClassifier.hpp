@@ -8,18 +8,27 @@
 #include <string>
 #include <vector>
 
+#include "tread/core/Status.hpp"
 #include "tread/runtime/BeamClassifier.hpp"
 #include "tread/runtime/BeamSamples.hpp"
 #include "tread/svdd/Boundary.hpp"
 
 namespace tread {
 
+/// Which stored model decides a beam. `Auto` is the runtime's rule; the other two score one model alone
+/// (its beams only: a beam the forced model cannot decide is unknown), for the per-model accuracy figures.
+enum class SvddModelChoice { Auto, MovingOnly, SingleScanOnly };
+
+/// @return the choice named "auto", "moving" or "single_scan", or BadInput naming the value.
+Expected<SvddModelChoice> parseSvddModelChoice(const std::string& name);
+
 class SvddBeamClassifier : public BeamClassifier {
  public:
   /// @param boundaries one per material index (a material without a boundary is not allowed here: the
   ///   caller decides what unknown terrain gets). @param material the material index at a hit point (-1:
-  ///   unknown); empty: always material 0.
-  SvddBeamClassifier(std::vector<Boundary> boundaries, MaterialSource material);
+  ///   unknown); empty: always material 0. @param choice which model decides (default: by d_valid).
+  SvddBeamClassifier(std::vector<Boundary> boundaries, MaterialSource material,
+                     SvddModelChoice choice = SvddModelChoice::Auto);
 
   std::string method() const override { return "svdd"; }
   bool needsFeatures() const override { return true; }
@@ -34,6 +43,7 @@ class SvddBeamClassifier : public BeamClassifier {
  private:
   std::vector<Boundary> boundaries_;
   MaterialSource material_;
+  SvddModelChoice choice_;
   int64_t unknown_material_ = 0, moving_ = 0, single_scan_ = 0;
 };
 

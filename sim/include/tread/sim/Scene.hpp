@@ -158,6 +158,12 @@ struct Scene {
 ///   waypoints, an unknown material, speed outside (0, 1.2] m/s, ...; NotFound when the file is missing.
 Expected<Scene> loadScene(const std::string& path);
 
+/// Replaces the scene's drive by the `path:` block of a drive file (the scene's own schema: yaw_rate,
+/// start_yaw, waypoints), so that one world can be driven along several paths (a training drive and a test
+/// drive never share a path). The scene is unchanged on failure.
+/// @return BadInput naming the file, line and key, as loadScene; NotFound when the file is missing.
+Status loadScenePath(const std::string& path, Scene& scene);
+
 /// Checks a scene built in code the same way loadScene does. @return BadInput naming the field.
 Status validateScene(const Scene& scene);
 

@@ -16,7 +16,9 @@
 
 namespace tread {
 
-/// Parses a YAML file. @return BadInput "<path>: line N: <what>" on a syntax error, NotFound if absent.
+/// Parses a YAML file (a regular file of at most kMaxYamlBytes, core/Limits.hpp).
+/// @return BadInput "<path>: line N: <what>" on a syntax error, BadInput naming the path for a folder, FIFO,
+///   device, link loop or oversized file; NotFound if absent.
 Expected<YAML::Node> loadYamlFile(const std::string& path);
 
 /// Interval of accepted values of a number: [min, max], or (min, max] when min_exclusive.

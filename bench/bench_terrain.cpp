@@ -1,0 +1,210 @@
+// The 3D fast path of the basic obstacle detection on one core (doc/terrain3d.md, "Speed"): stepHeight and
+// incline in points per second, and the per-scan fast path (organize, measures, grid update) on a
+// 124,668-point HDL-64E scan of the shared KITTI sequence; each next to a plain pass over the same points
+// timed in the same run, so the figures can be read as ratios on a loaded machine. Needs ../shared/data
+// beside the checkout (or TREAD_SHARED_DATA set to the data folder).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "tread/io/PointDatasets.hpp"
+#include "tread/terrain/BasicObstacleDetector.hpp"
+#include "tread/terrain/GeometricMeasures.hpp"
+#include "tread/terrain/ScanOrganizer.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path sharedData() {
+  if (const char* env = std::getenv("TREAD_SHARED_DATA")) return env;
+  return fs::path(TREAD_SOURCE_DIR) / ".." / "shared" / "data";
+}
+
+/// The first KITTI scan (124,668 points), read once.
+const tread::DatasetFrame& kittiScan() {
+  static const tread::DatasetFrame frame = [] {
+    auto f = tread::readKittiScan((sharedData() / "semantickitti-00/velodyne/000000.bin").string());
+    return f ? *f : tread::DatasetFrame{};
+  }();
+  return frame;
+}
+
+/// The first CASIA frame (VLP-16, ring field), read once.
+const tread::DatasetFrame& casiaFrame() {
+  static const tread::DatasetFrame frame = [] {
+    auto f = tread::readCasiaFrame((sharedData() / "casia-curb-vlp16/frames/1526096352654186.bin").string());
+    return f ? *f : tread::DatasetFrame{};
+  }();
+  return frame;
+}
+
+tread::OrganizerParams casiaOrganizer() {
+  tread::OrganizerParams p;
+  p.rings = 16;
+  p.columns = 1800;
+  p.ring_source = tread::RingSource::Field;
+  return p;
+}
+
+bool haveData(benchmark::State& state, const tread::DatasetFrame& frame) {
+  if (!frame.points.empty()) return true;
+  state.SkipWithError("shared data not found (../shared/data or TREAD_SHARED_DATA)");
+  return false;
+}
+
+// stepHeight and incline (with the sliding-window average and the IMU levelling) on the organized scan.
+void measures(benchmark::State& state, const tread::DatasetFrame& frame, const tread::OrganizerParams& op,
+              bool scaled) {
+  if (!haveData(state, frame)) return;
+  tread::OrganizedScan scan;
+  tread::ScanOrganizer(op).organize(frame.points, scan);
+  tread::MeasureParams mp;
+  mp.scale_along_ring_reach = scaled;
+  const tread::GeometricMeasures fn(mp);
+  const tread::Attitude attitude{0.01, -0.02};
+  tread::TerrainMeasures out;
+  fn.compute(scan, attitude, out);  // warm-up: buffers reach their size
+  for (auto _ : state) {
+    fn.compute(scan, attitude, out);
+    benchmark::DoNotOptimize(out.step_height.data());
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(out.valid));
+  state.counters["points"] = static_cast<double>(out.valid);
+  state.counters["cmp/pt"] = static_cast<double>(out.comparisons) / static_cast<double>(out.valid);
+}
+
+// The reference for the measures: one plain pass over the organized points (the squared distance of each to
+// the next column), the least any per-point measure costs.
+void plainCellPass(benchmark::State& state, const tread::DatasetFrame& frame,
+                   const tread::OrganizerParams& op) {
+  if (!haveData(state, frame)) return;
+  tread::OrganizedScan scan;
+  tread::ScanOrganizer(op).organize(frame.points, scan);
+  std::vector<float> out(scan.point.size());
+  size_t valid = 0;
+  for (size_t c = 0; c < scan.point.size(); ++c) valid += scan.valid(c);
+  for (auto _ : state) {
+    for (size_t c = 0; c + 1 < scan.point.size(); ++c)
+      out[c] = (scan.point[c + 1] - scan.point[c]).squaredNorm();
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(valid));
+}
+
+void BM_Measures_Kitti_ScaledK(benchmark::State& s) {
+  measures(s, kittiScan(), tread::OrganizerParams{}, true);
+}
+void BM_Measures_Kitti_FixedK(benchmark::State& s) {
+  measures(s, kittiScan(), tread::OrganizerParams{}, false);
+}
+void BM_Measures_Casia_ScaledK(benchmark::State& s) {
+  measures(s, casiaFrame(), casiaOrganizer(), true);
+}
+void BM_PlainCellPass_Kitti(benchmark::State& s) {
+  plainCellPass(s, kittiScan(), tread::OrganizerParams{});
+}
+
+// The per-scan fast path: ring recovery and organize, measures, grid update (the default 600 x 600 grid).
+void BM_FastPath_Kitti(benchmark::State& state) {
+  if (!haveData(state, kittiScan())) return;
+  tread::BasicObstacleDetector det;
+  const tread::Attitude attitude{0.01, -0.02};
+  det.process(kittiScan().points, attitude);
+  for (auto _ : state) {
+    det.process(kittiScan().points, attitude);
+    benchmark::DoNotOptimize(det.measures().step_height.data());
+  }
+  state.counters["points"] = static_cast<double>(kittiScan().points.size());
+  state.counters["obstacles"] = static_cast<double>(det.grid().obstacleCount());
+}
+
+// Its parts, each alone.
+void BM_Organize_Kitti(benchmark::State& state) {
+  if (!haveData(state, kittiScan())) return;
+  tread::ScanOrganizer org;
+  tread::OrganizedScan scan;
+  for (auto _ : state) {
+    org.organize(kittiScan().points, scan);
+    benchmark::DoNotOptimize(scan.point.data());
+  }
+}
+
+void BM_GridUpdate_Kitti(benchmark::State& state) {
+  if (!haveData(state, kittiScan())) return;
+  tread::OrganizedScan scan;
+  tread::ScanOrganizer().organize(kittiScan().points, scan);
+  tread::TerrainMeasures m;
+  tread::GeometricMeasures().compute(scan, std::nullopt, m);
+  tread::ObstacleGrid grid;
+  for (auto _ : state) benchmark::DoNotOptimize(grid.update(m, Eigen::Isometry3f::Identity()));
+}
+
+// The reference for the fast path: one plain pass over the scan's input points (their azimuth, which any
+// organizer must compute), read from the same memory.
+void BM_PlainPointPass_Kitti(benchmark::State& state) {
+  if (!haveData(state, kittiScan())) return;
+  const auto& pts = kittiScan().points;
+  std::vector<float> az(pts.size());
+  for (auto _ : state) {
+    for (size_t i = 0; i < pts.size(); ++i) az[i] = std::atan2(pts[i].xyz.y(), pts[i].xyz.x());
+    benchmark::DoNotOptimize(az.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(pts.size()));
+}
+
+// Five repetitions; the median and the minimum: on a shared VM other jobs slow some repetitions down (steal
+// time counts as CPU time there), and the minimum is the least disturbed one.
+double minimum(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
+}
+
+BENCHMARK(BM_Measures_Kitti_ScaledK)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ComputeStatistics("min", minimum)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_Measures_Kitti_FixedK)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ComputeStatistics("min", minimum)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_Measures_Casia_ScaledK)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ComputeStatistics("min", minimum)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_PlainCellPass_Kitti)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ComputeStatistics("min", minimum)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_FastPath_Kitti)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ComputeStatistics("min", minimum)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_Organize_Kitti)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ComputeStatistics("min", minimum)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_GridUpdate_Kitti)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ComputeStatistics("min", minimum)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_PlainPointPass_Kitti)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(5)
+    ->ComputeStatistics("min", minimum)
+    ->ReportAggregatesOnly(true);
+
+}  // namespace
+
+BENCHMARK_MAIN();

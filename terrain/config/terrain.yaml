@@ -1,0 +1,56 @@
+# Parameters of the basic 3D obstacle detection (tread::terrain; doc/terrain3d.md): the organized scan P_ij,
+# stepHeight and incline (terrain-adaptive obstacle detection paper, Sec. III-B) and the rolling obstacle grid
+# (Sec. III-C). These are the built-in defaults (TerrainParams), for KITTI's HDL-64E; tests check that this
+# file matches them. Every key is optional; an unknown key or a value outside its range is an error naming the
+# file, line and key. Lengths in metres, angles in radians (doc/conventions.md).
+
+organizer:
+  # Rows of P_ij, one per laser [1, 256].
+  rings: 64
+  # Columns of P_ij: azimuth cells of one turn, column 0 starting at -pi (behind) [1, 100000]. HDL-64E at
+  # 10 Hz: 2083 firings of 0.1728 deg (the hdl64e_ring preset). A second point in a cell is dropped (counted).
+  columns: 2083
+  # Where a point's ring comes from: field (the point's own ring: CASIA, a PointCloud2 with a ring field),
+  # firing_order (KITTI .bin: a ring ends where the azimuth drops back by more than ring_end_drop), or
+  # elevation (the ring of nearest nominal elevation: VLP-16-like sensors, needs `elevations`).
+  ring_source: firing_order
+  # Nominal elevation of each ring [rad] in [-pi/2, pi/2], one per ring; only with ring_source elevation.
+  elevations: []
+  # Largest |elevation - nominal| accepted with ring_source elevation [rad] in [0, 0.5]; 0 = half the
+  # smallest gap between two rings.
+  elevation_tolerance: 0.0
+  # firing_order: the first points of a turn never end it (jitter back below azimuth 0) [1, 100000].
+  min_ring_points: 100
+  # firing_order: an azimuth drop larger than this ends a turn [rad] in (0, 2 pi]. Within a KITTI turn the
+  # azimuth steps back by at most 0.12 rad.
+  ring_end_drop: 1.0
+
+measures:
+  # K: columns searched on each side along the ring for the first point farther than min_distance [0, 255].
+  along_ring_reach: 5
+  # L: rings searched above and below in the same column [0, 256].
+  across_ring_reach: 2
+  # x: a neighbour is the first point farther than this in 3D [m] in (0, 10]. The paper: more than 2 sigma of
+  # the Velodyne's range noise.
+  min_distance: 0.05
+  # Sliding-window average along the ring over +-this many columns before the search (the paper's K; 0 = off)
+  # [0, 100000].
+  smoothing_half_window: 5
+  # Scale K with the point spacing: K_ij = clamp(ceil(reach_margin * x / (rho_ij * dphi)), K,
+  # max_along_ring_reach), rho_ij the point's horizontal range, dphi = 2 pi / columns. Without it a ring whose
+  # points lie closer than x / K (CASIA ring 0: 0.9 cm) never finds a neighbour along the ring.
+  scale_along_ring_reach: true
+  # How many times x the scaled reach spans (room for empty cells and noise) in (0, 100].
+  reach_margin: 2.0
+  # Cap of the scaled K (bounds the comparisons next to the sensor) [along_ring_reach, 255].
+  max_along_ring_reach: 40
+
+grid:
+  # Cell side [m] in (0, 100]: the paper's planner map, 0.1 m.
+  resolution: 0.1
+  # Cells per side of the rolling window [1, 10000]: 600 x 600, 60 m x 60 m at 0.1 m.
+  size: 600
+  # maxStepHeight [m] in [0, 100]: the paper's street threshold (Sec. III-C, Table I).
+  max_step_height: 0.05
+  # maxIncline [rad] in [0, pi/2]: 20.5 deg, the same for every terrain class (Table I).
+  max_incline: 0.3577924966588375

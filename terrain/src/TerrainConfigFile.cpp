@@ -1,0 +1,76 @@
+#include "tread/terrain/TerrainConfigFile.hpp"
+
+#include <numbers>
+
+#include "tread/yaml/YamlMapReader.hpp"
+
+namespace tread {
+namespace {
+
+// Accepted ranges (terrain/config/terrain.yaml): plausibility bounds, so that a typo (a length in mm, a sign
+// slip, 1e300) is refused on load instead of allocating gigabytes or searching forever.
+constexpr int kMaxRings = 256;
+constexpr int kMaxColumns = 100000;
+constexpr int kMaxReach = 255;  // TerrainMeasures::reach is one byte
+constexpr int kMaxGridSize = 10000;
+constexpr double kHalfPi = std::numbers::pi / 2.0;
+
+Status readOrganizer(YamlMapReader& root, OrganizerParams& o) {
+  auto r = root.childReader("organizer");
+  o.rings = r.getInt("rings", o.rings, 1, kMaxRings);
+  o.columns = r.getInt("columns", o.columns, 1, kMaxColumns);
+  const std::string source =
+      r.getChoice("ring_source", "firing_order", {"field", "firing_order", "elevation"});
+  o.ring_source = source == "field"       ? RingSource::Field
+                  : source == "elevation" ? RingSource::Elevation
+                                          : RingSource::FiringOrder;
+  o.elevations = r.getDoubles("elevations", closedRange(-kHalfPi, kHalfPi));
+  if (o.ring_source == RingSource::Elevation && o.elevations.size() != static_cast<size_t>(o.rings))
+    r.fail("elevations", "must list one elevation per ring with ring_source elevation");
+  o.elevation_tolerance = r.getDouble("elevation_tolerance", o.elevation_tolerance, closedRange(0.0, 0.5));
+  o.firing_order.min_ring_points = static_cast<size_t>(
+      r.getInt("min_ring_points", static_cast<int>(o.firing_order.min_ring_points), 1, kMaxColumns));
+  o.firing_order.ring_end_drop = static_cast<float>(
+      r.getDouble("ring_end_drop", o.firing_order.ring_end_drop, positiveRange(2.0 * std::numbers::pi)));
+  return r.finish();
+}
+
+Status readMeasures(YamlMapReader& root, MeasureParams& m) {
+  auto r = root.childReader("measures");
+  m.along_ring_reach = r.getInt("along_ring_reach", m.along_ring_reach, 0, kMaxReach);
+  m.across_ring_reach = r.getInt("across_ring_reach", m.across_ring_reach, 0, kMaxRings);
+  m.min_distance = r.getDouble("min_distance", m.min_distance, positiveRange(10.0));
+  m.smoothing_half_window = r.getInt("smoothing_half_window", m.smoothing_half_window, 0, kMaxColumns);
+  m.scale_along_ring_reach = r.getBool("scale_along_ring_reach", m.scale_along_ring_reach);
+  m.reach_margin = r.getDouble("reach_margin", m.reach_margin, positiveRange(100.0));
+  m.max_along_ring_reach = r.getInt("max_along_ring_reach", m.max_along_ring_reach, 0, kMaxReach);
+  if (m.max_along_ring_reach < m.along_ring_reach)
+    r.fail("max_along_ring_reach", "must not be below along_ring_reach");
+  return r.finish();
+}
+
+Status readGrid(YamlMapReader& root, GridParams& g) {
+  auto r = root.childReader("grid");
+  g.resolution = r.getDouble("resolution", g.resolution, positiveRange(100.0));
+  g.size = r.getInt("size", g.size, 1, kMaxGridSize);
+  g.max_step_height = r.getDouble("max_step_height", g.max_step_height, closedRange(0.0, 100.0));
+  g.max_incline = r.getDouble("max_incline", g.max_incline, closedRange(0.0, kHalfPi));
+  return r.finish();
+}
+
+}  // namespace
+
+Expected<TerrainParams> loadTerrainConfig(const std::string& path) {
+  auto node = loadYamlFile(path);
+  if (!node) return node.status();
+  YamlMapReader root(*node, path);
+  if (!root.status().isOk()) return root.status();
+  TerrainParams p;
+  if (Status s = readOrganizer(root, p.organizer); !s) return s;
+  if (Status s = readMeasures(root, p.measures); !s) return s;
+  if (Status s = readGrid(root, p.grid); !s) return s;
+  if (Status s = root.finish(); !s) return s;
+  return p;
+}
+
+}  // namespace tread

@@ -1,0 +1,177 @@
+// BasicObstacleDetector: the per-scan fast path (organize, measures, grid) on the shared data: how many of
+// the low CASIA kerbs (rings 0-1, 3-6 cm) the paper's 0.05 m street threshold misses, and the labelled KITTI
+// scan.
+#include "tread/terrain/BasicObstacleDetector.hpp"
+
+#include <cstdio>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "TerrainTestData.hpp"
+#include "tread/terrain/TerrainConfigFile.hpp"
+
+namespace tread {
+namespace {
+
+TEST(BasicObstacleDetector, EveryInputPointGetsAStateAndTheCountsAddUp) {
+  // One synthetic VLP-16-like turn over a flat floor 0.7 m below with a 0.3 m box ahead.
+  OrganizerParams op;
+  op.rings = 16;
+  op.columns = 1800;
+  op.ring_source = RingSource::Field;
+  TerrainParams params;
+  params.organizer = op;
+  BasicObstacleDetector det(params);
+  std::vector<DatasetPoint> pts;
+  for (int r = 0; r < 8; ++r)
+    for (int i = 0; i < 1800; ++i) {
+      const double az = -std::numbers::pi + (i + 0.5) * std::numbers::pi / 900;
+      const double el = (-15.0 + 2 * r) * std::numbers::pi / 180;
+      const Eigen::Vector3d ray(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      double range = -0.7 / ray.z();
+      // The box: x in [3, 3.5], |y| < 1, top 0.3 m above the floor; the ray hits its front face.
+      const double t_face = 3.0 / ray.x();
+      if (ray.x() > 0 && t_face < range && std::abs(t_face * ray.y()) < 1.0 && t_face * ray.z() < -0.4)
+        range = t_face;
+      pts.push_back(test::polarPoint(az, el, range, r));
+    }
+  pts.push_back(test::polarPoint(0.0, 0.0, 1.0, 20));  // no such ring
+  det.process(pts, std::nullopt);
+  const OrganizeCounts& c = det.scan().counts;
+  EXPECT_EQ(c.placed + c.collided + c.invalid + c.no_ring, pts.size());
+  std::vector<PointObstacle> state;
+  det.pointObstacles(Eigen::Isometry3f::Identity(), state);
+  ASSERT_EQ(state.size(), pts.size());
+  EXPECT_EQ(state.back(), PointObstacle::Unknown);
+  int on_box = 0, box_flagged = 0, floor = 0, floor_flagged = 0;
+  for (size_t i = 0; i + 1 < pts.size(); ++i) {
+    const bool box = std::abs(pts[i].xyz.x() - 3.0f) < 1e-3f;
+    (box ? on_box : floor) += 1;
+    (box ? box_flagged : floor_flagged) += state[i] == PointObstacle::Obstacle;
+  }
+  ASSERT_GT(on_box, 20);
+  EXPECT_GT(box_flagged, on_box * 9 / 10);
+  // The floor in the box's cells is flagged with it (a cell is one state); elsewhere the floor is free.
+  EXPECT_LT(floor_flagged, floor / 50);
+  EXPECT_GT(det.grid().obstacleCount(), 0u);
+  // The upper rings reach the floor 40 m away, beyond the 30 m half window: those points are unknown.
+  int unknown = 0;
+  for (size_t i = 0; i + 1 < pts.size(); ++i) unknown += state[i] == PointObstacle::Unknown;
+  EXPECT_GT(det.outsideGrid(), 0u);
+  EXPECT_EQ(static_cast<size_t>(unknown), det.outsideGrid());
+}
+
+struct KerbReport {
+  int kerbs = 0;             ///< curb-labelled points on rings 0-1
+  int below_step = 0;        ///< stepHeight <= 0.05 m at the point
+  int not_obstacle = 0;      ///< its grid cell is not an obstacle (stepHeight and incline rule)
+  int in_band = 0;           ///< stepHeight in [0.03, 0.06] m
+  int along_below_step = 0;  ///< the same with the neighbours along the ring only (L = 0)
+  int along_in_band = 0;
+  int roads = 0, road_flagged = 0;
+  std::vector<double> kerb_step, road_step, kerb_along, road_along;
+};
+
+TEST(BasicObstacleDetector, ReportsTheLowCasiaKerbsTheStreetThresholdMisses) {
+  TREAD_REQUIRE_SHARED_DATA("casia-curb-vlp16");
+  auto params = loadTerrainConfig((test::sourceDir() / "terrain/config/casia-vlp16.yaml").string());
+  ASSERT_TRUE(params) << params.status().message();
+  BasicObstacleDetector det(*params);
+  // The rise along the ring alone (the data README: a few centimetres over 10-20 cm at the labelled
+  // crossing).
+  MeasureParams along_only = params->measures;
+  along_only.across_ring_reach = 0;
+  const GeometricMeasures along_fn(along_only);
+  TerrainMeasures along;
+  KerbReport rep;
+  std::vector<PointObstacle> state;
+  for (const auto& [bin, label] : test::labelledCasiaFrames()) {
+    auto frame = readCasiaFrame(bin.string());
+    ASSERT_TRUE(frame) << frame.status().message();
+    ASSERT_TRUE(readCasiaLabels(label.string(), *frame));
+    det.process(frame->points, std::nullopt);
+    det.pointObstacles(Eigen::Isometry3f::Identity(), state);
+    along_fn.compute(det.scan(), std::nullopt, along);
+    for (size_t i = 0; i < frame->points.size(); ++i) {
+      const int ring = frame->points[i].ring;
+      const auto lab = static_cast<CasiaLabel>(frame->labels[i]);
+      if (ring > 1 || (lab != CasiaLabel::Curb && lab != CasiaLabel::Road)) continue;
+      const int32_t cell = det.scan().cell_of_point[i];
+      ASSERT_GE(cell, 0);
+      const double step = det.measures().step_height[static_cast<size_t>(cell)];
+      if (lab == CasiaLabel::Road) {
+        ++rep.roads;
+        rep.road_flagged += state[i] == PointObstacle::Obstacle;
+        rep.road_step.push_back(step);
+        rep.road_along.push_back(along.step_height[static_cast<size_t>(cell)]);
+        continue;
+      }
+      ++rep.kerbs;
+      rep.kerb_step.push_back(step);
+      rep.below_step += step <= params->grid.max_step_height;
+      rep.not_obstacle += state[i] != PointObstacle::Obstacle;
+      rep.in_band += step >= 0.03 && step <= 0.06;
+      const double along_step = along.step_height[static_cast<size_t>(cell)];
+      rep.along_below_step += along_step <= params->grid.max_step_height;
+      rep.along_in_band += along_step >= 0.03 && along_step <= 0.06;
+      rep.kerb_along.push_back(along_step);
+    }
+  }
+  std::printf(
+      "CASIA rings 0-1, 10 frames: %d kerb points; stepHeight <= 0.05 m at %d of them (%d in 3-6 cm); "
+      "along the ring only (L = 0): %d (%d in 3-6 cm); not in an obstacle cell (stepHeight > 0.05 m and "
+      "incline > 20.5 deg): %d. Median stepHeight kerb %.3f m, road %.3f m (along the ring only: %.3f, "
+      "%.3f); road points in an obstacle cell: %d of %d\n",
+      rep.kerbs, rep.below_step, rep.in_band, rep.along_below_step, rep.along_in_band, rep.not_obstacle,
+      test::median(rep.kerb_step), test::median(rep.road_step), test::median(rep.kerb_along),
+      test::median(rep.road_along), rep.road_flagged, rep.roads);
+  ASSERT_GT(rep.kerbs, 50);
+  ASSERT_GT(rep.roads, 500);
+  // The point, seen along the ring: the first neighbour beyond x = 5 cm is 5-6 cm away, where a kerb
+  // rising a few centimetres over 10-20 cm (after the +-5-column average) has risen less than 5 cm: a 0.05 m
+  // threshold misses most of these kerbs along the ring.
+  EXPECT_GT(rep.along_below_step, rep.kerbs / 2);
+  // The neighbours across the rings (0.45 m farther out, on the kerb top or beyond) see the rise: stepHeight
+  // clears 0.05 m at nearly all of them.
+  EXPECT_LT(rep.below_step, rep.kerbs / 10);
+  // The grid rule needs the incline too: it misses at least what the step threshold misses.
+  EXPECT_GE(rep.not_obstacle, rep.below_step);
+  // stepHeight still separates them from the road.
+  EXPECT_GT(test::median(rep.kerb_step), 2 * test::median(rep.road_step));
+}
+
+TEST(BasicObstacleDetector, SeparatesTheLabelledKittiScan) {
+  TREAD_REQUIRE_SHARED_DATA("semantickitti-00");
+  const auto scan = test::kittiScans().front();
+  auto frame = readKittiScan(scan.string());
+  ASSERT_TRUE(frame) << frame.status().message();
+  ASSERT_TRUE(readSemanticKittiLabels(
+      (test::kittiDir() / "labels" / (scan.stem().string() + ".label")).string(), *frame));
+  BasicObstacleDetector det;  // the shipped defaults: HDL-64E, the paper's K, L, x and street thresholds
+  det.process(frame->points, std::nullopt);
+  std::vector<PointObstacle> state;
+  det.pointObstacles(Eigen::Isometry3f::Identity(), state);
+  // Per class: points inside the grid window, and how many are flagged.
+  std::map<int, std::pair<int, int>> by_class;
+  for (size_t i = 0; i < state.size(); ++i) {
+    if (state[i] == PointObstacle::Unknown) continue;
+    auto& [n, flagged] = by_class[frame->labels[i]];
+    ++n;
+    flagged += state[i] == PointObstacle::Obstacle;
+  }
+  const auto frac = [&](int cls) {
+    const auto& [n, f] = by_class[cls];
+    return n > 0 ? static_cast<double>(f) / n : -1.0;
+  };
+  std::printf(
+      "KITTI scan 0 within the 60 m grid: flagged road %.3f, sidewalk %.3f, terrain %.3f, car %.3f, "
+      "building %.3f, vegetation %.3f; %zu points outside\n",
+      frac(40), frac(48), frac(72), frac(10), frac(50), frac(70), det.outsideGrid());
+  EXPECT_LT(frac(40), 0.05);
+  EXPECT_GT(frac(10), 0.5);
+  EXPECT_GT(frac(50), 0.5);
+}
+
+}  // namespace
+}  // namespace tread

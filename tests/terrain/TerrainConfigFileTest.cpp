@@ -1,0 +1,179 @@
+// terrain.yaml (terrain/src/TerrainConfigFile.cpp): the shipped files, every key, the documented ranges and
+// the loader against mutated files.
+#include "tread/terrain/TerrainConfigFile.hpp"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "../common/TestData.hpp"
+#include "../common/YamlMutation.hpp"
+
+namespace tread {
+namespace {
+
+const char* const kEveryKey = R"(organizer:
+  rings: 4
+  columns: 900
+  ring_source: elevation
+  elevations: [-0.2, -0.1, 0.0, 0.1]
+  elevation_tolerance: 0.02
+  min_ring_points: 50
+  ring_end_drop: 0.5
+measures:
+  along_ring_reach: 3
+  across_ring_reach: 1
+  min_distance: 0.04
+  smoothing_half_window: 2
+  scale_along_ring_reach: false
+  reach_margin: 1.5
+  max_along_ring_reach: 20
+grid:
+  resolution: 0.2
+  size: 300
+  max_step_height: 0.25
+  max_incline: 0.3
+)";
+
+std::string shipped(const char* name) {
+  return (test::sourceDir() / "terrain/config" / name).string();
+}
+
+TEST(TerrainConfigFile, TheShippedConfigHoldsTheDefaults) {
+  auto p = loadTerrainConfig(shipped("terrain.yaml"));
+  ASSERT_TRUE(p) << p.status().message();
+  const TerrainParams d;
+  EXPECT_EQ(p->organizer.rings, d.organizer.rings);
+  EXPECT_EQ(p->organizer.columns, d.organizer.columns);
+  EXPECT_EQ(p->organizer.ring_source, d.organizer.ring_source);
+  EXPECT_EQ(p->organizer.elevations, d.organizer.elevations);
+  EXPECT_EQ(p->organizer.elevation_tolerance, d.organizer.elevation_tolerance);
+  EXPECT_EQ(p->organizer.firing_order.min_ring_points, d.organizer.firing_order.min_ring_points);
+  EXPECT_EQ(p->organizer.firing_order.ring_end_drop, d.organizer.firing_order.ring_end_drop);
+  EXPECT_EQ(p->measures.along_ring_reach, d.measures.along_ring_reach);
+  EXPECT_EQ(p->measures.across_ring_reach, d.measures.across_ring_reach);
+  EXPECT_EQ(p->measures.min_distance, d.measures.min_distance);
+  EXPECT_EQ(p->measures.smoothing_half_window, d.measures.smoothing_half_window);
+  EXPECT_EQ(p->measures.scale_along_ring_reach, d.measures.scale_along_ring_reach);
+  EXPECT_EQ(p->measures.reach_margin, d.measures.reach_margin);
+  EXPECT_EQ(p->measures.max_along_ring_reach, d.measures.max_along_ring_reach);
+  EXPECT_EQ(p->grid.resolution, d.grid.resolution);
+  EXPECT_EQ(p->grid.size, d.grid.size);
+  EXPECT_EQ(p->grid.max_step_height, d.grid.max_step_height);
+  EXPECT_EQ(p->grid.max_incline, d.grid.max_incline);
+  // The paper's values (Sec. III-B, III-C, V).
+  EXPECT_EQ(d.measures.along_ring_reach, 5);
+  EXPECT_EQ(d.measures.across_ring_reach, 2);
+  EXPECT_EQ(d.measures.min_distance, 0.05);
+  EXPECT_EQ(d.grid.size, 600);
+  EXPECT_NEAR(d.grid.max_incline * 180 / std::numbers::pi, 20.5, 1e-12);
+}
+
+TEST(TerrainConfigFile, TheShippedCasiaConfigSetsTheVlp16Matrix) {
+  auto p = loadTerrainConfig(shipped("casia-vlp16.yaml"));
+  ASSERT_TRUE(p) << p.status().message();
+  EXPECT_EQ(p->organizer.rings, 16);
+  EXPECT_EQ(p->organizer.columns, 1800);
+  EXPECT_EQ(p->organizer.ring_source, RingSource::Field);
+  EXPECT_EQ(p->measures.along_ring_reach, 5);
+}
+
+TEST(TerrainConfigFile, EveryKeyIsRead) {
+  test::TempDir dir;
+  const std::string path = (dir / "t.yaml").string();
+  std::ofstream(path) << kEveryKey;
+  auto p = loadTerrainConfig(path);
+  ASSERT_TRUE(p) << p.status().message();
+  EXPECT_EQ(p->organizer.rings, 4);
+  EXPECT_EQ(p->organizer.columns, 900);
+  EXPECT_EQ(p->organizer.ring_source, RingSource::Elevation);
+  EXPECT_EQ(p->organizer.elevations, (std::vector<double>{-0.2, -0.1, 0.0, 0.1}));
+  EXPECT_EQ(p->organizer.elevation_tolerance, 0.02);
+  EXPECT_EQ(p->organizer.firing_order.min_ring_points, 50u);
+  EXPECT_EQ(p->organizer.firing_order.ring_end_drop, 0.5f);
+  EXPECT_EQ(p->measures.along_ring_reach, 3);
+  EXPECT_EQ(p->measures.across_ring_reach, 1);
+  EXPECT_EQ(p->measures.min_distance, 0.04);
+  EXPECT_EQ(p->measures.smoothing_half_window, 2);
+  EXPECT_FALSE(p->measures.scale_along_ring_reach);
+  EXPECT_EQ(p->measures.reach_margin, 1.5);
+  EXPECT_EQ(p->measures.max_along_ring_reach, 20);
+  EXPECT_EQ(p->grid.resolution, 0.2);
+  EXPECT_EQ(p->grid.size, 300);
+  EXPECT_EQ(p->grid.max_step_height, 0.25);
+  EXPECT_EQ(p->grid.max_incline, 0.3);
+}
+
+TEST(TerrainConfigFile, UnknownKeyIsBadInputNamingFileLineAndKey) {
+  test::TempDir dir;
+  const std::string path = (dir / "bad.yaml").string();
+  std::ofstream(path) << "measures:\n  along_ring_reach: 5\n  acros_ring_reach: 2\n";
+  auto p = loadTerrainConfig(path);
+  ASSERT_FALSE(p);
+  EXPECT_EQ(p.status().code(), StatusCode::BadInput);
+  const std::string m = p.status().message();
+  EXPECT_NE(m.find(path), std::string::npos) << m;
+  EXPECT_NE(m.find("line 3"), std::string::npos) << m;
+  EXPECT_NE(m.find("acros_ring_reach"), std::string::npos) << m;
+  std::ofstream(path, std::ios::trunc) << "grids:\n  size: 600\n";
+  p = loadTerrainConfig(path);
+  ASSERT_FALSE(p);
+  EXPECT_NE(p.status().message().find("grids"), std::string::npos) << p.status().message();
+  auto absent = loadTerrainConfig((dir / "absent.yaml").string());
+  ASSERT_FALSE(absent);
+  EXPECT_EQ(absent.status().code(), StatusCode::NotFound);
+}
+
+TEST(TerrainConfigFile, ValuesOutsideTheirDocumentedRangeAreRefused) {
+  test::TempDir dir;
+  const std::string path = (dir / "t.yaml").string();
+  test::expectRefusedNamingKey(
+      path,
+      {
+          {"organizer:\n  rings: 0\n", "organizer.rings"},
+          {"organizer:\n  rings: 257\n", "organizer.rings"},
+          {"organizer:\n  columns: 0\n", "organizer.columns"},
+          {"organizer:\n  ring_source: ring\n", "organizer.ring_source"},
+          {"organizer:\n  ring_source: elevation\n", "organizer.elevations"},
+          {"organizer:\n  rings: 2\n  ring_source: elevation\n  elevations: [0.1]\n", "organizer.elevations"},
+          {"organizer:\n  elevations: [2.0]\n", "organizer.elevations"},
+          {"organizer:\n  elevation_tolerance: -0.1\n", "organizer.elevation_tolerance"},
+          {"organizer:\n  min_ring_points: 0\n", "organizer.min_ring_points"},
+          {"organizer:\n  ring_end_drop: 0\n", "organizer.ring_end_drop"},
+          {"measures:\n  along_ring_reach: -1\n", "measures.along_ring_reach"},
+          {"measures:\n  along_ring_reach: 256\n", "measures.along_ring_reach"},
+          {"measures:\n  across_ring_reach: -1\n", "measures.across_ring_reach"},
+          {"measures:\n  min_distance: 0\n", "measures.min_distance"},
+          {"measures:\n  smoothing_half_window: -1\n", "measures.smoothing_half_window"},
+          {"measures:\n  reach_margin: 0\n", "measures.reach_margin"},
+          {"measures:\n  along_ring_reach: 10\n  max_along_ring_reach: 9\n", "measures.max_along_ring_reach"},
+          {"grid:\n  resolution: 0\n", "grid.resolution"},
+          {"grid:\n  size: 10001\n", "grid.size"},
+          {"grid:\n  max_step_height: -0.05\n", "grid.max_step_height"},
+          {"grid:\n  max_incline: 1.6\n", "grid.max_incline"},
+          {"grid: 3\n", "grid"},
+      },
+      loadTerrainConfig);
+}
+
+TEST(TerrainConfigFile, MutatedFilesLoadOrNameTheKey) {
+  test::TempDir dir;
+  EXPECT_GT(test::checkYamlMutations(kEveryKey, dir.path(), "terrain.yaml", loadTerrainConfig), 150);
+}
+
+TEST(TerrainConfigFile, TheLoadedParametersBuildEveryAlgorithm) {
+  // A loaded file never makes a constructor throw: the loader's ranges are the constructors' ranges.
+  test::TempDir dir;
+  const std::string path = (dir / "edge.yaml").string();
+  std::ofstream(path)
+      << "measures:\n  along_ring_reach: 255\n  max_along_ring_reach: 255\n  across_ring_reach: 0\n"
+         "  smoothing_half_window: 0\ngrid:\n  size: 1\n  resolution: 100\n";
+  auto p = loadTerrainConfig(path);
+  ASSERT_TRUE(p) << p.status().message();
+  EXPECT_NO_THROW(ScanOrganizer{p->organizer});
+  EXPECT_NO_THROW(GeometricMeasures{p->measures});
+  EXPECT_NO_THROW(ObstacleGrid{p->grid});
+}
+
+}  // namespace
+}  // namespace tread
