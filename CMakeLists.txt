@@ -60,10 +60,6 @@ function(tread_module name)
   target_include_directories(tread_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(tread_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
   add_library(tread::${name} ALIAS tread_${name})
-  # The standard and Eigen headers nearly every source includes, parsed once per module instead of once per
-  # source: about a sixth of the sanitizer build's compile time on the 2-core CI machine.
-  target_precompile_headers(tread_${name} PRIVATE <Eigen/Core> <algorithm> <cmath> <filesystem> <map> <string>
-    <vector>)
 endfunction()
 
 add_subdirectory(core)
