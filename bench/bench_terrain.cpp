@@ -164,46 +164,23 @@ double minimum(const std::vector<double>& v) {
   return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
 }
 
-BENCHMARK(BM_Measures_Kitti_ScaledK)
-    ->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)
-    ->ComputeStatistics("min", minimum)
-    ->ReportAggregatesOnly(true);
-BENCHMARK(BM_Measures_Kitti_FixedK)
-    ->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)
-    ->ComputeStatistics("min", minimum)
-    ->ReportAggregatesOnly(true);
-BENCHMARK(BM_Measures_Casia_ScaledK)
-    ->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)
-    ->ComputeStatistics("min", minimum)
-    ->ReportAggregatesOnly(true);
-BENCHMARK(BM_PlainCellPass_Kitti)
-    ->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)
-    ->ComputeStatistics("min", minimum)
-    ->ReportAggregatesOnly(true);
-BENCHMARK(BM_FastPath_Kitti)
-    ->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)
-    ->ComputeStatistics("min", minimum)
-    ->ReportAggregatesOnly(true);
-BENCHMARK(BM_Organize_Kitti)
-    ->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)
-    ->ComputeStatistics("min", minimum)
-    ->ReportAggregatesOnly(true);
-BENCHMARK(BM_GridUpdate_Kitti)
-    ->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)
-    ->ComputeStatistics("min", minimum)
-    ->ReportAggregatesOnly(true);
-BENCHMARK(BM_PlainPointPass_Kitti)
-    ->Unit(benchmark::kMillisecond)
-    ->Repetitions(5)
-    ->ComputeStatistics("min", minimum)
-    ->ReportAggregatesOnly(true);
+/// Every benchmark here: milliseconds, 5 repetitions, their minimum reported (a loaded machine only adds
+/// time).
+void millisecondsMinOfFive(benchmark::internal::Benchmark* b) {
+  b->Unit(benchmark::kMillisecond)
+      ->Repetitions(5)
+      ->ComputeStatistics("min", minimum)
+      ->ReportAggregatesOnly(true);
+}
+
+BENCHMARK(BM_Measures_Kitti_ScaledK)->Apply(millisecondsMinOfFive);
+BENCHMARK(BM_Measures_Kitti_FixedK)->Apply(millisecondsMinOfFive);
+BENCHMARK(BM_Measures_Casia_ScaledK)->Apply(millisecondsMinOfFive);
+BENCHMARK(BM_PlainCellPass_Kitti)->Apply(millisecondsMinOfFive);
+BENCHMARK(BM_FastPath_Kitti)->Apply(millisecondsMinOfFive);
+BENCHMARK(BM_Organize_Kitti)->Apply(millisecondsMinOfFive);
+BENCHMARK(BM_GridUpdate_Kitti)->Apply(millisecondsMinOfFive);
+BENCHMARK(BM_PlainPointPass_Kitti)->Apply(millisecondsMinOfFive);
 
 }  // namespace
 

@@ -13,10 +13,8 @@ namespace {
 
 std::string whatItIs(mode_t mode) {
   if (S_ISDIR(mode)) return "is a folder, not a file";
-  if (S_ISFIFO(mode)) return "is a FIFO, not a regular file";
-  if (S_ISCHR(mode) || S_ISBLK(mode)) return "is a device, not a regular file";
-  if (S_ISSOCK(mode)) return "is a socket, not a regular file";
-  return "is not a regular file";
+  const std::string type = fileTypeText(mode);
+  return type == "not a regular file" ? "is " + type : "is " + type + ", not a regular file";
 }
 
 Status statFailure(const std::string& path, int err) {
@@ -33,6 +31,14 @@ Status statFailure(const std::string& path, int err) {
 }
 
 }  // namespace
+
+std::string fileTypeText(mode_t mode) {
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
 
 Status checkInputFile(const std::string& path) {
   struct stat st {};

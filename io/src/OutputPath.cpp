@@ -31,14 +31,6 @@ bool identify(const std::string& path, FileId& id, mode_t* mode = nullptr) {
   return true;
 }
 
-std::string typeText(mode_t mode) {
-  if (S_ISDIR(mode)) return "a folder";
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
-  if (S_ISSOCK(mode)) return "a socket";
-  return "not a regular file";
-}
-
 /// One file an input names, with the input it belongs to (for messages).
 struct InputFileId {
   FileId id;
@@ -79,12 +71,12 @@ Status PathCheck::check() const {
     const bool dir = S_ISDIR(st.st_mode);
     if (kind == InputKind::Folder && !dir)
       return Status::badInput(in.option + " " + in.path + ": is " +
-                              (S_ISREG(st.st_mode) ? std::string("a file") : typeText(st.st_mode)) +
+                              (S_ISREG(st.st_mode) ? std::string("a file") : fileTypeText(st.st_mode)) +
                               ", not a folder");
     if (kind == InputKind::File && dir)
       return Status::badInput(in.option + " " + in.path + ": is a folder, not a file");
     if (!dir && !S_ISREG(st.st_mode))
-      return Status::badInput(in.option + " " + in.path + ": is " + typeText(st.st_mode) +
+      return Status::badInput(in.option + " " + in.path + ": is " + fileTypeText(st.st_mode) +
                               ", not a regular file");
   }
   if (outputs_.empty()) return Status::ok();
@@ -124,7 +116,7 @@ Status PathCheck::check() const {
       // The atomic rename would swap a device node, FIFO or socket for a regular file (and cannot replace
       // a folder): said first, as it holds whatever else the path is.
       if (kind == OutputKind::File && !S_ISREG(mode))
-        return Status::badInput(name + ": exists and is " + typeText(mode) +
+        return Status::badInput(name + ": exists and is " + fileTypeText(mode) +
                                 ", not a regular file (give a new path)");
       for (const InputFileId& f : files)
         if (f.id == id) {

@@ -4,12 +4,18 @@
 /// reads through here, so a folder, a FIFO, a device, a socket or a symbolic link loop named as an input is
 /// one BadInput line naming the file, never a blocked read, an empty read or a library's exception.
 
+#include <sys/types.h>
+
 #include <cstdint>
 #include <string>
 
 #include "tread/core/Status.hpp"
 
 namespace tread {
+
+/// What a file of this stat mode is, for messages: "a folder", "a FIFO", "a device", "a socket", else "not a
+/// regular file".
+std::string fileTypeText(mode_t mode);
 
 /// Checks that `path` names a regular file (links resolved), without opening it.
 /// @return NotFound naming the path when it does not exist; BadInput naming the path and what it is when it
