@@ -3,4 +3,4 @@
 # public headers; the other modules that read YAML link it privately.
 add_subdirectory(yaml)
 tread_module(io DEPS tread::core
-  PRIVATE_DEPS tread::yaml yaml-cpp PkgConfig::SQLITE3 PkgConfig::LZ4 PkgConfig::ZSTD ZLIB::ZLIB)
+  PRIVATE_DEPS tread::yaml yaml-cpp PkgConfig::SQLITE3 PkgConfig::LZ4 PkgConfig::ZSTD ZLIB::ZLIB tread_opencv)

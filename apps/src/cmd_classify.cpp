@@ -1,6 +1,7 @@
 // tread classify: per-beam traversable / obstacle predictions from a bag or a labelled dataset
-// (doc/baseline.md, doc/eval.md for the predictions file). Methods: baseline (the conventional cascade); svdd
-// comes with the SVDD issue. Every scan goes through the shared ScanPipeline (doc/pipeline.md).
+// (doc/runtime.md; doc/eval.md for the predictions file). Methods: svdd (the stored boundaries) and baseline
+// (the conventional cascade). Bags run through the runtime's Classifier (pipeline, levels, drops, obstacle
+// grid); dataset folders through the ScanPipeline ring by ring (no odometry, so no grid).
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -14,11 +15,18 @@
 #include "tread/features/FeatureConfigFile.hpp"
 #include "tread/io/CalibrationFile.hpp"
 #include "tread/io/JsonWriter.hpp"
+#include "tread/io/Nav2MapFile.hpp"
 #include "tread/io/PredictionsFile.hpp"
+#include "tread/io/StagedFolder.hpp"
 #include "tread/runtime/BagReplay.hpp"
 #include "tread/runtime/BaselineBeamClassifier.hpp"
+#include "tread/runtime/ClassifiedBagWriter.hpp"
+#include "tread/runtime/Classifier.hpp"
+#include "tread/runtime/ClassifierConfigFile.hpp"
 #include "tread/runtime/DatasetReplay.hpp"
+#include "tread/runtime/MapOverviewPlot.hpp"
 #include "tread/runtime/MaterialMap.hpp"
+#include "tread/runtime/RunBoundaries.hpp"
 #include "tread/runtime/SvddBeamClassifier.hpp"
 
 namespace tread::app {
@@ -31,6 +39,7 @@ void addScan(Predictions& pred, const ScanResult& r, const BeamDecisions& d, dou
   ps.stamp_ns = r.stamp_ns;
   ps.label = d.label;
   ps.score = d.score;
+  ps.level = d.level;
   ps.sigma_h.resize(d.label.size(), std::numeric_limits<float>::quiet_NaN());
   for (size_t b = 0; b < ps.sigma_h.size() && b < r.vertical_component.size(); ++b)
     ps.sigma_h[b] = static_cast<float>(noise_sigma * r.vertical_component[b]);
@@ -75,6 +84,12 @@ class ClassifyCommand : public Command {
                    "Baseline parameters YAML (default: the built-in values of "
                    "baseline/config/baseline.yaml)");
     sub.add_option("--k", k_, "Override the noise multiplier k of the configuration (for tuning sweeps)");
+    sub.add_option("--runtime-config", runtime_config_,
+                   "Levels, obstacle grid and drops YAML (default: runtime/config/runtime.yaml's values)");
+    sub.add_option("--map-out", map_out_,
+                   "bag input: a new folder for the grid outputs: classified/ (a ROS 2 bag of the "
+                   "OccupancyGrid and labelled PointCloud2), map.pgm + map.yaml (nav2), overview.png");
+    sub.add_option("--grid-rate", grid_rate_, "OccupancyGrid messages per second of scan time (default 5)");
     sub.add_option("--out", out_, "Output predictions file (doc/eval.md)")->required();
     sub.add_flag("--json", json_, "Print a JSON summary on stdout");
   }
@@ -95,6 +110,8 @@ class ClassifyCommand : public Command {
       return reportStatus(Status::badInput("give exactly one input: --bag, --casia or --semantickitti"));
     if (!in_.calib.empty() && in_.bag.empty())
       return reportStatus(Status::badInput("--calib applies to --bag input only"));
+    if (!map_out_.empty() && in_.bag.empty())
+      return reportStatus(Status::badInput("--map-out needs --bag input (the grid needs odometry)"));
     // Every input and the output, before anything is opened or written (io/OutputPath.hpp).
     PathCheck paths;
     in_.addTo(paths, "--features-config");
@@ -103,7 +120,9 @@ class ClassifyCommand : public Command {
         .input("--config", config_)
         .input("--store", store_, InputKind::Folder)
         .input("--material-map", material_map_)
-        .output("--out", out_);
+        .input("--runtime-config", runtime_config_)
+        .output("--out", out_)
+        .output("--map-out", map_out_, OutputKind::NewFolder);
     if (Status s = paths.check(); !s) return reportStatus(s);
     CascadeParams params;
     if (!config_.empty()) {
@@ -115,6 +134,12 @@ class ClassifyCommand : public Command {
       if (!(*k_ >= 0.0)) return reportStatus(Status::badInput("--k: must be >= 0"));
       params.k = *k_;
     }
+    ClassifierParams runtime;
+    if (!runtime_config_.empty()) {
+      auto c = loadClassifierConfig(runtime_config_);
+      if (!c) return reportStatus(c.status());
+      runtime = *c;
+    }
     auto loaded = loadInputs(in_, "classify", true);
     if (!loaded) return reportStatus(loaded.status());
     if (in_.sensor.empty()) {
@@ -125,7 +150,7 @@ class ClassifyCommand : public Command {
     std::unique_ptr<BeamClassifier> classifier;
     Predictions pred;
     if (method_ == "svdd") {
-      auto svdd = makeSvddClassifier(*loaded, *model);
+      auto svdd = makeSvddClassifier(*loaded, *model, runtime.levels);
       if (!svdd) return reportStatus(svdd.status());
       classifier = std::move(*svdd);
       pred.meta["store"] = store_;
@@ -141,16 +166,23 @@ class ClassifyCommand : public Command {
     pred.meta["k"] = messageText(params.k);
     if (!config_.empty()) pred.meta["config"] = config_;
     if (!in_.sensor.empty()) pred.meta["sensor"] = in_.sensor;
-    Status s = !in_.bag.empty() ? classifyBag(*loaded, *classifier, pred)
-                                : classifyDataset(*loaded, *classifier, pred);
+    pred.meta["risky_band"] = messageText(runtime.levels.risky_band);
+    if (!runtime_config_.empty()) pred.meta["runtime_config"] = runtime_config_;
+    RunSummary sum;
+    Status s = !in_.bag.empty() ? classifyBag(*loaded, std::move(classifier), runtime, pred, sum)
+                                : classifyDataset(*loaded, *classifier, runtime.levels, pred);
     if (!s.isOk()) return reportStatus(s);
     if (Status w = writePredictions(out_, pred); !w.isOk()) return reportStatus(w);
-    int64_t obstacles = 0, unknown = 0, beams = 0;
+    if (sum.map) {
+      if (Status c = sum.map->commit(); !c) return reportStatus(c);
+    }
+    int64_t obstacles = 0, unknown = 0, beams = 0, risky = 0;
     for (const auto& sc : pred.scans)
-      for (uint8_t l : sc.label) {
+      for (size_t b = 0; b < sc.label.size(); ++b) {
         ++beams;
-        obstacles += l == labelCode(PredictedLabel::Obstacle);
-        unknown += l == labelCode(PredictedLabel::Unknown);
+        obstacles += sc.label[b] == labelCode(PredictedLabel::Obstacle);
+        unknown += sc.label[b] == labelCode(PredictedLabel::Unknown);
+        risky += sc.level[b] == labelCode(TraversabilityLevel::Risky);
       }
     if (json_) {
       JsonWriter j;
@@ -162,29 +194,40 @@ class ClassifyCommand : public Command {
           .field("beams", beams)
           .field("obstacle", obstacles)
           .field("unknown", unknown)
+          .field("risky", risky)
+          .field("rejected_scans", sum.rejected_scans)
+          .field("drops", sum.drops)
+          .field("borrowed_boundary_beams", borrowed_beams_)
+          .field("map_out", map_out_)
           .endObject();
       std::cout << j.str() << "\n";
     } else {
       std::cout << "classify: " << pred.scans.size() << " scans, " << beams << " beams: " << obstacles
-                << " obstacle, " << unknown << " unknown -> " << out_ << "\n";
+                << " obstacle, " << unknown << " unknown, " << risky << " risky -> " << out_ << "\n";
+      if (sum.rejected_scans > 0)
+        std::cout << "  " << sum.rejected_scans << " scans could not be binned (another beam count or angle "
+                  << "grid): their beams are unknown\n";
+      if (!map_out_.empty())
+        std::cout << "  grid: " << sum.grid_messages << " OccupancyGrid messages, " << sum.drops
+                  << " drop points -> " << map_out_ << "/{classified/, map.pgm, map.yaml, overview.png}\n";
     }
+    if (borrowed_beams_ > 0)
+      std::cerr << "warning: " << borrowed_beams_ << " beams lay on terrain without its own boundary ("
+                << borrowed_terrains_ << "): they were scored with the tightest stored boundary ('"
+                << fallback_terrain_ << "') and labelled at least risky\n";
     return kExitOk;
   }
 
  private:
-  /// The boundaries of the run's terrain(s), validated against this run's sensor, features and calibration.
+  /// The boundaries of the run's terrain(s), validated against this run's sensor, features and calibration;
+  /// a terrain without a boundary of its own gets the tightest stored one and its beams are at least risky.
   Expected<std::unique_ptr<BeamClassifier>> makeSvddClassifier(const LoadedInputs& inputs,
-                                                               SvddModelChoice model) {
+                                                               SvddModelChoice model,
+                                                               const LevelParams& levels) {
     auto store = BoundaryStore::open(store_, false);
     if (!store) return store.status();
-    std::vector<std::string> materials{terrain_};
-    MaterialSource lookup;
-    if (!material_map_.empty()) {
-      auto map = MaterialMap::load(material_map_);
-      if (!map) return map.status();
-      materials = map->names();
-      lookup = map->source();
-    }
+    auto source = loadMaterialSource(terrain_, material_map_);
+    if (!source) return source.status();
     BoundaryExpectations expect;
     expect.beam_count = inputs.sensor.beamCount();
     expect.angle_min = inputs.sensor.angleMin();
@@ -192,41 +235,87 @@ class ClassifyCommand : public Command {
     expect.feature_config_hash = featureConfigHash(inputs.config.features);
     expect.calibration_hash = inputs.calibration ? calibrationHash(*inputs.calibration) : "";
     expect.warn = [](const std::string& w) { std::cerr << "warning: " << w << "\n"; };
-    std::vector<Boundary> boundaries;
-    for (const std::string& material : materials) {
-      const BoundaryKey key{inputs.robot->name, inputs.sensor.id(), material};
-      auto dir = store->currentDir(key);
-      // Never borrow another material's boundary silently (the SVDD paper's Fig. 11 failure).
-      if (!dir) return Status::badInput(dir.status().message() + " (needed for terrain '" + material + "')");
-      auto b = Boundary::load(*dir, key, expect);
-      if (!b) return b.status();
-      boundaries.push_back(std::move(*b));
-    }
-    return std::unique_ptr<BeamClassifier>(
-        std::make_unique<SvddBeamClassifier>(std::move(boundaries), lookup, model));
+    auto run = loadRunBoundaries(*store, inputs.robot->name, inputs.sensor.id(), (*source)->names(), expect);
+    if (!run) return run.status();
+    fallback_terrain_ = run->fallback_terrain;
+    auto svdd = std::make_unique<SvddBeamClassifier>(std::move(run->set), *source, model, levels);
+    const std::vector<std::string> names = (*source)->names();
+    svdd->setNoticeCallback([this, names](int material) {
+      const std::string what = material < 0 ? "no material" : names[static_cast<size_t>(material)];
+      borrowed_terrains_ += (borrowed_terrains_.empty() ? "" : ", ") + what;
+    });
+    svdd_ = svdd.get();
+    return std::unique_ptr<BeamClassifier>(std::move(svdd));
   }
 
-  Status classifyBag(const LoadedInputs& inputs, BeamClassifier& classifier, Predictions& pred) {
+  /// What a bag run produced beyond the predictions.
+  struct RunSummary {
+    std::unique_ptr<StagedFolder> map;  ///< --map-out, committed after the predictions are written
+    int64_t rejected_scans = 0, drops = 0, grid_messages = 0;
+  };
+
+  /// The grid outputs of --map-out, written into the staged folder (committed by the caller).
+  Status writeMapOutputs(const Classifier& c, const std::vector<Eigen::Vector2d>& path, RunSummary& sum) {
+    const OccupancyRaster map = c.grid().globalMap();
+    if (map.values.empty())
+      return Status::badInput(in_.bag + ": no scan had odometry, so there is no map for --map-out");
+    const std::string dir = sum.map->dir();
+    if (Status s = writeNav2Map(dir + "/map", map); !s) return s;
+    return writeMapOverview(dir + "/overview.png", map, path, c.params().grid.risky_value);
+  }
+
+  Status classifyBag(const LoadedInputs& inputs, std::unique_ptr<BeamClassifier> beams,
+                     const ClassifierParams& params, Predictions& pred, RunSummary& sum) {
     auto replay = BagReplay::open(in_.bag, in_.topics());
     if (!replay) return replay.status();
-    auto pipeline = makePipeline(inputs);
-    if (!in_.calib.empty()) pred.meta["calib"] = in_.calib;
+    Classifier classifier(inputs.sensor, inputs.config, std::move(beams), params);
+    if (inputs.calibration) {
+      // The sizes were checked against the sensor when the calibration was loaded.
+      if (Status s = classifier.setCalibration(inputs.calibration->mount, inputs.calibration->range_bias); !s)
+        return s;
+      pred.meta["calib"] = in_.calib;
+    }
+    classifier.setProblemCallback(printProblem);
+    std::unique_ptr<ClassifiedBagWriter> bag;
+    if (!map_out_.empty()) {
+      auto folder = StagedFolder::create(map_out_);
+      if (!folder) return folder.status();
+      sum.map = std::move(*folder);
+      ClassifiedBagOptions options;
+      options.grid_rate_hz = grid_rate_;
+      auto w = ClassifiedBagWriter::create(sum.map->dir() + "/classified", options);
+      if (!w) return w.status();
+      bag = std::move(*w);
+    }
     pred.beam_count = inputs.sensor.beamCount();
     pred.has_sigma_h = true;
+    pred.has_level = true;
     pred.meta["input"] = in_.bag;
+    std::vector<Eigen::Vector2d> path;
     Progress progress("classify", (*replay)->scanCount());
     (*replay)->onProgress([&](int64_t done, int64_t) { progress.update(done); });
-    BeamDecisions d;
-    Status s = (*replay)->run(*pipeline, [&](const ScanResult& r, const SensorLogEvent&) {
-      classifier.classify(r, d);
-      addScan(pred, r, d, heightNoiseRangeSigma(inputs));
-      return Status::ok();
-    });
+    Status s =
+        (*replay)->run(classifier, [&](const ScanResult& r, const BeamDecisions& d, const SensorLogEvent&) {
+          addScan(pred, r, d, heightNoiseRangeSigma(inputs));
+          if (r.has_pose) path.emplace_back(r.pose.x, r.pose.y);
+          return bag ? bag->addScan(r, d, classifier.grid()) : Status::ok();
+        });
     progress.finish();
-    return s;
+    if (!s) return s;
+    sum.rejected_scans = classifier.stats().rejected_scans;
+    sum.drops = classifier.stats().drops;
+    if (svdd_) {
+      for (int64_t n : svdd_->borrowedBeams()) borrowed_beams_ += n;
+      borrowed_beams_ += svdd_->noMaterialBeams();
+    }
+    if (!bag) return Status::ok();
+    if (Status c = bag->close(classifier.grid()); !c) return c;
+    sum.grid_messages = bag->gridMessages();
+    return writeMapOutputs(classifier, path, sum);
   }
 
-  Status classifyDataset(const LoadedInputs& inputs, BeamClassifier& classifier, Predictions& pred) {
+  Status classifyDataset(const LoadedInputs& inputs, BeamClassifier& classifier, const LevelParams& levels,
+                         Predictions& pred) {
     const bool casia = !casia_.empty();
     const std::string dir = casia ? casia_ : kitti_;
     // Dataset points are in the sensor frame; the sensor description's mount puts them on the road.
@@ -235,6 +324,7 @@ class ClassifyCommand : public Command {
     if (!replay) return replay.status();
     pred.beam_count = (*replay)->sensor().beamCount();
     pred.has_sigma_h = true;
+    pred.has_level = true;
     pred.meta["input"] = dir;
     Progress progress("classify", static_cast<int64_t>((*replay)->dataset().frames().size()));
     (*replay)->onProgress([&](int64_t done, int64_t) { progress.update(done); });
@@ -242,17 +332,27 @@ class ClassifyCommand : public Command {
     Status s = (*replay)->run(
         [&](const ScanResult& r, const DatasetScanLine&) {
           classifier.classify(r, d);
+          assignLevels(d, levels);
           addScan(pred, r, d, heightNoiseRangeSigma(inputs));
           return Status::ok();
         },
         false);
     progress.finish();
+    if (svdd_) {
+      for (int64_t n : svdd_->borrowedBeams()) borrowed_beams_ += n;
+      borrowed_beams_ += svdd_->noMaterialBeams();
+    }
     return s;
   }
 
   PipelineInputs in_;
   std::string model_ = "auto";
-  std::string method_, casia_, kitti_, config_, out_, store_, terrain_, material_map_;
+  std::string method_, casia_, kitti_, config_, out_, store_, terrain_, material_map_, runtime_config_,
+      map_out_;
+  double grid_rate_ = 5.0;
+  SvddBeamClassifier* svdd_ = nullptr;  ///< the svdd classifier while it runs (for its counts)
+  int64_t borrowed_beams_ = 0;
+  std::string borrowed_terrains_, fallback_terrain_;
   std::optional<double> k_;
   bool json_ = false;
 };

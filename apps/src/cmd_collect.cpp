@@ -176,14 +176,9 @@ class CollectCommand : public Command {
   }
 
   Status collectBag(const LoadedInputs& loaded, SampleSet& set, CollectSummary& sum) {
-    MaterialSource material = fixedMaterial(0);
-    set.header.materials = {terrain_};
-    if (!material_map_.empty()) {
-      auto map = MaterialMap::load(material_map_);
-      if (!map) return map.status();
-      material = map->source();
-      set.header.materials = map->names();
-    }
+    auto material = loadMaterialSource(terrain_, material_map_);
+    if (!material) return material.status();
+    set.header.materials = (*material)->names();
     auto replay = BagReplay::open(in_.bag, in_.topics());
     if (!replay) return replay.status();
     if ((*replay)->reader().odomTopic().empty())
@@ -196,7 +191,7 @@ class CollectCommand : public Command {
     cfg.horizon = horizon_;
     set.header.margin = margin_;
     set.header.horizon = horizon_;
-    FootprintCollector collector(cfg, material);
+    FootprintCollector collector(cfg, *material);
     ScanPipeline& p = *pipeline;
     (*replay)->onOdometry([&](const OdometrySample& o) {
       collector.onPose(o.pose.stamp_ns, {o.pose.x, o.pose.y, o.pose.yaw},

@@ -10,6 +10,7 @@
 
 #include "BagFileWriter.hpp"
 #include "tread/io/Bag.hpp"
+#include "tread/io/StagedFolder.hpp"
 
 namespace tread {
 
@@ -29,6 +30,7 @@ class FolderBagWriter : public BagWriter {
  private:
   FolderBagWriter() = default;
 
+  std::unique_ptr<StagedFolder> folder_;  ///< the bag folder being written (removed unless committed)
   std::string path_, tmp_, file_name_;
   BagStorage storage_ = BagStorage::Sqlite3;
   std::unique_ptr<BagFileWriter> file_;

@@ -7,6 +7,7 @@
 namespace tread {
 namespace {
 constexpr uint8_t kMaxLabel = static_cast<uint8_t>(PredictedLabel::Unknown);
+constexpr uint8_t kMaxLevel = static_cast<uint8_t>(TraversabilityLevel::Unknown);
 }  // namespace
 
 int Predictions::find(int64_t stamp_ns) const {
@@ -20,6 +21,8 @@ Status writePredictions(const std::string& path, const Predictions& predictions)
   header.beam_count = predictions.beam_count;
   header.columns = {{"label", BeamColumnType::U8}, {"score", BeamColumnType::F32}};
   if (predictions.has_sigma_h) header.columns.push_back({"sigma_h", BeamColumnType::F32});
+  const int level_col = static_cast<int>(header.columns.size());
+  if (predictions.has_level) header.columns.push_back({"level", BeamColumnType::U8});
   header.meta = predictions.meta;
   std::map<int64_t, int> seen;
   for (size_t k = 0; k < predictions.scans.size(); ++k) {
@@ -34,10 +37,17 @@ Status writePredictions(const std::string& path, const Predictions& predictions)
     if (predictions.has_sigma_h && static_cast<int>(s.sigma_h.size()) != predictions.beam_count)
       return Status::badInput(where + ": " + std::to_string(s.sigma_h.size()) + " sigma_h values, expected " +
                               std::to_string(predictions.beam_count));
+    if (predictions.has_level && static_cast<int>(s.level.size()) != predictions.beam_count)
+      return Status::badInput(where + ": " + std::to_string(s.level.size()) + " levels, expected " +
+                              std::to_string(predictions.beam_count));
     for (size_t i = 0; i < s.label.size(); ++i)
       if (s.label[i] > kMaxLabel)
         return Status::badInput(where + ": beam " + std::to_string(i) + ": label " +
                                 std::to_string(s.label[i]) + " is not 0, 1 or 2");
+    for (size_t i = 0; predictions.has_level && i < s.level.size(); ++i)
+      if (s.level[i] > kMaxLevel)
+        return Status::badInput(where + ": beam " + std::to_string(i) + ": level " +
+                                std::to_string(s.level[i]) + " is not 0, 1, 2 or 3");
     if (!seen.emplace(s.stamp_ns, static_cast<int>(k)).second)
       return Status::badInput(where + ": duplicate stamp");
   }
@@ -50,6 +60,8 @@ Status writePredictions(const std::string& path, const Predictions& predictions)
     record.columns[0].assign(s.label.begin(), s.label.end());
     record.columns[1] = s.score;
     if (predictions.has_sigma_h) record.columns[2] = s.sigma_h;
+    if (predictions.has_level)
+      record.columns[static_cast<size_t>(level_col)].assign(s.level.begin(), s.level.end());
     if (Status st = writer->append(record); !st.isOk()) return st;
   }
   return writer->close();
@@ -70,8 +82,12 @@ Expected<Predictions> readPredictions(const std::string& path) {
   const int sigma_col = h.columnIndex("sigma_h");
   if (sigma_col >= 0 && h.columns[static_cast<size_t>(sigma_col)].type != BeamColumnType::F32)
     return Status::badInput(path + ": column 'sigma_h' is not f32");
+  const int level_col = h.columnIndex("level");
+  if (level_col >= 0 && h.columns[static_cast<size_t>(level_col)].type != BeamColumnType::U8)
+    return Status::badInput(path + ": column 'level' is not u8");
   Predictions p;
   p.has_sigma_h = sigma_col >= 0;
+  p.has_level = level_col >= 0;
   p.beam_count = h.beam_count;
   p.meta = h.meta;
   p.scans.resize(table->records.size());
@@ -90,6 +106,16 @@ Expected<Predictions> readPredictions(const std::string& path) {
     }
     s.score = r.columns[static_cast<size_t>(score_col)];
     if (sigma_col >= 0) s.sigma_h = r.columns[static_cast<size_t>(sigma_col)];
+    if (level_col >= 0) {
+      const auto& levels = r.columns[static_cast<size_t>(level_col)];
+      s.level.resize(levels.size());
+      for (size_t i = 0; i < levels.size(); ++i) {
+        if (!(levels[i] >= 0.0f && levels[i] <= kMaxLevel))
+          return Status::badInput(path + ": scan " + std::to_string(k) + " beam " + std::to_string(i) +
+                                  ": level " + std::to_string(levels[i]) + " is not 0, 1, 2 or 3");
+        s.level[i] = static_cast<uint8_t>(levels[i]);
+      }
+    }
   }
   p.by_stamp = std::move(table->by_stamp);
   return p;

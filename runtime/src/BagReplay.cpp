@@ -14,9 +14,9 @@ Expected<std::unique_ptr<BagReplay>> BagReplay::open(const std::string& bag_path
   return replay;
 }
 
-Status BagReplay::run(ScanPipeline& pipeline, const ScanCallback& on_scan) {
+template <typename Sink, typename OnScan>
+Status BagReplay::replay(Sink& sink, const OnScan& on_scan) {
   SensorLogEvent ev;
-  ScanResult result;
   int64_t scans = 0;
   for (;;) {
     auto more = reader_->next(ev);
@@ -25,32 +25,49 @@ Status BagReplay::run(ScanPipeline& pipeline, const ScanCallback& on_scan) {
     switch (ev.kind) {
       case SensorLogEvent::Kind::Imu: {
         const ImuSample s = toImuSample(ev.imu, ev.log_time_ns);
-        pipeline.onImu(s);
+        sink.onImu(s);
         ++imu_messages_;
         if (imu_cb_) imu_cb_(s);
         break;
       }
       case SensorLogEvent::Kind::Odometry: {
         const OdometrySample s = toOdometrySample(ev.odom, ev.log_time_ns);
-        pipeline.onOdometry(s);
+        sink.onOdometry(s);
         ++odom_messages_;
         if (odom_cb_) odom_cb_(s);
         break;
       }
       case SensorLogEvent::Kind::Scan: {
-        if (Status s = pipeline.onScan(ev.scan, result, ev.log_time_ns); !s)
-          return s.withContext(path_ + ": " + reader_->scanTopic() + " message " +
-                               std::to_string(ev.message_index));
+        if (Status s = on_scan(ev); !s) return s;
         ++scans;
-        if (!result.skipped && on_scan) {
-          if (Status s = on_scan(result, ev); !s) return s;
-        }
         if (progress_cb_) progress_cb_(scans, reader_->scanCount());
         break;
       }
     }
   }
   return Status::ok();
+}
+
+Status BagReplay::run(ScanPipeline& pipeline, const ScanCallback& on_scan) {
+  ScanResult result;
+  return replay(pipeline, [&](const SensorLogEvent& ev) {
+    if (Status s = pipeline.onScan(ev.scan, result, ev.log_time_ns); !s)
+      return s.withContext(path_ + ": " + reader_->scanTopic() + " message " +
+                           std::to_string(ev.message_index));
+    if (!result.skipped && on_scan) return on_scan(result, ev);
+    return Status::ok();
+  });
+}
+
+Status BagReplay::run(Classifier& classifier, const ClassifiedCallback& on_scan) {
+  return replay(classifier, [&](const SensorLogEvent& ev) {
+    if (Status s = classifier.onScan(ev.scan, ev.log_time_ns); !s)
+      return s.withContext(path_ + ": " + reader_->scanTopic() + " message " +
+                           std::to_string(ev.message_index));
+    if (classifier.lastScanClassified() && on_scan)
+      return on_scan(classifier.lastScan(), classifier.lastDecisions(), ev);
+    return Status::ok();
+  });
 }
 
 }  // namespace tread

@@ -21,11 +21,8 @@ double wrapAngle(double a) {
 
 }  // namespace
 
-MaterialSource fixedMaterial(int index) {
-  return [index](double, double) { return index; };
-}
-
-FootprintCollector::FootprintCollector(FootprintCollectorConfig config, MaterialSource material)
+FootprintCollector::FootprintCollector(FootprintCollectorConfig config,
+                                       std::shared_ptr<const MaterialSource> material)
     : config_(std::move(config)), material_(std::move(material)) {
   if (config_.footprint.size() < 3)
     throw std::invalid_argument("FootprintCollector: the footprint needs at least three points");
@@ -145,7 +142,7 @@ void FootprintCollector::collect(uint64_t id) {
   Pending& q = queue_[static_cast<size_t>(id - front_id_)];
   q.done = true;
   removeFromBucket(q.cell, id);
-  const int m = material_(q.sample.x, q.sample.y);
+  const int m = material_->materialAt(q.sample.x, q.sample.y).material;
   if (m < 0 || m > std::numeric_limits<uint8_t>::max()) {
     ++stats_.dropped_no_material;
     return;

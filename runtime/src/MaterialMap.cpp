@@ -67,15 +67,22 @@ void MaterialMap::setDefault(const std::string& name) {
   default_ = indexOf(name);
 }
 
-int MaterialMap::materialAt(double x, double y) const {
+MaterialEstimate MaterialMap::materialAt(double x, double y) const {
   // Later polygons win: search from the back.
   for (auto it = regions_.rbegin(); it != regions_.rend(); ++it)
-    if (polygonContains(it->polygon, {x, y})) return it->material;
-  return default_.value_or(-1);
+    if (polygonContains(it->polygon, {x, y})) return {it->material, 1.0f};
+  return {default_.value_or(-1), 1.0f};
 }
 
-MaterialSource MaterialMap::source() const {
-  return [map = *this](double x, double y) { return map.materialAt(x, y); };
+Expected<std::shared_ptr<const MaterialSource>> loadMaterialSource(const std::string& terrain,
+                                                                   const std::string& material_map_path) {
+  if (terrain.empty() == material_map_path.empty())
+    return Status::badInput("give exactly one of --terrain NAME and --material-map MAP.yaml");
+  if (!terrain.empty())
+    return std::shared_ptr<const MaterialSource>(std::make_shared<FixedMaterialSource>(terrain));
+  auto map = MaterialMap::load(material_map_path);
+  if (!map) return map.status();
+  return std::shared_ptr<const MaterialSource>(std::make_shared<MaterialMap>(std::move(*map)));
 }
 
 }  // namespace tread

@@ -139,8 +139,12 @@ Status ScanPipeline::onScan(const LaserScan& scan, ScanResult& out, int64_t log_
     log_time_reported_ = true;
   }
   stamp -= secondsToNs(config_.stamps.latency);
+  out.unbinnable = false;
   if (Status s = acceptStamp(stamp, out); !s || out.skipped) return s;
-  if (Status s = binner_.bin(scan, out.binned); !s) return s;
+  if (Status s = binner_.bin(scan, out.binned); !s) {
+    out.unbinnable = true;
+    return s;
+  }
   out.stamp_ns = stamp;
   out.binned.stamp_ns = stamp;
   projector_.maskSelfBody(out.binned);

@@ -130,9 +130,18 @@ TEST(FootprintCollector, NonConvexFootprintShrinksAsItsErosion) {
   EXPECT_TRUE(c.coversBase({0.3, -0.3}));
 }
 
+/// Material 1 for x < 1.5, none beyond.
+class NearMaterial final : public MaterialSource {
+ public:
+  MaterialEstimate materialAt(double x, double) const override { return {x < 1.5 ? 1 : -1, 1.0f}; }
+  const std::vector<std::string>& names() const override { return names_; }
+
+ private:
+  std::vector<std::string> names_{"far", "near"};
+};
+
 TEST(FootprintCollector, MaterialSourceLabelsAndDropsSamples) {
-  // Material 1 for x < 1.5, none beyond.
-  FootprintCollector c(boxConfig(), [](double x, double) { return x < 1.5 ? 1 : -1; });
+  FootprintCollector c(boxConfig(), std::make_shared<NearMaterial>());
   c.onPose(0, {0.0, 0.0, 0.0}, 0.0);
   c.addScan(scanOf(1, 0.0, {{1.0f, 0.0f}, {2.0f, 0.0f}}), 0);
   drive(c, 0.0, 2.0);

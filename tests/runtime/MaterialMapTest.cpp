@@ -24,18 +24,18 @@ TEST(MaterialMap, LaterPolygonsWinAndTheDefaultFillsTheRest) {
                     "  - {name: granite, polygon: [[3, 3], [5, 3], [5, 5]]}\n");
   ASSERT_TRUE(m) << m.status().message();
   EXPECT_EQ(m->names(), (std::vector<std::string>{"granite", "wood", "asphalt"}));
-  EXPECT_EQ(m->materialAt(1, 1), 0);
-  EXPECT_EQ(m->materialAt(2.5, 2.5), 1);
-  EXPECT_EQ(m->materialAt(3.9, 3.5), 0) << "the later granite triangle wins over wood";
-  EXPECT_EQ(m->materialAt(-1, 0), 2);
-  EXPECT_EQ(m->source()(2.5, 3.0), 1);
+  EXPECT_EQ(m->materialAt(1, 1).material, 0);
+  EXPECT_EQ(m->materialAt(2.5, 2.5).material, 1);
+  EXPECT_EQ(m->materialAt(3.9, 3.5).material, 0) << "the later granite triangle wins over wood";
+  EXPECT_EQ(m->materialAt(-1, 0).material, 2);
+  EXPECT_EQ(m->materialAt(2.5, 3.0).probability, 1.0f);
 }
 
 TEST(MaterialMap, WithoutDefaultPointsOutsideHaveNone) {
   test::TempDir dir;
   auto m = loadText(dir, "materials:\n  - {name: pvc, polygon: [[0, 0], [1, 0], [0, 1]]}\n");
   ASSERT_TRUE(m);
-  EXPECT_EQ(m->materialAt(5, 5), -1);
+  EXPECT_EQ(m->materialAt(5, 5).material, -1);
   EXPECT_FALSE(m->defaultMaterial());
 }
 

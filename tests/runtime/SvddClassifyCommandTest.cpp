@@ -116,13 +116,59 @@ TEST(SvddClassifyCommand, CollectTrainClassifyLabelsEveryValidBeam) {
                 .exit_code,
             2);
   EXPECT_FALSE(fs::exists(dir / "x.tbt"));
-  // A terrain without a boundary is refused, never borrowed from another.
+  // A terrain without a boundary never borrows another's silently: the tightest stored boundary scores it,
+  // every decided beam is at least risky, and the run says so once.
   auto granite =
       test::runTread("classify --method svdd --bag " + q(dir / "test") + " --robot " + robot + " --store " +
                      q(dir / "store") + " --terrain granite --out " + q(dir / "g.tbt"));
-  EXPECT_EQ(granite.exit_code, 2);
+  ASSERT_EQ(granite.exit_code, 0) << granite.err;
   EXPECT_NE(granite.err.find("granite"), std::string::npos) << granite.err;
-  EXPECT_FALSE(fs::exists(dir / "g.tbt"));
+  EXPECT_NE(granite.err.find("tightest stored boundary ('pvc')"), std::string::npos) << granite.err;
+  auto g = readPredictions((dir / "g.tbt").string());
+  ASSERT_TRUE(g) << g.status().message();
+  ASSERT_TRUE(g->has_level);
+  int64_t decided = 0;
+  for (const auto& scan : g->scans)
+    for (size_t b = 0; b < scan.label.size(); ++b) {
+      if (scan.label[b] == labelCode(PredictedLabel::Unknown)) continue;
+      ++decided;
+      EXPECT_NE(scan.level[b], labelCode(TraversabilityLevel::Safe))
+          << "scan " << scan.stamp_ns << " beam " << b;
+    }
+  EXPECT_GT(decided, 10000);
+  // A robot the store holds nothing for is refused.
+  const fs::path other_robot = dir / "other.yaml";
+  {
+    std::ifstream in(test::sourceDir() / "data/robots/tetra_ds.yaml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = ss.str();
+    text.replace(text.find("name: tetra-ds"), 14, "name: other-bot");
+    text.replace(text.find("../sensors/"), 11, (test::sourceDir() / "data/sensors").string() + "/");
+    std::ofstream(other_robot) << text;
+  }
+  auto none =
+      test::runTread("classify --method svdd --bag " + q(dir / "test") + " --robot " + q(other_robot) +
+                     " --store " + q(dir / "store") + " --terrain pvc --out " + q(dir / "n.tbt"));
+  EXPECT_EQ(none.exit_code, 2) << none.err;
+  EXPECT_NE(none.err.find("other-bot"), std::string::npos) << none.err;
+  EXPECT_FALSE(fs::exists(dir / "n.tbt"));
+  // The grid outputs: a bag of grids and labelled clouds, the nav2 map pair and the overview.
+  auto mapped = test::runTread("classify --method svdd --bag " + q(dir / "test") + " --robot " + robot +
+                               " --store " + q(dir / "store") + " --terrain pvc --out " + q(dir / "m.tbt") +
+                               " --map-out " + q(dir / "map") + " --json");
+  ASSERT_EQ(mapped.exit_code, 0) << mapped.err;
+  for (const char* f : {"classified/metadata.yaml", "map.pgm", "map.yaml", "overview.png"})
+    EXPECT_TRUE(fs::exists(dir / "map" / f)) << f;
+  const auto stray =
+      test::strayEntries(dir.path(), {"hall.yaml", "train", "test", "s.smp", "store", "p.tbt", "moving.tbt",
+                                      "single_scan.tbt", "g.tbt", "other.yaml", "m.tbt", "map"});
+  EXPECT_TRUE(stray.empty()) << stray.front();
+  auto again = test::runTread("classify --method svdd --bag " + q(dir / "test") + " --robot " + robot +
+                              " --store " + q(dir / "store") + " --terrain pvc --out " + q(dir / "m2.tbt") +
+                              " --map-out " + q(dir / "map"));
+  EXPECT_EQ(again.exit_code, 2) << "an existing map folder is never replaced";
+  EXPECT_FALSE(fs::exists(dir / "m2.tbt"));
   // Features computed with another configuration would not mean the same.
   const fs::path cfg = dir / "features.yaml";
   std::ofstream(cfg) << "window:\n  size: 7\n  min_entries: 5\n";

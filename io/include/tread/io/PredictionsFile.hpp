@@ -6,7 +6,9 @@
 /// and `score` (f32: positive = traversable, larger = more confident, NaN = no score). Scans are keyed by
 /// their stamp, never by index (empty scans shift indices). Header meta carries `method` and provenance.
 /// An optional third column `sigma_h` (f32) holds each beam's height noise sigma_h,i = sigma |d_z,i| [m], so
-/// that `tread eval` can score obstacles by their height in units of the beam's own noise.
+/// that `tread eval` can score obstacles by their height in units of the beam's own noise. An optional column
+/// `level` (u8: 0 safe, 1 risky, 2 obstacle, 3 unknown) holds the three-level traversability
+/// (doc/runtime.md).
 
 #include <cstdint>
 #include <map>
@@ -24,6 +26,7 @@ struct PredictionScan {
   std::vector<uint8_t> label;  ///< PredictedLabel values
   std::vector<float> score;    ///< NaN where the method gives no score
   std::vector<float> sigma_h;  ///< empty, or per beam height noise [m] (NaN: none)
+  std::vector<uint8_t> level;  ///< empty, or TraversabilityLevel values
 };
 
 /// A whole predictions file in memory.
@@ -31,6 +34,7 @@ struct Predictions {
   int beam_count = 0;
   std::map<std::string, std::string> meta;  ///< "method" (baseline, svdd, ...), inputs, parameters
   bool has_sigma_h = false;                 ///< every scan carries sigma_h (the optional column)
+  bool has_level = false;                   ///< every scan carries level (the optional column)
   std::vector<PredictionScan> scans;
   std::map<int64_t, int> by_stamp;  ///< filled by readPredictions()
 

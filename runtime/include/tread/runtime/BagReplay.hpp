@@ -11,6 +11,7 @@
 
 #include "tread/core/Status.hpp"
 #include "tread/io/SensorLog.hpp"
+#include "tread/runtime/Classifier.hpp"
 #include "tread/runtime/ScanPipeline.hpp"
 
 namespace tread {
@@ -20,6 +21,9 @@ class BagReplay {
  public:
   /// Called per processed (not skipped) scan with the pipeline's result and the message it came from.
   using ScanCallback = std::function<Status(const ScanResult& result, const SensorLogEvent& event)>;
+  /// Called per classified scan with the classifier's result and decisions.
+  using ClassifiedCallback = std::function<Status(const ScanResult& result, const BeamDecisions& decisions,
+                                                  const SensorLogEvent& event)>;
   /// Optional observers of the converted IMU and odometry samples (after the pipeline has seen them).
   using ImuCallback = std::function<void(const ImuSample&)>;
   using OdometryCallback = std::function<void(const OdometrySample&)>;
@@ -38,6 +42,10 @@ class BagReplay {
   /// @return the first error: an undecodable message or a scan the pipeline rejects (BadInput naming the bag,
   ///   topic and message index), or what `on_scan` returns.
   [[nodiscard]] Status run(ScanPipeline& pipeline, const ScanCallback& on_scan);
+  /// Feeds the whole bag to a Classifier, in the order the ROS 2 node makes the same calls; `on_scan` per
+  /// classified scan. A scan the classifier rejects (another angle grid) is counted there, not an error.
+  /// @return an undecodable message, a repeated stamp under RepeatedStamp::Error, or what `on_scan` returns.
+  [[nodiscard]] Status run(Classifier& classifier, const ClassifiedCallback& on_scan);
 
   const std::string& path() const { return path_; }
   const SensorLogReader& reader() const { return *reader_; }
@@ -46,6 +54,10 @@ class BagReplay {
   int64_t odometryMessages() const { return odom_messages_; }
 
  private:
+  /// The message loop: IMU and odometry to `sink`, each scan event to `on_scan`.
+  template <typename Sink, typename OnScan>
+  Status replay(Sink& sink, const OnScan& on_scan);
+
   std::string path_;
   std::unique_ptr<SensorLogReader> reader_;
   ImuCallback imu_cb_;

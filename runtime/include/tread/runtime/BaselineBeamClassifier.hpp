@@ -10,7 +10,8 @@
 namespace tread {
 
 /// Classifies with the cascade of height filters; sigma_h,i = sigma * |d_z,i| from the pipeline's vertical
-/// components, sigma the configured range noise (CascadeParams::range_noise_sigma, else the sensor's).
+/// components, sigma the configured range noise (CascadeParams::range_noise_sigma, else the sensor's). The
+/// normalised margin is the cascade's margin over the robot's larger step limit, clamped to [-1, 1].
 class BaselineBeamClassifier final : public BeamClassifier {
  public:
   /// @param robot step and slope limits. @param params cascade parameters.
@@ -27,6 +28,7 @@ class BaselineBeamClassifier final : public BeamClassifier {
  private:
   CascadeClassifier cascade_;
   double sigma_;
+  double margin_scale_;  ///< the robot's larger step limit [m]: margin = score / this
   std::vector<float> sigma_h_;
 };
 

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <memory>
 #include <unordered_map>
 #include <vector>
 
@@ -14,6 +15,7 @@
 
 #include "tread/io/SamplesFile.hpp"
 #include "tread/runtime/BeamSamples.hpp"
+#include "tread/runtime/MaterialSource.hpp"
 #include "tread/runtime/ScanPipeline.hpp"
 
 namespace tread {
@@ -58,7 +60,7 @@ struct FootprintCollectorStats {
 class FootprintCollector {
  public:
   /// @throw std::invalid_argument for a footprint of fewer than three points or non-positive parameters.
-  FootprintCollector(FootprintCollectorConfig config, MaterialSource material);
+  FootprintCollector(FootprintCollectorConfig config, std::shared_ptr<const MaterialSource> material);
 
   /// Adds the candidates of one scan (copies what it needs). @param source index of the bag in the samples.
   void addScan(const ScanResult& result, uint32_t source);
@@ -93,7 +95,7 @@ class FootprintCollector {
   int dropFront();
 
   FootprintCollectorConfig config_;
-  MaterialSource material_;
+  std::shared_ptr<const MaterialSource> material_;
   Eigen::Vector2d box_min_, box_max_;  ///< footprint bounding box, base frame
   std::deque<Pending> queue_;          ///< pending points in arrival order; id = front_id_ + position
   uint64_t front_id_ = 0;

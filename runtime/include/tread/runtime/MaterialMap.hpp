@@ -3,6 +3,7 @@
 /// Terrain materials as polygons in the odometry frame (`tread collect --material-map`, doc/collect.md): one
 /// drive over several surfaces gives samples of each, labelled by where they lie.
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,7 +11,7 @@
 #include <Eigen/Core>
 
 #include "tread/core/Status.hpp"
-#include "tread/runtime/BeamSamples.hpp"
+#include "tread/runtime/MaterialSource.hpp"
 
 namespace tread {
 
@@ -20,8 +21,8 @@ struct MaterialRegion {
   std::vector<Eigen::Vector2d> polygon;  ///< odometry frame [m], either orientation
 };
 
-/// Polygons of materials; later polygons win where they overlap.
-class MaterialMap {
+/// Polygons of materials; later polygons win where they overlap. A MaterialSource with certainty 1.
+class MaterialMap final : public MaterialSource {
  public:
   /// Loads `{default: NAME (optional), materials: [{name, frame: odom, polygon: [[x, y], ...]}, ...]}`.
   /// @return BadInput naming the file, line and key: unknown keys, a frame other than odom, a polygon of
@@ -34,12 +35,11 @@ class MaterialMap {
   /// Sets the material of points outside every polygon (none by default: such samples are dropped).
   void setDefault(const std::string& name);
 
-  /// Material index at an odometry-frame point, the default outside all polygons, else -1.
-  int materialAt(double x, double y) const;
-  /// materialAt as a collector's material source (the map is copied into it).
-  MaterialSource source() const;
+  /// Material at an odometry-frame point: the last polygon containing it, the default outside all polygons,
+  /// else -1; probability 1.
+  MaterialEstimate materialAt(double x, double y) const override;
   /// Distinct material names, in order of first appearance (the default's included).
-  const std::vector<std::string>& names() const { return names_; }
+  const std::vector<std::string>& names() const override { return names_; }
   const std::vector<MaterialRegion>& regions() const { return regions_; }
   std::optional<int> defaultMaterial() const { return default_; }
 
@@ -50,5 +50,11 @@ class MaterialMap {
   std::vector<MaterialRegion> regions_;
   std::optional<int> default_;
 };
+
+/// The run's material source from the command line: `terrain` (one material) or the map file at
+/// `material_map_path` (exactly one of the two is non-empty).
+/// @return MaterialMap::load's errors for the map; BadInput when both or neither are given.
+[[nodiscard]] Expected<std::shared_ptr<const MaterialSource>> loadMaterialSource(
+    const std::string& terrain, const std::string& material_map_path);
 
 }  // namespace tread

@@ -34,6 +34,7 @@ struct ScanResult {
   int64_t stamp_ns = 0;         ///< firing time of the first beam: header stamp (or log time) - latency
   int64_t header_stamp_ns = 0;  ///< the stamp as recorded
   bool skipped = false;         ///< the scan was dropped (repeated stamp under RepeatedStamp::Skip)
+  bool unbinnable = false;      ///< onScan failed: the scan's beam count or angle grid fits no bin grid
   BinnedScan binned;            ///< ranges on the sensor's bins, faults (incl. self mask), angle offsets
   /// Hit points in the base frame at stamp_ns (de-skewed), height above the support plane.
   BeamPoints points;

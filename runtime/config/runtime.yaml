@@ -1,0 +1,30 @@
+# tread runtime: what happens to a scan after the pipeline (doc/runtime.md). Every key is optional; these are
+# the built-in defaults. `tread classify --runtime-config FILE` reads a file of this shape.
+levels:
+  # |normalised margin| below this is risky (the margin is 0 on the boundary and -1 as far outside as the
+  # classifier can tell: SVDD f(z)/rho, baseline margin / step limit). 0.1 = a tenth of the full depth.
+  risky_band: 0.1
+  # A material estimate (the 3D terrain-class map) below this probability makes its beams at least risky.
+  min_material_probability: 0.7
+grid:
+  resolution: 0.05          # cell side [m]
+  size: 400                 # rolling window side [cells]: 20 m at 0.05 m
+  # Inverse sensor model: a beam of margin m moves its cell's log-odds by -m/margin_saturation times these,
+  # capped at the full value: one sure obstacle beam takes p from 0.5 to 0.70 (just over occupied_thresh),
+  # one sure floor beam to 0.40; a beam on the boundary says nothing.
+  obstacle_log_odds: 0.85
+  free_log_odds: 0.4
+  margin_saturation: 0.5
+  risky_material_weight: 0.5  # beams on uncertain, unknown or borrowed material count half
+  drop_log_odds: 0.85         # a drop (missing or over-long return where floor is expected)
+  min_log_odds: -2.0          # clamp: p 0.12 .. 0.97, so that a cell can change its mind within a few looks
+  max_log_odds: 3.5
+  decay_time: 30.0            # [s] the rolling window's evidence relaxes to the prior (0: never)
+  min_looks: 0.05             # a cell whose decayed looks fall below this is unknown again
+  occupied_thresh: 0.65       # p >= this: obstacle (nav2's default); p < 0.5: safe unless mostly risky looks
+  risky_value: 50           # published value of a risky cell (safe 0, obstacle 100, unknown -1)
+  global_map: true          # keep the whole drive's map too (no decay), for the final nav2 map
+drops:
+  enabled: true
+  min_depth: 0.05           # a return this far below the floor is over-long [m]
+  max_range_fraction: 0.8   # only beams whose floor lies within this fraction of range_max

@@ -1,0 +1,47 @@
+#pragma once
+/// @file MaterialSource.hpp
+/// Where the terrain material at a point comes from (runtime issue, "Material at a hit point"): one material
+/// for the whole run (`--terrain`), material polygons (`--material-map`, MaterialMap) or, on a mixed-sensor
+/// robot, the 3D terrain-class map (terrain/). Collection labels samples with it; the classifier picks the
+/// boundary with it.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace tread {
+
+/// The material at one point and how sure the source is of it.
+struct MaterialEstimate {
+  int material = -1;         ///< index into MaterialSource::names(); -1: the point has no material
+  float probability = 1.0f;  ///< the source's belief in `material`, in [0, 1] (1 for maps and fixed terrain)
+};
+
+/// A material lookup in the odometry frame. materialAt() is const and must be safe to call from the scan
+/// thread while the source's owner updates it elsewhere (a terrain-class map updates on its own thread).
+class MaterialSource {
+ public:
+  virtual ~MaterialSource() = default;
+  /// The material at an odometry-frame point [m].
+  virtual MaterialEstimate materialAt(double x, double y) const = 0;
+  /// The material names, indexed by MaterialEstimate::material.
+  virtual const std::vector<std::string>& names() const = 0;
+};
+
+/// One material everywhere, with certainty (`--terrain NAME`).
+class FixedMaterialSource final : public MaterialSource {
+ public:
+  explicit FixedMaterialSource(std::string name, int index = 0);
+  MaterialEstimate materialAt(double, double) const override { return {index_, 1.0f}; }
+  const std::vector<std::string>& names() const override { return names_; }
+
+ private:
+  std::vector<std::string> names_;
+  int index_;
+};
+
+/// A shared FixedMaterialSource giving `index` everywhere; its names are `index` + 1 placeholders
+/// ("material0", ...) unless the caller names them.
+std::shared_ptr<const MaterialSource> fixedMaterial(int index);
+
+}  // namespace tread

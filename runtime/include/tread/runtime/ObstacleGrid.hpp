@@ -1,0 +1,114 @@
+#pragma once
+/// @file ObstacleGrid.hpp
+/// The planner's obstacle grid (doc/runtime.md, "Obstacle grid"): log-odds occupancy evidence from the
+/// classified beams, in a rolling window around the robot (with decay) and, optionally, in a global map of
+/// the whole drive (no decay). Only the cell a beam hits gets evidence: nothing is cleared along the beam,
+/// because a tilted beam passes over low obstacles before it reaches the floor.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "tread/core/OccupancyRaster.hpp"
+#include "tread/core/RollingGrid.hpp"
+#include "tread/core/Status.hpp"
+#include "tread/runtime/BeamClassifier.hpp"
+
+namespace tread {
+
+/// Parameters (runtime/config/runtime.yaml documents the defaults and their reasons).
+struct ObstacleGridParams {
+  double resolution = 0.05;  ///< cell side [m]
+  int size = 400;            ///< rolling window side [cells] (20 m at 0.05 m)
+  /// Inverse sensor model: a beam of normalised margin m steps its cell's log-odds by
+  ///   -m / margin_saturation * free_log_odds   for m >= 0 (traversable side), at most free_log_odds,
+  ///   -m / margin_saturation * obstacle_log_odds for m < 0 (obstacle side), at most obstacle_log_odds,
+  /// so a beam on the boundary says nothing and one at |m| >= margin_saturation says all it can.
+  double obstacle_log_odds = 0.85;  ///< one sure obstacle beam: p 0.5 -> 0.70 (occupied_thresh 0.65)
+  double free_log_odds = 0.4;       ///< one sure floor beam: p 0.5 -> 0.40
+  double margin_saturation = 0.5;
+  /// A beam that is at least risky for its material (uncertain, unknown, borrowed) steps by this fraction.
+  double risky_material_weight = 0.5;
+  double drop_log_odds = 0.85;  ///< a negative obstacle (missing or over-long return where floor is expected)
+  double min_log_odds = -2.0, max_log_odds = 3.5;  ///< clamp: how much evidence it takes to change a cell
+  double decay_time = 30.0;  ///< [s] time constant of the rolling window's decay to the prior; 0: none
+  /// Below this decayed weight of looks a cell is unknown again.
+  double min_looks = 0.05;
+  /// A seen cell is an obstacle at p >= occupied_thresh (nav2's default); safe at p < 0.5 unless half its
+  /// looks or more were risky; risky otherwise (ambiguous evidence, or mostly risky looks).
+  double occupied_thresh = 0.65;
+  int risky_value = 50;    ///< published value of a risky cell (1 .. 99)
+  bool global_map = true;  ///< keep the whole drive's map as well
+};
+
+/// @return BadInput naming the first parameter out of range.
+[[nodiscard]] Status validateObstacleGridParams(const ObstacleGridParams& params);
+
+/// What a cell has seen. Decayed weights: `looks` of every beam, `risky` of the risky ones.
+struct EvidenceCell {
+  float log_odds = 0.0f;  ///< occupancy, prior 0 (p = 0.5)
+  float looks = 0.0f;
+  float risky = 0.0f;
+  uint8_t evidence = 0;  ///< bit 0: beams said obstacle, bit 1: a drop
+  int64_t stamp_ns = 0;  ///< of the last update (decay reference)
+};
+
+/// The log-odds step of one classified beam (the inverse sensor model of ObstacleGridParams), 0 for an
+/// unknown beam or a NaN margin.
+double beamLogOdds(uint8_t label, float margin, bool at_least_risky, const ObstacleGridParams& params);
+
+/// The published value of a cell: unknown, safe, risky or obstacle (OccupancyRaster's values).
+int8_t cellValue(const EvidenceCell& cell, const ObstacleGridParams& params);
+
+class ObstacleGrid {
+ public:
+  /// @throw std::invalid_argument when validateObstacleGridParams fails.
+  explicit ObstacleGrid(ObstacleGridParams params = {});
+
+  /// Adds one scan. @param stamp_ns scan time. @param robot_xy the robot's position in the odometry frame
+  /// (centres the rolling window). @param hits odometry-frame hit point per beam (NaN: none).
+  /// @param decisions the classifier's output for the same beams (levels assigned).
+  void addScan(int64_t stamp_ns, const Eigen::Vector2d& robot_xy, std::span<const Eigen::Vector3f> hits,
+               const BeamDecisions& decisions);
+  /// Adds a negative obstacle (a drop) at an odometry-frame point.
+  void addDrop(int64_t stamp_ns, double x, double y);
+
+  /// The rolling window at time now_ns (decay applied to the picture, not to the cells).
+  OccupancyRaster window(int64_t now_ns) const;
+  /// The whole drive's map (empty raster when global_map is off or nothing was seen).
+  OccupancyRaster globalMap() const;
+  /// The value of the cell under a point in the rolling window (unknown outside it).
+  int8_t valueAt(double x, double y, int64_t now_ns) const;
+  /// Occupancy probability of the cell under a point in the rolling window (0.5 outside it or unseen).
+  double occupancyAt(double x, double y, int64_t now_ns) const;
+  /// Occupancy probability of a global-map cell (0.5 when unseen or global_map is off).
+  double globalOccupancyAt(double x, double y) const;
+
+  const ObstacleGridParams& params() const { return params_; }
+  /// Beams that added evidence, beams outside the window (no evidence), drops added.
+  int64_t beamsAdded() const { return beams_added_; }
+  int64_t beamsOutside() const { return beams_outside_; }
+  int64_t dropsAdded() const { return drops_added_; }
+
+ private:
+  static constexpr int kTile = 64;  ///< global map tile side [cells]
+  using Tile = std::vector<EvidenceCell>;
+
+  void addEvidence(int64_t stamp_ns, const Eigen::Vector2i& g, double step, bool risky, uint8_t kind);
+  EvidenceCell decayed(const EvidenceCell& cell, int64_t now_ns) const;
+  EvidenceCell* globalCell(const Eigen::Vector2i& g, bool create);
+  const EvidenceCell* globalCell(const Eigen::Vector2i& g) const;
+  static int64_t tileKey(int tx, int ty) { return (static_cast<int64_t>(tx) << 32) ^ (ty & 0xffffffffLL); }
+
+  ObstacleGridParams params_;
+  RollingGrid<EvidenceCell> window_;
+  std::unordered_map<int64_t, std::unique_ptr<Tile>> tiles_;
+  Eigen::Vector2i global_min_{0, 0}, global_max_{-1, -1};  ///< bounds of the cells seen (empty: max < min)
+  int64_t beams_added_ = 0, beams_outside_ = 0, drops_added_ = 0;
+};
+
+}  // namespace tread

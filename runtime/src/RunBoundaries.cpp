@@ -1,0 +1,54 @@
+#include "tread/runtime/RunBoundaries.hpp"
+
+#include "tread/svdd/BoundaryTightness.hpp"
+
+namespace tread {
+
+Expected<RunBoundaries> loadRunBoundaries(const BoundaryStore& store, const std::string& robot,
+                                          const std::string& sensor,
+                                          const std::vector<std::string>& materials,
+                                          const BoundaryExpectations& expect) {
+  RunBoundaries run;
+  std::vector<BoundaryKey> stored;
+  for (const BoundaryKey& k : store.list())
+    if (k.robot == robot && k.sensor == sensor) stored.push_back(k);
+  std::string asked;
+  for (const std::string& m : materials) asked += (asked.empty() ? "" : ", ") + m;
+  if (stored.empty())
+    return Status::badInput(store.root() + ": holds no boundary for robot '" + robot + "' and sensor '" +
+                            sensor + "' (needed for terrain " + asked + "): train one with tread train");
+  for (const std::string& material : materials) {
+    const BoundaryKey key{robot, sensor, material};
+    auto dir = store.currentDir(key);
+    if (!dir) {
+      run.set.by_material.emplace_back();
+      run.missing.push_back(material);
+      continue;
+    }
+    auto b = Boundary::load(*dir, key, expect);
+    if (!b) return b.status();
+    run.set.by_material.emplace_back(std::move(*b));
+  }
+  if (run.missing.empty()) return run;
+  // The fallback: the tightest of every stored boundary of this robot and sensor.
+  std::vector<Boundary> candidates;
+  std::vector<BoundaryManifest> manifests;
+  for (const BoundaryKey& k : stored) {
+    auto dir = store.currentDir(k);
+    if (!dir) continue;
+    auto b = Boundary::load(*dir, k, expect);
+    if (!b) return b.status();
+    manifests.push_back(b->manifest());
+    candidates.push_back(std::move(*b));
+  }
+  const auto best = tightestBoundary(manifests);
+  if (!best)
+    return Status::badInput(store.root() + ": terrain " + run.missing.front() +
+                            " has no boundary for robot '" + robot +
+                            "', and the stored ones use different features, so none is the tightest");
+  run.fallback_terrain = candidates[*best].manifest().key.terrain;
+  run.set.fallback = std::move(candidates[*best]);
+  return run;
+}
+
+}  // namespace tread

@@ -1,0 +1,157 @@
+#include "tread/runtime/ObstacleGrid.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "tread/core/Labels.hpp"
+
+namespace tread {
+namespace {
+
+constexpr uint8_t kTrav = labelCode(PredictedLabel::Traversable), kObst = labelCode(PredictedLabel::Obstacle);
+constexpr int64_t kSecond = 1'000'000'000;
+
+/// One scan of beams at the given points with the given labels and margins (levels by the default rule).
+struct Beams {
+  std::vector<Eigen::Vector3f> hits;
+  BeamDecisions d;
+  void add(float x, float y, uint8_t label, float margin, bool risky_material = false) {
+    hits.emplace_back(x, y, 0.0f);
+    d.label.push_back(label);
+    d.score.push_back(margin);
+    d.margin.push_back(margin);
+    d.material.push_back(0);
+    d.at_least_risky.push_back(risky_material);
+  }
+  const BeamDecisions& decisions() {
+    assignLevels(d, LevelParams{});
+    return d;
+  }
+};
+
+TEST(ObstacleGrid, TheInverseSensorModelRampsWithTheMarginAndSaturates) {
+  const ObstacleGridParams p;
+  EXPECT_DOUBLE_EQ(beamLogOdds(kTrav, 0.0f, false, p), 0.0) << "a beam on the boundary says nothing";
+  EXPECT_DOUBLE_EQ(beamLogOdds(kObst, -0.25f, false, p), 0.5 * p.obstacle_log_odds);
+  EXPECT_DOUBLE_EQ(beamLogOdds(kObst, -1.0f, false, p), p.obstacle_log_odds);
+  EXPECT_DOUBLE_EQ(beamLogOdds(kTrav, 0.9f, false, p), -p.free_log_odds);
+  EXPECT_DOUBLE_EQ(beamLogOdds(kObst, -1.0f, true, p), p.risky_material_weight * p.obstacle_log_odds);
+  EXPECT_DOUBLE_EQ(beamLogOdds(labelCode(PredictedLabel::Unknown), -1.0f, false, p), 0.0);
+  EXPECT_DOUBLE_EQ(beamLogOdds(kObst, std::numeric_limits<float>::quiet_NaN(), false, p), 0.0);
+}
+
+TEST(ObstacleGrid, OnlyTheHitCellGetsEvidenceNothingAlongTheBeam) {
+  ObstacleGrid grid;
+  Beams s;
+  s.add(1.02f, 0.02f, kObst, -1.0f);
+  grid.addScan(0, {0.0, 0.0}, s.hits, s.decisions());
+  EXPECT_EQ(grid.valueAt(1.02, 0.02, 0), kOccupancyObstacle) << "one sure obstacle beam: p 0.70 >= 0.65";
+  EXPECT_NEAR(grid.occupancyAt(1.02, 0.02, 0), 1.0 / (1.0 + std::exp(-0.85)), 1e-6);
+  for (double x : {0.0, 0.3, 0.6, 0.95})
+    EXPECT_EQ(grid.valueAt(x, 0.02, 0), kOccupancyUnknown) << "between the robot and the hit, x = " << x;
+  EXPECT_EQ(grid.beamsAdded(), 1);
+}
+
+TEST(ObstacleGrid, RepeatedLooksDecideACellAndRiskyLooksKeepItRisky) {
+  ObstacleGrid grid;
+  Beams floor, weak, risky;
+  floor.add(0.51f, 0.51f, kTrav, 0.8f);
+  grid.addScan(0, {0.0, 0.0}, floor.hits, floor.decisions());
+  EXPECT_EQ(grid.valueAt(0.51, 0.51, 0), kOccupancySafe);
+  // A weak obstacle beam (margin -0.05: step +0.085) after one floor look (-0.4): p stays below 0.5, but the
+  // weak beam lies inside the risky band, so half the looks are risky: the cell is risky.
+  weak.add(0.51f, 0.51f, kObst, -0.05f);
+  grid.addScan(1, {0.0, 0.0}, weak.hits, weak.decisions());
+  EXPECT_EQ(grid.valueAt(0.51, 0.51, 1), 50);
+  // Three sure obstacle looks outweigh the floor: 0.85 * 3 - 0.4 + 0.085 -> p 0.90.
+  for (int k = 0; k < 3; ++k) {
+    Beams o;
+    o.add(0.51f, 0.51f, kObst, -1.0f);
+    grid.addScan(2 + k, {0.0, 0.0}, o.hits, o.decisions());
+  }
+  EXPECT_EQ(grid.valueAt(0.51, 0.51, 5), kOccupancyObstacle);
+  // Beams on a material without its own boundary count half and make the cell risky.
+  risky.add(-0.51f, 0.51f, kTrav, 0.8f, true);
+  grid.addScan(6, {0.0, 0.0}, risky.hits, risky.decisions());
+  EXPECT_EQ(grid.valueAt(-0.51, 0.51, 6), 50);
+  EXPECT_NEAR(grid.occupancyAt(-0.51, 0.51, 6), 1.0 / (1.0 + std::exp(0.2)), 1e-6);
+}
+
+TEST(ObstacleGrid, EvidenceDecaysToUnknownInTheWindowButStaysInTheGlobalMap) {
+  ObstacleGridParams p;
+  p.decay_time = 1.0;
+  ObstacleGrid grid(p);
+  Beams s;
+  s.add(0.26f, 0.0f, kObst, -1.0f);
+  grid.addScan(0, {0.0, 0.0}, s.hits, s.decisions());
+  EXPECT_EQ(grid.valueAt(0.26, 0.0, kSecond / 2), 50) << "p decays toward 0.5 (0.63): risky";
+  EXPECT_EQ(grid.valueAt(0.26, 0.0, 4 * kSecond), kOccupancyUnknown) << "looks e^-4 = 0.018 < min_looks";
+  EXPECT_NEAR(grid.globalOccupancyAt(0.26, 0.0), 1.0 / (1.0 + std::exp(-0.85)), 1e-6) << "no decay";
+  // The robot drives 50 m away: the cell leaves the 20 m window, the global map keeps it.
+  grid.addScan(5 * kSecond, {50.0, 0.0}, {}, BeamDecisions{});
+  EXPECT_EQ(grid.valueAt(0.26, 0.0, 5 * kSecond), kOccupancyUnknown);
+  const OccupancyRaster map = grid.globalMap();
+  ASSERT_EQ(map.width, 1);
+  ASSERT_EQ(map.height, 1);
+  EXPECT_NEAR(map.origin_x, 0.25, 1e-12);
+  EXPECT_NEAR(map.origin_y, 0.0, 1e-12);
+  EXPECT_EQ(map.values[0], kOccupancyObstacle);
+  EXPECT_EQ(map.evidence[0], 1);
+}
+
+TEST(ObstacleGrid, TheWindowRasterIsRowMajorFromTheLowestY) {
+  ObstacleGridParams p;
+  p.size = 40;  // 2 m, cells -20 .. 19
+  ObstacleGrid grid(p);
+  Beams s;
+  s.add(0.33f, -0.71f, kObst, -1.0f);
+  grid.addScan(0, {0.0, 0.0}, s.hits, s.decisions());
+  grid.addDrop(0, -0.425, 0.625);  // cell centres: no rounding at a cell edge
+  const OccupancyRaster r = grid.window(0);
+  EXPECT_EQ(r.width, 40);
+  EXPECT_NEAR(r.origin_x, -1.0, 1e-12);
+  EXPECT_NEAR(r.origin_y, -1.0, 1e-12);
+  const int col = static_cast<int>(std::floor((0.33 - r.origin_x) / 0.05));
+  const int row = static_cast<int>(std::floor((-0.71 - r.origin_y) / 0.05));
+  EXPECT_EQ(r.at(col, row), kOccupancyObstacle);
+  EXPECT_EQ(r.evidence[static_cast<size_t>(row) * 40 + col], 1);
+  const int dcol = static_cast<int>(std::floor((-0.425 - r.origin_x) / 0.05));
+  const int drow = static_cast<int>(std::floor((0.625 - r.origin_y) / 0.05));
+  EXPECT_EQ(r.at(dcol, drow), kOccupancyObstacle);
+  EXPECT_EQ(r.evidence[static_cast<size_t>(drow) * 40 + dcol], 2) << "a drop";
+  int seen = 0;
+  for (int8_t v : r.values) seen += v != kOccupancyUnknown;
+  EXPECT_EQ(seen, 2);
+  EXPECT_EQ(grid.dropsAdded(), 1);
+}
+
+TEST(ObstacleGrid, BeamsOutsideTheWindowAreCountedNotAdded) {
+  ObstacleGridParams p;
+  p.size = 20;  // 1 m
+  ObstacleGrid grid(p);
+  Beams s;
+  s.add(3.0f, 0.0f, kObst, -1.0f);
+  s.add(std::numeric_limits<float>::quiet_NaN(), 0.0f, kObst, -1.0f);
+  grid.addScan(0, {0.0, 0.0}, s.hits, s.decisions());
+  EXPECT_EQ(grid.beamsOutside(), 1);
+  EXPECT_EQ(grid.beamsAdded(), 0);
+}
+
+TEST(ObstacleGrid, InvalidParametersAreRefusedByName) {
+  ObstacleGridParams p;
+  p.risky_value = 100;
+  const Status s = validateObstacleGridParams(p);
+  EXPECT_FALSE(s);
+  EXPECT_NE(s.message().find("risky_value"), std::string::npos);
+  p = {};
+  p.size = 0;
+  EXPECT_THROW(ObstacleGrid{p}, std::invalid_argument);
+  p = {};
+  p.min_log_odds = 1.0;
+  EXPECT_NE(validateObstacleGridParams(p).message().find("min_log_odds"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tread
