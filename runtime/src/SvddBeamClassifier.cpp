@@ -67,8 +67,9 @@ void SvddBeamClassifier::classify(const ScanResult& scan, BeamDecisions& out) {
     if (!f.valid[b]) continue;
     const auto i = static_cast<size_t>(b);
     const Eigen::Vector3f& p = scan.point_odom[i];
-    const MaterialEstimate m =
-        std::isfinite(p.x()) ? material_->materialAt(p.x(), p.y()) : MaterialEstimate{-1, 0.0f};
+    // Without odometry the hit point has no odometry position (NaN): a fixed terrain still answers, a map
+    // gives its default or nothing.
+    const MaterialEstimate m = material_->materialAt(p.x(), p.y());
     bool borrowed = false;
     const Boundary* boundary = boundaryFor(m.material, borrowed);
     if (!boundary) continue;

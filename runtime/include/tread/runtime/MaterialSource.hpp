@@ -22,7 +22,8 @@ struct MaterialEstimate {
 class MaterialSource {
  public:
   virtual ~MaterialSource() = default;
-  /// The material at an odometry-frame point [m].
+  /// The material at an odometry-frame point [m]; NaN coordinates (a hit point without odometry) must give
+  /// a position-free answer (a fixed terrain) or -1.
   virtual MaterialEstimate materialAt(double x, double y) const = 0;
   /// The material names, indexed by MaterialEstimate::material.
   virtual const std::vector<std::string>& names() const = 0;
