@@ -1,6 +1,7 @@
 // The 3D fast path of the basic obstacle detection on one core (doc/terrain3d.md, "Speed"): stepHeight and
 // incline in points per second, and the per-scan fast path (organize, measures, grid update) on a
-// 124,668-point HDL-64E scan of the shared KITTI sequence; each next to a plain pass over the same points
+// 124,668-point HDL-64E scan of the shared KITTI sequence, and the terrain update (registration, features,
+// forest, fusion) per d of travel; each next to a plain pass over the same points
 // timed in the same run, so the figures can be read as ratios on a loaded machine. Needs ../shared/data
 // beside the checkout (or TREAD_SHARED_DATA set to the data folder).
 #include <benchmark/benchmark.h>
@@ -14,6 +15,8 @@
 #include "tread/terrain/BasicObstacleDetector.hpp"
 #include "tread/terrain/GeometricMeasures.hpp"
 #include "tread/terrain/ScanOrganizer.hpp"
+#include "tread/terrain/TerrainClassMap.hpp"
+#include "tread/terrain/TerrainTraining.hpp"
 
 namespace {
 
@@ -140,7 +143,7 @@ void BM_GridUpdate_Kitti(benchmark::State& state) {
   tread::ScanOrganizer().organize(kittiScan().points, scan);
   tread::TerrainMeasures m;
   tread::GeometricMeasures().compute(scan, std::nullopt, m);
-  tread::ObstacleGrid grid;
+  tread::StepObstacleGrid grid;
   for (auto _ : state) benchmark::DoNotOptimize(grid.update(m, Eigen::Isometry3f::Identity()));
 }
 
@@ -156,6 +159,59 @@ void BM_PlainPointPass_Kitti(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(pts.size()));
+}
+
+/// A forest as `tread terrain3d train` fits it, from the labelled cells of KITTI scan 0 alone (the speed
+/// does not depend on what it learnt, only on the trees' size).
+const tread::TerrainForest& kittiForest() {
+  static const tread::TerrainForest forest = [] {
+    tread::DatasetFrame frame = kittiScan();
+    if (!tread::readSemanticKittiLabels((sharedData() / "semantickitti-00/labels/000000.label").string(),
+                                        frame))
+      return tread::TerrainForest{};
+    auto labels = tread::semanticKittiTerrainClasses(frame.labels, "000000.label");
+    if (!labels) return tread::TerrainForest{};
+    tread::TerrainFeatureGrid grid;
+    grid.add(frame.points, Eigen::Isometry3d::Identity(), *labels);
+    std::vector<std::vector<tread::CellFeature>> updates(1);
+    grid.computeFeatures(updates[0]);
+    std::vector<tread::ForestSample> samples;
+    for (const auto& f : tread::labelCellFeatures(updates)) samples.push_back({f.feature.f, f.label});
+    auto f = tread::TerrainForest::train(samples);
+    return f ? std::move(*f) : tread::TerrainForest{};
+  }();
+  return forest;
+}
+
+// The terrain update per d of travel (Sec. IV; target < 100 ms, off the scan thread): registering one
+// scan 0.86 m on (the KITTI step, more than d = 0.5 m, so every scan triggers an update), then features of
+// every cell with >= minPoints points, the forest's votes and the Bayes fusion, on the 300 x 300 map.
+void BM_TerrainUpdate_Kitti(benchmark::State& state) {
+  if (!haveData(state, kittiScan())) return;
+  const tread::TerrainForest& forest = kittiForest();
+  if (forest.trees() == 0) {
+    state.SkipWithError("could not train the forest from the shared labels");
+    return;
+  }
+  tread::TerrainMapper mapper(tread::ClassMapParams{}, &forest);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  double t = 0.0;
+  size_t features = 0, updates = 0;
+  for (auto _ : state) {
+    pose.translation().x() += 0.86;
+    t += 0.1;
+    updates += mapper.addScan(kittiScan().points, pose, t);
+    features += mapper.lastUpdate().features;
+  }
+  state.counters["features_per_update"] =
+      static_cast<double>(features) / static_cast<double>(std::max<size_t>(1, updates));
+}
+
+// Its registration alone: one scan into the 0.2 m grid.
+void BM_TerrainRegistration_Kitti(benchmark::State& state) {
+  if (!haveData(state, kittiScan())) return;
+  tread::TerrainFeatureGrid grid;
+  for (auto _ : state) benchmark::DoNotOptimize(grid.add(kittiScan().points, Eigen::Isometry3d::Identity()));
 }
 
 // Five repetitions; the median and the minimum: on a shared VM other jobs slow some repetitions down (steal
@@ -181,6 +237,8 @@ BENCHMARK(BM_FastPath_Kitti)->Apply(millisecondsMinOfFive);
 BENCHMARK(BM_Organize_Kitti)->Apply(millisecondsMinOfFive);
 BENCHMARK(BM_GridUpdate_Kitti)->Apply(millisecondsMinOfFive);
 BENCHMARK(BM_PlainPointPass_Kitti)->Apply(millisecondsMinOfFive);
+BENCHMARK(BM_TerrainUpdate_Kitti)->Apply(millisecondsMinOfFive);
+BENCHMARK(BM_TerrainRegistration_Kitti)->Apply(millisecondsMinOfFive);
 
 }  // namespace
 

@@ -24,6 +24,7 @@
 #include "tread/runtime/Classifier.hpp"
 #include "tread/runtime/ClassifierConfigFile.hpp"
 #include "tread/runtime/DatasetReplay.hpp"
+#include "tread/runtime/FootprintHealth.hpp"
 #include "tread/runtime/MapOverviewPlot.hpp"
 #include "tread/runtime/MaterialMap.hpp"
 #include "tread/runtime/RunBoundaries.hpp"
@@ -198,8 +199,16 @@ class ClassifyCommand : public Command {
           .field("rejected_scans", sum.rejected_scans)
           .field("drops", sum.drops)
           .field("borrowed_boundary_beams", borrowed_beams_)
-          .field("map_out", map_out_)
-          .endObject();
+          .field("map_out", map_out_);
+      j.key("health").beginArray();
+      for (size_t m = 0; m < sum.health.size(); ++m)
+        j.beginObject()
+            .field("terrain", material_source_->names()[m])
+            .field("footprint_beams", sum.health[m].footprint_beams)
+            .field("false_alarms", sum.health[m].false_alarms)
+            .field("rate", sum.health[m].rate())
+            .endObject();
+      j.endArray().endObject();
       std::cout << j.str() << "\n";
     } else {
       std::cout << "classify: " << pred.scans.size() << " scans, " << beams << " beams: " << obstacles
@@ -207,6 +216,12 @@ class ClassifyCommand : public Command {
       if (sum.rejected_scans > 0)
         std::cout << "  " << sum.rejected_scans << " scans could not be binned (another beam count or angle "
                   << "grid): their beams are unknown\n";
+      for (size_t m = 0; m < sum.health.size(); ++m)
+        if (sum.health[m].footprint_beams > 0)
+          std::cout << "  health '" << material_source_->names()[m] << "': " << sum.health[m].false_alarms
+                    << " of " << sum.health[m].footprint_beams
+                    << " footprint beams (driven over later) labelled obstacle ("
+                    << messageText(100.0 * sum.health[m].rate()) << " %)\n";
       if (!map_out_.empty())
         std::cout << "  grid: " << sum.grid_messages << " OccupancyGrid messages, " << sum.drops
                   << " drop points -> " << map_out_ << "/{classified/, map.pgm, map.yaml, overview.png}\n";
@@ -238,6 +253,7 @@ class ClassifyCommand : public Command {
     auto run = loadRunBoundaries(*store, inputs.robot->name, inputs.sensor.id(), (*source)->names(), expect);
     if (!run) return run.status();
     fallback_terrain_ = run->fallback_terrain;
+    material_source_ = *source;
     auto svdd = std::make_unique<SvddBeamClassifier>(std::move(run->set), *source, model, levels);
     const std::vector<std::string> names = (*source)->names();
     svdd->setNoticeCallback([this, names](int material) {
@@ -252,6 +268,7 @@ class ClassifyCommand : public Command {
   struct RunSummary {
     std::unique_ptr<StagedFolder> map;  ///< --map-out, committed after the predictions are written
     int64_t rejected_scans = 0, drops = 0, grid_messages = 0;
+    std::vector<MaterialHealth> health;  ///< per material of the source (svdd bag runs)
   };
 
   /// The grid outputs of --map-out, written into the staged folder (committed by the caller).
@@ -292,17 +309,37 @@ class ClassifyCommand : public Command {
     pred.has_level = true;
     pred.meta["input"] = in_.bag;
     std::vector<Eigen::Vector2d> path;
+    // Health while driving: footprint beams labelled obstacle (svdd: the collector needs the features).
+    std::optional<FootprintHealth> health;
+    if (svdd_) {
+      FootprintHealthParams hp;
+      hp.footprint.footprint = inputs.robot->footprint;
+      health.emplace(hp, material_source_);
+      (*replay)->onOdometry([&, alarm_rate = hp.alarm_rate](const OdometrySample& o) {
+        health->onPose(o.pose.stamp_ns, {o.pose.x, o.pose.y, o.pose.yaw},
+                       classifier.pipeline().odometry().distanceAt(o.pose.stamp_ns));
+        for (const HealthAlarm& a : health->takeAlarms())
+          std::cerr << "warning: " << in_.bag << " at " << messageText(1e-9 * static_cast<double>(a.stamp_ns))
+                    << " s: " << messageText(100.0 * a.recent_rate) << " % of the recent footprint beams on '"
+                    << material_source_->names()[static_cast<size_t>(a.material)]
+                    << "' were labelled obstacle (alarm above " << messageText(100.0 * alarm_rate)
+                    << " %): the terrain no longer matches its "
+                    << "boundary; collect and retrain it\n";
+      });
+    }
     Progress progress("classify", (*replay)->scanCount());
     (*replay)->onProgress([&](int64_t done, int64_t) { progress.update(done); });
     Status s =
         (*replay)->run(classifier, [&](const ScanResult& r, const BeamDecisions& d, const SensorLogEvent&) {
           addScan(pred, r, d, heightNoiseRangeSigma(inputs));
+          if (health) health->addScan(r, d);
           if (r.has_pose) path.emplace_back(r.pose.x, r.pose.y);
           return bag ? bag->addScan(r, d, classifier.grid()) : Status::ok();
         });
     progress.finish();
     if (!s) return s;
     sum.rejected_scans = classifier.stats().rejected_scans;
+    if (health) sum.health = health->byMaterial();
     sum.drops = classifier.stats().drops;
     if (svdd_) {
       for (int64_t n : svdd_->borrowedBeams()) borrowed_beams_ += n;
@@ -351,6 +388,7 @@ class ClassifyCommand : public Command {
       map_out_;
   double grid_rate_ = 5.0;
   SvddBeamClassifier* svdd_ = nullptr;  ///< the svdd classifier while it runs (for its counts)
+  std::shared_ptr<const MaterialSource> material_source_;
   int64_t borrowed_beams_ = 0;
   std::string borrowed_terrains_, fallback_terrain_;
   std::optional<double> k_;

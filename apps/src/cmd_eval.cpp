@@ -43,11 +43,26 @@ class EvalCommand : public Command {
         .output("--json-out", json_)
         .output("--roc", roc_);
     if (Status s = paths.check(); !s) return reportStatus(s);
+    // Per-point predictions of a 3D dataset (`layout: points`, doc/terrain3d.md) are scored point by point.
+    std::vector<Predictions> preds;
+    for (const auto& p : preds_) {
+      auto pred = readPredictions(p);
+      if (!pred) return reportStatus(pred.status());
+      preds.push_back(std::move(*pred));
+    }
+    const bool points = isPointLayout(preds.front().meta);
+    for (size_t k = 1; k < preds.size(); ++k)
+      if (isPointLayout(preds[k].meta) != points)
+        return reportStatus(Status::badInput(preds_[k] + ": per-point and per-beam predictions (" +
+                                             preds_[0] + ") cannot be scored together"));
     Expected<TruthSet> truth = Status::internal("no truth");
     if (!label_map_.empty()) {
       auto map = LabelMap::load(label_map_);
       if (!map) return reportStatus(map.status());
-      truth = loadDatasetTruth(truth_, *map);
+      truth = points ? loadDatasetPointTruth(truth_, *map, preds.front().meta["frames"])
+                     : loadDatasetTruth(truth_, *map);
+    } else if (points) {
+      return reportStatus(Status::badInput(preds_[0] + ": per-point predictions need --label-map"));
     } else if (isSimTruthFolder(truth_)) {
       truth = loadSimTruth(truth_);
     } else {
@@ -57,10 +72,11 @@ class EvalCommand : public Command {
     }
     if (!truth) return reportStatus(truth.status());
     std::vector<EvalResult> results;
-    for (const auto& p : preds_) {
-      auto pred = readPredictions(p);
-      if (!pred) return reportStatus(pred.status());
-      auto r = Evaluator::evaluate(*pred, p, *truth);
+    for (size_t k = 0; k < preds.size(); ++k) {
+      const std::string& p = preds_[k];
+      if (points && preds[k].meta["frames"] != preds.front().meta["frames"])
+        return reportStatus(Status::badInput(p + ": holds other frames than " + preds_[0]));
+      auto r = Evaluator::evaluate(preds[k], p, *truth);
       if (!r) return reportStatus(r.status());
       results.push_back(std::move(*r));
     }

@@ -2,11 +2,13 @@
 
 #include <filesystem>
 #include <limits>
+#include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
 #include "tread/eval/DatasetScanLines.hpp"
 #include "tread/io/BeamTableFile.hpp"
+#include "tread/io/PointDatasets.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
 
 namespace tread {
@@ -177,6 +179,71 @@ Expected<TruthSet> loadDatasetTruth(const std::string& dir, const LabelMap& map)
                                   " found in " + f.label);
         s.cls[i] = static_cast<uint8_t>(*cls);
         s.type[i] = map.obstacleType(l.label[i]);
+      }
+      t.scans.push_back(std::move(s));
+    }
+  }
+  if (t.scans.empty()) return Status::badInput(dir + ": no labelled frames");
+  if (!t.index()) return Status::badInput(dir + ": two frames share a timestamp");
+  return t;
+}
+
+bool isPointLayout(const std::map<std::string, std::string>& meta) {
+  const auto it = meta.find("layout");
+  return it != meta.end() && it->second == "points";
+}
+
+Expected<TruthSet> loadDatasetPointTruth(const std::string& dir, const LabelMap& map,
+                                         const std::string& frame_points) {
+  if (map.dataset() != "semantickitti")
+    return Status::badInput(map.file() + ": per-point predictions are scored on semantickitti folders only");
+  auto ds = DatasetScanLines::open(dir, map.dataset());
+  if (!ds) return ds.status();
+  // stamp -> point count, as the predictions saw the frames.
+  std::map<int64_t, long long> counts;
+  std::stringstream list(frame_points);
+  std::string item;
+  while (std::getline(list, item, ',')) {
+    const size_t colon = item.find(':');
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument(item);
+      counts[std::stoll(item.substr(0, colon))] = std::stoll(item.substr(colon + 1));
+    } catch (const std::exception&) {
+      return Status::badInput(dir + ": the predictions' frames entry '" + item + "' is not stamp:points");
+    }
+  }
+  TruthSet t;
+  t.source = dir;
+  t.dataset = true;
+  t.beam_count = kPointsPerRecord;
+  t.type_names = map.obstacleTypeNames();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const DatasetFrameFile& f : ds->frames()) {
+    if (f.label.empty()) continue;
+    auto frame = readKittiScan(f.bin);
+    if (!frame) return frame.status();
+    if (Status s = readSemanticKittiLabels(f.label, *frame); !s) return s;
+    const size_t n = frame->points.size();
+    const auto it = counts.find(f.stamp_ns);
+    if (it != counts.end() && it->second != static_cast<long long>(n))
+      return Status::badInput(dir + ": frame " + f.bin + " has " + std::to_string(n) +
+                              " points, the predictions " + std::to_string(it->second));
+    const size_t records = (n + kPointsPerRecord - 1) / kPointsPerRecord;
+    for (size_t r = 0; r < records; ++r) {
+      TruthScan s;
+      s.stamp_ns = f.stamp_ns + static_cast<int64_t>(r);
+      s.cls.assign(kPointsPerRecord, static_cast<uint8_t>(TruthLabel::Ignored));
+      s.type.assign(kPointsPerRecord, 0);
+      s.material.assign(kPointsPerRecord, 0);
+      s.height.assign(kPointsPerRecord, nan);
+      for (size_t b = 0; b < kPointsPerRecord && r * kPointsPerRecord + b < n; ++b) {
+        const int32_t id = frame->labels[r * kPointsPerRecord + b];
+        const auto cls = map.classify(id);
+        if (!cls)
+          return Status::badInput(map.file() + ": no entry for class " + std::to_string(id) + " found in " +
+                                  f.label);
+        s.cls[b] = static_cast<uint8_t>(*cls);
+        s.type[b] = map.obstacleType(id);
       }
       t.scans.push_back(std::move(s));
     }

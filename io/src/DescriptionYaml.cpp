@@ -182,6 +182,18 @@ Expected<RobotModel> parseRobotDescription(const YAML::Node& node, const std::st
     else if (const std::string why = polygonProblem(m.footprint); !why.empty())
       r.fail("footprint", why);
   }
+  // Optional: {street|grass|dirt|other: {max_step_height, max_incline}} (doc/descriptions.md).
+  auto tr = r.childReader("terrain_thresholds");
+  for (const char* cls : {"street", "grass", "dirt", "other"}) {
+    if (!tr.has(cls)) continue;
+    auto cr = tr.childReader(cls);
+    TerrainObstacleLimit lim;
+    lim.max_step_height = cr.requireDouble("max_step_height", closedRange(0.0, kMaxStep));
+    lim.max_incline = cr.requireDouble("max_incline", closedRange(0.0, kMaxSlope));
+    if (Status st = firstError(tr, cr.finish()); !st.isOk()) return firstError(r, st);
+    m.terrain_thresholds[cls] = lim;
+  }
+  if (Status st = firstError(r, tr.finish()); !st.isOk()) return st;
   YAML::Node sensors = r.child("sensors");
   if (sensors && !sensors.IsSequence()) r.fail("sensors", "must be a list of {name, sensor, mount}");
   if (!r.status().isOk()) return r.status();

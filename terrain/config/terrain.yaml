@@ -54,3 +54,33 @@ grid:
   max_step_height: 0.05
   # maxIncline [rad] in [0, pi/2]: 20.5 deg, the same for every terrain class (Table I).
   max_incline: 0.3577924966588375
+
+# The terrain-class map (Sec. IV): points registered by odometry into a rolling grid, one feature per cell
+# every update_distance of travel, the forest's votes fused per cell (doc/terrain3d.md).
+class_map:
+  # Cell side [m] in (0, 100]: the paper's terrain-analysis grid, 0.2 m.
+  resolution: 0.2
+  # Cells per side [1, 10000]: 300 x 300, 60 m x 60 m at 0.2 m.
+  size: 300
+  # d: travel between two terrain updates [m] in (0, 1000]. The first update comes with the first scan.
+  update_distance: 0.5
+  # minPoints: a cell needs at least this many points for a feature [3, 1000000]; cells with fewer keep
+  # their points for the next update. Not given by the paper: tread's choice.
+  min_points: 10
+  # A cell is locked once seen more than lock_views times [0, 65534] ...
+  lock_views: 10
+  # ... with its most likely class above lock_probability [0, 1].
+  lock_probability: 0.9
+  # t: locked cells are reset every reset_period seconds [s] in (0, 1e6]. Not given by the paper.
+  reset_period: 10.0
+
+# The terrain forest (cv::ml::RTrees; Sec. IV-B, VI), used by `tread terrain3d train`.
+forest:
+  # Trees [1, 1000]; the TermCriteria is COUNT trees, no EPS.
+  trees: 6
+  # Depth limit [1, 2^30]: 2^30 = no limit (OpenCV itself caps a tree at depth 25).
+  max_depth: 1073741824
+  # Variables tried at each split [1, 5].
+  active_vars: 2
+  # A node with fewer samples is not split [1, 1000000].
+  min_sample_count: 100

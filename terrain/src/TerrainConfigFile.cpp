@@ -49,12 +49,33 @@ Status readMeasures(YamlMapReader& root, MeasureParams& m) {
   return r.finish();
 }
 
-Status readGrid(YamlMapReader& root, GridParams& g) {
+Status readGrid(YamlMapReader& root, StepGridParams& g) {
   auto r = root.childReader("grid");
   g.resolution = r.getDouble("resolution", g.resolution, positiveRange(100.0));
   g.size = r.getInt("size", g.size, 1, kMaxGridSize);
   g.max_step_height = r.getDouble("max_step_height", g.max_step_height, closedRange(0.0, 100.0));
   g.max_incline = r.getDouble("max_incline", g.max_incline, closedRange(0.0, kHalfPi));
+  return r.finish();
+}
+
+Status readClassMap(YamlMapReader& root, ClassMapParams& c) {
+  auto r = root.childReader("class_map");
+  c.resolution = r.getDouble("resolution", c.resolution, positiveRange(100.0));
+  c.size = r.getInt("size", c.size, 1, kMaxGridSize);
+  c.update_distance = r.getDouble("update_distance", c.update_distance, positiveRange(1000.0));
+  c.min_points = r.getInt("min_points", c.min_points, 3, 1000000);
+  c.lock_views = r.getInt("lock_views", c.lock_views, 0, 65534);
+  c.lock_probability = r.getDouble("lock_probability", c.lock_probability, closedRange(0.0, 1.0));
+  c.reset_period = r.getDouble("reset_period", c.reset_period, positiveRange(1e6));
+  return r.finish();
+}
+
+Status readForest(YamlMapReader& root, ForestParams& f) {
+  auto r = root.childReader("forest");
+  f.trees = r.getInt("trees", f.trees, 1, 1000);
+  f.max_depth = r.getInt("max_depth", f.max_depth, 1, 1 << 30);
+  f.active_vars = r.getInt("active_vars", f.active_vars, 1, kTerrainFeatureCount);
+  f.min_sample_count = r.getInt("min_sample_count", f.min_sample_count, 1, 1000000);
   return r.finish();
 }
 
@@ -69,6 +90,8 @@ Expected<TerrainParams> loadTerrainConfig(const std::string& path) {
   if (Status s = readOrganizer(root, p.organizer); !s) return s;
   if (Status s = readMeasures(root, p.measures); !s) return s;
   if (Status s = readGrid(root, p.grid); !s) return s;
+  if (Status s = readClassMap(root, p.class_map); !s) return s;
+  if (Status s = readForest(root, p.forest); !s) return s;
   if (Status s = root.finish(); !s) return s;
   return p;
 }

@@ -22,7 +22,13 @@ namespace {
 namespace fs = std::filesystem;
 using test::shellQuote;
 
+// The 20 kills per command in the Release run; under the sanitizers (five times slower per start) a
+// few kills cover the same code paths for memory errors, and the CI budget goes to the fuzzers instead.
+#ifdef TREAD_SANITIZE_BUILD
+constexpr int kKills = 5;
+#else
 constexpr int kKills = 20;
+#endif
 
 /// Runs `tread <args>` in a child and kills it with SIGKILL after `delay`.
 void runAndKill(const std::string& args, std::chrono::microseconds delay) {

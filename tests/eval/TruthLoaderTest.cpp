@@ -30,6 +30,38 @@ TEST(TruthLoader, CasiaLabelledFramesAsRingScans) {
   EXPECT_EQ(t->typeName(1), "curb");
 }
 
+TEST(TruthLoader, SemanticKittiPointByPoint) {
+  TREAD_REQUIRE_SHARED_DATA("semantickitti-00");
+  auto map = LabelMap::load((test::sourceDir() / "data/label_maps/semantickitti.yaml").string());
+  ASSERT_TRUE(map);
+  const std::string dir = (test::sharedDataDir() / "semantickitti-00").string();
+  EXPECT_TRUE(isPointLayout({{"layout", "points"}}));
+  EXPECT_FALSE(isPointLayout({{"method", "baseline"}}));
+  auto t = loadDatasetPointTruth(dir, *map, "0:124668");
+  ASSERT_TRUE(t) << t.status().message();
+  // Scan 0 (stamp 0) holds 124,668 points: records 0 and 1 of 65,536 points, the second padded.
+  ASSERT_EQ(t->scans.size(), 2u);
+  EXPECT_EQ(t->beam_count, kPointsPerRecord);
+  EXPECT_EQ(t->scans[1].stamp_ns, 1);
+  int64_t ground = 0, obstacle = 0, ignored_tail = 0;
+  for (const auto& s : t->scans)
+    for (uint8_t c : s.cls) {
+      ground += c == static_cast<uint8_t>(TruthLabel::Traversable);
+      obstacle += c == static_cast<uint8_t>(TruthLabel::Obstacle);
+    }
+  for (size_t b = 124668 - kPointsPerRecord; b < static_cast<size_t>(kPointsPerRecord); ++b)
+    ignored_tail += t->scans[1].cls[b] == static_cast<uint8_t>(TruthLabel::Ignored);
+  EXPECT_EQ(ignored_tail, 2 * kPointsPerRecord - 124668);
+  // The data README: road 34,228, sidewalk 26,360, parking 3,268, terrain 2,964 (+ lane markings).
+  EXPECT_GE(ground, 34228 + 26360 + 3268 + 2964);
+  EXPECT_GT(obstacle, 50000);
+  // A prediction of another point count for the labelled frame is refused naming it.
+  auto other = loadDatasetPointTruth(dir, *map, "0:124000");
+  ASSERT_FALSE(other);
+  EXPECT_NE(other.status().message().find("000000.bin"), std::string::npos) << other.status().message();
+  EXPECT_FALSE(loadDatasetPointTruth(dir, *map, "0-124668"));
+}
+
 TEST(TruthLoader, NotATruthFolder) {
   test::TempDir tmp;
   EXPECT_FALSE(isSimTruthFolder(tmp.path().string()));

@@ -103,6 +103,13 @@ TEST(TrainCommand, BadInputExitsTwoAndWritesNoBoundary) {
   EXPECT_TRUE(!fs::exists(f.store) || BoundaryStore::open(f.store, false)->list().empty());
 }
 
+// 24 kills in the Release run; under the sanitizers a few cover the same paths (see KillDuringWriteTest).
+#ifdef TREAD_SANITIZE_BUILD
+constexpr int kTrainKills = 6;
+#else
+constexpr int kTrainKills = 24;
+#endif
+
 /// Runs `tread train` in a child and kills it with SIGKILL after `delay`.
 void trainAndKill(const Fixture& f, std::chrono::microseconds delay) {
   const pid_t pid = ::fork();
@@ -134,7 +141,7 @@ TEST(TrainCommand, AKillAtAnyMomentLeavesThePreviousBoundaryLoadable) {
   expect.angle_increment = f.sensor.angleIncrement();
   std::mt19937 rng(11);
   std::uniform_int_distribution<int64_t> when(0, full.count() * 11 / 10);
-  for (int kill = 0; kill < 24; ++kill) {
+  for (int kill = 0; kill < kTrainKills; ++kill) {
     trainAndKill(f, std::chrono::microseconds(when(rng)));
     auto dir = store->currentDir(f.key());
     ASSERT_TRUE(dir) << "kill " << kill << ": " << dir.status().message();

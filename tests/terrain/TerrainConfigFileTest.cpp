@@ -8,6 +8,7 @@
 
 #include "../common/TestData.hpp"
 #include "../common/YamlMutation.hpp"
+#include "tread/terrain/TerrainClassMap.hpp"
 
 namespace tread {
 namespace {
@@ -33,6 +34,19 @@ grid:
   size: 300
   max_step_height: 0.25
   max_incline: 0.3
+class_map:
+  resolution: 0.25
+  size: 200
+  update_distance: 1.5
+  min_points: 6
+  lock_views: 7
+  lock_probability: 0.8
+  reset_period: 30.0
+forest:
+  trees: 9
+  max_depth: 12
+  active_vars: 3
+  min_sample_count: 40
 )";
 
 std::string shipped(const char* name) {
@@ -61,6 +75,26 @@ TEST(TerrainConfigFile, TheShippedConfigHoldsTheDefaults) {
   EXPECT_EQ(p->grid.size, d.grid.size);
   EXPECT_EQ(p->grid.max_step_height, d.grid.max_step_height);
   EXPECT_EQ(p->grid.max_incline, d.grid.max_incline);
+  EXPECT_EQ(p->class_map.resolution, d.class_map.resolution);
+  EXPECT_EQ(p->class_map.size, d.class_map.size);
+  EXPECT_EQ(p->class_map.update_distance, d.class_map.update_distance);
+  EXPECT_EQ(p->class_map.min_points, d.class_map.min_points);
+  EXPECT_EQ(p->class_map.lock_views, d.class_map.lock_views);
+  EXPECT_EQ(p->class_map.lock_probability, d.class_map.lock_probability);
+  EXPECT_EQ(p->class_map.reset_period, d.class_map.reset_period);
+  EXPECT_EQ(p->forest.trees, d.forest.trees);
+  EXPECT_EQ(p->forest.max_depth, d.forest.max_depth);
+  EXPECT_EQ(p->forest.active_vars, d.forest.active_vars);
+  EXPECT_EQ(p->forest.min_sample_count, d.forest.min_sample_count);
+  // The paper's terrain map and forest (Sec. IV, VI).
+  EXPECT_EQ(d.class_map.resolution, 0.2);
+  EXPECT_EQ(d.class_map.size, 300);
+  EXPECT_EQ(d.class_map.update_distance, 0.5);
+  EXPECT_EQ(d.class_map.lock_views, 10);
+  EXPECT_EQ(d.class_map.lock_probability, 0.9);
+  EXPECT_EQ(d.forest.trees, 6);
+  EXPECT_EQ(d.forest.active_vars, 2);
+  EXPECT_EQ(d.forest.min_sample_count, 100);
   // The paper's values (Sec. III-B, III-C, V).
   EXPECT_EQ(d.measures.along_ring_reach, 5);
   EXPECT_EQ(d.measures.across_ring_reach, 2);
@@ -102,6 +136,17 @@ TEST(TerrainConfigFile, EveryKeyIsRead) {
   EXPECT_EQ(p->grid.size, 300);
   EXPECT_EQ(p->grid.max_step_height, 0.25);
   EXPECT_EQ(p->grid.max_incline, 0.3);
+  EXPECT_EQ(p->class_map.resolution, 0.25);
+  EXPECT_EQ(p->class_map.size, 200);
+  EXPECT_EQ(p->class_map.update_distance, 1.5);
+  EXPECT_EQ(p->class_map.min_points, 6);
+  EXPECT_EQ(p->class_map.lock_views, 7);
+  EXPECT_EQ(p->class_map.lock_probability, 0.8);
+  EXPECT_EQ(p->class_map.reset_period, 30.0);
+  EXPECT_EQ(p->forest.trees, 9);
+  EXPECT_EQ(p->forest.max_depth, 12);
+  EXPECT_EQ(p->forest.active_vars, 3);
+  EXPECT_EQ(p->forest.min_sample_count, 40);
 }
 
 TEST(TerrainConfigFile, UnknownKeyIsBadInputNamingFileLineAndKey) {
@@ -152,6 +197,17 @@ TEST(TerrainConfigFile, ValuesOutsideTheirDocumentedRangeAreRefused) {
           {"grid:\n  max_step_height: -0.05\n", "grid.max_step_height"},
           {"grid:\n  max_incline: 1.6\n", "grid.max_incline"},
           {"grid: 3\n", "grid"},
+          {"class_map:\n  resolution: 0\n", "class_map.resolution"},
+          {"class_map:\n  size: 0\n", "class_map.size"},
+          {"class_map:\n  update_distance: 0\n", "class_map.update_distance"},
+          {"class_map:\n  min_points: 2\n", "class_map.min_points"},
+          {"class_map:\n  lock_views: -1\n", "class_map.lock_views"},
+          {"class_map:\n  lock_probability: 1.5\n", "class_map.lock_probability"},
+          {"class_map:\n  reset_period: 0\n", "class_map.reset_period"},
+          {"forest:\n  trees: 0\n", "forest.trees"},
+          {"forest:\n  max_depth: 0\n", "forest.max_depth"},
+          {"forest:\n  active_vars: 6\n", "forest.active_vars"},
+          {"forest:\n  min_sample_count: 0\n", "forest.min_sample_count"},
       },
       loadTerrainConfig);
 }
@@ -172,7 +228,9 @@ TEST(TerrainConfigFile, TheLoadedParametersBuildEveryAlgorithm) {
   ASSERT_TRUE(p) << p.status().message();
   EXPECT_NO_THROW(ScanOrganizer{p->organizer});
   EXPECT_NO_THROW(GeometricMeasures{p->measures});
-  EXPECT_NO_THROW(ObstacleGrid{p->grid});
+  EXPECT_NO_THROW(StepObstacleGrid{p->grid});
+  EXPECT_NO_THROW(TerrainFeatureGrid{p->class_map});
+  EXPECT_NO_THROW(TerrainClassMap{p->class_map});
 }
 
 }  // namespace

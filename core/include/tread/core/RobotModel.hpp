@@ -2,6 +2,7 @@
 /// @file RobotModel.hpp
 /// A robot platform: footprint, wheels and what it can traverse.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,12 @@ struct SensorMount {
   bool has_pose = false;  ///< the robot YAML gives the mount (else pose is all zero)
 };
 
+/// maxStepHeight and maxIncline of one terrain class for this robot (robot YAML `terrain_thresholds`).
+struct TerrainObstacleLimit {
+  double max_step_height = 0.05;  ///< [m]
+  double max_incline = 0.0;       ///< [rad]
+};
+
 /// Platform description (robot YAML): the limits that define "traversable" for this robot.
 struct RobotModel {
   std::string name;                        ///< e.g. "tetra-ds"
@@ -28,6 +35,9 @@ struct RobotModel {
   double max_step_down = 0.01;             ///< largest traversable drop [m]
   double max_slope = 0.15;                 ///< largest traversable slope [rad]
   std::vector<SensorMount> sensors;
+  /// Terrain-adaptive 3D obstacle thresholds by terrain class name (street, grass, dirt, other); the classes
+  /// the YAML does not list keep the paper's Table I values (doc/terrain3d.md).
+  std::map<std::string, TerrainObstacleLimit> terrain_thresholds;
 
   /// True if the base-frame point lies inside the footprint polygon (even-odd rule).
   bool footprintContains(const Eigen::Vector2d& p) const;

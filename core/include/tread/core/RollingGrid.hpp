@@ -49,6 +49,36 @@ class RollingGrid {
   /// The cell of a global index. @pre inWindow(g).
   Cell& at(const Eigen::Vector2i& g) { return cells_[slot(g.x(), g.y())]; }
   const Cell& at(const Eigen::Vector2i& g) const { return cells_[slot(g.x(), g.y())]; }
+  /// The cell holding a point, or nullptr outside the window (or for NaN).
+  Cell* find(double x, double y) {
+    const auto g = globalIndex(x, y);
+    return g && inWindow(*g) ? &at(*g) : nullptr;
+  }
+  const Cell* find(double x, double y) const {
+    const auto g = globalIndex(x, y);
+    return g && inWindow(*g) ? &at(*g) : nullptr;
+  }
+  /// Centre of a global cell [m].
+  Eigen::Vector2d centre(const Eigen::Vector2i& g) const {
+    return (g.cast<double>().array() + 0.5) * resolution_;
+  }
+  /// Calls f(global index, cell) for every cell of the window.
+  template <typename F>
+  void forEach(F&& f) {
+    for (int dx = 0; dx < size_; ++dx)
+      for (int dy = 0; dy < size_; ++dy) {
+        const Eigen::Vector2i g(origin_.x() + dx, origin_.y() + dy);
+        f(g, at(g));
+      }
+  }
+  template <typename F>
+  void forEach(F&& f) const {
+    for (int dx = 0; dx < size_; ++dx)
+      for (int dy = 0; dy < size_; ++dy) {
+        const Eigen::Vector2i g(origin_.x() + dx, origin_.y() + dy);
+        f(g, at(g));
+      }
+  }
 
   /// Centres the window on a point; the strips that leave are reset to Cell{} (NaN: no move).
   void moveTo(double x, double y) {
@@ -67,6 +97,13 @@ class RollingGrid {
     }
     origin_ = next;
   }
+
+  void moveTo(const Eigen::Vector2d& centre) { moveTo(centre.x(), centre.y()); }
+
+  /// The storage, for hot loops that place many points: cell (gx, gy) lives at slot
+  /// (gx mod size) * size + (gy mod size) (mod taken non-negative).
+  std::vector<Cell>& slots() { return cells_; }
+  const std::vector<Cell>& slots() const { return cells_; }
 
   /// Resets every cell.
   void clear() { std::fill(cells_.begin(), cells_.end(), Cell{}); }

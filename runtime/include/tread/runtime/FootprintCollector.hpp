@@ -71,8 +71,12 @@ class FootprintCollector {
   void finish();
 
   const std::vector<Sample>& samples() const { return samples_; }
-  /// Moves the samples out (after finish()).
-  std::vector<Sample> takeSamples() { return std::move(samples_); }
+  /// Moves the samples collected so far out (any time; after finish() for all of them).
+  std::vector<Sample> takeSamples() {
+    std::vector<Sample> out;
+    out.swap(samples_);
+    return out;
+  }
   const FootprintCollectorStats& stats() const { return stats_; }
   /// True if a base-frame point lies inside the footprint shrunk by margin.
   bool coversBase(const Eigen::Vector2d& p) const;

@@ -13,9 +13,9 @@
 #include "tread/core/Attitude.hpp"
 #include "tread/io/PointDatasets.hpp"
 #include "tread/terrain/GeometricMeasures.hpp"
-#include "tread/terrain/ObstacleGrid.hpp"
 #include "tread/terrain/OrganizedScan.hpp"
 #include "tread/terrain/ScanOrganizer.hpp"
+#include "tread/terrain/StepObstacleGrid.hpp"
 #include "tread/terrain/TerrainParams.hpp"
 
 namespace tread {
@@ -48,14 +48,14 @@ class BasicObstacleDetector {
 
   const OrganizedScan& scan() const { return scan_; }
   const TerrainMeasures& measures() const { return measures_; }
-  const ObstacleGrid& grid() const { return grid_; }
+  const StepObstacleGrid& grid() const { return grid_; }
   /// Points of the last scan that fell outside the grid window.
   size_t outsideGrid() const { return outside_; }
 
  private:
   ScanOrganizer organizer_;
   GeometricMeasures measures_fn_;
-  ObstacleGrid grid_;
+  StepObstacleGrid grid_;
   OrganizedScan scan_;
   TerrainMeasures measures_;
   size_t outside_ = 0;

@@ -1,6 +1,6 @@
-// ObstacleGrid: the cell maxima, the both-thresholds rule (paper Sec. III-C), the newest scan deciding a
+// StepObstacleGrid: the cell maxima, the both-thresholds rule (paper Sec. III-C), the newest scan deciding a
 // cell, and the rolling window clearing what leaves it.
-#include "tread/terrain/ObstacleGrid.hpp"
+#include "tread/terrain/StepObstacleGrid.hpp"
 
 #include <limits>
 
@@ -25,15 +25,15 @@ TerrainMeasures measuresOf(const std::vector<Eigen::Vector3f>& pts, const std::v
   return m;
 }
 
-GridParams smallGrid() {
-  GridParams p;
+StepGridParams smallGrid() {
+  StepGridParams p;
   p.resolution = 0.5;
   p.size = 8;  // 4 m x 4 m, cells [-2, 2) around the origin
   return p;
 }
 
-TEST(ObstacleGrid, ACellTakesTheLargestStepAndInclineOfItsPoints) {
-  ObstacleGrid g(smallGrid());
+TEST(StepObstacleGrid, ACellTakesTheLargestStepAndInclineOfItsPoints) {
+  StepObstacleGrid g(smallGrid());
   // Three points in cell [0, 0.5) x [0, 0.5): the largest step and the largest incline come from different
   // points; one point in another cell; one empty cell.
   const auto m =
@@ -59,9 +59,9 @@ TEST(ObstacleGrid, ACellTakesTheLargestStepAndInclineOfItsPoints) {
   EXPECT_FALSE(g.cellAt({1e300, 0.0}));
 }
 
-TEST(ObstacleGrid, TheRuleNeedsBothThresholdsStrictly) {
-  GridParams p = smallGrid();
-  ObstacleGrid g(p);
+TEST(StepObstacleGrid, TheRuleNeedsBothThresholdsStrictly) {
+  StepGridParams p = smallGrid();
+  StepObstacleGrid g(p);
   const float s0 = static_cast<float>(p.max_step_height), i0 = static_cast<float>(p.max_incline);
   struct Case {
     float step, incline;
@@ -69,12 +69,12 @@ TEST(ObstacleGrid, TheRuleNeedsBothThresholdsStrictly) {
   };
   for (const Case& c : {Case{s0 * 1.01f, i0 * 1.01f, true}, Case{s0, i0 * 2, false}, Case{s0 * 2, i0, false},
                         Case{0.0f, 1.5f, false}, Case{1.0f, 0.0f, false}})
-    EXPECT_EQ(g.isObstacle(GridCell{c.step, c.incline, 1}), c.obstacle) << c.step << " " << c.incline;
-  EXPECT_FALSE(g.isObstacle(GridCell{1.0f, 1.0f, 0}));  // never seen
+    EXPECT_EQ(g.isObstacle(StepGridCell{c.step, c.incline, 1}), c.obstacle) << c.step << " " << c.incline;
+  EXPECT_FALSE(g.isObstacle(StepGridCell{1.0f, 1.0f, 0}));  // never seen
 }
 
-TEST(ObstacleGrid, TheNewestScanThatSeesACellDecidesIt) {
-  ObstacleGrid g(smallGrid());
+TEST(StepObstacleGrid, TheNewestScanThatSeesACellDecidesIt) {
+  StepObstacleGrid g(smallGrid());
   g.update(measuresOf({{0.1f, 0.1f, 0}, {1.1f, 1.1f, 0}}, {0.3f, 0.3f}, {1.0f, 1.0f}),
            Eigen::Isometry3f::Identity());
   EXPECT_EQ(g.obstacleCount(), 2u);
@@ -85,8 +85,8 @@ TEST(ObstacleGrid, TheNewestScanThatSeesACellDecidesIt) {
   EXPECT_TRUE(g.isObstacle(Eigen::Vector2d(1.1, 1.1)));
 }
 
-TEST(ObstacleGrid, PointsArePlacedByTheLevelledToGridPose) {
-  ObstacleGrid g(smallGrid());
+TEST(StepObstacleGrid, PointsArePlacedByTheLevelledToGridPose) {
+  StepObstacleGrid g(smallGrid());
   Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
   pose.rotate(Eigen::AngleAxisf(static_cast<float>(std::numbers::pi / 2), Eigen::Vector3f::UnitZ()));
   pose.pretranslate(Eigen::Vector3f(0.6f, 0.1f, 3.0f));
@@ -97,8 +97,8 @@ TEST(ObstacleGrid, PointsArePlacedByTheLevelledToGridPose) {
   EXPECT_EQ(g.seenCount(), 1u);
 }
 
-TEST(ObstacleGrid, RollingClearsOnlyTheStripsThatLeaveTheWindow) {
-  ObstacleGrid g(smallGrid());
+TEST(StepObstacleGrid, RollingClearsOnlyTheStripsThatLeaveTheWindow) {
+  StepObstacleGrid g(smallGrid());
   // One obstacle in every cell of the window.
   std::vector<Eigen::Vector3f> pts;
   for (int ix = 0; ix < 8; ++ix)
@@ -128,14 +128,14 @@ TEST(ObstacleGrid, RollingClearsOnlyTheStripsThatLeaveTheWindow) {
   EXPECT_EQ(g.seenCount(), 0u);
 }
 
-TEST(ObstacleGrid, RefusesAResolutionOrSizeOutOfRange) {
-  GridParams p;
+TEST(StepObstacleGrid, RefusesAResolutionOrSizeOutOfRange) {
+  StepGridParams p;
   p.resolution = 0.0;
-  EXPECT_THROW(ObstacleGrid{p}, std::invalid_argument);
-  p = GridParams{};
+  EXPECT_THROW(StepObstacleGrid{p}, std::invalid_argument);
+  p = StepGridParams{};
   p.size = 0;
-  EXPECT_THROW(ObstacleGrid{p}, std::invalid_argument);
-  ObstacleGrid defaults;
+  EXPECT_THROW(StepObstacleGrid{p}, std::invalid_argument);
+  StepObstacleGrid defaults;
   EXPECT_EQ(defaults.params().size, 600);
   EXPECT_DOUBLE_EQ(defaults.params().resolution, 0.1);
   EXPECT_EQ(defaults.origin(), Eigen::Vector2i(-300, -300));

@@ -1,5 +1,5 @@
 #pragma once
-/// @file ObstacleGrid.hpp
+/// @file StepObstacleGrid.hpp
 /// The rolling obstacle grid of the basic detection (the terrain-adaptive obstacle detection paper,
 /// Sec. III-C): a fixed-resolution window around the robot whose cells take the largest stepHeight and
 /// incline of their points; a cell is an obstacle iff stepHeight > maxStepHeight and incline > maxIncline.
@@ -12,13 +12,14 @@
 
 #include <Eigen/Geometry>
 
+#include "tread/core/RollingGrid.hpp"
 #include "tread/terrain/GeometricMeasures.hpp"
 
 namespace tread {
 
 /// Parameters of the grid. Defaults: the paper's planner map (0.1 m, 600 x 600, Sec. V) and its street
 /// thresholds (maxStepHeight 0.05 m, maxIncline 20.5 deg; Sec. III-C and Table I).
-struct GridParams {
+struct StepGridParams {
   double resolution = 0.1;                               ///< cell side [m]
   int size = 600;                                        ///< cells per side (the window is size x size)
   double max_step_height = 0.05;                         ///< maxStepHeight [m]
@@ -26,19 +27,19 @@ struct GridParams {
 };
 
 /// One cell: the largest measures of the points of the newest scan that saw it.
-struct GridCell {
+struct StepGridCell {
   float step_height = 0.0f;  ///< [m]
   float incline = 0.0f;      ///< [rad]
   uint32_t scan = 0;         ///< the update that wrote it; 0 = never seen (unknown)
 };
 
-/// A size x size window of cells in the grid (odometry) frame that rolls with the robot: storage is a
-/// circular buffer addressed by the global cell index modulo size (as grid_map's), so moving the window
+/// A size x size window of cells in the grid (odometry) frame that rolls with the robot (core/RollingGrid: a
+/// circular buffer addressed by the global cell index modulo size, as grid_map's), so moving the window
 /// clears only the strips that leave it.
-class ObstacleGrid {
+class StepObstacleGrid {
  public:
   /// @throw std::invalid_argument for a resolution or size outside TerrainConfigFile's ranges.
-  explicit ObstacleGrid(const GridParams& params = {});
+  explicit StepObstacleGrid(const StepGridParams& params = {});
 
   /// Centres the window on `centre` (grid frame, [m]); cells that leave it are cleared to unknown. A
   /// non-finite centre leaves the window where it is.
@@ -52,33 +53,28 @@ class ObstacleGrid {
   size_t update(const TerrainMeasures& measures, const Eigen::Isometry3f& levelled_to_grid);
 
   /// The cell holding a grid-frame point, or std::nullopt outside the window.
-  std::optional<GridCell> cellAt(const Eigen::Vector2d& xy) const;
+  std::optional<StepGridCell> cellAt(const Eigen::Vector2d& xy) const;
   /// True iff the cell at xy was seen and stepHeight > maxStepHeight and incline > maxIncline.
   bool isObstacle(const Eigen::Vector2d& xy) const;
   /// The obstacle rule for one cell.
-  bool isObstacle(const GridCell& cell) const;
+  bool isObstacle(const StepGridCell& cell) const;
+  /// The rule with other thresholds (the terrain-adaptive detector's; compared as floats, like the grid's).
+  static bool isObstacle(const StepGridCell& cell, float max_step_height, float max_incline) {
+    return cell.scan != 0 && cell.step_height > max_step_height && cell.incline > max_incline;
+  }
   /// Cells seen and cells that are obstacles, over the window (O(size^2), for reports and tests).
   size_t seenCount() const;
   size_t obstacleCount() const;
 
-  const GridParams& params() const { return params_; }
+  const StepGridParams& params() const { return params_; }
   /// Global index of the window's lowest cell (x, y).
-  Eigen::Vector2i origin() const { return origin_; }
+  Eigen::Vector2i origin() const { return grid_.origin(); }
 
  private:
-  /// Storage slot of a global cell index inside the window.
-  size_t slot(int gx, int gy) const;
-  /// Global cell index of a grid-frame coordinate; std::nullopt for NaN or beyond +-1e9 cells.
-  std::optional<Eigen::Vector2i> globalIndex(const Eigen::Vector2d& xy) const;
-  bool inWindow(const Eigen::Vector2i& g) const;
-  void clearColumns(int gx_begin, int gx_end);
-  void clearRows(int gy_begin, int gy_end);
-
-  GridParams params_;
+  StepGridParams params_;
   double inv_resolution_ = 0.0;
   float max_step_height_ = 0.0f, max_incline_ = 0.0f;
-  Eigen::Vector2i origin_ = Eigen::Vector2i::Zero();
-  std::vector<GridCell> cells_;
+  RollingGrid<StepGridCell> grid_;  ///< the window (core/RollingGrid: circular buffer)
   uint32_t scan_ = 0;
 };
 

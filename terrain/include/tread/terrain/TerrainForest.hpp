@@ -1,0 +1,79 @@
+#pragma once
+/// @file TerrainForest.hpp
+/// The random forest of the terrain-class map (the terrain-adaptive obstacle detection paper, Sec. IV-B): an
+/// OpenCV cv::ml::RTrees classifier of the five cell features into street, grass, dirt and other, its votes,
+/// and its model file (validated on load). OpenCV stays private to terrain/.
+
+#include <array>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "tread/core/Status.hpp"
+#include "tread/terrain/TerrainClass.hpp"
+#include "tread/terrain/TerrainFeatureGrid.hpp"
+
+namespace tread {
+
+/// Training parameters. Defaults: the paper's forest (Sec. VI): 6 trees, no depth limit, 2 variables tried
+/// per split, at least 100 samples to split a node, Gini (OpenCV's only split criterion for classification).
+struct ForestParams {
+  int trees = 6;               ///< the TermCriteria is COUNT trees, no EPS
+  int max_depth = 1 << 30;     ///< "no limit": OpenCV caps the depth at 25 (DTrees), reported by depth()
+  int active_vars = 2;         ///< variables tried at each split
+  int min_sample_count = 100;  ///< a node with fewer samples is not split
+};
+
+/// One labelled training sample.
+struct ForestSample {
+  TerrainFeatureVector f{};
+  TerrainClass label = TerrainClass::Other;
+};
+
+/// Votes of the trees per class (indexed by TerrainClass; 0 for a class the forest was not trained on).
+using ForestVotes = std::array<int, kTerrainClassCount>;
+
+class TerrainForest {
+ public:
+  TerrainForest();
+  ~TerrainForest();
+  TerrainForest(TerrainForest&&) noexcept;
+  TerrainForest& operator=(TerrainForest&&) noexcept;
+
+  /// Trains a forest. Deterministic: the thread's OpenCV generator (cv::theRNG(), which RTrees draws from) is
+  /// seeded with a fixed seed for the training and restored afterwards.
+  /// @return BadInput when there are no samples, fewer than two classes, a non-finite feature, or parameters
+  ///   out of range (trees 1..1000, active_vars 1..5, min_sample_count >= 1, max_depth >= 1).
+  static Expected<TerrainForest> train(std::span<const ForestSample> samples,
+                                       const ForestParams& params = {});
+
+  /// Votes of every tree for one feature (sums to trees()).
+  ForestVotes votes(const TerrainFeatureVector& f) const;
+  /// Votes for many features in one call (faster). @param out receives one entry per feature.
+  void votes(std::span<const TerrainFeatureVector> f, std::vector<ForestVotes>& out) const;
+
+  int trees() const { return trees_; }
+  /// The depth limit OpenCV applied.
+  int depth() const;
+  /// Which classes the forest was trained on (the "classes in use" of the vote smoothing).
+  const std::array<bool, kTerrainClassCount>& classesInUse() const { return in_use_; }
+  int classCount() const;
+
+  /// Writes the model file atomically (doc/terrain3d.md, "Forest model file"). @return BadInput / IoError
+  ///   naming the path.
+  Status save(const std::string& path) const;
+  /// Reads and validates a model file. @return BadInput naming the file for a file that is not a forest
+  ///   model, another format version, a truncated or altered payload (length and FNV-1a hash), a model
+  ///   OpenCV cannot read, or one that is not a trained 5-feature classifier of these classes; NotFound when
+  ///   absent.
+  static Expected<TerrainForest> load(const std::string& path);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  int trees_ = 0;
+  std::array<bool, kTerrainClassCount> in_use_{};
+};
+
+}  // namespace tread

@@ -1,0 +1,96 @@
+// `tread terrain3d train | classify` (apps/src/cmd_terrain3d.cpp) and `tread eval` on its per-point
+// predictions: the round trip on the shared SemanticKITTI folder, the model file checks (exit 2 naming the
+// file) and the output checks.
+#include <gtest/gtest.h>
+
+#include "TerrainTestData.hpp"
+#include "TestData.hpp"
+
+namespace tread {
+namespace {
+
+using test::shellQuote;
+
+std::string kitti() {
+  return shellQuote(test::kittiDir());
+}
+
+TEST(Terrain3dCommand, TrainClassifyAndEvalOnSemanticKitti) {
+  TREAD_REQUIRE_SHARED_DATA("semantickitti-00");
+  test::TempDir dir;
+  const auto model = dir / "forest.trf", basic = dir / "basic.tbt", adaptive = dir / "adaptive.tbt";
+  auto r = test::runTread("terrain3d train --semantickitti " + kitti() + " --out " + shellQuote(model));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("no dirt cells"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("KITTI sequence 00 holds no dirt"), std::string::npos) << r.out;
+  r = test::runTread("terrain3d classify --semantickitti " + kitti() + " --out " + shellQuote(basic));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("6 frames"), std::string::npos) << r.out;
+  r = test::runTread("terrain3d classify --semantickitti " + kitti() + " --model " + shellQuote(model) +
+                     " --robot " + shellQuote(test::sourceDir() / "data/robots/kitti_car.yaml") + " --out " +
+                     shellQuote(adaptive));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("terrain updates"), std::string::npos) << r.out;
+  r = test::runTread("eval --pred " + shellQuote(basic) + " --pred " + shellQuote(adaptive) + " --truth " +
+                     kitti() + " --label-map " +
+                     shellQuote(test::sourceDir() / "data/label_maps/semantickitti.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("terrain3d-basic"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("terrain3d-adaptive"), std::string::npos) << r.out;
+  // Scan 0 as two records of 65,536 points; the other five scans are unlabelled.
+  EXPECT_NE(r.out.find("unlabelled scans (not scored) 10"), std::string::npos) << r.out;
+  std::printf("%s", r.out.substr(0, r.out.find("specificity by obstacle type")).c_str());
+  // Per-point predictions need a label map.
+  r = test::runTread("eval --pred " + shellQuote(basic) + " --truth " + kitti());
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(Terrain3dCommand, ABadModelFileIsExitTwoNamingIt) {
+  TREAD_REQUIRE_SHARED_DATA("semantickitti-00");
+  test::TempDir dir;
+  const auto model = dir / "forest.trf";
+  ASSERT_EQ(
+      test::runTread("terrain3d train --semantickitti " + kitti() + " --out " + shellQuote(model)).exit_code,
+      0);
+  const std::string bytes = test::readBytes(model);
+  const auto bad = dir / "bad.trf";
+  std::string v9 = bytes;
+  v9.replace(v9.find("format_version 1"), 16, "format_version 9");
+  for (const auto& [content, why] :
+       std::vector<std::pair<std::string, std::string>>{{bytes.substr(0, bytes.size() / 3), "truncated"},
+                                                        {v9, "format version 9"},
+                                                        {"hello\n", "not a terrain"}}) {
+    test::writeBytes(bad, content);
+    auto r = test::runTread("terrain3d classify --semantickitti " + kitti() + " --model " + shellQuote(bad) +
+                            " --out " + shellQuote(dir / "p.tbt"));
+    EXPECT_EQ(r.exit_code, 2) << why;
+    EXPECT_NE(r.err.find(bad.string()), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(why), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "p.tbt"));
+  }
+}
+
+TEST(Terrain3dCommand, InputsAndOutputsAreCheckedFirst) {
+  test::TempDir dir;
+  // An output that is a folder, a missing dataset, a model that is a folder.
+  auto r = test::runTread("terrain3d classify --semantickitti " + shellQuote(dir.path()) + " --out " +
+                          shellQuote(dir.path()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+  r = test::runTread("terrain3d train --semantickitti " + shellQuote(dir / "absent") + " --out " +
+                     shellQuote(dir / "m.trf"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find((dir / "absent").string()), std::string::npos) << r.err;
+  r = test::runTread("terrain3d classify --semantickitti " + shellQuote(dir.path()) + " --model " +
+                     shellQuote(dir.path()) + " --out " + shellQuote(dir / "p.tbt"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--model"), std::string::npos) << r.err;
+  // A folder without scans.
+  r = test::runTread("terrain3d classify --semantickitti " + shellQuote(dir.path()) + " --out " +
+                     shellQuote(dir / "p.tbt"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "p.tbt"));
+}
+
+}  // namespace
+}  // namespace tread
