@@ -82,6 +82,29 @@ tread::Boundary trainedBoundary(const Drive& d) {
   return *b;
 }
 
+/// The drive's frames again and again, each lap later than the last, so that stamps keep advancing.
+class FrameLoop {
+ public:
+  explicit FrameLoop(const Drive& d)
+      : d_(d), lap_(d.frames.back().scan.stamp_ns - d.frames.front().scan.stamp_ns + 100'000'000) {}
+  tread::SimulatedFrame next() {
+    tread::SimulatedFrame f = d_.frames[k_];
+    f.odom.stamp_ns += offset_;
+    f.scan.stamp_ns += offset_;
+    if (++k_ == d_.frames.size()) {
+      k_ = 0;
+      offset_ += lap_;
+    }
+    return f;
+  }
+
+ private:
+  const Drive& d_;
+  int64_t lap_;
+  int64_t offset_ = 0;
+  size_t k_ = 0;
+};
+
 void BM_ClassifierEndToEnd(benchmark::State& state) {
   const Drive& d = drive();
   tread::SvddBoundarySet set;
@@ -89,23 +112,14 @@ void BM_ClassifierEndToEnd(benchmark::State& state) {
   auto svdd = std::make_unique<tread::SvddBeamClassifier>(
       std::move(set), std::make_shared<tread::FixedMaterialSource>("pvc"));
   tread::Classifier classifier(d.scene.sensor.model, {}, std::move(svdd));
-  const int64_t lap = d.frames.back().scan.stamp_ns - d.frames.front().scan.stamp_ns + 100'000'000;
-  int64_t offset = 0;
-  size_t k = 0;
+  FrameLoop loop(d);
   int64_t beams = 0;
   for (auto _ : state) {
-    // The drive again and again, later each lap, so that stamps keep advancing.
-    tread::SimulatedFrame f = d.frames[k];
-    f.odom.stamp_ns += offset;
-    f.scan.stamp_ns += offset;
+    const tread::SimulatedFrame f = loop.next();
     classifier.onOdometry(tread::toOdometrySample(f.odom));
     if (!classifier.onScan(f.scan)) state.SkipWithError("scan rejected");
     benchmark::DoNotOptimize(classifier.lastDecisions().label.data());
     beams += classifier.lastScan().size();
-    if (++k == d.frames.size()) {
-      k = 0;
-      offset += lap;
-    }
   }
   state.counters["beams"] = static_cast<double>(beams) / static_cast<double>(state.iterations());
   // Real-time factor: scan period over the time per scan.
@@ -117,20 +131,12 @@ void BM_PipelineOnly(benchmark::State& state) {
   const Drive& d = drive();
   tread::ScanPipeline pipeline(d.scene.sensor.model);
   tread::ScanResult r;
-  const int64_t lap = d.frames.back().scan.stamp_ns - d.frames.front().scan.stamp_ns + 100'000'000;
-  int64_t offset = 0;
-  size_t k = 0;
+  FrameLoop loop(d);
   for (auto _ : state) {
-    tread::SimulatedFrame f = d.frames[k];
-    f.odom.stamp_ns += offset;
-    f.scan.stamp_ns += offset;
+    const tread::SimulatedFrame f = loop.next();
     pipeline.onOdometry(tread::toOdometrySample(f.odom));
     if (!pipeline.onScan(f.scan, r)) state.SkipWithError("scan rejected");
     benchmark::DoNotOptimize(r.features.score.data());
-    if (++k == d.frames.size()) {
-      k = 0;
-      offset += lap;
-    }
   }
 }
 
