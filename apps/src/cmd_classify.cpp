@@ -177,6 +177,24 @@ class ClassifyCommand : public Command {
     if (sum.map) {
       if (Status c = sum.map->commit(); !c) return reportStatus(c);
     }
+    printSummary(pred, sum, params.k);
+    if (borrowed_beams_ > 0)
+      std::cerr << "warning: " << borrowed_beams_ << " beams lay on terrain without its own boundary ("
+                << borrowed_terrains_ << "): they were scored with the tightest stored boundary ('"
+                << fallback_terrain_ << "') and labelled at least risky\n";
+    return kExitOk;
+  }
+
+ private:
+  /// What a bag run produced beyond the predictions.
+  struct RunSummary {
+    std::unique_ptr<StagedFolder> map;  ///< --map-out, committed after the predictions are written
+    int64_t rejected_scans = 0, drops = 0, grid_messages = 0;
+    std::vector<MaterialHealth> health;  ///< per material of the source (svdd bag runs)
+  };
+
+  /// The run's summary: one line per fact, or --json.
+  void printSummary(const Predictions& pred, const RunSummary& sum, double k) const {
     int64_t obstacles = 0, unknown = 0, beams = 0, risky = 0;
     for (const auto& sc : pred.scans)
       for (size_t b = 0; b < sc.label.size(); ++b) {
@@ -190,7 +208,7 @@ class ClassifyCommand : public Command {
       j.beginObject()
           .field("out", out_)
           .field("method", method_)
-          .field("k", params.k)
+          .field("k", k)
           .field("scans", pred.scans.size())
           .field("beams", beams)
           .field("obstacle", obstacles)
@@ -226,14 +244,8 @@ class ClassifyCommand : public Command {
         std::cout << "  grid: " << sum.grid_messages << " OccupancyGrid messages, " << sum.drops
                   << " drop points -> " << map_out_ << "/{classified/, map.pgm, map.yaml, overview.png}\n";
     }
-    if (borrowed_beams_ > 0)
-      std::cerr << "warning: " << borrowed_beams_ << " beams lay on terrain without its own boundary ("
-                << borrowed_terrains_ << "): they were scored with the tightest stored boundary ('"
-                << fallback_terrain_ << "') and labelled at least risky\n";
-    return kExitOk;
   }
 
- private:
   /// The boundaries of the run's terrain(s), validated against this run's sensor, features and calibration;
   /// a terrain without a boundary of its own gets the tightest stored one and its beams are at least risky.
   Expected<std::unique_ptr<BeamClassifier>> makeSvddClassifier(const LoadedInputs& inputs,
@@ -263,13 +275,6 @@ class ClassifyCommand : public Command {
     svdd_ = svdd.get();
     return std::unique_ptr<BeamClassifier>(std::move(svdd));
   }
-
-  /// What a bag run produced beyond the predictions.
-  struct RunSummary {
-    std::unique_ptr<StagedFolder> map;  ///< --map-out, committed after the predictions are written
-    int64_t rejected_scans = 0, drops = 0, grid_messages = 0;
-    std::vector<MaterialHealth> health;  ///< per material of the source (svdd bag runs)
-  };
 
   /// The grid outputs of --map-out, written into the staged folder (committed by the caller).
   Status writeMapOutputs(const Classifier& c, const std::vector<Eigen::Vector2d>& path, RunSummary& sum) {
