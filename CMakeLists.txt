@@ -13,6 +13,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(TREAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TREAD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TREAD_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(TREAD_FUZZ "Build only the libFuzzer harnesses of fuzz/ and the libraries they need (clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(TREAD_SANITIZE)
@@ -21,6 +22,24 @@ if(TREAD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(TREAD_SANITIZE_BUILD=1)
+endif()
+if(TREAD_FUZZ)
+  # libFuzzer ships with clang only (Debian: clang and libclang-rt-dev; scripts/install-deps --fuzz).
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TREAD_FUZZ needs clang (libFuzzer), but the compilers are ${CMAKE_C_COMPILER_ID} / "
+                        "${CMAKE_CXX_COMPILER_ID}: configure a fresh build folder with CC=clang CXX=clang++ "
+                        "(scripts/test --fuzz SECONDS does).")
+  endif()
+  if(TREAD_SANITIZE)
+    message(FATAL_ERROR "TREAD_FUZZ already builds with ASan + UBSan: leave TREAD_SANITIZE off")
+  endif()
+  # Coverage instrumentation for libFuzzer plus the sanitizers on every library; harnesses add
+  # -fsanitize=fuzzer at link (fuzz/CMakeLists.txt). -O1 -g1 as the sanitizer build: for finding faults.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -O1 -g1)
+  add_link_options(-fsanitize=address,undefined)
+  set(TREAD_BUILD_TESTS OFF)
+  set(TREAD_BUILD_BENCH OFF)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -63,6 +82,13 @@ function(tread_module name)
 endfunction()
 
 add_subdirectory(core)
+if(TREAD_FUZZ)
+  # Only what the harnesses link: no tests, benches, apps or algorithm modules.
+  add_subdirectory(io)
+  add_subdirectory(sim)
+  add_subdirectory(fuzz)
+  return()
+endif()
 foreach(module io sim calib features baseline eval svdd runtime terrain)
   if(EXISTS ${CMAKE_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

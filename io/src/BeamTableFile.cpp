@@ -51,7 +51,7 @@ void encodeRecord(const BeamTableHeader& h, const BeamTableRecord& r, std::vecto
         const float v = col[static_cast<size_t>(i)];
         *p++ = static_cast<uint8_t>(v >= 0.0f && v <= 255.0f ? v : 0.0f);
       }
-    } else {
+    } else if (h.beam_count > 0) {  // no memcpy from a null pointer for a table of 0 beams
       std::memcpy(p, col.data(), 4 * static_cast<size_t>(h.beam_count));
       p += 4 * static_cast<size_t>(h.beam_count);
     }
@@ -153,7 +153,7 @@ Expected<BeamTable> readBeamTable(const std::string& path) {
       r.columns[c].resize(nb);
       if (t.header.columns[c].type == BeamColumnType::U8) {
         for (size_t i = 0; i < nb; ++i) r.columns[c][i] = static_cast<float>(*p++);
-      } else {
+      } else if (nb > 0) {  // a table of 0 beams has empty columns: no memcpy from or to a null pointer
         std::memcpy(r.columns[c].data(), p, 4 * nb);
         p += 4 * nb;
       }

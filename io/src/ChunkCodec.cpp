@@ -1,6 +1,8 @@
 #include "ChunkCodec.hpp"
 
 #include <lz4frame.h>
+// ZSTD_decompressBound (stable since zstd 1.4.0) is in zstd.h's static-linking section; libzstd exports it.
+#define ZSTD_STATIC_LINKING_ONLY
 #include <zstd.h>
 
 namespace tread {
@@ -8,6 +10,8 @@ namespace tread {
 namespace {
 // A chunk claiming more than this is treated as corrupt rather than allocated (rosbag2 chunks are ~1 MB).
 constexpr uint64_t kMaxChunkBytes = uint64_t{4} << 30;
+// LZ4 turns one input byte into at most 255 output bytes (a match length grows by 255 per extension byte).
+constexpr uint64_t kMaxLz4Ratio = 255;
 }  // namespace
 
 Expected<std::vector<uint8_t>> compressChunk(std::span<const uint8_t> raw, const std::string& compression) {
@@ -42,6 +46,22 @@ Expected<std::vector<uint8_t>> decompressChunk(std::span<const uint8_t> packed,
       return Status::badInput("uncompressed chunk holds " + std::to_string(packed.size()) +
                               " bytes, header says " + std::to_string(uncompressed_size));
     return std::vector<uint8_t>(packed.begin(), packed.end());
+  }
+  if (compression != "zstd" && compression != "lz4")
+    return Status::unsupported("unknown chunk compression '" + compression + "'");
+  // The declared size must be one the compressed bytes can produce, checked before allocating: a few bytes
+  // of a corrupt chunk must not make the reader allocate and clear gigabytes.
+  if (compression == "zstd") {
+    const unsigned long long bound = ZSTD_decompressBound(packed.data(), packed.size());
+    if (bound == ZSTD_CONTENTSIZE_ERROR) return Status::badInput("zstd chunk is corrupt: not zstd frames");
+    if (uncompressed_size > bound)
+      return Status::badInput("zstd chunk of " + std::to_string(packed.size()) +
+                              " bytes decompresses to at most " + std::to_string(bound) +
+                              " bytes, header says " + std::to_string(uncompressed_size));
+  } else if (uncompressed_size / kMaxLz4Ratio > packed.size()) {
+    return Status::badInput("lz4 chunk of " + std::to_string(packed.size()) +
+                            " bytes cannot decompress to the " + std::to_string(uncompressed_size) +
+                            " bytes its header says");
   }
   std::vector<uint8_t> out(static_cast<size_t>(uncompressed_size));
   if (compression == "zstd") {

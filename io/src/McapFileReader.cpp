@@ -34,10 +34,11 @@ uint32_t crcOf(uint32_t crc, std::span<const uint8_t> b) {
 
 }  // namespace
 
-Expected<std::unique_ptr<McapFileReader>> McapFileReader::open(const std::string& path) {
+Expected<std::unique_ptr<McapFileReader>> McapFileReader::open(const std::string& path, Crc crc) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return Status::notFound(path + ": no such bag file");
   std::unique_ptr<McapFileReader> r(new McapFileReader(path));
+  r->check_crc_ = crc == Crc::Check;
   r->file_size_ = std::filesystem::file_size(path, ec);
   r->in_.open(path, std::ios::binary);
   if (ec || !r->in_) return Status::ioError(path + ": cannot open for reading");
@@ -95,7 +96,8 @@ Status McapFileReader::scan() {
       if (op == kOpDataEnd && in_data) {
         ByteCursor c(content, path_ + ": MCAP DataEnd record");
         const uint32_t want = c.u32();
-        if (want != 0 && want != data_crc) return fail(pos, "data section CRC mismatch (corrupt)");
+        if (check_crc_ && want != 0 && want != data_crc)
+          return fail(pos, "data section CRC mismatch (corrupt)");
         in_data = false;
       } else if (op == kOpFooter) {
         ByteCursor c(content, path_ + ": MCAP Footer record");
@@ -110,7 +112,7 @@ Status McapFileReader::scan() {
         if (Status s = readAt(end, sizeof(kMagic), magic); !s) return s;
         if (std::memcmp(magic.data(), kMagic, sizeof(kMagic)) != 0)
           return fail(end, "closing magic bytes missing");
-        if (summary_crc != 0 && summary_start != 0) {
+        if (check_crc_ && summary_crc != 0 && summary_start != 0) {
           // From the summary start through the footer's summary_offset_start field.
           const uint64_t crc_end = content_offset + 16;
           if (summary_start > crc_end) return fail(pos, "Footer summary_start points past the footer");
@@ -137,7 +139,8 @@ Status McapFileReader::scan() {
         auto packed = c.bytes(loc.compressed_size);
         auto raw = decompressChunk(packed, loc.compression, loc.uncompressed_size);
         if (!raw) return raw.status().withContext(path_ + ": MCAP Chunk at byte " + std::to_string(pos));
-        if (want_crc != 0 && crcOf(0, *raw) != want_crc) return fail(pos, "chunk CRC mismatch (corrupt)");
+        if (check_crc_ && want_crc != 0 && crcOf(0, *raw) != want_crc)
+          return fail(pos, "chunk CRC mismatch (corrupt)");
         const auto index = static_cast<int32_t>(chunks_.size());
         chunks_.push_back(loc);
         parseRecords(*raw, index, 0);
@@ -146,7 +149,7 @@ Status McapFileReader::scan() {
       }
       // Other records (indexes, statistics, attachments, metadata, summary copies) are not needed to read
       // the messages; their lengths were checked above.
-      if (in_data) {
+      if (in_data && check_crc_) {
         data_crc = crcOf(data_crc, prefix);
         data_crc = crcOf(data_crc, content);
       }

@@ -21,9 +21,14 @@ namespace tread {
 /// are then handed out in log-time order (stable, so equal times keep file order).
 class McapFileReader : public BagFileReader {
  public:
+  /// Whether open() checks the chunk, data-section and summary CRCs. Skip exists for the fuzz harness
+  /// (fuzz/fuzz_mcap_nocrc.cpp), so that mutated bytes reach the record decoder instead of ending at a CRC
+  /// mismatch; every bag reader uses Check.
+  enum class Crc { Check, Skip };
+
   /// @return NotFound for a missing file, BadInput naming the file, offset and record for a
   ///   truncated or corrupt one, Unsupported for an unknown chunk compression.
-  static Expected<std::unique_ptr<McapFileReader>> open(const std::string& path);
+  static Expected<std::unique_ptr<McapFileReader>> open(const std::string& path, Crc crc = Crc::Check);
 
   const std::vector<BagTopic>& topics() const override { return topics_; }
   Expected<bool> next(BagMessage& msg) override;
@@ -57,6 +62,7 @@ class McapFileReader : public BagFileReader {
   Status fail(uint64_t offset, const std::string& what) const;
 
   std::string path_;
+  bool check_crc_ = true;
   std::ifstream in_;
   uint64_t file_size_ = 0;
   std::string profile_;

@@ -11,6 +11,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "tread/core/InputFile.hpp"
+#include "tread/core/Limits.hpp"
 #include "tread/io/AtomicFile.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
 
@@ -24,7 +26,6 @@ constexpr char kMagic[8] = {'T', 'R', 'D', 'S', 'M', 'P', 'L', '1'};
 constexpr size_t kPreambleBytes = 12;  // magic + header length
 // Records are encoded and decoded in blocks of this many: one large read or write per block, bounded memory.
 constexpr size_t kBlockRecords = 65536;
-constexpr int kMaxBeamCount = 100000;
 constexpr int64_t kMaxSamples = int64_t{1} << 40;
 constexpr size_t kMaxMaterials = 256;  // Sample::material is a uint8
 // Two angle tables are the same sensor when they agree to this [rad] (YAML round trip is exact at 17 digits).
@@ -240,21 +241,30 @@ Status writeSamplesFile(const std::string& path, const SampleSet& set) {
 }
 
 Expected<SampleSet> readSamplesFile(const std::string& path) {
+  // One rule for every input (core/InputFile): a folder, FIFO, device or link loop is BadInput by name.
+  if (Status s = checkInputFile(path); !s) return s;
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return Status::notFound(path + ": no such file");
-  if (std::filesystem::is_directory(path, ec)) return Status::ioError(path + ": is a folder, not a file");
+  const uint64_t size = std::filesystem::file_size(path, ec);
   FilePtr f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) return Status::ioError(path + ": cannot open");
+  if (ec || !f) return Status::ioError(path + ": cannot open");
   char pre[kPreambleBytes];
   if (std::fread(pre, 1, kPreambleBytes, f.get()) != kPreambleBytes || std::memcmp(pre, kMagic, 8) != 0)
     return Status::badInput(path + ": not a tread samples file (bad magic)");
   uint32_t len = 0;
   std::memcpy(&len, pre + 8, 4);
+  // The header length and the sample count come from the file: both are checked against its size before
+  // anything is allocated (core/Limits.hpp), so a corrupt length cannot ask for gigabytes.
+  if (len > kMaxYamlBytes || len > size - kPreambleBytes)
+    return Status::badInput(path + ": truncated header");
   std::string text(len, '\0');
   if (std::fread(text.data(), 1, len, f.get()) != len) return Status::badInput(path + ": truncated header");
   SampleSet set;
   int64_t count = 0;
   if (Status s = parseHeader(path, text, set.header, count); !s) return s;
+  const uint64_t holds = (size - kPreambleBytes - len) / kSampleRecordBytes;
+  if (static_cast<uint64_t>(count) > holds)
+    return Status::badInput(path + ": truncated: the header announces " + std::to_string(count) +
+                            " samples, the file holds " + std::to_string(holds));
   if (Status s = readRecords(path, f.get(), count, set); !s) return s;
   return set;
 }

@@ -59,7 +59,11 @@ SqliteFileReader::~SqliteFileReader() {
 Status SqliteFileReader::error(const std::string& what) const {
   const int code = db_ ? sqlite3_errcode(db_) : SQLITE_ERROR;
   const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
-  if (code == SQLITE_IOERR || code == SQLITE_NOMEM) return Status::ioError(path_ + ": " + what + ": " + msg);
+  if (code == SQLITE_IOERR) return Status::ioError(path_ + ": " + what + ": " + msg);
+  // sqlite reports a corrupt size in the file (a record or sort far larger than the file) as out of memory:
+  // the file is bad input (found by fuzz/fuzz_bag_db3), not an internal error.
+  if (code == SQLITE_NOMEM)
+    return Status::badInput(path_ + ": " + what + ": " + msg + " (corrupt sqlite3 file?)");
   return Status::badInput(path_ + ": " + what + ": " + msg);
 }
 

@@ -347,6 +347,58 @@ TEST(BagReaderTest, FlippedPayloadByteInAnUncompressedChunkFailsItsCrc) {
   EXPECT_NE(s.message().find("CRC"), std::string::npos) << s.message();
 }
 
+// Found by fuzz/fuzz_bag_mcap (fuzz/regressions/bag_mcap/): a 7 KB file whose zstd chunk claimed 1.6 GB made
+// the reader allocate and clear 1.6 GB before decompressing. A declared size the compressed bytes cannot
+// produce is now bad input before anything is allocated.
+TEST(BagReaderTest, ChunkClaimingMoreThanItsBytesCanHoldIsBadInputBeforeAllocating) {
+  test::TempDir tmp;
+  for (const std::string compression : {"zstd", "lz4"}) {
+    const fs::path bag = tmp / compression;
+    {
+      auto w = BagWriter::create(bag.string(), BagStorage::Mcap, compression);
+      ASSERT_TRUE(w) << w.status().message();
+      BagTopic topic;
+      topic.name = "/n";
+      topic.type = "std_msgs/msg/Int32";
+      ASSERT_TRUE((*w)->addTopic(topic));
+      ASSERT_TRUE((*w)->write({"/n", 1000, std::vector<uint8_t>(64, 0x11)}));
+      ASSERT_TRUE((*w)->close());
+    }
+    const fs::path file = bag / (compression + "_0.mcap");
+    auto bytes = slurp(file);
+    size_t pos = 8;  // after the magic: records of opcode, uint64 length, content
+    bool patched = false;
+    while (pos + 9 <= bytes.size() && !patched) {
+      uint64_t len = 0;
+      std::memcpy(&len, bytes.data() + pos + 1, sizeof(len));
+      if (bytes[pos] == 0x06) {  // Chunk: start time, end time, then uncompressed_size
+        const uint64_t claimed = 3'000'000'000ULL;
+        std::memcpy(bytes.data() + pos + 9 + 16, &claimed, sizeof(claimed));
+        patched = true;
+      }
+      pos += 9 + len;
+    }
+    ASSERT_TRUE(patched) << compression;
+    spit(file, bytes);
+    const Status s = openAndDrain(bag.string());
+    ASSERT_FALSE(s) << compression;
+    EXPECT_EQ(s.code(), StatusCode::BadInput) << s.message();
+    const char* why = compression == "zstd" ? "decompresses to at most" : "cannot decompress to the";
+    EXPECT_NE(s.message().find(why), std::string::npos) << s.message();
+  }
+}
+
+// Found by fuzz/fuzz_bag_db3: sqlite reports this corrupt file as "out of memory" while counting its
+// messages, which the reader took for an I/O error (exit 1). It is bad input naming the file (exit 2).
+TEST(BagReaderTest, CorruptDb3ThatSqliteReportsAsOutOfMemoryIsBadInput) {
+  const std::string path =
+      std::string(TREAD_SOURCE_DIR) + "/fuzz/regressions/bag_db3/sqlite-nomem-on-corrupt-file.db3";
+  const Status s = openAndDrain(path);
+  ASSERT_FALSE(s);
+  EXPECT_EQ(s.code(), StatusCode::BadInput) << s.message();
+  EXPECT_NE(s.message().find(path), std::string::npos) << s.message();
+}
+
 TEST(BagReaderTest, FileThatIsNeitherStorageIsBadInput) {
   test::TempDir tmp;
   std::ofstream(tmp / "notes.txt") << "hello";

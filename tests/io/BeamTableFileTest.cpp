@@ -113,6 +113,24 @@ TEST(BeamTableFile, AnEmptyTableKeepsItsHeader) {
   EXPECT_EQ(r->header.meta.at("note"), "a: b, [c] #d");
 }
 
+// Found by fuzz/fuzz_beam_table (fuzz/regressions/beam_table/): a table of 0 beams with an f32 column made
+// the reader (and the writer) pass a null pointer to memcpy, undefined behaviour (caught by UBSan).
+TEST(BeamTableFile, ATableOfZeroBeamsRoundTrips) {
+  test::TempDir tmp;
+  const auto path = (tmp / "z.tbt").string();
+  BeamTable t;
+  t.header.kind = "predictions";
+  t.header.beam_count = 0;
+  t.header.columns = {{"label", BeamColumnType::U8}, {"score", BeamColumnType::F32}};
+  t.records = {{1000, {{}, {}}}, {2000, {{}, {}}}};
+  ASSERT_TRUE(writeBeamTable(path, t).isOk());
+  auto r = readBeamTable(path);
+  ASSERT_TRUE(r) << r.status().message();
+  ASSERT_EQ(r->records.size(), 2u);
+  EXPECT_EQ(r->records[1].stamp_ns, 2000);
+  EXPECT_TRUE(r->records[1].columns[1].empty());
+}
+
 TEST(BeamTableFile, TheStreamingWriterShowsNothingUntilClose) {
   test::TempDir tmp;
   const auto path = tmp / "s.tbt";

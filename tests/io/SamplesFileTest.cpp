@@ -196,6 +196,37 @@ TEST(SamplesFile, TruncatedBadMagicNewerVersionAndBadIndicesAreBadInputNamingThe
   expectBad(bad, "out of range");
 }
 
+// Found by fuzz/fuzz_beam_table (fuzz/regressions/beam_table/): a 472-byte file whose header length or
+// sample count is corrupt made the reader allocate gigabytes before it looked at the file's size.
+TEST(SamplesFile, HeaderLengthOrSampleCountBeyondTheFileIsBadInputBeforeAllocating) {
+  test::TempDir dir;
+  const std::string path = (dir / "good.smp").string();
+  ASSERT_TRUE(writeSamplesFile(path, makeSet("drive1", {"pvc"}, 3)).isOk());
+  const std::string good = test::readBytes(path);
+  std::string bad = good;
+  const uint32_t huge = 0xD8010000u;  // 3.6 GB of header in a file of a few hundred bytes
+  std::memcpy(bad.data() + 8, &huge, 4);
+  Status s = readBytesAsSamples(dir, bad);
+  EXPECT_EQ(s.code(), StatusCode::BadInput) << s.message();
+  EXPECT_NE(s.message().find("truncated header"), std::string::npos) << s.message();
+  uint32_t len = 0;
+  std::memcpy(&len, good.data() + 8, 4);
+  std::string header = good.substr(12, len);
+  header.replace(header.find("samples: 3"), 10, "samples: 1099511627776");  // 2^40, the largest accepted
+  const auto n = static_cast<uint32_t>(header.size());
+  bad = good.substr(0, 8) + std::string(reinterpret_cast<const char*>(&n), 4) + header +
+        good.substr(12 + len);
+  s = readBytesAsSamples(dir, bad);
+  EXPECT_EQ(s.code(), StatusCode::BadInput) << s.message();
+  EXPECT_NE(s.message().find("announces 1099511627776 samples, the file holds 3"), std::string::npos)
+      << s.message();
+  // A folder at the path is bad input by name (the input-file rule), not an I/O error.
+  fs::create_directory(dir / "folder.smp");
+  s = readSamplesFile((dir / "folder.smp").string()).status();
+  EXPECT_EQ(s.code(), StatusCode::BadInput) << s.message();
+  EXPECT_NE(s.message().find("folder.smp"), std::string::npos) << s.message();
+}
+
 TEST(SamplesFile, WriteIsAtomicAndRefusesBadIndices) {
   test::TempDir dir;
   const std::string path = (dir / "a.smp").string();
