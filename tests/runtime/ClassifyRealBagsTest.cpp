@@ -85,7 +85,9 @@ TEST(ClassifyRealBags, EveryTurboslamBagRunsToTheEndWithEveryScan) {
           << "every scan on the sensor's fixed bins";
       for (uint8_t l : s.label) decided += l != labelCode(PredictedLabel::Unknown);
     }
-    if (sees_floor) EXPECT_GT(decided, 0) << "the single_scan model decides beams without odometry";
+    if (sees_floor) {
+      EXPECT_GT(decided, 0) << "the single_scan model decides beams without odometry";
+    }
   }
 }
 
