@@ -13,7 +13,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(TREAD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TREAD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TREAD_BUILD_BENCH "Build the benchmarks in bench/" ON)
-option(TREAD_FUZZ "Build only the libFuzzer harnesses of fuzz/ and the libraries they need (clang)" OFF)
+option(TREAD_FUZZ "Also build the libFuzzer harnesses of fuzz/ (clang, with TREAD_SANITIZE)" OFF)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(TREAD_SANITIZE)
@@ -28,18 +28,12 @@ if(TREAD_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "TREAD_FUZZ needs clang (libFuzzer), but the compilers are ${CMAKE_C_COMPILER_ID} / "
                         "${CMAKE_CXX_COMPILER_ID}: configure a fresh build folder with CC=clang CXX=clang++ "
-                        "(scripts/test --fuzz SECONDS does).")
+                        "(scripts/test --sanitize does).")
   endif()
-  if(TREAD_SANITIZE)
-    message(FATAL_ERROR "TREAD_FUZZ already builds with ASan + UBSan: leave TREAD_SANITIZE off")
+  # The harnesses live in the sanitizer build, beside the tests: one build of the libraries serves both.
+  if(NOT TREAD_SANITIZE)
+    message(FATAL_ERROR "TREAD_FUZZ builds in the sanitizer build: configure with -DTREAD_SANITIZE=ON as well")
   endif()
-  # Coverage instrumentation for libFuzzer plus the sanitizers on every library; harnesses add
-  # -fsanitize=fuzzer at link (fuzz/CMakeLists.txt). -O1 -g1 as the sanitizer build: for finding faults.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -O1 -g1)
-  add_link_options(-fsanitize=address,undefined)
-  set(TREAD_BUILD_TESTS OFF)
-  set(TREAD_BUILD_BENCH OFF)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -66,7 +60,7 @@ target_link_libraries(tread_libsvm INTERFACE ${LIBSVM_LIBRARY})
 target_include_directories(tread_libsvm SYSTEM INTERFACE ${LIBSVM_INCLUDE_DIR})
 
 # Where the real shared recordings live (read in place, never copied).
-set(TREAD_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of the shared real recordings")
+set(TREAD_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of the shared real recordings")
 get_filename_component(TREAD_SHARED_DATA_DIR "${TREAD_SHARED_DATA_DIR}" ABSOLUTE)
 
 # A module is a library target; its public headers live under <module>/include/tread/<module>/.
@@ -82,24 +76,25 @@ function(tread_module name)
 endfunction()
 
 add_subdirectory(core)
-if(TREAD_FUZZ)
-  # Only what the harnesses link: no tests, benches, apps or algorithm modules.
-  add_subdirectory(io)
-  add_subdirectory(sim)
-  add_subdirectory(fuzz)
-  return()
-endif()
 foreach(module io sim calib features baseline eval svdd runtime terrain)
-  if(EXISTS ${CMAKE_SOURCE_DIR}/${module}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
 endforeach()
 add_subdirectory(apps)
+if(TREAD_FUZZ)
+  # Coverage for libFuzzer on the parsers' libraries only: the tests link the same libraries, and the
+  # instrumentation's hooks are no-ops outside a fuzzer (the sanitizer runtime defines them weakly).
+  foreach(target tread_core tread_yaml tread_io tread_sim)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endforeach()
+  add_subdirectory(fuzz)
+endif()
 
 if(TREAD_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(TREAD_BUILD_BENCH AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
+if(TREAD_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()

@@ -1,6 +1,8 @@
-# libFuzzer harnesses, one program per parser (doc/fuzzing.md). Built only by -DTREAD_FUZZ=ON with clang: the
-# top level then builds core, yaml, io and sim with -fsanitize=fuzzer-no-link,address,undefined and nothing
-# else, and the harnesses link libFuzzer's main with -fsanitize=fuzzer.
+# libFuzzer harnesses, one program per parser (doc/fuzzing.md). Built by -DTREAD_FUZZ=ON in the clang sanitizer
+# build: the top level adds -fsanitize=fuzzer-no-link to core, yaml, io and sim, this folder compiles with it, and
+# the harnesses link libFuzzer's main with -fsanitize=fuzzer. `cmake --build B --target tread_fuzzers` builds
+# only them.
+add_compile_options(-fsanitize=fuzzer-no-link)
 
 # The four parameter-file readers, compiled from their modules' sources without the rest of those modules
 # (features, baseline, runtime and terrain pull in Ceres, libsvm and OpenCV, which no harness needs).
@@ -32,3 +34,9 @@ target_link_libraries(fuzz_config_yaml PRIVATE tread_fuzz_configs)
 # The seeds that are made rather than taken from files (scripts/test --fuzz).
 add_executable(fuzz_make_seeds make_seeds.cpp)
 target_link_libraries(fuzz_make_seeds PRIVATE tread::io tread::sim)
+
+add_custom_target(tread_fuzzers)
+foreach(h ${TREAD_FUZZ_HARNESSES})
+  add_dependencies(tread_fuzzers fuzz_${h})
+endforeach()
+add_dependencies(tread_fuzzers fuzz_make_seeds)

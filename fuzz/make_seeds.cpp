@@ -4,7 +4,12 @@
 //  - OUT/fuzz_cdr/: the first messages of every type tread decodes from the simulated bag and each BAG
 //    (one type byte, then the payload), plus one encoded message of every type;
 //  - OUT/fuzz_beam_table/: a small predictions table, a features table and a samples file;
-//  - OUT/fuzz_calib_yaml/: a small CALIB.yaml.
+//  - OUT/fuzz_calib_yaml/: a small CALIB.yaml;
+//  - OUT/sim_db3/sqlite-nomem-on-corrupt-file.db3: the regression fuzz_bag_db3 found (sqlite answers "out of
+//    memory" on a corrupt file), rebuilt on a bag written here rather than committed as a binary file. It
+//    lies beside the simulated bag's own file (its metadata.yaml names only that one), so scripts/test --fuzz
+//    puts it into the bag_db3 corpus with the other .db3 seeds and every fuzz run replays it first.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "SqliteNomemMutant.hpp"
 #include "tread/io/Bag.hpp"
 #include "tread/io/CalibrationFile.hpp"
 #include "tread/io/FeaturesFile.hpp"
@@ -197,6 +203,23 @@ void calibration(const fs::path& dir) {
   check(saveCalibration((dir / "CALIB.yaml").string(), c));
 }
 
+/// The mutant's source: a bag like rosbag2's multiple_files_2.db3 (one /chatter std_msgs/msg/String topic,
+/// 529 messages "test"), written with the repository's writer, then corrupted.
+void sqliteNomemRegression(const fs::path& file) {
+  const fs::path bag = file.parent_path().parent_path() / "chatter_nomem_source";
+  std::error_code ec;
+  fs::remove_all(bag, ec);
+  check(fuzz::writeNomemSourceBag(bag.string()));
+  const fs::path db = bag / "chatter_nomem_source_0.db3";
+  std::ifstream in(db, std::ios::binary);
+  std::vector<uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (!fuzz::corruptLikeTheSqliteNomemMutant(bytes)) die(db.string() + ": no messages page to corrupt");
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (!out) die(file.string() + ": write failed");
+  fs::remove_all(bag, ec);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -213,6 +236,7 @@ int main(int argc, char** argv) {
     fs::remove_all(out / name, ec);
     check(writeSimulation(*scene, 1, (out / name).string(), storage));
   }
+  sqliteNomemRegression(out / "sim_db3" / "sqlite-nomem-on-corrupt-file.db3");
   std::vector<std::string> bags = {(out / "sim_db3").string()};  // sim_mcap holds the same messages
   for (int i = 3; i < argc; ++i) bags.push_back(argv[i]);
   for (size_t i = 0; i < bags.size(); ++i) messagesOf(bags[i], static_cast<int>(i), out / "fuzz_cdr");

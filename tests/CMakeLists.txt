@@ -54,6 +54,10 @@ foreach(module core io sim calib features baseline eval svdd runtime terrain app
   endif()
   add_executable(test_${module} ${test_srcs})
   target_link_libraries(test_${module} PRIVATE ${deps} ${tread_test_extra_${module}})
+  target_include_directories(test_${module} PRIVATE ${CMAKE_SOURCE_DIR}/ros/tread_ros/include)  # ROS-free converter
+  if(module STREQUAL "io")
+    target_include_directories(test_io PRIVATE ${CMAKE_SOURCE_DIR}/fuzz)  # the fuzz regressions made at run time
+  endif()
   # GoogleTest and Eigen are in nearly every test file: precompile them once per test binary.
   target_precompile_headers(test_${module} PRIVATE <gtest/gtest.h> <Eigen/Core> <vector> <string>)
   # Tests that run the CLI need the program built first.

@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "BagRecords.hpp"
+#include "SqliteNomemMutant.hpp"
 #include "TestData.hpp"
 
 namespace tread {
@@ -388,15 +389,26 @@ TEST(BagReaderTest, ChunkClaimingMoreThanItsBytesCanHoldIsBadInputBeforeAllocati
   }
 }
 
-// Found by fuzz/fuzz_bag_db3: sqlite reports this corrupt file as "out of memory" while counting its
-// messages, which the reader took for an I/O error (exit 1). It is bad input naming the file (exit 2).
+// Found by fuzz/fuzz_bag_db3: sqlite reports a corrupt file as "out of memory" while counting its messages,
+// which the reader took for an I/O error (exit 1). It is bad input naming the file (exit 2). The mutant came
+// from rosbag2's multiple_files_2.db3 (one /chatter std_msgs/msg/String topic, 529 messages "test"); the test
+// writes such a bag and applies the same corruption (fuzz_make_seeds makes the same file for scripts/test
+// --fuzz).
 TEST(BagReaderTest, CorruptDb3ThatSqliteReportsAsOutOfMemoryIsBadInput) {
-  const std::string path =
-      std::string(TREAD_SOURCE_DIR) + "/fuzz/regressions/bag_db3/sqlite-nomem-on-corrupt-file.db3";
-  const Status s = openAndDrain(path);
+  test::TempDir tmp;
+  const fs::path bag = tmp / "chatter";
+  ASSERT_TRUE(fuzz::writeNomemSourceBag(bag.string()));
+  const fs::path file = bag / "chatter_0.db3";
+  ASSERT_TRUE(openAndDrain(file.string())) << "the bag as written reads";
+  auto bytes = slurp(file);
+  ASSERT_TRUE(fuzz::corruptLikeTheSqliteNomemMutant(bytes));
+  spit(file, bytes);
+  const Status s = openAndDrain(file.string());
   ASSERT_FALSE(s);
   EXPECT_EQ(s.code(), StatusCode::BadInput) << s.message();
-  EXPECT_NE(s.message().find(path), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find(file.string()), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("out of memory"), std::string::npos)
+      << "the corruption must still reach sqlite's SQLITE_NOMEM path: " << s.message();
 }
 
 TEST(BagReaderTest, FileThatIsNeitherStorageIsBadInput) {
