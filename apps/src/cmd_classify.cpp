@@ -2,6 +2,7 @@
 // (doc/runtime.md; doc/eval.md for the predictions file). Methods: svdd (the stored boundaries) and baseline
 // (the conventional cascade). Bags run through the runtime's Classifier (pipeline, levels, drops, obstacle
 // grid); dataset folders through the ScanPipeline ring by ring (no odometry, so no grid).
+#include <chrono>
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -23,6 +24,8 @@
 #include "tread/runtime/ClassifiedBagWriter.hpp"
 #include "tread/runtime/Classifier.hpp"
 #include "tread/runtime/ClassifierConfigFile.hpp"
+#include "tread/runtime/ClassifierSession.hpp"
+#include "tread/runtime/ClassifierSetup.hpp"
 #include "tread/runtime/DatasetReplay.hpp"
 #include "tread/runtime/FootprintHealth.hpp"
 #include "tread/runtime/MapOverviewPlot.hpp"
@@ -171,7 +174,7 @@ class ClassifyCommand : public Command {
     if (!runtime_config_.empty()) pred.meta["runtime_config"] = runtime_config_;
     RunSummary sum;
     Status s = !in_.bag.empty() ? classifyBag(*loaded, std::move(classifier), runtime, pred, sum)
-                                : classifyDataset(*loaded, *classifier, runtime.levels, pred);
+                                : classifyDataset(*loaded, *classifier, runtime.levels, pred, sum);
     if (!s.isOk()) return reportStatus(s);
     if (Status w = writePredictions(out_, pred); !w.isOk()) return reportStatus(w);
     if (sum.map) {
@@ -190,6 +193,7 @@ class ClassifyCommand : public Command {
   struct RunSummary {
     std::unique_ptr<StagedFolder> map;  ///< --map-out, committed after the predictions are written
     int64_t rejected_scans = 0, drops = 0, grid_messages = 0;
+    double run_seconds = 0.0;  ///< wall time of the replay: reading, classifying, the grid and its outputs
     std::vector<MaterialHealth> health;  ///< per material of the source (svdd bag runs)
   };
 
@@ -217,7 +221,9 @@ class ClassifyCommand : public Command {
           .field("rejected_scans", sum.rejected_scans)
           .field("drops", sum.drops)
           .field("borrowed_boundary_beams", borrowed_beams_)
-          .field("map_out", map_out_);
+          .field("map_out", map_out_)
+          .field("time_per_scan_ms",
+                 pred.scans.empty() ? 0.0 : 1e3 * sum.run_seconds / static_cast<double>(pred.scans.size()));
       j.key("health").beginArray();
       for (size_t m = 0; m < sum.health.size(); ++m)
         j.beginObject()
@@ -231,6 +237,10 @@ class ClassifyCommand : public Command {
     } else {
       std::cout << "classify: " << pred.scans.size() << " scans, " << beams << " beams: " << obstacles
                 << " obstacle, " << unknown << " unknown, " << risky << " risky -> " << out_ << "\n";
+      if (!pred.scans.empty())
+        std::cout
+            << "  " << messageText(1e3 * sum.run_seconds / static_cast<double>(pred.scans.size()))
+            << " ms per scan (wall clock of the replay: reading, classifying, the grid and its outputs)\n";
       if (sum.rejected_scans > 0)
         std::cout << "  " << sum.rejected_scans << " scans could not be binned (another beam count or angle "
                   << "grid): their beams are unknown\n";
@@ -251,23 +261,14 @@ class ClassifyCommand : public Command {
   Expected<std::unique_ptr<BeamClassifier>> makeSvddClassifier(const LoadedInputs& inputs,
                                                                SvddModelChoice model,
                                                                const LevelParams& levels) {
-    auto store = BoundaryStore::open(store_, false);
-    if (!store) return store.status();
-    auto source = loadMaterialSource(terrain_, material_map_);
-    if (!source) return source.status();
-    BoundaryExpectations expect;
-    expect.beam_count = inputs.sensor.beamCount();
-    expect.angle_min = inputs.sensor.angleMin();
-    expect.angle_increment = inputs.sensor.angleIncrement();
-    expect.feature_config_hash = featureConfigHash(inputs.config.features);
-    expect.calibration_hash = inputs.calibration ? calibrationHash(*inputs.calibration) : "";
-    expect.warn = [](const std::string& w) { std::cerr << "warning: " << w << "\n"; };
-    auto run = loadRunBoundaries(*store, inputs.robot->name, inputs.sensor.id(), (*source)->names(), expect);
+    auto run = makeSvddRunClassifier(store_, terrain_, material_map_, model, inputs.robot->name,
+                                     inputs.sensor, inputs.config.features, inputs.calibration, levels,
+                                     [](const std::string& w) { std::cerr << "warning: " << w << "\n"; });
     if (!run) return run.status();
     fallback_terrain_ = run->fallback_terrain;
-    material_source_ = *source;
-    auto svdd = std::make_unique<SvddBeamClassifier>(std::move(run->set), *source, model, levels);
-    const std::vector<std::string> names = (*source)->names();
+    material_source_ = run->source;
+    std::unique_ptr<SvddBeamClassifier> svdd = std::move(run->classifier);
+    const std::vector<std::string> names = material_source_->names();
     svdd->setNoticeCallback([this, names](int material) {
       const std::string what = material < 0 ? "no material" : names[static_cast<size_t>(material)];
       borrowed_terrains_ += (borrowed_terrains_.empty() ? "" : ", ") + what;
@@ -298,16 +299,23 @@ class ClassifyCommand : public Command {
       pred.meta["calib"] = in_.calib;
     }
     classifier.setProblemCallback(printProblem);
+    // The output bag holds what a ClassifierSession emits: the ROS 2 node publishes the same messages.
+    std::unique_ptr<ClassifierSession> session;
     std::unique_ptr<ClassifiedBagWriter> bag;
     if (!map_out_.empty()) {
+      ClassifierSessionOptions options;
+      options.grid_rate_hz = grid_rate_;
+      auto made = ClassifierSession::create(classifier, options);
+      if (!made) return made.status();
+      session = std::move(*made);
       auto folder = StagedFolder::create(map_out_);
       if (!folder) return folder.status();
       sum.map = std::move(*folder);
-      ClassifiedBagOptions options;
-      options.grid_rate_hz = grid_rate_;
-      auto w = ClassifiedBagWriter::create(sum.map->dir() + "/classified", options);
+      auto w = ClassifiedBagWriter::create(sum.map->dir() + "/classified");
       if (!w) return w.status();
       bag = std::move(*w);
+      session->setCloudCallback([&bag](const PointCloud2Message& m) { return bag->writeCloud(m); });
+      session->setGridCallback([&bag](const OccupancyGridMessage& m) { return bag->writeGrid(m); });
     }
     pred.beam_count = inputs.sensor.beamCount();
     pred.has_sigma_h = true;
@@ -334,13 +342,15 @@ class ClassifyCommand : public Command {
     }
     Progress progress("classify", (*replay)->scanCount());
     (*replay)->onProgress([&](int64_t done, int64_t) { progress.update(done); });
+    const auto start = std::chrono::steady_clock::now();
     Status s =
         (*replay)->run(classifier, [&](const ScanResult& r, const BeamDecisions& d, const SensorLogEvent&) {
           addScan(pred, r, d, heightNoiseRangeSigma(inputs));
           if (health) health->addScan(r, d);
           if (r.has_pose) path.emplace_back(r.pose.x, r.pose.y);
-          return bag ? bag->addScan(r, d, classifier.grid()) : Status::ok();
+          return session ? session->emitScan(r, d) : Status::ok();
         });
+    sum.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     progress.finish();
     if (!s) return s;
     sum.rejected_scans = classifier.stats().rejected_scans;
@@ -351,13 +361,14 @@ class ClassifyCommand : public Command {
       borrowed_beams_ += svdd_->noMaterialBeams();
     }
     if (!bag) return Status::ok();
-    if (Status c = bag->close(classifier.grid()); !c) return c;
+    if (Status f = session->finish(); !f) return f;
+    if (Status c = bag->close(); !c) return c;
     sum.grid_messages = bag->gridMessages();
     return writeMapOutputs(classifier, path, sum);
   }
 
   Status classifyDataset(const LoadedInputs& inputs, BeamClassifier& classifier, const LevelParams& levels,
-                         Predictions& pred) {
+                         Predictions& pred, RunSummary& sum) {
     const bool casia = !casia_.empty();
     const std::string dir = casia ? casia_ : kitti_;
     // Dataset points are in the sensor frame; the sensor description's mount puts them on the road.
@@ -371,6 +382,7 @@ class ClassifyCommand : public Command {
     Progress progress("classify", static_cast<int64_t>((*replay)->dataset().frames().size()));
     (*replay)->onProgress([&](int64_t done, int64_t) { progress.update(done); });
     BeamDecisions d;
+    const auto start = std::chrono::steady_clock::now();
     Status s = (*replay)->run(
         [&](const ScanResult& r, const DatasetScanLine&) {
           classifier.classify(r, d);
@@ -379,6 +391,7 @@ class ClassifyCommand : public Command {
           return Status::ok();
         },
         false);
+    sum.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     progress.finish();
     if (svdd_) {
       for (int64_t n : svdd_->borrowedBeams()) borrowed_beams_ += n;

@@ -1,8 +1,5 @@
 #include "tread/runtime/ClassifiedBagWriter.hpp"
 
-#include <cstring>
-#include <limits>
-
 #include <gtest/gtest.h>
 
 #include "TestData.hpp"
@@ -11,102 +8,80 @@
 namespace tread {
 namespace {
 
-ScanResult scanAt(int64_t stamp_ns) {
-  ScanResult r;
-  r.stamp_ns = stamp_ns;
-  r.has_pose = true;
-  r.point_odom = {
-      {1.0f, 0.5f, 0.02f}, {std::numeric_limits<float>::quiet_NaN(), 0.0f, 0.0f}, {1.2f, -0.5f, 0.0f}};
-  return r;
+PointCloud2Message cloudAt(int64_t stamp_ns) {
+  PointCloud2Message m;
+  m.stamp_ns = stamp_ns;
+  m.frame_id = "odom";
+  m.height = 1;
+  m.width = 1;
+  m.point_step = 4;
+  m.row_step = 4;
+  m.fields = {{"x", 0, 7, 1}};
+  m.data = {0, 0, 128, 63};  // 1.0f
+  m.is_dense = true;
+  return m;
 }
 
-BeamDecisions decisions() {
-  BeamDecisions d;
-  d.reset(3);
-  d.label = {labelCode(PredictedLabel::Obstacle), labelCode(PredictedLabel::Unknown),
-             labelCode(PredictedLabel::Traversable)};
-  d.score = {-0.3f, std::numeric_limits<float>::quiet_NaN(), 0.4f};
-  d.margin = {-0.9f, std::numeric_limits<float>::quiet_NaN(), 0.8f};
-  assignLevels(d, LevelParams{});
-  return d;
+OccupancyGridMessage gridAt(int64_t stamp_ns) {
+  OccupancyGridMessage m;
+  m.stamp_ns = stamp_ns;
+  m.frame_id = "odom";
+  m.resolution = 0.05f;
+  m.width = 3;
+  m.height = 2;
+  m.data = {-1, 0, 50, 100, 0, -1};
+  return m;
 }
 
-float floatAt(const std::vector<uint8_t>& data, size_t at) {
-  float v;
-  std::memcpy(&v, data.data() + at, sizeof v);
-  return v;
-}
-
-TEST(ClassifiedBagWriter, TheLabelledCloudHoldsEveryBeamWithAHitPoint) {
-  const PointCloud2Message m = labelledPointCloud(scanAt(7), decisions(), "odom");
-  EXPECT_EQ(m.width, 2u) << "the beam without a hit point is left out";
-  EXPECT_EQ(m.height, 1u);
-  EXPECT_EQ(m.row_step, m.width * m.point_step);
-  ASSERT_EQ(m.data.size(), m.row_step);
-  ASSERT_EQ(m.fields.size(), 6u);
-  EXPECT_EQ(m.fields[4].name, "label");
-  EXPECT_FLOAT_EQ(floatAt(m.data, 0), 1.0f);
-  EXPECT_FLOAT_EQ(floatAt(m.data, 12), -0.3f);
-  EXPECT_EQ(m.data[16], labelCode(PredictedLabel::Obstacle));
-  EXPECT_EQ(m.data[17], labelCode(TraversabilityLevel::Obstacle));
-  EXPECT_EQ(m.data[m.point_step + 16], labelCode(PredictedLabel::Traversable));
-  EXPECT_EQ(m.data[m.point_step + 17], labelCode(TraversabilityLevel::Safe));
-}
-
-TEST(ClassifiedBagWriter, WritesTheGridAtItsRateAndASelfDescribingBag) {
+TEST(ClassifiedBagWriter, WritesTheMessagesItIsGivenIntoASelfDescribingBag) {
   test::TempDir dir;
-  ObstacleGrid grid;
   auto w = ClassifiedBagWriter::create((dir / "out").string());
   ASSERT_TRUE(w) << w.status().message();
-  const BeamDecisions d = decisions();
-  for (int k = 0; k < 6; ++k) {  // 10 Hz scans for 0.5 s: grids at 0, 0.2, 0.4 s and the last one at 0.5 s
-    const ScanResult r = scanAt(k * 100'000'000LL);
-    grid.addScan(r.stamp_ns, {0.0, 0.0}, r.point_odom, d);
-    ASSERT_TRUE((*w)->addScan(r, d, grid));
-  }
-  ASSERT_TRUE((*w)->close(grid));
-  EXPECT_EQ((*w)->cloudMessages(), 6);
-  EXPECT_EQ((*w)->gridMessages(), 4);
+  ASSERT_TRUE((*w)->writeCloud(cloudAt(100)));
+  ASSERT_TRUE((*w)->writeGrid(gridAt(100)));
+  ASSERT_TRUE((*w)->writeCloud(cloudAt(200)));
+  ASSERT_TRUE((*w)->close());
+  EXPECT_EQ((*w)->cloudMessages(), 2);
+  EXPECT_EQ((*w)->gridMessages(), 1);
   auto bag = BagReader::open((dir / "out").string());
   ASSERT_TRUE(bag) << bag.status().message();
-  int grids = 0, clouds = 0;
   for (const BagTopic& t : (*bag)->topics()) {
     EXPECT_FALSE(t.message_definition.empty()) << t.name;
     EXPECT_EQ(t.definition_encoding, "ros2msg");
   }
+  std::vector<std::pair<std::string, int64_t>> order;
   BagMessage msg;
   for (;;) {
     auto more = (*bag)->next(msg);
     ASSERT_TRUE(more);
     if (!*more) break;
+    order.emplace_back(msg.topic, msg.log_time_ns);
     if (msg.topic == "/tread/grid") {
       auto g = decodeOccupancyGrid(msg.data);
       ASSERT_TRUE(g) << g.status().message();
-      EXPECT_EQ(g->width, 400u);
-      EXPECT_EQ(g->frame_id, "odom");
-      EXPECT_EQ(g->data.size(), 400u * 400u);
-      ++grids;
+      EXPECT_EQ(g->data, gridAt(100).data);
+      EXPECT_EQ(g->width, 3u);
     } else {
+      EXPECT_EQ(msg.topic, "/tread/classified_points");
       auto c = decodePointCloud2(msg.data);
       ASSERT_TRUE(c) << c.status().message();
-      EXPECT_EQ(c->width, 2u);
-      ++clouds;
+      EXPECT_EQ(c->data, cloudAt(0).data);
     }
   }
-  EXPECT_EQ(grids, 4);
-  EXPECT_EQ(clouds, 6);
+  const std::vector<std::pair<std::string, int64_t>> expected = {
+      {"/tread/classified_points", 100}, {"/tread/grid", 100}, {"/tread/classified_points", 200}};
+  EXPECT_EQ(order, expected) << "logged at the header stamps, in the order written";
 }
 
-TEST(ClassifiedBagWriter, ADroppedWriterLeavesNoBagAndABadRateIsRefused) {
+TEST(ClassifiedBagWriter, ADroppedWriterLeavesNoBag) {
   test::TempDir dir;
   {
     auto w = ClassifiedBagWriter::create((dir / "out").string());
     ASSERT_TRUE(w);
+    ASSERT_TRUE((*w)->writeCloud(cloudAt(1)));
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
-  ClassifiedBagOptions o;
-  o.grid_rate_hz = 0.0;
-  EXPECT_EQ(ClassifiedBagWriter::create((dir / "x").string(), o).status().code(), StatusCode::BadInput);
+  EXPECT_TRUE(test::strayEntries(dir.path(), {}).empty());
 }
 
 }  // namespace

@@ -1,0 +1,25 @@
+# Parameters of tread_node (doc/ros.md). Paths are absolute, or relative to the folder `ros2 launch` runs in.
+# The files are the ones `tread classify` reads: the node and the command classify with the same code.
+tread:
+  ros__parameters:
+    method: svdd                 # svdd (stored boundaries) | baseline (the conventional cascade)
+    robot: ""                    # robot description YAML (required), e.g. <tread>/data/robots/tetra_ds.yaml
+    sensor: ""                   # sensor description YAML ("": the one sensor the robot lists)
+    calib: ""                    # CALIB.yaml of `tread calibrate` ("": the description's nominal mount)
+    store: ""                    # svdd: boundary store folder of `tread train`
+    terrain: ""                  # svdd: one material for the whole run, or ...
+    material_map: ""             # svdd: ... a material map YAML (polygons in the odometry frame)
+    model: auto                  # svdd: auto | moving | single_scan
+    features_config: ""          # features.yaml ("": built-in defaults; must match the boundaries')
+    pipeline_config: ""          # pipeline.yaml ("": built-in; pipeline_skip_repeats.yaml beside this file
+                                 # skips a repeated scan stamp instead of reporting it)
+    runtime_config: ""           # runtime.yaml: levels, obstacle grid, drops ("": built-in defaults)
+    baseline_config: ""          # baseline: cascade parameters YAML ("": built-in defaults)
+    grid_rate_hz: 5.0            # OccupancyGrid messages per second of scan time, (0, 100]
+    odom_frame: odom             # frame of both outputs: the frame of the Odometry messages' poses
+    scan_topic: scan             # sensor_msgs/LaserScan in
+    imu_topic: imu               # sensor_msgs/Imu in
+    odom_topic: odom             # nav_msgs/Odometry in
+    points_topic: points         # sensor_msgs/PointCloud2 in (accepted and counted; not used yet)
+    grid_topic: tread/grid       # nav_msgs/OccupancyGrid out (reliable, transient local)
+    cloud_topic: tread/classified_points  # sensor_msgs/PointCloud2 out, one per scan

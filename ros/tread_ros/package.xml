@@ -1,0 +1,36 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>tread_ros</name>
+  <version>0.1.0</version>
+  <description>
+    ROS 2 node of tread: classifies every beam of a tilted 2D lidar (SVDD boundaries per floor material, or the
+    conventional baseline) and publishes the obstacle grid (nav_msgs/OccupancyGrid) and a labelled PointCloud2.
+    All logic lives in tread's libraries, built from the repository this package is part of (doc/ros.md).
+  </description>
+  <maintainer email="tread@example.org">tread maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <buildtool_depend>ament_cmake</buildtool_depend>
+
+  <depend>rclcpp</depend>
+  <depend>sensor_msgs</depend>
+  <depend>nav_msgs</depend>
+
+  <!-- tread's own libraries (built from source by this package's CMakeLists.txt) need these system packages.
+       rosdep keys where rosdep has one; libsvm-dev, libcli11-dev, liblz4-dev and libzstd-dev come from apt
+       (doc/ros.md lists the one apt-get line). -->
+  <build_depend>eigen</build_depend>
+  <build_depend>yaml-cpp</build_depend>
+  <build_depend>libceres-dev</build_depend>
+  <build_depend>libopencv-dev</build_depend>
+  <build_depend>sqlite3</build_depend>
+  <build_depend>zlib</build_depend>
+  <build_depend>pkg-config</build_depend>
+
+  <exec_depend>launch_ros</exec_depend>
+
+  <export>
+    <build_type>ament_cmake</build_type>
+  </export>
+</package>

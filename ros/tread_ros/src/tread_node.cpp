@@ -1,0 +1,138 @@
+// tread_node: the ROS 2 face of tread's runtime (doc/ros.md). Thin on purpose: it reads its parameters,
+// builds the classifier with tread::makeClassifier (the files `tread classify` reads), converts each message
+// with tread_ros/MessageConverter.hpp and hands it to a tread::ClassifierSession, and publishes what the
+// session emits. Everything else is in the tested library: tests/runtime/ClassifierSessionTest.cpp replays
+// bags through the same session calls and compares with `tread classify --map-out` byte for byte.
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <nav_msgs/msg/occupancy_grid.hpp>
+#include <nav_msgs/msg/odometry.hpp>
+#include <rclcpp/rclcpp.hpp>
+#include <sensor_msgs/msg/imu.hpp>
+#include <sensor_msgs/msg/laser_scan.hpp>
+#include <sensor_msgs/msg/point_cloud2.hpp>
+
+#include "tread/runtime/ClassifierSession.hpp"
+#include "tread/runtime/ClassifierSetup.hpp"
+#include "tread_ros/MessageConverter.hpp"
+
+namespace tread_ros {
+
+class TreadNode : public rclcpp::Node {
+ public:
+  explicit TreadNode(const rclcpp::NodeOptions& options) : rclcpp::Node("tread", options) {
+    tread::ClassifierFiles files;
+    files.method = declare_parameter<std::string>("method", files.method);
+    files.robot = declare_parameter<std::string>("robot", "");
+    files.sensor = declare_parameter<std::string>("sensor", "");
+    files.calib = declare_parameter<std::string>("calib", "");
+    files.features_config = declare_parameter<std::string>("features_config", "");
+    files.pipeline_config = declare_parameter<std::string>("pipeline_config", "");
+    files.runtime_config = declare_parameter<std::string>("runtime_config", "");
+    files.baseline_config = declare_parameter<std::string>("baseline_config", "");
+    files.store = declare_parameter<std::string>("store", "");
+    files.terrain = declare_parameter<std::string>("terrain", "");
+    files.material_map = declare_parameter<std::string>("material_map", "");
+    files.model = declare_parameter<std::string>("model", files.model);
+    tread::ClassifierSessionOptions session_options;
+    session_options.grid_rate_hz = declare_parameter<double>("grid_rate_hz", session_options.grid_rate_hz);
+    session_options.frame_id = declare_parameter<std::string>("odom_frame", session_options.frame_id);
+    const auto scan_topic = declare_parameter<std::string>("scan_topic", "scan");
+    const auto imu_topic = declare_parameter<std::string>("imu_topic", "imu");
+    const auto odom_topic = declare_parameter<std::string>("odom_topic", "odom");
+    const auto points_topic = declare_parameter<std::string>("points_topic", "points");
+    const auto grid_topic = declare_parameter<std::string>("grid_topic", "tread/grid");
+    const auto cloud_topic = declare_parameter<std::string>("cloud_topic", "tread/classified_points");
+
+    auto setup = tread::makeClassifier(
+        files, [this](const std::string& w) { RCLCPP_WARN(get_logger(), "%s", w.c_str()); });
+    if (!setup) throw std::runtime_error(setup.status().message());
+    setup_ = std::move(*setup);
+    setup_.classifier->setProblemCallback([this](const tread::PipelineProblem& p) {
+      RCLCPP_WARN_THROTTLE(get_logger(), *get_clock(), 5000, "%s", p.message.c_str());
+    });
+    auto session = tread::ClassifierSession::create(*setup_.classifier, session_options);
+    if (!session) throw std::runtime_error("grid_rate_hz / odom_frame: " + session.status().message());
+    session_ = std::move(*session);
+
+    // The grid: reliable and transient-local, so a planner or RViz that starts later gets the latest one.
+    grid_pub_ = create_publisher<nav_msgs::msg::OccupancyGrid>(grid_topic,
+                                                               rclcpp::QoS(1).reliable().transient_local());
+    // The labelled cloud: reliable (RViz's default subscription), shallow: a late cloud is worth nothing.
+    cloud_pub_ = create_publisher<sensor_msgs::msg::PointCloud2>(cloud_topic, rclcpp::QoS(5).reliable());
+    session_->setCloudCallback([this](const tread::PointCloud2Message& m) {
+      sensor_msgs::msg::PointCloud2 msg;
+      toRos(m, msg);
+      cloud_pub_->publish(msg);
+      return tread::Status::ok();
+    });
+    session_->setGridCallback([this](const tread::OccupancyGridMessage& m) {
+      nav_msgs::msg::OccupancyGrid msg;
+      toRos(m, msg);
+      grid_pub_->publish(msg);
+      return tread::Status::ok();
+    });
+
+    // Inputs: sensor-data QoS (best effort, shallow), what lidar, IMU and odometry drivers publish.
+    const rclcpp::SensorDataQoS sensor_qos;
+    scan_sub_ = create_subscription<sensor_msgs::msg::LaserScan>(
+        scan_topic, sensor_qos, [this](sensor_msgs::msg::LaserScan::ConstSharedPtr msg) {
+          if (tread::Status s = session_->onScan(laserScanFromRos(*msg), now().nanoseconds()); !s)
+            RCLCPP_ERROR_THROTTLE(get_logger(), *get_clock(), 5000, "%s: %s", scan_sub_->get_topic_name(),
+                                  s.message().c_str());
+        });
+    imu_sub_ = create_subscription<sensor_msgs::msg::Imu>(
+        imu_topic, sensor_qos, [this](sensor_msgs::msg::Imu::ConstSharedPtr msg) {
+          session_->onImu(imuFromRos(*msg), now().nanoseconds());
+        });
+    odom_sub_ = create_subscription<nav_msgs::msg::Odometry>(
+        odom_topic, sensor_qos, [this](nav_msgs::msg::Odometry::ConstSharedPtr msg) {
+          session_->onOdometry(odometryFromRos(*msg), now().nanoseconds());
+        });
+    points_sub_ = create_subscription<sensor_msgs::msg::PointCloud2>(
+        points_topic, sensor_qos, [this](sensor_msgs::msg::PointCloud2::ConstSharedPtr msg) {
+          session_->onPointCloud(pointCloudFromRos(*msg), now().nanoseconds());
+        });
+    RCLCPP_INFO(get_logger(), "tread %s on robot '%s', sensor '%s': %s -> %s, %s", files.method.c_str(),
+                setup_.robot.name.c_str(), setup_.sensor.id().c_str(), scan_sub_->get_topic_name(),
+                grid_pub_->get_topic_name(), cloud_pub_->get_topic_name());
+  }
+
+  ~TreadNode() override {
+    const tread::ClassifierSessionStats& st = session_->stats();
+    RCLCPP_INFO(
+        get_logger(),
+        "%ld scans (%ld rejected), %ld IMU, %ld odometry, %ld point clouds in; %ld clouds, %ld grids out",
+        static_cast<long>(st.scans), static_cast<long>(setup_.classifier->stats().rejected_scans),
+        static_cast<long>(st.imu), static_cast<long>(st.odometry), static_cast<long>(st.point_clouds),
+        static_cast<long>(st.clouds), static_cast<long>(st.grids));
+  }
+
+ private:
+  tread::ClassifierSetup setup_;
+  std::unique_ptr<tread::ClassifierSession> session_;
+  rclcpp::Publisher<nav_msgs::msg::OccupancyGrid>::SharedPtr grid_pub_;
+  rclcpp::Publisher<sensor_msgs::msg::PointCloud2>::SharedPtr cloud_pub_;
+  rclcpp::Subscription<sensor_msgs::msg::LaserScan>::SharedPtr scan_sub_;
+  rclcpp::Subscription<sensor_msgs::msg::Imu>::SharedPtr imu_sub_;
+  rclcpp::Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
+  rclcpp::Subscription<sensor_msgs::msg::PointCloud2>::SharedPtr points_sub_;
+};
+
+}  // namespace tread_ros
+
+int main(int argc, char** argv) {
+  rclcpp::init(argc, argv);
+  int exit_code = 0;
+  try {
+    rclcpp::spin(std::make_shared<tread_ros::TreadNode>(rclcpp::NodeOptions()));
+  } catch (const std::exception& e) {
+    // Bad parameters or files: one line naming the file and the problem, as `tread classify` prints it.
+    RCLCPP_FATAL(rclcpp::get_logger("tread"), "%s", e.what());
+    exit_code = 2;
+  }
+  rclcpp::shutdown();
+  return exit_code;
+}

@@ -1,0 +1,96 @@
+#pragma once
+/// @file ClassifierSession.hpp
+/// What the ROS 2 node does, without ROS (doc/ros.md): the messages its subscriptions receive (the io structs
+/// of LaserScan, Imu, Odometry and PointCloud2) go in in arrival order, are converted by io's message
+/// converter and drive a Classifier; per classified scan a labelled PointCloud2 comes out, and the rolling
+/// obstacle grid as nav_msgs/OccupancyGrid at a fixed rate of scan time. `tread classify --map-out` writes
+/// exactly what a session emits (its bag is ClassifiedBagWriter's), so a bag replay and the node publish the
+/// same bytes.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "tread/core/OccupancyRaster.hpp"
+#include "tread/core/Status.hpp"
+#include "tread/io/RosMessages.hpp"
+#include "tread/runtime/Classifier.hpp"
+
+namespace tread {
+
+struct ClassifierSessionOptions {
+  double grid_rate_hz = 5.0;      ///< OccupancyGrid messages per second of scan time (the planner's rate)
+  std::string frame_id = "odom";  ///< frame of both outputs: the odometry frame the hit points are in
+};
+
+/// What a session has received and emitted.
+struct ClassifierSessionStats {
+  int64_t scans = 0;     ///< LaserScan messages received
+  int64_t imu = 0;       ///< Imu messages received
+  int64_t odometry = 0;  ///< Odometry messages received
+  int64_t point_clouds =
+      0;               ///< PointCloud2 messages received (counted only: the 3D terrain path is not wired)
+  int64_t clouds = 0;  ///< labelled PointCloud2 messages emitted (one per classified scan)
+  int64_t grids = 0;   ///< OccupancyGrid messages emitted
+};
+
+/// The labelled points of one scan in the odometry frame: fields x, y, z, score (FLOAT32), label, level
+/// (UINT8); one point per beam with a hit point (unorganised, height 1).
+PointCloud2Message labelledPointCloud(const ScanResult& scan, const BeamDecisions& decisions,
+                                      const std::string& frame_id);
+/// nav_msgs/OccupancyGrid of a raster (origin = its lower-left corner, no rotation).
+OccupancyGridMessage occupancyGridMessage(const OccupancyRaster& raster, int64_t stamp_ns,
+                                          const std::string& frame_id);
+
+/// One stream of messages through one Classifier. Not thread-safe: a node calls it from one callback group.
+class ClassifierSession {
+ public:
+  /// Called with each output message; an error stops the caller's loop (a bag write that failed).
+  using CloudCallback = std::function<Status(const PointCloud2Message& cloud)>;
+  using GridCallback = std::function<Status(const OccupancyGridMessage& grid)>;
+
+  /// @param classifier driven by this session (it must outlive the session).
+  /// @return BadInput for a grid rate outside (0, 100] Hz or an empty frame id.
+  [[nodiscard]] static Expected<std::unique_ptr<ClassifierSession>> create(
+      Classifier& classifier, const ClassifierSessionOptions& options = {});
+
+  void setCloudCallback(CloudCallback callback) { on_cloud_ = std::move(callback); }
+  void setGridCallback(GridCallback callback) { on_grid_ = std::move(callback); }
+
+  // The subscription callbacks. receive_time_ns is the message's arrival time (a node's clock, a bag's log
+  // time): the stamp of messages whose header stamp is 0.
+  void onImu(const ImuMessage& imu, int64_t receive_time_ns);
+  void onOdometry(const OdometryMessage& odometry, int64_t receive_time_ns);
+  /// Classifies the scan and emits its outputs. @return what Classifier::onScan returns (a repeated stamp
+  ///   under RepeatedStamp::Error), or the first error of an output callback.
+  [[nodiscard]] Status onScan(const LaserScan& scan, int64_t receive_time_ns);
+  /// Accepted and counted: the Classifier has no 3D terrain input yet (issue 12 wires it).
+  void onPointCloud(const PointCloud2Message& cloud, int64_t receive_time_ns);
+
+  /// Emits the outputs of a scan the classifier has just classified: the labelled cloud, and the grid when no
+  /// grid was emitted yet or a grid period of scan time has passed since the last one. onScan calls it; a
+  /// driver that feeds the Classifier itself (BagReplay in `tread classify`) calls it per classified scan.
+  [[nodiscard]] Status emitScan(const ScanResult& scan, const BeamDecisions& decisions);
+  /// End of the stream (the end of a bag): emits a last grid at the last scan's stamp unless one was emitted
+  /// there already. A live node never ends its stream, so it does not call this.
+  [[nodiscard]] Status finish();
+
+  const ClassifierSessionStats& stats() const { return stats_; }
+  const ClassifierSessionOptions& options() const { return options_; }
+
+ private:
+  ClassifierSession(Classifier& classifier, const ClassifierSessionOptions& options);
+  Status emitGrid(int64_t stamp_ns);
+
+  Classifier& classifier_;
+  ClassifierSessionOptions options_;
+  int64_t period_ns_ = 0;
+  int64_t last_grid_ns_ = 0;
+  int64_t last_scan_ns_ = 0;
+  CloudCallback on_cloud_;
+  GridCallback on_grid_;
+  ClassifierSessionStats stats_;
+};
+
+}  // namespace tread

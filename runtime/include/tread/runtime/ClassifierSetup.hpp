@@ -1,0 +1,76 @@
+#pragma once
+/// @file ClassifierSetup.hpp
+/// A Classifier made from the files a run names: robot, sensor, calibration, the feature, pipeline and
+/// runtime configuration, and either the SVDD boundary store with a terrain or material map, or the
+/// baseline's configuration. Loaded and checked the way `tread classify --bag` loads them, so that the ROS 2
+/// node (which calls this with its parameters) classifies exactly as the command does.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <optional>
+
+#include "tread/core/RobotModel.hpp"
+#include "tread/core/SensorModel.hpp"
+#include "tread/core/Status.hpp"
+#include "tread/features/FeatureConfig.hpp"
+#include "tread/io/CalibrationFile.hpp"
+#include "tread/runtime/Classifier.hpp"
+#include "tread/runtime/MaterialSource.hpp"
+#include "tread/runtime/SvddBeamClassifier.hpp"
+
+namespace tread {
+
+/// The files of a run ("" = not given) and the method.
+struct ClassifierFiles {
+  std::string method = "svdd";  ///< "svdd" (stored boundaries) or "baseline" (the conventional cascade)
+  std::string robot;            ///< robot description YAML (required)
+  std::string sensor;           ///< sensor description YAML ("": the one sensor the robot lists)
+  std::string calib;            ///< CALIB.yaml of `tread calibrate`
+  std::string features_config;  ///< features.yaml
+  std::string pipeline_config;  ///< pipeline.yaml (IMU, stamp, de-skew policies)
+  std::string runtime_config;   ///< runtime.yaml (levels, grid, drops)
+  std::string baseline_config;  ///< baseline.yaml (baseline only)
+  std::string store;            ///< boundary store folder (svdd only)
+  std::string terrain;          ///< one material for the whole run (svdd: this or material_map)
+  std::string material_map;     ///< material map YAML (svdd: this or terrain)
+  std::string model = "auto";   ///< svdd: "auto", "moving" or "single_scan"
+};
+
+/// A ready classifier and what was loaded for it.
+struct ClassifierSetup {
+  std::unique_ptr<Classifier> classifier;  ///< calibrated when a calibration was given
+  RobotModel robot;
+  SensorModel sensor;
+  std::string fallback_terrain;  ///< svdd: the boundary used for terrain without its own ("")
+  std::vector<std::string> terrains_without_boundary;  ///< svdd: the materials that use the fallback
+};
+
+/// The SVDD beam classifier of a run: the store's boundaries for the run's materials, checked against the
+/// run's beam table, feature configuration and calibration (a boundary of another calibration warns).
+struct SvddRunClassifier {
+  std::unique_ptr<SvddBeamClassifier> classifier;
+  std::shared_ptr<const MaterialSource> source;        ///< `terrain` or `material_map`
+  std::string fallback_terrain;                        ///< the boundary used for terrain without its own
+  std::vector<std::string> terrains_without_boundary;  ///< the materials that use the fallback
+};
+
+/// The boundaries of `store` for `robot_name` and the sensor, for one terrain or a material map (exactly one
+/// of them non-empty). `tread classify` and makeClassifier() both build their SVDD classifier here.
+/// @return what BoundaryStore::open, loadMaterialSource and loadRunBoundaries return.
+[[nodiscard]] Expected<SvddRunClassifier> makeSvddRunClassifier(
+    const std::string& store, const std::string& terrain, const std::string& material_map,
+    SvddModelChoice model, const std::string& robot_name, const SensorModel& sensor,
+    const FeatureConfig& features, const std::optional<SensorCalibration>& calibration,
+    const LevelParams& levels, const std::function<void(const std::string&)>& warn);
+
+/// Loads every file and builds the classifier. Warnings (a boundary trained with another calibration, a
+/// material scored with the fallback boundary the first time it is met) go to `warn`, one line each.
+/// @return BadInput naming the file and the problem (or the missing parameter: "robot", "store", "terrain or
+///   material_map", the method), NotFound for a missing file; nothing is half-made.
+[[nodiscard]] Expected<ClassifierSetup> makeClassifier(
+    const ClassifierFiles& files, const std::function<void(const std::string&)>& warn = {});
+
+}  // namespace tread

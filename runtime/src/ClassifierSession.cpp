@@ -1,0 +1,125 @@
+#include "tread/runtime/ClassifierSession.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "tread/io/MessageConversion.hpp"
+
+namespace tread {
+namespace {
+
+constexpr uint8_t kUint8 = 2, kFloat32 = 7;  // sensor_msgs/PointField datatypes
+constexpr uint32_t kPointStep = 18;          // x y z score (4 x 4 bytes) + label + level
+constexpr double kMaxGridRateHz = 100.0;     // above a planner's needs; a full 400 x 400 grid is 160 kB
+
+void put(std::vector<uint8_t>& data, size_t at, float v) {
+  std::memcpy(data.data() + at, &v, sizeof v);  // little-endian host (is_bigendian false)
+}
+
+}  // namespace
+
+PointCloud2Message labelledPointCloud(const ScanResult& scan, const BeamDecisions& d,
+                                      const std::string& frame_id) {
+  PointCloud2Message m;
+  m.stamp_ns = scan.stamp_ns;
+  m.frame_id = frame_id;
+  m.height = 1;
+  m.is_bigendian = false;
+  m.is_dense = true;
+  m.point_step = kPointStep;
+  m.fields = {{"x", 0, kFloat32, 1},      {"y", 4, kFloat32, 1},    {"z", 8, kFloat32, 1},
+              {"score", 12, kFloat32, 1}, {"label", 16, kUint8, 1}, {"level", 17, kUint8, 1}};
+  const size_t n = std::min(scan.point_odom.size(), d.label.size());
+  for (size_t b = 0; b < n; ++b) {
+    const Eigen::Vector3f& p = scan.point_odom[b];
+    if (!p.allFinite()) continue;
+    const size_t at = m.data.size();
+    m.data.resize(at + kPointStep);
+    put(m.data, at, p.x());
+    put(m.data, at + 4, p.y());
+    put(m.data, at + 8, p.z());
+    put(m.data, at + 12, d.score[b]);
+    m.data[at + 16] = d.label[b];
+    m.data[at + 17] = b < d.level.size() ? d.level[b] : labelCode(TraversabilityLevel::Unknown);
+    m.is_dense = m.is_dense && std::isfinite(d.score[b]);
+  }
+  m.width = static_cast<uint32_t>(m.data.size() / kPointStep);
+  m.row_step = m.width * kPointStep;
+  return m;
+}
+
+OccupancyGridMessage occupancyGridMessage(const OccupancyRaster& raster, int64_t stamp_ns,
+                                          const std::string& frame_id) {
+  OccupancyGridMessage m;
+  m.stamp_ns = stamp_ns;
+  m.frame_id = frame_id;
+  m.map_load_time_ns = stamp_ns;
+  m.resolution = static_cast<float>(raster.resolution);
+  m.width = static_cast<uint32_t>(raster.width);
+  m.height = static_cast<uint32_t>(raster.height);
+  m.origin_position = {raster.origin_x, raster.origin_y, 0.0};
+  m.data = raster.values;
+  return m;
+}
+
+ClassifierSession::ClassifierSession(Classifier& classifier, const ClassifierSessionOptions& options)
+    : classifier_(classifier),
+      options_(options),
+      period_ns_(static_cast<int64_t>(std::llround(1e9 / options.grid_rate_hz))) {}
+
+Expected<std::unique_ptr<ClassifierSession>> ClassifierSession::create(
+    Classifier& classifier, const ClassifierSessionOptions& options) {
+  if (!(options.grid_rate_hz > 0.0 && options.grid_rate_hz <= kMaxGridRateHz))
+    return Status::badInput("grid rate: must lie in (0, 100] Hz");
+  if (options.frame_id.empty()) return Status::badInput("frame id: must not be empty");
+  return std::unique_ptr<ClassifierSession>(new ClassifierSession(classifier, options));
+}
+
+void ClassifierSession::onImu(const ImuMessage& imu, int64_t receive_time_ns) {
+  classifier_.onImu(toImuSample(imu, receive_time_ns));
+  ++stats_.imu;
+}
+
+void ClassifierSession::onOdometry(const OdometryMessage& odometry, int64_t receive_time_ns) {
+  classifier_.onOdometry(toOdometrySample(odometry, receive_time_ns));
+  ++stats_.odometry;
+}
+
+Status ClassifierSession::onScan(const LaserScan& scan, int64_t receive_time_ns) {
+  ++stats_.scans;
+  if (Status s = classifier_.onScan(scan, receive_time_ns); !s) return s;
+  if (!classifier_.lastScanClassified()) return Status::ok();  // skipped (repeated stamp) or rejected
+  return emitScan(classifier_.lastScan(), classifier_.lastDecisions());
+}
+
+void ClassifierSession::onPointCloud(const PointCloud2Message&, int64_t) {
+  ++stats_.point_clouds;
+}
+
+Status ClassifierSession::emitGrid(int64_t stamp_ns) {
+  const OccupancyGridMessage grid =
+      occupancyGridMessage(classifier_.grid().window(stamp_ns), stamp_ns, options_.frame_id);
+  if (on_grid_)
+    if (Status s = on_grid_(grid); !s) return s;
+  last_grid_ns_ = stamp_ns;
+  ++stats_.grids;
+  return Status::ok();
+}
+
+Status ClassifierSession::emitScan(const ScanResult& scan, const BeamDecisions& decisions) {
+  if (on_cloud_)
+    if (Status s = on_cloud_(labelledPointCloud(scan, decisions, options_.frame_id)); !s) return s;
+  ++stats_.clouds;
+  last_scan_ns_ = scan.stamp_ns;
+  // Scan time, not wall time: a replay at any speed and the live robot give the same grids.
+  if (stats_.grids == 0 || scan.stamp_ns - last_grid_ns_ >= period_ns_) return emitGrid(scan.stamp_ns);
+  return Status::ok();
+}
+
+Status ClassifierSession::finish() {
+  if (stats_.clouds > 0 && last_grid_ns_ != last_scan_ns_) return emitGrid(last_scan_ns_);
+  return Status::ok();
+}
+
+}  // namespace tread

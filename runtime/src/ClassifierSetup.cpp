@@ -1,0 +1,147 @@
+#include "tread/runtime/ClassifierSetup.hpp"
+
+#include <optional>
+#include <stdexcept>
+
+#include "tread/baseline/CascadeConfigFile.hpp"
+#include "tread/features/FeatureConfigFile.hpp"
+#include "tread/io/CalibrationFile.hpp"
+#include "tread/io/DescriptionYaml.hpp"
+#include "tread/runtime/BaselineBeamClassifier.hpp"
+#include "tread/runtime/ClassifierConfigFile.hpp"
+#include "tread/runtime/MaterialMap.hpp"
+#include "tread/runtime/RunBoundaries.hpp"
+#include "tread/runtime/ScanPipelineConfigFile.hpp"
+#include "tread/runtime/SvddBeamClassifier.hpp"
+
+namespace tread {
+namespace {
+
+/// The SVDD classifier of the run's files, telling `warn` once per material that borrows a boundary.
+Expected<std::unique_ptr<BeamClassifier>> svddClassifier(const ClassifierFiles& files,
+                                                         const ScanPipelineConfig& config,
+                                                         const std::optional<SensorCalibration>& calibration,
+                                                         const LevelParams& levels,
+                                                         const std::function<void(const std::string&)>& warn,
+                                                         ClassifierSetup& setup) {
+  auto choice = parseSvddModelChoice(files.model);
+  if (!choice) return choice.status();
+  auto run = makeSvddRunClassifier(files.store, files.terrain, files.material_map, *choice, setup.robot.name,
+                                   setup.sensor, config.features, calibration, levels, warn);
+  if (!run) return run.status();
+  setup.fallback_terrain = run->fallback_terrain;
+  setup.terrains_without_boundary = run->terrains_without_boundary;
+  run->classifier->setNoticeCallback(
+      [warn, names = run->source->names(), fallback = run->fallback_terrain](int material) {
+        if (!warn) return;
+        const std::string what = material < 0 ? "hit points without a material"
+                                              : "terrain '" + names[static_cast<size_t>(material)] + "'";
+        warn(what + " has no boundary of its own: scored with the tightest stored boundary ('" + fallback +
+             "') and labelled at least risky");
+      });
+  return std::unique_ptr<BeamClassifier>(std::move(run->classifier));
+}
+
+}  // namespace
+
+Expected<SvddRunClassifier> makeSvddRunClassifier(const std::string& store, const std::string& terrain,
+                                                  const std::string& material_map, SvddModelChoice model,
+                                                  const std::string& robot_name, const SensorModel& sensor,
+                                                  const FeatureConfig& features,
+                                                  const std::optional<SensorCalibration>& calibration,
+                                                  const LevelParams& levels,
+                                                  const std::function<void(const std::string&)>& warn) {
+  auto opened = BoundaryStore::open(store, false);
+  if (!opened) return opened.status();
+  auto source = loadMaterialSource(terrain, material_map);
+  if (!source) return source.status();
+  BoundaryExpectations expect;
+  expect.beam_count = sensor.beamCount();
+  expect.angle_min = sensor.angleMin();
+  expect.angle_increment = sensor.angleIncrement();
+  expect.feature_config_hash = featureConfigHash(features);
+  expect.calibration_hash = calibration ? calibrationHash(*calibration) : "";
+  expect.warn = [warn](const std::string& w) {
+    if (warn) warn(w);
+  };
+  auto run = loadRunBoundaries(*opened, robot_name, sensor.id(), (*source)->names(), expect);
+  if (!run) return run.status();
+  SvddRunClassifier made;
+  made.source = *source;
+  made.fallback_terrain = run->fallback_terrain;
+  made.terrains_without_boundary = run->missing;
+  made.classifier = std::make_unique<SvddBeamClassifier>(std::move(run->set), *source, model, levels);
+  return made;
+}
+
+Expected<ClassifierSetup> makeClassifier(const ClassifierFiles& files,
+                                         const std::function<void(const std::string&)>& warn) {
+  const bool svdd = files.method == "svdd";
+  if (!svdd && files.method != "baseline")
+    return Status::badInput("method: unknown method '" + files.method + "' (known: svdd, baseline)");
+  if (files.robot.empty()) return Status::badInput("robot: a robot description YAML is required");
+  if (svdd && (files.store.empty() || files.terrain.empty() == files.material_map.empty()))
+    return Status::badInput("method svdd: needs a store and one of terrain or material_map");
+  if (!svdd && !files.store.empty()) return Status::badInput("store: applies to method svdd only");
+  ClassifierSetup setup;
+  auto robot = loadRobotDescription(files.robot);
+  if (!robot) return robot.status();
+  setup.robot = std::move(*robot);
+  auto sensor =
+      files.sensor.empty() ? loadRobotSensor(files.robot, setup.robot) : loadSensorDescription(files.sensor);
+  if (!sensor) return sensor.status();
+  setup.sensor = std::move(*sensor);
+  std::optional<SensorCalibration> calibration;
+  if (!files.calib.empty()) {
+    auto calib = loadCalibration(files.calib);
+    if (!calib) return calib.status();
+    if (Status s = checkCalibrationMatches(*calib, setup.sensor, files.calib); !s) return s;
+    calibration = std::move(*calib);
+  }
+  ScanPipelineConfig config;
+  if (!files.features_config.empty()) {
+    auto features = loadFeatureConfig(files.features_config);
+    if (!features) return features.status();
+    config.features = *features;
+  }
+  if (!files.pipeline_config.empty()) {
+    auto pipeline = loadScanPipelineConfig(files.pipeline_config, config);
+    if (!pipeline) return pipeline.status();
+    config = *pipeline;
+  }
+  ClassifierParams params;
+  if (!files.runtime_config.empty()) {
+    auto runtime = loadClassifierConfig(files.runtime_config);
+    if (!runtime) return runtime.status();
+    params = *runtime;
+  }
+  std::unique_ptr<BeamClassifier> beams;
+  if (svdd) {
+    auto made = svddClassifier(files, config, calibration, params.levels, warn, setup);
+    if (!made) return made.status();
+    beams = std::move(*made);
+  } else {
+    CascadeParams cascade;
+    if (!files.baseline_config.empty()) {
+      auto loaded = loadCascadeConfig(files.baseline_config);
+      if (!loaded) return loaded.status();
+      cascade = *loaded;
+    }
+    beams = std::make_unique<BaselineBeamClassifier>(setup.robot, cascade, setup.sensor.rangeNoiseSigma());
+  }
+  // The Classifier sets compute_features from the beam classifier's needs (the baseline reads heights only).
+  try {
+    setup.classifier = std::make_unique<Classifier>(setup.sensor, config, std::move(beams), params);
+  } catch (const std::invalid_argument& e) {
+    // The configuration readers check their ranges; this is what they cannot see (combinations).
+    return Status::badInput(
+        (files.runtime_config.empty() ? std::string("configuration") : files.runtime_config) + ": " +
+        e.what());
+  }
+  if (calibration)
+    if (Status s = setup.classifier->setCalibration(calibration->mount, calibration->range_bias); !s)
+      return s;
+  return setup;
+}
+
+}  // namespace tread
