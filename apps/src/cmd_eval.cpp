@@ -5,9 +5,12 @@
 #include "Command.hpp"
 #include "tread/eval/EvalReport.hpp"
 #include "tread/eval/Evaluator.hpp"
+#include "tread/eval/GridEvaluator.hpp"
+#include "tread/eval/GridTruth.hpp"
 #include "tread/eval/LabelMap.hpp"
 #include "tread/eval/TruthLoader.hpp"
 #include "tread/io/AtomicFile.hpp"
+#include "tread/io/DescriptionYaml.hpp"
 #include "tread/io/OutputPath.hpp"
 #include "tread/io/PredictionsFile.hpp"
 
@@ -19,11 +22,23 @@ class EvalCommand : public Command {
   std::string name() const override { return "eval"; }
   std::string description() const override {
     return "Precision, recall, specificity (traversable = positive), coverage, per obstacle type and height, "
-           "ROC/AUC";
+           "ROC/AUC; with --grid, object detection before the stopping distance and false-occupied cells";
   }
 
   void setup(CLI::App& sub) override {
-    sub.add_option("--pred", preds_, "Predictions file (repeat for side-by-side columns)")->required();
+    sub.add_option(
+        "--pred", preds_,
+        "Predictions file (repeat for side-by-side columns); with --grid, the single-scan labels of "
+        "each grid, in the same order");
+    sub.add_option(
+        "--grid", grids_,
+        "Classified bag (`classify --map-out DIR`: DIR/classified) to score against the simulator's "
+        "objects (repeat for side-by-side columns; doc/eval.md, \"Grid evaluation\")");
+    sub.add_option("--robot", robot_,
+                   "--grid: robot YAML whose footprint and stopping figures to use (default: the truth's "
+                   "objects.yaml robot)");
+    sub.add_flag("--at-max-speed", at_max_speed_,
+                 "--grid: stopping distance at the robot's max_speed instead of its true speed");
     sub.add_option(
            "--truth", truth_,
            "Simulator truth folder (BAG/truth or BAG) or a labelled dataset folder (with --label-map)")
@@ -35,6 +50,10 @@ class EvalCommand : public Command {
   }
 
   int run(CLI::App&) override {
+    if (!grids_.empty()) return runGrid();
+    if (preds_.empty()) return reportStatus(Status::badInput("eval: give --pred PRED (or --grid BAG)"));
+    if (!robot_.empty() || at_max_speed_)
+      return reportStatus(Status::badInput("eval: --robot and --at-max-speed apply to --grid only"));
     // Every input and both outputs, before anything is opened or written (io/OutputPath.hpp).
     PathCheck paths;
     for (const auto& p : preds_) paths.input("--pred", p);
@@ -112,6 +131,69 @@ class EvalCommand : public Command {
   }
 
  private:
+  // tread eval --grid: the published grids (and single-scan labels) against truth/objects.yaml.
+  int runGrid() {
+    PathCheck paths;
+    for (const auto& g : grids_) paths.input("--grid", g, InputKind::Folder);
+    for (const auto& p : preds_) paths.input("--pred", p);
+    paths.input("--truth", truth_, InputKind::Folder).input("--robot", robot_).output("--json-out", json_);
+    if (Status s = paths.check(); !s) return reportStatus(s);
+    if (!label_map_.empty() || !roc_.empty())
+      return reportStatus(Status::badInput("eval: --label-map and --roc do not apply to --grid"));
+    if (!preds_.empty() && preds_.size() != grids_.size())
+      return reportStatus(Status::badInput("eval: " + std::to_string(preds_.size()) + " --pred for " +
+                                           std::to_string(grids_.size()) +
+                                           " --grid; give one predictions file per grid, or none"));
+    auto truth = loadGridTruth(truth_);
+    if (!truth) return reportStatus(truth.status());
+    if (!robot_.empty()) {
+      auto robot = loadRobotDescription(robot_);
+      if (!robot) return reportStatus(robot.status());
+      truth->robot = *robot;
+    }
+    GridEvaluatorParams params;
+    params.stop_at_max_speed = at_max_speed_;
+    std::vector<GridEvaluation> results;
+    for (size_t k = 0; k < grids_.size(); ++k) {
+      GridEvaluator evaluator(*truth, params);
+      if (Status s = evaluator.addBag(grids_[k]); !s.isOk()) return reportStatus(s);
+      std::string name = std::filesystem::path(grids_[k]).lexically_normal().string();
+      if (!preds_.empty()) {
+        auto pred = readPredictions(preds_[k]);
+        if (!pred) return reportStatus(pred.status());
+        // The simulator's stamps start at the same epoch for every seed, so predictions of another drive of
+        // the same scene would line up by stamp: compare the bag they were classified from.
+        const std::filesystem::path truth_dir(truth->dir);
+        const auto input = pred->meta.find("input");
+        std::error_code ec;
+        if (input != pred->meta.end() && std::filesystem::exists(input->second, ec) &&
+            !std::filesystem::equivalent(input->second, truth_dir.parent_path(), ec) &&
+            !std::filesystem::equivalent(input->second, truth_dir, ec))
+          return reportStatus(Status::badInput(preds_[k] + ": predictions of " + input->second +
+                                               ", not of the truth's bag " +
+                                               truth_dir.parent_path().string()));
+        if (Status s = evaluator.addPredictions(*pred, preds_[k]); !s.isOk()) return reportStatus(s);
+        if (auto m = pred->meta.find("method"); m != pred->meta.end()) name = m->second;
+      }
+      results.push_back(evaluator.result(name));
+    }
+    for (size_t a = 0; a < results.size(); ++a)
+      for (size_t b = a + 1; b < results.size(); ++b)
+        if (results[a].name == results[b].name)
+          for (size_t k = 0; k < results.size(); ++k) results[k].name = grids_[k];
+    const std::string json = gridEvaluationJson(results, *truth, params);
+    if (!json_.empty())
+      if (Status s = writeFileAtomic(json_, json + "\n"); !s.isOk()) return reportStatus(s);
+    if (json_stdout_)
+      std::cout << json << "\n";
+    else
+      std::cout << gridEvaluationText(results, *truth, params);
+    return kExitOk;
+  }
+
+  std::vector<std::string> grids_;
+  std::string robot_;
+  bool at_max_speed_ = false;
   std::vector<std::string> preds_;
   std::string truth_, label_map_, json_, roc_;
   bool json_stdout_ = false;

@@ -8,6 +8,12 @@ wheel_radius: 0.32
 max_step_up: 0.05
 max_step_down: 0.05
 max_slope: 0.25
+# Stopping: the 50 km/h urban speed limit, 6 m/s^2 firm braking of a passenger car on dry asphalt (an
+# emergency stop reaches about 8), 0.5 s from detection to full brake pressure of an automated car.
+# s_stop at max_speed = 16.1 + 7.0 = 23.1 m.
+max_speed: 13.9
+max_decel: 6.0
+reaction_time: 0.5
 footprint: [[-2.45, -0.9], [2.05, -0.9], [2.05, 0.9], [-2.45, 0.9]]
 sensors:
   - name: roof_lidar

@@ -45,11 +45,88 @@ RocCurve RocCurve::compute(std::vector<std::pair<float, bool>> samples) {
   return c;
 }
 
+namespace {
+
+constexpr int kRocSize = 640;   // image width and height [px]
+constexpr int kRocMargin = 60;  // plot area inset from every image edge [px]
+constexpr int kLegendPad = 8;   // inside the legend box, and its gap to the plot frame [px]
+constexpr int kSwatch = 20;     // colour swatch length [px]
+constexpr int kSwatchGap = 6;   // swatch to text [px]
+constexpr int kLineGap = 8;     // between entries [px]
+constexpr int kImageInset = 2;  // the box never touches the image edge [px]
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+constexpr double kLegendScales[] = {0.45, 0.4, 0.35, 0.3};  // tried in order until the widest label fits
+
+}  // namespace
+
+RocLegendLayout rocLegendLayout(const std::vector<std::string>& labels, int image_width, int image_height) {
+  RocLegendLayout out;
+  const int max_width = image_width - 2 * kImageInset;
+  const int max_text = max_width - 2 * kLegendPad - kSwatch - kSwatchGap;
+  std::vector<std::string> text = labels;
+  auto widest = [&](double scale, int& ascent, int& descent) {
+    int w = 0;
+    ascent = descent = 0;
+    for (const std::string& t : text) {
+      int base = 0;
+      const cv::Size sz = cv::getTextSize(t, kFont, scale, 1, &base);
+      w = std::max(w, sz.width);
+      ascent = std::max(ascent, sz.height);
+      descent = std::max(descent, base);
+    }
+    return w;
+  };
+  int ascent = 0, descent = 0, text_width = 0;
+  for (double scale : kLegendScales) {
+    out.font_scale = scale;
+    text_width = widest(scale, ascent, descent);
+    const int n = static_cast<int>(text.size());
+    const int height = 2 * kLegendPad + n * (ascent + descent) + std::max(0, n - 1) * kLineGap;
+    if (text_width <= max_text && height <= image_height - 2 * kImageInset) break;
+  }
+  // Even the smallest font is too wide: shorten the long labels in the middle (a name's start and the AUC at
+  // its end are what tells the curves apart), keeping as many characters as fit.
+  for (std::string& t : text) {
+    int base = 0;
+    const std::string whole = t;
+    for (size_t keep = whole.size(); cv::getTextSize(t, kFont, out.font_scale, 1, &base).width > max_text;) {
+      if (keep == 0) break;
+      --keep;
+      t = whole.substr(0, keep / 2) + "..." + whole.substr(whole.size() - (keep - keep / 2));
+    }
+  }
+  text_width = widest(out.font_scale, ascent, descent);
+  const int line = ascent + descent + kLineGap;
+  const int n = static_cast<int>(text.size());
+  out.width = 2 * kLegendPad + kSwatch + kSwatchGap + text_width;
+  out.height = 2 * kLegendPad + n * (ascent + descent) + std::max(0, n - 1) * kLineGap;
+  // Lower right of the plot, moved left (then up) as far as needed to stay inside the image.
+  const int plot_right = image_width - kRocMargin, plot_bottom = image_height - kRocMargin;
+  out.left = std::max(kImageInset,
+                      std::min(plot_right - kLegendPad - out.width, image_width - kImageInset - out.width));
+  out.top = std::max(
+      kImageInset, std::min(plot_bottom - kLegendPad - out.height, image_height - kImageInset - out.height));
+  for (int i = 0; i < n; ++i) {
+    RocLegendEntry e;
+    e.text = text[static_cast<size_t>(i)];
+    int base = 0;
+    const cv::Size sz = cv::getTextSize(e.text, kFont, out.font_scale, 1, &base);
+    e.text_width = sz.width;
+    e.text_ascent = sz.height;
+    e.text_descent = base;
+    e.swatch_x = out.left + kLegendPad;
+    e.text_x = e.swatch_x + kSwatch + kSwatchGap;
+    e.baseline = out.top + kLegendPad + ascent + i * line;
+    out.entries.push_back(std::move(e));
+  }
+  return out;
+}
+
 Status writeRocPng(const std::string& path, const std::vector<RocCurve>& curves,
                    const std::vector<std::string>& names) {
   if (curves.size() != names.size()) return Status::badInput(path + ": one name per ROC curve needed");
-  constexpr int kSize = 640;
-  constexpr int kMargin = 60;
+  constexpr int kSize = kRocSize;
+  constexpr int kMargin = kRocMargin;
   constexpr int kPlot = kSize - 2 * kMargin;
   cv::Mat img(kSize, kSize, CV_8UC3, cv::Scalar(255, 255, 255));
   auto px = [&](double fpr, double tpr) {
@@ -79,18 +156,31 @@ Status writeRocPng(const std::string& path, const std::vector<RocCurve>& curves,
               cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
   const cv::Scalar colours[] = {{200, 80, 0},  {0, 0, 200},   {0, 150, 0},
                                 {150, 0, 150}, {0, 140, 200}, {90, 90, 90}};
+  std::vector<std::string> labels;
   for (size_t c = 0; c < curves.size(); ++c) {
-    const cv::Scalar col = colours[c % std::size(colours)];
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "  AUC %.4f", curves[c].auc());
+    labels.push_back(names[c] + buf);
+  }
+  for (size_t c = 0; c < curves.size(); ++c) {
     const auto& pts = curves[c].points();
     for (size_t i = 1; i < pts.size(); ++i)
-      cv::line(img, px(pts[i - 1].first, pts[i - 1].second), px(pts[i].first, pts[i].second), col, 2,
-               cv::LINE_AA);
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "AUC %.4f", curves[c].auc());
-    const cv::Point at = px(0.45, 0.05) + cv::Point(0, -22 * static_cast<int>(curves.size() - 1 - c));
-    cv::line(img, at + cv::Point(0, -4), at + cv::Point(20, -4), col, 2, cv::LINE_AA);
-    cv::putText(img, names[c] + "  " + buf, at + cv::Point(26, 0), cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,
-                cv::LINE_AA);
+      cv::line(img, px(pts[i - 1].first, pts[i - 1].second), px(pts[i].first, pts[i].second),
+               colours[c % std::size(colours)], 2, cv::LINE_AA);
+  }
+  // The legend over the curves, on white, so that it stays readable where a curve passes under it.
+  const RocLegendLayout legend = rocLegendLayout(labels, kSize, kSize);
+  if (!legend.entries.empty()) {
+    const cv::Rect box(legend.left, legend.top, legend.width, legend.height);
+    cv::rectangle(img, box, cv::Scalar(255, 255, 255), cv::FILLED);
+    cv::rectangle(img, box, cv::Scalar(160, 160, 160), 1);
+  }
+  for (size_t c = 0; c < legend.entries.size(); ++c) {
+    const RocLegendEntry& e = legend.entries[c];
+    const int y = e.baseline - e.text_ascent / 2;
+    cv::line(img, {e.swatch_x, y}, {e.swatch_x + kSwatch, y}, colours[c % std::size(colours)], 2,
+             cv::LINE_AA);
+    cv::putText(img, e.text, {e.text_x, e.baseline}, kFont, legend.font_scale, black, 1, cv::LINE_AA);
   }
   std::vector<uint8_t> png;
   try {

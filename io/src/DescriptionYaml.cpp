@@ -21,6 +21,9 @@ constexpr double kMaxBaseCoordinate = 100.0;  // footprint and self-mask box coo
 constexpr double kMaxWheelRadius = 2.0;       // [m]
 constexpr double kMaxStep = 1.0;              // [m]
 constexpr double kMaxSlope = 1.5;             // [rad], 86 deg
+constexpr double kMaxSpeed = 50.0;            // [m/s], 180 km/h
+constexpr double kMaxDecel = 20.0;            // [m/s^2], twice g: more than any tyre gives
+constexpr double kMaxReactionTime = 10.0;     // [s]
 
 // The first error in reading order: a parent's error was read before its child's.
 Status firstError(const YamlMapReader& parent, Status child) {
@@ -171,6 +174,9 @@ Expected<RobotModel> parseRobotDescription(const YAML::Node& node, const std::st
   m.max_step_up = r.getDouble("max_step_up", m.max_step_up, closedRange(0.0, kMaxStep));
   m.max_step_down = r.getDouble("max_step_down", m.max_step_down, closedRange(0.0, kMaxStep));
   m.max_slope = r.getDouble("max_slope", m.max_slope, closedRange(0.0, kMaxSlope));
+  m.max_speed = r.getDouble("max_speed", m.max_speed, positiveRange(kMaxSpeed));
+  m.max_decel = r.getDouble("max_decel", m.max_decel, positiveRange(kMaxDecel));
+  m.reaction_time = r.getDouble("reaction_time", m.reaction_time, closedRange(0.0, kMaxReactionTime));
   if (!r.has("footprint")) r.fail("footprint", "is missing");
   for (const auto& t :
        r.getDoubleTuples("footprint", 2, closedRange(-kMaxBaseCoordinate, kMaxBaseCoordinate)))

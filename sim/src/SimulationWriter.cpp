@@ -8,8 +8,9 @@
 
 #include "tread/io/AtomicFile.hpp"
 #include "tread/io/BeamTableFile.hpp"
-#include "tread/yaml/YamlMapReader.hpp"
 #include "tread/sim/Simulator.hpp"
+#include "tread/sim/TruthObjects.hpp"
+#include "tread/yaml/YamlMapReader.hpp"
 
 namespace tread {
 namespace {
@@ -32,6 +33,30 @@ BeamTableHeader truthHeader(const Scene& scene, uint64_t seed, const Simulator& 
   h.meta["robot"] = scene.robot.name;
   h.meta["frames"] = std::to_string(sim.frameCount());
   return h;
+}
+
+// truth/poses.tbt: one record per scan (its header stamp), one "beam": the true base pose and the odometry
+// pose published with that scan, so that an evaluator can carry odometry-frame outputs into the world frame.
+BeamTableHeader posesHeader(const Scene& scene, uint64_t seed, const Simulator& sim) {
+  BeamTableHeader h;
+  h.kind = "poses";
+  h.beam_count = 1;
+  for (const char* name : {"x", "y", "yaw", "odom_x", "odom_y", "odom_yaw"})
+    h.columns.push_back({name, BeamColumnType::F32});
+  h.meta["scene"] = scene.name;
+  h.meta["seed"] = std::to_string(seed);
+  h.meta["frames"] = std::to_string(sim.frameCount());
+  return h;
+}
+
+void fillPoseRecord(const SimulatedFrame& f, BeamTableRecord& rec) {
+  const auto& q = f.odom.orientation;  // x, y, z, w
+  const double odom_yaw =
+      std::atan2(2.0 * (q[3] * q[2] + q[0] * q[1]), 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]));
+  rec.stamp_ns = f.scan.stamp_ns;
+  rec.columns = {{static_cast<float>(f.true_pose.x)},      {static_cast<float>(f.true_pose.y)},
+                 {static_cast<float>(f.true_pose.yaw)},    {static_cast<float>(f.odom.position[0])},
+                 {static_cast<float>(f.odom.position[1])}, {static_cast<float>(odom_yaw)}};
 }
 
 void fillRecord(const SimulatedFrame& f, BeamTableRecord& rec) {
@@ -120,11 +145,18 @@ Status simulateInto(const Scene& scene, uint64_t seed, BagWriter& bag, const std
     return s;
   if (Status s = writeFileAtomic((fs::path(truth_dir) / "classes.yaml").string(), classesYaml(sim)); !s)
     return s;
+  if (Status s = writeFileAtomic((fs::path(truth_dir) / "objects.yaml").string(),
+                                 truthObjectsYaml(scene, truthObjects(scene, sim.geometry())));
+      !s)
+    return s;
+  auto poses =
+      BeamTableWriter::create((fs::path(truth_dir) / "poses.tbt").string(), posesHeader(scene, seed, sim));
+  if (!poses) return poses.status();
 
   const MountPose& mount = sim.sensor().mount();
   const Eigen::Quaterniond mount_q(mount.rotation());
   SimulatedFrame f;
-  BeamTableRecord rec;
+  BeamTableRecord rec, pose_rec;
   BagMessage msg;
   while (sim.next(f)) {
     const int64_t t = f.scan.stamp_ns;
@@ -150,7 +182,10 @@ Status simulateInto(const Scene& scene, uint64_t seed, BagWriter& bag, const std
     if (Status s = bag.write(msg); !s.isOk()) return s;
     fillRecord(f, rec);
     if (Status s = writer->append(rec); !s.isOk()) return s;
+    fillPoseRecord(f, pose_rec);
+    if (Status s = poses->append(pose_rec); !s.isOk()) return s;
   }
+  if (Status s = poses->close(); !s.isOk()) return s;
   return writer->close();
 }
 

@@ -136,6 +136,49 @@ TEST(DescriptionYaml, BadSelfMaskIsBadInputNamingTheKeyAndLine) {
   }
 }
 
+TEST(DescriptionYaml, RobotStoppingFiguresLoadWithDefaultsAndRanges) {
+  test::TempDir dir;
+  const std::string path = (dir / "r.yaml").string();
+  const std::string base = "name: r\nfootprint: [[0, 0], [1, 0], [1, 1]]\n";
+  std::ofstream(path) << base << "max_speed: 1.5\nmax_decel: 0.75\nreaction_time: 0.25\n";
+  auto r = loadRobotDescription(path);
+  ASSERT_TRUE(r) << r.status().message();
+  EXPECT_DOUBLE_EQ(r->max_speed, 1.5);
+  EXPECT_DOUBLE_EQ(r->max_decel, 0.75);
+  EXPECT_DOUBLE_EQ(r->reaction_time, 0.25);
+  EXPECT_DOUBLE_EQ(r->stoppingDistanceAt(r->max_speed), 1.5 * 1.5 / 1.5 + 1.5 * 0.25);
+  std::ofstream(path, std::ios::trunc) << base;
+  r = loadRobotDescription(path);
+  ASSERT_TRUE(r) << r.status().message();
+  const RobotModel defaults;
+  EXPECT_EQ(r->max_speed, defaults.max_speed);
+  EXPECT_EQ(r->max_decel, defaults.max_decel);
+  EXPECT_EQ(r->reaction_time, defaults.reaction_time);
+  const std::pair<const char*, const char*> bad[] = {
+      {"max_speed: 0", "'max_speed'"},
+      {"max_speed: 51", "'max_speed'"},
+      {"max_decel: -1", "'max_decel'"},
+      {"max_decel: 0", "'max_decel'"},
+      {"reaction_time: -0.1", "'reaction_time'"},
+      {"reaction_time: fast", "'reaction_time'"},
+  };
+  for (const auto& [line, key] : bad) {
+    std::ofstream(path, std::ios::trunc) << base << line << "\n";
+    auto b = loadRobotDescription(path);
+    ASSERT_FALSE(b) << line;
+    EXPECT_EQ(b.status().code(), StatusCode::BadInput) << line;
+    EXPECT_NE(b.status().message().find(key), std::string::npos) << b.status().message();
+    EXPECT_NE(b.status().message().find(path + ": line 3"), std::string::npos) << b.status().message();
+  }
+  // Every shipped robot states its own figures (not the defaults by omission).
+  for (const auto& e : std::filesystem::directory_iterator(test::sourceDir() / "data/robots")) {
+    std::ifstream in(e.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (const char* key : {"\nmax_speed:", "\nmax_decel:", "\nreaction_time:"})
+      EXPECT_NE(text.find(key), std::string::npos) << e.path() << " lacks " << key;
+  }
+}
+
 TEST(DescriptionYaml, FootprintMustBeASimplePolygon) {
   test::TempDir dir;
   const std::string path = (dir / "r.yaml").string();

@@ -1,14 +1,17 @@
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
 #include "TestData.hpp"
 #include "tread/io/Bag.hpp"
 #include "tread/io/BeamTableFile.hpp"
-#include "tread/yaml/YamlMapReader.hpp"
 #include "tread/sim/Simulator.hpp"
+#include "tread/yaml/YamlMapReader.hpp"
 
 namespace tread {
 namespace {
@@ -41,7 +44,8 @@ TEST(SimulationWriter, SameSceneAndSeedGiveByteIdenticalBags) {
       EXPECT_EQ(slurp(e.path()), slurp(b / "bag" / rel)) << rel;
       ++files;
     }
-    EXPECT_GE(files, 5);  // storage file, metadata.yaml, truth/labels.tbt, sensor.yaml, classes.yaml
+    // storage file, metadata.yaml, truth/labels.tbt, sensor.yaml, classes.yaml, objects.yaml, poses.tbt
+    EXPECT_GE(files, 7);
   }
 }
 
@@ -82,6 +86,40 @@ TEST(SimulationWriter, WritesTopicsAndTruthKeyedByScanStamp) {
   EXPECT_EQ((*classes)["materials"].size(), s.materials.size());
   // An existing output is refused, not overwritten.
   EXPECT_EQ(writeSimulation(s, 1, bag, BagStorage::Sqlite3).code(), StatusCode::BadInput);
+}
+
+TEST(SimulationWriter, WritesTheTruePoseOfEveryScanAndTheObjects) {
+  test::TempDir dir;
+  const Scene s = shortScene();
+  const std::string bag = (dir / "bag").string();
+  ASSERT_TRUE(writeSimulation(s, 2, bag, BagStorage::Mcap).isOk());
+  auto poses = readBeamTable(bag + "/truth/poses.tbt");
+  ASSERT_TRUE(poses) << poses.status().message();
+  EXPECT_EQ(poses->header.kind, "poses");
+  EXPECT_EQ(poses->header.beam_count, 1);
+  Simulator sim(s, 2);
+  ASSERT_EQ(static_cast<int64_t>(poses->records.size()), sim.frameCount());
+  const int cx = poses->header.columnIndex("x"), cyaw = poses->header.columnIndex("yaw"),
+            cox = poses->header.columnIndex("odom_x"), coyaw = poses->header.columnIndex("odom_yaw");
+  ASSERT_GE(std::min({cx, cyaw, cox, coyaw}), 0);
+  SimulatedFrame f;
+  for (const BeamTableRecord& rec : poses->records) {
+    ASSERT_TRUE(sim.next(f));
+    EXPECT_EQ(rec.stamp_ns, f.scan.stamp_ns);
+    EXPECT_NEAR(rec.columns[static_cast<size_t>(cx)][0], f.true_pose.x, 1e-5);
+    EXPECT_NEAR(rec.columns[static_cast<size_t>(cyaw)][0], f.true_pose.yaw, 1e-5);
+    EXPECT_NEAR(rec.columns[static_cast<size_t>(cox)][0], f.odom.position[0], 1e-5);
+    const auto& q = f.odom.orientation;
+    EXPECT_NEAR(std::remainder(rec.columns[static_cast<size_t>(coyaw)][0] - 2.0 * std::atan2(q[2], q[3]),
+                               2.0 * std::numbers::pi),
+                0.0, 1e-5);
+  }
+  auto objects = loadYamlFile(bag + "/truth/objects.yaml");
+  ASSERT_TRUE(objects) << objects.status().message();
+  ASSERT_EQ((*objects)["objects"].size(), s.obstacles.size());
+  EXPECT_EQ((*objects)["robot"]["name"].as<std::string>(), s.robot.name);
+  for (size_t k = 0; k < s.obstacles.size(); ++k)
+    EXPECT_EQ((*objects)["objects"][k]["type"].as<std::string>(), s.obstacles[k].type) << k;
 }
 
 TEST(SimulationWriter, CommandLineSimulatesAScene) {

@@ -34,6 +34,9 @@ struct RobotModel {
   double max_step_up = 0.01;               ///< largest traversable step up [m]
   double max_step_down = 0.01;             ///< largest traversable drop [m]
   double max_slope = 0.15;                 ///< largest traversable slope [rad]
+  double max_speed = 0.5;                  ///< top driving speed [m/s]
+  double max_decel = 1.0;                  ///< braking deceleration it can always reach [m/s^2]
+  double reaction_time = 0.1;              ///< from a cell turning occupied to the brakes acting [s]
   std::vector<SensorMount> sensors;
   /// Terrain-adaptive 3D obstacle thresholds by terrain class name (street, grass, dirt, other); the classes
   /// the YAML does not list keep the paper's Table I values (doc/terrain3d.md).
@@ -41,6 +44,15 @@ struct RobotModel {
 
   /// True if the base-frame point lies inside the footprint polygon (even-odd rule).
   bool footprintContains(const Eigen::Vector2d& p) const;
+  /// The footprint's front: its largest base-frame x [m] (0 for an empty footprint).
+  double frontX() const;
+  /// This robot's stopping distance at `speed` (stoppingDistance with its max_decel and reaction_time) [m].
+  double stoppingDistanceAt(double speed) const;
 };
+
+/// Distance travelled from the moment an obstacle becomes known until standstill: the reaction time at
+/// constant speed, then constant braking: s_stop = v^2 / (2 a) + v t_r [m].
+/// @param speed v [m/s], >= 0. @param decel a [m/s^2], > 0. @param reaction_time t_r [s], >= 0.
+double stoppingDistance(double speed, double decel, double reaction_time);
 
 }  // namespace tread

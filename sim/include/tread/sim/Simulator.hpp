@@ -81,7 +81,8 @@ class Simulator {
 std::vector<double> intrinsicBiasTable(uint64_t serial, int beam_count, double max_abs);
 
 /// Simulates a whole scene into a ROS 2 bag (/scan, /odom, /imu, /tf) plus BAG/truth/ (labels.tbt,
-/// sensor.yaml, classes.yaml). @return BadInput / IoError naming the path; nothing is left on failure.
+/// sensor.yaml, classes.yaml, objects.yaml, poses.tbt; doc/simulator.md). @return BadInput / IoError naming
+/// the path; nothing is left on failure.
 Status writeSimulation(const Scene& scene, uint64_t seed, const std::string& bag_path, BagStorage storage);
 
 }  // namespace tread
