@@ -12,24 +12,8 @@ namespace {
 
 TEST(AdaptiveObstacleDetector, TheThresholdsFollowTheTerrainClassOfTheCell) {
   // A VLP-16-like turn over a floor 0.7 m below with two 0.3 m boxes: one ahead (x > 0), one behind.
-  OrganizerParams op;
-  op.rings = 16;
-  op.columns = 1800;
-  op.ring_source = RingSource::Field;
-  TerrainParams params;
-  params.organizer = op;
-  AdaptiveObstacleDetector det(params);
-  std::vector<DatasetPoint> pts;
-  for (int r = 0; r < 8; ++r)
-    for (int i = 0; i < 1800; ++i) {
-      const double az = -std::numbers::pi + (i + 0.5) * std::numbers::pi / 900;
-      const double el = (-15.0 + 2 * r) * std::numbers::pi / 180;
-      const Eigen::Vector3d ray(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-      double range = -0.7 / ray.z();
-      const double t_face = 3.0 / std::abs(ray.x());
-      if (t_face < range && std::abs(t_face * ray.y()) < 1.0 && t_face * ray.z() < -0.4) range = t_face;
-      pts.push_back(test::polarPoint(az, el, range, r));
-    }
+  AdaptiveObstacleDetector det(test::syntheticTurnParams());
+  const std::vector<DatasetPoint> pts = test::syntheticTurn(test::SyntheticBoxes::AheadAndBehind);
   det.process(pts, std::nullopt);
   // The map: grass ahead (x >= 0), street behind.
   ClassMapParams mp;

@@ -16,26 +16,8 @@ namespace {
 
 TEST(BasicObstacleDetector, EveryInputPointGetsAStateAndTheCountsAddUp) {
   // One synthetic VLP-16-like turn over a flat floor 0.7 m below with a 0.3 m box ahead.
-  OrganizerParams op;
-  op.rings = 16;
-  op.columns = 1800;
-  op.ring_source = RingSource::Field;
-  TerrainParams params;
-  params.organizer = op;
-  BasicObstacleDetector det(params);
-  std::vector<DatasetPoint> pts;
-  for (int r = 0; r < 8; ++r)
-    for (int i = 0; i < 1800; ++i) {
-      const double az = -std::numbers::pi + (i + 0.5) * std::numbers::pi / 900;
-      const double el = (-15.0 + 2 * r) * std::numbers::pi / 180;
-      const Eigen::Vector3d ray(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-      double range = -0.7 / ray.z();
-      // The box: x in [3, 3.5], |y| < 1, top 0.3 m above the floor; the ray hits its front face.
-      const double t_face = 3.0 / ray.x();
-      if (ray.x() > 0 && t_face < range && std::abs(t_face * ray.y()) < 1.0 && t_face * ray.z() < -0.4)
-        range = t_face;
-      pts.push_back(test::polarPoint(az, el, range, r));
-    }
+  BasicObstacleDetector det(test::syntheticTurnParams());
+  std::vector<DatasetPoint> pts = test::syntheticTurn(test::SyntheticBoxes::Ahead);
   pts.push_back(test::polarPoint(0.0, 0.0, 1.0, 20));  // no such ring
   det.process(pts, std::nullopt);
   const OrganizeCounts& c = det.scan().counts;

@@ -14,6 +14,7 @@
 
 #include "TestData.hpp"
 #include "tread/io/PointDatasets.hpp"
+#include "tread/terrain/TerrainParams.hpp"
 
 namespace tread::test {
 
@@ -61,6 +62,42 @@ inline DatasetPoint polarPoint(double az, double el, double r, int ring = -1) {
               .cast<float>();
   p.ring = ring;
   return p;
+}
+
+/// The detector parameters of syntheticTurn(): a VLP-16-like organizer (16 rings from the point's ring field,
+/// 1800 columns), the rest at their defaults.
+inline TerrainParams syntheticTurnParams() {
+  TerrainParams params;
+  params.organizer.rings = 16;
+  params.organizer.columns = 1800;
+  params.organizer.ring_source = RingSource::Field;
+  return params;
+}
+
+/// Where syntheticTurn() puts a box.
+enum class SyntheticBoxes {
+  Ahead,          ///< one box at x in [3, 3.5]
+  AheadAndBehind  ///< and its mirror image at x in [-3.5, -3]
+};
+
+/// One synthetic VLP-16-like turn: rings 0-7 (elevations -15 to -1 deg in 2 deg steps), 1800 columns each,
+/// over a flat floor 0.7 m below the sensor, with 0.3 m boxes (|y| < 1, top 0.3 m above the floor) whose
+/// faces towards the sensor lie at |x| = 3 m: the rays that reach such a face before the floor hit it.
+inline std::vector<DatasetPoint> syntheticTurn(SyntheticBoxes boxes) {
+  std::vector<DatasetPoint> pts;
+  for (int r = 0; r < 8; ++r)
+    for (int i = 0; i < 1800; ++i) {
+      const double az = -std::numbers::pi + (i + 0.5) * std::numbers::pi / 900;
+      const double el = (-15.0 + 2 * r) * std::numbers::pi / 180;
+      const Eigen::Vector3d ray(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      double range = -0.7 / ray.z();
+      const bool towards_box = ray.x() > 0 || boxes == SyntheticBoxes::AheadAndBehind;
+      const double t_face = 3.0 / std::abs(ray.x());
+      if (towards_box && t_face < range && std::abs(t_face * ray.y()) < 1.0 && t_face * ray.z() < -0.4)
+        range = t_face;
+      pts.push_back(polarPoint(az, el, range, r));
+    }
+  return pts;
 }
 
 }  // namespace tread::test
