@@ -33,6 +33,19 @@ std::string shellQuote(const std::filesystem::path& p) {
   return s;
 }
 
+std::filesystem::path shortHallScene(const std::filesystem::path& dir, double seconds) {
+  std::ifstream in(sourceDir() / "data/scenes/indoor_hall.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::string key = "robot: ../robots/";
+  text.replace(text.find(key), key.size(), "robot: " + (sourceDir() / "data/robots").string() + "/");
+  text += "\nduration: " + std::to_string(seconds) + "\n";
+  const std::filesystem::path p = dir / "hall.yaml";
+  std::ofstream(p) << text;
+  return p;
+}
+
 std::string readBytes(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), {});

@@ -24,6 +24,9 @@ std::string shellQuote(const std::filesystem::path& p);
 std::string readBytes(const std::filesystem::path& p);
 /// Replaces the file with these bytes.
 void writeBytes(const std::filesystem::path& p, const std::string& bytes);
+/// A copy of data/scenes/indoor_hall.yaml in `dir` (hall.yaml) shortened to `seconds`, its robot path made
+/// absolute so that the copy simulates from anywhere.
+std::filesystem::path shortHallScene(const std::filesystem::path& dir, double seconds);
 /// Names of the entries of `dir` other than `keep`: the temporaries a writer may have left behind.
 std::vector<std::string> strayEntries(const std::filesystem::path& dir, const std::vector<std::string>& keep);
 

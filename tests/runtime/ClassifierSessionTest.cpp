@@ -28,18 +28,9 @@ std::string q(const fs::path& p) {
   return test::shellQuote(p);
 }
 
-/// The indoor hall shortened to `seconds`, its robot path made absolute.
+/// The indoor hall shortened to `seconds`.
 fs::path hallScene(const test::TempDir& dir, double seconds) {
-  std::ifstream in(test::sourceDir() / "data/scenes/indoor_hall.yaml");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string text = ss.str();
-  const std::string key = "robot: ../robots/";
-  text.replace(text.find(key), key.size(), "robot: " + (test::sourceDir() / "data/robots").string() + "/");
-  text += "\nduration: " + std::to_string(seconds) + "\n";
-  const fs::path p = dir / "hall.yaml";
-  std::ofstream(p) << text;
-  return p;
+  return test::shortHallScene(dir.path(), seconds);
 }
 
 /// The output messages of one run, per topic in the order they were emitted or stored.

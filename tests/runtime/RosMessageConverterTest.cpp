@@ -328,13 +328,7 @@ void expectLosslessOnEveryMessage(const std::filesystem::path& bag, int64_t min_
 
 TEST(RosMessageConverter, EveryMessageOfASimulatedBagArrivesUnchanged) {
   test::TempDir dir;
-  std::ifstream in(test::sourceDir() / "data/scenes/indoor_hall.yaml");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string text = ss.str();
-  const std::string key = "robot: ../robots/";
-  text.replace(text.find(key), key.size(), "robot: " + (test::sourceDir() / "data/robots").string() + "/");
-  std::ofstream(dir / "hall.yaml") << text << "\nduration: 2\n";
+  test::shortHallScene(dir.path(), 2.0);
   auto sim = test::runTread("simulate --scene " + test::shellQuote(dir / "hall.yaml") + " --seed 2 --out " +
                             test::shellQuote(dir / "sim"));
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
