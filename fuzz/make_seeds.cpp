@@ -5,10 +5,9 @@
 //    (one type byte, then the payload), plus one encoded message of every type;
 //  - OUT/fuzz_beam_table/: a small predictions table, a features table and a samples file;
 //  - OUT/fuzz_calib_yaml/: a small CALIB.yaml;
-//  - OUT/sim_db3/sqlite-nomem-on-corrupt-file.db3: the regression fuzz_bag_db3 found (sqlite answers "out of
-//    memory" on a corrupt file), rebuilt on a bag written here rather than committed as a binary file. It
-//    lies beside the simulated bag's own file (its metadata.yaml names only that one), so scripts/test --fuzz
-//    puts it into the bag_db3 corpus with the other .db3 seeds and every fuzz run replays it first.
+//  - OUT/regressions/<harness>/: regression inputs that are binary files, rebuilt here rather than committed:
+//    bag_db3/sqlite-nomem-on-corrupt-file.db3, the file fuzz_bag_db3 found (sqlite answers "out of memory"
+//    on a corrupt file). scripts/test --fuzz replays them with fuzz/regressions/<harness>/.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -236,7 +235,8 @@ int main(int argc, char** argv) {
     fs::remove_all(out / name, ec);
     check(writeSimulation(*scene, 1, (out / name).string(), storage));
   }
-  sqliteNomemRegression(out / "sim_db3" / "sqlite-nomem-on-corrupt-file.db3");
+  fs::create_directories(out / "regressions" / "bag_db3", ec);
+  sqliteNomemRegression(out / "regressions" / "bag_db3" / "sqlite-nomem-on-corrupt-file.db3");
   std::vector<std::string> bags = {(out / "sim_db3").string()};  // sim_mcap holds the same messages
   for (int i = 3; i < argc; ++i) bags.push_back(argv[i]);
   for (size_t i = 0; i < bags.size(); ++i) messagesOf(bags[i], static_cast<int>(i), out / "fuzz_cdr");

@@ -31,6 +31,7 @@ PointCloud2Message labelledPointCloud(const ScanResult& scan, const BeamDecision
   m.fields = {{"x", 0, kFloat32, 1},      {"y", 4, kFloat32, 1},    {"z", 8, kFloat32, 1},
               {"score", 12, kFloat32, 1}, {"label", 16, kUint8, 1}, {"level", 17, kUint8, 1}};
   const size_t n = std::min(scan.point_odom.size(), d.label.size());
+  m.data.reserve(n * kPointStep);  // one allocation per scan: this runs for every scan the node publishes
   for (size_t b = 0; b < n; ++b) {
     const Eigen::Vector3f& p = scan.point_odom[b];
     if (!p.allFinite()) continue;
