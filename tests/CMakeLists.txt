@@ -62,5 +62,12 @@ foreach(module core io sim calib features baseline eval svdd runtime terrain app
   target_precompile_headers(test_${module} PRIVATE <gtest/gtest.h> <Eigen/Core> <vector> <string>)
   # Tests that run the CLI need the program built first.
   add_dependencies(test_${module} tread)
-  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)
+  # ctest -j starts the tests of higher COST first. A fresh build has no timing history, so without it the
+  # slowest tests (the terrain module's KITTI forests, about 70 s each under AddressSanitizer) start last and
+  # run alone at the end.
+  set(cost 0)
+  if(module STREQUAL "terrain")
+    set(cost 100)
+  endif()
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900 COST ${cost})
 endforeach()

@@ -173,7 +173,7 @@ class Terrain3dCommand : public Command {
                   << " cells in the training data: the forest has no such class"
                   << (c == static_cast<int>(TerrainClass::Dirt) ? " (KITTI sequence 00 holds no dirt)" : "")
                   << "\n";
-    std::cout << "forest: " << forest->trees() << " trees, depth limit " << forest->depth() << ", written to "
+    std::cout << "forest: " << forest->trees() << " trees, deepest " << forest->depth() << ", written to "
               << out_ << "\n";
     return kExitOk;
   }

@@ -1,5 +1,6 @@
 #include "tread/terrain/TerrainForest.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -20,6 +21,47 @@ constexpr int kFormatVersion = 1;
 constexpr uint64_t kMaxModelBytes = 256ull << 20;
 constexpr const char* kNodeName = "opencv_ml_rtrees";
 constexpr uint64_t kTrainingSeed = 0x7472656164ull;  // "tread"
+constexpr int kOpenCvDepthCap = 25;                  // DTrees::setMaxDepth clamps to it
+
+/// The depth of the deepest node over all trees (a root: 0), walking each tree from its root.
+int deepestTree(const cv::ml::DTrees& model) {
+  const std::vector<cv::ml::DTrees::Node>& nodes = model.getNodes();
+  int deepest = 0;
+  std::vector<std::pair<int, int>> stack;  // (node, depth)
+  for (int root : model.getRoots()) {
+    stack.assign(1, {root, 0});
+    while (!stack.empty()) {
+      const auto [n, d] = stack.back();
+      stack.pop_back();
+      if (n < 0 || n >= static_cast<int>(nodes.size())) continue;
+      deepest = std::max(deepest, d);
+      stack.push_back({nodes[static_cast<size_t>(n)].left, d + 1});
+      stack.push_back({nodes[static_cast<size_t>(n)].right, d + 1});
+    }
+  }
+  return deepest;
+}
+
+/// One RTrees training at a depth limit, from the fixed seed. @return nullptr when OpenCV fails.
+cv::Ptr<cv::ml::RTrees> trainRTrees(const cv::Ptr<cv::ml::TrainData>& data, const ForestParams& p,
+                                    int depth_limit) {
+  auto m = cv::ml::RTrees::create();
+  m->setMaxDepth(depth_limit);
+  m->setMinSampleCount(p.min_sample_count);
+  m->setActiveVarCount(p.active_vars);
+  m->setTermCriteria(cv::TermCriteria(cv::TermCriteria::COUNT, p.trees, 0.0));
+  m->setCVFolds(0);
+  m->setUseSurrogates(false);
+  m->setCalculateVarImportance(false);
+  // RTrees draws its bootstrap samples and split variables from the thread's cv::theRNG(): seed it so that
+  // the same samples always give the same forest, whatever ran before, and restore it afterwards.
+  const uint64 saved = cv::theRNG().state;
+  cv::theRNG().state = kTrainingSeed;
+  // Integer responses are categorical: a classification forest.
+  const bool trained = m->train(data);
+  cv::theRNG().state = saved;
+  return trained ? m : cv::Ptr<cv::ml::RTrees>();
+}
 
 }  // namespace
 
@@ -39,16 +81,16 @@ int TerrainForest::classCount() const {
 }
 
 int TerrainForest::depth() const {
-  return impl_->model ? impl_->model->getMaxDepth() : 0;
+  return impl_->model ? deepestTree(*impl_->model) : 0;
 }
 
 Expected<TerrainForest> TerrainForest::train(std::span<const ForestSample> samples, const ForestParams& p) {
   if (samples.empty()) return Status::badInput("terrain forest: no training samples");
   if (p.trees < 1 || p.trees > 1000 || p.active_vars < 1 || p.active_vars > kTerrainFeatureCount ||
-      p.min_sample_count < 1 || p.max_depth < 1)
+      p.min_sample_count < 1 || p.max_depth < 1 || p.first_depth_limit < 1)
     return Status::badInput(
         "terrain forest: parameters out of range (trees 1..1000, active_vars 1..5, "
-        "min_sample_count >= 1, max_depth >= 1)");
+        "min_sample_count >= 1, max_depth >= 1, first_depth_limit >= 1)");
   cv::Mat x(static_cast<int>(samples.size()), kTerrainFeatureCount, CV_32F);
   cv::Mat y(static_cast<int>(samples.size()), 1, CV_32S);
   TerrainForest forest;
@@ -66,23 +108,14 @@ Expected<TerrainForest> TerrainForest::train(std::span<const ForestSample> sampl
   if (forest.classCount() < 2)
     return Status::badInput("terrain forest: the samples hold fewer than two classes");
   try {
-    auto m = cv::ml::RTrees::create();
-    m->setMaxDepth(p.max_depth);
-    m->setMinSampleCount(p.min_sample_count);
-    m->setActiveVarCount(p.active_vars);
-    m->setTermCriteria(cv::TermCriteria(cv::TermCriteria::COUNT, p.trees, 0.0));
-    m->setCVFolds(0);
-    m->setUseSurrogates(false);
-    m->setCalculateVarImportance(false);
     auto data = cv::ml::TrainData::create(x, cv::ml::ROW_SAMPLE, y);
-    // RTrees draws its bootstrap samples and split variables from the thread's cv::theRNG(): seed it so that
-    // the same samples always give the same forest, whatever ran before, and restore it afterwards.
-    const uint64 saved = cv::theRNG().state;
-    cv::theRNG().state = kTrainingSeed;
-    // Integer responses are categorical: a classification forest.
-    const bool trained = m->train(data);
-    cv::theRNG().state = saved;
-    if (!trained) return Status::internal("terrain forest: OpenCV training failed");
+    const int limit = std::min(p.max_depth, kOpenCvDepthCap);
+    const int first = std::min(p.first_depth_limit, limit);
+    cv::Ptr<cv::ml::RTrees> m = trainRTrees(data, p, first);
+    // Reaching the first limit means it may have stopped a split: train again at the real limit. Below it,
+    // no node was held back by depth, and the same seed grows the same trees at any larger limit.
+    if (m && first < limit && deepestTree(*m) >= first) m = trainRTrees(data, p, limit);
+    if (!m) return Status::internal("terrain forest: OpenCV training failed");
     forest.impl_->model = m;
   } catch (const cv::Exception& e) {
     return Status::internal(std::string("terrain forest: OpenCV: ") + e.what());

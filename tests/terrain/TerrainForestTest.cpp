@@ -33,8 +33,9 @@ TEST(TerrainForest, TrainsThePapersForestAndVotesPerTree) {
   auto forest = TerrainForest::train(samples);
   ASSERT_TRUE(forest) << forest.status().message();
   EXPECT_EQ(forest->trees(), 6);
-  // "No depth limit": the depth is set explicitly (OpenCV's default is 5); OpenCV caps it at 25.
-  EXPECT_GE(forest->depth(), 25);
+  // "No depth limit": OpenCV's default of 5 would stop these trees; they grow as deep as the data asks.
+  EXPECT_GE(forest->depth(), 2);
+  EXPECT_LT(forest->depth(), ForestParams{}.first_depth_limit);
   EXPECT_EQ(forest->classCount(), 3);
   EXPECT_FALSE(forest->classesInUse()[static_cast<size_t>(TerrainClass::Dirt)]);
   int right = 0;
@@ -53,6 +54,58 @@ TEST(TerrainForest, TrainsThePapersForestAndVotesPerTree) {
   ASSERT_TRUE(again);
   ASSERT_TRUE(again->save((dir / "b.trf").string()));
   EXPECT_EQ(test::readBytes(dir / "a.trf"), test::readBytes(dir / "b.trf"));
+}
+
+/// The votes of a forest for every sample.
+std::vector<ForestVotes> allVotes(const TerrainForest& forest, const std::vector<ForestSample>& samples) {
+  std::vector<TerrainFeatureVector> f;
+  for (const auto& s : samples) f.push_back(s.f);
+  std::vector<ForestVotes> v;
+  forest.votes(f, v);
+  return v;
+}
+
+TEST(TerrainForest, AFirstDepthLimitGrowsTheSameForestAsNoLimit) {
+  // A denser, overlapping set than separable(): deeper trees.
+  std::vector<ForestSample> samples = separable(400, 11);
+  std::mt19937 rng(3);
+  std::normal_distribution<float> wide(0.0f, 0.15f);
+  for (auto& s : samples) s.f[0] += wide(rng);
+  const std::vector<ForestSample> probe = separable(100, 12);
+  // Two trees and a real limit of 20 rather than OpenCV's cap of 25 (2^25 nodes reserved per tree cost seconds
+  // under AddressSanitizer): the claim is the same for any real limit.
+  ForestParams two;
+  two.trees = 2;
+  two.max_depth = 20;
+  // One attempt at the real limit.
+  ForestParams at_limit = two;
+  at_limit.first_depth_limit = two.max_depth;
+  auto reference = TerrainForest::train(samples, at_limit);
+  ASSERT_TRUE(reference) << reference.status().message();
+  ASSERT_GE(reference->depth(), 3);
+  ASSERT_LT(reference->depth(), ForestParams{}.first_depth_limit);
+  // The default first limit is not reached: the same trees.
+  auto staged = TerrainForest::train(samples, two);
+  ASSERT_TRUE(staged);
+  EXPECT_EQ(staged->depth(), reference->depth());
+  EXPECT_EQ(allVotes(*staged, samples), allVotes(*reference, samples));
+  EXPECT_EQ(allVotes(*staged, probe), allVotes(*reference, probe));
+  // A first limit the trees reach is retrained at the real limit: the same trees again.
+  ForestParams shallow_first = two;
+  shallow_first.first_depth_limit = 2;
+  auto retrained = TerrainForest::train(samples, shallow_first);
+  ASSERT_TRUE(retrained);
+  EXPECT_EQ(retrained->depth(), reference->depth());
+  EXPECT_EQ(allVotes(*retrained, probe), allVotes(*reference, probe));
+  // A real limit binds.
+  ForestParams limited = two;
+  limited.max_depth = 2;
+  auto stopped = TerrainForest::train(samples, limited);
+  ASSERT_TRUE(stopped);
+  EXPECT_EQ(stopped->depth(), 2);
+  ForestParams bad;
+  bad.first_depth_limit = 0;
+  EXPECT_FALSE(TerrainForest::train(samples, bad));
 }
 
 TEST(TerrainForest, RefusesUnusableTrainingSets) {

@@ -20,9 +20,14 @@ namespace tread {
 /// per split, at least 100 samples to split a node, Gini (OpenCV's only split criterion for classification).
 struct ForestParams {
   int trees = 6;               ///< the TermCriteria is COUNT trees, no EPS
-  int max_depth = 1 << 30;     ///< "no limit": OpenCV caps the depth at 25 (DTrees), reported by depth()
+  int max_depth = 1 << 30;     ///< "no limit": OpenCV caps the depth at 25 (DTrees)
   int active_vars = 2;         ///< variables tried at each split
   int min_sample_count = 100;  ///< a node with fewer samples is not split
+  /// Depth limit of the first training attempt. OpenCV reserves room for 2^limit nodes per tree
+  /// (DTreesImpl::addTree): 2.6 GB of address space at its cap of 25. A limit that no tree reaches has not
+  /// bound, so that forest is the one an unlimited depth grows; only when a tree reaches it is the forest
+  /// trained again at max_depth (doc/terrain3d.md, "Forest").
+  int first_depth_limit = 16;
 };
 
 /// One labelled training sample.
@@ -44,7 +49,8 @@ class TerrainForest {
   /// Trains a forest. Deterministic: the thread's OpenCV generator (cv::theRNG(), which RTrees draws from) is
   /// seeded with a fixed seed for the training and restored afterwards.
   /// @return BadInput when there are no samples, fewer than two classes, a non-finite feature, or parameters
-  ///   out of range (trees 1..1000, active_vars 1..5, min_sample_count >= 1, max_depth >= 1).
+  ///   out of range (trees 1..1000, active_vars 1..5, min_sample_count >= 1, max_depth >= 1,
+  ///   first_depth_limit >= 1).
   static Expected<TerrainForest> train(std::span<const ForestSample> samples,
                                        const ForestParams& params = {});
 
@@ -54,7 +60,7 @@ class TerrainForest {
   void votes(std::span<const TerrainFeatureVector> f, std::vector<ForestVotes>& out) const;
 
   int trees() const { return trees_; }
-  /// The depth limit OpenCV applied.
+  /// The depth of the deepest tree (a root alone: 0), from the trained or loaded trees.
   int depth() const;
   /// Which classes the forest was trained on (the "classes in use" of the vote smoothing).
   const std::array<bool, kTerrainClassCount>& classesInUse() const { return in_use_; }
