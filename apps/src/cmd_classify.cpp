@@ -94,6 +94,9 @@ class ClassifyCommand : public Command {
                    "bag input: a new folder for the grid outputs: classified/ (a ROS 2 bag of the "
                    "OccupancyGrid and labelled PointCloud2), map.pgm + map.yaml (nav2), overview.png");
     sub.add_option("--grid-rate", grid_rate_, "OccupancyGrid messages per second of scan time (default 5)");
+    sub.add_flag(
+        "--grid-rate-only", grid_rate_only_,
+        "Publish the grid at --grid-rate only, not also right after a scan that made a new obstacle cell");
     sub.add_option("--out", out_, "Output predictions file (doc/eval.md)")->required();
     sub.add_flag("--json", json_, "Print a JSON summary on stdout");
   }
@@ -151,6 +154,7 @@ class ClassifyCommand : public Command {
       paths.impliedInput("sensor file of --robot", robotSensorFile(in_.robot, *loaded->robot));
       if (Status s = paths.check(); !s) return reportStatus(s);
     }
+    setRobotStepLimits(runtime, *loaded->robot);
     std::unique_ptr<BeamClassifier> classifier;
     Predictions pred;
     if (method_ == "svdd") {
@@ -305,6 +309,7 @@ class ClassifyCommand : public Command {
     if (!map_out_.empty()) {
       ClassifierSessionOptions options;
       options.grid_rate_hz = grid_rate_;
+      options.grid_on_new_obstacle = !grid_rate_only_;
       auto made = ClassifierSession::create(classifier, options);
       if (!made) return made.status();
       session = std::move(*made);
@@ -405,6 +410,7 @@ class ClassifyCommand : public Command {
   std::string method_, casia_, kitti_, config_, out_, store_, terrain_, material_map_, runtime_config_,
       map_out_;
   double grid_rate_ = 5.0;
+  bool grid_rate_only_ = false;
   SvddBeamClassifier* svdd_ = nullptr;  ///< the svdd classifier while it runs (for its counts)
   std::shared_ptr<const MaterialSource> material_source_;
   int64_t borrowed_beams_ = 0;

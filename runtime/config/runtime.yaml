@@ -24,6 +24,13 @@ grid:
   occupied_thresh: 0.65       # p >= this: obstacle (nav2's default); p < 0.5: safe unless mostly risky looks
   risky_value: 50           # published value of a risky cell (safe 0, obstacle 100, unknown -1)
   global_map: true          # keep the whole drive's map too (no decay), for the final nav2 map
+  # Height test (both methods): each beam's height above its scan's robust floor line, weighted by its
+  # inverse variance, is averaged per cell; a cell whose mean lies more than height_z standard deviations
+  # beyond the robot's max_step_up / max_step_down (robot YAML) is an obstacle. 3.09: one-sided 0.1 % for a
+  # cell exactly at the limit, tested again at each of the ~10 scans that see it (about 1 % in all). Many
+  # looks at a low box decide it where each beam alone is noise.
+  height_test: true
+  height_z: 3.09
 drops:
   enabled: true
   min_depth: 0.05           # a return this far below the floor is over-long [m]

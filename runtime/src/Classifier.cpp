@@ -1,5 +1,8 @@
 #include "tread/runtime/Classifier.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace tread {
@@ -65,6 +68,17 @@ void Classifier::rejectScan(const LaserScan& scan, const Status& why, int64_t lo
                  "scan rejected, its beams are unknown: " + why.message()});
 }
 
+void Classifier::addHeightsToGrid() {
+  // Each beam's height above the scan line's robust floor line, with the range noise along the beam's
+  // vertical direction as its standard deviation (sigma_h,i = sigma |d_z,i|, doc/svdd.md).
+  if (!scan_line_.heightsAboveLine(result_.points, heights_)) return;
+  const size_t n = std::min(heights_.size(), result_.vertical_component.size());
+  sigmas_.assign(heights_.size(), std::numeric_limits<float>::quiet_NaN());
+  const double range_sigma = pipeline_->sensor().rangeNoiseSigma();
+  for (size_t b = 0; b < n; ++b) sigmas_[b] = static_cast<float>(range_sigma * result_.vertical_component[b]);
+  grid_.addHeights(result_.stamp_ns, result_.point_odom, heights_, sigmas_);
+}
+
 void Classifier::classifyResult() {
   classifier_->classify(result_, decisions_);
   assignLevels(decisions_, params_.levels);
@@ -83,6 +97,7 @@ void Classifier::classifyResult() {
   if (result_.has_pose) {
     const Eigen::Vector2d robot(result_.pose.x, result_.pose.y);
     grid_.addScan(result_.stamp_ns, robot, result_.point_odom, decisions_);
+    if (grid_.hasHeightTest()) addHeightsToGrid();
     drops_.detect(result_, drop_points_);
     for (const Eigen::Vector2d& p : drop_points_) grid_.addDrop(result_.stamp_ns, p.x(), p.y());
     stats_.drops += static_cast<int64_t>(drop_points_.size());

@@ -28,6 +28,8 @@ Status readGrid(YamlMapReader r, ObstacleGridParams& p) {
   p.occupied_thresh = r.getDouble("occupied_thresh", p.occupied_thresh, closedRange(0.5, 1.0));
   p.risky_value = r.getInt("risky_value", p.risky_value, 1, 99);
   p.global_map = r.getBool("global_map", p.global_map);
+  p.height_test = r.getBool("height_test", p.height_test);
+  p.height_z = r.getDouble("height_z", p.height_z, closedRange(0.0, 10.0));
   return r.finish();
 }
 

@@ -104,6 +104,7 @@ Status ClassifierSession::emitGrid(int64_t stamp_ns) {
   if (on_grid_)
     if (Status s = on_grid_(grid); !s) return s;
   last_grid_ns_ = stamp_ns;
+  onsets_published_ = classifier_.grid().obstacleOnsets();
   ++stats_.grids;
   return Status::ok();
 }
@@ -114,7 +115,10 @@ Status ClassifierSession::emitScan(const ScanResult& scan, const BeamDecisions& 
   ++stats_.clouds;
   last_scan_ns_ = scan.stamp_ns;
   // Scan time, not wall time: a replay at any speed and the live robot give the same grids.
-  if (stats_.grids == 0 || scan.stamp_ns - last_grid_ns_ >= period_ns_) return emitGrid(scan.stamp_ns);
+  const bool new_obstacle =
+      options_.grid_on_new_obstacle && classifier_.grid().obstacleOnsets() != onsets_published_;
+  if (stats_.grids == 0 || scan.stamp_ns - last_grid_ns_ >= period_ns_ || new_obstacle)
+    return emitGrid(scan.stamp_ns);
   return Status::ok();
 }
 

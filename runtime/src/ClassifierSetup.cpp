@@ -74,6 +74,11 @@ Expected<SvddRunClassifier> makeSvddRunClassifier(const std::string& store, cons
   return made;
 }
 
+void setRobotStepLimits(ClassifierParams& params, const RobotModel& robot) {
+  params.grid.max_step_up = robot.max_step_up;
+  params.grid.max_step_down = robot.max_step_down;
+}
+
 Expected<ClassifierSetup> makeClassifier(const ClassifierFiles& files,
                                          const std::function<void(const std::string&)>& warn) {
   const bool svdd = files.method == "svdd";
@@ -115,6 +120,7 @@ Expected<ClassifierSetup> makeClassifier(const ClassifierFiles& files,
     if (!runtime) return runtime.status();
     params = *runtime;
   }
+  setRobotStepLimits(params, setup.robot);
   std::unique_ptr<BeamClassifier> beams;
   if (svdd) {
     auto made = svddClassifier(files, config, calibration, params.levels, warn, setup);

@@ -16,7 +16,11 @@ const cv::Scalar kUnknown(128, 128, 128), kSafe(255, 255, 255), kRisky(0, 170, 2
 const cv::Scalar kBeams(0, 0, 220), kDrops(220, 60, 0), kBoth(200, 0, 200), kPath(0, 160, 0);
 
 cv::Scalar cellColour(int8_t value, uint8_t evidence, int risky_value) {
-  if (value == kOccupancyObstacle) return evidence == 3 ? kBoth : evidence == 2 ? kDrops : kBeams;
+  if (value == kOccupancyObstacle) {
+    // Beams: classified obstacle beams (bit 0) or beam heights over the step limit (bit 2); drops: bit 1.
+    const bool beams = (evidence & 5) != 0, drops = (evidence & 2) != 0;
+    return beams && drops ? kBoth : drops ? kDrops : kBeams;
+  }
   if (value == kOccupancySafe) return kSafe;
   if (value == risky_value) return kRisky;
   return kUnknown;

@@ -38,6 +38,9 @@ Status validateObstacleGridParams(const ObstacleGridParams& p) {
   if (!(p.occupied_thresh > 0.5 && p.occupied_thresh < 1.0))
     return bad("occupied_thresh: must lie in (0.5, 1)");
   if (p.risky_value < 1 || p.risky_value > 99) return bad("risky_value: must lie in 1 .. 99");
+  if (!(p.height_z >= 0.0 && p.height_z <= 10.0)) return bad("height_z: must lie in [0, 10]");
+  if (!(p.max_step_up >= 0.0 && p.max_step_up <= 10.0 && p.max_step_down >= 0.0 && p.max_step_down <= 10.0))
+    return bad("max_step_up / max_step_down: must lie in [0, 10] m");
   return Status::ok();
 }
 
@@ -48,10 +51,20 @@ double beamLogOdds(uint8_t label, float margin, bool at_least_risky, const Obsta
   return at_least_risky ? step * p.risky_material_weight : step;
 }
 
+bool exceedsStepLimit(const EvidenceCell& c, const ObstacleGridParams& p) {
+  if (!p.height_test || !(p.max_step_up > 0.0 || p.max_step_down > 0.0) || !(c.height_information > 0.0f))
+    return false;
+  const double information = c.height_information;
+  const double mean = c.height_weighted_sum / information;
+  const double sigma = 1.0 / std::sqrt(information);
+  return (p.max_step_up > 0.0 && mean - p.max_step_up > p.height_z * sigma) ||
+         (p.max_step_down > 0.0 && -mean - p.max_step_down > p.height_z * sigma);
+}
+
 int8_t cellValue(const EvidenceCell& c, const ObstacleGridParams& p) {
   if (!(c.looks >= p.min_looks)) return kOccupancyUnknown;
   const double prob = probabilityOf(c.log_odds);
-  if (prob >= p.occupied_thresh) return kOccupancyObstacle;
+  if (prob >= p.occupied_thresh || exceedsStepLimit(c, p)) return kOccupancyObstacle;
   if (prob < 0.5 && c.risky < 0.5f * c.looks) return kOccupancySafe;
   return static_cast<int8_t>(p.risky_value);
 }
@@ -69,6 +82,9 @@ EvidenceCell ObstacleGrid::decayed(const EvidenceCell& c, int64_t now_ns) const 
   out.log_odds *= f;
   out.looks *= f;
   out.risky *= f;
+  // Both height sums fade alike: the mean height stays, its standard deviation grows.
+  out.height_information *= f;
+  out.height_weighted_sum *= f;
   return out;
 }
 
@@ -86,26 +102,57 @@ const EvidenceCell* ObstacleGrid::globalCell(const Eigen::Vector2i& g) const {
   return const_cast<ObstacleGrid*>(this)->globalCell(g, false);
 }
 
-void ObstacleGrid::addEvidence(int64_t stamp_ns, const Eigen::Vector2i& g, double step, bool risky,
-                               uint8_t kind) {
-  const auto update = [&](EvidenceCell& c) {
-    c.log_odds =
-        static_cast<float>(std::clamp(c.log_odds + step, params_.min_log_odds, params_.max_log_odds));
-    c.looks += 1.0f;
-    c.risky += risky ? 1.0f : 0.0f;
-    if (step > 0.0) c.evidence |= kind;
-    c.stamp_ns = stamp_ns;
-  };
+template <typename Update>
+void ObstacleGrid::updateCell(int64_t stamp_ns, const Eigen::Vector2i& g, const Update& update) {
   EvidenceCell& w = window_.at(g);
   w = decayed(w, stamp_ns);
+  const bool was_obstacle = cellValue(w, params_) == kOccupancyObstacle;
   update(w);
+  w.stamp_ns = stamp_ns;
+  obstacle_onsets_ += !was_obstacle && cellValue(w, params_) == kOccupancyObstacle;
   if (!params_.global_map) return;
-  update(*globalCell(g, true));
+  EvidenceCell& c = *globalCell(g, true);
+  update(c);
+  c.stamp_ns = stamp_ns;
   if (global_max_.x() < global_min_.x()) {
     global_min_ = global_max_ = g;
   } else {
     global_min_ = global_min_.cwiseMin(g);
     global_max_ = global_max_.cwiseMax(g);
+  }
+}
+
+void ObstacleGrid::addEvidence(int64_t stamp_ns, const Eigen::Vector2i& g, double step, bool risky,
+                               uint8_t kind) {
+  updateCell(stamp_ns, g, [&](EvidenceCell& c) {
+    c.log_odds =
+        static_cast<float>(std::clamp(c.log_odds + step, params_.min_log_odds, params_.max_log_odds));
+    c.looks += 1.0f;
+    c.risky += risky ? 1.0f : 0.0f;
+    if (step > 0.0) c.evidence |= kind;
+  });
+}
+
+bool ObstacleGrid::hasHeightTest() const {
+  return params_.height_test && (params_.max_step_up > 0.0 || params_.max_step_down > 0.0);
+}
+
+void ObstacleGrid::addHeights(int64_t stamp_ns, std::span<const Eigen::Vector3f> hits,
+                              std::span<const float> heights, std::span<const float> sigmas) {
+  if (!hasHeightTest()) return;
+  const size_t n = std::min({hits.size(), heights.size(), sigmas.size()});
+  for (size_t b = 0; b < n; ++b) {
+    const double h = heights[b], sigma = sigmas[b];
+    if (!std::isfinite(h) || !(sigma > 0.0) || !std::isfinite(sigma)) continue;
+    const auto g = window_.globalIndex(hits[b].x(), hits[b].y());
+    if (!g || !window_.inWindow(*g)) continue;
+    const double information = 1.0 / (sigma * sigma);
+    updateCell(stamp_ns, *g, [&](EvidenceCell& c) {
+      c.height_information += static_cast<float>(information);
+      c.height_weighted_sum += static_cast<float>(h * information);
+      if (exceedsStepLimit(c, params_)) c.evidence |= 4;
+    });
+    ++heights_added_;
   }
 }
 

@@ -29,6 +29,8 @@ TEST(ClassifierConfigFile, TheShippedFileHoldsTheBuiltInDefaults) {
   EXPECT_EQ(c->grid.occupied_thresh, d.grid.occupied_thresh);
   EXPECT_EQ(c->grid.risky_value, d.grid.risky_value);
   EXPECT_EQ(c->grid.global_map, d.grid.global_map);
+  EXPECT_EQ(c->grid.height_test, d.grid.height_test);
+  EXPECT_EQ(c->grid.height_z, d.grid.height_z);
   EXPECT_EQ(c->drops.enabled, d.drops.enabled);
   EXPECT_EQ(c->drops.min_depth, d.drops.min_depth);
   EXPECT_EQ(c->drops.max_range_fraction, d.drops.max_range_fraction);
@@ -51,6 +53,8 @@ TEST(ClassifierConfigFile, BadValuesNameFileAndKey) {
   bad("drops: 3\n", "drops");
   bad("grid: {margin_saturation: 0}\n", "margin_saturation");
   bad("extra: 1\n", "extra");
+  bad("grid: {height_z: -1}\n", "height_z");
+  bad("grid: {height_test: maybe}\n", "height_test");
 }
 
 }  // namespace

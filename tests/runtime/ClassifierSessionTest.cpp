@@ -224,9 +224,9 @@ TEST(ClassifierSession, ABagThroughTheNodesCallbacksGivesTheBytesOfClassifyMapOu
   auto sim =
       test::runTread("simulate --scene " + q(hallScene(dir, 6.0)) + " --seed 11 --out " + q(dir / "sim"));
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
-  auto classify =
-      test::runTread("classify --method baseline --bag " + q(dir / "sim") + " --robot " + q(robot) +
-                     " --grid-rate 4 --map-out " + q(dir / "map") + " --out " + q(dir / "p.tbt"));
+  auto classify = test::runTread("classify --method baseline --bag " + q(dir / "sim") + " --robot " +
+                                 q(robot) + " --grid-rate 4 --grid-rate-only --map-out " + q(dir / "map") +
+                                 " --out " + q(dir / "p.tbt"));
   ASSERT_EQ(classify.exit_code, 0) << classify.err;
   const EmittedMessages from_bag = readOutputBag(dir / "map/classified");
 
@@ -234,6 +234,7 @@ TEST(ClassifierSession, ABagThroughTheNodesCallbacksGivesTheBytesOfClassifyMapOu
   ASSERT_TRUE(setup) << setup.status().message();
   ClassifierSessionOptions options;
   options.grid_rate_hz = 4.0;
+  options.grid_on_new_obstacle = false;
   auto session = ClassifierSession::create(*setup->classifier, options);
   ASSERT_TRUE(session) << session.status().message();
   EmittedMessages emitted;
@@ -271,6 +272,22 @@ TEST(ClassifierSession, ABagThroughTheNodesCallbacksGivesTheBytesOfClassifyMapOu
   const auto seen =
       std::count_if(last_grid->data.begin(), last_grid->data.end(), [](int8_t v) { return v >= 0; });
   EXPECT_GT(seen, 1000) << "the grid compared holds evidence, not only unknown cells";
+
+  // The default also publishes right after a scan that made a new obstacle cell: the same scans, more grids,
+  // and never more than the rate's period between two.
+  auto again = makeClassifier(baselineFiles());
+  ASSERT_TRUE(again) << again.status().message();
+  options.grid_on_new_obstacle = true;
+  auto eager = ClassifierSession::create(*again->classifier, options);
+  ASSERT_TRUE(eager);
+  EmittedMessages eager_out;
+  record(**eager, eager_out);
+  replayThroughSession(dir / "sim", **eager);
+  EXPECT_EQ(eager_out.clouds.size(), from_bag.clouds.size());
+  EXPECT_GT(eager_out.grids.size(), from_bag.grids.size())
+      << "the hall's walls and boxes appear between ticks";
+  for (size_t k = 1; k < eager_out.grids.size(); ++k)
+    EXPECT_LE(eager_out.grids[k].first - eager_out.grids[k - 1].first, 250'000'000 + 100'000'000) << k;
 }
 
 TEST(ClassifierSession, AnSvddRunThroughTheNodesCallbacksGivesTheBytesOfClassifyMapOut) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -151,6 +152,85 @@ TEST(ObstacleGrid, InvalidParametersAreRefusedByName) {
   p = {};
   p.min_log_odds = 1.0;
   EXPECT_NE(validateObstacleGridParams(p).message().find("min_log_odds"), std::string::npos);
+}
+
+/// Grid parameters of a robot with 1 cm step limits (the Tetra-DS).
+ObstacleGridParams oneCentimetreRobot() {
+  ObstacleGridParams p;
+  p.max_step_up = 0.01;
+  p.max_step_down = 0.01;
+  return p;
+}
+
+/// A cell's sums after n heights h of standard deviation sigma.
+EvidenceCell cellOf(int n, double h, double sigma) {
+  EvidenceCell c;
+  c.looks = static_cast<float>(n);
+  c.height_information = static_cast<float>(n / (sigma * sigma));
+  c.height_weighted_sum = static_cast<float>(n * h / (sigma * sigma));
+  return c;
+}
+
+TEST(ObstacleGrid, TheHeightTestComparesTheMeanWithTheStepLimitInItsStandardDeviations) {
+  const ObstacleGridParams p = oneCentimetreRobot();
+  // 12 looks of sigma 9.4 mm: the mean's standard deviation is 2.71 mm, so height_z = 3.09 of them above 1 cm
+  // is 1.84 cm.
+  EXPECT_TRUE(exceedsStepLimit(cellOf(12, 0.0190, 0.0094), p));
+  EXPECT_FALSE(exceedsStepLimit(cellOf(12, 0.0180, 0.0094), p));
+  EXPECT_FALSE(exceedsStepLimit(cellOf(1, 0.0200, 0.0094), p)) << "one look at 2 cm is noise";
+  EXPECT_FALSE(exceedsStepLimit(cellOf(100, 0.0100, 0.0094), p)) << "at the limit: traversable";
+  EXPECT_TRUE(exceedsStepLimit(cellOf(12, -0.0190, 0.0094), p)) << "a hole below max_step_down";
+  EXPECT_FALSE(exceedsStepLimit(cellOf(0, 0.0, 0.0094), p)) << "no heights";
+  ObstacleGridParams off = p;
+  off.height_test = false;
+  EXPECT_FALSE(exceedsStepLimit(cellOf(12, 0.05, 0.0094), off));
+  EXPECT_FALSE(exceedsStepLimit(cellOf(12, 0.05, 0.0094), ObstacleGridParams{})) << "no robot limits: off";
+  ObstacleGridParams bad = p;
+  bad.height_z = -1.0;
+  EXPECT_FALSE(validateObstacleGridParams(bad));
+  bad = p;
+  bad.max_step_up = -0.01;
+  EXPECT_FALSE(validateObstacleGridParams(bad));
+}
+
+TEST(ObstacleGrid, ManyNoisyLooksAtALowBoxMakeItAnObstacleWhereEachBeamSaysTraversable) {
+  ObstacleGrid grid(oneCentimetreRobot());
+  ASSERT_TRUE(grid.hasHeightTest());
+  EXPECT_FALSE(ObstacleGrid().hasHeightTest());
+  std::mt19937 rng(4);
+  std::normal_distribution<float> noise(0.0f, 0.0094f);
+  // One scan: 12 beams on a 2 cm box cell and 12 on a floor cell, every one classified traversable near the
+  // boundary (the classifier cannot tell a 2 cm box from noise per beam).
+  Beams s;
+  std::vector<float> heights, sigmas;
+  for (int i = 0; i < 12; ++i) {
+    s.add(1.01f + 0.003f * i, 0.02f, kTrav, 0.05f);
+    heights.push_back(0.02f + noise(rng));
+    s.add(2.01f + 0.003f * i, 0.02f, kTrav, 0.05f);
+    heights.push_back(noise(rng));
+  }
+  sigmas.assign(heights.size(), 0.0094f);
+  grid.addScan(0, {0.0, 0.0}, s.hits, s.decisions());
+  EXPECT_EQ(grid.obstacleOnsets(), 0);
+  EXPECT_NE(grid.valueAt(1.02, 0.02, 0), kOccupancyObstacle) << "the beams alone";
+  grid.addHeights(0, s.hits, heights, sigmas);
+  EXPECT_EQ(grid.heightsAdded(), 24);
+  EXPECT_EQ(grid.valueAt(1.02, 0.02, 0), kOccupancyObstacle);
+  EXPECT_EQ(grid.valueAt(2.02, 0.02, 0), ObstacleGridParams{}.risky_value)
+      << "the floor: risky beams, no obstacle";
+  EXPECT_EQ(grid.obstacleOnsets(), 1) << "the box cell turned obstacle once";
+  // A NaN height adds nothing.
+  const std::vector<float> nan_heights(heights.size(), std::numeric_limits<float>::quiet_NaN());
+  grid.addHeights(kSecond, s.hits, nan_heights, sigmas);
+  EXPECT_EQ(grid.heightsAdded(), 24);
+  // Decay fades both sums alike: the mean stays, its spread grows until the cell no longer passes.
+  ObstacleGridParams fast = oneCentimetreRobot();
+  fast.decay_time = 1.0;
+  ObstacleGrid fading(fast);
+  fading.addScan(0, {0.0, 0.0}, s.hits, s.decisions());
+  fading.addHeights(0, s.hits, heights, sigmas);
+  ASSERT_EQ(fading.valueAt(1.02, 0.02, 0), kOccupancyObstacle);
+  EXPECT_NE(fading.valueAt(1.02, 0.02, 3 * kSecond), kOccupancyObstacle);
 }
 
 }  // namespace

@@ -72,8 +72,8 @@ TEST(TerrainForest, AFirstDepthLimitGrowsTheSameForestAsNoLimit) {
   std::normal_distribution<float> wide(0.0f, 0.15f);
   for (auto& s : samples) s.f[0] += wide(rng);
   const std::vector<ForestSample> probe = separable(100, 12);
-  // Two trees and a real limit of 20 rather than OpenCV's cap of 25 (2^25 nodes reserved per tree cost seconds
-  // under AddressSanitizer): the claim is the same for any real limit.
+  // Two trees and a real limit of 20 rather than OpenCV's cap of 25 (2^25 nodes reserved per tree cost
+  // seconds under AddressSanitizer): the claim is the same for any real limit.
   ForestParams two;
   two.trees = 2;
   two.max_depth = 20;

@@ -16,6 +16,7 @@
 #include "tread/runtime/BeamClassifier.hpp"
 #include "tread/runtime/DropDetector.hpp"
 #include "tread/runtime/ObstacleGrid.hpp"
+#include "tread/runtime/ScanLineGround.hpp"
 #include "tread/runtime/ScanPipeline.hpp"
 #include "tread/runtime/TraversabilityLevels.hpp"
 
@@ -83,6 +84,8 @@ class Classifier {
 
  private:
   void classifyResult();
+  /// The grid's height test: the last scan's heights above its floor line and their spreads.
+  void addHeightsToGrid();
   void rejectScan(const LaserScan& scan, const Status& why, int64_t log_time_ns);
 
   ClassifierParams params_;
@@ -93,6 +96,8 @@ class Classifier {
   ScanResult result_;
   BeamDecisions decisions_;
   std::vector<Eigen::Vector2d> drop_points_;
+  ScanLineGround scan_line_;
+  std::vector<float> heights_, sigmas_;  ///< per beam, for the grid's height test (reused buffers)
   ResultCallback on_result_;
   ProblemCallback on_problem_;
   ClassifierStats stats_;

@@ -22,6 +22,10 @@ namespace tread {
 struct ClassifierSessionOptions {
   double grid_rate_hz = 5.0;      ///< OccupancyGrid messages per second of scan time (the planner's rate)
   std::string frame_id = "odom";  ///< frame of both outputs: the odometry frame the hit points are in
+  /// Also publish right after a scan that turned a cell into an obstacle, not at the next tick of the rate:
+  /// with a tilted lidar a low obstacle may be in view in time to stop for only one scan (doc/runtime.md,
+  /// "Grid evaluation"), and a 5 Hz grid would miss that scan every second time.
+  bool grid_on_new_obstacle = true;
 };
 
 /// What a session has received and emitted.
@@ -87,6 +91,7 @@ class ClassifierSession {
   ClassifierSessionOptions options_;
   int64_t period_ns_ = 0;
   int64_t last_grid_ns_ = 0;
+  int64_t onsets_published_ = 0;  ///< the grid's obstacleOnsets() at the last grid emitted
   int64_t last_scan_ns_ = 0;
   CloudCallback on_cloud_;
   GridCallback on_grid_;

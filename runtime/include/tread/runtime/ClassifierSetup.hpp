@@ -66,6 +66,9 @@ struct SvddRunClassifier {
     const FeatureConfig& features, const std::optional<SensorCalibration>& calibration,
     const LevelParams& levels, const std::function<void(const std::string&)>& warn);
 
+/// The grid's height test takes the robot's step limits (RobotModel::max_step_up / max_step_down).
+void setRobotStepLimits(ClassifierParams& params, const RobotModel& robot);
+
 /// Loads every file and builds the classifier. Warnings (a boundary trained with another calibration, a
 /// material scored with the fallback boundary the first time it is met) go to `warn`, one line each.
 /// @return BadInput naming the file and the problem (or the missing parameter: "robot", "store", "terrain or

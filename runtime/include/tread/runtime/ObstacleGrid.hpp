@@ -43,19 +43,36 @@ struct ObstacleGridParams {
   double occupied_thresh = 0.65;
   int risky_value = 50;    ///< published value of a risky cell (1 .. 99)
   bool global_map = true;  ///< keep the whole drive's map as well
+  /// Height test (doc/runtime.md, "Height evidence"): every beam with a ground residual h of standard
+  /// deviation sigma adds h / sigma^2 and 1 / sigma^2 to its cell, and a cell whose weighted mean height lies
+  /// more than height_z of its standard deviations above max_step_up (or below -max_step_down) is an obstacle
+  /// whatever its log-odds. height_z 3.09: one-sided 0.1 % for a cell exactly at the limit, since a cell is
+  /// tested again at every scan that sees it (about ten), which keeps its chance of ever passing near 1 %.
+  bool height_test = true;
+  double height_z = 3.09;
+  /// The robot's step limits [m] (RobotModel's max_step_up / max_step_down, set by the setup); 0: no test.
+  double max_step_up = 0.0, max_step_down = 0.0;
 };
 
 /// @return BadInput naming the first parameter out of range.
 [[nodiscard]] Status validateObstacleGridParams(const ObstacleGridParams& params);
 
-/// What a cell has seen. Decayed weights: `looks` of every beam, `risky` of the risky ones.
+/// What a cell has seen. Decayed weights: `looks` of every beam, `risky` of the risky ones, and the height
+/// test's information sums.
 struct EvidenceCell {
   float log_odds = 0.0f;  ///< occupancy, prior 0 (p = 0.5)
   float looks = 0.0f;
   float risky = 0.0f;
-  uint8_t evidence = 0;  ///< bit 0: beams said obstacle, bit 1: a drop
+  float height_information = 0.0f;   ///< sum of 1 / sigma^2 over the heights added [1/m^2]
+  float height_weighted_sum = 0.0f;  ///< sum of h / sigma^2 [1/m]
+  uint8_t evidence = 0;  ///< bit 0: beams said obstacle, bit 1: a drop, bit 2: the heights passed the test
   int64_t stamp_ns = 0;  ///< of the last update (decay reference)
 };
+
+/// The height test of ObstacleGridParams on a cell's sums: whether its information-weighted mean height
+/// h = sum(h / sigma^2) / sum(1 / sigma^2), of standard deviation 1 / sqrt(sum(1 / sigma^2)), exceeds a step
+/// limit by more than height_z standard deviations.
+bool exceedsStepLimit(const EvidenceCell& cell, const ObstacleGridParams& params);
 
 /// The log-odds step of one classified beam (the inverse sensor model of ObstacleGridParams), 0 for an
 /// unknown beam or a NaN margin.
@@ -76,6 +93,16 @@ class ObstacleGrid {
                const BeamDecisions& decisions);
   /// Adds a negative obstacle (a drop) at an odometry-frame point.
   void addDrop(int64_t stamp_ns, double x, double y);
+  /// Adds the heights of one scan to the height test. @param heights per beam: height above the local ground
+  /// [m] (NaN: none); @param sigmas its standard deviation [m]. The window must have been moved by addScan()
+  /// for the same scan. No effect when the test is off (hasHeightTest()).
+  void addHeights(int64_t stamp_ns, std::span<const Eigen::Vector3f> hits, std::span<const float> heights,
+                  std::span<const float> sigmas);
+  /// The height test is on and the robot's step limits are set.
+  bool hasHeightTest() const;
+  /// Cells of the rolling window that turned into obstacles since construction (counted as evidence arrives):
+  /// a change of this tells a publisher that a new obstacle appeared.
+  int64_t obstacleOnsets() const { return obstacle_onsets_; }
 
   /// The rolling window at time now_ns (decay applied to the picture, not to the cells).
   OccupancyRaster window(int64_t now_ns) const;
@@ -93,12 +120,16 @@ class ObstacleGrid {
   int64_t beamsAdded() const { return beams_added_; }
   int64_t beamsOutside() const { return beams_outside_; }
   int64_t dropsAdded() const { return drops_added_; }
+  int64_t heightsAdded() const { return heights_added_; }
 
  private:
   static constexpr int kTile = 64;  ///< global map tile side [cells]
   using Tile = std::vector<EvidenceCell>;
 
   void addEvidence(int64_t stamp_ns, const Eigen::Vector2i& g, double step, bool risky, uint8_t kind);
+  /// Applies one update to the window cell and the global cell, and counts an obstacle onset.
+  template <typename Update>
+  void updateCell(int64_t stamp_ns, const Eigen::Vector2i& g, const Update& update);
   EvidenceCell decayed(const EvidenceCell& cell, int64_t now_ns) const;
   EvidenceCell* globalCell(const Eigen::Vector2i& g, bool create);
   const EvidenceCell* globalCell(const Eigen::Vector2i& g) const;
@@ -108,7 +139,8 @@ class ObstacleGrid {
   RollingGrid<EvidenceCell> window_;
   std::unordered_map<int64_t, std::unique_ptr<Tile>> tiles_;
   Eigen::Vector2i global_min_{0, 0}, global_max_{-1, -1};  ///< bounds of the cells seen (empty: max < min)
-  int64_t beams_added_ = 0, beams_outside_ = 0, drops_added_ = 0;
+  int64_t beams_added_ = 0, beams_outside_ = 0, drops_added_ = 0, heights_added_ = 0;
+  int64_t obstacle_onsets_ = 0;
 };
 
 }  // namespace tread
