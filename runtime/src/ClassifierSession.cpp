@@ -67,12 +67,15 @@ OccupancyGridMessage occupancyGridMessage(const OccupancyRaster& raster, int64_t
 ClassifierSession::ClassifierSession(Classifier& classifier, const ClassifierSessionOptions& options)
     : classifier_(classifier),
       options_(options),
-      period_ns_(static_cast<int64_t>(std::llround(1e9 / options.grid_rate_hz))) {}
+      period_ns_(static_cast<int64_t>(std::llround(1e9 / options.grid_rate_hz))),
+      event_period_ns_(static_cast<int64_t>(std::llround(1e9 / options.grid_event_rate_hz))) {}
 
 Expected<std::unique_ptr<ClassifierSession>> ClassifierSession::create(
     Classifier& classifier, const ClassifierSessionOptions& options) {
   if (!(options.grid_rate_hz > 0.0 && options.grid_rate_hz <= kMaxGridRateHz))
     return Status::badInput("grid rate: must lie in (0, 100] Hz");
+  if (!(options.grid_event_rate_hz > 0.0 && options.grid_event_rate_hz <= kMaxGridRateHz))
+    return Status::badInput("grid event rate: must lie in (0, 100] Hz");
   if (options.frame_id.empty()) return Status::badInput("frame id: must not be empty");
   return std::unique_ptr<ClassifierSession>(new ClassifierSession(classifier, options));
 }
@@ -115,8 +118,10 @@ Status ClassifierSession::emitScan(const ScanResult& scan, const BeamDecisions& 
   ++stats_.clouds;
   last_scan_ns_ = scan.stamp_ns;
   // Scan time, not wall time: a replay at any speed and the live robot give the same grids.
-  const bool new_obstacle =
-      options_.grid_on_new_obstacle && classifier_.grid().obstacleOnsets() != onsets_published_;
+  // A new obstacle cell not yet published goes out with the first scan the event rate allows.
+  const bool new_obstacle = options_.grid_on_new_obstacle &&
+                            classifier_.grid().obstacleOnsets() != onsets_published_ &&
+                            scan.stamp_ns - last_grid_ns_ >= event_period_ns_;
   if (stats_.grids == 0 || scan.stamp_ns - last_grid_ns_ >= period_ns_ || new_obstacle)
     return emitGrid(scan.stamp_ns);
   return Status::ok();

@@ -205,6 +205,9 @@ TEST(ClassifierSession, RefusesABadRateOrFrameAndAFailedCallbackStopsTheStream) 
     ClassifierSessionOptions o;
     o.grid_rate_hz = rate;
     EXPECT_EQ(ClassifierSession::create(*setup->classifier, o).status().code(), StatusCode::BadInput) << rate;
+    ClassifierSessionOptions e;
+    e.grid_event_rate_hz = rate;
+    EXPECT_EQ(ClassifierSession::create(*setup->classifier, e).status().code(), StatusCode::BadInput) << rate;
   }
   ClassifierSessionOptions no_frame;
   no_frame.frame_id = "";
@@ -286,8 +289,11 @@ TEST(ClassifierSession, ABagThroughTheNodesCallbacksGivesTheBytesOfClassifyMapOu
   EXPECT_EQ(eager_out.clouds.size(), from_bag.clouds.size());
   EXPECT_GT(eager_out.grids.size(), from_bag.grids.size())
       << "the hall's walls and boxes appear between ticks";
-  for (size_t k = 1; k < eager_out.grids.size(); ++k)
-    EXPECT_LE(eager_out.grids[k].first - eager_out.grids[k - 1].first, 250'000'000 + 100'000'000) << k;
+  for (size_t k = 1; k < eager_out.grids.size(); ++k) {
+    const int64_t gap = eager_out.grids[k].first - eager_out.grids[k - 1].first;
+    EXPECT_LE(gap, 250'000'000 + 100'000'000) << k;
+    if (k + 1 < eager_out.grids.size()) EXPECT_GE(gap, 50'000'000) << k << ": at most 20 Hz";
+  }
 }
 
 TEST(ClassifierSession, AnSvddRunThroughTheNodesCallbacksGivesTheBytesOfClassifyMapOut) {

@@ -17,6 +17,7 @@ tread:
     baseline_config: ""          # baseline: cascade parameters YAML ("": built-in defaults)
     grid_rate_hz: 5.0            # OccupancyGrid messages per second of scan time, (0, 100]
     grid_on_new_obstacle: true   # also publish right after a scan that made a new obstacle cell
+    grid_event_rate_hz: 20.0     # ... but those extra grids at most this often, (0, 100]
     odom_frame: odom             # frame of both outputs: the frame of the Odometry messages' poses
     scan_topic: scan             # sensor_msgs/LaserScan in
     imu_topic: imu               # sensor_msgs/Imu in

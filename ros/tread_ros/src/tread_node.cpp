@@ -40,6 +40,8 @@ class TreadNode : public rclcpp::Node {
     session_options.grid_rate_hz = declare_parameter<double>("grid_rate_hz", session_options.grid_rate_hz);
     session_options.grid_on_new_obstacle =
         declare_parameter<bool>("grid_on_new_obstacle", session_options.grid_on_new_obstacle);
+    session_options.grid_event_rate_hz =
+        declare_parameter<double>("grid_event_rate_hz", session_options.grid_event_rate_hz);
     session_options.frame_id = declare_parameter<std::string>("odom_frame", session_options.frame_id);
     const auto scan_topic = declare_parameter<std::string>("scan_topic", "scan");
     const auto imu_topic = declare_parameter<std::string>("imu_topic", "imu");

@@ -26,6 +26,10 @@ struct ClassifierSessionOptions {
   /// with a tilted lidar a low obstacle may be in view in time to stop for only one scan (doc/runtime.md,
   /// "Grid evaluation"), and a 5 Hz grid would miss that scan every second time.
   bool grid_on_new_obstacle = true;
+  /// Those extra grids come at most this often [Hz of scan time]: a 50 Hz LMS-111 outdoors makes new obstacle
+  /// cells in almost every scan, and a 400 x 400 grid per scan costs more than the scan itself. 20 Hz keeps
+  /// every scan of a 10 Hz URG-04LX, and 1.2 m/s moves 6 cm between two grids.
+  double grid_event_rate_hz = 20.0;
 };
 
 /// What a session has received and emitted.
@@ -90,6 +94,7 @@ class ClassifierSession {
   Classifier& classifier_;
   ClassifierSessionOptions options_;
   int64_t period_ns_ = 0;
+  int64_t event_period_ns_ = 0;
   int64_t last_grid_ns_ = 0;
   int64_t onsets_published_ = 0;  ///< the grid's obstacleOnsets() at the last grid emitted
   int64_t last_scan_ns_ = 0;
