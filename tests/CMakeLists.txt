@@ -34,6 +34,7 @@ set(tread_test_extra_baseline tread_yaml)
 set(tread_test_extra_runtime tread_yaml tread_opencv)
 set(tread_test_extra_terrain tread_yaml)
 
+set(tread_unity_test_modules core sim features baseline eval runtime apps)
 foreach(module core io sim calib features baseline eval svdd runtime terrain apps)
   file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(NOT test_srcs)
@@ -60,6 +61,12 @@ foreach(module core io sim calib features baseline eval svdd runtime terrain app
   endif()
   # GoogleTest and Eigen are in nearly every test file: precompile them once per test binary.
   target_precompile_headers(test_${module} PRIVATE <gtest/gtest.h> <Eigen/Core> <vector> <string>)
+  # Unity build (five test files per translation unit): about half the compile time of a test binary, for the
+  # modules whose test files share no file-local name (two files of one batch may not both define a helper of
+  # the same name in their anonymous namespaces; the other modules' tests still do).
+  if(module IN_LIST tread_unity_test_modules)
+    set_target_properties(test_${module} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 5)
+  endif()
   # Tests that run the CLI need the program built first.
   add_dependencies(test_${module} tread)
   # ctest -j starts the tests of higher COST first. A fresh build has no timing history, so without it the

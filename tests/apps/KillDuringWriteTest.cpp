@@ -66,8 +66,13 @@ void killRepeatedly(const test::SmallBag& f, const std::string& args, const std:
     for (size_t i = 0; i < outputs.size(); ++i)
       ASSERT_EQ(test::readBytes(f.tmp / outputs[i]), reference[i]) << "kill " << k << ": " << outputs[i];
   }
-  // Nothing beside the outputs: no temporary that a later run could trip over (the writers' temporaries are
-  // unnamed; the removal of named ones left by killed writers is tested in io/AtomicFileTest).
+  // Nothing beside the outputs once a later run has completed: no temporary it could trip over. The writers'
+  // temporaries are unnamed until commit, which links the file to a temporary name and renames that over the
+  // output; a kill in the microseconds between the two leaves the named temporary (POSIX has no way to link
+  // an unnamed file over an existing one), and the next writer of that output removes it (io/AtomicFileTest).
+  timeRun(args);
+  for (size_t i = 0; i < outputs.size(); ++i)
+    EXPECT_EQ(test::readBytes(f.tmp / outputs[i]), reference[i]) << "after a complete run: " << outputs[i];
   std::vector<std::string> keep = {"scene.yaml", "bag", "robot.yaml", "sensor.yaml"};
   keep.insert(keep.end(), outputs.begin(), outputs.end());
   EXPECT_EQ(test::strayEntries(f.tmp.path(), keep), std::vector<std::string>{});

@@ -20,6 +20,10 @@ std::filesystem::path sourceDir();
 std::filesystem::path treadExecutable();
 /// A path single-quoted for the shell command line of runTread().
 std::string shellQuote(const std::filesystem::path& p);
+/// shellQuote() by a short name for command lines (`using test::q;` in a test file).
+inline std::string q(const std::filesystem::path& p) {
+  return shellQuote(p);
+}
 /// The whole file as bytes ("" when it cannot be read).
 std::string readBytes(const std::filesystem::path& p);
 /// Replaces the file with these bytes.

@@ -20,9 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string q(const fs::path& p) {
-  return test::shellQuote(p);
-}
+using test::q;
 
 // Two floors the URG-04LX (10 mm noise) tells apart: smooth PVC, and gravel whose 2 cm grain and roughness
 // put several centimetres into the step and residual features.

@@ -24,9 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string q(const fs::path& p) {
-  return test::shellQuote(p);
-}
+using test::q;
 
 /// The indoor hall shortened to `seconds`.
 fs::path hallScene(const test::TempDir& dir, double seconds) {
@@ -292,7 +290,9 @@ TEST(ClassifierSession, ABagThroughTheNodesCallbacksGivesTheBytesOfClassifyMapOu
   for (size_t k = 1; k < eager_out.grids.size(); ++k) {
     const int64_t gap = eager_out.grids[k].first - eager_out.grids[k - 1].first;
     EXPECT_LE(gap, 250'000'000 + 100'000'000) << k;
-    if (k + 1 < eager_out.grids.size()) EXPECT_GE(gap, 50'000'000) << k << ": at most 20 Hz";
+    if (k + 1 < eager_out.grids.size()) {
+      EXPECT_GE(gap, 50'000'000) << k << ": at most 20 Hz";
+    }
   }
 }
 

@@ -15,9 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string q(const fs::path& p) {
-  return test::shellQuote(p);
-}
+using test::q;
 
 /// The rplidar_c1 flat-floor scene made to drive 6 m, so that footprints give samples.
 fs::path drivingRplidarScene(const test::TempDir& dir) {

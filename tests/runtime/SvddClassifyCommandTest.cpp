@@ -19,9 +19,7 @@ fs::path hallScene(const test::TempDir& dir, double seconds) {
   return test::shortHallScene(dir.path(), seconds);
 }
 
-std::string q(const fs::path& p) {
-  return test::shellQuote(p);
-}
+using test::q;
 
 TEST(SvddClassifyCommand, CollectTrainClassifyLabelsEveryValidBeam) {
   test::TempDir dir;
