@@ -11,6 +11,7 @@
 #include "tread/io/MessageConversion.hpp"
 #include "tread/runtime/BeamSamples.hpp"
 #include "tread/runtime/Classifier.hpp"
+#include "tread/runtime/ClassifierSetup.hpp"
 #include "tread/runtime/MaterialSource.hpp"
 #include "tread/runtime/SvddBeamClassifier.hpp"
 #include "tread/sim/Scene.hpp"
@@ -111,7 +112,12 @@ void BM_ClassifierEndToEnd(benchmark::State& state) {
   set.by_material.emplace_back(trainedBoundary(d));
   auto svdd = std::make_unique<tread::SvddBeamClassifier>(
       std::move(set), std::make_shared<tread::FixedMaterialSource>("pvc"));
-  tread::Classifier classifier(d.scene.sensor.model, {}, std::move(svdd));
+  // The runtime's parameters as `tread classify` sets them: the robot's step limits turn the grid's height
+  // test on (doc/runtime.md, "Height evidence").
+  tread::ClassifierParams params;
+  tread::setRobotStepLimits(params, d.scene.robot);
+  tread::Classifier classifier(d.scene.sensor.model, {}, std::move(svdd), params);
+  if (!classifier.grid().hasHeightTest()) state.SkipWithError("the height test is off");
   FrameLoop loop(d);
   int64_t beams = 0;
   for (auto _ : state) {
