@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "tread/io/AtomicFile.hpp"
+#include "tread/runtime/ObstacleGrid.hpp"
 
 namespace tread {
 namespace {
@@ -17,8 +18,9 @@ const cv::Scalar kBeams(0, 0, 220), kDrops(220, 60, 0), kBoth(200, 0, 200), kPat
 
 cv::Scalar cellColour(int8_t value, uint8_t evidence, int risky_value) {
   if (value == kOccupancyObstacle) {
-    // Beams: classified obstacle beams (bit 0) or beam heights over the step limit (bit 2); drops: bit 1.
-    const bool beams = (evidence & 5) != 0, drops = (evidence & 2) != 0;
+    // Beams: classified obstacle beams or beam heights over the step limit.
+    const bool beams = (evidence & (kEvidenceBeams | kEvidenceHeights)) != 0;
+    const bool drops = (evidence & kEvidenceDrop) != 0;
     return beams && drops ? kBoth : drops ? kDrops : kBeams;
   }
   if (value == kOccupancySafe) return kSafe;

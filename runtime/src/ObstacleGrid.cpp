@@ -51,9 +51,12 @@ double beamLogOdds(uint8_t label, float margin, bool at_least_risky, const Obsta
   return at_least_risky ? step * p.risky_material_weight : step;
 }
 
+bool heightTestOn(const ObstacleGridParams& p) {
+  return p.height_test && (p.max_step_up > 0.0 || p.max_step_down > 0.0);
+}
+
 bool exceedsStepLimit(const EvidenceCell& c, const ObstacleGridParams& p) {
-  if (!p.height_test || !(p.max_step_up > 0.0 || p.max_step_down > 0.0) || !(c.height_information > 0.0f))
-    return false;
+  if (!heightTestOn(p) || !(c.height_information > 0.0f)) return false;
   const double information = c.height_information;
   const double mean = c.height_weighted_sum / information;
   const double sigma = 1.0 / std::sqrt(information);
@@ -72,6 +75,7 @@ int8_t cellValue(const EvidenceCell& c, const ObstacleGridParams& p) {
 ObstacleGrid::ObstacleGrid(ObstacleGridParams params)
     : params_(params), window_(params.resolution > 0.0 ? params.resolution : 1.0, std::max(params.size, 1)) {
   if (Status s = validateObstacleGridParams(params_); !s) throw std::invalid_argument(s.message());
+  occupied_log_odds_ = std::log(params_.occupied_thresh / (1.0 - params_.occupied_thresh));
 }
 
 EvidenceCell ObstacleGrid::decayed(const EvidenceCell& c, int64_t now_ns) const {
@@ -106,10 +110,10 @@ template <typename Update>
 void ObstacleGrid::updateCell(int64_t stamp_ns, const Eigen::Vector2i& g, const Update& update) {
   EvidenceCell& w = window_.at(g);
   w = decayed(w, stamp_ns);
-  const bool was_obstacle = cellValue(w, params_) == kOccupancyObstacle;
+  const bool was_obstacle = isObstacle(w);
   update(w);
   w.stamp_ns = stamp_ns;
-  obstacle_onsets_ += !was_obstacle && cellValue(w, params_) == kOccupancyObstacle;
+  obstacle_onsets_ += !was_obstacle && isObstacle(w);
   if (!params_.global_map) return;
   EvidenceCell& c = *globalCell(g, true);
   update(c);
@@ -134,7 +138,11 @@ void ObstacleGrid::addEvidence(int64_t stamp_ns, const Eigen::Vector2i& g, doubl
 }
 
 bool ObstacleGrid::hasHeightTest() const {
-  return params_.height_test && (params_.max_step_up > 0.0 || params_.max_step_down > 0.0);
+  return heightTestOn(params_);
+}
+
+bool ObstacleGrid::isObstacle(const EvidenceCell& c) const {
+  return c.looks >= params_.min_looks && (c.log_odds >= occupied_log_odds_ || exceedsStepLimit(c, params_));
 }
 
 void ObstacleGrid::addHeights(int64_t stamp_ns, std::span<const Eigen::Vector3f> hits,
@@ -150,7 +158,7 @@ void ObstacleGrid::addHeights(int64_t stamp_ns, std::span<const Eigen::Vector3f>
     updateCell(stamp_ns, *g, [&](EvidenceCell& c) {
       c.height_information += static_cast<float>(information);
       c.height_weighted_sum += static_cast<float>(h * information);
-      if (exceedsStepLimit(c, params_)) c.evidence |= 4;
+      if (exceedsStepLimit(c, params_)) c.evidence |= kEvidenceHeights;
     });
     ++heights_added_;
   }
@@ -170,7 +178,8 @@ void ObstacleGrid::addScan(int64_t stamp_ns, const Eigen::Vector2d& robot_xy,
     }
     const bool risky_material = b < d.at_least_risky.size() && d.at_least_risky[b];
     const bool risky_level = b < d.level.size() && d.level[b] == labelCode(TraversabilityLevel::Risky);
-    addEvidence(stamp_ns, *g, beamLogOdds(d.label[b], d.margin[b], risky_material, params_), risky_level, 1);
+    addEvidence(stamp_ns, *g, beamLogOdds(d.label[b], d.margin[b], risky_material, params_), risky_level,
+                kEvidenceBeams);
     ++beams_added_;
   }
 }
@@ -178,7 +187,7 @@ void ObstacleGrid::addScan(int64_t stamp_ns, const Eigen::Vector2d& robot_xy,
 void ObstacleGrid::addDrop(int64_t stamp_ns, double x, double y) {
   const auto g = window_.globalIndex(x, y);
   if (!g || !window_.inWindow(*g)) return;
-  addEvidence(stamp_ns, *g, params_.drop_log_odds, false, 2);
+  addEvidence(stamp_ns, *g, params_.drop_log_odds, false, kEvidenceDrop);
   ++drops_added_;
 }
 

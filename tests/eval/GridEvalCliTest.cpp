@@ -14,9 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string q(const fs::path& p) {
-  return test::shellQuote(p);
-}
+using test::q;
 
 // The Tetra-DS with the hall's URG-04LX driving at 0.2 m/s straight at a 10 cm box whose face is at x = 2.0.
 // The simulated robot drives on into the box (to x = 1.80, its front 5 cm inside), so that its front reaches

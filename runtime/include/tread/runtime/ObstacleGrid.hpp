@@ -57,6 +57,11 @@ struct ObstacleGridParams {
 /// @return BadInput naming the first parameter out of range.
 [[nodiscard]] Status validateObstacleGridParams(const ObstacleGridParams& params);
 
+/// EvidenceCell::evidence bits.
+inline constexpr uint8_t kEvidenceBeams = 1;    ///< classified beams said obstacle
+inline constexpr uint8_t kEvidenceDrop = 2;     ///< a drop (negative obstacle)
+inline constexpr uint8_t kEvidenceHeights = 4;  ///< the heights passed the height test
+
 /// What a cell has seen. Decayed weights: `looks` of every beam, `risky` of the risky ones, and the height
 /// test's information sums.
 struct EvidenceCell {
@@ -65,9 +70,12 @@ struct EvidenceCell {
   float risky = 0.0f;
   float height_information = 0.0f;   ///< sum of 1 / sigma^2 over the heights added [1/m^2]
   float height_weighted_sum = 0.0f;  ///< sum of h / sigma^2 [1/m]
-  uint8_t evidence = 0;  ///< bit 0: beams said obstacle, bit 1: a drop, bit 2: the heights passed the test
-  int64_t stamp_ns = 0;  ///< of the last update (decay reference)
+  uint8_t evidence = 0;              ///< kEvidence* bits: what made the cell an obstacle
+  int64_t stamp_ns = 0;              ///< of the last update (decay reference)
 };
+
+/// Whether the parameters ask for the height test: on, with at least one step limit set.
+bool heightTestOn(const ObstacleGridParams& params);
 
 /// The height test of ObstacleGridParams on a cell's sums: whether its information-weighted mean height
 /// h = sum(h / sigma^2) / sum(1 / sigma^2), of standard deviation 1 / sqrt(sum(1 / sigma^2)), exceeds a step
@@ -131,6 +139,8 @@ class ObstacleGrid {
   template <typename Update>
   void updateCell(int64_t stamp_ns, const Eigen::Vector2i& g, const Update& update);
   EvidenceCell decayed(const EvidenceCell& cell, int64_t now_ns) const;
+  /// cellValue(cell) == obstacle, without the exp(): the occupancy threshold as log-odds.
+  bool isObstacle(const EvidenceCell& cell) const;
   EvidenceCell* globalCell(const Eigen::Vector2i& g, bool create);
   const EvidenceCell* globalCell(const Eigen::Vector2i& g) const;
   static int64_t tileKey(int tx, int ty) { return (static_cast<int64_t>(tx) << 32) ^ (ty & 0xffffffffLL); }
@@ -141,6 +151,7 @@ class ObstacleGrid {
   Eigen::Vector2i global_min_{0, 0}, global_max_{-1, -1};  ///< bounds of the cells seen (empty: max < min)
   int64_t beams_added_ = 0, beams_outside_ = 0, drops_added_ = 0, heights_added_ = 0;
   int64_t obstacle_onsets_ = 0;
+  double occupied_log_odds_ = 0.0;  ///< log(occupied_thresh / (1 - occupied_thresh))
 };
 
 }  // namespace tread
