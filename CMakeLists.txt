@@ -76,7 +76,7 @@ function(tread_module name)
 endfunction()
 
 add_subdirectory(core)
-foreach(module io sim calib features baseline eval svdd runtime terrain)
+foreach(module io sim calib features baseline eval svdd terrain runtime)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

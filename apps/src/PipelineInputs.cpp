@@ -44,9 +44,15 @@ void PipelineInputs::addTo(PathCheck& check, const std::string& features_option)
   if (!features_option.empty()) check.input(features_option, features_config);
 }
 
-std::string robotSensorFile(const std::string& robot_path, const RobotModel& robot) {
-  if (robot.sensors.size() != 1 || robot.sensors.front().sensor.empty()) return "";
-  return (std::filesystem::path(robot_path).parent_path() / robot.sensors.front().sensor).string();
+Status checkRobotFiles(PathCheck& check, const PipelineInputs& in, const LoadedInputs& loaded) {
+  if (!loaded.robot) return Status::ok();
+  for (const auto& m : loaded.robot->sensors)
+    if (!m.sensor.empty())
+      check.impliedInput("sensor file of --robot",
+                         (std::filesystem::path(in.robot).parent_path() / m.sensor).string());
+  if (in.features_config.empty() && !loaded.features_file.empty())
+    check.impliedInput("features file of --robot", loaded.features_file);
+  return check.check();
 }
 
 Expected<LoadedInputs> loadInputs(const PipelineInputs& in, const std::string& command, bool robot_required) {
@@ -69,8 +75,12 @@ Expected<LoadedInputs> loadInputs(const PipelineInputs& in, const std::string& c
     if (Status s = checkCalibrationMatches(*calib, out.sensor, in.calib); !s) return s;
     out.calibration = std::move(*calib);
   }
-  if (!in.features_config.empty()) {
-    auto cfg = loadFeatureConfig(in.features_config);
+  // The robot's features file for its sensor is the default; with --sensor the sensor is another one.
+  out.features_file = !in.features_config.empty() ? in.features_config
+                      : (out.robot && in.sensor.empty()) ? robotFeaturesFile(in.robot, *out.robot)
+                                                         : "";
+  if (!out.features_file.empty()) {
+    auto cfg = loadFeatureConfig(out.features_file);
     if (!cfg) return cfg.status();
     out.config.features = *cfg;
   }

@@ -47,6 +47,8 @@ struct LoadedInputs {
   SensorModel sensor;
   std::optional<SensorCalibration> calibration;
   ScanPipelineConfig config;
+  /// The features.yaml loaded: --config, else the one the robot's sensor entry names, else "" (defaults).
+  std::string features_file;
 };
 
 /// Loads robot, sensor, calibration, feature and pipeline configuration.
@@ -55,8 +57,9 @@ struct LoadedInputs {
 ///   is given.
 Expected<LoadedInputs> loadInputs(const PipelineInputs& in, const std::string& command, bool robot_required);
 
-/// The sensor file a robot description names (relative to the robot YAML), "" when it names none or several.
-std::string robotSensorFile(const std::string& robot_path, const RobotModel& robot);
+/// Adds the files the robot YAML implied (its sensor files, and its features file when --config did not
+/// name one) to the input/output check, and runs the check again: an output must not overwrite them either.
+[[nodiscard]] Status checkRobotFiles(PathCheck& check, const PipelineInputs& in, const LoadedInputs& loaded);
 
 /// A pipeline on the loaded sensor with the calibration applied and problems printed as warnings on stderr.
 std::unique_ptr<ScanPipeline> makePipeline(const LoadedInputs& inputs);

@@ -190,6 +190,7 @@ class BoundariesCommand : public Command {
     if (Status s = paths.check(); !s) return reportStatus(s);
     auto loaded = loadInputs(pick_in_, "boundaries pick", true);
     if (!loaded) return reportStatus(loaded.status());
+    if (Status s = checkRobotFiles(paths, pick_in_, *loaded); !s) return reportStatus(s);
     auto store = BoundaryStore::open(store_, false);
     if (!store) return reportStatus(store.status());
     auto boundaries = loadPickBoundaries(*store, *loaded);

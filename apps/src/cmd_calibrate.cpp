@@ -66,10 +66,7 @@ class CalibrateCommand : public Command {
     if (Status s = paths.check(); !s) return reportStatus(s);
     auto inputs = loadInputs(in_, "calibrate", false);
     if (!inputs) return reportStatus(inputs.status());
-    if (inputs->robot && in_.sensor.empty()) {
-      paths.impliedInput("sensor file of --robot", robotSensorFile(in_.robot, *inputs->robot));
-      if (Status s = paths.check(); !s) return reportStatus(s);
-    }
+    if (Status s = checkRobotFiles(paths, in_, *inputs); !s) return reportStatus(s);
     inputs->config.compute_features = false;
     const SensorModel& sensor = inputs->sensor;
     auto replay = BagReplay::open(in_.bag, in_.topics());

@@ -149,11 +149,7 @@ class ClassifyCommand : public Command {
     }
     auto loaded = loadInputs(in_, "classify", true);
     if (!loaded) return reportStatus(loaded.status());
-    if (in_.sensor.empty()) {
-      // The sensor file the robot names is an input too.
-      paths.impliedInput("sensor file of --robot", robotSensorFile(in_.robot, *loaded->robot));
-      if (Status s = paths.check(); !s) return reportStatus(s);
-    }
+    if (Status s = checkRobotFiles(paths, in_, *loaded); !s) return reportStatus(s);
     setRobotStepLimits(runtime, *loaded->robot);
     std::unique_ptr<BeamClassifier> classifier;
     Predictions pred;

@@ -119,11 +119,7 @@ class CollectCommand : public Command {
     if (Status s = paths.check(); !s) return reportStatus(s);
     auto loaded = loadInputs(in_, "collect", true);
     if (!loaded) return reportStatus(loaded.status());
-    // The sensor files the robot YAML points to (relative to the robot YAML) are inputs too.
-    for (const auto& m : loaded->robot->sensors)
-      if (!m.sensor.empty())
-        paths.impliedInput("sensor file of --robot", (fs::path(in_.robot).parent_path() / m.sensor).string());
-    if (Status s = paths.check(); !s) return reportStatus(s);
+    if (Status s = checkRobotFiles(paths, in_, *loaded); !s) return reportStatus(s);
     SampleSet set;
     set.header = baseHeader(*loaded);
     CollectSummary sum;
@@ -169,7 +165,7 @@ class CollectCommand : public Command {
     h.sources = {in_.bag.empty() ? casia_ : in_.bag};
     h.meta["robot_file"] = in_.robot;
     if (!in_.calib.empty()) h.meta["calib"] = in_.calib;
-    if (!in_.features_config.empty()) h.meta["features_config"] = in_.features_config;
+    if (!loaded.features_file.empty()) h.meta["features_config"] = loaded.features_file;
     if (!in_.pipeline_config.empty()) h.meta["pipeline_config"] = in_.pipeline_config;
     if (!material_map_.empty()) h.meta["material_map"] = material_map_;
     return h;

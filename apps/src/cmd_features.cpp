@@ -89,10 +89,7 @@ class FeaturesCommand : public Command {
     if (Status s = paths.check(); !s) return reportStatus(s);
     auto inputs = loadInputs(in_, "features", false);
     if (!inputs) return reportStatus(inputs.status());
-    if (inputs->robot && in_.sensor.empty()) {
-      paths.impliedInput("sensor file of --robot", robotSensorFile(in_.robot, *inputs->robot));
-      if (Status s = paths.check(); !s) return reportStatus(s);
-    }
+    if (Status s = checkRobotFiles(paths, in_, *inputs); !s) return reportStatus(s);
     inputs->config.gp_mode = exact_ ? GpMode::Exact : GpMode::Fast;
     const SensorModel& sensor = inputs->sensor;
     const std::map<std::string, std::string> meta = {

@@ -18,4 +18,6 @@ footprint: [[-2.45, -0.9], [2.05, -0.9], [2.05, 0.9], [-2.45, 0.9]]
 sensors:
   - name: roof_lidar
     sensor: ../sensors/casia_vlp16.yaml
+    # The feature parameters for this sensor on this car (ring reach, range noise): every command's default.
+    features: ../casia/features.yaml
     mount: {x: 0.0, y: 0.0, z: 0.68, roll: 0.0, pitch: 0.0, yaw: 0.0}

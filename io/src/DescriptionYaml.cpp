@@ -1,5 +1,6 @@
 #include "tread/io/DescriptionYaml.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -209,6 +210,7 @@ Expected<RobotModel> parseRobotDescription(const YAML::Node& node, const std::st
       SensorMount sm;
       sm.name = sr.requireString("name");
       sm.sensor = sr.getString("sensor", "");
+      sm.features = sr.getString("features", "");
       sm.has_pose = sr.has("mount");
       auto mr = sr.childReader("mount");
       sm.pose = readMountPose(mr);
@@ -221,18 +223,35 @@ Expected<RobotModel> parseRobotDescription(const YAML::Node& node, const std::st
   return m;
 }
 
+/// The one sensors entry with a sensor file (a mixed-sensor robot's 3D lidar entry has a mount only), or null.
+const SensorMount* scanSensorEntry(const RobotModel& robot) {
+  const SensorMount* found = nullptr;
+  for (const auto& m : robot.sensors) {
+    if (m.sensor.empty()) continue;
+    if (found) return nullptr;
+    found = &m;
+  }
+  return found;
+}
+
 }  // namespace
 
 Expected<SensorModel> loadRobotSensor(const std::string& robot_path, const RobotModel& robot) {
-  if (robot.sensors.size() != 1)
-    return Status::badInput(robot_path + ": lists " + std::to_string(robot.sensors.size()) +
-                            " sensors; name the one to use with --sensor SENSOR.yaml");
-  const SensorMount& sm = robot.sensors.front();
-  if (sm.sensor.empty())
-    return Status::badInput(robot_path + ": sensors[0] names no sensor file; give --sensor SENSOR.yaml");
+  const auto with_file = std::count_if(robot.sensors.begin(), robot.sensors.end(),
+                                       [](const SensorMount& m) { return !m.sensor.empty(); });
+  if (with_file != 1)
+    return Status::badInput(robot_path + ": lists " + std::to_string(with_file) +
+                            " sensors with a sensor file; name the one to use with --sensor SENSOR.yaml");
+  const SensorMount& sm = *scanSensorEntry(robot);
   auto sensor = loadSensorDescription((std::filesystem::path(robot_path).parent_path() / sm.sensor).string());
   if (sensor && sm.has_pose) sensor->setMount(sm.pose);
   return sensor;
+}
+
+std::string robotFeaturesFile(const std::string& robot_path, const RobotModel& robot) {
+  const SensorMount* entry = scanSensorEntry(robot);
+  if (!entry || entry->features.empty()) return "";
+  return (std::filesystem::path(robot_path).parent_path() / entry->features).string();
 }
 
 Expected<SensorModel> loadSensorDescription(const std::string& path) {

@@ -97,8 +97,9 @@ Status ClassifierSession::onScan(const LaserScan& scan, int64_t receive_time_ns)
   return emitScan(classifier_.lastScan(), classifier_.lastDecisions());
 }
 
-void ClassifierSession::onPointCloud(const PointCloud2Message&, int64_t) {
+void ClassifierSession::onPointCloud(const PointCloud2Message& cloud, int64_t receive_time_ns) {
   ++stats_.point_clouds;
+  if (terrain_) terrain_->onCloud(cloud, receive_time_ns, classifier_.pipeline().odometry());
 }
 
 Status ClassifierSession::emitGrid(int64_t stamp_ns) {

@@ -1,5 +1,6 @@
 #include "tread/runtime/ClassifierSetup.hpp"
 
+#include <algorithm>
 #include <optional>
 #include <stdexcept>
 
@@ -13,6 +14,9 @@
 #include "tread/runtime/RunBoundaries.hpp"
 #include "tread/runtime/ScanPipelineConfigFile.hpp"
 #include "tread/runtime/SvddBeamClassifier.hpp"
+#include "tread/runtime/TerrainClassMaterialSource.hpp"
+#include "tread/terrain/TerrainConfigFile.hpp"
+#include "tread/terrain/TerrainForest.hpp"
 
 namespace tread {
 namespace {
@@ -26,8 +30,17 @@ Expected<std::unique_ptr<BeamClassifier>> svddClassifier(const ClassifierFiles& 
                                                          ClassifierSetup& setup) {
   auto choice = parseSvddModelChoice(files.model);
   if (!choice) return choice.status();
-  auto run = makeSvddRunClassifier(files.store, files.terrain, files.material_map, *choice, setup.robot.name,
-                                   setup.sensor, config.features, calibration, levels, warn);
+  std::shared_ptr<const MaterialSource> source;
+  if (setup.terrain_input) {
+    source = std::make_shared<TerrainClassMaterialSource>(
+        [mapper = setup.terrain_input->mapper()] { return mapper->map(); });
+  } else {
+    auto loaded = loadMaterialSource(files.terrain, files.material_map);
+    if (!loaded) return loaded.status();
+    source = *loaded;
+  }
+  auto run = makeSvddRunClassifier(files.store, source, *choice, setup.robot.name, setup.sensor,
+                                   config.features, calibration, levels, warn);
   if (!run) return run.status();
   setup.fallback_terrain = run->fallback_terrain;
   setup.terrains_without_boundary = run->terrains_without_boundary;
@@ -51,10 +64,21 @@ Expected<SvddRunClassifier> makeSvddRunClassifier(const std::string& store, cons
                                                   const std::optional<SensorCalibration>& calibration,
                                                   const LevelParams& levels,
                                                   const std::function<void(const std::string&)>& warn) {
-  auto opened = BoundaryStore::open(store, false);
-  if (!opened) return opened.status();
   auto source = loadMaterialSource(terrain, material_map);
   if (!source) return source.status();
+  return makeSvddRunClassifier(store, *source, model, robot_name, sensor, features, calibration, levels, warn);
+}
+
+Expected<SvddRunClassifier> makeSvddRunClassifier(const std::string& store,
+                                                  std::shared_ptr<const MaterialSource> source,
+                                                  SvddModelChoice model, const std::string& robot_name,
+                                                  const SensorModel& sensor, const FeatureConfig& features,
+                                                  const std::optional<SensorCalibration>& calibration,
+                                                  const LevelParams& levels,
+                                                  const std::function<void(const std::string&)>& warn) {
+  if (!source) return Status::badInput("no material source");
+  auto opened = BoundaryStore::open(store, false);
+  if (!opened) return opened.status();
   BoundaryExpectations expect;
   expect.beam_count = sensor.beamCount();
   expect.angle_min = sensor.angleMin();
@@ -64,14 +88,58 @@ Expected<SvddRunClassifier> makeSvddRunClassifier(const std::string& store, cons
   expect.warn = [warn](const std::string& w) {
     if (warn) warn(w);
   };
-  auto run = loadRunBoundaries(*opened, robot_name, sensor.id(), (*source)->names(), expect);
+  auto run = loadRunBoundaries(*opened, robot_name, sensor.id(), source->names(), expect);
   if (!run) return run.status();
   SvddRunClassifier made;
-  made.source = *source;
+  made.source = source;
   made.fallback_terrain = run->fallback_terrain;
   made.terrains_without_boundary = run->missing;
-  made.classifier = std::make_unique<SvddBeamClassifier>(std::move(run->set), *source, model, levels);
+  made.classifier = std::make_unique<SvddBeamClassifier>(std::move(run->set), source, model, levels);
   return made;
+}
+
+namespace {
+
+/// The forest and the worker that reads it, destroyed in that order's reverse (the worker first).
+struct TerrainMapping {
+  TerrainMapping(TerrainForest f, const ClassMapParams& params) : forest(std::move(f)), thread(params, forest) {}
+  TerrainForest forest;
+  TerrainMapperThread thread;
+};
+
+}  // namespace
+
+Expected<std::shared_ptr<TerrainCloudInput>> makeTerrainCloudInput(const std::string& forest_file,
+                                                                   const std::string& terrain_config,
+                                                                   const std::string& robot_file,
+                                                                   const RobotModel& robot,
+                                                                   const std::string& cloud_sensor) {
+  const auto entry = std::find_if(robot.sensors.begin(), robot.sensors.end(),
+                                  [&](const SensorMount& m) { return m.name == cloud_sensor; });
+  if (entry == robot.sensors.end())
+    return Status::badInput(robot_file + ": no sensors entry named '" + cloud_sensor +
+                            "' (cloud_sensor: the 3D lidar whose mount places the clouds)");
+  if (!entry->has_pose)
+    return Status::badInput(robot_file + ": sensors entry '" + cloud_sensor +
+                            "' has no mount: the 3D clouds cannot be placed on the robot");
+  TerrainParams params;
+  if (!terrain_config.empty()) {
+    auto loaded = loadTerrainConfig(terrain_config);
+    if (!loaded) return loaded.status();
+    params = *loaded;
+  }
+  auto forest = TerrainForest::load(forest_file);
+  if (!forest) return forest.status();
+  std::shared_ptr<TerrainMapping> mapping;
+  try {
+    mapping = std::make_shared<TerrainMapping>(std::move(*forest), params.class_map);
+  } catch (const std::invalid_argument& e) {
+    return Status::badInput((terrain_config.empty() ? std::string("terrain parameters") : terrain_config) +
+                            ": " + e.what());
+  }
+  // The input owns the whole mapping through an aliasing pointer to its worker.
+  std::shared_ptr<TerrainMapperThread> worker(mapping, &mapping->thread);
+  return std::make_shared<TerrainCloudInput>(std::move(worker), entry->pose);
 }
 
 void setRobotStepLimits(ClassifierParams& params, const RobotModel& robot) {
@@ -85,8 +153,15 @@ Expected<ClassifierSetup> makeClassifier(const ClassifierFiles& files,
   if (!svdd && files.method != "baseline")
     return Status::badInput("method: unknown method '" + files.method + "' (known: svdd, baseline)");
   if (files.robot.empty()) return Status::badInput("robot: a robot description YAML is required");
-  if (svdd && (files.store.empty() || files.terrain.empty() == files.material_map.empty()))
-    return Status::badInput("method svdd: needs a store and one of terrain or material_map");
+  const int material_choices = !files.terrain.empty() + !files.material_map.empty() + !files.terrain_forest.empty();
+  if (svdd && (files.store.empty() || material_choices != 1))
+    return Status::badInput("method svdd: needs a store and one of terrain, material_map or terrain_forest");
+  if (files.terrain_forest.empty() != files.cloud_sensor.empty())
+    return Status::badInput("terrain_forest and cloud_sensor: give both (the forest and the 3D lidar's entry)");
+  if (!svdd && !files.terrain_forest.empty())
+    return Status::badInput("terrain_forest: applies to method svdd only (it picks the boundary per material)");
+  if (!files.terrain_config.empty() && files.terrain_forest.empty())
+    return Status::badInput("terrain_config: applies with terrain_forest only");
   if (!svdd && !files.store.empty()) return Status::badInput("store: applies to method svdd only");
   ClassifierSetup setup;
   auto robot = loadRobotDescription(files.robot);
@@ -104,8 +179,12 @@ Expected<ClassifierSetup> makeClassifier(const ClassifierFiles& files,
     calibration = std::move(*calib);
   }
   ScanPipelineConfig config;
-  if (!files.features_config.empty()) {
-    auto features = loadFeatureConfig(files.features_config);
+  // As every command: the robot's features file for its sensor is the default (doc/descriptions.md).
+  const std::string features_file = !files.features_config.empty() ? files.features_config
+                                    : files.sensor.empty()           ? robotFeaturesFile(files.robot, setup.robot)
+                                                                     : "";
+  if (!features_file.empty()) {
+    auto features = loadFeatureConfig(features_file);
     if (!features) return features.status();
     config.features = *features;
   }
@@ -121,6 +200,12 @@ Expected<ClassifierSetup> makeClassifier(const ClassifierFiles& files,
     params = *runtime;
   }
   setRobotStepLimits(params, setup.robot);
+  if (!files.terrain_forest.empty()) {
+    auto input =
+        makeTerrainCloudInput(files.terrain_forest, files.terrain_config, files.robot, setup.robot, files.cloud_sensor);
+    if (!input) return input.status();
+    setup.terrain_input = std::move(*input);
+  }
   std::unique_ptr<BeamClassifier> beams;
   if (svdd) {
     auto made = svddClassifier(files, config, calibration, params.levels, warn, setup);

@@ -63,13 +63,15 @@ void SvddBeamClassifier::classify(const ScanResult& scan, BeamDecisions& out) {
   const BeamFeatures& f = scan.features;
   const int n = f.size();
   out.reset(static_cast<size_t>(n));
+  const std::shared_ptr<const MaterialSource> view = material_->scanView();
+  const MaterialSource& material = view ? *view : *material_;
   for (int b = 0; b < n; ++b) {
     if (!f.valid[b]) continue;
     const auto i = static_cast<size_t>(b);
     const Eigen::Vector3f& p = scan.point_odom[i];
     // Without odometry the hit point has no odometry position (NaN): a fixed terrain still answers, a map
     // gives its default or nothing.
-    const MaterialEstimate m = material_->materialAt(p.x(), p.y());
+    const MaterialEstimate m = material.materialAt(p.x(), p.y());
     bool borrowed = false;
     const Boundary* boundary = boundaryFor(m.material, borrowed);
     if (!boundary) continue;

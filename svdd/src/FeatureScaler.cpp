@@ -85,7 +85,11 @@ bool FeatureScaler::isKnownFeature(const std::string& name) {
 }
 
 FeatureTransform FeatureScaler::transformFor(const std::string& name) {
-  return (name == "d" || name == "r") ? FeatureTransform::Sqrt : FeatureTransform::Identity;
+  return (name == "d" || name == "r" || name == "step") ? FeatureTransform::Sqrt : FeatureTransform::Identity;
+}
+
+bool FeatureScaler::acceptsTransform(const std::string& name, FeatureTransform transform) {
+  return transform == transformFor(name) || (name == "step" && transform == FeatureTransform::Identity);
 }
 
 bool FeatureScaler::isNonnegative(const std::string& name) {
@@ -128,7 +132,7 @@ Expected<FeatureScaler> FeatureScaler::fromScales(std::vector<FeatureScale> scal
     if (!std::isfinite(s.scale) || !(s.scale > 0.0))
       return Status::badInput("feature '" + s.name + "' has scale " + messageText(s.scale) +
                               ", expected a finite value > 0");
-    if (s.transform != transformFor(s.name))
+    if (!acceptsTransform(s.name, s.transform))
       return Status::badInput("feature '" + s.name + "' has transform " +
                               (s.transform == FeatureTransform::Sqrt ? "sqrt" : "identity") + ", expected " +
                               (transformFor(s.name) == FeatureTransform::Sqrt ? "sqrt" : "identity"));

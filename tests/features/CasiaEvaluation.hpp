@@ -7,13 +7,16 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "tread/core/BeamPoints.hpp"
 #include "tread/core/SensorModel.hpp"
+#include "tread/features/FeatureConfigFile.hpp"
 #include "tread/features/FeatureExtractor.hpp"
 #include "tread/io/PointDatasets.hpp"
+#include "TestData.hpp"
 
 namespace tread::test {
 
@@ -75,14 +78,12 @@ double specificityAtRecall(const std::vector<CasiaSample>& s, Score score, doubl
          static_cast<double>(curb.size());
 }
 
-/// The feature configuration used on CASIA: the defaults, except what a car-mounted VLP-16 differs in.
+/// The feature configuration used on CASIA: the one the CASIA car ships for its VLP-16
+/// (data/casia/features.yaml, named by data/robots/casia_vehicle.yaml), so these figures are the product's.
 inline FeatureConfig casiaFeatureConfig() {
-  FeatureConfig cfg;
-  // Rings reach 13 m: a fraction of a degree of vehicle pitch moves the far road by several cm.
-  cfg.ground.height_tolerance = 0.3;
-  // VLP-16 range noise (+-3 cm) on the lowest ring puts ~8 mm on the height.
-  cfg.gp.hyper = {0.05, 0.4, 0.01};
-  cfg.segmentation.tolerance = 0.03;
+  auto loaded = loadFeatureConfig((test::sourceDir() / "data" / "casia" / "features.yaml").string());
+  if (!loaded) throw std::runtime_error(loaded.status().message());
+  FeatureConfig cfg = *loaded;
   // The vehicle stands still: let d see the frames as if it moved, to show what d carries here.
   cfg.window.advance_distance = 0.0;
   cfg.window.min_entries = 2;

@@ -21,7 +21,8 @@ TEST(FeatureScaler, NamesTransformsAndSigns) {
   EXPECT_EQ(FeatureScaler::transformFor("d"), FeatureTransform::Sqrt);
   EXPECT_EQ(FeatureScaler::transformFor("r"), FeatureTransform::Sqrt);
   EXPECT_EQ(FeatureScaler::transformFor("residual"), FeatureTransform::Identity);
-  EXPECT_EQ(FeatureScaler::transformFor("step"), FeatureTransform::Identity);
+  EXPECT_EQ(FeatureScaler::transformFor("step"), FeatureTransform::Sqrt);
+  EXPECT_EQ(FeatureScaler::transformFor("score"), FeatureTransform::Identity);
   EXPECT_FALSE(FeatureScaler::isNonnegative("residual"));
   EXPECT_TRUE(FeatureScaler::isNonnegative("d"));
   EXPECT_TRUE(FeatureScaler::isNonnegative("score"));
@@ -58,15 +59,15 @@ TEST(FeatureScaler, MadScaleOfTheSquareRootMatchesAHandComputation) {
 }
 
 TEST(FeatureScaler, EvenCountMedianAveragesTheMiddlePair) {
-  // step = {1, 2, 4, 8}: median 3, |dev| {2, 1, 1, 5}, median 1.5.
-  auto s = FeatureScaler::fit({"step"}, column({1, 2, 4, 8}));
+  // score (an identity feature) = {1, 2, 4, 8}: median 3, |dev| {2, 1, 1, 5}, median 1.5.
+  auto s = FeatureScaler::fit({"score"}, column({1, 2, 4, 8}));
   ASSERT_TRUE(s);
   EXPECT_NEAR(s->scales()[0].scale, 1.4826 * 1.5, 1e-12);
 }
 
 TEST(FeatureScaler, ZeroMadFallsBackToTheMeanAbsoluteDeviation) {
-  // step = {0 x6, 1, 2}: median 0 and MAD 0, yet not constant. Mean 0.375, mean |dev| 0.5625.
-  auto s = FeatureScaler::fit({"step"}, column({0, 0, 0, 0, 0, 0, 1, 2}));
+  // score = {0 x6, 1, 2}: median 0 and MAD 0, yet not constant. Mean 0.375, mean |dev| 0.5625.
+  auto s = FeatureScaler::fit({"score"}, column({0, 0, 0, 0, 0, 0, 1, 2}));
   ASSERT_TRUE(s) << s.status().message();
   EXPECT_NEAR(s->scales()[0].scale, 1.2533141373155001 * 0.5625, 1e-12);
 }
@@ -126,8 +127,22 @@ TEST(FeatureScaler, FromScalesValidatesAndTakesTheSignFromTheName) {
   expectBadInput(FeatureScaler::fromScales({{"x", FeatureTransform::Identity, 1.0}}), "unknown feature 'x'");
   expectBadInput(FeatureScaler::fromScales({{"d", FeatureTransform::Identity, 1.0}}),
                  "transform identity, expected sqrt");
-  expectBadInput(FeatureScaler::fromScales({{"step", FeatureTransform::Sqrt, 1.0}}),
+  expectBadInput(FeatureScaler::fromScales({{"residual", FeatureTransform::Sqrt, 1.0}}),
                  "transform sqrt, expected identity");
+  expectBadInput(FeatureScaler::fromScales({{"score", FeatureTransform::Sqrt, 1.0}}),
+                 "transform sqrt, expected identity");
+  // A boundary trained before step took the square root still loads, and scores as it was trained.
+  auto legacy = FeatureScaler::fromScales({{"step", FeatureTransform::Identity, 0.5}});
+  ASSERT_TRUE(legacy) << legacy.status().message();
+  const double h = 0.04;
+  double y_legacy = 0.0;
+  legacy->apply(&h, &y_legacy);
+  EXPECT_DOUBLE_EQ(y_legacy, 0.08);
+  auto current = FeatureScaler::fromScales({{"step", FeatureTransform::Sqrt, 0.5}});
+  ASSERT_TRUE(current) << current.status().message();
+  double y_current = 0.0;
+  current->apply(&h, &y_current);
+  EXPECT_DOUBLE_EQ(y_current, 0.4);
   for (double bad :
        {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
     expectBadInput(FeatureScaler::fromScales({{"step", FeatureTransform::Identity, bad}}), "has scale");

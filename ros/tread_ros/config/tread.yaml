@@ -8,7 +8,12 @@ tread:
     calib: ""                    # CALIB.yaml of `tread calibrate` ("": the description's nominal mount)
     store: ""                    # svdd: boundary store folder of `tread train`
     terrain: ""                  # svdd: one material for the whole run, or ...
-    material_map: ""             # svdd: ... a material map YAML (polygons in the odometry frame)
+    material_map: ""             # svdd: ... a material map YAML (polygons in the odometry frame), or ...
+    terrain_forest: ""           # svdd: ... the terrain forest of `tread terrain3d train`: the 3D lidar's
+                                 # terrain-class map picks each beam's boundary (materials named street,
+                                 # grass, dirt, other)
+    terrain_config: ""           # with terrain_forest: terrain.yaml (class map parameters; "": defaults)
+    cloud_sensor: ""             # with terrain_forest: the robot's sensors entry (name) of the 3D lidar
     model: auto                  # svdd: auto | moving | single_scan
     features_config: ""          # features.yaml ("": built-in defaults; must match the boundaries')
     pipeline_config: ""          # pipeline.yaml ("": built-in; pipeline_skip_repeats.yaml beside this file
@@ -22,6 +27,6 @@ tread:
     scan_topic: scan             # sensor_msgs/LaserScan in
     imu_topic: imu               # sensor_msgs/Imu in
     odom_topic: odom             # nav_msgs/Odometry in
-    points_topic: points         # sensor_msgs/PointCloud2 in (accepted and counted; not used yet)
+    points_topic: points         # sensor_msgs/PointCloud2 in: the terrain-class map (with terrain_forest)
     grid_topic: tread/grid       # nav_msgs/OccupancyGrid out (reliable, transient local)
     cloud_topic: tread/classified_points  # sensor_msgs/PointCloud2 out, one per scan

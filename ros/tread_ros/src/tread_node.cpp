@@ -36,6 +36,9 @@ class TreadNode : public rclcpp::Node {
     files.terrain = declare_parameter<std::string>("terrain", "");
     files.material_map = declare_parameter<std::string>("material_map", "");
     files.model = declare_parameter<std::string>("model", files.model);
+    files.terrain_forest = declare_parameter<std::string>("terrain_forest", "");
+    files.terrain_config = declare_parameter<std::string>("terrain_config", "");
+    files.cloud_sensor = declare_parameter<std::string>("cloud_sensor", "");
     tread::ClassifierSessionOptions session_options;
     session_options.grid_rate_hz = declare_parameter<double>("grid_rate_hz", session_options.grid_rate_hz);
     session_options.grid_on_new_obstacle =
@@ -60,6 +63,8 @@ class TreadNode : public rclcpp::Node {
     auto session = tread::ClassifierSession::create(*setup_.classifier, session_options);
     if (!session) throw std::runtime_error("grid_rate_hz / odom_frame: " + session.status().message());
     session_ = std::move(*session);
+    // A mixed-sensor robot: the 3D clouds build the terrain-class map that picks each beam's boundary.
+    if (setup_.terrain_input) session_->setTerrainInput(setup_.terrain_input);
 
     // The grid: reliable and transient-local, so a planner or RViz that starts later gets the latest one.
     grid_pub_ = create_publisher<nav_msgs::msg::OccupancyGrid>(grid_topic,

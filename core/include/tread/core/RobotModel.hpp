@@ -16,6 +16,9 @@ namespace tread {
 struct SensorMount {
   std::string name;    ///< e.g. "front_lidar"
   std::string sensor;  ///< sensor description file (relative to the robot YAML), or empty
+  /// features.yaml for this sensor on this robot (relative to the robot YAML), or empty: the default of every
+  /// command's --config, since the feature parameters depend on the mount and the ranges it sees
+  std::string features;
   MountPose pose;
   bool has_pose = false;  ///< the robot YAML gives the mount (else pose is all zero)
 };

@@ -24,5 +24,8 @@ Expected<RobotModel> loadRobotDescription(const std::string& path);
 /// @return BadInput naming the robot file if it lists no sensor or several, or a sensor without a file; the
 ///   sensor file's own errors otherwise.
 Expected<SensorModel> loadRobotSensor(const std::string& robot_path, const RobotModel& robot);
+/// The features.yaml the robot's one sensor entry names (`sensors[0].features`), resolved against the robot
+/// YAML's folder; "" when the robot lists no sensor or several, or the entry names none.
+std::string robotFeaturesFile(const std::string& robot_path, const RobotModel& robot);
 
 }  // namespace tread

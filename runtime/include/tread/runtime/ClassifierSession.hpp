@@ -16,6 +16,7 @@
 #include "tread/core/Status.hpp"
 #include "tread/io/RosMessages.hpp"
 #include "tread/runtime/Classifier.hpp"
+#include "tread/runtime/TerrainCloudInput.hpp"
 
 namespace tread {
 
@@ -37,8 +38,9 @@ struct ClassifierSessionStats {
   int64_t scans = 0;     ///< LaserScan messages received
   int64_t imu = 0;       ///< Imu messages received
   int64_t odometry = 0;  ///< Odometry messages received
-  int64_t point_clouds =
-      0;               ///< PointCloud2 messages received (counted only: the 3D terrain path is not wired)
+  /// PointCloud2 messages received (given to the terrain input when there is one; its stats say what became
+  /// of them)
+  int64_t point_clouds = 0;
   int64_t clouds = 0;  ///< labelled PointCloud2 messages emitted (one per classified scan)
   int64_t grids = 0;   ///< OccupancyGrid messages emitted
 };
@@ -65,6 +67,10 @@ class ClassifierSession {
 
   void setCloudCallback(CloudCallback callback) { on_cloud_ = std::move(callback); }
   void setGridCallback(GridCallback callback) { on_grid_ = std::move(callback); }
+  /// A mixed-sensor robot's 3D lidar: its clouds feed this input (and the terrain-class map behind it, which
+  /// the classifier's TerrainClassMaterialSource reads). Without one, clouds are only counted.
+  void setTerrainInput(std::shared_ptr<TerrainCloudInput> input) { terrain_ = std::move(input); }
+  const TerrainCloudInput* terrainInput() const { return terrain_.get(); }
 
   // The subscription callbacks. receive_time_ns is the message's arrival time (a node's clock, a bag's log
   // time): the stamp of messages whose header stamp is 0.
@@ -73,7 +79,8 @@ class ClassifierSession {
   /// Classifies the scan and emits its outputs. @return what Classifier::onScan returns (a repeated stamp
   ///   under RepeatedStamp::Error), or the first error of an output callback.
   [[nodiscard]] Status onScan(const LaserScan& scan, int64_t receive_time_ns);
-  /// Accepted and counted: the Classifier has no 3D terrain input yet (issue 12 wires it).
+  /// Hands the cloud to the terrain input, placed by the classifier's odometry (counted either way). Never
+  /// waits on the terrain update.
   void onPointCloud(const PointCloud2Message& cloud, int64_t receive_time_ns);
 
   /// Emits the outputs of a scan the classifier has just classified: the labelled cloud, and the grid when no
@@ -100,6 +107,7 @@ class ClassifierSession {
   int64_t last_scan_ns_ = 0;
   CloudCallback on_cloud_;
   GridCallback on_grid_;
+  std::shared_ptr<TerrainCloudInput> terrain_;
   ClassifierSessionStats stats_;
 };
 

@@ -19,6 +19,7 @@
 #include "tread/io/CalibrationFile.hpp"
 #include "tread/runtime/Classifier.hpp"
 #include "tread/runtime/MaterialSource.hpp"
+#include "tread/runtime/TerrainCloudInput.hpp"
 #include "tread/runtime/SvddBeamClassifier.hpp"
 
 namespace tread {
@@ -35,7 +36,13 @@ struct ClassifierFiles {
   std::string baseline_config;  ///< baseline.yaml (baseline only)
   std::string store;            ///< boundary store folder (svdd only)
   std::string terrain;          ///< one material for the whole run (svdd: this or material_map)
-  std::string material_map;     ///< material map YAML (svdd: this or terrain)
+  std::string material_map;     ///< material map YAML (svdd: this, terrain or terrain_forest)
+  /// svdd on a mixed-sensor robot: the terrain forest of `tread terrain3d train`; the 3D lidar's terrain-class
+  /// map then gives the material under each hit point (TerrainClassMaterialSource, materials named by class)
+  std::string terrain_forest;
+  std::string terrain_config;  ///< terrain.yaml: the class map's parameters (default: terrain/config/terrain.yaml)
+  /// The robot's sensors entry (by name) of the 3D lidar: its mount places the clouds (with terrain_forest)
+  std::string cloud_sensor;
   std::string model = "auto";   ///< svdd: "auto", "moving" or "single_scan"
 };
 
@@ -46,6 +53,9 @@ struct ClassifierSetup {
   SensorModel sensor;
   std::string fallback_terrain;  ///< svdd: the boundary used for terrain without its own ("")
   std::vector<std::string> terrains_without_boundary;  ///< svdd: the materials that use the fallback
+  /// With terrain_forest: where the session sends the 3D clouds (ClassifierSession::setTerrainInput); it
+  /// keeps the map's worker and the forest alive.
+  std::shared_ptr<TerrainCloudInput> terrain_input;
 };
 
 /// The SVDD beam classifier of a run: the store's boundaries for the run's materials, checked against the
@@ -57,14 +67,28 @@ struct SvddRunClassifier {
   std::vector<std::string> terrains_without_boundary;  ///< the materials that use the fallback
 };
 
-/// The boundaries of `store` for `robot_name` and the sensor, for one terrain or a material map (exactly one
-/// of them non-empty). `tread classify` and makeClassifier() both build their SVDD classifier here.
-/// @return what BoundaryStore::open, loadMaterialSource and loadRunBoundaries return.
+/// The boundaries of `store` for `robot_name` and the sensor, for the materials of `source`. `tread classify`
+/// and makeClassifier() both build their SVDD classifier here.
+/// @return what BoundaryStore::open and loadRunBoundaries return.
+[[nodiscard]] Expected<SvddRunClassifier> makeSvddRunClassifier(
+    const std::string& store, std::shared_ptr<const MaterialSource> source, SvddModelChoice model,
+    const std::string& robot_name, const SensorModel& sensor, const FeatureConfig& features,
+    const std::optional<SensorCalibration>& calibration, const LevelParams& levels,
+    const std::function<void(const std::string&)>& warn);
+/// The same for one terrain or a material map (exactly one of them non-empty; loadMaterialSource).
 [[nodiscard]] Expected<SvddRunClassifier> makeSvddRunClassifier(
     const std::string& store, const std::string& terrain, const std::string& material_map,
     SvddModelChoice model, const std::string& robot_name, const SensorModel& sensor,
     const FeatureConfig& features, const std::optional<SensorCalibration>& calibration,
     const LevelParams& levels, const std::function<void(const std::string&)>& warn);
+
+/// The terrain-class map of a mixed-sensor robot: the forest (validated on load), the class map's worker
+/// thread and the cloud input that feeds it from the robot's 3D sensor entry `cloud_sensor`.
+/// @return BadInput naming the file or the entry (no such sensors entry, or one without a mount); the forest
+///   and terrain.yaml loaders' errors.
+[[nodiscard]] Expected<std::shared_ptr<TerrainCloudInput>> makeTerrainCloudInput(
+    const std::string& forest_file, const std::string& terrain_config, const std::string& robot_file,
+    const RobotModel& robot, const std::string& cloud_sensor);
 
 /// The grid's height test takes the robot's step limits (RobotModel::max_step_up / max_step_down).
 void setRobotStepLimits(ClassifierParams& params, const RobotModel& robot);

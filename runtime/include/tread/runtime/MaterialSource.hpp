@@ -2,7 +2,7 @@
 /// @file MaterialSource.hpp
 /// Where the terrain material at a point comes from (runtime issue, "Material at a hit point"): one material
 /// for the whole run (`--terrain`), material polygons (`--material-map`, MaterialMap) or, on a mixed-sensor
-/// robot, the 3D terrain-class map (terrain/). Collection labels samples with it; the classifier picks the
+/// robot, the 3D terrain-class map (TerrainClassMaterialSource). Collection labels samples with it; the classifier picks the
 /// boundary with it.
 
 #include <memory>
@@ -27,6 +27,10 @@ class MaterialSource {
   virtual MaterialEstimate materialAt(double x, double y) const = 0;
   /// The material names, indexed by MaterialEstimate::material.
   virtual const std::vector<std::string>& names() const = 0;
+  /// An unchanging view to answer one scan's lookups from, so that a source another thread updates is read
+  /// once per scan rather than locked per beam (TerrainClassMaterialSource); nullptr, the default, means the
+  /// source itself never changes: ask it.
+  virtual std::shared_ptr<const MaterialSource> scanView() const { return nullptr; }
 };
 
 /// One material everywhere, with certainty (`--terrain NAME`).

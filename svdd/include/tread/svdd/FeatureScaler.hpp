@@ -33,9 +33,13 @@ class FeatureScaler {
 
   /// Known feature names (the features table's columns): "d", "r", "residual", "step", "score".
   static bool isKnownFeature(const std::string& name);
-  /// d and r are squared ratios (Mahalanobis distance, GP residual over its sigma), heavy-tailed: Sqrt.
-  /// The others are lengths or scores already: Identity.
+  /// The transform new boundaries use. d and r are squared ratios (Mahalanobis distance, GP residual over its
+  /// sigma) and step the largest of many height differences: all heavy-tailed and >= 0, so Sqrt. residual
+  /// (a signed height) and score (already a geometric mean, sqrt(|e| h)): Identity.
   static FeatureTransform transformFor(const std::string& name);
+  /// Whether a stored boundary may use `transform` for `name`: transformFor's, or Identity for step (the
+  /// boundaries trained before step took the square root keep scoring as they were trained).
+  static bool acceptsTransform(const std::string& name, FeatureTransform transform);
   /// d, r, step, score are >= 0; residual is a signed height [m].
   static bool isNonnegative(const std::string& name);
 

@@ -1,0 +1,20 @@
+# The feature parameters of the CASIA car's VLP-16 (data/robots/casia_vehicle.yaml names this file for its
+# sensor, so collect, classify and features use it without --config). The defaults
+# (features/config/features.yaml) are for a 2D lidar tilted at the floor a metre ahead; this sensor's rings
+# reach 2.5-15 m from a 0.68 m high roof, so three values differ. Every other key keeps its default.
+# doc/features.md ("Real data: CASIA VLP-16 kerbs") measures the kerb ranking with exactly these values.
+segmentation:
+  # VLP-16 range noise is about +-3 cm; on the lowest ring (15 deg down) that is 0.8 cm of height, so a 2 cm
+  # split tolerance would cut the road into pieces shorter than the ground rule accepts.
+  tolerance: 0.03
+ground:
+  # A fraction of a degree of body pitch or road grade moves the road at 14 m (ring 6) by several cm: in the
+  # shared frames ring 6 meets the road 7 cm below the base plane, and the 5 cm default left whole rings
+  # without ground. The kerbs are told by the residual and the step, not by this gate.
+  height_tolerance: 0.3
+gp:
+  # A road surface over metres, not a floor over decimetres: 5 cm of signal over 0.4 m, and the ring's height
+  # noise (1 cm) as the GP noise.
+  signal_sigma: 0.05
+  length_scale: 0.4
+  noise_sigma: 0.01

@@ -1,0 +1,270 @@
+// The 3D lidar path of a mixed-sensor robot: clouds placed by the 2D pipeline's odometry feed the
+// terrain-class map, and the map picks each 2D beam's boundary (runtime issue, material source 3; terrain
+// issue, "2D integration").
+#include "tread/runtime/TerrainCloudInput.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "TestData.hpp"
+#include "tread/io/SensorLog.hpp"
+#include "tread/runtime/ClassifierSession.hpp"
+#include "tread/runtime/ClassifierSetup.hpp"
+#include "tread/runtime/SvddBeamClassifier.hpp"
+#include "tread/terrain/PointCloudPoints.hpp"
+
+namespace tread {
+namespace {
+
+namespace fs = std::filesystem;
+using test::q;
+
+constexpr uint8_t kCloudFloat32 = 7;  // sensor_msgs/PointField FLOAT32
+constexpr double kLidarHeight = 1.0;  // the 3D lidar above the base frame [m]
+
+/// Ground around a 3D lidar at (x, y, yaw) in the odometry frame, kLidarHeight above it, as a PointCloud2 in
+/// the sensor frame: a 0.05 m lattice within 4 m; where the odometry-frame x is below `grass_from` a smooth dark
+/// street, beyond it bright uneven grass (2 cm bumps, remission 0.7-0.9), so that every feature of the forest
+/// tells them apart.
+PointCloud2Message groundCloud(int64_t stamp_ns, double x, double y, double yaw, double grass_from) {
+  std::vector<float> xyzi;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  for (double u = -4.0; u <= 4.0; u += 0.05)
+    for (double v = -4.0; v <= 4.0; v += 0.05) {
+      if (u * u + v * v > 16.0) continue;
+      const double wx = x + c * u - s * v, wy = y + s * u + c * v;
+      const bool grass = wx >= grass_from;
+      const double bump = grass ? 0.02 * std::sin(23.0 * wx) * std::cos(19.0 * wy) : 0.0;
+      const double remission = grass ? 0.8 + 0.1 * std::sin(31.0 * wx + 7.0 * wy) : 0.2;
+      xyzi.insert(xyzi.end(), {static_cast<float>(u), static_cast<float>(v),
+                               static_cast<float>(-kLidarHeight + bump), static_cast<float>(remission)});
+    }
+  PointCloud2Message m;
+  m.stamp_ns = stamp_ns;
+  m.frame_id = "velodyne";
+  m.height = 1;
+  m.width = static_cast<uint32_t>(xyzi.size() / 4);
+  m.fields = {{"x", 0, kCloudFloat32, 1},
+              {"y", 4, kCloudFloat32, 1},
+              {"z", 8, kCloudFloat32, 1},
+              {"intensity", 12, kCloudFloat32, 1}};
+  m.point_step = 16;
+  m.row_step = m.point_step * m.width;
+  m.data.resize(m.row_step);
+  std::memcpy(m.data.data(), xyzi.data(), m.data.size());  // little-endian host, as the messages say
+  m.is_dense = true;
+  return m;
+}
+
+/// A forest trained as `tread terrain3d train` trains one: the cell features of labelled clouds (one all
+/// street, one all grass), each cell labelled with its cloud's class.
+TerrainForest streetGrassForest() {
+  std::vector<ForestSample> samples;
+  for (const TerrainClass cls : {TerrainClass::Street, TerrainClass::Grass}) {
+    TerrainMapper mapper(ClassMapParams{}, nullptr);
+    auto points = pointsFromPointCloud2(groundCloud(0, 0.0, 0.0, 0.0, cls == TerrainClass::Grass ? -1e9 : 1e9));
+    EXPECT_TRUE(points) << points.status().message();
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation().z() = kLidarHeight;
+    mapper.addScan(*points, pose, 0.0);
+    for (const CellFeature& f : mapper.lastFeatures()) samples.push_back({f.f, cls});
+  }
+  auto forest = TerrainForest::train(samples);
+  EXPECT_TRUE(forest) << forest.status().message();
+  return std::move(*forest);
+}
+
+double yawOf(const OdometryMessage& o) {
+  const auto& qt = o.orientation;  // x, y, z, w
+  return std::atan2(2.0 * (qt[3] * qt[2] + qt[0] * qt[1]), 1.0 - 2.0 * (qt[1] * qt[1] + qt[2] * qt[2]));
+}
+
+TEST(TerrainCloudInput, CountsCloudsWithoutPoseAndCloudsItCannotRead) {
+  const TerrainForest forest = streetGrassForest();
+  auto mapper = std::make_shared<TerrainMapperThread>(ClassMapParams{}, forest);
+  TerrainCloudInput input(mapper, MountPose{0.0, 0.0, kLidarHeight, 0.0, 0.0, 0.0});
+  PoseTrack odometry;
+  input.onCloud(groundCloud(1'000'000'000, 0, 0, 0, 1e9), 0, odometry);
+  EXPECT_EQ(input.stats().no_pose, 1) << "no odometry yet";
+  odometry.add({1'000'000'000, 0.0, 0.0, 0.0});
+  odometry.add({2'000'000'000, 1.0, 0.0, 0.0});
+  PointCloud2Message broken = groundCloud(1'500'000'000, 0.5, 0, 0, 1e9);
+  broken.fields.pop_back();
+  broken.fields.pop_back();  // no z
+  input.onCloud(broken, 0, odometry);
+  EXPECT_EQ(input.stats().bad, 1);
+  // Stamp 0: the receive time stands in; the pose is interpolated there (x = 0.5).
+  input.onCloud(groundCloud(0, 0.5, 0, 0, 2.0), 1'500'000'000, odometry);
+  EXPECT_EQ(input.stats().submitted, 1);
+  mapper->drain();
+  auto map = mapper->map();
+  ASSERT_NE(map, nullptr);
+  // Placed by the pose: the cloud's local origin is odometry x = 0.5, the bright half starts at x = 2.
+  EXPECT_EQ(map->classAt(0.5 - 3.0, 0.0), TerrainClass::Street);
+  EXPECT_EQ(map->classAt(3.5, 0.0), TerrainClass::Grass);
+  EXPECT_THROW(TerrainCloudInput(nullptr, MountPose{}), std::invalid_argument);
+}
+
+/// The hall robot with a 3D lidar entry (a name and a mount only), its sensor file made absolute.
+fs::path mixedSensorRobot(const test::TempDir& dir) {
+  std::ifstream in(test::sourceDir() / "data/robots/tetra_ds.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::string key = "sensor: ../sensors/";
+  text.replace(text.find(key), key.size(), "sensor: " + (test::sourceDir() / "data/sensors").string() + "/");
+  text += "  - name: velodyne\n    mount: {x: 0.0, y: 0.0, z: " + std::to_string(kLidarHeight) + "}\n";
+  const fs::path p = dir / "mixed_robot.yaml";
+  std::ofstream(p) << text;
+  return p;
+}
+
+TEST(TerrainCloudInput, AMixedSensorRunPicksEachBeamsBoundaryByTheTerrainClassUnderIt) {
+  test::TempDir dir;
+  const fs::path robot = mixedSensorRobot(dir);
+  for (const auto& [seed, bag] : {std::pair{"4", "train"}, {"12", "test"}}) {
+    auto sim = test::runTread("simulate --scene " + q(test::shortHallScene(dir.path(), 10.0)) + " --seed " +
+                              seed + " --out " + q(dir / bag));
+    ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  }
+  // Only street has a boundary: the hall's floor, trained under the class name.
+  auto collect = test::runTread("collect --bag " + q(dir / "train") + " --robot " + q(robot) +
+                                " --terrain street --out " + q(dir / "s.smp"));
+  ASSERT_EQ(collect.exit_code, 0) << collect.err;
+  auto train = test::runTread("train --samples " + q(dir / "s.smp") + " --robot " + q(robot) +
+                              " --terrain street --store " + q(dir / "store") + " --subsample 2000");
+  ASSERT_EQ(train.exit_code, 0) << train.err;
+  ASSERT_TRUE(streetGrassForest().save((dir / "forest.yml").string()));
+
+  ClassifierFiles files;
+  files.robot = robot.string();
+  files.store = (dir / "store").string();
+  files.terrain_forest = (dir / "forest.yml").string();
+  files.cloud_sensor = "velodyne";
+  std::vector<std::string> warnings;
+  auto setup = makeClassifier(files, [&](const std::string& w) { warnings.push_back(w); });
+  ASSERT_TRUE(setup) << setup.status().message();
+  ASSERT_NE(setup->terrain_input, nullptr);
+  auto session = ClassifierSession::create(*setup->classifier);
+  ASSERT_TRUE(session);
+  (*session)->setTerrainInput(setup->terrain_input);
+
+  // Each classified beam with a hit point: its odometry-frame x and the material and level it got.
+  struct Beam {
+    double x;
+    int material;
+    bool at_least_risky;
+  };
+  std::vector<Beam> beams;
+  bool map_ready = false;
+  setup->classifier->setResultCallback([&](const ScanResult& scan, const BeamDecisions& d) {
+    if (!map_ready) return;
+    for (size_t b = 0; b < d.label.size(); ++b)
+      if (scan.point_odom[b].allFinite() && d.label[b] != labelCode(PredictedLabel::Unknown))
+        beams.push_back({scan.point_odom[b].x(), d.material[b], d.at_least_risky[b] != 0});
+  });
+
+  // The bag in order, as the node gets it, with a cloud after every odometry message 0.2 s apart; the worker
+  // is drained after each, so the test does not depend on how fast it runs.
+  auto reader = SensorLogReader::open((dir / "test").string(), SensorLogTopics{});
+  ASSERT_TRUE(reader) << reader.status().message();
+  SensorLogEvent ev;
+  std::optional<double> grass_from;
+  int64_t last_cloud_ns = 0;
+  int clouds = 0;
+  for (;;) {
+    auto more = (*reader)->next(ev);
+    ASSERT_TRUE(more) << more.status().message();
+    if (!*more) break;
+    if (ev.kind == SensorLogEvent::Kind::Imu) (*session)->onImu(ev.imu, ev.log_time_ns);
+    if (ev.kind == SensorLogEvent::Kind::Scan) ASSERT_TRUE((*session)->onScan(ev.scan, ev.log_time_ns));
+    if (ev.kind != SensorLogEvent::Kind::Odometry) continue;
+    (*session)->onOdometry(ev.odom, ev.log_time_ns);
+    // Grass from 2 m ahead of the start (the hall path's first leg runs along +x).
+    if (!grass_from) grass_from = ev.odom.position[0] + 2.0;
+    if (ev.odom.stamp_ns - last_cloud_ns < 200'000'000) continue;
+    last_cloud_ns = ev.odom.stamp_ns;
+    (*session)->onPointCloud(
+        groundCloud(ev.odom.stamp_ns, ev.odom.position[0], ev.odom.position[1], yawOf(ev.odom), *grass_from),
+        ev.log_time_ns);
+    setup->terrain_input->mapper()->drain();
+    map_ready = true;
+    ++clouds;
+  }
+  const TerrainCloudStats& st = setup->terrain_input->stats();
+  EXPECT_EQ((*session)->stats().point_clouds, clouds);
+  EXPECT_EQ(st.submitted, clouds) << "every cloud had a pose and was read";
+  EXPECT_EQ(st.no_pose + st.bad + st.busy, 0);
+
+  // Beams well inside each half: street beams get street's own boundary; grass has none, so grass beams get
+  // the tightest stored one (street's) but are at least risky, and the run says so once. A hit point in a
+  // cell the map has not classified (beyond the clouds' 4 m, a cell with too few points) has no material and
+  // is at least risky too.
+  struct Tally {
+    int beams = 0, with_material = 0, right = 0, unknown_not_risky = 0;
+  };
+  Tally street, grass;
+  for (const Beam& b : beams) {
+    const bool in_street = b.x < *grass_from - 0.3, in_grass = b.x > *grass_from + 0.3;
+    if (!in_street && !in_grass) continue;
+    Tally& t = in_street ? street : grass;
+    ++t.beams;
+    if (b.material < 0) {
+      t.unknown_not_risky += !b.at_least_risky;
+      continue;
+    }
+    ++t.with_material;
+    t.right += in_street ? (b.material == 0 && !b.at_least_risky) : (b.material == 1 && b.at_least_risky);
+  }
+  std::printf("street: %d beams, %d with a material, %d right; grass: %d beams, %d with a material, %d right\n",
+              street.beams, street.with_material, street.right, grass.beams, grass.with_material, grass.right);
+  for (const Tally* t : {&street, &grass}) {
+    ASSERT_GT(t->beams, 1000);
+    EXPECT_GE(t->with_material, 0.95 * t->beams);
+    EXPECT_GE(t->right, 0.99 * t->with_material);
+    EXPECT_EQ(t->unknown_not_risky, 0);
+  }
+  auto* svdd = dynamic_cast<SvddBeamClassifier*>(&setup->classifier->beamClassifier());
+  ASSERT_NE(svdd, nullptr);
+  EXPECT_GT(svdd->borrowedBeams()[1], 0) << "grass borrowed street's boundary";
+  int grass_warnings = 0;
+  for (const auto& w : warnings) grass_warnings += w.find("'grass'") != std::string::npos;
+  EXPECT_EQ(grass_warnings, 1);
+}
+
+TEST(TerrainCloudInput, TheSetupRefusesAHalfGivenTerrainPathAndAnUnknownSensorEntry) {
+  test::TempDir dir;
+  const fs::path robot = mixedSensorRobot(dir);
+  ClassifierFiles files;
+  files.robot = robot.string();
+  files.store = (dir / "store").string();
+  files.terrain_forest = (dir / "forest.yml").string();
+  auto no_sensor = makeClassifier(files);
+  ASSERT_FALSE(no_sensor);
+  EXPECT_NE(no_sensor.status().message().find("cloud_sensor"), std::string::npos) << no_sensor.status().message();
+  files.cloud_sensor = "lidar3d";
+  auto unknown = makeClassifier(files);
+  ASSERT_FALSE(unknown);
+  EXPECT_NE(unknown.status().message().find("'lidar3d'"), std::string::npos) << unknown.status().message();
+  files.cloud_sensor = "front_lidar";
+  files.terrain = "street";
+  auto two = makeClassifier(files);
+  ASSERT_FALSE(two);
+  EXPECT_NE(two.status().message().find("one of terrain"), std::string::npos) << two.status().message();
+  files.terrain.clear();
+  files.method = "baseline";
+  files.store.clear();
+  auto baseline = makeClassifier(files);
+  ASSERT_FALSE(baseline);
+  EXPECT_NE(baseline.status().message().find("svdd only"), std::string::npos) << baseline.status().message();
+}
+
+}  // namespace
+}  // namespace tread
