@@ -74,12 +74,22 @@ class ClassifyCommand : public Command {
     sub.add_option("--store", store_, "svdd: boundary store folder");
     sub.add_option("--terrain", terrain_, "svdd: one terrain for the whole run");
     sub.add_option("--material-map", material_map_, "svdd: material polygons in the odometry frame");
+    sub.add_option("--terrain-forest", terrain_forest_,
+                   "svdd, bag input: the terrain forest of `tread terrain3d train`; the bag's 3D clouds build the "
+                   "terrain-class map, which picks each beam's boundary (materials street, grass, dirt, other)");
+    sub.add_option("--cloud-sensor", cloud_sensor_,
+                   "with --terrain-forest: the robot YAML's sensors entry (name) of the 3D lidar: its mount");
+    sub.add_option("--cloud-topic", cloud_topic_, "with --terrain-forest: the PointCloud2 topic")
+        ->capture_default_str();
+    sub.add_option("--terrain-config", terrain_config_,
+                   "with --terrain-forest: terrain.yaml, the class map's parameters (default: built-in)");
     sub.add_option(
         "--model", model_,
         "svdd: which model decides: auto (moving where d is available, else single_scan), moving or "
         "single_scan (that model alone; beams it cannot decide are unknown)");
     sub.add_option("--features-config", in_.features_config,
-                   "svdd: features.yaml the boundaries were trained with (default: the built-in values)");
+                   "svdd: features.yaml the boundaries were trained with (default: the one the robot's sensor "
+                   "entry names, else the built-in values)");
     in_.addOptions(sub, InputOptions{true, false, true});
     sub.add_option("--casia", casia_, "Input CASIA frames folder (rings 0-6 as scan lines) instead of a bag");
     sub.add_option("--semantickitti", kitti_,
@@ -109,9 +119,11 @@ class ClassifyCommand : public Command {
     if (!model) return reportStatus(model.status());
     if (method_ != "svdd" && model_ != "auto")
       return reportStatus(Status::badInput("--model applies to --method svdd only"));
-    if (method_ == "svdd" && (store_.empty() || terrain_.empty() == material_map_.empty()))
-      return reportStatus(
-          Status::badInput("--method svdd needs --store and one of --terrain or --material-map"));
+    const int materials = !terrain_.empty() + !material_map_.empty() + !terrain_forest_.empty();
+    if (method_ == "svdd" && (store_.empty() || materials != 1))
+      return reportStatus(Status::badInput(
+          "--method svdd needs --store and one of --terrain, --material-map or --terrain-forest"));
+    if (Status s = checkTerrainOptions(); !s) return reportStatus(s);
     const int inputs = !in_.bag.empty() + !casia_.empty() + !kitti_.empty();
     if (inputs != 1)
       return reportStatus(Status::badInput("give exactly one input: --bag, --casia or --semantickitti"));
@@ -127,6 +139,8 @@ class ClassifyCommand : public Command {
         .input("--config", config_)
         .input("--store", store_, InputKind::Folder)
         .input("--material-map", material_map_)
+        .input("--terrain-forest", terrain_forest_)
+        .input("--terrain-config", terrain_config_)
         .input("--runtime-config", runtime_config_)
         .output("--out", out_)
         .output("--map-out", map_out_, OutputKind::NewFolder);
@@ -221,6 +235,9 @@ class ClassifyCommand : public Command {
           .field("rejected_scans", sum.rejected_scans)
           .field("drops", sum.drops)
           .field("borrowed_boundary_beams", borrowed_beams_)
+          .field("clouds_queued", terrain_input_ ? terrain_input_->stats().submitted : 0)
+          .field("clouds_without_pose", terrain_input_ ? terrain_input_->stats().no_pose : 0)
+          .field("clouds_unreadable", terrain_input_ ? terrain_input_->stats().bad : 0)
           .field("map_out", map_out_)
           .field("time_per_scan_ms",
                  pred.scans.empty() ? 0.0 : 1e3 * sum.run_seconds / static_cast<double>(pred.scans.size()));
@@ -244,6 +261,11 @@ class ClassifyCommand : public Command {
       if (sum.rejected_scans > 0)
         std::cout << "  " << sum.rejected_scans << " scans could not be binned (another beam count or angle "
                   << "grid): their beams are unknown\n";
+      if (terrain_input_) {
+        const TerrainCloudStats& t = terrain_input_->stats();
+        std::cout << "  terrain: " << t.submitted << " clouds into the terrain-class map, " << t.no_pose
+                  << " without odometry at their stamp, " << t.bad << " unreadable (dropped)\n";
+      }
       for (size_t m = 0; m < sum.health.size(); ++m)
         if (sum.health[m].footprint_beams > 0)
           std::cout << "  health '" << material_source_->names()[m] << "': " << sum.health[m].false_alarms
@@ -256,13 +278,45 @@ class ClassifyCommand : public Command {
     }
   }
 
+  /// The options of the terrain-class path: all with --terrain-forest, which needs a bag and svdd.
+  Status checkTerrainOptions() const {
+    if (terrain_forest_.empty()) {
+      if (!cloud_sensor_.empty() || !terrain_config_.empty())
+        return Status::badInput("--cloud-sensor and --terrain-config apply with --terrain-forest only");
+      return Status::ok();
+    }
+    if (method_ != "svdd")
+      return Status::badInput("--terrain-forest applies to --method svdd only (it picks the boundaries)");
+    if (in_.bag.empty()) return Status::badInput("--terrain-forest needs --bag input (its 3D clouds)");
+    if (cloud_sensor_.empty())
+      return Status::badInput("--terrain-forest needs --cloud-sensor, the 3D lidar's sensors entry");
+    if (cloud_topic_.empty()) return Status::badInput("--cloud-topic must not be empty");
+    return Status::ok();
+  }
+
+  /// The run's material source: the terrain-class map of the bag's clouds, one terrain or a material map.
+  Expected<std::shared_ptr<const MaterialSource>> makeMaterialSource(const LoadedInputs& inputs) {
+    if (!terrain_forest_.empty()) {
+      auto input =
+          makeTerrainCloudInput(terrain_forest_, terrain_config_, in_.robot, *inputs.robot, cloud_sensor_);
+      if (!input) return input.status();
+      terrain_input_ = std::move(*input);
+      // A replay runs faster than real time: it waits for each terrain update, so that its output does not
+      // depend on the machine's speed (a robot's node never waits).
+      terrain_input_->setSynchronous(true);
+    }
+    return runMaterialSource(terrain_, material_map_, terrain_input_);
+  }
+
   /// The boundaries of the run's terrain(s), validated against this run's sensor, features and calibration;
   /// a terrain without a boundary of its own gets the tightest stored one and its beams are at least risky.
   Expected<std::unique_ptr<BeamClassifier>> makeSvddClassifier(const LoadedInputs& inputs,
                                                                SvddModelChoice model,
                                                                const LevelParams& levels) {
-    auto run = makeSvddRunClassifier(store_, terrain_, material_map_, model, inputs.robot->name,
-                                     inputs.sensor, inputs.config.features, inputs.calibration, levels,
+    auto source = makeMaterialSource(inputs);
+    if (!source) return source.status();
+    auto run = makeSvddRunClassifier(store_, *source, model, inputs.robot->name, inputs.sensor,
+                                     inputs.config.features, inputs.calibration, levels,
                                      [](const std::string& w) { std::cerr << "warning: " << w << "\n"; });
     if (!run) return run.status();
     fallback_terrain_ = run->fallback_terrain;
@@ -289,7 +343,9 @@ class ClassifyCommand : public Command {
 
   Status classifyBag(const LoadedInputs& inputs, std::unique_ptr<BeamClassifier> beams,
                      const ClassifierParams& params, Predictions& pred, RunSummary& sum) {
-    auto replay = BagReplay::open(in_.bag, in_.topics());
+    SensorLogTopics topics = in_.topics();
+    if (terrain_input_) topics.cloud = cloud_topic_;
+    auto replay = BagReplay::open(in_.bag, topics);
     if (!replay) return replay.status();
     Classifier classifier(inputs.sensor, inputs.config, std::move(beams), params);
     if (inputs.calibration) {
@@ -317,7 +373,16 @@ class ClassifyCommand : public Command {
       bag = std::move(*w);
       session->setCloudCallback([&bag](const PointCloud2Message& m) { return bag->writeCloud(m); });
       session->setGridCallback([&bag](const OccupancyGridMessage& m) { return bag->writeGrid(m); });
+      session->setTerrainInput(terrain_input_);
     }
+    // The 3D clouds go where the node sends them: through the session, else straight to the terrain input.
+    if (terrain_input_)
+      (*replay)->onCloud([&](const PointCloud2Message& cloud, int64_t log_time_ns) {
+        if (session)
+          session->onPointCloud(cloud, log_time_ns);
+        else
+          terrain_input_->onCloud(cloud, log_time_ns, classifier.pipeline().odometry());
+      });
     pred.beam_count = inputs.sensor.beamCount();
     pred.has_sigma_h = true;
     pred.has_level = true;
@@ -404,7 +469,9 @@ class ClassifyCommand : public Command {
   PipelineInputs in_;
   std::string model_ = "auto";
   std::string method_, casia_, kitti_, config_, out_, store_, terrain_, material_map_, runtime_config_,
-      map_out_;
+      map_out_, terrain_forest_, cloud_sensor_, terrain_config_;
+  std::string cloud_topic_ = "/points";
+  std::shared_ptr<TerrainCloudInput> terrain_input_;  ///< --terrain-forest: the clouds' way into the map
   double grid_rate_ = 5.0;
   bool grid_rate_only_ = false;
   SvddBeamClassifier* svdd_ = nullptr;  ///< the svdd classifier while it runs (for its counts)

@@ -48,6 +48,9 @@ Expected<std::unique_ptr<SensorLogReader>> SensorLogReader::open(const std::stri
   if (Status s = resolve(**bag, bag_path, "IMU", ros_types::kImu, false, r->topics_.imu); !s) return s;
   if (Status s = resolve(**bag, bag_path, "odometry", ros_types::kOdometry, false, r->topics_.odom); !s)
     return s;
+  if (!r->topics_.cloud.empty())
+    if (Status s = resolve(**bag, bag_path, "point cloud", ros_types::kPointCloud2, false, r->topics_.cloud); !s)
+      return s;
   for (const auto& t : (*bag)->topics())
     if (t.name == r->topics_.scan) r->scan_count_ = t.message_count;
   r->bag_ = std::move(*bag);
@@ -87,6 +90,13 @@ Expected<bool> SensorLogReader::next(SensorLogEvent& event) {
       event.odom = std::move(*m);
       return true;
     }
+    if (!topics_.cloud.empty() && msg_.topic == topics_.cloud) {
+      auto m = decodePointCloud2(msg_.data);
+      if (!m) return where(m.status());
+      event.kind = SensorLogEvent::Kind::Cloud;
+      event.cloud = std::move(*m);
+      return true;
+    }
   }
 }
 
@@ -108,6 +118,8 @@ Expected<SensorLog> loadSensorLog(const std::string& bag_path, const SensorLogTo
         break;
       case SensorLogEvent::Kind::Odometry:
         log.odom.push_back(ev.odom);
+        break;
+      case SensorLogEvent::Kind::Cloud:  // not part of the in-memory log (only the terrain path reads them)
         break;
     }
   }

@@ -37,6 +37,10 @@ Status BagReplay::replay(Sink& sink, const OnScan& on_scan) {
         if (odom_cb_) odom_cb_(s);
         break;
       }
+      case SensorLogEvent::Kind::Cloud:
+        ++cloud_messages_;
+        if (cloud_cb_) cloud_cb_(ev.cloud, ev.log_time_ns);
+        break;
       case SensorLogEvent::Kind::Scan: {
         if (Status s = on_scan(ev); !s) return s;
         ++scans;

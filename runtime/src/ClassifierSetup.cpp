@@ -30,16 +30,9 @@ Expected<std::unique_ptr<BeamClassifier>> svddClassifier(const ClassifierFiles& 
                                                          ClassifierSetup& setup) {
   auto choice = parseSvddModelChoice(files.model);
   if (!choice) return choice.status();
-  std::shared_ptr<const MaterialSource> source;
-  if (setup.terrain_input) {
-    source = std::make_shared<TerrainClassMaterialSource>(
-        [mapper = setup.terrain_input->mapper()] { return mapper->map(); });
-  } else {
-    auto loaded = loadMaterialSource(files.terrain, files.material_map);
-    if (!loaded) return loaded.status();
-    source = *loaded;
-  }
-  auto run = makeSvddRunClassifier(files.store, source, *choice, setup.robot.name, setup.sensor,
+  auto source = runMaterialSource(files.terrain, files.material_map, setup.terrain_input);
+  if (!source) return source.status();
+  auto run = makeSvddRunClassifier(files.store, *source, *choice, setup.robot.name, setup.sensor,
                                    config.features, calibration, levels, warn);
   if (!run) return run.status();
   setup.fallback_terrain = run->fallback_terrain;
@@ -57,16 +50,12 @@ Expected<std::unique_ptr<BeamClassifier>> svddClassifier(const ClassifierFiles& 
 
 }  // namespace
 
-Expected<SvddRunClassifier> makeSvddRunClassifier(const std::string& store, const std::string& terrain,
-                                                  const std::string& material_map, SvddModelChoice model,
-                                                  const std::string& robot_name, const SensorModel& sensor,
-                                                  const FeatureConfig& features,
-                                                  const std::optional<SensorCalibration>& calibration,
-                                                  const LevelParams& levels,
-                                                  const std::function<void(const std::string&)>& warn) {
-  auto source = loadMaterialSource(terrain, material_map);
-  if (!source) return source.status();
-  return makeSvddRunClassifier(store, *source, model, robot_name, sensor, features, calibration, levels, warn);
+Expected<std::shared_ptr<const MaterialSource>> runMaterialSource(
+    const std::string& terrain, const std::string& material_map,
+    const std::shared_ptr<TerrainCloudInput>& terrain_input) {
+  if (!terrain_input) return loadMaterialSource(terrain, material_map);
+  return std::shared_ptr<const MaterialSource>(std::make_shared<TerrainClassMaterialSource>(
+      [mapper = terrain_input->mapper()] { return mapper->map(); }));
 }
 
 Expected<SvddRunClassifier> makeSvddRunClassifier(const std::string& store,

@@ -35,6 +35,7 @@ void TerrainCloudInput::onCloud(const PointCloud2Message& cloud, int64_t receive
     ++stats_.submitted;
   else
     ++stats_.busy;
+  if (synchronous_) mapper_->drain();
 }
 
 }  // namespace tread

@@ -21,19 +21,23 @@ constexpr int kGrid = 200;   ///< boundary evaluation grid per axis
 const cv::Scalar kColours[] = {{200, 60, 20}, {30, 120, 230}, {40, 160, 40}, {150, 40, 160}, {20, 170, 200}};
 const cv::Scalar kBlack{0, 0, 0};
 
-/// The plotted value of a raw feature: t(x) in display units (cm for the heights).
+/// The heights (residual, step, score) are shown in cm; d and r are ratios.
+double displayUnit(const FeatureScale& s) {
+  return (s.name == "d" || s.name == "r") ? 1.0 : 100.0;
+}
+/// The plotted value of a raw feature: t(x) in display units.
 double display(const FeatureScale& s, double raw) {
-  if (s.transform == FeatureTransform::Sqrt) return std::sqrt(std::max(raw, 0.0));
-  return 100.0 * raw;
+  const double x = displayUnit(s) * raw;
+  return s.transform == FeatureTransform::Sqrt ? std::sqrt(std::max(x, 0.0)) : x;
 }
 double rawOf(const FeatureScale& s, double shown) {
-  if (s.transform == FeatureTransform::Sqrt) return shown * shown;
-  return shown / 100.0;
+  return (s.transform == FeatureTransform::Sqrt ? shown * shown : shown) / displayUnit(s);
 }
 std::string axisLabel(const FeatureScale& s) {
   if (s.name == "d") return "sqrt(d) [window sigmas]";
   if (s.name == "r") return "sqrt(r) [scan sigmas]";
   if (s.name == "score") return "score c [cm]";
+  if (s.transform == FeatureTransform::Sqrt) return "sqrt(" + s.name + " [cm])";
   return s.name + " [cm]";
 }
 

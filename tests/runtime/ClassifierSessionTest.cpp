@@ -101,6 +101,9 @@ void replayThroughSession(const fs::path& bag, ClassifierSession& session, int64
       case SensorLogEvent::Kind::Scan:
         ASSERT_TRUE(session.onScan(ev.scan, ev.log_time_ns));
         break;
+      case SensorLogEvent::Kind::Cloud:
+        session.onPointCloud(ev.cloud, ev.log_time_ns);
+        break;
     }
     if (++messages == cloud_after) session.onPointCloud(velodyneLikeCloud(ev.log_time_ns), ev.log_time_ns);
   }

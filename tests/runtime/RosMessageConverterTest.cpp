@@ -320,6 +320,9 @@ void expectLosslessOnEveryMessage(const std::filesystem::path& bag, int64_t min_
             << "odometry message " << ev.message_index;
         ++others;
         break;
+      case SensorLogEvent::Kind::Cloud:  // not asked for (SensorLogTopics::cloud is empty)
+        ADD_FAILURE() << "a cloud without a cloud topic";
+        break;
     }
   }
   EXPECT_GE(scans, min_scans);

@@ -14,6 +14,8 @@
 #include <gtest/gtest.h>
 
 #include "TestData.hpp"
+#include "tread/io/Bag.hpp"
+#include "tread/io/PredictionsFile.hpp"
 #include "tread/io/SensorLog.hpp"
 #include "tread/runtime/ClassifierSession.hpp"
 #include "tread/runtime/ClassifierSetup.hpp"
@@ -126,6 +128,47 @@ fs::path mixedSensorRobot(const test::TempDir& dir) {
   return p;
 }
 
+/// The simulated bag with a 3D lidar's clouds added on /points: after every odometry message 0.2 s apart, the
+/// ground as groundCloud() makes it around that pose (1 ns later, so it sorts after its odometry).
+/// @return the odometry-frame x where grass begins: 2 m ahead of the start (the hall's first leg runs along +x).
+double writeMixedBag(const fs::path& in, const fs::path& out) {
+  auto reader = BagReader::open(in.string());
+  EXPECT_TRUE(reader) << reader.status().message();
+  auto writer = BagWriter::create(out.string(), BagStorage::Sqlite3);
+  EXPECT_TRUE(writer) << writer.status().message();
+  if (!reader || !writer) return 0.0;
+  std::string odom_topic;
+  for (BagTopic t : (*reader)->topics()) {
+    if (t.type == ros_types::kOdometry) odom_topic = t.name;
+    t.message_count = 0;
+    EXPECT_TRUE((*writer)->addTopic(t));
+  }
+  BagTopic points;
+  points.name = "/points";
+  points.type = ros_types::kPointCloud2;
+  EXPECT_TRUE((*writer)->addTopic(points));
+  std::optional<double> grass_from;
+  int64_t last_cloud_ns = 0;
+  BagMessage msg;
+  for (;;) {
+    auto more = (*reader)->next(msg);
+    EXPECT_TRUE(more) << more.status().message();
+    if (!more || !*more) break;
+    EXPECT_TRUE((*writer)->write(msg));
+    if (msg.topic != odom_topic) continue;
+    auto odom = decodeOdometry(msg.data);
+    EXPECT_TRUE(odom) << odom.status().message();
+    if (!grass_from) grass_from = odom->position[0] + 2.0;
+    if (odom->stamp_ns - last_cloud_ns < 200'000'000) continue;
+    last_cloud_ns = odom->stamp_ns;
+    const PointCloud2Message cloud =
+        groundCloud(odom->stamp_ns, odom->position[0], odom->position[1], yawOf(*odom), *grass_from);
+    EXPECT_TRUE((*writer)->write(BagMessage{"/points", msg.log_time_ns + 1, encodePointCloud2(cloud)}));
+  }
+  EXPECT_TRUE((*writer)->close());
+  return grass_from.value_or(0.0);
+}
+
 TEST(TerrainCloudInput, AMixedSensorRunPicksEachBeamsBoundaryByTheTerrainClassUnderIt) {
   test::TempDir dir;
   const fs::path robot = mixedSensorRobot(dir);
@@ -134,6 +177,7 @@ TEST(TerrainCloudInput, AMixedSensorRunPicksEachBeamsBoundaryByTheTerrainClassUn
                               seed + " --out " + q(dir / bag));
     ASSERT_EQ(sim.exit_code, 0) << sim.err;
   }
+  const double grass_from = writeMixedBag(dir / "test", dir / "mixed");
   // Only street has a boundary: the hall's floor, trained under the class name.
   auto collect = test::runTread("collect --bag " + q(dir / "train") + " --robot " + q(robot) +
                                 " --terrain street --out " + q(dir / "s.smp"));
@@ -143,6 +187,8 @@ TEST(TerrainCloudInput, AMixedSensorRunPicksEachBeamsBoundaryByTheTerrainClassUn
   ASSERT_EQ(train.exit_code, 0) << train.err;
   ASSERT_TRUE(streetGrassForest().save((dir / "forest.yml").string()));
 
+  // The node's path: the mixed bag's messages in order through a session, the worker drained after each cloud
+  // (as `classify` does, so the test does not depend on the machine's speed).
   ClassifierFiles files;
   files.robot = robot.string();
   files.store = (dir / "store").string();
@@ -152,53 +198,55 @@ TEST(TerrainCloudInput, AMixedSensorRunPicksEachBeamsBoundaryByTheTerrainClassUn
   auto setup = makeClassifier(files, [&](const std::string& w) { warnings.push_back(w); });
   ASSERT_TRUE(setup) << setup.status().message();
   ASSERT_NE(setup->terrain_input, nullptr);
+  setup->terrain_input->setSynchronous(true);
   auto session = ClassifierSession::create(*setup->classifier);
   ASSERT_TRUE(session);
   (*session)->setTerrainInput(setup->terrain_input);
 
-  // Each classified beam with a hit point: its odometry-frame x and the material and level it got.
+  // Each classified beam with a hit point: its odometry-frame x and the material and level it got; and each
+  // scan's labels and levels, for the comparison with `classify`.
   struct Beam {
     double x;
     int material;
     bool at_least_risky;
   };
   std::vector<Beam> beams;
-  bool map_ready = false;
+  std::map<int64_t, std::pair<std::vector<uint8_t>, std::vector<uint8_t>>> by_scan;
   setup->classifier->setResultCallback([&](const ScanResult& scan, const BeamDecisions& d) {
-    if (!map_ready) return;
+    by_scan[scan.stamp_ns] = {d.label, d.level};
+    if (setup->terrain_input->stats().submitted == 0) return;  // before the first cloud: no map at all
     for (size_t b = 0; b < d.label.size(); ++b)
       if (scan.point_odom[b].allFinite() && d.label[b] != labelCode(PredictedLabel::Unknown))
         beams.push_back({scan.point_odom[b].x(), d.material[b], d.at_least_risky[b] != 0});
   });
-
-  // The bag in order, as the node gets it, with a cloud after every odometry message 0.2 s apart; the worker
-  // is drained after each, so the test does not depend on how fast it runs.
-  auto reader = SensorLogReader::open((dir / "test").string(), SensorLogTopics{});
+  SensorLogTopics topics;
+  topics.cloud = "/points";
+  auto reader = SensorLogReader::open((dir / "mixed").string(), topics);
   ASSERT_TRUE(reader) << reader.status().message();
   SensorLogEvent ev;
-  std::optional<double> grass_from;
-  int64_t last_cloud_ns = 0;
   int clouds = 0;
   for (;;) {
     auto more = (*reader)->next(ev);
     ASSERT_TRUE(more) << more.status().message();
     if (!*more) break;
-    if (ev.kind == SensorLogEvent::Kind::Imu) (*session)->onImu(ev.imu, ev.log_time_ns);
-    if (ev.kind == SensorLogEvent::Kind::Scan) ASSERT_TRUE((*session)->onScan(ev.scan, ev.log_time_ns));
-    if (ev.kind != SensorLogEvent::Kind::Odometry) continue;
-    (*session)->onOdometry(ev.odom, ev.log_time_ns);
-    // Grass from 2 m ahead of the start (the hall path's first leg runs along +x).
-    if (!grass_from) grass_from = ev.odom.position[0] + 2.0;
-    if (ev.odom.stamp_ns - last_cloud_ns < 200'000'000) continue;
-    last_cloud_ns = ev.odom.stamp_ns;
-    (*session)->onPointCloud(
-        groundCloud(ev.odom.stamp_ns, ev.odom.position[0], ev.odom.position[1], yawOf(ev.odom), *grass_from),
-        ev.log_time_ns);
-    setup->terrain_input->mapper()->drain();
-    map_ready = true;
-    ++clouds;
+    switch (ev.kind) {
+      case SensorLogEvent::Kind::Imu:
+        (*session)->onImu(ev.imu, ev.log_time_ns);
+        break;
+      case SensorLogEvent::Kind::Odometry:
+        (*session)->onOdometry(ev.odom, ev.log_time_ns);
+        break;
+      case SensorLogEvent::Kind::Scan:
+        ASSERT_TRUE((*session)->onScan(ev.scan, ev.log_time_ns));
+        break;
+      case SensorLogEvent::Kind::Cloud:
+        (*session)->onPointCloud(ev.cloud, ev.log_time_ns);
+        ++clouds;
+        break;
+    }
   }
   const TerrainCloudStats& st = setup->terrain_input->stats();
+  EXPECT_GT(clouds, 40);
   EXPECT_EQ((*session)->stats().point_clouds, clouds);
   EXPECT_EQ(st.submitted, clouds) << "every cloud had a pose and was read";
   EXPECT_EQ(st.no_pose + st.bad + st.busy, 0);
@@ -212,7 +260,7 @@ TEST(TerrainCloudInput, AMixedSensorRunPicksEachBeamsBoundaryByTheTerrainClassUn
   };
   Tally street, grass;
   for (const Beam& b : beams) {
-    const bool in_street = b.x < *grass_from - 0.3, in_grass = b.x > *grass_from + 0.3;
+    const bool in_street = b.x < grass_from - 0.3, in_grass = b.x > grass_from + 0.3;
     if (!in_street && !in_grass) continue;
     Tally& t = in_street ? street : grass;
     ++t.beams;
@@ -237,6 +285,34 @@ TEST(TerrainCloudInput, AMixedSensorRunPicksEachBeamsBoundaryByTheTerrainClassUn
   int grass_warnings = 0;
   for (const auto& w : warnings) grass_warnings += w.find("'grass'") != std::string::npos;
   EXPECT_EQ(grass_warnings, 1);
+
+  // `tread classify` on the same bag labels and levels every beam as the node's session did.
+  auto classify = test::runTread("classify --method svdd --bag " + q(dir / "mixed") + " --robot " + q(robot) +
+                                 " --store " + q(dir / "store") + " --terrain-forest " + q(dir / "forest.yml") +
+                                 " --cloud-sensor velodyne --out " + q(dir / "p.tbt"));
+  ASSERT_EQ(classify.exit_code, 0) << classify.err;
+  EXPECT_NE(classify.out.find("terrain: " + std::to_string(clouds) + " clouds into the terrain-class map"),
+            std::string::npos)
+      << classify.out;
+  EXPECT_NE(classify.err.find("grass): they were scored with the tightest stored boundary ('street')"),
+            std::string::npos)
+      << classify.err;
+  auto pred = readPredictions((dir / "p.tbt").string());
+  ASSERT_TRUE(pred) << pred.status().message();
+  ASSERT_EQ(pred->scans.size(), by_scan.size());
+  for (const PredictionScan& p : pred->scans) {
+    const auto it = by_scan.find(p.stamp_ns);
+    ASSERT_NE(it, by_scan.end()) << p.stamp_ns;
+    EXPECT_EQ(p.label, it->second.first) << "scan " << p.stamp_ns;
+    EXPECT_EQ(p.level, it->second.second) << "scan " << p.stamp_ns;
+  }
+  // Without the cloud topic in the bag: exit 2, naming the bag and the topic.
+  auto no_topic = test::runTread("classify --method svdd --bag " + q(dir / "test") + " --robot " + q(robot) +
+                                 " --store " + q(dir / "store") + " --terrain-forest " + q(dir / "forest.yml") +
+                                 " --cloud-sensor velodyne --out " + q(dir / "p2.tbt"));
+  EXPECT_EQ(no_topic.exit_code, 2);
+  EXPECT_NE(no_topic.err.find("/points"), std::string::npos) << no_topic.err;
+  EXPECT_FALSE(fs::exists(dir / "p2.tbt"));
 }
 
 TEST(TerrainCloudInput, TheSetupRefusesAHalfGivenTerrainPathAndAnUnknownSensorEntry) {
@@ -264,6 +340,21 @@ TEST(TerrainCloudInput, TheSetupRefusesAHalfGivenTerrainPathAndAnUnknownSensorEn
   auto baseline = makeClassifier(files);
   ASSERT_FALSE(baseline);
   EXPECT_NE(baseline.status().message().find("svdd only"), std::string::npos) << baseline.status().message();
+}
+
+TEST(TerrainCloudInput, ClassifyRefusesTerrainOptionsThatDoNotFit) {
+  const std::string base = "classify --out /nonexistent/p.tbt --robot r.yaml ";
+  const std::pair<std::string, std::string> cases[] = {
+      {"--method baseline --bag b --terrain-forest f --cloud-sensor v", "svdd only"},
+      {"--method svdd --store s --bag b --terrain-forest f", "--cloud-sensor"},
+      {"--method svdd --store s --bag b --terrain t --cloud-sensor v", "with --terrain-forest only"},
+      {"--method svdd --store s --casia c --terrain-forest f --cloud-sensor v", "needs --bag"},
+      {"--method svdd --store s --bag b --terrain t --terrain-forest f --cloud-sensor v", "one of --terrain"}};
+  for (const auto& [args, fragment] : cases) {
+    auto r = test::runTread(base + args);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << args << ": " << r.err;
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
 /// @file SensorLog.hpp
-/// Decoded robot logs: the LaserScan, Imu and Odometry messages of a bag, in log-time order.
+/// Decoded robot logs: the LaserScan, Imu and Odometry messages of a bag (and, when asked for, a 3D lidar's
+/// PointCloud2), in log-time order.
 
 #include <cstdint>
 #include <memory>
@@ -19,17 +20,21 @@ struct SensorLogTopics {
   std::string scan = "/scan";
   std::string imu;
   std::string odom;
+  /// A mixed-sensor robot's 3D lidar (sensor_msgs/PointCloud2); empty: not read (clouds are large, and only
+  /// the terrain-class path uses them).
+  std::string cloud;
 };
 
 /// One decoded message.
 struct SensorLogEvent {
-  enum class Kind { Scan, Imu, Odometry };
+  enum class Kind { Scan, Imu, Odometry, Cloud };
   Kind kind = Kind::Scan;
   int64_t log_time_ns = 0;
   int64_t message_index = 0;  ///< index of the message in the bag (for error messages)
   LaserScan scan;
   ImuMessage imu;
   OdometryMessage odom;
+  PointCloud2Message cloud;
 };
 
 /// Streams the decoded scan, IMU and odometry messages of a bag.
@@ -45,6 +50,7 @@ class SensorLogReader {
   const std::string& scanTopic() const { return topics_.scan; }
   const std::string& imuTopic() const { return topics_.imu; }
   const std::string& odomTopic() const { return topics_.odom; }
+  const std::string& cloudTopic() const { return topics_.cloud; }
   /// Number of scan messages the bag declares.
   int64_t scanCount() const { return scan_count_; }
 

@@ -27,6 +27,8 @@ class BagReplay {
   /// Optional observers of the converted IMU and odometry samples (after the pipeline has seen them).
   using ImuCallback = std::function<void(const ImuSample&)>;
   using OdometryCallback = std::function<void(const OdometrySample&)>;
+  /// The 3D lidar's clouds (SensorLogTopics::cloud), with their log time, in log order among the scans.
+  using CloudCallback = std::function<void(const PointCloud2Message& cloud, int64_t log_time_ns)>;
   /// Called after each scan with (scans done, scans the bag declares).
   using ProgressCallback = std::function<void(int64_t done, int64_t total)>;
 
@@ -36,6 +38,7 @@ class BagReplay {
 
   void onImu(ImuCallback cb) { imu_cb_ = std::move(cb); }
   void onOdometry(OdometryCallback cb) { odom_cb_ = std::move(cb); }
+  void onCloud(CloudCallback cb) { cloud_cb_ = std::move(cb); }
   void onProgress(ProgressCallback cb) { progress_cb_ = std::move(cb); }
 
   /// Feeds the whole bag to `pipeline`.
@@ -52,6 +55,7 @@ class BagReplay {
   int64_t scanCount() const { return reader_->scanCount(); }
   int64_t imuMessages() const { return imu_messages_; }
   int64_t odometryMessages() const { return odom_messages_; }
+  int64_t cloudMessages() const { return cloud_messages_; }
 
  private:
   /// The message loop: IMU and odometry to `sink`, each scan event to `on_scan`.
@@ -62,9 +66,11 @@ class BagReplay {
   std::unique_ptr<SensorLogReader> reader_;
   ImuCallback imu_cb_;
   OdometryCallback odom_cb_;
+  CloudCallback cloud_cb_;
   ProgressCallback progress_cb_;
   int64_t imu_messages_ = 0;
   int64_t odom_messages_ = 0;
+  int64_t cloud_messages_ = 0;
 };
 
 }  // namespace tread

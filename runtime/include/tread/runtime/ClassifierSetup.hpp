@@ -75,12 +75,11 @@ struct SvddRunClassifier {
     const std::string& robot_name, const SensorModel& sensor, const FeatureConfig& features,
     const std::optional<SensorCalibration>& calibration, const LevelParams& levels,
     const std::function<void(const std::string&)>& warn);
-/// The same for one terrain or a material map (exactly one of them non-empty; loadMaterialSource).
-[[nodiscard]] Expected<SvddRunClassifier> makeSvddRunClassifier(
-    const std::string& store, const std::string& terrain, const std::string& material_map,
-    SvddModelChoice model, const std::string& robot_name, const SensorModel& sensor,
-    const FeatureConfig& features, const std::optional<SensorCalibration>& calibration,
-    const LevelParams& levels, const std::function<void(const std::string&)>& warn);
+/// A run's material source, in the runtime issue's order of choice: the terrain-class map behind
+/// `terrain_input` when there is one, else one terrain or a material map (loadMaterialSource).
+[[nodiscard]] Expected<std::shared_ptr<const MaterialSource>> runMaterialSource(
+    const std::string& terrain, const std::string& material_map,
+    const std::shared_ptr<TerrainCloudInput>& terrain_input);
 
 /// The terrain-class map of a mixed-sensor robot: the forest (validated on load), the class map's worker
 /// thread and the cloud input that feeds it from the robot's 3D sensor entry `cloud_sensor`.

@@ -33,6 +33,11 @@ class TerrainCloudInput {
   /// @param mount the 3D sensor's pose on the base frame. @throw std::invalid_argument for a null mapper.
   TerrainCloudInput(std::shared_ptr<TerrainMapperThread> mapper, const MountPose& mount);
 
+  /// Waits for the worker after each cloud, as if the terrain update always kept up. For replays of a log
+  /// (`tread classify --bag`): they run faster than real time, and their output must not depend on how fast
+  /// the machine is. A robot never sets it: its scan path must not wait.
+  void setSynchronous(bool synchronous) { synchronous_ = synchronous; }
+
   /// Decodes one cloud and queues it with the sensor's odometry-frame pose at the cloud's stamp (header
   /// stamp, or receive_time_ns when it is 0). Never throws and never blocks on the worker.
   void onCloud(const PointCloud2Message& cloud, int64_t receive_time_ns, const PoseTrack& odometry);
@@ -44,6 +49,7 @@ class TerrainCloudInput {
   std::shared_ptr<TerrainMapperThread> mapper_;
   Eigen::Isometry3d base_to_sensor_;  ///< sensor frame -> base frame
   TerrainCloudStats stats_;
+  bool synchronous_ = false;
 };
 
 }  // namespace tread
