@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "SessionReplay.hpp"
 #include "TestData.hpp"
 #include "tread/io/Bag.hpp"
 #include "tread/io/SensorLog.hpp"
@@ -83,31 +84,10 @@ PointCloud2Message velodyneLikeCloud(int64_t stamp_ns) {
 /// Feeds every decoded message of the bag, in bag order, to the session as the node's callbacks do, with a
 /// PointCloud2 after the first `cloud_after` messages; then ends the stream.
 void replayThroughSession(const fs::path& bag, ClassifierSession& session, int64_t cloud_after = -1) {
-  auto reader = SensorLogReader::open(bag.string(), SensorLogTopics{});
-  ASSERT_TRUE(reader) << reader.status().message();
-  SensorLogEvent ev;
   int64_t messages = 0;
-  for (;;) {
-    auto more = (*reader)->next(ev);
-    ASSERT_TRUE(more) << more.status().message();
-    if (!*more) break;
-    switch (ev.kind) {
-      case SensorLogEvent::Kind::Imu:
-        session.onImu(ev.imu, ev.log_time_ns);
-        break;
-      case SensorLogEvent::Kind::Odometry:
-        session.onOdometry(ev.odom, ev.log_time_ns);
-        break;
-      case SensorLogEvent::Kind::Scan:
-        ASSERT_TRUE(session.onScan(ev.scan, ev.log_time_ns));
-        break;
-      case SensorLogEvent::Kind::Cloud:
-        session.onPointCloud(ev.cloud, ev.log_time_ns);
-        break;
-    }
+  test::replayThroughSession(bag, session, {}, [&](const SensorLogEvent& ev) {
     if (++messages == cloud_after) session.onPointCloud(velodyneLikeCloud(ev.log_time_ns), ev.log_time_ns);
-  }
-  ASSERT_TRUE(session.finish());
+  });
 }
 
 /// Same count and the same bytes of every message, topic by topic.

@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "SessionReplay.hpp"
 #include "TestData.hpp"
 #include "tread/io/Bag.hpp"
 #include "tread/io/PredictionsFile.hpp"
@@ -221,30 +222,9 @@ TEST(TerrainCloudInput, AMixedSensorRunPicksEachBeamsBoundaryByTheTerrainClassUn
   });
   SensorLogTopics topics;
   topics.cloud = "/points";
-  auto reader = SensorLogReader::open((dir / "mixed").string(), topics);
-  ASSERT_TRUE(reader) << reader.status().message();
-  SensorLogEvent ev;
   int clouds = 0;
-  for (;;) {
-    auto more = (*reader)->next(ev);
-    ASSERT_TRUE(more) << more.status().message();
-    if (!*more) break;
-    switch (ev.kind) {
-      case SensorLogEvent::Kind::Imu:
-        (*session)->onImu(ev.imu, ev.log_time_ns);
-        break;
-      case SensorLogEvent::Kind::Odometry:
-        (*session)->onOdometry(ev.odom, ev.log_time_ns);
-        break;
-      case SensorLogEvent::Kind::Scan:
-        ASSERT_TRUE((*session)->onScan(ev.scan, ev.log_time_ns));
-        break;
-      case SensorLogEvent::Kind::Cloud:
-        (*session)->onPointCloud(ev.cloud, ev.log_time_ns);
-        ++clouds;
-        break;
-    }
-  }
+  test::replayThroughSession(dir / "mixed", **session, topics,
+                             [&](const SensorLogEvent& ev) { clouds += ev.kind == SensorLogEvent::Kind::Cloud; });
   const TerrainCloudStats& st = setup->terrain_input->stats();
   EXPECT_GT(clouds, 40);
   EXPECT_EQ((*session)->stats().point_clouds, clouds);
