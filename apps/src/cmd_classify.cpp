@@ -238,6 +238,7 @@ class ClassifyCommand : public Command {
           .field("clouds_queued", terrain_input_ ? terrain_input_->stats().submitted : 0)
           .field("clouds_without_pose", terrain_input_ ? terrain_input_->stats().no_pose : 0)
           .field("clouds_unreadable", terrain_input_ ? terrain_input_->stats().bad : 0)
+          .field("cloud_obstacle_points", terrain_input_ ? terrain_input_->stats().obstacle_points : 0)
           .field("map_out", map_out_)
           .field("time_per_scan_ms",
                  pred.scans.empty() ? 0.0 : 1e3 * sum.run_seconds / static_cast<double>(pred.scans.size()));
@@ -264,7 +265,8 @@ class ClassifyCommand : public Command {
       if (terrain_input_) {
         const TerrainCloudStats& t = terrain_input_->stats();
         std::cout << "  terrain: " << t.submitted << " clouds into the terrain-class map, " << t.no_pose
-                  << " without odometry at their stamp, " << t.bad << " unreadable (dropped)\n";
+                  << " without odometry at their stamp, " << t.bad << " unreadable (dropped); "
+                  << t.obstacle_points << " 3D obstacle points into the grid\n";
       }
       for (size_t m = 0; m < sum.health.size(); ++m)
         if (sum.health[m].footprint_beams > 0)
@@ -376,12 +378,13 @@ class ClassifyCommand : public Command {
       session->setTerrainInput(terrain_input_);
     }
     // The 3D clouds go where the node sends them: through the session, else straight to the terrain input.
+    std::vector<Eigen::Vector2d> cloud_obstacles;
     if (terrain_input_)
       (*replay)->onCloud([&](const PointCloud2Message& cloud, int64_t log_time_ns) {
-        if (session)
-          session->onPointCloud(cloud, log_time_ns);
-        else
-          terrain_input_->onCloud(cloud, log_time_ns, classifier.pipeline().odometry());
+        if (session) return session->onPointCloud(cloud, log_time_ns);
+        const int64_t stamp_ns =
+            terrain_input_->onCloud(cloud, log_time_ns, classifier.pipeline().odometry(), &cloud_obstacles);
+        classifier.onCloudObstacles(stamp_ns, cloud_obstacles);
       });
     pred.beam_count = inputs.sensor.beamCount();
     pred.has_sigma_h = true;

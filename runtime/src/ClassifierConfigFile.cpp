@@ -21,6 +21,8 @@ Status readGrid(YamlMapReader r, ObstacleGridParams& p) {
   p.risky_material_weight =
       r.getDouble("risky_material_weight", p.risky_material_weight, closedRange(0.0, 1.0));
   p.drop_log_odds = r.getDouble("drop_log_odds", p.drop_log_odds, closedRange(0.0, 10.0));
+  p.cloud_obstacle_log_odds =
+      r.getDouble("cloud_obstacle_log_odds", p.cloud_obstacle_log_odds, closedRange(0.0, 10.0));
   p.min_log_odds = r.getDouble("min_log_odds", p.min_log_odds, closedRange(-50.0, 0.0));
   p.max_log_odds = r.getDouble("max_log_odds", p.max_log_odds, closedRange(0.0, 50.0));
   p.decay_time = r.getDouble("decay_time", p.decay_time, closedRange(0.0, 1e6));

@@ -99,7 +99,9 @@ Status ClassifierSession::onScan(const LaserScan& scan, int64_t receive_time_ns)
 
 void ClassifierSession::onPointCloud(const PointCloud2Message& cloud, int64_t receive_time_ns) {
   ++stats_.point_clouds;
-  if (terrain_) terrain_->onCloud(cloud, receive_time_ns, classifier_.pipeline().odometry());
+  if (!terrain_) return;
+  const int64_t stamp_ns = terrain_->onCloud(cloud, receive_time_ns, classifier_.pipeline().odometry(), &obstacles_);
+  classifier_.onCloudObstacles(stamp_ns, obstacles_);
 }
 
 Status ClassifierSession::emitGrid(int64_t stamp_ns) {

@@ -128,7 +128,13 @@ Expected<std::shared_ptr<TerrainCloudInput>> makeTerrainCloudInput(const std::st
   }
   // The input owns the whole mapping through an aliasing pointer to its worker.
   std::shared_ptr<TerrainMapperThread> worker(mapping, &mapping->thread);
-  return std::make_shared<TerrainCloudInput>(std::move(worker), entry->pose);
+  try {
+    return std::make_shared<TerrainCloudInput>(std::move(worker), entry->pose, &params,
+                                               terrainThresholdsOf(robot));
+  } catch (const std::invalid_argument& e) {
+    return Status::badInput((terrain_config.empty() ? std::string("terrain parameters") : terrain_config) +
+                            ": " + e.what());
+  }
 }
 
 void setRobotStepLimits(ClassifierParams& params, const RobotModel& robot) {

@@ -18,8 +18,8 @@ const cv::Scalar kBeams(0, 0, 220), kDrops(220, 60, 0), kBoth(200, 0, 200), kPat
 
 cv::Scalar cellColour(int8_t value, uint8_t evidence, int risky_value) {
   if (value == kOccupancyObstacle) {
-    // Beams: classified obstacle beams or beam heights over the step limit.
-    const bool beams = (evidence & (kEvidenceBeams | kEvidenceHeights)) != 0;
+    // Beams: classified obstacle beams, beam heights over the step limit, or the 3D lidar's detector.
+    const bool beams = (evidence & (kEvidenceBeams | kEvidenceHeights | kEvidenceCloud)) != 0;
     const bool drops = (evidence & kEvidenceDrop) != 0;
     return beams && drops ? kBoth : drops ? kDrops : kBeams;
   }

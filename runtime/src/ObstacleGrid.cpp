@@ -27,6 +27,8 @@ Status validateObstacleGridParams(const ObstacleGridParams& p) {
     return bad("obstacle_log_odds: must lie in (0, 10]");
   if (!(p.free_log_odds >= 0.0 && p.free_log_odds <= 10.0)) return bad("free_log_odds: must lie in [0, 10]");
   if (!(p.drop_log_odds >= 0.0 && p.drop_log_odds <= 10.0)) return bad("drop_log_odds: must lie in [0, 10]");
+  if (!(p.cloud_obstacle_log_odds >= 0.0 && p.cloud_obstacle_log_odds <= 10.0))
+    return bad("cloud_obstacle_log_odds: must lie in [0, 10]");
   if (!(p.margin_saturation > 0.0 && p.margin_saturation <= 1.0))
     return bad("margin_saturation: must lie in (0, 1]");
   if (!(p.risky_material_weight >= 0.0 && p.risky_material_weight <= 1.0))
@@ -189,6 +191,22 @@ void ObstacleGrid::addDrop(int64_t stamp_ns, double x, double y) {
   if (!g || !window_.inWindow(*g)) return;
   addEvidence(stamp_ns, *g, params_.drop_log_odds, false, kEvidenceDrop);
   ++drops_added_;
+}
+
+void ObstacleGrid::addCloudObstacles(int64_t stamp_ns, std::span<const Eigen::Vector2d> points) {
+  cloud_cells_.clear();
+  for (const Eigen::Vector2d& p : points) {
+    const auto g = window_.globalIndex(p.x(), p.y());
+    if (g && window_.inWindow(*g)) cloud_cells_.push_back(*g);
+  }
+  // One step per cell and cloud: a wall seen by a thousand points is one observation, not a thousand.
+  auto less = [](const Eigen::Vector2i& a, const Eigen::Vector2i& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  };
+  std::sort(cloud_cells_.begin(), cloud_cells_.end(), less);
+  cloud_cells_.erase(std::unique(cloud_cells_.begin(), cloud_cells_.end()), cloud_cells_.end());
+  for (const Eigen::Vector2i& g : cloud_cells_)
+    addEvidence(stamp_ns, g, params_.cloud_obstacle_log_odds, false, kEvidenceCloud);
 }
 
 OccupancyRaster ObstacleGrid::window(int64_t now_ns) const {

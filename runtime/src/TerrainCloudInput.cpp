@@ -6,36 +6,77 @@
 #include "tread/terrain/PointCloudPoints.hpp"
 
 namespace tread {
+namespace {
 
-TerrainCloudInput::TerrainCloudInput(std::shared_ptr<TerrainMapperThread> mapper, const MountPose& mount)
-    : mapper_(std::move(mapper)), base_to_sensor_(Eigen::Isometry3d::Identity()) {
+/// A one-cell map that classifies nothing: before the first terrain update every cell takes the detector's
+/// thresholds for unknown terrain.
+ClassMapParams noClassesParams() {
+  ClassMapParams p;
+  p.size = 1;
+  return p;
+}
+
+}  // namespace
+
+TerrainCloudInput::TerrainCloudInput(std::shared_ptr<TerrainMapperThread> mapper, const MountPose& mount,
+                                     const TerrainParams* detector, const TerrainThresholds& thresholds)
+    : mapper_(std::move(mapper)),
+      mount_(mount),
+      base_to_sensor_(Eigen::Isometry3d::Identity()),
+      no_classes_(noClassesParams()) {
   if (!mapper_) throw std::invalid_argument("TerrainCloudInput: no terrain mapper");
   base_to_sensor_.linear() = mount.rotation();
   base_to_sensor_.translation() = mount.translation();
+  if (detector) detector_.emplace(*detector, thresholds);
 }
 
-void TerrainCloudInput::onCloud(const PointCloud2Message& cloud, int64_t receive_time_ns,
-                                const PoseTrack& odometry) {
+void TerrainCloudInput::detectObstacles(const std::vector<DatasetPoint>& points,
+                                        const Eigen::Isometry3d& odom_to_base,
+                                        std::vector<Eigen::Vector2d>& obstacles) {
+  // The detector takes the sensor frame levelled by the mount's roll and pitch (the robot is taken as level,
+  // as the 2D grid takes it), and the levelled frame's yaw and position in the grid (odometry) frame.
+  const Attitude tilt{mount_.roll, mount_.pitch};
+  const Eigen::Isometry3d sensor_to_odom = odom_to_base * base_to_sensor_;
+  Eigen::Isometry3d levelled_to_odom = Eigen::Isometry3d::Identity();
+  levelled_to_odom.linear() = sensor_to_odom.linear() * tilt.rotation().transpose();
+  levelled_to_odom.translation() = sensor_to_odom.translation();
+  const Eigen::Isometry3f levelled_to_grid = levelled_to_odom.cast<float>();
+  detector_->process(points, tilt, levelled_to_grid);
+  const std::shared_ptr<const TerrainClassMap> map = mapper_->map();
+  detector_->pointObstacles(levelled_to_grid, map ? *map : no_classes_, point_states_);
+  for (size_t i = 0; i < points.size() && i < point_states_.size(); ++i) {
+    if (point_states_[i] != PointObstacle::Obstacle) continue;
+    const Eigen::Vector3d p = sensor_to_odom * points[i].xyz.cast<double>();
+    obstacles.emplace_back(p.x(), p.y());
+  }
+  stats_.obstacle_points += static_cast<int64_t>(obstacles.size());
+}
+
+int64_t TerrainCloudInput::onCloud(const PointCloud2Message& cloud, int64_t receive_time_ns,
+                                   const PoseTrack& odometry, std::vector<Eigen::Vector2d>* obstacles) {
+  if (obstacles) obstacles->clear();
   const int64_t stamp_ns = cloud.stamp_ns != 0 ? cloud.stamp_ns : receive_time_ns;
   const std::optional<PlanarPose> pose = odometry.predict(stamp_ns, kMaxPosePredictionNs);
   if (!pose) {
     ++stats_.no_pose;
-    return;
+    return stamp_ns;
   }
   auto points = pointsFromPointCloud2(cloud);
   if (!points) {
     ++stats_.bad;
-    return;
+    return stamp_ns;
   }
   // The planar odometry pose of the base, lifted to 3D (the mount carries the height and tilt).
   Eigen::Isometry3d odom_to_base = Eigen::Isometry3d::Identity();
   odom_to_base.linear() = Eigen::AngleAxisd(pose->yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   odom_to_base.translation() = Eigen::Vector3d(pose->x, pose->y, 0.0);
+  if (detector_ && obstacles) detectObstacles(*points, odom_to_base, *obstacles);
   if (mapper_->submit(std::move(*points), odom_to_base * base_to_sensor_, 1e-9 * static_cast<double>(stamp_ns)))
     ++stats_.submitted;
   else
     ++stats_.busy;
   if (synchronous_) mapper_->drain();
+  return stamp_ns;
 }
 
 }  // namespace tread

@@ -22,6 +22,7 @@ TEST(ClassifierConfigFile, TheShippedFileHoldsTheBuiltInDefaults) {
   EXPECT_EQ(c->grid.margin_saturation, d.grid.margin_saturation);
   EXPECT_EQ(c->grid.risky_material_weight, d.grid.risky_material_weight);
   EXPECT_EQ(c->grid.drop_log_odds, d.grid.drop_log_odds);
+  EXPECT_EQ(c->grid.cloud_obstacle_log_odds, d.grid.cloud_obstacle_log_odds);
   EXPECT_EQ(c->grid.min_log_odds, d.grid.min_log_odds);
   EXPECT_EQ(c->grid.max_log_odds, d.grid.max_log_odds);
   EXPECT_EQ(c->grid.decay_time, d.grid.decay_time);

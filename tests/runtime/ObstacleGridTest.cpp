@@ -102,6 +102,31 @@ TEST(ObstacleGrid, EvidenceDecaysToUnknownInTheWindowButStaysInTheGlobalMap) {
   EXPECT_EQ(map.evidence[0], 1);
 }
 
+TEST(ObstacleGrid, A3dCloudStepsEachCellItMarksOncePerCloud) {
+  ObstacleGridParams p;
+  p.size = 40;  // 2 m, cells -20 .. 19
+  ObstacleGrid grid(p);
+  // A wall's thousand points in one cell, two points in another, one outside the window.
+  std::vector<Eigen::Vector2d> points(1000, Eigen::Vector2d(0.525, 0.525));
+  points.emplace_back(-0.325, 0.125);
+  points.emplace_back(-0.33, 0.13);
+  points.emplace_back(5.0, 5.0);
+  grid.addCloudObstacles(0, points);
+  const double once = 1.0 / (1.0 + std::exp(-p.cloud_obstacle_log_odds));
+  EXPECT_NEAR(grid.occupancyAt(0.525, 0.525, 0), once, 1e-6) << "one observation, not a thousand";
+  EXPECT_NEAR(grid.occupancyAt(-0.325, 0.125, 0), once, 1e-6);
+  grid.addCloudObstacles(0, points);
+  const double twice = 1.0 / (1.0 + std::exp(-2.0 * p.cloud_obstacle_log_odds));
+  EXPECT_NEAR(grid.occupancyAt(0.525, 0.525, 0), twice, 1e-6);
+  const OccupancyRaster r = grid.window(0);
+  const int col = static_cast<int>(std::floor((0.525 - r.origin_x) / 0.05));
+  const int row = static_cast<int>(std::floor((0.525 - r.origin_y) / 0.05));
+  EXPECT_EQ(r.at(col, row), kOccupancyObstacle) << "two clouds make it occupied";
+  EXPECT_EQ(r.evidence[static_cast<size_t>(row) * 40 + col], kEvidenceCloud);
+  grid.addCloudObstacles(0, {});  // an empty cloud says nothing
+  EXPECT_NEAR(grid.occupancyAt(0.525, 0.525, 0), twice, 1e-6);
+}
+
 TEST(ObstacleGrid, TheWindowRasterIsRowMajorFromTheLowestY) {
   ObstacleGridParams p;
   p.size = 40;  // 2 m, cells -20 .. 19

@@ -8,11 +8,13 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <random>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
+#include "../terrain/TerrainTestData.hpp"
 #include "SessionReplay.hpp"
 #include "TestData.hpp"
 #include "tread/io/Bag.hpp"
@@ -113,6 +115,66 @@ TEST(TerrainCloudInput, CountsCloudsWithoutPoseAndCloudsItCannotRead) {
   EXPECT_EQ(map->classAt(0.5 - 3.0, 0.0), TerrainClass::Street);
   EXPECT_EQ(map->classAt(3.5, 0.0), TerrainClass::Grass);
   EXPECT_THROW(TerrainCloudInput(nullptr, MountPose{}), std::invalid_argument);
+}
+
+/// A PointCloud2 of dataset points as a Velodyne driver publishes them: x, y, z, intensity FLOAT32, ring UINT16.
+PointCloud2Message ringCloud(const std::vector<DatasetPoint>& points, int64_t stamp_ns) {
+  constexpr uint8_t kUint16 = 4;
+  PointCloud2Message m;
+  m.stamp_ns = stamp_ns;
+  m.frame_id = "velodyne";
+  m.height = 1;
+  m.width = static_cast<uint32_t>(points.size());
+  m.fields = {{"x", 0, kCloudFloat32, 1},
+              {"y", 4, kCloudFloat32, 1},
+              {"z", 8, kCloudFloat32, 1},
+              {"intensity", 12, kCloudFloat32, 1},
+              {"ring", 16, kUint16, 1}};
+  m.point_step = 18;
+  m.row_step = m.point_step * m.width;
+  m.data.resize(m.row_step);
+  for (size_t i = 0; i < points.size(); ++i) {
+    uint8_t* at = m.data.data() + i * m.point_step;
+    std::memcpy(at, points[i].xyz.data(), 12);
+    std::memcpy(at + 12, &points[i].intensity, 4);
+    const auto ring = static_cast<uint16_t>(points[i].ring);
+    std::memcpy(at + 16, &ring, 2);
+  }
+  m.is_dense = true;
+  return m;
+}
+
+TEST(TerrainCloudInput, TheObstacleDetectorPlacesA3dObstacleInTheOdometryFrame) {
+  // A VLP-16-like turn 0.7 m above a flat floor with a 0.3 m box whose face lies 3 m ahead (|y| < 1), seen by
+  // a robot at (10, 5) facing +y: the box is at y = 8 .. 8.5, |x - 10| < 1 in the odometry frame.
+  const TerrainForest forest = streetGrassForest();
+  auto mapper = std::make_shared<TerrainMapperThread>(ClassMapParams{}, forest);
+  const TerrainParams params = test::syntheticTurnParams();
+  TerrainCloudInput input(mapper, MountPose{0.0, 0.0, 0.7, 0.0, 0.0, 0.0}, &params, TerrainThresholds{});
+  ASSERT_TRUE(input.hasDetector());
+  PoseTrack odometry;
+  const double yaw = std::numbers::pi / 2;
+  odometry.add({1'000'000'000, 10.0, 5.0, yaw});
+  odometry.add({2'000'000'000, 10.0, 5.0, yaw});
+  std::vector<Eigen::Vector2d> obstacles;
+  const int64_t stamp =
+      input.onCloud(ringCloud(test::syntheticTurn(test::SyntheticBoxes::Ahead), 1'500'000'000), 0, odometry,
+                    &obstacles);
+  EXPECT_EQ(stamp, 1'500'000'000);
+  ASSERT_GT(obstacles.size(), 20u);
+  EXPECT_EQ(input.stats().obstacle_points, static_cast<int64_t>(obstacles.size()));
+  for (const Eigen::Vector2d& p : obstacles) {
+    // The detector's 0.1 m cells around the face: the floor points in front of it share their cells.
+    EXPECT_NEAR(p.y(), 8.1, 0.35) << p.transpose();
+    EXPECT_LT(std::abs(p.x() - 10.0), 1.15) << p.transpose();
+  }
+  // Without a detector, the same cloud goes to the map only.
+  TerrainCloudInput map_only(mapper, MountPose{0.0, 0.0, 0.7, 0.0, 0.0, 0.0});
+  EXPECT_FALSE(map_only.hasDetector());
+  map_only.onCloud(ringCloud(test::syntheticTurn(test::SyntheticBoxes::Ahead), 1'500'000'000), 0, odometry,
+                   &obstacles);
+  EXPECT_TRUE(obstacles.empty());
+  EXPECT_EQ(map_only.stats().submitted, 1);
 }
 
 /// The hall robot with a 3D lidar entry (a name and a mount only), its sensor file made absolute.
@@ -230,6 +292,7 @@ TEST(TerrainCloudInput, AMixedSensorRunPicksEachBeamsBoundaryByTheTerrainClassUn
   EXPECT_EQ((*session)->stats().point_clouds, clouds);
   EXPECT_EQ(st.submitted, clouds) << "every cloud had a pose and was read";
   EXPECT_EQ(st.no_pose + st.bad + st.busy, 0);
+  EXPECT_EQ(st.obstacle_points, 0) << "flat ground with 2 cm bumps holds no 3D obstacle";
 
   // Beams well inside each half: street beams get street's own boundary; grass has none, so grass beams get
   // the tightest stored one (street's) but are at least risky, and the run says so once. A hit point in a

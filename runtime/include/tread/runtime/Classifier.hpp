@@ -67,6 +67,10 @@ class Classifier {
   /// all unknown, it is counted and reported, and the run goes on.
   /// @return BadInput only for a repeated stamp under RepeatedStamp::Error.
   [[nodiscard]] Status onScan(const LaserScan& scan, int64_t log_time_ns = 0);
+  /// The 3D lidar's obstacle points of one cloud (odometry frame) into the grid (ObstacleGrid::addCloudObstacles).
+  void onCloudObstacles(int64_t stamp_ns, std::span<const Eigen::Vector2d> points) {
+    grid_.addCloudObstacles(stamp_ns, points);
+  }
   /// A scan line given as sensor-frame points (ScanPipeline::onSensorPoints: dataset rings).
   [[nodiscard]] Status onSensorPoints(int64_t stamp_ns, std::span<const Eigen::Vector3f> points,
                                       std::span<const uint8_t> valid);

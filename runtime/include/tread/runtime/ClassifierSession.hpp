@@ -79,8 +79,8 @@ class ClassifierSession {
   /// Classifies the scan and emits its outputs. @return what Classifier::onScan returns (a repeated stamp
   ///   under RepeatedStamp::Error), or the first error of an output callback.
   [[nodiscard]] Status onScan(const LaserScan& scan, int64_t receive_time_ns);
-  /// Hands the cloud to the terrain input, placed by the classifier's odometry (counted either way). Never
-  /// waits on the terrain update.
+  /// Hands the cloud to the terrain input, placed by the classifier's odometry (counted either way), and its
+  /// 3D obstacle points to the classifier's grid. Never waits on the terrain update.
   void onPointCloud(const PointCloud2Message& cloud, int64_t receive_time_ns);
 
   /// Emits the outputs of a scan the classifier has just classified: the labelled cloud, and the grid when no
@@ -108,6 +108,7 @@ class ClassifierSession {
   CloudCallback on_cloud_;
   GridCallback on_grid_;
   std::shared_ptr<TerrainCloudInput> terrain_;
+  std::vector<Eigen::Vector2d> obstacles_;  ///< the 3D obstacle points of the last cloud (reused)
   ClassifierSessionStats stats_;
 };
 

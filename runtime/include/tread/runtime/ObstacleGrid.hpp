@@ -34,6 +34,9 @@ struct ObstacleGridParams {
   /// A beam that is at least risky for its material (uncertain, unknown, borrowed) steps by this fraction.
   double risky_material_weight = 0.5;
   double drop_log_odds = 0.85;  ///< a negative obstacle (missing or over-long return where floor is expected)
+  /// A cell the 3D lidar's terrain-adaptive detector marks obstacle (step height and incline over its terrain
+  /// class's limits), once per cloud: two clouds make it occupied.
+  double cloud_obstacle_log_odds = 0.85;
   double min_log_odds = -2.0, max_log_odds = 3.5;  ///< clamp: how much evidence it takes to change a cell
   double decay_time = 30.0;  ///< [s] time constant of the rolling window's decay to the prior; 0: none
   /// Below this decayed weight of looks a cell is unknown again.
@@ -61,6 +64,7 @@ struct ObstacleGridParams {
 inline constexpr uint8_t kEvidenceBeams = 1;    ///< classified beams said obstacle
 inline constexpr uint8_t kEvidenceDrop = 2;     ///< a drop (negative obstacle)
 inline constexpr uint8_t kEvidenceHeights = 4;  ///< the heights passed the height test
+inline constexpr uint8_t kEvidenceCloud = 8;    ///< the 3D lidar's obstacle detector said obstacle
 
 /// What a cell has seen. Decayed weights: `looks` of every beam, `risky` of the risky ones, and the height
 /// test's information sums.
@@ -101,6 +105,9 @@ class ObstacleGrid {
                const BeamDecisions& decisions);
   /// Adds a negative obstacle (a drop) at an odometry-frame point.
   void addDrop(int64_t stamp_ns, double x, double y);
+  /// The obstacle points of one 3D cloud (odometry frame): each cell they fall in gets
+  /// cloud_obstacle_log_odds once, however many points it holds. Points outside the window say nothing.
+  void addCloudObstacles(int64_t stamp_ns, std::span<const Eigen::Vector2d> points);
   /// Adds the heights of one scan to the height test. @param heights per beam: height above the local ground
   /// [m] (NaN: none); @param sigmas its standard deviation [m]. The window must have been moved by addScan()
   /// for the same scan. No effect when the test is off (hasHeightTest()).
@@ -150,6 +157,7 @@ class ObstacleGrid {
   std::unordered_map<int64_t, std::unique_ptr<Tile>> tiles_;
   Eigen::Vector2i global_min_{0, 0}, global_max_{-1, -1};  ///< bounds of the cells seen (empty: max < min)
   int64_t beams_added_ = 0, beams_outside_ = 0, drops_added_ = 0, heights_added_ = 0;
+  std::vector<Eigen::Vector2i> cloud_cells_;  ///< addCloudObstacles' scratch
   int64_t obstacle_onsets_ = 0;
   double occupied_log_odds_ = 0.0;  ///< log(occupied_thresh / (1 - occupied_thresh))
 };

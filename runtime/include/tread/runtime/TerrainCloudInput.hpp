@@ -1,17 +1,23 @@
 #pragma once
 /// @file TerrainCloudInput.hpp
-/// The 3D lidar's way into the terrain-class map of a mixed-sensor robot: each PointCloud2 is decoded, placed
-/// in the odometry frame at its stamp (the 2D pipeline's odometry, the 3D sensor's mount on the base) and
-/// queued on TerrainMapperThread's worker. The scan thread never waits on the terrain update: a cloud the
-/// worker has no room for is dropped and counted (the terrain-adaptive paper's two asynchronous threads).
+/// The 3D lidar of a mixed-sensor robot: each PointCloud2 is decoded, placed in the odometry frame at its
+/// stamp (the 2D pipeline's odometry, the 3D sensor's mount on the base) and used twice, as the
+/// terrain-adaptive paper uses it: the terrain-adaptive obstacle detector runs on it at once (step height and
+/// incline against the limits of the terrain class under each cell), and it is queued on TerrainMapperThread's
+/// worker for the terrain-class map. The scan thread never waits on the terrain update: a cloud the worker has
+/// no room for is dropped from the map and counted (the paper's two asynchronous threads).
 
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "tread/core/MountPose.hpp"
 #include "tread/core/PoseTrack.hpp"
 #include "tread/io/RosMessages.hpp"
+#include "tread/terrain/AdaptiveObstacleDetector.hpp"
 #include "tread/terrain/TerrainMapperThread.hpp"
+#include "tread/terrain/TerrainParams.hpp"
 
 namespace tread {
 
@@ -21,6 +27,7 @@ struct TerrainCloudStats {
   int64_t busy = 0;       ///< dropped: the worker's queue was full
   int64_t no_pose = 0;    ///< dropped: odometry did not cover the cloud's stamp
   int64_t bad = 0;        ///< dropped: the cloud could not be decoded (pointsFromPointCloud2's refusal)
+  int64_t obstacle_points = 0;  ///< points the obstacle detector marked obstacle, over all clouds
 };
 
 class TerrainCloudInput {
@@ -30,24 +37,43 @@ class TerrainCloudInput {
   static constexpr int64_t kMaxPosePredictionNs = 100'000'000;
 
   /// @param mapper the terrain-class map's worker (shared with the material source that reads its map).
-  /// @param mount the 3D sensor's pose on the base frame. @throw std::invalid_argument for a null mapper.
-  TerrainCloudInput(std::shared_ptr<TerrainMapperThread> mapper, const MountPose& mount);
+  /// @param mount the 3D sensor's pose on the base frame.
+  /// @param detector the organizer, measures and grid parameters of the obstacle detector (terrain.yaml),
+  ///   and `thresholds` its limits per terrain class (the robot's, terrainThresholdsOf); nullptr: no detector,
+  ///   the clouds feed the terrain-class map only.
+  /// @throw std::invalid_argument for a null mapper, or what AdaptiveObstacleDetector throws.
+  TerrainCloudInput(std::shared_ptr<TerrainMapperThread> mapper, const MountPose& mount,
+                    const TerrainParams* detector = nullptr, const TerrainThresholds& thresholds = {});
 
   /// Waits for the worker after each cloud, as if the terrain update always kept up. For replays of a log
   /// (`tread classify --bag`): they run faster than real time, and their output must not depend on how fast
   /// the machine is. A robot never sets it: its scan path must not wait.
   void setSynchronous(bool synchronous) { synchronous_ = synchronous; }
 
-  /// Decodes one cloud and queues it with the sensor's odometry-frame pose at the cloud's stamp (header
-  /// stamp, or receive_time_ns when it is 0). Never throws and never blocks on the worker.
-  void onCloud(const PointCloud2Message& cloud, int64_t receive_time_ns, const PoseTrack& odometry);
+  /// Decodes one cloud, runs the obstacle detector on it with the map's latest classes, and queues it with the
+  /// sensor's odometry-frame pose at the cloud's stamp (header stamp, or receive_time_ns when it is 0). Never
+  /// throws and never blocks on the worker.
+  /// @param obstacles when given, receives the odometry-frame positions of the cloud's points in obstacle
+  ///   cells (cleared first; empty without a detector, a pose or a readable cloud).
+  /// @return the cloud's stamp [ns].
+  int64_t onCloud(const PointCloud2Message& cloud, int64_t receive_time_ns, const PoseTrack& odometry,
+                  std::vector<Eigen::Vector2d>* obstacles = nullptr);
+  bool hasDetector() const { return detector_.has_value(); }
 
   const TerrainCloudStats& stats() const { return stats_; }
   const std::shared_ptr<TerrainMapperThread>& mapper() const { return mapper_; }
 
  private:
+  /// The detector's obstacle points of the cloud, in the odometry frame.
+  void detectObstacles(const std::vector<DatasetPoint>& points, const Eigen::Isometry3d& odom_to_base,
+                       std::vector<Eigen::Vector2d>& obstacles);
+
   std::shared_ptr<TerrainMapperThread> mapper_;
+  MountPose mount_;
   Eigen::Isometry3d base_to_sensor_;  ///< sensor frame -> base frame
+  std::optional<AdaptiveObstacleDetector> detector_;
+  std::vector<PointObstacle> point_states_;  ///< detectObstacles' scratch
+  TerrainClassMap no_classes_;               ///< the classes before the first terrain update: none
   TerrainCloudStats stats_;
   bool synchronous_ = false;
 };
