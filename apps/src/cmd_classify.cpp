@@ -82,7 +82,8 @@ class ClassifyCommand : public Command {
     sub.add_option("--cloud-topic", cloud_topic_, "with --terrain-forest: the PointCloud2 topic")
         ->capture_default_str();
     sub.add_option("--terrain-config", terrain_config_,
-                   "with --terrain-forest: terrain.yaml, the class map's parameters (default: built-in)");
+                   "with --terrain-forest: terrain.yaml, the 3D obstacle detector's and the class map's "
+                   "parameters (default: built-in, rings from the clouds' ring field)");
     sub.add_option(
         "--model", model_,
         "svdd: which model decides: auto (moving where d is available, else single_scan), moving or "
@@ -173,7 +174,14 @@ class ClassifyCommand : public Command {
       classifier = std::move(*svdd);
       pred.meta["store"] = store_;
       pred.meta["model"] = model_;
-      pred.meta[terrain_.empty() ? "material_map" : "terrain"] = terrain_.empty() ? material_map_ : terrain_;
+      if (!terrain_.empty()) pred.meta["terrain"] = terrain_;
+      if (!material_map_.empty()) pred.meta["material_map"] = material_map_;
+      if (!terrain_forest_.empty()) {
+        pred.meta["terrain_forest"] = terrain_forest_;
+        pred.meta["cloud_sensor"] = cloud_sensor_;
+        pred.meta["cloud_topic"] = cloud_topic_;
+        if (!terrain_config_.empty()) pred.meta["terrain_config"] = terrain_config_;
+      }
     } else {
       loaded->config.compute_features = false;  // the baseline reads heights only
       classifier =

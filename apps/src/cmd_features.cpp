@@ -151,6 +151,8 @@ class FeaturesCommand : public Command {
     if (Status s = paths.check(); !s) return reportStatus(s);
     auto inputs = loadInputs(fin_, "features fit-gp", false);
     if (!inputs) return reportStatus(inputs.status());
+    // The robot's files are inputs too: its features file is rewritten only when named with --config.
+    if (Status s = checkRobotFiles(paths, fin_, *inputs); !s) return reportStatus(s);
     std::vector<GpTrainingSet> sets;
     int64_t k = 0;
     Status st = replayFeatures(*inputs, fin_, "fit-gp", [&](const ScanResult& r) {

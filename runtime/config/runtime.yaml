@@ -18,7 +18,7 @@ grid:
   risky_material_weight: 0.5  # beams on uncertain, unknown or borrowed material count half
   drop_log_odds: 0.85         # a drop (missing or over-long return where floor is expected)
   cloud_obstacle_log_odds: 0.85  # a cell the 3D lidar's detector marks obstacle, once per cloud (mixed-sensor
-                                 # robots): two clouds make it occupied
+                                 # robots): like one sure obstacle beam, one cloud makes it occupied (p 0.70)
   min_log_odds: -2.0          # clamp: p 0.12 .. 0.97, so that a cell can change its mind within a few looks
   max_log_odds: 3.5
   decay_time: 30.0            # [s] the rolling window's evidence relaxes to the prior (0: never)

@@ -112,6 +112,9 @@ Expected<std::shared_ptr<TerrainCloudInput>> makeTerrainCloudInput(const std::st
     return Status::badInput(robot_file + ": sensors entry '" + cloud_sensor +
                             "' has no mount: the 3D clouds cannot be placed on the robot");
   TerrainParams params;
+  // Without a terrain.yaml: a robot's lidar driver publishes each point's ring (the Velodyne and Ouster
+  // drivers do), so the organizer takes it from the field; the built-in firing-order recovery is KITTI's.
+  params.organizer.ring_source = RingSource::Field;
   if (!terrain_config.empty()) {
     auto loaded = loadTerrainConfig(terrain_config);
     if (!loaded) return loaded.status();

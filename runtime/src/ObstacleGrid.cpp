@@ -114,12 +114,14 @@ void ObstacleGrid::updateCell(int64_t stamp_ns, const Eigen::Vector2i& g, const 
   w = decayed(w, stamp_ns);
   const bool was_obstacle = isObstacle(w);
   update(w);
-  w.stamp_ns = stamp_ns;
+  // Evidence of another sensor may come with an older stamp (a 3D cloud between two scans): the cell's
+  // clock never runs back, or its next look would decay it a second time.
+  w.stamp_ns = std::max(w.stamp_ns, stamp_ns);
   obstacle_onsets_ += !was_obstacle && isObstacle(w);
   if (!params_.global_map) return;
   EvidenceCell& c = *globalCell(g, true);
   update(c);
-  c.stamp_ns = stamp_ns;
+  c.stamp_ns = std::max(c.stamp_ns, stamp_ns);
   if (global_max_.x() < global_min_.x()) {
     global_min_ = global_max_ = g;
   } else {

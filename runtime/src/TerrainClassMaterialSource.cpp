@@ -9,31 +9,33 @@
 namespace tread {
 namespace {
 
-std::vector<std::string> terrainClassNames() {
-  std::vector<std::string> names;
-  for (int c = 0; c < kTerrainClassCount; ++c) names.emplace_back(terrainClassName(static_cast<TerrainClass>(c)));
+/// The material names: the terrain classes, fixed for the program's life (so a view may outlive its source).
+const std::vector<std::string>& terrainClassNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (int c = 0; c < kTerrainClassCount; ++c) n.emplace_back(terrainClassName(static_cast<TerrainClass>(c)));
+    return n;
+  }();
   return names;
 }
 
 /// One map snapshot, answering without locks for as long as a scan holds it.
 class TerrainClassMapView final : public MaterialSource {
  public:
-  TerrainClassMapView(std::shared_ptr<const TerrainClassMap> map, const std::vector<std::string>& names)
-      : map_(std::move(map)), names_(names) {}
+  explicit TerrainClassMapView(std::shared_ptr<const TerrainClassMap> map) : map_(std::move(map)) {}
   MaterialEstimate materialAt(double x, double y) const override {
     return TerrainClassMaterialSource::estimateIn(map_.get(), x, y);
   }
-  const std::vector<std::string>& names() const override { return names_; }
+  const std::vector<std::string>& names() const override { return terrainClassNames(); }
 
  private:
   std::shared_ptr<const TerrainClassMap> map_;
-  const std::vector<std::string>& names_;  // the owning source's, which the classifier holds for the run
 };
 
 }  // namespace
 
 TerrainClassMaterialSource::TerrainClassMaterialSource(MapProvider provider)
-    : provider_(std::move(provider)), names_(terrainClassNames()) {
+    : provider_(std::move(provider)) {
   if (!provider_) throw std::invalid_argument("TerrainClassMaterialSource: no map provider");
 }
 
@@ -47,13 +49,17 @@ MaterialEstimate TerrainClassMaterialSource::estimateIn(const TerrainClassMap* m
   return {c, cell->p[static_cast<size_t>(c)]};
 }
 
+const std::vector<std::string>& TerrainClassMaterialSource::names() const {
+  return terrainClassNames();
+}
+
 MaterialEstimate TerrainClassMaterialSource::materialAt(double x, double y) const {
   const std::shared_ptr<const TerrainClassMap> map = provider_();
   return estimateIn(map.get(), x, y);
 }
 
 std::shared_ptr<const MaterialSource> TerrainClassMaterialSource::scanView() const {
-  return std::make_shared<const TerrainClassMapView>(provider_(), names_);
+  return std::make_shared<const TerrainClassMapView>(provider_());
 }
 
 }  // namespace tread

@@ -52,7 +52,10 @@ Axis axisOf(const Boundary& b, BoundaryKind kind, int k) {
   const auto& e = b.manifest().entry(kind);
   const double lo = e.box_lower[static_cast<size_t>(k)] * s.scale;
   const double hi = e.box_upper[static_cast<size_t>(k)] * s.scale;
-  auto shown = [&](double t) { return s.transform == FeatureTransform::Sqrt ? t : 100.0 * t; };
+  // t is the transformed raw value; display() applies the unit before the transform.
+  auto shown = [&](double t) {
+    return s.transform == FeatureTransform::Sqrt ? std::sqrt(displayUnit(s)) * t : displayUnit(s) * t;
+  };
   return {shown(lo), shown(hi)};
 }
 

@@ -115,13 +115,14 @@ TEST(ObstacleGrid, A3dCloudStepsEachCellItMarksOncePerCloud) {
   const double once = 1.0 / (1.0 + std::exp(-p.cloud_obstacle_log_odds));
   EXPECT_NEAR(grid.occupancyAt(0.525, 0.525, 0), once, 1e-6) << "one observation, not a thousand";
   EXPECT_NEAR(grid.occupancyAt(-0.325, 0.125, 0), once, 1e-6);
+  EXPECT_GE(once, p.occupied_thresh) << "one cloud occupies a cell, as one sure obstacle beam does";
   grid.addCloudObstacles(0, points);
   const double twice = 1.0 / (1.0 + std::exp(-2.0 * p.cloud_obstacle_log_odds));
   EXPECT_NEAR(grid.occupancyAt(0.525, 0.525, 0), twice, 1e-6);
   const OccupancyRaster r = grid.window(0);
   const int col = static_cast<int>(std::floor((0.525 - r.origin_x) / 0.05));
   const int row = static_cast<int>(std::floor((0.525 - r.origin_y) / 0.05));
-  EXPECT_EQ(r.at(col, row), kOccupancyObstacle) << "two clouds make it occupied";
+  EXPECT_EQ(r.at(col, row), kOccupancyObstacle);
   EXPECT_EQ(r.evidence[static_cast<size_t>(row) * 40 + col], kEvidenceCloud);
   grid.addCloudObstacles(0, {});  // an empty cloud says nothing
   EXPECT_NEAR(grid.occupancyAt(0.525, 0.525, 0), twice, 1e-6);

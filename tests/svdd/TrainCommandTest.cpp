@@ -9,6 +9,7 @@
 #include <thread>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "SyntheticSamples.hpp"
 #include "TestData.hpp"
@@ -69,6 +70,19 @@ TEST(TrainCommand, TrainsListsShowsPlotsAndRemoves) {
       " --terrain asphalt --out " + test::shellQuote(png) + " --samples " + test::shellQuote(f.samples));
   ASSERT_EQ(plot.exit_code, 0) << plot.err;
   EXPECT_EQ(test::readBytes(png).substr(1, 3), "PNG");
+  // The single_scan model's [residual, step] with the square-rooted step: the samples land inside the axes
+  // (they are drawn as grey dots; a wrong axis unit would put them all outside and draw none).
+  const test::RunResult single = test::runTread(
+      "plot-boundary --store " + test::shellQuote(f.store) + " --robot " + test::shellQuote(f.robot) +
+      " --terrain asphalt --model single_scan --out " + test::shellQuote(png) + " --samples " +
+      test::shellQuote(f.samples));
+  ASSERT_EQ(single.exit_code, 0) << single.err;
+  const cv::Mat img = cv::imread(png, cv::IMREAD_COLOR);
+  ASSERT_FALSE(img.empty());
+  int grey = 0;
+  for (int r = 0; r < img.rows; ++r)
+    for (int c = 0; c < img.cols; ++c) grey += img.at<cv::Vec3b>(r, c) == cv::Vec3b(150, 150, 150);
+  EXPECT_GT(grey, 500) << "sample dots drawn";
   const test::RunResult rm = test::runTread("boundaries remove" + key_args);
   ASSERT_EQ(rm.exit_code, 0) << rm.err;
   EXPECT_EQ(test::runTread("boundaries show" + key_args).exit_code, 2);

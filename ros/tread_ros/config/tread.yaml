@@ -15,7 +15,8 @@ tread:
     terrain_config: ""           # with terrain_forest: terrain.yaml (class map parameters; "": defaults)
     cloud_sensor: ""             # with terrain_forest: the robot's sensors entry (name) of the 3D lidar
     model: auto                  # svdd: auto | moving | single_scan
-    features_config: ""          # features.yaml ("": built-in defaults; must match the boundaries')
+    features_config: ""          # features.yaml ("": the robot's sensor entry's, else built-in; must match the
+                                 # boundaries')
     pipeline_config: ""          # pipeline.yaml ("": built-in; pipeline_skip_repeats.yaml beside this file
                                  # skips a repeated scan stamp instead of reporting it)
     runtime_config: ""           # runtime.yaml: levels, obstacle grid, drops ("": built-in defaults)

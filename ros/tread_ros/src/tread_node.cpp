@@ -117,6 +117,14 @@ class TreadNode : public rclcpp::Node {
         static_cast<long>(st.scans), static_cast<long>(setup_.classifier->stats().rejected_scans),
         static_cast<long>(st.imu), static_cast<long>(st.odometry), static_cast<long>(st.point_clouds),
         static_cast<long>(st.clouds), static_cast<long>(st.grids));
+    if (const tread::TerrainCloudInput* t = session_->terrainInput()) {
+      const tread::TerrainCloudStats& ts = t->stats();
+      RCLCPP_INFO(get_logger(),
+                  "terrain: %ld clouds into the map; dropped: %ld worker busy, %ld without odometry, %ld "
+                  "unreadable; %ld 3D obstacle points into the grid",
+                  static_cast<long>(ts.submitted), static_cast<long>(ts.busy), static_cast<long>(ts.no_pose),
+                  static_cast<long>(ts.bad), static_cast<long>(ts.obstacle_points));
+    }
   }
 
  private:

@@ -40,7 +40,9 @@ struct ClassifierFiles {
   /// svdd on a mixed-sensor robot: the terrain forest of `tread terrain3d train`; the 3D lidar's terrain-class
   /// map then gives the material under each hit point (TerrainClassMaterialSource, materials named by class)
   std::string terrain_forest;
-  std::string terrain_config;  ///< terrain.yaml: the class map's parameters (default: terrain/config/terrain.yaml)
+  /// terrain.yaml: the 3D obstacle detector's organizer, measures and grid and the class map's parameters
+  /// (default: terrain/config/terrain.yaml's values with the rings read from the clouds' `ring` field)
+  std::string terrain_config;
   /// The robot's sensors entry (by name) of the 3D lidar: its mount places the clouds (with terrain_forest)
   std::string cloud_sensor;
   std::string model = "auto";   ///< svdd: "auto", "moving" or "single_scan"

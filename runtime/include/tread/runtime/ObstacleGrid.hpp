@@ -35,7 +35,7 @@ struct ObstacleGridParams {
   double risky_material_weight = 0.5;
   double drop_log_odds = 0.85;  ///< a negative obstacle (missing or over-long return where floor is expected)
   /// A cell the 3D lidar's terrain-adaptive detector marks obstacle (step height and incline over its terrain
-  /// class's limits), once per cloud: two clouds make it occupied.
+  /// class's limits), once per cloud: like one sure obstacle beam, one cloud makes it occupied (p 0.70).
   double cloud_obstacle_log_odds = 0.85;
   double min_log_odds = -2.0, max_log_odds = 3.5;  ///< clamp: how much evidence it takes to change a cell
   double decay_time = 30.0;  ///< [s] time constant of the rolling window's decay to the prior; 0: none

@@ -30,7 +30,7 @@ class TerrainClassMaterialSource final : public MaterialSource {
 
   /// Reads the provider's current map (one lock in TerrainMapperThread): prefer scanView() per scan.
   MaterialEstimate materialAt(double x, double y) const override;
-  const std::vector<std::string>& names() const override { return names_; }
+  const std::vector<std::string>& names() const override;
   /// The map of the last finished update, fixed for the scan (the worker never changes a snapshot).
   std::shared_ptr<const MaterialSource> scanView() const override;
 
@@ -39,7 +39,6 @@ class TerrainClassMaterialSource final : public MaterialSource {
 
  private:
   MapProvider provider_;
-  std::vector<std::string> names_;
 };
 
 }  // namespace tread
