@@ -17,7 +17,7 @@ struct BoundaryPlotLayer {
 };
 
 /// Draws every layer's `kind` model. Axes are the model's transformed features t(x) in their units (sqrt(d)
-/// in window sigmas, sqrt(r) in scan sigmas, residual / step / score in cm), so the heavy-tailed ratios stay
+/// in window sigmas, sqrt(r) in scan sigmas, residual and score in cm, sqrt(step in cm)), so the heavy tails stay
 /// readable. With more than two features, one panel per feature pair, the other features held at the
 /// samples' median (stated in each panel's title). A 1-D model is drawn as a strip: samples along x, the
 /// accepted interval as a bar.
