@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "TerrainTestData.hpp"
+#include "tread/eval/RocCurve.hpp"
 #include "tread/terrain/TerrainConfigFile.hpp"
 
 namespace tread {
@@ -121,6 +122,81 @@ TEST(BasicObstacleDetector, ReportsTheLowCasiaKerbsTheStreetThresholdMisses) {
   EXPECT_GE(rep.not_obstacle, rep.below_step);
   // stepHeight still separates them from the road.
   EXPECT_GT(test::median(rep.kerb_step), 2 * test::median(rep.road_step));
+}
+
+/// How stepHeight ranks kerbs above road: the ROC AUC (road = the positive, traversable class, so the
+/// score is -stepHeight) and the kerb specificity at the threshold that keeps `recall` of the road points.
+struct KerbRanking {
+  double auc = 0.0, specificity = 0.0;
+};
+KerbRanking rankKerbs(const std::vector<double>& road, const std::vector<double>& kerb, double recall) {
+  std::vector<std::pair<float, bool>> samples;
+  for (double s : road) samples.emplace_back(static_cast<float>(-s), true);
+  for (double s : kerb) samples.emplace_back(static_cast<float>(-s), false);
+  const RocCurve roc = RocCurve::compute(samples);
+  KerbRanking out{roc.auc(), 0.0};
+  for (const auto& [fpr, tpr] : roc.points())
+    if (tpr >= recall) {
+      out.specificity = 1.0 - fpr;
+      break;
+    }
+  return out;
+}
+
+TEST(BasicObstacleDetector, StepHeightRanksTheCasiaKerbsAboveTheRoad) {
+  // The issue's CASIA report, next to the 2D score c (doc/features.md: AUC 0.972, specificity 0.908 at road
+  // recall 0.98 on rings 0-6): stepHeight of each labelled road and kerb point's cell, every frame, the
+  // shipped casia-vlp16 terrain.yaml, nothing tuned to the frames.
+  TREAD_REQUIRE_SHARED_DATA("casia-curb-vlp16");
+  auto params = loadTerrainConfig((test::sourceDir() / "terrain/config/casia-vlp16.yaml").string());
+  ASSERT_TRUE(params) << params.status().message();
+  BasicObstacleDetector det(*params);
+  MeasureParams along_only = params->measures;
+  along_only.across_ring_reach = 0;
+  const GeometricMeasures along_fn(along_only);
+  TerrainMeasures along;
+  // [0]: rings 0-1 (the low rings of the issue), [1]: rings 0-6 (the 2D figures' rings).
+  std::vector<double> road[2], kerb[2], road_along, kerb_along;
+  std::vector<double> road_by_ring[7];
+  for (const auto& [bin, label] : test::labelledCasiaFrames()) {
+    auto frame = readCasiaFrame(bin.string());
+    ASSERT_TRUE(frame) << frame.status().message();
+    ASSERT_TRUE(readCasiaLabels(label.string(), *frame));
+    det.process(frame->points, std::nullopt);
+    along_fn.compute(det.scan(), std::nullopt, along);
+    for (size_t i = 0; i < frame->points.size(); ++i) {
+      const int ring = frame->points[i].ring;
+      const auto lab = static_cast<CasiaLabel>(frame->labels[i]);
+      if (ring < 0 || ring > 6 || (lab != CasiaLabel::Curb && lab != CasiaLabel::Road)) continue;
+      const int32_t cell = det.scan().cell_of_point[i];
+      ASSERT_GE(cell, 0);
+      const double step = det.measures().step_height[static_cast<size_t>(cell)];
+      const bool is_road = lab == CasiaLabel::Road;
+      if (is_road) road_by_ring[ring].push_back(step);
+      for (int set = 0; set < 2; ++set)
+        if (set == 1 || ring <= 1) (is_road ? road[set] : kerb[set]).push_back(step);
+      if (ring <= 1) (is_road ? road_along : kerb_along).push_back(along.step_height[static_cast<size_t>(cell)]);
+    }
+  }
+  std::printf("median road stepHeight by ring 0-6 [m]:");
+  for (const auto& v : road_by_ring) std::printf(" %.3f", test::median(v));
+  std::printf("\n");
+  ASSERT_GT(kerb[0].size(), 50u);
+  ASSERT_GT(kerb[1].size(), 300u);
+  const KerbRanking low = rankKerbs(road[0], kerb[0], 0.98), all = rankKerbs(road[1], kerb[1], 0.98),
+                    along_low = rankKerbs(road_along, kerb_along, 0.98);
+  std::printf(
+      "CASIA stepHeight, 10 frames: rings 0-1 (%zu road, %zu kerb): AUC %.4f, specificity %.3f at road recall "
+      "0.98; along the ring only: AUC %.4f, specificity %.3f; rings 0-6 (%zu road, %zu kerb): AUC %.4f, "
+      "specificity %.3f\n",
+      road[0].size(), kerb[0].size(), low.auc, low.specificity, along_low.auc, along_low.specificity,
+      road[1].size(), kerb[1].size(), all.auc, all.specificity);
+  // On the low rings stepHeight nearly separates kerb from road; over rings 0-6 it still ranks them, but the
+  // far rings' road points have neighbours across the rings metres away (doc/terrain3d.md), so a threshold that
+  // keeps 98 % of the road keeps most kerbs too.
+  EXPECT_GT(low.auc, 0.95);
+  EXPECT_GT(low.specificity, 0.9);
+  EXPECT_GT(all.auc, 0.9);
 }
 
 TEST(BasicObstacleDetector, SeparatesTheLabelledKittiScan) {
