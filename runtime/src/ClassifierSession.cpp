@@ -85,9 +85,22 @@ void ClassifierSession::onImu(const ImuMessage& imu, int64_t receive_time_ns) {
   ++stats_.imu;
 }
 
+void ClassifierSession::enableHealth(const FootprintHealthParams& params,
+                                     std::shared_ptr<const MaterialSource> material, HealthCallback alarm) {
+  health_.emplace(params, std::move(material));
+  on_alarm_ = std::move(alarm);
+}
+
 void ClassifierSession::onOdometry(const OdometryMessage& odometry, int64_t receive_time_ns) {
-  classifier_.onOdometry(toOdometrySample(odometry, receive_time_ns));
+  const OdometrySample sample = toOdometrySample(odometry, receive_time_ns);
+  classifier_.onOdometry(sample);
   ++stats_.odometry;
+  if (!health_) return;
+  // As `tread classify` does: after the pipeline has the pose, with the path length it holds there.
+  const PlanarPose& p = sample.pose;
+  health_->onPose(p.stamp_ns, {p.x, p.y, p.yaw}, classifier_.pipeline().odometry().distanceAt(p.stamp_ns));
+  for (const HealthAlarm& a : health_->takeAlarms())
+    if (on_alarm_) on_alarm_(a);
 }
 
 Status ClassifierSession::onScan(const LaserScan& scan, int64_t receive_time_ns) {
@@ -116,6 +129,7 @@ Status ClassifierSession::emitGrid(int64_t stamp_ns) {
 }
 
 Status ClassifierSession::emitScan(const ScanResult& scan, const BeamDecisions& decisions) {
+  if (health_) health_->addScan(scan, decisions);
   if (on_cloud_)
     if (Status s = on_cloud_(labelledPointCloud(scan, decisions, options_.frame_id)); !s) return s;
   ++stats_.clouds;

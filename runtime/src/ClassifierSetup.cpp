@@ -37,6 +37,7 @@ Expected<std::unique_ptr<BeamClassifier>> svddClassifier(const ClassifierFiles& 
   if (!run) return run.status();
   setup.fallback_terrain = run->fallback_terrain;
   setup.terrains_without_boundary = run->terrains_without_boundary;
+  setup.material_source = run->source;
   run->classifier->setNoticeCallback(
       [warn, names = run->source->names(), fallback = run->fallback_terrain](int material) {
         if (!warn) return;

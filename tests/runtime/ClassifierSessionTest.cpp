@@ -311,10 +311,22 @@ TEST(ClassifierSession, AnSvddRunThroughTheNodesCallbacksGivesTheBytesOfClassify
   EXPECT_EQ(setup->terrains_without_boundary, std::vector<std::string>{"granite"});
   auto session = ClassifierSession::create(*setup->classifier);
   ASSERT_TRUE(session);
+  // Health while driving, as the node runs it: the same counts as classify's summary.
+  ASSERT_NE(setup->material_source, nullptr);
+  FootprintHealthParams health;
+  health.footprint.footprint = setup->robot.footprint;
+  (*session)->enableHealth(health, setup->material_source);
   EmittedMessages emitted;
   record(**session, emitted);
   replayThroughSession(dir / "test", **session);
   expectIdentical(emitted, from_bag);
+  ASSERT_NE((*session)->health(), nullptr);
+  const MaterialHealth& granite = (*session)->health()->byMaterial().at(0);
+  EXPECT_GT(granite.footprint_beams, 1000);
+  EXPECT_NE(classify.out.find("health 'granite': " + std::to_string(granite.false_alarms) + " of " +
+                              std::to_string(granite.footprint_beams) + " footprint beams"),
+            std::string::npos)
+      << classify.out;
   ASSERT_EQ(warnings.size(), 1u) << "said once";
   EXPECT_NE(warnings[0].find("granite"), std::string::npos) << warnings[0];
   EXPECT_NE(warnings[0].find("pvc"), std::string::npos) << warnings[0];

@@ -65,6 +65,18 @@ class TreadNode : public rclcpp::Node {
     session_ = std::move(*session);
     // A mixed-sensor robot: the 3D clouds build the terrain-class map that picks each beam's boundary.
     if (setup_.terrain_input) session_->setTerrainInput(setup_.terrain_input);
+    // Health while driving (svdd): footprint beams labelled obstacle, per material; an alarm says retrain.
+    if (setup_.material_source) {
+      tread::FootprintHealthParams health;
+      health.footprint.footprint = setup_.robot.footprint;
+      session_->enableHealth(health, setup_.material_source, [this](const tread::HealthAlarm& a) {
+        RCLCPP_WARN(get_logger(),
+                    "%.1f %% of the recent footprint beams on '%s' were labelled obstacle: the terrain no "
+                    "longer matches its boundary; collect and retrain it",
+                    100.0 * a.recent_rate,
+                    setup_.material_source->names()[static_cast<size_t>(a.material)].c_str());
+      });
+    }
 
     // The grid: reliable and transient-local, so a planner or RViz that starts later gets the latest one.
     grid_pub_ = create_publisher<nav_msgs::msg::OccupancyGrid>(grid_topic,
@@ -117,6 +129,13 @@ class TreadNode : public rclcpp::Node {
         static_cast<long>(st.scans), static_cast<long>(setup_.classifier->stats().rejected_scans),
         static_cast<long>(st.imu), static_cast<long>(st.odometry), static_cast<long>(st.point_clouds),
         static_cast<long>(st.clouds), static_cast<long>(st.grids));
+    if (const tread::FootprintHealth* h = session_->health())
+      for (size_t m = 0; m < h->byMaterial().size(); ++m)
+        if (h->byMaterial()[m].footprint_beams > 0)
+          RCLCPP_INFO(get_logger(), "health '%s': %ld of %ld footprint beams labelled obstacle",
+                      setup_.material_source->names()[m].c_str(),
+                      static_cast<long>(h->byMaterial()[m].false_alarms),
+                      static_cast<long>(h->byMaterial()[m].footprint_beams));
     if (const tread::TerrainCloudInput* t = session_->terrainInput()) {
       const tread::TerrainCloudStats& ts = t->stats();
       RCLCPP_INFO(get_logger(),

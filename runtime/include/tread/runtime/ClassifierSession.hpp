@@ -10,12 +10,14 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "tread/core/OccupancyRaster.hpp"
 #include "tread/core/Status.hpp"
 #include "tread/io/RosMessages.hpp"
 #include "tread/runtime/Classifier.hpp"
+#include "tread/runtime/FootprintHealth.hpp"
 #include "tread/runtime/TerrainCloudInput.hpp"
 
 namespace tread {
@@ -59,6 +61,8 @@ class ClassifierSession {
   /// Called with each output message; an error stops the caller's loop (a bag write that failed).
   using CloudCallback = std::function<Status(const PointCloud2Message& cloud)>;
   using GridCallback = std::function<Status(const OccupancyGridMessage& grid)>;
+  /// Called when a material's recent rate of footprint beams labelled obstacle crosses the alarm rate.
+  using HealthCallback = std::function<void(const HealthAlarm& alarm)>;
 
   /// @param classifier driven by this session (it must outlive the session).
   /// @return BadInput for a grid rate outside (0, 100] Hz or an empty frame id.
@@ -71,6 +75,13 @@ class ClassifierSession {
   /// the classifier's TerrainClassMaterialSource reads). Without one, clouds are only counted.
   void setTerrainInput(std::shared_ptr<TerrainCloudInput> input) { terrain_ = std::move(input); }
   const TerrainCloudInput* terrainInput() const { return terrain_.get(); }
+  /// Health while driving (FootprintHealth, as `tread classify` reports it): the footprint beams labelled
+  /// obstacle, per material of `material` (the classifier's source), counted as the run goes; alarms go to
+  /// `alarm`. @throw std::invalid_argument as FootprintHealth.
+  void enableHealth(const FootprintHealthParams& params, std::shared_ptr<const MaterialSource> material,
+                    HealthCallback alarm = {});
+  /// The health figures; nullptr unless enableHealth was called.
+  const FootprintHealth* health() const { return health_ ? &*health_ : nullptr; }
 
   // The subscription callbacks. receive_time_ns is the message's arrival time (a node's clock, a bag's log
   // time): the stamp of messages whose header stamp is 0.
@@ -108,6 +119,8 @@ class ClassifierSession {
   CloudCallback on_cloud_;
   GridCallback on_grid_;
   std::shared_ptr<TerrainCloudInput> terrain_;
+  std::optional<FootprintHealth> health_;
+  HealthCallback on_alarm_;
   std::vector<Eigen::Vector2d> obstacles_;  ///< the 3D obstacle points of the last cloud (reused)
   ClassifierSessionStats stats_;
 };

@@ -55,6 +55,8 @@ struct ClassifierSetup {
   SensorModel sensor;
   std::string fallback_terrain;  ///< svdd: the boundary used for terrain without its own ("")
   std::vector<std::string> terrains_without_boundary;  ///< svdd: the materials that use the fallback
+  /// svdd: the run's material source (for ClassifierSession::enableHealth); null for the baseline
+  std::shared_ptr<const MaterialSource> material_source;
   /// With terrain_forest: where the session sends the 3D clouds (ClassifierSession::setTerrainInput); it
   /// keeps the map's worker and the forest alive.
   std::shared_ptr<TerrainCloudInput> terrain_input;
