@@ -343,12 +343,9 @@ class ClassifyCommand : public Command {
 
   /// The grid outputs of --map-out, written into the staged folder (committed by the caller).
   Status writeMapOutputs(const Classifier& c, const std::vector<Eigen::Vector2d>& path, RunSummary& sum) {
-    const OccupancyRaster map = c.grid().globalMap();
-    if (map.values.empty())
-      return Status::badInput(in_.bag + ": no scan had odometry, so there is no map for --map-out");
-    const std::string dir = sum.map->dir();
-    if (Status s = writeNav2Map(dir + "/map", map); !s) return s;
-    return writeMapOverview(dir + "/overview.png", map, path, c.params().grid.risky_value);
+    if (Status s = writeGridMapFiles(c, path, sum.map->dir()); !s)
+      return Status(s.code(), in_.bag + ": --map-out: " + s.message());
+    return Status::ok();
   }
 
   Status classifyBag(const LoadedInputs& inputs, std::unique_ptr<BeamClassifier> beams,

@@ -15,6 +15,7 @@ find_package(ament_cmake REQUIRED)
 find_package(rclcpp REQUIRED)
 find_package(sensor_msgs REQUIRED)
 find_package(nav_msgs REQUIRED)
+find_package(std_srvs REQUIRED)
 
 # The tread repository root: two levels up from this package's real folder (a symlinked package resolves to
 # its checkout). Override with -DTREAD_SOURCE_DIR=... to build against another checkout.
@@ -32,7 +33,8 @@ add_subdirectory("${TREAD_SOURCE_DIR}" tread EXCLUDE_FROM_ALL)
 add_executable(tread_node src/tread_node.cpp)
 target_include_directories(tread_node PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(tread_node PRIVATE -Wall -Wextra -Wno-unused-parameter)
-target_link_libraries(tread_node PRIVATE tread::runtime rclcpp::rclcpp ${sensor_msgs_TARGETS} ${nav_msgs_TARGETS})
+target_link_libraries(tread_node PRIVATE tread::runtime rclcpp::rclcpp ${sensor_msgs_TARGETS} ${nav_msgs_TARGETS}
+                      ${std_srvs_TARGETS})
 
 install(TARGETS tread_node DESTINATION lib/${PROJECT_NAME})
 install(DIRECTORY launch config DESTINATION share/${PROJECT_NAME})

@@ -16,6 +16,7 @@
   <depend>rclcpp</depend>
   <depend>sensor_msgs</depend>
   <depend>nav_msgs</depend>
+  <depend>std_srvs</depend>
 
   <!-- tread's own libraries (built from source by this package's CMakeLists.txt) need these system packages.
        rosdep keys where rosdep has one; libsvm-dev, libcli11-dev, liblz4-dev and libzstd-dev come from apt

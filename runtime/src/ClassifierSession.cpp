@@ -5,6 +5,9 @@
 #include <cstring>
 
 #include "tread/io/MessageConversion.hpp"
+#include "tread/io/Nav2MapFile.hpp"
+#include "tread/io/StagedFolder.hpp"
+#include "tread/runtime/MapOverviewPlot.hpp"
 
 namespace tread {
 namespace {
@@ -62,6 +65,14 @@ OccupancyGridMessage occupancyGridMessage(const OccupancyRaster& raster, int64_t
   m.origin_position = {raster.origin_x, raster.origin_y, 0.0};
   m.data = raster.values;
   return m;
+}
+
+Status writeGridMapFiles(const Classifier& classifier, const std::vector<Eigen::Vector2d>& trajectory,
+                         const std::string& dir) {
+  const OccupancyRaster map = classifier.grid().globalMap();
+  if (map.values.empty()) return Status::badInput("no scan had odometry, so there is no map");
+  if (Status s = writeNav2Map(dir + "/map", map); !s) return s;
+  return writeMapOverview(dir + "/overview.png", map, trajectory, classifier.params().grid.risky_value);
 }
 
 ClassifierSession::ClassifierSession(Classifier& classifier, const ClassifierSessionOptions& options)
@@ -128,8 +139,18 @@ Status ClassifierSession::emitGrid(int64_t stamp_ns) {
   return Status::ok();
 }
 
+Status ClassifierSession::saveMap(const std::string& folder) const {
+  if (classifier_.grid().globalMap().values.empty())
+    return Status::badInput(folder + ": no scan had odometry yet, so there is no map to save");
+  auto staged = StagedFolder::create(folder);
+  if (!staged) return staged.status();
+  if (Status s = writeGridMapFiles(classifier_, trajectory_, (*staged)->dir()); !s) return s;
+  return (*staged)->commit();
+}
+
 Status ClassifierSession::emitScan(const ScanResult& scan, const BeamDecisions& decisions) {
   if (health_) health_->addScan(scan, decisions);
+  if (scan.has_pose) trajectory_.emplace_back(scan.pose.x, scan.pose.y);
   if (on_cloud_)
     if (Status s = on_cloud_(labelledPointCloud(scan, decisions, options_.frame_id)); !s) return s;
   ++stats_.clouds;

@@ -327,6 +327,12 @@ TEST(ClassifierSession, AnSvddRunThroughTheNodesCallbacksGivesTheBytesOfClassify
                               std::to_string(granite.footprint_beams) + " footprint beams"),
             std::string::npos)
       << classify.out;
+  // The node's save_map: the same files as classify --map-out writes at the end of the bag.
+  ASSERT_TRUE((*session)->saveMap((dir / "saved").string()));
+  for (const char* f : {"map.pgm", "map.yaml", "overview.png"})
+    EXPECT_EQ(test::readBytes(dir / "saved" / f), test::readBytes(dir / "map" / f)) << f;
+  const Status again = (*session)->saveMap((dir / "saved").string());
+  EXPECT_EQ(again.code(), StatusCode::BadInput) << "an existing folder is not overwritten";
   ASSERT_EQ(warnings.size(), 1u) << "said once";
   EXPECT_NE(warnings[0].find("granite"), std::string::npos) << warnings[0];
   EXPECT_NE(warnings[0].find("pvc"), std::string::npos) << warnings[0];
@@ -367,6 +373,11 @@ TEST(ClassifierSession, ARealTurboslamBagGivesTheBytesOfTheBagReplayPath) {
   record(**session, emitted);
   replayThroughSession(bag, **session);
   expectIdentical(emitted, readOutputBag(dir / "classified"));
+  // This bag has no odometry: there is no map to save, and nothing is written.
+  const Status no_map = (*session)->saveMap((dir / "saved").string());
+  EXPECT_EQ(no_map.code(), StatusCode::BadInput);
+  EXPECT_NE(no_map.message().find("no map"), std::string::npos) << no_map.message();
+  EXPECT_FALSE(fs::exists(dir / "saved"));
   // 194 scan messages (the bag's sqlite file, counted in ClassifyRealBagsTest), with IMU and no odometry.
   EXPECT_EQ((*session)->stats().scans, 194);
   EXPECT_GT((*session)->stats().imu, 0);

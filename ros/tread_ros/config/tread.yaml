@@ -31,3 +31,4 @@ tread:
     points_topic: points         # sensor_msgs/PointCloud2 in: the terrain-class map (with terrain_forest)
     grid_topic: tread/grid       # nav_msgs/OccupancyGrid out (reliable, transient local)
     cloud_topic: tread/classified_points  # sensor_msgs/PointCloud2 out, one per scan
+    map_dir: tread_maps          # where the ~/save_map service (std_srvs/srv/Trigger) writes map_<stamp ns>/

@@ -3,9 +3,11 @@
 // with tread_ros/MessageConverter.hpp and hands it to a tread::ClassifierSession, and publishes what the
 // session emits. Everything else is in the tested library: tests/runtime/ClassifierSessionTest.cpp replays
 // bags through the same session calls and compares with `tread classify --map-out` byte for byte.
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 
 #include <nav_msgs/msg/occupancy_grid.hpp>
 #include <nav_msgs/msg/odometry.hpp>
@@ -13,6 +15,7 @@
 #include <sensor_msgs/msg/imu.hpp>
 #include <sensor_msgs/msg/laser_scan.hpp>
 #include <sensor_msgs/msg/point_cloud2.hpp>
+#include <std_srvs/srv/trigger.hpp>
 
 #include "tread/runtime/ClassifierSession.hpp"
 #include "tread/runtime/ClassifierSetup.hpp"
@@ -52,6 +55,7 @@ class TreadNode : public rclcpp::Node {
     const auto points_topic = declare_parameter<std::string>("points_topic", "points");
     const auto grid_topic = declare_parameter<std::string>("grid_topic", "tread/grid");
     const auto cloud_topic = declare_parameter<std::string>("cloud_topic", "tread/classified_points");
+    const auto map_dir = declare_parameter<std::string>("map_dir", "tread_maps");
 
     auto setup = tread::makeClassifier(
         files, [this](const std::string& w) { RCLCPP_WARN(get_logger(), "%s", w.c_str()); });
@@ -116,6 +120,20 @@ class TreadNode : public rclcpp::Node {
         points_topic, sensor_qos, [this](sensor_msgs::msg::PointCloud2::ConstSharedPtr msg) {
           session_->onPointCloud(pointCloudFromRos(*msg), now().nanoseconds());
         });
+    // The drive's final map on request: map_dir/map_<stamp ns>/{map.pgm, map.yaml, overview.png}, written
+    // whole or not at all. Same callback group as the subscriptions, so it never runs during a scan.
+    save_map_srv_ = create_service<std_srvs::srv::Trigger>(
+        "~/save_map", [this, map_dir](const std::shared_ptr<std_srvs::srv::Trigger::Request>,
+                                      std::shared_ptr<std_srvs::srv::Trigger::Response> response) {
+          std::error_code ec;
+          std::filesystem::create_directories(map_dir, ec);
+          const std::string folder = map_dir + "/map_" + std::to_string(now().nanoseconds());
+          const tread::Status s = ec ? tread::Status::badInput(map_dir + ": " + ec.message())
+                                     : session_->saveMap(folder);
+          response->success = s.isOk();
+          response->message = s.isOk() ? folder : s.message();
+          if (!s.isOk()) RCLCPP_WARN(get_logger(), "save_map: %s", s.message().c_str());
+        });
     RCLCPP_INFO(get_logger(), "tread %s on robot '%s', sensor '%s': %s -> %s, %s", files.method.c_str(),
                 setup_.robot.name.c_str(), setup_.sensor.id().c_str(), scan_sub_->get_topic_name(),
                 grid_pub_->get_topic_name(), cloud_pub_->get_topic_name());
@@ -155,6 +173,7 @@ class TreadNode : public rclcpp::Node {
   rclcpp::Subscription<sensor_msgs::msg::Imu>::SharedPtr imu_sub_;
   rclcpp::Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
   rclcpp::Subscription<sensor_msgs::msg::PointCloud2>::SharedPtr points_sub_;
+  rclcpp::Service<std_srvs::srv::Trigger>::SharedPtr save_map_srv_;
 };
 
 }  // namespace tread_ros

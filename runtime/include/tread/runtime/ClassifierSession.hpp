@@ -55,6 +55,12 @@ PointCloud2Message labelledPointCloud(const ScanResult& scan, const BeamDecision
 OccupancyGridMessage occupancyGridMessage(const OccupancyRaster& raster, int64_t stamp_ns,
                                           const std::string& frame_id);
 
+/// The final-map files of a drive into `dir` (an existing folder): the nav2 map pair `map.pgm` + `map.yaml`
+/// of the classifier's global map and `overview.png` with the trajectory (`tread classify --map-out`, and
+/// ClassifierSession::saveMap). @return BadInput when no scan had odometry (no map); the writers' errors.
+[[nodiscard]] Status writeGridMapFiles(const Classifier& classifier, const std::vector<Eigen::Vector2d>& trajectory,
+                                       const std::string& dir);
+
 /// One stream of messages through one Classifier. Not thread-safe: a node calls it from one callback group.
 class ClassifierSession {
  public:
@@ -80,6 +86,11 @@ class ClassifierSession {
   /// `alarm`. @throw std::invalid_argument as FootprintHealth.
   void enableHealth(const FootprintHealthParams& params, std::shared_ptr<const MaterialSource> material,
                     HealthCallback alarm = {});
+  /// Saves the drive's map so far (the node's save_map service): a new folder `folder` holding what
+  /// writeGridMapFiles writes, with the positions of every scan emitted so far as the trajectory. The folder
+  /// appears whole or not at all (io/StagedFolder). @return BadInput naming the folder when it exists or there
+  /// is no map yet; the writers' errors.
+  [[nodiscard]] Status saveMap(const std::string& folder) const;
   /// The health figures; nullptr unless enableHealth was called.
   const FootprintHealth* health() const { return health_ ? &*health_ : nullptr; }
 
@@ -120,6 +131,7 @@ class ClassifierSession {
   GridCallback on_grid_;
   std::shared_ptr<TerrainCloudInput> terrain_;
   std::optional<FootprintHealth> health_;
+  std::vector<Eigen::Vector2d> trajectory_;  ///< the pose of every emitted scan that had one
   HealthCallback on_alarm_;
   std::vector<Eigen::Vector2d> obstacles_;  ///< the 3D obstacle points of the last cloud (reused)
   ClassifierSessionStats stats_;
