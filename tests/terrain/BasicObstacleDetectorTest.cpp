@@ -4,6 +4,7 @@
 #include "tread/terrain/BasicObstacleDetector.hpp"
 
 #include <cstdio>
+#include <functional>
 #include <map>
 
 #include <gtest/gtest.h>
@@ -45,6 +46,50 @@ TEST(BasicObstacleDetector, EveryInputPointGetsAStateAndTheCountsAddUp) {
   EXPECT_EQ(static_cast<size_t>(unknown), det.outsideGrid());
 }
 
+/// One labelled road or kerb point of the CASIA frames, rings 0-6, as the shipped casia-vlp16 terrain.yaml sees it.
+struct CasiaKerbPoint {
+  int ring = 0;
+  bool road = false;          ///< road (traversable), else curb
+  double step = 0.0;          ///< stepHeight of its cell, the paper's search (K scaled, L = 2)
+  double along_step = 0.0;    ///< the same with the neighbours along the ring only (L = 0)
+  PointObstacle state = PointObstacle::Unknown;  ///< its cell under the grid rule
+};
+
+/// Runs the detector over every labelled CASIA frame and calls `visit` for each road and kerb point on rings 0-6.
+/// @return the detector's parameters (for the thresholds).
+TerrainParams forEachCasiaKerbPoint(const std::function<void(const CasiaKerbPoint&)>& visit) {
+  auto params = loadTerrainConfig((test::sourceDir() / "terrain/config/casia-vlp16.yaml").string());
+  EXPECT_TRUE(params) << params.status().message();
+  if (!params) return {};
+  BasicObstacleDetector det(*params);
+  // The rise along the ring alone (the data README: a few centimetres over 10-20 cm at the labelled
+  // crossing).
+  MeasureParams along_only = params->measures;
+  along_only.across_ring_reach = 0;
+  const GeometricMeasures along_fn(along_only);
+  TerrainMeasures along;
+  std::vector<PointObstacle> state;
+  for (const auto& [bin, label] : test::labelledCasiaFrames()) {
+    auto frame = readCasiaFrame(bin.string());
+    EXPECT_TRUE(frame) << frame.status().message();
+    if (!frame || !readCasiaLabels(label.string(), *frame)) continue;
+    det.process(frame->points, std::nullopt);
+    det.pointObstacles(Eigen::Isometry3f::Identity(), state);
+    along_fn.compute(det.scan(), std::nullopt, along);
+    for (size_t i = 0; i < frame->points.size(); ++i) {
+      const int ring = frame->points[i].ring;
+      const auto lab = static_cast<CasiaLabel>(frame->labels[i]);
+      if (ring < 0 || ring > 6 || (lab != CasiaLabel::Curb && lab != CasiaLabel::Road)) continue;
+      const int32_t cell = det.scan().cell_of_point[i];
+      EXPECT_GE(cell, 0);
+      if (cell < 0) continue;
+      const auto c = static_cast<size_t>(cell);
+      visit({ring, lab == CasiaLabel::Road, det.measures().step_height[c], along.step_height[c], state[i]});
+    }
+  }
+  return *params;
+}
+
 struct KerbReport {
   int kerbs = 0;             ///< curb-labelled points on rings 0-1
   int below_step = 0;        ///< stepHeight <= 0.05 m at the point
@@ -58,49 +103,27 @@ struct KerbReport {
 
 TEST(BasicObstacleDetector, ReportsTheLowCasiaKerbsTheStreetThresholdMisses) {
   TREAD_REQUIRE_SHARED_DATA("casia-curb-vlp16");
-  auto params = loadTerrainConfig((test::sourceDir() / "terrain/config/casia-vlp16.yaml").string());
-  ASSERT_TRUE(params) << params.status().message();
-  BasicObstacleDetector det(*params);
-  // The rise along the ring alone (the data README: a few centimetres over 10-20 cm at the labelled
-  // crossing).
-  MeasureParams along_only = params->measures;
-  along_only.across_ring_reach = 0;
-  const GeometricMeasures along_fn(along_only);
-  TerrainMeasures along;
   KerbReport rep;
-  std::vector<PointObstacle> state;
-  for (const auto& [bin, label] : test::labelledCasiaFrames()) {
-    auto frame = readCasiaFrame(bin.string());
-    ASSERT_TRUE(frame) << frame.status().message();
-    ASSERT_TRUE(readCasiaLabels(label.string(), *frame));
-    det.process(frame->points, std::nullopt);
-    det.pointObstacles(Eigen::Isometry3f::Identity(), state);
-    along_fn.compute(det.scan(), std::nullopt, along);
-    for (size_t i = 0; i < frame->points.size(); ++i) {
-      const int ring = frame->points[i].ring;
-      const auto lab = static_cast<CasiaLabel>(frame->labels[i]);
-      if (ring > 1 || (lab != CasiaLabel::Curb && lab != CasiaLabel::Road)) continue;
-      const int32_t cell = det.scan().cell_of_point[i];
-      ASSERT_GE(cell, 0);
-      const double step = det.measures().step_height[static_cast<size_t>(cell)];
-      if (lab == CasiaLabel::Road) {
-        ++rep.roads;
-        rep.road_flagged += state[i] == PointObstacle::Obstacle;
-        rep.road_step.push_back(step);
-        rep.road_along.push_back(along.step_height[static_cast<size_t>(cell)]);
-        continue;
-      }
-      ++rep.kerbs;
-      rep.kerb_step.push_back(step);
-      rep.below_step += step <= params->grid.max_step_height;
-      rep.not_obstacle += state[i] != PointObstacle::Obstacle;
-      rep.in_band += step >= 0.03 && step <= 0.06;
-      const double along_step = along.step_height[static_cast<size_t>(cell)];
-      rep.along_below_step += along_step <= params->grid.max_step_height;
-      rep.along_in_band += along_step >= 0.03 && along_step <= 0.06;
-      rep.kerb_along.push_back(along_step);
+  double max_step = 0.0;
+  const TerrainParams params = forEachCasiaKerbPoint([&](const CasiaKerbPoint& p) {
+    if (p.ring > 1) return;
+    if (p.road) {
+      ++rep.roads;
+      rep.road_flagged += p.state == PointObstacle::Obstacle;
+      rep.road_step.push_back(p.step);
+      rep.road_along.push_back(p.along_step);
+      return;
     }
-  }
+    ++rep.kerbs;
+    rep.kerb_step.push_back(p.step);
+    rep.not_obstacle += p.state != PointObstacle::Obstacle;
+    rep.in_band += p.step >= 0.03 && p.step <= 0.06;
+    rep.along_in_band += p.along_step >= 0.03 && p.along_step <= 0.06;
+    rep.kerb_along.push_back(p.along_step);
+  });
+  max_step = params.grid.max_step_height;
+  for (double s : rep.kerb_step) rep.below_step += s <= max_step;
+  for (double s : rep.kerb_along) rep.along_below_step += s <= max_step;
   std::printf(
       "CASIA rings 0-1, 10 frames: %d kerb points; stepHeight <= 0.05 m at %d of them (%d in 3-6 cm); "
       "along the ring only (L = 0): %d (%d in 3-6 cm); not in an obstacle cell (stepHeight > 0.05 m and "
@@ -148,36 +171,15 @@ TEST(BasicObstacleDetector, StepHeightRanksTheCasiaKerbsAboveTheRoad) {
   // recall 0.98 on rings 0-6): stepHeight of each labelled road and kerb point's cell, every frame, the
   // shipped casia-vlp16 terrain.yaml, nothing tuned to the frames.
   TREAD_REQUIRE_SHARED_DATA("casia-curb-vlp16");
-  auto params = loadTerrainConfig((test::sourceDir() / "terrain/config/casia-vlp16.yaml").string());
-  ASSERT_TRUE(params) << params.status().message();
-  BasicObstacleDetector det(*params);
-  MeasureParams along_only = params->measures;
-  along_only.across_ring_reach = 0;
-  const GeometricMeasures along_fn(along_only);
-  TerrainMeasures along;
   // [0]: rings 0-1 (the low rings of the issue), [1]: rings 0-6 (the 2D figures' rings).
   std::vector<double> road[2], kerb[2], road_along, kerb_along;
   std::vector<double> road_by_ring[7];
-  for (const auto& [bin, label] : test::labelledCasiaFrames()) {
-    auto frame = readCasiaFrame(bin.string());
-    ASSERT_TRUE(frame) << frame.status().message();
-    ASSERT_TRUE(readCasiaLabels(label.string(), *frame));
-    det.process(frame->points, std::nullopt);
-    along_fn.compute(det.scan(), std::nullopt, along);
-    for (size_t i = 0; i < frame->points.size(); ++i) {
-      const int ring = frame->points[i].ring;
-      const auto lab = static_cast<CasiaLabel>(frame->labels[i]);
-      if (ring < 0 || ring > 6 || (lab != CasiaLabel::Curb && lab != CasiaLabel::Road)) continue;
-      const int32_t cell = det.scan().cell_of_point[i];
-      ASSERT_GE(cell, 0);
-      const double step = det.measures().step_height[static_cast<size_t>(cell)];
-      const bool is_road = lab == CasiaLabel::Road;
-      if (is_road) road_by_ring[ring].push_back(step);
-      for (int set = 0; set < 2; ++set)
-        if (set == 1 || ring <= 1) (is_road ? road[set] : kerb[set]).push_back(step);
-      if (ring <= 1) (is_road ? road_along : kerb_along).push_back(along.step_height[static_cast<size_t>(cell)]);
-    }
-  }
+  forEachCasiaKerbPoint([&](const CasiaKerbPoint& p) {
+    if (p.road) road_by_ring[p.ring].push_back(p.step);
+    for (int set = 0; set < 2; ++set)
+      if (set == 1 || p.ring <= 1) (p.road ? road[set] : kerb[set]).push_back(p.step);
+    if (p.ring <= 1) (p.road ? road_along : kerb_along).push_back(p.along_step);
+  });
   std::printf("median road stepHeight by ring 0-6 [m]:");
   for (const auto& v : road_by_ring) std::printf(" %.3f", test::median(v));
   std::printf("\n");
