@@ -383,19 +383,17 @@ class ClassifyCommand : public Command {
       session->setTerrainInput(terrain_input_);
     }
     // The 3D clouds go where the node sends them: through the session, else straight to the terrain input.
-    std::vector<Eigen::Vector2d> cloud_obstacles;
     if (terrain_input_)
       (*replay)->onCloud([&](const PointCloud2Message& cloud, int64_t log_time_ns) {
-        if (session) return session->onPointCloud(cloud, log_time_ns);
-        const int64_t stamp_ns =
-            terrain_input_->onCloud(cloud, log_time_ns, classifier.pipeline().odometry(), &cloud_obstacles);
-        classifier.onCloudObstacles(stamp_ns, cloud_obstacles);
+        if (session)
+          session->onPointCloud(cloud, log_time_ns);
+        else
+          terrain_input_->onCloud(cloud, log_time_ns, classifier);
       });
     pred.beam_count = inputs.sensor.beamCount();
     pred.has_sigma_h = true;
     pred.has_level = true;
     pred.meta["input"] = in_.bag;
-    std::vector<Eigen::Vector2d> path;
     // Health while driving: footprint beams labelled obstacle (svdd: the collector needs the features).
     std::optional<FootprintHealth> health;
     if (svdd_) {
@@ -421,7 +419,6 @@ class ClassifyCommand : public Command {
         (*replay)->run(classifier, [&](const ScanResult& r, const BeamDecisions& d, const SensorLogEvent&) {
           addScan(pred, r, d, heightNoiseRangeSigma(inputs));
           if (health) health->addScan(r, d);
-          if (r.has_pose) path.emplace_back(r.pose.x, r.pose.y);
           return session ? session->emitScan(r, d) : Status::ok();
         });
     sum.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -438,7 +435,7 @@ class ClassifyCommand : public Command {
     if (Status f = session->finish(); !f) return f;
     if (Status c = bag->close(); !c) return c;
     sum.grid_messages = bag->gridMessages();
-    return writeMapOutputs(classifier, path, sum);
+    return writeMapOutputs(classifier, session->trajectory(), sum);
   }
 
   Status classifyDataset(const LoadedInputs& inputs, BeamClassifier& classifier, const LevelParams& levels,

@@ -237,12 +237,14 @@ const SensorMount* scanSensorEntry(const RobotModel& robot) {
 }  // namespace
 
 Expected<SensorModel> loadRobotSensor(const std::string& robot_path, const RobotModel& robot) {
-  const auto with_file = std::count_if(robot.sensors.begin(), robot.sensors.end(),
-                                       [](const SensorMount& m) { return !m.sensor.empty(); });
-  if (with_file != 1)
+  const SensorMount* entry = scanSensorEntry(robot);
+  if (!entry) {
+    const auto with_file = std::count_if(robot.sensors.begin(), robot.sensors.end(),
+                                         [](const SensorMount& m) { return !m.sensor.empty(); });
     return Status::badInput(robot_path + ": lists " + std::to_string(with_file) +
                             " sensors with a sensor file; name the one to use with --sensor SENSOR.yaml");
-  const SensorMount& sm = *scanSensorEntry(robot);
+  }
+  const SensorMount& sm = *entry;
   auto sensor = loadSensorDescription((std::filesystem::path(robot_path).parent_path() / sm.sensor).string());
   if (sensor && sm.has_pose) sensor->setMount(sm.pose);
   return sensor;

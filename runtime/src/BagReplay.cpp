@@ -38,7 +38,6 @@ Status BagReplay::replay(Sink& sink, const OnScan& on_scan) {
         break;
       }
       case SensorLogEvent::Kind::Cloud:
-        ++cloud_messages_;
         if (cloud_cb_) cloud_cb_(ev.cloud, ev.log_time_ns);
         break;
       case SensorLogEvent::Kind::Scan: {

@@ -123,9 +123,7 @@ Status ClassifierSession::onScan(const LaserScan& scan, int64_t receive_time_ns)
 
 void ClassifierSession::onPointCloud(const PointCloud2Message& cloud, int64_t receive_time_ns) {
   ++stats_.point_clouds;
-  if (!terrain_) return;
-  const int64_t stamp_ns = terrain_->onCloud(cloud, receive_time_ns, classifier_.pipeline().odometry(), &obstacles_);
-  classifier_.onCloudObstacles(stamp_ns, obstacles_);
+  if (terrain_) terrain_->onCloud(cloud, receive_time_ns, classifier_);
 }
 
 Status ClassifierSession::emitGrid(int64_t stamp_ns) {
@@ -140,11 +138,11 @@ Status ClassifierSession::emitGrid(int64_t stamp_ns) {
 }
 
 Status ClassifierSession::saveMap(const std::string& folder) const {
-  if (classifier_.grid().globalMap().values.empty())
-    return Status::badInput(folder + ": no scan had odometry yet, so there is no map to save");
   auto staged = StagedFolder::create(folder);
   if (!staged) return staged.status();
-  if (Status s = writeGridMapFiles(classifier_, trajectory_, (*staged)->dir()); !s) return s;
+  // Nothing written (no map yet, a failed write): the staged folder goes with it.
+  if (Status s = writeGridMapFiles(classifier_, trajectory_, (*staged)->dir()); !s)
+    return Status(s.code(), folder + ": " + s.message());
   return (*staged)->commit();
 }
 

@@ -79,4 +79,9 @@ int64_t TerrainCloudInput::onCloud(const PointCloud2Message& cloud, int64_t rece
   return stamp_ns;
 }
 
+void TerrainCloudInput::onCloud(const PointCloud2Message& cloud, int64_t receive_time_ns, Classifier& classifier) {
+  const int64_t stamp_ns = onCloud(cloud, receive_time_ns, classifier.pipeline().odometry(), &obstacles_);
+  classifier.onCloudObstacles(stamp_ns, obstacles_);
+}
+
 }  // namespace tread

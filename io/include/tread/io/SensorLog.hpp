@@ -50,7 +50,6 @@ class SensorLogReader {
   const std::string& scanTopic() const { return topics_.scan; }
   const std::string& imuTopic() const { return topics_.imu; }
   const std::string& odomTopic() const { return topics_.odom; }
-  const std::string& cloudTopic() const { return topics_.cloud; }
   /// Number of scan messages the bag declares.
   int64_t scanCount() const { return scan_count_; }
 

@@ -55,7 +55,6 @@ class BagReplay {
   int64_t scanCount() const { return reader_->scanCount(); }
   int64_t imuMessages() const { return imu_messages_; }
   int64_t odometryMessages() const { return odom_messages_; }
-  int64_t cloudMessages() const { return cloud_messages_; }
 
  private:
   /// The message loop: IMU and odometry to `sink`, each scan event to `on_scan`.
@@ -70,7 +69,6 @@ class BagReplay {
   ProgressCallback progress_cb_;
   int64_t imu_messages_ = 0;
   int64_t odom_messages_ = 0;
-  int64_t cloud_messages_ = 0;
 };
 
 }  // namespace tread

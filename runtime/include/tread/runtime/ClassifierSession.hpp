@@ -91,6 +91,8 @@ class ClassifierSession {
   /// appears whole or not at all (io/StagedFolder). @return BadInput naming the folder when it exists or there
   /// is no map yet; the writers' errors.
   [[nodiscard]] Status saveMap(const std::string& folder) const;
+  /// The position of every emitted scan that had a pose (the map overview's trajectory).
+  const std::vector<Eigen::Vector2d>& trajectory() const { return trajectory_; }
   /// The health figures; nullptr unless enableHealth was called.
   const FootprintHealth* health() const { return health_ ? &*health_ : nullptr; }
 
@@ -133,7 +135,6 @@ class ClassifierSession {
   std::optional<FootprintHealth> health_;
   std::vector<Eigen::Vector2d> trajectory_;  ///< the pose of every emitted scan that had one
   HealthCallback on_alarm_;
-  std::vector<Eigen::Vector2d> obstacles_;  ///< the 3D obstacle points of the last cloud (reused)
   ClassifierSessionStats stats_;
 };
 

@@ -15,6 +15,7 @@
 #include "tread/core/MountPose.hpp"
 #include "tread/core/PoseTrack.hpp"
 #include "tread/io/RosMessages.hpp"
+#include "tread/runtime/Classifier.hpp"
 #include "tread/terrain/AdaptiveObstacleDetector.hpp"
 #include "tread/terrain/TerrainMapperThread.hpp"
 #include "tread/terrain/TerrainParams.hpp"
@@ -58,6 +59,9 @@ class TerrainCloudInput {
   /// @return the cloud's stamp [ns].
   int64_t onCloud(const PointCloud2Message& cloud, int64_t receive_time_ns, const PoseTrack& odometry,
                   std::vector<Eigen::Vector2d>* obstacles = nullptr);
+  /// The same for a Classifier: placed by its pipeline's odometry, the obstacle points into its grid
+  /// (Classifier::onCloudObstacles). What ClassifierSession::onPointCloud and `tread classify` call.
+  void onCloud(const PointCloud2Message& cloud, int64_t receive_time_ns, Classifier& classifier);
   bool hasDetector() const { return detector_.has_value(); }
 
   const TerrainCloudStats& stats() const { return stats_; }
@@ -73,6 +77,7 @@ class TerrainCloudInput {
   Eigen::Isometry3d base_to_sensor_;  ///< sensor frame -> base frame
   std::optional<AdaptiveObstacleDetector> detector_;
   std::vector<PointObstacle> point_states_;  ///< detectObstacles' scratch
+  std::vector<Eigen::Vector2d> obstacles_;   ///< the Classifier overload's obstacle points (reused)
   TerrainClassMap no_classes_;               ///< the classes before the first terrain update: none
   TerrainCloudStats stats_;
   bool synchronous_ = false;
