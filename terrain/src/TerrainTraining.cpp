@@ -1,5 +1,6 @@
 #include "tread/terrain/TerrainTraining.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -33,32 +34,15 @@ std::vector<LabelledCellFeature> labelCellFeatures(std::span<const std::vector<C
   return out;
 }
 
-int64_t TerrainConfusion::rowTotal(int truth) const {
-  int64_t n = 0;
-  for (int64_t v : counts[static_cast<size_t>(truth)]) n += v;
-  return n;
-}
-
-double TerrainConfusion::rate(int truth, int predicted) const {
-  const int64_t n = rowTotal(truth);
-  return n > 0 ? static_cast<double>(counts[static_cast<size_t>(truth)][static_cast<size_t>(predicted)]) / n
-               : std::nan("");
-}
-
 std::string TerrainConfusion::text() const {
-  std::string s = "truth \\ predicted   street  grass   dirt    other   (n)\n";
-  char buf[160];
-  for (int t = 0; t < kTerrainClassCount; ++t) {
-    std::snprintf(buf, sizeof buf, "%-19s", terrainClassName(static_cast<TerrainClass>(t)));
-    s += buf;
-    for (int p = 0; p < kTerrainClassCount; ++p) {
-      std::snprintf(buf, sizeof buf, " %-7.3f", rate(t, p));
-      s += buf;
-    }
-    std::snprintf(buf, sizeof buf, " (%lld)\n", static_cast<long long>(rowTotal(t)));
-    s += buf;
-  }
-  return s;
+  std::array<const char*, kTerrainClassCount> names{};
+  for (int c = 0; c < kTerrainClassCount; ++c) names[static_cast<size_t>(c)] = terrainClassName(static_cast<TerrainClass>(c));
+  return table(names);
+}
+
+int azimuthSector(const Eigen::Vector2d& xy, const Eigen::Vector2d& origin, int sectors) {
+  const double az = std::atan2(xy.y() - origin.y(), xy.x() - origin.x());
+  return std::clamp(static_cast<int>((az + std::numbers::pi) / (2 * std::numbers::pi) * sectors), 0, sectors - 1);
 }
 
 Expected<CrossValidationResult> sectorCrossValidation(std::span<const LabelledCellFeature> features,
@@ -70,9 +54,7 @@ Expected<CrossValidationResult> sectorCrossValidation(std::span<const LabelledCe
   std::vector<int> sector(features.size());
   for (size_t i = 0; i < features.size(); ++i) {
     const Eigen::Vector2d c = (features[i].feature.cell.cast<double>().array() + 0.5) * res;
-    const double az = std::atan2(c.y() - origin.y(), c.x() - origin.x());
-    sector[i] =
-        std::min(sectors - 1, static_cast<int>((az + std::numbers::pi) / (2 * std::numbers::pi) * sectors));
+    sector[i] = azimuthSector(c, origin, sectors);
   }
   CrossValidationResult r;
   r.sectors = sectors;

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "tread/core/Status.hpp"
+#include "tread/terrain/ClassConfusion.hpp"
 #include "tread/terrain/TerrainFeatureGrid.hpp"
 #include "tread/terrain/TerrainForest.hpp"
 
@@ -32,15 +33,15 @@ struct LabelledCellFeature {
 std::vector<LabelledCellFeature> labelCellFeatures(std::span<const std::vector<CellFeature>> updates,
                                                    double purity = 0.8);
 
-/// Row-normalisable counts: counts[truth][predicted].
-struct TerrainConfusion {
-  std::array<std::array<int64_t, kTerrainClassCount>, kTerrainClassCount> counts{};
-  int64_t rowTotal(int truth) const;
-  /// counts / row total (NaN for an empty row).
-  double rate(int truth, int predicted) const;
+/// Counts per terrain class: counts[truth][predicted].
+struct TerrainConfusion : ClassConfusion<kTerrainClassCount> {
   /// The table in the form of the paper's Table II (rows truth, columns predicted), with the row totals.
   std::string text() const;
 };
+
+/// The azimuth sector of a grid-frame point around `origin`: sectors are equal slices of 2 pi, sector 0
+/// starting at -pi.
+int azimuthSector(const Eigen::Vector2d& xy, const Eigen::Vector2d& origin, int sectors);
 
 struct CrossValidationResult {
   TerrainConfusion per_feature;  ///< the most likely class of every single feature

@@ -1,0 +1,177 @@
+#include "tread/terrain/TraversabilityFeatures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+
+#include "tread/terrain/TerrainClassMap.hpp"
+
+namespace tread {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr int kMaxWindow = 10000;
+
+}  // namespace
+
+std::vector<std::string> traversabilityFeatureNames(int semantic_classes) {
+  std::vector<std::string> names(kGeometricTraversabilityFeatureNames.begin(),
+                                 kGeometricTraversabilityFeatureNames.end());
+  for (int c = 0; c < kTerrainClassCount; ++c)
+    names.push_back(std::string("p_") + terrainClassName(static_cast<TerrainClass>(c)));
+  for (int c = 0; c < semantic_classes; ++c) names.push_back("semantic_" + std::to_string(c));
+  return names;
+}
+
+size_t TraversabilityFeatures::validCount() const {
+  return static_cast<size_t>(std::count(valid.begin(), valid.end(), uint8_t{1}));
+}
+
+Eigen::Vector3d upwardNormalOfSums(uint32_t n, const Eigen::Vector3d& s, const Eigen::Matrix3d& ss,
+                                   double min_spread) {
+  if (n < 3) return Eigen::Vector3d::Zero();
+  const double inv = 1.0 / static_cast<double>(n);
+  const Eigen::Vector3d mean = s * inv;
+  const Eigen::Matrix3d cov = ss * inv - mean * mean.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  if (eig.info() != Eigen::Success) return Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = eig.eigenvectors().col(0);  // eigenvalues ascending
+  // Points along a line (one ring crossing the cell) leave the normal free about it: no normal.
+  if (!(eig.eigenvalues()(1) >= min_spread * min_spread) || eig.eigenvalues()(1) <= 0.0)
+    return Eigen::Vector3d::Zero();
+  return normal.z() < 0 ? Eigen::Vector3d(-normal) : normal;
+}
+
+double differenceOfNormals(const Eigen::Vector3d& n_small, const Eigen::Vector3d& n_large) {
+  return std::min(1.0, 0.5 * (n_small - n_large).norm());
+}
+
+TraversabilityFeatureExtractor::TraversabilityFeatureExtractor(const TraversabilityParams& params)
+    : params_(params) {
+  if (!(params.resolution > 0.0) || !std::isfinite(params.resolution) || params.window < 1 ||
+      params.window > kMaxWindow || !(params.min_normal_spread >= 0.0) || params.step_block < 0 || params.ground_block < 0 || params.don_block < 0)
+    throw std::invalid_argument("traversability features: resolution or window out of range");
+  cell_of_slot_.assign(static_cast<size_t>(params.window) * static_cast<size_t>(params.window), -1);
+}
+
+Status TraversabilityFeatureExtractor::compute(std::span<const DatasetPoint> points,
+                                             const Eigen::Isometry3d& sensor_to_grid, const TerrainClassMap* map,
+                                             std::span<const float> semantic, int semantic_classes,
+                                             TraversabilityFeatures& out) {
+  const size_t n = points.size();
+  if (!semantic.empty() && (semantic_classes < 1 || semantic.size() != n * static_cast<size_t>(semantic_classes)))
+    return Status::badInput("traversability features: " + std::to_string(semantic.size()) +
+                            " semantic probabilities for " + std::to_string(n) + " points of " +
+                            std::to_string(semantic_classes) + " classes");
+  const int w = params_.window;
+  const int semantic_columns = semantic.empty() ? 0 : semantic_classes;
+  out.columns = kGeometricTraversabilityFeatureCount + kTraversabilityTerrainColumns + semantic_columns;
+  out.rows.assign(n * static_cast<size_t>(out.columns), kNaN);
+  out.valid.assign(n, 0);
+  // Cells relative to the window centre (the sensor), so that the double sums stay small.
+  const Eigen::Vector3d centre = sensor_to_grid.translation();
+  const double half = 0.5 * w * params_.resolution;
+  const Eigen::Isometry3f to_grid = sensor_to_grid.cast<float>();
+  grid_points_.resize(n);
+  slot_of_point_.assign(n, -1);
+  for (int32_t slot : occupied_slots_) cell_of_slot_[static_cast<size_t>(slot)] = -1;
+  occupied_slots_.clear();
+  cells_.clear();
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3f& p = points[i].xyz;
+    if (!p.allFinite()) continue;
+    const Eigen::Vector3f q = to_grid * p;
+    grid_points_[i] = q;
+    const double ox = static_cast<double>(q.x()) - centre.x() + half;
+    const double oy = static_cast<double>(q.y()) - centre.y() + half;
+    const double cx = std::floor(ox / params_.resolution), cy = std::floor(oy / params_.resolution);
+    if (!(cx >= 0 && cx < w && cy >= 0 && cy < w)) continue;
+    const int32_t slot = static_cast<int32_t>(cy) * w + static_cast<int32_t>(cx);
+    int32_t& cell = cell_of_slot_[static_cast<size_t>(slot)];
+    if (cell < 0) {
+      cell = static_cast<int32_t>(cells_.size());
+      cells_.push_back(CellSums{0, q.z(), q.z()});
+      occupied_slots_.push_back(slot);
+    }
+    CellSums& c = cells_[static_cast<size_t>(cell)];
+    const Eigen::Vector3d r = q.cast<double>() - centre;
+    ++c.n;
+    c.z_min = std::min(c.z_min, q.z());
+    c.z_max = std::max(c.z_max, q.z());
+    c.s += r;
+    c.ss.noalias() += r * r.transpose();
+    slot_of_point_[i] = slot;
+  }
+  // Per occupied cell: the block aggregates and the cell's geometric features.
+  struct CellFeatureValues {
+    float cell_step, block_step, ground_z, slope, don;
+    std::array<float, kTerrainClassCount> p;
+  };
+  std::vector<CellFeatureValues> values(cells_.size());
+  const auto forBlock = [&](int32_t slot, int h, auto&& f) {
+    const int x0 = slot % w, y0 = slot / w;
+    for (int y = std::max(0, y0 - h); y <= std::min(w - 1, y0 + h); ++y)
+      for (int x = std::max(0, x0 - h); x <= std::min(w - 1, x0 + h); ++x) {
+        const int32_t c = cell_of_slot_[static_cast<size_t>(y) * static_cast<size_t>(w) + static_cast<size_t>(x)];
+        if (c >= 0) f(cells_[static_cast<size_t>(c)]);
+      }
+  };
+  for (size_t k = 0; k < cells_.size(); ++k) {
+    const int32_t slot = occupied_slots_[k];
+    const CellSums& c = cells_[k];
+    CellFeatureValues& v = values[k];
+    v.cell_step = c.z_max - c.z_min;
+    float lo = c.z_min, hi = c.z_max;
+    forBlock(slot, params_.step_block, [&](const CellSums& b) {
+      lo = std::min(lo, b.z_min);
+      hi = std::max(hi, b.z_max);
+    });
+    v.block_step = hi - lo;
+    float ground = c.z_min;
+    forBlock(slot, params_.ground_block, [&](const CellSums& b) { ground = std::min(ground, b.z_min); });
+    v.ground_z = ground;
+    CellSums block;
+    forBlock(slot, params_.don_block, [&](const CellSums& b) {
+      block.n += b.n;
+      block.s += b.s;
+      block.ss += b.ss;
+    });
+    const Eigen::Vector3d n_cell = upwardNormalOfSums(c.n, c.s, c.ss, params_.min_normal_spread);
+    const Eigen::Vector3d n_block = upwardNormalOfSums(block.n, block.s, block.ss, params_.min_normal_spread);
+    const Eigen::Vector3d& n_slope = n_cell.z() > 0 ? n_cell : n_block;
+    v.slope = n_slope.z() > 0 ? static_cast<float>(std::acos(std::min(1.0, n_slope.z()))) : 0.0f;
+    v.don = n_cell.z() > 0 && n_block.z() > 0 ? static_cast<float>(differenceOfNormals(n_cell, n_block)) : 0.0f;
+    v.p.fill(1.0f / kTerrainClassCount);
+    if (map) {
+      const Eigen::Vector3d mid = c.s / static_cast<double>(c.n) + centre;
+      const ClassCell* cc = map->cellAt(mid.x(), mid.y());
+      if (cc && std::any_of(cc->p.begin(), cc->p.end(), [](float x) { return x > 0.0f; })) v.p = cc->p;
+    }
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const int32_t slot = slot_of_point_[i];
+    if (slot < 0) continue;
+    const CellFeatureValues& v = values[static_cast<size_t>(cell_of_slot_[static_cast<size_t>(slot)])];
+    float* row = out.rows.data() + i * static_cast<size_t>(out.columns);
+    row[0] = v.cell_step;
+    row[1] = v.block_step;
+    row[2] = grid_points_[i].z() - v.ground_z;
+    row[3] = v.slope;
+    row[4] = v.don;
+    std::copy(v.p.begin(), v.p.end(), row + kGeometricTraversabilityFeatureCount);
+    bool ok = true;
+    for (int s = 0; s < semantic_columns; ++s) {
+      const float x = semantic[i * static_cast<size_t>(semantic_columns) + static_cast<size_t>(s)];
+      ok = ok && std::isfinite(x);
+      row[kGeometricTraversabilityFeatureCount + kTraversabilityTerrainColumns + s] = x;
+    }
+    out.valid[i] = ok;
+    if (!ok) std::fill(row, row + out.columns, kNaN);
+  }
+  return Status::ok();
+}
+
+}  // namespace tread
