@@ -1,7 +1,9 @@
-// tread terrain3d train | classify: the terrain-class map and the terrain-adaptive 3D obstacle detection on
-// SemanticKITTI folders (doc/terrain3d.md). `train` fits the terrain forest to the labelled cells of the
-// labelled frames; `classify` runs registration, the terrain map (with --model) and the obstacle detection on
-// every frame and writes per-point predictions that `tread eval` scores.
+// tread terrain3d train | classify | score: the terrain-class map, the terrain-adaptive 3D obstacle detection
+// and the safe / risky / obstacle forest on SemanticKITTI folders (doc/terrain3d.md). `train` fits the terrain
+// forest to the labelled cells of the labelled frames (and, with --levels-out, the level forest to their
+// points' derived levels); `classify` runs registration, the terrain map (with --model), the obstacle
+// detection and the level forest (with --levels) on every frame and writes per-point predictions that
+// `tread eval` scores (obstacles) and `terrain3d score` scores (levels, the kerb band).
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -16,11 +18,13 @@
 #include "tread/io/KittiOdometry.hpp"
 #include "tread/io/OutputPath.hpp"
 #include "tread/io/PointDatasets.hpp"
+#include "tread/io/PredictionsFile.hpp"
 #include "tread/terrain/AdaptiveObstacleDetector.hpp"
 #include "tread/terrain/TerrainClassMap.hpp"
 #include "tread/terrain/TerrainConfigFile.hpp"
 #include "tread/terrain/TerrainForest.hpp"
 #include "tread/terrain/TerrainTraining.hpp"
+#include "tread/terrain/TraversabilityTraining.hpp"
 
 namespace tread::app {
 namespace {
@@ -80,6 +84,52 @@ Eigen::Isometry3f levelledToGrid(const Eigen::Isometry3d& pose) {
   return t;
 }
 
+/// Reads a frame and, when it has a label file, its labels.
+Expected<DatasetFrame> readFrame(const DatasetFrameFile& f) {
+  auto frame = readKittiScan(f.bin);
+  if (!frame) return frame.status();
+  if (!f.label.empty())
+    if (Status s = readSemanticKittiLabels(f.label, *frame); !s) return s;
+  return frame;
+}
+
+/// Collects the level forest's training points: every frame of a sequence through the terrain map of
+/// `forest` (as classify runs it), the labelled frames' points with their derived levels (subsampled per frame
+/// to `max_samples`, so that memory stays bounded on long sequences).
+Status collectLevelSamples(const std::vector<KittiFrame>& seq, const TerrainParams& params,
+                           const TerrainForest& forest, size_t max_samples, TraversabilityTrainingSet& set,
+                           std::array<int64_t, kTraversabilityLevelCount>& per_level) {
+  TerrainMapper mapper(params.class_map, &forest);
+  TraversabilityFeatureExtractor extractor;
+  TraversabilityFeatures features;
+  for (size_t k = 0; k < seq.size(); ++k) {
+    const KittiFrame& f = seq[k];
+    auto frame = readFrame(f.file);
+    if (!frame) return frame.status();
+    mapper.addScan(frame->points, f.pose, static_cast<double>(f.file.stamp_ns) * 1e-9);
+    if (f.file.label.empty()) continue;
+    auto levels = deriveTraversabilityLabels(frame->points, f.pose, frame->labels, {}, f.file.label);
+    if (!levels) return levels.status();
+    if (Status s = extractor.compute(frame->points, f.pose, &mapper.map(), {}, 0, features); !s) return s;
+    TraversabilityTrainingSet one;
+    appendTrainingPoints(features, levels->level, std::vector<uint8_t>(frame->points.size(), 1), one);
+    subsampleTrainingSet(one, max_samples, k + 1);
+    set.rows.insert(set.rows.end(), one.rows.begin(), one.rows.end());
+    for (TraversabilityLevel l : one.labels) {
+      set.labels.push_back(l);
+      ++per_level[static_cast<size_t>(l)];
+    }
+  }
+  return Status::ok();
+}
+
+/// Level and kerb-band scores of per-point predictions against the derived levels of the labelled frames.
+struct LevelScore {
+  LevelConfusion confusion;
+  int64_t frames = 0, unknown_predictions = 0, kerb = 0, kerb_obstacle_label = 0;
+  std::array<int64_t, kTraversabilityLevelCount + 1> kerb_level{};
+};
+
 class Terrain3dCommand : public Command {
  public:
   std::string name() const override { return "terrain3d"; }
@@ -96,6 +146,12 @@ class Terrain3dCommand : public Command {
     train_->add_option("--config", config_,
                        "terrain.yaml (default: the built-in terrain/config/terrain.yaml)");
     train_->add_option("--out", out_, "forest model file to write")->required();
+    train_->add_option("--levels-out", levels_out_,
+                       "also train the safe / risky / obstacle forest on the labelled frames' derived levels "
+                       "and write it here");
+    train_->add_option("--level-samples", level_samples_,
+                       "training points of the level forest (uniform seeded subsample; default 40000)")
+        ->check(CLI::Range(100, 100000000));
     classify_ = sub.add_subcommand("classify", "Per-point ground / obstacle and terrain class of every scan");
     classify_->add_option("--semantickitti", dir_, "SemanticKITTI folder")->required();
     classify_->add_option("--model", model_,
@@ -105,17 +161,27 @@ class Terrain3dCommand : public Command {
                           "robot YAML with terrain_thresholds (default: the paper's Table I)");
     classify_->add_option("--config", config_,
                           "terrain.yaml (default: the built-in terrain/config/terrain.yaml)");
+    classify_->add_option("--levels", levels_,
+                          "safe / risky / obstacle forest (terrain3d train --levels-out; needs --model): "
+                          "adds the `level` column");
     classify_->add_option("--out", out_, "per-point predictions file to write (doc/terrain3d.md)")
         ->required();
+    score_ = sub.add_subcommand(
+        "score", "Score the `level` column against the derived safe / risky / obstacle labels, and the kerb band");
+    score_->add_option("--pred", pred_, "per-point predictions (terrain3d classify)")->required();
+    score_->add_option("--semantickitti", dir_, "the SemanticKITTI folder they were made from")->required();
   }
 
-  int run(CLI::App&) override { return train_->parsed() ? train() : classify(); }
+  int run(CLI::App&) override {
+    if (train_->parsed()) return train();
+    return classify_->parsed() ? classify() : score();
+  }
 
  private:
   int train() {
     PathCheck paths;
     for (const auto& d : train_dirs_) paths.input("--semantickitti", d, InputKind::Folder);
-    paths.input("--config", config_).output("--out", out_);
+    paths.input("--config", config_).output("--out", out_).output("--levels-out", levels_out_);
     if (Status s = paths.check(); !s) return reportStatus(s);
     auto params = loadParams(config_);
     if (!params) return reportStatus(params.status());
@@ -160,7 +226,17 @@ class Terrain3dCommand : public Command {
     }
     auto forest = TerrainForest::train(samples, params->forest);
     if (!forest) return reportStatus(forest.status());
+    // Both forests are trained before either is written: a failure leaves no model behind.
+    std::optional<TraversabilityForest> levels;
+    std::string level_summary;
+    if (!levels_out_.empty()) {
+      auto l = trainLevels(*params, *forest, level_summary);
+      if (!l) return reportStatus(l.status());
+      levels = std::move(*l);
+    }
     if (Status s = forest->save(out_); !s) return reportStatus(s);
+    if (levels)
+      if (Status s = levels->save(levels_out_); !s) return reportStatus(s);
     std::cout << "terrain3d train: " << frames << " frames, " << cells << " cell features, " << samples.size()
               << " of them in labelled cells:";
     for (int c = 0; c < kTerrainClassCount; ++c)
@@ -175,7 +251,31 @@ class Terrain3dCommand : public Command {
                   << "\n";
     std::cout << "forest: " << forest->trees() << " trees, deepest " << forest->depth() << ", written to "
               << out_ << "\n";
+    if (levels)
+      std::cout << level_summary << "level forest: " << levels->trees() << " trees, deepest " << levels->depth()
+                << ", written to " << levels_out_ << "\n";
     return kExitOk;
+  }
+
+  /// The level forest on the derived levels of the labelled frames, their terrain classes from `forest`.
+  /// @param summary receives the line to print.
+  Expected<TraversabilityForest> trainLevels(const TerrainParams& params, const TerrainForest& forest,
+                                             std::string& summary) {
+    TraversabilityTrainingSet set;
+    std::array<int64_t, kTraversabilityLevelCount> per_level{};
+    for (const auto& dir : train_dirs_) {
+      auto seq = openSequence(dir, true);
+      if (!seq) return seq.status();
+      if (Status s = collectLevelSamples(*seq, params, forest, level_samples_, set, per_level); !s) return s;
+    }
+    const size_t collected = set.size();
+    subsampleTrainingSet(set, level_samples_, 0);
+    auto levels = TraversabilityForest::train(set.rows, 0, set.labels, params.forest);
+    if (!levels) return levels.status();
+    summary = "level forest: " + std::to_string(collected) + " labelled points (derived levels: safe " +
+              std::to_string(per_level[0]) + ", risky " + std::to_string(per_level[1]) + ", obstacle " +
+              std::to_string(per_level[2]) + "), trained on " + std::to_string(set.size()) + "\n";
+    return levels;
   }
 
   int classify() {
@@ -184,8 +284,12 @@ class Terrain3dCommand : public Command {
         .input("--model", model_)
         .input("--robot", robot_)
         .input("--config", config_)
+        .input("--levels", levels_)
         .output("--out", out_);
     if (Status s = paths.check(); !s) return reportStatus(s);
+    if (!levels_.empty() && model_.empty())
+      return reportStatus(Status::badInput(
+          "terrain3d classify: --levels needs --model (the level forest's inputs include the terrain classes)"));
     auto params = loadParams(config_);
     if (!params) return reportStatus(params.status());
     TerrainThresholds thresholds;
@@ -200,6 +304,16 @@ class Terrain3dCommand : public Command {
       if (!f) return reportStatus(f.status());
       forest = std::move(*f);
     }
+    std::optional<TraversabilityForest> level_forest;
+    if (!levels_.empty()) {
+      auto f = TraversabilityForest::load(levels_);
+      if (!f) return reportStatus(f.status());
+      if (f->semanticClasses() != 0)
+        return reportStatus(Status::badInput(levels_ + ": the level forest takes " +
+                                             std::to_string(f->semanticClasses()) +
+                                             " semantic probabilities per point; SemanticKITTI folders have none"));
+      level_forest = std::move(*f);
+    }
     auto seq = openSequence(dir_, forest.has_value());
     if (!seq) return reportStatus(seq.status());
     AdaptiveObstacleDetector detector(*params, thresholds);
@@ -212,6 +326,8 @@ class Terrain3dCommand : public Command {
     header.beam_count = kPointsPerRecord;
     header.columns = {
         {"label", BeamColumnType::U8}, {"score", BeamColumnType::F32}, {"terrain", BeamColumnType::U8}};
+    if (level_forest) header.columns.push_back({"level", BeamColumnType::U8});
+    header.meta["levels"] = levels_;
     header.meta["method"] = forest ? "terrain3d-adaptive" : "terrain3d-basic";
     header.meta["layout"] = "points";
     header.meta["points_per_record"] = std::to_string(kPointsPerRecord);
@@ -235,6 +351,10 @@ class Terrain3dCommand : public Command {
     std::vector<PointObstacle> state;
     std::vector<uint8_t> classes;
     std::vector<float> scores;
+    TraversabilityFeatureExtractor extractor;
+    TraversabilityFeatures features;
+    std::vector<TraversabilityLevel> levels;
+    std::array<size_t, kTraversabilityLevelCount + 1> by_level{};
     size_t points = 0, obstacles = 0, unknown = 0, updates = 0;
     std::array<size_t, kTerrainClassCount> by_class{};
     for (size_t k = 0; k < seq->size(); ++k) {
@@ -247,10 +367,16 @@ class Terrain3dCommand : public Command {
       detector.process(frame.points, std::nullopt, to_grid);
       detector.pointObstacles(to_grid, mapper ? mapper->map() : empty_map, state, &classes, &scores);
       const size_t n = frame.points.size();
+      if (level_forest) {
+        if (Status s = extractor.compute(frame.points, f.pose, &mapper->map(), {}, 0, features); !s)
+          return reportStatus(s);
+        if (Status s = level_forest->predict(features, levels); !s) return reportStatus(s);
+        for (TraversabilityLevel l : levels) ++by_level[static_cast<size_t>(l)];
+      }
       for (size_t r = 0; r * kPointsPerRecord < n; ++r) {
         BeamTableRecord rec;
         rec.stamp_ns = f.file.stamp_ns + static_cast<int64_t>(r);
-        rec.columns.assign(3, std::vector<float>(kPointsPerRecord));
+        rec.columns.assign(header.columns.size(), std::vector<float>(kPointsPerRecord));
         for (size_t b = 0; b < kPointsPerRecord; ++b) {
           const size_t i = r * kPointsPerRecord + b;
           const bool have = i < n;
@@ -260,6 +386,8 @@ class Terrain3dCommand : public Command {
                                                                               : PredictedLabel::Unknown);
           rec.columns[1][b] = have ? scores[i] : std::nanf("");
           rec.columns[2][b] = have ? classes[i] : kNoTerrainClass;
+          if (level_forest)
+            rec.columns[3][b] = labelCode(have ? levels[i] : TraversabilityLevel::Unknown);
         }
         if (Status s = writer->append(rec); !s) return reportStatus(s);
       }
@@ -280,14 +408,86 @@ class Terrain3dCommand : public Command {
         std::cout << " " << terrainClassName(static_cast<TerrainClass>(c)) << " "
                   << by_class[static_cast<size_t>(c)];
     }
+    if (level_forest)
+      std::cout << "; levels: safe " << by_level[0] << ", risky " << by_level[1] << ", obstacle " << by_level[2]
+                << ", unknown " << by_level[3];
     std::cout << "\nwritten to " << out_ << "\n";
     return kExitOk;
   }
 
+  int score() {
+    PathCheck paths;
+    paths.input("--pred", pred_).input("--semantickitti", dir_, InputKind::Folder);
+    if (Status s = paths.check(); !s) return reportStatus(s);
+    auto pred = readPredictions(pred_);
+    if (!pred) return reportStatus(pred.status());
+    if (!pred->has_level || pred->beam_count != kPointsPerRecord)
+      return reportStatus(Status::badInput(
+          pred_ + ": not per-point predictions with a `level` column (terrain3d classify --levels)"));
+    auto seq = openSequence(dir_, false);
+    if (!seq) return reportStatus(seq.status());
+    LevelScore score;
+    for (const KittiFrame& f : *seq) {
+      if (f.file.label.empty()) continue;
+      auto frame = readFrame(f.file);
+      if (!frame) return reportStatus(frame.status());
+      if (Status s = scoreFrame(*pred, f, *frame, score); !s) return reportStatus(s);
+    }
+    if (score.frames == 0) return reportStatus(Status::badInput(dir_ + ": no labelled frames"));
+    std::cout << "terrain3d score: " << score.frames << " labelled frames, derived levels (doc/terrain3d.md, "
+              << "\"Derived labels\") against " << pred_ << "; " << score.unknown_predictions
+              << " labelled points without a predicted level\n"
+              << score.confusion.text() << "kerb band: " << score.kerb << " points; label obstacle "
+              << score.kerb_obstacle_label << "; level safe " << score.kerb_level[0] << ", risky "
+              << score.kerb_level[1] << ", obstacle " << score.kerb_level[2] << ", unknown "
+              << score.kerb_level[3] << "\n";
+    return kExitOk;
+  }
+
+  /// Adds one labelled frame: its points' records (stamp + r for r = 0, 1, ...) against its derived levels.
+  Status scoreFrame(const Predictions& pred, const KittiFrame& f, const DatasetFrame& frame, LevelScore& score) {
+    auto truth = deriveTraversabilityLabels(frame.points, f.pose, frame.labels, {}, f.file.label);
+    if (!truth) return truth.status();
+    const size_t n = frame.points.size();
+    // The frames entry (stamp:points, comma-separated) tells a folder whose scans differ.
+    const auto frames = pred.meta.find("frames");
+    const std::string entry = std::to_string(f.file.stamp_ns) + ":" + std::to_string(n);
+    if (frames == pred.meta.end() || ("," + frames->second + ",").find("," + entry + ",") == std::string::npos)
+      return Status::badInput(pred_ + ": its frames do not list " + f.file.bin + " with " + std::to_string(n) +
+                              " points: made from another folder?");
+    for (size_t r = 0; r * kPointsPerRecord < n; ++r) {
+      const int k = pred.find(f.file.stamp_ns + static_cast<int64_t>(r));
+      if (k < 0)
+        return Status::badInput(pred_ + ": no predictions for " + f.file.bin + " (record " + std::to_string(r) +
+                                "): made from another folder?");
+      const PredictionScan& scan = pred.scans[static_cast<size_t>(k)];
+      for (size_t b = 0; b < kPointsPerRecord && r * kPointsPerRecord + b < n; ++b) {
+        const size_t i = r * kPointsPerRecord + b;
+        const uint8_t p = std::min<uint8_t>(scan.level[b], labelCode(TraversabilityLevel::Unknown));
+        if (truth->kerb_band[i]) {
+          ++score.kerb;
+          score.kerb_obstacle_label += scan.label[b] == labelCode(PredictedLabel::Obstacle);
+          ++score.kerb_level[p];
+        }
+        const TraversabilityLevel t = truth->level[i];
+        if (t == TraversabilityLevel::Unknown) continue;
+        if (p == labelCode(TraversabilityLevel::Unknown)) {
+          ++score.unknown_predictions;
+          continue;
+        }
+        ++score.confusion.counts[static_cast<size_t>(t)][p];
+      }
+    }
+    ++score.frames;
+    return Status::ok();
+  }
+
   CLI::App* train_ = nullptr;
   CLI::App* classify_ = nullptr;
+  CLI::App* score_ = nullptr;
   std::vector<std::string> train_dirs_;
-  std::string dir_, model_, robot_, config_, out_;
+  std::string dir_, model_, robot_, config_, out_, levels_out_, levels_, pred_;
+  size_t level_samples_ = 40000;
 };
 
 const bool registered = registerCommand([] { return std::make_unique<Terrain3dCommand>(); });

@@ -70,6 +70,45 @@ TEST(Terrain3dCommand, ABadModelFileIsExitTwoNamingIt) {
   }
 }
 
+TEST(Terrain3dCommand, TheLevelForestTrainsClassifiesAndScores) {
+  TREAD_REQUIRE_SHARED_DATA("semantickitti-00");
+  test::TempDir dir;
+  const auto model = dir / "forest.trf", levels = dir / "levels.trf", pred = dir / "p.tbt";
+  auto r = test::runTread("terrain3d train --semantickitti " + kitti() + " --out " + shellQuote(model) +
+                          " --levels-out " + shellQuote(levels) + " --level-samples 20000");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("trained on 20000"), std::string::npos) << r.out;
+  r = test::runTread("terrain3d classify --semantickitti " + kitti() + " --model " + shellQuote(model) +
+                     " --levels " + shellQuote(levels) + " --out " + shellQuote(pred));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("levels: safe"), std::string::npos) << r.out;
+  r = test::runTread("terrain3d score --pred " + shellQuote(pred) + " --semantickitti " + kitti());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::printf("%s", r.out.c_str());
+  EXPECT_NE(r.out.find("1 labelled frames"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("kerb band: 3862 points"), std::string::npos) << r.out;
+  // In-sample here (the forest saw scan 0): the levels must at least be learnt.
+  const size_t row = r.out.find("\nobstacle ");
+  ASSERT_NE(row, std::string::npos);
+  EXPECT_GT(std::stod(r.out.substr(row + 48, 5)), 0.9) << r.out.substr(row, 60);
+  // --levels needs the terrain model; a terrain forest is not a level forest; basic predictions have no level.
+  r = test::runTread("terrain3d classify --semantickitti " + kitti() + " --levels " + shellQuote(levels) +
+                     " --out " + shellQuote(dir / "q.tbt"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--levels needs --model"), std::string::npos) << r.err;
+  r = test::runTread("terrain3d classify --semantickitti " + kitti() + " --model " + shellQuote(model) +
+                     " --levels " + shellQuote(model) + " --out " + shellQuote(dir / "q.tbt"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(model.string()), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "q.tbt"));
+  ASSERT_EQ(test::runTread("terrain3d classify --semantickitti " + kitti() + " --out " + shellQuote(dir / "b.tbt"))
+                .exit_code,
+            0);
+  r = test::runTread("terrain3d score --pred " + shellQuote(dir / "b.tbt") + " --semantickitti " + kitti());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("`level` column"), std::string::npos) << r.err;
+}
+
 TEST(Terrain3dCommand, InputsAndOutputsAreCheckedFirst) {
   test::TempDir dir;
   // An output that is a folder, a missing dataset, a model that is a folder.
