@@ -315,7 +315,7 @@ class ClassifyCommand : public Command {
       // depend on the machine's speed (a robot's node never waits).
       terrain_input_->setSynchronous(true);
     }
-    return runMaterialSource(terrain_, material_map_, terrain_input_);
+    return runMaterialSource(terrain_, material_map_, terrain_input_, *inputs.robot, in_.robot);
   }
 
   /// The boundaries of the run's terrain(s), validated against this run's sensor, features and calibration;

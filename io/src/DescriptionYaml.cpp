@@ -201,6 +201,15 @@ Expected<RobotModel> parseRobotDescription(const YAML::Node& node, const std::st
     m.terrain_thresholds[cls] = lim;
   }
   if (Status st = firstError(r, tr.finish()); !st.isOk()) return st;
+  // Optional: {street|grass|dirt|other: terrain name} (doc/descriptions.md).
+  auto tm = r.childReader("terrain_materials");
+  for (const char* cls : {"street", "grass", "dirt", "other"}) {
+    if (!tm.has(cls)) continue;
+    const std::string name = tm.requireString(cls);
+    if (tm.status().isOk() && name.empty()) tm.fail(cls, "must name a terrain (not empty)");
+    m.terrain_materials[cls] = name;
+  }
+  if (Status st = firstError(r, tm.finish()); !st.isOk()) return st;
   YAML::Node sensors = r.child("sensors");
   if (sensors && !sensors.IsSequence()) r.fail("sensors", "must be a list of {name, sensor, mount}");
   if (!r.status().isOk()) return r.status();

@@ -15,6 +15,7 @@
 #include "tread/runtime/ScanPipelineConfigFile.hpp"
 #include "tread/runtime/SvddBeamClassifier.hpp"
 #include "tread/runtime/TerrainClassMaterialSource.hpp"
+#include "tread/svdd/BoundaryStore.hpp"
 #include "tread/terrain/TerrainConfigFile.hpp"
 #include "tread/terrain/TerrainForest.hpp"
 
@@ -30,7 +31,8 @@ Expected<std::unique_ptr<BeamClassifier>> svddClassifier(const ClassifierFiles& 
                                                          ClassifierSetup& setup) {
   auto choice = parseSvddModelChoice(files.model);
   if (!choice) return choice.status();
-  auto source = runMaterialSource(files.terrain, files.material_map, setup.terrain_input);
+  auto source =
+      runMaterialSource(files.terrain, files.material_map, setup.terrain_input, setup.robot, files.robot);
   if (!source) return source.status();
   auto run = makeSvddRunClassifier(files.store, *source, *choice, setup.robot.name, setup.sensor,
                                    config.features, calibration, levels, warn);
@@ -53,10 +55,15 @@ Expected<std::unique_ptr<BeamClassifier>> svddClassifier(const ClassifierFiles& 
 
 Expected<std::shared_ptr<const MaterialSource>> runMaterialSource(
     const std::string& terrain, const std::string& material_map,
-    const std::shared_ptr<TerrainCloudInput>& terrain_input) {
+    const std::shared_ptr<TerrainCloudInput>& terrain_input, const RobotModel& robot,
+    const std::string& robot_file) {
   if (!terrain_input) return loadMaterialSource(terrain, material_map);
+  std::vector<std::string> names = terrainMaterialNamesOf(robot);
+  for (const auto& [cls, name] : robot.terrain_materials)
+    if (Status s = checkBoundaryKeyPart(name, "terrain"); !s)
+      return Status::badInput(robot_file + ": terrain_materials." + cls + ": " + s.message());
   return std::shared_ptr<const MaterialSource>(std::make_shared<TerrainClassMaterialSource>(
-      [mapper = terrain_input->mapper()] { return mapper->map(); }));
+      [mapper = terrain_input->mapper()] { return mapper->map(); }, std::move(names)));
 }
 
 Expected<SvddRunClassifier> makeSvddRunClassifier(const std::string& store,

@@ -9,34 +9,36 @@
 namespace tread {
 namespace {
 
-/// The material names: the terrain classes, fixed for the program's life (so a view may outlive its source).
-const std::vector<std::string>& terrainClassNames() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    for (int c = 0; c < kTerrainClassCount; ++c) n.emplace_back(terrainClassName(static_cast<TerrainClass>(c)));
-    return n;
-  }();
-  return names;
+std::vector<std::string> terrainClassNames() {
+  std::vector<std::string> n;
+  for (int c = 0; c < kTerrainClassCount; ++c) n.emplace_back(terrainClassName(static_cast<TerrainClass>(c)));
+  return n;
 }
 
 /// One map snapshot, answering without locks for as long as a scan holds it.
 class TerrainClassMapView final : public MaterialSource {
  public:
-  explicit TerrainClassMapView(std::shared_ptr<const TerrainClassMap> map) : map_(std::move(map)) {}
+  TerrainClassMapView(std::shared_ptr<const TerrainClassMap> map, std::shared_ptr<const std::vector<std::string>> names)
+      : map_(std::move(map)), names_(std::move(names)) {}
   MaterialEstimate materialAt(double x, double y) const override {
     return TerrainClassMaterialSource::estimateIn(map_.get(), x, y);
   }
-  const std::vector<std::string>& names() const override { return terrainClassNames(); }
+  const std::vector<std::string>& names() const override { return *names_; }
 
  private:
   std::shared_ptr<const TerrainClassMap> map_;
+  std::shared_ptr<const std::vector<std::string>> names_;
 };
 
 }  // namespace
 
-TerrainClassMaterialSource::TerrainClassMaterialSource(MapProvider provider)
+TerrainClassMaterialSource::TerrainClassMaterialSource(MapProvider provider, std::vector<std::string> names)
     : provider_(std::move(provider)) {
   if (!provider_) throw std::invalid_argument("TerrainClassMaterialSource: no map provider");
+  if (names.empty()) names = terrainClassNames();
+  if (names.size() != static_cast<size_t>(kTerrainClassCount))
+    throw std::invalid_argument("TerrainClassMaterialSource: one name per terrain class expected");
+  names_ = std::make_shared<const std::vector<std::string>>(std::move(names));
 }
 
 MaterialEstimate TerrainClassMaterialSource::estimateIn(const TerrainClassMap* map, double x, double y) {
@@ -50,7 +52,7 @@ MaterialEstimate TerrainClassMaterialSource::estimateIn(const TerrainClassMap* m
 }
 
 const std::vector<std::string>& TerrainClassMaterialSource::names() const {
-  return terrainClassNames();
+  return *names_;
 }
 
 MaterialEstimate TerrainClassMaterialSource::materialAt(double x, double y) const {
@@ -59,7 +61,7 @@ MaterialEstimate TerrainClassMaterialSource::materialAt(double x, double y) cons
 }
 
 std::shared_ptr<const MaterialSource> TerrainClassMaterialSource::scanView() const {
-  return std::make_shared<const TerrainClassMapView>(provider_());
+  return std::make_shared<const TerrainClassMapView>(provider_(), names_);
 }
 
 }  // namespace tread

@@ -62,4 +62,14 @@ TerrainThresholds terrainThresholdsOf(const RobotModel& robot) {
   return t;
 }
 
+std::vector<std::string> terrainMaterialNamesOf(const RobotModel& robot) {
+  std::vector<std::string> names;
+  for (int c = 0; c < kTerrainClassCount; ++c) {
+    const std::string cls = terrainClassName(static_cast<TerrainClass>(c));
+    const auto it = robot.terrain_materials.find(cls);
+    names.push_back(it == robot.terrain_materials.end() ? cls : it->second);
+  }
+  return names;
+}
+
 }  // namespace tread

@@ -376,6 +376,51 @@ TEST(TerrainCloudInput, AMixedSensorRunPicksEachBeamsBoundaryByTheTerrainClassUn
   EXPECT_FALSE(fs::exists(dir / "p2.tbt"));
 }
 
+TEST(TerrainCloudInput, TheRobotNamesTheBoundaryOfEachTerrainClass) {
+  test::TempDir dir;
+  fs::path robot = mixedSensorRobot(dir);
+  std::ofstream(robot, std::ios::app) << "terrain_materials: {street: hall_floor, other: hall_floor}\n";
+  auto sim = test::runTread("simulate --scene " + q(test::shortHallScene(dir.path(), 6.0)) + " --seed 4 --out " +
+                            q(dir / "train"));
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  auto collect = test::runTread("collect --bag " + q(dir / "train") + " --robot " + q(robot) +
+                                " --terrain hall_floor --out " + q(dir / "s.smp"));
+  ASSERT_EQ(collect.exit_code, 0) << collect.err;
+  auto train = test::runTread("train --samples " + q(dir / "s.smp") + " --robot " + q(robot) +
+                              " --terrain hall_floor --store " + q(dir / "store") + " --subsample 1000");
+  ASSERT_EQ(train.exit_code, 0) << train.err;
+  ASSERT_TRUE(streetGrassForest().save((dir / "forest.yml").string()));
+  ClassifierFiles files;
+  files.robot = robot.string();
+  files.store = (dir / "store").string();
+  files.terrain_forest = (dir / "forest.yml").string();
+  files.cloud_sensor = "velodyne";
+  auto setup = makeClassifier(files);
+  ASSERT_TRUE(setup) << setup.status().message();
+  // Street and other are the hall floor's boundary; grass and dirt keep their class names and have none.
+  EXPECT_EQ(setup->material_source->names(),
+            (std::vector<std::string>{"hall_floor", "grass", "dirt", "hall_floor"}));
+  EXPECT_EQ(setup->material_source->scanView()->names(), setup->material_source->names());
+  EXPECT_EQ(setup->terrains_without_boundary, (std::vector<std::string>{"grass", "dirt"}));
+  // A name that cannot name a boundary folder: exit 2 naming the robot file and the entry.
+  const fs::path bad = dir / "bad_robot.yaml";
+  {
+    std::ifstream in(robot);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = ss.str();
+    text.replace(text.find("street: hall_floor"), 18, "street: ../floor");
+    std::ofstream(bad) << text;
+  }
+  files.robot = bad.string();
+  auto refused = makeClassifier(files);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.status().code(), StatusCode::BadInput);
+  EXPECT_NE(refused.status().message().find(bad.string()), std::string::npos) << refused.status().message();
+  EXPECT_NE(refused.status().message().find("terrain_materials.street"), std::string::npos)
+      << refused.status().message();
+}
+
 TEST(TerrainCloudInput, TheSetupRefusesAHalfGivenTerrainPathAndAnUnknownSensorEntry) {
   test::TempDir dir;
   const fs::path robot = mixedSensorRobot(dir);

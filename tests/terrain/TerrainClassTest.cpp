@@ -92,5 +92,31 @@ TEST(TerrainClass, ARobotKeepsItsThresholdsInItsYaml) {
   }
 }
 
+TEST(TerrainClass, ARobotNamesTheBoundaryOfEachClassInItsYaml) {
+  test::TempDir dir;
+  const std::string path = (dir / "robot.yaml").string();
+  const std::string base = "name: r\nfootprint: [[0, 0], [1, 0], [1, 1]]\n";
+  std::ofstream(path) << base;
+  auto plain = loadRobotDescription(path);
+  ASSERT_TRUE(plain) << plain.status().message();
+  EXPECT_EQ(terrainMaterialNamesOf(*plain), (std::vector<std::string>{"street", "grass", "dirt", "other"}));
+  std::ofstream(path, std::ios::trunc) << base << "terrain_materials: {street: asphalt, grass: lawn}\n";
+  auto named = loadRobotDescription(path);
+  ASSERT_TRUE(named) << named.status().message();
+  EXPECT_EQ(terrainMaterialNamesOf(*named), (std::vector<std::string>{"asphalt", "lawn", "dirt", "other"}));
+  for (const auto& [yaml, key] : std::vector<std::pair<std::string, std::string>>{
+           {"terrain_materials: {gravel: dirt}\n", "gravel"},
+           {"terrain_materials: {grass: ''}\n", "grass"},
+           {"terrain_materials: {grass: [a, b]}\n", "grass"},
+           {"terrain_materials: 3\n", "terrain_materials"}}) {
+    std::ofstream(path, std::ios::trunc) << base << yaml;
+    auto r = loadRobotDescription(path);
+    ASSERT_FALSE(r) << yaml;
+    EXPECT_EQ(r.status().code(), StatusCode::BadInput);
+    EXPECT_NE(r.status().message().find(path), std::string::npos) << r.status().message();
+    EXPECT_NE(r.status().message().find(key), std::string::npos) << r.status().message();
+  }
+}
+
 }  // namespace
 }  // namespace tread

@@ -44,6 +44,10 @@ struct RobotModel {
   /// Terrain-adaptive 3D obstacle thresholds by terrain class name (street, grass, dirt, other); the classes
   /// the YAML does not list keep the paper's Table I values (doc/terrain3d.md).
   std::map<std::string, TerrainObstacleLimit> terrain_thresholds;
+  /// The boundary terrain name of each terrain class on a mixed-sensor robot (robot YAML
+  /// `terrain_materials`, class name -> terrain name of the boundary store); an unlisted class is named by
+  /// itself (doc/runtime.md, "Mixed-sensor robots").
+  std::map<std::string, std::string> terrain_materials;
 
   /// True if the base-frame point lies inside the footprint polygon (even-odd rule).
   bool footprintContains(const Eigen::Vector2d& p) const;

@@ -80,10 +80,13 @@ struct SvddRunClassifier {
     const std::optional<SensorCalibration>& calibration, const LevelParams& levels,
     const std::function<void(const std::string&)>& warn);
 /// A run's material source, in the runtime issue's order of choice: the terrain-class map behind
-/// `terrain_input` when there is one, else one terrain or a material map (loadMaterialSource).
+/// `terrain_input` when there is one (its materials named by the robot's `terrain_materials`), else one
+/// terrain or a material map (loadMaterialSource).
+/// @return BadInput naming `robot_file` for a `terrain_materials` name that cannot name a boundary.
 [[nodiscard]] Expected<std::shared_ptr<const MaterialSource>> runMaterialSource(
     const std::string& terrain, const std::string& material_map,
-    const std::shared_ptr<TerrainCloudInput>& terrain_input);
+    const std::shared_ptr<TerrainCloudInput>& terrain_input, const RobotModel& robot,
+    const std::string& robot_file);
 
 /// The terrain-class map of a mixed-sensor robot: the forest (validated on load), the class map's worker
 /// thread and the cloud input that feeds it from the robot's 3D sensor entry `cloud_sensor`.

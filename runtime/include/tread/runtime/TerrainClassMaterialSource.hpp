@@ -14,8 +14,10 @@
 
 namespace tread {
 
-/// Materials are the terrain classes, by name ("street", "grass", "dirt", "other": train the 2D boundary of
-/// each under that name, `tread train --terrain street`). The material at a point is its cell's most likely
+/// Materials are the terrain classes (material index = TerrainClass), named by the robot YAML's
+/// `terrain_materials` (terrainMaterialNamesOf), by default the class names ("street", "grass", "dirt",
+/// "other": train the 2D boundary of each under that name, `tread train --terrain street`). The material at a
+/// point is its cell's most likely
 /// class, with the fused probability of that class, so a cell the map is unsure of makes its beams risky
 /// (LevelParams::min_material_probability). A point outside the map's window, in a cell the map has not
 /// classified yet, or without odometry (NaN) has no material (-1): the classifier scores it with the tightest
@@ -25,8 +27,9 @@ class TerrainClassMaterialSource final : public MaterialSource {
   /// The map as of its last finished update, nullptr before the first (TerrainMapperThread::map()).
   using MapProvider = std::function<std::shared_ptr<const TerrainClassMap>()>;
 
-  /// @throw std::invalid_argument for an empty provider.
-  explicit TerrainClassMaterialSource(MapProvider provider);
+  /// @param names the boundary terrain name of each class (kTerrainClassCount of them); empty: the class
+  ///   names. @throw std::invalid_argument for an empty provider or another number of names.
+  explicit TerrainClassMaterialSource(MapProvider provider, std::vector<std::string> names = {});
 
   /// Reads the provider's current map (one lock in TerrainMapperThread): prefer scanView() per scan.
   MaterialEstimate materialAt(double x, double y) const override;
@@ -39,6 +42,7 @@ class TerrainClassMaterialSource final : public MaterialSource {
 
  private:
   MapProvider provider_;
+  std::shared_ptr<const std::vector<std::string>> names_;  ///< shared with the views, which may outlive this
 };
 
 }  // namespace tread

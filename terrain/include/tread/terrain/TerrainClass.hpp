@@ -61,4 +61,8 @@ struct TerrainThresholds {
 /// A robot's thresholds: Table I, with the classes its YAML lists (`terrain_thresholds`) replaced.
 TerrainThresholds terrainThresholdsOf(const RobotModel& robot);
 
+/// The boundary terrain name of each class (indexed by TerrainClass): the robot YAML's `terrain_materials`,
+/// the class name where it lists none.
+std::vector<std::string> terrainMaterialNamesOf(const RobotModel& robot);
+
 }  // namespace tread
