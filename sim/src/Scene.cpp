@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "tread/core/Limits.hpp"
 #include "tread/io/DescriptionYaml.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
 
@@ -18,6 +19,9 @@ constexpr double kMaxSpeed = 1.2;
 // scans at 10 Hz) and a flight of 1000 steps.
 constexpr double kMaxSimulatedSeconds = 3600.0;
 constexpr int kMaxStairSteps = 1000;
+// A 3D lidar's rings: at most what terrain/'s organizer arranges (organizer.rings <= 256).
+constexpr int kMaxLidarRings = 256;
+constexpr double kMaxLidarRange = 1000.0;  // as a sensor description's range_max (doc/descriptions.md)
 
 SceneMaterial readMaterial(YamlMapReader& r) {
   SceneMaterial m;
@@ -64,7 +68,58 @@ SceneObstacle readObstacle(YamlMapReader& r) {
   return o;
 }
 
+// The `lidar3d:` section: a preset and what the scene changes of it (doc/simulator.md, "3D lidar").
+Status readLidar3d(YamlMapReader& r, const std::string& frame_2d, SceneLidar3d& l) {
+  const std::string name = r.requireString("preset");
+  if (Status st = r.status(); !st.isOk()) return st;
+  auto preset = lidar3dPreset(name);
+  if (!preset) {
+    r.fail("preset", preset.status().message());
+    return r.status();
+  }
+  l = *preset;
+  l.rate_hz = r.getDouble("rate", l.rate_hz, closedRange(l.min_rate_hz, l.max_rate_hz));
+  l.columns = static_cast<int>(std::lround(l.columns_per_second / l.rate_hz));
+  l.noise_sigma = r.getDouble("noise_sigma", l.noise_sigma, closedRange(0.0, 1.0));
+  l.range_min = r.getDouble("range_min", l.range_min, closedRange(0.0, kMaxLidarRange));
+  l.range_max = r.getDouble("range_max", l.range_max, positiveRange(kMaxLidarRange));
+  if (r.status().isOk() && !(l.range_max > l.range_min)) r.fail("range_max", "must be above range_min");
+  l.topic = r.getString("topic", l.topic);
+  if (r.status().isOk() && (l.topic.size() < 2 || l.topic.front() != '/'))
+    r.fail("topic", "must be a topic name starting with '/'");
+  for (const char* taken : {"/scan", "/odom", "/imu", "/tf"})
+    if (r.status().isOk() && l.topic == taken) r.fail("topic", "is a topic of the 2D lidar's bag");
+  l.frame_id = r.getString("frame_id", l.frame_id);
+  if (r.status().isOk() &&
+      (l.frame_id.empty() || l.frame_id == frame_2d || l.frame_id == "base_link" || l.frame_id == "odom"))
+    r.fail("frame_id", "must name a frame of its own (not empty, the 2D lidar's, base_link or odom)");
+  if (Status st = r.status(); !st.isOk()) return st;
+  auto mr = r.childReader("mount");
+  l.mount = readMountPose(mr);
+  if (Status st = mr.finish(); !st.isOk()) return st;
+  return r.finish();
+}
+
 }  // namespace
+
+Expected<SceneLidar3d> lidar3dPreset(const std::string& name) {
+  if (name != "vlp16") return Status::badInput("unknown 3D lidar preset '" + name + "' (known: vlp16)");
+  // Velodyne VLP-16 datasheet: 16 channels, vertical field of view -15 .. +15 deg at 2 deg, 5-20 Hz, 0.2 deg
+  // horizontal resolution at 10 Hz (so 18,000 column firings per second), 100 m range, +-3 cm typical
+  // accuracy (0.02 m taken as the 1-sigma noise). The minimum range is the vlp16_ring preset's.
+  SceneLidar3d l;
+  l.preset = name;
+  for (int r = 0; r < 16; ++r) l.elevations.push_back((-15.0 + 2.0 * r) * std::numbers::pi / 180.0);
+  l.columns_per_second = 18000.0;
+  l.min_rate_hz = 5.0;
+  l.max_rate_hz = 20.0;
+  l.rate_hz = 10.0;
+  l.columns = 1800;
+  l.noise_sigma = 0.02;
+  l.range_min = 0.5;
+  l.range_max = 100.0;
+  return l;
+}
 
 const std::string& obstacleTypeName(ObstacleType type) {
   static const std::array<std::string, kObstacleTypeCount> names = {
@@ -103,6 +158,40 @@ std::string presetNoReturn(const std::string& preset) {
   return "inf";
 }
 
+namespace {
+
+// What loadScene's reader checks key by key, for a scene built in code; plus what only the whole says (the
+// beam-table bound on one turn, names that would collide with the 2D lidar's topics and frames).
+Status validateLidar3d(const SceneLidar3d& l, const std::string& frame_2d, const std::string& where) {
+  const std::string at = where + ": lidar3d: ";
+  const auto rings = static_cast<int>(l.elevations.size());
+  if (rings < 1 || rings > kMaxLidarRings)
+    return Status::badInput(at + "needs 1 .. " + std::to_string(kMaxLidarRings) + " rings");
+  for (int r = 0; r < rings; ++r) {
+    const double e = l.elevations[static_cast<size_t>(r)];
+    if (!(std::abs(e) <= std::numbers::pi / 2) || (r > 0 && !(e > l.elevations[static_cast<size_t>(r - 1)])))
+      return Status::badInput(at + "ring elevations must rise from ring 0, within +-pi/2");
+  }
+  if (!(l.rate_hz > 0.0 && l.rate_hz <= 1000.0)) return Status::badInput(at + "rate must be in (0, 1000] Hz");
+  // One turn is one record of truth/cloud_labels.tbt, whose beam count the beam table bounds.
+  if (l.columns < 1 || static_cast<int64_t>(l.columns) * rings > kMaxBeamCount)
+    return Status::badInput(at + std::to_string(rings) + " rings x " + std::to_string(l.columns) +
+                            " columns: a turn may hold 1 .. " + std::to_string(kMaxBeamCount) + " beams");
+  if (!(l.noise_sigma >= 0.0 && l.noise_sigma <= 1.0))
+    return Status::badInput(at + "noise_sigma must be in [0, 1] m");
+  if (!(l.range_min >= 0.0 && l.range_max > l.range_min && l.range_max <= kMaxLidarRange))
+    return Status::badInput(at + "needs 0 <= range_min < range_max <= 1000 m");
+  if (l.topic.size() < 2 || l.topic.front() != '/')
+    return Status::badInput(at + "topic must be a topic name starting with '/'");
+  for (const char* taken : {"/scan", "/odom", "/imu", "/tf"})
+    if (l.topic == taken) return Status::badInput(at + "topic " + l.topic + " is the 2D lidar bag's own");
+  if (l.frame_id.empty() || l.frame_id == frame_2d || l.frame_id == "base_link" || l.frame_id == "odom")
+    return Status::badInput(at + "frame_id must be a frame of its own (not '" + l.frame_id + "')");
+  return Status::ok();
+}
+
+}  // namespace
+
 Status validateScene(const Scene& s) {
   const std::string where = s.file.empty() ? "scene '" + s.name + "'" : s.file;
   if (s.materials.empty()) return Status::badInput(where + ": no materials");
@@ -136,6 +225,9 @@ Status validateScene(const Scene& s) {
   if (!(simulated <= kMaxSimulatedSeconds))
     return Status::badInput(where + ": simulates " + std::to_string(simulated) + " s, more than the " +
                             std::to_string(static_cast<int>(kMaxSimulatedSeconds)) + " s accepted");
+  if (s.lidar3d) {
+    if (Status st = validateLidar3d(*s.lidar3d, s.sensor.frame_id, where); !st.isOk()) return st;
+  }
   for (const auto& o : s.obstacles)
     if (o.steps > kMaxStairSteps)
       return Status::badInput(where + ": stairs of " + std::to_string(o.steps) + " steps, more than the " +
@@ -300,6 +392,13 @@ Expected<Scene> loadScene(const std::string& path) {
     s.sensor.time_increment = sr.getNonNegative("time_increment", presetTimeIncrement(s.sensor.model));
     s.sensor.frame_id = sr.getString("frame_id", "laser");
     if (Status st = sr.finish(); !st.isOk()) return st;
+  }
+
+  if (r.has("lidar3d")) {
+    YamlMapReader lr = r.childReader("lidar3d");
+    SceneLidar3d l;
+    if (Status st = readLidar3d(lr, s.sensor.frame_id, l); !st.isOk()) return st;
+    s.lidar3d = std::move(l);
   }
 
   {

@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <optional>
 
 #include <yaml-cpp/yaml.h>
 
@@ -115,6 +117,65 @@ std::string classesYaml(const Simulator& sim) {
   return std::string(out.c_str()) + "\n";
 }
 
+// truth/cloud_labels.tbt: one record per turn of the 3D lidar (its cloud's stamp), one value per beam of the
+// turn (beam = column * rings + ring); the cloud holds the beams whose class is not no_return, in that order.
+BeamTableHeader cloudTruthHeader(const Scene& scene, uint64_t seed, const Simulator& sim) {
+  const RotatingLidar& l = *sim.lidar3d();
+  BeamTableHeader h;
+  h.kind = "cloud_truth";
+  h.beam_count = l.beamCount();
+  h.columns = {{"class", BeamColumnType::U8},    {"obstacle_type", BeamColumnType::U8},
+               {"material", BeamColumnType::U8}, {"hit_x", BeamColumnType::F32},
+               {"hit_y", BeamColumnType::F32},   {"hit_z", BeamColumnType::F32}};
+  h.meta["scene"] = scene.name;
+  h.meta["seed"] = std::to_string(seed);
+  h.meta["preset"] = l.lidar().preset;
+  h.meta["robot"] = scene.robot.name;
+  h.meta["rings"] = std::to_string(l.rings());
+  h.meta["columns"] = std::to_string(l.columns());
+  h.meta["beam_order"] = "column * rings + ring";
+  h.meta["topic"] = l.lidar().topic;
+  h.meta["clouds"] = std::to_string(sim.cloudCount());
+  return h;
+}
+
+void fillCloudRecord(const SimulatedCloud& c, BeamTableRecord& rec) {
+  const CloudTruth& t = c.truth;
+  const size_t n = t.cls.size();
+  rec.stamp_ns = c.cloud.stamp_ns;
+  rec.columns.resize(6);
+  for (auto& col : rec.columns) col.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    rec.columns[0][i] = t.cls[i];
+    rec.columns[1][i] = t.obstacle_type[i];
+    rec.columns[2][i] = t.material[i];
+    rec.columns[3][i] = t.hit[i].x();
+    rec.columns[4][i] = t.hit[i].y();
+    rec.columns[5][i] = t.hit[i].z();
+  }
+}
+
+std::string lidar3dYaml(const RotatingLidar& l) {
+  const SceneLidar3d& s = l.lidar();
+  YAML::Emitter out;
+  out.SetDoublePrecision(10);
+  out << YAML::BeginMap;
+  out << YAML::Key << "preset" << YAML::Value << s.preset;
+  out << YAML::Key << "topic" << YAML::Value << s.topic;
+  out << YAML::Key << "frame_id" << YAML::Value << s.frame_id;
+  out << YAML::Key << "rings" << YAML::Value << l.rings();
+  out << YAML::Key << "columns" << YAML::Value << l.columns();
+  out << YAML::Key << "elevations" << YAML::Value << YAML::Flow << s.elevations;
+  out << YAML::Key << "rate_hz" << YAML::Value << s.rate_hz;
+  out << YAML::Key << "noise_sigma" << YAML::Value << s.noise_sigma;
+  out << YAML::Key << "range_min" << YAML::Value << s.range_min;
+  out << YAML::Key << "range_max" << YAML::Value << s.range_max;
+  out << YAML::Key << "mount" << YAML::Value;
+  emitMountPose(out, s.mount);
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
 TransformMessage transform(int64_t stamp, const std::string& parent, const std::string& child, double x,
                            double y, double z, const Eigen::Quaterniond& q) {
   TransformMessage t;
@@ -128,11 +189,13 @@ TransformMessage transform(int64_t stamp, const std::string& parent, const std::
 
 Status simulateInto(const Scene& scene, uint64_t seed, BagWriter& bag, const std::string& truth_dir) {
   Simulator sim(scene, seed);
-  for (const auto& [name, type] :
-       std::vector<std::pair<std::string, std::string>>{{"/scan", ros_types::kLaserScan},
-                                                        {"/odom", ros_types::kOdometry},
-                                                        {"/imu", ros_types::kImu},
-                                                        {"/tf", ros_types::kTf}}) {
+  std::vector<std::pair<std::string, std::string>> topics = {{"/scan", ros_types::kLaserScan},
+                                                             {"/odom", ros_types::kOdometry},
+                                                             {"/imu", ros_types::kImu},
+                                                             {"/tf", ros_types::kTf}};
+  const RotatingLidar* lidar = sim.lidar3d();
+  if (lidar) topics.emplace_back(lidar->lidar().topic, ros_types::kPointCloud2);
+  for (const auto& [name, type] : topics) {
     BagTopic t;
     t.name = name;
     t.type = type;
@@ -152,12 +215,42 @@ Status simulateInto(const Scene& scene, uint64_t seed, BagWriter& bag, const std
   auto poses =
       BeamTableWriter::create((fs::path(truth_dir) / "poses.tbt").string(), posesHeader(scene, seed, sim));
   if (!poses) return poses.status();
+  std::optional<BeamTableWriter> cloud_writer;
+  if (lidar) {
+    auto w = BeamTableWriter::create((fs::path(truth_dir) / "cloud_labels.tbt").string(),
+                                     cloudTruthHeader(scene, seed, sim));
+    if (!w) return w.status();
+    cloud_writer.emplace(std::move(*w));
+    if (Status s = writeFileAtomic((fs::path(truth_dir) / "lidar3d.yaml").string(), lidar3dYaml(*lidar)); !s)
+      return s;
+  }
 
   const MountPose& mount = sim.sensor().mount();
   const Eigen::Quaterniond mount_q(mount.rotation());
+  const MountPose mount3d = lidar ? lidar->lidar().mount : MountPose{};
+  const Eigen::Quaterniond mount3d_q(mount3d.rotation());
   SimulatedFrame f;
-  BeamTableRecord rec, pose_rec;
+  SimulatedCloud cloud;
+  bool have_cloud = lidar && sim.nextCloud(cloud);
+  BeamTableRecord rec, pose_rec, cloud_rec;
   BagMessage msg;
+  // The 2D messages go out exactly as they did before there was a 3D lidar; each turn of the 3D lidar is
+  // written (with its truth record) just before the first 2D message logged after it, so the bag is in
+  // log-time order with it (a driver publishes a turn when it is complete: log time = stamp + one period).
+  // Writes the pending turns logged at or before `until_ns`.
+  auto writeClouds = [&](int64_t until_ns) -> Status {
+    for (; have_cloud && cloud.log_time_ns <= until_ns; have_cloud = sim.nextCloud(cloud)) {
+      if (Status s = bag.write({lidar->lidar().topic, cloud.log_time_ns, encodePointCloud2(cloud.cloud)}); !s)
+        return s;
+      fillCloudRecord(cloud, cloud_rec);
+      if (Status s = cloud_writer->append(cloud_rec); !s.isOk()) return s;
+    }
+    return Status::ok();
+  };
+  auto write = [&](const BagMessage& m) -> Status {
+    if (Status s = writeClouds(m.log_time_ns); !s.isOk()) return s;
+    return bag.write(m);
+  };
   while (sim.next(f)) {
     const int64_t t = f.scan.stamp_ns;
     TfMessage tf;
@@ -167,24 +260,31 @@ Status simulateInto(const Scene& scene, uint64_t seed, BagWriter& bag, const std
         transform(t, "odom", "base_link", f.odom.position[0], f.odom.position[1], 0.0, oq));
     tf.transforms.push_back(
         transform(t, "base_link", scene.sensor.frame_id, mount.x, mount.y, mount.z, mount_q));
+    if (lidar)
+      tf.transforms.push_back(
+          transform(t, "base_link", lidar->lidar().frame_id, mount3d.x, mount3d.y, mount3d.z, mount3d_q));
     const std::pair<const char*, std::vector<uint8_t>> out[] = {
         {"/odom", encodeOdometry(f.odom)}, {"/imu", encodeImu(f.imu)}, {"/tf", encodeTf(tf)}};
     for (const auto& [topic, data] : out) {
       msg.topic = topic;
       msg.log_time_ns = t;
       msg.data = data;
-      if (Status s = bag.write(msg); !s.isOk()) return s;
+      if (Status s = write(msg); !s.isOk()) return s;
     }
     // A driver publishes the scan when its sweep is complete.
     msg.topic = "/scan";
     msg.log_time_ns = t + static_cast<int64_t>(std::llround(f.scan.scan_time * 1e9));
     msg.data = encodeLaserScan(f.scan);
-    if (Status s = bag.write(msg); !s.isOk()) return s;
+    if (Status s = write(msg); !s.isOk()) return s;
     fillRecord(f, rec);
     if (Status s = writer->append(rec); !s.isOk()) return s;
     fillPoseRecord(f, pose_rec);
     if (Status s = poses->append(pose_rec); !s.isOk()) return s;
   }
+  // Turns that end after the last scan's message.
+  if (Status s = writeClouds(std::numeric_limits<int64_t>::max()); !s.isOk()) return s;
+  if (cloud_writer)
+    if (Status s = cloud_writer->close(); !s.isOk()) return s;
   if (Status s = poses->close(); !s.isOk()) return s;
   return writer->close();
 }

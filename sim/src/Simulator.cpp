@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -101,6 +102,9 @@ struct Simulator::Impl {
   int64_t frame = 0;
   SimRandom rng;
   double vib_phase[2][3] = {};
+  std::optional<RotatingLidar> lidar3d;
+  int64_t clouds = 0;
+  int64_t cloud = 0;
   // Odometry integration state.
   double odom_x = 0.0, odom_y = 0.0, odom_yaw = 0.0;
   PlanarPose last_true;
@@ -193,6 +197,11 @@ struct Simulator::Impl {
   }
 
   Eigen::Isometry3d sensorPose(double t, bool with_vibration) const {
+    return basePose(t, with_vibration) * sensor.mount().transform();
+  }
+
+  // The base frame in the world: the path's pose on the terrain, with its pitch and roll (and vibration).
+  Eigen::Isometry3d basePose(double t, bool with_vibration) const {
     const PlanarPose p = poseAt(t);
     double pitch, roll;
     terrainAttitude(p, pitch, roll);
@@ -205,7 +214,7 @@ struct Simulator::Impl {
     Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
     base.linear() = rpyQuaternion(roll, pitch, p.yaw).toRotationMatrix();
     base.translation() = Eigen::Vector3d(p.x, p.y, geometry.terrainHeight(p.x, p.y));
-    return base * sensor.mount().transform();
+    return base;
   }
 
   double castLimit() const { return sensor.rangeMax() + 0.5; }
@@ -251,6 +260,10 @@ Simulator::Simulator(const Scene& scene, uint64_t seed) {
   m.frames = static_cast<int64_t>(std::floor(m.duration / m.period + 1e-9));
   for (auto& axis : m.vib_phase)
     for (double& ph : axis) ph = m.rng.uniform(0.0, 2.0 * kPi);
+  if (scene.lidar3d) {
+    m.lidar3d.emplace(*scene.lidar3d, seed);
+    m.clouds = static_cast<int64_t>(std::floor(m.duration / (m.lidar3d->periodNs() * 1e-9) + 1e-9));
+  }
   // The bias calibration must recover: intrinsic + the floor material's terms at the start pose.
   const Eigen::Isometry3d pose = m.sensorPose(0.0, false);
   m.true_bias = m.intrinsic;
@@ -292,6 +305,28 @@ const Scene& Simulator::scene() const {
 }
 PlanarPose Simulator::poseAt(double t) const {
   return impl_->poseAt(t);
+}
+const RotatingLidar* Simulator::lidar3d() const {
+  return impl_->lidar3d ? &*impl_->lidar3d : nullptr;
+}
+int64_t Simulator::cloudCount() const {
+  return impl_->clouds;
+}
+
+bool Simulator::nextCloud(SimulatedCloud& c) {
+  Impl& m = *impl_;
+  if (!m.lidar3d || m.cloud >= m.clouds) return false;
+  const int64_t offset_ns = m.cloud * m.lidar3d->periodNs();
+  ++m.cloud;
+  const double t = offset_ns * 1e-9;
+  const int64_t stamp = kEpochNs + offset_ns;
+  // The whole turn from the pose at its stamp: the robot moves at most 0.12 m (1.2 m/s) during a 10 Hz turn.
+  const Eigen::Isometry3d pose = m.basePose(t, true) * m.scene.lidar3d->mount.transform();
+  m.lidar3d->castTurn(m.geometry, m.scene, pose, stamp, c);
+  c.log_time_ns = stamp + m.lidar3d->periodNs();
+  c.true_pose = m.poseAt(t);
+  c.true_pose.stamp_ns = stamp;
+  return true;
 }
 
 bool Simulator::next(SimulatedFrame& f) {

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
@@ -89,6 +90,84 @@ TEST(Scene, MissingMaterialNamesKeyAndLine) {
 
 TEST(Scene, SpeedAboveTheModelledLimitIsRejected) {
   expectBad(replaced(kGood, "speed: 0.5", "speed: 3.0"), "path.waypoints[1].speed", 15);
+}
+
+const char* kLidar3d = R"(lidar3d:
+  preset: vlp16
+  mount: {z: 1.0}
+)";
+
+TEST(Scene, Lidar3dSectionTakesThePresetAndWhatTheSceneSets) {
+  test::TempDir dir;
+  auto plain = loadScene(writeScene(dir, kGood));
+  ASSERT_TRUE(plain) << plain.status().message();
+  EXPECT_FALSE(plain->lidar3d) << "no lidar3d section: no 3D lidar";
+  auto s = loadScene(writeScene(dir, std::string(kGood) + kLidar3d));
+  ASSERT_TRUE(s) << s.status().message();
+  ASSERT_TRUE(s->lidar3d);
+  const SceneLidar3d& l = *s->lidar3d;
+  EXPECT_EQ(l.preset, "vlp16");
+  ASSERT_EQ(l.elevations.size(), 16u);
+  EXPECT_NEAR(l.elevations.front(), -15.0 * std::numbers::pi / 180.0, 1e-12);
+  EXPECT_NEAR(l.elevations.back(), 15.0 * std::numbers::pi / 180.0, 1e-12);
+  EXPECT_EQ(l.columns, 1800);
+  EXPECT_DOUBLE_EQ(l.rate_hz, 10.0);
+  EXPECT_DOUBLE_EQ(l.noise_sigma, 0.02);
+  EXPECT_DOUBLE_EQ(l.range_max, 100.0);
+  EXPECT_DOUBLE_EQ(l.mount.z, 1.0);
+  EXPECT_EQ(l.topic, "/points");
+  EXPECT_EQ(l.frame_id, "velodyne");
+  // At 20 Hz the VLP-16 fires half as many columns per turn.
+  auto fast = loadScene(writeScene(dir, std::string(kGood) + kLidar3d +
+                                            "  rate: 20\n  noise_sigma: 0.03\n  topic: /velodyne_points\n"
+                                            "  frame_id: lidar\n  range_min: 1\n  range_max: 50\n"));
+  ASSERT_TRUE(fast) << fast.status().message();
+  EXPECT_EQ(fast->lidar3d->columns, 900);
+  EXPECT_DOUBLE_EQ(fast->lidar3d->noise_sigma, 0.03);
+  EXPECT_EQ(fast->lidar3d->topic, "/velodyne_points");
+  EXPECT_EQ(fast->lidar3d->frame_id, "lidar");
+  EXPECT_DOUBLE_EQ(fast->lidar3d->range_min, 1.0);
+  EXPECT_DOUBLE_EQ(fast->lidar3d->range_max, 50.0);
+}
+
+TEST(Scene, BadLidar3dKeysNameTheKeyAndLine) {
+  // The section starts at line 19 of the scene; its keys follow.
+  const std::string base = std::string(kGood) + kLidar3d;
+  const std::pair<std::string, std::pair<std::string, int>> cases[] = {
+      {"  colour: red\n", {"lidar3d.colour", 22}},
+      {"  rate: 30\n", {"lidar3d.rate", 22}},
+      {"  rate: fast\n", {"lidar3d.rate", 22}},
+      {"  noise_sigma: -0.01\n", {"lidar3d.noise_sigma", 22}},
+      {"  range_min: 20\n  range_max: 10\n", {"lidar3d.range_max", 23}},
+      {"  topic: /scan\n", {"lidar3d.topic", 22}},
+      {"  topic: points\n", {"lidar3d.topic", 22}},
+      {"  frame_id: laser\n", {"lidar3d.frame_id", 22}},
+      {"  frame_id: [a]\n", {"lidar3d.frame_id", 22}},
+  };
+  for (const auto& [extra, want] : cases) expectBad(base + extra, want.first, want.second);
+  expectBad(replaced(base, "preset: vlp16", "preset: hdl32"), "lidar3d.preset", 20);
+  expectBad(replaced(base, "  preset: vlp16\n", ""), "lidar3d.preset", 20);
+  expectBad(replaced(base, "mount: {z: 1.0}", "mount: {z: 1000}"), "lidar3d.mount.z", 21);
+  expectBad(replaced(base, "mount: {z: 1.0}", "mount: {height: 1}"), "lidar3d.mount.height", 21);
+  expectBad(std::string(kGood) + "lidar3d: vlp16\n", "lidar3d", 19);
+}
+
+TEST(Scene, ValidateSceneChecksALidar3dBuiltInCode) {
+  test::TempDir dir;
+  auto s = loadScene(writeScene(dir, std::string(kGood) + kLidar3d));
+  ASSERT_TRUE(s) << s.status().message();
+  EXPECT_TRUE(validateScene(*s).isOk());
+  Scene too_many = *s;
+  too_many.lidar3d->columns = 10000;  // 16 x 10000 beams: beyond the beam table's bound of one record
+  EXPECT_EQ(validateScene(too_many).code(), StatusCode::BadInput);
+  EXPECT_NE(validateScene(too_many).message().find("100000"), std::string::npos)
+      << validateScene(too_many).message();
+  Scene unsorted = *s;
+  std::swap(unsorted.lidar3d->elevations[0], unsorted.lidar3d->elevations[1]);
+  EXPECT_EQ(validateScene(unsorted).code(), StatusCode::BadInput);
+  Scene same_frame = *s;
+  same_frame.lidar3d->frame_id = same_frame.sensor.frame_id;
+  EXPECT_EQ(validateScene(same_frame).code(), StatusCode::BadInput);
 }
 
 TEST(Scene, ShippedScenesLoad) {

@@ -10,6 +10,7 @@
 #include "TestData.hpp"
 #include "tread/io/Bag.hpp"
 #include "tread/io/BeamTableFile.hpp"
+#include "tread/io/RosMessages.hpp"
 #include "tread/sim/Simulator.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
 
@@ -120,6 +121,120 @@ TEST(SimulationWriter, WritesTheTruePoseOfEveryScanAndTheObjects) {
   EXPECT_EQ((*objects)["robot"]["name"].as<std::string>(), s.robot.name);
   for (size_t k = 0; k < s.obstacles.size(); ++k)
     EXPECT_EQ((*objects)["objects"][k]["type"].as<std::string>(), s.obstacles[k].type) << k;
+}
+
+TEST(SimulationWriter, WritesThe3dLidarsCloudsInLogOrderWithTheirTruth) {
+  auto loaded = loadScene((test::sourceDir() / "data/scenes/mixed_street_3d.yaml").string());
+  ASSERT_TRUE(loaded) << loaded.status().message();
+  Scene s = *loaded;
+  s.duration = 1.2;
+  for (BagStorage storage : {BagStorage::Sqlite3, BagStorage::Mcap}) {
+    test::TempDir dir;
+    const std::string bag = (dir / "bag").string();
+    ASSERT_TRUE(writeSimulation(s, 9, bag, storage).isOk());
+    Simulator sim(s, 9);
+    ASSERT_EQ(sim.cloudCount(), 12);
+    auto reader = BagReader::open(bag);
+    ASSERT_TRUE(reader) << reader.status().message();
+    bool listed = false;
+    for (const auto& t : (*reader)->topics())
+      if (t.name == "/points") listed = t.type == "sensor_msgs/msg/PointCloud2" && t.message_count == 12;
+    EXPECT_TRUE(listed);
+    auto table = readBeamTable(bag + "/truth/cloud_labels.tbt");
+    ASSERT_TRUE(table) << table.status().message();
+    EXPECT_EQ(table->header.kind, "cloud_truth");
+    EXPECT_EQ(table->header.beam_count, 28800);
+    ASSERT_EQ(table->records.size(), 12u);
+    const int cls = table->header.columnIndex("class"), hx = table->header.columnIndex("hit_x");
+    ASSERT_GE(
+        std::min({cls, hx, table->header.columnIndex("obstacle_type"), table->header.columnIndex("material"),
+                  table->header.columnIndex("hit_y"), table->header.columnIndex("hit_z")}),
+        0);
+    // In log-time order with the other topics; each cloud is the simulator's, with one truth record (same
+    // stamp) whose returned beams are its points; the 3D lidar's mount is in /tf beside the 2D one's.
+    BagMessage msg;
+    int64_t last = 0;
+    int clouds = 0, tf_with_lidar = 0;
+    SimulatedCloud want;
+    for (;;) {
+      auto more = (*reader)->next(msg);
+      ASSERT_TRUE(more) << more.status().message();
+      if (!*more) break;
+      EXPECT_GE(msg.log_time_ns, last) << msg.topic;
+      last = msg.log_time_ns;
+      if (msg.topic == "/tf") {
+        auto tf = decodeTf(msg.data);
+        ASSERT_TRUE(tf);
+        for (const auto& t : tf->transforms)
+          if (t.child_frame_id == "velodyne") {
+            ++tf_with_lidar;
+            EXPECT_EQ(t.frame_id, "base_link");
+            EXPECT_DOUBLE_EQ(t.translation[2], s.lidar3d->mount.z);
+          }
+      }
+      if (msg.topic != "/points") continue;
+      ASSERT_TRUE(sim.nextCloud(want));
+      EXPECT_EQ(msg.log_time_ns, want.log_time_ns);
+      auto cloud = decodePointCloud2(msg.data);
+      ASSERT_TRUE(cloud) << cloud.status().message();
+      EXPECT_EQ(cloud->data, want.cloud.data);
+      const BeamTableRecord& rec = table->records[static_cast<size_t>(clouds)];
+      EXPECT_EQ(rec.stamp_ns, cloud->stamp_ns);
+      uint32_t returned = 0;
+      for (size_t b = 0; b < 28800; ++b) {
+        returned += rec.columns[static_cast<size_t>(cls)][b] != 2.0f;
+        if (want.truth.point[b] >= 0)
+          EXPECT_EQ(rec.columns[static_cast<size_t>(hx)][b], want.truth.hit[b].x()) << b;
+      }
+      EXPECT_EQ(returned, cloud->width);
+      ++clouds;
+    }
+    EXPECT_EQ(clouds, 12);
+    EXPECT_EQ(tf_with_lidar, sim.frameCount());
+    auto lidar = loadYamlFile(bag + "/truth/lidar3d.yaml");
+    ASSERT_TRUE(lidar) << lidar.status().message();
+    EXPECT_EQ((*lidar)["rings"].as<int>(), 16);
+    EXPECT_EQ((*lidar)["columns"].as<int>(), 1800);
+    EXPECT_EQ((*lidar)["topic"].as<std::string>(), "/points");
+    EXPECT_NEAR((*lidar)["mount"]["z"].as<double>(), s.lidar3d->mount.z, 1e-12);
+  }
+}
+
+TEST(SimulationWriter, AScene3dLidarLeavesTheOtherFilesOfTheBagAsTheyWere) {
+  // The 2D topics and truth of a scene with the 3D lidar equal those of the same scene without it (the /tf
+  // messages aside, which gain the 3D lidar's transform).
+  auto loaded = loadScene((test::sourceDir() / "data/scenes/mixed_street_3d.yaml").string());
+  ASSERT_TRUE(loaded) << loaded.status().message();
+  Scene with = *loaded;
+  with.duration = 0.6;
+  Scene without = with;
+  without.lidar3d.reset();
+  test::TempDir a, b;
+  ASSERT_TRUE(writeSimulation(with, 4, (a / "bag").string(), BagStorage::Mcap).isOk());
+  ASSERT_TRUE(writeSimulation(without, 4, (b / "bag").string(), BagStorage::Mcap).isOk());
+  for (const char* file : {"labels.tbt", "poses.tbt", "sensor.yaml", "classes.yaml", "objects.yaml"})
+    EXPECT_EQ(slurp(a / "bag/truth" / file), slurp(b / "bag/truth" / file)) << file;
+  EXPECT_FALSE(fs::exists(b / "bag/truth/cloud_labels.tbt"));
+  auto ra = BagReader::open((a / "bag").string()), rb = BagReader::open((b / "bag").string());
+  ASSERT_TRUE(ra && rb);
+  BagMessage ma, mb;
+  int compared = 0;
+  for (;;) {
+    auto more = (*rb)->next(mb);
+    ASSERT_TRUE(more);
+    if (!*more) break;
+    do {
+      auto more_a = (*ra)->next(ma);
+      ASSERT_TRUE(more_a && *more_a);
+    } while (ma.topic == "/points");
+    ASSERT_EQ(ma.topic, mb.topic);
+    EXPECT_EQ(ma.log_time_ns, mb.log_time_ns);
+    if (mb.topic != "/tf") {
+      EXPECT_EQ(ma.data, mb.data) << mb.topic << " at " << mb.log_time_ns;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 80);
 }
 
 TEST(SimulationWriter, CommandLineSimulatesAScene) {

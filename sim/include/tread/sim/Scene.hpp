@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tread/core/MountPose.hpp"
 #include "tread/core/RobotModel.hpp"
 #include "tread/core/SensorModel.hpp"
 #include "tread/core/Status.hpp"
@@ -130,6 +131,28 @@ struct SceneSensor {
   std::string frame_id = "laser";
 };
 
+/// A rotating multi-ring (3D) lidar on the same robot, optional (scene key `lidar3d`, doc/simulator.md, "3D
+/// lidar"). One turn fires `columns` columns of all rings, published as one PointCloud2.
+struct SceneLidar3d {
+  std::string preset;               ///< preset name ("vlp16")
+  std::vector<double> elevations;   ///< per ring, ascending [rad]: ring 0 is the lowest (the drivers' `ring`)
+  double columns_per_second = 0.0;  ///< the preset's column firings per second: columns = this / rate
+  double min_rate_hz = 0.0, max_rate_hz = 0.0;  ///< rotation rates the preset supports
+  double rate_hz = 10.0;                        ///< turns (clouds) per second
+  int columns = 0;                              ///< firings per turn (columns_per_second / rate_hz, rounded)
+  double noise_sigma = 0.0;  ///< range noise, 1 sigma [m] (the preset's figure unless the scene sets it)
+  double range_min = 0.0;    ///< nearer returns are dropped [m]
+  double range_max = 0.0;    ///< farther returns are dropped [m]
+  MountPose mount;           ///< the TRUE mount on the base frame
+  std::string topic = "/points";
+  std::string frame_id = "velodyne";
+};
+
+/// The built-in 3D lidar presets: "vlp16" (16 rings at -15 .. +15 deg every 2 deg, 18,000 columns per second:
+/// 1800 per turn at 10 Hz, 5-20 Hz, 0.02 m noise, 0.5-100 m), with rate, columns and the mount at their
+/// defaults. @return BadInput naming the known presets for another name.
+Expected<SceneLidar3d> lidar3dPreset(const std::string& name);
+
 /// A whole simulated world.
 struct Scene {
   std::string name;
@@ -146,6 +169,7 @@ struct Scene {
   SceneVibration vibration;
   SceneOdometry odometry;
   SceneSensor sensor;
+  std::optional<SceneLidar3d> lidar3d;  ///< the optional 3D lidar (none: the bag holds the 2D lidar only)
   RobotModel robot;
   double duration = 0.0;  ///< [s]; 0 = the path's duration
 

@@ -16,6 +16,7 @@
 #include "tread/core/Status.hpp"
 #include "tread/io/Bag.hpp"
 #include "tread/io/RosMessages.hpp"
+#include "tread/sim/RotatingLidar.hpp"
 #include "tread/sim/Scene.hpp"
 #include "tread/sim/SceneGeometry.hpp"
 
@@ -65,6 +66,15 @@ class Simulator {
   int64_t frameCount() const;
   /// Simulates the next scan. @return false at the end.
   bool next(SimulatedFrame& frame);
+  /// The scene's 3D lidar (Scene::lidar3d), or nullptr when it has none.
+  const RotatingLidar* lidar3d() const;
+  /// Turns of the 3D lidar over the scene's duration (0 without one).
+  int64_t cloudCount() const;
+  /// Simulates the 3D lidar's next turn: cast from the robot's true pose with vibration at the turn's stamp
+  /// (turn k at k / rate). Independent of next(): its own random stream, so the 2D frames are the same with
+  /// and without the 3D lidar, and clouds and scans may be drawn in any interleaving.
+  /// @return false at the end, or when the scene has no 3D lidar.
+  bool nextCloud(SimulatedCloud& cloud);
   const std::vector<std::string>& obstacleTypeNames() const;
   const std::vector<std::string>& materialNames() const;
   const SceneGeometry& geometry() const;
@@ -80,9 +90,10 @@ class Simulator {
 /// The per-beam intrinsic bias table of a sensor serial: a smooth part plus a random part, |b| <= max_abs.
 std::vector<double> intrinsicBiasTable(uint64_t serial, int beam_count, double max_abs);
 
-/// Simulates a whole scene into a ROS 2 bag (/scan, /odom, /imu, /tf) plus BAG/truth/ (labels.tbt,
-/// sensor.yaml, classes.yaml, objects.yaml, poses.tbt; doc/simulator.md). @return BadInput / IoError naming
-/// the path; nothing is left on failure.
+/// Simulates a whole scene into a ROS 2 bag (/scan, /odom, /imu, /tf; with a 3D lidar also its PointCloud2
+/// topic, in log-time order with the rest) plus BAG/truth/ (labels.tbt, sensor.yaml, classes.yaml,
+/// objects.yaml, poses.tbt; with a 3D lidar also cloud_labels.tbt and lidar3d.yaml; doc/simulator.md).
+/// @return BadInput / IoError naming the path; nothing is left on failure.
 Status writeSimulation(const Scene& scene, uint64_t seed, const std::string& bag_path, BagStorage storage);
 
 }  // namespace tread
