@@ -78,11 +78,13 @@ class ClassifyCommand : public Command {
                    "svdd, bag input: the terrain forest of `tread terrain3d train`; the bag's 3D clouds build the "
                    "terrain-class map, which picks each beam's boundary (materials street, grass, dirt, other)");
     sub.add_option("--cloud-sensor", cloud_sensor_,
-                   "with --terrain-forest: the robot YAML's sensors entry (name) of the 3D lidar: its mount");
-    sub.add_option("--cloud-topic", cloud_topic_, "with --terrain-forest: the PointCloud2 topic")
+                   "bag input: the robot YAML's sensors entry (name) of the 3D lidar, whose mount places the "
+                   "bag's clouds: the 3D obstacle detector's cells enter the grid (with --terrain-forest the "
+                   "clouds build the terrain-class map too)");
+    sub.add_option("--cloud-topic", cloud_topic_, "with --cloud-sensor: the PointCloud2 topic")
         ->capture_default_str();
     sub.add_option("--terrain-config", terrain_config_,
-                   "with --terrain-forest: terrain.yaml, the 3D obstacle detector's and the class map's "
+                   "with --cloud-sensor: terrain.yaml, the 3D obstacle detector's and the class map's "
                    "parameters (default: built-in, rings from the clouds' ring field)");
     sub.add_option(
         "--model", model_,
@@ -166,8 +168,14 @@ class ClassifyCommand : public Command {
     if (!loaded) return reportStatus(loaded.status());
     if (Status s = checkRobotFiles(paths, in_, *loaded); !s) return reportStatus(s);
     setRobotStepLimits(runtime, *loaded->robot);
-    std::unique_ptr<BeamClassifier> classifier;
+    if (Status s = makeCloudInput(*loaded); !s) return reportStatus(s);
     Predictions pred;
+    if (!cloud_sensor_.empty()) {
+      pred.meta["cloud_sensor"] = cloud_sensor_;
+      pred.meta["cloud_topic"] = cloud_topic_;
+      if (!terrain_config_.empty()) pred.meta["terrain_config"] = terrain_config_;
+    }
+    std::unique_ptr<BeamClassifier> classifier;
     if (method_ == "svdd") {
       auto svdd = makeSvddClassifier(*loaded, *model, runtime.levels);
       if (!svdd) return reportStatus(svdd.status());
@@ -176,12 +184,7 @@ class ClassifyCommand : public Command {
       pred.meta["model"] = model_;
       if (!terrain_.empty()) pred.meta["terrain"] = terrain_;
       if (!material_map_.empty()) pred.meta["material_map"] = material_map_;
-      if (!terrain_forest_.empty()) {
-        pred.meta["terrain_forest"] = terrain_forest_;
-        pred.meta["cloud_sensor"] = cloud_sensor_;
-        pred.meta["cloud_topic"] = cloud_topic_;
-        if (!terrain_config_.empty()) pred.meta["terrain_config"] = terrain_config_;
-      }
+      if (!terrain_forest_.empty()) pred.meta["terrain_forest"] = terrain_forest_;
     } else {
       loaded->config.compute_features = false;  // the baseline reads heights only
       classifier =
@@ -243,6 +246,7 @@ class ClassifyCommand : public Command {
           .field("rejected_scans", sum.rejected_scans)
           .field("drops", sum.drops)
           .field("borrowed_boundary_beams", borrowed_beams_)
+          .field("clouds_placed", terrain_input_ ? terrain_input_->stats().placed : 0)
           .field("clouds_queued", terrain_input_ ? terrain_input_->stats().submitted : 0)
           .field("clouds_without_pose", terrain_input_ ? terrain_input_->stats().no_pose : 0)
           .field("clouds_unreadable", terrain_input_ ? terrain_input_->stats().bad : 0)
@@ -272,8 +276,11 @@ class ClassifyCommand : public Command {
                   << "grid): their beams are unknown\n";
       if (terrain_input_) {
         const TerrainCloudStats& t = terrain_input_->stats();
-        std::cout << "  terrain: " << t.submitted << " clouds into the terrain-class map, " << t.no_pose
-                  << " without odometry at their stamp, " << t.bad << " unreadable (dropped); "
+        if (terrain_input_->mapper())
+          std::cout << "  terrain: " << t.submitted << " clouds into the terrain-class map, ";
+        else
+          std::cout << "  3D: " << t.placed << " clouds through the obstacle detector (no terrain forest), ";
+        std::cout << t.no_pose << " without odometry at their stamp, " << t.bad << " unreadable (dropped); "
                   << t.obstacle_points << " 3D obstacle points into the grid\n";
       }
       for (size_t m = 0; m < sum.health.size(); ++m)
@@ -288,33 +295,38 @@ class ClassifyCommand : public Command {
     }
   }
 
-  /// The options of the terrain-class path: all with --terrain-forest, which needs a bag and svdd.
+  /// The options of the 3D path: --cloud-sensor (a bag's clouds) with its --cloud-topic and --terrain-config;
+  /// --terrain-forest needs it and svdd.
   Status checkTerrainOptions() const {
-    if (terrain_forest_.empty()) {
-      if (!cloud_sensor_.empty() || !terrain_config_.empty())
-        return Status::badInput("--cloud-sensor and --terrain-config apply with --terrain-forest only");
+    if (cloud_sensor_.empty()) {
+      if (!terrain_forest_.empty())
+        return Status::badInput("--terrain-forest needs --cloud-sensor, the 3D lidar's sensors entry");
+      if (!terrain_config_.empty())
+        return Status::badInput("--terrain-config applies with --cloud-sensor only");
       return Status::ok();
     }
-    if (method_ != "svdd")
+    if (!terrain_forest_.empty() && method_ != "svdd")
       return Status::badInput("--terrain-forest applies to --method svdd only (it picks the boundaries)");
-    if (in_.bag.empty()) return Status::badInput("--terrain-forest needs --bag input (its 3D clouds)");
-    if (cloud_sensor_.empty())
-      return Status::badInput("--terrain-forest needs --cloud-sensor, the 3D lidar's sensors entry");
+    if (in_.bag.empty()) return Status::badInput("--cloud-sensor needs --bag input (its 3D clouds)");
     if (cloud_topic_.empty()) return Status::badInput("--cloud-topic must not be empty");
+    return Status::ok();
+  }
+
+  /// With --cloud-sensor: the bag's 3D clouds into the obstacle detector and, with --terrain-forest, the
+  /// terrain-class map.
+  Status makeCloudInput(const LoadedInputs& inputs) {
+    if (cloud_sensor_.empty()) return Status::ok();
+    auto input = makeTerrainCloudInput(terrain_forest_, terrain_config_, in_.robot, *inputs.robot, cloud_sensor_);
+    if (!input) return input.status();
+    terrain_input_ = std::move(*input);
+    // A replay runs faster than real time: it waits for each terrain update, so that its output does not
+    // depend on the machine's speed (a robot's node never waits).
+    terrain_input_->setSynchronous(true);
     return Status::ok();
   }
 
   /// The run's material source: the terrain-class map of the bag's clouds, one terrain or a material map.
   Expected<std::shared_ptr<const MaterialSource>> makeMaterialSource(const LoadedInputs& inputs) {
-    if (!terrain_forest_.empty()) {
-      auto input =
-          makeTerrainCloudInput(terrain_forest_, terrain_config_, in_.robot, *inputs.robot, cloud_sensor_);
-      if (!input) return input.status();
-      terrain_input_ = std::move(*input);
-      // A replay runs faster than real time: it waits for each terrain update, so that its output does not
-      // depend on the machine's speed (a robot's node never waits).
-      terrain_input_->setSynchronous(true);
-    }
     return runMaterialSource(terrain_, material_map_, terrain_input_, *inputs.robot, in_.robot);
   }
 

@@ -57,7 +57,7 @@ Expected<std::shared_ptr<const MaterialSource>> runMaterialSource(
     const std::string& terrain, const std::string& material_map,
     const std::shared_ptr<TerrainCloudInput>& terrain_input, const RobotModel& robot,
     const std::string& robot_file) {
-  if (!terrain_input) return loadMaterialSource(terrain, material_map);
+  if (!terrain_input || !terrain_input->mapper()) return loadMaterialSource(terrain, material_map);
   std::vector<std::string> names = terrainMaterialNamesOf(robot);
   for (const auto& [cls, name] : robot.terrain_materials)
     if (Status s = checkBoundaryKeyPart(name, "terrain"); !s)
@@ -128,17 +128,20 @@ Expected<std::shared_ptr<TerrainCloudInput>> makeTerrainCloudInput(const std::st
     if (!loaded) return loaded.status();
     params = *loaded;
   }
-  auto forest = TerrainForest::load(forest_file);
-  if (!forest) return forest.status();
-  std::shared_ptr<TerrainMapping> mapping;
-  try {
-    mapping = std::make_shared<TerrainMapping>(std::move(*forest), params.class_map);
-  } catch (const std::invalid_argument& e) {
-    return Status::badInput((terrain_config.empty() ? std::string("terrain parameters") : terrain_config) +
-                            ": " + e.what());
+  std::shared_ptr<TerrainMapperThread> worker;
+  if (!forest_file.empty()) {
+    auto forest = TerrainForest::load(forest_file);
+    if (!forest) return forest.status();
+    std::shared_ptr<TerrainMapping> mapping;
+    try {
+      mapping = std::make_shared<TerrainMapping>(std::move(*forest), params.class_map);
+    } catch (const std::invalid_argument& e) {
+      return Status::badInput((terrain_config.empty() ? std::string("terrain parameters") : terrain_config) +
+                              ": " + e.what());
+    }
+    // The input owns the whole mapping through an aliasing pointer to its worker.
+    worker = std::shared_ptr<TerrainMapperThread>(mapping, &mapping->thread);
   }
-  // The input owns the whole mapping through an aliasing pointer to its worker.
-  std::shared_ptr<TerrainMapperThread> worker(mapping, &mapping->thread);
   try {
     return std::make_shared<TerrainCloudInput>(std::move(worker), entry->pose, &params,
                                                terrainThresholdsOf(robot));
@@ -162,12 +165,12 @@ Expected<ClassifierSetup> makeClassifier(const ClassifierFiles& files,
   const int material_choices = !files.terrain.empty() + !files.material_map.empty() + !files.terrain_forest.empty();
   if (svdd && (files.store.empty() || material_choices != 1))
     return Status::badInput("method svdd: needs a store and one of terrain, material_map or terrain_forest");
-  if (files.terrain_forest.empty() != files.cloud_sensor.empty())
-    return Status::badInput("terrain_forest and cloud_sensor: give both (the forest and the 3D lidar's entry)");
+  if (!files.terrain_forest.empty() && files.cloud_sensor.empty())
+    return Status::badInput("terrain_forest needs cloud_sensor (the 3D lidar's entry, whose mount places the clouds)");
   if (!svdd && !files.terrain_forest.empty())
     return Status::badInput("terrain_forest: applies to method svdd only (it picks the boundary per material)");
-  if (!files.terrain_config.empty() && files.terrain_forest.empty())
-    return Status::badInput("terrain_config: applies with terrain_forest only");
+  if (!files.terrain_config.empty() && files.cloud_sensor.empty())
+    return Status::badInput("terrain_config: applies with cloud_sensor only");
   if (!svdd && !files.store.empty()) return Status::badInput("store: applies to method svdd only");
   ClassifierSetup setup;
   auto robot = loadRobotDescription(files.robot);
@@ -206,7 +209,7 @@ Expected<ClassifierSetup> makeClassifier(const ClassifierFiles& files,
     params = *runtime;
   }
   setRobotStepLimits(params, setup.robot);
-  if (!files.terrain_forest.empty()) {
+  if (!files.cloud_sensor.empty()) {
     auto input =
         makeTerrainCloudInput(files.terrain_forest, files.terrain_config, files.robot, setup.robot, files.cloud_sensor);
     if (!input) return input.status();

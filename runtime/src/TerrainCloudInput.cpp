@@ -24,7 +24,7 @@ TerrainCloudInput::TerrainCloudInput(std::shared_ptr<TerrainMapperThread> mapper
       mount_(mount),
       base_to_sensor_(Eigen::Isometry3d::Identity()),
       no_classes_(noClassesParams()) {
-  if (!mapper_) throw std::invalid_argument("TerrainCloudInput: no terrain mapper");
+  if (!mapper_ && !detector) throw std::invalid_argument("TerrainCloudInput: neither a terrain mapper nor a detector");
   base_to_sensor_.linear() = mount.rotation();
   base_to_sensor_.translation() = mount.translation();
   if (detector) detector_.emplace(*detector, thresholds);
@@ -42,7 +42,7 @@ void TerrainCloudInput::detectObstacles(const std::vector<DatasetPoint>& points,
   levelled_to_odom.translation() = sensor_to_odom.translation();
   const Eigen::Isometry3f levelled_to_grid = levelled_to_odom.cast<float>();
   detector_->process(points, tilt, levelled_to_grid);
-  const std::shared_ptr<const TerrainClassMap> map = mapper_->map();
+  const std::shared_ptr<const TerrainClassMap> map = mapper_ ? mapper_->map() : nullptr;
   detector_->pointObstacles(levelled_to_grid, map ? *map : no_classes_, point_states_);
   for (size_t i = 0; i < points.size() && i < point_states_.size(); ++i) {
     if (point_states_[i] != PointObstacle::Obstacle) continue;
@@ -70,7 +70,9 @@ int64_t TerrainCloudInput::onCloud(const PointCloud2Message& cloud, int64_t rece
   Eigen::Isometry3d odom_to_base = Eigen::Isometry3d::Identity();
   odom_to_base.linear() = Eigen::AngleAxisd(pose->yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   odom_to_base.translation() = Eigen::Vector3d(pose->x, pose->y, 0.0);
+  ++stats_.placed;
   if (detector_ && obstacles) detectObstacles(*points, odom_to_base, *obstacles);
+  if (!mapper_) return stamp_ns;
   if (mapper_->submit(std::move(*points), odom_to_base * base_to_sensor_, 1e-9 * static_cast<double>(stamp_ns)))
     ++stats_.submitted;
   else

@@ -245,6 +245,72 @@ TEST(MixedSensorSimulation, The3dDetectorsObstaclesLieOnTheTrueObstaclesAndNoClo
       << classify.out;
 }
 
+/// Occupied global-map cells within 0.15 m of an object's footprint (the map in the odometry frame, carried
+/// into the world frame at the last true pose).
+int occupiedOn(const OccupancyRaster& map, const GridTruthObject& object, const GridTruthPose& last) {
+  int n = 0;
+  for (int row = 0; row < map.height; ++row)
+    for (int col = 0; col < map.width; ++col) {
+      if (map.at(col, row) != kOccupancyObstacle) continue;
+      const Eigen::Vector2d centre(map.origin_x + (col + 0.5) * map.resolution,
+                                   map.origin_y + (row + 0.5) * map.resolution);
+      n += distanceTo(object.footprint, toWorld(last, centre)) <= 0.15;
+    }
+  return n;
+}
+
+TEST(MixedSensorSimulation, WithoutATerrainForestTheDetectorAloneFeedsTheGrid) {
+  test::TempDir dir;
+  const Scene scene = mixedStreet3d(7.0);  // the box stays 2.2 m or more ahead: no 2D beam reaches it
+  const fs::path bag = dir / "bag";
+  ASSERT_TRUE(writeSimulation(scene, 21, bag.string(), BagStorage::Sqlite3).isOk());
+  auto truth = loadGridTruth(bag.string());
+  ASSERT_TRUE(truth) << truth.status().message();
+  std::ofstream(dir / "vlp16.yaml") << "organizer: {rings: 16, columns: 1800, ring_source: field}\n";
+  // The baseline with and without the 3D lidar's entry: the same 2D path, so only the clouds differ.
+  const auto run = [&](bool with_clouds) {
+    ClassifierFiles files;
+    files.method = "baseline";
+    files.robot = (test::sourceDir() / "data/robots/isr_m1_mixed.yaml").string();
+    if (with_clouds) {
+      files.cloud_sensor = "roof_lidar";
+      files.terrain_config = (dir / "vlp16.yaml").string();
+    }
+    auto setup = makeClassifier(files);
+    EXPECT_TRUE(setup) << setup.status().message();
+    auto session = ClassifierSession::create(*setup->classifier);
+    EXPECT_TRUE(session);
+    if (with_clouds) {
+      EXPECT_NE(setup->terrain_input, nullptr);
+      EXPECT_EQ(setup->terrain_input->mapper(), nullptr) << "no terrain-class map without a forest";
+      EXPECT_EQ(setup->material_source, nullptr);
+      (*session)->setTerrainInput(setup->terrain_input);
+    }
+    SensorLogTopics topics;
+    if (with_clouds) topics.cloud = "/points";
+    test::replayThroughSession(bag, **session, topics);
+    const TerrainCloudStats st = with_clouds ? setup->terrain_input->stats() : TerrainCloudStats{};
+    return std::pair{occupiedOn(setup->classifier->grid().globalMap(), truth->objects[0], truth->poses.back()), st};
+  };
+  const auto [box_2d, none] = run(false);
+  const auto [box_3d, st] = run(true);
+  EXPECT_EQ(box_2d, 0);
+  EXPECT_GT(box_3d, 0);
+  EXPECT_EQ(st.placed, Simulator(scene, 21).cloudCount());
+  EXPECT_EQ(st.submitted, 0);
+  EXPECT_GT(st.obstacle_points, 50);
+  // `classify` says what the clouds did.
+  auto classify = test::runTread("classify --method baseline --bag " + q(bag) + " --robot " +
+                                 q(test::sourceDir() / "data/robots/isr_m1_mixed.yaml") +
+                                 " --cloud-sensor roof_lidar --terrain-config " + q(dir / "vlp16.yaml") +
+                                 " --out " + q(dir / "p.tbt"));
+  ASSERT_EQ(classify.exit_code, 0) << classify.err;
+  EXPECT_NE(classify.out.find("3D: " + std::to_string(st.placed) +
+                              " clouds through the obstacle detector (no terrain forest), 0 without odometry"),
+            std::string::npos)
+      << classify.out;
+}
+
 }  // namespace
 }  // namespace mixed_sensor_simulation
 }  // namespace tread

@@ -453,7 +453,8 @@ TEST(TerrainCloudInput, ClassifyRefusesTerrainOptionsThatDoNotFit) {
   const std::pair<std::string, std::string> cases[] = {
       {"--method baseline --bag b --terrain-forest f --cloud-sensor v", "svdd only"},
       {"--method svdd --store s --bag b --terrain-forest f", "--cloud-sensor"},
-      {"--method svdd --store s --bag b --terrain t --cloud-sensor v", "with --terrain-forest only"},
+      {"--method svdd --store s --bag b --terrain t --terrain-config c", "with --cloud-sensor only"},
+      {"--method baseline --casia c --cloud-sensor v", "needs --bag"},
       {"--method svdd --store s --casia c --terrain-forest f --cloud-sensor v", "needs --bag"},
       {"--method svdd --store s --bag b --terrain t --terrain-forest f --cloud-sensor v", "one of --terrain"}};
   for (const auto& [args, fragment] : cases) {

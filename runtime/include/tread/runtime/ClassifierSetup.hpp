@@ -43,7 +43,8 @@ struct ClassifierFiles {
   /// terrain.yaml: the 3D obstacle detector's organizer, measures and grid and the class map's parameters
   /// (default: terrain/config/terrain.yaml's values with the rings read from the clouds' `ring` field)
   std::string terrain_config;
-  /// The robot's sensors entry (by name) of the 3D lidar: its mount places the clouds (with terrain_forest)
+  /// The robot's sensors entry (by name) of the 3D lidar: its mount places the clouds. Alone: the 3D obstacle
+  /// detector's cells enter the grid (either method); with terrain_forest the clouds build the class map too
   std::string cloud_sensor;
   std::string model = "auto";   ///< svdd: "auto", "moving" or "single_scan"
 };
@@ -57,8 +58,8 @@ struct ClassifierSetup {
   std::vector<std::string> terrains_without_boundary;  ///< svdd: the materials that use the fallback
   /// svdd: the run's material source (for ClassifierSession::enableHealth); null for the baseline
   std::shared_ptr<const MaterialSource> material_source;
-  /// With terrain_forest: where the session sends the 3D clouds (ClassifierSession::setTerrainInput); it
-  /// keeps the map's worker and the forest alive.
+  /// With cloud_sensor: where the session sends the 3D clouds (ClassifierSession::setTerrainInput); with
+  /// terrain_forest it keeps the map's worker and the forest alive.
   std::shared_ptr<TerrainCloudInput> terrain_input;
 };
 
@@ -88,10 +89,10 @@ struct SvddRunClassifier {
     const std::shared_ptr<TerrainCloudInput>& terrain_input, const RobotModel& robot,
     const std::string& robot_file);
 
-/// The terrain-class map of a mixed-sensor robot: the forest (validated on load), the class map's worker
-/// thread and the cloud input that feeds it from the robot's 3D sensor entry `cloud_sensor`.
-/// @return BadInput naming the file or the entry (no such sensors entry, or one without a mount); the forest
-///   and terrain.yaml loaders' errors.
+/// The 3D input of a mixed-sensor robot from its sensor entry `cloud_sensor`: the obstacle detector and, with a
+/// forest file (validated on load), the terrain-class map's worker thread. @param forest_file "": the
+/// detector alone. @return BadInput naming the file or the entry (no such sensors entry, or one without a
+/// mount); the forest and terrain.yaml loaders' errors.
 [[nodiscard]] Expected<std::shared_ptr<TerrainCloudInput>> makeTerrainCloudInput(
     const std::string& forest_file, const std::string& terrain_config, const std::string& robot_file,
     const RobotModel& robot, const std::string& cloud_sensor);

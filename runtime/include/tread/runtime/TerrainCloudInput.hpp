@@ -4,7 +4,8 @@
 /// stamp (the 2D pipeline's odometry, the 3D sensor's mount on the base) and used twice, as the
 /// terrain-adaptive paper uses it: the terrain-adaptive obstacle detector runs on it at once (step height and
 /// incline against the limits of the terrain class under each cell), and it is queued on TerrainMapperThread's
-/// worker for the terrain-class map. The scan thread never waits on the terrain update: a cloud the worker has
+/// worker for the terrain-class map. A robot without a terrain forest has the detector alone (the limits for
+/// unknown terrain everywhere). The scan thread never waits on the terrain update: a cloud the worker has
 /// no room for is dropped from the map and counted (the paper's two asynchronous threads).
 
 #include <cstdint>
@@ -24,6 +25,7 @@ namespace tread {
 
 /// What became of the clouds given to a TerrainCloudInput.
 struct TerrainCloudStats {
+  int64_t placed = 0;     ///< decoded and placed by odometry (the detector ran on them)
   int64_t submitted = 0;  ///< queued on the worker
   int64_t busy = 0;       ///< dropped: the worker's queue was full
   int64_t no_pose = 0;    ///< dropped: odometry did not cover the cloud's stamp
@@ -37,12 +39,14 @@ class TerrainCloudInput {
   /// the odometry message describing its end arrive in either order.
   static constexpr int64_t kMaxPosePredictionNs = 100'000'000;
 
-  /// @param mapper the terrain-class map's worker (shared with the material source that reads its map).
+  /// @param mapper the terrain-class map's worker (shared with the material source that reads its map);
+  ///   nullptr: no terrain-class map, the clouds feed the obstacle detector only.
   /// @param mount the 3D sensor's pose on the base frame.
   /// @param detector the organizer, measures and grid parameters of the obstacle detector (terrain.yaml),
   ///   and `thresholds` its limits per terrain class (the robot's, terrainThresholdsOf); nullptr: no detector,
   ///   the clouds feed the terrain-class map only.
-  /// @throw std::invalid_argument for a null mapper, or what AdaptiveObstacleDetector throws.
+  /// @throw std::invalid_argument when there is neither a mapper nor a detector, or what
+  ///   AdaptiveObstacleDetector throws.
   TerrainCloudInput(std::shared_ptr<TerrainMapperThread> mapper, const MountPose& mount,
                     const TerrainParams* detector = nullptr, const TerrainThresholds& thresholds = {});
 
@@ -65,6 +69,7 @@ class TerrainCloudInput {
   bool hasDetector() const { return detector_.has_value(); }
 
   const TerrainCloudStats& stats() const { return stats_; }
+  /// The terrain-class map's worker, nullptr for a detector-only input.
   const std::shared_ptr<TerrainMapperThread>& mapper() const { return mapper_; }
 
  private:
