@@ -4,6 +4,8 @@
 // points' derived levels); `classify` runs registration, the terrain map (with --model), the obstacle
 // detection and the level forest (with --levels) on every frame and writes per-point predictions that
 // `tread eval` scores (obstacles) and `terrain3d score` scores (levels, the kerb band).
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -183,6 +185,8 @@ class Terrain3dCommand : public Command {
     for (const auto& d : train_dirs_) paths.input("--semantickitti", d, InputKind::Folder);
     paths.input("--config", config_).output("--out", out_).output("--levels-out", levels_out_);
     if (Status s = paths.check(); !s) return reportStatus(s);
+    if (levels_out_.empty() && train_->count("--level-samples") > 0)
+      return reportStatus(Status::badInput("terrain3d train: --level-samples applies with --levels-out only"));
     auto params = loadParams(config_);
     if (!params) return reportStatus(params.status());
     std::vector<ForestSample> samples;
@@ -234,9 +238,7 @@ class Terrain3dCommand : public Command {
       if (!l) return reportStatus(l.status());
       levels = std::move(*l);
     }
-    if (Status s = forest->save(out_); !s) return reportStatus(s);
-    if (levels)
-      if (Status s = levels->save(levels_out_); !s) return reportStatus(s);
+    if (Status s = saveModels(*forest, levels ? &*levels : nullptr); !s) return reportStatus(s);
     std::cout << "terrain3d train: " << frames << " frames, " << cells << " cell features, " << samples.size()
               << " of them in labelled cells:";
     for (int c = 0; c < kTerrainClassCount; ++c)
@@ -257,6 +259,27 @@ class Terrain3dCommand : public Command {
     return kExitOk;
   }
 
+  /// Writes the terrain forest and, when given, the level forest: each first beside its target, then both
+  /// renamed into place, so that a failed write replaces neither file.
+  Status saveModels(const TerrainForest& forest, const TraversabilityForest* levels) const {
+    const std::string suffix = ".tread-partial-" + std::to_string(::getpid());
+    const std::string forest_tmp = out_ + suffix, levels_tmp = levels_out_ + suffix;
+    const auto discard = [&] {
+      std::error_code ec;
+      fs::remove(forest_tmp, ec);
+      fs::remove(levels_tmp, ec);
+    };
+    Status s = forest.save(forest_tmp);
+    if (s && levels) s = levels->save(levels_tmp);
+    std::error_code ec;
+    if (s) fs::rename(forest_tmp, out_, ec);
+    if (s && ec) s = Status::ioError(out_ + ": cannot rename the written model into place: " + ec.message());
+    if (s && levels) fs::rename(levels_tmp, levels_out_, ec);
+    if (s && ec) s = Status::ioError(levels_out_ + ": cannot rename the written model into place: " + ec.message());
+    if (!s) discard();
+    return s;
+  }
+
   /// The level forest on the derived levels of the labelled frames, their terrain classes from `forest`.
   /// @param summary receives the line to print.
   Expected<TraversabilityForest> trainLevels(const TerrainParams& params, const TerrainForest& forest,
@@ -271,7 +294,11 @@ class Terrain3dCommand : public Command {
     const size_t collected = set.size();
     subsampleTrainingSet(set, level_samples_, 0);
     auto levels = TraversabilityForest::train(set.rows, 0, set.labels, params.forest);
-    if (!levels) return levels.status();
+    if (!levels) {
+      std::string dirs;
+      for (const auto& d : train_dirs_) dirs += (dirs.empty() ? "" : ", ") + d;
+      return Status(levels.status().code(), dirs + ": " + levels.status().message());
+    }
     summary = "level forest: " + std::to_string(collected) + " labelled points (derived levels: safe " +
               std::to_string(per_level[0]) + ", risky " + std::to_string(per_level[1]) + ", obstacle " +
               std::to_string(per_level[2]) + "), trained on " + std::to_string(set.size()) + "\n";
@@ -446,6 +473,8 @@ class Terrain3dCommand : public Command {
 
   /// Adds one labelled frame: its points' records (stamp + r for r = 0, 1, ...) against its derived levels.
   Status scoreFrame(const Predictions& pred, const KittiFrame& f, const DatasetFrame& frame, LevelScore& score) {
+    // Every id must be a SemanticKITTI class: the rule would take an unknown one for an obstacle.
+    if (auto ids = semanticKittiTerrainClasses(frame.labels, f.file.label); !ids) return ids.status();
     auto truth = deriveTraversabilityLabels(frame.points, f.pose, frame.labels, {}, f.file.label);
     if (!truth) return truth.status();
     const size_t n = frame.points.size();

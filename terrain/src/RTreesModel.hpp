@@ -1,7 +1,7 @@
 #pragma once
 /// @file RTreesModel.hpp
 /// Internal to terrain/: the OpenCV cv::ml::RTrees classification forest behind TerrainForest and
-/// LevelForest (deterministic training, votes, and the validated model file of doc/terrain3d.md, "Forest
+/// TraversabilityForest (deterministic training, votes, and the validated model file of doc/terrain3d.md, "Forest
 /// model file"). OpenCV stays out of every public header.
 
 #include <cstdint>

@@ -41,6 +41,7 @@ std::string TerrainConfusion::text() const {
 }
 
 int azimuthSector(const Eigen::Vector2d& xy, const Eigen::Vector2d& origin, int sectors) {
+  if (sectors < 1 || !xy.allFinite() || !origin.allFinite()) return 0;
   const double az = std::atan2(xy.y() - origin.y(), xy.x() - origin.x());
   return std::clamp(static_cast<int>((az + std::numbers::pi) / (2 * std::numbers::pi) * sectors), 0, sectors - 1);
 }

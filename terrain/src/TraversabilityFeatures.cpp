@@ -71,11 +71,15 @@ Status TraversabilityFeatureExtractor::compute(std::span<const DatasetPoint> poi
   out.columns = kGeometricTraversabilityFeatureCount + kTraversabilityTerrainColumns + semantic_columns;
   out.rows.assign(n * static_cast<size_t>(out.columns), kNaN);
   out.valid.assign(n, 0);
-  // Cells relative to the window centre (the sensor), so that the double sums stay small.
-  const Eigen::Vector3d centre = sensor_to_grid.translation();
-  const double half = 0.5 * w * params_.resolution;
-  const Eigen::Isometry3f to_grid = sensor_to_grid.cast<float>();
-  grid_points_.resize(n);
+  // The cells are the grid frame's global cells (floor(x / resolution), as RollingGrid and so the terrain-class
+  // map index them), in a window of w x w around the sensor's cell. Coordinates are kept relative to the sensor
+  // in double, so that the sums stay small and a position far from the origin loses nothing to float.
+  const double res = params_.resolution;
+  const Eigen::Vector3d t = sensor_to_grid.translation();
+  const Eigen::Matrix3d rot = sensor_to_grid.linear();
+  const double lo_x = std::floor(t.x() / res) - w / 2, lo_y = std::floor(t.y() / res) - w / 2;
+  origin_cell_ = Eigen::Vector2d(lo_x, lo_y);
+  relative_.resize(n);
   slot_of_point_.assign(n, -1);
   for (int32_t slot : occupied_slots_) cell_of_slot_[static_cast<size_t>(slot)] = -1;
   occupied_slots_.clear();
@@ -83,31 +87,29 @@ Status TraversabilityFeatureExtractor::compute(std::span<const DatasetPoint> poi
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3f& p = points[i].xyz;
     if (!p.allFinite()) continue;
-    const Eigen::Vector3f q = to_grid * p;
-    grid_points_[i] = q;
-    const double ox = static_cast<double>(q.x()) - centre.x() + half;
-    const double oy = static_cast<double>(q.y()) - centre.y() + half;
-    const double cx = std::floor(ox / params_.resolution), cy = std::floor(oy / params_.resolution);
+    const Eigen::Vector3d r = rot * p.cast<double>();
+    relative_[i] = r;
+    const double cx = std::floor((r.x() + t.x()) / res) - lo_x, cy = std::floor((r.y() + t.y()) / res) - lo_y;
     if (!(cx >= 0 && cx < w && cy >= 0 && cy < w)) continue;
     const int32_t slot = static_cast<int32_t>(cy) * w + static_cast<int32_t>(cx);
     int32_t& cell = cell_of_slot_[static_cast<size_t>(slot)];
     if (cell < 0) {
       cell = static_cast<int32_t>(cells_.size());
-      cells_.push_back(CellSums{0, q.z(), q.z()});
+      cells_.push_back(CellSums{0, r.z(), r.z()});
       occupied_slots_.push_back(slot);
     }
     CellSums& c = cells_[static_cast<size_t>(cell)];
-    const Eigen::Vector3d r = q.cast<double>() - centre;
     ++c.n;
-    c.z_min = std::min(c.z_min, q.z());
-    c.z_max = std::max(c.z_max, q.z());
+    c.z_min = std::min(c.z_min, r.z());
+    c.z_max = std::max(c.z_max, r.z());
     c.s += r;
     c.ss.noalias() += r * r.transpose();
     slot_of_point_[i] = slot;
   }
   // Per occupied cell: the block aggregates and the cell's geometric features.
   struct CellFeatureValues {
-    float cell_step, block_step, ground_z, slope, don;
+    float cell_step, block_step, slope, don;
+    double ground_z;
     std::array<float, kTerrainClassCount> p;
   };
   std::vector<CellFeatureValues> values(cells_.size());
@@ -123,14 +125,14 @@ Status TraversabilityFeatureExtractor::compute(std::span<const DatasetPoint> poi
     const int32_t slot = occupied_slots_[k];
     const CellSums& c = cells_[k];
     CellFeatureValues& v = values[k];
-    v.cell_step = c.z_max - c.z_min;
-    float lo = c.z_min, hi = c.z_max;
+    v.cell_step = static_cast<float>(c.z_max - c.z_min);
+    double lo = c.z_min, hi = c.z_max;
     forBlock(slot, params_.step_block, [&](const CellSums& b) {
       lo = std::min(lo, b.z_min);
       hi = std::max(hi, b.z_max);
     });
-    v.block_step = hi - lo;
-    float ground = c.z_min;
+    v.block_step = static_cast<float>(hi - lo);
+    double ground = c.z_min;
     forBlock(slot, params_.ground_block, [&](const CellSums& b) { ground = std::min(ground, b.z_min); });
     v.ground_z = ground;
     CellSums block;
@@ -141,13 +143,16 @@ Status TraversabilityFeatureExtractor::compute(std::span<const DatasetPoint> poi
     });
     const Eigen::Vector3d n_cell = upwardNormalOfSums(c.n, c.s, c.ss, params_.min_normal_spread);
     const Eigen::Vector3d n_block = upwardNormalOfSums(block.n, block.s, block.ss, params_.min_normal_spread);
-    const Eigen::Vector3d& n_slope = n_cell.z() > 0 ? n_cell : n_block;
-    v.slope = n_slope.z() > 0 ? static_cast<float>(std::acos(std::min(1.0, n_slope.z()))) : 0.0f;
-    v.don = n_cell.z() > 0 && n_block.z() > 0 ? static_cast<float>(differenceOfNormals(n_cell, n_block)) : 0.0f;
+    // A zero vector is "no normal"; a unit normal may be horizontal (a wall cell).
+    const bool cell_plane = n_cell.squaredNorm() > 0.0, block_plane = n_block.squaredNorm() > 0.0;
+    const Eigen::Vector3d& n_slope = cell_plane ? n_cell : n_block;
+    v.slope = cell_plane || block_plane ? static_cast<float>(std::acos(std::clamp(n_slope.z(), 0.0, 1.0))) : 0.0f;
+    v.don = cell_plane && block_plane ? static_cast<float>(differenceOfNormals(n_cell, n_block)) : 0.0f;
     v.p.fill(1.0f / kTerrainClassCount);
     if (map) {
-      const Eigen::Vector3d mid = c.s / static_cast<double>(c.n) + centre;
-      const ClassCell* cc = map->cellAt(mid.x(), mid.y());
+      // The cell's centre in the grid frame: the map's cell of the same global index (equal resolutions).
+      const double mx = (origin_cell_.x() + slot % w + 0.5) * res, my = (origin_cell_.y() + slot / w + 0.5) * res;
+      const ClassCell* cc = map->cellAt(mx, my);
       if (cc && std::any_of(cc->p.begin(), cc->p.end(), [](float x) { return x > 0.0f; })) v.p = cc->p;
     }
   }
@@ -158,7 +163,7 @@ Status TraversabilityFeatureExtractor::compute(std::span<const DatasetPoint> poi
     float* row = out.rows.data() + i * static_cast<size_t>(out.columns);
     row[0] = v.cell_step;
     row[1] = v.block_step;
-    row[2] = grid_points_[i].z() - v.ground_z;
+    row[2] = static_cast<float>(relative_[i].z() - v.ground_z);
     row[3] = v.slope;
     row[4] = v.don;
     std::copy(v.p.begin(), v.p.end(), row + kGeometricTraversabilityFeatureCount);

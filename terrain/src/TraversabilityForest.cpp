@@ -29,6 +29,13 @@ const char* traversabilityLevelName(TraversabilityLevel l) {
   return "unknown";
 }
 
+TraversabilityLevel mostVotedLevel(const LevelVotes& votes) {
+  int best = 0;
+  for (int l = 1; l < kTraversabilityLevelCount; ++l)
+    if (votes[static_cast<size_t>(l)] >= votes[static_cast<size_t>(best)]) best = l;  // >=: ties go up
+  return static_cast<TraversabilityLevel>(best);
+}
+
 struct TraversabilityForest::Impl {
   detail::RTreesModel model;
 };
@@ -92,15 +99,11 @@ Status TraversabilityForest::predict(const TraversabilityFeatures& features, std
   std::vector<int> v;
   impl_->model.votes(x, kTraversabilityLevelCount - 1, v);
   for (size_t k = 0; k < index.size(); ++k) {
-    int best = 0;
-    for (int l = 1; l < kTraversabilityLevelCount; ++l)
-      if (v[k * kTraversabilityLevelCount + static_cast<size_t>(l)] >=
-          v[k * kTraversabilityLevelCount + static_cast<size_t>(best)])
-        best = l;  // >=: a tie goes to the more severe level
-    out[index[k]] = static_cast<TraversabilityLevel>(best);
-    if (votes)
-      for (int l = 0; l < kTraversabilityLevelCount; ++l)
-        (*votes)[index[k]][static_cast<size_t>(l)] = v[k * kTraversabilityLevelCount + static_cast<size_t>(l)];
+    LevelVotes lv{};
+    for (int l = 0; l < kTraversabilityLevelCount; ++l)
+      lv[static_cast<size_t>(l)] = v[k * kTraversabilityLevelCount + static_cast<size_t>(l)];
+    out[index[k]] = mostVotedLevel(lv);
+    if (votes) (*votes)[index[k]] = lv;
   }
   return Status::ok();
 }

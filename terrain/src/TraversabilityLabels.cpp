@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <unordered_map>
 
 #include "tread/terrain/TraversabilityFeatures.hpp"
@@ -68,14 +69,20 @@ Expected<TraversabilityLabels> deriveTraversabilityLabels(std::span<const Datase
   for (double v : {rule.obstacle_band, rule.obstacle_clearance, rule.kerb_band, rule.slope_cell})
     if (!(v > 0.0) || !std::isfinite(v))
       return Status::badInput(file + ": the label rule's bands and cells must be positive and finite");
+  if (!(rule.slope_limit >= 0.0 && rule.slope_limit <= std::numbers::pi / 2) || !(rule.min_normal_spread >= 0.0) ||
+      !std::isfinite(rule.min_normal_spread))
+    return Status::badInput(file + ": the label rule's slope limit must be in [0, pi/2] and its spread >= 0");
+  if (!sensor_to_grid.matrix().allFinite())
+    return Status::badInput(file + ": the sensor pose is not finite");
   const size_t n = points.size();
   enum Kind : uint8_t { kIgnored, kGround, kObstacle };
   std::vector<Eigen::Vector3f> q(n);
   std::vector<uint8_t> kind(n, kIgnored);
-  const Eigen::Isometry3f to_grid = sensor_to_grid.cast<float>();
+  // Relative to the sensor, in double: positions far from the origin lose nothing to float.
+  const Eigen::Matrix3d rot = sensor_to_grid.linear();
   HorizontalBuckets obstacles(rule.obstacle_band, q), road(rule.kerb_band, q), sidewalk(rule.kerb_band, q);
   std::unordered_map<int64_t, SlopeSums> slope_cells;
-  const Eigen::Vector3d origin = sensor_to_grid.translation();
+
   const auto slopeKey = [&](const Eigen::Vector3f& p) {
     return bucketKey(static_cast<int64_t>(std::floor(p.x() / rule.slope_cell)),
                      static_cast<int64_t>(std::floor(p.y() / rule.slope_cell)));
@@ -84,7 +91,7 @@ Expected<TraversabilityLabels> deriveTraversabilityLabels(std::span<const Datase
     if (!points[i].xyz.allFinite()) continue;
     const int id = labels[i] & 0xFFFF;
     if (contains(rule.ignored, id)) continue;
-    q[i] = to_grid * points[i].xyz;
+    q[i] = (rot * points[i].xyz.cast<double>()).cast<float>();
     const auto idx = static_cast<int32_t>(i);
     if (!contains(rule.ground, id)) {
       kind[i] = kObstacle;
@@ -95,7 +102,7 @@ Expected<TraversabilityLabels> deriveTraversabilityLabels(std::span<const Datase
     if (contains(rule.road_side, id)) road.add(idx);
     if (contains(rule.sidewalk_side, id)) sidewalk.add(idx);
     SlopeSums& c = slope_cells[slopeKey(q[i])];
-    const Eigen::Vector3d r = q[i].cast<double>() - origin;
+    const Eigen::Vector3d r = q[i].cast<double>();
     ++c.n;
     c.s += r;
     c.ss.noalias() += r * r.transpose();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 #include <random>
+#include <stdexcept>
 
 #include "tread/terrain/TerrainClassMap.hpp"
 
@@ -17,7 +18,14 @@ std::string LevelConfusion::text() const {
 
 void appendTrainingPoints(const TraversabilityFeatures& features, std::span<const TraversabilityLevel> levels,
                           const std::vector<uint8_t>& take, TraversabilityTrainingSet& set) {
-  for (size_t i = 0; i < features.valid.size(); ++i) {
+  const size_t n = features.valid.size();
+  if (levels.size() != n || take.size() != n)
+    throw std::invalid_argument("appendTrainingPoints: levels and take need one entry per point");
+  const int semantic = features.columns - kGeometricTraversabilityFeatureCount - kTraversabilityTerrainColumns;
+  if (!set.labels.empty() && semantic != set.semantic_classes)
+    throw std::invalid_argument("appendTrainingPoints: rows of another width than the set's");
+  set.semantic_classes = semantic;
+  for (size_t i = 0; i < n; ++i) {
     if (!features.valid[i] || levels[i] == TraversabilityLevel::Unknown || !take[i]) continue;
     const auto r = features.row(i);
     set.rows.insert(set.rows.end(), r.begin(), r.end());

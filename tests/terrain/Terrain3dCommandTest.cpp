@@ -1,6 +1,9 @@
 // `tread terrain3d train | classify` (apps/src/cmd_terrain3d.cpp) and `tread eval` on its per-point
 // predictions: the round trip on the shared SemanticKITTI folder, the model file checks (exit 2 naming the
 // file) and the output checks.
+#include <filesystem>
+#include <sstream>
+
 #include <gtest/gtest.h>
 
 #include "TerrainTestData.hpp"
@@ -10,6 +13,7 @@ namespace tread {
 namespace {
 
 using test::shellQuote;
+namespace fs = std::filesystem;
 
 std::string kitti() {
   return shellQuote(test::kittiDir());
@@ -87,10 +91,32 @@ TEST(Terrain3dCommand, TheLevelForestTrainsClassifiesAndScores) {
   std::printf("%s", r.out.c_str());
   EXPECT_NE(r.out.find("1 labelled frames"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("kerb band: 3862 points"), std::string::npos) << r.out;
-  // In-sample here (the forest saw scan 0): the levels must at least be learnt.
+  // In-sample here (the forest saw scan 0): the levels must at least be learnt. The obstacle row reads
+  // "obstacle <safe> <risky> <obstacle> (n)".
   const size_t row = r.out.find("\nobstacle ");
   ASSERT_NE(row, std::string::npos);
-  EXPECT_GT(std::stod(r.out.substr(row + 48, 5)), 0.9) << r.out.substr(row, 60);
+  std::istringstream fields(r.out.substr(row + 1, r.out.find('\n', row + 1) - row - 1));
+  std::string name;
+  double safe = -1, risky = -1, obstacle = -1;
+  fields >> name >> safe >> risky >> obstacle;
+  EXPECT_GT(obstacle, 0.9) << r.out;
+  EXPECT_NEAR(safe + risky + obstacle, 1.0, 0.002) << r.out;
+  // Another folder whose labelled scan holds other points: exit 2 naming the predictions.
+  const fs::path other = dir / "other";
+  fs::copy(test::kittiDir(), other, fs::copy_options::recursive);
+  const fs::path scan0 = other / "velodyne" / "000000.bin";
+  fs::resize_file(scan0, fs::file_size(scan0) - 16);  // one point fewer, and its label
+  const fs::path label0 = other / "labels" / "000000.label";
+  fs::resize_file(label0, fs::file_size(label0) - 4);
+  r = test::runTread("terrain3d score --pred " + shellQuote(pred) + " --semantickitti " + shellQuote(other));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(pred.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("another folder"), std::string::npos) << r.err;
+  r = test::runTread("terrain3d train --semantickitti " + kitti() + " --out " + shellQuote(dir / "f2.trf") +
+                     " --level-samples 2000");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--levels-out"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "f2.trf"));
   // --levels needs the terrain model; a terrain forest is not a level forest; basic predictions have no level.
   r = test::runTread("terrain3d classify --semantickitti " + kitti() + " --levels " + shellQuote(levels) +
                      " --out " + shellQuote(dir / "q.tbt"));

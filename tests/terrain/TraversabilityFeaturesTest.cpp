@@ -91,6 +91,36 @@ TEST(TraversabilityFeatures, OneRingAcrossACellFixesNoPlane) {
             Eigen::Vector3d::Zero());
 }
 
+TEST(TraversabilityFeatures, ACellTooThinForAPlaneTakesTheBlocksSlope) {
+  // A 20 degree ramp sampled every 0.2 m along x and 0.05 m along y: each 0.2 m cell holds one line of points
+  // across x (no plane), the 1 m block several lines (a plane): the slope is the block's, the DoN 0.
+  const double angle = 20.0 * std::numbers::pi / 180.0;
+  std::vector<DatasetPoint> pts;
+  for (double x = -1.9; x < 2.0; x += 0.2)
+    for (double y = -1.975; y < 2.0; y += 0.05)
+      pts.push_back({Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y),
+                                     static_cast<float>(std::tan(angle) * x))});
+  TraversabilityFeatureExtractor ex;
+  TraversabilityFeatures f;
+  ASSERT_TRUE(ex.compute(pts, Eigen::Isometry3d::Identity(), nullptr, {}, 0, f));
+  const auto r = f.row(nearest(pts, {0.1f, 0.1f, 0.0f}));
+  EXPECT_NEAR(r[3], angle, 1e-4);
+  EXPECT_FLOAT_EQ(r[4], 0.0f);
+  // The spread threshold: a cell 1 cm wide across its line fixes a plane only when min_normal_spread allows.
+  Eigen::Matrix3d ss = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+  uint32_t n = 0;
+  for (double x = -0.1; x <= 0.1; x += 0.01)
+    for (double y : {-0.008, 0.008}) {
+      const Eigen::Vector3d p(x, y, 0.0);
+      s += p;
+      ss += p * p.transpose();
+      ++n;
+    }
+  EXPECT_EQ(upwardNormalOfSums(n, s, ss, 0.01), Eigen::Vector3d::Zero());  // std 0.8 cm across
+  EXPECT_NEAR(upwardNormalOfSums(n, s, ss, 0.005).z(), 1.0, 1e-9);
+}
+
 TEST(TraversabilityFeatures, TerrainAndSemanticColumnsAndBadInput) {
   std::vector<DatasetPoint> pts;
   addSurface(pts, -1, 1, -1, 1, 0.05, [](double, double) { return 0.0; });
@@ -117,7 +147,8 @@ TEST(TraversabilityFeatures, TerrainAndSemanticColumnsAndBadInput) {
   EXPECT_FALSE(f.valid[pts.size() - 2]);
   EXPECT_FALSE(f.valid[pts.size() - 1]);
   EXPECT_EQ(f.validCount(), pts.size() - 3);
-  EXPECT_FALSE(ex.compute(pts, Eigen::Isometry3d::Identity(), nullptr, std::vector<float>(3, 0.5f), 2, f));
+  EXPECT_EQ(ex.compute(pts, Eigen::Isometry3d::Identity(), nullptr, std::vector<float>(3, 0.5f), 2, f).code(),
+            StatusCode::BadInput);
   EXPECT_THROW(TraversabilityFeatureExtractor(TraversabilityParams{.resolution = 0.0}), std::invalid_argument);
   EXPECT_THROW(TraversabilityFeatureExtractor(TraversabilityParams{.window = 0}), std::invalid_argument);
 }

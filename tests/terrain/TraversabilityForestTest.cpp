@@ -1,5 +1,6 @@
-// TraversabilityForest: three levels learnt from separable features, ties to the more severe level, points
-// without features, and the model file (round trip, truncated, another version, altered, not a model).
+// TraversabilityForest: three levels learnt from separable features, ties to the more severe level
+// (mostVotedLevel), points without features, and the model file (round trip, truncated, another version,
+// altered, not a model).
 #include "tread/terrain/TraversabilityForest.hpp"
 
 #include <random>
@@ -55,11 +56,22 @@ TEST(TraversabilityForest, LearnsTheThreeLevels) {
   EXPECT_FALSE(forest->predict(g, out));
 }
 
+TEST(TraversabilityForest, TheMostVotedLevelWinsAndATieGoesToTheMoreSevere) {
+  using L = TraversabilityLevel;
+  EXPECT_EQ(mostVotedLevel({4, 1, 1}), L::Safe);
+  EXPECT_EQ(mostVotedLevel({1, 4, 1}), L::Risky);
+  EXPECT_EQ(mostVotedLevel({3, 3, 0}), L::Risky);
+  EXPECT_EQ(mostVotedLevel({3, 0, 3}), L::Obstacle);
+  EXPECT_EQ(mostVotedLevel({2, 2, 2}), L::Obstacle);
+  EXPECT_EQ(mostVotedLevel({0, 3, 3}), L::Obstacle);
+}
+
 TEST(TraversabilityForest, RefusesUnusableTrainingSets) {
   std::vector<TraversabilityLevel> labels;
   const auto f = separable(50, labels);
-  EXPECT_FALSE(TraversabilityForest::train({}, 0, {}));
-  EXPECT_FALSE(TraversabilityForest::train(f.rows, 1, labels));  // 10 columns expected
+  for (const auto& r : {TraversabilityForest::train({}, 0, {}),
+                        TraversabilityForest::train(f.rows, 1, labels)})  // 10 columns expected
+    EXPECT_EQ(r.status().code(), StatusCode::BadInput) << r.status().message();
   auto unknown = labels;
   unknown[7] = TraversabilityLevel::Unknown;
   EXPECT_FALSE(TraversabilityForest::train(f.rows, 0, unknown));

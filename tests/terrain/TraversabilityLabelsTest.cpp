@@ -89,7 +89,17 @@ TEST(TraversabilityLabels, RefusesLabelsThatDoNotFitAndBadBands) {
   EXPECT_NE(r.status().message().find("x.label"), std::string::npos);
   TraversabilityLabelRule bad;
   bad.kerb_band = 0.0;
-  EXPECT_FALSE(deriveTraversabilityLabels(s.points, Eigen::Isometry3d::Identity(), s.labels, bad, "x.label"));
+  TraversabilityLabelRule steep;
+  steep.slope_limit = 2.0;
+  Eigen::Isometry3d nan_pose = Eigen::Isometry3d::Identity();
+  nan_pose.translation().x() = NAN;
+  for (const auto& r : {deriveTraversabilityLabels(s.points, Eigen::Isometry3d::Identity(), s.labels, bad, "x.label"),
+                        deriveTraversabilityLabels(s.points, Eigen::Isometry3d::Identity(), s.labels, steep, "x.label"),
+                        deriveTraversabilityLabels(s.points, nan_pose, s.labels, {}, "x.label")}) {
+    ASSERT_FALSE(r);
+    EXPECT_EQ(r.status().code(), StatusCode::BadInput);
+    EXPECT_NE(r.status().message().find("x.label"), std::string::npos) << r.status().message();
+  }
   // A point with a NaN coordinate is no label, never a crash.
   s.add(NAN, 0, 0, kRoad);
   auto n = deriveTraversabilityLabels(s.points, Eigen::Isometry3d::Identity(), s.labels, {}, "x.label");

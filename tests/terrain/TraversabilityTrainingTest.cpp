@@ -107,9 +107,11 @@ TEST(TraversabilityTraining, SectorCrossValidationOnKittiScan0) {
               "the forest %lld\n",
               static_cast<long long>(kerb), static_cast<long long>(kerb_basic),
               static_cast<long long>(kerb_forest_obstacle), static_cast<long long>(kerb_forest_risky));
-  // Every labelled point is scored once; the levels are learnt (far above the majority class's share).
-  EXPECT_EQ(r->truth.safe + r->truth.risky + r->truth.obstacle + r->truth.unknown,
-            static_cast<int64_t>(s0.frame.points.size()));
+  // Every labelled point is scored once (or counted without features); the levels are learnt (far above the
+  // majority class's share).
+  int64_t scored = r->labelled_without_features;
+  for (int t = 0; t < 3; ++t) scored += r->confusion.rowTotal(t);
+  EXPECT_EQ(scored, r->truth.safe + r->truth.risky + r->truth.obstacle);
   EXPECT_GT(r->truth.risky_kerb, 0);
   EXPECT_GT(r->confusion.rate(2, 2), 0.8);
   EXPECT_GT(r->confusion.rate(0, 0), 0.8);

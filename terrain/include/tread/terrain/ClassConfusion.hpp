@@ -3,6 +3,7 @@
 /// A confusion matrix over N classes (rows truth, columns predicted) and its row-normalised table, in the
 /// form of the terrain-adaptive paper's Table II.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -29,10 +30,13 @@ struct ClassConfusion {
   }
   /// The row-normalised table with the row totals. @param names one per class.
   std::string table(const std::array<const char*, N>& names) const {
+    // Columns as wide as the longest name (at least 7), so that the rates stand under their names.
+    int width = 7;
+    for (const char* n : names) width = std::max(width, static_cast<int>(std::string(n).size()));
     std::string s = "truth \\ predicted  ";
     char buf[160];
     for (const char* n : names) {
-      std::snprintf(buf, sizeof buf, " %-7s", n);
+      std::snprintf(buf, sizeof buf, " %-*s", width, n);
       s += buf;
     }
     s += " (n)\n";
@@ -40,7 +44,7 @@ struct ClassConfusion {
       std::snprintf(buf, sizeof buf, "%-19s", names[static_cast<size_t>(t)]);
       s += buf;
       for (int p = 0; p < N; ++p) {
-        std::snprintf(buf, sizeof buf, " %-7.3f", rate(t, p));
+        std::snprintf(buf, sizeof buf, " %-*.3f", width, rate(t, p));
         s += buf;
       }
       std::snprintf(buf, sizeof buf, " (%lld)\n", static_cast<long long>(rowTotal(t)));

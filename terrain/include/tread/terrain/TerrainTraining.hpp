@@ -40,7 +40,7 @@ struct TerrainConfusion : ClassConfusion<kTerrainClassCount> {
 };
 
 /// The azimuth sector of a grid-frame point around `origin`: sectors are equal slices of 2 pi, sector 0
-/// starting at -pi.
+/// starting at -pi. A non-finite point, or fewer than one sector, is sector 0.
 int azimuthSector(const Eigen::Vector2d& xy, const Eigen::Vector2d& origin, int sectors);
 
 struct CrossValidationResult {

@@ -25,7 +25,8 @@ class TerrainClassMap;
 /// Grid and supports of the geometric features. The cells are squares in the grid frame (z up); the
 /// supports are blocks of (2 h + 1)^2 cells around a point's cell.
 struct TraversabilityParams {
-  double resolution = 0.2;  ///< cell side [m] (the terrain-class map's, so that a cell has one class)
+  double resolution = 0.2;  ///< cell side [m]; cells are the grid frame's floor(x / resolution), so with the
+                            ///< terrain-class map's resolution (0.2 m) a cell is one map cell with one class
   int window = 600;         ///< cells per side of the window around the sensor (120 m); points beyond: none
   int step_block = 1;       ///< half width of the block of the block step height (3 x 3 cells, 0.6 m)
   int ground_block = 2;     ///< half width of the block whose lowest point is the local ground (1 m)
@@ -54,7 +55,7 @@ struct TraversabilityFeatures {
 };
 
 /// Computes the features of one scan. Per cell: its points' count, lowest and highest z and the sums of the
-/// coordinates and their products (relative to the window centre, in double). From those:
+/// coordinates and their products (relative to the sensor's position, in double). From those:
 /// - cell_step = highest - lowest z of the cell; block_step the same over the step block [m];
 /// - height_above_ground = the point's z - the lowest z of the ground block [m];
 /// - slope = the angle between the vertical and the normal of the cell's points (the eigenvector of the
@@ -81,7 +82,7 @@ class TraversabilityFeatureExtractor {
  private:
   struct CellSums {
     uint32_t n = 0;
-    float z_min = 0.0f, z_max = 0.0f;
+    double z_min = 0.0, z_max = 0.0;
     Eigen::Vector3d s = Eigen::Vector3d::Zero();
     Eigen::Matrix3d ss = Eigen::Matrix3d::Zero();
   };
@@ -90,7 +91,8 @@ class TraversabilityFeatureExtractor {
   std::vector<int32_t> slot_of_point_;  // per point, -1 outside
   std::vector<int32_t> occupied_slots_;
   std::vector<CellSums> cells_;
-  std::vector<Eigen::Vector3f> grid_points_;
+  std::vector<Eigen::Vector3d> relative_;  // per point: grid-frame position - sensor position
+  Eigen::Vector2d origin_cell_ = Eigen::Vector2d::Zero();  // global index of the window's first cell
 };
 
 /// The upward unit normal of a point set's sums (the smallest eigenvalue's eigenvector of the covariance),

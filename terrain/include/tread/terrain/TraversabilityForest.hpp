@@ -25,6 +25,9 @@ using LevelVotes = std::array<int, kTraversabilityLevelCount>;
 /// "safe", "risky", "obstacle", "unknown".
 const char* traversabilityLevelName(TraversabilityLevel l);
 
+/// The level with the most votes; a tie goes to the more severe level (obstacle over risky over safe).
+TraversabilityLevel mostVotedLevel(const LevelVotes& votes);
+
 class TraversabilityForest {
  public:
   TraversabilityForest();

@@ -35,10 +35,13 @@ struct TraversabilityTrainingSet {
   size_t size() const { return labels.size(); }
 };
 
-/// Appends the points that have features, a known level and `take(i)`; then, when the set holds more than
-/// `max_samples` rows, keeps a uniform random subset of that size (seeded, the same on every platform).
+/// Appends the points that have features, a known level and take[i] != 0, and sets the set's semantic class
+/// count from the features' columns. @throw std::invalid_argument when `levels` or `take` do not hold one entry
+/// per point, or the set already holds rows of another width.
 void appendTrainingPoints(const TraversabilityFeatures& features, std::span<const TraversabilityLevel> levels,
                           const std::vector<uint8_t>& take, TraversabilityTrainingSet& set);
+/// Keeps a uniform random subset of `max_samples` rows when the set holds more (seeded, the same on every
+/// platform); rows keep their order.
 void subsampleTrainingSet(TraversabilityTrainingSet& set, size_t max_samples, uint64_t seed);
 
 /// One labelled scan.
