@@ -246,7 +246,9 @@ void expectSame2dFrames(Simulator& a, Simulator& b, bool draw_clouds_from_a) {
   int n = 0;
   while (a.next(fa)) {
     // Turns drawn between the scans (as writeSimulation interleaves them) take nothing from the 2D stream.
-    if (draw_clouds_from_a && n % 5 == 0) EXPECT_TRUE(a.nextCloud(cloud)) << "scan " << n;
+    if (draw_clouds_from_a && n % 5 == 0) {
+      EXPECT_TRUE(a.nextCloud(cloud)) << "scan " << n;
+    }
     ASSERT_TRUE(b.next(fb));
     const auto bytes = [](const auto& v) {
       return std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(v[0]));

@@ -183,8 +183,9 @@ TEST(SimulationWriter, WritesThe3dLidarsCloudsInLogOrderWithTheirTruth) {
       uint32_t returned = 0;
       for (size_t b = 0; b < 28800; ++b) {
         returned += rec.columns[static_cast<size_t>(cls)][b] != 2.0f;
-        if (want.truth.point[b] >= 0)
+        if (want.truth.point[b] >= 0) {
           EXPECT_EQ(rec.columns[static_cast<size_t>(hx)][b], want.truth.hit[b].x()) << b;
+        }
       }
       EXPECT_EQ(returned, cloud->width);
       ++clouds;
