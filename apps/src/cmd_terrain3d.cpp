@@ -21,6 +21,9 @@
 #include "tread/io/OutputPath.hpp"
 #include "tread/io/PointDatasets.hpp"
 #include "tread/io/PredictionsFile.hpp"
+#include "tread/runtime/BagTerrainFeatures.hpp"
+#include "tread/runtime/ClassifierSetup.hpp"
+#include "tread/runtime/MaterialMap.hpp"
 #include "tread/terrain/AdaptiveObstacleDetector.hpp"
 #include "tread/terrain/TerrainClassMap.hpp"
 #include "tread/terrain/TerrainConfigFile.hpp"
@@ -141,10 +144,18 @@ class Terrain3dCommand : public Command {
 
   void setup(CLI::App& sub) override {
     sub.require_subcommand(1);
-    train_ = sub.add_subcommand("train",
-                                "Train the terrain forest on the labelled cells of SemanticKITTI folders");
-    train_->add_option("--semantickitti", train_dirs_, "SemanticKITTI folder (repeat for several)")
-        ->required();
+    train_ = sub.add_subcommand(
+        "train", "Train the terrain forest on the labelled cells of SemanticKITTI folders or of bags");
+    train_->add_option("--semantickitti", train_dirs_, "SemanticKITTI folder (repeat for several)");
+    train_->add_option("--bag", bags_,
+                       "instead: a mixed-sensor robot's bag (repeat for several), its clouds labelled by "
+                       "--material-map");
+    train_->add_option("--robot", robot_, "--bag: the robot YAML (the 3D lidar's mount, terrain_materials)");
+    train_->add_option("--cloud-sensor", cloud_sensor_, "--bag: the robot's sensors entry of the 3D lidar");
+    train_->add_option("--cloud-topic", cloud_topic_, "--bag: the PointCloud2 topic")->capture_default_str();
+    train_->add_option("--material-map", material_map_,
+                       "--bag: material polygons in the odometry frame (the format of collect --material-map); "
+                       "each material is the terrain class whose boundary name it is");
     train_->add_option("--config", config_,
                        "terrain.yaml (default: the built-in terrain/config/terrain.yaml)");
     train_->add_option("--out", out_, "forest model file to write")->required();
@@ -181,53 +192,35 @@ class Terrain3dCommand : public Command {
 
  private:
   int train() {
+    if (train_dirs_.empty() == bags_.empty())
+      return reportStatus(Status::badInput("terrain3d train: give --semantickitti folders or --bag bags"));
+    if (!bags_.empty() && (robot_.empty() || cloud_sensor_.empty() || material_map_.empty()))
+      return reportStatus(Status::badInput("terrain3d train --bag needs --robot, --cloud-sensor and --material-map"));
+    if (bags_.empty() && (!robot_.empty() || !cloud_sensor_.empty() || !material_map_.empty()))
+      return reportStatus(
+          Status::badInput("terrain3d train: --robot, --cloud-sensor and --material-map apply with --bag only"));
+    if (!bags_.empty() && !levels_out_.empty())
+      return reportStatus(Status::badInput(
+          "terrain3d train: --levels-out needs --semantickitti (the derived levels come from semantic labels)"));
     PathCheck paths;
     for (const auto& d : train_dirs_) paths.input("--semantickitti", d, InputKind::Folder);
-    paths.input("--config", config_).output("--out", out_).output("--levels-out", levels_out_);
+    for (const auto& b : bags_) paths.input("--bag", b, InputKind::FileOrBag);
+    paths.input("--config", config_)
+        .input("--robot", robot_)
+        .input("--material-map", material_map_)
+        .output("--out", out_)
+        .output("--levels-out", levels_out_);
     if (Status s = paths.check(); !s) return reportStatus(s);
     if (levels_out_.empty() && train_->count("--level-samples") > 0)
       return reportStatus(Status::badInput("terrain3d train: --level-samples applies with --levels-out only"));
     auto params = loadParams(config_);
     if (!params) return reportStatus(params.status());
-    std::vector<ForestSample> samples;
-    std::array<size_t, kTerrainClassCount> per_class{};
-    size_t frames = 0, cells = 0;
-    for (const auto& dir : train_dirs_) {
-      auto seq = openSequence(dir, true);
-      if (!seq) return reportStatus(seq.status());
-      // Every frame registered as classify registers it (points accumulate in thin cells over the updates);
-      // the labelled frames' points label the cells (doc/terrain3d.md, "Training").
-      TerrainMapper mapper(params->class_map, nullptr);
-      std::vector<std::vector<CellFeature>> updates;
-      const auto collect = [&] {
-        cells += mapper.lastFeatures().size();
-        updates.push_back(mapper.lastFeatures());
-      };
-      size_t labelled = 0;
-      for (const KittiFrame& f : *seq) {
-        auto frame = readKittiScan(f.file.bin);
-        if (!frame) return reportStatus(frame.status());
-        std::vector<std::optional<TerrainClass>> labels;
-        if (!f.file.label.empty()) {
-          if (Status s = readSemanticKittiLabels(f.file.label, *frame); !s) return reportStatus(s);
-          auto l = semanticKittiTerrainClasses(frame->labels, f.file.label);
-          if (!l) return reportStatus(l.status());
-          labels = std::move(*l);
-          ++labelled;
-        }
-        if (mapper.addScan(frame->points, f.pose, static_cast<double>(f.file.stamp_ns) * 1e-9, labels))
-          collect();
-        ++frames;
-      }
-      mapper.update(0.0);  // the cells still below min_points at the end stay unused; the rest count
-      collect();
-      if (labelled == 0) return reportStatus(Status::badInput(dir + ": no labelled frames"));
-      // Area labels: a cell's labelled points label every feature of that cell.
-      for (const LabelledCellFeature& f : labelCellFeatures(updates)) {
-        samples.push_back({f.feature.f, f.label});
-        ++per_class[static_cast<size_t>(f.label)];
-      }
-    }
+    TrainingSamples ts;
+    if (Status s = bags_.empty() ? collectKittiSamples(*params, ts) : collectBagSamples(*params, ts); !s)
+      return reportStatus(s);
+    std::vector<ForestSample>& samples = ts.samples;
+    const auto& per_class = ts.per_class;
+    const size_t frames = ts.frames, cells = ts.cells;
     auto forest = TerrainForest::train(samples, params->forest);
     if (!forest) return reportStatus(forest.status());
     // Both forests are trained before either is written: a failure leaves no model behind.
@@ -257,6 +250,87 @@ class Terrain3dCommand : public Command {
       std::cout << level_summary << "level forest: " << levels->trees() << " trees, deepest " << levels->depth()
                 << ", written to " << levels_out_ << "\n";
     return kExitOk;
+  }
+
+  /// The terrain forest's labelled cell features and what they came from.
+  struct TrainingSamples {
+    std::vector<ForestSample> samples;
+    std::array<size_t, kTerrainClassCount> per_class{};
+    size_t frames = 0, cells = 0;
+  };
+
+  /// SemanticKITTI folders: every frame registered by its pose, the labelled frames' points label the cells.
+  Status collectKittiSamples(const TerrainParams& params, TrainingSamples& ts) const {
+    for (const auto& dir : train_dirs_) {
+      auto seq = openSequence(dir, true);
+      if (!seq) return (seq.status());
+      // Every frame registered as classify registers it (points accumulate in thin cells over the updates);
+      // the labelled frames' points label the cells (doc/terrain3d.md, "Training").
+      TerrainMapper mapper(params.class_map, nullptr);
+      std::vector<std::vector<CellFeature>> updates;
+      const auto collect = [&] {
+        ts.cells += mapper.lastFeatures().size();
+        updates.push_back(mapper.lastFeatures());
+      };
+      size_t labelled = 0;
+      for (const KittiFrame& f : *seq) {
+        auto frame = readKittiScan(f.file.bin);
+        if (!frame) return (frame.status());
+        std::vector<std::optional<TerrainClass>> labels;
+        if (!f.file.label.empty()) {
+          if (Status s = readSemanticKittiLabels(f.file.label, *frame); !s) return (s);
+          auto l = semanticKittiTerrainClasses(frame->labels, f.file.label);
+          if (!l) return (l.status());
+          labels = std::move(*l);
+          ++labelled;
+        }
+        if (mapper.addScan(frame->points, f.pose, static_cast<double>(f.file.stamp_ns) * 1e-9, labels))
+          collect();
+        ++ts.frames;
+      }
+      mapper.update(0.0);  // the cells still below min_points at the end stay unused; the rest count
+      collect();
+      if (labelled == 0) return (Status::badInput(dir + ": no labelled frames"));
+      // Area labels: a cell's labelled points label every feature of that cell.
+      for (const LabelledCellFeature& f : labelCellFeatures(updates)) {
+        ts.samples.push_back({f.feature.f, f.label});
+        ++ts.per_class[static_cast<size_t>(f.label)];
+      }
+    }
+    return Status::ok();
+  }
+
+  /// Bags of a mixed-sensor robot: the clouds placed by odometry and the 3D lidar's mount, the points labelled
+  /// by the material map (doc/terrain3d.md, "Training from a bag").
+  Status collectBagSamples(const TerrainParams& params, TrainingSamples& ts) const {
+    auto robot = loadRobotDescription(robot_);
+    if (!robot) return robot.status();
+    auto mount = cloudSensorMount(robot_, *robot, cloud_sensor_);
+    if (!mount) return mount.status();
+    auto map = MaterialMap::load(material_map_);
+    if (!map) return map.status();
+    auto classes = terrainClassesOfMaterials(map->names(), *robot, robot_);
+    if (!classes) return classes.status();
+    for (size_t m = 0; m < classes->size(); ++m)
+      if (!(*classes)[m])
+        std::cout << "note: material '" << map->names()[m] << "' of " << material_map_
+                  << " names no terrain class (the robot's terrain_materials): its points are not labelled\n";
+    SensorLogTopics topics;
+    topics.cloud = cloud_topic_;
+    for (const std::string& bag : bags_) {
+      auto got = collectBagTerrainFeatures(bag, topics, *mount, params.class_map, *map, *classes);
+      if (!got) return got.status();
+      if (got->labelled_points == 0)
+        return Status::badInput(material_map_ + ": labels none of the " + std::to_string(got->placed) +
+                                " placed clouds' points of " + bag + " (another frame or another place?)");
+      ts.frames += static_cast<size_t>(got->placed);
+      for (const auto& u : got->updates) ts.cells += u.size();
+      for (const LabelledCellFeature& f : labelCellFeatures(got->updates)) {
+        ts.samples.push_back({f.feature.f, f.label});
+        ++ts.per_class[static_cast<size_t>(f.label)];
+      }
+    }
+    return Status::ok();
   }
 
   /// Writes the terrain forest and, when given, the level forest: each first beside its target, then both
@@ -515,7 +589,9 @@ class Terrain3dCommand : public Command {
   CLI::App* classify_ = nullptr;
   CLI::App* score_ = nullptr;
   std::vector<std::string> train_dirs_;
-  std::string dir_, model_, robot_, config_, out_, levels_out_, levels_, pred_;
+  std::string dir_, model_, robot_, config_, out_, levels_out_, levels_, pred_, cloud_sensor_, material_map_;
+  std::string cloud_topic_ = "/points";
+  std::vector<std::string> bags_;
   size_t level_samples_ = 40000;
 };
 

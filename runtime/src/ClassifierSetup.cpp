@@ -106,11 +106,8 @@ struct TerrainMapping {
 
 }  // namespace
 
-Expected<std::shared_ptr<TerrainCloudInput>> makeTerrainCloudInput(const std::string& forest_file,
-                                                                   const std::string& terrain_config,
-                                                                   const std::string& robot_file,
-                                                                   const RobotModel& robot,
-                                                                   const std::string& cloud_sensor) {
+Expected<MountPose> cloudSensorMount(const std::string& robot_file, const RobotModel& robot,
+                                     const std::string& cloud_sensor) {
   const auto entry = std::find_if(robot.sensors.begin(), robot.sensors.end(),
                                   [&](const SensorMount& m) { return m.name == cloud_sensor; });
   if (entry == robot.sensors.end())
@@ -119,6 +116,16 @@ Expected<std::shared_ptr<TerrainCloudInput>> makeTerrainCloudInput(const std::st
   if (!entry->has_pose)
     return Status::badInput(robot_file + ": sensors entry '" + cloud_sensor +
                             "' has no mount: the 3D clouds cannot be placed on the robot");
+  return entry->pose;
+}
+
+Expected<std::shared_ptr<TerrainCloudInput>> makeTerrainCloudInput(const std::string& forest_file,
+                                                                   const std::string& terrain_config,
+                                                                   const std::string& robot_file,
+                                                                   const RobotModel& robot,
+                                                                   const std::string& cloud_sensor) {
+  auto mount = cloudSensorMount(robot_file, robot, cloud_sensor);
+  if (!mount) return mount.status();
   TerrainParams params;
   // Without a terrain.yaml: a robot's lidar driver publishes each point's ring (the Velodyne and Ouster
   // drivers do), so the organizer takes it from the field; the built-in firing-order recovery is KITTI's.
@@ -143,7 +150,7 @@ Expected<std::shared_ptr<TerrainCloudInput>> makeTerrainCloudInput(const std::st
     worker = std::shared_ptr<TerrainMapperThread>(mapping, &mapping->thread);
   }
   try {
-    return std::make_shared<TerrainCloudInput>(std::move(worker), entry->pose, &params,
+    return std::make_shared<TerrainCloudInput>(std::move(worker), *mount, &params,
                                                terrainThresholdsOf(robot));
   } catch (const std::invalid_argument& e) {
     return Status::badInput((terrain_config.empty() ? std::string("terrain parameters") : terrain_config) +

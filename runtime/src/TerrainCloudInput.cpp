@@ -22,21 +22,17 @@ TerrainCloudInput::TerrainCloudInput(std::shared_ptr<TerrainMapperThread> mapper
                                      const TerrainParams* detector, const TerrainThresholds& thresholds)
     : mapper_(std::move(mapper)),
       mount_(mount),
-      base_to_sensor_(Eigen::Isometry3d::Identity()),
       no_classes_(noClassesParams()) {
   if (!mapper_ && !detector) throw std::invalid_argument("TerrainCloudInput: neither a terrain mapper nor a detector");
-  base_to_sensor_.linear() = mount.rotation();
-  base_to_sensor_.translation() = mount.translation();
   if (detector) detector_.emplace(*detector, thresholds);
 }
 
 void TerrainCloudInput::detectObstacles(const std::vector<DatasetPoint>& points,
-                                        const Eigen::Isometry3d& odom_to_base,
+                                        const Eigen::Isometry3d& sensor_to_odom,
                                         std::vector<Eigen::Vector2d>& obstacles) {
   // The detector takes the sensor frame levelled by the mount's roll and pitch (the robot is taken as level,
   // as the 2D grid takes it), and the levelled frame's yaw and position in the grid (odometry) frame.
   const Attitude tilt{mount_.roll, mount_.pitch};
-  const Eigen::Isometry3d sensor_to_odom = odom_to_base * base_to_sensor_;
   Eigen::Isometry3d levelled_to_odom = Eigen::Isometry3d::Identity();
   levelled_to_odom.linear() = sensor_to_odom.linear() * tilt.rotation().transpose();
   levelled_to_odom.translation() = sensor_to_odom.translation();
@@ -52,12 +48,26 @@ void TerrainCloudInput::detectObstacles(const std::vector<DatasetPoint>& points,
   stats_.obstacle_points += static_cast<int64_t>(obstacles.size());
 }
 
+std::optional<Eigen::Isometry3d> TerrainCloudInput::sensorPoseAt(const PoseTrack& odometry, int64_t stamp_ns,
+                                                                 const MountPose& mount) {
+  const std::optional<PlanarPose> pose = odometry.predict(stamp_ns, kMaxPosePredictionNs);
+  if (!pose) return std::nullopt;
+  // The planar odometry pose of the base, lifted to 3D (the mount carries the height and tilt).
+  Eigen::Isometry3d odom_to_base = Eigen::Isometry3d::Identity();
+  odom_to_base.linear() = Eigen::AngleAxisd(pose->yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  odom_to_base.translation() = Eigen::Vector3d(pose->x, pose->y, 0.0);
+  Eigen::Isometry3d base_to_sensor = Eigen::Isometry3d::Identity();
+  base_to_sensor.linear() = mount.rotation();
+  base_to_sensor.translation() = mount.translation();
+  return odom_to_base * base_to_sensor;
+}
+
 int64_t TerrainCloudInput::onCloud(const PointCloud2Message& cloud, int64_t receive_time_ns,
                                    const PoseTrack& odometry, std::vector<Eigen::Vector2d>* obstacles) {
   if (obstacles) obstacles->clear();
   const int64_t stamp_ns = cloud.stamp_ns != 0 ? cloud.stamp_ns : receive_time_ns;
-  const std::optional<PlanarPose> pose = odometry.predict(stamp_ns, kMaxPosePredictionNs);
-  if (!pose) {
+  const std::optional<Eigen::Isometry3d> sensor_to_odom = sensorPoseAt(odometry, stamp_ns, mount_);
+  if (!sensor_to_odom) {
     ++stats_.no_pose;
     return stamp_ns;
   }
@@ -66,14 +76,10 @@ int64_t TerrainCloudInput::onCloud(const PointCloud2Message& cloud, int64_t rece
     ++stats_.bad;
     return stamp_ns;
   }
-  // The planar odometry pose of the base, lifted to 3D (the mount carries the height and tilt).
-  Eigen::Isometry3d odom_to_base = Eigen::Isometry3d::Identity();
-  odom_to_base.linear() = Eigen::AngleAxisd(pose->yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  odom_to_base.translation() = Eigen::Vector3d(pose->x, pose->y, 0.0);
   ++stats_.placed;
-  if (detector_ && obstacles) detectObstacles(*points, odom_to_base, *obstacles);
+  if (detector_ && obstacles) detectObstacles(*points, *sensor_to_odom, *obstacles);
   if (!mapper_) return stamp_ns;
-  if (mapper_->submit(std::move(*points), odom_to_base * base_to_sensor_, 1e-9 * static_cast<double>(stamp_ns)))
+  if (mapper_->submit(std::move(*points), *sensor_to_odom, 1e-9 * static_cast<double>(stamp_ns)))
     ++stats_.submitted;
   else
     ++stats_.busy;

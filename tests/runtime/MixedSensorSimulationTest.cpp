@@ -311,6 +311,46 @@ TEST(MixedSensorSimulation, WithoutATerrainForestTheDetectorAloneFeedsTheGrid) {
       << classify.out;
 }
 
+TEST(MixedSensorSimulation, TheTerrainForestTrainsFromTheRobotsOwnBag) {
+  test::TempDir dir;
+  const fs::path bag = dir / "bag";
+  // 9 s: the robot drives from the street onto the grass (x = 4 .. 10), so both classes are seen.
+  ASSERT_TRUE(writeSimulation(mixedStreet3d(9.0), 31, bag.string(), BagStorage::Sqlite3).isOk());
+  const std::string robot = q(test::sourceDir() / "data/robots/isr_m1_mixed.yaml");
+  const std::string map = q(test::sourceDir() / "data/material_maps/mixed_street.yaml");
+  const std::string config = q(test::sourceDir() / "terrain/config/casia-vlp16.yaml");
+  const std::string base = "terrain3d train --bag " + q(bag) + " --robot " + robot + " --cloud-sensor roof_lidar --config " + config;
+  auto r = test::runTread(base + " --material-map " + map + " --out " + q(dir / "forest.trf"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::printf("%s", r.out.c_str());
+  // Both classes the drive saw have labelled cells, and the model loads and votes for them.
+  for (const char* cls : {"street ", "grass "}) {
+    const size_t at = r.out.find(cls);
+    ASSERT_NE(at, std::string::npos) << r.out;
+    EXPECT_GT(std::stol(r.out.substr(at + std::string(cls).size())), 100) << cls << ": " << r.out;
+  }
+  auto forest = TerrainForest::load((dir / "forest.trf").string());
+  ASSERT_TRUE(forest) << forest.status().message();
+  EXPECT_TRUE(forest->classesInUse()[static_cast<size_t>(TerrainClass::Street)]);
+  EXPECT_TRUE(forest->classesInUse()[static_cast<size_t>(TerrainClass::Grass)]);
+  // A map that labels no point of the drive, a bag without clouds, a half-given bag path: exit 2, nothing written.
+  std::ofstream(dir / "far.yaml") << "materials:\n  - {name: grass, frame: odom, polygon: [[100, 100], [101, 100], [101, 101]]}\n";
+  r = test::runTread(base + " --material-map " + q(dir / "far.yaml") + " --out " + q(dir / "f2.trf"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find((dir / "far.yaml").string()), std::string::npos) << r.err;
+  auto sim2d = test::runTread("simulate --scene " + q(test::sourceDir() / "data/scenes/mixed_street.yaml") +
+                              " --seed 3 --out " + q(dir / "bag2d"));
+  ASSERT_EQ(sim2d.exit_code, 0) << sim2d.err;
+  r = test::runTread("terrain3d train --bag " + q(dir / "bag2d") + " --robot " + robot +
+                     " --cloud-sensor roof_lidar --material-map " + map + " --out " + q(dir / "f2.trf"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/points"), std::string::npos) << r.err;
+  r = test::runTread("terrain3d train --bag " + q(bag) + " --robot " + robot + " --out " + q(dir / "f2.trf"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--material-map"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "f2.trf"));
+}
+
 }  // namespace
 }  // namespace mixed_sensor_simulation
 }  // namespace tread

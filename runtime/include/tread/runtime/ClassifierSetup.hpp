@@ -89,6 +89,11 @@ struct SvddRunClassifier {
     const std::shared_ptr<TerrainCloudInput>& terrain_input, const RobotModel& robot,
     const std::string& robot_file);
 
+/// The mount of the robot's sensors entry `cloud_sensor` (the 3D lidar). @return BadInput naming `robot_file`
+/// when there is no such entry or it has no mount.
+[[nodiscard]] Expected<MountPose> cloudSensorMount(const std::string& robot_file, const RobotModel& robot,
+                                                   const std::string& cloud_sensor);
+
 /// The 3D input of a mixed-sensor robot from its sensor entry `cloud_sensor`: the obstacle detector and, with a
 /// forest file (validated on load), the terrain-class map's worker thread. @param forest_file "": the
 /// detector alone. @return BadInput naming the file or the entry (no such sensors entry, or one without a

@@ -50,6 +50,12 @@ class TerrainCloudInput {
   TerrainCloudInput(std::shared_ptr<TerrainMapperThread> mapper, const MountPose& mount,
                     const TerrainParams* detector = nullptr, const TerrainThresholds& thresholds = {});
 
+  /// The 3D sensor's pose in the odometry frame at `stamp_ns`: the planar odometry pose of the base
+  /// (predicted up to kMaxPosePredictionNs past the track's end), lifted to 3D, times the mount. The one
+  /// placement of clouds, for the runtime and for training from a bag. @return std::nullopt without a pose.
+  static std::optional<Eigen::Isometry3d> sensorPoseAt(const PoseTrack& odometry, int64_t stamp_ns,
+                                                       const MountPose& mount);
+
   /// Waits for the worker after each cloud, as if the terrain update always kept up. For replays of a log
   /// (`tread classify --bag`): they run faster than real time, and their output must not depend on how fast
   /// the machine is. A robot never sets it: its scan path must not wait.
@@ -74,12 +80,11 @@ class TerrainCloudInput {
 
  private:
   /// The detector's obstacle points of the cloud, in the odometry frame.
-  void detectObstacles(const std::vector<DatasetPoint>& points, const Eigen::Isometry3d& odom_to_base,
+  void detectObstacles(const std::vector<DatasetPoint>& points, const Eigen::Isometry3d& sensor_to_odom,
                        std::vector<Eigen::Vector2d>& obstacles);
 
   std::shared_ptr<TerrainMapperThread> mapper_;
   MountPose mount_;
-  Eigen::Isometry3d base_to_sensor_;  ///< sensor frame -> base frame
   std::optional<AdaptiveObstacleDetector> detector_;
   std::vector<PointObstacle> point_states_;  ///< detectObstacles' scratch
   std::vector<Eigen::Vector2d> obstacles_;   ///< the Classifier overload's obstacle points (reused)
