@@ -32,6 +32,15 @@ TerrainForest::~TerrainForest() = default;
 TerrainForest::TerrainForest(TerrainForest&&) noexcept = default;
 TerrainForest& TerrainForest::operator=(TerrainForest&&) noexcept = default;
 
+TerrainForest TerrainForest::fromModel(detail::RTreesModel&& model) {
+  TerrainForest forest;
+  for (int c : model.classes()) forest.in_use_[static_cast<size_t>(c)] = true;
+  forest.trees_ = model.trees();
+  forest.impl_->model = std::move(model);
+  forest.impl_->trained = true;
+  return forest;
+}
+
 int TerrainForest::classCount() const {
   return static_cast<int>(std::count(in_use_.begin(), in_use_.end(), true));
 }
@@ -51,12 +60,7 @@ Expected<TerrainForest> TerrainForest::train(std::span<const ForestSample> sampl
   }
   auto model = detail::RTreesModel::train(x, y, featureNames(), p, kKind);
   if (!model) return model.status();
-  TerrainForest forest;
-  for (int c : model->classes()) forest.in_use_[static_cast<size_t>(c)] = true;
-  forest.trees_ = model->trees();
-  forest.impl_->model = std::move(*model);
-  forest.impl_->trained = true;
-  return forest;
+  return fromModel(std::move(*model));
 }
 
 void TerrainForest::votes(std::span<const TerrainFeatureVector> f, std::vector<ForestVotes>& out) const {
@@ -85,12 +89,7 @@ Status TerrainForest::save(const std::string& path) const {
 Expected<TerrainForest> TerrainForest::load(const std::string& path) {
   auto model = detail::RTreesModel::load(path, kMagic, kKind, classIdOf, featureNames());
   if (!model) return model.status();
-  TerrainForest forest;
-  for (int c : model->classes()) forest.in_use_[static_cast<size_t>(c)] = true;
-  forest.trees_ = model->trees();
-  forest.impl_->model = std::move(*model);
-  forest.impl_->trained = true;
-  return forest;
+  return fromModel(std::move(*model));
 }
 
 }  // namespace tread

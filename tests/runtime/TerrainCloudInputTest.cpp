@@ -251,6 +251,25 @@ double writeMixedBag(const fs::path& in, const fs::path& out) {
   return grass_from.value_or(0.0);
 }
 
+/// The files of an svdd run on the terrain-class map with one boundary in the store: `terrain`, trained on
+/// dir/train's footprint beams; the street / grass forest; the robot's 3D entry `velodyne`.
+ClassifierFiles oneBoundaryRun(const test::TempDir& dir, const fs::path& robot, const std::string& terrain,
+                               int subsample) {
+  auto collect = test::runTread("collect --bag " + q(dir / "train") + " --robot " + q(robot) + " --terrain " +
+                                terrain + " --out " + q(dir / "s.smp"));
+  EXPECT_EQ(collect.exit_code, 0) << collect.err;
+  auto train = test::runTread("train --samples " + q(dir / "s.smp") + " --robot " + q(robot) + " --terrain " +
+                              terrain + " --store " + q(dir / "store") + " --subsample " + std::to_string(subsample));
+  EXPECT_EQ(train.exit_code, 0) << train.err;
+  EXPECT_TRUE(streetGrassForest().save((dir / "forest.yml").string()));
+  ClassifierFiles files;
+  files.robot = robot.string();
+  files.store = (dir / "store").string();
+  files.terrain_forest = (dir / "forest.yml").string();
+  files.cloud_sensor = "velodyne";
+  return files;
+}
+
 TEST(TerrainCloudInput, AMixedSensorRunPicksEachBeamsBoundaryByTheTerrainClassUnderIt) {
   test::TempDir dir;
   const fs::path robot = mixedSensorRobot(dir);
@@ -261,21 +280,11 @@ TEST(TerrainCloudInput, AMixedSensorRunPicksEachBeamsBoundaryByTheTerrainClassUn
   }
   const double grass_from = writeMixedBag(dir / "test", dir / "mixed");
   // Only street has a boundary: the hall's floor, trained under the class name.
-  auto collect = test::runTread("collect --bag " + q(dir / "train") + " --robot " + q(robot) +
-                                " --terrain street --out " + q(dir / "s.smp"));
-  ASSERT_EQ(collect.exit_code, 0) << collect.err;
-  auto train = test::runTread("train --samples " + q(dir / "s.smp") + " --robot " + q(robot) +
-                              " --terrain street --store " + q(dir / "store") + " --subsample 2000");
-  ASSERT_EQ(train.exit_code, 0) << train.err;
-  ASSERT_TRUE(streetGrassForest().save((dir / "forest.yml").string()));
+  const ClassifierFiles files = oneBoundaryRun(dir, robot, "street", 2000);
+  if (HasFatalFailure()) return;
 
   // The node's path: the mixed bag's messages in order through a session, the worker drained after each cloud
   // (as `classify` does, so the test does not depend on the machine's speed).
-  ClassifierFiles files;
-  files.robot = robot.string();
-  files.store = (dir / "store").string();
-  files.terrain_forest = (dir / "forest.yml").string();
-  files.cloud_sensor = "velodyne";
   std::vector<std::string> warnings;
   auto setup = makeClassifier(files, [&](const std::string& w) { warnings.push_back(w); });
   ASSERT_TRUE(setup) << setup.status().message();
@@ -383,18 +392,8 @@ TEST(TerrainCloudInput, TheRobotNamesTheBoundaryOfEachTerrainClass) {
   auto sim = test::runTread("simulate --scene " + q(test::shortHallScene(dir.path(), 6.0)) + " --seed 4 --out " +
                             q(dir / "train"));
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
-  auto collect = test::runTread("collect --bag " + q(dir / "train") + " --robot " + q(robot) +
-                                " --terrain hall_floor --out " + q(dir / "s.smp"));
-  ASSERT_EQ(collect.exit_code, 0) << collect.err;
-  auto train = test::runTread("train --samples " + q(dir / "s.smp") + " --robot " + q(robot) +
-                              " --terrain hall_floor --store " + q(dir / "store") + " --subsample 1000");
-  ASSERT_EQ(train.exit_code, 0) << train.err;
-  ASSERT_TRUE(streetGrassForest().save((dir / "forest.yml").string()));
-  ClassifierFiles files;
-  files.robot = robot.string();
-  files.store = (dir / "store").string();
-  files.terrain_forest = (dir / "forest.yml").string();
-  files.cloud_sensor = "velodyne";
+  ClassifierFiles files = oneBoundaryRun(dir, robot, "hall_floor", 1000);
+  if (HasFatalFailure()) return;
   auto setup = makeClassifier(files);
   ASSERT_TRUE(setup) << setup.status().message();
   // Street and other are the hall floor's boundary; grass and dirt keep their class names and have none.

@@ -15,6 +15,9 @@
 #include "tread/terrain/TerrainFeatureGrid.hpp"
 
 namespace tread {
+namespace detail {
+class RTreesModel;
+}  // namespace detail
 
 /// Training parameters. Defaults: the paper's forest (Sec. VI): 6 trees, no depth limit, 2 variables tried
 /// per split, at least 100 samples to split a node, Gini (OpenCV's only split criterion for classification).
@@ -76,6 +79,9 @@ class TerrainForest {
   static Expected<TerrainForest> load(const std::string& path);
 
  private:
+  /// The forest of a trained or loaded model.
+  static TerrainForest fromModel(detail::RTreesModel&& model);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   int trees_ = 0;
