@@ -41,12 +41,13 @@ class SimulateCommand : public tread::app::Command {
         return tread::app::reportStatus(s);
     const tread::BagStorage storage =
         storage_ == "mcap" ? tread::BagStorage::Mcap : tread::BagStorage::Sqlite3;
-    int64_t frames = 0;
+    int64_t frames = 0, clouds = 0;
     int beams = 0;
     {
       tread::Simulator probe(*scene, seed_);
       frames = probe.frameCount();
       beams = probe.sensor().beamCount();
+      clouds = probe.cloudCount();
     }
     if (tread::Status s = tread::writeSimulation(*scene, seed_, out_, storage); !s.isOk())
       return tread::app::reportStatus(s);
@@ -57,13 +58,15 @@ class SimulateCommand : public tread::app::Command {
           .field("bag", out_)
           .field("scans", static_cast<int64_t>(frames))
           .field("beams", beams)
+          .field("clouds", clouds)
           .field("seed", static_cast<int64_t>(seed_))
           .field("storage", storage_)
           .endObject();
       std::cout << j.str() << "\n";
     } else {
-      std::cout << "simulated " << frames << " scans of " << beams << " beams from " << scene_ << " into "
-                << out_ << "\n";
+      std::cout << "simulated " << frames << " scans of " << beams << " beams";
+      if (scene->lidar3d) std::cout << " and " << clouds << " 3D lidar turns on " << scene->lidar3d->topic;
+      std::cout << " from " << scene_ << " into " << out_ << "\n";
     }
     return tread::app::kExitOk;
   }
