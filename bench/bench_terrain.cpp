@@ -1,7 +1,8 @@
 // The 3D fast path of the basic obstacle detection on one core (doc/terrain3d.md, "Speed"): stepHeight and
 // incline in points per second, and the per-scan fast path (organize, measures, grid update) on a
 // 124,668-point HDL-64E scan of the shared KITTI sequence, and the terrain update (registration, features,
-// forest, fusion) per d of travel; each next to a plain pass over the same points
+// forest, fusion) per d of travel, and the safe / risky / obstacle features and forest per scan; each next to
+// a plain pass over the same points
 // timed in the same run, so the figures can be read as ratios on a loaded machine. Needs ../shared/data
 // beside the checkout (or TREAD_SHARED_DATA set to the data folder).
 #include <benchmark/benchmark.h>
@@ -17,6 +18,7 @@
 #include "tread/terrain/ScanOrganizer.hpp"
 #include "tread/terrain/TerrainClassMap.hpp"
 #include "tread/terrain/TerrainTraining.hpp"
+#include "tread/terrain/TraversabilityTraining.hpp"
 
 namespace {
 
@@ -214,6 +216,52 @@ void BM_TerrainRegistration_Kitti(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(grid.add(kittiScan().points, Eigen::Isometry3d::Identity()));
 }
 
+// The safe / risky / obstacle path per scan (doc/terrain3d.md, "Safe / risky / obstacle"; no target in the
+// issue): the per-point features of scan 0 (cells, blocks, normals, the map's classes), and the level forest's
+// prediction of every point, a forest trained on scan 0's derived levels (40,000 points).
+void BM_TraversabilityFeatures_Kitti(benchmark::State& state) {
+  if (!haveData(state, kittiScan())) return;
+  tread::TraversabilityFeatureExtractor extractor;
+  tread::TraversabilityFeatures features;
+  for (auto _ : state) {
+    if (!extractor.compute(kittiScan().points, Eigen::Isometry3d::Identity(), nullptr, {}, 0, features)) {
+      state.SkipWithError("features failed");
+      break;
+    }
+    benchmark::DoNotOptimize(features.rows.data());
+  }
+}
+
+void BM_LevelForestPredict_Kitti(benchmark::State& state) {
+  if (!haveData(state, kittiScan())) return;
+  tread::DatasetFrame frame = kittiScan();
+  if (!tread::readSemanticKittiLabels((sharedData() / "semantickitti-00/labels/000000.label").string(), frame)) {
+    state.SkipWithError("no labels for scan 0");
+    return;
+  }
+  tread::TraversabilityFeatureExtractor extractor;
+  tread::TraversabilityFeatures features;
+  auto levels = tread::deriveTraversabilityLabels(frame.points, Eigen::Isometry3d::Identity(), frame.labels, {},
+                                                  "000000.label");
+  if (!levels || !extractor.compute(frame.points, Eigen::Isometry3d::Identity(), nullptr, {}, 0, features)) {
+    state.SkipWithError("labels or features failed");
+    return;
+  }
+  tread::TraversabilityTrainingSet set;
+  tread::appendTrainingPoints(features, levels->level, std::vector<uint8_t>(frame.points.size(), 1), set);
+  tread::subsampleTrainingSet(set, 40000, 1);
+  auto forest = tread::TraversabilityForest::train(set.rows, 0, set.labels);
+  if (!forest) {
+    state.SkipWithError(forest.status().message().c_str());
+    return;
+  }
+  std::vector<tread::TraversabilityLevel> out;
+  for (auto _ : state) {
+    if (!forest->predict(features, out)) break;
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+
 // Five repetitions; the median and the minimum: on a shared VM other jobs slow some repetitions down (steal
 // time counts as CPU time there), and the minimum is the least disturbed one.
 double minimum(const std::vector<double>& v) {
@@ -239,6 +287,8 @@ BENCHMARK(BM_GridUpdate_Kitti)->Apply(millisecondsMinOfFive);
 BENCHMARK(BM_PlainPointPass_Kitti)->Apply(millisecondsMinOfFive);
 BENCHMARK(BM_TerrainUpdate_Kitti)->Apply(millisecondsMinOfFive);
 BENCHMARK(BM_TerrainRegistration_Kitti)->Apply(millisecondsMinOfFive);
+BENCHMARK(BM_TraversabilityFeatures_Kitti)->Apply(millisecondsMinOfFive);
+BENCHMARK(BM_LevelForestPredict_Kitti)->Apply(millisecondsMinOfFive);
 
 }  // namespace
 
