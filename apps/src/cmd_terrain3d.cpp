@@ -98,11 +98,28 @@ Expected<DatasetFrame> readFrame(const DatasetFrameFile& f) {
   return frame;
 }
 
+/// The camera channel of a frame: `semantic_dir`/<frame>.prob (readPointProbabilities), none when the folder
+/// is "". @param classes the class count every frame must have (0: set by the first frame read).
+Expected<PointProbabilities> readSemantic(const std::string& semantic_dir, const DatasetFrameFile& f,
+                                          size_t points, int& classes) {
+  if (semantic_dir.empty()) return PointProbabilities{};
+  const std::string path = (fs::path(semantic_dir) / (fs::path(f.bin).stem().string() + ".prob")).string();
+  auto p = readPointProbabilities(path, points);
+  if (!p) return p.status();
+  if (classes != 0 && p->classes != classes)
+    return Status::badInput(path + ": " + std::to_string(p->classes) + " semantic classes per point, expected " +
+                            std::to_string(classes));
+  classes = p->classes;
+  return p;
+}
+
 /// Collects the level forest's training points: every frame of a sequence through the terrain map of
 /// `forest` (as classify runs it), the labelled frames' points with their derived levels (subsampled per frame
-/// to `max_samples`, so that memory stays bounded on long sequences).
+/// to `max_samples`, so that memory stays bounded on long sequences) and, with `semantic_dir`, their camera
+/// class probabilities.
 Status collectLevelSamples(const std::vector<KittiFrame>& seq, const TerrainParams& params,
-                           const TerrainForest& forest, size_t max_samples, TraversabilityTrainingSet& set,
+                           const TerrainForest& forest, size_t max_samples, const std::string& semantic_dir,
+                           int& semantic_classes, TraversabilityTrainingSet& set,
                            std::array<int64_t, kTraversabilityLevelCount>& per_level) {
   TerrainMapper mapper(params.class_map, &forest);
   TraversabilityFeatureExtractor extractor;
@@ -115,10 +132,16 @@ Status collectLevelSamples(const std::vector<KittiFrame>& seq, const TerrainPara
     if (f.file.label.empty()) continue;
     auto levels = deriveTraversabilityLabels(frame->points, f.pose, frame->labels, {}, f.file.label);
     if (!levels) return levels.status();
-    if (Status s = extractor.compute(frame->points, f.pose, &mapper.map(), {}, 0, features); !s) return s;
+    auto semantic = readSemantic(semantic_dir, f.file, frame->points.size(), semantic_classes);
+    if (!semantic) return semantic.status();
+    if (Status s = extractor.compute(frame->points, f.pose, &mapper.map(), semantic->values, semantic->classes,
+                                     features);
+        !s)
+      return s;
     TraversabilityTrainingSet one;
     appendTrainingPoints(features, levels->level, std::vector<uint8_t>(frame->points.size(), 1), one);
     subsampleTrainingSet(one, max_samples, k + 1);
+    set.semantic_classes = one.semantic_classes;
     set.rows.insert(set.rows.end(), one.rows.begin(), one.rows.end());
     for (TraversabilityLevel l : one.labels) {
       set.labels.push_back(l);
@@ -162,6 +185,9 @@ class Terrain3dCommand : public Command {
     train_->add_option("--levels-out", levels_out_,
                        "also train the safe / risky / obstacle forest on the labelled frames' derived levels "
                        "and write it here");
+    train_->add_option("--semantic", semantic_,
+                       "with --levels-out: folder of per-frame camera class probabilities (<frame>.prob, float32, "
+                       "k per point; doc/terrain3d.md), the level forest's optional channel");
     train_->add_option("--level-samples", level_samples_,
                        "training points of the level forest (uniform seeded subsample; default 40000)")
         ->check(CLI::Range(100, 100000000));
@@ -177,6 +203,8 @@ class Terrain3dCommand : public Command {
     classify_->add_option("--levels", levels_,
                           "safe / risky / obstacle forest (terrain3d train --levels-out; needs --model): "
                           "adds the `level` column");
+    classify_->add_option("--semantic", semantic_,
+                          "with --levels, for a level forest trained with --semantic: the frames' .prob folder");
     classify_->add_option("--out", out_, "per-point predictions file to write (doc/terrain3d.md)")
         ->required();
     score_ = sub.add_subcommand(
@@ -208,11 +236,13 @@ class Terrain3dCommand : public Command {
     paths.input("--config", config_)
         .input("--robot", robot_)
         .input("--material-map", material_map_)
+        .input("--semantic", semantic_, InputKind::Folder)
         .output("--out", out_)
         .output("--levels-out", levels_out_);
     if (Status s = paths.check(); !s) return reportStatus(s);
-    if (levels_out_.empty() && train_->count("--level-samples") > 0)
-      return reportStatus(Status::badInput("terrain3d train: --level-samples applies with --levels-out only"));
+    if (levels_out_.empty() && (train_->count("--level-samples") > 0 || !semantic_.empty()))
+      return reportStatus(
+          Status::badInput("terrain3d train: --level-samples and --semantic apply with --levels-out only"));
     auto params = loadParams(config_);
     if (!params) return reportStatus(params.status());
     TrainingSamples ts;
@@ -360,14 +390,18 @@ class Terrain3dCommand : public Command {
                                              std::string& summary) {
     TraversabilityTrainingSet set;
     std::array<int64_t, kTraversabilityLevelCount> per_level{};
+    int semantic_classes = 0;
     for (const auto& dir : train_dirs_) {
       auto seq = openSequence(dir, true);
       if (!seq) return seq.status();
-      if (Status s = collectLevelSamples(*seq, params, forest, level_samples_, set, per_level); !s) return s;
+      if (Status s = collectLevelSamples(*seq, params, forest, level_samples_, semantic_, semantic_classes, set,
+                                         per_level);
+          !s)
+        return s;
     }
     const size_t collected = set.size();
     subsampleTrainingSet(set, level_samples_, 0);
-    auto levels = TraversabilityForest::train(set.rows, 0, set.labels, params.forest);
+    auto levels = TraversabilityForest::train(set.rows, set.semantic_classes, set.labels, params.forest);
     if (!levels) {
       std::string dirs;
       for (const auto& d : train_dirs_) dirs += (dirs.empty() ? "" : ", ") + d;
@@ -386,8 +420,11 @@ class Terrain3dCommand : public Command {
         .input("--robot", robot_)
         .input("--config", config_)
         .input("--levels", levels_)
+        .input("--semantic", semantic_, InputKind::Folder)
         .output("--out", out_);
     if (Status s = paths.check(); !s) return reportStatus(s);
+    if (!semantic_.empty() && levels_.empty())
+      return reportStatus(Status::badInput("terrain3d classify: --semantic applies with --levels only"));
     if (!levels_.empty() && model_.empty())
       return reportStatus(Status::badInput(
           "terrain3d classify: --levels needs --model (the level forest's inputs include the terrain classes)"));
@@ -409,10 +446,13 @@ class Terrain3dCommand : public Command {
     if (!levels_.empty()) {
       auto f = TraversabilityForest::load(levels_);
       if (!f) return reportStatus(f.status());
-      if (f->semanticClasses() != 0)
+      if (f->semanticClasses() != 0 && semantic_.empty())
         return reportStatus(Status::badInput(levels_ + ": the level forest takes " +
                                              std::to_string(f->semanticClasses()) +
-                                             " semantic probabilities per point; SemanticKITTI folders have none"));
+                                             " semantic probabilities per point: give them with --semantic"));
+      if (f->semanticClasses() == 0 && !semantic_.empty())
+        return reportStatus(Status::badInput(levels_ + ": the level forest takes no semantic probabilities, "
+                                             "but --semantic was given"));
       level_forest = std::move(*f);
     }
     auto seq = openSequence(dir_, forest.has_value());
@@ -469,7 +509,12 @@ class Terrain3dCommand : public Command {
       detector.pointObstacles(to_grid, mapper ? mapper->map() : empty_map, state, &classes, &scores);
       const size_t n = frame.points.size();
       if (level_forest) {
-        if (Status s = extractor.compute(frame.points, f.pose, &mapper->map(), {}, 0, features); !s)
+        int semantic_classes = level_forest->semanticClasses();
+        auto semantic = readSemantic(semantic_, f.file, n, semantic_classes);
+        if (!semantic) return reportStatus(semantic.status());
+        if (Status s = extractor.compute(frame.points, f.pose, &mapper->map(), semantic->values,
+                                         semantic->classes, features);
+            !s)
           return reportStatus(s);
         if (Status s = level_forest->predict(features, levels); !s) return reportStatus(s);
         for (TraversabilityLevel l : levels) ++by_level[static_cast<size_t>(l)];
@@ -591,6 +636,7 @@ class Terrain3dCommand : public Command {
   std::vector<std::string> train_dirs_;
   std::string dir_, model_, robot_, config_, out_, levels_out_, levels_, pred_, cloud_sensor_, material_map_;
   std::string cloud_topic_ = "/points";
+  std::string semantic_;  ///< --semantic: the camera channel's folder of .prob files
   std::vector<std::string> bags_;
   size_t level_samples_ = 40000;
 };

@@ -1,5 +1,6 @@
 #include "tread/io/PointDatasets.hpp"
 
+#include <cmath>
 #include <cstring>
 
 #include "tread/core/Limits.hpp"
@@ -50,6 +51,30 @@ Status readSemanticKittiLabels(const std::string& path, DatasetFrame& f) {
     f.labels[i] = static_cast<int32_t>(v & 0xFFFFu);
   }
   return Status::ok();
+}
+
+Expected<PointProbabilities> readPointProbabilities(const std::string& path, size_t points) {
+  constexpr int kMaxClasses = 256;
+  if (points > kMaxPointsPerCloud) return Status::badInput(path + ": too many points");
+  auto bytes = readFile(path, static_cast<uint64_t>(points) * kMaxClasses * 4);
+  if (!bytes) return bytes.status();
+  const size_t values = bytes->size() / 4;
+  if (bytes->size() % 4 != 0)
+    return Status::badInput(path + ": size " + std::to_string(bytes->size()) + " is not a whole number of float32");
+  if (points == 0 || values % points != 0 || values / points < 1 || values / points > kMaxClasses)
+    return Status::badInput(path + ": " + std::to_string(values) + " probabilities for " + std::to_string(points) +
+                            " points: not 1 .. 256 per point");
+  PointProbabilities p;
+  p.classes = static_cast<int>(values / points);
+  p.values.resize(values);
+  std::memcpy(p.values.data(), bytes->data(), 4 * values);
+  for (size_t i = 0; i < values; ++i) {
+    const float v = p.values[i];
+    if (std::isfinite(v) && !(v >= 0.0f && v <= 1.0f))
+      return Status::badInput(path + ": point " + std::to_string(i / static_cast<size_t>(p.classes)) +
+                              ": probability " + std::to_string(v) + " outside [0, 1]");
+  }
+  return p;
 }
 
 Expected<DatasetFrame> readCasiaFrame(const std::string& path) {

@@ -1,12 +1,15 @@
 // `tread terrain3d train | classify` (apps/src/cmd_terrain3d.cpp) and `tread eval` on its per-point
 // predictions: the round trip on the shared SemanticKITTI folder, the model file checks (exit 2 naming the
 // file) and the output checks.
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
+#include "KittiSequence.hpp"
 #include "TerrainTestData.hpp"
+#include "tread/terrain/TraversabilityForest.hpp"
 #include "TestData.hpp"
 
 namespace tread {
@@ -133,6 +136,83 @@ TEST(Terrain3dCommand, TheLevelForestTrainsClassifiesAndScores) {
   r = test::runTread("terrain3d score --pred " + shellQuote(dir / "b.tbt") + " --semantickitti " + kitti());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("`level` column"), std::string::npos) << r.err;
+}
+
+/// A camera channel for every frame of the shared folder: two classes (ground, obstacle), 0.9 for the labelled
+/// class of a labelled frame's point, 0.5 / 0.5 elsewhere: an "oracle camera".
+void writeOracleCamera(const fs::path& dir) {
+  fs::create_directories(dir);
+  for (const auto& bin : test::kittiScans()) {
+    auto frame = readKittiScan(bin.string());
+    ASSERT_TRUE(frame);
+    const fs::path label = test::kittiDir() / "labels" / (bin.stem().string() + ".label");
+    if (fs::exists(label)) ASSERT_TRUE(readSemanticKittiLabels(label.string(), *frame));
+    std::vector<float> p(2 * frame->points.size(), 0.5f);
+    for (size_t i = 0; i < frame->labels.size(); ++i) {
+      const int truth = test::obstacleTruth(frame->labels[i]);
+      if (truth < 0) continue;
+      p[2 * i] = truth ? 0.1f : 0.9f;
+      p[2 * i + 1] = truth ? 0.9f : 0.1f;
+    }
+    test::writeBytes(dir / (bin.stem().string() + ".prob"),
+                     std::string(reinterpret_cast<const char*>(p.data()), p.size() * sizeof(float)));
+  }
+}
+
+TEST(Terrain3dCommand, TheLevelForestTakesTheCameraChannel) {
+  TREAD_REQUIRE_SHARED_DATA("semantickitti-00");
+  test::TempDir dir;
+  writeOracleCamera(dir / "camera");
+  if (HasFatalFailure()) return;
+  const auto model = dir / "forest.trf", levels = dir / "levels.trf", pred = dir / "p.tbt";
+  const std::string camera = " --semantic " + shellQuote(dir / "camera");
+  auto r = test::runTread("terrain3d train --semantickitti " + kitti() + " --out " + shellQuote(model) +
+                          " --levels-out " + shellQuote(levels) + camera);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto forest = TraversabilityForest::load(levels.string());
+  ASSERT_TRUE(forest) << forest.status().message();
+  EXPECT_EQ(forest->semanticClasses(), 2);
+  const std::string classify = "terrain3d classify --semantickitti " + kitti() + " --model " + shellQuote(model) +
+                               " --levels " + shellQuote(levels);
+  r = test::runTread(classify + camera + " --out " + shellQuote(pred));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = test::runTread("terrain3d score --pred " + shellQuote(pred) + " --semantickitti " + kitti());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The forest uses the channel: with the oracle camera (in-sample) the obstacles are all found; without it,
+  // 0.98 of them (the test above).
+  const size_t row = r.out.find("\nobstacle ");
+  ASSERT_NE(row, std::string::npos) << r.out;
+  std::istringstream fields(r.out.substr(row + 1, r.out.find('\n', row + 1) - row - 1));
+  std::string name;
+  double safe = -1, risky = -1, obstacle = -1;
+  fields >> name >> safe >> risky >> obstacle;
+  EXPECT_GT(obstacle, 0.995) << r.out;
+  // A forest with the channel needs it; a file of another class count, a value that is no probability and a
+  // missing frame are exit 2 naming the file, and nothing is written.
+  r = test::runTread(classify + " --out " + shellQuote(dir / "q.tbt"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--semantic"), std::string::npos) << r.err;
+  const fs::path first = dir / "camera" / "000000.prob";
+  const std::string good = test::readBytes(first);
+  const auto expectRefused = [&](const std::string& content, const std::string& why) {
+    test::writeBytes(first, content);
+    auto bad = test::runTread(classify + camera + " --out " + shellQuote(dir / "q.tbt"));
+    EXPECT_EQ(bad.exit_code, 2) << why;
+    EXPECT_NE(bad.err.find(first.string()), std::string::npos) << bad.err;
+    EXPECT_NE(bad.err.find(why), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(dir / "q.tbt"));
+  };
+  expectRefused(good + good.substr(0, good.size() / 2), "3 semantic classes per point, expected 2");
+  std::string big = good;
+  const float three = 3.0f;
+  std::memcpy(big.data() + 8 * 10, &three, 4);
+  expectRefused(big, "point 10: probability");
+  expectRefused(good.substr(0, 6), "not a whole number of float32");
+  expectRefused(good.substr(0, 8 * 1000), "probabilities for");
+  fs::remove(first);
+  r = test::runTread(classify + camera + " --out " + shellQuote(dir / "q.tbt"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("000000.prob"), std::string::npos) << r.err;
 }
 
 TEST(Terrain3dCommand, InputsAndOutputsAreCheckedFirst) {

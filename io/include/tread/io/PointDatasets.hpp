@@ -33,6 +33,19 @@ Expected<DatasetFrame> readKittiScan(const std::string& bin_path);
 /// @return BadInput naming the file if the count differs from the frame's points.
 Status readSemanticKittiLabels(const std::string& label_path, DatasetFrame& frame);
 
+/// Per-point class probabilities of the user's own camera segmentation (the safe / risky / obstacle forest's
+/// optional channel, doc/terrain3d.md): `classes` float32 values per point, point-major.
+struct PointProbabilities {
+  int classes = 0;
+  std::vector<float> values;
+};
+
+/// Reads a `.prob` file: little-endian float32, the same number of values for every point of the frame, in the
+/// frame's point order (the class count is the file size / (4 x points), 1 .. 256). A non-finite value is
+/// kept (that point gets no features). @return BadInput naming the file for a size that is not a whole number
+/// of values per point, or a value outside [0, 1] (naming the point).
+Expected<PointProbabilities> readPointProbabilities(const std::string& path, size_t points);
+
 /// Reads a CASIA frame (float32 x, y, z, intensity, ring). @return BadInput on a partial point or a ring
 /// outside 0..15.
 Expected<DatasetFrame> readCasiaFrame(const std::string& bin_path);
