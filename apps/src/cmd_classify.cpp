@@ -76,12 +76,13 @@ class ClassifyCommand : public Command {
     sub.add_option("--material-map", material_map_, "svdd: material polygons in the odometry frame");
     sub.add_option("--terrain-forest", terrain_forest_,
                    "svdd, bag input: the terrain forest of `tread terrain3d train`; the bag's 3D clouds build the "
-                   "terrain-class map, which picks each beam's boundary (materials street, grass, dirt, other)");
+                   "terrain-class map, which picks each beam's boundary (the classes street, grass, dirt, other, "
+                   "named by the robot's terrain_materials)");
     sub.add_option("--cloud-sensor", cloud_sensor_,
                    "bag input: the robot YAML's sensors entry (name) of the 3D lidar, whose mount places the "
                    "bag's clouds: the 3D obstacle detector's cells enter the grid (with --terrain-forest the "
                    "clouds build the terrain-class map too)");
-    sub.add_option("--cloud-topic", cloud_topic_, "with --cloud-sensor: the PointCloud2 topic")
+    cloud_topic_option_ = sub.add_option("--cloud-topic", cloud_topic_, "with --cloud-sensor: the PointCloud2 topic")
         ->capture_default_str();
     sub.add_option("--terrain-config", terrain_config_,
                    "with --cloud-sensor: terrain.yaml, the 3D obstacle detector's and the class map's "
@@ -301,8 +302,8 @@ class ClassifyCommand : public Command {
     if (cloud_sensor_.empty()) {
       if (!terrain_forest_.empty())
         return Status::badInput("--terrain-forest needs --cloud-sensor, the 3D lidar's sensors entry");
-      if (!terrain_config_.empty())
-        return Status::badInput("--terrain-config applies with --cloud-sensor only");
+      if (!terrain_config_.empty() || cloud_topic_option_->count() > 0)
+        return Status::badInput("--terrain-config and --cloud-topic apply with --cloud-sensor only");
       return Status::ok();
     }
     if (!terrain_forest_.empty() && method_ != "svdd")
@@ -488,6 +489,7 @@ class ClassifyCommand : public Command {
   std::string method_, casia_, kitti_, config_, out_, store_, terrain_, material_map_, runtime_config_,
       map_out_, terrain_forest_, cloud_sensor_, terrain_config_;
   std::string cloud_topic_ = "/points";
+  CLI::Option* cloud_topic_option_ = nullptr;
   std::shared_ptr<TerrainCloudInput> terrain_input_;  ///< --terrain-forest: the clouds' way into the map
   double grid_rate_ = 5.0;
   bool grid_rate_only_ = false;

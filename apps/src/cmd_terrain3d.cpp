@@ -224,9 +224,10 @@ class Terrain3dCommand : public Command {
       return reportStatus(Status::badInput("terrain3d train: give --semantickitti folders or --bag bags"));
     if (!bags_.empty() && (robot_.empty() || cloud_sensor_.empty() || material_map_.empty()))
       return reportStatus(Status::badInput("terrain3d train --bag needs --robot, --cloud-sensor and --material-map"));
-    if (bags_.empty() && (!robot_.empty() || !cloud_sensor_.empty() || !material_map_.empty()))
-      return reportStatus(
-          Status::badInput("terrain3d train: --robot, --cloud-sensor and --material-map apply with --bag only"));
+    if (bags_.empty() && (!robot_.empty() || !cloud_sensor_.empty() || !material_map_.empty() ||
+                          train_->count("--cloud-topic") > 0))
+      return reportStatus(Status::badInput(
+          "terrain3d train: --robot, --cloud-sensor, --cloud-topic and --material-map apply with --bag only"));
     if (!bags_.empty() && !levels_out_.empty())
       return reportStatus(Status::badInput(
           "terrain3d train: --levels-out needs --semantickitti (the derived levels come from semantic labels)"));
@@ -252,7 +253,12 @@ class Terrain3dCommand : public Command {
     const auto& per_class = ts.per_class;
     const size_t frames = ts.frames, cells = ts.cells;
     auto forest = TerrainForest::train(samples, params->forest);
-    if (!forest) return reportStatus(forest.status());
+    if (!forest) {
+      std::string inputs;
+      for (const auto& d : bags_.empty() ? train_dirs_ : bags_) inputs += (inputs.empty() ? "" : ", ") + d;
+      if (!bags_.empty()) inputs += " (labelled by " + material_map_ + ")";
+      return reportStatus(Status(forest.status().code(), inputs + ": " + forest.status().message()));
+    }
     // Both forests are trained before either is written: a failure leaves no model behind.
     std::optional<TraversabilityForest> levels;
     std::string level_summary;
@@ -364,7 +370,8 @@ class Terrain3dCommand : public Command {
   }
 
   /// Writes the terrain forest and, when given, the level forest: each first beside its target, then both
-  /// renamed into place, so that a failed write replaces neither file.
+  /// renamed into place, so that a failed write replaces neither file. (Only a failed second rename, after
+  /// the first succeeded, leaves the new terrain forest beside the old level forest; it is reported.)
   Status saveModels(const TerrainForest& forest, const TraversabilityForest* levels) const {
     const std::string suffix = ".tread-partial-" + std::to_string(::getpid());
     const std::string forest_tmp = out_ + suffix, levels_tmp = levels_out_ + suffix;

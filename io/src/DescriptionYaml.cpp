@@ -205,9 +205,9 @@ Expected<RobotModel> parseRobotDescription(const YAML::Node& node, const std::st
   auto tm = r.childReader("terrain_materials");
   for (const char* cls : {"street", "grass", "dirt", "other"}) {
     if (!tm.has(cls)) continue;
-    const std::string name = tm.requireString(cls);
-    if (tm.status().isOk() && name.empty()) tm.fail(cls, "must name a terrain (not empty)");
-    m.terrain_materials[cls] = name;
+    // requireString refuses an empty name; the store's name rule is checked where a run uses the names
+    // (runMaterialSource), since the rule belongs to svdd/'s BoundaryStore.
+    m.terrain_materials[cls] = tm.requireString(cls);
   }
   if (Status st = firstError(r, tm.finish()); !st.isOk()) return st;
   YAML::Node sensors = r.child("sensors");

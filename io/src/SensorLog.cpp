@@ -42,9 +42,11 @@ Expected<std::unique_ptr<SensorLogReader>> SensorLogReader::open(const std::stri
   auto r = std::make_unique<SensorLogReader>();
   r->path_ = bag_path;
   r->topics_ = topics;
-  if (r->topics_.scan.empty())
+  // No scan topic is allowed only for a reader of the clouds (a 3D lidar's log, `terrain3d train --bag`).
+  if (r->topics_.scan.empty() && r->topics_.cloud.empty())
     return Status::badInput(bag_path + ": no scan topic given (topics: " + topicList(**bag) + ")");
-  if (Status s = resolve(**bag, bag_path, "scan", ros_types::kLaserScan, true, r->topics_.scan); !s) return s;
+  if (!r->topics_.scan.empty())
+    if (Status s = resolve(**bag, bag_path, "scan", ros_types::kLaserScan, true, r->topics_.scan); !s) return s;
   if (Status s = resolve(**bag, bag_path, "IMU", ros_types::kImu, false, r->topics_.imu); !s) return s;
   if (Status s = resolve(**bag, bag_path, "odometry", ros_types::kOdometry, false, r->topics_.odom); !s)
     return s;
@@ -69,7 +71,7 @@ Expected<bool> SensorLogReader::next(SensorLogEvent& event) {
     };
     event.log_time_ns = msg_.log_time_ns;
     event.message_index = index;
-    if (msg_.topic == topics_.scan) {
+    if (!topics_.scan.empty() && msg_.topic == topics_.scan) {
       auto m = decodeLaserScan(msg_.data);
       if (!m) return where(m.status());
       event.kind = SensorLogEvent::Kind::Scan;

@@ -32,8 +32,13 @@ Expected<BagTerrainFeatures> collectBagTerrainFeatures(const std::string& bag, c
                                                        const MaterialSource& materials,
                                                        const std::vector<std::optional<TerrainClass>>& class_of_material) {
   if (topics.cloud.empty()) return Status::badInput(bag + ": no cloud topic given");
-  auto reader = SensorLogReader::open(bag, topics);
+  // The clouds and the odometry only: the 2D scans play no part in the terrain map.
+  SensorLogTopics clouds_only = topics;
+  clouds_only.scan.clear();
+  auto reader = SensorLogReader::open(bag, clouds_only);
   if (!reader) return reader.status();
+  if ((*reader)->odomTopic().empty())
+    return Status::badInput(bag + ": no odometry topic: the clouds cannot be placed");
   BagTerrainFeatures out;
   TerrainMapper mapper(params, nullptr);
   PoseTrack odometry = PoseTrack::unbounded();

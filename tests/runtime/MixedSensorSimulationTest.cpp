@@ -17,12 +17,16 @@
 #include "tread/core/OccupancyRaster.hpp"
 #include "tread/eval/GridTruth.hpp"
 #include "tread/io/SensorLog.hpp"
+#include "tread/io/DescriptionYaml.hpp"
+#include "tread/runtime/BagTerrainFeatures.hpp"
 #include "tread/runtime/ClassifierSession.hpp"
 #include "tread/runtime/ClassifierSetup.hpp"
+#include "tread/runtime/MaterialMap.hpp"
 #include "tread/sim/Simulator.hpp"
 #include "tread/terrain/PointCloudPoints.hpp"
 #include "tread/terrain/TerrainClassMap.hpp"
 #include "tread/terrain/TerrainForest.hpp"
+#include "tread/terrain/TerrainTraining.hpp"
 
 namespace tread {
 namespace mixed_sensor_simulation {
@@ -268,7 +272,9 @@ TEST(MixedSensorSimulation, WithoutATerrainForestTheDetectorAloneFeedsTheGrid) {
   ASSERT_TRUE(truth) << truth.status().message();
   std::ofstream(dir / "vlp16.yaml") << "organizer: {rings: 16, columns: 1800, ring_source: field}\n";
   // The baseline with and without the 3D lidar's entry: the same 2D path, so only the clouds differ.
-  const auto run = [&](bool with_clouds) {
+  int box_2d = -1, box_3d = -1;
+  TerrainCloudStats st;
+  for (const bool with_clouds : {false, true}) {
     ClassifierFiles files;
     files.method = "baseline";
     files.robot = (test::sourceDir() / "data/robots/isr_m1_mixed.yaml").string();
@@ -277,23 +283,21 @@ TEST(MixedSensorSimulation, WithoutATerrainForestTheDetectorAloneFeedsTheGrid) {
       files.terrain_config = (dir / "vlp16.yaml").string();
     }
     auto setup = makeClassifier(files);
-    EXPECT_TRUE(setup) << setup.status().message();
+    ASSERT_TRUE(setup) << setup.status().message();
     auto session = ClassifierSession::create(*setup->classifier);
-    EXPECT_TRUE(session);
-    if (with_clouds) {
-      EXPECT_NE(setup->terrain_input, nullptr);
-      EXPECT_EQ(setup->terrain_input->mapper(), nullptr) << "no terrain-class map without a forest";
-      EXPECT_EQ(setup->material_source, nullptr);
-      (*session)->setTerrainInput(setup->terrain_input);
-    }
+    ASSERT_TRUE(session) << session.status().message();
     SensorLogTopics topics;
-    if (with_clouds) topics.cloud = "/points";
+    if (with_clouds) {
+      ASSERT_NE(setup->terrain_input, nullptr);
+      EXPECT_EQ(setup->terrain_input->mapper(), nullptr) << "no terrain-class map without a forest";
+      (*session)->setTerrainInput(setup->terrain_input);
+      topics.cloud = "/points";
+    }
     test::replayThroughSession(bag, **session, topics);
-    const TerrainCloudStats st = with_clouds ? setup->terrain_input->stats() : TerrainCloudStats{};
-    return std::pair{occupiedOn(setup->classifier->grid().globalMap(), truth->objects[0], truth->poses.back()), st};
-  };
-  const auto [box_2d, none] = run(false);
-  const auto [box_3d, st] = run(true);
+    const int on_box = occupiedOn(setup->classifier->grid().globalMap(), truth->objects[0], truth->poses.back());
+    (with_clouds ? box_3d : box_2d) = on_box;
+    if (with_clouds) st = setup->terrain_input->stats();
+  }
   EXPECT_EQ(box_2d, 0);
   EXPECT_GT(box_3d, 0);
   EXPECT_EQ(st.placed, Simulator(scene, 21).cloudCount());
@@ -333,6 +337,38 @@ TEST(MixedSensorSimulation, TheTerrainForestTrainsFromTheRobotsOwnBag) {
   ASSERT_TRUE(forest) << forest.status().message();
   EXPECT_TRUE(forest->classesInUse()[static_cast<size_t>(TerrainClass::Street)]);
   EXPECT_TRUE(forest->classesInUse()[static_cast<size_t>(TerrainClass::Grass)]);
+  // The placement is right: the simulator's remission is the material's (asphalt 0.15, grass 0.3), so cells the
+  // map labels street hold asphalt points and cells it labels grass hold grass points. A wrong mount, yaw or
+  // odometry would put the points of one under the other's polygon.
+  auto robot_model = loadRobotDescription((test::sourceDir() / "data/robots/isr_m1_mixed.yaml").string());
+  ASSERT_TRUE(robot_model);
+  auto mount = cloudSensorMount("isr_m1_mixed.yaml", *robot_model, "roof_lidar");
+  ASSERT_TRUE(mount);
+  auto material_map = MaterialMap::load((test::sourceDir() / "data/material_maps/mixed_street.yaml").string());
+  ASSERT_TRUE(material_map);
+  auto classes = terrainClassesOfMaterials(material_map->names(), *robot_model, "isr_m1_mixed.yaml");
+  ASSERT_TRUE(classes);
+  SensorLogTopics topics;
+  topics.cloud = "/points";
+  auto got = collectBagTerrainFeatures(bag.string(), topics, *mount, ClassMapParams{}, *material_map, *classes);
+  ASSERT_TRUE(got) << got.status().message();
+  EXPECT_EQ(got->placed, got->clouds);
+  int64_t street = 0, street_asphalt = 0, grass = 0, grass_grass = 0;
+  for (const LabelledCellFeature& f : labelCellFeatures(got->updates)) {
+    const float mean_remission = f.feature.f[1];
+    if (f.label == TerrainClass::Street) {
+      ++street;
+      street_asphalt += std::abs(mean_remission - 0.15f) < 0.05f;
+    } else if (f.label == TerrainClass::Grass) {
+      ++grass;
+      grass_grass += std::abs(mean_remission - 0.3f) < 0.05f;
+    }
+  }
+  std::printf("street cells %lld, %lld of them asphalt; grass cells %lld, %lld of them grass\n",
+              static_cast<long long>(street), static_cast<long long>(street_asphalt), static_cast<long long>(grass),
+              static_cast<long long>(grass_grass));
+  EXPECT_GE(street_asphalt, 0.9 * static_cast<double>(street));
+  EXPECT_GE(grass_grass, 0.9 * static_cast<double>(grass));
   // A map that labels no point of the drive, a bag without clouds, a half-given bag path: exit 2, nothing written.
   std::ofstream(dir / "far.yaml") << "materials:\n  - {name: grass, frame: odom, polygon: [[100, 100], [101, 100], [101, 101]]}\n";
   r = test::runTread(base + " --material-map " + q(dir / "far.yaml") + " --out " + q(dir / "f2.trf"));

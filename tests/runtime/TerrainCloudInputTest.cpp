@@ -253,21 +253,19 @@ double writeMixedBag(const fs::path& in, const fs::path& out) {
 
 /// The files of an svdd run on the terrain-class map with one boundary in the store: `terrain`, trained on
 /// dir/train's footprint beams; the street / grass forest; the robot's 3D entry `velodyne`.
-ClassifierFiles oneBoundaryRun(const test::TempDir& dir, const fs::path& robot, const std::string& terrain,
-                               int subsample) {
+void oneBoundaryRun(const test::TempDir& dir, const fs::path& robot, const std::string& terrain, int subsample,
+                    ClassifierFiles& files) {
   auto collect = test::runTread("collect --bag " + q(dir / "train") + " --robot " + q(robot) + " --terrain " +
                                 terrain + " --out " + q(dir / "s.smp"));
-  EXPECT_EQ(collect.exit_code, 0) << collect.err;
+  ASSERT_EQ(collect.exit_code, 0) << collect.err;
   auto train = test::runTread("train --samples " + q(dir / "s.smp") + " --robot " + q(robot) + " --terrain " +
                               terrain + " --store " + q(dir / "store") + " --subsample " + std::to_string(subsample));
-  EXPECT_EQ(train.exit_code, 0) << train.err;
-  EXPECT_TRUE(streetGrassForest().save((dir / "forest.yml").string()));
-  ClassifierFiles files;
+  ASSERT_EQ(train.exit_code, 0) << train.err;
+  ASSERT_TRUE(streetGrassForest().save((dir / "forest.yml").string()));
   files.robot = robot.string();
   files.store = (dir / "store").string();
   files.terrain_forest = (dir / "forest.yml").string();
   files.cloud_sensor = "velodyne";
-  return files;
 }
 
 TEST(TerrainCloudInput, AMixedSensorRunPicksEachBeamsBoundaryByTheTerrainClassUnderIt) {
@@ -280,7 +278,8 @@ TEST(TerrainCloudInput, AMixedSensorRunPicksEachBeamsBoundaryByTheTerrainClassUn
   }
   const double grass_from = writeMixedBag(dir / "test", dir / "mixed");
   // Only street has a boundary: the hall's floor, trained under the class name.
-  const ClassifierFiles files = oneBoundaryRun(dir, robot, "street", 2000);
+  ClassifierFiles files;
+  oneBoundaryRun(dir, robot, "street", 2000, files);
   if (HasFatalFailure()) return;
 
   // The node's path: the mixed bag's messages in order through a session, the worker drained after each cloud
@@ -392,7 +391,8 @@ TEST(TerrainCloudInput, TheRobotNamesTheBoundaryOfEachTerrainClass) {
   auto sim = test::runTread("simulate --scene " + q(test::shortHallScene(dir.path(), 6.0)) + " --seed 4 --out " +
                             q(dir / "train"));
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
-  ClassifierFiles files = oneBoundaryRun(dir, robot, "hall_floor", 1000);
+  ClassifierFiles files;
+  oneBoundaryRun(dir, robot, "hall_floor", 1000, files);
   if (HasFatalFailure()) return;
   auto setup = makeClassifier(files);
   ASSERT_TRUE(setup) << setup.status().message();
@@ -439,6 +439,15 @@ TEST(TerrainCloudInput, TheSetupRefusesAHalfGivenTerrainPathAndAnUnknownSensorEn
   auto two = makeClassifier(files);
   ASSERT_FALSE(two);
   EXPECT_NE(two.status().message().find("one of terrain"), std::string::npos) << two.status().message();
+  // A terrain.yaml without the 3D lidar's entry has nothing to configure.
+  ClassifierFiles config_only = files;
+  config_only.terrain_forest.clear();
+  config_only.cloud_sensor.clear();
+  config_only.terrain_config = "terrain.yaml";
+  auto config = makeClassifier(config_only);
+  ASSERT_FALSE(config);
+  EXPECT_NE(config.status().message().find("terrain_config: applies with cloud_sensor only"), std::string::npos)
+      << config.status().message();
   files.terrain.clear();
   files.method = "baseline";
   files.store.clear();

@@ -67,7 +67,8 @@ class TreadNode : public rclcpp::Node {
     auto session = tread::ClassifierSession::create(*setup_.classifier, session_options);
     if (!session) throw std::runtime_error("grid_rate_hz / odom_frame: " + session.status().message());
     session_ = std::move(*session);
-    // A mixed-sensor robot: the 3D clouds build the terrain-class map that picks each beam's boundary.
+    // A mixed-sensor robot: the 3D clouds feed the obstacle detector and, with a terrain forest, build the
+    // terrain-class map that picks each beam's boundary.
     if (setup_.terrain_input) session_->setTerrainInput(setup_.terrain_input);
     // Health while driving (svdd): footprint beams labelled obstacle, per material; an alarm says retrain.
     if (setup_.material_source) {
@@ -157,10 +158,11 @@ class TreadNode : public rclcpp::Node {
     if (const tread::TerrainCloudInput* t = session_->terrainInput()) {
       const tread::TerrainCloudStats& ts = t->stats();
       RCLCPP_INFO(get_logger(),
-                  "terrain: %ld clouds into the map; dropped: %ld worker busy, %ld without odometry, %ld "
-                  "unreadable; %ld 3D obstacle points into the grid",
-                  static_cast<long>(ts.submitted), static_cast<long>(ts.busy), static_cast<long>(ts.no_pose),
-                  static_cast<long>(ts.bad), static_cast<long>(ts.obstacle_points));
+                  "3D: %ld clouds placed, %ld into the terrain-class map%s; dropped: %ld worker busy, %ld without "
+                  "odometry, %ld unreadable; %ld 3D obstacle points into the grid",
+                  static_cast<long>(ts.placed), static_cast<long>(ts.submitted),
+                  t->mapper() ? "" : " (no terrain forest)", static_cast<long>(ts.busy),
+                  static_cast<long>(ts.no_pose), static_cast<long>(ts.bad), static_cast<long>(ts.obstacle_points));
     }
   }
 

@@ -17,6 +17,7 @@ namespace tread {
 
 /// Which topics to decode. An empty imu / odom topic means "detect": the first topic of that type.
 struct SensorLogTopics {
+  /// The 2D lidar's LaserScan topic; empty only together with a cloud topic (a reader of the clouds alone).
   std::string scan = "/scan";
   std::string imu;
   std::string odom;

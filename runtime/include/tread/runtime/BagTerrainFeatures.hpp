@@ -29,10 +29,11 @@ struct BagTerrainFeatures {
   int64_t unlabelled_points = 0;  ///< placed points outside every polygon, or of a material with no class
 };
 
-/// Reads the bag's odometry and clouds in log order and runs them through a TerrainMapper without a forest.
+/// Reads the bag's odometry and clouds in log order (its scans are not read) and runs them through a
+/// TerrainMapper without a forest.
 /// @param class_of_material the terrain class of each of `materials`' names (std::nullopt: its points are
-///   not labelled). @return BadInput naming the bag (no such cloud topic, an undecodable message), or when no
-///   cloud could be placed.
+///   not labelled). @return BadInput naming the bag (no such cloud topic, no odometry, an undecodable message),
+///   or when no cloud could be placed.
 Expected<BagTerrainFeatures> collectBagTerrainFeatures(const std::string& bag, const SensorLogTopics& topics,
                                                        const MountPose& mount, const ClassMapParams& params,
                                                        const MaterialSource& materials,

@@ -38,7 +38,8 @@ struct ClassifierFiles {
   std::string terrain;          ///< one material for the whole run (svdd: this or material_map)
   std::string material_map;     ///< material map YAML (svdd: this, terrain or terrain_forest)
   /// svdd on a mixed-sensor robot: the terrain forest of `tread terrain3d train`; the 3D lidar's terrain-class
-  /// map then gives the material under each hit point (TerrainClassMaterialSource, materials named by class)
+  /// map then gives the material under each hit point (TerrainClassMaterialSource, materials named by the
+  /// robot's terrain_materials)
   std::string terrain_forest;
   /// terrain.yaml: the 3D obstacle detector's organizer, measures and grid and the class map's parameters
   /// (default: terrain/config/terrain.yaml's values with the rings read from the clouds' `ring` field)
