@@ -1,5 +1,7 @@
 #include "tread/runtime/RunBoundaries.hpp"
 
+#include <algorithm>
+
 #include "tread/svdd/BoundaryTightness.hpp"
 
 namespace tread {
@@ -22,7 +24,9 @@ Expected<RunBoundaries> loadRunBoundaries(const BoundaryStore& store, const std:
     auto dir = store.currentDir(key);
     if (!dir) {
       run.set.by_material.emplace_back();
-      run.missing.push_back(material);
+      // Two materials of one name (terrain classes sharing a boundary name) are one missing terrain.
+      if (std::find(run.missing.begin(), run.missing.end(), material) == run.missing.end())
+        run.missing.push_back(material);
       continue;
     }
     auto b = Boundary::load(*dir, key, expect);

@@ -374,9 +374,9 @@ TEST(MixedSensorSimulation, TheTerrainForestTrainsFromTheRobotsOwnBag) {
   r = test::runTread(base + " --material-map " + q(dir / "far.yaml") + " --out " + q(dir / "f2.trf"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find((dir / "far.yaml").string()), std::string::npos) << r.err;
-  auto sim2d = test::runTread("simulate --scene " + q(test::sourceDir() / "data/scenes/mixed_street.yaml") +
-                              " --seed 3 --out " + q(dir / "bag2d"));
-  ASSERT_EQ(sim2d.exit_code, 0) << sim2d.err;
+  Scene two_d = mixedStreet3d(2.0);
+  two_d.lidar3d.reset();  // the 2D lidar alone: no /points
+  ASSERT_TRUE(writeSimulation(two_d, 3, (dir / "bag2d").string(), BagStorage::Sqlite3).isOk());
   r = test::runTread("terrain3d train --bag " + q(dir / "bag2d") + " --robot " + robot +
                      " --cloud-sensor roof_lidar --material-map " + map + " --out " + q(dir / "f2.trf"));
   EXPECT_EQ(r.exit_code, 2);

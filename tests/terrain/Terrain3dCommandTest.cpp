@@ -167,7 +167,7 @@ TEST(Terrain3dCommand, TheLevelForestTakesTheCameraChannel) {
   const auto model = dir / "forest.trf", levels = dir / "levels.trf", pred = dir / "p.tbt";
   const std::string camera = " --semantic " + shellQuote(dir / "camera");
   auto r = test::runTread("terrain3d train --semantickitti " + kitti() + " --out " + shellQuote(model) +
-                          " --levels-out " + shellQuote(levels) + camera);
+                          " --levels-out " + shellQuote(levels) + " --level-samples 10000" + camera);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto forest = TraversabilityForest::load(levels.string());
   ASSERT_TRUE(forest) << forest.status().message();

@@ -55,7 +55,7 @@ struct LabelledScan {
 
 struct TraversabilityCrossValidationParams {
   int sectors = 8;
-  size_t max_training_points = 40000;  ///< per fold (subsampled, seeded)
+  size_t max_training_points = 20000;  ///< per fold (subsampled, seeded): a sixth of a KITTI scan's points
   uint64_t seed = 1;
   ForestParams forest;                 ///< both forests' parameters
   ClassMapParams map;
