@@ -101,6 +101,20 @@ Eigen::Vector2d toWorld(const GridTruthPose& pose, const Eigen::Vector2d& p_odom
   return pose.world.head<2>() + turn * (p_odom - pose.odom.head<2>());
 }
 
+/// Occupied global-map cells within 0.15 m of an object's footprint (the map in the odometry frame, carried
+/// into the world frame at the last true pose).
+int occupiedOn(const OccupancyRaster& map, const GridTruthObject& object, const GridTruthPose& last) {
+  int n = 0;
+  for (int row = 0; row < map.height; ++row)
+    for (int col = 0; col < map.width; ++col) {
+      if (map.at(col, row) != kOccupancyObstacle) continue;
+      const Eigen::Vector2d centre(map.origin_x + (col + 0.5) * map.resolution,
+                                   map.origin_y + (row + 0.5) * map.resolution);
+      n += distanceTo(object.footprint, toWorld(last, centre)) <= 0.15;
+    }
+  return n;
+}
+
 TEST(MixedSensorSimulation, The3dDetectorsObstaclesLieOnTheTrueObstaclesAndNoCloudIsDropped) {
   test::TempDir dir;
   // 1 s standing, 6 s driving at 0.8 m/s to x = 4.8: the battery box (x = 7) is 7 .. 2.2 m ahead all along,
@@ -222,17 +236,7 @@ TEST(MixedSensorSimulation, The3dDetectorsObstaclesLieOnTheTrueObstaclesAndNoClo
   EXPECT_EQ(beyond_odometry, 0) << "odometry-frame box points within the odometry's error of the box";
 
   // They are in the classifier's grid: global-map cells on the box are occupied, which no 2D beam reached.
-  const OccupancyRaster map = setup->classifier->grid().globalMap();
-  const GridTruthPose& last = truth->poses.back();
-  int occupied_on_box = 0;
-  for (int row = 0; row < map.height; ++row)
-    for (int col = 0; col < map.width; ++col) {
-      if (map.at(col, row) != kOccupancyObstacle) continue;
-      const Eigen::Vector2d centre(map.origin_x + (col + 0.5) * map.resolution,
-                                   map.origin_y + (row + 0.5) * map.resolution);
-      occupied_on_box += distanceTo(box.footprint, toWorld(last, centre)) <= 0.15;
-    }
-  EXPECT_GT(occupied_on_box, 0);
+  EXPECT_GT(occupiedOn(setup->classifier->grid().globalMap(), box, truth->poses.back()), 0);
 
   // `tread classify` on the same bag, reading the clouds from the simulator's topic: the same clouds in, none
   // dropped, the same 3D obstacle points.
@@ -247,20 +251,6 @@ TEST(MixedSensorSimulation, The3dDetectorsObstaclesLieOnTheTrueObstaclesAndNoClo
                               std::to_string(points) + " 3D obstacle points"),
             std::string::npos)
       << classify.out;
-}
-
-/// Occupied global-map cells within 0.15 m of an object's footprint (the map in the odometry frame, carried
-/// into the world frame at the last true pose).
-int occupiedOn(const OccupancyRaster& map, const GridTruthObject& object, const GridTruthPose& last) {
-  int n = 0;
-  for (int row = 0; row < map.height; ++row)
-    for (int col = 0; col < map.width; ++col) {
-      if (map.at(col, row) != kOccupancyObstacle) continue;
-      const Eigen::Vector2d centre(map.origin_x + (col + 0.5) * map.resolution,
-                                   map.origin_y + (row + 0.5) * map.resolution);
-      n += distanceTo(object.footprint, toWorld(last, centre)) <= 0.15;
-    }
-  return n;
 }
 
 TEST(MixedSensorSimulation, WithoutATerrainForestTheDetectorAloneFeedsTheGrid) {
