@@ -89,12 +89,19 @@ Eigen::Isometry3f levelledToGrid(const Eigen::Isometry3d& pose) {
   return t;
 }
 
-/// Reads a frame and, when it has a label file, its labels.
-Expected<DatasetFrame> readFrame(const DatasetFrameFile& f) {
+/// Reads a frame and, when it has a label file, its labels, every id checked to be a SemanticKITTI class: the
+/// terrain classes and the derived levels would both misread an unknown one. @param classes when given,
+/// receives the points' terrain classes (empty for an unlabelled frame).
+Expected<DatasetFrame> readFrame(const DatasetFrameFile& f,
+                                 std::vector<std::optional<TerrainClass>>* classes = nullptr) {
   auto frame = readKittiScan(f.bin);
   if (!frame) return frame.status();
-  if (!f.label.empty())
-    if (Status s = readSemanticKittiLabels(f.label, *frame); !s) return s;
+  if (classes) classes->clear();
+  if (f.label.empty()) return frame;
+  if (Status s = readSemanticKittiLabels(f.label, *frame); !s) return s;
+  auto c = semanticKittiTerrainClasses(frame->labels, f.label);
+  if (!c) return c.status();
+  if (classes) *classes = std::move(*c);
   return frame;
 }
 
@@ -299,7 +306,7 @@ class Terrain3dCommand : public Command {
   Status collectKittiSamples(const TerrainParams& params, TrainingSamples& ts) const {
     for (const auto& dir : train_dirs_) {
       auto seq = openSequence(dir, true);
-      if (!seq) return (seq.status());
+      if (!seq) return seq.status();
       // Every frame registered as classify registers it (points accumulate in thin cells over the updates);
       // the labelled frames' points label the cells (doc/terrain3d.md, "Training").
       TerrainMapper mapper(params.class_map, nullptr);
@@ -310,23 +317,17 @@ class Terrain3dCommand : public Command {
       };
       size_t labelled = 0;
       for (const KittiFrame& f : *seq) {
-        auto frame = readKittiScan(f.file.bin);
-        if (!frame) return (frame.status());
         std::vector<std::optional<TerrainClass>> labels;
-        if (!f.file.label.empty()) {
-          if (Status s = readSemanticKittiLabels(f.file.label, *frame); !s) return (s);
-          auto l = semanticKittiTerrainClasses(frame->labels, f.file.label);
-          if (!l) return (l.status());
-          labels = std::move(*l);
-          ++labelled;
-        }
+        auto frame = readFrame(f.file, &labels);
+        if (!frame) return frame.status();
+        labelled += !f.file.label.empty();
         if (mapper.addScan(frame->points, f.pose, static_cast<double>(f.file.stamp_ns) * 1e-9, labels))
           collect();
         ++ts.frames;
       }
       mapper.update(0.0);  // the cells still below min_points at the end stay unused; the rest count
       collect();
-      if (labelled == 0) return (Status::badInput(dir + ": no labelled frames"));
+      if (labelled == 0) return Status::badInput(dir + ": no labelled frames");
       // Area labels: a cell's labelled points label every feature of that cell.
       for (const LabelledCellFeature& f : labelCellFeatures(updates)) {
         ts.samples.push_back({f.feature.f, f.label});
@@ -599,8 +600,6 @@ class Terrain3dCommand : public Command {
 
   /// Adds one labelled frame: its points' records (stamp + r for r = 0, 1, ...) against its derived levels.
   Status scoreFrame(const Predictions& pred, const KittiFrame& f, const DatasetFrame& frame, LevelScore& score) {
-    // Every id must be a SemanticKITTI class: the rule would take an unknown one for an obstacle.
-    if (auto ids = semanticKittiTerrainClasses(frame.labels, f.file.label); !ids) return ids.status();
     auto truth = deriveTraversabilityLabels(frame.points, f.pose, frame.labels, {}, f.file.label);
     if (!truth) return truth.status();
     const size_t n = frame.points.size();

@@ -12,9 +12,10 @@
 namespace tread {
 namespace {
 
-constexpr uint8_t kUint8 = 2, kFloat32 = 7;  // sensor_msgs/PointField datatypes
-constexpr uint32_t kPointStep = 18;          // x y z score (4 x 4 bytes) + label + level
-constexpr double kMaxGridRateHz = 100.0;     // above a planner's needs; a full 400 x 400 grid is 160 kB
+using point_field::kFloat32;
+using point_field::kUint8;
+constexpr uint32_t kPointStep = 18;       // x y z score (4 x 4 bytes) + label + level
+constexpr double kMaxGridRateHz = 100.0;  // above a planner's needs; a full 400 x 400 grid is 160 kB
 
 void put(std::vector<uint8_t>& data, size_t at, float v) {
   std::memcpy(data.data() + at, &v, sizeof v);  // little-endian host (is_bigendian false)

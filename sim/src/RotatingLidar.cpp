@@ -14,8 +14,8 @@ namespace tread {
 namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-constexpr uint8_t kFloat32 = 7;  // sensor_msgs/PointField
-constexpr uint8_t kUint16 = 4;
+using point_field::kFloat32;
+using point_field::kUint16;
 constexpr uint32_t kPointStep = 18;  // x, y, z, intensity FLOAT32 + ring UINT16, packed
 
 // The 3D lidar's stream must differ from the 2D lidar's (seeded with `seed` itself) and from the intrinsic

@@ -10,17 +10,7 @@
 namespace tread {
 namespace {
 
-// sensor_msgs/PointField datatypes.
-enum PointFieldType : uint8_t {
-  kInt8 = 1,
-  kUint8 = 2,
-  kInt16 = 3,
-  kUint16 = 4,
-  kInt32 = 5,
-  kUint32 = 6,
-  kFloat32 = 7,
-  kFloat64 = 8
-};
+using namespace point_field;  // the datatype constants, in this file only
 
 uint32_t sizeOf(uint8_t type) {
   switch (type) {

@@ -23,8 +23,7 @@ std::optional<int> classIdOf(const std::string& name) {
 }  // namespace
 
 struct TerrainForest::Impl {
-  detail::RTreesModel model;
-  bool trained = false;
+  detail::RTreesModel model;  ///< untrained (no features) until train() or load()
 };
 
 TerrainForest::TerrainForest() : impl_(std::make_unique<Impl>()) {}
@@ -35,10 +34,12 @@ TerrainForest& TerrainForest::operator=(TerrainForest&&) noexcept = default;
 TerrainForest TerrainForest::fromModel(detail::RTreesModel&& model) {
   TerrainForest forest;
   for (int c : model.classes()) forest.in_use_[static_cast<size_t>(c)] = true;
-  forest.trees_ = model.trees();
   forest.impl_->model = std::move(model);
-  forest.impl_->trained = true;
   return forest;
+}
+
+int TerrainForest::trees() const {
+  return impl_->model.trees();
 }
 
 int TerrainForest::classCount() const {
@@ -65,7 +66,7 @@ Expected<TerrainForest> TerrainForest::train(std::span<const ForestSample> sampl
 
 void TerrainForest::votes(std::span<const TerrainFeatureVector> f, std::vector<ForestVotes>& out) const {
   out.assign(f.size(), ForestVotes{});
-  if (f.empty() || !impl_->trained) return;
+  if (f.empty() || impl_->model.features() == 0) return;
   std::vector<int> v;
   impl_->model.votes(std::span<const float>(f.front().data(), f.size() * kTerrainFeatureCount),
                      kTerrainClassCount - 1, v);
@@ -81,7 +82,7 @@ ForestVotes TerrainForest::votes(const TerrainFeatureVector& f) const {
 }
 
 Status TerrainForest::save(const std::string& path) const {
-  if (!impl_->trained) return Status::internal(path + ": no trained forest to save");
+  if (impl_->model.features() == 0) return Status::internal(path + ": no trained forest to save");
   return impl_->model.save(path, kMagic,
                            [](int c) { return std::string(terrainClassName(static_cast<TerrainClass>(c))); });
 }

@@ -1,5 +1,6 @@
 #include "tread/terrain/TraversabilityForest.hpp"
 
+#include <algorithm>
 #include <optional>
 
 #include "RTreesModel.hpp"
@@ -48,6 +49,9 @@ TraversabilityForest& TraversabilityForest::operator=(TraversabilityForest&&) no
 int TraversabilityForest::trees() const {
   return impl_->model.trees();
 }
+int TraversabilityForest::semanticClasses() const {
+  return std::max(0, columns() - kFixedColumns);
+}
 int TraversabilityForest::columns() const {
   return impl_->model.features();
 }
@@ -74,7 +78,6 @@ Expected<TraversabilityForest> TraversabilityForest::train(std::span<const float
   if (!model) return model.status();
   TraversabilityForest forest;
   forest.impl_->model = std::move(*model);
-  forest.semantic_classes_ = semantic_classes;
   return forest;
 }
 
@@ -124,7 +127,6 @@ Expected<TraversabilityForest> TraversabilityForest::load(const std::string& pat
                             "features (" + std::to_string(model->features()) + " columns)");
   TraversabilityForest forest;
   forest.impl_->model = std::move(*model);
-  forest.semantic_classes_ = semantic;
   return forest;
 }
 

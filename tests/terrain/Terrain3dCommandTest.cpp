@@ -146,7 +146,9 @@ void writeOracleCamera(const fs::path& dir) {
     auto frame = readKittiScan(bin.string());
     ASSERT_TRUE(frame);
     const fs::path label = test::kittiDir() / "labels" / (bin.stem().string() + ".label");
-    if (fs::exists(label)) ASSERT_TRUE(readSemanticKittiLabels(label.string(), *frame));
+    if (fs::exists(label)) {
+      ASSERT_TRUE(readSemanticKittiLabels(label.string(), *frame));
+    }
     std::vector<float> p(2 * frame->points.size(), 0.5f);
     for (size_t i = 0; i < frame->labels.size(); ++i) {
       const int truth = test::obstacleTruth(frame->labels[i]);

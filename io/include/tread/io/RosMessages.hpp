@@ -53,11 +53,23 @@ struct TfMessage {
   std::vector<TransformMessage> transforms;
 };
 
+/// The datatype constants of sensor_msgs/msg/PointField.
+namespace point_field {
+inline constexpr uint8_t kInt8 = 1;
+inline constexpr uint8_t kUint8 = 2;
+inline constexpr uint8_t kInt16 = 3;
+inline constexpr uint8_t kUint16 = 4;
+inline constexpr uint8_t kInt32 = 5;
+inline constexpr uint8_t kUint32 = 6;
+inline constexpr uint8_t kFloat32 = 7;
+inline constexpr uint8_t kFloat64 = 8;
+}  // namespace point_field
+
 /// sensor_msgs/msg/PointField
 struct PointFieldMessage {
   std::string name;
   uint32_t offset = 0;
-  uint8_t datatype = 0;  ///< 7 = FLOAT32, 8 = FLOAT64, ...
+  uint8_t datatype = 0;  ///< a point_field constant
   uint32_t count = 1;
 };
 

@@ -62,7 +62,7 @@ class TerrainForest {
   /// Votes for many features in one call (faster). @param out receives one entry per feature.
   void votes(std::span<const TerrainFeatureVector> f, std::vector<ForestVotes>& out) const;
 
-  int trees() const { return trees_; }
+  int trees() const;
   /// The depth of the deepest tree (a root alone: 0), from the trained or loaded trees.
   int depth() const;
   /// Which classes the forest was trained on (the "classes in use" of the vote smoothing).
@@ -84,8 +84,7 @@ class TerrainForest {
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  int trees_ = 0;
-  std::array<bool, kTerrainClassCount> in_use_{};
+  std::array<bool, kTerrainClassCount> in_use_{};  ///< the model's classes, as classesInUse() returns them
 };
 
 }  // namespace tread

@@ -51,7 +51,8 @@ class TraversabilityForest {
                                std::vector<LevelVotes>* votes = nullptr) const;
 
   int trees() const;
-  int semanticClasses() const { return semantic_classes_; }
+  /// The camera channel's class count: the columns beyond the geometric and terrain ones.
+  int semanticClasses() const;
   int columns() const;
   int depth() const;
 
@@ -65,7 +66,6 @@ class TraversabilityForest {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  int semantic_classes_ = 0;
 };
 
 }  // namespace tread
