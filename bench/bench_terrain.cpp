@@ -128,7 +128,35 @@ void BM_FastPath_Kitti(benchmark::State& state) {
   state.counters["obstacles"] = static_cast<double>(det.grid().obstacleCount());
 }
 
+// The paper's fast path alone (the ground planes off), in the same run.
+void BM_FastPathGridOnly_Kitti(benchmark::State& state) {
+  if (!haveData(state, kittiScan())) return;
+  tread::TerrainParams params;
+  params.ground.enabled = false;
+  tread::BasicObstacleDetector det(params);
+  const tread::Attitude attitude{0.01, -0.02};
+  det.process(kittiScan().points, attitude);
+  for (auto _ : state) {
+    det.process(kittiScan().points, attitude);
+    benchmark::DoNotOptimize(det.measures().step_height.data());
+  }
+}
+
 // Its parts, each alone.
+void BM_GroundPlanes_Kitti(benchmark::State& state) {
+  if (!haveData(state, kittiScan())) return;
+  tread::ConcentricZoneGround ground;
+  const Eigen::Matrix3f levelling = tread::Attitude{0.01, -0.02}.rotation().cast<float>();
+  std::vector<float> height;
+  ground.fit(kittiScan().points, levelling, height);
+  for (auto _ : state) {
+    ground.fit(kittiScan().points, levelling, height);
+    benchmark::DoNotOptimize(height.data());
+  }
+  state.counters["planes"] = static_cast<double>(ground.counts().planes);
+  state.counters["tilted"] = static_cast<double>(ground.counts().tilted);
+}
+
 void BM_Organize_Kitti(benchmark::State& state) {
   if (!haveData(state, kittiScan())) return;
   tread::ScanOrganizer org;
@@ -282,6 +310,8 @@ BENCHMARK(BM_Measures_Kitti_FixedK)->Apply(millisecondsMinOfFive);
 BENCHMARK(BM_Measures_Casia_ScaledK)->Apply(millisecondsMinOfFive);
 BENCHMARK(BM_PlainCellPass_Kitti)->Apply(millisecondsMinOfFive);
 BENCHMARK(BM_FastPath_Kitti)->Apply(millisecondsMinOfFive);
+BENCHMARK(BM_FastPathGridOnly_Kitti)->Apply(millisecondsMinOfFive);
+BENCHMARK(BM_GroundPlanes_Kitti)->Apply(millisecondsMinOfFive);
 BENCHMARK(BM_Organize_Kitti)->Apply(millisecondsMinOfFive);
 BENCHMARK(BM_GridUpdate_Kitti)->Apply(millisecondsMinOfFive);
 BENCHMARK(BM_PlainPointPass_Kitti)->Apply(millisecondsMinOfFive);

@@ -135,6 +135,9 @@ Expected<std::shared_ptr<TerrainCloudInput>> makeTerrainCloudInput(const std::st
     if (!loaded) return loaded.status();
     params = *loaded;
   }
+  // On a robot the mount knows the lidar's height over the floor (the base frame's origin is on the floor);
+  // the ground planes' seed floor scales with it.
+  if (const double height = mount->translation().z(); height > 0.0) params.ground.sensor_height = height;
   std::shared_ptr<TerrainMapperThread> worker;
   if (!forest_file.empty()) {
     auto forest = TerrainForest::load(forest_file);

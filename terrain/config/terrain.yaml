@@ -55,6 +55,42 @@ grid:
   # maxIncline [rad] in [0, pi/2]: 20.5 deg, the same for every terrain class (Table I).
   max_incline: 0.3577924966588375
 
+# Ground planes (ConcentricZoneGround; doc/terrain3d.md, "Ground planes"): a plane per polar bin of the
+# concentric zone model of Patchwork / Patchwork++, through the bin's lowest points and refitted to the points
+# near it. A point is an obstacle iff it lies more than max(thickness, maxStepHeight) above its plane, or its
+# cell is a step obstacle and it lies more than maxStepHeight above the plane. These are Patchwork++'s published
+# KITTI defaults; none was set from tread's data.
+ground:
+  # false: the grid rule alone decides each point (the paper's detector, Sec. III-C).
+  enabled: true
+  # Zones of bins by horizontal range from the sensor: each zone's start [m] (strictly increasing, [0, 1000]),
+  # its radial bins and its azimuth bins ([1, 10000] each), 1 to 16 zones.
+  zone_min_ranges: [2.7, 12.3625, 22.025, 41.35]
+  zone_rings: [2, 4, 4, 4]
+  zone_sectors: [16, 32, 54, 32]
+  # Points beyond this range get no plane [m] in (last zone_min_ranges, 1000].
+  max_range: 80.0
+  # The sensor above the ground [m] in (0, 100] (KITTI's HDL-64E). On a robot, `tread classify` takes the
+  # cloud sensor's mount height instead.
+  sensor_height: 1.723
+  # In the first zone, points lower than seed_floor x sensor_height (reflections below the road) do not set
+  # the lowest-point height [-100, 0].
+  seed_floor: -1.2
+  # The lowest-point representative: the mean z of this many lowest points of a bin [1, 100000].
+  lowest_points: 20
+  # Seeds of the first plane: points below that mean plus this [m] in (0, 10].
+  seed_threshold: 0.125
+  # Ground: points less than this above the plane [m] in (0, 10]; also the height above which a point is off
+  # the ground.
+  thickness: 0.125
+  # Refits of the plane to the points within `thickness` [0, 100].
+  iterations: 3
+  # A bin with fewer points gets no plane (its points are decided by the grid alone) [3, 1000000].
+  min_points: 10
+  # A plane whose normal has a smaller z (steeper than 45 deg) is not ground: its bin's points are obstacles
+  # [0, 1].
+  min_uprightness: 0.707
+
 # The terrain-class map (Sec. IV): points registered by odometry into a rolling grid, one feature per cell
 # every update_distance of travel, the forest's votes fused per cell (doc/terrain3d.md).
 class_map:

@@ -1,5 +1,8 @@
 #include "tread/terrain/TerrainConfigFile.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <functional>
 #include <numbers>
 
 #include "tread/yaml/YamlMapReader.hpp"
@@ -58,6 +61,53 @@ Status readGrid(YamlMapReader& root, StepGridParams& g) {
   return r.finish();
 }
 
+/// A list of whole numbers in [min, max] (YAML numbers: getDoubles, then the integer check).
+std::vector<int> getInts(YamlMapReader& r, const std::string& key, int min, int max) {
+  std::vector<int> out;
+  for (const double v : r.getDoubles(key, closedRange(min, max))) {
+    if (v != std::floor(v)) {
+      r.fail(key, "must hold whole numbers");
+      return {};
+    }
+    out.push_back(static_cast<int>(v));
+  }
+  return out;
+}
+
+Status readGround(YamlMapReader& root, GroundParams& g) {
+  constexpr int kMaxZones = 16;
+  constexpr int kMaxBinsPerZone = 10000;
+  auto r = root.childReader("ground");
+  g.enabled = r.getBool("enabled", g.enabled);
+  const bool has_zones = r.has("zone_min_ranges") || r.has("zone_rings") || r.has("zone_sectors");
+  const std::vector<double> ranges = r.getDoubles("zone_min_ranges", closedRange(0.0, 1000.0));
+  const std::vector<int> rings = getInts(r, "zone_rings", 1, kMaxBinsPerZone);
+  const std::vector<int> sectors = getInts(r, "zone_sectors", 1, kMaxBinsPerZone);
+  if (has_zones) {
+    if (ranges.empty() || ranges.size() > static_cast<size_t>(kMaxZones) || rings.size() != ranges.size() ||
+        sectors.size() != ranges.size()) {
+      r.fail("zone_min_ranges", "zone_min_ranges, zone_rings and zone_sectors must list 1 to 16 zones each, "
+                                "the same number");
+    } else if (!std::is_sorted(ranges.begin(), ranges.end(), std::less_equal<>())) {
+      r.fail("zone_min_ranges", "must increase strictly");
+    } else {
+      g.zones.clear();
+      for (size_t z = 0; z < ranges.size(); ++z) g.zones.push_back({ranges[z], rings[z], sectors[z]});
+    }
+  }
+  g.max_range = r.getDouble("max_range", g.max_range, positiveRange(1000.0));
+  if (g.max_range <= g.zones.back().min_range) r.fail("max_range", "must exceed the last zone's min range");
+  g.sensor_height = r.getDouble("sensor_height", g.sensor_height, positiveRange(100.0));
+  g.seed_floor = r.getDouble("seed_floor", g.seed_floor, closedRange(-100.0, 0.0));
+  g.lowest_points = r.getInt("lowest_points", g.lowest_points, 1, 100000);
+  g.seed_threshold = r.getDouble("seed_threshold", g.seed_threshold, positiveRange(10.0));
+  g.thickness = r.getDouble("thickness", g.thickness, positiveRange(10.0));
+  g.iterations = r.getInt("iterations", g.iterations, 0, 100);
+  g.min_points = r.getInt("min_points", g.min_points, 3, 1000000);
+  g.min_uprightness = r.getDouble("min_uprightness", g.min_uprightness, closedRange(0.0, 1.0));
+  return r.finish();
+}
+
 Status readClassMap(YamlMapReader& root, ClassMapParams& c) {
   auto r = root.childReader("class_map");
   c.resolution = r.getDouble("resolution", c.resolution, positiveRange(100.0));
@@ -90,6 +140,7 @@ Expected<TerrainParams> loadTerrainConfig(const std::string& path) {
   if (Status s = readOrganizer(root, p.organizer); !s) return s;
   if (Status s = readMeasures(root, p.measures); !s) return s;
   if (Status s = readGrid(root, p.grid); !s) return s;
+  if (Status s = readGround(root, p.ground); !s) return s;
   if (Status s = readClassMap(root, p.class_map); !s) return s;
   if (Status s = readForest(root, p.forest); !s) return s;
   if (Status s = root.finish(); !s) return s;

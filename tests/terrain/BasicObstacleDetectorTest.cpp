@@ -4,6 +4,7 @@
 #include "tread/terrain/BasicObstacleDetector.hpp"
 
 #include <cstdio>
+#include <limits>
 #include <functional>
 #include <map>
 
@@ -15,6 +16,43 @@
 
 namespace tread {
 namespace {
+
+TEST(BasicObstacleDetector, ThePointRuleJoinsThePlaneAndTheCell) {
+  // T_s 0.05 m, T_i 0.35 rad, thickness H 0.125 m.
+  constexpr float ts = 0.05f, ti = 0.35f, h0 = 0.125f;
+  const StepGridCell step{0.2f, 0.6f, 1}, flat{0.01f, 0.05f, 1}, unseen{0.2f, 0.6f, 0};
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const auto state = [&](float h, const StepGridCell* c) { return pointObstacleRule(h, c, ts, ti, h0).state; };
+  constexpr auto kObstacle = PointObstacle::Obstacle, kFree = PointObstacle::Free;
+  // Off the ground: an obstacle whatever the cell says (or without one).
+  EXPECT_EQ(state(0.2f, &flat), kObstacle);
+  EXPECT_EQ(state(0.2f, nullptr), kObstacle);
+  EXPECT_EQ(state(inf, &flat), kObstacle);  // a tilted bin
+  // Within the ground's thickness: only on a step cell, and only above the step's foot.
+  EXPECT_EQ(state(0.1f, &step), kObstacle);
+  EXPECT_EQ(state(0.1f, &flat), kFree);
+  EXPECT_EQ(state(0.1f, nullptr), kFree);
+  EXPECT_EQ(state(0.1f, &unseen), kFree);
+  EXPECT_EQ(state(0.04f, &step), kFree);
+  EXPECT_EQ(state(-0.3f, &step), kFree);  // below the plane
+  // Without a plane the cell decides alone (the paper's rule); without both, unknown.
+  EXPECT_EQ(state(nan, &step), kObstacle);
+  EXPECT_EQ(state(nan, &flat), kFree);
+  EXPECT_EQ(state(nan, nullptr), PointObstacle::Unknown);
+  EXPECT_EQ(state(nan, &unseen), PointObstacle::Unknown);
+  EXPECT_TRUE(std::isnan(pointObstacleRule(nan, nullptr, ts, ti, h0).margin));
+  // A step limit above the thickness (grass, 0.5 m) moves the plane's limit with it.
+  EXPECT_EQ(pointObstacleRule(0.3f, &step, 0.5f, ti, h0).state, kFree);
+  EXPECT_EQ(pointObstacleRule(0.6f, &flat, 0.5f, ti, h0).state, kObstacle);
+  // The margin is negative exactly where the point is an obstacle, over a sweep of heights and cells.
+  for (const StepGridCell* c : {&step, &flat, &unseen, static_cast<const StepGridCell*>(nullptr)})
+    for (float h = -0.5f; h < 0.5f; h += 0.01f) {
+      const PointDecision d = pointObstacleRule(h, c, ts, ti, h0);
+      EXPECT_EQ(d.margin < 0.0f, d.state == kObstacle) << h;
+    }
+  // With the planes off (H = 0, every height NaN) the rule is the grid's.
+  EXPECT_EQ(pointObstacleRule(nan, &step, ts, ti, 0.0f).state, kObstacle);
+}
 
 TEST(BasicObstacleDetector, EveryInputPointGetsAStateAndTheCountsAddUp) {
   // One synthetic VLP-16-like turn over a flat floor 0.7 m below with a 0.3 m box ahead.
@@ -28,22 +66,53 @@ TEST(BasicObstacleDetector, EveryInputPointGetsAStateAndTheCountsAddUp) {
   det.pointObstacles(Eigen::Isometry3f::Identity(), state);
   ASSERT_EQ(state.size(), pts.size());
   EXPECT_EQ(state.back(), PointObstacle::Unknown);
-  int on_box = 0, box_flagged = 0, floor = 0, floor_flagged = 0;
+  // The box's face above its foot (more than maxStepHeight over the floor at z = -0.7): a point lower than
+  // that can be stepped onto, so the rule leaves it free.
+  int on_box = 0, box_flagged = 0, foot = 0, foot_flagged = 0, floor = 0, floor_flagged = 0;
   for (size_t i = 0; i + 1 < pts.size(); ++i) {
     const bool box = std::abs(pts[i].xyz.x() - 3.0f) < 1e-3f;
+    const bool above_foot = pts[i].xyz.z() > -0.7f + 0.05f + 1e-3f;
+    if (box && !above_foot) {
+      ++foot;
+      foot_flagged += state[i] == PointObstacle::Obstacle;
+      continue;
+    }
     (box ? on_box : floor) += 1;
     (box ? box_flagged : floor_flagged) += state[i] == PointObstacle::Obstacle;
   }
   ASSERT_GT(on_box, 20);
-  EXPECT_GT(box_flagged, on_box * 9 / 10);
-  // The floor in the box's cells is flagged with it (a cell is one state); elsewhere the floor is free.
-  EXPECT_LT(floor_flagged, floor / 50);
+  ASSERT_GT(foot, 0);
+  // At the box's corners the bin's plane leans on the face's lower part (points within the ground's thickness
+  // refit it), so a few face points sit near maxStepHeight above it.
+  EXPECT_GT(box_flagged, on_box * 95 / 100);
+  EXPECT_EQ(foot_flagged, 0);
+  // The floor in the box's cells is on the ground plane: free, though its cells are step obstacles.
+  EXPECT_EQ(floor_flagged, 0);
   EXPECT_GT(det.grid().obstacleCount(), 0u);
-  // The upper rings reach the floor 40 m away, beyond the 30 m half window: those points are unknown.
-  int unknown = 0;
-  for (size_t i = 0; i + 1 < pts.size(); ++i) unknown += state[i] == PointObstacle::Unknown;
+  // The upper rings reach the floor 40 m away, beyond the 30 m half window but within the ground zones (80 m):
+  // the plane decides them. A point is unknown only without both a cell and a plane.
   EXPECT_GT(det.outsideGrid(), 0u);
-  EXPECT_EQ(static_cast<size_t>(unknown), det.outsideGrid());
+  for (size_t i = 0; i + 1 < pts.size(); ++i) {
+    const bool no_cell = !det.cellOfPoint(i, Eigen::Isometry3f::Identity());
+    EXPECT_EQ(state[i] == PointObstacle::Unknown, no_cell && std::isnan(det.groundHeights()[i])) << i;
+  }
+  // With the ground planes off, the grid decides alone: a cell is one state, and the points outside the
+  // window are unknown.
+  TerrainParams grid_only = test::syntheticTurnParams();
+  grid_only.ground.enabled = false;
+  BasicObstacleDetector paper(grid_only);
+  paper.process(pts, std::nullopt);
+  paper.pointObstacles(Eigen::Isometry3f::Identity(), state);
+  int unknown = 0, foot_in_grid = 0;
+  for (size_t i = 0; i + 1 < pts.size(); ++i) {
+    unknown += state[i] == PointObstacle::Unknown;
+    foot_in_grid += std::abs(pts[i].xyz.x() - 3.0f) < 1e-3f && state[i] == PointObstacle::Obstacle &&
+                    pts[i].xyz.z() <= -0.7f + 0.05f + 1e-3f;
+  }
+  EXPECT_EQ(static_cast<size_t>(unknown), paper.outsideGrid());
+  EXPECT_GT(foot_in_grid, foot * 9 / 10);  // the grid alone flags the foot with the face
+  EXPECT_TRUE(std::all_of(paper.groundHeights().begin(), paper.groundHeights().end(),
+                          [](float h) { return std::isnan(h); }));
 }
 
 /// One labelled road or kerb point of the CASIA frames, rings 0-6, as the shipped casia-vlp16 terrain.yaml sees it.

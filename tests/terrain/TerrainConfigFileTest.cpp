@@ -34,6 +34,20 @@ grid:
   size: 300
   max_step_height: 0.25
   max_incline: 0.3
+ground:
+  enabled: false
+  zone_min_ranges: [1.0, 5.0]
+  zone_rings: [3, 2]
+  zone_sectors: [8, 24]
+  max_range: 40.0
+  sensor_height: 0.8
+  seed_floor: -1.5
+  lowest_points: 15
+  seed_threshold: 0.1
+  thickness: 0.08
+  iterations: 2
+  min_points: 12
+  min_uprightness: 0.9
 class_map:
   resolution: 0.25
   size: 200
@@ -75,6 +89,22 @@ TEST(TerrainConfigFile, TheShippedConfigHoldsTheDefaults) {
   EXPECT_EQ(p->grid.size, d.grid.size);
   EXPECT_EQ(p->grid.max_step_height, d.grid.max_step_height);
   EXPECT_EQ(p->grid.max_incline, d.grid.max_incline);
+  EXPECT_EQ(p->ground.enabled, d.ground.enabled);
+  ASSERT_EQ(p->ground.zones.size(), d.ground.zones.size());
+  for (size_t z = 0; z < d.ground.zones.size(); ++z) {
+    EXPECT_EQ(p->ground.zones[z].min_range, d.ground.zones[z].min_range);
+    EXPECT_EQ(p->ground.zones[z].rings, d.ground.zones[z].rings);
+    EXPECT_EQ(p->ground.zones[z].sectors, d.ground.zones[z].sectors);
+  }
+  EXPECT_EQ(p->ground.max_range, d.ground.max_range);
+  EXPECT_EQ(p->ground.sensor_height, d.ground.sensor_height);
+  EXPECT_EQ(p->ground.seed_floor, d.ground.seed_floor);
+  EXPECT_EQ(p->ground.lowest_points, d.ground.lowest_points);
+  EXPECT_EQ(p->ground.seed_threshold, d.ground.seed_threshold);
+  EXPECT_EQ(p->ground.thickness, d.ground.thickness);
+  EXPECT_EQ(p->ground.iterations, d.ground.iterations);
+  EXPECT_EQ(p->ground.min_points, d.ground.min_points);
+  EXPECT_EQ(p->ground.min_uprightness, d.ground.min_uprightness);
   EXPECT_EQ(p->class_map.resolution, d.class_map.resolution);
   EXPECT_EQ(p->class_map.size, d.class_map.size);
   EXPECT_EQ(p->class_map.update_distance, d.class_map.update_distance);
@@ -136,6 +166,23 @@ TEST(TerrainConfigFile, EveryKeyIsRead) {
   EXPECT_EQ(p->grid.size, 300);
   EXPECT_EQ(p->grid.max_step_height, 0.25);
   EXPECT_EQ(p->grid.max_incline, 0.3);
+  EXPECT_FALSE(p->ground.enabled);
+  ASSERT_EQ(p->ground.zones.size(), 2u);
+  EXPECT_EQ(p->ground.zones[0].min_range, 1.0);
+  EXPECT_EQ(p->ground.zones[1].min_range, 5.0);
+  EXPECT_EQ(p->ground.zones[0].rings, 3);
+  EXPECT_EQ(p->ground.zones[1].rings, 2);
+  EXPECT_EQ(p->ground.zones[0].sectors, 8);
+  EXPECT_EQ(p->ground.zones[1].sectors, 24);
+  EXPECT_EQ(p->ground.max_range, 40.0);
+  EXPECT_EQ(p->ground.sensor_height, 0.8);
+  EXPECT_EQ(p->ground.seed_floor, -1.5);
+  EXPECT_EQ(p->ground.lowest_points, 15);
+  EXPECT_EQ(p->ground.seed_threshold, 0.1);
+  EXPECT_EQ(p->ground.thickness, 0.08);
+  EXPECT_EQ(p->ground.iterations, 2);
+  EXPECT_EQ(p->ground.min_points, 12);
+  EXPECT_EQ(p->ground.min_uprightness, 0.9);
   EXPECT_EQ(p->class_map.resolution, 0.25);
   EXPECT_EQ(p->class_map.size, 200);
   EXPECT_EQ(p->class_map.update_distance, 1.5);
@@ -197,6 +244,22 @@ TEST(TerrainConfigFile, ValuesOutsideTheirDocumentedRangeAreRefused) {
           {"grid:\n  max_step_height: -0.05\n", "grid.max_step_height"},
           {"grid:\n  max_incline: 1.6\n", "grid.max_incline"},
           {"grid: 3\n", "grid"},
+          {"ground:\n  zone_min_ranges: [1.0, 1.0]\n  zone_rings: [1, 1]\n  zone_sectors: [1, 1]\n",
+           "ground.zone_min_ranges"},
+          {"ground:\n  zone_min_ranges: [1.0]\n", "ground.zone_min_ranges"},
+          {"ground:\n  zone_min_ranges: [1.0]\n  zone_rings: [1.5]\n  zone_sectors: [4]\n", "ground.zone_rings"},
+          {"ground:\n  zone_min_ranges: [1.0]\n  zone_rings: [1]\n  zone_sectors: [0]\n", "ground.zone_sectors"},
+          {"ground:\n  zone_min_ranges: [-1.0]\n  zone_rings: [1]\n  zone_sectors: [1]\n",
+           "ground.zone_min_ranges"},
+          {"ground:\n  max_range: 41.0\n", "ground.max_range"},
+          {"ground:\n  sensor_height: 0\n", "ground.sensor_height"},
+          {"ground:\n  seed_floor: 0.5\n", "ground.seed_floor"},
+          {"ground:\n  lowest_points: 0\n", "ground.lowest_points"},
+          {"ground:\n  seed_threshold: 0\n", "ground.seed_threshold"},
+          {"ground:\n  thickness: 0\n", "ground.thickness"},
+          {"ground:\n  iterations: -1\n", "ground.iterations"},
+          {"ground:\n  min_points: 2\n", "ground.min_points"},
+          {"ground:\n  min_uprightness: 1.1\n", "ground.min_uprightness"},
           {"class_map:\n  resolution: 0\n", "class_map.resolution"},
           {"class_map:\n  size: 0\n", "class_map.size"},
           {"class_map:\n  update_distance: 0\n", "class_map.update_distance"},
@@ -223,12 +286,15 @@ TEST(TerrainConfigFile, TheLoadedParametersBuildEveryAlgorithm) {
   const std::string path = (dir / "edge.yaml").string();
   std::ofstream(path)
       << "measures:\n  along_ring_reach: 255\n  max_along_ring_reach: 255\n  across_ring_reach: 0\n"
-         "  smoothing_half_window: 0\ngrid:\n  size: 1\n  resolution: 100\n";
+         "  smoothing_half_window: 0\ngrid:\n  size: 1\n  resolution: 100\n"
+         "ground:\n  zone_min_ranges: [0]\n  zone_rings: [1]\n  zone_sectors: [1]\n  max_range: 0.001\n"
+         "  seed_floor: 0\n  lowest_points: 1\n  iterations: 0\n  min_points: 3\n  min_uprightness: 0\n";
   auto p = loadTerrainConfig(path);
   ASSERT_TRUE(p) << p.status().message();
   EXPECT_NO_THROW(ScanOrganizer{p->organizer});
   EXPECT_NO_THROW(GeometricMeasures{p->measures});
   EXPECT_NO_THROW(StepObstacleGrid{p->grid});
+  EXPECT_NO_THROW(ConcentricZoneGround{p->ground});
   EXPECT_NO_THROW(TerrainFeatureGrid{p->class_map});
   EXPECT_NO_THROW(TerrainClassMap{p->class_map});
 }

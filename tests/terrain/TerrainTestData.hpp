@@ -71,6 +71,7 @@ inline TerrainParams syntheticTurnParams() {
   params.organizer.rings = 16;
   params.organizer.columns = 1800;
   params.organizer.ring_source = RingSource::Field;
+  params.ground.sensor_height = 0.7;  // syntheticTurn's floor
   return params;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 /// @file AdaptiveObstacleDetector.hpp
 /// The terrain-adaptive obstacle detection (the paper, Sec. V): the basic detector's stepHeight / incline
-/// grid, with the thresholds of the terrain class the terrain-class map holds at each cell (Table I).
+/// grid and ground planes, with the thresholds of the terrain class the terrain-class map holds at each cell
+/// (Table I).
 
 #include <optional>
 #include <span>
@@ -26,11 +27,11 @@ class AdaptiveObstacleDetector {
                const Eigen::Isometry3f& levelled_to_grid = Eigen::Isometry3f::Identity()) {
     basic_.process(points, attitude, levelled_to_grid);
   }
-  /// Per input point of the last scan: its grid cell's state under the thresholds of the terrain class at
-  /// the point (map in the same grid frame; a cell the map has not classified takes thresholds.unknown).
+  /// Per input point of the last scan: pointObstacleRule() under the thresholds of the terrain class at the
+  /// point (map in the same grid frame; a cell the map has not classified takes thresholds.unknown).
   /// @param classes optional: receives each point's terrain class (kNoTerrainClass where none).
-  /// @param scores optional: receives each point's margin max((T_s - stepHeight) / T_s, (T_i - incline) /
-  ///   T_i) under its thresholds T_s, T_i: negative exactly where it is an obstacle (NaN where unknown).
+  /// @param scores optional: receives each point's margin (pointObstacleRule): negative exactly where it is an
+  ///   obstacle (NaN where unknown).
   void pointObstacles(const Eigen::Isometry3f& levelled_to_grid, const TerrainClassMap& map,
                       std::vector<PointObstacle>& out, std::vector<uint8_t>* classes = nullptr,
                       std::vector<float>* scores = nullptr) const;

@@ -1,7 +1,8 @@
 #pragma once
 /// @file BasicObstacleDetector.hpp
 /// The per-scan fast path of the basic obstacle detection (the terrain-adaptive obstacle detection paper,
-/// Sec. III): organize the scan, compute stepHeight and incline, update the rolling obstacle grid.
+/// Sec. III): organize the scan, compute stepHeight and incline, update the rolling obstacle grid; and the
+/// ground planes of the concentric zone model (ConcentricZoneGround), which decide each point with the grid.
 
 #include <cstdint>
 #include <optional>
@@ -12,6 +13,7 @@
 
 #include "tread/core/Attitude.hpp"
 #include "tread/io/PointDatasets.hpp"
+#include "tread/terrain/ConcentricZoneGround.hpp"
 #include "tread/terrain/GeometricMeasures.hpp"
 #include "tread/terrain/OrganizedScan.hpp"
 #include "tread/terrain/ScanOrganizer.hpp"
@@ -24,8 +26,27 @@ namespace tread {
 enum class PointObstacle : int8_t {
   Unknown = -1,  ///< no measure: invalid point, no ring, or its cell fell outside the grid
   Free = 0,
-  Obstacle = 1  ///< its grid cell is an obstacle
+  Obstacle = 1  ///< pointObstacleRule() says so
 };
+
+/// One point's state and its margin: negative exactly where it is an obstacle, NaN where unknown.
+struct PointDecision {
+  PointObstacle state = PointObstacle::Unknown;
+  float margin = 0.0f;
+};
+
+/// The per-point obstacle rule (doc/terrain3d.md, "Ground planes"). With T_s, T_i the thresholds (maxStepHeight,
+/// maxIncline) and H the ground planes' thickness, a point of height h above its ground plane is an obstacle iff
+///   h > max(H, T_s)                            (it is off the ground by the ground model, and the robot cannot
+///                                               step onto it), or
+///   its cell is a step obstacle and h > T_s    (the paper's grid rule, for the points above the step's foot).
+/// Without a plane (h NaN) the cell decides alone, as in the paper; without a cell (outside the window) the
+/// plane decides alone. The margin is the smaller of the two rules' margins, each (limit - value) / limit.
+/// @param height h [m]: NaN without a plane, +infinity in a tilted bin.
+/// @param cell the point's grid cell, or nullptr (outside the window or never seen).
+/// @param thickness H [m]; 0 when the ground planes are off (then h is NaN everywhere).
+PointDecision pointObstacleRule(float height, const StepGridCell* cell, float max_step_height, float max_incline,
+                                float thickness);
 
 /// Organizer, measures and grid in one; holds the buffers of the last scan, so a scan allocates nothing once
 /// warm.
@@ -42,9 +63,18 @@ class BasicObstacleDetector {
   void process(std::span<const DatasetPoint> points, const std::optional<Attitude>& attitude,
                const Eigen::Isometry3f& levelled_to_grid = Eigen::Isometry3f::Identity());
 
-  /// Per input point of the last scan: the obstacle state of its grid cell (a point that lost its cell to
-  /// another takes that cell's). @param levelled_to_grid the pose given to process().
+  /// Per input point of the last scan: pointObstacleRule() with the grid's thresholds (a point that lost its
+  /// organized cell to another is placed by that cell's point). @param levelled_to_grid the pose given to
+  /// process().
   void pointObstacles(const Eigen::Isometry3f& levelled_to_grid, std::vector<PointObstacle>& out) const;
+  /// One input point's grid cell (nullopt: no organized cell, outside the window or never seen).
+  std::optional<StepGridCell> cellOfPoint(size_t point, const Eigen::Isometry3f& levelled_to_grid) const;
+  /// Per input point of the last scan: its height above its ground plane [m] (ConcentricZoneGround::fit; NaN
+  /// everywhere when the ground planes are off).
+  const std::vector<float>& groundHeights() const { return ground_height_; }
+  /// The ground planes' thickness H given to pointObstacleRule(), 0 when they are off.
+  float groundThickness() const { return ground_thickness_; }
+  const ConcentricZoneGround& ground() const { return ground_; }
 
   const OrganizedScan& scan() const { return scan_; }
   const TerrainMeasures& measures() const { return measures_; }
@@ -56,8 +86,11 @@ class BasicObstacleDetector {
   ScanOrganizer organizer_;
   GeometricMeasures measures_fn_;
   StepObstacleGrid grid_;
+  ConcentricZoneGround ground_;
+  float ground_thickness_ = 0.0f;
   OrganizedScan scan_;
   TerrainMeasures measures_;
+  std::vector<float> ground_height_;
   size_t outside_ = 0;
 };
 

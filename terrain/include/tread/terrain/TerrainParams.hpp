@@ -3,6 +3,7 @@
 /// Every parameter of the 3D obstacle detection and the terrain-class map, as terrain.yaml holds them
 /// (terrain/config/terrain.yaml documents the keys, doc/terrain3d.md the algorithms and ranges).
 
+#include "tread/terrain/ConcentricZoneGround.hpp"
 #include "tread/terrain/GeometricMeasures.hpp"
 #include "tread/terrain/ScanOrganizer.hpp"
 #include "tread/terrain/StepObstacleGrid.hpp"
@@ -11,12 +12,13 @@
 
 namespace tread {
 
-/// The organizer, the measures, the obstacle grid, the terrain-class map and its forest. The defaults are the
+/// The organizer, the measures, the obstacle grid, the ground planes, the terrain-class map and its forest. The defaults are the
 /// shipped terrain.yaml (KITTI's HDL-64E).
 struct TerrainParams {
   OrganizerParams organizer;
   MeasureParams measures;
   StepGridParams grid;
+  GroundParams ground;
   ClassMapParams class_map;
   ForestParams forest;
 };
