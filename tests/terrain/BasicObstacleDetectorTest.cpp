@@ -121,7 +121,8 @@ struct CasiaKerbPoint {
   bool road = false;          ///< road (traversable), else curb
   double step = 0.0;          ///< stepHeight of its cell, the paper's search (K scaled, L = 2)
   double along_step = 0.0;    ///< the same with the neighbours along the ring only (L = 0)
-  PointObstacle state = PointObstacle::Unknown;  ///< its cell under the grid rule
+  PointObstacle state = PointObstacle::Unknown;  ///< the per-point rule (ground planes and grid)
+  bool grid_obstacle = false;                     ///< its cell under the grid rule alone (the paper's)
 };
 
 /// Runs the detector over every labelled CASIA frame and calls `visit` for each road and kerb point on rings 0-6.
@@ -153,7 +154,9 @@ TerrainParams forEachCasiaKerbPoint(const std::function<void(const CasiaKerbPoin
       EXPECT_GE(cell, 0);
       if (cell < 0) continue;
       const auto c = static_cast<size_t>(cell);
-      visit({ring, lab == CasiaLabel::Road, det.measures().step_height[c], along.step_height[c], state[i]});
+      const auto grid_cell = det.cellOfPoint(i, Eigen::Isometry3f::Identity());
+      visit({ring, lab == CasiaLabel::Road, det.measures().step_height[c], along.step_height[c], state[i],
+             grid_cell && det.grid().isObstacle(*grid_cell)});
     }
   }
   return *params;
@@ -163,10 +166,11 @@ struct KerbReport {
   int kerbs = 0;             ///< curb-labelled points on rings 0-1
   int below_step = 0;        ///< stepHeight <= 0.05 m at the point
   int not_obstacle = 0;      ///< its grid cell is not an obstacle (stepHeight and incline rule)
+  int not_flagged = 0;       ///< the per-point rule (ground planes and grid) calls it free
   int in_band = 0;           ///< stepHeight in [0.03, 0.06] m
   int along_below_step = 0;  ///< the same with the neighbours along the ring only (L = 0)
   int along_in_band = 0;
-  int roads = 0, road_flagged = 0;
+  int roads = 0, road_flagged = 0, road_flagged_by_rule = 0;
   std::vector<double> kerb_step, road_step, kerb_along, road_along;
 };
 
@@ -178,14 +182,16 @@ TEST(BasicObstacleDetector, ReportsTheLowCasiaKerbsTheStreetThresholdMisses) {
     if (p.ring > 1) return;
     if (p.road) {
       ++rep.roads;
-      rep.road_flagged += p.state == PointObstacle::Obstacle;
+      rep.road_flagged += p.grid_obstacle;
+      rep.road_flagged_by_rule += p.state == PointObstacle::Obstacle;
       rep.road_step.push_back(p.step);
       rep.road_along.push_back(p.along_step);
       return;
     }
     ++rep.kerbs;
     rep.kerb_step.push_back(p.step);
-    rep.not_obstacle += p.state != PointObstacle::Obstacle;
+    rep.not_obstacle += !p.grid_obstacle;
+    rep.not_flagged += p.state != PointObstacle::Obstacle;
     rep.in_band += p.step >= 0.03 && p.step <= 0.06;
     rep.along_in_band += p.along_step >= 0.03 && p.along_step <= 0.06;
     rep.kerb_along.push_back(p.along_step);
@@ -197,10 +203,11 @@ TEST(BasicObstacleDetector, ReportsTheLowCasiaKerbsTheStreetThresholdMisses) {
       "CASIA rings 0-1, 10 frames: %d kerb points; stepHeight <= 0.05 m at %d of them (%d in 3-6 cm); "
       "along the ring only (L = 0): %d (%d in 3-6 cm); not in an obstacle cell (stepHeight > 0.05 m and "
       "incline > 20.5 deg): %d. Median stepHeight kerb %.3f m, road %.3f m (along the ring only: %.3f, "
-      "%.3f); road points in an obstacle cell: %d of %d\n",
+      "%.3f); road points in an obstacle cell: %d of %d. With the ground planes (the per-point rule): kerb "
+      "points free %d, road points flagged %d\n",
       rep.kerbs, rep.below_step, rep.in_band, rep.along_below_step, rep.along_in_band, rep.not_obstacle,
       test::median(rep.kerb_step), test::median(rep.road_step), test::median(rep.kerb_along),
-      test::median(rep.road_along), rep.road_flagged, rep.roads);
+      test::median(rep.road_along), rep.road_flagged, rep.roads, rep.not_flagged, rep.road_flagged_by_rule);
   ASSERT_GT(rep.kerbs, 50);
   ASSERT_GT(rep.roads, 500);
   // The point, seen along the ring: the first neighbour beyond x = 5 cm is 5-6 cm away, where a kerb
@@ -212,6 +219,9 @@ TEST(BasicObstacleDetector, ReportsTheLowCasiaKerbsTheStreetThresholdMisses) {
   EXPECT_LT(rep.below_step, rep.kerbs / 10);
   // The grid rule needs the incline too: it misses at least what the step threshold misses.
   EXPECT_GE(rep.not_obstacle, rep.below_step);
+  // The per-point rule frees what lies less than maxStepHeight above the road's plane: a 3-6 cm kerb is one
+  // the robot of Table I's street limit can step onto, so it misses at least as many as the grid.
+  EXPECT_GE(rep.not_flagged, rep.not_obstacle);
   // stepHeight still separates them from the road.
   EXPECT_GT(test::median(rep.kerb_step), 2 * test::median(rep.road_step));
 }

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "KittiSequence.hpp"
+#include "TerrainTestData.hpp"
 #include "tread/terrain/BasicObstacleDetector.hpp"
 #include "tread/terrain/TerrainClassMap.hpp"
 
@@ -40,6 +41,32 @@ TEST(TraversabilityTraining, SubsamplingIsSeededAndKeepsRowsWhole) {
   TraversabilityTrainingSet small = set;
   subsampleTrainingSet(small, 5000, 7);
   EXPECT_EQ(small.rows, set.rows);
+}
+
+TEST(TraversabilityTraining, SectorCrossValidationOnASyntheticTurn) {
+  // The cross-validation's whole path on a small scan (also what the sanitizer run checks, which leaves the
+  // KITTI test below to the Release run): a VLP-16-like turn over a road with a box ahead and one behind.
+  const std::vector<DatasetPoint> pts = test::syntheticTurn(test::SyntheticBoxes::AheadAndBehind);
+  std::vector<int32_t> labels(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i)
+    labels[i] = std::abs(std::abs(pts[i].xyz.x()) - 3.0f) < 1e-3f ? 50 : 40;  // building, road
+  LabelledScan scan{pts, Eigen::Isometry3d::Identity(), 0.0, labels, "synthetic"};
+  TraversabilityCrossValidationParams params;
+  params.sectors = 4;  // each fold trains on a sector holding a box
+  params.forest.min_sample_count = 5;
+  auto r = traversabilitySectorCrossValidation(scan, {}, params);
+  ASSERT_TRUE(r) << r.status().message();
+  int64_t scored = r->labelled_without_features;
+  for (int t = 0; t < 3; ++t) scored += r->confusion.rowTotal(t);
+  EXPECT_EQ(scored, r->truth.safe + r->truth.risky + r->truth.obstacle);
+  std::printf("synthetic turn, 4 sectors:\n%s", r->confusion.text().c_str());
+  ASSERT_GT(r->truth.obstacle, 100);
+  EXPECT_GT(r->confusion.rate(2, 2), 0.5);  // the boxes are found by forests that never saw them
+  EXPECT_GT(r->confusion.rate(0, 0), 0.9);
+  EXPECT_EQ(r->predicted.size(), pts.size());
+  // Fewer than two sectors is refused.
+  params.sectors = 1;
+  EXPECT_FALSE(traversabilitySectorCrossValidation(scan, {}, params));
 }
 
 TEST(TraversabilityTraining, SectorCrossValidationOnKittiScan0) {
