@@ -50,7 +50,7 @@ double differenceOfNormals(const Eigen::Vector3d& n_small, const Eigen::Vector3d
 }
 
 TraversabilityFeatureExtractor::TraversabilityFeatureExtractor(const TraversabilityParams& params)
-    : params_(params) {
+    : params_(params), ground_(params.ground) {
   if (!(params.resolution > 0.0) || !std::isfinite(params.resolution) || params.window < 1 ||
       params.window > kMaxWindow || !(params.min_normal_spread >= 0.0) || params.step_block < 0 || params.ground_block < 0 || params.don_block < 0)
     throw std::invalid_argument("traversability features: resolution or window out of range");
@@ -156,6 +156,11 @@ Status TraversabilityFeatureExtractor::compute(std::span<const DatasetPoint> poi
       if (cc && std::any_of(cc->p.begin(), cc->p.end(), [](float x) { return x > 0.0f; })) v.p = cc->p;
     }
   }
+  // The ground planes bin around the sensor in its levelled frame: sensor_to_grid without its yaw.
+  const double yaw = std::atan2(rot(1, 0), rot(0, 0));
+  const Eigen::Matrix3f levelling =
+      (Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * rot).cast<float>();
+  ground_.fit(points, levelling, plane_height_);
   for (size_t i = 0; i < n; ++i) {
     const int32_t slot = slot_of_point_[i];
     if (slot < 0) continue;
@@ -164,8 +169,12 @@ Status TraversabilityFeatureExtractor::compute(std::span<const DatasetPoint> poi
     row[0] = v.cell_step;
     row[1] = v.block_step;
     row[2] = static_cast<float>(relative_[i].z() - v.ground_z);
-    row[3] = v.slope;
-    row[4] = v.don;
+    const float h = plane_height_[i];
+    row[3] = std::isnan(h)   ? kNoGroundPlaneHeight
+             : std::isinf(h) ? kSteepGroundPlaneHeight
+                             : std::clamp(h, -kMaxGroundPlaneHeight, kMaxGroundPlaneHeight);
+    row[4] = v.slope;
+    row[5] = v.don;
     std::copy(v.p.begin(), v.p.end(), row + kGeometricTraversabilityFeatureCount);
     bool ok = true;
     for (int s = 0; s < semantic_columns; ++s) {

@@ -33,21 +33,30 @@ TEST(TraversabilityFeatures, AFlatFloorIsFlatAndABoxStandsOut) {
   addSurface(pts, -3, 3, -3, 3, 0.03, [](double, double) { return 0.0; });
   // A 0.3 m high box top over [1.0, 1.4) x [0, 0.4).
   addSurface(pts, 1.0, 1.4, 0.0, 0.4, 0.03, [](double, double) { return 0.3; });
-  TraversabilityFeatureExtractor ex;
+  TraversabilityParams params;
+  params.ground.zones[0].min_range = 0.0;  // ground planes from the sensor on (the scene lies within 4.3 m)
+  TraversabilityFeatureExtractor ex(params);
   TraversabilityFeatures f;
   ASSERT_TRUE(ex.compute(pts, Eigen::Isometry3d::Identity(), nullptr, {}, 0, f));
-  ASSERT_EQ(f.columns, 9);
+  ASSERT_EQ(f.columns, 10);
   EXPECT_EQ(f.validCount(), pts.size());
   const auto floor = f.row(nearest(pts, {-2.0f, -2.0f, 0.0f}));
   EXPECT_FLOAT_EQ(floor[0], 0.0f);  // cell step
   EXPECT_FLOAT_EQ(floor[1], 0.0f);  // block step
   EXPECT_FLOAT_EQ(floor[2], 0.0f);  // height above ground
-  EXPECT_NEAR(floor[3], 0.0f, 1e-4f);  // slope
-  EXPECT_NEAR(floor[4], 0.0f, 1e-4f);  // DoN
-  for (int c = 0; c < 4; ++c) EXPECT_FLOAT_EQ(floor[5 + c], 0.25f);  // no map: uniform
+  EXPECT_NEAR(floor[3], 0.0f, 1e-5f);  // height above the bin's ground plane
+  EXPECT_NEAR(floor[4], 0.0f, 1e-4f);  // slope
+  EXPECT_NEAR(floor[5], 0.0f, 1e-4f);  // DoN
+  for (int c = 0; c < 4; ++c) EXPECT_FLOAT_EQ(floor[6 + c], 0.25f);  // no map: uniform
   const auto top = f.row(nearest(pts, {1.1f, 0.1f, 0.3f}));
   EXPECT_NEAR(top[1], 0.3f, 1e-6f);
   EXPECT_NEAR(top[2], 0.3f, 1e-6f);
+  EXPECT_NEAR(top[3], 0.3f, 1e-5f);
+  // With the shipped zones (from 2.7 m) the points near the sensor have no plane.
+  TraversabilityFeatureExtractor shipped;
+  ASSERT_TRUE(shipped.compute(pts, Eigen::Isometry3d::Identity(), nullptr, {}, 0, f));
+  EXPECT_FLOAT_EQ(f.row(nearest(pts, {1.1f, 0.1f, 0.3f}))[3], kNoGroundPlaneHeight);
+  ASSERT_TRUE(ex.compute(pts, Eigen::Isometry3d::Identity(), nullptr, {}, 0, f));
   // The floor next to the box: its block step sees the box, its own height does not.
   const auto beside = f.row(nearest(pts, {0.85f, 0.1f, 0.0f}));
   EXPECT_NEAR(beside[1], 0.3f, 1e-6f);
@@ -62,18 +71,18 @@ TEST(TraversabilityFeatures, SlopeIsThePlaneAngleAndDoNSeesCurvature) {
   TraversabilityFeatures f;
   ASSERT_TRUE(ex.compute(ramp, Eigen::Isometry3d::Identity(), nullptr, {}, 0, f));
   const auto r = f.row(nearest(ramp, {0.1f, 0.1f, 0.0f}));
-  EXPECT_NEAR(r[3], angle, 1e-4);
-  EXPECT_NEAR(r[4], 0.0, 1e-4);  // a plane: both supports give one normal
+  EXPECT_NEAR(r[4], angle, 1e-4);
+  EXPECT_NEAR(r[5], 0.0, 1e-4);  // a plane: both supports give one normal
   // A bump of 0.5 m radius: the cell's normal tilts with the local slope, the 1 m block's less.
   std::vector<DatasetPoint> bump;
   addSurface(bump, -2, 2, -2, 2, 0.03, [](double x, double y) { return 0.2 * std::exp(-(x * x + y * y) / 0.1); });
   ASSERT_TRUE(ex.compute(bump, Eigen::Isometry3d::Identity(), nullptr, {}, 0, f));
-  EXPECT_GT(f.row(nearest(bump, {0.3f, 0.1f, 0.0f}))[4], 0.05f);
+  EXPECT_GT(f.row(nearest(bump, {0.3f, 0.1f, 0.0f}))[5], 0.05f);
   // The sensor pose places the points: a ramp seen by a sensor pitched by the same angle is level.
   Eigen::Isometry3d pitched = Eigen::Isometry3d::Identity();
   pitched.linear() = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
   ASSERT_TRUE(ex.compute(ramp, pitched, nullptr, {}, 0, f));
-  EXPECT_NEAR(f.row(nearest(ramp, {0.1f, 0.1f, 0.0f}))[3], 0.0, 1e-4);
+  EXPECT_NEAR(f.row(nearest(ramp, {0.1f, 0.1f, 0.0f}))[4], 0.0, 1e-4);
 }
 
 TEST(TraversabilityFeatures, OneRingAcrossACellFixesNoPlane) {
@@ -84,8 +93,8 @@ TEST(TraversabilityFeatures, OneRingAcrossACellFixesNoPlane) {
   TraversabilityFeatures f;
   ASSERT_TRUE(ex.compute(line, Eigen::Isometry3d::Identity(), nullptr, {}, 0, f));
   for (size_t i = 0; i < line.size(); i += 37) {
-    EXPECT_FLOAT_EQ(f.row(i)[3], 0.0f);
     EXPECT_FLOAT_EQ(f.row(i)[4], 0.0f);
+    EXPECT_FLOAT_EQ(f.row(i)[5], 0.0f);
   }
   EXPECT_EQ(upwardNormalOfSums(2, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), 0.01),
             Eigen::Vector3d::Zero());
@@ -104,8 +113,8 @@ TEST(TraversabilityFeatures, ACellTooThinForAPlaneTakesTheBlocksSlope) {
   TraversabilityFeatures f;
   ASSERT_TRUE(ex.compute(pts, Eigen::Isometry3d::Identity(), nullptr, {}, 0, f));
   const auto r = f.row(nearest(pts, {0.1f, 0.1f, 0.0f}));
-  EXPECT_NEAR(r[3], angle, 1e-4);
-  EXPECT_FLOAT_EQ(r[4], 0.0f);
+  EXPECT_NEAR(r[4], angle, 1e-4);
+  EXPECT_FLOAT_EQ(r[5], 0.0f);
   // The spread threshold: a cell 1 cm wide across its line fixes a plane only when min_normal_spread allows.
   Eigen::Matrix3d ss = Eigen::Matrix3d::Zero();
   Eigen::Vector3d s = Eigen::Vector3d::Zero();
@@ -138,10 +147,10 @@ TEST(TraversabilityFeatures, TerrainAndSemanticColumnsAndBadInput) {
   TraversabilityFeatureExtractor ex;
   TraversabilityFeatures f;
   ASSERT_TRUE(ex.compute(pts, Eigen::Isometry3d::Identity(), &map, semantic, 2, f));
-  ASSERT_EQ(f.columns, 11);
+  ASSERT_EQ(f.columns, 12);
   EXPECT_EQ(traversabilityFeatureNames(2).back(), "semantic_1");
-  EXPECT_FLOAT_EQ(f.row(0)[6], 0.7f);  // p_grass from the map
-  EXPECT_FLOAT_EQ(f.row(0)[10], 0.5f);
+  EXPECT_FLOAT_EQ(f.row(0)[7], 0.7f);  // p_grass from the map
+  EXPECT_FLOAT_EQ(f.row(0)[11], 0.5f);
   EXPECT_FALSE(f.valid[1]);  // a non-finite semantic probability
   EXPECT_TRUE(std::isnan(f.row(1)[0]));
   EXPECT_FALSE(f.valid[pts.size() - 2]);
@@ -149,8 +158,11 @@ TEST(TraversabilityFeatures, TerrainAndSemanticColumnsAndBadInput) {
   EXPECT_EQ(f.validCount(), pts.size() - 3);
   EXPECT_EQ(ex.compute(pts, Eigen::Isometry3d::Identity(), nullptr, std::vector<float>(3, 0.5f), 2, f).code(),
             StatusCode::BadInput);
-  EXPECT_THROW(TraversabilityFeatureExtractor(TraversabilityParams{.resolution = 0.0}), std::invalid_argument);
-  EXPECT_THROW(TraversabilityFeatureExtractor(TraversabilityParams{.window = 0}), std::invalid_argument);
+  TraversabilityParams bad_resolution, bad_window;
+  bad_resolution.resolution = 0.0;
+  bad_window.window = 0;
+  EXPECT_THROW(TraversabilityFeatureExtractor{bad_resolution}, std::invalid_argument);
+  EXPECT_THROW(TraversabilityFeatureExtractor{bad_window}, std::invalid_argument);
 }
 
 }  // namespace

@@ -12,19 +12,27 @@
 namespace tread {
 namespace {
 
-/// Rows of the 9 columns: safe flat, risky with a small step, obstacle tall.
+/// Rows of the 10 columns: safe flat, risky with a small step, obstacle tall.
 TraversabilityFeatures separable(int per_level, std::vector<TraversabilityLevel>& labels, unsigned seed = 3) {
   std::mt19937 rng(seed);
   std::normal_distribution<float> n(0.0f, 0.005f);
   TraversabilityFeatures f;
-  f.columns = 9;
+  f.columns = 10;
   labels.clear();
   for (int i = 0; i < per_level; ++i)
     for (int l = 0; l < 3; ++l) {
       const float step = l == 0 ? 0.01f : l == 1 ? 0.12f : 0.8f;
-      const float row[9] = {step + n(rng), step + n(rng), step + n(rng), 0.05f * static_cast<float>(l) + n(rng),
-                            0.1f * static_cast<float>(l) + n(rng), 0.25f, 0.25f, 0.25f, 0.25f};
-      f.rows.insert(f.rows.end(), row, row + 9);
+      const float row[10] = {step + n(rng),
+                             step + n(rng),
+                             step + n(rng),
+                             step + n(rng),
+                             0.05f * static_cast<float>(l) + n(rng),
+                             0.1f * static_cast<float>(l) + n(rng),
+                             0.25f,
+                             0.25f,
+                             0.25f,
+                             0.25f};
+      f.rows.insert(f.rows.end(), row, row + 10);
       f.valid.push_back(1);
       labels.push_back(static_cast<TraversabilityLevel>(l));
     }
@@ -37,7 +45,7 @@ TEST(TraversabilityForest, LearnsTheThreeLevels) {
   auto forest = TraversabilityForest::train(f.rows, 0, labels);
   ASSERT_TRUE(forest) << forest.status().message();
   EXPECT_EQ(forest->trees(), 6);
-  EXPECT_EQ(forest->columns(), 9);
+  EXPECT_EQ(forest->columns(), 10);
   std::vector<TraversabilityLevel> out;
   std::vector<LevelVotes> votes;
   ASSERT_TRUE(forest->predict(f, out, &votes));
@@ -52,7 +60,7 @@ TEST(TraversabilityForest, LearnsTheThreeLevels) {
   g.valid[4] = 0;
   ASSERT_TRUE(forest->predict(g, out));
   EXPECT_EQ(out[4], TraversabilityLevel::Unknown);
-  g.columns = 11;
+  g.columns = 12;
   EXPECT_FALSE(forest->predict(g, out));
 }
 
@@ -70,7 +78,7 @@ TEST(TraversabilityForest, RefusesUnusableTrainingSets) {
   std::vector<TraversabilityLevel> labels;
   const auto f = separable(50, labels);
   for (const auto& r : {TraversabilityForest::train({}, 0, {}),
-                        TraversabilityForest::train(f.rows, 1, labels)})  // 10 columns expected
+                        TraversabilityForest::train(f.rows, 1, labels)})  // 11 columns expected
     EXPECT_EQ(r.status().code(), StatusCode::BadInput) << r.status().message();
   auto unknown = labels;
   unknown[7] = TraversabilityLevel::Unknown;
@@ -79,7 +87,7 @@ TEST(TraversabilityForest, RefusesUnusableTrainingSets) {
   std::fill(one.begin(), one.end(), TraversabilityLevel::Safe);
   EXPECT_FALSE(TraversabilityForest::train(f.rows, 0, one));
   auto nan = f.rows;
-  nan[3 * 9 + 4] = NAN;
+  nan[3 * 10 + 5] = NAN;
   auto r = TraversabilityForest::train(nan, 0, labels);
   ASSERT_FALSE(r);
   EXPECT_NE(r.status().message().find("don"), std::string::npos) << r.status().message();

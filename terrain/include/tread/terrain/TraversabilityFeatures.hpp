@@ -16,6 +16,7 @@
 
 #include "tread/core/Status.hpp"
 #include "tread/io/PointDatasets.hpp"
+#include "tread/terrain/ConcentricZoneGround.hpp"
 #include "tread/terrain/TerrainClass.hpp"
 
 namespace tread {
@@ -32,13 +33,21 @@ struct TraversabilityParams {
   int ground_block = 2;     ///< half width of the block whose lowest point is the local ground (1 m)
   int don_block = 2;        ///< half width of the DoN's large support; the small support is the cell
   double min_normal_spread = 0.01;  ///< a support thinner than this across has no normal [m]
+  GroundParams ground;              ///< the ground planes of height_above_plane (the detectors' defaults)
 };
+
+/// height_above_plane where the point's bin has no plane (too sparse, outside the zones) and where the bin's
+/// plane is too steep to be ground: values outside the clamped range of real heights, so a tree can split them
+/// off [m].
+inline constexpr float kNoGroundPlaneHeight = -20.0f;
+inline constexpr float kSteepGroundPlaneHeight = 20.0f;
+inline constexpr float kMaxGroundPlaneHeight = 10.0f;  ///< real heights are clamped to +-this
 
 /// The geometric columns, then the four terrain-class probabilities (TerrainClass order), then
 /// `semantic_classes` semantic probabilities named "semantic_0" ...
-inline constexpr int kGeometricTraversabilityFeatureCount = 5;
+inline constexpr int kGeometricTraversabilityFeatureCount = 6;
 inline constexpr std::array<const char*, kGeometricTraversabilityFeatureCount> kGeometricTraversabilityFeatureNames{
-    "cell_step", "block_step", "height_above_ground", "slope", "don"};
+    "cell_step", "block_step", "height_above_ground", "height_above_plane", "slope", "don"};
 inline constexpr int kTraversabilityTerrainColumns = kTerrainClassCount;
 /// The column names for a number of semantic classes.
 std::vector<std::string> traversabilityFeatureNames(int semantic_classes);
@@ -58,6 +67,9 @@ struct TraversabilityFeatures {
 /// coordinates and their products (relative to the sensor's position, in double). From those:
 /// - cell_step = highest - lowest z of the cell; block_step the same over the step block [m];
 /// - height_above_ground = the point's z - the lowest z of the ground block [m];
+/// - height_above_plane = the point's height above its bin's ground plane (ConcentricZoneGround, in the sensor
+///   frame levelled by sensor_to_grid's roll and pitch), clamped to +-kMaxGroundPlaneHeight; kNoGroundPlaneHeight
+///   without a plane, kSteepGroundPlaneHeight in a steep bin [m];
 /// - slope = the angle between the vertical and the normal of the cell's points (the eigenvector of the
 ///   smallest eigenvalue of their covariance), or of the DoN block's points when the cell's points fix no
 ///   plane (fewer than 3, or thinner than min_normal_spread), 0 when neither does [rad];
@@ -92,6 +104,8 @@ class TraversabilityFeatureExtractor {
   std::vector<int32_t> occupied_slots_;
   std::vector<CellSums> cells_;
   std::vector<Eigen::Vector3d> relative_;  // per point: grid-frame position - sensor position
+  ConcentricZoneGround ground_;
+  std::vector<float> plane_height_;        // per point: ConcentricZoneGround::fit
   Eigen::Vector2d origin_cell_ = Eigen::Vector2d::Zero();  // global index of the window's first cell
 };
 
