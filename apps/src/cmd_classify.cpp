@@ -78,6 +78,9 @@ class ClassifyCommand : public Command {
                    "svdd, bag input: the terrain forest of `tread terrain3d train`; the bag's 3D clouds build the "
                    "terrain-class map, which picks each beam's boundary (the classes street, grass, dirt, other, "
                    "named by the robot's terrain_materials)");
+    sub.add_option("--level-forest", level_forest_,
+                   "with --terrain-forest: the safe / risky / obstacle forest of `tread terrain3d train "
+                   "--levels-out` (no camera channel); the clouds' risky points enter the grid as risky looks");
     sub.add_option("--cloud-sensor", cloud_sensor_,
                    "bag input: the robot YAML's sensors entry (name) of the 3D lidar, whose mount places the "
                    "bag's clouds: the 3D obstacle detector's cells enter the grid (with --terrain-forest the "
@@ -144,6 +147,7 @@ class ClassifyCommand : public Command {
         .input("--store", store_, InputKind::Folder)
         .input("--material-map", material_map_)
         .input("--terrain-forest", terrain_forest_)
+        .input("--level-forest", level_forest_)
         .input("--terrain-config", terrain_config_)
         .input("--runtime-config", runtime_config_)
         .output("--out", out_)
@@ -186,6 +190,7 @@ class ClassifyCommand : public Command {
       if (!terrain_.empty()) pred.meta["terrain"] = terrain_;
       if (!material_map_.empty()) pred.meta["material_map"] = material_map_;
       if (!terrain_forest_.empty()) pred.meta["terrain_forest"] = terrain_forest_;
+      if (!level_forest_.empty()) pred.meta["level_forest"] = level_forest_;
     } else {
       loaded->config.compute_features = false;  // the baseline reads heights only
       classifier =
@@ -252,6 +257,7 @@ class ClassifyCommand : public Command {
           .field("clouds_without_pose", terrain_input_ ? terrain_input_->stats().no_pose : 0)
           .field("clouds_unreadable", terrain_input_ ? terrain_input_->stats().bad : 0)
           .field("cloud_obstacle_points", terrain_input_ ? terrain_input_->stats().obstacle_points : 0)
+          .field("cloud_risky_points", terrain_input_ ? terrain_input_->stats().risky_points : 0)
           .field("map_out", map_out_)
           .field("time_per_scan_ms",
                  pred.scans.empty() ? 0.0 : 1e3 * sum.run_seconds / static_cast<double>(pred.scans.size()));
@@ -282,7 +288,9 @@ class ClassifyCommand : public Command {
         else
           std::cout << "  3D: " << t.placed << " clouds through the obstacle detector (no terrain forest), ";
         std::cout << t.no_pose << " without odometry at their stamp, " << t.bad << " unreadable (dropped); "
-                  << t.obstacle_points << " 3D obstacle points into the grid\n";
+                  << t.obstacle_points << " 3D obstacle points into the grid";
+        if (terrain_input_->hasLevelForest()) std::cout << ", " << t.risky_points << " risky (level forest)";
+        std::cout << "\n";
       }
       for (size_t m = 0; m < sum.health.size(); ++m)
         if (sum.health[m].footprint_beams > 0)
@@ -299,6 +307,8 @@ class ClassifyCommand : public Command {
   /// The options of the 3D path: --cloud-sensor (a bag's clouds) with its --cloud-topic and --terrain-config;
   /// --terrain-forest needs it and svdd.
   Status checkTerrainOptions() const {
+    if (!level_forest_.empty() && terrain_forest_.empty())
+      return Status::badInput("--level-forest needs --terrain-forest (the level forest reads the terrain classes)");
     if (cloud_sensor_.empty()) {
       if (!terrain_forest_.empty())
         return Status::badInput("--terrain-forest needs --cloud-sensor, the 3D lidar's sensors entry");
@@ -317,7 +327,8 @@ class ClassifyCommand : public Command {
   /// terrain-class map.
   Status makeCloudInput(const LoadedInputs& inputs) {
     if (cloud_sensor_.empty()) return Status::ok();
-    auto input = makeTerrainCloudInput(terrain_forest_, terrain_config_, in_.robot, *inputs.robot, cloud_sensor_);
+    auto input = makeTerrainCloudInput(terrain_forest_, terrain_config_, in_.robot, *inputs.robot, cloud_sensor_,
+                                       level_forest_);
     if (!input) return input.status();
     terrain_input_ = std::move(*input);
     // A replay runs faster than real time: it waits for each terrain update, so that its output does not
@@ -487,7 +498,7 @@ class ClassifyCommand : public Command {
   PipelineInputs in_;
   std::string model_ = "auto";
   std::string method_, casia_, kitti_, config_, out_, store_, terrain_, material_map_, runtime_config_,
-      map_out_, terrain_forest_, cloud_sensor_, terrain_config_;
+      map_out_, terrain_forest_, level_forest_, cloud_sensor_, terrain_config_;
   std::string cloud_topic_ = "/points";
   CLI::Option* cloud_topic_option_ = nullptr;
   std::shared_ptr<TerrainCloudInput> terrain_input_;  ///< --terrain-forest: the clouds' way into the map

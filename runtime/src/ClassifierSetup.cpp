@@ -123,9 +123,24 @@ Expected<std::shared_ptr<TerrainCloudInput>> makeTerrainCloudInput(const std::st
                                                                    const std::string& terrain_config,
                                                                    const std::string& robot_file,
                                                                    const RobotModel& robot,
-                                                                   const std::string& cloud_sensor) {
+                                                                   const std::string& cloud_sensor,
+                                                                   const std::string& level_forest_file) {
   auto mount = cloudSensorMount(robot_file, robot, cloud_sensor);
   if (!mount) return mount.status();
+  std::shared_ptr<const TraversabilityForest> levels;
+  if (!level_forest_file.empty()) {
+    // The level forest reads the terrain-class map's probabilities, as it was trained.
+    if (forest_file.empty())
+      return Status::badInput(level_forest_file + ": a level forest needs the terrain forest (its inputs hold "
+                                                  "the terrain-class probabilities)");
+    auto loaded = TraversabilityForest::load(level_forest_file);
+    if (!loaded) return loaded.status();
+    if (loaded->semanticClasses() != 0)
+      return Status::badInput(level_forest_file + ": the level forest takes " +
+                              std::to_string(loaded->semanticClasses()) +
+                              " camera class probabilities per point; the runtime has no camera channel");
+    levels = std::make_shared<const TraversabilityForest>(std::move(*loaded));
+  }
   TerrainParams params;
   // Without a terrain.yaml: a robot's lidar driver publishes each point's ring (the Velodyne and Ouster
   // drivers do), so the organizer takes it from the field; the built-in firing-order recovery is KITTI's.
@@ -153,8 +168,8 @@ Expected<std::shared_ptr<TerrainCloudInput>> makeTerrainCloudInput(const std::st
     worker = std::shared_ptr<TerrainMapperThread>(mapping, &mapping->thread);
   }
   try {
-    return std::make_shared<TerrainCloudInput>(std::move(worker), *mount, &params,
-                                               terrainThresholdsOf(robot));
+    return std::make_shared<TerrainCloudInput>(std::move(worker), *mount, &params, terrainThresholdsOf(robot),
+                                               std::move(levels));
   } catch (const std::invalid_argument& e) {
     return Status::badInput((terrain_config.empty() ? std::string("terrain parameters") : terrain_config) +
                             ": " + e.what());
@@ -175,6 +190,8 @@ Expected<ClassifierSetup> makeClassifier(const ClassifierFiles& files,
   const int material_choices = !files.terrain.empty() + !files.material_map.empty() + !files.terrain_forest.empty();
   if (svdd && (files.store.empty() || material_choices != 1))
     return Status::badInput("method svdd: needs a store and one of terrain, material_map or terrain_forest");
+  if (!files.level_forest.empty() && files.terrain_forest.empty())
+    return Status::badInput("level_forest needs terrain_forest (the level forest reads the terrain classes)");
   if (!files.terrain_forest.empty() && files.cloud_sensor.empty())
     return Status::badInput("terrain_forest needs cloud_sensor (the 3D lidar's entry, whose mount places the clouds)");
   if (!svdd && !files.terrain_forest.empty())
@@ -221,7 +238,8 @@ Expected<ClassifierSetup> makeClassifier(const ClassifierFiles& files,
   setRobotStepLimits(params, setup.robot);
   if (!files.cloud_sensor.empty()) {
     auto input =
-        makeTerrainCloudInput(files.terrain_forest, files.terrain_config, files.robot, setup.robot, files.cloud_sensor);
+        makeTerrainCloudInput(files.terrain_forest, files.terrain_config, files.robot, setup.robot, files.cloud_sensor,
+                              files.level_forest);
     if (!input) return input.status();
     setup.terrain_input = std::move(*input);
   }

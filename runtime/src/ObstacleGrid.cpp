@@ -195,7 +195,7 @@ void ObstacleGrid::addDrop(int64_t stamp_ns, double x, double y) {
   ++drops_added_;
 }
 
-void ObstacleGrid::addCloudObstacles(int64_t stamp_ns, std::span<const Eigen::Vector2d> points) {
+void ObstacleGrid::collectCloudCells(std::span<const Eigen::Vector2d> points) {
   cloud_cells_.clear();
   for (const Eigen::Vector2d& p : points) {
     const auto g = window_.globalIndex(p.x(), p.y());
@@ -207,8 +207,17 @@ void ObstacleGrid::addCloudObstacles(int64_t stamp_ns, std::span<const Eigen::Ve
   };
   std::sort(cloud_cells_.begin(), cloud_cells_.end(), less);
   cloud_cells_.erase(std::unique(cloud_cells_.begin(), cloud_cells_.end()), cloud_cells_.end());
+}
+
+void ObstacleGrid::addCloudObstacles(int64_t stamp_ns, std::span<const Eigen::Vector2d> points) {
+  collectCloudCells(points);
   for (const Eigen::Vector2i& g : cloud_cells_)
     addEvidence(stamp_ns, g, params_.cloud_obstacle_log_odds, false, kEvidenceCloud);
+}
+
+void ObstacleGrid::addCloudRisky(int64_t stamp_ns, std::span<const Eigen::Vector2d> points) {
+  collectCloudCells(points);
+  for (const Eigen::Vector2i& g : cloud_cells_) addEvidence(stamp_ns, g, 0.0, true, kEvidenceCloud);
 }
 
 OccupancyRaster ObstacleGrid::window(int64_t now_ns) const {

@@ -19,12 +19,25 @@ ClassMapParams noClassesParams() {
 }  // namespace
 
 TerrainCloudInput::TerrainCloudInput(std::shared_ptr<TerrainMapperThread> mapper, const MountPose& mount,
-                                     const TerrainParams* detector, const TerrainThresholds& thresholds)
+                                     const TerrainParams* detector, const TerrainThresholds& thresholds,
+                                     std::shared_ptr<const TraversabilityForest> levels)
     : mapper_(std::move(mapper)),
       mount_(mount),
+      levels_(std::move(levels)),
       no_classes_(noClassesParams()) {
   if (!mapper_ && !detector) throw std::invalid_argument("TerrainCloudInput: neither a terrain mapper nor a detector");
+  if (levels_ && !detector)
+    throw std::invalid_argument("TerrainCloudInput: the level forest needs the obstacle detector");
+  if (levels_ && levels_->semanticClasses() != 0)
+    throw std::invalid_argument("TerrainCloudInput: the level forest takes " +
+                                std::to_string(levels_->semanticClasses()) +
+                                " camera class probabilities; the runtime has no camera channel");
   if (detector) detector_.emplace(*detector, thresholds);
+  if (levels_) {
+    TraversabilityParams p;
+    p.ground = detector->ground;  // the detector's planes (the sensor height from the mount)
+    level_features_.emplace(p);
+  }
 }
 
 void TerrainCloudInput::detectObstacles(const std::vector<DatasetPoint>& points,
@@ -40,12 +53,30 @@ void TerrainCloudInput::detectObstacles(const std::vector<DatasetPoint>& points,
   detector_->process(points, tilt, levelled_to_grid);
   const std::shared_ptr<const TerrainClassMap> map = mapper_ ? mapper_->map() : nullptr;
   detector_->pointObstacles(levelled_to_grid, map ? *map : no_classes_, point_states_);
+  snapshot_ = map;
   for (size_t i = 0; i < points.size() && i < point_states_.size(); ++i) {
     if (point_states_[i] != PointObstacle::Obstacle) continue;
     const Eigen::Vector3d p = sensor_to_odom * points[i].xyz.cast<double>();
     obstacles.emplace_back(p.x(), p.y());
   }
   stats_.obstacle_points += static_cast<int64_t>(obstacles.size());
+}
+
+void TerrainCloudInput::findRisky(const std::vector<DatasetPoint>& points, const Eigen::Isometry3d& sensor_to_odom,
+                                  const TerrainClassMap* map, std::vector<Eigen::Vector2d>& risky) {
+  // The odometry frame is z up, as the level features' grid frame must be; the map is in it too.
+  if (!level_features_->compute(points, sensor_to_odom, map, {}, 0, features_)) return;
+  if (!levels_->predict(features_, point_levels_)) return;
+  // Fusion: the detector's obstacle points stay obstacle evidence; what the forest calls risky, or obstacle
+  // where the detector sees none, is a risky look.
+  for (size_t i = 0; i < points.size() && i < point_levels_.size(); ++i) {
+    const TraversabilityLevel l = point_levels_[i];
+    if (l != TraversabilityLevel::Risky && l != TraversabilityLevel::Obstacle) continue;
+    if (i < point_states_.size() && point_states_[i] == PointObstacle::Obstacle) continue;
+    const Eigen::Vector3d p = sensor_to_odom * points[i].xyz.cast<double>();
+    risky.emplace_back(p.x(), p.y());
+  }
+  stats_.risky_points += static_cast<int64_t>(risky.size());
 }
 
 std::optional<Eigen::Isometry3d> TerrainCloudInput::sensorPoseAt(const PoseTrack& odometry, int64_t stamp_ns,
@@ -63,8 +94,10 @@ std::optional<Eigen::Isometry3d> TerrainCloudInput::sensorPoseAt(const PoseTrack
 }
 
 int64_t TerrainCloudInput::onCloud(const PointCloud2Message& cloud, int64_t receive_time_ns,
-                                   const PoseTrack& odometry, std::vector<Eigen::Vector2d>* obstacles) {
+                                   const PoseTrack& odometry, std::vector<Eigen::Vector2d>* obstacles,
+                                   std::vector<Eigen::Vector2d>* risky) {
   if (obstacles) obstacles->clear();
+  if (risky) risky->clear();
   const int64_t stamp_ns = cloud.stamp_ns != 0 ? cloud.stamp_ns : receive_time_ns;
   const std::optional<Eigen::Isometry3d> sensor_to_odom = sensorPoseAt(odometry, stamp_ns, mount_);
   if (!sensor_to_odom) {
@@ -77,7 +110,11 @@ int64_t TerrainCloudInput::onCloud(const PointCloud2Message& cloud, int64_t rece
     return stamp_ns;
   }
   ++stats_.placed;
-  if (detector_ && obstacles) detectObstacles(*points, *sensor_to_odom, *obstacles);
+  if (detector_ && obstacles) {
+    detectObstacles(*points, *sensor_to_odom, *obstacles);
+    if (levels_ && risky) findRisky(*points, *sensor_to_odom, snapshot_.get(), *risky);
+    snapshot_.reset();
+  }
   if (!mapper_) return stamp_ns;
   if (mapper_->submit(std::move(*points), *sensor_to_odom, 1e-9 * static_cast<double>(stamp_ns)))
     ++stats_.submitted;
@@ -88,8 +125,8 @@ int64_t TerrainCloudInput::onCloud(const PointCloud2Message& cloud, int64_t rece
 }
 
 void TerrainCloudInput::onCloud(const PointCloud2Message& cloud, int64_t receive_time_ns, Classifier& classifier) {
-  const int64_t stamp_ns = onCloud(cloud, receive_time_ns, classifier.pipeline().odometry(), &obstacles_);
-  classifier.onCloudObstacles(stamp_ns, obstacles_);
+  const int64_t stamp_ns = onCloud(cloud, receive_time_ns, classifier.pipeline().odometry(), &obstacles_, &risky_);
+  classifier.onCloudLevels(stamp_ns, obstacles_, risky_);
 }
 
 }  // namespace tread

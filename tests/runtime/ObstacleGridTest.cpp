@@ -128,6 +128,30 @@ TEST(ObstacleGrid, A3dCloudStepsEachCellItMarksOncePerCloud) {
   EXPECT_NEAR(grid.occupancyAt(0.525, 0.525, 0), twice, 1e-6);
 }
 
+TEST(ObstacleGrid, A3dCloudsRiskyPointsAreRiskyLooksWithoutAnOccupancyStep) {
+  ObstacleGridParams p;
+  p.size = 40;
+  ObstacleGrid grid(p);
+  // An unseen cell takes a risky look once per cloud, however many points it holds.
+  const std::vector<Eigen::Vector2d> risky(500, Eigen::Vector2d(0.525, 0.525));
+  grid.addCloudRisky(0, risky);
+  EXPECT_EQ(grid.valueAt(0.525, 0.525, 0), p.risky_value);
+  EXPECT_NEAR(grid.occupancyAt(0.525, 0.525, 0), 0.5, 1e-12) << "no occupancy step";
+  // A cell the floor beams saw safe stays safe while its risky looks are fewer than half.
+  Beams floor;
+  for (int k = 0; k < 3; ++k) floor.add(-0.51f, 0.51f, kTrav, 0.8f);
+  grid.addScan(1, {0.0, 0.0}, floor.hits, floor.decisions());
+  grid.addCloudRisky(1, std::vector<Eigen::Vector2d>{{-0.51, 0.51}});
+  EXPECT_EQ(grid.valueAt(-0.51, 0.51, 1), kOccupancySafe);
+  grid.addCloudRisky(2, std::vector<Eigen::Vector2d>{{-0.51, 0.51}});
+  grid.addCloudRisky(3, std::vector<Eigen::Vector2d>{{-0.51, 0.51}});
+  EXPECT_EQ(grid.valueAt(-0.51, 0.51, 3), p.risky_value) << "three risky looks of six";
+  // An obstacle stays an obstacle.
+  grid.addCloudObstacles(4, std::vector<Eigen::Vector2d>{{0.025, 0.025}});
+  grid.addCloudRisky(4, std::vector<Eigen::Vector2d>{{0.025, 0.025}});
+  EXPECT_EQ(grid.valueAt(0.025, 0.025, 4), kOccupancyObstacle);
+}
+
 TEST(ObstacleGrid, TheWindowRasterIsRowMajorFromTheLowestY) {
   ObstacleGridParams p;
   p.size = 40;  // 2 m, cells -20 .. 19

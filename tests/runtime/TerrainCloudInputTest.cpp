@@ -24,6 +24,7 @@
 #include "tread/runtime/ClassifierSetup.hpp"
 #include "tread/runtime/SvddBeamClassifier.hpp"
 #include "tread/terrain/PointCloudPoints.hpp"
+#include "tread/terrain/TraversabilityTraining.hpp"
 
 namespace tread {
 namespace {
@@ -196,6 +197,89 @@ TEST(TerrainCloudInput, TheObstacleDetectorPlacesA3dObstacleInTheOdometryFrame) 
   EXPECT_EQ(map_only.stats().submitted, 1);
 }
 
+/// A level forest learnt from one synthetic turn (test::syntheticTurn, the box 3 m ahead obstacle, the floor
+/// whose 0.6 m block holds the box risky, as the derived rule's "ground near an obstacle", the rest safe).
+/// @param risky_truth receives the turn's risky-labelled points.
+TraversabilityForest boxLevelForest(const TerrainParams& params, size_t& risky_truth) {
+  const std::vector<DatasetPoint> turn = test::syntheticTurn(test::SyntheticBoxes::Ahead);
+  TraversabilityParams fp;
+  fp.ground = params.ground;
+  TraversabilityFeatureExtractor extractor(fp);
+  TraversabilityFeatures features;
+  EXPECT_TRUE(extractor.compute(turn, Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, 0.7)), nullptr, {}, 0,
+                                features));
+  std::vector<TraversabilityLevel> labels(turn.size(), TraversabilityLevel::Safe);
+  risky_truth = 0;
+  for (size_t i = 0; i < turn.size(); ++i) {
+    const bool face = std::abs(turn[i].xyz.x() - 3.0f) < 1e-3f && turn[i].xyz.z() > -0.65f;
+    if (face) {
+      labels[i] = TraversabilityLevel::Obstacle;
+    } else if (features.valid[i] && features.row(i)[1] > 0.1f) {  // block_step: the box is within 0.3 m
+      labels[i] = TraversabilityLevel::Risky;
+      ++risky_truth;
+    }
+  }
+  TraversabilityTrainingSet set;
+  appendTrainingPoints(features, labels, std::vector<uint8_t>(turn.size(), 1), set);
+  ForestParams forest_params;
+  forest_params.min_sample_count = 2;
+  auto levels = TraversabilityForest::train(set.rows, 0, set.labels, forest_params);
+  EXPECT_TRUE(levels) << levels.status().message();
+  return levels ? std::move(*levels) : TraversabilityForest{};
+}
+
+TEST(TerrainCloudInput, TheLevelForestsRiskyPointsGoToTheGridAsRiskyLooks) {
+  // The same turn through the input: the risky points are the floor around the box's foot, and they enter a
+  // grid as risky cells. In-sample: this checks the path, not the forest.
+  const TerrainParams params = test::syntheticTurnParams();
+  const MountPose mount{0.0, 0.0, 0.7, 0.0, 0.0, 0.0};
+  const std::vector<DatasetPoint> turn = test::syntheticTurn(test::SyntheticBoxes::Ahead);
+  size_t risky_truth = 0;
+  auto shared = std::make_shared<const TraversabilityForest>(boxLevelForest(params, risky_truth));
+  ASSERT_GT(risky_truth, 10u);
+  TerrainCloudInput input(nullptr, mount, &params, TerrainThresholds{}, shared);
+  EXPECT_TRUE(input.hasLevelForest());
+  PoseTrack odometry;
+  odometry.add({1'000'000'000, 0.0, 0.0, 0.0});
+  odometry.add({2'000'000'000, 0.0, 0.0, 0.0});
+  std::vector<Eigen::Vector2d> obstacles, risky;
+  input.onCloud(ringCloud(turn, 1'500'000'000), 0, odometry, &obstacles, &risky);
+  EXPECT_GT(risky.size(), risky_truth / 2);
+  EXPECT_GT(obstacles.size(), 20u);
+  EXPECT_EQ(input.stats().risky_points, static_cast<int64_t>(risky.size()));
+  for (const Eigen::Vector2d& p : risky) {
+    EXPECT_NEAR(p.x(), 3.0, 0.45) << p.transpose();  // around the box's foot
+    EXPECT_LT(std::abs(p.y()), 1.45) << p.transpose();
+  }
+  // Into a grid, as Classifier::onCloudLevels adds them: risky cells around the box.
+  ObstacleGrid grid;
+  ASSERT_FALSE(risky.empty());
+  grid.addCloudObstacles(1'500'000'000, obstacles);
+  grid.addCloudRisky(1'500'000'000, risky);
+  int risky_cells = 0;
+  for (const Eigen::Vector2d& p : risky)
+    risky_cells += grid.valueAt(p.x(), p.y(), 1'500'000'000) == grid.params().risky_value;
+  EXPECT_GT(risky_cells, 0);
+  // Without a level forest nothing is risky; a level forest needs the detector.
+  TerrainCloudInput plain(nullptr, mount, &params, TerrainThresholds{});
+  plain.onCloud(ringCloud(turn, 1'500'000'000), 0, odometry, &obstacles, &risky);
+  EXPECT_TRUE(risky.empty());
+  EXPECT_THROW(TerrainCloudInput(nullptr, mount, nullptr, TerrainThresholds{}, shared), std::invalid_argument);
+  // A level forest that takes camera probabilities has no input on a robot.
+  const size_t cols = traversabilityFeatureNames(1).size();
+  std::vector<float> rows;
+  std::vector<TraversabilityLevel> camera_labels;
+  for (int i = 0; i < 300; ++i) {
+    for (size_t c = 0; c < cols; ++c) rows.push_back(static_cast<float>(i % 3) + 0.01f * static_cast<float>(c));
+    camera_labels.push_back(static_cast<TraversabilityLevel>(i % 3));
+  }
+  auto camera = TraversabilityForest::train(rows, 1, camera_labels);
+  ASSERT_TRUE(camera) << camera.status().message();
+  auto camera_shared = std::make_shared<const TraversabilityForest>(std::move(*camera));
+  EXPECT_THROW(TerrainCloudInput(nullptr, mount, &params, TerrainThresholds{}, camera_shared),
+               std::invalid_argument);
+}
+
 /// The hall robot with a 3D lidar entry (a name and a mount only), its sensor file made absolute.
 fs::path mixedSensorRobot(const test::TempDir& dir) {
   std::ifstream in(test::sourceDir() / "data/robots/tetra_ds.yaml");
@@ -366,8 +450,29 @@ TEST(TerrainCloudInput, AMixedSensorRunPicksEachBeamsBoundaryByTheTerrainClassUn
   EXPECT_NE(classify.err.find("grass): they were scored with the tightest stored boundary ('street')"),
             std::string::npos)
       << classify.err;
+  // With a level forest (no camera channel) the clouds' risky points reach the grid; the beams' labels do not
+  // change. A level forest without the terrain forest is refused.
+  size_t risky_truth = 0;
+  ASSERT_TRUE(boxLevelForest(test::syntheticTurnParams(), risky_truth).save((dir / "levels.trf").string()));
+  auto with_levels = test::runTread("classify --method svdd --bag " + q(dir / "mixed") + " --robot " + q(robot) +
+                                    " --store " + q(dir / "store") + " --terrain-forest " + q(dir / "forest.yml") +
+                                    " --level-forest " + q(dir / "levels.trf") + " --cloud-sensor velodyne --out " +
+                                    q(dir / "p_levels.tbt"));
+  ASSERT_EQ(with_levels.exit_code, 0) << with_levels.err;
+  EXPECT_NE(with_levels.out.find("risky (level forest)"), std::string::npos) << with_levels.out;
+  auto missing = test::runTread("classify --method svdd --bag " + q(dir / "mixed") + " --robot " + q(robot) +
+                                " --store " + q(dir / "store") + " --terrain-forest " + q(dir / "forest.yml") +
+                                " --level-forest " + q(dir / "none.trf") + " --cloud-sensor velodyne --out " +
+                                q(dir / "p_none.tbt"));
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("none.trf"), std::string::npos) << missing.err;
   auto pred = readPredictions((dir / "p.tbt").string());
   ASSERT_TRUE(pred) << pred.status().message();
+  auto pred_levels = readPredictions((dir / "p_levels.tbt").string());
+  ASSERT_TRUE(pred_levels) << pred_levels.status().message();
+  ASSERT_EQ(pred_levels->scans.size(), pred->scans.size());
+  for (size_t k = 0; k < pred->scans.size(); ++k) EXPECT_EQ(pred_levels->scans[k].label, pred->scans[k].label);
+  EXPECT_EQ(pred_levels->meta.at("level_forest"), (dir / "levels.trf").string());
   ASSERT_EQ(pred->scans.size(), by_scan.size());
   for (const PredictionScan& p : pred->scans) {
     const auto it = by_scan.find(p.stamp_ns);
@@ -448,6 +553,14 @@ TEST(TerrainCloudInput, TheSetupRefusesAHalfGivenTerrainPathAndAnUnknownSensorEn
   ASSERT_FALSE(config);
   EXPECT_NE(config.status().message().find("terrain_config: applies with cloud_sensor only"), std::string::npos)
       << config.status().message();
+  // The level forest reads the terrain classes: it needs the terrain forest.
+  ClassifierFiles levels_only = files;
+  levels_only.terrain_forest.clear();
+  levels_only.level_forest = "levels.trf";
+  auto levels = makeClassifier(levels_only);
+  ASSERT_FALSE(levels);
+  EXPECT_NE(levels.status().message().find("level_forest needs terrain_forest"), std::string::npos)
+      << levels.status().message();
   files.terrain.clear();
   files.method = "baseline";
   files.store.clear();
@@ -464,7 +577,8 @@ TEST(TerrainCloudInput, ClassifyRefusesTerrainOptionsThatDoNotFit) {
       {"--method svdd --store s --bag b --terrain t --terrain-config c", "with --cloud-sensor only"},
       {"--method baseline --casia c --cloud-sensor v", "needs --bag"},
       {"--method svdd --store s --casia c --terrain-forest f --cloud-sensor v", "needs --bag"},
-      {"--method svdd --store s --bag b --terrain t --terrain-forest f --cloud-sensor v", "one of --terrain"}};
+      {"--method svdd --store s --bag b --terrain t --terrain-forest f --cloud-sensor v", "one of --terrain"},
+      {"--method svdd --store s --bag b --terrain t --level-forest l --cloud-sensor v", "needs --terrain-forest"}};
   for (const auto& [args, fragment] : cases) {
     auto r = test::runTread(base + args);
     EXPECT_EQ(r.exit_code, 2) << args;

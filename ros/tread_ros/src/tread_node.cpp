@@ -40,6 +40,7 @@ class TreadNode : public rclcpp::Node {
     files.material_map = declare_parameter<std::string>("material_map", "");
     files.model = declare_parameter<std::string>("model", files.model);
     files.terrain_forest = declare_parameter<std::string>("terrain_forest", "");
+    files.level_forest = declare_parameter<std::string>("level_forest", "");
     files.terrain_config = declare_parameter<std::string>("terrain_config", "");
     files.cloud_sensor = declare_parameter<std::string>("cloud_sensor", "");
     tread::ClassifierSessionOptions session_options;

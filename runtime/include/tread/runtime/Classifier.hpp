@@ -71,6 +71,12 @@ class Classifier {
   void onCloudObstacles(int64_t stamp_ns, std::span<const Eigen::Vector2d> points) {
     grid_.addCloudObstacles(stamp_ns, points);
   }
+  /// The same, and the cloud's risky points (ObstacleGrid::addCloudRisky).
+  void onCloudLevels(int64_t stamp_ns, std::span<const Eigen::Vector2d> obstacles,
+                     std::span<const Eigen::Vector2d> risky) {
+    grid_.addCloudObstacles(stamp_ns, obstacles);
+    grid_.addCloudRisky(stamp_ns, risky);
+  }
   /// A scan line given as sensor-frame points (ScanPipeline::onSensorPoints: dataset rings).
   [[nodiscard]] Status onSensorPoints(int64_t stamp_ns, std::span<const Eigen::Vector3f> points,
                                       std::span<const uint8_t> valid);

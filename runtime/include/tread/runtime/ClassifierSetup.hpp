@@ -41,6 +41,9 @@ struct ClassifierFiles {
   /// map then gives the material under each hit point (TerrainClassMaterialSource, materials named by the
   /// robot's terrain_materials)
   std::string terrain_forest;
+  /// With terrain_forest: the safe / risky / obstacle forest of `tread terrain3d train --levels-out` (no camera
+  /// channel); the clouds' risky points enter the grid as risky looks (TerrainCloudInput)
+  std::string level_forest;
   /// terrain.yaml: the 3D obstacle detector's organizer, measures and grid and the class map's parameters
   /// (default: terrain/config/terrain.yaml's values with the rings read from the clouds' `ring` field)
   std::string terrain_config;
@@ -97,11 +100,12 @@ struct SvddRunClassifier {
 
 /// The 3D input of a mixed-sensor robot from its sensor entry `cloud_sensor`: the obstacle detector and, with a
 /// forest file (validated on load), the terrain-class map's worker thread. @param forest_file "": the
-/// detector alone. @return BadInput naming the file or the entry (no such sensors entry, or one without a
-/// mount); the forest and terrain.yaml loaders' errors.
+/// detector alone. @param level_forest_file the safe / risky / obstacle forest ("": none; needs forest_file).
+/// @return BadInput naming the file or the entry (no such sensors entry, or one without a mount; a level
+/// forest without a terrain forest or with camera classes); the forest and terrain.yaml loaders' errors.
 [[nodiscard]] Expected<std::shared_ptr<TerrainCloudInput>> makeTerrainCloudInput(
     const std::string& forest_file, const std::string& terrain_config, const std::string& robot_file,
-    const RobotModel& robot, const std::string& cloud_sensor);
+    const RobotModel& robot, const std::string& cloud_sensor, const std::string& level_forest_file = "");
 
 /// The grid's height test takes the robot's step limits (RobotModel::max_step_up / max_step_down).
 void setRobotStepLimits(ClassifierParams& params, const RobotModel& robot);

@@ -108,6 +108,10 @@ class ObstacleGrid {
   /// The obstacle points of one 3D cloud (odometry frame): each cell they fall in gets
   /// cloud_obstacle_log_odds once, however many points it holds. Points outside the window say nothing.
   void addCloudObstacles(int64_t stamp_ns, std::span<const Eigen::Vector2d> points);
+  /// The risky points of one 3D cloud (odometry frame; the safe / risky / obstacle forest's): each cell they
+  /// fall in gets one risky look with no occupancy step, once per cloud. A cell is risky while at least half
+  /// its looks are risky and its occupancy stays below occupied_thresh (cellValue).
+  void addCloudRisky(int64_t stamp_ns, std::span<const Eigen::Vector2d> points);
   /// Adds the heights of one scan to the height test. @param heights per beam: height above the local ground
   /// [m] (NaN: none); @param sigmas its standard deviation [m]. The window must have been moved by addScan()
   /// for the same scan. No effect when the test is off (hasHeightTest()).
@@ -142,6 +146,8 @@ class ObstacleGrid {
   using Tile = std::vector<EvidenceCell>;
 
   void addEvidence(int64_t stamp_ns, const Eigen::Vector2i& g, double step, bool risky, uint8_t kind);
+  /// The window cells of a cloud's points, each once (into cloud_cells_).
+  void collectCloudCells(std::span<const Eigen::Vector2d> points);
   /// Applies one update to the window cell and the global cell, and counts an obstacle onset.
   template <typename Update>
   void updateCell(int64_t stamp_ns, const Eigen::Vector2i& g, const Update& update);

@@ -6,7 +6,9 @@
 /// incline against the limits of the terrain class under each cell), and it is queued on TerrainMapperThread's
 /// worker for the terrain-class map. A robot without a terrain forest has the detector alone (the limits for
 /// unknown terrain everywhere). The scan thread never waits on the terrain update: a cloud the worker has
-/// no room for is dropped from the map and counted (the paper's two asynchronous threads).
+/// no room for is dropped from the map and counted (the paper's two asynchronous threads). With a safe / risky /
+/// obstacle forest (the geometric and visual paper's second forest) the cloud's points also get levels, and the
+/// risky ones (the forest's risky, or its obstacle where the detector sees none) go to the grid as risky looks.
 
 #include <cstdint>
 #include <memory>
@@ -20,6 +22,8 @@
 #include "tread/terrain/AdaptiveObstacleDetector.hpp"
 #include "tread/terrain/TerrainMapperThread.hpp"
 #include "tread/terrain/TerrainParams.hpp"
+#include "tread/terrain/TraversabilityFeatures.hpp"
+#include "tread/terrain/TraversabilityForest.hpp"
 
 namespace tread {
 
@@ -31,6 +35,7 @@ struct TerrainCloudStats {
   int64_t no_pose = 0;    ///< dropped: odometry did not cover the cloud's stamp
   int64_t bad = 0;        ///< dropped: the cloud could not be decoded (pointsFromPointCloud2's refusal)
   int64_t obstacle_points = 0;  ///< points the obstacle detector marked obstacle, over all clouds
+  int64_t risky_points = 0;     ///< points the level forest made risky, over all clouds
 };
 
 class TerrainCloudInput {
@@ -45,10 +50,14 @@ class TerrainCloudInput {
   /// @param detector the organizer, measures and grid parameters of the obstacle detector (terrain.yaml),
   ///   and `thresholds` its limits per terrain class (the robot's, terrainThresholdsOf); nullptr: no detector,
   ///   the clouds feed the terrain-class map only.
-  /// @throw std::invalid_argument when there is neither a mapper nor a detector, or what
-  ///   AdaptiveObstacleDetector throws.
+  /// @param levels the safe / risky / obstacle forest (no camera channel), or nullptr; it needs the detector,
+  ///   and reads the terrain-class map's probabilities (uniform without a mapper). Its features' ground planes
+  ///   are the detector's (terrain.yaml's `ground`).
+  /// @throw std::invalid_argument when there is neither a mapper nor a detector, a level forest without a
+  ///   detector or with camera classes, or what AdaptiveObstacleDetector throws.
   TerrainCloudInput(std::shared_ptr<TerrainMapperThread> mapper, const MountPose& mount,
-                    const TerrainParams* detector = nullptr, const TerrainThresholds& thresholds = {});
+                    const TerrainParams* detector = nullptr, const TerrainThresholds& thresholds = {},
+                    std::shared_ptr<const TraversabilityForest> levels = nullptr);
 
   /// The 3D sensor's pose in the odometry frame at `stamp_ns`: the planar odometry pose of the base
   /// (predicted up to kMaxPosePredictionNs past the track's end), lifted to 3D, times the mount. The one
@@ -64,15 +73,18 @@ class TerrainCloudInput {
   /// Decodes one cloud, runs the obstacle detector on it with the map's latest classes, and queues it with the
   /// sensor's odometry-frame pose at the cloud's stamp (header stamp, or receive_time_ns when it is 0). Never
   /// throws and never blocks on the worker.
-  /// @param obstacles when given, receives the odometry-frame positions of the cloud's points in obstacle
-  ///   cells (cleared first; empty without a detector, a pose or a readable cloud).
+  /// @param obstacles when given, receives the odometry-frame positions of the cloud's obstacle points
+  ///   (cleared first; empty without a detector, a pose or a readable cloud).
+  /// @param risky when given, receives those of its risky points (cleared first; empty without a level
+  ///   forest, or when `obstacles` is not given).
   /// @return the cloud's stamp [ns].
   int64_t onCloud(const PointCloud2Message& cloud, int64_t receive_time_ns, const PoseTrack& odometry,
-                  std::vector<Eigen::Vector2d>* obstacles = nullptr);
-  /// The same for a Classifier: placed by its pipeline's odometry, the obstacle points into its grid
-  /// (Classifier::onCloudObstacles). What ClassifierSession::onPointCloud and `tread classify` call.
+                  std::vector<Eigen::Vector2d>* obstacles = nullptr, std::vector<Eigen::Vector2d>* risky = nullptr);
+  /// The same for a Classifier: placed by its pipeline's odometry, the obstacle and risky points into its grid
+  /// (Classifier::onCloudLevels). What ClassifierSession::onPointCloud and `tread classify` call.
   void onCloud(const PointCloud2Message& cloud, int64_t receive_time_ns, Classifier& classifier);
   bool hasDetector() const { return detector_.has_value(); }
+  bool hasLevelForest() const { return levels_ != nullptr; }
 
   const TerrainCloudStats& stats() const { return stats_; }
   /// The terrain-class map's worker, nullptr for a detector-only input.
@@ -82,12 +94,21 @@ class TerrainCloudInput {
   /// The detector's obstacle points of the cloud, in the odometry frame.
   void detectObstacles(const std::vector<DatasetPoint>& points, const Eigen::Isometry3d& sensor_to_odom,
                        std::vector<Eigen::Vector2d>& obstacles);
+  /// The level forest's risky points of the cloud (after detectObstacles), in the odometry frame.
+  void findRisky(const std::vector<DatasetPoint>& points, const Eigen::Isometry3d& sensor_to_odom,
+                 const TerrainClassMap* map, std::vector<Eigen::Vector2d>& risky);
 
   std::shared_ptr<TerrainMapperThread> mapper_;
   MountPose mount_;
   std::optional<AdaptiveObstacleDetector> detector_;
   std::vector<PointObstacle> point_states_;  ///< detectObstacles' scratch
   std::vector<Eigen::Vector2d> obstacles_;   ///< the Classifier overload's obstacle points (reused)
+  std::vector<Eigen::Vector2d> risky_;       ///< and its risky points
+  std::shared_ptr<const TraversabilityForest> levels_;
+  std::optional<TraversabilityFeatureExtractor> level_features_;
+  TraversabilityFeatures features_;          ///< findRisky's scratch
+  std::vector<TraversabilityLevel> point_levels_;
+  std::shared_ptr<const TerrainClassMap> snapshot_;  ///< the map detectObstacles read, for findRisky
   TerrainClassMap no_classes_;               ///< the classes before the first terrain update: none
   TerrainCloudStats stats_;
   bool synchronous_ = false;
