@@ -17,6 +17,7 @@
 #include "tread/terrain/GeometricMeasures.hpp"
 #include "tread/terrain/ScanOrganizer.hpp"
 #include "tread/terrain/TerrainClassMap.hpp"
+#include "tread/terrain/TerrainLabelMap.hpp"
 #include "tread/terrain/TerrainTraining.hpp"
 #include "tread/terrain/TraversabilityTraining.hpp"
 
@@ -199,7 +200,7 @@ const tread::TerrainForest& kittiForest() {
     if (!tread::readSemanticKittiLabels((sharedData() / "semantickitti-00/labels/000000.label").string(),
                                         frame))
       return tread::TerrainForest{};
-    auto labels = tread::semanticKittiTerrainClasses(frame.labels, "000000.label");
+    auto labels = tread::TerrainLabelMap::semanticKitti().classesOf(frame.labels, "000000.label");
     if (!labels) return tread::TerrainForest{};
     tread::TerrainFeatureGrid grid;
     grid.add(frame.points, Eigen::Isometry3d::Identity(), *labels);

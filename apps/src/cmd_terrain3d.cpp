@@ -28,6 +28,7 @@
 #include "tread/terrain/TerrainClassMap.hpp"
 #include "tread/terrain/TerrainConfigFile.hpp"
 #include "tread/terrain/TerrainForest.hpp"
+#include "tread/terrain/TerrainLabelMap.hpp"
 #include "tread/terrain/TerrainTraining.hpp"
 #include "tread/terrain/TraversabilityTraining.hpp"
 
@@ -89,17 +90,17 @@ Eigen::Isometry3f levelledToGrid(const Eigen::Isometry3d& pose) {
   return t;
 }
 
-/// Reads a frame and, when it has a label file, its labels, every id checked to be a SemanticKITTI class: the
+/// Reads a frame and, when it has a label file, its labels, every id checked to be a class of `map`: the
 /// terrain classes and the derived levels would both misread an unknown one. @param classes when given,
 /// receives the points' terrain classes (empty for an unlabelled frame).
-Expected<DatasetFrame> readFrame(const DatasetFrameFile& f,
+Expected<DatasetFrame> readFrame(const DatasetFrameFile& f, const TerrainLabelMap& map = TerrainLabelMap::semanticKitti(),
                                  std::vector<std::optional<TerrainClass>>* classes = nullptr) {
   auto frame = readKittiScan(f.bin);
   if (!frame) return frame.status();
   if (classes) classes->clear();
   if (f.label.empty()) return frame;
   if (Status s = readSemanticKittiLabels(f.label, *frame); !s) return s;
-  auto c = semanticKittiTerrainClasses(frame->labels, f.label);
+  auto c = map.classesOf(frame->labels, f.label);
   if (!c) return c.status();
   if (classes) *classes = std::move(*c);
   return frame;
@@ -188,6 +189,9 @@ class Terrain3dCommand : public Command {
                        "each material is the terrain class whose boundary name it is");
     train_->add_option("--config", config_,
                        "terrain.yaml (default: the built-in terrain/config/terrain.yaml)");
+    train_->add_option("--terrain-labels", terrain_labels_,
+                       "--semantickitti: the terrain-class label map (default: SemanticKITTI's, "
+                       "data/label_maps/semantickitti_terrain.yaml; another data set's ids or dirt need their own)");
     train_->add_option("--out", out_, "forest model file to write")->required();
     train_->add_option("--levels-out", levels_out_,
                        "also train the safe / risky / obstacle forest on the labelled frames' derived levels "
@@ -242,6 +246,7 @@ class Terrain3dCommand : public Command {
     for (const auto& d : train_dirs_) paths.input("--semantickitti", d, InputKind::Folder);
     for (const auto& b : bags_) paths.input("--bag", b, InputKind::FileOrBag);
     paths.input("--config", config_)
+        .input("--terrain-labels", terrain_labels_)
         .input("--robot", robot_)
         .input("--material-map", material_map_)
         .input("--semantic", semantic_, InputKind::Folder)
@@ -251,6 +256,18 @@ class Terrain3dCommand : public Command {
     if (levels_out_.empty() && (train_->count("--level-samples") > 0 || !semantic_.empty()))
       return reportStatus(
           Status::badInput("terrain3d train: --level-samples and --semantic apply with --levels-out only"));
+    if (!terrain_labels_.empty()) {
+      if (!bags_.empty())
+        return reportStatus(Status::badInput("terrain3d train: --terrain-labels applies with --semantickitti only"));
+      auto map = TerrainLabelMap::load(terrain_labels_);
+      if (!map) return reportStatus(map.status());
+      // The derived levels read SemanticKITTI's own classes (road, sidewalk, the obstacle classes).
+      if (!levels_out_.empty() && map->dataset() != "semantickitti")
+        return reportStatus(Status::badInput(terrain_labels_ + ": dataset '" + map->dataset() +
+                                             "': --levels-out derives its levels from SemanticKITTI's classes"));
+      loaded_labels_ = std::move(*map);
+      label_map_ = &*loaded_labels_;
+    }
     auto params = loadParams(config_);
     if (!params) return reportStatus(params.status());
     TrainingSamples ts;
@@ -285,7 +302,11 @@ class Terrain3dCommand : public Command {
       if (per_class[static_cast<size_t>(c)] == 0)
         std::cout << "note: no " << terrainClassName(static_cast<TerrainClass>(c))
                   << " cells in the training data: the forest has no such class"
-                  << (c == static_cast<int>(TerrainClass::Dirt) ? " (KITTI sequence 00 holds no dirt)" : "")
+                  << (label_map_->idsOf(static_cast<TerrainClass>(c)).empty()
+                          ? " (" + label_map_->source() + " gives no label id that class" +
+                                (label_map_ == &TerrainLabelMap::semanticKitti() ? ": KITTI sequence 00 holds no dirt)"
+                                                                                 : ")")
+                          : std::string())
                   << "\n";
     std::cout << "forest: " << forest->trees() << " trees, deepest " << forest->depth() << ", written to "
               << out_ << "\n";
@@ -318,7 +339,7 @@ class Terrain3dCommand : public Command {
       size_t labelled = 0;
       for (const KittiFrame& f : *seq) {
         std::vector<std::optional<TerrainClass>> labels;
-        auto frame = readFrame(f.file, &labels);
+        auto frame = readFrame(f.file, *label_map_, &labels);
         if (!frame) return frame.status();
         labelled += !f.file.label.empty();
         if (mapper.addScan(frame->points, f.pose, static_cast<double>(f.file.stamp_ns) * 1e-9, labels))
@@ -643,6 +664,9 @@ class Terrain3dCommand : public Command {
   std::string dir_, model_, robot_, config_, out_, levels_out_, levels_, pred_, cloud_sensor_, material_map_;
   std::string cloud_topic_ = "/points";
   std::string semantic_;  ///< --semantic: the camera channel's folder of .prob files
+  std::string terrain_labels_;  ///< --terrain-labels: the terrain-class label map ("": SemanticKITTI's)
+  std::optional<TerrainLabelMap> loaded_labels_;
+  const TerrainLabelMap* label_map_ = &TerrainLabelMap::semanticKitti();
   std::vector<std::string> bags_;
   size_t level_samples_ = 40000;
 };

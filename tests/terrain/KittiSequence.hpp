@@ -8,7 +8,7 @@
 
 #include "TerrainTestData.hpp"
 #include "tread/io/KittiOdometry.hpp"
-#include "tread/terrain/TerrainClass.hpp"
+#include "tread/terrain/TerrainLabelMap.hpp"
 
 namespace tread::test {
 
@@ -35,7 +35,7 @@ inline std::vector<KittiScanData> readKittiSequence() {
     const auto label = kittiDir() / "labels" / (scans[k].stem().string() + ".label");
     if (std::filesystem::exists(label)) {
       EXPECT_TRUE(readSemanticKittiLabels(label.string(), s.frame));
-      auto t = semanticKittiTerrainClasses(s.frame.labels, label.string());
+      auto t = TerrainLabelMap::semanticKitti().classesOf(s.frame.labels, label.string());
       EXPECT_TRUE(t);
       if (t) s.terrain = std::move(*t);
     }

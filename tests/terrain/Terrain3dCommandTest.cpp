@@ -3,6 +3,7 @@
 // file) and the output checks.
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -50,6 +51,47 @@ TEST(Terrain3dCommand, TrainClassifyAndEvalOnSemanticKitti) {
   // Per-point predictions need a label map.
   r = test::runTread("eval --pred " + shellQuote(basic) + " --truth " + kitti());
   EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(Terrain3dCommand, TrainTakesAnotherTerrainLabelMap) {
+  TREAD_REQUIRE_SHARED_DATA("semantickitti-00");
+  test::TempDir dir;
+  // SemanticKITTI's terrain (72) trained as dirt instead of grass: the classes follow the file.
+  const auto labels = dir / "labels.yaml";
+  {
+    std::ofstream f(labels);
+    f << "dataset: semantickitti\nstreet: [40, 44, 48, 60]\ndirt: [72]\n"
+         "other: [10, 11, 13, 15, 16, 18, 20, 30, 31, 32, 49, 50, 51, 52, 70, 71, 80, 81, 99, 252, 253, 254, 255, "
+         "256, 257, 258, 259]\nnone: [0, 1]\n";
+  }
+  auto r = test::runTread("terrain3d train --semantickitti " + kitti() + " --terrain-labels " + shellQuote(labels) +
+                          " --out " + shellQuote(dir / "forest.trf"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("street 12950 grass 0 dirt 148 other 5905"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("gives no label id that class"), std::string::npos) << r.out;
+  // A map without an id the labels hold is exit 2 naming the label file and the id; so is a bad map, and a map of
+  // another data set with --levels-out (the derived levels read SemanticKITTI's classes).
+  {
+    std::ofstream f(labels, std::ios::trunc);
+    f << "dataset: semantickitti\nstreet: [40, 44, 48, 60]\ngrass: [72]\nnone: [0, 1]\n";
+  }
+  r = test::runTread("terrain3d train --semantickitti " + kitti() + " --terrain-labels " + shellQuote(labels) +
+                     " --out " + shellQuote(dir / "f2.trf"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("000000.label: point"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "f2.trf"));
+  {
+    std::ofstream f(labels, std::ios::trunc);
+    f << "dataset: rellis\nstreet: [1]\n";
+  }
+  r = test::runTread("terrain3d train --semantickitti " + kitti() + " --terrain-labels " + shellQuote(labels) +
+                     " --out " + shellQuote(dir / "f3.trf") + " --levels-out " + shellQuote(dir / "l3.trf"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("dataset 'rellis'"), std::string::npos) << r.err;
+  r = test::runTread("terrain3d train --semantickitti " + kitti() + " --terrain-labels " +
+                     shellQuote(dir / "absent.yaml") + " --out " + shellQuote(dir / "f4.trf"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("absent.yaml"), std::string::npos) << r.err;
 }
 
 TEST(Terrain3dCommand, ABadModelFileIsExitTwoNamingIt) {

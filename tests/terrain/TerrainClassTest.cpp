@@ -1,4 +1,4 @@
-// TerrainClass: names, the SemanticKITTI mapping (unknown ids refused) and the Table I thresholds.
+// TerrainClass: names and the Table I thresholds (the label mapping: TerrainLabelMapTest.cpp).
 #include "tread/terrain/TerrainClass.hpp"
 
 #include <fstream>
@@ -17,28 +17,6 @@ TEST(TerrainClass, NamesRoundTrip) {
     EXPECT_EQ(terrainClassFromName(terrainClassName(cls)), cls);
   }
   EXPECT_FALSE(terrainClassFromName("gravel"));
-}
-
-TEST(TerrainClass, MapsSemanticKittiLabelsAndRefusesUnknownIds) {
-  const auto cls = [](uint32_t id) {
-    auto c = semanticKittiTerrainClass(id);
-    EXPECT_TRUE(c) << id;
-    return c ? *c : std::optional<TerrainClass>{};
-  };
-  for (uint32_t id : {40u, 44u, 48u, 60u}) EXPECT_EQ(cls(id), TerrainClass::Street) << id;
-  EXPECT_EQ(cls(72), TerrainClass::Grass);
-  for (uint32_t id : {10u, 49u, 50u, 70u, 71u, 80u, 252u, 259u})
-    EXPECT_EQ(cls(id), TerrainClass::Other) << id;
-  EXPECT_EQ(cls(0), std::nullopt);
-  EXPECT_EQ(cls(1), std::nullopt);
-  // The upper 16 bits are the instance.
-  EXPECT_EQ(cls((7u << 16) | 72u), TerrainClass::Grass);
-  for (uint32_t id : {2u, 41u, 73u, 260u, 65535u}) {
-    auto c = semanticKittiTerrainClass(id);
-    ASSERT_FALSE(c) << id;
-    EXPECT_EQ(c.status().code(), StatusCode::BadInput);
-    EXPECT_NE(c.status().message().find(std::to_string(id)), std::string::npos);
-  }
 }
 
 TEST(TerrainClass, TheDefaultThresholdsAreTableI) {

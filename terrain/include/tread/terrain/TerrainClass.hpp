@@ -1,7 +1,7 @@
 #pragma once
 /// @file TerrainClass.hpp
-/// The terrain classes of the terrain-class map (the terrain-adaptive obstacle detection paper, Sec. IV), the
-/// SemanticKITTI label mapping (doc/terrain3d.md) and the terrain-dependent obstacle thresholds (Table I).
+/// The terrain classes of the terrain-class map (the terrain-adaptive obstacle detection paper, Sec. IV) and the
+/// terrain-dependent obstacle thresholds (Table I). Label ids to classes: TerrainLabelMap.
 
 #include <array>
 #include <cstdint>
@@ -26,18 +26,6 @@ inline constexpr uint8_t kNoTerrainClass = 255;
 const char* terrainClassName(TerrainClass c);
 /// The class of a name above, or std::nullopt.
 std::optional<TerrainClass> terrainClassFromName(const std::string& name);
-
-/// The terrain class of a SemanticKITTI label (the lower 16 bits are the class id): street = road (40),
-/// parking (44), sidewalk (48), lane-marking (60); grass = terrain (72); other = every other SemanticKITTI
-/// class; unlabeled (0) and outlier (1) have none. KITTI sequence 00 holds no dirt.
-/// @return std::nullopt for 0 and 1 (no class); BadInput naming the id for an id that is not a SemanticKITTI
-///   class (the 34 ids of data/label_maps/semantickitti.yaml).
-Expected<std::optional<TerrainClass>> semanticKittiTerrainClass(uint32_t label);
-
-/// The terrain classes of a frame's SemanticKITTI labels. @param file the label file (for the message).
-/// @return BadInput naming the file and the id for an id that is not a SemanticKITTI class.
-Expected<std::vector<std::optional<TerrainClass>>> semanticKittiTerrainClasses(
-    std::span<const int32_t> labels, const std::string& file);
 
 /// maxStepHeight and maxIncline of one terrain class.
 struct ObstacleThreshold {
