@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/YamlMutation.hpp"
 #include "TestData.hpp"
 
 namespace tread {
@@ -94,6 +95,14 @@ TEST(TerrainLabelMap, BadFilesAreRefusedNamingFileAndKey) {
   auto absent = TerrainLabelMap::load((dir / "absent.yaml").string());
   ASSERT_FALSE(absent);
   EXPECT_EQ(absent.status().code(), StatusCode::NotFound);
+}
+
+TEST(TerrainLabelMap, MutatedFilesLoadOrNameTheKey) {
+  test::TempDir dir;
+  const std::string valid = "dataset: rellis\nstreet: [3]\ngrass: [1, 2]\ndirt: [4]\nother: [5, 6]\nnone: [0]\n";
+  EXPECT_GT(test::checkYamlMutations(valid, dir.path(), "labels.yaml",
+                                     [](const std::string& p) { return TerrainLabelMap::load(p); }),
+            20);
 }
 
 }  // namespace
