@@ -544,23 +544,22 @@ TEST(TerrainCloudInput, TheSetupRefusesAHalfGivenTerrainPathAndAnUnknownSensorEn
   auto two = makeClassifier(files);
   ASSERT_FALSE(two);
   EXPECT_NE(two.status().message().find("one of terrain"), std::string::npos) << two.status().message();
+  const auto refused = [](const ClassifierFiles& f, const std::string& fragment) {
+    auto r = makeClassifier(f);
+    ASSERT_FALSE(r) << fragment;
+    EXPECT_NE(r.status().message().find(fragment), std::string::npos) << r.status().message();
+  };
   // A terrain.yaml without the 3D lidar's entry has nothing to configure.
   ClassifierFiles config_only = files;
   config_only.terrain_forest.clear();
   config_only.cloud_sensor.clear();
   config_only.terrain_config = "terrain.yaml";
-  auto config = makeClassifier(config_only);
-  ASSERT_FALSE(config);
-  EXPECT_NE(config.status().message().find("terrain_config: applies with cloud_sensor only"), std::string::npos)
-      << config.status().message();
+  refused(config_only, "terrain_config: applies with cloud_sensor only");
   // The level forest reads the terrain classes: it needs the terrain forest.
   ClassifierFiles levels_only = files;
   levels_only.terrain_forest.clear();
   levels_only.level_forest = "levels.trf";
-  auto levels = makeClassifier(levels_only);
-  ASSERT_FALSE(levels);
-  EXPECT_NE(levels.status().message().find("level_forest needs terrain_forest"), std::string::npos)
-      << levels.status().message();
+  refused(levels_only, "level_forest needs terrain_forest");
   files.terrain.clear();
   files.method = "baseline";
   files.store.clear();
