@@ -121,20 +121,27 @@ Expected<PointProbabilities> readSemantic(const std::string& semantic_dir, const
   return p;
 }
 
+/// The level features' parameters: the defaults with terrain.yaml's ground planes (as the runtime takes them).
+TraversabilityParams levelFeatureParams(const TerrainParams& params) {
+  TraversabilityParams p;
+  p.ground = params.ground;
+  return p;
+}
+
 /// Collects the level forest's training points: every frame of a sequence through the terrain map of
 /// `forest` (as classify runs it), the labelled frames' points with their derived levels (subsampled per frame
 /// to `max_samples`, so that memory stays bounded on long sequences) and, with `semantic_dir`, their camera
 /// class probabilities.
 Status collectLevelSamples(const std::vector<KittiFrame>& seq, const TerrainParams& params,
-                           const TerrainForest& forest, size_t max_samples, const std::string& semantic_dir,
-                           int& semantic_classes, TraversabilityTrainingSet& set,
+                           const TerrainLabelMap& label_map, const TerrainForest& forest, size_t max_samples,
+                           const std::string& semantic_dir, int& semantic_classes, TraversabilityTrainingSet& set,
                            std::array<int64_t, kTraversabilityLevelCount>& per_level) {
   TerrainMapper mapper(params.class_map, &forest);
-  TraversabilityFeatureExtractor extractor;
+  TraversabilityFeatureExtractor extractor(levelFeatureParams(params));
   TraversabilityFeatures features;
   for (size_t k = 0; k < seq.size(); ++k) {
     const KittiFrame& f = seq[k];
-    auto frame = readFrame(f.file);
+    auto frame = readFrame(f.file, label_map);
     if (!frame) return frame.status();
     mapper.addScan(frame->points, f.pose, static_cast<double>(f.file.stamp_ns) * 1e-9);
     if (f.file.label.empty()) continue;
@@ -302,8 +309,8 @@ class Terrain3dCommand : public Command {
       if (per_class[static_cast<size_t>(c)] == 0)
         std::cout << "note: no " << terrainClassName(static_cast<TerrainClass>(c))
                   << " cells in the training data: the forest has no such class"
-                  << (label_map_->idsOf(static_cast<TerrainClass>(c)).empty()
-                          ? " (" + label_map_->source() + " gives no label id that class" +
+                  << (bags_.empty() && label_map_->idsOf(static_cast<TerrainClass>(c)).empty()
+                          ? " (" + label_map_->source() + " gives no label id for that class" +
                                 (label_map_ == &TerrainLabelMap::semanticKitti() ? ": KITTI sequence 00 holds no dirt)"
                                                                                  : ")")
                           : std::string())
@@ -423,7 +430,7 @@ class Terrain3dCommand : public Command {
     for (const auto& dir : train_dirs_) {
       auto seq = openSequence(dir, true);
       if (!seq) return seq.status();
-      if (Status s = collectLevelSamples(*seq, params, forest, level_samples_, semantic_, semantic_classes, set,
+      if (Status s = collectLevelSamples(*seq, params, *label_map_, forest, level_samples_, semantic_, semantic_classes, set,
                                          per_level);
           !s)
         return s;
@@ -521,7 +528,7 @@ class Terrain3dCommand : public Command {
     std::vector<PointObstacle> state;
     std::vector<uint8_t> classes;
     std::vector<float> scores;
-    TraversabilityFeatureExtractor extractor;
+    TraversabilityFeatureExtractor extractor(levelFeatureParams(*params));
     TraversabilityFeatures features;
     std::vector<TraversabilityLevel> levels;
     std::array<size_t, kTraversabilityLevelCount + 1> by_level{};

@@ -5,3 +5,8 @@ organizer:
   rings: 16
   columns: 1800
   ring_source: field
+
+ground:
+  # The road lies about 0.68 m below the CASIA frames' origin (data/sensors/casia_vlp16.yaml); the zones keep
+  # Patchwork++'s defaults.
+  sensor_height: 0.68

@@ -25,9 +25,12 @@ PointDecision pointObstacleRule(float height, const StepGridCell* cell, float ma
     if (!seen) return {PointObstacle::Unknown, std::numeric_limits<float>::quiet_NaN()};
     return {cell_margin < 0.0f ? PointObstacle::Obstacle : PointObstacle::Free, cell_margin};
   }
-  // Off the ground and too high to step onto; or on a step cell and above the step's foot.
-  float m = margin(std::max(thickness, max_step_height), height);
-  if (seen) m = std::min(m, std::max(cell_margin, margin(max_step_height, height)));
+  // Off the ground and too high to step onto; or on a step cell and either above the step's foot or below the
+  // ground by more than its thickness and a step (the bottom of a hole or a drop-off).
+  const float off_ground = std::max(thickness, max_step_height);
+  float m = margin(off_ground, height);
+  if (seen)
+    m = std::min(m, std::max(cell_margin, std::min(margin(max_step_height, height), margin(off_ground, -height))));
   return {m < 0.0f ? PointObstacle::Obstacle : PointObstacle::Free, m};
 }
 

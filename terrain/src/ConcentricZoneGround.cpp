@@ -28,6 +28,7 @@ bool PointMoments::plane(Eigen::Vector3f& normal, float& offset) const {
   const Eigen::Vector3d mean = sum / count;
   const Eigen::Matrix3d cov = outer / count - mean * mean.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // eigenvalues in increasing order
+  if (!(eig.eigenvalues()(1) >= kMinPlaneSpread * kMinPlaneSpread)) return false;
   Eigen::Vector3d nrm = eig.eigenvectors().col(0);
   if (nrm.z() < 0.0) nrm = -nrm;
   normal = nrm.cast<float>();
@@ -41,6 +42,8 @@ ConcentricZoneGround::ConcentricZoneGround(const GroundParams& params) : params_
   for (const GroundZone& z : params_.zones) {
     check(std::isfinite(z.min_range) && z.min_range > previous, "zone min_range must increase");
     check(z.rings >= 1 && z.sectors >= 1, "a zone needs at least one ring and one sector");
+    check(static_cast<int64_t>(z.rings) * z.sectors <= kMaxGroundBins - bin_count_,
+          "more than 100000 bins over the zones");
     previous = z.min_range;
     zone_first_bin_.push_back(bin_count_);
     zone_min_range_.push_back(static_cast<float>(z.min_range));
@@ -49,10 +52,14 @@ ConcentricZoneGround::ConcentricZoneGround(const GroundParams& params) : params_
   check(params_.zones.front().min_range >= 0.0, "zone min_range must not be negative");
   check(std::isfinite(params_.max_range) && params_.max_range > previous, "max_range must exceed every zone");
   max_range_ = static_cast<float>(params_.max_range);
-  check(params_.lowest_points >= 1 && params_.iterations >= 0 && params_.min_points >= 3, "counts out of range");
-  check(params_.thickness > 0.0 && params_.seed_threshold > 0.0 && std::isfinite(params_.sensor_height) &&
-            std::isfinite(params_.seed_floor),
-        "thresholds out of range");
+  check(params_.lowest_points >= 1, "lowest_points must be at least 1");
+  check(params_.iterations >= 0, "iterations must not be negative");
+  check(params_.min_points >= 3, "min_points must be at least 3");
+  check(params_.thickness > 0.0 && std::isfinite(params_.thickness), "thickness must be positive");
+  check(params_.seed_threshold > 0.0 && std::isfinite(params_.seed_threshold),
+        "seed_threshold must be positive");
+  check(std::isfinite(params_.sensor_height), "sensor_height must be finite");
+  check(std::isfinite(params_.seed_floor), "seed_floor must be finite");
   check(params_.min_uprightness >= 0.0 && params_.min_uprightness <= 1.0, "min_uprightness outside [0, 1]");
 }
 
@@ -63,12 +70,14 @@ int ConcentricZoneGround::binOf(const Eigen::Vector3f& p) const {
   while (z + 1 < zone_min_range_.size() && r >= zone_min_range_[z + 1]) ++z;
   const GroundZone& zone = params_.zones[z];
   const float outer = z + 1 < zone_min_range_.size() ? zone_min_range_[z + 1] : max_range_;
-  const int ring = std::min(zone.rings - 1, static_cast<int>((r - zone_min_range_[z]) / (outer - zone_min_range_[z]) *
-                                                             static_cast<float>(zone.rings)));
+  const int ring =
+      std::min(zone.rings - 1, static_cast<int>((r - zone_min_range_[z]) / (outer - zone_min_range_[z]) *
+                                                static_cast<float>(zone.rings)));
   // The azimuth from -pi (behind), by the organizer's polynomial atan2 (error below 1e-5 rad).
   const float azimuth = fastAtan2(p.y(), p.x()) + std::numbers::pi_v<float>;
-  const int sector = std::min(zone.sectors - 1, static_cast<int>(azimuth * (0.5f / std::numbers::pi_v<float>) *
-                                                                 static_cast<float>(zone.sectors)));
+  const int sector = std::min(
+      zone.sectors - 1,
+      static_cast<int>(azimuth * (0.5f / std::numbers::pi_v<float>)*static_cast<float>(zone.sectors)));
   return zone_first_bin_[z] + ring * zone.sectors + sector;
 }
 
@@ -111,7 +120,8 @@ void ConcentricZoneGround::fit(std::span<const DatasetPoint> points, const Eigen
   }
 }
 
-void ConcentricZoneGround::fitBin(std::span<const int32_t> members, bool first_zone, std::vector<float>& height) {
+void ConcentricZoneGround::fitBin(std::span<const int32_t> members, bool first_zone,
+                                  std::vector<float>& height) {
   if (members.size() < static_cast<size_t>(params_.min_points)) {
     ++counts_.sparse;
     return;
@@ -157,7 +167,8 @@ void ConcentricZoneGround::fitBin(std::span<const int32_t> members, bool first_z
   const bool upright = normal.z() >= static_cast<float>(params_.min_uprightness);
   ++(upright ? counts_.planes : counts_.tilted);
   for (const int32_t i : members)
-    height[static_cast<size_t>(i)] = upright ? normal.dot(levelled_[static_cast<size_t>(i)]) + offset : kTilted;
+    height[static_cast<size_t>(i)] =
+        upright ? normal.dot(levelled_[static_cast<size_t>(i)]) + offset : kTilted;
 }
 
 }  // namespace tread

@@ -84,12 +84,17 @@ Status readGround(YamlMapReader& root, GroundParams& g) {
   const std::vector<int> rings = getInts(r, "zone_rings", 1, kMaxBinsPerZone);
   const std::vector<int> sectors = getInts(r, "zone_sectors", 1, kMaxBinsPerZone);
   if (has_zones) {
+    int64_t bins = 0;
+    for (size_t z = 0; z < std::min({ranges.size(), rings.size(), sectors.size()}); ++z)
+      bins += static_cast<int64_t>(rings[z]) * sectors[z];
     if (ranges.empty() || ranges.size() > static_cast<size_t>(kMaxZones) || rings.size() != ranges.size() ||
         sectors.size() != ranges.size()) {
       r.fail("zone_min_ranges", "zone_min_ranges, zone_rings and zone_sectors must list 1 to 16 zones each, "
                                 "the same number");
-    } else if (!std::is_sorted(ranges.begin(), ranges.end(), std::less_equal<>())) {
+    } else if (std::adjacent_find(ranges.begin(), ranges.end(), std::greater_equal<>()) != ranges.end()) {
       r.fail("zone_min_ranges", "must increase strictly");
+    } else if (bins > kMaxGroundBins) {
+      r.fail("zone_sectors", "the zones hold more than 100000 bins (rings x sectors summed)");
     } else {
       g.zones.clear();
       for (size_t z = 0; z < ranges.size(); ++z) g.zones.push_back({ranges[z], rings[z], sectors[z]});

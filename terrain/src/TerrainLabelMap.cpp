@@ -12,7 +12,8 @@ constexpr std::array<const char*, kTerrainClassCount + 1> kKeys{"street", "grass
 constexpr double kMaxLabelId = 65535.0;
 
 std::optional<TerrainClass> classOfKey(size_t key) {
-  return key < kTerrainClassCount ? std::optional<TerrainClass>(static_cast<TerrainClass>(key)) : std::nullopt;
+  return key < kTerrainClassCount ? std::optional<TerrainClass>(static_cast<TerrainClass>(key))
+                                  : std::nullopt;
 }
 
 }  // namespace
@@ -23,11 +24,9 @@ const TerrainLabelMap& TerrainLabelMap::semanticKitti() {
     m.dataset_ = "semantickitti";
     m.source_ = "built-in SemanticKITTI";
     const std::array<std::vector<uint32_t>, kTerrainClassCount + 1> ids{
-        std::vector<uint32_t>{40, 44, 48, 60},
-        std::vector<uint32_t>{72},
-        std::vector<uint32_t>{},
-        std::vector<uint32_t>{10, 11, 13, 15, 16, 18, 20, 30, 31, 32, 49, 50, 51, 52, 70, 71, 80, 81, 99, 252,
-                              253, 254, 255, 256, 257, 258, 259},
+        std::vector<uint32_t>{40, 44, 48, 60}, std::vector<uint32_t>{72}, std::vector<uint32_t>{},
+        std::vector<uint32_t>{10, 11, 13, 15, 16, 18,  20,  30,  31,  32,  49,  50,  51, 52,
+                              70, 71, 80, 81, 99, 252, 253, 254, 255, 256, 257, 258, 259},
         std::vector<uint32_t>{0, 1}};
     for (size_t k = 0; k < ids.size(); ++k)
       for (const uint32_t id : ids[k]) m.classes_[id] = classOfKey(k);
@@ -60,7 +59,8 @@ Expected<TerrainLabelMap> TerrainLabelMap::load(const std::string& path) {
     }
   }
   if (Status s = r.finish(); !s) return s;
-  if (!any_class) return Status::badInput(path + ": no label id has a terrain class (street, grass, dirt, other)");
+  if (!any_class)
+    return Status::badInput(path + ": no label id has a terrain class (street, grass, dirt, other)");
   return m;
 }
 
@@ -73,7 +73,7 @@ Expected<std::optional<TerrainClass>> TerrainLabelMap::classOf(uint32_t label) c
 }
 
 Expected<std::vector<std::optional<TerrainClass>>> TerrainLabelMap::classesOf(std::span<const int32_t> labels,
-                                                                             const std::string& file) const {
+                                                                              const std::string& file) const {
   std::vector<std::optional<TerrainClass>> out(labels.size());
   for (size_t i = 0; i < labels.size(); ++i) {
     auto c = classOf(static_cast<uint32_t>(labels[i]));

@@ -260,10 +260,14 @@ TEST(TerrainCloudInput, TheLevelForestsRiskyPointsGoToTheGridAsRiskyLooks) {
   for (const Eigen::Vector2d& p : risky)
     risky_cells += grid.valueAt(p.x(), p.y(), 1'500'000'000) == grid.params().risky_value;
   EXPECT_GT(risky_cells, 0);
-  // Without a level forest nothing is risky; a level forest needs the detector.
+  // Without a level forest nothing is risky (the output is cleared, the count stays 0); a level forest needs
+  // the detector.
   TerrainCloudInput plain(nullptr, mount, &params, TerrainThresholds{});
+  EXPECT_FALSE(plain.hasLevelForest());
   plain.onCloud(ringCloud(turn, 1'500'000'000), 0, odometry, &obstacles, &risky);
   EXPECT_TRUE(risky.empty());
+  EXPECT_EQ(plain.stats().risky_points, 0);
+  EXPECT_FALSE(obstacles.empty());
   EXPECT_THROW(TerrainCloudInput(nullptr, mount, nullptr, TerrainThresholds{}, shared), std::invalid_argument);
   // A level forest that takes camera probabilities has no input on a robot.
   const size_t cols = traversabilityFeatureNames(1).size();
@@ -460,6 +464,7 @@ TEST(TerrainCloudInput, AMixedSensorRunPicksEachBeamsBoundaryByTheTerrainClassUn
                                     q(dir / "p_levels.tbt"));
   ASSERT_EQ(with_levels.exit_code, 0) << with_levels.err;
   EXPECT_NE(with_levels.out.find("risky (level forest)"), std::string::npos) << with_levels.out;
+  std::printf("%s", with_levels.out.c_str());
   auto missing = test::runTread("classify --method svdd --bag " + q(dir / "mixed") + " --robot " + q(robot) +
                                 " --store " + q(dir / "store") + " --terrain-forest " + q(dir / "forest.yml") +
                                 " --level-forest " + q(dir / "none.trf") + " --cloud-sensor velodyne --out " +

@@ -34,7 +34,12 @@ TEST(BasicObstacleDetector, ThePointRuleJoinsThePlaneAndTheCell) {
   EXPECT_EQ(state(0.1f, nullptr), kFree);
   EXPECT_EQ(state(0.1f, &unseen), kFree);
   EXPECT_EQ(state(0.04f, &step), kFree);
-  EXPECT_EQ(state(-0.3f, &step), kFree);  // below the plane
+  // Deeper than the ground's thickness below the plane on a step cell: the bottom of a hole or a drop-off. Off a
+  // step cell, or within the thickness, it is not.
+  EXPECT_EQ(state(-0.3f, &step), kObstacle);
+  EXPECT_EQ(state(-0.1f, &step), kFree);
+  EXPECT_EQ(state(-0.3f, &flat), kFree);
+  EXPECT_EQ(state(-0.3f, nullptr), kFree);
   // Without a plane the cell decides alone (the paper's rule); without both, unknown.
   EXPECT_EQ(state(nan, &step), kObstacle);
   EXPECT_EQ(state(nan, &flat), kFree);
@@ -44,12 +49,17 @@ TEST(BasicObstacleDetector, ThePointRuleJoinsThePlaneAndTheCell) {
   // A step limit above the thickness (grass, 0.5 m) moves the plane's limit with it.
   EXPECT_EQ(pointObstacleRule(0.3f, &step, 0.5f, ti, h0).state, kFree);
   EXPECT_EQ(pointObstacleRule(0.6f, &flat, 0.5f, ti, h0).state, kObstacle);
-  // The margin is negative exactly where the point is an obstacle, over a sweep of heights and cells.
-  for (const StepGridCell* c : {&step, &flat, &unseen, static_cast<const StepGridCell*>(nullptr)})
-    for (float h = -0.5f; h < 0.5f; h += 0.01f) {
-      const PointDecision d = pointObstacleRule(h, c, ts, ti, h0);
-      EXPECT_EQ(d.margin < 0.0f, d.state == kObstacle) << h;
-    }
+  // The margin: the smaller of the plane's (H - h) / H and, on a seen cell, max(the cell's, (T_s - |h|) / T_s).
+  const auto margin = [&](float h, const StepGridCell* c) { return pointObstacleRule(h, c, ts, ti, h0).margin; };
+  const float step_cell = std::max((ts - 0.2f) / ts, (ti - 0.6f) / ti);  // -0.714: the incline decides
+  EXPECT_NEAR(margin(0.2f, &flat), (h0 - 0.2f) / h0, 1e-6f);               // -0.6
+  EXPECT_NEAR(margin(0.1f, &step), step_cell, 1e-6f);
+  EXPECT_NEAR(margin(0.04f, &step), (ts - 0.04f) / ts, 1e-6f);             // +0.2
+  EXPECT_NEAR(margin(0.04f, nullptr), (h0 - 0.04f) / h0, 1e-6f);           // +0.68
+  EXPECT_NEAR(margin(-0.3f, &step), step_cell, 1e-6f);
+  EXPECT_NEAR(margin(-0.1f, &step), (h0 - 0.1f) / h0, 1e-6f);  // +0.2: within the thickness below
+  EXPECT_NEAR(margin(nan, &flat), std::max((ts - 0.01f) / ts, (ti - 0.05f) / ti), 1e-6f);
+  EXPECT_EQ(margin(inf, &flat), -1.0f);
   // With the planes off (H = 0, every height NaN) the rule is the grid's.
   EXPECT_EQ(pointObstacleRule(nan, &step, ts, ti, 0.0f).state, kObstacle);
 }
@@ -304,8 +314,8 @@ TEST(BasicObstacleDetector, SeparatesTheLabelledKittiScan) {
     return n > 0 ? static_cast<double>(f) / n : -1.0;
   };
   std::printf(
-      "KITTI scan 0 within the 60 m grid: flagged road %.3f, sidewalk %.3f, terrain %.3f, car %.3f, "
-      "building %.3f, vegetation %.3f; %zu points outside\n",
+      "KITTI scan 0, the points with a state (a cell in the 60 m window or a ground plane): flagged road %.3f, "
+      "sidewalk %.3f, terrain %.3f, car %.3f, building %.3f, vegetation %.3f; %zu points outside the window\n",
       frac(40), frac(48), frac(72), frac(10), frac(50), frac(70), det.outsideGrid());
   EXPECT_LT(frac(40), 0.05);
   EXPECT_GT(frac(10), 0.5);

@@ -6,8 +6,8 @@
 #include <numbers>
 #include <random>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 namespace tread {
 namespace {
@@ -53,7 +53,8 @@ TEST(ConcentricZoneGround, PointMomentsGiveTheLeastSquaresPlane) {
   ASSERT_TRUE(m.plane(n, offset));
   EXPECT_GT(n.z(), 0.0f);
   EXPECT_NEAR(n.dot(n_true), 1.0f, 1e-6f);
-  EXPECT_NEAR(n.dot(Eigen::Vector3f(41.0f, -24.0f, 0.1f * 41.0f + 0.2f * 24.0f + 3.0f)) + offset, 0.0f, 2e-4f);
+  EXPECT_NEAR(n.dot(Eigen::Vector3f(41.0f, -24.0f, 0.1f * 41.0f + 0.2f * 24.0f + 3.0f)) + offset, 0.0f,
+              2e-4f);
   PointMoments two;
   two.add(Eigen::Vector3f::Zero());
   two.add(Eigen::Vector3f::UnitX());
@@ -116,8 +117,8 @@ TEST(ConcentricZoneGround, ABinWithoutAPlaneLeavesItsPointsToTheGrid) {
 TEST(ConcentricZoneGround, ReflectionsBelowTheRoadDoNotSetTheFirstZonesPlane) {
   std::vector<DatasetPoint> pts = floorScan();
   const size_t floor_points = pts.size();
-  // Five returns 1.3 m below the road (a puddle's mirror image) in a first-zone bin.
-  for (int k = 0; k < 5; ++k) pts.push_back(at(4.0 + 0.2 * k, 0.3, -3.0));
+  // Six returns 1.3 m below the road (a puddle's mirror image) in a first-zone bin, over 0.4 x 0.2 m.
+  for (int k = 0; k < 6; ++k) pts.push_back(at(4.0 + 0.2 * (k % 3), 0.3 + 0.2 * (k / 3), -3.0));
   std::vector<float> height;
   ConcentricZoneGround ground(params());
   ground.fit(pts, Eigen::Matrix3f::Identity(), height);

@@ -68,7 +68,7 @@ TEST(Terrain3dCommand, TrainTakesAnotherTerrainLabelMap) {
                           " --out " + shellQuote(dir / "forest.trf"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("street 12950 grass 0 dirt 148 other 5905"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("gives no label id that class"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("gives no label id for that class"), std::string::npos) << r.out;
   // A map without an id the labels hold is exit 2 naming the label file and the id; so is a bad map, and a map of
   // another data set with --levels-out (the derived levels read SemanticKITTI's classes).
   {

@@ -36,23 +36,27 @@ TEST(TerrainLabelMap, MapsSemanticKittiLabelsAndRefusesUnknownIds) {
   const std::vector<int32_t> labels{40, 72, 2};
   auto frame = map.classesOf(labels, "000000.label");
   ASSERT_FALSE(frame);
-  EXPECT_NE(frame.status().message().find("000000.label: point 2"), std::string::npos) << frame.status().message();
+  EXPECT_NE(frame.status().message().find("000000.label: point 2"), std::string::npos)
+      << frame.status().message();
 }
 
 TEST(TerrainLabelMap, TheShippedFileIsTheBuiltInMap) {
-  auto shipped = TerrainLabelMap::load((test::sourceDir() / "data/label_maps/semantickitti_terrain.yaml").string());
+  auto shipped =
+      TerrainLabelMap::load((test::sourceDir() / "data/label_maps/semantickitti_terrain.yaml").string());
   ASSERT_TRUE(shipped) << shipped.status().message();
   EXPECT_EQ(shipped->dataset(), "semantickitti");
   const TerrainLabelMap& built_in = TerrainLabelMap::semanticKitti();
   for (int c = 0; c <= kTerrainClassCount; ++c) {
-    const auto cls = c < kTerrainClassCount ? std::optional<TerrainClass>(static_cast<TerrainClass>(c)) : std::nullopt;
+    const auto cls =
+        c < kTerrainClassCount ? std::optional<TerrainClass>(static_cast<TerrainClass>(c)) : std::nullopt;
     EXPECT_EQ(shipped->idsOf(cls), built_in.idsOf(cls)) << c;
   }
   // The 34 SemanticKITTI classes, every one with its class or none.
   size_t ids = 0;
   for (int c = 0; c <= kTerrainClassCount; ++c)
-    ids += built_in.idsOf(c < kTerrainClassCount ? std::optional<TerrainClass>(static_cast<TerrainClass>(c))
-                                                 : std::nullopt)
+    ids += built_in
+               .idsOf(c < kTerrainClassCount ? std::optional<TerrainClass>(static_cast<TerrainClass>(c))
+                                             : std::nullopt)
                .size();
   EXPECT_EQ(ids, 34u);
 }
@@ -99,7 +103,8 @@ TEST(TerrainLabelMap, BadFilesAreRefusedNamingFileAndKey) {
 
 TEST(TerrainLabelMap, MutatedFilesLoadOrNameTheKey) {
   test::TempDir dir;
-  const std::string valid = "dataset: rellis\nstreet: [3]\ngrass: [1, 2]\ndirt: [4]\nother: [5, 6]\nnone: [0]\n";
+  const std::string valid =
+      "dataset: rellis\nstreet: [3]\ngrass: [1, 2]\ndirt: [4]\nother: [5, 6]\nnone: [0]\n";
   EXPECT_GT(test::checkYamlMutations(valid, dir.path(), "labels.yaml",
                                      [](const std::string& p) { return TerrainLabelMap::load(p); }),
             20);

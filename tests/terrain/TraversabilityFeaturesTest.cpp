@@ -85,6 +85,35 @@ TEST(TraversabilityFeatures, SlopeIsThePlaneAngleAndDoNSeesCurvature) {
   EXPECT_NEAR(f.row(nearest(ramp, {0.1f, 0.1f, 0.0f}))[4], 0.0, 1e-4);
 }
 
+TEST(TraversabilityFeatures, TheGroundPlaneHeightIsTakenInTheLevelledSensorFrame) {
+  // A flat floor 1.7 m below a sensor pitched down by 50 deg, rolled by 5 deg and turned by 60 deg. Levelled by
+  // the pose (its yaw only turns the bins), every point lies on its bin's plane; unlevelled, the floor's planes
+  // are steeper than 45 deg and every bin is "not ground".
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = (Eigen::AngleAxisd(1.047, Eigen::Vector3d::UnitZ()) *
+                   Eigen::AngleAxisd(0.8727, Eigen::Vector3d::UnitY()) *
+                   Eigen::AngleAxisd(0.0873, Eigen::Vector3d::UnitX()))
+                      .toRotationMatrix();
+  pose.translation() = Eigen::Vector3d(20.0, -7.0, 1.7);
+  std::vector<DatasetPoint> pts;
+  for (double r = 3.0; r < 30.0; r *= 1.03)
+    for (int k = 0; k < 360; ++k) {
+      const double az = 2.0 * std::numbers::pi * (k + 0.5) / 360.0;
+      const Eigen::Vector3d grid = pose.translation() + Eigen::Vector3d(r * std::cos(az), r * std::sin(az), -1.7);
+      pts.push_back({(pose.inverse() * grid).cast<float>()});
+    }
+  TraversabilityParams params;
+  params.ground.sensor_height = 1.7;
+  TraversabilityFeatureExtractor ex(params);
+  TraversabilityFeatures f;
+  ASSERT_TRUE(ex.compute(pts, pose, nullptr, {}, 0, f));
+  for (size_t i = 0; i < pts.size(); ++i) ASSERT_LT(std::abs(f.row(i)[3]), 1e-3f) << i;
+  ASSERT_TRUE(ex.compute(pts, Eigen::Isometry3d::Identity(), nullptr, {}, 0, f));
+  size_t steep = 0;
+  for (size_t i = 0; i < pts.size(); ++i) steep += f.row(i)[3] == kSteepGroundPlaneHeight;
+  EXPECT_GT(steep, pts.size() / 2);
+}
+
 TEST(TraversabilityFeatures, OneRingAcrossACellFixesNoPlane) {
   // A single line of points per cell: no cell normal, the slope comes from the block (here a line too: 0).
   std::vector<DatasetPoint> line;

@@ -39,7 +39,8 @@ struct PointDecision {
 /// maxIncline) and H the ground planes' thickness, a point of height h above its ground plane is an obstacle iff
 ///   h > max(H, T_s)                            (it is off the ground by the ground model, and the robot cannot
 ///                                               step onto it), or
-///   its cell is a step obstacle and h > T_s    (the paper's grid rule, for the points above the step's foot).
+///   its cell is a step obstacle and h > T_s    (the paper's grid rule, for the points above the step's foot),
+///   or its cell is a step obstacle and h < -max(H, T_s)   (the bottom of a hole or a drop-off).
 /// Without a plane (h NaN) the cell decides alone, as in the paper; without a cell (outside the window) the
 /// plane decides alone. The margin is the smaller of the two rules' margins, each (limit - value) / limit.
 /// @param height h [m]: NaN without a plane, +infinity in a tilted bin.

@@ -30,7 +30,7 @@ struct GroundParams {
   /// Zones by increasing min_range (Patchwork++: 2.7, 12.3625, 22.025, 41.35 m; 2, 4, 4, 4 rings; 16, 32, 54,
   /// 32 sectors).
   std::vector<GroundZone> zones = {{2.7, 2, 16}, {12.3625, 4, 32}, {22.025, 4, 54}, {41.35, 4, 32}};
-  double max_range = 80.0;      ///< [m]; points beyond it get no plane
+  double max_range = 80.0;       ///< [m]; points beyond it get no plane
   double sensor_height = 1.723;  ///< the sensor above the ground [m] (KITTI's HDL-64E)
   /// In the first zone, points lower than seed_floor x sensor_height [m] (reflections below the road) do not
   /// set the lowest-point height.
@@ -40,16 +40,22 @@ struct GroundParams {
   double thickness = 0.125;       ///< ground: points less than this above the plane [m]
   int iterations = 3;             ///< refits on the points within `thickness`
   int min_points = 10;            ///< a bin with fewer points gets no plane
-  double min_uprightness = 0.707;  ///< the plane's normal z at least this (45 deg), else the bin is not ground
+  /// The plane's normal z at least this (45 deg), else the bin is not ground.
+  double min_uprightness = 0.707;
 };
+
+/// The spread a point set needs across its main direction to fix a plane [m].
+inline constexpr double kMinPlaneSpread = 0.02;
+/// Bins of all zones together at most (GroundParams::zones): bounds the per-scan buffers.
+inline constexpr int kMaxGroundBins = 100000;
 
 /// What one fit found, per bin (each bin counted once).
 struct GroundFitCounts {
-  size_t bins = 0;      ///< bins with at least one point
-  size_t planes = 0;    ///< bins whose plane is upright
-  size_t tilted = 0;    ///< bins whose plane is steeper than min_uprightness: all their points are not ground
-  size_t sparse = 0;    ///< bins with fewer than min_points points (or fewer than 3 seeds): no plane
-  size_t outside = 0;   ///< points nearer than the first zone, beyond max_range, or not finite
+  size_t bins = 0;     ///< bins with at least one point
+  size_t planes = 0;   ///< bins whose plane is upright
+  size_t tilted = 0;   ///< bins whose plane is steeper than min_uprightness: all their points are not ground
+  size_t sparse = 0;   ///< bins with fewer than min_points points, or seeds that fix no plane: no plane
+  size_t outside = 0;  ///< points nearer than the first zone, beyond max_range, or not finite
 };
 
 /// The ground planes of one scan; keeps its buffers, so a scan allocates nothing once warm.
@@ -63,7 +69,8 @@ class ConcentricZoneGround {
   /// tilted bin.
   /// @param points the scan in the sensor frame. @param levelling rotation of the sensor frame into the
   ///   levelled frame (the attitude's; identity for a level sensor).
-  void fit(std::span<const DatasetPoint> points, const Eigen::Matrix3f& levelling, std::vector<float>& height);
+  void fit(std::span<const DatasetPoint> points, const Eigen::Matrix3f& levelling,
+           std::vector<float>& height);
 
   const GroundParams& params() const { return params_; }
   /// The last fit's counts.
@@ -80,7 +87,7 @@ class ConcentricZoneGround {
   void fitBin(std::span<const int32_t> members, bool first_zone, std::vector<float>& height);
 
   GroundParams params_;
-  std::vector<int> zone_first_bin_;  ///< index of each zone's first bin
+  std::vector<int> zone_first_bin_;    ///< index of each zone's first bin
   std::vector<float> zone_min_range_;  ///< each zone's min_range, as the points' float
   float max_range_ = 0.0f;
   int bin_count_ = 0;
@@ -108,7 +115,9 @@ struct PointMoments {
     outer.noalias() += q * q.transpose();
   }
   /// The plane n . p + offset = 0 through the centroid, n the covariance's least eigenvector with n_z >= 0.
-  /// @return false for fewer than 3 points.
+  /// @return false for fewer than 3 points, or points that fix no plane: a standard deviation below
+  ///   kMinPlaneSpread across their main direction (one ring over a short arc), where the least eigenvector
+  ///   is arbitrary and could make a ground bin look steep.
   bool plane(Eigen::Vector3f& normal, float& offset) const;
 };
 

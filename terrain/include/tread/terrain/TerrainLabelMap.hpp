@@ -2,7 +2,8 @@
 /// @file TerrainLabelMap.hpp
 /// Which dataset label ids are which terrain class (street, grass, dirt, other) or none: the terrain-class
 /// label map (data/label_maps/semantickitti_terrain.yaml; doc/terrain3d.md, "SemanticKITTI: labels, training,
-/// commands"). The built-in map is SemanticKITTI's; a data set with other ids (or with dirt) ships its own file.
+/// commands"). The built-in map is SemanticKITTI's; a data set with other ids (or with dirt) ships its own
+/// file.
 
 #include <cstdint>
 #include <map>
@@ -18,9 +19,9 @@ namespace tread {
 
 class TerrainLabelMap {
  public:
-  /// SemanticKITTI's: street = road 40, parking 44, sidewalk 48, lane-marking 60; grass = terrain 72; dirt none
-  /// (sequence 00 holds none); other = every other SemanticKITTI class; none = unlabeled 0, outlier 1. Equal to
-  /// the shipped data/label_maps/semantickitti_terrain.yaml (tested).
+  /// SemanticKITTI's: street = road 40, parking 44, sidewalk 48, lane-marking 60; grass = terrain 72; dirt
+  /// none (sequence 00 holds none); other = every other SemanticKITTI class; none = unlabeled 0, outlier 1.
+  /// Equal to the shipped data/label_maps/semantickitti_terrain.yaml (tested).
   static const TerrainLabelMap& semanticKitti();
 
   /// Reads a terrain-class label map: keys `dataset` (a name), `street`, `grass`, `dirt`, `other` and `none`,
