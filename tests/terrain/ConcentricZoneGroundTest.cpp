@@ -162,6 +162,7 @@ TEST(ConcentricZoneGround, RefusesParametersOutsideTheirRanges) {
   refused([](GroundParams& p) { p.zones[0].rings = 0; });
   refused([](GroundParams& p) { p.zones[0].min_range = -1.0; });
   refused([](GroundParams& p) { p.max_range = 40.0; });
+  refused([](GroundParams& p) { p.zones = {{0.0, 10000, 11}}; });  // more than kMaxGroundBins
   refused([](GroundParams& p) { p.min_points = 2; });
   refused([](GroundParams& p) { p.thickness = 0.0; });
   refused([](GroundParams& p) { p.min_uprightness = 1.5; });

@@ -251,6 +251,8 @@ TEST(TerrainConfigFile, ValuesOutsideTheirDocumentedRangeAreRefused) {
           {"ground:\n  zone_min_ranges: [1.0]\n  zone_rings: [1]\n  zone_sectors: [0]\n", "ground.zone_sectors"},
           {"ground:\n  zone_min_ranges: [-1.0]\n  zone_rings: [1]\n  zone_sectors: [1]\n",
            "ground.zone_min_ranges"},
+          {"ground:\n  zone_min_ranges: [1.0]\n  zone_rings: [10000]\n  zone_sectors: [11]\n",
+           "ground.zone_sectors"},  // 110,000 bins
           {"ground:\n  max_range: 41.0\n", "ground.max_range"},
           {"ground:\n  sensor_height: 0\n", "ground.sensor_height"},
           {"ground:\n  seed_floor: 0.5\n", "ground.seed_floor"},
