@@ -309,12 +309,7 @@ class Terrain3dCommand : public Command {
       if (per_class[static_cast<size_t>(c)] == 0)
         std::cout << "note: no " << terrainClassName(static_cast<TerrainClass>(c))
                   << " cells in the training data: the forest has no such class"
-                  << (bags_.empty() && label_map_->idsOf(static_cast<TerrainClass>(c)).empty()
-                          ? " (" + label_map_->source() + " gives no label id for that class" +
-                                (label_map_ == &TerrainLabelMap::semanticKitti() ? ": KITTI sequence 00 holds no dirt)"
-                                                                                 : ")")
-                          : std::string())
-                  << "\n";
+                  << whyNoCells(static_cast<TerrainClass>(c)) << "\n";
     std::cout << "forest: " << forest->trees() << " trees, deepest " << forest->depth() << ", written to "
               << out_ << "\n";
     if (levels)
@@ -671,6 +666,14 @@ class Terrain3dCommand : public Command {
   std::string dir_, model_, robot_, config_, out_, levels_out_, levels_, pred_, cloud_sensor_, material_map_;
   std::string cloud_topic_ = "/points";
   std::string semantic_;  ///< --semantic: the camera channel's folder of .prob files
+  /// Why a class has no training cells, when the label map is the reason ("" otherwise).
+  std::string whyNoCells(TerrainClass c) const {
+    if (!bags_.empty() || !label_map_->idsOf(c).empty()) return "";
+    const bool built_in = label_map_ == &TerrainLabelMap::semanticKitti();
+    return " (" + label_map_->source() + " gives no label id for that class" +
+           (built_in ? ": KITTI sequence 00 holds no dirt)" : ")");
+  }
+
   std::string terrain_labels_;  ///< --terrain-labels: the terrain-class label map ("": SemanticKITTI's)
   std::optional<TerrainLabelMap> loaded_labels_;
   const TerrainLabelMap* label_map_ = &TerrainLabelMap::semanticKitti();

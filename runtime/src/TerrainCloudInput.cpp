@@ -41,7 +41,7 @@ TerrainCloudInput::TerrainCloudInput(std::shared_ptr<TerrainMapperThread> mapper
 }
 
 void TerrainCloudInput::detectObstacles(const std::vector<DatasetPoint>& points,
-                                        const Eigen::Isometry3d& sensor_to_odom,
+                                        const Eigen::Isometry3d& sensor_to_odom, const TerrainClassMap* map,
                                         std::vector<Eigen::Vector2d>& obstacles) {
   // The detector takes the sensor frame levelled by the mount's roll and pitch (the robot is taken as level,
   // as the 2D grid takes it), and the levelled frame's yaw and position in the grid (odometry) frame.
@@ -51,9 +51,7 @@ void TerrainCloudInput::detectObstacles(const std::vector<DatasetPoint>& points,
   levelled_to_odom.translation() = sensor_to_odom.translation();
   const Eigen::Isometry3f levelled_to_grid = levelled_to_odom.cast<float>();
   detector_->process(points, tilt, levelled_to_grid);
-  const std::shared_ptr<const TerrainClassMap> map = mapper_ ? mapper_->map() : nullptr;
   detector_->pointObstacles(levelled_to_grid, map ? *map : no_classes_, point_states_);
-  snapshot_ = map;
   for (size_t i = 0; i < points.size() && i < point_states_.size(); ++i) {
     if (point_states_[i] != PointObstacle::Obstacle) continue;
     const Eigen::Vector3d p = sensor_to_odom * points[i].xyz.cast<double>();
@@ -64,8 +62,10 @@ void TerrainCloudInput::detectObstacles(const std::vector<DatasetPoint>& points,
 
 void TerrainCloudInput::findRisky(const std::vector<DatasetPoint>& points, const Eigen::Isometry3d& sensor_to_odom,
                                   const TerrainClassMap* map, std::vector<Eigen::Vector2d>& risky) {
-  // The odometry frame is z up, as the level features' grid frame must be; the map is in it too.
-  if (!level_features_->compute(points, sensor_to_odom, map, {}, 0, features_)) return;
+  // The odometry frame is z up, as the level features' grid frame must be; the map is in it too. The planes
+  // are the detector's: the odometry is planar, so the pose's roll and pitch are the mount's, its levelling.
+  if (!level_features_->compute(points, sensor_to_odom, map, {}, 0, features_, detector_->basic().groundHeights()))
+    return;
   if (!levels_->predict(features_, point_levels_)) return;
   // Fusion: the detector's obstacle points stay obstacle evidence; what the forest calls risky, or obstacle
   // where the detector sees none, is a risky look.
@@ -111,9 +111,10 @@ int64_t TerrainCloudInput::onCloud(const PointCloud2Message& cloud, int64_t rece
   }
   ++stats_.placed;
   if (detector_ && obstacles) {
-    detectObstacles(*points, *sensor_to_odom, *obstacles);
-    if (levels_ && risky) findRisky(*points, *sensor_to_odom, snapshot_.get(), *risky);
-    snapshot_.reset();
+    // One map snapshot for both: the detector's limits and the level features' classes.
+    const std::shared_ptr<const TerrainClassMap> map = mapper_ ? mapper_->map() : nullptr;
+    detectObstacles(*points, *sensor_to_odom, map.get(), *obstacles);
+    if (levels_ && risky) findRisky(*points, *sensor_to_odom, map.get(), *risky);
   }
   if (!mapper_) return stamp_ns;
   if (mapper_->submit(std::move(*points), *sensor_to_odom, 1e-9 * static_cast<double>(stamp_ns)))

@@ -27,7 +27,7 @@ void AdaptiveObstacleDetector::pointObstacles(const Eigen::Isometry3f& levelled_
     // Where the point is in the grid frame: its organized cell's point, or (no cell) its levelled self.
     const Eigen::Vector3f& p = cell >= 0 ? m.point[static_cast<size_t>(cell)] : basic_.ground().levelled()[i];
     const Eigen::Vector2d xy = (levelled_to_grid * p).head<2>().cast<double>();
-    const std::optional<StepGridCell> c = basic_.cellOfPoint(i, levelled_to_grid);
+    const std::optional<StepGridCell> c = cell >= 0 ? basic_.seenCellAt(xy) : std::nullopt;
     if (!c && !has_height) continue;
     const std::optional<TerrainClass> cls = map.classAt(xy.x(), xy.y());
     if (classes && cls) (*classes)[i] = static_cast<uint8_t>(*cls);

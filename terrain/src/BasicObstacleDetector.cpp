@@ -62,7 +62,11 @@ std::optional<StepGridCell> BasicObstacleDetector::cellOfPoint(size_t point,
   const int32_t cell = scan_.cell_of_point[point];
   if (cell < 0) return std::nullopt;
   const Eigen::Vector3f& p = measures_.point[static_cast<size_t>(cell)];
-  auto c = grid_.cellAt((levelled_to_grid * p).head<2>().cast<double>());
+  return seenCellAt((levelled_to_grid * p).head<2>().cast<double>());
+}
+
+std::optional<StepGridCell> BasicObstacleDetector::seenCellAt(const Eigen::Vector2d& xy) const {
+  auto c = grid_.cellAt(xy);
   if (!c || c->scan == 0) return std::nullopt;
   return c;
 }

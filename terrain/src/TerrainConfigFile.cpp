@@ -1,7 +1,6 @@
 #include "tread/terrain/TerrainConfigFile.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <functional>
 #include <numbers>
 
@@ -61,19 +60,6 @@ Status readGrid(YamlMapReader& root, StepGridParams& g) {
   return r.finish();
 }
 
-/// A list of whole numbers in [min, max] (YAML numbers: getDoubles, then the integer check).
-std::vector<int> getInts(YamlMapReader& r, const std::string& key, int min, int max) {
-  std::vector<int> out;
-  for (const double v : r.getDoubles(key, closedRange(min, max))) {
-    if (v != std::floor(v)) {
-      r.fail(key, "must hold whole numbers");
-      return {};
-    }
-    out.push_back(static_cast<int>(v));
-  }
-  return out;
-}
-
 Status readGround(YamlMapReader& root, GroundParams& g) {
   constexpr int kMaxZones = 16;
   constexpr int kMaxBinsPerZone = 10000;
@@ -81,8 +67,8 @@ Status readGround(YamlMapReader& root, GroundParams& g) {
   g.enabled = r.getBool("enabled", g.enabled);
   const bool has_zones = r.has("zone_min_ranges") || r.has("zone_rings") || r.has("zone_sectors");
   const std::vector<double> ranges = r.getDoubles("zone_min_ranges", closedRange(0.0, 1000.0));
-  const std::vector<int> rings = getInts(r, "zone_rings", 1, kMaxBinsPerZone);
-  const std::vector<int> sectors = getInts(r, "zone_sectors", 1, kMaxBinsPerZone);
+  const std::vector<int> rings = r.getInts("zone_rings", 1, kMaxBinsPerZone);
+  const std::vector<int> sectors = r.getInts("zone_sectors", 1, kMaxBinsPerZone);
   if (has_zones) {
     int64_t bins = 0;
     for (size_t z = 0; z < std::min({ranges.size(), rings.size(), sectors.size()}); ++z)

@@ -1,7 +1,6 @@
 #include "tread/terrain/TerrainLabelMap.hpp"
 
 #include <array>
-#include <cmath>
 
 #include "tread/yaml/YamlMapReader.hpp"
 
@@ -9,7 +8,7 @@ namespace tread {
 namespace {
 
 constexpr std::array<const char*, kTerrainClassCount + 1> kKeys{"street", "grass", "dirt", "other", "none"};
-constexpr double kMaxLabelId = 65535.0;
+constexpr int kMaxLabelId = 65535;
 
 std::optional<TerrainClass> classOfKey(size_t key) {
   return key < kTerrainClassCount ? std::optional<TerrainClass>(static_cast<TerrainClass>(key))
@@ -45,11 +44,7 @@ Expected<TerrainLabelMap> TerrainLabelMap::load(const std::string& path) {
   m.dataset_ = r.getString("dataset", "");
   bool any_class = false;
   for (size_t k = 0; k < kKeys.size(); ++k) {
-    for (const double v : r.getDoubles(kKeys[k], closedRange(0.0, kMaxLabelId))) {
-      if (v != std::floor(v)) {
-        r.fail(kKeys[k], "label ids must be whole numbers");
-        break;
-      }
+    for (const int v : r.getInts(kKeys[k], 0, kMaxLabelId)) {
       const auto id = static_cast<uint32_t>(v);
       if (!m.classes_.emplace(id, classOfKey(k)).second) {
         r.fail(kKeys[k], "label id " + std::to_string(id) + " is listed twice");

@@ -60,12 +60,15 @@ TraversabilityFeatureExtractor::TraversabilityFeatureExtractor(const Traversabil
 Status TraversabilityFeatureExtractor::compute(std::span<const DatasetPoint> points,
                                              const Eigen::Isometry3d& sensor_to_grid, const TerrainClassMap* map,
                                              std::span<const float> semantic, int semantic_classes,
-                                             TraversabilityFeatures& out) {
+                                             TraversabilityFeatures& out, std::span<const float> plane_heights) {
   const size_t n = points.size();
   if (!semantic.empty() && (semantic_classes < 1 || semantic.size() != n * static_cast<size_t>(semantic_classes)))
     return Status::badInput("traversability features: " + std::to_string(semantic.size()) +
                             " semantic probabilities for " + std::to_string(n) + " points of " +
                             std::to_string(semantic_classes) + " classes");
+  if (!plane_heights.empty() && plane_heights.size() != n)
+    return Status::badInput("traversability features: " + std::to_string(plane_heights.size()) +
+                            " ground plane heights for " + std::to_string(n) + " points");
   const int w = params_.window;
   const int semantic_columns = semantic.empty() ? 0 : semantic_classes;
   out.columns = kGeometricTraversabilityFeatureCount + kTraversabilityTerrainColumns + semantic_columns;
@@ -156,11 +159,14 @@ Status TraversabilityFeatureExtractor::compute(std::span<const DatasetPoint> poi
       if (cc && std::any_of(cc->p.begin(), cc->p.end(), [](float x) { return x > 0.0f; })) v.p = cc->p;
     }
   }
-  // The ground planes bin around the sensor in its levelled frame: sensor_to_grid without its yaw.
-  const double yaw = std::atan2(rot(1, 0), rot(0, 0));
-  const Eigen::Matrix3f levelling =
-      (Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * rot).cast<float>();
-  ground_.fit(points, levelling, plane_height_);
+  if (plane_heights.empty()) {
+    // The ground planes bin around the sensor in its levelled frame: sensor_to_grid without its yaw.
+    const double yaw = std::atan2(rot(1, 0), rot(0, 0));
+    const Eigen::Matrix3f levelling =
+        (Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * rot).cast<float>();
+    ground_.fit(points, levelling, plane_height_);
+    plane_heights = plane_height_;
+  }
   for (size_t i = 0; i < n; ++i) {
     const int32_t slot = slot_of_point_[i];
     if (slot < 0) continue;
@@ -169,7 +175,7 @@ Status TraversabilityFeatureExtractor::compute(std::span<const DatasetPoint> poi
     row[0] = v.cell_step;
     row[1] = v.block_step;
     row[2] = static_cast<float>(relative_[i].z() - v.ground_z);
-    const float h = plane_height_[i];
+    const float h = plane_heights[i];
     row[3] = std::isnan(h)   ? kNoGroundPlaneHeight
              : std::isinf(h) ? kSteepGroundPlaneHeight
                              : std::clamp(h, -kMaxGroundPlaneHeight, kMaxGroundPlaneHeight);

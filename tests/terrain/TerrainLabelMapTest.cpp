@@ -81,7 +81,7 @@ TEST(TerrainLabelMap, BadFilesAreRefusedNamingFileAndKey) {
   const std::pair<std::string, std::string> cases[] = {
       {"street: [40, 40]\n", "listed twice"},
       {"street: [40]\ngrass: [40]\n", "listed twice"},
-      {"street: [4.5]\n", "whole numbers"},
+      {"street: [4.5]\n", "must be an integer"},
       {"street: [70000]\n", "street"},
       {"street: [-1]\n", "street"},
       {"streets: [40]\n", "streets"},

@@ -92,8 +92,9 @@ class TerrainCloudInput {
 
  private:
   /// The detector's obstacle points of the cloud, in the odometry frame.
+  /// @param map the terrain-class map's snapshot for this cloud (nullptr: none).
   void detectObstacles(const std::vector<DatasetPoint>& points, const Eigen::Isometry3d& sensor_to_odom,
-                       std::vector<Eigen::Vector2d>& obstacles);
+                       const TerrainClassMap* map, std::vector<Eigen::Vector2d>& obstacles);
   /// The level forest's risky points of the cloud (after detectObstacles), in the odometry frame.
   void findRisky(const std::vector<DatasetPoint>& points, const Eigen::Isometry3d& sensor_to_odom,
                  const TerrainClassMap* map, std::vector<Eigen::Vector2d>& risky);
@@ -108,7 +109,6 @@ class TerrainCloudInput {
   std::optional<TraversabilityFeatureExtractor> level_features_;
   TraversabilityFeatures features_;          ///< findRisky's scratch
   std::vector<TraversabilityLevel> point_levels_;
-  std::shared_ptr<const TerrainClassMap> snapshot_;  ///< the map detectObstacles read, for findRisky
   TerrainClassMap no_classes_;               ///< the classes before the first terrain update: none
   TerrainCloudStats stats_;
   bool synchronous_ = false;

@@ -70,6 +70,8 @@ class BasicObstacleDetector {
   void pointObstacles(const Eigen::Isometry3f& levelled_to_grid, std::vector<PointObstacle>& out) const;
   /// One input point's grid cell (nullopt: no organized cell, outside the window or never seen).
   std::optional<StepGridCell> cellOfPoint(size_t point, const Eigen::Isometry3f& levelled_to_grid) const;
+  /// The grid cell at a grid-frame position (nullopt: outside the window or never seen).
+  std::optional<StepGridCell> seenCellAt(const Eigen::Vector2d& xy) const;
   /// Per input point of the last scan: its height above its ground plane [m] (ConcentricZoneGround::fit; NaN
   /// everywhere when the ground planes are off).
   const std::vector<float>& groundHeights() const { return ground_height_; }

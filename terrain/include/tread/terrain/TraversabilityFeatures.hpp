@@ -84,10 +84,13 @@ class TraversabilityFeatureExtractor {
   ///   terrain-class map's frame). @param map the terrain-class map, or nullptr: a cell the map has not
   ///   classified (or no map) gets the uniform 1/4 per class. @param semantic optional, point-major
   ///   `semantic_classes` probabilities per point (empty: none); a point with a non-finite one has no
-  ///   features. @return BadInput when `semantic` is not empty and not points x semantic_classes long.
+  ///   features. @param plane_heights optional, the points' heights above their ground planes when the
+  ///   caller has fitted them in the same levelled frame (the obstacle detector's); empty: fitted here.
+  /// @return BadInput when `semantic` is not empty and not points x semantic_classes long, or
+  ///   `plane_heights` is not empty and not one per point.
   [[nodiscard]] Status compute(std::span<const DatasetPoint> points, const Eigen::Isometry3d& sensor_to_grid,
                const TerrainClassMap* map, std::span<const float> semantic, int semantic_classes,
-               TraversabilityFeatures& out);
+               TraversabilityFeatures& out, std::span<const float> plane_heights = {});
 
   const TraversabilityParams& params() const { return params_; }
 
