@@ -84,6 +84,13 @@ Expected<LoadedInputs> loadInputs(const PipelineInputs& in, const std::string& c
     if (!cfg) return cfg.status();
     out.config.features = *cfg;
   }
+  if (out.robot) {
+    applyRobotToFeatureConfig(out.config.features, out.robot->wheel_radius);
+  } else if (out.config.features.step.wheel_radius && command.rfind("features", 0) == 0) {
+    // Only the features commands compute features without a robot; they say which window they use.
+    std::cerr << "warning: " << command << ": step.radius is wheel_radius but no --robot is given: the step "
+              << "window is " << out.config.features.step.radius << " m\n";
+  }
   if (!in.pipeline_config.empty()) {
     auto cfg = loadScanPipelineConfig(in.pipeline_config, out.config);
     if (!cfg) return cfg.status();

@@ -28,4 +28,7 @@ gp:                        # GPR ground surface, r_i (Eq. 5); `tread features fi
   min_ground_points: 8     # fewer ground points: no surface, r unavailable (reason no_ground)
   residual_sigma_floor: 0.003  # lower bound on s_t [m]
 step:                      # local height step h_i and the score c_i = sqrt(|e_i - m_t| h_i)
-  radius: 0.4              # half width of the arc-length window [m]: longer than a kerb's rise
+  # Half width of the arc-length window: wheel_radius (the robot YAML's; the default) or a number [m]. A wheel
+  # meets a step within its radius, so floor farther from a wall or a box is judged by its floor, not by the
+  # wall (doc/features.md, "Step radius"). Without a robot the commands fall back to 0.4 m.
+  radius: wheel_radius

@@ -16,6 +16,7 @@ namespace {
 constexpr int kMaxCount = 100000;  // points, entries, pushes between recomputations
 constexpr double kMaxSigma = 1.0;  // noise floors [m]
 constexpr double kMaxSlope = 1.5;  // [rad], 86 deg
+constexpr const char* kWheelRadius = "wheel_radius";  // step.radius: the robot's wheel radius
 
 }  // namespace
 
@@ -76,7 +77,13 @@ Expected<FeatureConfig> loadFeatureConfig(const std::string& path) {
   }
   {
     auto r = root.childReader("step");
-    c.step.radius = r.getDouble("radius", c.step.radius, closedRange(0.0, 100.0));
+    // A number [m], or the word wheel_radius (the robot's, applyRobotToFeatureConfig).
+    if (r.has("radius") && r.getString("radius", "") == kWheelRadius) {
+      c.step.wheel_radius = true;
+    } else if (r.has("radius")) {
+      c.step.radius = r.getDouble("radius", c.step.radius, closedRange(0.0, 100.0));
+      c.step.wheel_radius = false;
+    }
     if (Status s = r.finish(); !s) return s;
   }
   if (Status s = root.finish(); !s) return s;
@@ -120,8 +127,18 @@ std::string formatFeatureConfig(const FeatureConfig& c) {
     << "  min_ground_points: " << c.gp.min_ground_points << "\n"
     << "  residual_sigma_floor: " << c.gp.residual_sigma_floor << "\n"
     << "step:\n"
-    << "  radius: " << c.step.radius << "\n";
+    << "  radius: ";
+  if (c.step.wheel_radius)
+    o << kWheelRadius << "\n";
+  else
+    o << c.step.radius << "\n";
   return o.str();
+}
+
+void applyRobotToFeatureConfig(FeatureConfig& config, double wheel_radius) {
+  if (!config.step.wheel_radius) return;
+  config.step.radius = wheel_radius;
+  config.step.wheel_radius = false;
 }
 
 Status saveFeatureConfig(const std::string& path, const FeatureConfig& config) {

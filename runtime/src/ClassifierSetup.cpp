@@ -224,6 +224,7 @@ Expected<ClassifierSetup> makeClassifier(const ClassifierFiles& files,
     if (!features) return features.status();
     config.features = *features;
   }
+  applyRobotToFeatureConfig(config.features, setup.robot.wheel_radius);
   if (!files.pipeline_config.empty()) {
     auto pipeline = loadScanPipelineConfig(files.pipeline_config, config);
     if (!pipeline) return pipeline.status();

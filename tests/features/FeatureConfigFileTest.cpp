@@ -32,6 +32,7 @@ TEST(FeatureConfigFile, SaveThenLoadGivesBackEveryKey) {
   c.gp.min_ground_points = 9;
   c.gp.residual_sigma_floor = 0.0025;
   c.step.radius = 0.35;
+  c.step.wheel_radius = false;
   const std::string path = (dir / "features.yaml").string();
   ASSERT_TRUE(saveFeatureConfig(path, c));
   auto l = loadFeatureConfig(path);
@@ -76,7 +77,36 @@ TEST(FeatureConfigFile, TheShippedConfigLoadsAndEqualsTheDefaults) {
   const std::string ta((std::istreambuf_iterator<char>(a)), {}), tb((std::istreambuf_iterator<char>(b)), {});
   EXPECT_EQ(ta, tb);
   EXPECT_NE(ta.find("guard_blocks: 1"), std::string::npos);
-  EXPECT_NE(ta.find("radius: 0.4"), std::string::npos);
+  EXPECT_NE(ta.find("radius: wheel_radius"), std::string::npos);
+}
+
+TEST(FeatureConfigFile, StepRadiusIsTheRobotsWheelRadiusOrANumber) {
+  test::TempDir dir;
+  const std::string path = (dir / "features.yaml").string();
+  auto load = [&](const std::string& text) {
+    std::ofstream(path) << text;
+    return loadFeatureConfig(path);
+  };
+  auto wheel = load("step:\n  radius: wheel_radius\n");
+  ASSERT_TRUE(wheel) << wheel.status().message();
+  EXPECT_TRUE(wheel->step.wheel_radius);
+  FeatureConfig resolved = *wheel;
+  applyRobotToFeatureConfig(resolved, 0.075);
+  EXPECT_FALSE(resolved.step.wheel_radius);
+  EXPECT_DOUBLE_EQ(resolved.step.radius, 0.075);
+  // The resolved window is a number like any other: the hash of the Tetra-DS's features equals an explicit
+  // 0.075 m, so samples and boundaries record what the features used.
+  auto explicit_radius = load("step:\n  radius: 0.075\n");
+  ASSERT_TRUE(explicit_radius) << explicit_radius.status().message();
+  EXPECT_FALSE(explicit_radius->step.wheel_radius);
+  applyRobotToFeatureConfig(*explicit_radius, 0.3);  // a number is kept whatever the robot
+  EXPECT_DOUBLE_EQ(explicit_radius->step.radius, 0.075);
+  EXPECT_EQ(featureConfigHash(resolved), featureConfigHash(*explicit_radius));
+  EXPECT_NE(featureConfigHash(resolved), featureConfigHash(*wheel));
+  // Anything else is refused naming the key.
+  auto wrong = load("step:\n  radius: wheel\n");
+  ASSERT_FALSE(wrong);
+  EXPECT_NE(wrong.status().message().find("radius"), std::string::npos) << wrong.status().message();
 }
 
 TEST(FeatureConfigFile, UnknownKeyIsBadInputNamingFileLineAndKey) {

@@ -138,9 +138,13 @@ TEST(FeaturesCommand, TheSensorCanComeFromTheRobotDescription) {
   const std::string bag = simulateBag(dir, 2.0);
   ASSERT_FALSE(bag.empty());
   const std::string urg = (test::sourceDir() / "data/sensors/urg04lx.yaml").string();
+  // A fixed step window: the default is the robot's wheel radius (0.4 m without a robot), and this test is
+  // about where the sensor sits, not about the window.
+  const std::string window = (dir / "window.yaml").string();
+  std::ofstream(window) << "step:\n  radius: 0.4\n";
   auto features = [&](const std::string& args, const std::string& name) {
     const std::string out = (dir / name).string();
-    auto run = test::runTread("features --bag " + bag + " " + args + " --out " + out);
+    auto run = test::runTread("features --bag " + bag + " " + args + " --config " + window + " --out " + out);
     EXPECT_EQ(run.exit_code, 0) << args << ": " << run.err;
     return fileBytes(out);
   };
@@ -176,6 +180,29 @@ TEST(FeaturesCommand, TheSensorCanComeFromTheRobotDescription) {
   EXPECT_NE(c.err.find(two), std::string::npos) << c.err;
   EXPECT_EQ(std::count(c.err.begin(), c.err.end(), '\n'), 1) << c.err;
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(FeaturesCommand, TheStepWindowIsTheRobotsWheelRadius) {
+  // features.yaml's default `step.radius: wheel_radius`: with the Tetra-DS (wheel radius 0.075 m) the features
+  // are those of an explicit 0.075 m window, and not those of the 0.4 m fallback.
+  test::TempDir dir;
+  const std::string bag = simulateBag(dir, 2.0);
+  ASSERT_FALSE(bag.empty());
+  const std::string robot = (test::sourceDir() / "data/robots/tetra_ds.yaml").string();
+  auto features = [&](const std::string& config, const std::string& name) {
+    std::string args = "features --bag " + bag + " --robot " + robot + " --out " + (dir / name).string();
+    if (!config.empty()) {
+      std::ofstream((dir / (name + ".yaml")).string()) << config;
+      args += " --config " + (dir / (name + ".yaml")).string();
+    }
+    auto run = test::runTread(args);
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    return fileBytes((dir / name).string());
+  };
+  const std::string by_default = features("", "default.tbt");
+  EXPECT_GT(by_default.size(), 1000u);
+  EXPECT_TRUE(by_default == features("step:\n  radius: 0.075\n", "wheel.tbt"));
+  EXPECT_FALSE(by_default == features("step:\n  radius: 0.4\n", "fallback.tbt"));
 }
 
 TEST(FeaturesCommand, FitGpWritesALoadableConfigWithPositiveHyperparameters) {

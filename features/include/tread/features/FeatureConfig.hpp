@@ -32,10 +32,14 @@ struct GroundSelectionConfig {
 
 /// Local height step h_i of a beam (a single-scan feature beside r).
 struct StepConfig {
-  /// Half width of the arc-length window along the scan line [m]: longer than a kerb's rise (10-20 cm), so
-  /// the whole step height is seen, and short enough that a beam in the middle of a floor is judged by its
-  /// floor.
+  /// Half width of the arc-length window along the scan line [m]. Used as is when `wheel_radius` is false; a
+  /// caller without a robot also falls back to it.
   double radius = 0.4;
+  /// true (the default, features.yaml `radius: wheel_radius`): the window is the robot's wheel radius, set by
+  /// applyRobotToFeatureConfig. A wheel meets a step within its radius, which is where the simulator's truth
+  /// (and a robot) calls floor an obstacle; a wider window gives the floor beyond it the step of the wall or box
+  /// beside it (doc/features.md, "Step radius").
+  bool wheel_radius = true;
 };
 
 /// Squared-exponential GP hyperparameters: k(a, b) = sf^2 exp(-|a - b|^2 / (2 l^2)) + sn^2 [a == b].

@@ -15,6 +15,9 @@ namespace tread {
 /// of
 ///   its documented range; NotFound if the file is absent.
 Expected<FeatureConfig> loadFeatureConfig(const std::string& path);
+/// Resolves what depends on the robot: with `step.wheel_radius`, the step window becomes `wheel_radius` [m]
+/// and the flag is cleared, so formatFeatureConfig (and the hash) show the number the features use.
+void applyRobotToFeatureConfig(FeatureConfig& config, double wheel_radius);
 /// Writes features.yaml atomically (every key). @return IoError naming the path on failure.
 Status saveFeatureConfig(const std::string& path, const FeatureConfig& config);
 /// The features.yaml text of a configuration, every key (what saveFeatureConfig writes).

@@ -19,7 +19,7 @@ namespace tread {
 
 /// Parameters of a training run (svdd/config/training.yaml documents the defaults and why).
 struct BoundaryTrainingConfig {
-  std::vector<std::string> moving_features = {"d", "score"};
+  std::vector<std::string> moving_features = {"d", "score", "residual"};
   std::vector<std::string> single_scan_features = {"residual", "step"};
   int64_t subsample = 5000;   ///< samples per model after seeded subsampling
   int64_t min_samples = 500;  ///< fewer samples: that model is not trained (and the manifest says why)
