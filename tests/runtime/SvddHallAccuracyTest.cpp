@@ -1,7 +1,8 @@
 // The SVDD issue's per-beam targets on the simulated indoor hall, asserted as scripts/eval-svdd measures them
-// (doc/svdd.md, "Accuracy", seed 1): a training drive on its own path (data/drives/indoor_hall_train.yaml,
-// seed 101) -> collect with the material map -> one boundary per material -> the scene's own path (seed 201)
-// classified with the moving model alone -> tread eval per beam, no grid fusion.
+// (doc/svdd.md, "Accuracy", seed 1): the URG-04LX calibrated on its flat floor (data/scenes/flat_urg04lx.yaml,
+// seed 301), a training drive on its own path (data/drives/indoor_hall_train.yaml, seed 101) -> collect with
+// the material map -> one boundary per material -> the scene's own path (seed 201) classified with the moving
+// model alone -> tread eval per beam, no grid fusion.
 #include <filesystem>
 #include <string>
 
@@ -33,16 +34,21 @@ TEST(SvddHallAccuracy, TheMovingModelMeetsThePerBeamTargets) {
     EXPECT_EQ(r.exit_code, 0) << args << ": " << r.err;
     return r.exit_code == 0;
   };
+  ASSERT_TRUE(run("simulate --scene " + q(src / "data/scenes/flat_urg04lx.yaml") + " --seed 301 --out " +
+                  q(dir / "flat")));
+  ASSERT_TRUE(run("calibrate --bag " + q(dir / "flat") + " --robot " + robot + " --out " + q(dir / "calib.yaml")));
+  const std::string calib = " --calib " + q(dir / "calib.yaml");
   ASSERT_TRUE(run("simulate --scene " + scene + " --path " + q(src / "data/drives/indoor_hall_train.yaml") +
                   " --seed 101 --out " + q(dir / "train")));
   ASSERT_TRUE(run("simulate --scene " + scene + " --seed 201 --out " + q(dir / "test")));
-  ASSERT_TRUE(run("collect --bag " + q(dir / "train") + " --robot " + robot + " --material-map " + map + " --out " +
-                  q(dir / "train.smp")));
+  ASSERT_TRUE(run("collect --bag " + q(dir / "train") + " --robot " + robot + calib + " --material-map " + map +
+                  " --out " + q(dir / "train.smp")));
   for (const std::string material : {"pvc", "granite"})
     ASSERT_TRUE(run("train --samples " + q(dir / "train.smp") + " --robot " + robot + " --terrain " + material +
                     " --store " + q(dir / "store")));
   ASSERT_TRUE(run("classify --method svdd --model moving --bag " + q(dir / "test") + " --robot " + robot +
-                  " --store " + q(dir / "store") + " --material-map " + map + " --out " + q(dir / "moving.tbt")));
+                  calib + " --store " + q(dir / "store") + " --material-map " + map + " --out " +
+                  q(dir / "moving.tbt")));
   ASSERT_TRUE(run("eval --pred " + q(dir / "moving.tbt") + " --truth " + q(dir / "test") + " --json-out " +
                   q(dir / "eval.json")));
   const YAML::Node json = YAML::LoadFile((dir / "eval.json").string());  // JSON is YAML
