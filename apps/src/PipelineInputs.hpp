@@ -49,6 +49,9 @@ struct LoadedInputs {
   ScanPipelineConfig config;
   /// The features.yaml loaded: --config, else the one the robot's sensor entry names, else "" (defaults).
   std::string features_file;
+  /// The feature parameters as the file says them, before the robot resolved `step.radius: wheel_radius`
+  /// (config.features holds the resolved ones): what `features fit-gp` writes back.
+  FeatureConfig features_as_written;
 };
 
 /// Loads robot, sensor, calibration, feature and pipeline configuration.

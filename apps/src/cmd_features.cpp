@@ -176,7 +176,8 @@ class FeaturesCommand : public Command {
     const FeatureConfig& start = inputs->config.features;
     const GpFitResult res = GpHyperparameterFit::fit(sets, start.gp.hyper);
     if (!res.converged) return reportStatus(Status::internal("features fit-gp: the optimiser failed"));
-    FeatureConfig cfg = start;
+    // Written back as the file said it (a `step.radius: wheel_radius` stays the word, not this robot's number).
+    FeatureConfig cfg = inputs->features_as_written;
     cfg.gp.hyper = res.hyper;
     if (Status s = saveFeatureConfig(out, cfg); !s) return reportStatus(s);
     if (json_) {

@@ -1,7 +1,7 @@
 # The feature parameters of the CASIA car's VLP-16 (data/robots/casia_vehicle.yaml names this file for its
 # sensor, so collect, classify and features use it without --config). The defaults
 # (features/config/features.yaml) are for a 2D lidar tilted at the floor a metre ahead; this sensor's rings
-# reach 2.5-15 m from a 0.68 m high roof, so four values differ. Every other key keeps its default.
+# reach 2.5-15 m from a 0.68 m high roof, so the keys below differ. Every other key keeps its default.
 # doc/features.md ("Real data: CASIA VLP-16 kerbs") measures the kerb ranking with exactly these values.
 segmentation:
   # VLP-16 range noise is about +-3 cm; on the lowest ring (15 deg down) that is 0.8 cm of height, so a 2 cm

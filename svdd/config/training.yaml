@@ -1,6 +1,6 @@
 # tread train parameters (doc/svdd.md). Every key is optional; these are the defaults.
 moving_features: [d, score, residual]  # the moving model's feature vector (needs d: the rolling window is warm);
-                                     # chosen by the comparison in doc/svdd.md, "Choosing the features"
+                                     # chosen by the comparison in doc/svdd.md, "Accuracy" ("Feature vectors")
 single_scan_features: [residual, step]  # the single_scan model (no d: cold start, a robot standing still)
 subsample: 5000        # samples per model after seeded subsampling (uniform over the drive, kept in time order)
 min_samples: 500       # a model with fewer samples is not trained; the manifest records why

@@ -103,10 +103,17 @@ TEST(FeatureConfigFile, StepRadiusIsTheRobotsWheelRadiusOrANumber) {
   EXPECT_DOUBLE_EQ(explicit_radius->step.radius, 0.075);
   EXPECT_EQ(featureConfigHash(resolved), featureConfigHash(*explicit_radius));
   EXPECT_NE(featureConfigHash(resolved), featureConfigHash(*wheel));
-  // Anything else is refused naming the key.
-  auto wrong = load("step:\n  radius: wheel\n");
-  ASSERT_FALSE(wrong);
-  EXPECT_NE(wrong.status().message().find("radius"), std::string::npos) << wrong.status().message();
+  // Anything else is refused naming the key and both accepted forms.
+  for (const char* text : {"step:\n  radius: wheel\n", "step:\n  radius:\n", "step:\n  radius: [0.1]\n"}) {
+    auto wrong = load(text);
+    ASSERT_FALSE(wrong) << text;
+    EXPECT_NE(wrong.status().message().find("step.radius"), std::string::npos) << wrong.status().message();
+    EXPECT_NE(wrong.status().message().find("a number [m] or wheel_radius"), std::string::npos)
+        << wrong.status().message();
+  }
+  auto quoted = load("step:\n  radius: \"wheel_radius\"\n");
+  ASSERT_TRUE(quoted) << quoted.status().message();
+  EXPECT_TRUE(quoted->step.wheel_radius);
 }
 
 TEST(FeatureConfigFile, UnknownKeyIsBadInputNamingFileLineAndKey) {

@@ -223,6 +223,16 @@ TEST(FeaturesCommand, FitGpWritesALoadableConfigWithPositiveHyperparameters) {
   }
   // The rest of the config is carried over unchanged.
   EXPECT_DOUBLE_EQ(loaded->gp.guard_radius, FeatureConfig{}.gp.guard_radius);
+
+  // With a robot, the file keeps `step.radius: wheel_radius`: the robot's number is not written into it.
+  const std::string robot_cfg = (dir / "robot_fitted.yaml").string();
+  const auto with_robot = test::runTread("features fit-gp --bag " + bag + " --robot " +
+                                         (test::sourceDir() / "data/robots/tetra_ds.yaml").string() +
+                                         " --max-scans 5 --max-points 150 --out " + robot_cfg);
+  ASSERT_EQ(with_robot.exit_code, 0) << with_robot.err;
+  auto robot_loaded = loadFeatureConfig(robot_cfg);
+  ASSERT_TRUE(robot_loaded) << robot_loaded.status().message();
+  EXPECT_TRUE(robot_loaded->step.wheel_radius);
 }
 
 TEST(FeaturesCommand, UnknownConfigKeyIsExit2NamingTheFile) {
