@@ -41,9 +41,17 @@ const Drive& drive() {
   return d;
 }
 
+/// The pipeline parameters `tread classify` uses for this robot: the defaults, the step window at the
+/// robot's wheel radius (features.yaml `step.radius: wheel_radius`).
+tread::ScanPipelineConfig robotPipelineConfig(const Drive& d) {
+  tread::ScanPipelineConfig config;
+  tread::applyRobotToFeatureConfig(config.features, d.scene.robot.wheel_radius);
+  return config;
+}
+
 /// Trains a boundary from every valid beam of the drive and loads it back (as the store would hand it over).
 tread::Boundary trainedBoundary(const Drive& d) {
-  tread::ScanPipeline pipeline(d.scene.sensor.model);
+  tread::ScanPipeline pipeline(d.scene.sensor.model, robotPipelineConfig(d));
   tread::SampleSet set;
   const tread::SensorModel& sensor = d.scene.sensor.model;
   set.header.robot = "bench";
@@ -52,7 +60,7 @@ tread::Boundary trainedBoundary(const Drive& d) {
   set.header.angle_min = sensor.angleMin();
   set.header.angle_increment = sensor.angleIncrement();
   set.header.collection = "footprint";
-  set.header.feature_config_hash = tread::featureConfigHash(tread::FeatureConfig{});
+  set.header.feature_config_hash = tread::featureConfigHash(robotPipelineConfig(d).features);
   set.header.materials = {"pvc"};
   set.header.sources = {"bench"};
   tread::ScanResult r;
@@ -116,7 +124,7 @@ void BM_ClassifierEndToEnd(benchmark::State& state) {
   // test on (doc/runtime.md, "Height evidence").
   tread::ClassifierParams params;
   tread::setRobotStepLimits(params, d.scene.robot);
-  tread::Classifier classifier(d.scene.sensor.model, {}, std::move(svdd), params);
+  tread::Classifier classifier(d.scene.sensor.model, robotPipelineConfig(d), std::move(svdd), params);
   if (!classifier.grid().hasHeightTest()) state.SkipWithError("the height test is off");
   FrameLoop loop(d);
   int64_t beams = 0;
@@ -135,7 +143,7 @@ void BM_ClassifierEndToEnd(benchmark::State& state) {
 
 void BM_PipelineOnly(benchmark::State& state) {
   const Drive& d = drive();
-  tread::ScanPipeline pipeline(d.scene.sensor.model);
+  tread::ScanPipeline pipeline(d.scene.sensor.model, robotPipelineConfig(d));
   tread::ScanResult r;
   FrameLoop loop(d);
   for (auto _ : state) {
