@@ -15,6 +15,7 @@ namespace {
 
 constexpr int kPanel = 520;  ///< panel side [px]
 constexpr int kMargin = 70;  ///< room for the axis labels [px]
+constexpr double kTitleScale = 0.45;  ///< a panel title's font scale when it fits over the panel
 constexpr int kTitle = 40;   ///< room for the panel title [px]
 constexpr int kGrid = 200;   ///< boundary evaluation grid per axis
 
@@ -97,8 +98,12 @@ void drawAxes(cv::Mat& img, const Panel& p, const Axis& ax, const Axis& ay, cons
     cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
     rotated.copyTo(img(cv::Rect(p.origin.x - kMargin + 2, p.origin.y, rotated.cols, rotated.rows)));
   }
-  cv::putText(img, title, p.origin + cv::Point(0, -12), cv::FONT_HERSHEY_SIMPLEX, 0.45, kBlack, 1,
-              cv::LINE_AA);
+  // The title's font shrinks until it fits over its panel, so that no panel's title runs into the next one or
+  // off the image's right edge.
+  int base = 0;
+  const int width = cv::getTextSize(title, cv::FONT_HERSHEY_SIMPLEX, kTitleScale, 1, &base).width;
+  const double scale = width > kPanel ? kTitleScale * kPanel / width : kTitleScale;
+  cv::putText(img, title, p.origin + cv::Point(0, -12), cv::FONT_HERSHEY_SIMPLEX, scale, kBlack, 1, cv::LINE_AA);
 }
 
 /// The boundary R^2 - F = 0 as the cells of a grid where the sign changes.
@@ -220,7 +225,8 @@ Status plotBoundaries(const std::string& png, const std::vector<BoundaryPlotLaye
     for (size_t l = 0; l < layers.size(); ++l)
       drawBoundary(img, p, ax, ay, *layers[l].boundary, kind, held, kColours[l % 5]);
     std::string title = std::string(boundaryKindName(kind)) + " model: boundary R^2 - F(z) = 0";
-    if (dim > 2) title += " (other features at the samples' median)";
+    // Without samples the held features are 0 (medianRow), and the title says so.
+    if (dim > 2) title += samples.empty() ? " (other features at 0)" : " (other features at the samples' median)";
     drawAxes(img, p, ax, ay, axisLabel(scales[static_cast<size_t>(p.fx)]),
              p.fy < 0 ? "" : axisLabel(scales[static_cast<size_t>(p.fy)]), title);
   }

@@ -70,6 +70,17 @@ TEST(TrainCommand, TrainsListsShowsPlotsAndRemoves) {
       " --terrain asphalt --out " + test::shellQuote(png) + " --samples " + test::shellQuote(f.samples));
   ASSERT_EQ(plot.exit_code, 0) << plot.err;
   EXPECT_EQ(test::readBytes(png).substr(1, 3), "PNG");
+  {
+    // The moving model's three features: three panels side by side, every title inside the image (the title
+    // band's last 8 columns are white: a title that ran off the right edge would be cut there).
+    const cv::Mat moving = cv::imread(png, cv::IMREAD_COLOR);
+    ASSERT_FALSE(moving.empty());
+    EXPECT_GT(moving.cols, 3 * 520);
+    int ink = 0;
+    for (int r = 0; r < 40; ++r)
+      for (int c = moving.cols - 8; c < moving.cols; ++c) ink += moving.at<cv::Vec3b>(r, c) != cv::Vec3b(255, 255, 255);
+    EXPECT_EQ(ink, 0) << "a panel title runs off the image";
+  }
   // The single_scan model's [residual, step] with the square-rooted step: the samples land inside the axes
   // (they are drawn as grey dots; a wrong axis unit would put them all outside and draw none).
   const test::RunResult single = test::runTread(
