@@ -85,13 +85,7 @@ Expected<LoadedInputs> loadInputs(const PipelineInputs& in, const std::string& c
     out.config.features = *cfg;
   }
   out.features_as_written = out.config.features;
-  if (out.robot) {
-    applyRobotToFeatureConfig(out.config.features, out.robot->wheel_radius);
-  } else if (out.config.features.step.wheel_radius && command == "features") {
-    // Only `tread features` computes steps without a robot (calibrate and fit-gp use none): it says which window.
-    std::cerr << "warning: " << command << ": step.radius is wheel_radius but no --robot is given: the step "
-              << "window is " << out.config.features.step.radius << " m\n";
-  }
+  if (out.robot) applyRobotToFeatureConfig(out.config.features, out.robot->wheel_radius);
   if (!in.pipeline_config.empty()) {
     auto cfg = loadScanPipelineConfig(in.pipeline_config, out.config);
     if (!cfg) return cfg.status();

@@ -90,6 +90,9 @@ class FeaturesCommand : public Command {
     auto inputs = loadInputs(in_, "features", false);
     if (!inputs) return reportStatus(inputs.status());
     if (Status s = checkRobotFiles(paths, in_, *inputs); !s) return reportStatus(s);
+    if (!inputs->robot && inputs->config.features.step.wheel_radius)  // no robot resolved the window
+      std::cerr << "warning: features: step.radius is wheel_radius but no --robot is given: the step window "
+                << "is " << inputs->config.features.step.radius << " m\n";
     inputs->config.gp_mode = exact_ ? GpMode::Exact : GpMode::Fast;
     const SensorModel& sensor = inputs->sensor;
     const std::map<std::string, std::string> meta = {
@@ -176,7 +179,7 @@ class FeaturesCommand : public Command {
     const FeatureConfig& start = inputs->config.features;
     const GpFitResult res = GpHyperparameterFit::fit(sets, start.gp.hyper);
     if (!res.converged) return reportStatus(Status::internal("features fit-gp: the optimiser failed"));
-    // Written back as the file said it (a `step.radius: wheel_radius` stays the word, not this robot's number).
+    // Written back as the file said it: `step.radius: wheel_radius` stays the word, not this robot's number.
     FeatureConfig cfg = inputs->features_as_written;
     cfg.gp.hyper = res.hyper;
     if (Status s = saveFeatureConfig(out, cfg); !s) return reportStatus(s);

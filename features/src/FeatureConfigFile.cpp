@@ -78,12 +78,9 @@ Expected<FeatureConfig> loadFeatureConfig(const std::string& path) {
   {
     auto r = root.childReader("step");
     // A number [m], or the word wheel_radius (the robot's, applyRobotToFeatureConfig).
-    if (r.has("radius")) {
-      const YAML::Node& root_node = *node;  // const: looking up never inserts
-      const YAML::Node value = root_node["step"]["radius"];
+    if (const YAML::Node value = r.child("radius")) {
       if (value.IsScalar() && value.Scalar() == kWheelRadius) {
         c.step.wheel_radius = true;
-        r.getString("radius", "");  // marks the key as read
       } else if (double v = 0.0; value.IsScalar() && YAML::convert<double>::decode(value, v)) {
         c.step.radius = r.getDouble("radius", c.step.radius, closedRange(0.0, 100.0));
         c.step.wheel_radius = false;

@@ -103,7 +103,8 @@ void drawAxes(cv::Mat& img, const Panel& p, const Axis& ax, const Axis& ay, cons
   int base = 0;
   const int width = cv::getTextSize(title, cv::FONT_HERSHEY_SIMPLEX, kTitleScale, 1, &base).width;
   const double scale = width > kPanel ? kTitleScale * kPanel / width : kTitleScale;
-  cv::putText(img, title, p.origin + cv::Point(0, -12), cv::FONT_HERSHEY_SIMPLEX, scale, kBlack, 1, cv::LINE_AA);
+  cv::putText(img, title, p.origin + cv::Point(0, -12), cv::FONT_HERSHEY_SIMPLEX, scale, kBlack, 1,
+              cv::LINE_AA);
 }
 
 /// The boundary R^2 - F = 0 as the cells of a grid where the sign changes.
@@ -226,7 +227,8 @@ Status plotBoundaries(const std::string& png, const std::vector<BoundaryPlotLaye
       drawBoundary(img, p, ax, ay, *layers[l].boundary, kind, held, kColours[l % 5]);
     std::string title = std::string(boundaryKindName(kind)) + " model: boundary R^2 - F(z) = 0";
     // Without samples the held features are 0 (medianRow), and the title says so.
-    if (dim > 2) title += samples.empty() ? " (other features at 0)" : " (other features at the samples' median)";
+    if (dim > 2)
+      title += samples.empty() ? " (other features at 0)" : " (other features at the samples' median)";
     drawAxes(img, p, ax, ay, axisLabel(scales[static_cast<size_t>(p.fx)]),
              p.fy < 0 ? "" : axisLabel(scales[static_cast<size_t>(p.fy)]), title);
   }

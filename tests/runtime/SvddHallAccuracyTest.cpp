@@ -1,8 +1,9 @@
 // The SVDD issue's per-beam targets on the simulated indoor hall, asserted as scripts/eval-svdd measures them
-// (doc/svdd.md, "Accuracy", seed 1): the URG-04LX calibrated on its flat floor (data/scenes/flat_urg04lx.yaml,
-// seed 301), a training drive on its own path (data/drives/indoor_hall_train.yaml, seed 101) -> collect with
-// the material map -> one boundary per material -> the scene's own path (seed 201) classified with the moving
-// model alone -> tread eval per beam, no grid fusion.
+// (doc/svdd.md, "Accuracy", seed 1): the URG-04LX calibrated on its flat floor
+// (data/scenes/flat_urg04lx.yaml, seed 301), a training drive on its own path
+// (data/drives/indoor_hall_train.yaml, seed 101) -> collect with the material map -> one boundary per
+// material -> the scene's own path (seed 201) classified with the moving model alone -> tread eval per beam,
+// no grid fusion.
 #include <filesystem>
 #include <string>
 
@@ -27,7 +28,8 @@ YAML::Node sigmaBin(const YAML::Node& prediction, double lo) {
 TEST(SvddHallAccuracy, TheMovingModelMeetsThePerBeamTargets) {
   test::TempDir dir;
   const fs::path src = test::sourceDir();
-  const std::string scene = q(src / "data/scenes/indoor_hall.yaml"), robot = q(src / "data/robots/tetra_ds.yaml"),
+  const std::string scene = q(src / "data/scenes/indoor_hall.yaml"),
+                    robot = q(src / "data/robots/tetra_ds.yaml"),
                     map = q(src / "data/material_maps/indoor_hall.yaml");
   auto run = [](const std::string& args) {
     auto r = test::runTread(args);
@@ -36,16 +38,17 @@ TEST(SvddHallAccuracy, TheMovingModelMeetsThePerBeamTargets) {
   };
   ASSERT_TRUE(run("simulate --scene " + q(src / "data/scenes/flat_urg04lx.yaml") + " --seed 301 --out " +
                   q(dir / "flat")));
-  ASSERT_TRUE(run("calibrate --bag " + q(dir / "flat") + " --robot " + robot + " --out " + q(dir / "calib.yaml")));
+  ASSERT_TRUE(
+      run("calibrate --bag " + q(dir / "flat") + " --robot " + robot + " --out " + q(dir / "calib.yaml")));
   const std::string calib = " --calib " + q(dir / "calib.yaml");
   ASSERT_TRUE(run("simulate --scene " + scene + " --path " + q(src / "data/drives/indoor_hall_train.yaml") +
                   " --seed 101 --out " + q(dir / "train")));
   ASSERT_TRUE(run("simulate --scene " + scene + " --seed 201 --out " + q(dir / "test")));
-  ASSERT_TRUE(run("collect --bag " + q(dir / "train") + " --robot " + robot + calib + " --material-map " + map +
-                  " --out " + q(dir / "train.smp")));
+  ASSERT_TRUE(run("collect --bag " + q(dir / "train") + " --robot " + robot + calib + " --material-map " +
+                  map + " --out " + q(dir / "train.smp")));
   for (const std::string material : {"pvc", "granite"})
-    ASSERT_TRUE(run("train --samples " + q(dir / "train.smp") + " --robot " + robot + " --terrain " + material +
-                    " --store " + q(dir / "store")));
+    ASSERT_TRUE(run("train --samples " + q(dir / "train.smp") + " --robot " + robot + " --terrain " +
+                    material + " --store " + q(dir / "store")));
   ASSERT_TRUE(run("classify --method svdd --model moving --bag " + q(dir / "test") + " --robot " + robot +
                   calib + " --store " + q(dir / "store") + " --material-map " + map + " --out " +
                   q(dir / "moving.tbt")));
@@ -58,8 +61,9 @@ TEST(SvddHallAccuracy, TheMovingModelMeetsThePerBeamTargets) {
   ASSERT_TRUE(high) << "no >= 5 sigma_h bin";
   const double specificity = high["specificity"].as<double>();
   const int64_t obstacles = high["tn"].as<int64_t>() + high["fp"].as<int64_t>();
-  // 0.9977 and 0.9884 (20,833 obstacle beams) when this test was written (doc/svdd.md, seed 1); the targets are 0.995 and 0.98. The
-  // traversable beams are ~139,000, so one standard error of the recall is 0.00015.
+  // 0.9977 and 0.9884 (20,833 obstacle beams) when this test was written (doc/svdd.md, seed 1); the issue's
+  // targets are 0.995 and 0.98. The traversable beams are ~139,000, so one standard error of the recall is
+  // 0.00015.
   EXPECT_GE(recall, 0.995);
   EXPECT_GE(specificity, 0.98);
   EXPECT_GT(obstacles, 10000);

@@ -78,7 +78,8 @@ TEST(TrainCommand, TrainsListsShowsPlotsAndRemoves) {
     EXPECT_GT(moving.cols, 3 * 520);
     int ink = 0;
     for (int r = 0; r < 40; ++r)
-      for (int c = moving.cols - 8; c < moving.cols; ++c) ink += moving.at<cv::Vec3b>(r, c) != cv::Vec3b(255, 255, 255);
+      for (int c = moving.cols - 8; c < moving.cols; ++c)
+        ink += moving.at<cv::Vec3b>(r, c) != cv::Vec3b(255, 255, 255);
     EXPECT_EQ(ink, 0) << "a panel title runs off the image";
   }
   // The single_scan model's [residual, step] with the square-rooted step: the samples land inside the axes
