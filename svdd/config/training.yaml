@@ -14,3 +14,7 @@ selection:
   box_quantile: 0.999    # B spans each scaled feature to this quantile of the training samples ...
   box_widen: 0.5         # ... widened by this fraction of its span on each side that is a face
   threads: 2             # CV cells trained in parallel
+  mirror_deviations: true  # train on the mirror images of the folded deviations too (sqrt(d), sqrt(r), score:
+                           # magnitudes of one signed deviation, whose centre is 0): keeps the most floor-like
+                           # beams inside the boundary; step is a range and is not mirrored. doc/svdd.md,
+                           # "Mirrored deviations"

@@ -68,6 +68,7 @@ void emitEntry(YAML::Emitter& out, const BoundaryModelEntry& e) {
   out << YAML::Key << "sum_coefficients" << YAML::Value << e.sum_coefficients;
   out << YAML::Key << "support_vectors" << YAML::Value << e.support_vectors;
   out << YAML::Key << "criterion_met" << YAML::Value << e.criterion_met;
+  out << YAML::Key << "mirror_deviations" << YAML::Value << e.mirror_deviations;
   out << YAML::Key << "warnings" << YAML::Value << e.warnings;
   out << YAML::Key << "box" << YAML::Value << YAML::BeginMap << YAML::Key << "lower" << YAML::Value
       << YAML::Flow << e.box_lower << YAML::Key << "upper" << YAML::Value << YAML::Flow << e.box_upper
@@ -149,6 +150,7 @@ BoundaryModelEntry readEntry(YamlMapReader r, const std::string& file) {
   e.sum_coefficients = r.requireDouble("sum_coefficients", positiveRange(1e300));
   e.support_vectors = r.getInt("support_vectors", 0);
   e.criterion_met = r.getBool("criterion_met", false);
+  e.mirror_deviations = r.getBool("mirror_deviations", false);
   e.warnings = r.getStrings("warnings");
   YamlMapReader box = r.childReader("box");
   e.box_lower = box.getDoubles("lower");

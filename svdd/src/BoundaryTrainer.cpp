@@ -112,7 +112,8 @@ Expected<ModelResult> trainModel(const SampleSet& set, int material, BoundaryKin
   const Eigen::MatrixXd raw = featureMatrix(set, rows, *columns);
   auto scaler = FeatureScaler::fit(names, raw);
   if (!scaler) return Status::badInput(std::string(kind_name) + " model: " + scaler.status().message());
-  auto selection = selectSvdd(scaler->apply(raw), scaler->nonnegativeFlags(), cfg.selection);
+  auto selection = selectSvdd(scaler->apply(raw), scaler->nonnegativeFlags(), cfg.selection,
+                              cfg.mirror_deviations ? scaler->foldedDeviationFlags() : std::vector<uint8_t>{});
   if (!selection) return Status::badInput(std::string(kind_name) + " model: " + selection.status().message());
   BoundaryModelEntry& e = out.entry;
   e.present = true;
@@ -127,6 +128,7 @@ Expected<ModelResult> trainModel(const SampleSet& set, int material, BoundaryKin
   e.sum_coefficients = m.sumCoefficients();
   e.support_vectors = m.supportVectorCount();
   e.criterion_met = selection->criterion_met;
+  e.mirror_deviations = cfg.mirror_deviations;
   e.warnings = selection->warnings;
   e.box_lower.assign(selection->box.lower.data(), selection->box.lower.data() + selection->box.lower.size());
   e.box_upper.assign(selection->box.upper.data(), selection->box.upper.data() + selection->box.upper.size());
@@ -234,6 +236,7 @@ Expected<BoundaryTrainingConfig> loadBoundaryTrainingConfig(const std::string& p
   c.selection.box_quantile = sel.getDouble("box_quantile", c.selection.box_quantile, closedRange(0.9, 1.0));
   c.selection.box_widen = sel.getDouble("box_widen", c.selection.box_widen, closedRange(0.0, 10.0));
   c.selection.threads = sel.getInt("threads", c.selection.threads, 1, 64);
+  c.mirror_deviations = sel.getBool("mirror_deviations", c.mirror_deviations);
   if (Status s = sel.finish(); !s) return s;
   if (Status s = r.finish(); !s) return s;
   if (c.selection.gammas.empty() || c.selection.nus.empty())

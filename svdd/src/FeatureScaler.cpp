@@ -96,6 +96,10 @@ bool FeatureScaler::isNonnegative(const std::string& name) {
   return name != "residual" && isKnownFeature(name);
 }
 
+bool FeatureScaler::isFoldedDeviation(const std::string& name) {
+  return name == "d" || name == "r" || name == "score";
+}
+
 Expected<FeatureScaler> FeatureScaler::fit(const std::vector<std::string>& names,
                                            const Eigen::MatrixXd& raw) {
   if (Status s = checkNames(names); !s) return s;
@@ -150,6 +154,12 @@ std::vector<std::string> FeatureScaler::names() const {
 std::vector<uint8_t> FeatureScaler::nonnegativeFlags() const {
   std::vector<uint8_t> out;
   for (const auto& s : scales_) out.push_back(s.nonnegative ? 1 : 0);
+  return out;
+}
+
+std::vector<uint8_t> FeatureScaler::foldedDeviationFlags() const {
+  std::vector<uint8_t> out;
+  for (const auto& s : scales_) out.push_back(isFoldedDeviation(s.name) ? 1 : 0);
   return out;
 }
 

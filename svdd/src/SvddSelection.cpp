@@ -166,18 +166,35 @@ bool canStillPass(int64_t rejected, Eigen::Index rows, double min_acceptance) {
   return static_cast<double>(rows - rejected) / static_cast<double>(rows) >= min_acceptance;
 }
 
+/// The rows the models are trained on: `scaled`, with every odd row's nonnegative coordinates negated when
+/// config.mirror_magnitudes (SvddSelectionConfig says why). Odd rows, so every contiguous fold keeps half of
+/// its rows on each side.
+RowMatrix trainingRows(const RowMatrix& scaled, const std::vector<uint8_t>& mirrored) {
+  RowMatrix rows = scaled;
+  for (Eigen::Index i = 1; i < rows.rows(); i += 2)
+    for (Eigen::Index k = 0; k < rows.cols(); ++k)
+      if (mirrored[static_cast<size_t>(k)]) rows(i, k) = -rows(i, k);
+  return rows;
+}
+
+/// The rows to score and the rows to train on: the same rows, the second possibly mirrored.
+struct SelectionRows {
+  const RowMatrix& scored;
+  const RowMatrix& trained;
+};
+
 /// Runs the folds of one cell from cell.folds_evaluated on, in order; with stop_early, stops as soon as the
 /// cell can no longer pass (a cell of 5000 rows may reject 15: a wide miss shows in the first fold).
 /// Sequential per cell, so the outcome does not depend on the threads. Returns a libsvm failure, or "".
-std::string runFolds(const RowMatrix& scaled, const SvddSelectionConfig& config, SvddCvCell& cell,
+std::string runFolds(const SelectionRows& data, const SvddSelectionConfig& config, SvddCvCell& cell,
                      bool stop_early) {
-  const Eigen::Index rows = scaled.rows();
+  const Eigen::Index rows = data.scored.rows();
   for (int k = cell.folds_evaluated; k < config.folds; ++k) {
     if (stop_early && !canStillPass(cell.heldout - cell.accepted, rows, config.min_acceptance)) break;
     const Eigen::Index b = foldBegin(rows, config.folds, k), e = foldBegin(rows, config.folds, k + 1);
-    auto model = SvddModel::train(withoutRows(scaled, b, e), {cell.gamma, cell.nu});
+    auto model = SvddModel::train(withoutRows(data.trained, b, e), {cell.gamma, cell.nu});
     if (!model) return model.status().message();
-    cell.accepted += countAccepted(*model, scaled.middleRows(b, e - b));
+    cell.accepted += countAccepted(*model, data.scored.middleRows(b, e - b));
     cell.heldout += e - b;
     cell.folds_evaluated = k + 1;
   }
@@ -187,11 +204,11 @@ std::string runFolds(const RowMatrix& scaled, const SvddSelectionConfig& config,
 }
 
 /// Held-out acceptance of every cell, in parallel over the cells.
-std::vector<std::string> crossValidate(const RowMatrix& scaled, const SvddSelectionConfig& config,
+std::vector<std::string> crossValidate(const SelectionRows& data, const SvddSelectionConfig& config,
                                        std::vector<SvddCvCell>& table, bool stop_early) {
   std::vector<std::string> failures(table.size());
   runParallel(static_cast<int>(table.size()), config.threads, [&](int c) {
-    failures[static_cast<size_t>(c)] = runFolds(scaled, config, table[static_cast<size_t>(c)], stop_early);
+    failures[static_cast<size_t>(c)] = runFolds(data, config, table[static_cast<size_t>(c)], stop_early);
   });
   std::vector<std::string> warnings;
   for (size_t c = 0; c < table.size(); ++c)
@@ -215,7 +232,7 @@ std::vector<int> passingCells(const std::vector<SvddCvCell>& table, const SvddSe
 
 /// The all-rows model and the volume of each passing cell, in parallel over the cells; the other cells would
 /// be discarded anyway, so they get neither.
-SharedModels measurePassing(const RowMatrix& scaled, const SvddSelectionConfig& config,
+SharedModels measurePassing(const RowMatrix& trained, const SvddSelectionConfig& config,
                             const BoxPoints& points, const std::vector<int>& passing, bool enough_heldout,
                             SvddSelection& sel) {
   SharedModels models(sel.table.size());
@@ -223,7 +240,7 @@ SharedModels measurePassing(const RowMatrix& scaled, const SvddSelectionConfig& 
   runParallel(static_cast<int>(passing.size()), config.threads, [&](int t) {
     const auto index = static_cast<size_t>(passing[static_cast<size_t>(t)]);
     auto& cell = sel.table[index];
-    auto model = SvddModel::train(scaled, {cell.gamma, cell.nu});
+    auto model = SvddModel::train(trained, {cell.gamma, cell.nu});
     if (!model) {
       failures[static_cast<size_t>(t)] = model.status().message();
       return;
@@ -256,13 +273,22 @@ int chooseCell(const SvddSelectionConfig& config, SvddSelection& sel) {
 }  // namespace
 
 Expected<SvddSelection> selectSvdd(const Eigen::MatrixXd& scaled, const std::vector<uint8_t>& nonnegative,
-                                   const SvddSelectionConfig& config) {
+                                   const SvddSelectionConfig& config, std::vector<uint8_t> mirrored) {
   if (Status s = validate(scaled, nonnegative, config); !s) return s;
+  if (mirrored.empty()) mirrored.assign(static_cast<size_t>(scaled.cols()), 0);
+  if (mirrored.size() != static_cast<size_t>(scaled.cols()))
+    return Status::badInput(std::to_string(mirrored.size()) + " mirrored flags for " +
+                            std::to_string(scaled.cols()) + " features");
+  for (size_t k = 0; k < mirrored.size(); ++k)
+    if (mirrored[k] && !nonnegative[k])
+      return Status::badInput("feature " + std::to_string(k) + " is mirrored but not nonnegative");
   SvddSelection sel;
   sel.box = FeatureBox::fromSamples(scaled, nonnegative, config.box_quantile, config.box_widen);
   for (double g : config.gammas)
     for (double nu : config.nus) sel.table.push_back(SvddCvCell{.gamma = g, .nu = nu});
-  sel.warnings = crossValidate(scaled, config, sel.table, true);
+  const RowMatrix trained = trainingRows(scaled, mirrored);
+  const SelectionRows data{scaled, trained};
+  sel.warnings = crossValidate(data, config, sel.table, true);
   const bool enough_heldout = scaled.rows() >= config.min_heldout;
   if (!enough_heldout)
     sel.warnings.push_back("held-out count " + std::to_string(scaled.rows()) + " is below min_heldout " +
@@ -270,16 +296,16 @@ Expected<SvddSelection> selectSvdd(const Eigen::MatrixXd& scaled, const std::vec
   const std::vector<int> passing = passingCells(sel.table, config);
   if (passing.empty()) {
     // The fallback compares acceptances: finish the folds the early stop skipped.
-    const auto more = crossValidate(scaled, config, sel.table, false);
+    const auto more = crossValidate(data, config, sel.table, false);
     sel.warnings.insert(sel.warnings.end(), more.begin(), more.end());
   }
   const BoxPoints points = samplePoints(sel.box, config.volume_points, config.seed);
-  SharedModels models = measurePassing(scaled, config, points, passing, enough_heldout, sel);
+  SharedModels models = measurePassing(trained, config, points, passing, enough_heldout, sel);
 
   const auto chosen = static_cast<size_t>(chooseCell(config, sel));
   auto& cell = sel.table[chosen];
   if (!models[chosen]) {  // the fallback cell did not pass, so it has no all-rows model yet
-    auto model = SvddModel::train(scaled, {cell.gamma, cell.nu});
+    auto model = SvddModel::train(trained, {cell.gamma, cell.nu});
     if (!model) return model.status();
     cell.support_vectors = model->supportVectorCount();
     measureVolume(*model, points, cell);

@@ -63,6 +63,9 @@ TEST_F(TrainedBoundaryFixture, BothModelsAreTrainedAndAcceptTheFloorTheyCameFrom
   EXPECT_EQ(trained_.manifest.samples_total, 4000);
   auto b = Boundary::load(dir_.string(), kKey, expectationsOf(sensor_));
   ASSERT_TRUE(b) << b.status().message();
+  // The manifest says the folded deviations were mirrored in training, and says it after a round trip.
+  EXPECT_TRUE(trained_.manifest.moving.mirror_deviations);
+  EXPECT_TRUE(b->manifest().moving.mirror_deviations);
   // Fresh draws of the same floor: nearly all accepted; an obvious obstacle (10 cm residual and step) not.
   const SampleSet fresh = test::syntheticSamples(sensor_, "isr-m1", 2000, 99);
   int accepted = 0;
@@ -173,6 +176,21 @@ TEST(BoundaryTrainer, TheShippedTrainingConfigHoldsTheDefaults) {
   EXPECT_EQ(c->selection.nus, d.selection.nus);
   EXPECT_EQ(c->selection.min_acceptance, d.selection.min_acceptance);
   EXPECT_EQ(c->selection.volume_points, d.selection.volume_points);
+  EXPECT_EQ(c->mirror_deviations, d.mirror_deviations);
+  EXPECT_TRUE(d.mirror_deviations);
+}
+
+TEST(BoundaryTrainer, MirroringTheDeviationsCanBeSwitchedOffAndTheManifestSaysSo) {
+  test::TempDir tmp;
+  const fs::path yaml = tmp / "training.yaml";
+  std::ofstream(yaml) << "selection:\n  mirror_deviations: false\n";
+  auto c = loadBoundaryTrainingConfig(yaml.string(), quickConfig());
+  ASSERT_TRUE(c) << c.status().message();
+  EXPECT_FALSE(c->mirror_deviations);
+  auto t = trainBoundary(test::syntheticSamples(testSensor(), "isr-m1", 4000, 7), {"s.smp"}, kKey, *c);
+  ASSERT_TRUE(t) << t.status().message();
+  EXPECT_FALSE(t->manifest.moving.mirror_deviations);
+  EXPECT_FALSE(t->manifest.single_scan.mirror_deviations);
 }
 
 }  // namespace

@@ -26,6 +26,18 @@ TEST(FeatureScaler, NamesTransformsAndSigns) {
   EXPECT_FALSE(FeatureScaler::isNonnegative("residual"));
   EXPECT_TRUE(FeatureScaler::isNonnegative("d"));
   EXPECT_TRUE(FeatureScaler::isNonnegative("score"));
+  // Folded deviations (mirrored in training) are the magnitudes of one signed deviation; step is a range.
+  EXPECT_TRUE(FeatureScaler::isFoldedDeviation("d"));
+  EXPECT_TRUE(FeatureScaler::isFoldedDeviation("r"));
+  EXPECT_TRUE(FeatureScaler::isFoldedDeviation("score"));
+  EXPECT_FALSE(FeatureScaler::isFoldedDeviation("step"));
+  EXPECT_FALSE(FeatureScaler::isFoldedDeviation("residual"));
+  auto scaler = FeatureScaler::fromScales({{"d", FeatureTransform::Sqrt, 1.0},
+                                           {"step", FeatureTransform::Sqrt, 1.0},
+                                           {"residual", FeatureTransform::Identity, 1.0}});
+  ASSERT_TRUE(scaler) << scaler.status().message();
+  EXPECT_EQ(scaler->foldedDeviationFlags(), (std::vector<uint8_t>{1, 0, 0}));
+  EXPECT_EQ(scaler->nonnegativeFlags(), (std::vector<uint8_t>{1, 1, 0}));
 }
 
 TEST(FeatureScaler, MadScaleOfTheSquareRootMatchesAHandComputation) {

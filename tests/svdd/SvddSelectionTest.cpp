@@ -184,6 +184,45 @@ TEST(SvddSelection, FoldsAreContiguousInTime) {
   EXPECT_GT(random->table[0].acceptance, 0.98);
 }
 
+/// Like the campus's [sqrt d, score, residual]: two folded deviations (half-normal, the second with a long
+/// tail, as persistent obstacles beside the path give the score) and one signed residual.
+Eigen::MatrixXd foldedWithATail(int n, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Eigen::MatrixXd x(n, 3);
+  for (int i = 0; i < n; ++i) {
+    // One row in ten is a beam beside a persistent obstacle: larger in all three at once.
+    const double tail = u(rng) < 0.1 ? 4.0 : 1.0;
+    x.row(i) << tail * std::abs(normal(rng)), tail * std::abs(normal(rng)), tail * normal(rng);
+  }
+  return x;
+}
+
+TEST(SvddSelection, MirroredDeviationsKeepTheOriginInsideAWideKernel) {
+  // With a wide kernel the boundary is close to the smallest ball around the samples; on folded deviations
+  // that ball is centred out in the positive quadrant and its surface runs through the pile of samples at 0,
+  // the most floor-like values. Trained on their mirror images as well, 0 is the centre.
+  const Eigen::MatrixXd x = foldedWithATail(5000, 21);
+  const std::vector<uint8_t> nonnegative = {1, 1, 0}, mirrored = {1, 1, 0};
+  SvddSelectionConfig c = smallConfig();
+  c.gammas = {0.02};
+  c.nus = {0.001};
+  auto plain = selectSvdd(x, nonnegative, c);
+  auto mirror = selectSvdd(x, nonnegative, c, mirrored);
+  ASSERT_TRUE(plain && mirror);
+  const double origin[3] = {0.0, 0.0, 0.0}, near[3] = {0.1, 0.05, 0.2};
+  EXPECT_LT(plain->model->score(origin), 0.0);
+  EXPECT_GT(mirror->model->score(origin), 0.0);
+  EXPECT_GT(mirror->model->score(near), 0.0);
+  // Held-out rows are scored as given: the acceptance is that of the samples, not of their images, and it
+  // stays of the same order (half the tail rows are now on the mirror side, so it may be lower).
+  EXPECT_GT(mirror->chosen.acceptance, 0.95) << formatCvTable(*mirror);
+  // Far out it is still a boundary: a point beyond every sample in both folded features is rejected.
+  const double far[3] = {8.0, 30.0, 0.0};
+  EXPECT_LT(mirror->model->score(far), 0.0);
+}
+
 TEST(SvddSelection, RefusesBadInput) {
   const Eigen::MatrixXd x = timeOrdered(100, 5);
   SvddSelectionConfig c = smallConfig();
@@ -205,6 +244,10 @@ TEST(SvddSelection, RefusesBadInput) {
   bad.gammas = {0.0};
   EXPECT_EQ(selectSvdd(x, kFlags, bad).status().code(), StatusCode::BadInput);
   EXPECT_TRUE(selectSvdd(x.topRows(10), kFlags, c));
+  // Mirrored flags: one per feature, and only on a nonnegative one (a signed feature has no fold).
+  EXPECT_EQ(selectSvdd(x, kFlags, c, {1}).status().code(), StatusCode::BadInput);
+  EXPECT_EQ(selectSvdd(x, kFlags, c, {0, 1}).status().code(), StatusCode::BadInput);
+  EXPECT_TRUE(selectSvdd(x, kFlags, c, {1, 0}));
 }
 
 TEST(FeatureBox, SpansTheQuantilesWidenedOnTheFaces) {

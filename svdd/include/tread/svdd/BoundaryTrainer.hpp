@@ -23,6 +23,9 @@ struct BoundaryTrainingConfig {
   std::vector<std::string> single_scan_features = {"residual", "step"};
   int64_t subsample = 5000;   ///< samples per model after seeded subsampling
   int64_t min_samples = 500;  ///< fewer samples: that model is not trained (and the manifest says why)
+  /// Train on the mirror images of the folded deviations as well (FeatureScaler::isFoldedDeviation; yaml
+  /// selection.mirror_deviations): doc/svdd.md, "Mirrored deviations".
+  bool mirror_deviations = true;
   SvddSelectionConfig selection;
 };
 

@@ -42,6 +42,11 @@ class FeatureScaler {
   static bool acceptsTransform(const std::string& name, FeatureTransform transform);
   /// d, r, step, score are >= 0; residual is a signed height [m].
   static bool isNonnegative(const std::string& name);
+  /// d, r and score are folded deviations: sqrt(d) = |z - mu| / s and sqrt(r) = |e - m| / s are magnitudes of
+  /// one signed deviation whose distribution is centred on 0, and score = sqrt(|e| h) carries |e| as a
+  /// factor. step, the largest of many height differences, is a range: even on a flat floor its values sit
+  /// away from 0, so it has no mirror image. residual is signed already.
+  static bool isFoldedDeviation(const std::string& name);
 
   /// Fits the scales. raw: rows = samples, cols = features in `names` order. scale = 1.4826 * MAD (about the
   /// median) of the transformed values; if a feature's MAD is 0 but it is not constant (more than half the
@@ -61,6 +66,8 @@ class FeatureScaler {
   std::vector<std::string> names() const;
   /// The nonnegative flags in feature order (what FeatureBox and selectSvdd take).
   std::vector<uint8_t> nonnegativeFlags() const;
+  /// The isFoldedDeviation flags in feature order (what selectSvdd mirrors).
+  std::vector<uint8_t> foldedDeviationFlags() const;
 
   /// y_k = t_k(x_k) / s_k for one sample of dimension() values. Sqrt of a negative (rounding) gives 0.
   void apply(const double* raw, double* scaled) const;
