@@ -4,6 +4,8 @@ imu:
                           # the support plane follows the terrain's slope, the IMU follows gravity
   time_constant: 1.0      # [s] of the running mean removed in highpass mode (> 0)
   max_age: 1.0            # [s] an attitude older than this at a scan is dropped: the scan is projected level
+  gyro_propagation: true  # past the newest IMU message (the last beams of a sweep), carry the attitude on with
+                          # its roll and pitch rates instead of holding it (at most 0.1 s)
 stamps:
   latency: 0.0            # [s] subtracted from every header stamp; the header stamp is the first beam's time
   zero_uses_log_time: true  # a 0 header stamp (driver without a clock) takes the message's log time

@@ -16,6 +16,8 @@ namespace {
 constexpr int64_t kNsPerS = 1'000'000'000;
 /// Attitudes kept for interpolation at beam times: a scan lasts at most a few hundred ms.
 constexpr int64_t kAttitudeHistoryNs = 2 * kNsPerS;
+/// Longest time the gyro carries an attitude past the newest IMU message [s]: a sweep lasts 10-100 ms.
+constexpr double kMaxGyroPropagationS = 0.1;
 constexpr size_t kMaxAttitudes = 4096;
 
 int64_t secondsToNs(double s) {
@@ -77,7 +79,9 @@ void ScanPipeline::onImu(const ImuSample& imu) {
     a = Attitude{a.roll - imu_mean_->roll, a.pitch - imu_mean_->pitch};
   }
   if (!attitudes_.empty() && imu.stamp_ns < attitudes_.back().stamp_ns) attitudes_.clear();
-  attitudes_.push_back({imu.stamp_ns, a});
+  // Small-angle Euler rates: roll' = w_x and pitch' = w_y up to tan(pitch) w_z and sin(roll) w_z, which on a
+  // 4 degree slope turning at 1 rad/s move the attitude by under 1 mrad over a sweep.
+  attitudes_.push_back({imu.stamp_ns, a, imu.angular_velocity.head<2>()});
   while (attitudes_.size() > kMaxAttitudes ||
          (attitudes_.size() > 1 && imu.stamp_ns - attitudes_.front().stamp_ns > kAttitudeHistoryNs))
     attitudes_.pop_front();
@@ -87,8 +91,13 @@ std::optional<Attitude> ScanPipeline::attitudeAt(int64_t t) const {
   if (attitudes_.empty()) return std::nullopt;
   const int64_t max_age = secondsToNs(config_.imu.max_age);
   if (t >= attitudes_.back().stamp_ns) {
-    if (t - attitudes_.back().stamp_ns > max_age) return std::nullopt;
-    return attitudes_.back().attitude;
+    const TimedAttitude& last = attitudes_.back();
+    if (t - last.stamp_ns > max_age) return std::nullopt;
+    if (!config_.imu.gyro_propagation) return last.attitude;
+    // Carried on with the gyro over at most one sweep's worth of time: further out a constant rate is no
+    // better a guess than a constant attitude.
+    const double dt = std::min(1e-9 * static_cast<double>(t - last.stamp_ns), kMaxGyroPropagationS);
+    return Attitude{last.attitude.roll + last.rate.x() * dt, last.attitude.pitch + last.rate.y() * dt};
   }
   if (t <= attitudes_.front().stamp_ns) return attitudes_.front().attitude;
   auto it = std::upper_bound(attitudes_.begin(), attitudes_.end(), t,
@@ -157,8 +166,11 @@ Status ScanPipeline::onScan(const LaserScan& scan, ScanResult& out, int64_t log_
   AttitudeSweep sweep;
   if (config_.imu.mode != ImuMode::Off) {
     sweep.start = attitudeAt(stamp);
-    // Past the newest IMU message the attitude is held: no sweep (and no rounding of an identical pair).
-    if (duration > 0.0 && !attitudes_.empty() && end_ns <= attitudes_.back().stamp_ns)
+    // Past the newest IMU message the attitude is carried on with the gyro (gyro_propagation), which is
+    // linear in time, so the projector's interpolation from start to end is exact for it; otherwise it is
+    // held: no sweep (and no rounding of an identical pair).
+    if (duration > 0.0 && !attitudes_.empty() &&
+        (config_.imu.gyro_propagation || end_ns <= attitudes_.back().stamp_ns))
       sweep.end = attitudeAt(end_ns);
     sweep.duration_s = duration;
     if (!sweep.end) sweep.duration_s = 0.0;

@@ -13,6 +13,7 @@ Status readImu(YamlMapReader r, ImuPolicy& p) {
   p.mode = mode == "off" ? ImuMode::Off : mode == "raw" ? ImuMode::Raw : ImuMode::Highpass;
   p.time_constant = r.getDouble("time_constant", p.time_constant, positiveRange(3600.0));
   p.max_age = r.getDouble("max_age", p.max_age, kSeconds);
+  p.gyro_propagation = r.getBool("gyro_propagation", p.gyro_propagation);
   return r.finish();
 }
 

@@ -16,6 +16,7 @@ const char* const kEveryKey = R"(imu:
   mode: raw
   time_constant: 2.5
   max_age: 0.3
+  gyro_propagation: false
 stamps:
   latency: 0.015
   zero_uses_log_time: false
@@ -35,6 +36,7 @@ TEST(ScanPipelineConfigFile, TheShippedConfigHoldsTheDefaults) {
   EXPECT_EQ(c->imu.mode, d.imu.mode);
   EXPECT_EQ(c->imu.time_constant, d.imu.time_constant);
   EXPECT_EQ(c->imu.max_age, d.imu.max_age);
+  EXPECT_EQ(c->imu.gyro_propagation, d.imu.gyro_propagation);
   EXPECT_EQ(c->stamps.latency, d.stamps.latency);
   EXPECT_EQ(c->stamps.zero_uses_log_time, d.stamps.zero_uses_log_time);
   EXPECT_EQ(c->stamps.repeated, d.stamps.repeated);
@@ -55,6 +57,7 @@ TEST(ScanPipelineConfigFile, EveryKeyIsReadAndTheFeaturesAreKept) {
   EXPECT_EQ(c->imu.mode, ImuMode::Raw);
   EXPECT_DOUBLE_EQ(c->imu.time_constant, 2.5);
   EXPECT_DOUBLE_EQ(c->imu.max_age, 0.3);
+  EXPECT_FALSE(c->imu.gyro_propagation);
   EXPECT_DOUBLE_EQ(c->stamps.latency, 0.015);
   EXPECT_FALSE(c->stamps.zero_uses_log_time);
   EXPECT_EQ(c->stamps.repeated, RepeatedStamp::Skip);

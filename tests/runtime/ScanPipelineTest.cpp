@@ -176,6 +176,40 @@ TEST(ScanPipeline, HighpassImuRemovesASlopeButKeepsVibration) {
   EXPECT_NEAR(heightAt(ImuMode::Off, 0.1, 0.02), 0.0, 1e-6);
 }
 
+TEST(ScanPipeline, TheGyroCarriesTheAttitudeAcrossTheSweep) {
+  // The IMU's newest message is at the scan's first beam, pitching at 0.5 rad/s; beam k fires k * 0.1 ms
+  // later, so it sees the pitch 0.5 * k * 1e-4 rad, and a level sensor's hit 2 m out at angle a drops by
+  // 2 cos(a) sin(pitch). Held (gyro_propagation off), every beam sees the first beam's attitude, 0.
+  const SensorModel sensor = SensorModel::planar("s", -0.5, 0.01, 101);
+  LaserScan scan;
+  scan.angle_min = -0.5f;
+  scan.angle_increment = 0.01f;
+  scan.time_increment = 1e-4f;
+  scan.range_max = 10.0f;
+  scan.ranges.assign(101, 2.0f);
+  scan.stamp_ns = 1'000'000'000;
+  for (bool gyro : {true, false}) {
+    ScanPipelineConfig cfg;
+    cfg.imu.mode = ImuMode::Raw;
+    cfg.imu.gyro_propagation = gyro;
+    cfg.compute_features = false;
+    ScanPipeline p(sensor, cfg);
+    ImuSample imu;
+    imu.stamp_ns = scan.stamp_ns;
+    imu.attitude = Attitude{0.0, 0.0};
+    imu.angular_velocity = Eigen::Vector3d(0.0, 0.5, 0.0);
+    p.onImu(imu);
+    ScanResult r;
+    ASSERT_TRUE(p.onScan(scan, r));
+    for (int k : {0, 50, 100}) {
+      const double a = -0.5 + 0.01 * k;
+      const double pitch = gyro ? 0.5 * k * 1e-4 : 0.0;
+      EXPECT_NEAR(r.points.height[static_cast<size_t>(k)], -2.0 * std::cos(a) * std::sin(pitch), 2e-5)
+          << "beam " << k << (gyro ? " with" : " without") << " the gyro";
+    }
+  }
+}
+
 TEST(ScanPipeline, StaleImuIsNotUsed) {
   const SensorModel sensor = SensorModel::planar("s", -0.5, 0.01, 101);
   ScanPipelineConfig cfg;

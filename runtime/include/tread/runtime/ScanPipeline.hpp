@@ -135,6 +135,7 @@ class ScanPipeline {
   struct TimedAttitude {
     int64_t stamp_ns = 0;
     Attitude attitude;
+    Eigen::Vector2d rate = Eigen::Vector2d::Zero();  ///< roll and pitch rates [rad/s] (the gyro's x and y)
   };
 
   Status acceptStamp(int64_t stamp_ns, ScanResult& out);

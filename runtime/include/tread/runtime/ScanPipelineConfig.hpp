@@ -25,6 +25,12 @@ struct ImuPolicy {
   double time_constant = 1.0;  ///< [s] of the running mean removed in highpass mode
   /// An attitude older than this (no valid IMU message since) is dropped: the scan is projected level [s].
   double max_age = 1.0;
+  /// Past the newest IMU message, carry the attitude on with that message's roll and pitch rates (the gyro)
+  /// instead of holding it. A scan's header stamp is its first beam and the sweep lasts 10-30 ms, so the
+  /// last beams fire after the newest IMU message a bag or a node has seen; chassis vibration at 7-17 Hz
+  /// turns a held attitude into a height error of several millimetres per metre of reach there
+  /// (doc/pipeline.md, "Attitude across the sweep").
+  bool gyro_propagation = true;
 };
 
 /// What to do with a scan whose stamp does not advance.
