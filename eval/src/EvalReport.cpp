@@ -133,6 +133,21 @@ std::string EvalReport::text() const {
             if (it == r.by_type.end()) return std::string("-");
             return ratioCell(it->second.specificity(), it->second.tn, it->second.tn + it->second.fp);
           }));
+  std::set<int> surfaces;
+  for (const auto& r : results_)
+    for (const auto& [ty, c] : r.by_surface)
+      if (ty != 0) surfaces.insert(ty);
+  if (!surfaces.empty()) {  // only the simulator's truth names what a traversable beam hit
+    t.heading("recall by surface hit (traversable beams kept / all, with a known prediction)");
+    surfaces.insert(0);
+    for (int ty : surfaces)
+      t.row("  " + (ty == 0 ? std::string("open floor") : "top of " + truth_->typeName(ty)),
+            each([&](const EvalResult& r) {
+              auto it = r.by_surface.find(ty);
+              if (it == r.by_surface.end()) return std::string("-");
+              return ratioCell(it->second.recall(), it->second.tp, it->second.tp + it->second.fn);
+            }));
+  }
   if (!truth_->material_names.empty()) {
     t.heading("recall by material hit (traversable beams kept / all, with a known prediction)");
     std::set<int> mats;
@@ -194,6 +209,14 @@ std::string EvalReport::json() const {
       s << (first ? "\n" : ",\n") << "       {\"type\": " << ty
         << ", \"name\": " << jsonString(truth_->typeName(ty)) << ", \"confusion\": " << confusionJson(c)
         << "}";
+      first = false;
+    }
+    s << "],\n     \"by_surface\": [";
+    first = true;
+    for (const auto& [ty, c] : r.by_surface) {
+      s << (first ? "\n" : ",\n") << "       {\"type\": " << ty << ", \"name\": "
+        << jsonString(ty == 0 ? std::string("open floor") : truth_->typeName(ty))
+        << ", \"confusion\": " << confusionJson(c) << "}";
       first = false;
     }
     s << "],\n     \"by_material\": [";

@@ -93,6 +93,7 @@ Expected<EvalResult> Evaluator::evaluate(const Predictions& pred, const std::str
       const auto pl = static_cast<PredictedLabel>(ps.label[b]);
       r.pooled.add(tc, pl);
       if (!ts.material.empty()) r.by_material[ts.material[b]].add(tc, pl);
+      if (tc == TruthLabel::Traversable && b < ts.type.size()) r.by_surface[ts.type[b]].add(tc, pl);
       if (tc == TruthLabel::Obstacle) {
         r.by_type[ts.type[b]].add(tc, pl);
         const float h = ts.height[b];

@@ -7,6 +7,23 @@
 namespace tread {
 namespace {
 
+TEST(Evaluator, TraversableTopsOfRaisedPiecesAreCountedBySurface) {
+  // Beam 0 is the open floor, beam 1 the traversable top of a box (wider than the footprint), rejected.
+  TruthSet t = test::smallTruth(2);
+  for (TruthScan& s : t.scans) {
+    s.cls = {0, 0, 1, 2};
+    s.type = {0, 1, 2, 0};
+  }
+  const Predictions p = test::smallPredictions(2, {0, 1, 1, 2}, {1.0f, -1.0f, -0.5f, std::nanf("")}, "svdd");
+  auto r = Evaluator::evaluate(p, "pred.tbt", t);
+  ASSERT_TRUE(r) << r.status().message();
+  ASSERT_EQ(r->by_surface.size(), 2u);
+  EXPECT_DOUBLE_EQ(r->by_surface.at(0).recall(), 1.0);
+  EXPECT_EQ(r->by_surface.at(1).fn, 2);
+  EXPECT_DOUBLE_EQ(r->by_surface.at(1).recall(), 0.0);
+  EXPECT_EQ(r->by_type.count(1), 0u) << "a traversable top is no obstacle of its type";
+}
+
 TEST(Evaluator, CountsPooledPerTypeAndPerHeight) {
   const TruthSet t = test::smallTruth(3);
   // beam 0 trav -> trav, beam 1 box -> obstacle, beam 2 stairs -> traversable (missed), beam 3 no return.
@@ -24,6 +41,10 @@ TEST(Evaluator, CountsPooledPerTypeAndPerHeight) {
   EXPECT_DOUBLE_EQ(r->pooled.specificity(), 0.5);
   EXPECT_DOUBLE_EQ(r->by_type.at(1).specificity(), 1.0);
   EXPECT_DOUBLE_EQ(r->by_type.at(2).specificity(), 0.0);
+  // Traversable beams by what they hit: beam 0, the open floor, kept in every scan; obstacles never counted.
+  ASSERT_EQ(r->by_surface.size(), 1u);
+  EXPECT_EQ(r->by_surface.at(0).tp, 3);
+  EXPECT_EQ(r->by_surface.at(0).obstacles(), 0);
   const auto& bins = Evaluator::heightBins();
   for (size_t b = 0; b < bins.size(); ++b) {
     if (bins[b].name == "height 2-4 cm") {

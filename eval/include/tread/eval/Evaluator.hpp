@@ -41,6 +41,9 @@ struct EvalResult {
   std::string pred_file;
   Confusion pooled;
   std::map<int, Confusion> by_type;      ///< truth obstacle beams by obstacle type
+  /// Truth traversable beams by what they hit (the truth's obstacle_type column: 0 the open floor, else the
+  /// top of a curb, box, ramp, ... that the truth calls traversable, e.g. wider than the footprint)
+  std::map<int, Confusion> by_surface;
   std::map<int, Confusion> by_material;  ///< all scored beams by the material hit (simulator truth)
   std::vector<Confusion>
       by_height;  ///< truth obstacle beams by Evaluator::heightBins(), last = height unknown
