@@ -42,6 +42,7 @@ struct Fixture {
   tread::FeatureScaler scaler;
   Eigen::MatrixXd scaled;
   std::vector<uint8_t> flags;
+  std::vector<uint8_t> mirrored;  ///< what tread train mirrors (the folded deviations)
 };
 
 const Fixture& fixture() {
@@ -51,6 +52,7 @@ const Fixture& fixture() {
     x.scaler = tread::FeatureScaler::fit({"d", "r"}, raw).value();
     x.scaled = x.scaler.apply(raw);
     x.flags = x.scaler.nonnegativeFlags();
+    x.mirrored = x.scaler.foldedDeviationFlags();
     return x;
   }();
   return f;
@@ -61,7 +63,7 @@ void BM_SelectSvdd(benchmark::State& state) {
   tread::SvddSelectionConfig config;  // the default grid
   config.threads = 2;
   for (auto _ : state) {
-    auto sel = tread::selectSvdd(f.scaled, f.flags, config);
+    auto sel = tread::selectSvdd(f.scaled, f.flags, config, f.mirrored);
     if (!sel) state.SkipWithError(sel.status().message().c_str());
     benchmark::DoNotOptimize(sel);
   }
@@ -82,7 +84,7 @@ const ScanFixture& scanFixture() {
   static const ScanFixture s = [] {
     const Fixture& f = fixture();
     ScanFixture x;
-    auto sel = tread::selectSvdd(f.scaled, f.flags).value();
+    auto sel = tread::selectSvdd(f.scaled, f.flags, {}, f.mirrored).value();
     x.model = sel.model;
     x.table = tread::DecisionTable::build(x.model, sel.box);
     x.beams = rawSamples(kScanBeams, 7);
