@@ -14,6 +14,7 @@
 #include "tread/io/OutputPath.hpp"
 #include "tread/runtime/BoundaryPicker.hpp"
 #include "tread/svdd/BoundaryManifest.hpp"
+#include "tread/svdd/FeatureScaler.hpp"
 
 namespace tread::app {
 namespace {
@@ -33,7 +34,7 @@ void modelJson(JsonWriter& j, const BoundaryModelEntry& e, bool with_cv) {
   j.endArray();
   j.field("gamma", e.gamma).field("nu", e.nu).field("radius_squared", e.radius_squared);
   j.field("support_vectors", e.support_vectors).field("samples_used", e.samples_used);
-  j.field("criterion_met", e.criterion_met);
+  j.field("criterion_met", e.criterion_met).field("mirror_deviations", e.mirror_deviations);
   if (with_cv) {
     j.key("cv").beginArray();
     for (const SvddCvCell& c : e.cv) {
@@ -76,10 +77,15 @@ void printAcceptanceRow(const std::string& terrain, const char* model, const Acc
 
 std::string modelLine(const BoundaryModelEntry& e) {
   if (!e.present) return "absent (" + e.absent_reason + ")";
-  std::string f;
-  for (const FeatureScale& s : e.scales) f += (f.empty() ? "" : ",") + s.name;
+  std::string f, mirrored;
+  for (const FeatureScale& s : e.scales) {
+    f += (f.empty() ? "" : ",") + s.name;
+    if (e.mirror_deviations && FeatureScaler::isFoldedDeviation(s.name))
+      mirrored += (mirrored.empty() ? "" : ",") + s.name;
+  }
   return "[" + f + "] gamma " + std::to_string(e.gamma) + " nu " + std::to_string(e.nu) + ", " +
-         std::to_string(e.support_vectors) + " SVs" + (e.criterion_met ? "" : ", criterion not met");
+         std::to_string(e.support_vectors) + " SVs" + (e.criterion_met ? "" : ", criterion not met") +
+         (mirrored.empty() ? "" : ", trained mirrored in [" + mirrored + "]");
 }
 
 class BoundariesCommand : public Command {

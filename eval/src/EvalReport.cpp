@@ -214,8 +214,8 @@ std::string EvalReport::json() const {
     s << "],\n     \"by_surface\": [";
     first = true;
     for (const auto& [ty, c] : r.by_surface) {
-      s << (first ? "\n" : ",\n") << "       {\"type\": " << ty << ", \"name\": "
-        << jsonString(ty == 0 ? std::string("open floor") : truth_->typeName(ty))
+      s << (first ? "\n" : ",\n") << "       {\"type\": " << ty
+        << ", \"name\": " << jsonString(ty == 0 ? std::string("open floor") : truth_->typeName(ty))
         << ", \"confusion\": " << confusionJson(c) << "}";
       first = false;
     }

@@ -112,8 +112,9 @@ Expected<ModelResult> trainModel(const SampleSet& set, int material, BoundaryKin
   const Eigen::MatrixXd raw = featureMatrix(set, rows, *columns);
   auto scaler = FeatureScaler::fit(names, raw);
   if (!scaler) return Status::badInput(std::string(kind_name) + " model: " + scaler.status().message());
-  auto selection = selectSvdd(scaler->apply(raw), scaler->nonnegativeFlags(), cfg.selection,
-                              cfg.mirror_deviations ? scaler->foldedDeviationFlags() : std::vector<uint8_t>{});
+  auto selection =
+      selectSvdd(scaler->apply(raw), scaler->nonnegativeFlags(), cfg.selection,
+                 cfg.mirror_deviations ? scaler->foldedDeviationFlags() : std::vector<uint8_t>{});
   if (!selection) return Status::badInput(std::string(kind_name) + " model: " + selection.status().message());
   BoundaryModelEntry& e = out.entry;
   e.present = true;

@@ -64,6 +64,8 @@ TEST(TrainCommand, TrainsListsShowsPlotsAndRemoves) {
   const test::RunResult show = test::runTread("boundaries show" + key_args);
   ASSERT_EQ(show.exit_code, 0) << show.err;
   EXPECT_NE(show.out.find("<- chosen"), std::string::npos) << show.out;
+  // The moving model [d, score, residual] was trained on the mirror images of its folded deviations.
+  EXPECT_NE(show.out.find("trained mirrored in [d,score]"), std::string::npos) << show.out;
   const std::string png = (f.tmp / "b.png").string();
   const test::RunResult plot = test::runTread(
       "plot-boundary --store " + test::shellQuote(f.store) + " --robot " + test::shellQuote(f.robot) +

@@ -67,13 +67,14 @@ struct SvddSelection {
 /// other row, in time order, is trained on with those coordinates negated, so that 0, the centre of the
 /// signed deviation, is the centre of the data and not a face of it (doc/svdd.md, "Mirrored deviations");
 /// held-out rows and the volume box stay as given, since they are what the runtime scores. A cell's folds run
-/// in order and stop once it can no longer reach min_acceptance (unless
-/// no cell passes; then every fold runs, so the fallback compares full acceptances).
-/// @return BadInput for fewer rows than 2 * folds, folds < 2, a NaN/inf value, empty grids, a flag count
-/// other
-///   than the column count, or a grid value libsvm cannot take (gamma <= 0, nu outside (0, 1]).
+/// in order and stop once it can no longer reach min_acceptance (unless no cell passes; then every fold runs,
+/// so the fallback compares full acceptances).
+/// @return BadInput for fewer rows than 2 * folds, folds < 2, a NaN/inf value, empty grids, a flag count other
+///   than the column count, a mirrored flag on a signed feature, or a grid value libsvm cannot take
+///   (gamma <= 0, nu outside (0, 1]).
 Expected<SvddSelection> selectSvdd(const Eigen::MatrixXd& scaled, const std::vector<uint8_t>& nonnegative,
-                                   const SvddSelectionConfig& config = {}, std::vector<uint8_t> mirrored = {});
+                                   const SvddSelectionConfig& config = {},
+                                   std::vector<uint8_t> mirrored = {});
 
 /// The CV table as text lines: gamma, nu, acceptance, held-out, folds, volume +- se, face, SVs, eligible,
 /// chosen mark.
