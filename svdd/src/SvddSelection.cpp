@@ -166,9 +166,9 @@ bool canStillPass(int64_t rejected, Eigen::Index rows, double min_acceptance) {
   return static_cast<double>(rows - rejected) / static_cast<double>(rows) >= min_acceptance;
 }
 
-/// The rows the models are trained on: `scaled`, with every odd row's nonnegative coordinates negated when
-/// config.mirror_magnitudes (SvddSelectionConfig says why). Odd rows, so every contiguous fold keeps half of
-/// its rows on each side.
+/// The rows the models are trained on: `scaled`, with every odd row's `mirrored` coordinates (the folded
+/// deviations; selectSvdd's comment says why) negated. Odd rows, so every contiguous fold keeps half of its
+/// rows on each side.
 RowMatrix trainingRows(const RowMatrix& scaled, const std::vector<uint8_t>& mirrored) {
   RowMatrix rows = scaled;
   for (Eigen::Index i = 1; i < rows.rows(); i += 2)
