@@ -26,6 +26,11 @@ std::string ratioCell(double v, int64_t num, int64_t den) {
   return fixed(v) + " (" + std::to_string(num) + "/" + std::to_string(den) + ")";
 }
 
+/// What a traversable beam of by_surface hit: obstacle type 0 is the open floor.
+std::string surfaceName(const TruthSet& truth, int type) {
+  return type == 0 ? std::string("open floor") : truth.typeName(type);
+}
+
 std::string jsonNumber(double v) {
   if (!std::isfinite(v)) return "null";
   std::ostringstream s;
@@ -141,7 +146,7 @@ std::string EvalReport::text() const {
     t.heading("recall by surface hit (traversable beams kept / all, with a known prediction)");
     surfaces.insert(0);
     for (int ty : surfaces)
-      t.row("  " + (ty == 0 ? std::string("open floor") : "top of " + truth_->typeName(ty)),
+      t.row("  " + (ty == 0 ? "" : std::string("top of ")) + surfaceName(*truth_, ty),
             each([&](const EvalResult& r) {
               auto it = r.by_surface.find(ty);
               if (it == r.by_surface.end()) return std::string("-");
@@ -215,8 +220,8 @@ std::string EvalReport::json() const {
     first = true;
     for (const auto& [ty, c] : r.by_surface) {
       s << (first ? "\n" : ",\n") << "       {\"type\": " << ty
-        << ", \"name\": " << jsonString(ty == 0 ? std::string("open floor") : truth_->typeName(ty))
-        << ", \"confusion\": " << confusionJson(c) << "}";
+        << ", \"name\": " << jsonString(surfaceName(*truth_, ty)) << ", \"confusion\": " << confusionJson(c)
+        << "}";
       first = false;
     }
     s << "],\n     \"by_material\": [";

@@ -80,7 +80,8 @@ void ScanPipeline::onImu(const ImuSample& imu) {
   }
   if (!attitudes_.empty() && imu.stamp_ns < attitudes_.back().stamp_ns) attitudes_.clear();
   // Small-angle Euler rates: roll' = w_x and pitch' = w_y up to tan(pitch) w_z and sin(roll) w_z, which on a
-  // 4 degree slope turning at 1 rad/s move the attitude by under 1 mrad over a sweep.
+  // 4 degree slope turning at 1 rad/s move the attitude by about 1 mrad (0.07 x 1 rad/s x 15 ms) over a
+  // sweep.
   attitudes_.push_back({imu.stamp_ns, a, imu.angular_velocity.head<2>()});
   while (attitudes_.size() > kMaxAttitudes ||
          (attitudes_.size() > 1 && imu.stamp_ns - attitudes_.front().stamp_ns > kAttitudeHistoryNs))

@@ -112,9 +112,9 @@ Expected<ModelResult> trainModel(const SampleSet& set, int material, BoundaryKin
   const Eigen::MatrixXd raw = featureMatrix(set, rows, *columns);
   auto scaler = FeatureScaler::fit(names, raw);
   if (!scaler) return Status::badInput(std::string(kind_name) + " model: " + scaler.status().message());
-  auto selection =
-      selectSvdd(scaler->apply(raw), scaler->nonnegativeFlags(), cfg.selection,
-                 cfg.mirror_deviations ? scaler->foldedDeviationFlags() : std::vector<uint8_t>{});
+  const std::vector<uint8_t> mirrored =
+      cfg.mirror_deviations ? scaler->foldedDeviationFlags() : std::vector<uint8_t>{};
+  auto selection = selectSvdd(scaler->apply(raw), scaler->nonnegativeFlags(), cfg.selection, mirrored);
   if (!selection) return Status::badInput(std::string(kind_name) + " model: " + selection.status().message());
   BoundaryModelEntry& e = out.entry;
   e.present = true;
@@ -129,7 +129,8 @@ Expected<ModelResult> trainModel(const SampleSet& set, int material, BoundaryKin
   e.sum_coefficients = m.sumCoefficients();
   e.support_vectors = m.supportVectorCount();
   e.criterion_met = selection->criterion_met;
-  e.mirror_deviations = cfg.mirror_deviations;
+  // Recorded only where a feature was mirrored: [residual, step] has no folded deviation.
+  e.mirror_deviations = std::find(mirrored.begin(), mirrored.end(), 1) != mirrored.end();
   e.warnings = selection->warnings;
   e.box_lower.assign(selection->box.lower.data(), selection->box.lower.data() + selection->box.lower.size());
   e.box_upper.assign(selection->box.upper.data(), selection->box.upper.data() + selection->box.upper.size());

@@ -51,7 +51,7 @@ void runParallel(int tasks, int threads, const std::function<void(int)>& fn) {
 }
 
 Status validate(const RowMatrix& scaled, const std::vector<uint8_t>& nonnegative,
-                const SvddSelectionConfig& c) {
+                const std::vector<uint8_t>& mirrored, const SvddSelectionConfig& c) {
   if (c.gammas.empty() || c.nus.empty()) return Status::badInput("the (gamma, nu) grid is empty");
   for (double g : c.gammas)
     if (!std::isfinite(g) || !(g > 0.0))
@@ -68,6 +68,12 @@ Status validate(const RowMatrix& scaled, const std::vector<uint8_t>& nonnegative
   if (nonnegative.size() != static_cast<size_t>(scaled.cols()))
     return Status::badInput(std::to_string(nonnegative.size()) + " nonnegative flags for " +
                             std::to_string(scaled.cols()) + " features");
+  if (!mirrored.empty() && mirrored.size() != nonnegative.size())
+    return Status::badInput(std::to_string(mirrored.size()) + " mirrored flags for " +
+                            std::to_string(scaled.cols()) + " features");
+  for (size_t k = 0; k < mirrored.size(); ++k)
+    if (mirrored[k] && !nonnegative[k])
+      return Status::badInput("feature " + std::to_string(k) + " is mirrored but not nonnegative");
   if (c.volume_points < 1) return Status::badInput("volume_points must be >= 1");
   return Status::ok();
 }
@@ -169,7 +175,7 @@ bool canStillPass(int64_t rejected, Eigen::Index rows, double min_acceptance) {
 /// The rows the models are trained on: `scaled`, with every odd row's `mirrored` coordinates (the folded
 /// deviations; selectSvdd's comment says why) negated. Odd rows, so every contiguous fold keeps half of its
 /// rows on each side.
-RowMatrix trainingRows(const RowMatrix& scaled, const std::vector<uint8_t>& mirrored) {
+RowMatrix mirroredRows(const RowMatrix& scaled, const std::vector<uint8_t>& mirrored) {
   RowMatrix rows = scaled;
   for (Eigen::Index i = 1; i < rows.rows(); i += 2)
     for (Eigen::Index k = 0; k < rows.cols(); ++k)
@@ -273,20 +279,16 @@ int chooseCell(const SvddSelectionConfig& config, SvddSelection& sel) {
 }  // namespace
 
 Expected<SvddSelection> selectSvdd(const Eigen::MatrixXd& scaled, const std::vector<uint8_t>& nonnegative,
-                                   const SvddSelectionConfig& config, std::vector<uint8_t> mirrored) {
-  if (Status s = validate(scaled, nonnegative, config); !s) return s;
-  if (mirrored.empty()) mirrored.assign(static_cast<size_t>(scaled.cols()), 0);
-  if (mirrored.size() != static_cast<size_t>(scaled.cols()))
-    return Status::badInput(std::to_string(mirrored.size()) + " mirrored flags for " +
-                            std::to_string(scaled.cols()) + " features");
-  for (size_t k = 0; k < mirrored.size(); ++k)
-    if (mirrored[k] && !nonnegative[k])
-      return Status::badInput("feature " + std::to_string(k) + " is mirrored but not nonnegative");
+                                   const SvddSelectionConfig& config, const std::vector<uint8_t>& mirrored) {
+  if (Status s = validate(scaled, nonnegative, mirrored, config); !s) return s;
   SvddSelection sel;
   sel.box = FeatureBox::fromSamples(scaled, nonnegative, config.box_quantile, config.box_widen);
   for (double g : config.gammas)
     for (double nu : config.nus) sel.table.push_back(SvddCvCell{.gamma = g, .nu = nu});
-  const RowMatrix trained = trainingRows(scaled, mirrored);
+  // Without a mirrored feature the models train on the rows as given: no copy.
+  const bool any_mirrored = std::find(mirrored.begin(), mirrored.end(), 1) != mirrored.end();
+  const RowMatrix mirrored_copy = any_mirrored ? mirroredRows(scaled, mirrored) : RowMatrix();
+  const RowMatrix& trained = any_mirrored ? mirrored_copy : scaled;
   const SelectionRows data{scaled, trained};
   sel.warnings = crossValidate(data, config, sel.table, true);
   const bool enough_heldout = scaled.rows() >= config.min_heldout;

@@ -61,9 +61,9 @@ TEST(SvddHallAccuracy, TheMovingModelMeetsThePerBeamTargets) {
   ASSERT_TRUE(high) << "no >= 5 sigma_h bin";
   const double specificity = high["specificity"].as<double>();
   const int64_t obstacles = high["tn"].as<int64_t>() + high["fp"].as<int64_t>();
-  // 0.9977 and 0.9884 (20,833 obstacle beams) when this test was written (doc/svdd.md, seed 1); the issue's
-  // targets are 0.995 and 0.98. The traversable beams are ~139,000, so one standard error of the recall is
-  // 0.00015.
+  // 0.9988 and 0.9910 (20,833 obstacle beams) at 1d8a12c (doc/svdd.md, seed 1; 0.9977 and 0.9884 when this
+  // test was written); the targets are 0.995 and 0.98. The traversable beams are ~139,000, so one
+  // standard error of the recall is 0.00015.
   EXPECT_GE(recall, 0.995);
   EXPECT_GE(specificity, 0.98);
   EXPECT_GT(obstacles, 10000);

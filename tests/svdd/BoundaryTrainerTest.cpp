@@ -66,6 +66,8 @@ TEST_F(TrainedBoundaryFixture, BothModelsAreTrainedAndAcceptTheFloorTheyCameFrom
   // The manifest says the folded deviations were mirrored in training, and says it after a round trip.
   EXPECT_TRUE(trained_.manifest.moving.mirror_deviations);
   EXPECT_TRUE(b->manifest().moving.mirror_deviations);
+  // [residual, step] has no folded deviation, so nothing of it was mirrored and the manifest says so.
+  EXPECT_FALSE(trained_.manifest.single_scan.mirror_deviations);
   // Fresh draws of the same floor: nearly all accepted; an obvious obstacle (10 cm residual and step) not.
   const SampleSet fresh = test::syntheticSamples(sensor_, "isr-m1", 2000, 99);
   int accepted = 0;

@@ -40,8 +40,9 @@ struct BoundaryModelEntry {
   double rho = 0.0, sum_coefficients = 0.0;
   int support_vectors = 0;
   bool criterion_met = false;  ///< some cell reached the held-out acceptance (doc/svdd.md)
-  /// Trained with the mirror images of its folded deviations (BoundaryTrainingConfig::mirror_deviations);
-  /// false for boundaries written before the key existed. Provenance only: scoring is the same either way.
+  /// Trained with the mirror images of its folded deviations (BoundaryTrainingConfig::mirror_deviations, and
+  /// the model has one); false for boundaries written before the key existed. Provenance only: scoring is
+  /// the same either way.
   bool mirror_deviations = false;
   std::vector<std::string> warnings;
   std::vector<double> box_lower, box_upper;  ///< the volume box B, scaled units

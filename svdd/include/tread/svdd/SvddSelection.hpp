@@ -74,7 +74,7 @@ struct SvddSelection {
 ///   (gamma <= 0, nu outside (0, 1]).
 Expected<SvddSelection> selectSvdd(const Eigen::MatrixXd& scaled, const std::vector<uint8_t>& nonnegative,
                                    const SvddSelectionConfig& config = {},
-                                   std::vector<uint8_t> mirrored = {});
+                                   const std::vector<uint8_t>& mirrored = {});
 
 /// The CV table as text lines: gamma, nu, acceptance, held-out, folds, volume +- se, face, SVs, eligible,
 /// chosen mark.
