@@ -59,6 +59,14 @@ foreach(module core io sim calib features baseline eval svdd runtime terrain app
   if(module STREQUAL "io")
     target_include_directories(test_io PRIVATE ${CMAKE_SOURCE_DIR}/fuzz)  # the fuzz regressions made at run time
   endif()
+  if(module STREQUAL "runtime")
+    # tread_node's own source, built against the rclcpp test double (ros_double/README.md) where ROS 2 is not
+    # installed: TreadNodeTest drives it message by message.
+    target_sources(test_runtime PRIVATE ${CMAKE_SOURCE_DIR}/ros/tread_ros/src/TreadNode.cpp)
+    set_source_files_properties(${CMAKE_SOURCE_DIR}/ros/tread_ros/src/TreadNode.cpp PROPERTIES
+                                SKIP_UNITY_BUILD_INCLUSION ON)
+    target_include_directories(test_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ros_double/include)
+  endif()
   # GoogleTest and Eigen are in nearly every test file: precompile them once per test binary.
   target_precompile_headers(test_${module} PRIVATE <gtest/gtest.h> <Eigen/Core> <vector> <string>)
   # Unity build (five test files per translation unit): about half the compile time of a test binary, for the

@@ -1,6 +1,7 @@
 # tread_ros: the ROS 2 node of tread (doc/ros.md). An ament_cmake package that builds tread's libraries from the
 # repository it lives in (ros/tread_ros -> ../..) and links one thin node against them. ROS 2 is not packaged
-# for Debian 12, so CI builds none of this; the node's logic is in the library and tested there.
+# for Debian 12, so CI does not build this package; it compiles and drives src/TreadNode.cpp against a test
+# double of rclcpp (tests/ros_double/), and the node's logic is in the library and tested there.
 cmake_minimum_required(VERSION 3.22)
 project(tread_ros LANGUAGES C CXX)
 
@@ -30,7 +31,7 @@ set(TREAD_BUILD_TESTS OFF CACHE BOOL "tread's tests are built by tread's own bui
 set(TREAD_BUILD_BENCH OFF CACHE BOOL "tread's benchmarks are built by tread's own build, not here" FORCE)
 add_subdirectory("${TREAD_SOURCE_DIR}" tread EXCLUDE_FROM_ALL)
 
-add_executable(tread_node src/tread_node.cpp)
+add_executable(tread_node src/tread_node.cpp src/TreadNode.cpp)
 target_include_directories(tread_node PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(tread_node PRIVATE -Wall -Wextra -Wno-unused-parameter)
 target_link_libraries(tread_node PRIVATE tread::runtime rclcpp::rclcpp ${sensor_msgs_TARGETS} ${nav_msgs_TARGETS}

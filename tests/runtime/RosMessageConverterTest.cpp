@@ -1,7 +1,6 @@
 // The ROS 2 node's message converter (ros/tread_ros/include/tread_ros/MessageConverter.hpp), instantiated
-// with plain structs whose field names and types are those rosidl generates for C++ from the ROS 2 message
-// definitions (ros2/common_interfaces: fixed arrays as std::array, sequences as std::vector), so it is
-// compiled and tested without ROS.
+// with the message types of the rclcpp test double (tests/ros_double/: the field names and types rosidl
+// generates for C++ from ros2/common_interfaces), so it is compiled and tested without ROS.
 #include "tread_ros/MessageConverter.hpp"
 
 #include <array>
@@ -15,102 +14,18 @@
 
 #include <gtest/gtest.h>
 
+#include <nav_msgs/msg/occupancy_grid.hpp>
+#include <sensor_msgs/msg/point_cloud2.hpp>
+
+#include "RosMessagesFromLog.hpp"
 #include "TestData.hpp"
 #include "tread/io/SensorLog.hpp"
-
-namespace rosmsg {
-
-// builtin_interfaces/Time, std_msgs/Header
-struct Time {
-  int32_t sec = 0;
-  uint32_t nanosec = 0;
-};
-struct Header {
-  Time stamp;
-  std::string frame_id;
-};
-// geometry_msgs
-struct Quaternion {
-  double x = 0, y = 0, z = 0, w = 1;
-};
-struct Vector3 {
-  double x = 0, y = 0, z = 0;
-};
-struct Point {
-  double x = 0, y = 0, z = 0;
-};
-struct Pose {
-  Point position;
-  Quaternion orientation;
-};
-struct PoseWithCovariance {
-  Pose pose;
-  std::array<double, 36> covariance{};
-};
-struct Twist {
-  Vector3 linear, angular;
-};
-struct TwistWithCovariance {
-  Twist twist;
-  std::array<double, 36> covariance{};
-};
-// sensor_msgs
-struct LaserScan {
-  Header header;
-  float angle_min = 0, angle_max = 0, angle_increment = 0, time_increment = 0, scan_time = 0, range_min = 0,
-        range_max = 0;
-  std::vector<float> ranges, intensities;
-};
-struct Imu {
-  Header header;
-  Quaternion orientation;
-  std::array<double, 9> orientation_covariance{};
-  Vector3 angular_velocity;
-  std::array<double, 9> angular_velocity_covariance{};
-  Vector3 linear_acceleration;
-  std::array<double, 9> linear_acceleration_covariance{};
-};
-struct PointField {
-  std::string name;
-  uint32_t offset = 0;
-  uint8_t datatype = 0;
-  uint32_t count = 0;
-};
-struct PointCloud2 {
-  Header header;
-  uint32_t height = 0, width = 0;
-  std::vector<PointField> fields;
-  bool is_bigendian = false;
-  uint32_t point_step = 0, row_step = 0;
-  std::vector<uint8_t> data;
-  bool is_dense = false;
-};
-// nav_msgs
-struct Odometry {
-  Header header;
-  std::string child_frame_id;
-  PoseWithCovariance pose;
-  TwistWithCovariance twist;
-};
-struct MapMetaData {
-  Time map_load_time;
-  float resolution = 0;
-  uint32_t width = 0, height = 0;
-  Pose origin;
-};
-struct OccupancyGrid {
-  Header header;
-  MapMetaData info;
-  std::vector<int8_t> data;
-};
-
-}  // namespace rosmsg
 
 namespace tread {
 namespace {
 
 TEST(RosMessageConverter, TimesConvertBothWaysAlsoBeforeTheEpoch) {
-  rosmsg::Time t;
+  builtin_interfaces::msg::Time t;
   for (int64_t ns :
        {int64_t{0}, int64_t{1}, int64_t{1'700'000'000'123'456'789}, int64_t{-1}, int64_t{-1'500'000'000}}) {
     tread_ros::toRosTime(ns, t);
@@ -123,7 +38,7 @@ TEST(RosMessageConverter, TimesConvertBothWaysAlsoBeforeTheEpoch) {
 }
 
 TEST(RosMessageConverter, LaserScanImuAndOdometryKeepEveryField) {
-  rosmsg::LaserScan scan;
+  sensor_msgs::msg::LaserScan scan;
   scan.header.stamp = {12, 500};
   scan.header.frame_id = "laser";
   scan.angle_min = -1.5f;
@@ -152,7 +67,7 @@ TEST(RosMessageConverter, LaserScanImuAndOdometryKeepEveryField) {
   ASSERT_TRUE(decoded) << decoded.status().message();
   EXPECT_EQ(decoded->ranges.size(), 7u);
 
-  rosmsg::Imu imu;
+  sensor_msgs::msg::Imu imu;
   imu.header.stamp = {3, 7};
   imu.header.frame_id = "imu";
   imu.orientation = {0.1, 0.2, 0.3, 0.9};
@@ -173,7 +88,7 @@ TEST(RosMessageConverter, LaserScanImuAndOdometryKeepEveryField) {
   EXPECT_EQ(m.angular_velocity_covariance, imu.angular_velocity_covariance);
   EXPECT_EQ(m.linear_acceleration_covariance, imu.linear_acceleration_covariance);
 
-  rosmsg::Odometry odom;
+  nav_msgs::msg::Odometry odom;
   odom.header.stamp = {5, 0};
   odom.header.frame_id = "odom";
   odom.child_frame_id = "base_link";
@@ -209,7 +124,7 @@ TEST(RosMessageConverter, TheOutputsRoundTripByteForByte) {
   cloud.row_step = 10;
   cloud.data = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
   cloud.is_dense = true;
-  rosmsg::PointCloud2 ros_cloud;
+  sensor_msgs::msg::PointCloud2 ros_cloud;
   ros_cloud.fields.resize(5);  // a reused message: its old fields must go
   tread_ros::toRos(cloud, ros_cloud);
   EXPECT_EQ(ros_cloud.header.stamp.sec, 1234);
@@ -230,7 +145,7 @@ TEST(RosMessageConverter, TheOutputsRoundTripByteForByte) {
   grid.origin_position = {-10.0, -9.5, 0.0};
   grid.origin_orientation = {0, 0, 0, 1};
   grid.data = {-1, 0, 50, 100, 0, -1};
-  rosmsg::OccupancyGrid ros_grid;
+  nav_msgs::msg::OccupancyGrid ros_grid;
   tread_ros::toRos(grid, ros_grid);
   EXPECT_EQ(ros_grid.header.frame_id, "odom");
   EXPECT_EQ(tread_ros::toNanoseconds(ros_grid.header.stamp), grid.stamp_ns);
@@ -242,55 +157,6 @@ TEST(RosMessageConverter, TheOutputsRoundTripByteForByte) {
   EXPECT_EQ(ros_grid.info.origin.position.y, -9.5);
   EXPECT_EQ(ros_grid.info.origin.orientation.w, 1.0);
   EXPECT_EQ(ros_grid.data, grid.data);
-}
-
-/// What a ROS 2 subscription would hand the node for a recorded message: the rosidl struct, filled field by
-/// field from the decoded bag message (independently of the converter under test).
-rosmsg::Time rosTime(int64_t ns) {
-  rosmsg::Time t;
-  t.sec = static_cast<int32_t>(ns >= 0 ? ns / 1'000'000'000 : (ns - 999'999'999) / 1'000'000'000);
-  t.nanosec = static_cast<uint32_t>(ns - int64_t{t.sec} * 1'000'000'000);
-  return t;
-}
-
-rosmsg::LaserScan asRos(const LaserScan& s) {
-  rosmsg::LaserScan m;
-  m.header = {rosTime(s.stamp_ns), s.frame_id};
-  m.angle_min = s.angle_min;
-  m.angle_max = s.angle_max;
-  m.angle_increment = s.angle_increment;
-  m.time_increment = s.time_increment;
-  m.scan_time = s.scan_time;
-  m.range_min = s.range_min;
-  m.range_max = s.range_max;
-  m.ranges = s.ranges;
-  m.intensities = s.intensities;
-  return m;
-}
-
-rosmsg::Imu asRos(const ImuMessage& s) {
-  rosmsg::Imu m;
-  m.header = {rosTime(s.stamp_ns), s.frame_id};
-  m.orientation = {s.orientation[0], s.orientation[1], s.orientation[2], s.orientation[3]};
-  m.orientation_covariance = s.orientation_covariance;
-  m.angular_velocity = {s.angular_velocity[0], s.angular_velocity[1], s.angular_velocity[2]};
-  m.angular_velocity_covariance = s.angular_velocity_covariance;
-  m.linear_acceleration = {s.linear_acceleration[0], s.linear_acceleration[1], s.linear_acceleration[2]};
-  m.linear_acceleration_covariance = s.linear_acceleration_covariance;
-  return m;
-}
-
-rosmsg::Odometry asRos(const OdometryMessage& s) {
-  rosmsg::Odometry m;
-  m.header = {rosTime(s.stamp_ns), s.frame_id};
-  m.child_frame_id = s.child_frame_id;
-  m.pose.pose.position = {s.position[0], s.position[1], s.position[2]};
-  m.pose.pose.orientation = {s.orientation[0], s.orientation[1], s.orientation[2], s.orientation[3]};
-  m.pose.covariance = s.pose_covariance;
-  m.twist.twist.linear = {s.linear_velocity[0], s.linear_velocity[1], s.linear_velocity[2]};
-  m.twist.twist.angular = {s.angular_velocity[0], s.angular_velocity[1], s.angular_velocity[2]};
-  m.twist.covariance = s.twist_covariance;
-  return m;
 }
 
 /// Every LaserScan, Imu and Odometry message of the bag, as a subscription would receive it and converted
@@ -306,17 +172,18 @@ void expectLosslessOnEveryMessage(const std::filesystem::path& bag, int64_t min_
     if (!*more) break;
     switch (ev.kind) {
       case SensorLogEvent::Kind::Scan:
-        ASSERT_EQ(encodeLaserScan(tread_ros::laserScanFromRos(asRos(ev.scan))), encodeLaserScan(ev.scan))
+        ASSERT_EQ(encodeLaserScan(tread_ros::laserScanFromRos(test::asRos(ev.scan))),
+                  encodeLaserScan(ev.scan))
             << "scan message " << ev.message_index;
         ++scans;
         break;
       case SensorLogEvent::Kind::Imu:
-        ASSERT_EQ(encodeImu(tread_ros::imuFromRos(asRos(ev.imu))), encodeImu(ev.imu))
+        ASSERT_EQ(encodeImu(tread_ros::imuFromRos(test::asRos(ev.imu))), encodeImu(ev.imu))
             << "imu message " << ev.message_index;
         ++others;
         break;
       case SensorLogEvent::Kind::Odometry:
-        ASSERT_EQ(encodeOdometry(tread_ros::odometryFromRos(asRos(ev.odom))), encodeOdometry(ev.odom))
+        ASSERT_EQ(encodeOdometry(tread_ros::odometryFromRos(test::asRos(ev.odom))), encodeOdometry(ev.odom))
             << "odometry message " << ev.message_index;
         ++others;
         break;

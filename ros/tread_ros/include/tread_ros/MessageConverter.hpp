@@ -2,9 +2,9 @@
 /// @file MessageConverter.hpp
 /// The converter between rclcpp's message types and tread's io structs (tread/io/RosMessages.hpp), like
 /// grid_map_ros's converter. Templates over the message type, and no ROS header included: the node
-/// instantiates them with sensor_msgs / nav_msgs types, and tests/runtime/RosMessageConverterTest.cpp with
-/// plain structs whose fields follow the ROS 2 message definitions, so the converter is compiled and tested
-/// where ROS is not installed (doc/ros.md).
+/// instantiates them with sensor_msgs / nav_msgs types, and tests/runtime/RosMessageConverterTest.cpp with the
+/// message types of the rclcpp test double (tests/ros_double/), so the converter is compiled and tested where
+/// ROS is not installed (doc/ros.md).
 ///
 /// Field names and types are the ROS 2 ones: std_msgs/Header {builtin_interfaces/Time stamp {int32 sec,
 /// uint32 nanosec}, string frame_id}; sensor_msgs/LaserScan, Imu, PointCloud2, PointField; nav_msgs/Odometry,

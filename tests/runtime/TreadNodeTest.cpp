@@ -1,0 +1,171 @@
+// tread_node's own source (ros/tread_ros/src/TreadNode.cpp), compiled against the rclcpp test double
+// (tests/ros_double/) and driven message by message: what the node publishes for a bag is what a
+// ClassifierSession emits for it, through the node's parameters, subscriptions, converter and service.
+#include "tread_ros/TreadNode.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "RosMessagesFromLog.hpp"
+#include "TestData.hpp"
+#include "tread/io/SensorLog.hpp"
+#include "tread/runtime/ClassifierSession.hpp"
+#include "tread/runtime/ClassifierSetup.hpp"
+#include "tread_ros/MessageConverter.hpp"
+
+namespace tread {
+namespace {
+
+namespace fs = std::filesystem;
+
+using LaserScanSub = rclcpp::Subscription<sensor_msgs::msg::LaserScan>;
+using ImuSub = rclcpp::Subscription<sensor_msgs::msg::Imu>;
+using OdometrySub = rclcpp::Subscription<nav_msgs::msg::Odometry>;
+using GridPub = rclcpp::Publisher<nav_msgs::msg::OccupancyGrid>;
+using CloudPub = rclcpp::Publisher<sensor_msgs::msg::PointCloud2>;
+
+/// The baseline on the Tetra-DS with the grid at 4 Hz of scan time, as node parameters.
+rclcpp::NodeOptions baselineOptions(const fs::path& map_dir) {
+  const std::string robot = (test::sourceDir() / "data/robots/tetra_ds.yaml").string();
+  return rclcpp::NodeOptions().parameter_overrides({{"method", "baseline"},
+                                                    {"robot", robot},
+                                                    {"grid_rate_hz", 4.0},
+                                                    {"grid_on_new_obstacle", false},
+                                                    {"map_dir", map_dir.string()}});
+}
+
+/// Every message of `bag` to the node's subscriptions in log order, the clock at each message's log time
+/// (as `ros2 bag play --clock` with use_sim_time).
+void deliverBag(const fs::path& bag, tread_ros::TreadNode& node) {
+  auto scan = node.test_endpoint<LaserScanSub>("scan");
+  auto imu = node.test_endpoint<ImuSub>("imu");
+  auto odom = node.test_endpoint<OdometrySub>("odom");
+  ASSERT_TRUE(scan && imu && odom) << "the node subscribes to scan, imu and odom by default";
+  auto reader = SensorLogReader::open(bag.string(), SensorLogTopics{});
+  ASSERT_TRUE(reader) << reader.status().message();
+  SensorLogEvent ev;
+  for (;;) {
+    auto more = (*reader)->next(ev);
+    ASSERT_TRUE(more) << more.status().message();
+    if (!*more) break;
+    node.get_clock()->test_set_now(ev.log_time_ns);
+    if (ev.kind == SensorLogEvent::Kind::Scan) scan->test_deliver(test::asRos(ev.scan));
+    if (ev.kind == SensorLogEvent::Kind::Imu) imu->test_deliver(test::asRos(ev.imu));
+    if (ev.kind == SensorLogEvent::Kind::Odometry) odom->test_deliver(test::asRos(ev.odom));
+  }
+}
+
+/// What a ClassifierSession with the same files and options emits for the bag (no end of stream: the node
+/// runs until it is stopped), converted as the node converts it.
+struct SessionOutput {
+  std::vector<nav_msgs::msg::OccupancyGrid> grids;
+  std::vector<sensor_msgs::msg::PointCloud2> clouds;
+};
+
+SessionOutput sessionOutput(const fs::path& bag) {
+  SessionOutput out;
+  ClassifierFiles files;
+  files.method = "baseline";
+  files.robot = (test::sourceDir() / "data/robots/tetra_ds.yaml").string();
+  auto setup = makeClassifier(files);
+  EXPECT_TRUE(setup) << setup.status().message();
+  if (!setup) return out;
+  ClassifierSessionOptions options;
+  options.grid_rate_hz = 4.0;
+  options.grid_on_new_obstacle = false;
+  auto session = ClassifierSession::create(*setup->classifier, options);
+  EXPECT_TRUE(session) << session.status().message();
+  if (!session) return out;
+  (*session)->setGridCallback([&](const OccupancyGridMessage& m) {
+    tread_ros::toRos(m, out.grids.emplace_back());
+    return Status::ok();
+  });
+  (*session)->setCloudCallback([&](const PointCloud2Message& m) {
+    tread_ros::toRos(m, out.clouds.emplace_back());
+    return Status::ok();
+  });
+  auto reader = SensorLogReader::open(bag.string(), SensorLogTopics{});
+  EXPECT_TRUE(reader) << reader.status().message();
+  if (!reader) return out;
+  SensorLogEvent ev;
+  while (true) {
+    auto more = (*reader)->next(ev);
+    if (!more || !*more) break;
+    if (ev.kind == SensorLogEvent::Kind::Scan) {
+      EXPECT_TRUE((*session)->onScan(ev.scan, ev.log_time_ns));
+    }
+    if (ev.kind == SensorLogEvent::Kind::Imu) (*session)->onImu(ev.imu, ev.log_time_ns);
+    if (ev.kind == SensorLogEvent::Kind::Odometry) (*session)->onOdometry(ev.odom, ev.log_time_ns);
+  }
+  return out;
+}
+
+TEST(TreadNode, PublishesForABagWhatTheSessionEmitsAndSavesTheMapOnRequest) {
+  test::TempDir dir;
+  auto sim = test::runTread("simulate --scene " + test::q(test::shortHallScene(dir.path(), 6.0)) +
+                            " --seed 11 --out " + test::q(dir / "sim"));
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  auto node = std::make_shared<tread_ros::TreadNode>(baselineOptions(dir / "maps"));
+  auto grid = node->test_endpoint<GridPub>("tread/grid");
+  auto cloud = node->test_endpoint<CloudPub>("tread/classified_points");
+  ASSERT_TRUE(grid && cloud);
+  // doc/ros.md's QoS table: a latched, reliable grid; a reliable cloud; sensor-data QoS on the inputs.
+  EXPECT_TRUE(grid->test_qos().test_reliable());
+  EXPECT_TRUE(grid->test_qos().test_transient_local());
+  EXPECT_EQ(grid->test_qos().depth(), 1u);
+  EXPECT_TRUE(cloud->test_qos().test_reliable());
+  EXPECT_FALSE(node->test_endpoint<LaserScanSub>("scan")->test_qos().test_reliable());
+
+  deliverBag(dir / "sim", *node);
+  const SessionOutput expected = sessionOutput(dir / "sim");
+  ASSERT_GT(expected.clouds.size(), 50u);
+  ASSERT_GT(expected.grids.size(), 10u);
+  ASSERT_EQ(cloud->test_published().size(), expected.clouds.size());
+  ASSERT_EQ(grid->test_published().size(), expected.grids.size());
+  for (size_t k = 0; k < expected.clouds.size(); ++k)
+    EXPECT_TRUE(cloud->test_published()[k] == expected.clouds[k]) << "cloud " << k << " differs";
+  for (size_t k = 0; k < expected.grids.size(); ++k)
+    EXPECT_TRUE(grid->test_published()[k] == expected.grids[k]) << "grid " << k << " differs";
+  EXPECT_EQ(grid->test_published().back().header.frame_id, "odom");
+
+  auto save = node->test_endpoint<rclcpp::Service<std_srvs::srv::Trigger>>("~/save_map");
+  ASSERT_TRUE(save);
+  const std_srvs::srv::Trigger::Response saved = save->test_call({});
+  ASSERT_TRUE(saved.success) << saved.message;
+  EXPECT_EQ(fs::path(saved.message).parent_path(), dir / "maps");
+  for (const char* f : {"map.pgm", "map.yaml", "overview.png"})
+    EXPECT_TRUE(fs::is_regular_file(fs::path(saved.message) / f)) << f;
+  // The same stamp again: the folder exists, and the map is not overwritten.
+  const std_srvs::srv::Trigger::Response again = save->test_call({});
+  EXPECT_FALSE(again.success);
+  EXPECT_NE(again.message.find(saved.message), std::string::npos) << again.message;
+}
+
+TEST(TreadNode, ABadFileStopsItAtStartWithOneLineNamingTheFile) {
+  test::TempDir dir;
+  const fs::path bad = dir / "runtime.yaml";
+  std::ofstream(bad) << "grid:\n  resolution: banana\n";
+  rclcpp::NodeOptions options = baselineOptions(dir / "maps");
+  std::vector<rclcpp::Parameter> overrides = options.parameter_overrides();
+  overrides.emplace_back("runtime_config", bad.string());
+  options.parameter_overrides(overrides);
+  try {
+    tread_ros::TreadNode node(options);
+    FAIL() << "a bad runtime_config file was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+  }
+  // A parameter of the wrong type is refused by the parameter layer, before any file is read.
+  options.parameter_overrides({{"robot", 3}});
+  EXPECT_THROW(tread_ros::TreadNode{options}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tread
