@@ -3,11 +3,6 @@
 #include <filesystem>
 #include <iostream>
 
-#include "tread/features/FeatureConfigFile.hpp"
-#include "tread/io/CalibrationFile.hpp"
-#include "tread/io/DescriptionYaml.hpp"
-#include "tread/runtime/ScanPipelineConfigFile.hpp"
-
 namespace tread::app {
 
 CLI::Option* PipelineInputs::addOptions(CLI::App& sub, const InputOptions& which) {
@@ -56,42 +51,11 @@ Status checkRobotFiles(PathCheck& check, const PipelineInputs& in, const LoadedI
 }
 
 Expected<LoadedInputs> loadInputs(const PipelineInputs& in, const std::string& command, bool robot_required) {
-  LoadedInputs out;
   if (robot_required && in.robot.empty())
     return Status::badInput(command + ": --robot ROBOT.yaml is required");
-  if (!in.robot.empty()) {
-    auto robot = loadRobotDescription(in.robot);
-    if (!robot) return robot.status();
-    out.robot = std::move(*robot);
-  }
-  if (in.sensor.empty() && !out.robot)
+  if (in.sensor.empty() && in.robot.empty())
     return Status::badInput(command + ": give --sensor SENSOR.yaml or --robot ROBOT.yaml");
-  auto sensor = in.sensor.empty() ? loadRobotSensor(in.robot, *out.robot) : loadSensorDescription(in.sensor);
-  if (!sensor) return sensor.status();
-  out.sensor = std::move(*sensor);
-  if (!in.calib.empty()) {
-    auto calib = loadCalibration(in.calib);
-    if (!calib) return calib.status();
-    if (Status s = checkCalibrationMatches(*calib, out.sensor, in.calib); !s) return s;
-    out.calibration = std::move(*calib);
-  }
-  // The robot's features file for its sensor is the default; with --sensor the sensor is another one.
-  out.features_file = !in.features_config.empty() ? in.features_config
-                      : (out.robot && in.sensor.empty()) ? robotFeaturesFile(in.robot, *out.robot)
-                                                         : "";
-  if (!out.features_file.empty()) {
-    auto cfg = loadFeatureConfig(out.features_file);
-    if (!cfg) return cfg.status();
-    out.config.features = *cfg;
-  }
-  out.features_as_written = out.config.features;
-  if (out.robot) applyRobotToFeatureConfig(out.config.features, out.robot->wheel_radius);
-  if (!in.pipeline_config.empty()) {
-    auto cfg = loadScanPipelineConfig(in.pipeline_config, out.config);
-    if (!cfg) return cfg.status();
-    out.config = *cfg;
-  }
-  return out;
+  return loadPipelineFiles({in.robot, in.sensor, in.calib, in.features_config, in.pipeline_config});
 }
 
 std::unique_ptr<ScanPipeline> makePipeline(const LoadedInputs& inputs) {

@@ -16,6 +16,7 @@
 #include "tread/core/Status.hpp"
 #include "tread/io/OutputPath.hpp"
 #include "tread/io/SensorLog.hpp"
+#include "tread/runtime/PipelineFiles.hpp"
 #include "tread/runtime/ScanPipeline.hpp"
 
 namespace tread::app {
@@ -41,18 +42,8 @@ struct PipelineInputs {
   void addTo(PathCheck& check, const std::string& features_option = "--config") const;
 };
 
-/// The loaded inputs.
-struct LoadedInputs {
-  std::optional<RobotModel> robot;
-  SensorModel sensor;
-  std::optional<SensorCalibration> calibration;
-  ScanPipelineConfig config;
-  /// The features.yaml loaded: --config, else the one the robot's sensor entry names, else "" (defaults).
-  std::string features_file;
-  /// The feature parameters as the file says them, before the robot resolved `step.radius: wheel_radius`
-  /// (config.features holds the resolved ones): what `features fit-gp` writes back.
-  FeatureConfig features_as_written;
-};
+/// The loaded inputs (runtime/PipelineFiles.hpp: the same loader as makeClassifier's).
+using LoadedInputs = LoadedPipelineFiles;
 
 /// Loads robot, sensor, calibration, feature and pipeline configuration.
 /// @param command the command's name, for messages. @param robot_required whether --robot must be given.

@@ -7,12 +7,11 @@
 #include "tread/baseline/CascadeConfigFile.hpp"
 #include "tread/features/FeatureConfigFile.hpp"
 #include "tread/io/CalibrationFile.hpp"
-#include "tread/io/DescriptionYaml.hpp"
 #include "tread/runtime/BaselineBeamClassifier.hpp"
 #include "tread/runtime/ClassifierConfigFile.hpp"
 #include "tread/runtime/MaterialMap.hpp"
+#include "tread/runtime/PipelineFiles.hpp"
 #include "tread/runtime/RunBoundaries.hpp"
-#include "tread/runtime/ScanPipelineConfigFile.hpp"
 #include "tread/runtime/SvddBeamClassifier.hpp"
 #include "tread/runtime/TerrainClassMaterialSource.hpp"
 #include "tread/svdd/BoundaryStore.hpp"
@@ -99,7 +98,8 @@ namespace {
 
 /// The forest and the worker that reads it, destroyed in that order's reverse (the worker first).
 struct TerrainMapping {
-  TerrainMapping(TerrainForest f, const ClassMapParams& params) : forest(std::move(f)), thread(params, forest) {}
+  TerrainMapping(TerrainForest f, const ClassMapParams& params)
+      : forest(std::move(f)), thread(params, forest) {}
   TerrainForest forest;
   TerrainMapperThread thread;
 };
@@ -119,20 +119,18 @@ Expected<MountPose> cloudSensorMount(const std::string& robot_file, const RobotM
   return entry->pose;
 }
 
-Expected<std::shared_ptr<TerrainCloudInput>> makeTerrainCloudInput(const std::string& forest_file,
-                                                                   const std::string& terrain_config,
-                                                                   const std::string& robot_file,
-                                                                   const RobotModel& robot,
-                                                                   const std::string& cloud_sensor,
-                                                                   const std::string& level_forest_file) {
+Expected<std::shared_ptr<TerrainCloudInput>> makeTerrainCloudInput(
+    const std::string& forest_file, const std::string& terrain_config, const std::string& robot_file,
+    const RobotModel& robot, const std::string& cloud_sensor, const std::string& level_forest_file) {
   auto mount = cloudSensorMount(robot_file, robot, cloud_sensor);
   if (!mount) return mount.status();
   std::shared_ptr<const TraversabilityForest> levels;
   if (!level_forest_file.empty()) {
     // The level forest reads the terrain-class map's probabilities, as it was trained.
     if (forest_file.empty())
-      return Status::badInput(level_forest_file + ": a level forest needs the terrain forest (its inputs hold "
-                                                  "the terrain-class probabilities)");
+      return Status::badInput(level_forest_file +
+                              ": a level forest needs the terrain forest (its inputs hold "
+                              "the terrain-class probabilities)");
     auto loaded = TraversabilityForest::load(level_forest_file);
     if (!loaded) return loaded.status();
     if (loaded->semanticClasses() != 0)
@@ -187,49 +185,30 @@ Expected<ClassifierSetup> makeClassifier(const ClassifierFiles& files,
   if (!svdd && files.method != "baseline")
     return Status::badInput("method: unknown method '" + files.method + "' (known: svdd, baseline)");
   if (files.robot.empty()) return Status::badInput("robot: a robot description YAML is required");
-  const int material_choices = !files.terrain.empty() + !files.material_map.empty() + !files.terrain_forest.empty();
+  const int material_choices =
+      !files.terrain.empty() + !files.material_map.empty() + !files.terrain_forest.empty();
   if (svdd && (files.store.empty() || material_choices != 1))
     return Status::badInput("method svdd: needs a store and one of terrain, material_map or terrain_forest");
   if (!files.level_forest.empty() && files.terrain_forest.empty())
     return Status::badInput("level_forest needs terrain_forest (the level forest reads the terrain classes)");
   if (!files.terrain_forest.empty() && files.cloud_sensor.empty())
-    return Status::badInput("terrain_forest needs cloud_sensor (the 3D lidar's entry, whose mount places the clouds)");
+    return Status::badInput(
+        "terrain_forest needs cloud_sensor (the 3D lidar's entry, whose mount places the clouds)");
   if (!svdd && !files.terrain_forest.empty())
-    return Status::badInput("terrain_forest: applies to method svdd only (it picks the boundary per material)");
+    return Status::badInput(
+        "terrain_forest: applies to method svdd only (it picks the boundary per material)");
   if (!files.terrain_config.empty() && files.cloud_sensor.empty())
     return Status::badInput("terrain_config: applies with cloud_sensor only");
   if (!svdd && !files.store.empty()) return Status::badInput("store: applies to method svdd only");
   ClassifierSetup setup;
-  auto robot = loadRobotDescription(files.robot);
-  if (!robot) return robot.status();
-  setup.robot = std::move(*robot);
-  auto sensor =
-      files.sensor.empty() ? loadRobotSensor(files.robot, setup.robot) : loadSensorDescription(files.sensor);
-  if (!sensor) return sensor.status();
-  setup.sensor = std::move(*sensor);
-  std::optional<SensorCalibration> calibration;
-  if (!files.calib.empty()) {
-    auto calib = loadCalibration(files.calib);
-    if (!calib) return calib.status();
-    if (Status s = checkCalibrationMatches(*calib, setup.sensor, files.calib); !s) return s;
-    calibration = std::move(*calib);
-  }
-  ScanPipelineConfig config;
-  // As every command: the robot's features file for its sensor is the default (doc/descriptions.md).
-  const std::string features_file = !files.features_config.empty() ? files.features_config
-                                    : files.sensor.empty()           ? robotFeaturesFile(files.robot, setup.robot)
-                                                                     : "";
-  if (!features_file.empty()) {
-    auto features = loadFeatureConfig(features_file);
-    if (!features) return features.status();
-    config.features = *features;
-  }
-  applyRobotToFeatureConfig(config.features, setup.robot.wheel_radius);
-  if (!files.pipeline_config.empty()) {
-    auto pipeline = loadScanPipelineConfig(files.pipeline_config, config);
-    if (!pipeline) return pipeline.status();
-    config = *pipeline;
-  }
+  // As every command loads them (runtime/PipelineFiles.hpp): the robot is required here, so it is loaded.
+  auto pipeline_files = loadPipelineFiles(
+      {files.robot, files.sensor, files.calib, files.features_config, files.pipeline_config});
+  if (!pipeline_files) return pipeline_files.status();
+  setup.robot = std::move(*pipeline_files->robot);
+  setup.sensor = std::move(pipeline_files->sensor);
+  const std::optional<SensorCalibration>& calibration = pipeline_files->calibration;
+  const ScanPipelineConfig& config = pipeline_files->config;
   ClassifierParams params;
   if (!files.runtime_config.empty()) {
     auto runtime = loadClassifierConfig(files.runtime_config);
@@ -238,9 +217,8 @@ Expected<ClassifierSetup> makeClassifier(const ClassifierFiles& files,
   }
   setRobotStepLimits(params, setup.robot);
   if (!files.cloud_sensor.empty()) {
-    auto input =
-        makeTerrainCloudInput(files.terrain_forest, files.terrain_config, files.robot, setup.robot, files.cloud_sensor,
-                              files.level_forest);
+    auto input = makeTerrainCloudInput(files.terrain_forest, files.terrain_config, files.robot, setup.robot,
+                                       files.cloud_sensor, files.level_forest);
     if (!input) return input.status();
     setup.terrain_input = std::move(*input);
   }
