@@ -6,11 +6,15 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <regex>
+#include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include "RosMessagesFromLog.hpp"
 #include "TestData.hpp"
@@ -145,6 +149,45 @@ TEST(TreadNode, PublishesForABagWhatTheSessionEmitsAndSavesTheMapOnRequest) {
   const std_srvs::srv::Trigger::Response again = save->test_call({});
   EXPECT_FALSE(again.success);
   EXPECT_NE(again.message.find(saved.message), std::string::npos) << again.message;
+}
+
+TEST(TreadNode, ItsParametersFileAndLaunchFileKeepUpWithWhatItDeclares) {
+  test::TempDir dir;
+  auto node = std::make_shared<tread_ros::TreadNode>(baselineOptions(dir / "maps"));
+  const fs::path package = test::sourceDir() / "ros/tread_ros";
+  // config/tread.yaml holds every parameter the node declares, with the node's default, and nothing else.
+  const YAML::Node params =
+      YAML::LoadFile((package / "config/tread.yaml").string())["tread"]["ros__parameters"];
+  ASSERT_TRUE(params.IsMap());
+  std::set<std::string> declared, launchable;
+  for (const rclcpp::Parameter& p : node->test_declared()) {
+    declared.insert(p.get_name());
+    ASSERT_TRUE(params[p.get_name()]) << "config/tread.yaml lacks " << p.get_name();
+    const YAML::Node value = params[p.get_name()];
+    if (const auto* text = std::get_if<std::string>(&p.value())) {
+      EXPECT_EQ(value.as<std::string>(), *text) << p.get_name();
+      const bool topic_or_frame = p.get_name().ends_with("_topic") || p.get_name().ends_with("_frame");
+      if (!topic_or_frame) launchable.insert(p.get_name());
+    } else if (const auto* number = std::get_if<double>(&p.value())) {
+      EXPECT_DOUBLE_EQ(value.as<double>(), *number) << p.get_name();
+    } else if (const auto* flag = std::get_if<bool>(&p.value())) {
+      EXPECT_EQ(value.as<bool>(), *flag) << p.get_name();
+    }
+  }
+  for (const auto& entry : params) EXPECT_TRUE(declared.count(entry.first.as<std::string>())) << entry.first;
+  // The launch file lets every string parameter but the topics and frames (remapped in ROS) be overridden.
+  std::ifstream launch(package / "launch/tread.launch.py");
+  std::stringstream text;
+  text << launch.rdbuf();
+  std::smatch list;
+  const std::string source = text.str();
+  ASSERT_TRUE(std::regex_search(source, list, std::regex(R"(FILE_PARAMETERS = \[([^\]]*)\])")));
+  std::set<std::string> in_launch;
+  const std::string names = list[1].str();
+  const std::regex quoted("'([a-z_]+)'");
+  for (std::sregex_iterator it(names.begin(), names.end(), quoted), end; it != end; ++it)
+    in_launch.insert((*it)[1].str());
+  EXPECT_EQ(in_launch, launchable);
 }
 
 TEST(TreadNode, ABadFileStopsItAtStartWithOneLineNamingTheFile) {

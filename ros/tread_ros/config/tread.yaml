@@ -12,8 +12,11 @@ tread:
     terrain_forest: ""           # svdd: ... the terrain forest of `tread terrain3d train`: the 3D lidar's
                                  # terrain-class map picks each beam's boundary (materials named street,
                                  # grass, dirt, other)
-    terrain_config: ""           # with terrain_forest: terrain.yaml (class map parameters; "": defaults)
-    cloud_sensor: ""             # with terrain_forest: the robot's sensors entry (name) of the 3D lidar
+    terrain_config: ""           # with cloud_sensor: terrain.yaml (detector and class map parameters; "": defaults)
+    cloud_sensor: ""             # the robot's sensors entry (name) of the 3D lidar: its clouds feed the 3D
+                                 # obstacle detector (and, with terrain_forest, the terrain-class map)
+    level_forest: ""             # with terrain_forest: the safe / risky / obstacle forest of `tread terrain3d
+                                 # train --levels-out` (the clouds' risky points mark the grid risky)
     model: auto                  # svdd: auto | moving | single_scan
     features_config: ""          # features.yaml ("": the robot's sensor entry's, else built-in; must match the
                                  # boundaries')

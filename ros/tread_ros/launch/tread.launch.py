@@ -13,9 +13,12 @@ from launch.actions import DeclareLaunchArgument, OpaqueFunction
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
-# String parameters a launch argument may override; an empty argument keeps the params file's value.
-FILE_PARAMETERS = ['method', 'robot', 'sensor', 'calib', 'store', 'terrain', 'material_map', 'model',
-                   'features_config', 'pipeline_config', 'runtime_config', 'baseline_config']
+# String parameters a launch argument may override (all but the topics and frames, which ROS remaps); an
+# empty argument keeps the params file's value. tests/runtime/TreadNodeTest.cpp checks the list against the
+# node's declarations.
+FILE_PARAMETERS = ['method', 'robot', 'sensor', 'calib', 'store', 'terrain', 'material_map', 'terrain_forest',
+                   'level_forest', 'terrain_config', 'cloud_sensor', 'model', 'features_config',
+                   'pipeline_config', 'runtime_config', 'baseline_config', 'map_dir']
 
 
 def _tread_node(context):

@@ -19,7 +19,6 @@
 #include <map>
 #include <memory>
 #include <mutex>
-#include <set>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -243,9 +242,10 @@ class Node {
   /// InvalidParameterTypeException), otherwise the default. Declaring a name twice throws, as in rclcpp.
   template <class T>
   T declare_parameter(const std::string& name, const T& default_value) {
-    if (!declared_.emplace(name).second)
-      throw std::invalid_argument("parameter '" + name + "' declared twice");
     using Stored = std::conditional_t<std::is_same_v<T, int>, int64_t, T>;
+    for (const Parameter& p : declared_)
+      if (p.get_name() == name) throw std::invalid_argument("parameter '" + name + "' declared twice");
+    declared_.emplace_back(name, Stored(default_value));
     for (const Parameter& p : options_.parameter_overrides()) {
       if (p.get_name() != name) continue;
       if (const Stored* v = std::get_if<Stored>(&p.value())) return static_cast<T>(*v);
@@ -277,6 +277,9 @@ class Node {
     return s;
   }
 
+  /// The double's: every parameter the node declared, with its default, in the order of declaration.
+  const std::vector<Parameter>& test_declared() const { return declared_; }
+
   /// The double's: the publisher, subscription or service of that name and type the node made, or null.
   template <class EndpointT>
   std::shared_ptr<EndpointT> test_endpoint(const std::string& name) const {
@@ -288,7 +291,7 @@ class Node {
   std::string name_;
   NodeOptions options_;
   Clock::SharedPtr clock_;
-  std::set<std::string> declared_;
+  std::vector<Parameter> declared_;
   std::multimap<std::string, std::shared_ptr<EndpointBase>> endpoints_;
 };
 
