@@ -12,6 +12,7 @@
 #include "tread/runtime/BeamSamples.hpp"
 #include "tread/runtime/Classifier.hpp"
 #include "tread/runtime/ClassifierSetup.hpp"
+#include "tread/runtime/FixedMaterialSource.hpp"
 #include "tread/runtime/MaterialSource.hpp"
 #include "tread/runtime/SvddBeamClassifier.hpp"
 #include "tread/sim/Scene.hpp"

@@ -10,6 +10,8 @@ stamps:
   latency: 0.0            # [s] subtracted from every header stamp; the header stamp is the first beam's time
   zero_uses_log_time: true  # a 0 header stamp (driver without a clock) takes the message's log time
   repeated: error         # error | skip: a scan whose stamp does not advance
+  jump_back_restart: 1.0  # [s] a scan or odometry stamp this far before the newest of its kind (a looped bag, a
+                          # restarted driver) clears the d windows and the odometry track and goes on; 0 = never
 deskew:
   enabled: true           # project each beam with the odometry pose at its own firing time
   max_extrapolation: 0.25 # [s] odometry is extrapolated at constant velocity at most this far past its newest pose

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "tread/core/NumberText.hpp"
+#include "tread/runtime/FixedMaterialSource.hpp"
 #include "tread/runtime/MaterialSource.hpp"
 #include "tread/svdd/BoundaryTightness.hpp"
 

@@ -94,6 +94,12 @@ void Classifier::classifyResult() {
     stats_.risky += level == TraversabilityLevel::Risky;
     stats_.obstacle_level += level == TraversabilityLevel::Obstacle;
   }
+  // Time started over (a looped log, a restarted driver): the window's evidence and its decay belong to the
+  // stretch before.
+  if (pipeline_->stats().restarts != pipeline_restarts_) {
+    grid_.clearWindow();
+    pipeline_restarts_ = pipeline_->stats().restarts;
+  }
   if (result_.has_pose) {
     const Eigen::Vector2d robot(result_.pose.x, result_.pose.y);
     grid_.addScan(result_.stamp_ns, robot, result_.point_odom, decisions_);

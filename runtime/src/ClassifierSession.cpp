@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "tread/core/Limits.hpp"
 #include "tread/io/MessageConversion.hpp"
 #include "tread/io/Nav2MapFile.hpp"
 #include "tread/io/StagedFolder.hpp"
@@ -70,7 +71,14 @@ OccupancyGridMessage occupancyGridMessage(const OccupancyRaster& raster, int64_t
 
 Status writeGridMapFiles(const Classifier& classifier, const std::vector<Eigen::Vector2d>& trajectory,
                          const std::string& dir) {
-  const OccupancyRaster map = classifier.grid().globalMap();
+  // The map is a dense raster over the drive's bounding box: a drive of kilometres would take gigabytes.
+  const ObstacleGrid& grid = classifier.grid();
+  if (const int64_t cells = grid.globalMapCells(); cells > kMaxSavedMapCells)
+    return Status::badInput("the drive's map would be " + std::to_string(cells) + " cells of " +
+                            std::to_string(std::lround(grid.params().resolution * 1000.0)) + " mm, over the " +
+                            std::to_string(kMaxSavedMapCells) +
+                            "-cell bound of a saved map (core/Limits.hpp): use a coarser grid resolution");
+  const OccupancyRaster map = grid.globalMap();
   if (map.values.empty()) return Status::badInput("no scan had odometry, so there is no map");
   if (Status s = writeNav2Map(dir + "/map", map); !s) return s;
   return writeMapOverview(dir + "/overview.png", map, trajectory, classifier.params().grid.risky_value);
@@ -153,6 +161,8 @@ Status ClassifierSession::emitScan(const ScanResult& scan, const BeamDecisions& 
   if (on_cloud_)
     if (Status s = on_cloud_(labelledPointCloud(scan, decisions, options_.frame_id)); !s) return s;
   ++stats_.clouds;
+  // Scan time went back (the pipeline started over: a looped log, a restarted driver): the grid timer too.
+  if (scan.stamp_ns < last_scan_ns_) last_grid_ns_ = scan.stamp_ns - period_ns_;
   last_scan_ns_ = scan.stamp_ns;
   // Scan time, not wall time: a replay at any speed and the live robot give the same grids.
   // A new obstacle cell not yet published goes out with the first scan the event rate allows.

@@ -1,6 +1,7 @@
 #include "tread/runtime/FootprintCollector.hpp"
 
 #include "tread/core/Polygon.hpp"
+#include "tread/runtime/FixedMaterialSource.hpp"
 
 #include <algorithm>
 #include <cmath>

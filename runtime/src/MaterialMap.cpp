@@ -1,6 +1,7 @@
 #include "tread/runtime/MaterialMap.hpp"
 
 #include "tread/core/Polygon.hpp"
+#include "tread/runtime/FixedMaterialSource.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
 
 namespace tread {

@@ -239,6 +239,11 @@ OccupancyRaster ObstacleGrid::window(int64_t now_ns) const {
   return r;
 }
 
+int64_t ObstacleGrid::globalMapCells() const {
+  if (!params_.global_map || global_max_.x() < global_min_.x()) return 0;
+  return int64_t{global_max_.x() - global_min_.x() + 1} * int64_t{global_max_.y() - global_min_.y() + 1};
+}
+
 OccupancyRaster ObstacleGrid::globalMap() const {
   OccupancyRaster r;
   r.resolution = params_.resolution;

@@ -24,6 +24,13 @@ int64_t secondsToNs(double s) {
   return static_cast<int64_t>(std::llround(s * 1e9));
 }
 
+/// A duration in seconds for a message, "12.5 s".
+std::string formatSeconds(int64_t ns) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g s", 1e-9 * static_cast<double>(ns));
+  return text;
+}
+
 Attitude lerp(const Attitude& a, const Attitude& b, double u) {
   return {a.roll + u * (b.roll - a.roll), a.pitch + u * (b.pitch - a.pitch)};
 }
@@ -63,6 +70,11 @@ void ScanPipeline::report(PipelineProblem::Kind kind, int64_t stamp_ns, std::str
 
 void ScanPipeline::onImu(const ImuSample& imu) {
   if (config_.imu.mode == ImuMode::Off || !imu.attitude) return;
+  // IMU time that jumped back starts the attitude history over, the highpass mean with it (a looped log).
+  if (!attitudes_.empty() && jumpedBack(imu.stamp_ns, attitudes_.back().stamp_ns)) {
+    attitudes_.clear();
+    imu_mean_.reset();
+  }
   Attitude a = *imu.attitude;
   if (config_.imu.mode == ImuMode::Highpass) {
     // First-order running mean with time constant tau; what is left is the fast part (vibration).
@@ -100,7 +112,11 @@ std::optional<Attitude> ScanPipeline::attitudeAt(int64_t t) const {
     const double dt = std::min(1e-9 * static_cast<double>(t - last.stamp_ns), kMaxGyroPropagationS);
     return Attitude{last.attitude.roll + last.rate.x() * dt, last.attitude.pitch + last.rate.y() * dt};
   }
-  if (t <= attitudes_.front().stamp_ns) return attitudes_.front().attitude;
+  // Before the oldest attitude kept (an IMU that starts after the lidar), the same age limit as after the
+  // newest: an attitude seconds away is no measurement of this scan.
+  if (t <= attitudes_.front().stamp_ns)
+    return attitudes_.front().stamp_ns - t > max_age ? std::nullopt
+                                                     : std::optional<Attitude>(attitudes_.front().attitude);
   auto it = std::upper_bound(attitudes_.begin(), attitudes_.end(), t,
                              [](int64_t v, const TimedAttitude& a) { return v < a.stamp_ns; });
   const TimedAttitude& b = *it;
@@ -109,7 +125,34 @@ std::optional<Attitude> ScanPipeline::attitudeAt(int64_t t) const {
   return lerp(a.attitude, b.attitude, span > 0 ? static_cast<double>(t - a.stamp_ns) / span : 0.0);
 }
 
+bool ScanPipeline::jumpedBack(int64_t stamp_ns, int64_t newest_ns) const {
+  const int64_t limit = secondsToNs(config_.stamps.jump_back_restart);
+  return limit > 0 && stamp_ns < newest_ns - limit;
+}
+
+void ScanPipeline::restartHistory(int64_t stamp_ns, const std::string& what) {
+  // Whatever lies past the new stamp belongs to another stretch of time: a looped bag delivers the start of
+  // its next pass after the end of the last one, in any order of topics.
+  extractor_.window().clear();
+  last_scan_ns_.reset();
+  if (!track_.empty() && jumpedBack(stamp_ns, track_.poses().back().stamp_ns)) {
+    track_ = PoseTrack();
+    odometry_dropped_reported_ = 0;
+  }
+  if (!attitudes_.empty() && jumpedBack(stamp_ns, attitudes_.back().stamp_ns)) {
+    attitudes_.clear();
+    imu_mean_.reset();
+  }
+  ++stats_.restarts;
+  report(PipelineProblem::Kind::TimeJumpedBack, stamp_ns,
+         what + " (a looped log or a restarted driver): the d windows and the odometry track start over");
+}
+
 void ScanPipeline::onOdometry(const OdometrySample& odometry) {
+  if (!track_.empty() && jumpedBack(odometry.pose.stamp_ns, track_.poses().back().stamp_ns)) {
+    const int64_t back = track_.poses().back().stamp_ns - odometry.pose.stamp_ns;
+    restartHistory(odometry.pose.stamp_ns, "odometry stamp jumped back by " + formatSeconds(back));
+  }
   track_.add(odometry.pose);
   if (track_.droppedOutOfOrder() > odometry_dropped_reported_) {
     if (odometry_dropped_reported_ == 0)
@@ -122,6 +165,8 @@ void ScanPipeline::onOdometry(const OdometrySample& odometry) {
 
 Status ScanPipeline::acceptStamp(int64_t stamp_ns, ScanResult& out) {
   out.skipped = false;
+  if (last_scan_ns_ && jumpedBack(stamp_ns, *last_scan_ns_))
+    restartHistory(stamp_ns, "scan stamp jumped back by " + formatSeconds(*last_scan_ns_ - stamp_ns));
   if (last_scan_ns_ && stamp_ns <= *last_scan_ns_) {
     const std::string what = stamp_ns == *last_scan_ns_
                                  ? "repeated scan stamp " + std::to_string(stamp_ns)

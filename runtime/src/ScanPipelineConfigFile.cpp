@@ -23,6 +23,7 @@ Status readStamps(YamlMapReader r, StampPolicy& p) {
   const std::string rep =
       r.getChoice("repeated", p.repeated == RepeatedStamp::Error ? "error" : "skip", {"error", "skip"});
   p.repeated = rep == "error" ? RepeatedStamp::Error : RepeatedStamp::Skip;
+  p.jump_back_restart = r.getDouble("jump_back_restart", p.jump_back_restart, kSeconds);
   return r.finish();
 }
 

@@ -133,15 +133,18 @@ std::vector<FeatureScale> readScales(YamlMapReader& r, const std::string& file) 
 BoundaryModelEntry readEntry(YamlMapReader r, const std::string& file) {
   BoundaryModelEntry e;
   e.present = r.getBool("present", false);
-  e.samples_available = static_cast<int64_t>(r.getDouble("samples_available", 0.0));
+  e.samples_available = r.getInt64("samples_available", 0, 0, INT64_MAX);
   if (!e.present) {
     e.absent_reason = r.getString("absent_reason", "");
     return e;
   }
-  e.samples_used = static_cast<int64_t>(r.requireDouble("samples_used"));
+  if (!r.has("samples_used")) r.fail("samples_used", "is missing");
+  e.samples_used = r.getInt64("samples_used", 0, 0, INT64_MAX);
   e.file = r.requireString("file");
-  e.bytes = static_cast<uint64_t>(r.requireDouble("bytes"));
-  e.crc32 = static_cast<uint32_t>(r.requireDouble("crc32"));
+  if (!r.has("bytes")) r.fail("bytes", "is missing");
+  e.bytes = static_cast<uint64_t>(r.getInt64("bytes", 0, 0, INT64_MAX));
+  if (!r.has("crc32")) r.fail("crc32", "is missing");
+  e.crc32 = static_cast<uint32_t>(r.getInt64("crc32", 0, 0, UINT32_MAX));
   e.scales = readScales(r, file);
   e.gamma = r.requireDouble("gamma", positiveRange(1e300));
   e.nu = r.requireDouble("nu", ValueRange{0.0, 1.0, true});
@@ -224,10 +227,10 @@ Expected<BoundaryManifest> readBoundaryManifest(const std::string& path) {
   YamlMapReader samples = r.childReader("samples");
   m.sample_files = samples.getStrings("files");
   m.sources = samples.getStrings("sources");
-  m.samples_total = static_cast<int64_t>(samples.getDouble("total", 0.0));
-  m.samples_with_d = static_cast<int64_t>(samples.getDouble("with_d", 0.0));
-  m.subsample = static_cast<int64_t>(samples.getDouble("subsample", 0.0));
-  m.seed = static_cast<uint64_t>(samples.getDouble("seed", 1.0));
+  m.samples_total = samples.getInt64("total", 0, 0, INT64_MAX);
+  m.samples_with_d = samples.getInt64("with_d", 0, 0, INT64_MAX);
+  m.subsample = samples.getInt64("subsample", 0, 0, INT64_MAX);
+  m.seed = samples.getUint64("seed", 1);
   if (Status s = samples.finish(); !s) return s;
   m.created = r.getString("created", "");
   m.tool_version = r.getString("tool_version", "");

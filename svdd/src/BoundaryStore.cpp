@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <random>
+#include <vector>
 
 #include "tread/io/AtomicFile.hpp"
 
@@ -30,9 +31,9 @@ std::string versionName(int n) {
   return buf;
 }
 
-/// The number of "v000123", or -1 for anything else.
+/// The number of "v000123" (six digits at least: v1000000 follows v999999), or -1 for anything else.
 int versionNumber(const std::string& name) {
-  if (name.size() != 7 || name[0] != 'v') return -1;
+  if (name.size() < 7 || name.size() > 10 || name[0] != 'v') return -1;
   if (!std::all_of(name.begin() + 1, name.end(), [](char c) { return c >= '0' && c <= '9'; })) return -1;
   return std::stoi(name.substr(1));
 }
@@ -150,9 +151,16 @@ Expected<std::string> BoundaryStore::publish(const BoundaryKey& key, const FileW
   if (Status s = checkBoundaryKey(key); !s) return s;
   const fs::path combo = combinationDir(key);
   std::error_code ec;
+  // The first boundary of a robot, sensor or terrain creates its folders: each new entry is synced into its
+  // parent, or a power cut after a successful train could lose the whole combination, `current` with it.
+  std::vector<fs::path> created;
+  for (fs::path p = combo; !p.empty() && p != fs::path(root_) && !fs::exists(p, ec); p = p.parent_path())
+    created.push_back(p);
   fs::create_directories(combo, ec);
   if (ec || !fs::is_directory(combo, ec))
     return Status::ioError(combo.string() + ": cannot create the combination folder");
+  for (const fs::path& p : created)
+    if (Status s = syncPath(p.parent_path().string()); !s) return s;
   removeStaleTemporaries(combo);
   std::random_device rd;
   const fs::path staging = combo / (kStagingPrefix + std::to_string(::getpid()) + "-" + std::to_string(rd()));

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tread/runtime/FixedMaterialSource.hpp"
+
 namespace tread {
 namespace {
 

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "tread/core/Labels.hpp"
+#include "tread/core/Limits.hpp"
 
 namespace tread {
 namespace {
@@ -176,6 +177,20 @@ TEST(ObstacleGrid, TheWindowRasterIsRowMajorFromTheLowestY) {
   for (int8_t v : r.values) seen += v != kOccupancyUnknown;
   EXPECT_EQ(seen, 2);
   EXPECT_EQ(grid.dropsAdded(), 1);
+}
+
+TEST(ObstacleGrid, TheGlobalMapsCellCountIsKnownWithoutRasterizingIt) {
+  ObstacleGrid grid;
+  EXPECT_EQ(grid.globalMapCells(), 0) << "nothing seen";
+  Beams near, far;
+  near.add(1.02f, 0.02f, kObst, -1.0f);
+  far.add(501.02f, 400.02f, kObst, -1.0f);
+  grid.addScan(0, {0.0, 0.0}, near.hits, near.decisions());
+  EXPECT_EQ(grid.globalMapCells(), 1);
+  // 500 m x 400 m at 0.05 m: the 2^26-cell bound of a saved map (core/Limits.hpp) is passed without a raster.
+  grid.addScan(kSecond, {500.0, 400.0}, far.hits, far.decisions());
+  EXPECT_EQ(grid.globalMapCells(), int64_t{10001} * 8001);
+  EXPECT_GT(grid.globalMapCells(), kMaxSavedMapCells);
 }
 
 TEST(ObstacleGrid, BeamsOutsideTheWindowAreCountedNotAdded) {

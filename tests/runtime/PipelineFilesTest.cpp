@@ -19,9 +19,18 @@ std::string dataFile(const std::string& relative) {
   return (test::sourceDir() / "data" / relative).string();
 }
 
+PipelineFiles files(const std::string& robot, const std::string& sensor = "",
+                    const std::string& pipeline = "") {
+  PipelineFiles f;
+  f.robot = robot;
+  f.sensor = sensor;
+  f.pipeline_config = pipeline;
+  return f;
+}
+
 TEST(PipelineFiles, TheRobotGivesTheSensorItsFeaturesFileAndTheStepWindow) {
   // The CASIA car names a features file for its VLP-16, with a 0.4 m step window of its own.
-  auto casia = loadPipelineFiles({.robot = dataFile("robots/casia_vehicle.yaml")});
+  auto casia = loadPipelineFiles(files(dataFile("robots/casia_vehicle.yaml")));
   ASSERT_TRUE(casia) << casia.status().message();
   ASSERT_TRUE(casia->robot);
   EXPECT_EQ(casia->sensor.id(), "casia-vlp16");
@@ -33,7 +42,7 @@ TEST(PipelineFiles, TheRobotGivesTheSensorItsFeaturesFileAndTheStepWindow) {
   EXPECT_FALSE(casia->calibration);
   // The Tetra-DS names none: the defaults, whose step window is the robot's wheel radius (resolved here, the
   // word kept for fit-gp).
-  auto tetra = loadPipelineFiles({.robot = dataFile("robots/tetra_ds.yaml")});
+  auto tetra = loadPipelineFiles(files(dataFile("robots/tetra_ds.yaml")));
   ASSERT_TRUE(tetra) << tetra.status().message();
   EXPECT_EQ(tetra->sensor.id(), "urg04lx");
   EXPECT_EQ(tetra->features_file, "");
@@ -43,13 +52,13 @@ TEST(PipelineFiles, TheRobotGivesTheSensorItsFeaturesFileAndTheStepWindow) {
 }
 
 TEST(PipelineFiles, ASensorFileReplacesTheRobotsSensorAndItsFeaturesFile) {
-  auto other = loadPipelineFiles(
-      {.robot = dataFile("robots/casia_vehicle.yaml"), .sensor = dataFile("sensors/urg04lx.yaml")});
+  auto other =
+      loadPipelineFiles(files(dataFile("robots/casia_vehicle.yaml"), dataFile("sensors/urg04lx.yaml")));
   ASSERT_TRUE(other) << other.status().message();
   EXPECT_EQ(other->sensor.id(), "urg04lx");
   EXPECT_EQ(other->features_file, "") << "the car's features file is for its own sensor";
   // Without a robot the window has no wheel to take its radius from: it stays unresolved.
-  auto alone = loadPipelineFiles({.sensor = dataFile("sensors/urg04lx.yaml")});
+  auto alone = loadPipelineFiles(files("", dataFile("sensors/urg04lx.yaml")));
   ASSERT_TRUE(alone) << alone.status().message();
   EXPECT_FALSE(alone->robot);
   EXPECT_TRUE(alone->config.features.step.wheel_radius);
@@ -60,12 +69,11 @@ TEST(PipelineFiles, RefusesNeitherRobotNorSensorAndNamesABadFile) {
   test::TempDir dir;
   const fs::path bad = dir / "pipeline.yaml";
   std::ofstream(bad) << "imu:\n  gyro_propagation: sometimes\n";
-  auto refused =
-      loadPipelineFiles({.robot = dataFile("robots/tetra_ds.yaml"), .pipeline_config = bad.string()});
+  auto refused = loadPipelineFiles(files(dataFile("robots/tetra_ds.yaml"), "", bad.string()));
   ASSERT_FALSE(refused);
   EXPECT_EQ(refused.status().code(), StatusCode::BadInput);
   EXPECT_NE(refused.status().message().find(bad.string()), std::string::npos) << refused.status().message();
-  auto missing = loadPipelineFiles({.robot = (dir / "none.yaml").string()});
+  auto missing = loadPipelineFiles(files((dir / "none.yaml").string()));
   ASSERT_FALSE(missing);
   EXPECT_NE(missing.status().message().find("none.yaml"), std::string::npos) << missing.status().message();
 }

@@ -21,6 +21,7 @@ stamps:
   latency: 0.015
   zero_uses_log_time: false
   repeated: skip
+  jump_back_restart: 5.0
 deskew:
   enabled: false
   max_extrapolation: 0.1
@@ -40,6 +41,7 @@ TEST(ScanPipelineConfigFile, TheShippedConfigHoldsTheDefaults) {
   EXPECT_EQ(c->stamps.latency, d.stamps.latency);
   EXPECT_EQ(c->stamps.zero_uses_log_time, d.stamps.zero_uses_log_time);
   EXPECT_EQ(c->stamps.repeated, d.stamps.repeated);
+  EXPECT_EQ(c->stamps.jump_back_restart, d.stamps.jump_back_restart);
   EXPECT_EQ(c->deskew.enabled, d.deskew.enabled);
   EXPECT_EQ(c->deskew.max_extrapolation, d.deskew.max_extrapolation);
   EXPECT_EQ(c->keep_out.residual_sigmas, d.keep_out.residual_sigmas);
@@ -61,6 +63,7 @@ TEST(ScanPipelineConfigFile, EveryKeyIsReadAndTheFeaturesAreKept) {
   EXPECT_DOUBLE_EQ(c->stamps.latency, 0.015);
   EXPECT_FALSE(c->stamps.zero_uses_log_time);
   EXPECT_EQ(c->stamps.repeated, RepeatedStamp::Skip);
+  EXPECT_DOUBLE_EQ(c->stamps.jump_back_restart, 5.0);
   EXPECT_FALSE(c->deskew.enabled);
   EXPECT_DOUBLE_EQ(c->deskew.max_extrapolation, 0.1);
   EXPECT_DOUBLE_EQ(c->keep_out.residual_sigmas, 5.5);
@@ -78,6 +81,7 @@ TEST(ScanPipelineConfigFile, ValuesOutsideTheirDocumentedRangeAreRefused) {
                                    {"imu: {max_age: -1}\n", "imu.max_age"},
                                    {"stamps: {latency: 7200}\n", "stamps.latency"},
                                    {"stamps: {repeated: ignore}\n", "stamps.repeated"},
+                                   {"stamps: {jump_back_restart: -1}\n", "stamps.jump_back_restart"},
                                    {"deskew: {max_extrapolation: 11}\n", "deskew.max_extrapolation"},
                                    {"deskew: 3\n", "deskew"},
                                    {"keep_out: {residual_sigmas: -1}\n", "keep_out.residual_sigmas"},

@@ -266,6 +266,67 @@ TEST(ScanPipeline, RepeatedStampIsBadInputOrSkippedByPolicy) {
   }
 }
 
+TEST(ScanPipeline, TimeThatJumpsBackStartsTheHistoryOverAsAColdStart) {
+  // A bag played twice in a row (ros2 bag play --loop): the second pass's stamps jump back to the first's.
+  const Scene scene = turningScene();
+  const std::vector<SimulatedFrame> frames = simulate(scene, 3);
+  ASSERT_GT(frames.size(), 40u);
+  const SensorModel sensor = Simulator(scene, 3).sensor();
+  ScanPipeline p(sensor);
+  std::vector<PipelineProblem> problems;
+  p.setProblemCallback([&](const PipelineProblem& q) { problems.push_back(q); });
+  std::vector<ScanResult> first;
+  ScanResult r;
+  for (const SimulatedFrame& f : frames) {
+    ASSERT_TRUE(feed(p, f, r));
+    first.push_back(r);
+  }
+  EXPECT_EQ(p.stats().restarts, 0);
+  ASSERT_TRUE(std::any_of(first.begin(), first.end(), [](const ScanResult& x) {
+    return std::find(x.features.d_valid.begin(), x.features.d_valid.end(), 1) != x.features.d_valid.end();
+  })) << "the first pass warms the d windows";
+  for (size_t k = 0; k < frames.size(); ++k) {
+    ASSERT_TRUE(feed(p, frames[k], r)) << "scan " << k << " of the second pass";
+    // Windows, odometry track and IMU history start over: the second pass is the first one again.
+    EXPECT_EQ(r.has_pose, first[k].has_pose) << k;
+    EXPECT_EQ(r.travelled, first[k].travelled) << k;
+    EXPECT_TRUE(r.features.d_valid == first[k].features.d_valid) << k;
+    EXPECT_TRUE(r.features.d == first[k].features.d) << k;
+    ASSERT_EQ(r.point_odom.size(), first[k].point_odom.size());
+    for (size_t b = 0; b < r.point_odom.size(); ++b) {
+      const Eigen::Vector3f &now = r.point_odom[b], &then = first[k].point_odom[b];
+      EXPECT_TRUE(now == then || (now.hasNaN() && then.hasNaN())) << "scan " << k << " beam " << b;
+    }
+  }
+  EXPECT_EQ(p.stats().restarts, 1) << "the first message of the second pass restarts once";
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].kind, PipelineProblem::Kind::TimeJumpedBack);
+  EXPECT_NE(problems[0].message.find("jumped back by"), std::string::npos) << problems[0].message;
+
+  // Off (0): the repeated-stamp policy sees the jump, as a scan that went back.
+  ScanPipelineConfig off;
+  off.stamps.jump_back_restart = 0.0;
+  ScanPipeline q(sensor, off);
+  for (const SimulatedFrame& f : frames) ASSERT_TRUE(feed(q, f, r));
+  EXPECT_EQ(feed(q, frames.front(), r).code(), StatusCode::BadInput);
+  EXPECT_EQ(q.stats().restarts, 0);
+}
+
+TEST(ScanPipeline, AnImuThatStartsLateGivesNoAttitudeToTheScansLongBefore) {
+  const SensorModel sensor = SensorModel::planar("s", -0.5, 0.01, 101);
+  ScanPipelineConfig cfg;
+  cfg.imu.mode = ImuMode::Raw;
+  cfg.imu.max_age = 0.5;
+  cfg.stamps.repeated = RepeatedStamp::Skip;
+  ScanPipeline p(sensor, cfg);
+  p.onImu(ImuSample{3'000'000'000, Attitude{0.0, 0.2}, {}});
+  ScanResult r;
+  ASSERT_TRUE(p.onScan(simpleScan(1'000'000'000), r));
+  EXPECT_FALSE(r.has_attitude) << "2 s before the first IMU message";
+  ASSERT_TRUE(p.onScan(simpleScan(2'700'000'000), r));
+  EXPECT_TRUE(r.has_attitude) << "0.3 s before it: within max_age";
+}
+
 TEST(ScanPipeline, ZeroStampTakesTheLogTimeAndLatencyIsRemoved) {
   const SensorModel sensor = SensorModel::planar("s", -0.5, 0.01, 101);
   ScanPipelineConfig cfg;

@@ -151,6 +151,31 @@ TEST(TreadNode, PublishesForABagWhatTheSessionEmitsAndSavesTheMapOnRequest) {
   EXPECT_NE(again.message.find(saved.message), std::string::npos) << again.message;
 }
 
+TEST(TreadNode, ABagPlayedInALoopGivesTheSameGridsAndCloudsOnEveryPass) {
+  // `ros2 bag play --loop` with use_sim_time: the clock and the stamps jump back to the bag's start. The
+  // pipeline starts its history over (stamps.jump_back_restart), the classifier its rolling grid and the
+  // session its grid timer, so the second pass publishes what the first did, instead of nothing.
+  test::TempDir dir;
+  auto sim = test::runTread("simulate --scene " + test::q(test::shortHallScene(dir.path(), 4.0)) +
+                            " --seed 5 --out " + test::q(dir / "sim"));
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  auto node = std::make_shared<tread_ros::TreadNode>(baselineOptions(dir / "maps"));
+  auto grid = node->test_endpoint<GridPub>("tread/grid");
+  auto cloud = node->test_endpoint<CloudPub>("tread/classified_points");
+  ASSERT_TRUE(grid && cloud);
+  deliverBag(dir / "sim", *node);
+  const size_t grids = grid->test_published().size(), clouds = cloud->test_published().size();
+  ASSERT_GT(clouds, 20u);
+  ASSERT_GT(grids, 5u);
+  deliverBag(dir / "sim", *node);
+  ASSERT_EQ(cloud->test_published().size(), 2 * clouds);
+  ASSERT_EQ(grid->test_published().size(), 2 * grids);
+  for (size_t k = 0; k < clouds; ++k)
+    EXPECT_TRUE(cloud->test_published()[clouds + k] == cloud->test_published()[k]) << "cloud " << k;
+  for (size_t k = 0; k < grids; ++k)
+    EXPECT_TRUE(grid->test_published()[grids + k] == grid->test_published()[k]) << "grid " << k;
+}
+
 TEST(TreadNode, ItsParametersFileAndLaunchFileKeepUpWithWhatItDeclares) {
   test::TempDir dir;
   auto node = std::make_shared<tread_ros::TreadNode>(baselineOptions(dir / "maps"));

@@ -31,6 +31,22 @@ std::string readTag(const std::string& dir, const std::string& file) {
   return test::readBytes(dir + "/" + file);
 }
 
+TEST(BoundaryStore, TheVersionAfterV999999IsLoadable) {
+  test::TempDir tmp;
+  auto store = BoundaryStore::open((tmp / "store").string(), true);
+  ASSERT_TRUE(store) << store.status().message();
+  ASSERT_TRUE(store->publish(kKey, taggedWriter("one")));
+  fs::rename(fs::path(store->combinationDir(kKey)) / "v000001",
+             fs::path(store->combinationDir(kKey)) / "v999999");
+  auto next = store->publish(kKey, taggedWriter("two"));
+  ASSERT_TRUE(next) << next.status().message();
+  EXPECT_EQ(fs::path(*next).filename(), "v1000000");
+  auto current = store->currentDir(kKey);
+  ASSERT_TRUE(current) << current.status().message();
+  EXPECT_EQ(readTag(*current, "a.txt"), "two");
+  EXPECT_EQ(store->versions(kKey).size(), 2u);
+}
+
 TEST(BoundaryStore, PublishMakesANewCompleteVersionCurrent) {
   test::TempDir tmp;
   auto store = BoundaryStore::open((tmp / "store").string(), true);

@@ -166,6 +166,38 @@ int YamlMapReader::getInt(const std::string& key, int fallback, int min, int max
   return static_cast<int>(v);
 }
 
+int64_t YamlMapReader::getInt64(const std::string& key, int64_t fallback, int64_t min, int64_t max) {
+  const YAML::Node n = take(key);
+  if (!n) return fallback;
+  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  long long v = 0;
+  try {
+    if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
+    v = n.as<long long>();
+  } catch (const YAML::Exception&) {
+    fail(key, "must be an integer in " + range);
+    return fallback;
+  }
+  if (v < min || v > max) {
+    fail(key, "must lie in " + range + " (is " + std::to_string(v) + ")");
+    return fallback;
+  }
+  return static_cast<int64_t>(v);
+}
+
+uint64_t YamlMapReader::getUint64(const std::string& key, uint64_t fallback) {
+  const YAML::Node n = take(key);
+  if (!n) return fallback;
+  try {
+    // yaml-cpp reads "-1" as an unsigned value wrapped around: refuse the sign before converting.
+    if (!n.IsScalar() || n.Scalar().find('-') != std::string::npos) throw YAML::BadConversion(n.Mark());
+    return static_cast<uint64_t>(n.as<unsigned long long>());
+  } catch (const YAML::Exception&) {
+    fail(key, "must be an integer in [0, " + std::to_string(UINT64_MAX) + "]");
+    return fallback;
+  }
+}
+
 bool YamlMapReader::getBool(const std::string& key, bool fallback) {
   const YAML::Node n = take(key);
   if (!n) return fallback;

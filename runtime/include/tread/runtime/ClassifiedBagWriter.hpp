@@ -14,12 +14,14 @@
 
 namespace tread {
 
+/// Topics and storage of the output bag.
 struct ClassifiedBagOptions {
   BagStorage storage = BagStorage::Mcap;
   std::string grid_topic = "/tread/grid";
   std::string cloud_topic = "/tread/classified_points";
 };
 
+/// Writes the session's messages into a new ROS 2 bag folder, whole or not at all (file comment).
 class ClassifiedBagWriter {
  public:
   /// @param path the bag folder (must not exist). @return what BagWriter::create returns.

@@ -40,6 +40,7 @@ struct ClassifierStats {
   int64_t drops = 0;                                   ///< negative-obstacle points given to the grid
 };
 
+/// The streaming classifier: pipeline, beam classifier, levels, drops and grid (file comment).
 class Classifier {
  public:
   /// Called per classified scan, before onScan returns.
@@ -67,7 +68,8 @@ class Classifier {
   /// all unknown, it is counted and reported, and the run goes on.
   /// @return BadInput only for a repeated stamp under RepeatedStamp::Error.
   [[nodiscard]] Status onScan(const LaserScan& scan, int64_t log_time_ns = 0);
-  /// The 3D lidar's obstacle points of one cloud (odometry frame) into the grid (ObstacleGrid::addCloudObstacles).
+  /// The 3D lidar's obstacle points of one cloud (odometry frame) into the grid
+  /// (ObstacleGrid::addCloudObstacles).
   void onCloudObstacles(int64_t stamp_ns, std::span<const Eigen::Vector2d> points) {
     grid_.addCloudObstacles(stamp_ns, points);
   }
@@ -111,6 +113,7 @@ class Classifier {
   ResultCallback on_result_;
   ProblemCallback on_problem_;
   ClassifierStats stats_;
+  int64_t pipeline_restarts_ = 0;  ///< ScanPipeline restarts the grid has followed (clearWindow)
   bool last_classified_ = false;
 };
 

@@ -22,6 +22,7 @@
 
 namespace tread {
 
+/// When the grid is published and in which frame.
 struct ClassifierSessionOptions {
   double grid_rate_hz = 5.0;      ///< OccupancyGrid messages per second of scan time (the planner's rate)
   std::string frame_id = "odom";  ///< frame of both outputs: the odometry frame the hit points are in
@@ -58,7 +59,8 @@ OccupancyGridMessage occupancyGridMessage(const OccupancyRaster& raster, int64_t
 /// The final-map files of a drive into `dir` (an existing folder): the nav2 map pair `map.pgm` + `map.yaml`
 /// of the classifier's global map and `overview.png` with the trajectory (`tread classify --map-out`, and
 /// ClassifierSession::saveMap). @return BadInput when no scan had odometry (no map); the writers' errors.
-[[nodiscard]] Status writeGridMapFiles(const Classifier& classifier, const std::vector<Eigen::Vector2d>& trajectory,
+[[nodiscard]] Status writeGridMapFiles(const Classifier& classifier,
+                                       const std::vector<Eigen::Vector2d>& trajectory,
                                        const std::string& dir);
 
 /// One stream of messages through one Classifier. Not thread-safe: a node calls it from one callback group.
@@ -88,8 +90,8 @@ class ClassifierSession {
                     HealthCallback alarm = {});
   /// Saves the drive's map so far (the node's save_map service): a new folder `folder` holding what
   /// writeGridMapFiles writes, with the positions of every scan emitted so far as the trajectory. The folder
-  /// appears whole or not at all (io/StagedFolder). @return BadInput naming the folder when it exists or there
-  /// is no map yet; the writers' errors.
+  /// appears whole or not at all (io/StagedFolder). @return BadInput naming the folder when it exists or
+  /// there is no map yet; the writers' errors.
   [[nodiscard]] Status saveMap(const std::string& folder) const;
   /// The position of every emitted scan that had a pose (the map overview's trajectory).
   const std::vector<Eigen::Vector2d>& trajectory() const { return trajectory_; }

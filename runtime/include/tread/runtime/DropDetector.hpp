@@ -14,6 +14,7 @@
 
 namespace tread {
 
+/// The drop detector's parameters (runtime.yaml `drops`).
 struct DropParams {
   bool enabled = true;
   /// A valid return at least this far below the support plane is over-long: the floor it should have met is
@@ -25,6 +26,7 @@ struct DropParams {
   double max_range_fraction = 0.8;
 };
 
+/// Finds a scan's drops: beams that should meet the floor but return nothing or from below it (file comment).
 class DropDetector {
  public:
   /// @param sensor beam table and range limits. @param mount the mount in use (calibrated or nominal).

@@ -15,6 +15,7 @@
 
 namespace tread {
 
+/// The footprint rule and the alarm of the health monitor.
 struct FootprintHealthParams {
   FootprintCollectorConfig footprint;  ///< the footprint rule of `tread collect` (footprint, margin, horizon)
   /// The recent rate is an exponential average over about this many footprint beams of a material.
@@ -42,6 +43,7 @@ struct HealthAlarm {
   double recent_rate = 0.0;
 };
 
+/// Counts, per material, the footprint beams labelled obstacle as the drive goes on (file comment).
 class FootprintHealth {
  public:
   /// @throw std::invalid_argument as FootprintCollector, or for a non-positive window.

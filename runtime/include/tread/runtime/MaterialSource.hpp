@@ -2,8 +2,8 @@
 /// @file MaterialSource.hpp
 /// Where the terrain material at a point comes from (runtime issue, "Material at a hit point"): one material
 /// for the whole run (`--terrain`), material polygons (`--material-map`, MaterialMap) or, on a mixed-sensor
-/// robot, the 3D terrain-class map (TerrainClassMaterialSource). Collection labels samples with it; the classifier picks the
-/// boundary with it.
+/// robot, the 3D terrain-class map (TerrainClassMaterialSource); FixedMaterialSource.hpp is the one-material
+/// source. Collection labels samples with it; the classifier picks the boundary with it.
 
 #include <memory>
 #include <string>
@@ -32,21 +32,5 @@ class MaterialSource {
   /// source itself never changes: ask it.
   virtual std::shared_ptr<const MaterialSource> scanView() const { return nullptr; }
 };
-
-/// One material everywhere, with certainty (`--terrain NAME`).
-class FixedMaterialSource final : public MaterialSource {
- public:
-  explicit FixedMaterialSource(std::string name, int index = 0);
-  MaterialEstimate materialAt(double, double) const override { return {index_, 1.0f}; }
-  const std::vector<std::string>& names() const override { return names_; }
-
- private:
-  std::vector<std::string> names_;
-  int index_;
-};
-
-/// A shared FixedMaterialSource giving `index` everywhere; its names are `index` + 1 placeholders
-/// ("material0", ...) unless the caller names them.
-std::shared_ptr<const MaterialSource> fixedMaterial(int index);
 
 }  // namespace tread

@@ -93,6 +93,7 @@ double beamLogOdds(uint8_t label, float margin, bool at_least_risky, const Obsta
 /// The published value of a cell: unknown, safe, risky or obstacle (OccupancyRaster's values).
 int8_t cellValue(const EvidenceCell& cell, const ObstacleGridParams& params);
 
+/// The rolling log-odds grid and the global map of the drive (file comment).
 class ObstacleGrid {
  public:
   /// @throw std::invalid_argument when validateObstacleGridParams fails.
@@ -119,6 +120,9 @@ class ObstacleGrid {
                   std::span<const float> sigmas);
   /// The height test is on and the robot's step limits are set.
   bool hasHeightTest() const;
+  /// Forgets the rolling window's evidence (the global map keeps it): time started over (a looped log, a
+  /// restarted driver; ScanPipeline's jump_back_restart), so the window's decay has no reference.
+  void clearWindow() { window_.clear(); }
   /// Cells of the rolling window that turned into obstacles since construction (counted as evidence arrives):
   /// a change of this tells a publisher that a new obstacle appeared.
   int64_t obstacleOnsets() const { return obstacle_onsets_; }
@@ -127,6 +131,8 @@ class ObstacleGrid {
   OccupancyRaster window(int64_t now_ns) const;
   /// The whole drive's map (empty raster when global_map is off or nothing was seen).
   OccupancyRaster globalMap() const;
+  /// Width x height of globalMap()'s raster [cells], without making it: the bounding box of the cells seen.
+  int64_t globalMapCells() const;
   /// The value of the cell under a point in the rolling window (unknown outside it).
   int8_t valueAt(double x, double y, int64_t now_ns) const;
   /// Occupancy probability of the cell under a point in the rolling window (0.5 outside it or unseen).

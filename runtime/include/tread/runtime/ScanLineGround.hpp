@@ -23,6 +23,7 @@ struct ScanLineGroundParams {
   int min_beams = 10;            ///< fewer floor beams: no line, no heights for this scan
 };
 
+/// Fits one scan line's floor line and gives each beam's height above it (file comment).
 class ScanLineGround {
  public:
   explicit ScanLineGround(ScanLineGroundParams params = {}) : params_(params) {}

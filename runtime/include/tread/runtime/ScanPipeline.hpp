@@ -60,7 +60,8 @@ struct PipelineProblem {
     AngleGridOffset,    ///< the scans' angle table lies off the sensor's bins (once per run)
     StampFromLogTime,   ///< zero header stamps replaced by the log time (once)
     RepeatedStamp,      ///< a scan skipped for a stamp that did not advance (every time)
-    OdometryOutOfOrder  ///< odometry stamps went backwards; those poses are dropped (once)
+    OdometryOutOfOrder,  ///< odometry stamps went backwards; those poses are dropped (once)
+    TimeJumpedBack       ///< a scan or odometry stamp jumped back past jump_back_restart: history cleared
   };
   Kind kind = Kind::AngleGridOffset;
   int64_t stamp_ns = 0;
@@ -71,6 +72,7 @@ struct PipelineProblem {
 struct PipelineStats {
   int64_t scans = 0;    ///< scans processed (not skipped)
   int64_t skipped = 0;  ///< scans skipped for a repeated stamp
+  int64_t restarts = 0;  ///< times a stamp jumped back past StampPolicy::jump_back_restart (history cleared)
   int64_t stamps_from_log_time = 0;
   int64_t scans_without_pose = 0;      ///< no odometry covered the scan
   int64_t scans_without_attitude = 0;  ///< IMU policy not Off, but no valid attitude at the scan
@@ -107,7 +109,8 @@ class ScanPipeline {
 
   /// An IMU reading (any rate; invalid attitudes are ignored).
   void onImu(const ImuSample& imu);
-  /// An odometry reading (stamps must not decrease; others are dropped and reported once).
+  /// An odometry reading (stamps must not decrease; others are dropped and reported once, but one more than
+  /// StampPolicy::jump_back_restart back starts the track over).
   void onOdometry(const OdometrySample& odometry);
 
   /// Processes one scan into `out` (its buffers are reused: no allocation after warm-up).
@@ -139,6 +142,11 @@ class ScanPipeline {
   };
 
   Status acceptStamp(int64_t stamp_ns, ScanResult& out);
+  /// Whether `stamp_ns` lies more than jump_back_restart before `newest_ns`.
+  bool jumpedBack(int64_t stamp_ns, int64_t newest_ns) const;
+  /// Starts the time-ordered history over at `stamp_ns`: the d windows, the odometry track and the IMU
+  /// history where they lie past it; reports `what` (the stamp that jumped back).
+  void restartHistory(int64_t stamp_ns, const std::string& what);
   std::optional<Attitude> attitudeAt(int64_t stamp_ns) const;
   void updateVerticalComponents();
   void deskew(ScanResult& out, double duration_s);

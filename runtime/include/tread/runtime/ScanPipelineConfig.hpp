@@ -23,7 +23,8 @@ enum class ImuMode {
 struct ImuPolicy {
   ImuMode mode = ImuMode::Highpass;
   double time_constant = 1.0;  ///< [s] of the running mean removed in highpass mode
-  /// An attitude older than this (no valid IMU message since) is dropped: the scan is projected level [s].
+  /// An attitude further than this from the scan (no valid IMU message since, or none yet: an IMU that starts
+  /// later) is dropped: the scan is projected level [s].
   double max_age = 1.0;
   /// Past the newest IMU message, carry the attitude on with that message's roll and pitch rates (the gyro)
   /// instead of holding it. A scan's header stamp is its first beam and the sweep lasts 10-30 ms, so the
@@ -46,6 +47,12 @@ struct StampPolicy {
   double latency = 0.0;            ///< [s] subtracted from every header stamp (driver and transport delay)
   bool zero_uses_log_time = true;  ///< a 0 stamp (driver without a clock) takes the log (receive) time
   RepeatedStamp repeated = RepeatedStamp::Error;
+  /// [s] A scan or odometry stamp this far before the newest one of its kind starts that history over
+  /// instead of being refused: a looped bag (`ros2 bag play --loop`), a restarted driver or a clock stepped
+  /// back. The d windows and the odometry track (and the IMU history, which already restarts at any step
+  /// back) are cleared, the run goes on, and it is reported. 0: never (the repeated-stamp policy and the
+  /// odometry drop rule see every step back).
+  double jump_back_restart = 1.0;
 };
 
 /// De-skew: each beam is projected with the odometry pose and IMU attitude at its own firing time, then

@@ -36,6 +36,8 @@ struct SvddBoundarySet {
   std::optional<Boundary> fallback;
 };
 
+/// The SVDD beam classifier: per beam the boundary of the material under it, moving or single_scan (file
+/// comment).
 class SvddBeamClassifier : public BeamClassifier {
  public:
   /// Called once per material the first time it has to use the fallback (-1: hit points without material).

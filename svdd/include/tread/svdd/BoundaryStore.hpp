@@ -3,15 +3,16 @@
 /// The boundary store: one folder per robot / sensor / terrain combination, each holding complete versioned
 /// subfolders and a `current` pointer (doc/svdd.md, "Boundary store").
 ///
-///     STORE/<robot>/<sensor>/<terrain>/v000001/   boundary.yaml, moving.svm, single_scan.svm, features.yaml
+///     STORE/<robot>/<sensor>/<terrain>/v000001/   boundary.yaml, moving.svm, single_scan.svm
 ///     STORE/<robot>/<sensor>/<terrain>/v000002/
 ///     STORE/<robot>/<sensor>/<terrain>/current -> v000002
 ///
 /// A version is written in a staging folder beside the versions, every file and the folder are fsynced, the
 /// staging folder is renamed to the next free version number (rename(2) refuses a non-empty target, so two
 /// writers never share a number), and `current` is swapped by renaming a fresh symlink over it (atomic), then
-/// the combination folder is fsynced. A kill at any moment leaves the previous `current` whole; of two
-/// concurrent writers the later swap wins, whole.
+/// the combination folder is fsynced; folders a first publish creates are synced into their parents too. A
+/// kill at any moment leaves the previous `current` whole; of two concurrent writers the later swap wins,
+/// whole.
 
 #include <functional>
 #include <string>

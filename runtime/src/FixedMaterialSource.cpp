@@ -1,4 +1,4 @@
-#include "tread/runtime/MaterialSource.hpp"
+#include "tread/runtime/FixedMaterialSource.hpp"
 
 namespace tread {
 

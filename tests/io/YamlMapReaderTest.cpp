@@ -1,0 +1,38 @@
+// YamlMapReader, the strict reader over yaml-cpp behind every YAML file tread reads: the integer readers.
+#include "tread/yaml/YamlMapReader.hpp"
+
+#include <cstdint>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+namespace tread {
+namespace {
+
+TEST(YamlMapReader, SixtyFourBitIntegersAreReadExactlyAndOutOfRangeValuesAreRefusedByKey) {
+  // 2^53 + 1 does not survive a double; a size or a count must.
+  YamlMapReader r(YAML::Load("big: 9007199254740993\nneg: -5\nfrac: 2.5\n"), "m.yaml");
+  EXPECT_EQ(r.getInt64("big", 0, 0, INT64_MAX), int64_t{9007199254740993});
+  EXPECT_TRUE(r.status().isOk());
+  EXPECT_EQ(r.getInt64("absent", 7, 0, 10), 7);
+  EXPECT_EQ(r.getInt64("neg", 3, 0, 10), 3) << "the fallback on error";
+  ASSERT_FALSE(r.status().isOk());
+  EXPECT_NE(r.status().message().find("neg"), std::string::npos) << r.status().message();
+  EXPECT_NE(r.status().message().find("m.yaml"), std::string::npos) << r.status().message();
+  YamlMapReader fraction(YAML::Load("frac: 2.5\n"), "m.yaml");
+  fraction.getInt64("frac", 0, 0, 10);
+  EXPECT_NE(fraction.status().message().find("frac"), std::string::npos) << fraction.status().message();
+}
+
+TEST(YamlMapReader, UnsignedIntegersTakeTheWholeRangeAndRefuseASign) {
+  YamlMapReader r(YAML::Load("seed: 18446744073709551615\n"), "m.yaml");
+  EXPECT_EQ(r.getUint64("seed", 1), UINT64_MAX);
+  EXPECT_TRUE(r.finish().isOk());
+  YamlMapReader negative(YAML::Load("seed: -1\n"), "m.yaml");
+  EXPECT_EQ(negative.getUint64("seed", 1), 1u) << "not wrapped to 2^64 - 1";
+  EXPECT_NE(negative.status().message().find("seed"), std::string::npos) << negative.status().message();
+}
+
+}  // namespace
+}  // namespace tread
