@@ -22,6 +22,8 @@ Expected<RunBoundaries> loadRunBoundaries(const BoundaryStore& store, const std:
   for (const std::string& material : materials) {
     const BoundaryKey key{robot, sensor, material};
     auto dir = store.currentDir(key);
+    // A damaged pointer is an error of the store, not a terrain without a boundary.
+    if (!dir && dir.status().code() != StatusCode::NotFound) return dir.status();
     if (!dir) {
       run.set.by_material.emplace_back();
       // Two materials of one name (terrain classes sharing a boundary name) are one missing terrain.
@@ -39,7 +41,7 @@ Expected<RunBoundaries> loadRunBoundaries(const BoundaryStore& store, const std:
   std::vector<BoundaryManifest> manifests;
   for (const BoundaryKey& k : stored) {
     auto dir = store.currentDir(k);
-    if (!dir) continue;
+    if (!dir) return dir.status();
     auto b = Boundary::load(*dir, k, expect);
     if (!b) return b.status();
     manifests.push_back(b->manifest());

@@ -1,8 +1,10 @@
 #include "tread/svdd/Boundary.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
+#include "tread/core/NumberText.hpp"
 #include "tread/io/SamplesFile.hpp"
 
 namespace tread {
@@ -49,6 +51,17 @@ Expected<Boundary::Part> Boundary::loadPart(const std::string& dir, const Bounda
   for (const FeatureScale& s : entry.scales) p.columns.push_back(beamFeatureColumn(s.name));
   auto model = SvddModel::load(file, p.scaler.dimension());
   if (!model) return model.status();
+  // The manifest's figures are the model's: a model file swapped or edited (its size and checksum made to
+  // match) must not decide with another kernel than the one the manifest and its CV table describe.
+  auto agrees = [](double a, double b) {
+    return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
+  };
+  if (!agrees(model->params().gamma, entry.gamma) || !agrees(model->rho(), entry.rho) ||
+      !agrees(model->radiusSquared(), entry.radius_squared))
+    return Status::badInput(file + ": its gamma, rho or R^2 (" + messageText(model->params().gamma) + ", " +
+                            messageText(model->rho()) + ", " + messageText(model->radiusSquared()) +
+                            ") are not the manifest's (" + messageText(entry.gamma) + ", " +
+                            messageText(entry.rho) + ", " + messageText(entry.radius_squared) + ")");
   p.model = std::make_shared<const SvddModel>(std::move(*model));
   FeatureBox box;
   box.lower = Eigen::Map<const Eigen::VectorXd>(entry.box_lower.data(),

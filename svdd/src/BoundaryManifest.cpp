@@ -102,7 +102,7 @@ std::vector<SvddCvCell> readCv(YamlMapReader& r, const std::string& file) {
     cell.accepts_face = c.getBool("accepts_face", false);
     cell.support_vectors = c.getInt("support_vectors", 0);
     cell.eligible = c.getBool("eligible", false);
-    if (Status s = c.finish(); !s) r.failWith("cv", s.message());
+    r.adopt(c.finish());
     cv.push_back(cell);
   }
   return cv;
@@ -124,19 +124,20 @@ std::vector<FeatureScale> readScales(YamlMapReader& r, const std::string& file) 
                       : FeatureTransform::Identity;
     s.scale = f.requireDouble("scale", positiveRange(1e300));
     s.nonnegative = FeatureScaler::isNonnegative(s.name);
-    if (Status st = f.finish(); !st) r.failWith("features", st.message());
+    r.adopt(f.finish());
     scales.push_back(std::move(s));
   }
   return scales;
 }
 
-BoundaryModelEntry readEntry(YamlMapReader r, const std::string& file) {
-  BoundaryModelEntry e;
+/// One model's entry into `e`. @return the first problem of the entry (its reader is a copy: what it
+/// records must be returned, not left in it).
+Status readEntry(YamlMapReader r, const std::string& file, BoundaryModelEntry& e) {
   e.present = r.getBool("present", false);
   e.samples_available = r.getInt64("samples_available", 0, 0, INT64_MAX);
   if (!e.present) {
     e.absent_reason = r.getString("absent_reason", "");
-    return e;
+    return r.finish();
   }
   if (!r.has("samples_used")) r.fail("samples_used", "is missing");
   e.samples_used = r.getInt64("samples_used", 0, 0, INT64_MAX);
@@ -148,7 +149,7 @@ BoundaryModelEntry readEntry(YamlMapReader r, const std::string& file) {
   e.scales = readScales(r, file);
   e.gamma = r.requireDouble("gamma", positiveRange(1e300));
   e.nu = r.requireDouble("nu", ValueRange{0.0, 1.0, true});
-  e.radius_squared = r.requireDouble("radius_squared");
+  e.radius_squared = r.requireDouble("radius_squared", closedRange(0.0, 1e300));
   e.rho = r.requireDouble("rho");
   e.sum_coefficients = r.requireDouble("sum_coefficients", positiveRange(1e300));
   e.support_vectors = r.getInt("support_vectors", 0);
@@ -158,11 +159,16 @@ BoundaryModelEntry readEntry(YamlMapReader r, const std::string& file) {
   YamlMapReader box = r.childReader("box");
   e.box_lower = box.getDoubles("lower");
   e.box_upper = box.getDoubles("upper");
-  if (Status s = box.finish(); !s) r.failWith("box", s.message());
+  r.adopt(box.finish());
   e.cv = readCv(r, file);
   if (e.box_lower.size() != e.scales.size() || e.box_upper.size() != e.scales.size())
     r.fail("box", "must have one lower and one upper value per feature");
-  return e;
+  for (size_t i = 0; i < e.box_lower.size() && i < e.box_upper.size(); ++i)
+    if (!(e.box_lower[i] < e.box_upper[i])) {
+      r.fail("box", "must have lower < upper for every feature (feature " + std::to_string(i) + ")");
+      break;
+    }
+  return r.finish();
 }
 
 }  // namespace
@@ -240,7 +246,7 @@ Expected<BoundaryManifest> readBoundaryManifest(const std::string& path) {
       models.fail(boundaryKindName(kind), "is missing (a model entry, present or absent, is required)");
       continue;
     }
-    m.entry(kind) = readEntry(models.childReader(boundaryKindName(kind)), path);
+    if (Status s = readEntry(models.childReader(boundaryKindName(kind)), path, m.entry(kind)); !s) return s;
   }
   if (Status s = models.finish(); !s) return s;
   if (Status s = r.finish(); !s) return s;

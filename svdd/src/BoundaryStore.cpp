@@ -185,8 +185,14 @@ Expected<std::string> BoundaryStore::publish(const BoundaryKey& key, const FileW
 Expected<std::string> BoundaryStore::currentDir(const BoundaryKey& key) const {
   const fs::path current = fs::path(combinationDir(key)) / kCurrent;
   std::error_code ec;
-  const fs::path target = fs::read_symlink(current, ec);
-  if (ec) return Status::notFound("no boundary for " + key.str() + " in the store " + root_);
+  const fs::file_status st = fs::symlink_status(current, ec);
+  if (!fs::exists(st)) return Status::notFound("no boundary for " + key.str() + " in the store " + root_);
+  const fs::path target = fs::is_symlink(st) ? fs::read_symlink(current, ec) : fs::path();
+  if (!fs::is_symlink(st) || ec)
+    return Status::badInput(
+        current.string() +
+        ": is not a link to a version folder (a damaged store: remove the combination with "
+        "tread boundaries remove, or train it again)");
   if (versionNumber(target.string()) < 0)
     return Status::badInput(current.string() + ": points at '" + target.string() +
                             "', not a version folder of the store");
@@ -203,7 +209,10 @@ std::vector<BoundaryKey> BoundaryStore::list() const {
       for (const auto& terrain : fs::directory_iterator(sensor.path(), ec)) {
         BoundaryKey k{robot.path().filename().string(), sensor.path().filename().string(),
                       terrain.path().filename().string()};
-        if (terrain.is_directory() && k.terrain[0] != '.' && currentDir(k)) keys.push_back(std::move(k));
+        // Every combination with a `current` entry, a damaged one too: its users report it by name.
+        if (terrain.is_directory() && k.terrain[0] != '.' &&
+            fs::exists(fs::symlink_status(terrain.path() / kCurrent, ec)))
+          keys.push_back(std::move(k));
       }
     }
   }

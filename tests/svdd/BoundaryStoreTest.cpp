@@ -173,5 +173,23 @@ TEST(BoundaryStore, APointerOutsideTheVersionsIsRefused) {
   EXPECT_EQ(dir.status().code(), StatusCode::BadInput);
 }
 
+TEST(BoundaryStore, ADamagedPointerIsListedAndReportedNotTakenForAMissingBoundary) {
+  test::TempDir tmp;
+  auto store = BoundaryStore::open((tmp / "store").string(), true);
+  ASSERT_TRUE(store);
+  ASSERT_TRUE(store->publish(kKey, taggedWriter("x")));
+  const fs::path current = fs::path(store->combinationDir(kKey)) / "current";
+  fs::remove(current);
+  test::writeBytes(current, "v000001");  // a plain file where the link was
+  auto dir = store->currentDir(kKey);
+  ASSERT_FALSE(dir);
+  EXPECT_EQ(dir.status().code(), StatusCode::BadInput) << "not NotFound: the combination has a boundary";
+  EXPECT_NE(dir.status().message().find(current.string()), std::string::npos) << dir.status().message();
+  ASSERT_EQ(store->list().size(), 1u) << "listed, so that its users report it";
+  fs::remove(current);
+  EXPECT_EQ(store->currentDir(kKey).status().code(), StatusCode::NotFound);
+  EXPECT_TRUE(store->list().empty());
+}
+
 }  // namespace
 }  // namespace tread

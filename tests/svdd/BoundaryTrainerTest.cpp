@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 
 #include <gtest/gtest.h>
 
@@ -94,6 +95,35 @@ TEST_F(TrainedBoundaryFixture, LoadingRefusesATruncatedOrCorruptModelNamingTheFi
   auto b = Boundary::load(dir_.string(), kKey, expectationsOf(sensor_));
   ASSERT_FALSE(b);
   EXPECT_NE(b.status().message().find("corrupt"), std::string::npos);
+}
+
+TEST_F(TrainedBoundaryFixture, LoadingRefusesManifestValuesThatAreNotFiniteOrNotTheModelsNamingTheKey) {
+  const fs::path manifest = dir_ / "boundary.yaml";
+  const std::string original = test::readBytes(manifest);
+  auto loadWith = [&](const std::regex& what, const std::string& by) {
+    test::writeBytes(manifest,
+                     std::regex_replace(original, what, by, std::regex_constants::format_first_only));
+    return Boundary::load(dir_.string(), kKey, expectationsOf(sensor_));
+  };
+  const std::pair<std::regex, std::string> cases[] = {
+      {std::regex("scale: [-0-9.e+]+"), "scale: .nan"},
+      {std::regex("lower: \\[[-0-9.e+]+"), "lower: [.nan"},
+      {std::regex("transform: sqrt"), "transform: cube"},
+  };
+  for (const auto& [what, by] : cases) {
+    auto b = loadWith(what, by);
+    ASSERT_FALSE(b) << by;
+    EXPECT_EQ(b.status().code(), StatusCode::BadInput);
+    const std::string key = by.substr(0, by.find(':'));
+    EXPECT_NE(b.status().message().find(key), std::string::npos) << b.status().message();
+    EXPECT_EQ(b.status().message().find(manifest.string()), b.status().message().rfind(manifest.string()))
+        << "the file is named once: " << b.status().message();
+  }
+  // A model file whose kernel is not the manifest's (its size and checksum made to match) is refused.
+  auto other = loadWith(std::regex("gamma: [-0-9.e+]+"), "gamma: 7");
+  ASSERT_FALSE(other);
+  EXPECT_NE(other.status().message().find("not the manifest's"), std::string::npos)
+      << other.status().message();
 }
 
 TEST_F(TrainedBoundaryFixture, LoadingValidatesKeysFormatBeamTableAndFeatureConfig) {

@@ -87,6 +87,10 @@ void YamlMapReader::failWith(const std::string& key, const std::string& message)
   failAt(n[key], message);
 }
 
+void YamlMapReader::adopt(const Status& problem) {
+  if (status_.isOk() && !problem.isOk()) status_ = problem;
+}
+
 bool YamlMapReader::toDouble(const YAML::Node& n, const std::string& key, const std::string& entry,
                              double& out) {
   const std::string what = "key '" + path(key) + "'" + entryText(entry);

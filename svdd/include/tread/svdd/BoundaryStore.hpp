@@ -62,7 +62,7 @@ class BoundaryStore {
   Expected<std::string> publish(const BoundaryKey& key, const FileWriter& write) const;
   /// The folder of the current version. @return NotFound naming the combination when there is none.
   Expected<std::string> currentDir(const BoundaryKey& key) const;
-  /// Combinations that have a current version, sorted.
+  /// Combinations that have a `current` entry, sorted; a damaged one too (currentDir says what is wrong).
   std::vector<BoundaryKey> list() const;
   /// Every complete version of a combination, oldest first.
   std::vector<BoundaryVersion> versions(const BoundaryKey& key) const;

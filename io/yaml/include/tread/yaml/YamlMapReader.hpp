@@ -110,6 +110,8 @@ class YamlMapReader {
   void fail(const std::string& key, const std::string& what);
   /// Records `message` as it is at the key's line, for a message that names the key itself.
   void failWith(const std::string& key, const std::string& message);
+  /// Records a child reader's problem as it is (it already names the file, the line and the key).
+  void adopt(const Status& problem);
   /// Checks for unknown keys (anything not read) and returns the first error seen.
   Status finish();
   const std::string& file() const { return file_; }
