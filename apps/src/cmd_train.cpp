@@ -118,16 +118,26 @@ class TrainCommand : public Command {
     if (!cfg) return reportStatus(cfg.status());
     if (!moving_.empty()) cfg->moving_features = moving_;
     if (!single_.empty()) cfg->single_scan_features = single_;
-    if (subsample_ > 0) cfg->subsample = subsample_;
+    if (subsample_) {
+      if (*subsample_ < 1) return reportStatus(Status::badInput("--subsample: must be at least 1"));
+      cfg->subsample = *subsample_;
+    }
     if (seed_) cfg->selection.seed = *seed_;
-    auto store = BoundaryStore::open(store_, true);
-    if (!store) return reportStatus(store.status());
+    // A store path that is a file is refused now; the store itself is created only when there is a boundary
+    // to publish, so a failed run leaves no empty store behind.
+    if (auto existing = BoundaryStore::open(store_, false);
+        !existing && existing.status().code() != StatusCode::NotFound)
+      return reportStatus(existing.status());
     auto samples = readAllSamples(samples_);
     if (!samples) return reportStatus(samples.status());
     if (Status s = checkSamplesMatch(samples->header, *key, rs->sensor, samples_.front()); !s)
       return reportStatus(s);
     auto trained = trainBoundary(*samples, samples_, *key, *cfg);
-    if (!trained) return reportStatus(trained.status());
+    // The trainer speaks of samples and terrains: say which files they came from.
+    if (!trained)
+      return reportStatus(Status(trained.status().code(), samplesName() + ": " + trained.status().message()));
+    auto store = BoundaryStore::open(store_, true);
+    if (!store) return reportStatus(store.status());
     auto dir = store->publish(
         *key, [&](const std::string& staging) { return writeTrainedBoundary(*trained, staging); });
     if (!dir) return reportStatus(dir.status());
@@ -143,11 +153,18 @@ class TrainCommand : public Command {
   }
 
  private:
+  /// The samples file, or the list of them, for messages.
+  std::string samplesName() const {
+    std::string names;
+    for (const std::string& f : samples_) names += (names.empty() ? "" : ", ") + f;
+    return names;
+  }
+
   std::vector<std::string> samples_;
   RobotSensorOptions rs_;
   std::string terrain_, store_, config_;
   std::vector<std::string> moving_, single_;
-  int64_t subsample_ = 0;
+  std::optional<int64_t> subsample_;
   std::optional<uint64_t> seed_;
   bool json_ = false;
 };

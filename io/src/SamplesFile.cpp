@@ -86,14 +86,26 @@ std::string headerYaml(const SamplesHeader& h, size_t count) {
   return out.c_str();
 }
 
+/// Every record against its header: its indices, its bin, its d flag and finite features (a collector writes
+/// nothing else, so anything else is a corrupt file, refused by name rather than trained on).
 Status checkIndices(const std::string& path, const SamplesHeader& h, const std::vector<Sample>& samples) {
   for (size_t i = 0; i < samples.size(); ++i) {
     const Sample& s = samples[i];
+    const std::string which = path + ": sample " + std::to_string(i) + ": ";
     if (s.source >= h.sources.size() || s.material >= h.materials.size())
-      return Status::badInput(path + ": sample " + std::to_string(i) + ": source " +
-                              std::to_string(s.source) + " or material " + std::to_string(s.material) +
-                              " out of range (" + std::to_string(h.sources.size()) + " sources, " +
+      return Status::badInput(which + "source " + std::to_string(s.source) + " or material " +
+                              std::to_string(s.material) + " out of range (" +
+                              std::to_string(h.sources.size()) + " sources, " +
                               std::to_string(h.materials.size()) + " materials)");
+    if (s.bin >= h.beam_count)
+      return Status::badInput(which + "bin " + std::to_string(s.bin) + " out of range (" +
+                              std::to_string(h.beam_count) + " beams)");
+    if (s.d_valid > 1)
+      return Status::badInput(which + "d_valid " + std::to_string(s.d_valid) + " is neither 0 nor 1");
+    for (size_t f = 0; f < s.features.size(); ++f)
+      if (!std::isfinite(s.features[f]))
+        return Status::badInput(which + "feature '" + std::string(kSampleFeatureNames[f]) +
+                                "' is not a finite number");
   }
   return Status::ok();
 }
@@ -137,6 +149,7 @@ Status parseHeader(const std::string& path, const std::string& text, SamplesHead
   h.beam_count = r.getInt("beam_count", 0, 1, kMaxBeamCount);
   h.angle_min = r.getDouble("angle_min", 0.0, closedRange(-10.0, 10.0));
   h.angle_increment = r.getDouble("angle_increment", 0.0, closedRange(-10.0, 10.0));
+  if (r.status().isOk() && h.angle_increment == 0.0) r.fail("angle_increment", "must not be 0");
   h.feature_config_hash = r.getString("feature_config_hash", "");
   h.calibration_hash = r.getString("calibration_hash", "");
   h.collection = r.getChoice("collection", "footprint", {"footprint", "corridor", "mixed"});

@@ -247,5 +247,44 @@ TEST(SamplesFile, WriteIsAtomicAndRefusesBadIndices) {
   EXPECT_TRUE(test::strayEntries(dir.path(), {"a.smp", "c.smp"}).empty());
 }
 
+TEST(SamplesFile, RecordsWithABinOffTheTableAnImpossibleDFlagOrANonFiniteFeatureAreRefused) {
+  test::TempDir dir;
+  const std::string path = (dir / "a.smp").string();
+  ASSERT_TRUE(writeSamplesFile(path, makeSet("drive1", {"pvc"}, 5)).isOk());
+  const std::string good = test::readBytes(path);
+  uint32_t len = 0;
+  std::memcpy(&len, good.data() + 8, 4);
+  const size_t record = 12 + len + 2 * 44;  // the third sample; bin at +12, d_valid at +15, d at +16
+  auto refusedWith = [&](size_t at, const std::string& bytes) {
+    std::string bad = good;
+    bad.replace(at, bytes.size(), bytes);
+    test::writeBytes(path, bad);
+    auto r = readSamplesFile(path);
+    EXPECT_FALSE(r);
+    return r ? std::string() : r.status().message();
+  };
+  const uint16_t bin = 682;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::string m = refusedWith(record + 12, std::string(reinterpret_cast<const char*>(&bin), 2));
+  EXPECT_NE(m.find("bin 682"), std::string::npos) << m;
+  EXPECT_NE(m.find(path), std::string::npos) << m;
+  m = refusedWith(record + 15, std::string(1, '\x07'));
+  EXPECT_NE(m.find("d_valid 7"), std::string::npos) << m;
+  m = refusedWith(record + 16 + 4 * 2, std::string(reinterpret_cast<const char*>(&nan), 4));
+  EXPECT_NE(m.find("'residual'"), std::string::npos) << m;
+  // A header whose beam table has no angle step cannot name a sensor's bins.
+  std::string zero = good;
+  const size_t at = zero.find("angle_increment: ");
+  ASSERT_NE(at, std::string::npos);
+  const size_t end = zero.find('\n', at);
+  std::string line = "angle_increment: 0";
+  line.resize(end - at, ' ');
+  zero.replace(at, end - at, line);
+  test::writeBytes(path, zero);
+  auto r = readSamplesFile(path);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.status().message().find("angle_increment"), std::string::npos) << r.status().message();
+}
+
 }  // namespace
 }  // namespace tread

@@ -108,6 +108,11 @@ TEST(TrainCommand, BadInputExitsTwoAndWritesNoBoundary) {
   EXPECT_EQ(few.exit_code, 2);
   EXPECT_NE(few.err.find("200 samples"), std::string::npos) << few.err;
   EXPECT_NE(few.err.find("minimum is 500"), std::string::npos) << few.err;
+  EXPECT_NE(few.err.find(f.samples), std::string::npos) << "names the samples file: " << few.err;
+  EXPECT_FALSE(fs::exists(f.store)) << "a failed run creates no store";
+  const test::RunResult zero = test::runTread(f.trainArgs() + " --subsample 0");
+  EXPECT_EQ(zero.exit_code, 2);
+  EXPECT_NE(zero.err.find("--subsample"), std::string::npos) << zero.err;
   test::writeBytes(f.tmp / "file", "x");
   const test::RunResult file_store = test::runTread(
       "train --samples " + test::shellQuote(f.samples) + " --robot " + test::shellQuote(f.robot) +
