@@ -18,6 +18,15 @@ constexpr double kMaxSpeed = 1.2;
 // Upper bounds of what a scene may ask for (doc/formats.md, "Bounds"): an hour of simulated time (36 000
 // scans at 10 Hz) and a flight of 1000 steps.
 constexpr double kMaxSimulatedSeconds = 3600.0;
+// Bounds of the scene's numbers, so that a typo cannot ask for a planet-sized world, a hang or a noise that
+// means nothing: a scene is a site a robot drives in.
+const ValueRange kPosition = closedRange(-1000.0, 1000.0);  // [m] positions, region and waypoint coordinates
+const ValueRange kSize = closedRange(0.0, 1000.0);          // [m] lengths, widths, radii
+const ValueRange kHeight = closedRange(0.0, 100.0);         // [m] heights and depths
+const ValueRange kAngle = closedRange(-1000.0, 1000.0);     // [rad]
+const ValueRange kUnit = closedRange(-1.0, 1.0);            // biases [m], relative scale errors
+const ValueRange kFraction = closedRange(0.0, 1.0);         // probabilities, sigmas [m or rad], roughness [m]
+const ValueRange kSeconds = closedRange(0.0, kMaxSimulatedSeconds);
 constexpr int kMaxStairSteps = 1000;
 // A 3D lidar's rings: at most what terrain/'s organizer arranges (organizer.rings <= 256).
 constexpr int kMaxLidarRings = 256;
@@ -26,15 +35,15 @@ constexpr double kMaxLidarRange = 1000.0;  // as a sensor description's range_ma
 SceneMaterial readMaterial(YamlMapReader& r) {
   SceneMaterial m;
   m.name = r.requireString("name");
-  m.bias_offset = r.getDouble("bias_offset", m.bias_offset);
-  m.bias_incidence = r.getDouble("bias_incidence", m.bias_incidence);
-  m.noise_sigma = r.getNonNegative("noise_sigma", m.noise_sigma);
-  m.intensity = r.getNonNegative("intensity", m.intensity);
-  m.roughness = r.getNonNegative("roughness", m.roughness);
-  m.dropout = r.getNonNegative("dropout", m.dropout);
-  m.specular = r.getNonNegative("specular", m.specular);
-  m.vegetation_height = r.getNonNegative("vegetation_height", m.vegetation_height);
-  m.vegetation_cell = r.getNonNegative("vegetation_cell", m.vegetation_cell);
+  m.bias_offset = r.getDouble("bias_offset", m.bias_offset, kUnit);
+  m.bias_incidence = r.getDouble("bias_incidence", m.bias_incidence, kUnit);
+  m.noise_sigma = r.getDouble("noise_sigma", m.noise_sigma, kFraction);
+  m.intensity = r.getDouble("intensity", m.intensity, closedRange(0.0, 10.0));
+  m.roughness = r.getDouble("roughness", m.roughness, kFraction);
+  m.dropout = r.getDouble("dropout", m.dropout, kFraction);
+  m.specular = r.getDouble("specular", m.specular, kFraction);
+  m.vegetation_height = r.getDouble("vegetation_height", m.vegetation_height, closedRange(0.0, 5.0));
+  m.vegetation_cell = r.getDouble("vegetation_cell", m.vegetation_cell, closedRange(0.0, 10.0));
   if (m.dropout > 1.0) r.fail("dropout", "must be a probability in [0, 1]");
   if (m.specular > 1.0) r.fail("specular", "must be in [0, 1]");
   if (m.vegetation_height > 0.0 && m.vegetation_cell <= 0.0) r.fail("vegetation_cell", "must be positive");
@@ -50,17 +59,17 @@ SceneObstacle readObstacle(YamlMapReader& r) {
            "'" + o.type +
                "' is not an obstacle type (box, curb_up, curb_down, stairs_down, drain, hole, wall, pole, "
                "ramp, strip)");
-  o.x = r.getDouble("x", o.x);
-  o.y = r.getDouble("y", o.y);
-  o.yaw = r.getDouble("yaw", o.yaw);
-  o.length = r.getNonNegative("length", o.length);
-  o.width = r.getNonNegative("width", o.width);
-  o.height = r.getNonNegative("height", o.height);
-  o.depth = r.getNonNegative("depth", o.depth);
-  o.radius = r.getNonNegative("radius", o.radius);
+  o.x = r.getDouble("x", o.x, kPosition);
+  o.y = r.getDouble("y", o.y, kPosition);
+  o.yaw = r.getDouble("yaw", o.yaw, kAngle);
+  o.length = r.getDouble("length", o.length, kSize);
+  o.width = r.getDouble("width", o.width, kSize);
+  o.height = r.getDouble("height", o.height, kHeight);
+  o.depth = r.getDouble("depth", o.depth, kHeight);
+  o.radius = r.getDouble("radius", o.radius, kSize);
   o.steps = r.getInt("steps", o.steps);
-  o.bar_width = r.getNonNegative("bar_width", o.bar_width);
-  o.bar_pitch = r.getNonNegative("bar_pitch", o.bar_pitch);
+  o.bar_width = r.getDouble("bar_width", o.bar_width, kSize);
+  o.bar_pitch = r.getDouble("bar_pitch", o.bar_pitch, kSize);
   o.material = r.requireString("material");
   if (o.steps < 1) r.fail("steps", "must be at least 1");
   if (type == ObstacleType::Strip && (o.bar_pitch <= 0.0 || o.bar_width > o.bar_pitch))
@@ -240,8 +249,8 @@ namespace {
 // The `path:` block (drive waypoints) of a scene or of a drive file given to `simulate --path`.
 Status readPath(YamlMapReader& r, const std::string& path, Scene& s) {
   YamlMapReader pr = r.childReader("path");
-  s.yaw_rate = pr.getNonNegative("yaw_rate", 1.0);
-  s.start_yaw = pr.getDouble("start_yaw", 0.0);
+  s.yaw_rate = pr.getDouble("yaw_rate", 1.0, closedRange(0.0, 100.0));
+  s.start_yaw = pr.getDouble("start_yaw", 0.0, kAngle);
   YAML::Node wps = pr.child("waypoints");
   if (!wps || !wps.IsSequence() || wps.size() < 2) {
     pr.fail("waypoints",
@@ -252,10 +261,10 @@ Status readPath(YamlMapReader& r, const std::string& path, Scene& s) {
   for (size_t i = 0; i < wps.size(); ++i) {
     YamlMapReader wr(wps[i], path, "path.waypoints[" + std::to_string(i) + "]");
     SceneWaypoint w;
-    w.x = wr.requireDouble("x");
-    w.y = wr.requireDouble("y");
+    w.x = wr.requireDouble("x", kPosition);
+    w.y = wr.requireDouble("y", kPosition);
     w.speed = wr.getNonNegative("speed", w.speed);
-    w.wait = wr.getNonNegative("wait", 0.0);
+    w.wait = wr.getDouble("wait", 0.0, kSeconds);
     if (i > 0 && !(w.speed > 0.0 && w.speed <= kMaxSpeed)) wr.fail("speed", "must be in (0, 1.2] m/s");
     if (Status st = wr.finish(); !st.isOk()) return st;
     s.path.push_back(w);
@@ -275,7 +284,7 @@ Expected<Scene> loadScene(const std::string& path) {
   Scene s;
   s.file = path;
   s.name = r.getString("name", std::filesystem::path(path).stem().string());
-  s.duration = r.getNonNegative("duration", 0.0);
+  s.duration = r.getDouble("duration", 0.0, kSeconds);
 
   // Materials first: everything else names them.
   YAML::Node mats = r.child("materials");
@@ -302,10 +311,10 @@ Expected<Scene> loadScene(const std::string& path) {
     YamlMapReader fr = r.childReader("floor");
     s.floor_material = fr.requireString("material");
     needMaterial(fr, "material", s.floor_material);
-    s.terrain.slope_x = fr.getDouble("slope_x", 0.0);
-    s.terrain.slope_y = fr.getDouble("slope_y", 0.0);
-    s.terrain.undulation_amplitude = fr.getNonNegative("undulation_amplitude", 0.0);
-    s.terrain.undulation_wavelength = fr.getNonNegative("undulation_wavelength", 4.0);
+    s.terrain.slope_x = fr.getDouble("slope_x", 0.0, closedRange(-10.0, 10.0));
+    s.terrain.slope_y = fr.getDouble("slope_y", 0.0, closedRange(-10.0, 10.0));
+    s.terrain.undulation_amplitude = fr.getDouble("undulation_amplitude", 0.0, closedRange(0.0, 10.0));
+    s.terrain.undulation_wavelength = fr.getDouble("undulation_wavelength", 4.0, closedRange(0.0, 1e4));
     if (s.terrain.undulation_amplitude > 0.0 && s.terrain.undulation_wavelength <= 0.0)
       fr.fail("undulation_wavelength", "must be positive");
     YAML::Node regs = fr.child("regions");
@@ -317,10 +326,10 @@ Expected<Scene> loadScene(const std::string& path) {
         SceneRegion g;
         g.material = rr.requireString("material");
         needMaterial(rr, "material", g.material);
-        g.x_min = rr.requireDouble("x_min");
-        g.x_max = rr.requireDouble("x_max");
-        g.y_min = rr.requireDouble("y_min");
-        g.y_max = rr.requireDouble("y_max");
+        g.x_min = rr.requireDouble("x_min", kPosition);
+        g.x_max = rr.requireDouble("x_max", kPosition);
+        g.y_min = rr.requireDouble("y_min", kPosition);
+        g.y_max = rr.requireDouble("y_max", kPosition);
         if (g.x_max < g.x_min) rr.fail("x_max", "must not be below x_min (negative size)");
         if (g.y_max < g.y_min) rr.fail("y_max", "must not be below y_min (negative size)");
         if (Status st = rr.finish(); !st.isOk()) return st;
@@ -346,15 +355,15 @@ Expected<Scene> loadScene(const std::string& path) {
 
   {
     YamlMapReader vr = r.childReader("vibration");
-    s.vibration.pitch_sigma = vr.getNonNegative("pitch_sigma", 0.0);
-    s.vibration.roll_sigma = vr.getNonNegative("roll_sigma", 0.0);
-    s.vibration.frequency = vr.getNonNegative("frequency", 8.0);
-    s.vibration.imu_noise = vr.getNonNegative("imu_noise", 0.0);
+    s.vibration.pitch_sigma = vr.getDouble("pitch_sigma", 0.0, kFraction);
+    s.vibration.roll_sigma = vr.getDouble("roll_sigma", 0.0, kFraction);
+    s.vibration.frequency = vr.getDouble("frequency", 8.0, closedRange(0.0, 1000.0));
+    s.vibration.imu_noise = vr.getDouble("imu_noise", 0.0, kFraction);
     if (Status st = vr.finish(); !st.isOk()) return st;
     YamlMapReader odr = r.childReader("odometry");
-    s.odometry.scale_error = odr.getDouble("scale_error", 0.0);
-    s.odometry.yaw_drift = odr.getDouble("yaw_drift", 0.0);
-    s.odometry.noise = odr.getNonNegative("noise", 0.0);
+    s.odometry.scale_error = odr.getDouble("scale_error", 0.0, kUnit);
+    s.odometry.yaw_drift = odr.getDouble("yaw_drift", 0.0, closedRange(-10.0, 10.0));
+    s.odometry.noise = odr.getDouble("noise", 0.0, kFraction);
     if (Status st = odr.finish(); !st.isOk()) return st;
   }
 
@@ -380,16 +389,16 @@ Expected<Scene> loadScene(const std::string& path) {
     const int serial = sr.getInt("serial", 1);
     if (serial < 0) sr.fail("serial", "must not be negative");
     s.sensor.serial = static_cast<uint64_t>(serial);
-    s.sensor.intrinsic_bias = sr.getNonNegative("intrinsic_bias", 0.03);
-    s.sensor.noise_sigma = sr.getNonNegative("noise_sigma", preset->range_noise_sigma);
+    s.sensor.intrinsic_bias = sr.getDouble("intrinsic_bias", 0.03, kFraction);
+    s.sensor.noise_sigma = sr.getDouble("noise_sigma", preset->range_noise_sigma, kFraction);
     s.sensor.model.setRangeNoiseSigma(s.sensor.noise_sigma);
     s.sensor.no_return = sr.getString("no_return", presetNoReturn(preset_name));
     if (s.sensor.no_return != "inf" && s.sensor.no_return != "zero" && s.sensor.no_return != "below_min")
       sr.fail("no_return", "must be inf, zero or below_min");
-    s.sensor.mixed_pixel_probability = sr.getNonNegative("mixed_pixel_probability", 0.5);
+    s.sensor.mixed_pixel_probability = sr.getDouble("mixed_pixel_probability", 0.5, kFraction);
     if (s.sensor.mixed_pixel_probability > 1.0) sr.fail("mixed_pixel_probability", "must be in [0, 1]");
-    s.sensor.mixed_pixel_gap = sr.getNonNegative("mixed_pixel_gap", 0.05);
-    s.sensor.time_increment = sr.getNonNegative("time_increment", presetTimeIncrement(s.sensor.model));
+    s.sensor.mixed_pixel_gap = sr.getDouble("mixed_pixel_gap", 0.05, closedRange(0.0, 100.0));
+    s.sensor.time_increment = sr.getDouble("time_increment", presetTimeIncrement(s.sensor.model), kFraction);
     s.sensor.frame_id = sr.getString("frame_id", "laser");
     if (Status st = sr.finish(); !st.isOk()) return st;
   }

@@ -78,6 +78,15 @@ TEST(Scene, NegativeSizeNamesKeyAndLine) {
   expectBad(replaced(kGood, "height: 0.01", "height: -0.01"), "obstacles[0].height", 11);
 }
 
+TEST(Scene, NumbersBeyondASiteAreRejectedByKey) {
+  // A typo of a few orders of magnitude must end in exit 2, not in a world that fills the memory or a drift
+  // that never ends.
+  expectBad(replaced(kGood, "length: 0.1,", "length: 1e12,"), "obstacles[0].length", 11);
+  expectBad(replaced(kGood, "x_max: 2,", "x_max: 1e12,"), "floor.regions[0].x_max", 9);
+  expectBad(replaced(kGood, "{x: 1, y: 0, speed: 0.5}", "{x: 1e9, y: 0, speed: 0.5}"), "path.waypoints[1].x",
+            14);
+}
+
 TEST(Scene, OneWaypointIsRejected) {
   expectBad(replaced(kGood, "    - {x: 1, y: 0, speed: 0.5}\n", ""), "path.waypoints", 14);
 }
