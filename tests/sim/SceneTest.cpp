@@ -84,7 +84,7 @@ TEST(Scene, NumbersBeyondASiteAreRejectedByKey) {
   expectBad(replaced(kGood, "length: 0.1,", "length: 1e12,"), "obstacles[0].length", 11);
   expectBad(replaced(kGood, "x_max: 2,", "x_max: 1e12,"), "floor.regions[0].x_max", 9);
   expectBad(replaced(kGood, "{x: 1, y: 0, speed: 0.5}", "{x: 1e9, y: 0, speed: 0.5}"), "path.waypoints[1].x",
-            14);
+            15);
 }
 
 TEST(Scene, OneWaypointIsRejected) {
