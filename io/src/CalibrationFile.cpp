@@ -137,6 +137,10 @@ Status checkCalibrationMatches(const SensorCalibration& c, const SensorModel& s,
       << ")";
     return Status::badInput(m.str());
   }
+  // Another sensor's mount and bias table, on the same beam table, would be applied as this one's.
+  if (!c.sensor_id.empty() && c.sensor_id != s.id())
+    return Status::badInput(file + ": calibration of sensor '" + c.sensor_id + "', this run's sensor is '" +
+                            s.id() + "'");
   return Status::ok();
 }
 

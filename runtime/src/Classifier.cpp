@@ -63,9 +63,12 @@ void Classifier::rejectScan(const LaserScan& scan, const Status& why, int64_t lo
   ++stats_.rejected_scans;
   stats_.beams += static_cast<int64_t>(scan.ranges.size());
   stats_.unknown += static_cast<int64_t>(scan.ranges.size());
-  if (on_problem_)
+  // Said once, then counted (ClassifierStats::rejected_scans): a bag whose every scan is off the grid would
+  // otherwise print a line per scan.
+  if (on_problem_ && stats_.rejected_scans == 1)
     on_problem_({PipelineProblem::Kind::AngleGridOffset, scan.stamp_ns != 0 ? scan.stamp_ns : log_time_ns,
-                 "scan rejected, its beams are unknown: " + why.message()});
+                 "scan rejected, its beams are unknown: " + why.message() +
+                     " (said once; the run counts every rejected scan)"});
 }
 
 void Classifier::addHeightsToGrid() {

@@ -75,11 +75,20 @@ Status writeGridMapFiles(const Classifier& classifier, const std::vector<Eigen::
   const ObstacleGrid& grid = classifier.grid();
   if (const int64_t cells = grid.globalMapCells(); cells > kMaxSavedMapCells)
     return Status::badInput("the drive's map would be " + std::to_string(cells) + " cells of " +
-                            std::to_string(std::lround(grid.params().resolution * 1000.0)) + " mm, over the " +
-                            std::to_string(kMaxSavedMapCells) +
+                            std::to_string(std::lround(grid.params().resolution * 1000.0)) +
+                            " mm, over the " + std::to_string(kMaxSavedMapCells) +
                             "-cell bound of a saved map (core/Limits.hpp): use a coarser grid resolution");
   const OccupancyRaster map = grid.globalMap();
-  if (map.values.empty()) return Status::badInput("no scan had odometry, so there is no map");
+  if (map.values.empty()) {
+    const ClassifierStats& st = classifier.stats();
+    if (!grid.params().global_map)
+      return Status::badInput("the runtime configuration has grid.global_map: false, so there is no map");
+    if (st.scans == 0)
+      return Status::badInput("no scan was classified (" + std::to_string(st.rejected_scans) +
+                              " rejected: see the warning), so there is no map");
+    return Status::badInput("none of the " + std::to_string(st.scans) +
+                            " classified scans had an odometry pose, so there is no map");
+  }
   if (Status s = writeNav2Map(dir + "/map", map); !s) return s;
   return writeMapOverview(dir + "/overview.png", map, trajectory, classifier.params().grid.risky_value);
 }

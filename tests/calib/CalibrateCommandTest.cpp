@@ -117,6 +117,11 @@ TEST(CalibrateCommand, RecoversTheSimulatorsTruthFromAStaticBag) {
   EXPECT_EQ(mismatch.code(), StatusCode::BadInput);
   EXPECT_NE(mismatch.message().find("682"), std::string::npos) << mismatch.message();
   EXPECT_NE(mismatch.message().find("541"), std::string::npos) << mismatch.message();
+  // ... and to this sensor: another id on the same beam table is refused too.
+  SensorModel renamed = SensorModel::fromPreset(*findSensorPreset("urg04lx"), "urg04lx-spare");
+  const Status other_id = checkCalibrationMatches(*calib, renamed, out);
+  EXPECT_EQ(other_id.code(), StatusCode::BadInput);
+  EXPECT_NE(other_id.message().find("urg04lx-spare"), std::string::npos) << other_id.message();
 }
 
 // The shared RPLIDAR bags: a servo nods the lidar, there is no odometry and the IMU's orientations are mostly
