@@ -129,7 +129,7 @@ int bagInfo(const std::string& path, const std::string& topic, bool json) {
 }
 
 int bagConvert(const std::string& in, const std::string& out, const std::string& storage_name,
-               const std::string& compression) {
+               const std::string& compression, bool compression_given) {
   auto reader = BagReader::open(in);
   if (!reader) return reportStatus(reader.status());
   BagStorage storage;
@@ -140,6 +140,9 @@ int bagConvert(const std::string& in, const std::string& out, const std::string&
   } else {
     storage = (*reader)->storage() == BagStorage::Mcap ? BagStorage::Sqlite3 : BagStorage::Mcap;
   }
+  if (compression_given && storage == BagStorage::Sqlite3)
+    return reportStatus(Status::badInput("--compression: applies to MCAP output only; " + out +
+                                         " would be a db3 bag, written uncompressed"));
   auto writer = BagWriter::create(out, storage, compression);
   if (!writer) return reportStatus(writer.status());
   int64_t total = 0;
@@ -196,7 +199,7 @@ class BagCommand : public Command {
     }
     paths.input("IN", in_, InputKind::FileOrBag).output("OUT", out_, OutputKind::NewFolder);
     if (Status s = paths.check(); !s) return reportStatus(s);
-    return bagConvert(in_, out_, storage_, compression_);
+    return bagConvert(in_, out_, storage_, compression_, convert_->get_option("--compression")->count() > 0);
   }
 
  private:

@@ -64,6 +64,12 @@ TEST(BagCommandTest, ConvertKeepsEveryMessage) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("already exists"), std::string::npos) << r.err;
+  // Compression asked of a db3 bag (which rosbag2 writes uncompressed here) is refused, not dropped.
+  r = test::runTread("bag convert " + quoted(tmp / "m") + " " + quoted(tmp / "d") + " --compression zstd");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("--compression"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "d"));
 }
 
 TEST(BagCommandTest, BadInputsExitTwoWithOneLineNamingTheFile) {
