@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "Command.hpp"
+#include "OptionChecks.hpp"
 #include "PipelineInputs.hpp"
 #include "Progress.hpp"
 #include "tread/calib/CalibrationPlot.hpp"
@@ -54,7 +55,9 @@ class CalibrateCommand : public Command {
     in_.addOptions(sub, InputOptions{true, false, false})->required();
     sub.add_option("--out", out_, "CALIB.yaml to write")->required();
     sub.add_option("--plot", plot_, "Write a PNG of per-beam floor height before and after");
-    sub.add_option("--min-static", min_static_, "Shortest static stretch to use [s]")->capture_default_str();
+    sub.add_option("--min-static", min_static_, "Shortest static stretch to use [s]")
+        ->check(finiteIn(0.0, 3600.0))
+        ->capture_default_str();
     sub.add_flag("--json", json_, "Print the result as JSON on stdout");
   }
 

@@ -72,8 +72,11 @@ class FeaturesCommand : public Command {
     fit_->add_option("--config", fin_.features_config,
                      "features.yaml to start from (default: built-in defaults)");
     fit_->add_option("--out", fit_out_, "features.yaml to write (default: --config)");
-    fit_->add_option("--max-scans", max_scans_, "scans used (spread over the bag)")->capture_default_str();
+    fit_->add_option("--max-scans", max_scans_, "scans used (spread over the bag)")
+        ->check(CLI::Range(1, 1000000))
+        ->capture_default_str();
     fit_->add_option("--max-points", max_points_, "ground points per scan (subsampled)")
+        ->check(CLI::Range(1, 1000000))
         ->capture_default_str();
     fit_->add_flag("--json", json_, "print the result as JSON");
   }

@@ -266,6 +266,18 @@ TEST(InputOutputCli, ValuesThatCannotBeRightAreBadInputNamingTheKey) {
   EXPECT_FALSE(fs::exists(f.tmp / "o.tbt"));
 }
 
+TEST(InputOutputCli, NumberOptionsThatCannotBeRightAreRefusedByName) {
+  // CLI11's own Range lets NaN through; a NaN or negative duration must not reach the calibration.
+  for (const char* value : {"nan", "-1", "1e9", "abc"}) {
+    const auto r = test::runTread(std::string("calibrate --bag x --robot x --out x --min-static ") + value);
+    EXPECT_EQ(r.exit_code, 2) << value << ": " << r.err;
+    EXPECT_NE(r.err.find("--min-static"), std::string::npos) << r.err;
+  }
+  const auto scans = test::runTread("features fit-gp --bag x --robot x --max-scans 0");
+  EXPECT_EQ(scans.exit_code, 2) << scans.err;
+  EXPECT_NE(scans.err.find("--max-scans"), std::string::npos) << scans.err;
+}
+
 TEST(InputOutputCli, AHugeSceneIsRefusedBeforeSimulating) {
   test::SmallBag paper(0.0);  // not simulated: only its scene text is used
   const std::string scene = test::readBytes(paper.scene);
