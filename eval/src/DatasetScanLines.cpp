@@ -22,14 +22,35 @@ constexpr int kKittiRings = 64;
 constexpr size_t kKittiMinRingPoints = 100;
 constexpr float kKittiRingEndDrop = 1.0f;  // [rad]
 
-std::vector<std::string> filesWithExtension(const fs::path& dir, const std::string& ext) {
+/// The files of `dir` ending in `ext`, sorted. An entry of that name that is not a regular file (a folder
+/// named 000001.bin) is BadInput naming it: skipping it would drop a frame, or its labels, unseen.
+Expected<std::vector<std::string>> filesWithExtension(const fs::path& dir, const std::string& ext) {
   std::vector<std::string> out;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return out;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.is_regular_file() && e.path().extension() == ext) out.push_back(e.path().string());
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().extension() != ext) continue;
+    if (!e.is_regular_file()) return Status::badInput(e.path().string() + ": not a regular file");
+    out.push_back(e.path().string());
+  }
   std::sort(out.begin(), out.end());
   return out;
+}
+
+/// Every label file of `root`/labels must belong to a frame: its labelled points would otherwise go unscored.
+Status checkLabelsHaveFrames(const fs::path& root, const std::vector<DatasetFrameFile>& frames) {
+  auto labels = filesWithExtension(root / "labels", ".label");
+  if (!labels) return labels.status();
+  std::vector<std::string> used;
+  for (const DatasetFrameFile& f : frames)
+    if (!f.label.empty()) used.push_back(fs::path(f.label).lexically_normal().string());
+  std::sort(used.begin(), used.end());
+  for (const std::string& l : *labels)
+    if (!std::binary_search(used.begin(), used.end(), fs::path(l).lexically_normal().string()))
+      return Status::badInput(l +
+                              ": a label file without its frame (same name, .bin), so its points cannot "
+                              "be scored");
+  return Status::ok();
 }
 
 // KITTI files carry no ring: the HDL-64E writes ring after ring, each a counter-clockwise turn from azimuth
@@ -65,7 +86,9 @@ Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const 
     if (!preset) return preset.status();
     d.grid_ = SensorModel::fromPreset(*preset, "casia", 0);
     d.ring_count_ = kCasiaRings;
-    for (const auto& bin : filesWithExtension(root / "frames", ".bin")) {
+    auto bins = filesWithExtension(root / "frames", ".bin");
+    if (!bins) return bins.status();
+    for (const auto& bin : *bins) {
       DatasetFrameFile f;
       const std::string stem = fs::path(bin).stem().string();
       try {
@@ -87,7 +110,8 @@ Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const 
     std::ifstream tin(root / "times.txt");
     for (double t; tin >> t;) times.push_back(t);
     const auto bins = filesWithExtension(root / "velodyne", ".bin");
-    for (const auto& bin : bins) {
+    if (!bins) return bins.status();
+    for (const auto& bin : *bins) {
       DatasetFrameFile f;
       const std::string stem = fs::path(bin).stem().string();
       size_t index = 0;
@@ -108,6 +132,7 @@ Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const 
     return Status::badInput(dir + ": unknown dataset kind '" + kind + "' (known: casia, semantickitti)");
   }
   if (d.frames_.empty()) return Status::badInput(dir + ": no " + kind + " frames found");
+  if (Status s = checkLabelsHaveFrames(root, d.frames_); !s) return s;
   return d;
 }
 

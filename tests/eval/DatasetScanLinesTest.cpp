@@ -455,6 +455,19 @@ TEST(DatasetScanLines, BadFrameNamesAndFilesAreBadInputNamingTheFile) {
   ASSERT_FALSE(lines);
   EXPECT_EQ(lines.status().code(), StatusCode::BadInput);
   EXPECT_NE(lines.status().message().find("1000.bin"), std::string::npos) << lines.status().message();
+
+  // A label file without its frame: its points could not be scored, so the folder is refused naming it.
+  fs::create_directories(tmp / "labels");
+  std::ofstream(tmp / "labels" / "2000.label") << "";
+  ds = DatasetScanLines::open(tmp.path().string(), "casia");
+  ASSERT_FALSE(ds);
+  EXPECT_NE(ds.status().message().find("2000.label"), std::string::npos) << ds.status().message();
+  fs::remove(tmp / "labels" / "2000.label");
+  // A folder where a frame file should be is not skipped unseen.
+  fs::create_directories(tmp / "frames" / "3000.bin");
+  ds = DatasetScanLines::open(tmp.path().string(), "casia");
+  ASSERT_FALSE(ds);
+  EXPECT_NE(ds.status().message().find("3000.bin"), std::string::npos) << ds.status().message();
 }
 
 }  // namespace
