@@ -110,15 +110,29 @@ SessionOutput sessionOutput(const fs::path& bag) {
   return out;
 }
 
+/// A simulated hall drive of `seconds` in `dir`/sim and a baseline node with its two publishers.
+struct NodeOnHallDrive {
+  NodeOnHallDrive(const test::TempDir& dir, double seconds, int seed) {
+    auto sim = test::runTread("simulate --scene " + test::q(test::shortHallScene(dir.path(), seconds)) +
+                              " --seed " + std::to_string(seed) + " --out " + test::q(dir / "sim"));
+    EXPECT_EQ(sim.exit_code, 0) << sim.err;
+    node = std::make_shared<tread_ros::TreadNode>(baselineOptions(dir / "maps"));
+    grid = node->test_endpoint<GridPub>("tread/grid");
+    cloud = node->test_endpoint<CloudPub>("tread/classified_points");
+    EXPECT_TRUE(grid && cloud);
+  }
+  std::shared_ptr<tread_ros::TreadNode> node;
+  std::shared_ptr<GridPub> grid;
+  std::shared_ptr<CloudPub> cloud;
+};
+
 TEST(TreadNode, PublishesForABagWhatTheSessionEmitsAndSavesTheMapOnRequest) {
   test::TempDir dir;
-  auto sim = test::runTread("simulate --scene " + test::q(test::shortHallScene(dir.path(), 6.0)) +
-                            " --seed 11 --out " + test::q(dir / "sim"));
-  ASSERT_EQ(sim.exit_code, 0) << sim.err;
-  auto node = std::make_shared<tread_ros::TreadNode>(baselineOptions(dir / "maps"));
-  auto grid = node->test_endpoint<GridPub>("tread/grid");
-  auto cloud = node->test_endpoint<CloudPub>("tread/classified_points");
-  ASSERT_TRUE(grid && cloud);
+  NodeOnHallDrive run(dir, 6.0, 11);
+  ASSERT_TRUE(run.grid && run.cloud);
+  auto& node = run.node;
+  auto& grid = run.grid;
+  auto& cloud = run.cloud;
   // doc/ros.md's QoS table: a latched, reliable grid; a reliable cloud; sensor-data QoS on the inputs.
   EXPECT_TRUE(grid->test_qos().test_reliable());
   EXPECT_TRUE(grid->test_qos().test_transient_local());
@@ -156,13 +170,11 @@ TEST(TreadNode, ABagPlayedInALoopGivesTheSameGridsAndCloudsOnEveryPass) {
   // pipeline starts its history over (stamps.jump_back_restart), the classifier its rolling grid and the
   // session its grid timer, so the second pass publishes what the first did, instead of nothing.
   test::TempDir dir;
-  auto sim = test::runTread("simulate --scene " + test::q(test::shortHallScene(dir.path(), 4.0)) +
-                            " --seed 5 --out " + test::q(dir / "sim"));
-  ASSERT_EQ(sim.exit_code, 0) << sim.err;
-  auto node = std::make_shared<tread_ros::TreadNode>(baselineOptions(dir / "maps"));
-  auto grid = node->test_endpoint<GridPub>("tread/grid");
-  auto cloud = node->test_endpoint<CloudPub>("tread/classified_points");
-  ASSERT_TRUE(grid && cloud);
+  NodeOnHallDrive run(dir, 4.0, 5);
+  ASSERT_TRUE(run.grid && run.cloud);
+  auto& node = run.node;
+  auto& grid = run.grid;
+  auto& cloud = run.cloud;
   deliverBag(dir / "sim", *node);
   const size_t grids = grid->test_published().size(), clouds = cloud->test_published().size();
   ASSERT_GT(clouds, 20u);

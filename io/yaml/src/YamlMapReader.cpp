@@ -151,23 +151,8 @@ int YamlMapReader::getInt(const std::string& key, int fallback) {
 }
 
 int YamlMapReader::getInt(const std::string& key, int fallback, int min, int max) {
-  const YAML::Node n = take(key);
-  if (!n) return fallback;
-  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
-  long long v = 0;
-  try {
-    if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
-    // Read wider than int so that 4294967296 is "out of range", not a wrapped value.
-    v = n.as<long long>();
-  } catch (const YAML::Exception&) {
-    fail(key, "must be an integer" + (min == INT32_MIN && max == INT32_MAX ? std::string() : " in " + range));
-    return fallback;
-  }
-  if (v < min || v > max) {
-    fail(key, "must lie in " + range + " (is " + std::to_string(v) + ")");
-    return fallback;
-  }
-  return static_cast<int>(v);
+  // Read as 64 bits, so that 4294967296 is "out of range", not a wrapped value.
+  return static_cast<int>(getInt64(key, fallback, min, max));
 }
 
 int64_t YamlMapReader::getInt64(const std::string& key, int64_t fallback, int64_t min, int64_t max) {
@@ -179,7 +164,9 @@ int64_t YamlMapReader::getInt64(const std::string& key, int64_t fallback, int64_
     if (!n.IsScalar()) throw YAML::BadConversion(n.Mark());
     v = n.as<long long>();
   } catch (const YAML::Exception&) {
-    fail(key, "must be an integer in " + range);
+    const bool any = min == INT64_MIN && max == INT64_MAX;
+    const bool any_int = min == INT32_MIN && max == INT32_MAX;
+    fail(key, "must be an integer" + (any || any_int ? std::string() : " in " + range));
     return fallback;
   }
   if (v < min || v > max) {
