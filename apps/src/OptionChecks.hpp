@@ -31,4 +31,18 @@ inline CLI::Validator finiteIn(double lo, double hi) {
       range);
 }
 
+/// A whole number in [0, 2^64 - 1], digits only (CLI11 would saturate 99999999999999999999 to 2^64 - 1 and
+/// take "-1" as 2^64 - 1): seeds.
+inline CLI::Validator unsigned64() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const bool digits =
+            !text.empty() && text.find_first_not_of("0123456789") == std::string::npos && text.size() <= 20;
+        if (!digits || (text.size() == 20 && text > "18446744073709551615"))
+          return "must be a whole number in [0, 18446744073709551615]";
+        return "";
+      },
+      "UINT64");
+}
+
 }  // namespace tread::app

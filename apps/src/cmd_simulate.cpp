@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "Command.hpp"
+#include "OptionChecks.hpp"
 #include "tread/io/JsonWriter.hpp"
 #include "tread/io/OutputPath.hpp"
 #include "tread/sim/Scene.hpp"
@@ -23,6 +24,7 @@ class SimulateCommand : public tread::app::Command {
                    "drive file: replaces the scene's path (its `path:` block: yaw_rate, waypoints), e.g. a "
                    "training drive of data/drives/");
     sub.add_option("--seed", seed_, "noise seed; same scene and seed give a byte-identical bag")
+        ->check(tread::app::unsigned64())
         ->capture_default_str();
     sub.add_option("--storage", storage_, "bag storage: db3 or mcap")
         ->check(CLI::IsMember({"db3", "mcap"}))
@@ -59,7 +61,7 @@ class SimulateCommand : public tread::app::Command {
           .field("scans", static_cast<int64_t>(frames))
           .field("beams", beams)
           .field("clouds", clouds)
-          .field("seed", static_cast<int64_t>(seed_))
+          .field("seed", static_cast<size_t>(seed_))
           .field("storage", storage_)
           .endObject();
       std::cout << j.str() << "\n";

@@ -4,6 +4,7 @@
 
 #include "BoundaryInputs.hpp"
 #include "Command.hpp"
+#include "OptionChecks.hpp"
 #include "tread/io/JsonWriter.hpp"
 #include "tread/io/OutputPath.hpp"
 #include "tread/io/SamplesFile.hpp"
@@ -100,7 +101,7 @@ class TrainCommand : public Command {
     sub.add_option("--config", config_,
                    "training parameters YAML (default: svdd/config/training.yaml values)");
     sub.add_option("--subsample", subsample_, "samples per model after seeded subsampling");
-    sub.add_option("--seed", seed_, "seed of the subsampling, the folds' volume points");
+    sub.add_option("--seed", seed_, "seed of the subsampling, the folds' volume points")->check(unsigned64());
     sub.add_flag("--json", json_, "print a JSON summary on stdout");
   }
   int run(CLI::App&) override {

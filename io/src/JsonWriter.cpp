@@ -121,6 +121,12 @@ JsonWriter& JsonWriter::value(int64_t v) {
   return *this;
 }
 
+JsonWriter& JsonWriter::value(size_t v) {
+  beforeValue();
+  out_ += std::to_string(v);
+  return *this;
+}
+
 JsonWriter& JsonWriter::value(bool v) {
   beforeValue();
   out_ += v ? "true" : "false";

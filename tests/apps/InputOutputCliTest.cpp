@@ -273,6 +273,12 @@ TEST(InputOutputCli, NumberOptionsThatCannotBeRightAreRefusedByName) {
     EXPECT_EQ(r.exit_code, 2) << value << ": " << r.err;
     EXPECT_NE(r.err.find("--min-static"), std::string::npos) << r.err;
   }
+  // A seed beyond 64 bits is not saturated into another seed, nor is "-1".
+  for (const char* seed : {"99999999999999999999", "-1"}) {
+    const auto r = test::runTread(std::string("simulate --scene x --out x --seed ") + seed);
+    EXPECT_EQ(r.exit_code, 2) << seed << ": " << r.err;
+    EXPECT_NE(r.err.find("--seed"), std::string::npos) << r.err;
+  }
   const auto scans = test::runTread("features fit-gp --bag x --robot x --max-scans 0");
   EXPECT_EQ(scans.exit_code, 2) << scans.err;
   EXPECT_NE(scans.err.find("--max-scans"), std::string::npos) << scans.err;

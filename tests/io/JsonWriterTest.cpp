@@ -34,6 +34,12 @@ TEST(JsonWriter, NonFiniteNumbersAreNull) {
   EXPECT_EQ(j.str(), "[null,null,1e-300,-7]");
 }
 
+TEST(JsonWriter, UnsignedValuesKeepAllSixtyFourBits) {
+  JsonWriter j;
+  j.beginArray().value(std::numeric_limits<size_t>::max()).value(size_t{3}).endArray();
+  EXPECT_EQ(j.str(), "[18446744073709551615,3]");
+}
+
 TEST(JsonWriter, MisuseIsALogicError) {
   JsonWriter a;
   EXPECT_THROW(a.key("x"), std::logic_error);

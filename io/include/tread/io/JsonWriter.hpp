@@ -27,7 +27,7 @@ class JsonWriter {
   JsonWriter& value(double v);  ///< NaN and inf are written as null
   JsonWriter& value(int64_t v);
   JsonWriter& value(int v) { return value(static_cast<int64_t>(v)); }
-  JsonWriter& value(size_t v) { return value(static_cast<int64_t>(v)); }
+  JsonWriter& value(size_t v);  ///< unsigned: all 64 bits (a seed above 2^63 stays positive)
   JsonWriter& value(bool v);
   JsonWriter& null();
   /// key(k).value(v) in one call.
