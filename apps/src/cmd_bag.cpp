@@ -39,7 +39,8 @@ std::string scanJson(const ScanStats& s) {
     << ", \"invalid_fraction\": " << s.invalidFraction() << ", \"nan\": " << s.nan << ", \"inf\": " << s.inf
     << ", \"negative\": " << s.negative << ", \"below_range_min\": " << s.below_min
     << ", \"above_range_max\": " << s.above_max
-    << ", \"distinct_angle_increments\": " << s.distinct_increments << "}";
+    << ", \"distinct_angle_increments\": " << s.distinct_increments
+    << ", \"non_finite_angle_increments\": " << s.non_finite_increments << "}";
   return o.str();
 }
 
@@ -56,7 +57,11 @@ std::string scanText(const ScanStats& s) {
       static_cast<long long>(s.invalid()), 100.0 * s.invalidFraction(), static_cast<long long>(s.nan),
       static_cast<long long>(s.inf), static_cast<long long>(s.negative), static_cast<long long>(s.below_min),
       static_cast<long long>(s.above_max));
-  return buf;
+  std::string text = buf;
+  if (s.non_finite_increments > 0)
+    text +=
+        "    " + std::to_string(s.non_finite_increments) + " scans with a NaN or infinite angle_increment\n";
+  return text;
 }
 
 int carmenInfo(const std::string& path, bool json) {

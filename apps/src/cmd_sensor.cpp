@@ -47,7 +47,8 @@ void addScan(AngleTable& t, const LaserScan& s, int64_t index) {
     t.first_stamp = s.stamp_ns;
   }
   t.last_stamp = s.stamp_ns;
-  t.increments.insert(s.angle_increment);
+  // A NaN would break the set's ordering; such a scan cannot be binned anyway (the pipeline rejects it).
+  if (std::isfinite(s.angle_increment)) t.increments.insert(s.angle_increment);
   // The tightest limits any scan claims.
   t.range_min = std::max(t.range_min, static_cast<double>(s.range_min));
   if (s.range_max > 0.0f) t.range_max = std::min(t.range_max, static_cast<double>(s.range_max));

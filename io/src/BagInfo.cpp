@@ -13,8 +13,12 @@ void ScanStatsAccumulator::add(const LaserScan& scan) {
   const auto n = static_cast<int64_t>(scan.ranges.size());
   beams_.push_back(n);
   if (n == 0) stats_.empty_scans++;
-  if (std::find(increments_.begin(), increments_.end(), scan.angle_increment) == increments_.end())
+  // NaN equals nothing, itself neither: counted apart, or every NaN scan would be another distinct value.
+  if (!std::isfinite(scan.angle_increment)) {
+    stats_.non_finite_increments++;
+  } else if (std::find(increments_.begin(), increments_.end(), scan.angle_increment) == increments_.end()) {
     increments_.push_back(scan.angle_increment);
+  }
   for (float r : scan.ranges) {
     stats_.ranges++;
     if (std::isnan(r)) {

@@ -39,6 +39,14 @@ TEST(ScanStatsAccumulatorTest, EachFaultIsCountedOnce) {
   EXPECT_EQ(st.beams_min, 0);
   EXPECT_EQ(st.beams_max, 10);
   EXPECT_EQ(st.distinct_increments, 2);
+  // NaN angle steps are counted apart, once each, not as a new distinct value every time.
+  ScanStatsAccumulator nans;
+  LaserScan bad = s;
+  bad.angle_increment = std::numeric_limits<float>::quiet_NaN();
+  for (int k = 0; k < 5; ++k) nans.add(bad);
+  nans.add(s);
+  EXPECT_EQ(nans.finish().distinct_increments, 1);
+  EXPECT_EQ(nans.finish().non_finite_increments, 5);
 }
 
 TEST(BagInfoTest, LidarScanFaultsMatchTheReadme) {
@@ -73,10 +81,13 @@ TEST(BagInfoTest, OtherDriverBagsMatchTheReadmeFaultRanges) {
     EXPECT_GT(s.empty_scans, 0) << name;
     EXPECT_LE(s.empty_scans * 100, s.scans * 14) << name;  // up to 14 % of scans have no beams
     EXPECT_EQ(s.beams_min, 0) << name;
+    // The empty scans are the ones whose angle_increment is not finite (the README's 29 values count that
+    // non-finite value as one; they are counted apart here).
+    EXPECT_EQ(s.non_finite_increments, s.empty_scans) << name;
     max_increments = std::max(max_increments, s.distinct_increments);
     max_beams = std::max(max_beams, s.beams_max);
   }
-  EXPECT_EQ(max_increments, 29);
+  EXPECT_EQ(max_increments, 28);
   EXPECT_EQ(max_beams, 598);
 }
 

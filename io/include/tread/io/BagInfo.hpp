@@ -22,7 +22,8 @@ struct ScanStats {
   int64_t beams_min = 0, beams_median = 0, beams_max = 0;
   int64_t ranges = 0;
   int64_t nan = 0, inf = 0, negative = 0, below_min = 0, above_max = 0;
-  int64_t distinct_increments = 0;  ///< distinct angle_increment values
+  int64_t distinct_increments = 0;    ///< distinct finite angle_increment values
+  int64_t non_finite_increments = 0;  ///< scans whose angle_increment is NaN or infinite
   int64_t invalid() const { return nan + inf + negative + below_min + above_max; }
   double invalidFraction() const { return ranges > 0 ? static_cast<double>(invalid()) / ranges : 0.0; }
 };
