@@ -86,8 +86,12 @@ Status writeGridMapFiles(const Classifier& classifier, const std::vector<Eigen::
     if (st.scans == 0)
       return Status::badInput("no scan was classified (" + std::to_string(st.rejected_scans) +
                               " rejected: see the warning), so there is no map");
-    return Status::badInput("none of the " + std::to_string(st.scans) +
-                            " classified scans had an odometry pose, so there is no map");
+    if (classifier.pipeline().stats().scans_without_pose >= st.scans)
+      return Status::badInput("none of the " + std::to_string(st.scans) +
+                              " classified scans had an odometry pose, so there is no map");
+    return Status::badInput(
+        "no beam of the " + std::to_string(st.scans) +
+        " classified scans hit a cell of the grid (is the mount right?), so there is no map");
   }
   if (Status s = writeNav2Map(dir + "/map", map); !s) return s;
   return writeMapOverview(dir + "/overview.png", map, trajectory, classifier.params().grid.risky_value);
