@@ -143,9 +143,13 @@ void ScanPipeline::restartHistory(int64_t stamp_ns, const std::string& what) {
     attitudes_.clear();
     imu_mean_.reset();
   }
-  ++stats_.restarts;
-  report(PipelineProblem::Kind::TimeJumpedBack, stamp_ns,
-         what + " (a looped log or a restarted driver): the d windows and the odometry track start over");
+  // Said the first time, then counted (PipelineStats::restarts): two clocks interleaved on one topic would
+  // otherwise print a line per scan.
+  if (++stats_.restarts == 1)
+    report(PipelineProblem::Kind::TimeJumpedBack, stamp_ns,
+           what +
+               " (a looped log or a restarted driver): the d windows and the odometry track start over; "
+               "later jumps are counted, not said");
 }
 
 void ScanPipeline::onOdometry(const OdometrySample& odometry) {

@@ -57,11 +57,11 @@ struct ScanResult {
 /// A non-fatal problem the pipeline reports once (or per scan where said), instead of printing.
 struct PipelineProblem {
   enum class Kind {
-    AngleGridOffset,    ///< the scans' angle table lies off the sensor's bins (once per run)
-    StampFromLogTime,   ///< zero header stamps replaced by the log time (once)
-    RepeatedStamp,      ///< a scan skipped for a stamp that did not advance (every time)
+    AngleGridOffset,     ///< the scans' angle table lies off the sensor's bins (once per run)
+    StampFromLogTime,    ///< zero header stamps replaced by the log time (once)
+    RepeatedStamp,       ///< a scan skipped for a stamp that did not advance (every time)
     OdometryOutOfOrder,  ///< odometry stamps went backwards; those poses are dropped (once)
-    TimeJumpedBack       ///< a scan or odometry stamp jumped back past jump_back_restart: history cleared
+    TimeJumpedBack       ///< a stamp jumped back past jump_back_restart: history cleared (once; then counted)
   };
   Kind kind = Kind::AngleGridOffset;
   int64_t stamp_ns = 0;
@@ -70,8 +70,8 @@ struct PipelineProblem {
 
 /// Run totals.
 struct PipelineStats {
-  int64_t scans = 0;    ///< scans processed (not skipped)
-  int64_t skipped = 0;  ///< scans skipped for a repeated stamp
+  int64_t scans = 0;     ///< scans processed (not skipped)
+  int64_t skipped = 0;   ///< scans skipped for a repeated stamp
   int64_t restarts = 0;  ///< times a stamp jumped back past StampPolicy::jump_back_restart (history cleared)
   int64_t stamps_from_log_time = 0;
   int64_t scans_without_pose = 0;      ///< no odometry covered the scan
