@@ -70,10 +70,11 @@ void ScanPipeline::report(PipelineProblem::Kind kind, int64_t stamp_ns, std::str
 
 void ScanPipeline::onImu(const ImuSample& imu) {
   if (config_.imu.mode == ImuMode::Off || !imu.attitude) return;
-  // IMU time that jumped back starts the attitude history over, the highpass mean with it (a looped log).
-  if (!attitudes_.empty() && jumpedBack(imu.stamp_ns, attitudes_.back().stamp_ns)) {
+  // IMU time that steps back starts the attitude history over; past jump_back_restart (a looped log) the
+  // highpass mean too.
+  if (!attitudes_.empty() && imu.stamp_ns < attitudes_.back().stamp_ns) {
+    if (jumpedBack(imu.stamp_ns, attitudes_.back().stamp_ns)) imu_mean_.reset();
     attitudes_.clear();
-    imu_mean_.reset();
   }
   Attitude a = *imu.attitude;
   if (config_.imu.mode == ImuMode::Highpass) {
@@ -90,7 +91,6 @@ void ScanPipeline::onImu(const ImuSample& imu) {
     last_imu_ns_ = imu.stamp_ns;
     a = Attitude{a.roll - imu_mean_->roll, a.pitch - imu_mean_->pitch};
   }
-  if (!attitudes_.empty() && imu.stamp_ns < attitudes_.back().stamp_ns) attitudes_.clear();
   // Small-angle Euler rates: roll' = w_x and pitch' = w_y up to tan(pitch) w_z and sin(roll) w_z, which on a
   // 4 degree slope turning at 1 rad/s move the attitude by about 1 mrad (0.07 x 1 rad/s x 15 ms) over a
   // sweep.

@@ -13,11 +13,9 @@
 
 namespace tread::test {
 
-/// Replays `bag` (the topics to read: `topics`; a cloud topic feeds onPointCloud) through `session`, calling
-/// `after_each` after every message; then ends the stream (ClassifierSession::finish).
-inline void replayThroughSession(const std::filesystem::path& bag, ClassifierSession& session,
-                                 const SensorLogTopics& topics = {},
-                                 const std::function<void(const SensorLogEvent&)>& after_each = {}) {
+/// Every decoded message of `bag` (the topics to read: `topics`) to `each`, in log order.
+inline void forEachLogEvent(const std::filesystem::path& bag, const SensorLogTopics& topics,
+                            const std::function<void(const SensorLogEvent&)>& each) {
   auto reader = SensorLogReader::open(bag.string(), topics);
   ASSERT_TRUE(reader) << reader.status().message();
   SensorLogEvent ev;
@@ -25,6 +23,18 @@ inline void replayThroughSession(const std::filesystem::path& bag, ClassifierSes
     auto more = (*reader)->next(ev);
     ASSERT_TRUE(more) << more.status().message();
     if (!*more) break;
+    each(ev);
+  }
+}
+
+/// Replays `bag` (the topics to read: `topics`; a cloud topic feeds onPointCloud) through `session`, calling
+/// `after_each` after every message; then ends the stream (ClassifierSession::finish) unless `end_stream` is
+/// false (a node runs until it is stopped).
+inline void replayThroughSession(const std::filesystem::path& bag, ClassifierSession& session,
+                                 const SensorLogTopics& topics = {},
+                                 const std::function<void(const SensorLogEvent&)>& after_each = {},
+                                 bool end_stream = true) {
+  forEachLogEvent(bag, topics, [&](const SensorLogEvent& ev) {
     switch (ev.kind) {
       case SensorLogEvent::Kind::Imu:
         session.onImu(ev.imu, ev.log_time_ns);
@@ -33,15 +43,15 @@ inline void replayThroughSession(const std::filesystem::path& bag, ClassifierSes
         session.onOdometry(ev.odom, ev.log_time_ns);
         break;
       case SensorLogEvent::Kind::Scan:
-        ASSERT_TRUE(session.onScan(ev.scan, ev.log_time_ns));
+        EXPECT_TRUE(session.onScan(ev.scan, ev.log_time_ns));
         break;
       case SensorLogEvent::Kind::Cloud:
         session.onPointCloud(ev.cloud, ev.log_time_ns);
         break;
     }
     if (after_each) after_each(ev);
-  }
-  ASSERT_TRUE(session.finish());
+  });
+  if (end_stream) ASSERT_TRUE(session.finish());
 }
 
 }  // namespace tread::test

@@ -17,6 +17,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "RosMessagesFromLog.hpp"
+#include "SessionReplay.hpp"
 #include "TestData.hpp"
 #include "tread/io/SensorLog.hpp"
 #include "tread/runtime/ClassifierSession.hpp"
@@ -34,12 +35,15 @@ using OdometrySub = rclcpp::Subscription<nav_msgs::msg::Odometry>;
 using GridPub = rclcpp::Publisher<nav_msgs::msg::OccupancyGrid>;
 using CloudPub = rclcpp::Publisher<sensor_msgs::msg::PointCloud2>;
 
-/// The baseline on the Tetra-DS with the grid at 4 Hz of scan time, as node parameters.
+/// The grid rate the node and the reference session both run at [Hz of scan time].
+constexpr double kGridRateHz = 4.0;
+
+/// The baseline on the Tetra-DS with the grid at kGridRateHz of scan time, as node parameters.
 rclcpp::NodeOptions baselineOptions(const fs::path& map_dir) {
   const std::string robot = (test::sourceDir() / "data/robots/tetra_ds.yaml").string();
   return rclcpp::NodeOptions().parameter_overrides({{"method", "baseline"},
                                                     {"robot", robot},
-                                                    {"grid_rate_hz", 4.0},
+                                                    {"grid_rate_hz", kGridRateHz},
                                                     {"grid_on_new_obstacle", false},
                                                     {"map_dir", map_dir.string()}});
 }
@@ -51,18 +55,12 @@ void deliverBag(const fs::path& bag, tread_ros::TreadNode& node) {
   auto imu = node.test_endpoint<ImuSub>("imu");
   auto odom = node.test_endpoint<OdometrySub>("odom");
   ASSERT_TRUE(scan && imu && odom) << "the node subscribes to scan, imu and odom by default";
-  auto reader = SensorLogReader::open(bag.string(), SensorLogTopics{});
-  ASSERT_TRUE(reader) << reader.status().message();
-  SensorLogEvent ev;
-  for (;;) {
-    auto more = (*reader)->next(ev);
-    ASSERT_TRUE(more) << more.status().message();
-    if (!*more) break;
+  test::forEachLogEvent(bag, SensorLogTopics{}, [&](const SensorLogEvent& ev) {
     node.get_clock()->test_set_now(ev.log_time_ns);
     if (ev.kind == SensorLogEvent::Kind::Scan) scan->test_deliver(test::asRos(ev.scan));
     if (ev.kind == SensorLogEvent::Kind::Imu) imu->test_deliver(test::asRos(ev.imu));
     if (ev.kind == SensorLogEvent::Kind::Odometry) odom->test_deliver(test::asRos(ev.odom));
-  }
+  });
 }
 
 /// What a ClassifierSession with the same files and options emits for the bag (no end of stream: the node
@@ -81,7 +79,7 @@ SessionOutput sessionOutput(const fs::path& bag) {
   EXPECT_TRUE(setup) << setup.status().message();
   if (!setup) return out;
   ClassifierSessionOptions options;
-  options.grid_rate_hz = 4.0;
+  options.grid_rate_hz = kGridRateHz;  // as baselineOptions() sets the node
   options.grid_on_new_obstacle = false;
   auto session = ClassifierSession::create(*setup->classifier, options);
   EXPECT_TRUE(session) << session.status().message();
@@ -94,19 +92,7 @@ SessionOutput sessionOutput(const fs::path& bag) {
     tread_ros::toRos(m, out.clouds.emplace_back());
     return Status::ok();
   });
-  auto reader = SensorLogReader::open(bag.string(), SensorLogTopics{});
-  EXPECT_TRUE(reader) << reader.status().message();
-  if (!reader) return out;
-  SensorLogEvent ev;
-  while (true) {
-    auto more = (*reader)->next(ev);
-    if (!more || !*more) break;
-    if (ev.kind == SensorLogEvent::Kind::Scan) {
-      EXPECT_TRUE((*session)->onScan(ev.scan, ev.log_time_ns));
-    }
-    if (ev.kind == SensorLogEvent::Kind::Imu) (*session)->onImu(ev.imu, ev.log_time_ns);
-    if (ev.kind == SensorLogEvent::Kind::Odometry) (*session)->onOdometry(ev.odom, ev.log_time_ns);
-  }
+  test::replayThroughSession(bag, **session, {}, {}, false);
   return out;
 }
 
