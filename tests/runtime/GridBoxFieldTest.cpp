@@ -1,0 +1,68 @@
+// The runtime issue's grid target (0.9 of the 2 cm boxes detected in time at <= 1 % false-occupied cells) on
+// the box field, as scripts/eval-grid measures it (doc/runtime.md, "Grid evaluation", "Many boxes"): the
+// URG-04LX calibrated on its flat floor (seed 1), the PVC and granite boundaries trained on the hall's training
+// drive (seed 101), then data/scenes/box_field.yaml at 0.2 m/s (data/drives/box_field_0.2.yaml, seed 201)
+// classified with --map-out and scored with tread eval --grid.
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include "TestData.hpp"
+
+namespace tread {
+namespace {
+
+namespace fs = std::filesystem;
+using test::q;
+
+TEST(GridBoxField, AtAFifthOfAMetrePerSecondTheGridFindsThe2cmBoxesInTime) {
+  test::TempDir dir;
+  const fs::path src = test::sourceDir();
+  const std::string robot = q(src / "data/robots/tetra_ds.yaml");
+  auto run = [](const std::string& args) {
+    auto r = test::runTread(args);
+    EXPECT_EQ(r.exit_code, 0) << args << ": " << r.err;
+    return r.exit_code == 0;
+  };
+  ASSERT_TRUE(run("simulate --scene " + q(src / "data/scenes/flat_urg04lx.yaml") + " --seed 1 --out " +
+                  q(dir / "flat")));
+  ASSERT_TRUE(
+      run("calibrate --bag " + q(dir / "flat") + " --robot " + robot + " --out " + q(dir / "calib.yaml")));
+  const std::string calib = " --calib " + q(dir / "calib.yaml");
+  ASSERT_TRUE(run("simulate --scene " + q(src / "data/scenes/indoor_hall.yaml") + " --path " +
+                  q(src / "data/drives/indoor_hall_train.yaml") + " --seed 101 --out " + q(dir / "train")));
+  ASSERT_TRUE(run("collect --bag " + q(dir / "train") + " --robot " + robot + calib + " --material-map " +
+                  q(src / "data/material_maps/indoor_hall.yaml") + " --out " + q(dir / "train.smp")));
+  for (const std::string material : {"pvc", "granite"})
+    ASSERT_TRUE(run("train --samples " + q(dir / "train.smp") + " --robot " + robot + " --terrain " +
+                    material + " --store " + q(dir / "store")));
+  ASSERT_TRUE(run("simulate --scene " + q(src / "data/scenes/box_field.yaml") + " --path " +
+                  q(src / "data/drives/box_field_0.2.yaml") + " --seed 201 --out " + q(dir / "test")));
+  ASSERT_TRUE(run("classify --method svdd --bag " + q(dir / "test") + " --robot " + robot + calib +
+                  " --store " + q(dir / "store") + " --material-map " +
+                  q(src / "data/material_maps/box_field.yaml") + " --out " + q(dir / "svdd.tbt") +
+                  " --map-out " + q(dir / "map")));
+  ASSERT_TRUE(run("eval --grid " + q(dir / "map/classified") + " --pred " + q(dir / "svdd.tbt") + " --truth " +
+                  q(dir / "test") + " --json-out " + q(dir / "grid.json")));
+  const YAML::Node grid = YAML::LoadFile((dir / "grid.json").string())["grids"][0];  // JSON is YAML
+  int pvc = 0, granite = 0, reached = 0;
+  for (const auto& object : grid["objects"]) {
+    if (object["type"].as<std::string>() != "box" || !object["reach_s"]) continue;
+    ++reached;
+    // The scene's granite starts at x = 6.6: its boxes are reached beyond s = 6.5, the PVC ones before 5.8.
+    const bool on_pvc = object["reach_s"].as<double>() < 6.2;
+    if (object["grid_detected"].as<bool>()) ++(on_pvc ? pvc : granite);
+  }
+  // 12 boxes reached; at 0.2 m/s seeds 201-210 detect 60 of 60 on PVC and 51 of 60 on granite (seed 201: 6 and
+  // 4), where the granite floor leaves the 2 cm box 15 mm above it (doc/runtime.md, "Many boxes").
+  EXPECT_EQ(reached, 12);
+  EXPECT_EQ(pvc, 6);
+  EXPECT_GE(granite, 3);
+  EXPECT_LE(grid["grid_false_occupied_fraction"].as<double>(), 0.01);
+  EXPECT_GT(grid["corridor_cells"].as<int>(), 1000);
+}
+
+}  // namespace
+}  // namespace tread
