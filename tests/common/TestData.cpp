@@ -10,6 +10,8 @@
 #include <random>
 #include <sstream>
 
+#include <gtest/gtest.h>
+
 namespace tread::test {
 
 std::filesystem::path sharedDataDir() {
@@ -107,6 +109,12 @@ RunResult runTread(const std::string& args) {
   r.out = slurp(out);
   r.err = slurp(err);
   return r;
+}
+
+bool runTreadOk(const std::string& args) {
+  const RunResult r = runTread(args);
+  EXPECT_EQ(r.exit_code, 0) << args << ": " << r.err;
+  return r.exit_code == 0;
 }
 
 }  // namespace tread::test

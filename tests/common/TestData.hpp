@@ -56,6 +56,9 @@ struct RunResult {
 };
 /// Runs `tread <args>` (args are shell-quoted by the caller), capturing stdout and stderr.
 RunResult runTread(const std::string& args);
+/// Runs `tread <args>` and returns whether it exited 0; any other exit records a non-fatal test failure that
+/// names the command and its stderr (for test bodies that run a chain of commands).
+bool runTreadOk(const std::string& args);
 
 }  // namespace tread::test
 

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "HallBoundaries.hpp"
 #include "TestData.hpp"
 
 namespace tread {
@@ -31,24 +32,10 @@ TEST(SvddHallAccuracy, TheMovingModelMeetsThePerBeamTargets) {
   const std::string scene = q(src / "data/scenes/indoor_hall.yaml"),
                     robot = q(src / "data/robots/tetra_ds.yaml"),
                     map = q(src / "data/material_maps/indoor_hall.yaml");
-  auto run = [](const std::string& args) {
-    auto r = test::runTread(args);
-    EXPECT_EQ(r.exit_code, 0) << args << ": " << r.err;
-    return r.exit_code == 0;
-  };
-  ASSERT_TRUE(run("simulate --scene " + q(src / "data/scenes/flat_urg04lx.yaml") + " --seed 301 --out " +
-                  q(dir / "flat")));
-  ASSERT_TRUE(
-      run("calibrate --bag " + q(dir / "flat") + " --robot " + robot + " --out " + q(dir / "calib.yaml")));
+  const auto run = test::runTreadOk;
+  ASSERT_TRUE(test::trainHallBoundaries(dir.path(), 301));
   const std::string calib = " --calib " + q(dir / "calib.yaml");
-  ASSERT_TRUE(run("simulate --scene " + scene + " --path " + q(src / "data/drives/indoor_hall_train.yaml") +
-                  " --seed 101 --out " + q(dir / "train")));
   ASSERT_TRUE(run("simulate --scene " + scene + " --seed 201 --out " + q(dir / "test")));
-  ASSERT_TRUE(run("collect --bag " + q(dir / "train") + " --robot " + robot + calib + " --material-map " +
-                  map + " --out " + q(dir / "train.smp")));
-  for (const std::string material : {"pvc", "granite"})
-    ASSERT_TRUE(run("train --samples " + q(dir / "train.smp") + " --robot " + robot + " --terrain " +
-                    material + " --store " + q(dir / "store")));
   ASSERT_TRUE(run("classify --method svdd --model moving --bag " + q(dir / "test") + " --robot " + robot +
                   calib + " --store " + q(dir / "store") + " --material-map " + map + " --out " +
                   q(dir / "moving.tbt")));
