@@ -1,8 +1,8 @@
 // The runtime issue's grid target (0.9 of the 2 cm boxes detected in time at <= 1 % false-occupied cells) on
 // the box field, as scripts/eval-grid measures it (doc/runtime.md, "Grid evaluation", "Many boxes"): the
-// URG-04LX calibrated on its flat floor (seed 1), the PVC and granite boundaries trained on the hall's training
-// drive (seed 101), then data/scenes/box_field.yaml at 0.2 m/s (data/drives/box_field_0.2.yaml, seed 201)
-// classified with --map-out and scored with tread eval --grid.
+// URG-04LX calibrated on its flat floor (seed 1), the PVC and granite boundaries trained on the hall's
+// training drive (seed 101), then data/scenes/box_field.yaml at 0.2 m/s (data/drives/box_field_0.2.yaml, seed
+// 201) classified with --map-out and scored with tread eval --grid.
 #include <filesystem>
 #include <string>
 
@@ -31,8 +31,8 @@ TEST(GridBoxField, AtAFifthOfAMetrePerSecondTheGridFindsThe2cmBoxesInTime) {
                   " --store " + q(dir / "store") + " --material-map " +
                   q(src / "data/material_maps/box_field.yaml") + " --out " + q(dir / "svdd.tbt") +
                   " --map-out " + q(dir / "map")));
-  ASSERT_TRUE(run("eval --grid " + q(dir / "map/classified") + " --pred " + q(dir / "svdd.tbt") + " --truth " +
-                  q(dir / "test") + " --json-out " + q(dir / "grid.json")));
+  ASSERT_TRUE(run("eval --grid " + q(dir / "map/classified") + " --pred " + q(dir / "svdd.tbt") +
+                  " --truth " + q(dir / "test") + " --json-out " + q(dir / "grid.json")));
   const YAML::Node grid = YAML::LoadFile((dir / "grid.json").string())["grids"][0];  // JSON is YAML
   int pvc = 0, granite = 0, reached = 0;
   for (const auto& object : grid["objects"]) {
@@ -42,8 +42,8 @@ TEST(GridBoxField, AtAFifthOfAMetrePerSecondTheGridFindsThe2cmBoxesInTime) {
     const bool on_pvc = object["reach_s"].as<double>() < 6.2;
     if (object["grid_detected"].as<bool>()) ++(on_pvc ? pvc : granite);
   }
-  // 12 boxes reached; at 0.2 m/s seeds 201-210 detect 60 of 60 on PVC and 51 of 60 on granite (seed 201: 6 and
-  // 4), where the granite floor leaves the 2 cm box 15 mm above it (doc/runtime.md, "Many boxes").
+  // 12 boxes reached; at 0.2 m/s seeds 201-210 detect 60 of 60 on PVC and 51 of 60 on granite (seed 201: 6
+  // and 4), where the granite floor leaves the 2 cm box 15 mm above it (doc/runtime.md, "Many boxes").
   EXPECT_EQ(reached, 12);
   EXPECT_EQ(pvc, 6);
   EXPECT_GE(granite, 3);
