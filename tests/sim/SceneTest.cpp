@@ -229,18 +229,28 @@ TEST(Scene, ADriveFileReplacesThePathOnly) {
 }
 
 TEST(Scene, ShippedDrivesLoadOnTheirScenes) {
+  // Drives are named SCENE_WHAT.yaml (indoor_hall_train, box_field_0.2): the longest prefix before an
+  // underscore that names a shipped scene is the scene the drive is for.
   const auto dir = test::sourceDir() / "data/drives";
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     const std::string stem = e.path().stem().string();
-    const auto cut = stem.rfind("_train");
-    ASSERT_NE(cut, std::string::npos) << e.path() << ": drives are named SCENE_train.yaml";
-    auto s = loadScene((test::sourceDir() / "data/scenes" / (stem.substr(0, cut) + ".yaml")).string());
+    std::filesystem::path scene;
+    for (auto cut = stem.rfind('_'); cut != std::string::npos && cut > 0; cut = stem.rfind('_', cut - 1)) {
+      const auto candidate = test::sourceDir() / "data/scenes" / (stem.substr(0, cut) + ".yaml");
+      if (std::filesystem::exists(candidate)) {
+        scene = candidate;
+        break;
+      }
+    }
+    ASSERT_FALSE(scene.empty()) << e.path()
+                                << ": drives are named SCENE_WHAT.yaml after a scene of data/scenes";
+    auto s = loadScene(scene.string());
     ASSERT_TRUE(s) << s.status().message();
     EXPECT_TRUE(loadScenePath(e.path().string(), *s).isOk()) << e.path();
     ++n;
   }
-  EXPECT_GE(n, 2);
+  EXPECT_GE(n, 4);
 }
 
 TEST(Scene, FlatFloorSceneIsStatic) {
