@@ -1,9 +1,10 @@
-# Box field: the indoor hall's robot, sensor, floors and walls with twelve 2 cm cardboard boxes spread over the
-# path, so that the runtime issue's grid target (0.9 of the 2 cm boxes detected in time at <= 1 % false-occupied
-# cells) is measured as a rate over many boxes (doc/runtime.md, "Grid evaluation"; scripts/eval-grid). A 2 cm box
-# is an obstacle for the Tetra-DS (its step limit is 1 cm). The boxes lie 0.9 m apart along the path, at lateral
-# offsets from 0.5 m left to 0.45 m right of it (the footprint is 0.45 m wide; the grid evaluation scores objects
-# up to 0.5 m beside it), six on PVC and six on granite. Only the path and the boxes differ from indoor_hall.yaml.
+# Box field: twelve 2 cm cardboard boxes spread over a straight path, so that the runtime issue's grid target (0.9
+# of the 2 cm boxes detected in time at <= 1 % false-occupied cells) is measured as a rate over many boxes
+# (doc/runtime.md, "Many boxes"; scripts/eval-grid). A 2 cm box is an obstacle for the Tetra-DS (its step limit is
+# 1 cm). The robot, sensor, floor materials, noise, vibration and odometry are indoor_hall.yaml's; the walls, the
+# floor split (PVC to x = 6.6 m, granite beyond), the path and the boxes are this scene's own. The boxes lie 0.9 m
+# apart along the path (1.2 m across the seam), at lateral offsets from 0.5 m left to 0.45 m right of it (the
+# footprint is 0.45 m wide; the grid evaluation scores objects up to 0.5 m beside it), six on each floor.
 name: box_field
 robot: ../robots/tetra_ds.yaml
 materials:

@@ -38,12 +38,13 @@ TEST(GridBoxField, AtAFifthOfAMetrePerSecondTheGridFindsThe2cmBoxesInTime) {
   for (const auto& object : grid["objects"]) {
     if (object["type"].as<std::string>() != "box" || !object["reach_s"]) continue;
     ++reached;
-    // The scene's granite starts at x = 6.6: its boxes are reached beyond s = 6.5, the PVC ones before 5.8.
+    // The scene's granite starts at x = 6.6: its boxes are reached from s = 6.9, the PVC ones by s = 5.7.
     const bool on_pvc = object["reach_s"].as<double>() < 6.2;
     if (object["grid_detected"].as<bool>()) ++(on_pvc ? pvc : granite);
   }
   // 12 boxes reached; at 0.2 m/s seeds 201-210 detect 60 of 60 on PVC and 51 of 60 on granite (seed 201: 6
-  // and 4), where the granite floor leaves the 2 cm box 15 mm above it (doc/runtime.md, "Many boxes").
+  // and 4), where the 2 cm box reads 15 mm above its floor (doc/runtime.md, "Many boxes"). Seed 201's
+  // false-occupied fraction is 0.09 % (2 cells), the largest of the ten seeds 0.91 %.
   EXPECT_EQ(reached, 12);
   EXPECT_EQ(pvc, 6);
   EXPECT_GE(granite, 3);
