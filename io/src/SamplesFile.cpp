@@ -88,23 +88,24 @@ std::string headerYaml(const SamplesHeader& h, size_t count) {
 
 /// Every record against its header: its indices, its bin, its d flag and finite features (a collector writes
 /// nothing else, so anything else is a corrupt file, refused by name rather than trained on).
-Status checkIndices(const std::string& path, const SamplesHeader& h, const std::vector<Sample>& samples) {
+Status checkRecords(const std::string& path, const SamplesHeader& h, const std::vector<Sample>& samples) {
+  // The message prefix is built only for a bad record: files hold millions of them.
+  auto which = [&](size_t i) { return path + ": sample " + std::to_string(i) + ": "; };
   for (size_t i = 0; i < samples.size(); ++i) {
     const Sample& s = samples[i];
-    const std::string which = path + ": sample " + std::to_string(i) + ": ";
     if (s.source >= h.sources.size() || s.material >= h.materials.size())
-      return Status::badInput(which + "source " + std::to_string(s.source) + " or material " +
+      return Status::badInput(which(i) + "source " + std::to_string(s.source) + " or material " +
                               std::to_string(s.material) + " out of range (" +
                               std::to_string(h.sources.size()) + " sources, " +
                               std::to_string(h.materials.size()) + " materials)");
     if (s.bin >= h.beam_count)
-      return Status::badInput(which + "bin " + std::to_string(s.bin) + " out of range (" +
+      return Status::badInput(which(i) + "bin " + std::to_string(s.bin) + " out of range (" +
                               std::to_string(h.beam_count) + " beams)");
     if (s.d_valid > 1)
-      return Status::badInput(which + "d_valid " + std::to_string(s.d_valid) + " is neither 0 nor 1");
+      return Status::badInput(which(i) + "d_valid " + std::to_string(s.d_valid) + " is neither 0 nor 1");
     for (size_t f = 0; f < s.features.size(); ++f)
       if (!std::isfinite(s.features[f]))
-        return Status::badInput(which + "feature '" + std::string(kSampleFeatureNames[f]) +
+        return Status::badInput(which(i) + "feature '" + std::string(kSampleFeatureNames[f]) +
                                 "' is not a finite number");
   }
   return Status::ok();
@@ -185,7 +186,7 @@ Status readRecords(const std::string& path, std::FILE* f, int64_t count, SampleS
   if (std::fgetc(f) != EOF)
     return Status::badInput(path + ": bytes after the " + std::to_string(count) +
                             " samples the header announces");
-  return checkIndices(path, set.header, set.samples);
+  return checkRecords(path, set.header, set.samples);
 }
 
 bool sameSensor(const SamplesHeader& a, const SamplesHeader& b) {
@@ -235,7 +236,7 @@ void mergeLooseFields(SamplesHeader& into, const SamplesHeader& h) {
 Status writeSamplesFile(const std::string& path, const SampleSet& set) {
   const SamplesHeader& h = set.header;
   if (h.materials.size() > kMaxMaterials) return Status::badInput(path + ": more than 256 materials");
-  if (Status s = checkIndices(path, h, set.samples); !s) return s;
+  if (Status s = checkRecords(path, h, set.samples); !s) return s;
   auto file = AtomicFileWriter::create(path);
   if (!file) return file.status();
   AtomicFileWriter& out = *file;
@@ -300,7 +301,7 @@ Expected<SampleSet> mergeSampleSets(std::vector<SampleSet> sets, const std::vect
       material_map.push_back(static_cast<uint32_t>(indexOf(out.header.materials, m)));
     if (out.header.materials.size() > kMaxMaterials)
       return Status::badInput(names[i] + ": merged materials exceed 256");
-    if (Status s = checkIndices(names[i], set.header, set.samples); !s) return s;
+    if (Status s = checkRecords(names[i], set.header, set.samples); !s) return s;
     for (Sample s : set.samples) {
       s.source = source_map[s.source];
       s.material = static_cast<uint8_t>(material_map[s.material]);

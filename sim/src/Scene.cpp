@@ -44,8 +44,6 @@ SceneMaterial readMaterial(YamlMapReader& r) {
   m.specular = r.getDouble("specular", m.specular, kFraction);
   m.vegetation_height = r.getDouble("vegetation_height", m.vegetation_height, closedRange(0.0, 5.0));
   m.vegetation_cell = r.getDouble("vegetation_cell", m.vegetation_cell, closedRange(0.0, 10.0));
-  if (m.dropout > 1.0) r.fail("dropout", "must be a probability in [0, 1]");
-  if (m.specular > 1.0) r.fail("specular", "must be in [0, 1]");
   if (m.vegetation_height > 0.0 && m.vegetation_cell <= 0.0) r.fail("vegetation_cell", "must be positive");
   return m;
 }
@@ -396,7 +394,6 @@ Expected<Scene> loadScene(const std::string& path) {
     if (s.sensor.no_return != "inf" && s.sensor.no_return != "zero" && s.sensor.no_return != "below_min")
       sr.fail("no_return", "must be inf, zero or below_min");
     s.sensor.mixed_pixel_probability = sr.getDouble("mixed_pixel_probability", 0.5, kFraction);
-    if (s.sensor.mixed_pixel_probability > 1.0) sr.fail("mixed_pixel_probability", "must be in [0, 1]");
     s.sensor.mixed_pixel_gap = sr.getDouble("mixed_pixel_gap", 0.05, closedRange(0.0, 100.0));
     s.sensor.time_increment = sr.getDouble("time_increment", presetTimeIncrement(s.sensor.model), kFraction);
     s.sensor.frame_id = sr.getString("frame_id", "laser");

@@ -139,13 +139,10 @@ Status readEntry(YamlMapReader r, const std::string& file, BoundaryModelEntry& e
     e.absent_reason = r.getString("absent_reason", "");
     return r.finish();
   }
-  if (!r.has("samples_used")) r.fail("samples_used", "is missing");
-  e.samples_used = r.getInt64("samples_used", 0, 0, INT64_MAX);
+  e.samples_used = r.requireInt64("samples_used", 0, INT64_MAX);
   e.file = r.requireString("file");
-  if (!r.has("bytes")) r.fail("bytes", "is missing");
-  e.bytes = static_cast<uint64_t>(r.getInt64("bytes", 0, 0, INT64_MAX));
-  if (!r.has("crc32")) r.fail("crc32", "is missing");
-  e.crc32 = static_cast<uint32_t>(r.getInt64("crc32", 0, 0, UINT32_MAX));
+  e.bytes = static_cast<uint64_t>(r.requireInt64("bytes", 0, INT64_MAX));
+  e.crc32 = static_cast<uint32_t>(r.requireInt64("crc32", 0, UINT32_MAX));
   e.scales = readScales(r, file);
   e.gamma = r.requireDouble("gamma", positiveRange(1e300));
   e.nu = r.requireDouble("nu", ValueRange{0.0, 1.0, true});

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -116,9 +117,7 @@ TEST(TreadNode, PublishesForABagWhatTheSessionEmitsAndSavesTheMapOnRequest) {
   test::TempDir dir;
   NodeOnHallDrive run(dir, 6.0, 11);
   ASSERT_TRUE(run.grid && run.cloud);
-  auto& node = run.node;
-  auto& grid = run.grid;
-  auto& cloud = run.cloud;
+  const auto& [node, grid, cloud] = std::tie(run.node, run.grid, run.cloud);
   // doc/ros.md's QoS table: a latched, reliable grid; a reliable cloud; sensor-data QoS on the inputs.
   EXPECT_TRUE(grid->test_qos().test_reliable());
   EXPECT_TRUE(grid->test_qos().test_transient_local());
@@ -158,9 +157,7 @@ TEST(TreadNode, ABagPlayedInALoopGivesTheSameGridsAndCloudsOnEveryPass) {
   test::TempDir dir;
   NodeOnHallDrive run(dir, 4.0, 5);
   ASSERT_TRUE(run.grid && run.cloud);
-  auto& node = run.node;
-  auto& grid = run.grid;
-  auto& cloud = run.cloud;
+  const auto& [node, grid, cloud] = std::tie(run.node, run.grid, run.cloud);
   deliverBag(dir / "sim", *node);
   const size_t grids = grid->test_published().size(), clouds = cloud->test_published().size();
   ASSERT_GT(clouds, 20u);

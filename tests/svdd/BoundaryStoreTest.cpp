@@ -160,13 +160,20 @@ TEST(BoundaryStore, StagingFoldersOfDeadWritersAreCleanedByTheNextPublish) {
   EXPECT_TRUE(fs::exists(combo / (".staging-" + std::to_string(::getpid()) + "-2")));
 }
 
+/// Publishes one version of kKey and removes its `current` pointer, whose path it returns, for a test to put
+/// something else there.
+fs::path publishedWithoutPointer(BoundaryStore& store) {
+  EXPECT_TRUE(store.publish(kKey, taggedWriter("x")));
+  const fs::path current = fs::path(store.combinationDir(kKey)) / "current";
+  fs::remove(current);
+  return current;
+}
+
 TEST(BoundaryStore, APointerOutsideTheVersionsIsRefused) {
   test::TempDir tmp;
   auto store = BoundaryStore::open((tmp / "store").string(), true);
   ASSERT_TRUE(store);
-  ASSERT_TRUE(store->publish(kKey, taggedWriter("x")));
-  const fs::path current = fs::path(store->combinationDir(kKey)) / "current";
-  fs::remove(current);
+  const fs::path current = publishedWithoutPointer(*store);
   fs::create_symlink("../../../../etc", current);
   auto dir = store->currentDir(kKey);
   ASSERT_FALSE(dir);
@@ -177,9 +184,7 @@ TEST(BoundaryStore, ADamagedPointerIsListedAndReportedNotTakenForAMissingBoundar
   test::TempDir tmp;
   auto store = BoundaryStore::open((tmp / "store").string(), true);
   ASSERT_TRUE(store);
-  ASSERT_TRUE(store->publish(kKey, taggedWriter("x")));
-  const fs::path current = fs::path(store->combinationDir(kKey)) / "current";
-  fs::remove(current);
+  const fs::path current = publishedWithoutPointer(*store);
   test::writeBytes(current, "v000001");  // a plain file where the link was
   auto dir = store->currentDir(kKey);
   ASSERT_FALSE(dir);

@@ -176,6 +176,11 @@ int64_t YamlMapReader::getInt64(const std::string& key, int64_t fallback, int64_
   return static_cast<int64_t>(v);
 }
 
+int64_t YamlMapReader::requireInt64(const std::string& key, int64_t min, int64_t max) {
+  if (!has(key)) fail(key, "is missing");
+  return getInt64(key, 0, min, max);
+}
+
 uint64_t YamlMapReader::getUint64(const std::string& key, uint64_t fallback) {
   const YAML::Node n = take(key);
   if (!n) return fallback;

@@ -73,6 +73,8 @@ class YamlMapReader {
   /// A 64-bit integer in [min, max] (counts, sizes, checksums: never read through a double, which rounds
   /// above 2^53); records BadInput naming the key otherwise. @return the value (the fallback on error).
   int64_t getInt64(const std::string& key, int64_t fallback, int64_t min, int64_t max);
+  /// Like getInt64, and records BadInput if the key is missing.
+  int64_t requireInt64(const std::string& key, int64_t min, int64_t max);
   /// An unsigned 64-bit integer (seeds); records BadInput naming the key for a negative or a non-integer.
   uint64_t getUint64(const std::string& key, uint64_t fallback);
   /// @param key the key. @param fallback returned when absent. @return the value; records BadInput if not a
