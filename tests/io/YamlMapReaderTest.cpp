@@ -25,6 +25,16 @@ TEST(YamlMapReader, SixtyFourBitIntegersAreReadExactlyAndOutOfRangeValuesAreRefu
   EXPECT_NE(fraction.status().message().find("frac"), std::string::npos) << fraction.status().message();
 }
 
+TEST(YamlMapReader, ARequiredIntegerIsReadAndItsAbsenceNamed) {
+  YamlMapReader r(YAML::Load("bytes: 4294967296\n"), "boundary.yaml");
+  EXPECT_EQ(r.requireInt64("bytes", 0, INT64_MAX), int64_t{4294967296});
+  EXPECT_TRUE(r.status().isOk());
+  EXPECT_EQ(r.requireInt64("crc32", 0, UINT32_MAX), 0);
+  ASSERT_FALSE(r.status().isOk());
+  EXPECT_NE(r.status().message().find("crc32"), std::string::npos) << r.status().message();
+  EXPECT_NE(r.status().message().find("missing"), std::string::npos) << r.status().message();
+}
+
 TEST(YamlMapReader, UnsignedIntegersTakeTheWholeRangeAndRefuseASign) {
   YamlMapReader r(YAML::Load("seed: 18446744073709551615\n"), "m.yaml");
   EXPECT_EQ(r.getUint64("seed", 1), UINT64_MAX);
