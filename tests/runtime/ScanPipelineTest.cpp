@@ -176,6 +176,43 @@ TEST(ScanPipeline, HighpassImuRemovesASlopeButKeepsVibration) {
   EXPECT_NEAR(heightAt(ImuMode::Off, 0.1, 0.02), 0.0, 1e-6);
 }
 
+TEST(ScanPipeline, HighpassImuKeepsTheSlopeThroughATurnOnTheSpot) {
+  // 10 s facing up a 5 % slope along the world's x, then a quarter turn on the spot at 1 rad/s: the slope
+  // moves from the pitch to the roll (the simulator's terrain attitude). It is the support plane throughout,
+  // so every hit on it lies at height 0. The running mean turned with the gyro's yaw rate keeps it so; a
+  // mean that stays put in the body frame lags the turn and passes part of it for vibration.
+  const SensorModel sensor = SensorModel::planar("s", -0.5, 0.01, 101);
+  LaserScan scan;
+  scan.angle_min = -0.5f;
+  scan.angle_increment = 0.01f;
+  scan.range_max = 10.0f;
+  scan.ranges.assign(101, 2.0f);
+  const double slope = 0.05, rate = 1.0, turn_s = 0.5 * std::numbers::pi / rate;
+  auto worstHeight = [&](bool gyro_reports_yaw_rate) {
+    ScanPipelineConfig cfg;
+    cfg.imu.mode = ImuMode::Highpass;
+    cfg.compute_features = false;
+    ScanPipeline p(sensor, cfg);
+    const int still = 1000, turning = static_cast<int>(std::lround(turn_s * 100.0));
+    for (int k = 0; k <= still + turning; ++k) {
+      const double yaw = k <= still ? 0.0 : rate * 0.01 * (k - still);
+      ImuSample s;
+      s.stamp_ns = int64_t{10'000'000} * k;
+      s.attitude = Attitude{std::atan(-slope * std::sin(yaw)), -std::atan(slope * std::cos(yaw))};
+      if (k > still && gyro_reports_yaw_rate) s.angular_velocity = Eigen::Vector3d(0.0, 0.0, rate);
+      p.onImu(s);
+    }
+    scan.stamp_ns = int64_t{10'000'000} * (still + turning);
+    ScanResult r;
+    EXPECT_TRUE(p.onScan(scan, r));
+    double worst = 0.0;
+    for (float h : r.points.height) worst = std::max(worst, std::abs(static_cast<double>(h)));
+    return worst;
+  };
+  EXPECT_LT(worstHeight(true), 0.001);
+  EXPECT_GT(worstHeight(false), 0.02);  // what the turned mean guards against: centimetres at 2 m
+}
+
 TEST(ScanPipeline, TheGyroCarriesTheAttitudeAcrossTheSweep) {
   // The IMU's newest message is at the scan's first beam, pitching at 0.5 rad/s; beam k fires k * 0.1 ms
   // later, so it sees the pitch 0.5 * k * 1e-4 rad, and a level sensor's hit 2 m out at angle a drops by
