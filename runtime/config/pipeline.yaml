@@ -1,7 +1,8 @@
 # tread scan pipeline policies (doc/pipeline.md). Every key is optional; these are the defaults.
 imu:
   mode: highpass          # off | raw | highpass: the IMU attitude minus its running mean (chassis vibration only);
-                          # the support plane follows the terrain's slope, the IMU follows gravity
+                          # the support plane follows the terrain's slope, the IMU follows gravity; the mean
+                          # is turned by the gyro's yaw rate, so a turn on a slope is not taken for vibration
   time_constant: 1.0      # [s] of the running mean removed in highpass mode (> 0)
   max_age: 1.0            # [s] an attitude older than this at a scan is dropped: the scan is projected level
   gyro_propagation: true  # past the newest IMU message (the last beams of a sweep), carry the attitude on with

@@ -19,7 +19,9 @@ enum class ImuMode {
 
 /// The IMU policy. The support plane follows the terrain's slope, the IMU follows gravity: `highpass` keeps
 /// only the fast part of the attitude (the chassis rocking on its suspension), so a robot on a ramp still
-/// sees the ramp as its support plane. The baseline's k = 3.0 was tuned under highpass (doc/baseline.md).
+/// sees the ramp as its support plane. The running mean is the slope under the robot, fixed in the world, so it
+/// is turned by the gyro's yaw rate as the robot turns (doc/pipeline.md). The baseline's k = 3.0 was tuned
+/// under highpass (doc/baseline.md).
 struct ImuPolicy {
   ImuMode mode = ImuMode::Highpass;
   double time_constant = 1.0;  ///< [s] of the running mean removed in highpass mode
