@@ -32,3 +32,8 @@ step:                      # local height step h_i and the score c_i = sqrt(|e_i
   # meets a step within its radius, so floor farther from a wall or a box is judged by its floor, not by the
   # wall (doc/features.md, "Step radius"). Without a robot the commands fall back to 0.4 m.
   radius: wheel_radius
+  # nearest | zero: the step of a point with no other point within the radius (the far, sparse end of a tilted
+  # line, where returns lie farther apart than a wheel radius): the larger height difference to its nearest
+  # neighbours on the line, or 0. Zero reads "no neighbour" as "flatter than any floor", which a boundary
+  # trained on footprint beams (which always have neighbours) rejects (doc/features.md, "Isolated points").
+  isolated: nearest

@@ -3,6 +3,7 @@
 #include "tread/io/ContentHash.hpp"
 
 #include <sstream>
+#include <string>
 
 #include "tread/io/AtomicFile.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
@@ -13,10 +14,14 @@ namespace {
 
 // Accepted ranges (doc/descriptions.md, "features.yaml and baseline.yaml"): plausibility bounds, so that a
 // typo (a length in mm, a sign slip, 1e300) is refused on load rather than stalling or poisoning the GP.
-constexpr int kMaxCount = 100000;  // points, entries, pushes between recomputations
-constexpr double kMaxSigma = 1.0;  // noise floors [m]
-constexpr double kMaxSlope = 1.5;  // [rad], 86 deg
+constexpr int kMaxCount = 100000;                     // points, entries, pushes between recomputations
+constexpr double kMaxSigma = 1.0;                     // noise floors [m]
+constexpr double kMaxSlope = 1.5;                     // [rad], 86 deg
 constexpr const char* kWheelRadius = "wheel_radius";  // step.radius: the robot's wheel radius
+
+std::string isolatedStepName(IsolatedStep s) {
+  return s == IsolatedStep::Zero ? "zero" : "nearest";
+}
 
 }  // namespace
 
@@ -88,6 +93,9 @@ Expected<FeatureConfig> loadFeatureConfig(const std::string& path) {
         r.fail("radius", std::string("must be a number [m] or ") + kWheelRadius);
       }
     }
+    const std::string isolated =
+        r.getChoice("isolated", isolatedStepName(c.step.isolated), {"nearest", "zero"});
+    c.step.isolated = isolated == "zero" ? IsolatedStep::Zero : IsolatedStep::Nearest;
     if (Status s = r.finish(); !s) return s;
   }
   if (Status s = root.finish(); !s) return s;
@@ -136,6 +144,7 @@ std::string formatFeatureConfig(const FeatureConfig& c) {
     o << kWheelRadius << "\n";
   else
     o << c.step.radius << "\n";
+  o << "  isolated: " << isolatedStepName(c.step.isolated) << "\n";
   return o.str();
 }
 

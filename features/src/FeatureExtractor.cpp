@@ -81,7 +81,7 @@ void FeatureExtractor::compute(const BeamPoints& points, BeamFeatures& out, GpMo
   for (size_t j = 0; j < m; ++j) profile_.emplace_back(s_[j], pts_[j].z());
   // Local height step of every valid beam (needs no ground).
   h_.resize(m);
-  step_.compute(profile_, cfg_.step.radius, period_, h_);
+  step_.compute(profile_, cfg_.step.radius, period_, h_, cfg_.step.isolated);
   for (size_t j = 0; j < m; ++j) out.step[static_cast<size_t>(index_[j])] = h_[j];
   // Ground segments of the height profile.
   splitter_.segment(profile_, segments_);

@@ -5,8 +5,29 @@
 
 namespace tread {
 
+namespace {
+
+/// Where a point has no other point within `radius` of arc length (its window gave 0), the larger height
+/// difference to its nearest neighbours on the line, wrapping on a closed line. `vs` and `vz` give the arc
+/// length and height of a virtual index in (-n, 2n).
+template <typename ArcOf, typename HeightOf>
+void stepsOfIsolatedPoints(long n, double radius, bool cyclic, ArcOf vs, HeightOf vz, std::span<float> out) {
+  if (n < 2) return;
+  for (long i = 0; i < n; ++i) {
+    const bool has_left = cyclic || i > 0, has_right = cyclic || i + 1 < n;
+    const double si = vs(i), zi = vz(i);
+    if ((has_left && si - vs(i - 1) <= radius) || (has_right && vs(i + 1) - si <= radius)) continue;
+    double h = 0.0;
+    if (has_left) h = std::max(h, std::abs(vz(i - 1) - zi));
+    if (has_right) h = std::max(h, std::abs(vz(i + 1) - zi));
+    out[static_cast<size_t>(i)] = static_cast<float>(h);
+  }
+}
+
+}  // namespace
+
 void LocalHeightStep::compute(std::span<const Eigen::Vector2d> profile, double radius, double period,
-                              std::span<float> out) {
+                              std::span<float> out, IsolatedStep isolated) {
   const auto n = static_cast<long>(profile.size());
   if (n == 0) return;
   // A closed line is walked as virtual indices v in (-n, 2n): point v mod n at arc length s + period * turns.
@@ -41,6 +62,7 @@ void LocalHeightStep::compute(std::span<const Eigen::Vector2d> profile, double r
     const double hmax = vz(max_queue_[max_head] + lo_v), hmin = vz(min_queue_[min_head] + lo_v);
     out[static_cast<size_t>(i)] = static_cast<float>(std::max(hmax - zi, zi - hmin));
   }
+  if (isolated == IsolatedStep::Nearest) stepsOfIsolatedPoints(n, radius, cyclic, vs, vz, out);
 }
 
 }  // namespace tread

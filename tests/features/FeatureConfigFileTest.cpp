@@ -33,6 +33,7 @@ TEST(FeatureConfigFile, SaveThenLoadGivesBackEveryKey) {
   c.gp.residual_sigma_floor = 0.0025;
   c.step.radius = 0.35;
   c.step.wheel_radius = false;
+  c.step.isolated = IsolatedStep::Zero;
   const std::string path = (dir / "features.yaml").string();
   ASSERT_TRUE(saveFeatureConfig(path, c));
   auto l = loadFeatureConfig(path);
@@ -62,6 +63,7 @@ TEST(FeatureConfigFile, SaveThenLoadGivesBackEveryKey) {
   EXPECT_EQ(l->gp.min_ground_points, 9);
   EXPECT_DOUBLE_EQ(l->gp.residual_sigma_floor, 0.0025);
   EXPECT_DOUBLE_EQ(l->step.radius, 0.35);
+  EXPECT_EQ(l->step.isolated, IsolatedStep::Zero);
 }
 
 TEST(FeatureConfigFile, TheShippedConfigLoadsAndEqualsTheDefaults) {
@@ -178,6 +180,7 @@ TEST(FeatureConfigFile, ValuesOutsideTheirDocumentedRangeAreRefused) {
           {"gp:\n  window_length: 0.4\n", "gp.window_length"},  // not above guard_radius 0.5
           {"gp:\n  residual_sigma_floor: 0\n", "gp.residual_sigma_floor"},
           {"step:\n  radius: -0.1\n", "step.radius"},
+          {"step:\n  isolated: flat\n", "step.isolated"},
           {"window: 3\n", "window"},
       },
       loadFeatureConfig);

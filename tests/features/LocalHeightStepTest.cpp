@@ -17,17 +17,28 @@ std::vector<Eigen::Vector2d> profileOf(const std::vector<double>& s, const std::
   return p;
 }
 
-/// The definition, O(n^2): largest |z_j - z_i| over j with arc-length distance <= radius (wrapping if
-/// closed).
+/// The definition, O(n^2): largest |z_j - z_i| over j != i with arc-length distance <= radius (wrapping if
+/// closed); a point with no such j takes, with IsolatedStep::Nearest, the larger |z_j - z_i| over its
+/// neighbours in line order (wrapping if closed), and with IsolatedStep::Zero 0.
 std::vector<float> bruteForce(const std::vector<double>& s, const std::vector<double>& z, double radius,
-                              double period) {
-  std::vector<float> h(s.size(), 0.0f);
-  for (size_t i = 0; i < s.size(); ++i) {
+                              double period, IsolatedStep isolated = IsolatedStep::Nearest) {
+  const size_t n = s.size();
+  std::vector<float> h(n, 0.0f);
+  for (size_t i = 0; i < n; ++i) {
     double best = 0.0;
-    for (size_t j = 0; j < s.size(); ++j) {
+    bool any = false;
+    for (size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
       double ds = std::abs(s[j] - s[i]);
       if (period > 0.0) ds = std::min(ds, period - ds);
-      if (ds <= radius) best = std::max(best, std::abs(z[j] - z[i]));
+      if (ds <= radius) {
+        any = true;
+        best = std::max(best, std::abs(z[j] - z[i]));
+      }
+    }
+    if (!any && isolated == IsolatedStep::Nearest && n > 1) {
+      if (i > 0 || period > 0.0) best = std::max(best, std::abs(z[(i + n - 1) % n] - z[i]));
+      if (i + 1 < n || period > 0.0) best = std::max(best, std::abs(z[(i + 1) % n] - z[i]));
     }
     h[i] = static_cast<float>(best);
   }
@@ -61,14 +72,39 @@ TEST(LocalHeightStep, MatchesTheDefinitionOnIrregularOpenAndClosedLines) {
   }
   LocalHeightStep step;
   std::vector<float> h(s.size());
-  for (double radius : {0.0, 0.05, 0.4, 1.5}) {
-    for (double period : {0.0, s.back() + 0.03}) {
-      step.compute(profileOf(s, z), radius, period, h);
-      const auto ref = bruteForce(s, z, radius, period);
-      for (size_t i = 0; i < s.size(); ++i)
-        ASSERT_FLOAT_EQ(h[i], ref[i]) << "radius " << radius << " period " << period << " point " << i;
+  for (IsolatedStep isolated : {IsolatedStep::Nearest, IsolatedStep::Zero}) {
+    for (double radius : {0.0, 0.05, 0.4, 1.5}) {
+      for (double period : {0.0, s.back() + 0.03}) {
+        step.compute(profileOf(s, z), radius, period, h, isolated);
+        const auto ref = bruteForce(s, z, radius, period, isolated);
+        for (size_t i = 0; i < s.size(); ++i)
+          ASSERT_FLOAT_EQ(h[i], ref[i]) << "radius " << radius << " period " << period << " point " << i;
+      }
     }
   }
+}
+
+TEST(LocalHeightStep, AnIsolatedPointTakesTheStepToItsNearestNeighbours) {
+  // The far end of a tilted scan line: returns 0.5 m apart, farther than the 0.15 m radius, on floor that
+  // rises by 2 and then 3 cm. Zero would call each of them perfectly flat.
+  const std::vector<double> s{0.0, 0.5, 1.0}, z{0.0, 0.02, 0.05};
+  LocalHeightStep step;
+  std::vector<float> h(s.size());
+  step.compute(profileOf(s, z), 0.15, 0.0, h);
+  EXPECT_NEAR(h[0], 0.02, 1e-7);
+  EXPECT_NEAR(h[1], 0.03, 1e-7);
+  EXPECT_NEAR(h[2], 0.03, 1e-7);
+  step.compute(profileOf(s, z), 0.15, 1.5, h);  // closed: the ends are neighbours across the closing gap
+  EXPECT_NEAR(h[0], 0.05, 1e-7);
+  EXPECT_NEAR(h[2], 0.05, 1e-7);
+  step.compute(profileOf(s, z), 0.15, 0.0, h, IsolatedStep::Zero);
+  for (float v : h) EXPECT_EQ(v, 0.0f);
+  // A point with a neighbour within the radius is judged by its window alone.
+  const std::vector<double> s2{0.0, 0.1, 0.8}, z2{0.0, 0.01, 0.2};
+  step.compute(profileOf(s2, z2), 0.15, 0.0, h);
+  EXPECT_NEAR(h[0], 0.01, 1e-7);
+  EXPECT_NEAR(h[1], 0.01, 1e-7);
+  EXPECT_NEAR(h[2], 0.19, 1e-7);
 }
 
 TEST(LocalHeightStep, EdgeCasesMatchTheDefinition) {

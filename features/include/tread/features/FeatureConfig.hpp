@@ -1,4 +1,6 @@
 #pragma once
+
+#include <cstdint>
 /// @file FeatureConfig.hpp
 /// Parameters of the per-beam features (features/config/features.yaml documents every key and default).
 
@@ -31,15 +33,28 @@ struct GroundSelectionConfig {
 };
 
 /// Local height step h_i of a beam (a single-scan feature beside r).
+/// The step of an isolated point: one with no other point of the line within the radius (the far, sparse end
+/// of a tilted scan line, where consecutive returns lie farther apart than a wheel radius).
+enum class IsolatedStep : uint8_t {
+  /// the larger height difference to its nearest neighbours on the line, the closest evidence of a step there
+  /// is (the default)
+  Nearest,
+  Zero,  ///< 0, as if it sat on perfectly flat ground (the definition before 2026-12-24)
+};
+
 struct StepConfig {
   /// Half width of the arc-length window along the scan line [m]. Used as is when `wheel_radius` is false; a
   /// caller without a robot also falls back to it.
   double radius = 0.4;
   /// true (the default, features.yaml `radius: wheel_radius`): the window is the robot's wheel radius, set by
   /// applyRobotToFeatureConfig. A wheel meets a step within its radius, which is where the simulator's truth
-  /// (and a robot) calls floor an obstacle; a wider window gives the floor beyond it the step of the wall or box
-  /// beside it (doc/features.md, "Step radius").
+  /// (and a robot) calls floor an obstacle; a wider window gives the floor beyond it the step of the wall or
+  /// box beside it (doc/features.md, "Step radius").
   bool wheel_radius = true;
+  /// An isolated point's step. Zero would read "no neighbour" as "flatter than any floor": a one-class
+  /// boundary trained on footprint beams, which always have neighbours, rejects it (doc/features.md,
+  /// "Isolated points").
+  IsolatedStep isolated = IsolatedStep::Nearest;
 };
 
 /// Squared-exponential GP hyperparameters: k(a, b) = sf^2 exp(-|a - b|^2 / (2 l^2)) + sn^2 [a == b].
