@@ -18,6 +18,21 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
+/// The planar sensor of the IMU tests: 101 beams from -0.5 to 0.5 rad, level at the base origin.
+SensorModel levelPlanarSensor() {
+  return SensorModel::planar("s", -0.5, 0.01, 101);
+}
+
+/// A scan of levelPlanarSensor() whose every beam returns 2 m.
+LaserScan twoMetreScan() {
+  LaserScan scan;
+  scan.angle_min = -0.5f;
+  scan.angle_increment = 0.01f;
+  scan.range_max = 10.0f;
+  scan.ranges.assign(101, 2.0f);
+  return scan;
+}
+
 /// A simulated drive, frames kept in memory.
 std::vector<SimulatedFrame> simulate(const Scene& scene, uint64_t seed) {
   Simulator sim(scene, seed);
@@ -145,12 +160,8 @@ TEST(ScanPipeline, TwoPipelinesInParallelThreadsMatchASerialRun) {
 }
 
 TEST(ScanPipeline, HighpassImuRemovesASlopeButKeepsVibration) {
-  const SensorModel sensor = SensorModel::planar("s", -0.5, 0.01, 101);
-  LaserScan scan;
-  scan.angle_min = -0.5f;
-  scan.angle_increment = 0.01f;
-  scan.range_max = 10.0f;
-  scan.ranges.assign(101, 2.0f);
+  const SensorModel sensor = levelPlanarSensor();
+  LaserScan scan = twoMetreScan();
   auto heightAt = [&](ImuMode mode, double slope, double vibration) {
     ScanPipelineConfig cfg;
     cfg.imu.mode = mode;
@@ -181,12 +192,8 @@ TEST(ScanPipeline, HighpassImuKeepsTheSlopeThroughATurnOnTheSpot) {
   // moves from the pitch to the roll (the simulator's terrain attitude). It is the support plane throughout,
   // so every hit on it lies at height 0. The running mean turned with the gyro's yaw rate keeps it so; a
   // mean that stays put in the body frame lags the turn and passes part of it for vibration.
-  const SensorModel sensor = SensorModel::planar("s", -0.5, 0.01, 101);
-  LaserScan scan;
-  scan.angle_min = -0.5f;
-  scan.angle_increment = 0.01f;
-  scan.range_max = 10.0f;
-  scan.ranges.assign(101, 2.0f);
+  const SensorModel sensor = levelPlanarSensor();
+  LaserScan scan = twoMetreScan();
   const double slope = 0.05, rate = 1.0, turn_s = 0.5 * std::numbers::pi / rate;
   auto worstHeight = [&](bool gyro_reports_yaw_rate) {
     ScanPipelineConfig cfg;
@@ -217,13 +224,9 @@ TEST(ScanPipeline, TheGyroCarriesTheAttitudeAcrossTheSweep) {
   // The IMU's newest message is at the scan's first beam, pitching at 0.5 rad/s; beam k fires k * 0.1 ms
   // later, so it sees the pitch 0.5 * k * 1e-4 rad, and a level sensor's hit 2 m out at angle a drops by
   // 2 cos(a) sin(pitch). Held (gyro_propagation off), every beam sees the first beam's attitude, 0.
-  const SensorModel sensor = SensorModel::planar("s", -0.5, 0.01, 101);
-  LaserScan scan;
-  scan.angle_min = -0.5f;
-  scan.angle_increment = 0.01f;
+  const SensorModel sensor = levelPlanarSensor();
+  LaserScan scan = twoMetreScan();
   scan.time_increment = 1e-4f;
-  scan.range_max = 10.0f;
-  scan.ranges.assign(101, 2.0f);
   scan.stamp_ns = 1'000'000'000;
   for (bool gyro : {true, false}) {
     ScanPipelineConfig cfg;
