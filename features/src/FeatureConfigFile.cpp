@@ -19,7 +19,7 @@ constexpr double kMaxSigma = 1.0;                     // noise floors [m]
 constexpr double kMaxSlope = 1.5;                     // [rad], 86 deg
 constexpr const char* kWheelRadius = "wheel_radius";  // step.radius: the robot's wheel radius
 
-std::string isolatedStepName(IsolatedStep s) {
+const char* isolatedStepName(IsolatedStep s) {
   return s == IsolatedStep::Zero ? "zero" : "nearest";
 }
 

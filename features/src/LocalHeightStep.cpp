@@ -9,14 +9,16 @@ namespace {
 
 /// Where a point has no other point within `radius` of arc length (its window gave 0), the larger height
 /// difference to its nearest neighbours on the line, wrapping on a closed line. `vs` and `vz` give the arc
-/// length and height of a virtual index in (-n, 2n).
+/// length and height of a virtual index in (-n, 2n). Arc length never decreases along the line, so the
+/// neighbours i - 1 and i + 1 are the nearest on each side: if neither is within the radius, nothing is.
 template <typename ArcOf, typename HeightOf>
 void stepsOfIsolatedPoints(long n, double radius, bool cyclic, ArcOf vs, HeightOf vz, std::span<float> out) {
   if (n < 2) return;
   for (long i = 0; i < n; ++i) {
     const bool has_left = cyclic || i > 0, has_right = cyclic || i + 1 < n;
     const double si = vs(i), zi = vz(i);
-    if ((has_left && si - vs(i - 1) <= radius) || (has_right && vs(i + 1) - si <= radius)) continue;
+    // The window's own comparisons (in compute), so that both agree on a point exactly at the radius.
+    if ((has_left && vs(i - 1) >= si - radius) || (has_right && vs(i + 1) <= si + radius)) continue;
     double h = 0.0;
     if (has_left) h = std::max(h, std::abs(vz(i - 1) - zi));
     if (has_right) h = std::max(h, std::abs(vz(i + 1) - zi));

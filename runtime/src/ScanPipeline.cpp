@@ -35,10 +35,10 @@ Attitude lerp(const Attitude& a, const Attitude& b, double u) {
   return {a.roll + u * (b.roll - a.roll), a.pitch + u * (b.pitch - a.pitch)};
 }
 
-/// The roll and pitch of a plane fixed in the world, seen from a body that has turned by `yaw` [rad] about its
-/// z axis since `a` was its attitude on that plane. To first order the plane's gradient along the body's x and
-/// y axes is (-pitch, roll) (REP-103: a positive pitch lowers the nose, a positive roll raises the left side),
-/// and the body's turn rotates that vector by -yaw.
+/// The roll and pitch of a plane fixed in the world, seen from a body that has turned by `yaw` [rad] about
+/// its z axis since `a` was its attitude on that plane. To first order the plane's gradient along the body's
+/// x and y axes is (-pitch, roll) (REP-103: a positive pitch lowers the nose, a positive roll raises the left
+/// side), and the body's turn rotates that vector by -yaw.
 Attitude planeAttitudeAfterTurn(const Attitude& a, double yaw) {
   const double c = std::cos(yaw), s = std::sin(yaw);
   return {a.roll * c + a.pitch * s, a.pitch * c - a.roll * s};
@@ -93,9 +93,12 @@ void ScanPipeline::onImu(const ImuSample& imu) {
     } else {
       const double dt = std::max(0.0, 1e-9 * static_cast<double>(imu.stamp_ns - last_imu_ns_));
       // The mean is the slope under the robot, which stays put in the world while the robot turns: turned
-      // with the gyro's yaw rate, a turn on the spot on a slope does not pass for vibration (a 1 % slope,
-      // filtered in the body frame, tilts the projection by up to 10 mrad over the turn: 9 cm at 9 m reach).
-      imu_mean_ = planeAttitudeAfterTurn(*imu_mean_, imu.angular_velocity.z() * dt);
+      // with the gyro's yaw rate, a turn on the spot on a slope does not pass for vibration (filtered in the
+      // body frame, a quarter turn at 1 rad/s on a 1 % slope tilts the projection by up to about 7 mrad, 6 cm
+      // at 9 m of reach). A rate that is not finite turns nothing, and over a gap in the IMU longer than
+      // max_age the newest rate is no measure of the turn, so the turn is capped there.
+      const double yaw_rate = std::isfinite(imu.angular_velocity.z()) ? imu.angular_velocity.z() : 0.0;
+      imu_mean_ = planeAttitudeAfterTurn(*imu_mean_, yaw_rate * std::min(dt, config_.imu.max_age));
       const double tau = config_.imu.time_constant;
       const double w = tau > 0.0 ? 1.0 - std::exp(-dt / tau) : 1.0;
       imu_mean_->roll += w * (a.roll - imu_mean_->roll);

@@ -96,15 +96,17 @@ TEST(LocalHeightStep, AnIsolatedPointTakesTheStepToItsNearestNeighbours) {
   EXPECT_NEAR(h[2], 0.03, 1e-7);
   step.compute(profileOf(s, z), 0.15, 1.5, h);  // closed: the ends are neighbours across the closing gap
   EXPECT_NEAR(h[0], 0.05, 1e-7);
+  EXPECT_NEAR(h[1], 0.03, 1e-7);
   EXPECT_NEAR(h[2], 0.05, 1e-7);
   step.compute(profileOf(s, z), 0.15, 0.0, h, IsolatedStep::Zero);
   for (float v : h) EXPECT_EQ(v, 0.0f);
-  // A point with a neighbour within the radius is judged by its window alone.
-  const std::vector<double> s2{0.0, 0.1, 0.8}, z2{0.0, 0.01, 0.2};
+  // A point with a neighbour within the radius is judged by its window alone, even where that window is flat
+  // (a step of 0 because its neighbour lies level with it is not an isolated point's 0).
+  const std::vector<double> s2{0.0, 0.1, 0.8}, z2{0.0, 0.0, 0.2};
   step.compute(profileOf(s2, z2), 0.15, 0.0, h);
-  EXPECT_NEAR(h[0], 0.01, 1e-7);
-  EXPECT_NEAR(h[1], 0.01, 1e-7);
-  EXPECT_NEAR(h[2], 0.19, 1e-7);
+  EXPECT_EQ(h[0], 0.0f);
+  EXPECT_EQ(h[1], 0.0f);
+  EXPECT_NEAR(h[2], 0.2, 1e-7);
 }
 
 TEST(LocalHeightStep, EdgeCasesMatchTheDefinition) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <thread>
 #include <vector>
@@ -195,7 +196,7 @@ TEST(ScanPipeline, HighpassImuKeepsTheSlopeThroughATurnOnTheSpot) {
   const SensorModel sensor = levelPlanarSensor();
   LaserScan scan = twoMetreScan();
   const double slope = 0.05, rate = 1.0, turn_s = 0.5 * std::numbers::pi / rate;
-  auto worstHeight = [&](bool gyro_reports_yaw_rate) {
+  auto worstHeight = [&](bool gyro_reports_yaw_rate, int nan_rate_at = -1) {
     ScanPipelineConfig cfg;
     cfg.imu.mode = ImuMode::Highpass;
     cfg.compute_features = false;
@@ -207,17 +208,23 @@ TEST(ScanPipeline, HighpassImuKeepsTheSlopeThroughATurnOnTheSpot) {
       s.stamp_ns = int64_t{10'000'000} * k;
       s.attitude = Attitude{std::atan(-slope * std::sin(yaw)), -std::atan(slope * std::cos(yaw))};
       if (k > still && gyro_reports_yaw_rate) s.angular_velocity = Eigen::Vector3d(0.0, 0.0, rate);
+      if (k == nan_rate_at) s.angular_velocity.z() = std::numeric_limits<double>::quiet_NaN();
       p.onImu(s);
     }
     scan.stamp_ns = int64_t{10'000'000} * (still + turning);
     ScanResult r;
     EXPECT_TRUE(p.onScan(scan, r));
     double worst = 0.0;
-    for (float h : r.points.height) worst = std::max(worst, std::abs(static_cast<double>(h)));
+    for (float h : r.points.height) {
+      const double a = std::abs(static_cast<double>(h));
+      worst = std::isfinite(a) ? std::max(worst, a) : std::numeric_limits<double>::infinity();
+    }
     return worst;
   };
   EXPECT_LT(worstHeight(true), 0.001);
   EXPECT_GT(worstHeight(false), 0.02);  // what the turned mean guards against: centimetres at 2 m
+  // A corrupt yaw rate in one message turns nothing for that step; the mean stays finite.
+  EXPECT_LT(worstHeight(true, 1050), 0.002);
 }
 
 TEST(ScanPipeline, TheGyroCarriesTheAttitudeAcrossTheSweep) {

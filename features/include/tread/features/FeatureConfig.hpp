@@ -1,8 +1,8 @@
 #pragma once
-
-#include <cstdint>
 /// @file FeatureConfig.hpp
 /// Parameters of the per-beam features (features/config/features.yaml documents every key and default).
+
+#include <cstdint>
 
 namespace tread {
 
@@ -32,7 +32,6 @@ struct GroundSelectionConfig {
   int min_points = 5;              ///< fewest points of a ground segment
 };
 
-/// Local height step h_i of a beam (a single-scan feature beside r).
 /// The step of an isolated point: one with no other point of the line within the radius (the far, sparse end
 /// of a tilted scan line, where consecutive returns lie farther apart than a wheel radius).
 enum class IsolatedStep : uint8_t {
@@ -42,6 +41,7 @@ enum class IsolatedStep : uint8_t {
   Zero,  ///< 0, as if it sat on perfectly flat ground (the definition before 2026-12-24)
 };
 
+/// Local height step h_i of a beam (a single-scan feature beside r).
 struct StepConfig {
   /// Half width of the arc-length window along the scan line [m]. Used as is when `wheel_radius` is false; a
   /// caller without a robot also falls back to it.

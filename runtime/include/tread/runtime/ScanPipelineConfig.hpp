@@ -21,7 +21,7 @@ enum class ImuMode {
 /// only the fast part of the attitude (the chassis rocking on its suspension), so a robot on a ramp still
 /// sees the ramp as its support plane. The running mean is the slope under the robot, fixed in the world, so it
 /// is turned by the gyro's yaw rate as the robot turns (doc/pipeline.md). The baseline's k = 3.0 was tuned
-/// under highpass (doc/baseline.md).
+/// under the highpass of its time (doc/baseline.md: the same rule gives 2.0 today).
 struct ImuPolicy {
   ImuMode mode = ImuMode::Highpass;
   double time_constant = 1.0;  ///< [s] of the running mean removed in highpass mode
