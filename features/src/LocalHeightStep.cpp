@@ -5,29 +5,6 @@
 
 namespace tread {
 
-namespace {
-
-/// Where a point has no other point within `radius` of arc length (its window gave 0), the larger height
-/// difference to its nearest neighbours on the line, wrapping on a closed line. `vs` and `vz` give the arc
-/// length and height of a virtual index in (-n, 2n). Arc length never decreases along the line, so the
-/// neighbours i - 1 and i + 1 are the nearest on each side: if neither is within the radius, nothing is.
-template <typename ArcOf, typename HeightOf>
-void stepsOfIsolatedPoints(long n, double radius, bool cyclic, ArcOf vs, HeightOf vz, std::span<float> out) {
-  if (n < 2) return;
-  for (long i = 0; i < n; ++i) {
-    const bool has_left = cyclic || i > 0, has_right = cyclic || i + 1 < n;
-    const double si = vs(i), zi = vz(i);
-    // The window's own comparisons (in compute), so that both agree on a point exactly at the radius.
-    if ((has_left && vs(i - 1) >= si - radius) || (has_right && vs(i + 1) <= si + radius)) continue;
-    double h = 0.0;
-    if (has_left) h = std::max(h, std::abs(vz(i - 1) - zi));
-    if (has_right) h = std::max(h, std::abs(vz(i + 1) - zi));
-    out[static_cast<size_t>(i)] = static_cast<float>(h);
-  }
-}
-
-}  // namespace
-
 void LocalHeightStep::compute(std::span<const Eigen::Vector2d> profile, double radius, double period,
                               std::span<float> out, IsolatedStep isolated) {
   const auto n = static_cast<long>(profile.size());
@@ -40,6 +17,14 @@ void LocalHeightStep::compute(std::span<const Eigen::Vector2d> profile, double r
     return profile[static_cast<size_t>(v - q * n)].x() + static_cast<double>(q) * period;
   };
   auto vz = [&](long v) { return profile[static_cast<size_t>(((v % n) + n) % n)].y(); };
+  // A point alone in its window (IsolatedStep::Nearest): the larger height difference to its neighbours on
+  // the line. Arc length never decreases, so i - 1 and i + 1 are the nearest points on each side.
+  auto stepToNeighbours = [&](long i) {
+    double h = 0.0;
+    if (cyclic || i > 0) h = std::max(h, std::abs(vz(i - 1) - vz(i)));
+    if (cyclic || i + 1 < n) h = std::max(h, std::abs(vz(i + 1) - vz(i)));
+    return h;
+  };
   // Each queue holds virtual indices whose heights are monotone (decreasing for the maximum, increasing for
   // the minimum); every index enters and leaves each queue once, so the whole line costs O(n).
   const auto cap = static_cast<size_t>(hi_v - lo_v);
@@ -48,6 +33,7 @@ void LocalHeightStep::compute(std::span<const Eigen::Vector2d> profile, double r
   size_t max_head = 0, max_tail = 0, min_head = 0, min_tail = 0;
   long next = lo_v;  // next virtual index to enter the window
   while (next < 0 && vs(next) < profile[0].x() - radius) ++next;
+  long first = next;  // first virtual index still in the window
   for (long i = 0; i < n; ++i) {
     const double si = profile[static_cast<size_t>(i)].x();
     while (next < hi_v && vs(next) <= si + radius) {
@@ -60,11 +46,15 @@ void LocalHeightStep::compute(std::span<const Eigen::Vector2d> profile, double r
     }
     while (vs(max_queue_[max_head] + lo_v) < si - radius) ++max_head;
     while (vs(min_queue_[min_head] + lo_v) < si - radius) ++min_head;
+    while (vs(first) < si - radius) ++first;
+    if (first == i && next == i + 1 && isolated == IsolatedStep::Nearest) {
+      out[static_cast<size_t>(i)] = static_cast<float>(stepToNeighbours(i));
+      continue;
+    }
     const double zi = profile[static_cast<size_t>(i)].y();
     const double hmax = vz(max_queue_[max_head] + lo_v), hmin = vz(min_queue_[min_head] + lo_v);
     out[static_cast<size_t>(i)] = static_cast<float>(std::max(hmax - zi, zi - hmin));
   }
-  if (isolated == IsolatedStep::Nearest) stepsOfIsolatedPoints(n, radius, cyclic, vs, vz, out);
 }
 
 }  // namespace tread

@@ -86,6 +86,10 @@ void ScanPipeline::onImu(const ImuSample& imu) {
     attitudes_.clear();
   }
   Attitude a = *imu.attitude;
+  // A gyro reading that is not finite (a faulty message) is taken as no rotation, both where it turns the
+  // highpass mean and where it carries the attitude across a sweep: a NaN would stay in the mean for good.
+  const Eigen::Vector3d rate =
+      imu.angular_velocity.allFinite() ? imu.angular_velocity : Eigen::Vector3d::Zero();
   if (config_.imu.mode == ImuMode::Highpass) {
     // First-order running mean with time constant tau; what is left is the fast part (vibration).
     if (!imu_mean_) {
@@ -95,10 +99,9 @@ void ScanPipeline::onImu(const ImuSample& imu) {
       // The mean is the slope under the robot, which stays put in the world while the robot turns: turned
       // with the gyro's yaw rate, a turn on the spot on a slope does not pass for vibration (filtered in the
       // body frame, a quarter turn at 1 rad/s on a 1 % slope tilts the projection by up to about 7 mrad, 6 cm
-      // at 9 m of reach). A rate that is not finite turns nothing, and over a gap in the IMU longer than
-      // max_age the newest rate is no measure of the turn, so the turn is capped there.
-      const double yaw_rate = std::isfinite(imu.angular_velocity.z()) ? imu.angular_velocity.z() : 0.0;
-      imu_mean_ = planeAttitudeAfterTurn(*imu_mean_, yaw_rate * std::min(dt, config_.imu.max_age));
+      // at 9 m of reach). Over a gap in the IMU longer than max_age the newest rate is no measure of the
+      // turn, so the turn is capped there.
+      imu_mean_ = planeAttitudeAfterTurn(*imu_mean_, rate.z() * std::min(dt, config_.imu.max_age));
       const double tau = config_.imu.time_constant;
       const double w = tau > 0.0 ? 1.0 - std::exp(-dt / tau) : 1.0;
       imu_mean_->roll += w * (a.roll - imu_mean_->roll);
@@ -110,7 +113,7 @@ void ScanPipeline::onImu(const ImuSample& imu) {
   // Small-angle Euler rates: roll' = w_x and pitch' = w_y up to tan(pitch) w_z and sin(roll) w_z, which on a
   // 4 degree slope turning at 1 rad/s move the attitude by about 1 mrad (0.07 x 1 rad/s x 15 ms) over a
   // sweep.
-  attitudes_.push_back({imu.stamp_ns, a, imu.angular_velocity.head<2>()});
+  attitudes_.push_back({imu.stamp_ns, a, rate.head<2>()});
   while (attitudes_.size() > kMaxAttitudes ||
          (attitudes_.size() > 1 && imu.stamp_ns - attitudes_.front().stamp_ns > kAttitudeHistoryNs))
     attitudes_.pop_front();

@@ -208,7 +208,7 @@ TEST(ScanPipeline, HighpassImuKeepsTheSlopeThroughATurnOnTheSpot) {
       s.stamp_ns = int64_t{10'000'000} * k;
       s.attitude = Attitude{std::atan(-slope * std::sin(yaw)), -std::atan(slope * std::cos(yaw))};
       if (k > still && gyro_reports_yaw_rate) s.angular_velocity = Eigen::Vector3d(0.0, 0.0, rate);
-      if (k == nan_rate_at) s.angular_velocity.z() = std::numeric_limits<double>::quiet_NaN();
+      if (k == nan_rate_at) s.angular_velocity.setConstant(std::numeric_limits<double>::quiet_NaN());
       p.onImu(s);
     }
     scan.stamp_ns = int64_t{10'000'000} * (still + turning);
@@ -223,8 +223,10 @@ TEST(ScanPipeline, HighpassImuKeepsTheSlopeThroughATurnOnTheSpot) {
   };
   EXPECT_LT(worstHeight(true), 0.001);
   EXPECT_GT(worstHeight(false), 0.02);  // what the turned mean guards against: centimetres at 2 m
-  // A corrupt yaw rate in one message turns nothing for that step; the mean stays finite.
+  // A corrupt gyro reading turns nothing for that step and carries nothing across the sweep: the mean and the
+  // attitude stay finite, mid-turn and in the newest message at the scan.
   EXPECT_LT(worstHeight(true, 1050), 0.002);
+  EXPECT_LT(worstHeight(true, 1000 + static_cast<int>(std::lround(turn_s * 100.0))), 0.002);
 }
 
 TEST(ScanPipeline, TheGyroCarriesTheAttitudeAcrossTheSweep) {
