@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <optional>
+#include <ostream>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -14,6 +15,7 @@
 #include "tread/core/SensorCalibration.hpp"
 #include "tread/core/SensorModel.hpp"
 #include "tread/core/Status.hpp"
+#include "tread/io/JsonWriter.hpp"
 #include "tread/io/OutputPath.hpp"
 #include "tread/io/SensorLog.hpp"
 #include "tread/runtime/PipelineFiles.hpp"
@@ -60,5 +62,11 @@ std::unique_ptr<ScanPipeline> makePipeline(const LoadedInputs& inputs);
 
 /// Prints a pipeline problem as one "warning:" line on stderr.
 void printProblem(const PipelineProblem& problem);
+
+/// The faults a pipeline survived, one indented line per kind that occurred: beams marked unknown by cause,
+/// scans without a pose or attitude, the IMU and odometry messages it could not use, restarts.
+void printPipelineFaults(std::ostream& out, const PipelineStats& stats);
+/// The same counts as a "faults" object (every field, zeros included).
+void writePipelineFaults(JsonWriter& json, const PipelineStats& stats);
 
 }  // namespace tread::app

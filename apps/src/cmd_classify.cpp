@@ -74,19 +74,22 @@ class ClassifyCommand : public Command {
     sub.add_option("--store", store_, "svdd: boundary store folder");
     sub.add_option("--terrain", terrain_, "svdd: one terrain for the whole run");
     sub.add_option("--material-map", material_map_, "svdd: material polygons in the odometry frame");
-    sub.add_option("--terrain-forest", terrain_forest_,
-                   "svdd, bag input: the terrain forest of `tread terrain3d train`; the bag's 3D clouds build the "
-                   "terrain-class map, which picks each beam's boundary (the classes street, grass, dirt, other, "
-                   "named by the robot's terrain_materials)");
-    sub.add_option("--level-forest", level_forest_,
-                   "with --terrain-forest: the safe / risky / obstacle forest of `tread terrain3d train "
-                   "--levels-out` (no camera channel); the clouds' risky points enter the grid as risky looks");
+    sub.add_option(
+        "--terrain-forest", terrain_forest_,
+        "svdd, bag input: the terrain forest of `tread terrain3d train`; the bag's 3D clouds build the "
+        "terrain-class map, which picks each beam's boundary (the classes street, grass, dirt, other, "
+        "named by the robot's terrain_materials)");
+    sub.add_option(
+        "--level-forest", level_forest_,
+        "with --terrain-forest: the safe / risky / obstacle forest of `tread terrain3d train "
+        "--levels-out` (no camera channel); the clouds' risky points enter the grid as risky looks");
     sub.add_option("--cloud-sensor", cloud_sensor_,
                    "bag input: the robot YAML's sensors entry (name) of the 3D lidar, whose mount places the "
                    "bag's clouds: the 3D obstacle detector's cells enter the grid (with --terrain-forest the "
                    "clouds build the terrain-class map too)");
-    cloud_topic_option_ = sub.add_option("--cloud-topic", cloud_topic_, "with --cloud-sensor: the PointCloud2 topic")
-        ->capture_default_str();
+    cloud_topic_option_ =
+        sub.add_option("--cloud-topic", cloud_topic_, "with --cloud-sensor: the PointCloud2 topic")
+            ->capture_default_str();
     sub.add_option("--terrain-config", terrain_config_,
                    "with --cloud-sensor: terrain.yaml, the 3D obstacle detector's and the class map's "
                    "parameters (default: built-in, rings from the clouds' ring field)");
@@ -94,9 +97,10 @@ class ClassifyCommand : public Command {
         "--model", model_,
         "svdd: which model decides: auto (moving where d is available, else single_scan), moving or "
         "single_scan (that model alone; beams it cannot decide are unknown)");
-    sub.add_option("--features-config", in_.features_config,
-                   "svdd: features.yaml the boundaries were trained with (default: the one the robot's sensor "
-                   "entry names, else the built-in values)");
+    sub.add_option(
+        "--features-config", in_.features_config,
+        "svdd: features.yaml the boundaries were trained with (default: the one the robot's sensor "
+        "entry names, else the built-in values)");
     in_.addOptions(sub, InputOptions{true, false, true});
     sub.add_option("--casia", casia_, "Input CASIA frames folder (rings 0-6 as scan lines) instead of a bag");
     sub.add_option("--semantickitti", kitti_,
@@ -226,6 +230,7 @@ class ClassifyCommand : public Command {
     int64_t rejected_scans = 0, drops = 0, grid_messages = 0;
     double run_seconds = 0.0;  ///< wall time of the replay: reading, classifying, the grid and its outputs
     std::vector<MaterialHealth> health;  ///< per material of the source (svdd bag runs)
+    PipelineStats pipeline;              ///< bag runs: the faults the pipeline counted
   };
 
   /// The run's summary: one line per fact, or --json.
@@ -261,6 +266,7 @@ class ClassifyCommand : public Command {
           .field("map_out", map_out_)
           .field("time_per_scan_ms",
                  pred.scans.empty() ? 0.0 : 1e3 * sum.run_seconds / static_cast<double>(pred.scans.size()));
+      writePipelineFaults(j, sum.pipeline);
       j.key("health").beginArray();
       for (size_t m = 0; m < sum.health.size(); ++m)
         j.beginObject()
@@ -281,6 +287,7 @@ class ClassifyCommand : public Command {
       if (sum.rejected_scans > 0)
         std::cout << "  " << sum.rejected_scans << " scans could not be binned (another beam count or angle "
                   << "grid): their beams are unknown\n";
+      printPipelineFaults(std::cout, sum.pipeline);
       if (terrain_input_) {
         const TerrainCloudStats& t = terrain_input_->stats();
         if (terrain_input_->mapper())
@@ -308,7 +315,8 @@ class ClassifyCommand : public Command {
   /// --terrain-forest needs it and svdd.
   Status checkTerrainOptions() const {
     if (!level_forest_.empty() && terrain_forest_.empty())
-      return Status::badInput("--level-forest needs --terrain-forest (the level forest reads the terrain classes)");
+      return Status::badInput(
+          "--level-forest needs --terrain-forest (the level forest reads the terrain classes)");
     if (cloud_sensor_.empty()) {
       if (!terrain_forest_.empty())
         return Status::badInput("--terrain-forest needs --cloud-sensor, the 3D lidar's sensors entry");
@@ -327,8 +335,8 @@ class ClassifyCommand : public Command {
   /// terrain-class map.
   Status makeCloudInput(const LoadedInputs& inputs) {
     if (cloud_sensor_.empty()) return Status::ok();
-    auto input = makeTerrainCloudInput(terrain_forest_, terrain_config_, in_.robot, *inputs.robot, cloud_sensor_,
-                                       level_forest_);
+    auto input = makeTerrainCloudInput(terrain_forest_, terrain_config_, in_.robot, *inputs.robot,
+                                       cloud_sensor_, level_forest_);
     if (!input) return input.status();
     terrain_input_ = std::move(*input);
     // A replay runs faster than real time: it waits for each terrain update, so that its output does not
@@ -449,6 +457,7 @@ class ClassifyCommand : public Command {
     progress.finish();
     if (!s) return s;
     sum.rejected_scans = classifier.stats().rejected_scans;
+    sum.pipeline = classifier.pipeline().stats();
     if (health) sum.health = health->byMaterial();
     sum.drops = classifier.stats().drops;
     if (svdd_) {

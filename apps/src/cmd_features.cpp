@@ -15,9 +15,11 @@
 namespace tread::app {
 namespace {
 
-/// Replays the bag of `in` through a pipeline, calling fn(result) for every scan.
+/// Replays the bag of `in` through a pipeline, calling fn(result) for every scan; `stats` gets the pipeline's
+/// totals (its fault counts) when the replay ends, also on an error.
 template <typename Fn>
-Status replayFeatures(const LoadedInputs& inputs, const PipelineInputs& in, const std::string& label, Fn fn) {
+Status replayFeatures(const LoadedInputs& inputs, const PipelineInputs& in, const std::string& label, Fn fn,
+                      PipelineStats& stats) {
   auto replay = BagReplay::open(in.bag, in.topics());
   if (!replay) return replay.status();
   auto pipeline = makePipeline(inputs);
@@ -25,6 +27,7 @@ Status replayFeatures(const LoadedInputs& inputs, const PipelineInputs& in, cons
   (*replay)->onProgress([&](int64_t done, int64_t) { progress.update(done); });
   Status s = (*replay)->run(*pipeline, [&](const ScanResult& r, const SensorLogEvent&) { return fn(r); });
   progress.finish();
+  stats = pipeline->stats();
   return s;
 }
 
@@ -107,17 +110,21 @@ class FeaturesCommand : public Command {
     if (!writer) return reportStatus(writer.status());
     FeatureScanRecord rec;
     int64_t scans = 0, valid = 0, d_valid = 0, no_ground = 0;
-    Status st = replayFeatures(*inputs, in_, "features", [&](const ScanResult& r) {
-      toRecord(r, rec);
-      for (int i = 0; i < r.features.size(); ++i) {
-        const auto b = static_cast<size_t>(i);
-        valid += r.features.valid[b];
-        d_valid += r.features.d_valid[b];
-        no_ground += r.features.reason[b] == FeatureReason::NoGround;
-      }
-      ++scans;
-      return writer->append(rec);
-    });
+    PipelineStats stats;
+    Status st = replayFeatures(
+        *inputs, in_, "features",
+        [&](const ScanResult& r) {
+          toRecord(r, rec);
+          for (int i = 0; i < r.features.size(); ++i) {
+            const auto b = static_cast<size_t>(i);
+            valid += r.features.valid[b];
+            d_valid += r.features.d_valid[b];
+            no_ground += r.features.reason[b] == FeatureReason::NoGround;
+          }
+          ++scans;
+          return writer->append(rec);
+        },
+        stats);
     if (!st) return reportStatus(st);
     if (Status s = writer->close(); !s) return reportStatus(s);
     if (!csv_.empty()) {
@@ -133,12 +140,14 @@ class FeaturesCommand : public Command {
           .field("valid", valid)
           .field("d_valid", d_valid)
           .field("no_ground", no_ground)
-          .field("out", out_)
-          .endObject();
+          .field("out", out_);
+      writePipelineFaults(j, stats);
+      j.endObject();
       std::cout << j.str() << "\n";
     } else {
       std::cerr << "features: " << scans << " scans, " << valid << " beams with r, " << d_valid
                 << " with d -> " << out_ << "\n";
+      printPipelineFaults(std::cerr, stats);
     }
     return kExitOk;
   }
@@ -161,21 +170,25 @@ class FeaturesCommand : public Command {
     if (Status s = checkRobotFiles(paths, fin_, *inputs); !s) return reportStatus(s);
     std::vector<GpTrainingSet> sets;
     int64_t k = 0;
-    Status st = replayFeatures(*inputs, fin_, "fit-gp", [&](const ScanResult& r) {
-      // Every 10th scan, up to max_scans: consecutive scans of a slow robot repeat each other.
-      if (k++ % 10 != 0 || static_cast<int>(sets.size()) >= max_scans_) return Status::ok();
-      const BeamFeatures& f = r.features;
-      GpTrainingSet set;
-      const int stride = std::max(1, f.ground_count / std::max(max_points_, 1));
-      int g = 0;
-      for (int i = 0; i < f.size(); ++i) {
-        if (!f.ground[static_cast<size_t>(i)] || (g++ % stride) != 0) continue;
-        set.xy.emplace_back(f.point[static_cast<size_t>(i)].x(), f.point[static_cast<size_t>(i)].y());
-        set.z.push_back(f.point[static_cast<size_t>(i)].z());
-      }
-      if (set.xy.size() >= 10) sets.push_back(std::move(set));
-      return Status::ok();
-    });
+    PipelineStats stats;
+    Status st = replayFeatures(
+        *inputs, fin_, "fit-gp",
+        [&](const ScanResult& r) {
+          // Every 10th scan, up to max_scans: consecutive scans of a slow robot repeat each other.
+          if (k++ % 10 != 0 || static_cast<int>(sets.size()) >= max_scans_) return Status::ok();
+          const BeamFeatures& f = r.features;
+          GpTrainingSet set;
+          const int stride = std::max(1, f.ground_count / std::max(max_points_, 1));
+          int g = 0;
+          for (int i = 0; i < f.size(); ++i) {
+            if (!f.ground[static_cast<size_t>(i)] || (g++ % stride) != 0) continue;
+            set.xy.emplace_back(f.point[static_cast<size_t>(i)].x(), f.point[static_cast<size_t>(i)].y());
+            set.z.push_back(f.point[static_cast<size_t>(i)].z());
+          }
+          if (set.xy.size() >= 10) sets.push_back(std::move(set));
+          return Status::ok();
+        },
+        stats);
     if (!st) return reportStatus(st);
     if (sets.empty())
       return reportStatus(Status::badInput(fin_.bag + ": no scan with ground points to fit the GP on"));

@@ -6,9 +6,13 @@
 
 namespace tread {
 
-std::optional<Attitude> attitudeFromQuaternion(double x, double y, double z, double w) {
+bool isUsableQuaternion(double x, double y, double z, double w) {
   const double n2 = x * x + y * y + z * z + w * w;
-  if (!std::isfinite(n2) || std::abs(n2 - 1.0) > 0.05) return std::nullopt;
+  return std::isfinite(n2) && std::abs(n2 - 1.0) <= 0.05;
+}
+
+std::optional<Attitude> attitudeFromQuaternion(double x, double y, double z, double w) {
+  if (!isUsableQuaternion(x, y, z, w)) return std::nullopt;
   const Eigen::Quaterniond q(w, x, y, z);
   const Eigen::Vector3d rpy = rollPitchYaw(q.normalized().toRotationMatrix());
   return Attitude{rpy.x(), rpy.y()};

@@ -29,6 +29,10 @@ PoseTrack PoseTrack::unbounded() {
 }
 
 void PoseTrack::add(const PlanarPose& p) {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.yaw)) {
+    ++dropped_not_finite_;
+    return;
+  }
   if (!poses_.empty() && p.stamp_ns < poses_.back().stamp_ns) {
     ++dropped_;
     return;

@@ -1,5 +1,7 @@
 #include "tread/io/MessageConversion.hpp"
 
+#include <limits>
+
 #include "tread/core/Attitude.hpp"
 
 namespace tread {
@@ -19,7 +21,9 @@ OdometrySample toOdometrySample(const OdometryMessage& msg, int64_t fallback_sta
   s.pose.x = msg.position[0];
   s.pose.y = msg.position[1];
   const auto& q = msg.orientation;
-  s.pose.yaw = yawFromQuaternion(q[0], q[1], q[2], q[3]);
+  // An orientation that is no rotation (a driver's zeros) has no yaw: NaN, which PoseTrack drops and counts.
+  s.pose.yaw = isUsableQuaternion(q[0], q[1], q[2], q[3]) ? yawFromQuaternion(q[0], q[1], q[2], q[3])
+                                                          : std::numeric_limits<double>::quiet_NaN();
   s.linear_velocity = msg.linear_velocity[0];
   s.angular_velocity = msg.angular_velocity[2];
   return s;

@@ -78,7 +78,15 @@ void ScanPipeline::report(PipelineProblem::Kind kind, int64_t stamp_ns, std::str
 }
 
 void ScanPipeline::onImu(const ImuSample& imu) {
-  if (config_.imu.mode == ImuMode::Off || !imu.attitude) return;
+  if (config_.imu.mode == ImuMode::Off) return;
+  ++stats_.imu_messages;
+  if (!imu.attitude) {
+    if (++stats_.imu_without_orientation == 1)
+      report(PipelineProblem::Kind::ImuWithoutOrientation, imu.stamp_ns,
+             "an IMU message has no usable orientation (not a unit quaternion: a driver without an estimate "
+             "publishes zeros); such messages are ignored and counted");
+    return;
+  }
   // IMU time that steps back starts the attitude history over; past jump_back_restart (a looped log) the
   // highpass mean too.
   if (!attitudes_.empty() && imu.stamp_ns < attitudes_.back().stamp_ns) {
@@ -88,8 +96,9 @@ void ScanPipeline::onImu(const ImuSample& imu) {
   Attitude a = *imu.attitude;
   // A gyro reading that is not finite (a faulty message) is taken as no rotation, both where it turns the
   // highpass mean and where it carries the attitude across a sweep: a NaN would stay in the mean for good.
-  const Eigen::Vector3d rate =
-      imu.angular_velocity.allFinite() ? imu.angular_velocity : Eigen::Vector3d::Zero();
+  const bool rate_finite = imu.angular_velocity.allFinite();
+  if (!rate_finite) ++stats_.imu_rate_not_finite;
+  const Eigen::Vector3d rate = rate_finite ? imu.angular_velocity : Eigen::Vector3d::Zero();
   if (config_.imu.mode == ImuMode::Highpass) {
     // First-order running mean with time constant tau; what is left is the fast part (vibration).
     if (!imu_mean_) {
@@ -176,7 +185,13 @@ void ScanPipeline::onOdometry(const OdometrySample& odometry) {
     const int64_t back = track_.poses().back().stamp_ns - odometry.pose.stamp_ns;
     restartHistory(odometry.pose.stamp_ns, "odometry stamp jumped back by " + formatSeconds(back));
   }
+  const int64_t out_of_order = track_.droppedOutOfOrder(), not_finite = track_.droppedNotFinite();
   track_.add(odometry.pose);
+  stats_.odometry_out_of_order += track_.droppedOutOfOrder() - out_of_order;
+  if (track_.droppedNotFinite() > not_finite && ++stats_.odometry_not_finite == 1)
+    report(PipelineProblem::Kind::OdometryNotFinite, odometry.pose.stamp_ns,
+           "an odometry pose has a non-finite position or an orientation that is no unit quaternion; such "
+           "poses are dropped and counted");
   if (track_.droppedOutOfOrder() > odometry_dropped_reported_) {
     if (odometry_dropped_reported_ == 0)
       report(PipelineProblem::Kind::OdometryOutOfOrder, odometry.pose.stamp_ns,

@@ -1,6 +1,7 @@
 #include "tread/core/PoseTrack.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -70,6 +71,22 @@ TEST(PoseTrack, OutOfOrderPosesAreDroppedAndCounted) {
   EXPECT_EQ(t.size(), 2u);
   EXPECT_EQ(t.droppedOutOfOrder(), 1);
   EXPECT_DOUBLE_EQ(t.distanceAt(2 * kS), 1.0);
+}
+
+TEST(PoseTrack, NonFinitePosesAreDroppedAndCountedSoThePathLengthStaysFinite) {
+  PoseTrack t;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  t.add(pose(1, 0, 0, 0));
+  t.add(pose(1.5, nan, 0, 0));
+  t.add(pose(1.6, 0, std::numeric_limits<double>::infinity(), 0));
+  t.add(pose(1.7, 0.5, 0, nan));
+  t.add(pose(2, 1, 0, 0));
+  EXPECT_EQ(t.size(), 2u);
+  EXPECT_EQ(t.droppedNotFinite(), 3);
+  EXPECT_EQ(t.droppedOutOfOrder(), 0);
+  EXPECT_DOUBLE_EQ(t.distanceAt(2 * kS), 1.0);
+  ASSERT_TRUE(t.at(1.5 * kS));
+  EXPECT_DOUBLE_EQ(t.at(1.5 * kS)->x, 0.5);
 }
 
 TEST(PoseTrack, WindowBoundsMemoryAndKeepsTheCumulativeDistance) {

@@ -1,6 +1,7 @@
 // tread classify on every shared turboslam bag (a real servo-nodded RPLIDAR C1: inf, zero and above-range_max
 // ranges, empty scans, beam counts and angle increments that change from scan to scan, no odometry, IMU
-// quaternions of zero) with a boundary trained on simulated data: every run finishes and every scan is there.
+// quaternions of zero) with a boundary trained on simulated data: every run finishes, every scan is there and
+// the faults are counted as the data's README describes them.
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -51,17 +52,19 @@ TEST(ClassifyRealBags, EveryTurboslamBagRunsToTheEndWithEveryScan) {
   ASSERT_EQ(train.exit_code, 0) << train.err;
   // Scan messages per bag, counted from the sqlite files by the bag's own README (an independent decode).
   // Bags whose scan plane never nods toward the floor find no ground segment: their beams stay unknown.
+  // The faults as the data's README states them: no NaN, inf only in lidar_scan, and an IMU in two bags whose
+  // orientations are all-zero quaternions about two thirds of the time.
   struct RealBag {
     const char* name;
     int scans;
-    bool sees_floor;
+    bool sees_floor, has_inf, has_imu;
   };
-  const RealBag bags[] = {{"lidar_imu_servo_ultrasonic", 194, true},
-                          {"lidar_scan", 420, true},
-                          {"lidar_scan_microros", 353, false},
-                          {"lidar_servoAngle_2.5hz_5hz", 179, true},
-                          {"lidar_servoAngle_imu_3hz_8hz_8hz", 204, true}};
-  for (const auto& [name, scans, sees_floor] : bags) {
+  const RealBag bags[] = {{"lidar_imu_servo_ultrasonic", 194, true, false, true},
+                          {"lidar_scan", 420, true, true, false},
+                          {"lidar_scan_microros", 353, false, false, false},
+                          {"lidar_servoAngle_2.5hz_5hz", 179, true, false, false},
+                          {"lidar_servoAngle_imu_3hz_8hz_8hz", 204, true, false, true}};
+  for (const auto& [name, scans, sees_floor, has_inf, has_imu] : bags) {
     SCOPED_TRACE(name);
     const fs::path bag = test::sharedDataDir() / "turboslam-tilted-rplidar" / name;
     const fs::path out = dir / (std::string(name) + ".tbt");
@@ -76,6 +79,18 @@ TEST(ClassifyRealBags, EveryTurboslamBagRunsToTheEndWithEveryScan) {
       return at == std::string::npos ? -1000 : std::stoi(run.out.substr(at + key.size() + 3));
     };
     EXPECT_EQ(static_cast<int>(pred->scans.size()) + number("rejected_scans"), scans);
+    EXPECT_EQ(number("nan"), 0);
+    EXPECT_EQ(number("inf") > 0, has_inf) << number("inf");
+    EXPECT_EQ(number("scans_without_pose"), static_cast<int>(pred->scans.size()))
+        << "no odometry in these bags";
+    if (has_imu) {
+      const double zero_share =
+          static_cast<double>(number("imu_without_orientation")) / number("imu_messages");
+      EXPECT_GT(zero_share, 0.5);
+      EXPECT_LT(zero_share, 0.85);
+    } else {
+      EXPECT_EQ(number("imu_messages"), 0);
+    }
     ASSERT_GT(pred->beam_count, 0);
     int64_t decided = 0;
     for (const auto& s : pred->scans) {

@@ -277,6 +277,65 @@ TEST(ScanPipeline, StaleImuIsNotUsed) {
   EXPECT_EQ(p.stats().scans_without_attitude, 1);
 }
 
+TEST(ScanPipeline, FaultyOdometryAndImuMessagesAreDroppedCountedAndSaidOnce) {
+  ScanPipelineConfig cfg;
+  cfg.imu.mode = ImuMode::Raw;
+  ScanPipeline p(levelPlanarSensor(), cfg);
+  std::vector<PipelineProblem> problems;
+  p.setProblemCallback([&](const PipelineProblem& q) { problems.push_back(q); });
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto odometry = [](int64_t stamp_ns, double x) {
+    OdometryMessage m;
+    m.stamp_ns = stamp_ns;
+    m.position = {x, 0.0, 0.0};
+    return m;
+  };
+  ImuMessage level;
+  level.orientation = {0, 0, 0, 1};
+  ImuMessage zeros;  // a driver without an orientation estimate
+  ImuMessage nan_rate = level;
+  nan_rate.angular_velocity = {nan, 0.0, 0.0};
+  OdometryMessage no_rotation = odometry(300'000'000, 0.3);
+  no_rotation.orientation = {0, 0, 0, 0};
+  p.onOdometry(toOdometrySample(odometry(0, 0.0)));
+  p.onOdometry(toOdometrySample(odometry(100'000'000, nan)));
+  p.onOdometry(toOdometrySample(odometry(200'000'000, 0.2)));
+  p.onOdometry(toOdometrySample(no_rotation));
+  p.onOdometry(toOdometrySample(odometry(400'000'000, 0.4)));
+  p.onOdometry(toOdometrySample(odometry(350'000'000, 9.0)));  // out of order
+  for (int k = 0; k < 4; ++k) {
+    ImuMessage m = k == 1 || k == 2 ? zeros : k == 3 ? nan_rate : level;
+    m.stamp_ns = 100'000'000 * k;
+    p.onImu(toImuSample(m));
+  }
+  const PipelineStats& st = p.stats();
+  EXPECT_EQ(st.odometry_not_finite, 2);
+  EXPECT_EQ(st.odometry_out_of_order, 1);
+  EXPECT_EQ(st.imu_messages, 4);
+  EXPECT_EQ(st.imu_without_orientation, 2);
+  EXPECT_EQ(st.imu_rate_not_finite, 1);
+  // The path length is that of the good poses: one NaN would have made it NaN for good.
+  EXPECT_DOUBLE_EQ(p.odometry().distanceAt(400'000'000), 0.4);
+  const auto said = [&](PipelineProblem::Kind kind) {
+    return std::count_if(problems.begin(), problems.end(),
+                         [&](const PipelineProblem& q) { return q.kind == kind; });
+  };
+  EXPECT_EQ(said(PipelineProblem::Kind::OdometryNotFinite), 1);
+  EXPECT_EQ(said(PipelineProblem::Kind::ImuWithoutOrientation), 1);
+  LaserScan scan = twoMetreScan();
+  scan.stamp_ns = 350'000'000;
+  ScanResult r;
+  ASSERT_TRUE(p.onScan(scan, r));
+  EXPECT_TRUE(r.has_attitude);
+  int valid = 0;
+  for (size_t i = 0; i < r.points.valid.size(); ++i)
+    if (r.points.valid[i]) {
+      ++valid;
+      EXPECT_TRUE(r.points.point[i].allFinite()) << i;
+    }
+  EXPECT_EQ(valid, 101);
+}
+
 LaserScan simpleScan(int64_t stamp) {
   LaserScan s;
   s.stamp_ns = stamp;

@@ -42,12 +42,15 @@ class PoseTrack {
   /// A track that keeps every pose (offline tools over one bag).
   static PoseTrack unbounded();
 
-  /// Appends a pose; stamps must not decrease (out-of-order poses are dropped and counted).
+  /// Appends a pose; stamps must not decrease (out-of-order poses are dropped and counted), and a pose with a
+  /// non-finite x, y or yaw is dropped and counted too: one NaN would make every later path length NaN.
   void add(const PlanarPose& pose);
   bool empty() const { return poses_.empty(); }
   size_t size() const { return poses_.size(); }
   const std::deque<PlanarPose>& poses() const { return poses_; }
   int64_t droppedOutOfOrder() const { return dropped_; }
+  /// Poses dropped for a non-finite x, y or yaw (a faulty message, or an orientation that is no rotation).
+  int64_t droppedNotFinite() const { return dropped_not_finite_; }
   /// Poses removed because they left the window.
   int64_t expired() const { return expired_; }
 
@@ -69,6 +72,7 @@ class PoseTrack {
   std::deque<PlanarPose> poses_;
   std::deque<double> cumulative_;  ///< path length at each pose
   int64_t dropped_ = 0;
+  int64_t dropped_not_finite_ = 0;
   int64_t expired_ = 0;
 };
 

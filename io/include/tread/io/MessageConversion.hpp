@@ -14,7 +14,8 @@ namespace tread {
 /// An Imu message as a sample. The attitude is std::nullopt for an invalid (e.g. all-zero) quaternion.
 /// @param fallback_stamp_ns used when the header stamp is 0 (drivers without a clock): the log time.
 ImuSample toImuSample(const ImuMessage& msg, int64_t fallback_stamp_ns = 0);
-/// An Odometry message as a planar sample (yaw of the orientation; x forward velocity, z yaw rate).
+/// An Odometry message as a planar sample (yaw of the orientation; x forward velocity, z yaw rate). An
+/// orientation that is no unit quaternion (isUsableQuaternion) gives a NaN yaw: PoseTrack drops such a pose.
 /// @param fallback_stamp_ns used when the header stamp is 0: the log time.
 OdometrySample toOdometrySample(const OdometryMessage& msg, int64_t fallback_stamp_ns = 0);
 

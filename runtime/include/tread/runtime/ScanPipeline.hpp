@@ -61,7 +61,9 @@ struct PipelineProblem {
     StampFromLogTime,    ///< zero header stamps replaced by the log time (once)
     RepeatedStamp,       ///< a scan skipped for a stamp that did not advance (every time)
     OdometryOutOfOrder,  ///< odometry stamps went backwards; those poses are dropped (once)
-    TimeJumpedBack       ///< a stamp jumped back past jump_back_restart: history cleared (once; then counted)
+    TimeJumpedBack,      ///< a stamp jumped back past jump_back_restart: history cleared (once; then counted)
+    OdometryNotFinite,   ///< an odometry pose with a non-finite x, y or yaw was dropped (once; then counted)
+    ImuWithoutOrientation  ///< IMU messages without a usable orientation (zeros) are ignored (once; counted)
   };
   Kind kind = Kind::AngleGridOffset;
   int64_t stamp_ns = 0;
@@ -78,6 +80,11 @@ struct PipelineStats {
   int64_t scans_without_attitude = 0;  ///< IMU policy not Off, but no valid attitude at the scan
   BeamFaultCounts faults;              ///< summed over the scans
   int64_t kept_out = 0;                ///< beams kept out of the d window by the KeepOutPolicy
+  int64_t odometry_not_finite = 0;     ///< odometry poses dropped for a non-finite x, y or yaw
+  int64_t odometry_out_of_order = 0;   ///< odometry poses dropped for a stamp before the newest one
+  /// IMU messages given to onImu() while the IMU policy is not Off, those among them without a usable
+  /// orientation (ignored), and those whose angular velocity was not finite (taken as no rotation).
+  int64_t imu_messages = 0, imu_without_orientation = 0, imu_rate_not_finite = 0;
 };
 
 /// The per-scan pipeline: owns its sensor model, mount, range bias, IMU policy, stamp policy and feature
