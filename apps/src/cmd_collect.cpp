@@ -43,6 +43,7 @@ struct CollectSummary {
   int64_t dropped_no_material = 0;
   double distance = 0.0;
   bool has_distance = true;  ///< false for a dataset (the vehicle stands still)
+  PipelineStats pipeline;    ///< bag runs: the faults the pipeline counted
 };
 
 /// Distinct (source, stamp) pairs among the samples (they are sorted by source, then stamp).
@@ -200,6 +201,7 @@ class CollectCommand : public Command {
       return Status::ok();
     });
     progress.finish();
+    sum.pipeline = p.stats();
     if (!s) return s;
     collector.finish();
     return finishBag(collector, (*replay)->odometryMessages(), set, sum);
@@ -277,8 +279,9 @@ class CollectCommand : public Command {
           .field("scans_contributing", s.scans_contributing)
           .field("distance", s.distance)
           .field("dropped_no_material", s.dropped_no_material)
-          .field("lines_skipped_labelled", skipped_labelled_)
-          .endObject();
+          .field("lines_skipped_labelled", skipped_labelled_);
+      if (s.has_distance) writePipelineFaults(j, s.pipeline);
+      j.endObject();
       std::cout << j.str() << "\n";
       return;
     }
@@ -288,6 +291,7 @@ class CollectCommand : public Command {
     if (s.has_distance) std::cout << ", " << s.distance << " m driven";
     if (!s.has_distance) std::cout << ", " << skipped_labelled_ << " labelled scan lines left out";
     std::cout << " -> " << out_ << "\n";
+    if (s.has_distance) printPipelineFaults(std::cout, s.pipeline);
   }
 
   PipelineInputs in_;

@@ -85,6 +85,10 @@ void FootprintCollector::addScan(const ScanResult& r, uint32_t source) {
 }
 
 void FootprintCollector::onPose(int64_t, const Eigen::Vector3d& pose, double travelled) {
+  if (!pose.allFinite() || !std::isfinite(travelled)) {
+    ++stats_.poses_not_finite;
+    return;
+  }
   if (!have_pose_) {
     have_pose_ = true;
     first_travelled_ = travelled;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -12,7 +13,9 @@
 #include "tread/core/Polygon.hpp"
 
 #include "../common/TestData.hpp"
+#include "tread/io/Bag.hpp"
 #include "tread/io/BeamTableFile.hpp"
+#include "tread/io/RosMessages.hpp"
 #include "tread/io/SamplesFile.hpp"
 #include "tread/sim/Scene.hpp"
 #include "tread/sim/Simulator.hpp"
@@ -225,6 +228,63 @@ TEST(CollectCommand, JsonSummaryParsesAndCountsAdd) {
   EXPECT_EQ(set->header.feature_config_hash.size(), 16u);
   // A short drive: the thin-drive warning names the bag.
   EXPECT_NE(r.err.find("warning: "), std::string::npos) << r.err;
+}
+
+/// A copy of `in` with every `every`-th odometry message's position made NaN. @return how many were.
+int withNanOdometry(const fs::path& in, const fs::path& out, int every) {
+  auto reader = BagReader::open(in.string());
+  auto writer = BagWriter::create(out.string(), BagStorage::Sqlite3);
+  EXPECT_TRUE(reader && writer);
+  if (!reader || !writer) return 0;
+  std::string odom_topic;
+  for (BagTopic t : (*reader)->topics()) {
+    if (t.type == ros_types::kOdometry) odom_topic = t.name;
+    t.message_count = 0;
+    EXPECT_TRUE((*writer)->addTopic(t));
+  }
+  int seen = 0, spoilt = 0;
+  BagMessage msg;
+  for (;;) {
+    auto more = (*reader)->next(msg);
+    EXPECT_TRUE(more) << more.status().message();
+    if (!more || !*more) break;
+    if (msg.topic == odom_topic && ++seen % every == 0) {
+      auto odom = decodeOdometry(msg.data);
+      EXPECT_TRUE(odom) << odom.status().message();
+      if (!odom) continue;
+      odom->position[0] = std::numeric_limits<double>::quiet_NaN();
+      msg.data = encodeOdometry(*odom);
+      ++spoilt;
+    }
+    EXPECT_TRUE((*writer)->write(msg));
+  }
+  EXPECT_TRUE((*writer)->close());
+  return spoilt;
+}
+
+TEST(CollectCommand, NanOdometryMessagesAreDroppedAndCountedAndTheDriveStillGivesItsSamples) {
+  test::TempDir dir;
+  const auto bag = simulate(dir, "indoor_hall", 12.0);
+  const int spoilt = withNanOdometry(bag, dir / "nan_bag", 10);
+  ASSERT_GT(spoilt, 5);
+  const auto collect = [&](const fs::path& b, const std::string& out) {
+    return test::runTread("collect --bag " + test::shellQuote(b) + " --robot " + robot("tetra_ds.yaml") +
+                          " --terrain pvc --out " + test::shellQuote(dir / out) + " --json");
+  };
+  auto clean = collect(bag, "clean.smp");
+  auto faulty = collect(dir / "nan_bag", "nan.smp");
+  ASSERT_EQ(clean.exit_code, 0) << clean.err;
+  ASSERT_EQ(faulty.exit_code, 0) << faulty.err;
+  EXPECT_NE(faulty.out.find("\"odometry_not_finite\":" + std::to_string(spoilt) + ","), std::string::npos)
+      << faulty.out;
+  EXPECT_NE(faulty.err.find("non-finite position"), std::string::npos) << "said once: " << faulty.err;
+  auto a = readSamplesFile((dir / "clean.smp").string());
+  auto b = readSamplesFile((dir / "nan.smp").string());
+  ASSERT_TRUE(a && b);
+  // Before, NaN poses went into the path length and the footprint's interpolation: this drive lost a fifth of
+  // its samples.
+  EXPECT_GT(a->samples.size(), 1000u);
+  EXPECT_GT(static_cast<double>(b->samples.size()), 0.97 * static_cast<double>(a->samples.size()));
 }
 
 TEST(CollectCommand, MaterialMapLabelsByPolygon) {

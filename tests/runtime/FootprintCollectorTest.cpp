@@ -92,6 +92,21 @@ TEST(FootprintCollector, SparsePosesAreInterpolatedSoNoPointIsSkipped) {
   EXPECT_EQ(t.stats().samples, 1);
 }
 
+TEST(FootprintCollector, ANonFinitePoseIsIgnoredAndCountedNotInterpolatedFrom) {
+  FootprintCollector c(boxConfig(), fixedMaterial(0));
+  c.onPose(0, {0.0, 0.0, 0.0}, 0.0);
+  c.addScan(scanOf(1, 0.0, {{1.0f, 0.0f}, {1.5f, 0.1f}}), 0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  c.onPose(1, {nan, 0.0, 0.0}, 0.1);
+  c.onPose(2, {0.1, 0.0, nan}, 0.1);
+  c.onPose(3, {0.1, 0.0, 0.0}, nan);
+  drive(c, 0.1, 2.0, 0.0, 10);
+  c.finish();
+  EXPECT_EQ(c.stats().poses_not_finite, 3);
+  EXPECT_EQ(c.samples().size(), 2u) << "the drive after the faulty poses covers both points";
+  EXPECT_DOUBLE_EQ(c.stats().distance, 2.0);
+}
+
 TEST(FootprintCollector, HorizonDropsPointsCoveredTooLate) {
   FootprintCollector c(boxConfig(0.0, 1.0), fixedMaterial(0));
   c.onPose(0, {0.0, 0.0, 0.0}, 0.0);

@@ -50,6 +50,7 @@ struct FootprintCollectorStats {
   int64_t dropped_no_material = 0;  ///< covered, but the material source gave none
   double distance = 0.0;            ///< path length seen by onPose() [m]
   size_t pending = 0;               ///< candidates waiting now
+  int64_t poses_not_finite = 0;     ///< poses ignored: a non-finite x, y, yaw or path length
 };
 
 /// Collects the beams the footprint drives over. Feed scans (addScan) and odometry poses (onPose) in log
@@ -65,7 +66,8 @@ class FootprintCollector {
   /// Adds the candidates of one scan (copies what it needs). @param source index of the bag in the samples.
   void addScan(const ScanResult& result, uint32_t source);
   /// An odometry pose. @param pose_xy_yaw x, y [m], yaw [rad] in the odometry frame. @param travelled
-  /// cumulative path length at the pose [m] (PoseTrack::distanceAt).
+  /// cumulative path length at the pose [m] (PoseTrack::distanceAt). A pose with anything non-finite is
+  /// ignored and counted: kept, it would be the start of every later interpolation step.
   void onPose(int64_t stamp_ns, const Eigen::Vector3d& pose_xy_yaw, double travelled);
   /// Drops what is still pending and sorts the samples by (source, stamp, bin).
   void finish();
