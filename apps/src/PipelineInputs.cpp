@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include "tread/io/JsonWriter.hpp"
+
 namespace tread::app {
 
 CLI::Option* PipelineInputs::addOptions(CLI::App& sub, const InputOptions& which) {

@@ -15,11 +15,14 @@
 #include "tread/core/SensorCalibration.hpp"
 #include "tread/core/SensorModel.hpp"
 #include "tread/core/Status.hpp"
-#include "tread/io/JsonWriter.hpp"
 #include "tread/io/OutputPath.hpp"
 #include "tread/io/SensorLog.hpp"
 #include "tread/runtime/PipelineFiles.hpp"
 #include "tread/runtime/ScanPipeline.hpp"
+
+namespace tread {
+class JsonWriter;
+}  // namespace tread
 
 namespace tread::app {
 
@@ -66,7 +69,8 @@ void printProblem(const PipelineProblem& problem);
 /// The faults a pipeline survived, one indented line per kind that occurred: beams marked unknown by cause,
 /// scans without a pose or attitude, the IMU and odometry messages it could not use, restarts.
 void printPipelineFaults(std::ostream& out, const PipelineStats& stats);
-/// The same counts as a "faults" object (every field, zeros included).
+/// The same counts as a "faults" object (every field, zeros included; `imu_messages` is the denominator of
+/// the IMU counts, not a fault).
 void writePipelineFaults(JsonWriter& json, const PipelineStats& stats);
 
 }  // namespace tread::app

@@ -266,7 +266,7 @@ class ClassifyCommand : public Command {
           .field("map_out", map_out_)
           .field("time_per_scan_ms",
                  pred.scans.empty() ? 0.0 : 1e3 * sum.run_seconds / static_cast<double>(pred.scans.size()));
-      writePipelineFaults(j, sum.pipeline);
+      if (!in_.bag.empty()) writePipelineFaults(j, sum.pipeline);  // datasets have no pipeline stats
       j.key("health").beginArray();
       for (size_t m = 0; m < sum.health.size(); ++m)
         j.beginObject()
@@ -287,7 +287,7 @@ class ClassifyCommand : public Command {
       if (sum.rejected_scans > 0)
         std::cout << "  " << sum.rejected_scans << " scans could not be binned (another beam count or angle "
                   << "grid): their beams are unknown\n";
-      printPipelineFaults(std::cout, sum.pipeline);
+      if (!in_.bag.empty()) printPipelineFaults(std::cout, sum.pipeline);
       if (terrain_input_) {
         const TerrainCloudStats& t = terrain_input_->stats();
         if (terrain_input_->mapper())

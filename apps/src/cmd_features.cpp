@@ -190,6 +190,7 @@ class FeaturesCommand : public Command {
         },
         stats);
     if (!st) return reportStatus(st);
+    printPipelineFaults(std::cerr, stats);
     if (sets.empty())
       return reportStatus(Status::badInput(fin_.bag + ": no scan with ground points to fit the GP on"));
     const FeatureConfig& start = inputs->config.features;

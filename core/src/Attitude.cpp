@@ -19,7 +19,7 @@ std::optional<Attitude> attitudeFromQuaternion(double x, double y, double z, dou
 }
 
 double yawFromQuaternion(double x, double y, double z, double w) {
-  return std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+  return std::atan2(2.0 * (w * z + x * y), w * w + x * x - y * y - z * z);
 }
 
 }  // namespace tread

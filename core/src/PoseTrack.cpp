@@ -34,7 +34,7 @@ void PoseTrack::add(const PlanarPose& p) {
     return;
   }
   if (!poses_.empty() && p.stamp_ns < poses_.back().stamp_ns) {
-    ++dropped_;
+    ++dropped_out_of_order_;
     return;
   }
   const double d = poses_.empty() ? 0.0 : std::hypot(p.x - poses_.back().x, p.y - poses_.back().y);

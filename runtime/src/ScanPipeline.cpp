@@ -181,17 +181,22 @@ void ScanPipeline::restartHistory(int64_t stamp_ns, const std::string& what) {
 }
 
 void ScanPipeline::onOdometry(const OdometrySample& odometry) {
+  // Checked before anything else: a faulty pose whose stamp also jumped back must not restart the history.
+  const PlanarPose& pose = odometry.pose;
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw)) {
+    if (++stats_.odometry_not_finite == 1)
+      report(PipelineProblem::Kind::OdometryNotFinite, pose.stamp_ns,
+             "an odometry pose has a non-finite position or an orientation that is no unit quaternion; such "
+             "poses are dropped and counted");
+    return;
+  }
   if (!track_.empty() && jumpedBack(odometry.pose.stamp_ns, track_.poses().back().stamp_ns)) {
     const int64_t back = track_.poses().back().stamp_ns - odometry.pose.stamp_ns;
     restartHistory(odometry.pose.stamp_ns, "odometry stamp jumped back by " + formatSeconds(back));
   }
-  const int64_t out_of_order = track_.droppedOutOfOrder(), not_finite = track_.droppedNotFinite();
+  const int64_t out_of_order = track_.droppedOutOfOrder();
   track_.add(odometry.pose);
   stats_.odometry_out_of_order += track_.droppedOutOfOrder() - out_of_order;
-  if (track_.droppedNotFinite() > not_finite && ++stats_.odometry_not_finite == 1)
-    report(PipelineProblem::Kind::OdometryNotFinite, odometry.pose.stamp_ns,
-           "an odometry pose has a non-finite position or an orientation that is no unit quaternion; such "
-           "poses are dropped and counted");
   if (track_.droppedOutOfOrder() > odometry_dropped_reported_) {
     if (odometry_dropped_reported_ == 0)
       report(PipelineProblem::Kind::OdometryOutOfOrder, odometry.pose.stamp_ns,

@@ -281,8 +281,7 @@ TEST(CollectCommand, NanOdometryMessagesAreDroppedAndCountedAndTheDriveStillGive
   auto a = readSamplesFile((dir / "clean.smp").string());
   auto b = readSamplesFile((dir / "nan.smp").string());
   ASSERT_TRUE(a && b);
-  // Before, NaN poses went into the path length and the footprint's interpolation: this drive lost a fifth of
-  // its samples.
+  // Before, NaN poses went into the path length and the footprint's interpolation, and samples were lost.
   EXPECT_GT(a->samples.size(), 1000u);
   EXPECT_GT(static_cast<double>(b->samples.size()), 0.97 * static_cast<double>(a->samples.size()));
 }

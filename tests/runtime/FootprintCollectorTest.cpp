@@ -97,14 +97,16 @@ TEST(FootprintCollector, ANonFinitePoseIsIgnoredAndCountedNotInterpolatedFrom) {
   c.onPose(0, {0.0, 0.0, 0.0}, 0.0);
   c.addScan(scanOf(1, 0.0, {{1.0f, 0.0f}, {1.5f, 0.1f}}), 0);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  c.onPose(1, {nan, 0.0, 0.0}, 0.1);
-  c.onPose(2, {0.1, 0.0, nan}, 0.1);
-  c.onPose(3, {0.1, 0.0, 0.0}, nan);
-  drive(c, 0.1, 2.0, 0.0, 10);
-  c.finish();
+  c.onPose(1, {0.1, 0.0, nan}, 0.1);
+  c.onPose(2, {0.1, 0.0, 0.0}, nan);
+  c.onPose(3, {nan, 0.0, 0.0}, 0.1);
   EXPECT_EQ(c.stats().poses_not_finite, 3);
-  EXPECT_EQ(c.samples().size(), 2u) << "the drive after the faulty poses covers both points";
-  EXPECT_DOUBLE_EQ(c.stats().distance, 2.0);
+  EXPECT_DOUBLE_EQ(c.stats().distance, 0.0);
+  // One jump to 1.4 m: interpolated from the last good pose, the footprint sweeps over the point at 1 m on
+  // the way and ends over the one at 1.5 m. Interpolated from a NaN pose, every test would be NaN.
+  c.onPose(4, {1.4, 0.0, 0.0}, 1.4);
+  EXPECT_EQ(c.samples().size(), 2u);
+  EXPECT_DOUBLE_EQ(c.stats().distance, 1.4);
 }
 
 TEST(FootprintCollector, HorizonDropsPointsCoveredTooLate) {

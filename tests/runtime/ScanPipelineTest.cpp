@@ -334,6 +334,12 @@ TEST(ScanPipeline, FaultyOdometryAndImuMessagesAreDroppedCountedAndSaidOnce) {
       EXPECT_TRUE(r.points.point[i].allFinite()) << i;
     }
   EXPECT_EQ(valid, 101);
+  // A faulty pose whose stamp also jumped back (a restarted driver's first message) restarts nothing.
+  p.onOdometry(toOdometrySample(odometry(5'000'000'000, 0.5)));
+  p.onOdometry(toOdometrySample(odometry(1'000'000'000, nan)));
+  EXPECT_EQ(p.stats().restarts, 0);
+  EXPECT_EQ(p.stats().odometry_not_finite, 3);
+  EXPECT_DOUBLE_EQ(p.odometry().distanceAt(5'000'000'000), 0.5);
 }
 
 LaserScan simpleScan(int64_t stamp) {

@@ -140,12 +140,14 @@ TreadNode::~TreadNode() {
       get_logger(),
       "faults: %ld nan, %ld inf, %ld negative, %ld below range_min, %ld above range_max beams (unknown); "
       "%ld scans without odometry, %ld without attitude; dropped: %ld of %ld IMU messages without an "
-      "orientation, %ld odometry poses not finite, %ld out of order",
+      "orientation (%ld more with a non-finite gyro), %ld odometry poses not finite, %ld out of order; "
+      "%ld restarts",
       static_cast<long>(f.nan), static_cast<long>(f.inf), static_cast<long>(f.negative),
       static_cast<long>(f.below_min), static_cast<long>(f.above_max),
       static_cast<long>(ps.scans_without_pose), static_cast<long>(ps.scans_without_attitude),
       static_cast<long>(ps.imu_without_orientation), static_cast<long>(ps.imu_messages),
-      static_cast<long>(ps.odometry_not_finite), static_cast<long>(ps.odometry_out_of_order));
+      static_cast<long>(ps.imu_rate_not_finite), static_cast<long>(ps.odometry_not_finite),
+      static_cast<long>(ps.odometry_out_of_order), static_cast<long>(ps.restarts));
   if (const tread::FootprintHealth* h = session_->health())
     for (size_t m = 0; m < h->byMaterial().size(); ++m)
       if (h->byMaterial()[m].footprint_beams > 0)

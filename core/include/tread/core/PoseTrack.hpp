@@ -48,7 +48,7 @@ class PoseTrack {
   bool empty() const { return poses_.empty(); }
   size_t size() const { return poses_.size(); }
   const std::deque<PlanarPose>& poses() const { return poses_; }
-  int64_t droppedOutOfOrder() const { return dropped_; }
+  int64_t droppedOutOfOrder() const { return dropped_out_of_order_; }
   /// Poses dropped for a non-finite x, y or yaw (a faulty message, or an orientation that is no rotation).
   int64_t droppedNotFinite() const { return dropped_not_finite_; }
   /// Poses removed because they left the window.
@@ -71,7 +71,7 @@ class PoseTrack {
   size_t max_poses_;
   std::deque<PlanarPose> poses_;
   std::deque<double> cumulative_;  ///< path length at each pose
-  int64_t dropped_ = 0;
+  int64_t dropped_out_of_order_ = 0;
   int64_t dropped_not_finite_ = 0;
   int64_t expired_ = 0;
 };

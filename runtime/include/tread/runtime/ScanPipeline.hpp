@@ -81,9 +81,12 @@ struct PipelineStats {
   BeamFaultCounts faults;              ///< summed over the scans
   int64_t kept_out = 0;                ///< beams kept out of the d window by the KeepOutPolicy
   int64_t odometry_not_finite = 0;     ///< odometry poses dropped for a non-finite x, y or yaw
-  int64_t odometry_out_of_order = 0;   ///< odometry poses dropped for a stamp before the newest one
-  /// IMU messages given to onImu() while the IMU policy is not Off, those among them without a usable
-  /// orientation (ignored), and those whose angular velocity was not finite (taken as no rotation).
+  /// Odometry poses dropped for a stamp before the newest one, by less than jump_back_restart (further back
+  /// the history restarts instead).
+  int64_t odometry_out_of_order = 0;
+  /// IMU messages given to onImu() while the IMU policy is not Off (with Off none is counted), those among
+  /// them without a usable orientation (ignored), and those with an orientation whose angular velocity was
+  /// not finite (used with no rotation).
   int64_t imu_messages = 0, imu_without_orientation = 0, imu_rate_not_finite = 0;
 };
 
