@@ -75,25 +75,6 @@ void printProblem(const PipelineProblem& problem) {
   std::cerr << "warning: " << problem.message << "\n";
 }
 
-void printPipelineFaults(std::ostream& out, const PipelineStats& p) {
-  const BeamFaultCounts& f = p.faults;
-  if (f.nan + f.inf + f.negative + f.below_min + f.above_max > 0)
-    out << "  faulty beams (unknown): " << f.nan << " nan, " << f.inf << " inf, " << f.negative
-        << " negative, " << f.below_min << " below range_min, " << f.above_max << " above range_max\n";
-  if (p.scans_without_pose + p.scans_without_attitude > 0)
-    out << "  " << p.scans_without_pose << " scans without an odometry pose, " << p.scans_without_attitude
-        << " without an IMU attitude (projected level)\n";
-  if (p.imu_without_orientation + p.imu_rate_not_finite > 0)
-    out << "  IMU: " << p.imu_without_orientation << " of " << p.imu_messages
-        << " messages without a usable orientation (ignored), " << p.imu_rate_not_finite
-        << " with a non-finite angular velocity (no rotation taken)\n";
-  if (p.odometry_not_finite + p.odometry_out_of_order > 0)
-    out << "  odometry: " << p.odometry_not_finite << " poses not finite, " << p.odometry_out_of_order
-        << " out of order (dropped)\n";
-  if (p.restarts > 0)
-    out << "  " << p.restarts << " restarts (a stamp jumped back: the d windows started over)\n";
-}
-
 void writePipelineFaults(JsonWriter& j, const PipelineStats& p) {
   const BeamFaultCounts& f = p.faults;
   j.key("faults")

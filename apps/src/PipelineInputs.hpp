@@ -6,7 +6,6 @@
 
 #include <memory>
 #include <optional>
-#include <ostream>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -66,11 +65,8 @@ std::unique_ptr<ScanPipeline> makePipeline(const LoadedInputs& inputs);
 /// Prints a pipeline problem as one "warning:" line on stderr.
 void printProblem(const PipelineProblem& problem);
 
-/// The faults a pipeline survived, one indented line per kind that occurred: beams marked unknown by cause,
-/// scans without a pose or attitude, the IMU and odometry messages it could not use, restarts.
-void printPipelineFaults(std::ostream& out, const PipelineStats& stats);
-/// The same counts as a "faults" object (every field, zeros included; `imu_messages` is the denominator of
-/// the IMU counts, not a fault).
+/// The counts of pipelineFaultsText() as a "faults" object (every field, zeros included; `imu_messages` is
+/// the denominator of the IMU counts, not a fault).
 void writePipelineFaults(JsonWriter& json, const PipelineStats& stats);
 
 }  // namespace tread::app

@@ -287,7 +287,7 @@ class ClassifyCommand : public Command {
       if (sum.rejected_scans > 0)
         std::cout << "  " << sum.rejected_scans << " scans could not be binned (another beam count or angle "
                   << "grid): their beams are unknown\n";
-      if (!in_.bag.empty()) printPipelineFaults(std::cout, sum.pipeline);
+      if (!in_.bag.empty()) std::cout << pipelineFaultsText(sum.pipeline);
       if (terrain_input_) {
         const TerrainCloudStats& t = terrain_input_->stats();
         if (terrain_input_->mapper())

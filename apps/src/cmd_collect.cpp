@@ -291,7 +291,7 @@ class CollectCommand : public Command {
     if (s.has_distance) std::cout << ", " << s.distance << " m driven";
     if (!s.has_distance) std::cout << ", " << skipped_labelled_ << " labelled scan lines left out";
     std::cout << " -> " << out_ << "\n";
-    if (s.has_distance) printPipelineFaults(std::cout, s.pipeline);
+    if (s.has_distance) std::cout << pipelineFaultsText(s.pipeline);
   }
 
   PipelineInputs in_;

@@ -147,7 +147,7 @@ class FeaturesCommand : public Command {
     } else {
       std::cerr << "features: " << scans << " scans, " << valid << " beams with r, " << d_valid
                 << " with d -> " << out_ << "\n";
-      printPipelineFaults(std::cerr, stats);
+      std::cerr << pipelineFaultsText(stats);
     }
     return kExitOk;
   }
@@ -190,7 +190,7 @@ class FeaturesCommand : public Command {
         },
         stats);
     if (!st) return reportStatus(st);
-    printPipelineFaults(std::cerr, stats);
+    std::cerr << pipelineFaultsText(stats);
     if (sets.empty())
       return reportStatus(Status::badInput(fin_.bag + ": no scan with ground points to fit the GP on"));
     const FeatureConfig& start = inputs->config.features;

@@ -14,6 +14,10 @@ Eigen::Isometry2d PlanarPose::transform() const {
   return t;
 }
 
+bool isFinitePose(const PlanarPose& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw);
+}
+
 PlanarPose interpolatePose(const PlanarPose& a, const PlanarPose& b, double u) {
   const double dyaw = std::remainder(b.yaw - a.yaw, 2.0 * std::numbers::pi);
   return PlanarPose{
@@ -29,7 +33,7 @@ PoseTrack PoseTrack::unbounded() {
 }
 
 void PoseTrack::add(const PlanarPose& p) {
-  if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.yaw)) {
+  if (!isFinitePose(p)) {
     ++dropped_not_finite_;
     return;
   }

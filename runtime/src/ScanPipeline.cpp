@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <sstream>
 #include <string>
 
 namespace tread {
@@ -45,6 +46,27 @@ Attitude planeAttitudeAfterTurn(const Attitude& a, double yaw) {
 }
 
 }  // namespace
+
+std::string pipelineFaultsText(const PipelineStats& p) {
+  std::ostringstream out;
+  const BeamFaultCounts& f = p.faults;
+  if (f.nan + f.inf + f.negative + f.below_min + f.above_max > 0)
+    out << "  faulty beams (unknown): " << f.nan << " nan, " << f.inf << " inf, " << f.negative
+        << " negative, " << f.below_min << " below range_min, " << f.above_max << " above range_max\n";
+  if (p.scans_without_pose + p.scans_without_attitude > 0)
+    out << "  " << p.scans_without_pose << " scans without an odometry pose, " << p.scans_without_attitude
+        << " without an IMU attitude (projected level)\n";
+  if (p.imu_without_orientation + p.imu_rate_not_finite > 0)
+    out << "  IMU: " << p.imu_without_orientation << " of " << p.imu_messages
+        << " messages without a usable orientation (ignored), " << p.imu_rate_not_finite
+        << " with a non-finite angular velocity (no rotation taken)\n";
+  if (p.odometry_not_finite + p.odometry_out_of_order > 0)
+    out << "  odometry: " << p.odometry_not_finite << " poses not finite, " << p.odometry_out_of_order
+        << " out of order (dropped)\n";
+  if (p.restarts > 0)
+    out << "  " << p.restarts << " restarts (a stamp jumped back: the d windows started over)\n";
+  return out.str();
+}
 
 ScanPipeline::ScanPipeline(SensorModel sensor, ScanPipelineConfig config)
     : config_(std::move(config)),
@@ -163,10 +185,7 @@ void ScanPipeline::restartHistory(int64_t stamp_ns, const std::string& what) {
   // its next pass after the end of the last one, in any order of topics.
   extractor_.window().clear();
   last_scan_ns_.reset();
-  if (!track_.empty() && jumpedBack(stamp_ns, track_.poses().back().stamp_ns)) {
-    track_ = PoseTrack();
-    odometry_dropped_reported_ = 0;
-  }
+  if (!track_.empty() && jumpedBack(stamp_ns, track_.poses().back().stamp_ns)) track_ = PoseTrack();
   if (!attitudes_.empty() && jumpedBack(stamp_ns, attitudes_.back().stamp_ns)) {
     attitudes_.clear();
     imu_mean_.reset();
@@ -182,10 +201,9 @@ void ScanPipeline::restartHistory(int64_t stamp_ns, const std::string& what) {
 
 void ScanPipeline::onOdometry(const OdometrySample& odometry) {
   // Checked before anything else: a faulty pose whose stamp also jumped back must not restart the history.
-  const PlanarPose& pose = odometry.pose;
-  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw)) {
+  if (!isFinitePose(odometry.pose)) {
     if (++stats_.odometry_not_finite == 1)
-      report(PipelineProblem::Kind::OdometryNotFinite, pose.stamp_ns,
+      report(PipelineProblem::Kind::OdometryNotFinite, odometry.pose.stamp_ns,
              "an odometry pose has a non-finite position or an orientation that is no unit quaternion; such "
              "poses are dropped and counted");
     return;
@@ -196,14 +214,10 @@ void ScanPipeline::onOdometry(const OdometrySample& odometry) {
   }
   const int64_t out_of_order = track_.droppedOutOfOrder();
   track_.add(odometry.pose);
-  stats_.odometry_out_of_order += track_.droppedOutOfOrder() - out_of_order;
-  if (track_.droppedOutOfOrder() > odometry_dropped_reported_) {
-    if (odometry_dropped_reported_ == 0)
-      report(PipelineProblem::Kind::OdometryOutOfOrder, odometry.pose.stamp_ns,
-             "odometry stamp " + std::to_string(odometry.pose.stamp_ns) +
-                 " ns goes back in time; such poses are dropped");
-    odometry_dropped_reported_ = track_.droppedOutOfOrder();
-  }
+  if (track_.droppedOutOfOrder() > out_of_order && ++stats_.odometry_out_of_order == 1)
+    report(PipelineProblem::Kind::OdometryOutOfOrder, odometry.pose.stamp_ns,
+           "odometry stamp " + std::to_string(odometry.pose.stamp_ns) +
+               " ns goes back in time; such poses are dropped and counted");
 }
 
 Status ScanPipeline::acceptStamp(int64_t stamp_ns, ScanResult& out) {

@@ -134,20 +134,10 @@ TreadNode::~TreadNode() {
       static_cast<long>(st.scans), static_cast<long>(setup_.classifier->stats().rejected_scans),
       static_cast<long>(st.imu), static_cast<long>(st.odometry), static_cast<long>(st.point_clouds),
       static_cast<long>(st.clouds), static_cast<long>(st.grids));
-  const tread::PipelineStats& ps = setup_.classifier->pipeline().stats();
-  const tread::BeamFaultCounts& f = ps.faults;
-  RCLCPP_INFO(
-      get_logger(),
-      "faults: %ld nan, %ld inf, %ld negative, %ld below range_min, %ld above range_max beams (unknown); "
-      "%ld scans without odometry, %ld without attitude; dropped: %ld of %ld IMU messages without an "
-      "orientation (%ld more with a non-finite gyro), %ld odometry poses not finite, %ld out of order; "
-      "%ld restarts",
-      static_cast<long>(f.nan), static_cast<long>(f.inf), static_cast<long>(f.negative),
-      static_cast<long>(f.below_min), static_cast<long>(f.above_max),
-      static_cast<long>(ps.scans_without_pose), static_cast<long>(ps.scans_without_attitude),
-      static_cast<long>(ps.imu_without_orientation), static_cast<long>(ps.imu_messages),
-      static_cast<long>(ps.imu_rate_not_finite), static_cast<long>(ps.odometry_not_finite),
-      static_cast<long>(ps.odometry_out_of_order), static_cast<long>(ps.restarts));
+  // The same lines `tread classify` prints: only the kinds of fault that occurred.
+  if (const std::string faults = tread::pipelineFaultsText(setup_.classifier->pipeline().stats());
+      !faults.empty())
+    RCLCPP_INFO(get_logger(), "faults:\n%s", faults.c_str());
   if (const tread::FootprintHealth* h = session_->health())
     for (size_t m = 0; m < h->byMaterial().size(); ++m)
       if (h->byMaterial()[m].footprint_beams > 0)

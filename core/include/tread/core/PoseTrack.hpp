@@ -21,6 +21,9 @@ struct PlanarPose {
   Eigen::Isometry2d transform() const;
 };
 
+/// True when x, y and yaw are all finite: what PoseTrack and the pipeline accept from odometry.
+bool isFinitePose(const PlanarPose& pose);
+
 /// The pose a fraction u of the way from a to b (u outside [0, 1] extrapolates): position and stamp linearly,
 /// yaw along the shorter arc, wrapped to (-pi, pi].
 PlanarPose interpolatePose(const PlanarPose& a, const PlanarPose& b, double u);

@@ -60,7 +60,7 @@ struct PipelineProblem {
     AngleGridOffset,     ///< the scans' angle table lies off the sensor's bins (once per run)
     StampFromLogTime,    ///< zero header stamps replaced by the log time (once)
     RepeatedStamp,       ///< a scan skipped for a stamp that did not advance (every time)
-    OdometryOutOfOrder,  ///< odometry stamps went backwards; those poses are dropped (once)
+    OdometryOutOfOrder,  ///< odometry stamps went backwards; those poses are dropped (once per run; counted)
     TimeJumpedBack,      ///< a stamp jumped back past jump_back_restart: history cleared (once; then counted)
     OdometryNotFinite,   ///< an odometry pose with a non-finite x, y or yaw was dropped (once; then counted)
     ImuWithoutOrientation  ///< IMU messages without a usable orientation (zeros) are ignored (once; counted)
@@ -89,6 +89,11 @@ struct PipelineStats {
   /// not finite (used with no rotation).
   int64_t imu_messages = 0, imu_without_orientation = 0, imu_rate_not_finite = 0;
 };
+
+/// The faults a pipeline survived as text for a run's summary: one line, indented by two spaces, per kind
+/// that occurred (beams marked unknown by cause, scans without a pose or attitude, the IMU and odometry
+/// messages it could not use, restarts); "" when there was none.
+std::string pipelineFaultsText(const PipelineStats& stats);
 
 /// The per-scan pipeline: owns its sensor model, mount, range bias, IMU policy, stamp policy and feature
 /// configuration. Push interface: onImu() and onOdometry() as messages arrive, onScan() per scan. Not
@@ -180,7 +185,6 @@ class ScanPipeline {
   KeepOutHook keep_out_hook_;
   ProblemCallback problem_;
   PipelineStats stats_;
-  int64_t odometry_dropped_reported_ = 0;
   bool angle_offset_reported_ = false;
   bool log_time_reported_ = false;
 };
