@@ -171,6 +171,10 @@ class FeaturesCommand : public Command {
     std::vector<GpTrainingSet> sets;
     int64_t k = 0;
     PipelineStats stats;
+    // With gp.beam_noise the features add each beam's height noise to sn^2, so the fit does too: sn is then
+    // learned as the rest (the surface's roughness), not as the beams' noise counted a second time.
+    const bool beam_noise = inputs->config.features.gp.beam_noise;
+    const double range_sigma = inputs->sensor.rangeNoiseSigma();
     Status st = replayFeatures(
         *inputs, fin_, "fit-gp",
         [&](const ScanResult& r) {
@@ -184,6 +188,10 @@ class FeaturesCommand : public Command {
             if (!f.ground[static_cast<size_t>(i)] || (g++ % stride) != 0) continue;
             set.xy.emplace_back(f.point[static_cast<size_t>(i)].x(), f.point[static_cast<size_t>(i)].y());
             set.z.push_back(f.point[static_cast<size_t>(i)].z());
+            if (beam_noise) {
+              const double sh = range_sigma * r.vertical_component[static_cast<size_t>(i)];
+              set.extra_variance.push_back(sh * sh);
+            }
           }
           if (set.xy.size() >= 10) sets.push_back(std::move(set));
           return Status::ok();

@@ -18,6 +18,10 @@ gp:
   signal_sigma: 0.05
   length_scale: 0.4
   noise_sigma: 0.01
+  # That sn already stands for the ring's height noise, so no beam's own share is added on top (gp.beam_noise,
+  # doc/features.md "Beam noise in the ground"): the preset's 1.5 cm range noise times a ring's |d_z| (0.05-0.26)
+  # would count it twice.
+  beam_noise: false
 step:
   # 0.4 m, not the car's wheel radius (0.32 m): CASIA's curb label covers a kerb's whole rise, which on these
   # rings spans more arc than the wheel radius; with 0.32 m the single_scan boundary keeps 0.85 of the labelled

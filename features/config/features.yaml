@@ -21,6 +21,10 @@ gp:                        # GPR ground surface, r_i (Eq. 5); `tread features fi
   noise_sigma: 0.005       # sn [m]
   prior: auto              # prior mean: auto (plane for ring sensors, constant for planar), constant, plane
   one_sided: false         # residual against the better of the before-only / after-only surfaces
+  # Each ground point's GP noise is sn^2 plus its own beam's height noise (range noise x |d_z|)^2, so that dense,
+  # noisy near beams are averaged, not followed; sn is then the surface's own roughness (doc/features.md, "Beam
+  # noise in the ground"). false: sn alone, for a file whose sn already is the sensor's height noise.
+  beam_noise: true
   guard_radius: 0.5        # ground points within this many l of a beam are left out of its mean
   guard_blocks: 1          # blocks per guard radius (leave-out radius between 1 and 1 + 1/this guard radii)
   window_length: 5.0       # fast path: data and inducing points within this many l [l]

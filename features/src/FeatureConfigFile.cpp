@@ -70,6 +70,7 @@ Expected<FeatureConfig> loadFeatureConfig(const std::string& path) {
                  : prior == "constant" ? SurfacePrior::Constant
                                        : SurfacePrior::Auto;
     c.gp.one_sided = r.getBool("one_sided", c.gp.one_sided);
+    c.gp.beam_noise = r.getBool("beam_noise", c.gp.beam_noise);
     c.gp.guard_radius = r.getDouble("guard_radius", c.gp.guard_radius, positiveRange(100.0));
     c.gp.guard_blocks = r.getInt("guard_blocks", c.gp.guard_blocks, 1, 1000);
     c.gp.window_length = r.getDouble("window_length", c.gp.window_length, positiveRange(1000.0));
@@ -132,6 +133,7 @@ std::string formatFeatureConfig(const FeatureConfig& c) {
     << "  noise_sigma: " << c.gp.hyper.noise_sigma << "\n"
     << "  prior: " << prior << "\n"
     << "  one_sided: " << (c.gp.one_sided ? "true" : "false") << "\n"
+    << "  beam_noise: " << (c.gp.beam_noise ? "true" : "false") << "\n"
     << "  guard_radius: " << c.gp.guard_radius << "\n"
     << "  guard_blocks: " << c.gp.guard_blocks << "\n"
     << "  window_length: " << c.gp.window_length << "\n"

@@ -41,6 +41,7 @@ FeatureExtractor::FeatureExtractor(int beam_count, const FeatureConfig& config)
 void FeatureExtractor::configureFor(const SensorModel& sensor) {
   setFullTurn(sensor.fullTurn());
   setCone(sensor.kind() == SensorKind::Ring);
+  setRangeNoiseSigma(sensor.rangeNoiseSigma());
 }
 
 void FeatureExtractor::setHyperparameters(const GpHyperparameters& hyper) {
@@ -58,7 +59,8 @@ bool FeatureExtractor::isGroundSegment(const LineSegment& seg, std::span<const E
   return std::abs(seg.centroid.y() - cfg.expected_height) <= cfg.height_tolerance;
 }
 
-void FeatureExtractor::compute(const BeamPoints& points, BeamFeatures& out, GpMode mode) {
+void FeatureExtractor::compute(const BeamPoints& points, BeamFeatures& out, GpMode mode,
+                               std::span<const double> vertical) {
   const int n = std::min(points.size(), window_.beamCount());
   out.reset(window_.beamCount());
   out.stamp_ns = points.stamp_ns;
@@ -105,6 +107,13 @@ void FeatureExtractor::compute(const BeamPoints& points, BeamFeatures& out, GpMo
   out.ground_count = static_cast<int>(scratch_.size());
   bool have_r = false;
   mean_.assign(m, 0.0);
+  extra_var_.clear();
+  if (cfg_.gp.beam_noise && range_noise_sigma_ > 0.0 && static_cast<int>(vertical.size()) >= n)
+    for (size_t j = 0; j < m; ++j) {
+      const double sh = range_noise_sigma_ * vertical[static_cast<size_t>(index_[j])];
+      extra_var_.push_back(std::isfinite(sh) ? sh * sh : 0.0);
+    }
+  surface_.setExtraVariance(extra_var_);
   if (out.ground_count >= std::max(cfg_.gp.min_ground_points, 1) && fitPlane()) {
     auto predict = [&](std::vector<double>& into, int side) {
       into.assign(m, 0.0);

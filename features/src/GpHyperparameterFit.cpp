@@ -23,7 +23,7 @@ class NegativeLogLikelihood final : public ceres::FirstOrderFunction {
     double total = 0.0;
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     for (size_t k = 0; k < sets_.size(); ++k) {
-      if (!gp.fit(sets_[k].xy, sets_[k].z, means_[k])) return false;
+      if (!gp.fit(sets_[k].xy, sets_[k].z, means_[k], sets_[k].extra_variance)) return false;
       total += gp.logMarginalLikelihood();
       if (gradient) g += gp.logMarginalLikelihoodGradient();
     }
@@ -48,6 +48,7 @@ GpFitResult GpHyperparameterFit::fit(const std::vector<GpTrainingSet>& sets_in,
   std::vector<double> means;
   for (const auto& s : sets_in) {
     if (s.xy.size() < 3 || s.xy.size() != s.z.size()) continue;
+    if (!s.extra_variance.empty() && s.extra_variance.size() != s.xy.size()) continue;
     sets.push_back(s);
     std::vector<double> z = s.z;
     std::nth_element(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(z.size() / 2), z.end());

@@ -12,10 +12,10 @@ double SquaredExponentialGp::kernel(const Eigen::Vector2d& a, const Eigen::Vecto
 }
 
 bool SquaredExponentialGp::fit(std::span<const Eigen::Vector2d> x, std::span<const double> z,
-                               double prior_mean) {
+                               double prior_mean, std::span<const double> extra_variance) {
   have_precision_ = false;
   const auto n = static_cast<Eigen::Index>(x.size());
-  if (n == 0 || z.size() != x.size()) {
+  if (n == 0 || z.size() != x.size() || (!extra_variance.empty() && extra_variance.size() != x.size())) {
     x_.resize(0, 2);
     return false;
   }
@@ -34,7 +34,7 @@ bool SquaredExponentialGp::fit(std::span<const Eigen::Vector2d> x, std::span<con
       k(i, j) = v;
       k(j, i) = v;
     }
-    k(i, i) += sn2;
+    k(i, i) += sn2 + (extra_variance.empty() ? 0.0 : extra_variance[static_cast<size_t>(i)]);
   }
   llt_.compute(k);
   if (llt_.info() != Eigen::Success) {

@@ -284,7 +284,7 @@ Status ScanPipeline::onScan(const LaserScan& scan, ScanResult& out, int64_t log_
   out.points.stamp_ns = stamp;
   deskew(out, duration);
   checkAngleOffsets(scan, out);
-  finishScan(out);
+  finishScan(out, vertical_);
   return Status::ok();
 }
 
@@ -350,14 +350,14 @@ void ScanPipeline::checkAngleOffsets(const LaserScan& scan, ScanResult& out) {
              "', 'beam_count: " + std::to_string(scan.ranges.size()) + "' (or run tread sensor init)");
 }
 
-void ScanPipeline::finishScan(ScanResult& out) {
-  out.vertical_component = vertical_;
+void ScanPipeline::finishScan(ScanResult& out, const std::vector<double>& vertical) {
+  out.vertical_component = vertical;
   out.travelled = track_.empty() ? 0.0 : track_.distanceAt(out.stamp_ns);
   stats_.faults += out.binned.faults;
   ++stats_.scans;
   out.has_features = config_.compute_features;
   if (!config_.compute_features) return;
-  extractor_.compute(out.points, out.features, config_.gp_mode);
+  extractor_.compute(out.points, out.features, config_.gp_mode, out.vertical_component);
   out.features.stamp_ns = out.stamp_ns;
   markKeptOut(out.features);
   if (keep_out_hook_) keep_out_hook_(out, keep_out_);
@@ -412,14 +412,15 @@ Status ScanPipeline::onSensorPoints(int64_t stamp_ns, std::span<const Eigen::Vec
     out.points.range[ii] = static_cast<float>(range);
     out.points.valid[ii] = 1;
   }
-  finishScan(out);
   // A point's own direction, not the bin's: dataset points are not on the bin centres.
+  point_vertical_ = vertical_;
   for (int i = 0; i < n; ++i) {
     const auto ii = static_cast<size_t>(i);
     if (!out.points.valid[ii]) continue;
     const Eigen::Vector3d q = points[ii].cast<double>();
-    out.vertical_component[ii] = std::abs((rot * q).z()) / q.norm();
+    point_vertical_[ii] = std::abs((rot * q).z()) / q.norm();
   }
+  finishScan(out, point_vertical_);
   return Status::ok();
 }
 

@@ -198,6 +198,36 @@ TEST(GpHyperparameterFit, SummedGradientMatchesFiniteDifferences) {
   }
 }
 
+TEST(GpHyperparameterFit, WithEachPointsKnownNoiseItLearnsSnAsTheRest) {
+  // The drawn sets (sn 4 mm) plus each point's own known noise: 10 mm on every other point, 1 mm on the rest
+  // (near and far beams). Told that noise, the fit finds sn where it was drawn; not told, it takes the
+  // beams' noise into sn.
+  std::mt19937 rng(41);
+  std::normal_distribution<double> g(0.0, 1.0);
+  auto sets = drawSets(41, 6, 120);
+  for (auto& s : sets)
+    for (size_t i = 0; i < s.z.size(); ++i) {
+      const double sigma = i % 2 ? 0.010 : 0.001;
+      s.z[i] += sigma * g(rng);
+      s.extra_variance.push_back(sigma * sigma);
+    }
+  const GpFitResult told = GpHyperparameterFit::fit(sets, kStart);
+  for (auto& s : sets) s.extra_variance.clear();
+  const GpFitResult untold = GpHyperparameterFit::fit(sets, kStart);
+  ASSERT_TRUE(told.converged);
+  ASSERT_TRUE(untold.converged);
+  std::printf("sn told each point's noise %.2f mm, not told %.2f mm (drawn 4 mm)\n", told.hyper.noise_sigma * 1e3,
+              untold.hyper.noise_sigma * 1e3);
+  EXPECT_NEAR(std::log(told.hyper.noise_sigma), std::log(kTruth.noise_sigma), 0.2);
+  EXPECT_GT(untold.hyper.noise_sigma, 1.5 * kTruth.noise_sigma);
+  // A variance list of the wrong length makes its set unusable, like a height list of the wrong length.
+  auto bad = sets;
+  bad[0].extra_variance = {1e-6};
+  const GpFitResult without0 = GpHyperparameterFit::fit(std::vector<GpTrainingSet>(sets.begin() + 1, sets.end()), kStart);
+  const GpFitResult withbad = GpHyperparameterFit::fit(bad, kStart);
+  EXPECT_EQ(withbad.log_likelihood, without0.log_likelihood);
+}
+
 TEST(GpHyperparameterFit, UnusableSetsAreIgnored) {
   auto sets = drawSets(31, 2, 120);
   const GpFitResult good = GpHyperparameterFit::fit(sets, kStart);

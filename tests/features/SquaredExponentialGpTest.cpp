@@ -100,12 +100,56 @@ TEST(SquaredExponentialGp, GradientMatchesFiniteDifferences) {
   }
 }
 
+TEST(SquaredExponentialGp, PerPointNoiseMatchesTheDirectFormulaAndItsGradient) {
+  // Heteroscedastic noise: K + sn^2 I + diag(v). The mean is the direct formula's, and the gradient with
+  // respect to (log sf, log l, log sn) still matches finite differences (v does not depend on them).
+  const GpHyperparameters h{0.03, 0.4, 0.004};
+  const Data d = sample(20, 4);
+  std::vector<double> v;
+  for (int i = 0; i < 20; ++i) v.push_back(i % 2 ? 1e-4 : 4e-6);
+  SquaredExponentialGp gp(h);
+  ASSERT_TRUE(gp.fit(d.x, d.z, 0.1, v));
+  const int n = 20;
+  Eigen::MatrixXd k(n, n);
+  Eigen::VectorXd y(n);
+  for (int i = 0; i < n; ++i) {
+    y(i) = d.z[static_cast<size_t>(i)] - 0.1;
+    for (int j = 0; j < n; ++j)
+      k(i, j) = gp.kernel(d.x[static_cast<size_t>(i)], d.x[static_cast<size_t>(j)]) +
+                (i == j ? h.noise_sigma * h.noise_sigma + v[static_cast<size_t>(i)] : 0.0);
+  }
+  const Eigen::Vector2d q(0.2, 0.05);
+  Eigen::VectorXd ks(n);
+  for (int i = 0; i < n; ++i) ks(i) = gp.kernel(q, d.x[static_cast<size_t>(i)]);
+  EXPECT_NEAR(gp.mean(q), 0.1 + ks.dot(k.inverse() * y), 1e-10);
+  SquaredExponentialGp plain(h);
+  ASSERT_TRUE(plain.fit(d.x, d.z, 0.1));
+  EXPECT_GT(std::abs(plain.mean(q) - gp.mean(q)), 1e-6);  // the noise changed something
+  const Eigen::Vector3d g = gp.logMarginalLikelihoodGradient();
+  const double eps = 1e-5;
+  for (int c = 0; c < 3; ++c) {
+    double lp = 0.0, lm = 0.0;
+    for (int sgn : {1, -1}) {
+      GpHyperparameters hh = h;
+      double* p = c == 0 ? &hh.signal_sigma : c == 1 ? &hh.length_scale : &hh.noise_sigma;
+      *p *= std::exp(sgn * eps);
+      SquaredExponentialGp g2(hh);
+      ASSERT_TRUE(g2.fit(d.x, d.z, 0.1, v));
+      (sgn > 0 ? lp : lm) = g2.logMarginalLikelihood();
+    }
+    EXPECT_NEAR(g(c), (lp - lm) / (2 * eps), 1e-4 * std::max(1.0, std::abs(g(c))));
+  }
+}
+
 TEST(SquaredExponentialGp, EmptyOrMismatchedInputIsRefused) {
   SquaredExponentialGp gp;
   EXPECT_FALSE(gp.fit({}, {}, 0.0));
   const std::vector<Eigen::Vector2d> x = {{0, 0}};
   const std::vector<double> z = {0.0, 1.0};
   EXPECT_FALSE(gp.fit(x, z, 0.0));
+  const std::vector<double> z1 = {0.0};
+  const std::vector<double> v2 = {1e-4, 1e-4};
+  EXPECT_FALSE(gp.fit(x, z1, 0.0, v2));
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tread/features/FeatureExtractor.hpp"
 #include "tread/io/MessageConversion.hpp"
 #include "tread/sim/Scene.hpp"
 #include "tread/sim/Simulator.hpp"
@@ -534,6 +535,40 @@ TEST(ScanPipeline, SelfMaskMarksBodyBeamsInvalidWithTheirOwnReason) {
   }
   EXPECT_EQ(r.binned.faults.self_mask, 21);
   EXPECT_EQ(p.stats().faults.self_mask, 21);
+}
+
+TEST(ScanPipeline, TheGroundGpIsGivenEachBeamsHeightNoise) {
+  // gp.beam_noise: the pipeline hands the extractor each bin's |d_z| and the sensor's range noise, so its
+  // residuals equal an extractor told the same, and differ from a pipeline with the option off.
+  auto scene = loadScene(std::string(TREAD_SOURCE_DIR) + "/data/scenes/indoor_hall.yaml");
+  ASSERT_TRUE(scene) << scene.status().message();
+  scene->duration = 1.0;
+  const auto frames = simulate(*scene, 12);
+  ASSERT_GT(frames.size(), 5u);
+  Simulator sim(*scene, 12);
+  ScanPipelineConfig on, off;
+  off.features.gp.beam_noise = false;
+  ASSERT_TRUE(on.features.gp.beam_noise);
+  ScanPipeline p_on(sim.sensor(), on), p_off(sim.sensor(), off);
+  FeatureExtractor told(sim.sensor().beamCount(), on.features);
+  told.configureFor(sim.sensor());
+  int compared = 0, differ = 0;
+  for (const SimulatedFrame& f : frames) {
+    ScanResult a, b;
+    ASSERT_TRUE(feed(p_on, f, a));
+    ASSERT_TRUE(feed(p_off, f, b));
+    BeamFeatures direct;
+    told.compute(a.points, direct, GpMode::Fast, a.vertical_component);
+    for (int i = 0; i < a.features.size(); ++i) {
+      const auto j = static_cast<size_t>(i);
+      if (!a.features.valid[j] || !b.features.valid[j]) continue;
+      ASSERT_EQ(a.features.residual[j], direct.residual[j]) << i;
+      ++compared;
+      differ += std::abs(a.features.residual[j] - b.features.residual[j]) > 1e-4f ? 1 : 0;
+    }
+  }
+  EXPECT_GT(compared, 1000);
+  EXPECT_GT(differ, compared / 10);
 }
 
 TEST(ScanPipeline, SensorPointsUseTheMountAndTheirOwnDirection) {

@@ -84,6 +84,10 @@ struct GroundGpConfig {
   /// e_i is the smaller (in magnitude) of the residuals against the surface predicted from the ground before
   /// the guard only and after it only: at a step (a kerb) the floor beside it is compared with its own side.
   bool one_sided = false;
+  /// Each ground point's observation noise is sn^2 + (sigma_range |d_z,i|)^2, its own beam's height noise,
+  /// instead of sn^2 alone: dense, steep near beams then average instead of being followed, so the guarded
+  /// mean does not extrapolate the slope of a noisy cluster (doc/features.md, "Beam noise in the ground").
+  bool beam_noise = true;
   int min_ground_points = 8;            ///< fewer ground points: no surface, r unavailable
   double residual_sigma_floor = 0.003;  ///< lower bound on s_t [m]
 };

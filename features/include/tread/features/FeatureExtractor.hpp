@@ -44,7 +44,10 @@ class FeatureExtractor {
 
   /// Computes the features of a scan; the rolling window is read, not advanced.
   /// @param points the scan (base frame). @param out receives the features (buffers reused).
-  void compute(const BeamPoints& points, BeamFeatures& out, GpMode mode = GpMode::Fast);
+  /// @param vertical per bin, |d_z| of the beam's direction in the base frame: with gp.beam_noise each ground
+  ///   point's GP noise gains (range noise x |d_z|)^2 (empty: sn alone).
+  void compute(const BeamPoints& points, BeamFeatures& out, GpMode mode = GpMode::Fast,
+               std::span<const double> vertical = {});
   /// Advances the rolling window with this scan. @param travelled odometry path length [m].
   /// @param keep_out optional per-bin mask of values to keep out (the runtime's obstacle hook).
   /// @return true if the window advanced.
@@ -60,8 +63,10 @@ class FeatureExtractor {
   void setFullTurn(bool full_turn) { full_turn_ = full_turn; }
   /// Declares the scan a cone (ring sensor) rather than a plane: resolves SurfacePrior::Auto.
   void setCone(bool cone) { cone_ = cone; }
-  /// setFullTurn(sensor.fullTurn()) and setCone(sensor is a ring).
+  /// setFullTurn(sensor.fullTurn()), setCone(sensor is a ring) and setRangeNoiseSigma(its range noise).
   void configureFor(const SensorModel& sensor);
+  /// The range noise that, times a beam's |d_z|, is its height noise in the ground GP (gp.beam_noise) [m].
+  void setRangeNoiseSigma(double sigma) { range_noise_sigma_ = sigma; }
   /// Segments of the last scan (indices into its compacted valid points).
   const std::vector<LineSegment>& segments() const { return segments_; }
   /// Selects ground segments by the configured thresholds.
@@ -75,6 +80,7 @@ class FeatureExtractor {
   FeatureConfig cfg_;
   bool full_turn_ = false;
   bool cone_ = false;
+  double range_noise_sigma_ = 0.0;
   RollingWindow window_;
   SplitAndMerge splitter_;
   GroundSurfaceGp surface_;
@@ -85,7 +91,7 @@ class FeatureExtractor {
   std::vector<double> s_;
   std::vector<Eigen::Vector2d> profile_;
   std::vector<uint8_t> ground_;
-  std::vector<double> mean_, mean_right_;
+  std::vector<double> mean_, mean_right_, extra_var_;
   std::vector<double> scratch_;
   std::vector<float> h_;
   double period_ = 0.0;  ///< arc length of the closed scan line, 0 if open

@@ -14,6 +14,9 @@ namespace tread {
 struct GpTrainingSet {
   std::vector<Eigen::Vector2d> xy;
   std::vector<double> z;
+  /// Per point, observation variance beyond sn^2 (its beam's height noise, gp.beam_noise), or empty: the fit
+  /// then learns sn as what is left, the surface's own roughness.
+  std::vector<double> extra_variance;
 };
 
 /// Result of a fit.

@@ -55,6 +55,11 @@ class GroundSurfaceGp {
                     std::span<const uint8_t> ground, const Eigen::Vector3d& plane, std::span<double> mean,
                     int side = 0);
 
+  /// Per-point observation variance beyond sn^2 (the beam's own height noise) for the next predictions: one
+  /// value per point of the calls that follow, or empty for sn^2 alone. A point of variance sn^2 + v weighs
+  /// sn^2 / (sn^2 + v) of a point of variance sn^2 in the DTC system (heteroscedastic GP regression).
+  void setExtraVariance(std::span<const double> variance) { extra_var_.assign(variance.begin(), variance.end()); }
+
   /// Guard block length used in the last call [m].
   double blockLength() const { return block_length_; }
 
@@ -109,6 +114,9 @@ class GroundSurfaceGp {
   std::vector<double> ez_, es_;
   std::vector<int> eblock_, eorig_;
   std::vector<uint8_t> eground_;
+  std::vector<double> eweight_;  ///< per extended point: sn^2 / (sn^2 + its extra variance)
+  std::vector<double> wk_, wy_;  ///< weighted kernel columns and targets of one run of ground points
+  std::vector<double> extra_var_;
   std::vector<int> block_begin_, inducing_, inducing_begin_;
   std::vector<double> krow_;         ///< per extended point: kernel to the inducing points of its band
   std::vector<int> krow_offset_;     ///< per extended point
@@ -122,7 +130,7 @@ class GroundSurfaceGp {
   // Exact path scratch.
   SquaredExponentialGp exact_;
   std::vector<Eigen::Vector2d> xy_, q_;
-  std::vector<double> z_, out_;
+  std::vector<double> z_, out_, ground_var_;
   std::vector<uint8_t> excluded_;
   std::vector<int> ground_index_;
 };

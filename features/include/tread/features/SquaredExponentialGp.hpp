@@ -24,10 +24,12 @@ class SquaredExponentialGp {
   /// Kernel without the noise term.
   double kernel(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
 
-  /// Factorises K + sn^2 I over the training points.
+  /// Factorises K + sn^2 I + diag(extra_variance) over the training points.
   /// @param x inputs. @param z targets (same size). @param prior_mean m0.
+  /// @param extra_variance per-point observation variance beyond sn^2 (heteroscedastic noise), or empty.
   /// @return false if there are no points, sizes differ, or the matrix is not positive definite.
-  bool fit(std::span<const Eigen::Vector2d> x, std::span<const double> z, double prior_mean);
+  bool fit(std::span<const Eigen::Vector2d> x, std::span<const double> z, double prior_mean,
+           std::span<const double> extra_variance = {});
   int size() const { return static_cast<int>(x_.rows()); }
 
   /// Posterior mean of z at x.

@@ -166,7 +166,8 @@ class ScanPipeline {
   void updateVerticalComponents();
   void deskew(ScanResult& out, double duration_s);
   void checkAngleOffsets(const LaserScan& scan, ScanResult& out);
-  void finishScan(ScanResult& out);
+  /// @param vertical per bin |d_z| for this scan (the mount's, or a dataset's per point).
+  void finishScan(ScanResult& out, const std::vector<double>& vertical);
   /// Marks the beams the KeepOutPolicy keeps out of the d window (before the hook adds its own).
   void markKeptOut(const BeamFeatures& features);
   void report(PipelineProblem::Kind kind, int64_t stamp_ns, std::string message);
@@ -181,6 +182,7 @@ class ScanPipeline {
   int64_t last_imu_ns_ = 0;
   std::optional<int64_t> last_scan_ns_;
   std::vector<double> vertical_;  ///< per bin, from the mount
+  std::vector<double> point_vertical_;  ///< onSensorPoints: per point, from its own direction
   std::vector<uint8_t> keep_out_;
   KeepOutHook keep_out_hook_;
   ProblemCallback problem_;
