@@ -255,8 +255,9 @@ bool FeatureExtractor::commit(const BeamPoints& points, double travelled, std::s
   return window_.advance(points, travelled, keep_out);
 }
 
-void FeatureExtractor::process(const BeamPoints& points, double travelled, BeamFeatures& out, GpMode mode) {
-  compute(points, out, mode);
+void FeatureExtractor::process(const BeamPoints& points, double travelled, BeamFeatures& out, GpMode mode,
+                               std::span<const double> vertical) {
+  compute(points, out, mode, vertical);
   commit(points, travelled);
 }
 

@@ -113,7 +113,7 @@ void GroundSurfaceGp::extendSequence(std::span<const Eigen::Vector3d> p, std::sp
   eblock_.clear();
   eorig_.clear();
   eground_.clear();
-  eweight_.clear();
+  esqrt_weight_.clear();
   const bool weighted = extra_var_.size() == n;
   const double sn2 = cfg_.hyper.noise_sigma * cfg_.hyper.noise_sigma;
   auto add = [&](size_t i, double shift, int block_shift) {
@@ -123,7 +123,7 @@ void GroundSurfaceGp::extendSequence(std::span<const Eigen::Vector3d> p, std::sp
     eblock_.push_back(block_[i] + block_shift + pad_);
     eorig_.push_back(static_cast<int>(i));
     eground_.push_back(ground[i]);
-    eweight_.push_back(weighted && extra_var_[i] > 0.0 ? sn2 / (sn2 + extra_var_[i]) : 1.0);
+    esqrt_weight_.push_back(weighted && extra_var_[i] > 0.0 ? std::sqrt(sn2 / (sn2 + extra_var_[i])) : 1.0);
   };
   if (pad_ > 0)
     for (size_t i = 0; i < n; ++i)
@@ -246,20 +246,20 @@ void GroundSurfaceGp::sumBlockGram(int b) {
     while (j < i1 && eground_[static_cast<size_t>(j)]) ++j;
     Eigen::Map<const Eigen::MatrixXd> kr(krow_.data() + krow_offset_[static_cast<size_t>(i)], w, j - i);
     Eigen::Map<const Eigen::VectorXd> yr(ez_.data() + i, j - i);
-    Eigen::Map<const Eigen::ArrayXd> wr(eweight_.data() + i, j - i);
-    if ((wr == 1.0).all()) {
+    Eigen::Map<const Eigen::VectorXd> sw(esqrt_weight_.data() + i, j - i);
+    if ((sw.array() == 1.0).all()) {
       g.selfadjointView<Eigen::Lower>().rankUpdate(kr);
       v.noalias() += kr * yr;
     } else {
-      // Weighted: sum w k k^T = (k sqrt(w)) (k sqrt(w))^T and sum w k y.
+      // Weighted (each point's own noise): sum w k k^T = (k sqrt(w)) (k sqrt(w))^T and sum w k y, with the
+      // scaled columns in scratch so that the packed rank-k update stays.
       const size_t cells = static_cast<size_t>(w) * static_cast<size_t>(j - i);
       if (wk_.size() < cells) wk_.resize(cells);
       if (wy_.size() < static_cast<size_t>(j - i)) wy_.resize(static_cast<size_t>(j - i));
       Eigen::Map<Eigen::MatrixXd> ks(wk_.data(), w, j - i);
       Eigen::Map<Eigen::VectorXd> ys(wy_.data(), j - i);
-      const Eigen::ArrayXd sw = wr.sqrt();
-      ks = kr * sw.matrix().asDiagonal();
-      ys = (sw * yr.array()).matrix();
+      ks.noalias() = kr * sw.asDiagonal();
+      ys = sw.cwiseProduct(yr);
       g.selfadjointView<Eigen::Lower>().rankUpdate(ks);
       v.noalias() += ks * ys;
     }

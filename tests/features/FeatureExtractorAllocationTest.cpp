@@ -71,12 +71,14 @@ long allocationsOfASecondScan(const char* preset, GpMode mode) {
   const BeamPoints points = test::benchmarkScan(sensor);
   FeatureExtractor fx(sensor.beamCount(), FeatureConfig{});
   fx.configureFor(sensor);
+  std::vector<double> vertical;  // each beam's own noise in the GP, as the pipeline runs it
+  for (int i = 0; i < sensor.beamCount(); ++i) vertical.push_back(sensor.verticalComponent(i, sensor.mount()));
   BeamFeatures out;
-  fx.process(points, 0.0, out, mode);  // warm-up: buffers reach their size
-  fx.process(points, 0.05, out, mode);
+  fx.process(points, 0.0, out, mode, vertical);  // warm-up: buffers reach their size
+  fx.process(points, 0.05, out, mode, vertical);
   g_allocations = 0;
   g_counting = true;
-  fx.process(points, 0.10, out, mode);
+  fx.process(points, 0.10, out, mode, vertical);
   g_counting = false;
   EXPECT_GT(out.ground_count, 100) << preset;  // the call did real work
   return g_allocations.load();

@@ -53,7 +53,8 @@ class FeatureExtractor {
   /// @return true if the window advanced.
   bool commit(const BeamPoints& points, double travelled, std::span<const uint8_t> keep_out = {});
   /// compute() then commit() without keep-out.
-  void process(const BeamPoints& points, double travelled, BeamFeatures& out, GpMode mode = GpMode::Fast);
+  void process(const BeamPoints& points, double travelled, BeamFeatures& out, GpMode mode = GpMode::Fast,
+               std::span<const double> vertical = {});
 
   const FeatureConfig& config() const { return cfg_; }
   RollingWindow& window() { return window_; }

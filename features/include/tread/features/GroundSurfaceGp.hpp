@@ -114,7 +114,7 @@ class GroundSurfaceGp {
   std::vector<double> ez_, es_;
   std::vector<int> eblock_, eorig_;
   std::vector<uint8_t> eground_;
-  std::vector<double> eweight_;  ///< per extended point: sn^2 / (sn^2 + its extra variance)
+  std::vector<double> esqrt_weight_;  ///< per extended point: sqrt(sn^2 / (sn^2 + its extra variance))
   std::vector<double> wk_, wy_;  ///< weighted kernel columns and targets of one run of ground points
   std::vector<double> extra_var_;
   std::vector<int> block_begin_, inducing_, inducing_begin_;
