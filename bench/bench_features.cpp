@@ -16,7 +16,8 @@ void runFeatures(benchmark::State& state, const char* preset, tread::GpMode mode
   fx.configureFor(sensor);
   std::vector<double> vertical;
   if (beam_noise)
-    for (int i = 0; i < sensor.beamCount(); ++i) vertical.push_back(sensor.verticalComponent(i, sensor.mount()));
+    for (int i = 0; i < sensor.beamCount(); ++i)
+      vertical.push_back(sensor.verticalComponent(i, sensor.mount()));
   tread::BeamFeatures out;
   fx.compute(points, out, mode, vertical);  // warm-up: buffers reach their final size
   double travelled = 0.0;

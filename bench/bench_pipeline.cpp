@@ -53,7 +53,8 @@ void BM_FeaturesOnly(benchmark::State& state, const char* preset) {
   tread::FeatureExtractor fx(sensor.beamCount(), tread::FeatureConfig{});
   fx.configureFor(sensor);
   std::vector<double> vertical;  // as the pipeline hands them over (gp.beam_noise)
-  for (int i = 0; i < sensor.beamCount(); ++i) vertical.push_back(sensor.verticalComponent(i, sensor.mount()));
+  for (int i = 0; i < sensor.beamCount(); ++i)
+    vertical.push_back(sensor.verticalComponent(i, sensor.mount()));
   tread::BeamFeatures out;
   double travelled = 0.0;
   for (auto _ : state) {

@@ -260,7 +260,13 @@ class CollectCommand : public Command {
     if (!s) return s;
     const CorridorCollectorStats& st = collector.stats();
     set.samples = collector.takeSamples();
-    sum = {st.lines, st.beams_hit, st.samples, st.samples_with_d, distinctScans(set.samples), 0, 0.0, false};
+    sum = {.scans = st.lines,
+           .beams_hit = st.beams_hit,
+           .samples = st.samples,
+           .samples_with_d = st.samples_with_d,
+           .scans_contributing = distinctScans(set.samples),
+           .has_distance = false,
+           .pipeline = {}};
     skipped_labelled_ = st.lines_skipped_labelled;
     return Status::ok();
   }

@@ -72,7 +72,8 @@ long allocationsOfASecondScan(const char* preset, GpMode mode) {
   FeatureExtractor fx(sensor.beamCount(), FeatureConfig{});
   fx.configureFor(sensor);
   std::vector<double> vertical;  // each beam's own noise in the GP, as the pipeline runs it
-  for (int i = 0; i < sensor.beamCount(); ++i) vertical.push_back(sensor.verticalComponent(i, sensor.mount()));
+  for (int i = 0; i < sensor.beamCount(); ++i)
+    vertical.push_back(sensor.verticalComponent(i, sensor.mount()));
   BeamFeatures out;
   fx.process(points, 0.0, out, mode, vertical);  // warm-up: buffers reach their size
   fx.process(points, 0.05, out, mode, vertical);

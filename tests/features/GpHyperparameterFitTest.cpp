@@ -216,14 +216,15 @@ TEST(GpHyperparameterFit, WithEachPointsKnownNoiseItLearnsSnAsTheRest) {
   const GpFitResult untold = GpHyperparameterFit::fit(sets, kStart);
   ASSERT_TRUE(told.converged);
   ASSERT_TRUE(untold.converged);
-  std::printf("sn told each point's noise %.2f mm, not told %.2f mm (drawn 4 mm)\n", told.hyper.noise_sigma * 1e3,
-              untold.hyper.noise_sigma * 1e3);
+  std::printf("sn told each point's noise %.2f mm, not told %.2f mm (drawn 4 mm)\n",
+              told.hyper.noise_sigma * 1e3, untold.hyper.noise_sigma * 1e3);
   EXPECT_NEAR(std::log(told.hyper.noise_sigma), std::log(kTruth.noise_sigma), 0.2);
   EXPECT_GT(untold.hyper.noise_sigma, 1.5 * kTruth.noise_sigma);
   // A variance list of the wrong length makes its set unusable, like a height list of the wrong length.
   auto bad = sets;
   bad[0].extra_variance = {1e-6};
-  const GpFitResult without0 = GpHyperparameterFit::fit(std::vector<GpTrainingSet>(sets.begin() + 1, sets.end()), kStart);
+  const GpFitResult without0 =
+      GpHyperparameterFit::fit(std::vector<GpTrainingSet>(sets.begin() + 1, sets.end()), kStart);
   const GpFitResult withbad = GpHyperparameterFit::fit(bad, kStart);
   EXPECT_EQ(withbad.log_likelihood, without0.log_likelihood);
 }
@@ -233,7 +234,7 @@ TEST(GpHyperparameterFit, UnusableSetsAreIgnored) {
   const GpFitResult good = GpHyperparameterFit::fit(sets, kStart);
   ASSERT_TRUE(good.converged);
   // A set of 2 points and one with fewer heights than points change nothing.
-  GpTrainingSet tiny{{{0, 0}, {1, 0}}, {0.0, 0.1}};
+  GpTrainingSet tiny{{{0, 0}, {1, 0}}, {0.0, 0.1}, {}};
   GpTrainingSet mismatched = sets[0];
   mismatched.z.pop_back();
   sets.push_back(tiny);

@@ -3,6 +3,7 @@
 // URG-04LX calibrated on its flat floor (seed 1), the PVC and granite boundaries trained on the hall's
 // training drive (seed 101), then data/scenes/box_field.yaml at 0.2 m/s (data/drives/box_field_0.2.yaml, seed
 // 201) classified with --map-out and scored with tread eval --grid.
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -42,9 +43,13 @@ TEST(GridBoxField, AtAFifthOfAMetrePerSecondTheGridFindsThe2cmBoxesInTime) {
     const bool on_pvc = object["reach_s"].as<double>() < 6.2;
     if (object["grid_detected"].as<bool>()) ++(on_pvc ? pvc : granite);
   }
-  // 12 boxes reached; at 0.2 m/s seeds 201-210 detect 60 of 60 on PVC and 51 of 60 on granite (seed 201: 6
-  // and 4), where the 2 cm box reads 15 mm above its floor (doc/runtime.md, "Many boxes"). Seed 201's
-  // false-occupied fraction is 0.09 % (2 cells), the largest of the ten seeds 0.91 %.
+  // 12 boxes reached; at 0.2 m/s seeds 201-210 detect 60 of 60 on PVC and 51 of 60 on granite, where the 2 cm
+  // box reads 15 mm above its floor (doc/runtime.md, "Many boxes", which quotes this line's figures for seed
+  // 201); the largest false-occupied fraction of the ten seeds is 0.63 %.
+  std::printf(
+      "box field, seed 201, 0.2 m/s: %d boxes reached, %d of 6 on PVC and %d of 6 on granite detected in "
+      "time, %.2f %% false-occupied corridor cells\n",
+      reached, pvc, granite, 100.0 * grid["grid_false_occupied_fraction"].as<double>());
   EXPECT_EQ(reached, 12);
   EXPECT_EQ(pvc, 6);
   EXPECT_GE(granite, 3);

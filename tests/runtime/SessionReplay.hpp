@@ -51,7 +51,9 @@ inline void replayThroughSession(const std::filesystem::path& bag, ClassifierSes
     }
     if (after_each) after_each(ev);
   });
-  if (end_stream) ASSERT_TRUE(session.finish());
+  if (end_stream) {
+    ASSERT_TRUE(session.finish());
+  }
 }
 
 }  // namespace tread::test

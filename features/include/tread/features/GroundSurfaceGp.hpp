@@ -58,7 +58,9 @@ class GroundSurfaceGp {
   /// Per-point observation variance beyond sn^2 (the beam's own height noise) for the next predictions: one
   /// value per point of the calls that follow, or empty for sn^2 alone. A point of variance sn^2 + v weighs
   /// sn^2 / (sn^2 + v) of a point of variance sn^2 in the DTC system (heteroscedastic GP regression).
-  void setExtraVariance(std::span<const double> variance) { extra_var_.assign(variance.begin(), variance.end()); }
+  void setExtraVariance(std::span<const double> variance) {
+    extra_var_.assign(variance.begin(), variance.end());
+  }
 
   /// Guard block length used in the last call [m].
   double blockLength() const { return block_length_; }
@@ -115,7 +117,7 @@ class GroundSurfaceGp {
   std::vector<int> eblock_, eorig_;
   std::vector<uint8_t> eground_;
   std::vector<double> esqrt_weight_;  ///< per extended point: sqrt(sn^2 / (sn^2 + its extra variance))
-  std::vector<double> wk_, wy_;  ///< weighted kernel columns and targets of one run of ground points
+  std::vector<double> wk_, wy_;       ///< weighted kernel columns and targets of one run of ground points
   std::vector<double> extra_var_;
   std::vector<int> block_begin_, inducing_, inducing_begin_;
   std::vector<double> krow_;         ///< per extended point: kernel to the inducing points of its band

@@ -181,7 +181,7 @@ class ScanPipeline {
   std::optional<Attitude> imu_mean_;     ///< running mean (highpass mode)
   int64_t last_imu_ns_ = 0;
   std::optional<int64_t> last_scan_ns_;
-  std::vector<double> vertical_;  ///< per bin, from the mount
+  std::vector<double> vertical_;        ///< per bin, from the mount
   std::vector<double> point_vertical_;  ///< onSensorPoints: per point, from its own direction
   std::vector<uint8_t> keep_out_;
   KeepOutHook keep_out_hook_;
