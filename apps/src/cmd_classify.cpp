@@ -36,20 +36,57 @@
 namespace tread::app {
 namespace {
 
-/// Appends one scan's decisions to the predictions (stamps are unique: the pipeline rejects repeats), with
-/// each beam's height noise sigma_h,i = noise_sigma |d_z,i| for `tread eval`'s sigma bins.
-void addScan(Predictions& pred, const ScanResult& r, const BeamDecisions& d, double noise_sigma) {
-  PredictionScan ps;
-  ps.stamp_ns = r.stamp_ns;
-  ps.label = d.label;
-  ps.score = d.score;
-  ps.level = d.level;
-  ps.sigma_h.resize(d.label.size(), std::numeric_limits<float>::quiet_NaN());
-  for (size_t b = 0; b < ps.sigma_h.size() && b < r.vertical_component.size(); ++b)
-    ps.sigma_h[b] = static_cast<float>(noise_sigma * r.vertical_component[b]);
-  pred.by_stamp[r.stamp_ns] = static_cast<int>(pred.scans.size());
-  pred.scans.push_back(std::move(ps));
-}
+/// The predictions file of a run, written scan by scan (a long bag holds no scan in memory), with the counts
+/// the summary prints. Opened at the first scan, when the header's provenance is complete; nothing appears at
+/// the path unless close() succeeds.
+class PredictionsOutput {
+ public:
+  std::map<std::string, std::string> meta;  ///< the header's provenance, complete before the first scan
+  int beam_count = 0;
+  int64_t scans = 0, beams = 0, obstacles = 0, unknown = 0, risky = 0;
+
+  explicit PredictionsOutput(std::string path) : path_(std::move(path)) {}
+
+  /// Appends one scan's decisions (stamps are unique: the pipeline rejects repeats), with each beam's height
+  /// noise sigma_h,i = noise_sigma |d_z,i| for `tread eval`'s sigma bins.
+  Status add(const ScanResult& r, const BeamDecisions& d, double noise_sigma) {
+    if (Status s = open(); !s) return s;
+    scan_.stamp_ns = r.stamp_ns;
+    scan_.label = d.label;
+    scan_.score = d.score;
+    scan_.level = d.level;
+    scan_.sigma_h.assign(d.label.size(), std::numeric_limits<float>::quiet_NaN());
+    for (size_t b = 0; b < scan_.sigma_h.size() && b < r.vertical_component.size(); ++b)
+      scan_.sigma_h[b] = static_cast<float>(noise_sigma * r.vertical_component[b]);
+    if (Status s = writer_->append(scan_); !s) return s;
+    ++scans;
+    for (size_t b = 0; b < d.label.size(); ++b) {
+      ++beams;
+      obstacles += d.label[b] == labelCode(PredictedLabel::Obstacle);
+      unknown += d.label[b] == labelCode(PredictedLabel::Unknown);
+      risky += b < d.level.size() && d.level[b] == labelCode(TraversabilityLevel::Risky);
+    }
+    return Status::ok();
+  }
+  /// Puts the file in place (an empty table when the run had no scan).
+  Status close() {
+    if (Status s = open(); !s) return s;
+    return writer_->close();
+  }
+
+ private:
+  Status open() {
+    if (writer_) return Status::ok();
+    auto w = PredictionsFileWriter::create(path_, beam_count, meta, true, true);
+    if (!w) return w.status();
+    writer_ = std::move(*w);
+    return Status::ok();
+  }
+
+  std::string path_;
+  std::optional<PredictionsFileWriter> writer_;
+  PredictionScan scan_;  ///< reused: its buffers keep their size from scan to scan
+};
 
 /// The range noise behind sigma_h: the calibrated estimate when there is one, else the sensor's datasheet.
 double heightNoiseRangeSigma(const LoadedInputs& inputs) {
@@ -178,7 +215,7 @@ class ClassifyCommand : public Command {
     if (Status s = checkRobotFiles(paths, in_, *loaded); !s) return reportStatus(s);
     setRobotStepLimits(runtime, *loaded->robot);
     if (Status s = makeCloudInput(*loaded); !s) return reportStatus(s);
-    Predictions pred;
+    PredictionsOutput pred(out_);
     if (!cloud_sensor_.empty()) {
       pred.meta["cloud_sensor"] = cloud_sensor_;
       pred.meta["cloud_topic"] = cloud_topic_;
@@ -211,7 +248,7 @@ class ClassifyCommand : public Command {
     Status s = !in_.bag.empty() ? classifyBag(*loaded, std::move(classifier), runtime, pred, sum)
                                 : classifyDataset(*loaded, *classifier, runtime.levels, pred, sum);
     if (!s.isOk()) return reportStatus(s);
-    if (Status w = writePredictions(out_, pred); !w.isOk()) return reportStatus(w);
+    if (Status w = pred.close(); !w.isOk()) return reportStatus(w);
     if (sum.map) {
       if (Status c = sum.map->commit(); !c) return reportStatus(c);
     }
@@ -234,22 +271,15 @@ class ClassifyCommand : public Command {
   };
 
   /// The run's summary: one line per fact, or --json.
-  void printSummary(const Predictions& pred, const RunSummary& sum, double k) const {
-    int64_t obstacles = 0, unknown = 0, beams = 0, risky = 0;
-    for (const auto& sc : pred.scans)
-      for (size_t b = 0; b < sc.label.size(); ++b) {
-        ++beams;
-        obstacles += sc.label[b] == labelCode(PredictedLabel::Obstacle);
-        unknown += sc.label[b] == labelCode(PredictedLabel::Unknown);
-        risky += sc.level[b] == labelCode(TraversabilityLevel::Risky);
-      }
+  void printSummary(const PredictionsOutput& pred, const RunSummary& sum, double k) const {
+    const int64_t obstacles = pred.obstacles, unknown = pred.unknown, beams = pred.beams, risky = pred.risky;
     if (json_) {
       JsonWriter j;
       j.beginObject()
           .field("out", out_)
           .field("method", method_)
           .field("k", k)
-          .field("scans", pred.scans.size())
+          .field("scans", pred.scans)
           .field("beams", beams)
           .field("obstacle", obstacles)
           .field("unknown", unknown)
@@ -265,7 +295,7 @@ class ClassifyCommand : public Command {
           .field("cloud_risky_points", terrain_input_ ? terrain_input_->stats().risky_points : 0)
           .field("map_out", map_out_)
           .field("time_per_scan_ms",
-                 pred.scans.empty() ? 0.0 : 1e3 * sum.run_seconds / static_cast<double>(pred.scans.size()));
+                 pred.scans == 0 ? 0.0 : 1e3 * sum.run_seconds / static_cast<double>(pred.scans));
       if (!in_.bag.empty()) writePipelineFaults(j, sum.pipeline);  // datasets have no pipeline stats
       j.key("health").beginArray();
       for (size_t m = 0; m < sum.health.size(); ++m)
@@ -278,11 +308,11 @@ class ClassifyCommand : public Command {
       j.endArray().endObject();
       std::cout << j.str() << "\n";
     } else {
-      std::cout << "classify: " << pred.scans.size() << " scans, " << beams << " beams: " << obstacles
+      std::cout << "classify: " << pred.scans << " scans, " << beams << " beams: " << obstacles
                 << " obstacle, " << unknown << " unknown, " << risky << " risky -> " << out_ << "\n";
-      if (!pred.scans.empty())
+      if (pred.scans > 0)
         std::cout
-            << "  " << messageText(1e3 * sum.run_seconds / static_cast<double>(pred.scans.size()))
+            << "  " << messageText(1e3 * sum.run_seconds / static_cast<double>(pred.scans))
             << " ms per scan (wall clock of the replay: reading, classifying, the grid and its outputs)\n";
       if (sum.rejected_scans > 0)
         std::cout << "  " << sum.rejected_scans << " scans could not be binned (another beam count or angle "
@@ -381,7 +411,7 @@ class ClassifyCommand : public Command {
   }
 
   Status classifyBag(const LoadedInputs& inputs, std::unique_ptr<BeamClassifier> beams,
-                     const ClassifierParams& params, Predictions& pred, RunSummary& sum) {
+                     const ClassifierParams& params, PredictionsOutput& pred, RunSummary& sum) {
     SensorLogTopics topics = in_.topics();
     if (terrain_input_) topics.cloud = cloud_topic_;
     auto replay = BagReplay::open(in_.bag, topics);
@@ -423,8 +453,6 @@ class ClassifyCommand : public Command {
           terrain_input_->onCloud(cloud, log_time_ns, classifier);
       });
     pred.beam_count = inputs.sensor.beamCount();
-    pred.has_sigma_h = true;
-    pred.has_level = true;
     pred.meta["input"] = in_.bag;
     // Health while driving: footprint beams labelled obstacle (svdd: the collector needs the features).
     std::optional<FootprintHealth> health;
@@ -449,7 +477,7 @@ class ClassifyCommand : public Command {
     const auto start = std::chrono::steady_clock::now();
     Status s =
         (*replay)->run(classifier, [&](const ScanResult& r, const BeamDecisions& d, const SensorLogEvent&) {
-          addScan(pred, r, d, heightNoiseRangeSigma(inputs));
+          if (Status a = pred.add(r, d, heightNoiseRangeSigma(inputs)); !a) return a;
           if (health) health->addScan(r, d);
           return session ? session->emitScan(r, d) : Status::ok();
         });
@@ -472,7 +500,7 @@ class ClassifyCommand : public Command {
   }
 
   Status classifyDataset(const LoadedInputs& inputs, BeamClassifier& classifier, const LevelParams& levels,
-                         Predictions& pred, RunSummary& sum) {
+                         PredictionsOutput& pred, RunSummary& sum) {
     const bool casia = !casia_.empty();
     const std::string dir = casia ? casia_ : kitti_;
     // Dataset points are in the sensor frame; the sensor description's mount puts them on the road.
@@ -480,8 +508,6 @@ class ClassifyCommand : public Command {
         DatasetReplay::open(dir, casia ? "casia" : "semantickitti", inputs.sensor.mount(), inputs.config);
     if (!replay) return replay.status();
     pred.beam_count = (*replay)->sensor().beamCount();
-    pred.has_sigma_h = true;
-    pred.has_level = true;
     pred.meta["input"] = dir;
     Progress progress("classify", static_cast<int64_t>((*replay)->dataset().frames().size()));
     (*replay)->onProgress([&](int64_t done, int64_t) { progress.update(done); });
@@ -491,8 +517,7 @@ class ClassifyCommand : public Command {
         [&](const ScanResult& r, const DatasetScanLine&) {
           classifier.classify(r, d);
           assignLevels(d, levels);
-          addScan(pred, r, d, heightNoiseRangeSigma(inputs));
-          return Status::ok();
+          return pred.add(r, d, heightNoiseRangeSigma(inputs));
         },
         false);
     sum.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -161,7 +161,15 @@ Status saveFeatureConfig(const std::string& path, const FeatureConfig& config) {
 }
 
 std::string featureConfigHash(const FeatureConfig& config) {
-  return contentHash(formatFeatureConfig(config));
+  std::string text = formatFeatureConfig(config);
+  // gp.beam_noise came after boundaries were trained without it, which is beam_noise false: that value hashes
+  // as the key's absence, so those boundaries and samples still load under a config that sets it false (and
+  // are refused under the default true, whose features differ).
+  if (!config.gp.beam_noise) {
+    const std::string line = "  beam_noise: false\n";
+    if (const size_t at = text.find(line); at != std::string::npos) text.erase(at, line.size());
+  }
+  return contentHash(text);
 }
 
 }  // namespace tread

@@ -75,6 +75,12 @@ bool GroundSurfaceGp::guarded(int block, int target, int side) const {
   return false;
 }
 
+void GroundSurfaceGp::setExtraVariance(std::span<const double> variance) {
+  extra_var_.resize(variance.size());
+  for (size_t i = 0; i < variance.size(); ++i)
+    extra_var_[i] = std::isfinite(variance[i]) && variance[i] > 0.0 ? variance[i] : 0.0;
+}
+
 bool GroundSurfaceGp::predictFast(std::span<const Eigen::Vector3d> p, std::span<const double> s,
                                   std::span<const uint8_t> ground, const Eigen::Vector3d& plane,
                                   std::span<double> mean, int side) {
@@ -123,7 +129,7 @@ void GroundSurfaceGp::extendSequence(std::span<const Eigen::Vector3d> p, std::sp
     eblock_.push_back(block_[i] + block_shift + pad_);
     eorig_.push_back(static_cast<int>(i));
     eground_.push_back(ground[i]);
-    esqrt_weight_.push_back(weighted && extra_var_[i] > 0.0 ? std::sqrt(sn2 / (sn2 + extra_var_[i])) : 1.0);
+    esqrt_weight_.push_back(weighted ? std::sqrt(sn2 / (sn2 + extra_var_[i])) : 1.0);
   };
   if (pad_ > 0)
     for (size_t i = 0; i < n; ++i)
@@ -225,8 +231,8 @@ void GroundSurfaceGp::layoutBlockGrams() {
   if (gvec_.size() < vtotal) gvec_.resize(vtotal);
 }
 
-// Block b's Gram sums over its ground points: sum k k^T (lower triangle) and sum k y (every point of a block
-// shares the block's band).
+// Block b's Gram sums over its ground points: sum w k k^T (lower triangle) and sum w k y, w = sn^2 / (sn^2 +
+// the point's own variance), 1 without it (every point of a block shares the block's band).
 void GroundSurfaceGp::sumBlockGram(int b) {
   if (block_ground_[static_cast<size_t>(b)] == 0) return;
   const auto w = static_cast<Eigen::Index>(bandHi(b) - bandLo(b));
@@ -342,8 +348,9 @@ void GroundSurfaceGp::slideGuardedWindow(int b, int side) {
   moveRun(right_, side < 0 ? std::min(neb, b + k + 1) : std::min(neb, b + gb_ + 1), std::min(neb, b + k + 1));
 }
 
-// The DTC / projected-process system of the band [u0, u0 + m): a_ = sn^2 K_uu + K_ud K_du (lower triangle
-// only, jitter on the diagonal) and w_ = K_ud y, from the accumulated sums of the window's blocks.
+// The DTC / projected-process system of the band [u0, u0 + m): a_ = sn^2 K_uu + K_ud W K_du (lower triangle
+// only, jitter on the diagonal) and w_ = K_ud W y, W the points' weights (sumBlockGram), from the accumulated
+// sums of the window's blocks.
 void GroundSurfaceGp::assembleDtcSystem(int u0, int m) {
   if (a_.size() < static_cast<size_t>(m * m)) a_.resize(static_cast<size_t>(m * m));
   if (w_.size() < static_cast<size_t>(m)) w_.resize(static_cast<size_t>(m));
@@ -359,8 +366,8 @@ void GroundSurfaceGp::assembleDtcSystem(int u0, int m) {
   Eigen::Map<Eigen::VectorXd>(w_.data(), m) = Eigen::Map<const Eigen::VectorXd>(accv_.data() + u0, m);
 }
 
-// The guarded mean at block b's points, mu(x) = k_u(x)^T (sn^2 K_uu + K_ud K_du)^-1 K_ud y; the plane where
-// the window has no ground or the system is not positive definite.
+// The guarded mean at block b's points, mu(x) = k_u(x)^T (sn^2 K_uu + K_ud W K_du)^-1 K_ud W y; the plane
+// where the window has no ground or the system is not positive definite.
 void GroundSurfaceGp::predictBlock(int b, std::span<const Eigen::Vector3d> p, const Eigen::Vector3d& plane,
                                    std::span<double> mean) {
   if (used_ground_ <= 0) {
@@ -410,7 +417,7 @@ bool GroundSurfaceGp::predictExact(std::span<const Eigen::Vector3d> p, std::span
     if (!ground[i]) continue;
     xy_.emplace_back(p[i].x(), p[i].y());
     z_.push_back(p[i].z() - planeAt(plane, p[i]));
-    ground_var_.push_back(weighted ? std::max(extra_var_[i], 0.0) : 0.0);
+    ground_var_.push_back(weighted ? extra_var_[i] : 0.0);
     ground_index_.push_back(static_cast<int>(i));
   }
   if (!exact_.fit(xy_, z_, 0.0, ground_var_)) return false;

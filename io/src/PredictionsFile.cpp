@@ -15,55 +15,73 @@ int Predictions::find(int64_t stamp_ns) const {
   return it == by_stamp.end() ? -1 : it->second;
 }
 
-Status writePredictions(const std::string& path, const Predictions& predictions) {
+Expected<PredictionsFileWriter> PredictionsFileWriter::create(const std::string& path, int beam_count,
+                                                              const std::map<std::string, std::string>& meta,
+                                                              bool has_sigma_h, bool has_level) {
+  if (beam_count < 1)
+    return Status::badInput(path + ": predictions need at least one beam per scan, got " +
+                            std::to_string(beam_count));
   BeamTableHeader header;
   header.kind = "predictions";
-  header.beam_count = predictions.beam_count;
+  header.beam_count = beam_count;
   header.columns = {{"label", BeamColumnType::U8}, {"score", BeamColumnType::F32}};
-  if (predictions.has_sigma_h) header.columns.push_back({"sigma_h", BeamColumnType::F32});
-  const int level_col = static_cast<int>(header.columns.size());
-  if (predictions.has_level) header.columns.push_back({"level", BeamColumnType::U8});
-  header.meta = predictions.meta;
-  std::map<int64_t, int> seen;
-  for (size_t k = 0; k < predictions.scans.size(); ++k) {
-    const auto& s = predictions.scans[k];
-    const std::string where =
-        path + ": scan " + std::to_string(k) + " (stamp " + std::to_string(s.stamp_ns) + ")";
-    if (static_cast<int>(s.label.size()) != predictions.beam_count ||
-        static_cast<int>(s.score.size()) != predictions.beam_count)
-      return Status::badInput(where + ": " + std::to_string(s.label.size()) + " labels and " +
-                              std::to_string(s.score.size()) + " scores, expected " +
-                              std::to_string(predictions.beam_count));
-    if (predictions.has_sigma_h && static_cast<int>(s.sigma_h.size()) != predictions.beam_count)
-      return Status::badInput(where + ": " + std::to_string(s.sigma_h.size()) + " sigma_h values, expected " +
-                              std::to_string(predictions.beam_count));
-    if (predictions.has_level && static_cast<int>(s.level.size()) != predictions.beam_count)
-      return Status::badInput(where + ": " + std::to_string(s.level.size()) + " levels, expected " +
-                              std::to_string(predictions.beam_count));
-    for (size_t i = 0; i < s.label.size(); ++i)
-      if (s.label[i] > kMaxLabel)
-        return Status::badInput(where + ": beam " + std::to_string(i) + ": label " +
-                                std::to_string(s.label[i]) + " is not 0, 1 or 2");
-    for (size_t i = 0; predictions.has_level && i < s.level.size(); ++i)
-      if (s.level[i] > kMaxLevel)
-        return Status::badInput(where + ": beam " + std::to_string(i) + ": level " +
-                                std::to_string(s.level[i]) + " is not 0, 1, 2 or 3");
-    if (!seen.emplace(s.stamp_ns, static_cast<int>(k)).second)
-      return Status::badInput(where + ": duplicate stamp");
-  }
+  if (has_sigma_h) header.columns.push_back({"sigma_h", BeamColumnType::F32});
+  if (has_level) header.columns.push_back({"level", BeamColumnType::U8});
+  header.meta = meta;
   auto writer = BeamTableWriter::create(path, header);
   if (!writer) return writer.status();
-  BeamTableRecord record;
-  record.columns.resize(header.columns.size());
-  for (const auto& s : predictions.scans) {
-    record.stamp_ns = s.stamp_ns;
-    record.columns[0].assign(s.label.begin(), s.label.end());
-    record.columns[1] = s.score;
-    if (predictions.has_sigma_h) record.columns[2] = s.sigma_h;
-    if (predictions.has_level)
-      record.columns[static_cast<size_t>(level_col)].assign(s.level.begin(), s.level.end());
-    if (Status st = writer->append(record); !st.isOk()) return st;
-  }
+  PredictionsFileWriter w;
+  w.path_ = path;
+  w.beam_count_ = beam_count;
+  w.has_sigma_h_ = has_sigma_h;
+  w.has_level_ = has_level;
+  w.writer_ = std::move(*writer);
+  w.record_.columns.resize(header.columns.size());
+  return w;
+}
+
+Status PredictionsFileWriter::append(const PredictionScan& s) {
+  const std::string where =
+      path_ + ": scan " + std::to_string(scans_) + " (stamp " + std::to_string(s.stamp_ns) + ")";
+  const auto n = static_cast<size_t>(beam_count_);
+  if (s.label.size() != n || s.score.size() != n)
+    return Status::badInput(where + ": " + std::to_string(s.label.size()) + " labels and " +
+                            std::to_string(s.score.size()) + " scores, expected " + std::to_string(n));
+  if (has_sigma_h_ && s.sigma_h.size() != n)
+    return Status::badInput(where + ": " + std::to_string(s.sigma_h.size()) + " sigma_h values, expected " +
+                            std::to_string(n));
+  if (has_level_ && s.level.size() != n)
+    return Status::badInput(where + ": " + std::to_string(s.level.size()) + " levels, expected " +
+                            std::to_string(n));
+  for (size_t i = 0; i < n; ++i)
+    if (s.label[i] > kMaxLabel)
+      return Status::badInput(where + ": beam " + std::to_string(i) + ": label " +
+                              std::to_string(s.label[i]) + " is not 0, 1 or 2");
+  for (size_t i = 0; has_level_ && i < n; ++i)
+    if (s.level[i] > kMaxLevel)
+      return Status::badInput(where + ": beam " + std::to_string(i) + ": level " +
+                              std::to_string(s.level[i]) + " is not 0, 1, 2 or 3");
+  if (!stamps_.insert(s.stamp_ns).second) return Status::badInput(where + ": duplicate stamp");
+  record_.stamp_ns = s.stamp_ns;
+  record_.columns[0].assign(s.label.begin(), s.label.end());
+  record_.columns[1] = s.score;
+  if (has_sigma_h_) record_.columns[2] = s.sigma_h;
+  if (has_level_) record_.columns.back().assign(s.level.begin(), s.level.end());
+  if (Status st = writer_.append(record_); !st.isOk()) return st;
+  ++scans_;
+  return Status::ok();
+}
+
+Status PredictionsFileWriter::close() {
+  return writer_.close();
+}
+
+Status writePredictions(const std::string& path, const Predictions& predictions) {
+  auto writer = PredictionsFileWriter::create(path, predictions.beam_count, predictions.meta,
+                                              predictions.has_sigma_h, predictions.has_level);
+  if (!writer) return writer.status();
+  for (const auto& s : predictions.scans)
+    if (Status st = writer->append(s); !st.isOk()) return st;
   return writer->close();
 }
 

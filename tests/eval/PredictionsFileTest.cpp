@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 
@@ -67,6 +69,47 @@ TEST(PredictionsFile, RejectsBadShapesAndLeavesNothing) {
   p.scans[1].stamp_ns = p.scans[0].stamp_ns;
   EXPECT_NE(writePredictions(path, p).message().find("duplicate"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+TEST(PredictionsFile, TheStreamingWriterAppearsOnlyOnCloseWithTheSameBytes) {
+  // tread classify writes scan by scan: the file is the one writePredictions makes from the same scans, it is
+  // not at its path before close(), and a writer dropped without close() (a failed run) leaves nothing.
+  test::TempDir tmp;
+  Predictions p = test::smallPredictions(3, {0, 1, 2, 0}, {0.5f, -0.25f, NAN, 2.0f}, "svdd");
+  p.has_sigma_h = p.has_level = true;
+  for (auto& sc : p.scans) {
+    sc.sigma_h = {0.01f, 0.002f, NAN, 0.0094f};
+    sc.level = {0, 1, 3, 2};
+  }
+  const auto whole = (tmp / "whole.tbt").string(), streamed = (tmp / "streamed.tbt").string();
+  ASSERT_TRUE(writePredictions(whole, p).isOk());
+  {
+    auto w = PredictionsFileWriter::create(streamed, 4, p.meta, true, true);
+    ASSERT_TRUE(w) << w.status().message();
+    for (const auto& sc : p.scans) ASSERT_TRUE(w->append(sc).isOk());
+    EXPECT_EQ(w->scans(), 3);
+    EXPECT_FALSE(std::filesystem::exists(streamed));
+    ASSERT_TRUE(w->close().isOk());
+  }
+  std::ifstream a(whole, std::ios::binary), b(streamed, std::ios::binary);
+  const std::string ta((std::istreambuf_iterator<char>(a)), {}), tb((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_EQ(ta, tb);
+  const auto dropped = (tmp / "dropped.tbt").string();
+  {
+    auto w = PredictionsFileWriter::create(dropped, 4, p.meta, true, true);
+    ASSERT_TRUE(w);
+    ASSERT_TRUE(w->append(p.scans[0]).isOk());
+    const Status again = w->append(p.scans[0]);
+    EXPECT_EQ(again.code(), StatusCode::BadInput);
+    EXPECT_NE(again.message().find("duplicate"), std::string::npos) << again.message();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dropped));
+  // No temporary left behind either: the folder holds the two finished files only.
+  EXPECT_EQ(
+      std::distance(std::filesystem::directory_iterator(tmp.path()), std::filesystem::directory_iterator{}),
+      2);
+  EXPECT_EQ(PredictionsFileWriter::create((tmp / "z.tbt").string(), 0, {}, false, false).status().code(),
+            StatusCode::BadInput);
 }
 
 TEST(PredictionsFile, ReadRejectsOtherTables) {

@@ -8,6 +8,7 @@
 
 #include "../common/TestData.hpp"
 #include "../common/YamlMutation.hpp"
+#include "tread/io/ContentHash.hpp"
 
 namespace tread {
 namespace {
@@ -25,6 +26,7 @@ TEST(FeatureConfigFile, SaveThenLoadGivesBackEveryKey) {
   c.gp.hyper = {0.031, 0.42, 0.0041};
   c.gp.prior = SurfacePrior::Plane;
   c.gp.one_sided = true;
+  c.gp.beam_noise = false;
   c.gp.guard_radius = 0.6;
   c.gp.guard_blocks = 3;
   c.gp.window_length = 4.5;
@@ -56,6 +58,7 @@ TEST(FeatureConfigFile, SaveThenLoadGivesBackEveryKey) {
   EXPECT_DOUBLE_EQ(l->gp.hyper.noise_sigma, 0.0041);
   EXPECT_EQ(l->gp.prior, SurfacePrior::Plane);
   EXPECT_TRUE(l->gp.one_sided);
+  EXPECT_FALSE(l->gp.beam_noise);
   EXPECT_DOUBLE_EQ(l->gp.guard_radius, 0.6);
   EXPECT_EQ(l->gp.guard_blocks, 3);
   EXPECT_DOUBLE_EQ(l->gp.window_length, 4.5);
@@ -80,6 +83,19 @@ TEST(FeatureConfigFile, TheShippedConfigLoadsAndEqualsTheDefaults) {
   EXPECT_EQ(ta, tb);
   EXPECT_NE(ta.find("guard_blocks: 1"), std::string::npos);
   EXPECT_NE(ta.find("radius: wheel_radius"), std::string::npos);
+}
+
+TEST(FeatureConfigFile, BeamNoiseOffHashesAsTheConfigBeforeTheKeyExisted) {
+  // Boundaries trained before gp.beam_noise hashed a text without the key, and computed their features with
+  // sn alone: beam_noise false must give that hash, beam_noise true another.
+  FeatureConfig off;
+  off.gp.beam_noise = false;
+  std::string before = formatFeatureConfig(off);
+  const std::string line = "  beam_noise: false\n";
+  ASSERT_NE(before.find(line), std::string::npos);
+  before.erase(before.find(line), line.size());
+  EXPECT_EQ(featureConfigHash(off), contentHash(before));
+  EXPECT_NE(featureConfigHash(FeatureConfig{}), featureConfigHash(off));
 }
 
 TEST(FeatureConfigFile, StepRadiusIsTheRobotsWheelRadiusOrANumber) {

@@ -97,6 +97,8 @@ TEST(GroundSurfaceGp, BeamNoiseAveragesANoisyClusterInsteadOfFollowingIt) {
 // The exact GP on an 1,800-beam ring is ~2 GFLOP: too slow under the sanitizers.
 TEST(GroundSurfaceGp, FastMatchesExactWithinOneMillimetreOnTheRingBenchmarkScan) {
   EXPECT_LE(maxFastExactDifference("vlp16_ring"), 1e-3);
+  // The closed ring's padded copies take their original point's weight.
+  EXPECT_LE(maxFastExactDifference("vlp16_ring", true), 1e-3);
 }
 #endif
 

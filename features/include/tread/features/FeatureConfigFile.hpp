@@ -23,7 +23,9 @@ Status saveFeatureConfig(const std::string& path, const FeatureConfig& config);
 /// The features.yaml text of a configuration, every key (what saveFeatureConfig writes).
 std::string formatFeatureConfig(const FeatureConfig& config);
 /// contentHash of formatFeatureConfig: samples and boundaries record it, so that features computed with
-/// different parameters are never mixed (doc/svdd.md).
+/// different parameters are never mixed (doc/svdd.md). `gp.beam_noise: false` hashes as the key's absence
+/// (the behaviour before the key existed), so boundaries trained before it load under a config that sets it
+/// false.
 std::string featureConfigHash(const FeatureConfig& config);
 
 }  // namespace tread

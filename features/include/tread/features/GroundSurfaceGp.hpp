@@ -58,9 +58,8 @@ class GroundSurfaceGp {
   /// Per-point observation variance beyond sn^2 (the beam's own height noise) for the next predictions: one
   /// value per point of the calls that follow, or empty for sn^2 alone. A point of variance sn^2 + v weighs
   /// sn^2 / (sn^2 + v) of a point of variance sn^2 in the DTC system (heteroscedastic GP regression).
-  void setExtraVariance(std::span<const double> variance) {
-    extra_var_.assign(variance.begin(), variance.end());
-  }
+  /// A value that is not finite and >= 0 counts as 0 (sn^2 alone), the same in both paths.
+  void setExtraVariance(std::span<const double> variance);
 
   /// Guard block length used in the last call [m].
   double blockLength() const { return block_length_; }

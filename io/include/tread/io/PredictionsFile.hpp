@@ -12,11 +12,13 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "tread/core/Labels.hpp"
 #include "tread/core/Status.hpp"
+#include "tread/io/BeamTableFile.hpp"
 
 namespace tread {
 
@@ -42,7 +44,40 @@ struct Predictions {
   int find(int64_t stamp_ns) const;
 };
 
-/// Writes predictions atomically (nothing appears at the path on failure).
+/// Writes a predictions file scan by scan, so that a long run holds no scan in memory (`tread classify` on a
+/// 10-minute bag would otherwise keep about 13 bytes per beam until the end). The file appears at its path
+/// only on close(): a failed or abandoned writer leaves nothing there.
+class PredictionsFileWriter {
+ public:
+  PredictionsFileWriter() = default;
+
+  /// @param path target file. @param beam_count bins per scan (> 0). @param meta header provenance.
+  /// @param has_sigma_h, has_level whether every scan carries the optional column.
+  /// @return BadInput for a beam_count below 1; IoError if the folder does not exist or the file cannot be
+  /// created.
+  [[nodiscard]] static Expected<PredictionsFileWriter> create(const std::string& path, int beam_count,
+                                                              const std::map<std::string, std::string>& meta,
+                                                              bool has_sigma_h, bool has_level);
+  /// @return BadInput naming the file, the scan and its stamp for a wrong size, a label above 2, a level
+  /// above 3 or a stamp already appended; IoError on write failure.
+  [[nodiscard]] Status append(const PredictionScan& scan);
+  /// Flushes and renames into place. @return IoError naming the file on failure (nothing at the path then).
+  [[nodiscard]] Status close();
+  /// Scans appended so far.
+  int64_t scans() const { return scans_; }
+
+ private:
+  std::string path_;
+  int beam_count_ = 0;
+  bool has_sigma_h_ = false, has_level_ = false;
+  BeamTableWriter writer_;
+  BeamTableRecord record_;
+  std::set<int64_t> stamps_;
+  int64_t scans_ = 0;
+};
+
+/// Writes predictions atomically (nothing appears at the path on failure): a PredictionsFileWriter fed every
+/// scan.
 /// @param path target file. @param predictions scans whose label/score sizes equal beam_count.
 /// @return BadInput naming the scan for a wrong size, a label above 2 or a duplicate stamp; IoError on write
 /// failure.

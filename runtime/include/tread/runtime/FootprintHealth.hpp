@@ -17,7 +17,15 @@ namespace tread {
 
 /// The footprint rule and the alarm of the health monitor.
 struct FootprintHealthParams {
-  FootprintCollectorConfig footprint;  ///< the footprint rule of `tread collect` (footprint, margin, horizon)
+  /// The footprint rule of `tread collect` (footprint, margin, horizon), with at most 200,000 pending points
+  /// instead of collect's million: a robot moving at all covers or expires its beams within the horizon (an
+  /// LMS-111 at 50 Hz driving 3 m at 1.2 m/s leaves about 70,000), so only a robot standing still reaches the
+  /// cap, and its beams would never be covered; the million would hold about 90 MB of a run for nothing.
+  FootprintCollectorConfig footprint = [] {
+    FootprintCollectorConfig c;
+    c.max_pending = 200'000;
+    return c;
+  }();
   /// The recent rate is an exponential average over about this many footprint beams of a material.
   double window_beams = 2000.0;
   int64_t min_beams = 500;   ///< no alarm before a material has this many footprint beams
