@@ -79,25 +79,30 @@ TEST(SquaredExponentialGp, LeaveOutMeansEqualARefitWithoutThosePoints) {
   for (size_t i = 0; i < q.size(); ++i) EXPECT_NEAR(out[i], sub.mean(q[i]), 1e-9);
 }
 
-TEST(SquaredExponentialGp, GradientMatchesFiniteDifferences) {
-  const Data d = sample(20, 3);
-  const GpHyperparameters h{0.03, 0.4, 0.004};
+/// The analytic gradient of the log marginal likelihood with respect to (log sf, log l, log sn) against central
+/// differences, with each point's extra variance v (empty: sn alone).
+void expectGradientMatchesFiniteDifferences(const Data& d, const GpHyperparameters& h,
+                                            const std::vector<double>& v = {}) {
   SquaredExponentialGp gp(h);
-  ASSERT_TRUE(gp.fit(d.x, d.z, 0.1));
+  ASSERT_TRUE(gp.fit(d.x, d.z, 0.1, v));
   const Eigen::Vector3d g = gp.logMarginalLikelihoodGradient();
   const double eps = 1e-5;
   for (int k = 0; k < 3; ++k) {
     double lp = 0.0, lm = 0.0;
     for (int sgn : {1, -1}) {
       GpHyperparameters hh = h;
-      double* v = k == 0 ? &hh.signal_sigma : k == 1 ? &hh.length_scale : &hh.noise_sigma;
-      *v *= std::exp(sgn * eps);
+      double* p = k == 0 ? &hh.signal_sigma : k == 1 ? &hh.length_scale : &hh.noise_sigma;
+      *p *= std::exp(sgn * eps);
       SquaredExponentialGp g2(hh);
-      ASSERT_TRUE(g2.fit(d.x, d.z, 0.1));
+      ASSERT_TRUE(g2.fit(d.x, d.z, 0.1, v));
       (sgn > 0 ? lp : lm) = g2.logMarginalLikelihood();
     }
     EXPECT_NEAR(g(k), (lp - lm) / (2 * eps), 1e-4 * std::max(1.0, std::abs(g(k))));
   }
+}
+
+TEST(SquaredExponentialGp, GradientMatchesFiniteDifferences) {
+  expectGradientMatchesFiniteDifferences(sample(20, 3), {0.03, 0.4, 0.004});
 }
 
 TEST(SquaredExponentialGp, PerPointNoiseMatchesTheDirectFormulaAndItsGradient) {
@@ -125,20 +130,7 @@ TEST(SquaredExponentialGp, PerPointNoiseMatchesTheDirectFormulaAndItsGradient) {
   SquaredExponentialGp plain(h);
   ASSERT_TRUE(plain.fit(d.x, d.z, 0.1));
   EXPECT_GT(std::abs(plain.mean(q) - gp.mean(q)), 1e-6);  // the noise changed something
-  const Eigen::Vector3d g = gp.logMarginalLikelihoodGradient();
-  const double eps = 1e-5;
-  for (int c = 0; c < 3; ++c) {
-    double lp = 0.0, lm = 0.0;
-    for (int sgn : {1, -1}) {
-      GpHyperparameters hh = h;
-      double* p = c == 0 ? &hh.signal_sigma : c == 1 ? &hh.length_scale : &hh.noise_sigma;
-      *p *= std::exp(sgn * eps);
-      SquaredExponentialGp g2(hh);
-      ASSERT_TRUE(g2.fit(d.x, d.z, 0.1, v));
-      (sgn > 0 ? lp : lm) = g2.logMarginalLikelihood();
-    }
-    EXPECT_NEAR(g(c), (lp - lm) / (2 * eps), 1e-4 * std::max(1.0, std::abs(g(c))));
-  }
+  expectGradientMatchesFiniteDifferences(d, h, v);
 }
 
 TEST(SquaredExponentialGp, EmptyOrMismatchedInputIsRefused) {

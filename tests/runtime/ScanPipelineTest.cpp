@@ -44,6 +44,15 @@ std::vector<SimulatedFrame> simulate(const Scene& scene, uint64_t seed) {
   return frames;
 }
 
+/// The shipped indoor hall, cut to `duration` seconds.
+Scene hallScene(double duration) {
+  auto scene = loadScene(std::string(TREAD_SOURCE_DIR) + "/data/scenes/indoor_hall.yaml");
+  EXPECT_TRUE(scene) << scene.status().message();
+  Scene s = scene ? *scene : Scene{};
+  s.duration = duration;
+  return s;
+}
+
 /// Feeds one frame as a bag replay does: odometry and IMU, then the scan.
 Status feed(ScanPipeline& p, const SimulatedFrame& f, ScanResult& out) {
   p.onOdometry(toOdometrySample(f.odom));
@@ -123,12 +132,10 @@ TEST(ScanPipeline, DeskewPutsTurningBeamsWhereTheTruthHitsAre) {
 }
 
 TEST(ScanPipeline, TwoPipelinesInParallelThreadsMatchASerialRun) {
-  auto scene = loadScene(std::string(TREAD_SOURCE_DIR) + "/data/scenes/indoor_hall.yaml");
-  ASSERT_TRUE(scene) << scene.status().message();
-  scene->duration = 6.0;
-  const auto frames = simulate(*scene, 11);
+  const Scene scene = hallScene(6.0);
+  const auto frames = simulate(scene, 11);
   ASSERT_GT(frames.size(), 40u);
-  Simulator sim(*scene, 11);
+  Simulator sim(scene, 11);
   auto runAll = [&](std::vector<ScanResult>& out) {
     ScanPipeline p(sim.sensor(), ScanPipelineConfig{});
     out.assign(frames.size(), ScanResult{});
@@ -540,12 +547,10 @@ TEST(ScanPipeline, SelfMaskMarksBodyBeamsInvalidWithTheirOwnReason) {
 TEST(ScanPipeline, TheGroundGpIsGivenEachBeamsHeightNoise) {
   // gp.beam_noise: the pipeline hands the extractor each bin's |d_z| and the sensor's range noise, so its
   // residuals equal an extractor told the same, and differ from a pipeline with the option off.
-  auto scene = loadScene(std::string(TREAD_SOURCE_DIR) + "/data/scenes/indoor_hall.yaml");
-  ASSERT_TRUE(scene) << scene.status().message();
-  scene->duration = 1.0;
-  const auto frames = simulate(*scene, 12);
+  const Scene scene = hallScene(1.0);
+  const auto frames = simulate(scene, 12);
   ASSERT_GT(frames.size(), 5u);
-  Simulator sim(*scene, 12);
+  Simulator sim(scene, 12);
   ScanPipelineConfig on, off;
   off.features.gp.beam_noise = false;
   ASSERT_TRUE(on.features.gp.beam_noise);
