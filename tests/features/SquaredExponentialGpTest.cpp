@@ -79,8 +79,8 @@ TEST(SquaredExponentialGp, LeaveOutMeansEqualARefitWithoutThosePoints) {
   for (size_t i = 0; i < q.size(); ++i) EXPECT_NEAR(out[i], sub.mean(q[i]), 1e-9);
 }
 
-/// The analytic gradient of the log marginal likelihood with respect to (log sf, log l, log sn) against central
-/// differences, with each point's extra variance v (empty: sn alone).
+/// The analytic gradient of the log marginal likelihood with respect to (log sf, log l, log sn) against
+/// central differences, with each point's extra variance v (empty: sn alone).
 void expectGradientMatchesFiniteDifferences(const Data& d, const GpHyperparameters& h,
                                             const std::vector<double>& v = {}) {
   SquaredExponentialGp gp(h);
