@@ -267,6 +267,7 @@ class ClassifyCommand : public Command {
     int64_t rejected_scans = 0, drops = 0, grid_messages = 0;
     double run_seconds = 0.0;  ///< wall time of the replay: reading, classifying, the grid and its outputs
     std::vector<MaterialHealth> health;  ///< per material of the source (svdd bag runs)
+    int64_t health_refused = 0;          ///< beams the health's full pending store refused
     PipelineStats pipeline;              ///< bag runs: the faults the pipeline counted
   };
 
@@ -297,6 +298,7 @@ class ClassifyCommand : public Command {
           .field("time_per_scan_ms",
                  pred.scans == 0 ? 0.0 : 1e3 * sum.run_seconds / static_cast<double>(pred.scans));
       if (!in_.bag.empty()) writePipelineFaults(j, sum.pipeline);  // datasets have no pipeline stats
+      if (svdd_ && !in_.bag.empty()) j.field("health_refused_beams", sum.health_refused);
       j.key("health").beginArray();
       for (size_t m = 0; m < sum.health.size(); ++m)
         j.beginObject()
@@ -335,6 +337,11 @@ class ClassifyCommand : public Command {
                     << " of " << sum.health[m].footprint_beams
                     << " footprint beams (driven over later) labelled obstacle ("
                     << messageText(100.0 * sum.health[m].rate()) << " %)\n";
+      if (sum.health_refused > 0)
+        std::cout
+            << "  health: " << sum.health_refused
+            << " beams not watched (the store of beams the robot may still drive over was full: it stood or "
+               "crawled)\n";
       if (!map_out_.empty())
         std::cout << "  grid: " << sum.grid_messages << " OccupancyGrid messages, " << sum.drops
                   << " drop points -> " << map_out_ << "/{classified/, map.pgm, map.yaml, overview.png}\n";
@@ -486,7 +493,10 @@ class ClassifyCommand : public Command {
     if (!s) return s;
     sum.rejected_scans = classifier.stats().rejected_scans;
     sum.pipeline = classifier.pipeline().stats();
-    if (health) sum.health = health->byMaterial();
+    if (health) {
+      sum.health = health->byMaterial();
+      sum.health_refused = health->refusedAtCapacity();
+    }
     sum.drops = classifier.stats().drops;
     if (svdd_) {
       for (int64_t n : svdd_->borrowedBeams()) borrowed_beams_ += n;

@@ -65,7 +65,12 @@ void FootprintCollector::addScan(const ScanResult& r, uint32_t source) {
     ++stats_.beams_hit;
     if (queue_.size() >= config_.max_pending) {
       expire(-std::numeric_limits<double>::infinity());  // collected ones first
-      if (queue_.size() >= config_.max_pending) stats_.dropped_capacity += dropFront();
+      // Still full: refuse the new point, not the oldest. The oldest were seen farthest back along the path,
+      // so they are the next to be driven over; dropping them would lose every sample of a slow drive.
+      if (queue_.size() >= config_.max_pending) {
+        ++stats_.dropped_capacity;
+        continue;
+      }
     }
     Pending q;
     Sample& s = q.sample;

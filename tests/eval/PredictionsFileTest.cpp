@@ -81,8 +81,25 @@ TEST(PredictionsFile, TheStreamingWriterAppearsOnlyOnCloseWithTheSameBytes) {
     sc.sigma_h = {0.01f, 0.002f, NAN, 0.0094f};
     sc.level = {0, 1, 3, 2};
   }
+  // The expected file is the plain beam table of doc/eval.md, written by the generic writer, not by the code
+  // under test.
+  BeamTable table;
+  table.header.kind = "predictions";
+  table.header.beam_count = 4;
+  table.header.columns = {{"label", BeamColumnType::U8},
+                          {"score", BeamColumnType::F32},
+                          {"sigma_h", BeamColumnType::F32},
+                          {"level", BeamColumnType::U8}};
+  table.header.meta = p.meta;
+  for (const auto& sc : p.scans) {
+    BeamTableRecord r;
+    r.stamp_ns = sc.stamp_ns;
+    r.columns = {std::vector<float>(sc.label.begin(), sc.label.end()), sc.score, sc.sigma_h,
+                 std::vector<float>(sc.level.begin(), sc.level.end())};
+    table.records.push_back(r);
+  }
   const auto whole = (tmp / "whole.tbt").string(), streamed = (tmp / "streamed.tbt").string();
-  ASSERT_TRUE(writePredictions(whole, p).isOk());
+  ASSERT_TRUE(writeBeamTable(whole, table).isOk());
   {
     auto w = PredictionsFileWriter::create(streamed, 4, p.meta, true, true);
     ASSERT_TRUE(w) << w.status().message();

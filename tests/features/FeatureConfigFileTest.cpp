@@ -96,6 +96,9 @@ TEST(FeatureConfigFile, BeamNoiseOffHashesAsTheConfigBeforeTheKeyExisted) {
   before.erase(before.find(line), line.size());
   EXPECT_EQ(featureConfigHash(off), contentHash(before));
   EXPECT_NE(featureConfigHash(FeatureConfig{}), featureConfigHash(off));
+  // Pinned: the defaults' hash before the key existed (the same rule gives the ISR-M1's samples of a9fdbdd their
+  // hash 2686093d71802345 again). A change to the written text changes it, and every stored boundary with it.
+  EXPECT_EQ(featureConfigHash(off), "261e72864ad3c67f");
 }
 
 TEST(FeatureConfigFile, StepRadiusIsTheRobotsWheelRadiusOrANumber) {

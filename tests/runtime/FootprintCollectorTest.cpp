@@ -211,6 +211,25 @@ TEST(FootprintCollector, PendingStoreStaysBounded) {
   EXPECT_EQ(s.stats().dropped_capacity, 4000);
 }
 
+TEST(FootprintCollector, AtCapacityTheNewestPointsAreRefusedSoASlowDriveStillGivesSamples) {
+  // 1 cm per scan, each scan 10 points 0.5 m ahead on the path and 90 far beside it, never covered: 100 new
+  // pending points per scan against a cap of 1,000, while a point ahead is reached only 50 scans later.
+  // Dropping the oldest on capacity would drop every point ahead before the footprint got there.
+  FootprintCollectorConfig cfg = boxConfig();
+  cfg.max_pending = 1000;
+  FootprintCollector c(cfg, fixedMaterial(0));
+  for (int k = 0; k < 200; ++k) {
+    const double x = 0.01 * k;
+    c.onPose(k, {x, 0.0, 0.0}, x);
+    std::vector<Eigen::Vector2f> pts(10, Eigen::Vector2f(static_cast<float>(x + 0.5), 0.0f));
+    pts.resize(100, Eigen::Vector2f(static_cast<float>(x), 5.0f));
+    c.addScan(scanOf(k, x, pts), 0);
+  }
+  c.finish();
+  EXPECT_GT(c.stats().dropped_capacity, 0);
+  EXPECT_GE(c.stats().samples, 100) << "the first ten scans' points ahead, at least";
+}
+
 TEST(FootprintCollector, RejectsADegenerateFootprint) {
   FootprintCollectorConfig cfg;
   cfg.footprint = {{0.0, 0.0}, {1.0, 0.0}};

@@ -77,7 +77,7 @@ class PredictionsFileWriter {
 };
 
 /// Writes predictions atomically (nothing appears at the path on failure): a PredictionsFileWriter fed every
-/// scan.
+/// scan, so a beam_count below 1 is BadInput as there.
 /// @param path target file. @param predictions scans whose label/score sizes equal beam_count.
 /// @return BadInput naming the scan for a wrong size, a label above 2 or a duplicate stamp; IoError on write
 /// failure.

@@ -18,9 +18,12 @@ namespace tread {
 /// The footprint rule and the alarm of the health monitor.
 struct FootprintHealthParams {
   /// The footprint rule of `tread collect` (footprint, margin, horizon), with at most 200,000 pending points
-  /// instead of collect's million: a robot moving at all covers or expires its beams within the horizon (an
-  /// LMS-111 at 50 Hz driving 3 m at 1.2 m/s leaves about 70,000), so only a robot standing still reaches the
-  /// cap, and its beams would never be covered; the million would hold about 90 MB of a run for nothing.
+  /// instead of collect's million (about 18 MB against 90 MB). Beams wait until 3 m of travel has passed
+  /// them, so a fast robot stays under it (an LMS-111 at 50 Hz, 27,000 beams a second, driving at 1.2 m/s
+  /// leaves about 70,000) and one below about 0.4 m/s reaches it. At the cap new beams are refused, not the
+  /// oldest, which are the next to be driven over: a slow robot's rate is then measured on fewer beams, and a
+  /// robot standing still (whose beams are never covered) holds 18 MB instead of 90. The run prints how many
+  /// were refused.
   FootprintCollectorConfig footprint = [] {
     FootprintCollectorConfig c;
     c.max_pending = 200'000;
@@ -66,6 +69,8 @@ class FootprintHealth {
 
   /// Per material index of the source's names().
   const std::vector<MaterialHealth>& byMaterial() const { return health_; }
+  /// Beams the footprint rule never tested because its pending store was full (a robot standing or crawling).
+  int64_t refusedAtCapacity() const { return collector_.stats().dropped_capacity; }
 
  private:
   struct ScanLabels {
