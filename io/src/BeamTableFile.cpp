@@ -96,11 +96,18 @@ Status BeamTableWriter::append(const BeamTableRecord& r) {
       return Status::badInput(file_.path() + ": record column has " + std::to_string(c.size()) +
                               " bins, header " + std::to_string(header_.beam_count));
   encodeRecord(header_, r, buf_);
-  if (!file_.write(buf_.data(), buf_.size())) return Status::ioError(file_.path() + ": write failed");
+  if (!file_.write(buf_.data(), buf_.size())) {
+    // The commit of a failed write says why (a full disk or a size limit is the user's to fix: exit 2 with
+    // the reason) and removes the temporary; close() then returns the same.
+    failed_ = file_.commit();
+    if (failed_.isOk()) failed_ = Status::ioError(file_.path() + ": write failed");
+    return failed_;
+  }
   return Status::ok();
 }
 
 Status BeamTableWriter::close() {
+  if (!failed_.isOk()) return failed_;
   if (!file_.isOpen()) return Status::ok();
   return file_.commit();
 }

@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
@@ -244,9 +245,12 @@ TEST(BeamTableFile, AFailedAppendMakesCloseFailAndLeavesNothing) {
     std::signal(SIGXFSZ, handler);
     ASSERT_TRUE(w) << w.status().message();
   }
-  EXPECT_EQ(append.code(), StatusCode::IoError);
+  // A file-size limit is the user's to fix, like a full disk: exit 2 with the reason (EFBIG's text).
+  EXPECT_EQ(append.code(), StatusCode::BadInput) << append.message();
+  EXPECT_NE(append.message().find(std::strerror(EFBIG)), std::string::npos) << append.message();
   // The records that were written are incomplete: close() must not rename a truncated table into place.
   EXPECT_FALSE(close.isOk());
+  EXPECT_EQ(close.message(), append.message());
   EXPECT_FALSE(fs::exists(path));
   EXPECT_EQ(test::strayEntries(tmp.path(), {}), std::vector<std::string>{});
 }

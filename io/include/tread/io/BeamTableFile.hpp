@@ -50,7 +50,9 @@ class BeamTableWriter {
 
   /// @return IoError if the folder does not exist or the file cannot be created.
   static Expected<BeamTableWriter> create(const std::string& path, const BeamTableHeader& header);
-  /// @return BadInput if the record's shape differs from the header.
+  /// @return BadInput if the record's shape differs from the header, or for a write the user can fix (a full
+  /// disk, a file-size limit: the reason named); IoError for another failed write. After a failed write
+  /// nothing is left at the path or beside it.
   Status append(const BeamTableRecord& record);
   /// Flushes and renames into place. Without close() nothing appears at the path.
   Status close();
@@ -59,6 +61,7 @@ class BeamTableWriter {
   AtomicFileWriter file_;
   BeamTableHeader header_;
   std::vector<uint8_t> buf_;
+  Status failed_ = Status::ok();  ///< a failed append's status, which close() returns
 };
 
 /// A whole table in memory.
