@@ -6,6 +6,7 @@
 #include "PipelineInputs.hpp"
 #include "Progress.hpp"
 #include "tread/features/FeatureConfigFile.hpp"
+#include "tread/features/FeatureExtractor.hpp"
 #include "tread/features/GpHyperparameterFit.hpp"
 #include "tread/io/BeamTableFile.hpp"
 #include "tread/io/FeaturesFile.hpp"
@@ -188,10 +189,9 @@ class FeaturesCommand : public Command {
             if (!f.ground[static_cast<size_t>(i)] || (g++ % stride) != 0) continue;
             set.xy.emplace_back(f.point[static_cast<size_t>(i)].x(), f.point[static_cast<size_t>(i)].y());
             set.z.push_back(f.point[static_cast<size_t>(i)].z());
-            if (beam_noise) {
-              const double sh = range_sigma * r.vertical_component[static_cast<size_t>(i)];
-              set.extra_variance.push_back(sh * sh);
-            }
+            if (beam_noise)
+              set.extra_variance.push_back(
+                  beamHeightVariance(range_sigma, r.vertical_component[static_cast<size_t>(i)]));
           }
           if (set.xy.size() >= 10) sets.push_back(std::move(set));
           return Status::ok();

@@ -109,10 +109,8 @@ void FeatureExtractor::compute(const BeamPoints& points, BeamFeatures& out, GpMo
   mean_.assign(m, 0.0);
   extra_var_.clear();
   if (cfg_.gp.beam_noise && range_noise_sigma_ > 0.0 && static_cast<int>(vertical.size()) >= n)
-    for (size_t j = 0; j < m; ++j) {
-      const double sh = range_noise_sigma_ * vertical[static_cast<size_t>(index_[j])];
-      extra_var_.push_back(std::isfinite(sh) ? sh * sh : 0.0);
-    }
+    for (size_t j = 0; j < m; ++j)
+      extra_var_.push_back(beamHeightVariance(range_noise_sigma_, vertical[static_cast<size_t>(index_[j])]));
   surface_.setExtraVariance(extra_var_);
   if (out.ground_count >= std::max(cfg_.gp.min_ground_points, 1) && fitPlane()) {
     auto predict = [&](std::vector<double>& into, int side) {

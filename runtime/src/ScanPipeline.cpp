@@ -284,7 +284,8 @@ Status ScanPipeline::onScan(const LaserScan& scan, ScanResult& out, int64_t log_
   out.points.stamp_ns = stamp;
   deskew(out, duration);
   checkAngleOffsets(scan, out);
-  finishScan(out, vertical_);
+  out.vertical_component = vertical_;
+  finishScan(out);
   return Status::ok();
 }
 
@@ -350,8 +351,7 @@ void ScanPipeline::checkAngleOffsets(const LaserScan& scan, ScanResult& out) {
              "', 'beam_count: " + std::to_string(scan.ranges.size()) + "' (or run tread sensor init)");
 }
 
-void ScanPipeline::finishScan(ScanResult& out, const std::vector<double>& vertical) {
-  out.vertical_component = vertical;
+void ScanPipeline::finishScan(ScanResult& out) {
   out.travelled = track_.empty() ? 0.0 : track_.distanceAt(out.stamp_ns);
   stats_.faults += out.binned.faults;
   ++stats_.scans;
@@ -413,14 +413,14 @@ Status ScanPipeline::onSensorPoints(int64_t stamp_ns, std::span<const Eigen::Vec
     out.points.valid[ii] = 1;
   }
   // A point's own direction, not the bin's: dataset points are not on the bin centres.
-  point_vertical_ = vertical_;
+  out.vertical_component = vertical_;
   for (int i = 0; i < n; ++i) {
     const auto ii = static_cast<size_t>(i);
     if (!out.points.valid[ii]) continue;
     const Eigen::Vector3d q = points[ii].cast<double>();
-    point_vertical_[ii] = std::abs((rot * q).z()) / q.norm();
+    out.vertical_component[ii] = std::abs((rot * q).z()) / q.norm();
   }
-  finishScan(out, point_vertical_);
+  finishScan(out);
   return Status::ok();
 }
 

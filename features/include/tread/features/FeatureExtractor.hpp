@@ -3,6 +3,7 @@
 /// Per-scan terrain features [d_i, r_i] (SVDD paper section 3.1), the local height step h_i and the
 /// single-scan score c_i from a scan's base-frame points.
 
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -36,6 +37,13 @@ enum class GpMode { Fast, Exact };
 /// h_i (every valid beam): the largest height difference to the valid beams within step.radius of arc length
 /// (LocalHeightStep). c_i = sqrt(|e_i - m_t| h_i) where r is available: the score a single scan classifies
 /// with while d is unavailable (doc/features.md, "Single-scan score").
+/// A beam's height variance from its range noise and |d_z| (gp.beam_noise): (sigma_r |d_z|)^2, 0 when not
+/// finite.
+inline double beamHeightVariance(double range_sigma, double vertical) {
+  const double sh = range_sigma * vertical;
+  return std::isfinite(sh) ? sh * sh : 0.0;
+}
+
 class FeatureExtractor {
  public:
   /// @param beam_count bins per scan. @param config parameters.

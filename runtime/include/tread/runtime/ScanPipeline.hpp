@@ -166,8 +166,9 @@ class ScanPipeline {
   void updateVerticalComponents();
   void deskew(ScanResult& out, double duration_s);
   void checkAngleOffsets(const LaserScan& scan, ScanResult& out);
-  /// @param vertical per bin |d_z| for this scan (the mount's, or a dataset's per point).
-  void finishScan(ScanResult& out, const std::vector<double>& vertical);
+  /// Features of a scan whose points and vertical_component (the mount's per bin, or a dataset's per point,
+  /// which the ground GP's beam noise reads) are set.
+  void finishScan(ScanResult& out);
   /// Marks the beams the KeepOutPolicy keeps out of the d window (before the hook adds its own).
   void markKeptOut(const BeamFeatures& features);
   void report(PipelineProblem::Kind kind, int64_t stamp_ns, std::string message);
@@ -181,8 +182,7 @@ class ScanPipeline {
   std::optional<Attitude> imu_mean_;     ///< running mean (highpass mode)
   int64_t last_imu_ns_ = 0;
   std::optional<int64_t> last_scan_ns_;
-  std::vector<double> vertical_;        ///< per bin, from the mount
-  std::vector<double> point_vertical_;  ///< onSensorPoints: per point, from its own direction
+  std::vector<double> vertical_;  ///< per bin, from the mount
   std::vector<uint8_t> keep_out_;
   KeepOutHook keep_out_hook_;
   ProblemCallback problem_;
