@@ -17,6 +17,7 @@
 #include <system_error>
 
 #include "tread/core/Status.hpp"
+#include "tread/core/Utf8.hpp"
 #include "tread/io/Bag.hpp"
 #include "tread/io/MessageConversion.hpp"
 #include "tread/io/RosMessages.hpp"
@@ -68,29 +69,6 @@ inline std::string writeInput(std::span<const uint8_t> data, const std::string& 
   }
   ::close(fd);
   return p.string();
-}
-
-/// True if `s` is valid UTF-8. YAML text is Unicode: yaml-cpp reads other bytes as they are but its emitter
-/// replaces them by U+FFFD in quoted scalars, so only valid UTF-8 strings can round-trip through a YAML file.
-inline bool validUtf8(const std::string& s) {
-  size_t i = 0;
-  while (i < s.size()) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    const size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
-    if (n == 0 || i + n > s.size() || (n == 2 && c < 0xC2)) return false;
-    for (size_t k = 1; k < n; ++k)
-      if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return false;
-    if (n == 3) {
-      const auto c1 = static_cast<unsigned char>(s[i + 1]);
-      if ((c == 0xE0 && c1 < 0xA0) || (c == 0xED && c1 >= 0xA0)) return false;  // overlong, surrogate
-    }
-    if (n == 4) {
-      const auto c1 = static_cast<unsigned char>(s[i + 1]);
-      if ((c == 0xF0 && c1 < 0x90) || c > 0xF4 || (c == 0xF4 && c1 >= 0x90)) return false;
-    }
-    i += n;
-  }
-  return true;
 }
 
 /// The bytes of a file now (empty if it cannot be read).

@@ -3,7 +3,7 @@
 // Promise: readBeamTable returns a table or a refusal (BadInput, NotFound) naming the file, never an
 // exception; a table has beam_count in [0, 100000], every record one column per header column of beam_count
 // values, and unique stamps; writeBeamTable of a table reads back equal (records bit for bit, the header's
-// strings when they are valid UTF-8, see fuzz::validUtf8); readPredictions /
+// strings when they are valid UTF-8, see isValidUtf8); readPredictions /
 // readFeaturesFile (by the table's kind) and readSamplesFile return a value or such a refusal.
 #include <cstring>
 
@@ -37,9 +37,9 @@ void checkTable(const BeamTable& t, const std::string& path) {
   auto again = readBeamTable(copy);
   if (!again) fuzz::fail("writeBeamTable wrote a table readBeamTable refuses: " + again.status().message());
   const BeamTableHeader &a = t.header, &b = again->header;
-  bool utf8 = fuzz::validUtf8(a.kind);
-  for (const auto& c : a.columns) utf8 = utf8 && fuzz::validUtf8(c.name);
-  for (const auto& [k, v] : a.meta) utf8 = utf8 && fuzz::validUtf8(k) && fuzz::validUtf8(v);
+  bool utf8 = isValidUtf8(a.kind);
+  for (const auto& c : a.columns) utf8 = utf8 && isValidUtf8(c.name);
+  for (const auto& [k, v] : a.meta) utf8 = utf8 && isValidUtf8(k) && isValidUtf8(v);
   if (a.beam_count != b.beam_count || a.columns.size() != b.columns.size() ||
       (utf8 && (a.kind != b.kind || a.meta != b.meta)))
     fuzz::fail("writeBeamTable: the header does not read back equal (" + path + ")");

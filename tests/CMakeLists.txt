@@ -58,6 +58,7 @@ foreach(module core io sim calib features baseline eval svdd runtime terrain app
   target_include_directories(test_${module} PRIVATE ${CMAKE_SOURCE_DIR}/ros/tread_ros/include)  # ROS-free converter
   if(module STREQUAL "io")
     target_include_directories(test_io PRIVATE ${CMAKE_SOURCE_DIR}/fuzz)  # the fuzz regressions made at run time
+    target_include_directories(test_io PRIVATE ${CMAKE_SOURCE_DIR}/io/src)  # readers private to io
   endif()
   if(module STREQUAL "runtime")
     # tread_node's own source, built against the rclcpp test double (ros_double/README.md) where ROS 2 is not

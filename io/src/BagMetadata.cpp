@@ -1,9 +1,13 @@
 #include "BagMetadata.hpp"
 
+#include <type_traits>
+
 #include <yaml-cpp/yaml.h>
 
 #include "tread/core/InputFile.hpp"
 #include "tread/core/Limits.hpp"
+#include "tread/core/Utf8.hpp"
+#include "tread/yaml/YamlText.hpp"
 
 namespace tread {
 
@@ -15,6 +19,14 @@ std::string lineOf(const YAML::Node& n) {
   return out;
 }
 
+/// YAML text is Unicode: a string that is not UTF-8 would not survive renderBagMetadata (yaml-cpp's emitter
+/// writes U+FFFD for it), so bag convert would change the topic's type or name without a word.
+void requireUtf8(const std::string& value, const YAML::Node& n, const char* key, const std::string& path) {
+  if (!isValidUtf8(value))
+    throw StatusError(
+        Status::badInput(path + lineOf(n) + ": metadata.yaml key '" + key + "' is not valid UTF-8"));
+}
+
 template <typename T>
 T get(const YAML::Node& map, const char* key, const std::string& path, T fallback, bool required) {
   const YAML::Node n = map[key];
@@ -24,7 +36,9 @@ T get(const YAML::Node& map, const char* key, const std::string& path, T fallbac
     return fallback;
   }
   try {
-    return n.as<T>();
+    T value = n.as<T>();
+    if constexpr (std::is_same_v<T, std::string>) requireUtf8(value, n, key, path);
+    return value;
   } catch (const YAML::Exception&) {
     throw StatusError(
         Status::badInput(path + lineOf(n) + ": metadata.yaml key '" + key + "' has a bad value"));
@@ -64,7 +78,10 @@ Expected<BagMetadata> readBagMetadata(const std::string& path) {
     m.compression_mode = get<std::string>(info, "compression_mode", path, "", false);
     m.ros_distro = get<std::string>(info, "ros_distro", path, "", false);
     if (const YAML::Node files = info["relative_file_paths"]; files && files.IsSequence())
-      for (const auto& f : files) m.relative_file_paths.push_back(f.as<std::string>());
+      for (const auto& f : files) {
+        m.relative_file_paths.push_back(f.as<std::string>());
+        requireUtf8(m.relative_file_paths.back(), f, "relative_file_paths", path);
+      }
     if (const YAML::Node topics = info["topics_with_message_count"]; topics && topics.IsSequence()) {
       for (const auto& t : topics) {
         const YAML::Node tm = t["topic_metadata"];
@@ -106,7 +123,8 @@ std::string renderBagMetadata(const BagMetadata& m) {
   YAML::Emitter out;
   out << YAML::BeginMap << YAML::Key << "rosbag2_bagfile_information" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "version" << YAML::Value << m.version;
-  out << YAML::Key << "storage_identifier" << YAML::Value << m.storage_identifier;
+  out << YAML::Key << "storage_identifier" << YAML::Value;
+  emitText(out, m.storage_identifier);
   out << YAML::Key << "duration" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds" << YAML::Value
       << m.duration_ns << YAML::EndMap;
   out << YAML::Key << "starting_time" << YAML::Value << YAML::BeginMap << YAML::Key
@@ -115,9 +133,12 @@ std::string renderBagMetadata(const BagMetadata& m) {
   out << YAML::Key << "topics_with_message_count" << YAML::Value << YAML::BeginSeq;
   for (const auto& t : m.topics) {
     out << YAML::BeginMap << YAML::Key << "topic_metadata" << YAML::Value << YAML::BeginMap;
-    out << YAML::Key << "name" << YAML::Value << t.name;
-    out << YAML::Key << "type" << YAML::Value << t.type;
-    out << YAML::Key << "serialization_format" << YAML::Value << t.serialization_format;
+    out << YAML::Key << "name" << YAML::Value;
+    emitText(out, t.name);
+    out << YAML::Key << "type" << YAML::Value;
+    emitText(out, t.type);
+    out << YAML::Key << "serialization_format" << YAML::Value;
+    emitText(out, t.serialization_format);
     out << YAML::Key << "offered_qos_profiles" << YAML::Value << YAML::DoubleQuoted << t.offered_qos_profiles;
     out << YAML::Key << "type_description_hash" << YAML::Value << YAML::DoubleQuoted
         << t.type_description_hash;
@@ -127,11 +148,12 @@ std::string renderBagMetadata(const BagMetadata& m) {
   out << YAML::Key << "compression_format" << YAML::Value << YAML::DoubleQuoted << m.compression_format;
   out << YAML::Key << "compression_mode" << YAML::Value << YAML::DoubleQuoted << m.compression_mode;
   out << YAML::Key << "relative_file_paths" << YAML::Value << YAML::BeginSeq;
-  for (const auto& f : m.relative_file_paths) out << f;
+  for (const auto& f : m.relative_file_paths) emitText(out, f);
   out << YAML::EndSeq;
   out << YAML::Key << "files" << YAML::Value << YAML::BeginSeq;
   for (const auto& f : m.files) {
-    out << YAML::BeginMap << YAML::Key << "path" << YAML::Value << f.path;
+    out << YAML::BeginMap << YAML::Key << "path" << YAML::Value;
+    emitText(out, f.path);
     out << YAML::Key << "starting_time" << YAML::Value << YAML::BeginMap << YAML::Key
         << "nanoseconds_since_epoch" << YAML::Value << f.start_ns << YAML::EndMap;
     out << YAML::Key << "duration" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds"

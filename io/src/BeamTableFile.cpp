@@ -10,6 +10,7 @@
 
 #include "tread/core/Limits.hpp"
 #include "tread/io/AtomicFile.hpp"
+#include "tread/yaml/YamlText.hpp"
 
 namespace tread {
 namespace {
@@ -28,13 +29,20 @@ size_t recordSize(const BeamTableHeader& h) {
 
 std::string headerYaml(const BeamTableHeader& h) {
   YAML::Emitter out;
-  out << YAML::BeginMap << YAML::Key << "kind" << YAML::Value << h.kind << YAML::Key << "beam_count"
-      << YAML::Value << h.beam_count << YAML::Key << "columns" << YAML::Value << YAML::BeginSeq;
-  for (const auto& c : h.columns)
-    out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << c.name << YAML::Key << "type"
-        << YAML::Value << (c.type == BeamColumnType::U8 ? "u8" : "f32") << YAML::EndMap;
+  out << YAML::BeginMap << YAML::Key << "kind" << YAML::Value;
+  emitText(out, h.kind) << YAML::Key << "beam_count" << YAML::Value << h.beam_count << YAML::Key << "columns"
+                        << YAML::Value << YAML::BeginSeq;
+  for (const auto& c : h.columns) {
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value;
+    emitText(out, c.name) << YAML::Key << "type" << YAML::Value
+                          << (c.type == BeamColumnType::U8 ? "u8" : "f32") << YAML::EndMap;
+  }
   out << YAML::EndSeq << YAML::Key << "meta" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, v] : h.meta) out << YAML::Key << k << YAML::Value << v;
+  for (const auto& [k, v] : h.meta) {
+    out << YAML::Key;
+    emitText(out, k) << YAML::Value;
+    emitText(out, v);
+  }
   out << YAML::EndMap << YAML::EndMap;
   return out.c_str();
 }

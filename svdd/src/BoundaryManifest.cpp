@@ -8,6 +8,7 @@
 
 #include "tread/io/AtomicFile.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
+#include "tread/yaml/YamlText.hpp"
 
 namespace tread {
 
@@ -188,8 +189,10 @@ Status writeBoundaryManifest(const std::string& path, const BoundaryManifest& m)
   out << YAML::Key << "feature_config_hash" << YAML::Value << m.feature_config_hash;
   out << YAML::Key << "calibration_hash" << YAML::Value << m.calibration_hash;
   out << YAML::Key << "samples" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "files" << YAML::Value << m.sample_files;
-  out << YAML::Key << "sources" << YAML::Value << m.sources;
+  out << YAML::Key << "files" << YAML::Value;
+  emitTexts(out, m.sample_files);
+  out << YAML::Key << "sources" << YAML::Value;
+  emitTexts(out, m.sources);
   out << YAML::Key << "total" << YAML::Value << m.samples_total;
   out << YAML::Key << "with_d" << YAML::Value << m.samples_with_d;
   out << YAML::Key << "subsample" << YAML::Value << m.subsample;

@@ -114,6 +114,22 @@ TEST(BeamTableFile, AnEmptyTableKeepsItsHeader) {
   EXPECT_EQ(r->header.meta.at("note"), "a: b, [c] #d");
 }
 
+// Found by fuzz/fuzz_bag_metadata: yaml-cpp writes a plain scalar holding a carriage return as it is and reads
+// that byte back as part of a line break. A bag path with one must survive the header.
+TEST(BeamTableFile, HeaderTextWithControlCharactersReadsBackEqual) {
+  test::TempDir tmp;
+  const auto path = (tmp / "c.tbt").string();
+  BeamTable t = sampleTable(1);
+  t.header.meta["source"] = "drive\r\r";
+  t.header.meta["tab\tkey"] = "x\ty\n";
+  t.header.columns[1].name = "h\r";
+  ASSERT_TRUE(writeBeamTable(path, t).isOk());
+  auto r = readBeamTable(path);
+  ASSERT_TRUE(r) << r.status().message();
+  EXPECT_EQ(r->header.meta, t.header.meta);
+  EXPECT_EQ(r->header.columns[1].name, "h\r");
+}
+
 // Found by fuzz/fuzz_beam_table (fuzz/regressions/beam_table/): a table of 0 beams with an f32 column made
 // the reader (and the writer) pass a null pointer to memcpy, undefined behaviour (caught by UBSan).
 TEST(BeamTableFile, ATableOfZeroBeamsRoundTrips) {
