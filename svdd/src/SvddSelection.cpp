@@ -6,6 +6,7 @@
 #include <exception>
 #include <functional>
 #include <mutex>
+#include <numeric>
 #include <random>
 #include <thread>
 
@@ -154,13 +155,6 @@ int chooseEligible(const std::vector<SvddCvCell>& table) {
   return chosen;
 }
 
-int highestAcceptance(const std::vector<SvddCvCell>& table) {
-  int best = 0;
-  for (int i = 1; i < static_cast<int>(table.size()); ++i)
-    if (table[i].acceptance > table[best].acceptance) best = i;
-  return best;
-}
-
 std::string formatFixed(const char* format, double value) {
   char buf[64];
   std::snprintf(buf, sizeof buf, format, value);
@@ -236,6 +230,23 @@ std::vector<int> passingCells(const std::vector<SvddCvCell>& table, const SvddSe
   return passing;
 }
 
+/// Trains cell `index` on all rows and measures it, unless it already has its model; false with a warning
+/// when libsvm fails.
+bool trainAndMeasure(const RowMatrix& trained, const BoxPoints& points, size_t index, SharedModels& models,
+                     SvddSelection& sel, std::string& failure) {
+  if (models[index]) return true;
+  auto& cell = sel.table[index];
+  auto model = SvddModel::train(trained, {cell.gamma, cell.nu});
+  if (!model) {
+    failure = model.status().message();
+    return false;
+  }
+  cell.support_vectors = model->supportVectorCount();
+  measureVolume(*model, points, cell);
+  models[index] = std::make_shared<const SvddModel>(std::move(*model));
+  return true;
+}
+
 /// The all-rows model and the volume of each passing cell, in parallel over the cells; the other cells would
 /// be discarded anyway, so they get neither.
 SharedModels measurePassing(const RowMatrix& trained, const SvddSelectionConfig& config,
@@ -245,35 +256,67 @@ SharedModels measurePassing(const RowMatrix& trained, const SvddSelectionConfig&
   std::vector<std::string> failures(passing.size());
   runParallel(static_cast<int>(passing.size()), config.threads, [&](int t) {
     const auto index = static_cast<size_t>(passing[static_cast<size_t>(t)]);
+    if (!trainAndMeasure(trained, points, index, models, sel, failures[static_cast<size_t>(t)])) return;
     auto& cell = sel.table[index];
-    auto model = SvddModel::train(trained, {cell.gamma, cell.nu});
-    if (!model) {
-      failures[static_cast<size_t>(t)] = model.status().message();
-      return;
-    }
-    cell.support_vectors = model->supportVectorCount();
-    measureVolume(*model, points, cell);
     cell.eligible = !cell.accepts_face && enough_heldout;
-    models[index] = std::make_shared<const SvddModel>(std::move(*model));
   });
   for (const auto& f : failures)
     if (!f.empty()) sel.warnings.push_back("training on all rows failed: " + f);
   return models;
 }
 
-/// The chosen cell's index; when none is eligible, the highest acceptance and a warning saying so.
-int chooseCell(const SvddSelectionConfig& config, SvddSelection& sel) {
-  const int eligible = chooseEligible(sel.table);
-  sel.criterion_met = eligible >= 0;
-  if (sel.criterion_met) return eligible;
-  const int best = highestAcceptance(sel.table);
-  const auto& c = sel.table[static_cast<size_t>(best)];
+/// When no cell is eligible: the highest held-out acceptance among the cells whose all-rows model is bounded
+/// in the box. A model that accepts a point on a face of the box is unbounded in practice and is rejected as
+/// a candidate (doc/svdd.md, "Choosing gamma and nu"), in the fallback too: on a drive whose folds differ,
+/// the widest kernel has the highest acceptance and may reach past the faces, which would accept every large
+/// feature value on that side. The cells are tried in decreasing acceptance (ties in table order: the smaller
+/// gamma, then the smaller nu), `threads` at a time, until one is bounded. When every cell reaches a face,
+/// the highest acceptance. The warning says which.
+int chooseFallback(const RowMatrix& trained, const SvddSelectionConfig& config, const BoxPoints& points,
+                   SharedModels& models, SvddSelection& sel) {
+  std::vector<int> order(sel.table.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return sel.table[static_cast<size_t>(a)].acceptance > sel.table[static_cast<size_t>(b)].acceptance;
+  });
+  const int batch = std::max(1, config.threads);
+  int chosen = -1, unbounded = 0;
+  for (size_t start = 0; start < order.size() && chosen < 0; start += static_cast<size_t>(batch)) {
+    const size_t end = std::min(order.size(), start + static_cast<size_t>(batch));
+    std::vector<std::string> failures(end - start);
+    std::vector<uint8_t> trained_ok(end - start, 0);
+    runParallel(static_cast<int>(end - start), config.threads, [&](int t) {
+      const auto index = static_cast<size_t>(order[start + static_cast<size_t>(t)]);
+      trained_ok[static_cast<size_t>(t)] =
+          trainAndMeasure(trained, points, index, models, sel, failures[static_cast<size_t>(t)]);
+    });
+    for (size_t t = 0; t < end - start; ++t) {
+      if (!failures[t].empty()) sel.warnings.push_back("training on all rows failed: " + failures[t]);
+      if (!trained_ok[t]) continue;
+      if (sel.table[static_cast<size_t>(order[start + t])].accepts_face) {
+        ++unbounded;
+        continue;
+      }
+      chosen = order[start + t];
+      break;
+    }
+  }
+  const bool bounded = chosen >= 0;
+  if (!bounded) chosen = order.front();
+  const auto& c = sel.table[static_cast<size_t>(chosen)];
+  std::string what =
+      bounded ? "took the highest acceptance of a bounded boundary " : "took the highest acceptance ";
+  std::string why;
+  if (bounded && unbounded > 0)
+    why =
+        " (" + std::to_string(unbounded) + " cell(s) of higher acceptance accept points on the box's faces)";
+  if (!bounded) why = " (every cell accepts points on the box's faces)";
   sel.warnings.push_back("no (gamma, nu) cell met the criterion (held-out acceptance >= " +
                          formatFixed("%.4f", config.min_acceptance) +
-                         ", bounded in the box, held-out >= " + std::to_string(config.min_heldout) +
-                         "); took the highest acceptance " + formatFixed("%.4f", c.acceptance) +
-                         " at gamma " + formatFixed("%g", c.gamma) + ", nu " + formatFixed("%g", c.nu));
-  return best;
+                         ", bounded in the box, held-out >= " + std::to_string(config.min_heldout) + "); " +
+                         what + formatFixed("%.4f", c.acceptance) + " at gamma " +
+                         formatFixed("%g", c.gamma) + ", nu " + formatFixed("%g", c.nu) + why);
+  return chosen;
 }
 
 }  // namespace
@@ -304,17 +347,16 @@ Expected<SvddSelection> selectSvdd(const Eigen::MatrixXd& scaled, const std::vec
   const BoxPoints points = samplePoints(sel.box, config.volume_points, config.seed);
   SharedModels models = measurePassing(trained, config, points, passing, enough_heldout, sel);
 
-  const auto chosen = static_cast<size_t>(chooseCell(config, sel));
-  auto& cell = sel.table[chosen];
-  if (!models[chosen]) {  // the fallback cell did not pass, so it has no all-rows model yet
-    auto model = SvddModel::train(trained, {cell.gamma, cell.nu});
-    if (!model) return model.status();
-    cell.support_vectors = model->supportVectorCount();
-    measureVolume(*model, points, cell);
-    models[chosen] = std::make_shared<const SvddModel>(std::move(*model));
-  }
+  const int eligible = chooseEligible(sel.table);
+  sel.criterion_met = eligible >= 0;
+  const auto chosen = static_cast<size_t>(
+      sel.criterion_met ? eligible : chooseFallback(trained, config, points, models, sel));
+  if (!models[chosen])  // libsvm failed on every cell tried; the last warning says how
+    return Status::badInput(sel.warnings.empty()
+                                ? std::string("libsvm trained no (gamma, nu) cell on all rows")
+                                : sel.warnings.back());
   sel.model = models[chosen];
-  sel.chosen = cell;
+  sel.chosen = sel.table[chosen];
   return sel;
 }
 
@@ -330,8 +372,8 @@ std::string formatCvTable(const std::vector<SvddCvCell>& table, double chosen_ga
     char line[200];
     std::snprintf(line, sizeof line, "%10.4g %9.4g  %10.5f  %8lld  %5d  %10.5f +- %7.5f  %4s  %4d  %8s%s\n",
                   c.gamma, c.nu, c.acceptance, static_cast<long long>(c.heldout), c.folds_evaluated, c.volume,
-                  c.volume_se, c.accepts_face ? "yes" : "no", c.support_vectors, c.eligible ? "yes" : "no",
-                  is_chosen ? "  <- chosen" : "");
+                  c.volume_se, c.accepts_face ? "yes" : (c.support_vectors > 0 ? "no" : "-"),
+                  c.support_vectors, c.eligible ? "yes" : "no", is_chosen ? "  <- chosen" : "");
     out += line;
   }
   return out;

@@ -75,12 +75,16 @@ TEST(SvddSelection, OnlyLargeNuMissesTheCriterionAndSaysSo) {
   ASSERT_FALSE(sel->warnings.empty());
   EXPECT_NE(sel->warnings.back().find("no (gamma, nu) cell met the criterion"), std::string::npos);
   ASSERT_TRUE(sel->model);
+  EXPECT_FALSE(sel->chosen.accepts_face);
+  // The highest acceptance among the bounded cells; every cell of higher acceptance reached a face.
   double best = 0.0;
   for (const auto& cell : sel->table) {
     EXPECT_FALSE(cell.eligible);
     best = std::max(best, cell.acceptance);
+    if (cell.acceptance > sel->chosen.acceptance) {
+      EXPECT_TRUE(cell.accepts_face) << formatCvTable(*sel);
+    }
   }
-  EXPECT_EQ(sel->chosen.acceptance, best);
   EXPECT_LT(best, 0.997);
 }
 
@@ -158,6 +162,45 @@ TEST(SvddSelection, AWideKernelThatReachesTheBoxFacesIsRejected) {
   EXPECT_FALSE(wide.eligible);
   EXPECT_FALSE(sel->table[1].accepts_face) << formatCvTable(*sel);
   EXPECT_EQ(sel->chosen.gamma, 1.0);
+}
+
+// The fallback (no cell eligible) rejects unbounded cells too: the widest kernel has the highest acceptance
+// on a drive whose folds differ, and one that reaches past the box's faces would accept every large value.
+TEST(SvddSelection, WhenNoCellPassesTheFallbackTakesTheBestBoundedCell) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 3.0);
+  Eigen::MatrixXd x(3000, 2);
+  for (int i = 0; i < 3000; ++i) x.row(i) << u(rng), normal(rng);
+  SvddSelectionConfig c = smallConfig();
+  c.gammas = {1e-4, 1.0};
+  c.nus = {0.003};
+  c.min_acceptance = 1.0;  // no cell can pass
+  auto sel = selectSvdd(x, kFlags, c);
+  ASSERT_TRUE(sel) << sel.status().message();
+  EXPECT_FALSE(sel->criterion_met);
+  const auto& wide = sel->table[0];
+  const auto& bounded = sel->table[1];
+  ASSERT_GT(wide.acceptance, bounded.acceptance) << formatCvTable(*sel);  // else the test shows nothing
+  EXPECT_TRUE(wide.accepts_face);
+  EXPECT_FALSE(bounded.accepts_face);
+  EXPECT_EQ(sel->chosen.gamma, 1.0);
+  EXPECT_TRUE(std::isfinite(sel->chosen.volume));
+  ASSERT_TRUE(sel->model);
+  EXPECT_EQ(sel->model->params().gamma, 1.0);
+  ASSERT_FALSE(sel->warnings.empty());
+  EXPECT_NE(sel->warnings.back().find("highest acceptance of a bounded boundary"), std::string::npos)
+      << sel->warnings.back();
+  EXPECT_NE(sel->warnings.back().find("1 cell(s) of higher acceptance accept points on the box's faces"),
+            std::string::npos)
+      << sel->warnings.back();
+  // With only the unbounded cell there is nothing bounded to take: the highest acceptance, and it says so.
+  c.gammas = {1e-4};
+  sel = selectSvdd(x, kFlags, c);
+  ASSERT_TRUE(sel) << sel.status().message();
+  EXPECT_TRUE(sel->chosen.accepts_face);
+  EXPECT_NE(sel->warnings.back().find("every cell accepts points on the box's faces"), std::string::npos)
+      << sel->warnings.back();
 }
 
 TEST(SvddSelection, FoldsAreContiguousInTime) {
