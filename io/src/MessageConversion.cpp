@@ -9,9 +9,14 @@ namespace tread {
 ImuSample toImuSample(const ImuMessage& msg, int64_t fallback_stamp_ns) {
   ImuSample s;
   s.stamp_ns = msg.stamp_ns != 0 ? msg.stamp_ns : fallback_stamp_ns;
+  // sensor_msgs/Imu: element 0 of a covariance set to -1 says the driver has no such estimate and the field
+  // is to be ignored. A ROS 2 message's quaternion starts as the identity, so such a driver's orientation
+  // reads as level unless the marker is honoured.
   const auto& q = msg.orientation;
-  s.attitude = attitudeFromQuaternion(q[0], q[1], q[2], q[3]);
-  s.angular_velocity = {msg.angular_velocity[0], msg.angular_velocity[1], msg.angular_velocity[2]};
+  if (msg.orientation_covariance[0] != kImuFieldUnavailable)
+    s.attitude = attitudeFromQuaternion(q[0], q[1], q[2], q[3]);
+  if (msg.angular_velocity_covariance[0] != kImuFieldUnavailable)
+    s.angular_velocity = {msg.angular_velocity[0], msg.angular_velocity[1], msg.angular_velocity[2]};
   return s;
 }
 

@@ -39,6 +39,5 @@ target_link_libraries(tread_node PRIVATE tread::runtime rclcpp::rclcpp ${sensor_
 
 install(TARGETS tread_node DESTINATION lib/${PROJECT_NAME})
 install(DIRECTORY launch config DESTINATION share/${PROJECT_NAME})
-install(DIRECTORY include/ DESTINATION include)
 
 ament_package()

@@ -20,16 +20,21 @@
 
   <!-- tread's own libraries (built from source by this package's CMakeLists.txt) need these system packages.
        rosdep keys where rosdep has one; libsvm-dev, libcli11-dev, liblz4-dev and libzstd-dev come from apt
-       (doc/ros.md lists the one apt-get line). -->
+       (doc/ros.md lists the one apt-get line). The installed tread_node links the shared libraries among
+       them, so they are needed at run time too (depend); Eigen is headers only. -->
   <build_depend>eigen</build_depend>
-  <build_depend>yaml-cpp</build_depend>
-  <build_depend>libceres-dev</build_depend>
-  <build_depend>libopencv-dev</build_depend>
-  <build_depend>sqlite3</build_depend>
-  <build_depend>zlib</build_depend>
+  <depend>yaml-cpp</depend>
+  <depend>libceres-dev</depend>
+  <depend>libopencv-dev</depend>
+  <depend>sqlite3</depend>
+  <depend>zlib</depend>
   <build_depend>pkg-config</build_depend>
 
+  <!-- tread.launch.py: `ros2 launch` itself, and what the file imports. -->
+  <exec_depend>ros2launch</exec_depend>
+  <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
 
   <export>
     <build_type>ament_cmake</build_type>

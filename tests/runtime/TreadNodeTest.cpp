@@ -50,7 +50,7 @@ rclcpp::NodeOptions baselineOptions(const fs::path& map_dir) {
 }
 
 /// Every message of `bag` to the node's subscriptions in log order, the clock at each message's log time
-/// (as `ros2 bag play --clock` with use_sim_time).
+/// (as `ros2 bag play BAG --clock` with use_sim_time).
 void deliverBag(const fs::path& bag, tread_ros::TreadNode& node) {
   auto scan = node.test_endpoint<LaserScanSub>("scan");
   auto imu = node.test_endpoint<ImuSub>("imu");
@@ -177,7 +177,7 @@ TEST(TreadNode, ItsParametersFileAndLaunchFileKeepUpWithWhatItDeclares) {
   const fs::path package = test::sourceDir() / "ros/tread_ros";
   // config/tread.yaml holds every parameter the node declares, with the node's default, and nothing else.
   const YAML::Node params =
-      YAML::LoadFile((package / "config/tread.yaml").string())["tread"]["ros__parameters"];
+      YAML::LoadFile((package / "config/tread.yaml").string())["/**"]["ros__parameters"];
   ASSERT_TRUE(params.IsMap());
   std::set<std::string> declared, launchable;
   for (const rclcpp::Parameter& p : node->test_declared()) {

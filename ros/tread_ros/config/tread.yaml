@@ -1,6 +1,8 @@
 # Parameters of tread_node (doc/ros.md). Paths are absolute, or relative to the folder `ros2 launch` runs in.
 # The files are the ones `tread classify` reads: the node and the command classify with the same code.
-tread:
+# `/**`: the values apply to the node under any name or namespace (a key `tread:` would match only an
+# un-namespaced node named tread, and under /robot1 every value would be dropped without a word).
+/**:
   ros__parameters:
     method: svdd                 # svdd (stored boundaries) | baseline (the conventional cascade)
     robot: ""                    # robot description YAML (required), e.g. <tread>/data/robots/tetra_ds.yaml

@@ -20,14 +20,22 @@ FILE_PARAMETERS = ['method', 'robot', 'sensor', 'calib', 'store', 'terrain', 'ma
                    'level_forest', 'terrain_config', 'cloud_sensor', 'model', 'features_config',
                    'pipeline_config', 'runtime_config', 'baseline_config', 'map_dir']
 
+# Values that launch_ros passes to the node unquoted and rcl's YAML parser then reads as booleans (PyYAML
+# quotes yes/no/on/off/true/false when it writes them, but not these).
+_READ_AS_BOOLEAN = {'y', 'Y', 'n', 'N'}
+
 
 def _tread_node(context):
     overrides = {}
     for name in FILE_PARAMETERS:
         value = LaunchConfiguration(name).perform(context)
+        if value in _READ_AS_BOOLEAN:
+            raise RuntimeError(f'{name}:={value}: ROS 2 would read this value as a boolean, not the string the '
+                               f'node needs (launch_ros writes it unquoted, ros2/launch_ros#410); set {name} '
+                               f'quoted in a params file instead (doc/ros.md)')
         if value:
             overrides[name] = value
-    # A bag played with `ros2 bag play --clock` needs the node on the bag's clock.
+    # A bag played with `ros2 bag play BAG --clock` needs the node on the bag's clock.
     overrides['use_sim_time'] = LaunchConfiguration('use_sim_time').perform(context).lower() == 'true'
     params_file = LaunchConfiguration('params_file').perform(context)
     return [Node(package='tread_ros', executable='tread_node', name='tread', output='screen',
