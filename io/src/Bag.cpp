@@ -12,6 +12,7 @@
 #include "McapFileReader.hpp"
 #include "MergedBagReader.hpp"
 #include "SqliteFileReader.hpp"
+#include "ZstdBagCompression.hpp"
 #include "tread/core/InputFile.hpp"
 
 namespace tread {
@@ -20,7 +21,27 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// rosbag2's FILE compression appends this to each storage file's name when it compresses it.
+constexpr const char* kZstdFileSuffix = ".zstd";
+
+bool isZstdFile(const fs::path& p) {
+  return p.extension() == kZstdFileSuffix;
+}
+
+/// The storage file's name without the compression suffix: "x_2.db3.zstd" -> "x_2.db3".
+fs::path withoutZstdSuffix(const fs::path& p) {
+  return isZstdFile(p) ? p.parent_path() / p.stem() : p;
+}
+
 Expected<BagStorage> storageOfFile(const fs::path& p) {
+  if (isZstdFile(p)) {
+    // Compressed whole: only the name can tell.
+    const fs::path inner = withoutZstdSuffix(p);
+    if (inner.extension() == ".db3") return BagStorage::Sqlite3;
+    if (inner.extension() == ".mcap") return BagStorage::Mcap;
+    return Status::badInput(p.string() +
+                            ": a .zstd file that is not a compressed .db3 or .mcap storage file");
+  }
   const std::string ext = p.extension().string();
   if (ext == ".db3") return BagStorage::Sqlite3;
   if (ext == ".mcap") return BagStorage::Mcap;
@@ -35,12 +56,68 @@ Expected<BagStorage> storageOfFile(const fs::path& p) {
 
 /// Orders split files by the number before the extension ("x_2" before "x_10"), then by name.
 bool splitOrder(const fs::path& a, const fs::path& b) {
-  auto number = [](const std::string& stem) {
+  auto number = [](const fs::path& p) {
+    const std::string stem = withoutZstdSuffix(p).stem().string();
     size_t i = stem.size();
     while (i > 0 && std::isdigit(static_cast<unsigned char>(stem[i - 1]))) --i;
     return std::make_pair(stem.substr(0, i), i < stem.size() ? std::stoll(stem.substr(i, 18)) : -1LL);
   };
-  return number(a.stem().string()) < number(b.stem().string());
+  return number(a) < number(b);
+}
+
+std::string lowerCase(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+/// What metadata.yaml's compression_format and compression_mode declare (rosbag2 writes "zstd" and
+/// "FILE" or "MESSAGE"; an empty format is no compression).
+Expected<BagCompression> declaredCompression(const BagMetadata& m, const std::string& meta_path) {
+  if (m.compression_format.empty()) return BagCompression::None;
+  if (lowerCase(m.compression_format) != "zstd")
+    return Status::unsupported(meta_path + ": rosbag2 compression format '" + m.compression_format +
+                               "' is not supported (zstd is)");
+  const std::string mode = lowerCase(m.compression_mode);
+  if (mode == "file") return BagCompression::ZstdFile;
+  if (mode == "message") return BagCompression::ZstdMessage;
+  return Status::badInput(meta_path + ": compression_mode '" + m.compression_mode +
+                          "' with compression_format zstd (FILE or MESSAGE)");
+}
+
+Expected<std::unique_ptr<BagFileReader>> openPlainStorageFile(const std::string& path, BagStorage storage) {
+  if (storage == BagStorage::Sqlite3) {
+    auto r = SqliteFileReader::open(path);
+    if (!r) return r.status();
+    return std::unique_ptr<BagFileReader>(std::move(*r));
+  }
+  auto r = McapFileReader::open(path);
+  if (!r) return r.status();
+  return std::unique_ptr<BagFileReader>(std::move(*r));
+}
+
+/// One storage file with its compression: a `.zstd` name is a file compressed whole (decompressed into a
+/// temporary first), a MESSAGE bag's messages are decompressed as they are read, and the messages of a
+/// folder rebuilt without metadata.yaml are decompressed where they start with the zstd magic (nothing else
+/// tells there).
+Expected<std::unique_ptr<BagFileReader>> openStorageFile(const fs::path& f, BagStorage storage,
+                                                         BagCompression declared, bool reindexed) {
+  if (isZstdFile(f)) {
+    auto temp = DecompressedStorageFile::decompress(f.string());
+    if (!temp) return temp.status();
+    auto inner = openPlainStorageFile((*temp)->path(), storage);
+    if (!inner) return nameOriginalFile(inner.status(), (*temp)->path(), f.string());
+    return std::unique_ptr<BagFileReader>(
+        std::make_unique<DecompressedFileReader>(std::move(*inner), std::move(*temp), f.string()));
+  }
+  auto r = openPlainStorageFile(f.string(), storage);
+  if (!r) return r.status();
+  if (declared == BagCompression::ZstdMessage)
+    return std::unique_ptr<BagFileReader>(
+        std::make_unique<ZstdMessageReader>(std::move(*r), f.string(), CompressedMessages::All));
+  if (reindexed)
+    return std::unique_ptr<BagFileReader>(
+        std::make_unique<ZstdMessageReader>(std::move(*r), f.string(), CompressedMessages::WhenFramed));
+  return r;
 }
 
 }  // namespace
@@ -53,6 +130,7 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
   BagStorage storage = BagStorage::Sqlite3;
   int version = 0;
   bool reindexed = false;
+  BagCompression compression = BagCompression::None;
   std::vector<BagTopic> declared;
   if (fs::is_directory(p, ec)) {
     const fs::path meta_path = p / "metadata.yaml";
@@ -71,9 +149,9 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
         return Status::unsupported(meta_path.string() + ": storage_identifier '" + meta->storage_identifier +
                                    "' is not supported (sqlite3, mcap)");
       }
-      if (!meta->compression_format.empty())
-        return Status::unsupported(meta_path.string() + ": rosbag2 file/message compression '" +
-                                   meta->compression_format + "' is not supported");
+      auto declared = declaredCompression(*meta, meta_path.string());
+      if (!declared) return declared.status();
+      compression = *declared;
       for (const auto& rel : meta->relative_file_paths) {
         fs::path f = p / rel;
         // rosbag2 of some releases records paths with the bag folder name in front.
@@ -88,7 +166,8 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
       // As `ros2 bag reindex`: the storage files found in the folder, in split order.
       std::vector<fs::path> db3, mcap;
       for (const auto& e : fs::directory_iterator(p, ec)) {
-        const fs::path ext = e.path().extension();
+        // A storage file compressed whole (FILE mode) counts as the storage it holds.
+        const fs::path ext = withoutZstdSuffix(e.path()).extension();
         if (ext != ".db3" && ext != ".mcap") continue;
         // A storage file that is a folder, a FIFO or a link loop is refused below by name, not skipped.
         if (ext == ".db3") db3.push_back(e.path());
@@ -116,15 +195,9 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
   for (const auto& f : files) {
     if (Status s = checkInputFile(f.string()); !s) return s;
     names.push_back(f.string());
-    if (storage == BagStorage::Sqlite3) {
-      auto r = SqliteFileReader::open(f.string());
-      if (!r) return r.status();
-      readers.push_back(std::move(*r));
-    } else {
-      auto r = McapFileReader::open(f.string());
-      if (!r) return r.status();
-      readers.push_back(std::move(*r));
-    }
+    auto r = openStorageFile(f, storage, compression, reindexed);
+    if (!r) return r.status();
+    readers.push_back(std::move(*r));
   }
   return std::unique_ptr<BagReader>(std::make_unique<MergedBagReader>(
       storage, std::move(names), std::move(readers), version, reindexed, declared));

@@ -5,6 +5,9 @@
 #define ZSTD_STATIC_LINKING_ONLY
 #include <zstd.h>
 
+#include <algorithm>
+#include <memory>
+
 namespace tread {
 
 namespace {
@@ -100,6 +103,47 @@ Expected<std::vector<uint8_t>> decompressChunk(std::span<const uint8_t> packed,
     return out;
   }
   return Status::unsupported("unknown chunk compression '" + compression + "'");
+}
+
+bool startsWithZstdFrame(std::span<const uint8_t> bytes) {
+  return bytes.size() >= 4 && bytes[0] == 0x28 && bytes[1] == 0xB5 && bytes[2] == 0x2F && bytes[3] == 0xFD;
+}
+
+Expected<std::vector<uint8_t>> decompressZstdFrames(std::span<const uint8_t> packed, uint64_t max_bytes) {
+  // Bounded before anything grows: what the frames can produce at most (their headers' sizes, or the block
+  // bound where a frame does not declare one).
+  const unsigned long long bound = ZSTD_decompressBound(packed.data(), packed.size());
+  if (bound == ZSTD_CONTENTSIZE_ERROR) return Status::badInput("not zstd frames, or corrupt ones");
+  std::vector<uint8_t> out;
+  out.reserve(static_cast<size_t>(std::min<unsigned long long>(bound, max_bytes)));
+  std::unique_ptr<ZSTD_DCtx, size_t (*)(ZSTD_DCtx*)> ctx(ZSTD_createDCtx(), ZSTD_freeDCtx);
+  if (!ctx) return Status::internal("cannot create a zstd decompression context");
+  std::vector<uint8_t> block(ZSTD_DStreamOutSize());
+  ZSTD_inBuffer in{packed.data(), packed.size(), 0};
+  size_t left = 0;
+  while (in.pos < in.size) {
+    ZSTD_outBuffer o{block.data(), block.size(), 0};
+    left = ZSTD_decompressStream(ctx.get(), &o, &in);
+    if (ZSTD_isError(left))
+      return Status::badInput(std::string("corrupt zstd data: ") + ZSTD_getErrorName(left));
+    if (out.size() + o.pos > max_bytes)
+      return Status::badInput("zstd data decompresses to more than " + std::to_string(max_bytes) + " bytes");
+    out.insert(out.end(), block.begin(), block.begin() + static_cast<std::ptrdiff_t>(o.pos));
+    if (o.pos == 0 && in.pos == in.size) break;
+  }
+  // Flush what the context still holds for the last frame.
+  while (left != 0) {
+    ZSTD_outBuffer o{block.data(), block.size(), 0};
+    left = ZSTD_decompressStream(ctx.get(), &o, &in);
+    if (ZSTD_isError(left))
+      return Status::badInput(std::string("corrupt zstd data: ") + ZSTD_getErrorName(left));
+    if (o.pos == 0) break;
+    if (out.size() + o.pos > max_bytes)
+      return Status::badInput("zstd data decompresses to more than " + std::to_string(max_bytes) + " bytes");
+    out.insert(out.end(), block.begin(), block.begin() + static_cast<std::ptrdiff_t>(o.pos));
+  }
+  if (left != 0) return Status::badInput("zstd data ends inside a frame (truncated)");
+  return out;
 }
 
 }  // namespace tread

@@ -1,6 +1,7 @@
 #pragma once
 /// @file ChunkCodec.hpp
-/// MCAP chunk compression: "" (none), "lz4" (LZ4 frame format) and "zstd" (private to the io module).
+/// MCAP chunk compression: "" (none), "lz4" (LZ4 frame format) and "zstd"; and the zstd frames of rosbag2's
+/// MESSAGE compression (private to the io module).
 
 #include <cstdint>
 #include <span>
@@ -17,5 +18,12 @@ Expected<std::vector<uint8_t>> compressChunk(std::span<const uint8_t> raw, const
 /// decompress to that size, Unsupported for an unknown compression.
 Expected<std::vector<uint8_t>> decompressChunk(std::span<const uint8_t> packed,
                                                const std::string& compression, uint64_t uncompressed_size);
+
+/// True when `bytes` start with a zstd frame's magic number (0xFD2FB528, little-endian), which no CDR payload
+/// can (those start with the encapsulation 00 00 or 00 01).
+bool startsWithZstdFrame(std::span<const uint8_t> bytes);
+/// Decompresses zstd frames whose decompressed size is not known beforehand, as rosbag2's MESSAGE
+/// compression writes them, to at most `max_bytes`. @return BadInput if corrupt, truncated or larger.
+Expected<std::vector<uint8_t>> decompressZstdFrames(std::span<const uint8_t> packed, uint64_t max_bytes);
 
 }  // namespace tread

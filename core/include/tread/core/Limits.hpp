@@ -22,6 +22,9 @@ inline constexpr uint64_t kMaxMessageStringBytes = uint64_t{1} << 20;
 /// Bytes of a YAML file (descriptions, CALIB.yaml, configurations, scenes, metadata.yaml); a CALIB.yaml
 /// of kMaxBeamCount beams is about 4 MB.
 inline constexpr uint64_t kMaxYamlBytes = uint64_t{64} << 20;
+/// Bytes of one storage file of a bag recorded with rosbag2's zstd FILE compression, once decompressed into
+/// a temporary file (a compressed file's frames may declare any size; this bounds the disk a hostile one fills).
+inline constexpr uint64_t kMaxDecompressedBagFileBytes = uint64_t{64} << 30;
 /// Cells of a saved whole-drive map (nav2 PGM + overview PNG: about 5 bytes a cell while it is written);
 /// 2^26 is a 410 m square at 0.05 m. A longer drive's map is refused with BadInput, not allocated.
 inline constexpr int64_t kMaxSavedMapCells = int64_t{1} << 26;

@@ -42,7 +42,9 @@ class BagReader {
   virtual ~BagReader() = default;
 
   /// Opens a bag; detects the storage from metadata.yaml or the file extension / magic.
-  /// A folder without metadata.yaml is rebuilt from its files (as `ros2 bag reindex` does).
+  /// A folder without metadata.yaml is rebuilt from its files (as `ros2 bag reindex` does). rosbag2's zstd
+  /// compression is read in both modes (doc/bags.md): FILE (`.zstd` storage files, decompressed into a
+  /// temporary file that lives as long as the reader) and MESSAGE (each message decompressed as it is read).
   /// @return BadInput naming the file and what is wrong for missing, truncated or corrupt bags.
   static Expected<std::unique_ptr<BagReader>> open(const std::string& path);
 
