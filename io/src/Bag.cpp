@@ -62,7 +62,17 @@ bool splitOrder(const fs::path& a, const fs::path& b) {
     while (i > 0 && std::isdigit(static_cast<unsigned char>(stem[i - 1]))) --i;
     return std::make_pair(stem.substr(0, i), i < stem.size() ? std::stoll(stem.substr(i, 18)) : -1LL);
   };
-  return number(a) < number(b);
+  const auto ka = number(a), kb = number(b);
+  return ka != kb ? ka < kb : a.filename() < b.filename();
+}
+
+/// A split found both plain and compressed (`x_3.db3` and `x_3.db3.zstd`): rosbag2 removes the plain file
+/// only after compressing it, so the pair means the compression was interrupted and the plain file is the
+/// whole one. Keeps it and drops the compressed twin.
+void dropInterruptedCompressions(std::vector<fs::path>& files) {
+  std::erase_if(files, [&](const fs::path& f) {
+    return isZstdFile(f) && std::find(files.begin(), files.end(), withoutZstdSuffix(f)) != files.end();
+  });
 }
 
 std::string lowerCase(std::string s) {
@@ -96,11 +106,11 @@ Expected<std::unique_ptr<BagFileReader>> openPlainStorageFile(const std::string&
 }
 
 /// One storage file with its compression: a `.zstd` name is a file compressed whole (decompressed into a
-/// temporary first), a MESSAGE bag's messages are decompressed as they are read, and the messages of a
-/// folder rebuilt without metadata.yaml are decompressed where they start with the zstd magic (nothing else
-/// tells there).
+/// temporary first), a MESSAGE bag's messages are decompressed as they are read, and the messages of a bag
+/// without metadata.yaml (a folder rebuilt from its files, or one file given alone) are decompressed where
+/// they start with the zstd magic (nothing else tells there).
 Expected<std::unique_ptr<BagFileReader>> openStorageFile(const fs::path& f, BagStorage storage,
-                                                         BagCompression declared, bool reindexed) {
+                                                         BagCompression declared, bool without_metadata) {
   if (isZstdFile(f)) {
     auto temp = DecompressedStorageFile::decompress(f.string());
     if (!temp) return temp.status();
@@ -114,7 +124,7 @@ Expected<std::unique_ptr<BagFileReader>> openStorageFile(const fs::path& f, BagS
   if (declared == BagCompression::ZstdMessage)
     return std::unique_ptr<BagFileReader>(
         std::make_unique<ZstdMessageReader>(std::move(*r), f.string(), CompressedMessages::All));
-  if (reindexed)
+  if (without_metadata)
     return std::unique_ptr<BagFileReader>(
         std::make_unique<ZstdMessageReader>(std::move(*r), f.string(), CompressedMessages::WhenFramed));
   return r;
@@ -131,6 +141,7 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
   int version = 0;
   bool reindexed = false;
   BagCompression compression = BagCompression::None;
+  bool have_metadata = false;
   std::vector<BagTopic> declared;
   if (fs::is_directory(p, ec)) {
     const fs::path meta_path = p / "metadata.yaml";
@@ -140,6 +151,7 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
       auto meta = readBagMetadata(meta_path.string());
       if (!meta) return meta.status();
       version = meta->version;
+      have_metadata = true;
       declared = meta->topics;
       if (meta->storage_identifier == "sqlite3") {
         storage = BagStorage::Sqlite3;
@@ -180,6 +192,7 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
                                 ": no metadata.yaml, and both .db3 and .mcap files: cannot tell the storage");
       storage = db3.empty() ? BagStorage::Mcap : BagStorage::Sqlite3;
       files = db3.empty() ? mcap : db3;
+      dropInterruptedCompressions(files);
       std::sort(files.begin(), files.end(), splitOrder);
       reindexed = true;
     }
@@ -195,7 +208,7 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
   for (const auto& f : files) {
     if (Status s = checkInputFile(f.string()); !s) return s;
     names.push_back(f.string());
-    auto r = openStorageFile(f, storage, compression, reindexed);
+    auto r = openStorageFile(f, storage, compression, /*without_metadata=*/!have_metadata);
     if (!r) return r.status();
     readers.push_back(std::move(*r));
   }

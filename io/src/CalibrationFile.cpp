@@ -11,6 +11,7 @@
 #include "tread/core/Limits.hpp"
 #include "tread/io/AtomicFile.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
+#include "tread/yaml/YamlText.hpp"
 
 namespace tread {
 namespace {
@@ -39,7 +40,8 @@ Status saveCalibration(const std::string& path, const SensorCalibration& c) {
   YAML::Emitter out;
   out.SetDoublePrecision(9);
   out << YAML::BeginMap;
-  out << YAML::Key << "sensor_id" << YAML::Value << c.sensor_id;
+  out << YAML::Key << "sensor_id" << YAML::Value;
+  emitText(out, c.sensor_id);
   out << YAML::Key << "preset" << YAML::Value << c.preset;
   out << YAML::Key << "beam_count" << YAML::Value << c.beam_count;
   out << YAML::Key << "angle_min" << YAML::Value << c.angle_min;

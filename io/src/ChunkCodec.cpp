@@ -110,12 +110,15 @@ bool startsWithZstdFrame(std::span<const uint8_t> bytes) {
 }
 
 Expected<std::vector<uint8_t>> decompressZstdFrames(std::span<const uint8_t> packed, uint64_t max_bytes) {
-  // Bounded before anything grows: what the frames can produce at most (their headers' sizes, or the block
-  // bound where a frame does not declare one).
+  // Malformed frames are refused before anything grows. The bound trusts a frame's declared size, so the
+  // reserve is also capped by the packed size (a few bytes may declare 256 MiB); the vector grows past it if
+  // the data really holds more, and max_bytes stops it.
   const unsigned long long bound = ZSTD_decompressBound(packed.data(), packed.size());
   if (bound == ZSTD_CONTENTSIZE_ERROR) return Status::badInput("not zstd frames, or corrupt ones");
+  constexpr unsigned long long kReserveRatio = 16;
   std::vector<uint8_t> out;
-  out.reserve(static_cast<size_t>(std::min<unsigned long long>(bound, max_bytes)));
+  out.reserve(static_cast<size_t>(
+      std::min({bound, static_cast<unsigned long long>(max_bytes), kReserveRatio * packed.size()})));
   std::unique_ptr<ZSTD_DCtx, size_t (*)(ZSTD_DCtx*)> ctx(ZSTD_createDCtx(), ZSTD_freeDCtx);
   if (!ctx) return Status::internal("cannot create a zstd decompression context");
   std::vector<uint8_t> block(ZSTD_DStreamOutSize());

@@ -232,7 +232,8 @@ Expected<RobotModel> parseRobotDescription(const YAML::Node& node, const std::st
   return m;
 }
 
-/// The one sensors entry with a sensor file (a mixed-sensor robot's 3D lidar entry has a mount only), or null.
+/// The one sensors entry with a sensor file (a mixed-sensor robot's 3D lidar entry has a mount only), or
+/// null.
 const SensorMount* scanSensorEntry(const RobotModel& robot) {
   const SensorMount* found = nullptr;
   for (const auto& m : robot.sensors) {

@@ -60,10 +60,11 @@ Expected<PointProbabilities> readPointProbabilities(const std::string& path, siz
   if (!bytes) return bytes.status();
   const size_t values = bytes->size() / 4;
   if (bytes->size() % 4 != 0)
-    return Status::badInput(path + ": size " + std::to_string(bytes->size()) + " is not a whole number of float32");
+    return Status::badInput(path + ": size " + std::to_string(bytes->size()) +
+                            " is not a whole number of float32");
   if (points == 0 || values % points != 0 || values / points < 1 || values / points > kMaxClasses)
-    return Status::badInput(path + ": " + std::to_string(values) + " probabilities for " + std::to_string(points) +
-                            " points: not 1 .. 256 per point");
+    return Status::badInput(path + ": " + std::to_string(values) + " probabilities for " +
+                            std::to_string(points) + " points: not 1 .. 256 per point");
   PointProbabilities p;
   p.classes = static_cast<int>(values / points);
   p.values.resize(values);

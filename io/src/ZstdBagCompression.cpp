@@ -19,24 +19,47 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A full disk or a file-size limit is the user's to fix (exit 2 with the reason), as for every output.
-Status temporaryWriteError(const std::string& temp, int err) {
-  const std::string m = "cannot write the decompressed bag file " + temp + ": " + std::strerror(err);
+/// Names the compressed file and the temporary. A full disk or a file-size limit is the user's to fix (exit 2
+/// with the reason), as for every output.
+Status temporaryWriteError(const std::string& path, const std::string& temp, int err) {
+  const std::string m =
+      path + ": cannot decompress into the temporary file " + temp + ": " + std::strerror(err);
   return err == ENOSPC || err == EFBIG || err == EDQUOT ? Status::badInput(m) : Status::ioError(m);
 }
 
-Status writeAll(int fd, const uint8_t* data, size_t n, const std::string& temp) {
+Status writeAll(int fd, const uint8_t* data, size_t n, const std::string& path, const std::string& temp) {
   while (n > 0) {
     const ssize_t w = ::write(fd, data, n);
     if (w < 0) {
       if (errno == EINTR) continue;
-      return temporaryWriteError(temp, errno);
+      return temporaryWriteError(path, temp, errno);
     }
     data += w;
     n -= static_cast<size_t>(w);
   }
   return Status::ok();
 }
+
+/// Closes a file descriptor on every path out, exceptions included.
+class FileDescriptor {
+ public:
+  explicit FileDescriptor(int fd) : fd_(fd) {}
+  ~FileDescriptor() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  FileDescriptor(const FileDescriptor&) = delete;
+  FileDescriptor& operator=(const FileDescriptor&) = delete;
+  int get() const { return fd_; }
+  /// Closes now. @return 0, or the errno of a failed close.
+  int close() {
+    const int rc = ::close(fd_);
+    fd_ = -1;
+    return rc == 0 ? 0 : errno;
+  }
+
+ private:
+  int fd_;
+};
 
 /// Streams the zstd data of `in` into `fd`, at most kMaxDecompressedBagFileBytes.
 Status decompressStream(std::FILE* in, int fd, const std::string& path, const std::string& temp) {
@@ -57,9 +80,11 @@ Status decompressStream(std::FILE* in, int fd, const std::string& path, const st
                                 std::to_string(kMaxDecompressedBagFileBytes) +
                                 " bytes (the bound for one "
                                 "storage file, doc/formats.md)");
-      if (Status s = writeAll(fd, block.data(), o.pos, temp); !s) return s;
-      // More output may wait in the context when the block filled up.
-      if (o.pos < o.size && buffer.pos == buffer.size) break;
+      if (Status s = writeAll(fd, block.data(), o.pos, path, temp); !s) return s;
+      // Done with this input once it is consumed and nothing waits in the context: the block was not filled,
+      // or the frame ended with it. (Calling again with no input at a frame's end would start reading the
+      // next frame's header, and its size hint would read as a frame cut short.)
+      if (buffer.pos == buffer.size && (o.pos < o.size || left == 0)) break;
     } while (true);
     return Status::ok();
   };
@@ -104,21 +129,28 @@ Expected<bool> ZstdMessageReader::next(BagMessage& msg) {
 
 Expected<std::unique_ptr<DecompressedStorageFile>> DecompressedStorageFile::decompress(
     const std::string& path) {
+  // TMPDIR (or /tmp when it is unset); a TMPDIR that is no folder is refused, not replaced by /tmp, since the
+  // user may have set it to keep a large file off /tmp.
   std::error_code ec;
-  fs::path dir = fs::temp_directory_path(ec);
-  if (ec) dir = "/tmp";
+  const fs::path dir = fs::temp_directory_path(ec);
+  if (ec)
+    return Status::ioError(
+        path + ": the temporary folder to decompress into (TMPDIR) is not a folder: " + ec.message());
   std::string temp = (dir / "tread-bag-XXXXXX").string();
-  const int fd = ::mkstemp(temp.data());
-  if (fd < 0) return temporaryWriteError(temp, errno);
-  // Owned from here on: removed unless the decompression succeeds.
-  std::unique_ptr<DecompressedStorageFile> file(new DecompressedStorageFile(temp));
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> in(std::fopen(path.c_str(), "rb"), std::fclose);
-  if (!in) {
-    ::close(fd);
-    return Status::badInput(path + ": cannot open: " + std::strerror(errno));
+  FileDescriptor fd(::mkstemp(temp.data()));
+  if (fd.get() < 0) return temporaryWriteError(path, temp, errno);
+  std::unique_ptr<DecompressedStorageFile> file;
+  try {
+    file.reset(new DecompressedStorageFile(temp));  // owns the temporary from here on: removed on failure
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(temp, ignored);
+    throw;
   }
-  Status s = decompressStream(in.get(), fd, path, temp);
-  if (::close(fd) != 0 && s) s = temporaryWriteError(temp, errno);
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> in(std::fopen(path.c_str(), "rb"), std::fclose);
+  if (!in) return Status::badInput(path + ": cannot open: " + std::strerror(errno));
+  Status s = decompressStream(in.get(), fd.get(), path, temp);
+  if (const int err = fd.close(); err != 0 && s) s = temporaryWriteError(path, temp, err);
   if (!s) return s;
   return file;
 }

@@ -45,10 +45,11 @@ class ZstdMessageReader : public BagFileReader {
 /// A storage file decompressed into a temporary file of its own, removed when this object is destroyed.
 class DecompressedStorageFile {
  public:
-  /// Decompresses `path` (one zstd stream, of at most kMaxDecompressedBagFileBytes) into a new file in the
-  /// system's temporary folder (TMPDIR). @return BadInput naming `path` for data that is not zstd, corrupt,
-  ///   truncated or too large; IoError naming the temporary folder when it cannot be written (a full disk).
-  ///   Nothing is left behind on failure.
+  /// Decompresses `path` (zstd frames, at most kMaxDecompressedBagFileBytes) into a new file in the system's
+  /// temporary folder (TMPDIR, else /tmp). @return BadInput naming `path` for data that is not zstd, corrupt,
+  ///   truncated or too large, and for a full disk or a file-size limit while writing the temporary (with
+  ///   the reason); IoError naming `path` and the folder for another write failure or a TMPDIR that is no
+  ///   folder. Nothing is left behind on failure.
   static Expected<std::unique_ptr<DecompressedStorageFile>> decompress(const std::string& path);
   ~DecompressedStorageFile();
   DecompressedStorageFile(const DecompressedStorageFile&) = delete;

@@ -1,5 +1,6 @@
 // The scene's objects for BAG/truth/objects.yaml (doc/simulator.md, "Ground truth").
 #include "tread/sim/TruthObjects.hpp"
+#include "tread/yaml/YamlText.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -102,7 +103,8 @@ std::string truthObjectsYaml(const Scene& scene, const std::vector<TruthObject>&
   out << YAML::BeginMap;
   out << YAML::Key << "frame" << YAML::Value << "world";
   out << YAML::Key << "robot" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "name" << YAML::Value << r.name;
+  out << YAML::Key << "name" << YAML::Value;
+  emitText(out, r.name);
   out << YAML::Key << "footprint" << YAML::Value;
   emitPolygon(out, r.footprint);
   out << YAML::Key << "wheel_radius" << YAML::Value << r.wheel_radius;

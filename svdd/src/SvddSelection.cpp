@@ -273,38 +273,59 @@ SharedModels measurePassing(const RowMatrix& trained, const SvddSelectionConfig&
 /// gamma, then the smaller nu), `threads` at a time, until one is bounded. When every cell reaches a face,
 /// the highest acceptance. The warning says which.
 int chooseFallback(const RowMatrix& trained, const SvddSelectionConfig& config, const BoxPoints& points,
-                   SharedModels& models, SvddSelection& sel) {
+                   SharedModels& models, SvddSelection& sel, std::string& failure) {
   std::vector<int> order(sel.table.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     return sel.table[static_cast<size_t>(a)].acceptance > sel.table[static_cast<size_t>(b)].acceptance;
   });
-  const int batch = std::max(1, config.threads);
-  int chosen = -1, unbounded = 0;
-  for (size_t start = 0; start < order.size() && chosen < 0; start += static_cast<size_t>(batch)) {
-    const size_t end = std::min(order.size(), start + static_cast<size_t>(batch));
+  const size_t batch = static_cast<size_t>(std::max(1, config.threads));
+  int chosen = -1, unbounded = 0, first_trained = -1;
+  size_t tried = 0;  // order[0, tried) were trained (or failed); what the outcome depends on ends at chosen
+  std::vector<size_t> trained_here;  // positions in `order` of the cells this fallback trained
+  for (size_t start = 0; start < order.size() && chosen < 0; start += batch) {
+    const size_t end = std::min(order.size(), start + batch);
     std::vector<std::string> failures(end - start);
     std::vector<uint8_t> trained_ok(end - start, 0);
+    for (size_t k = start; k < end; ++k)
+      if (!models[static_cast<size_t>(order[k])]) trained_here.push_back(k);
     runParallel(static_cast<int>(end - start), config.threads, [&](int t) {
       const auto index = static_cast<size_t>(order[start + static_cast<size_t>(t)]);
       trained_ok[static_cast<size_t>(t)] =
           trainAndMeasure(trained, points, index, models, sel, failures[static_cast<size_t>(t)]);
     });
-    for (size_t t = 0; t < end - start; ++t) {
-      if (!failures[t].empty()) sel.warnings.push_back("training on all rows failed: " + failures[t]);
+    for (size_t t = 0; t < end - start && chosen < 0; ++t) {
+      tried = start + t + 1;
+      if (!failures[t].empty()) {
+        failure = failures[t];
+        sel.warnings.push_back("training on all rows failed: " + failures[t]);
+      }
       if (!trained_ok[t]) continue;
-      if (sel.table[static_cast<size_t>(order[start + t])].accepts_face) {
+      const int index = order[start + t];
+      if (first_trained < 0) first_trained = index;
+      if (sel.table[static_cast<size_t>(index)].accepts_face) {
         ++unbounded;
         continue;
       }
-      chosen = order[start + t];
-      break;
+      chosen = index;
     }
   }
+  // Cells of the last batch past the chosen one were trained only because `threads` ran at once: back to
+  // untrained, so that the table (and the manifest that stores it) does not depend on the thread count.
+  for (size_t k : trained_here) {
+    if (k < tried) continue;
+    const auto index = static_cast<size_t>(order[k]);
+    models[index].reset();
+    auto& cell = sel.table[index];
+    cell.support_vectors = 0;
+    cell.volume = cell.volume_se = NAN;
+    cell.accepts_face = false;
+  }
   const bool bounded = chosen >= 0;
-  if (!bounded) chosen = order.front();
+  if (!bounded) chosen = first_trained;
+  if (chosen < 0) return -1;  // libsvm failed on every cell: `failure` says how
   const auto& c = sel.table[static_cast<size_t>(chosen)];
-  std::string what =
+  const std::string what =
       bounded ? "took the highest acceptance of a bounded boundary " : "took the highest acceptance ";
   std::string why;
   if (bounded && unbounded > 0)
@@ -349,12 +370,11 @@ Expected<SvddSelection> selectSvdd(const Eigen::MatrixXd& scaled, const std::vec
 
   const int eligible = chooseEligible(sel.table);
   sel.criterion_met = eligible >= 0;
-  const auto chosen = static_cast<size_t>(
-      sel.criterion_met ? eligible : chooseFallback(trained, config, points, models, sel));
-  if (!models[chosen])  // libsvm failed on every cell tried; the last warning says how
-    return Status::badInput(sel.warnings.empty()
-                                ? std::string("libsvm trained no (gamma, nu) cell on all rows")
-                                : sel.warnings.back());
+  std::string failure;
+  const int chosen_cell =
+      sel.criterion_met ? eligible : chooseFallback(trained, config, points, models, sel, failure);
+  if (chosen_cell < 0) return Status::badInput("libsvm trained no (gamma, nu) cell on all rows: " + failure);
+  const auto chosen = static_cast<size_t>(chosen_cell);
   sel.model = models[chosen];
   sel.chosen = sel.table[chosen];
   return sel;

@@ -252,6 +252,60 @@ TEST(ZstdBagCompression, AnotherFormatIsUnsupportedAndAnotherModeBadInput) {
   EXPECT_NE(reader.status().message().find("compression_mode 'CHUNK'"), std::string::npos);
 }
 
+// A file whose decompressed size is a whole number of zstd's 128 KiB output blocks: the last block fills the
+// output exactly as the frame ends (a reader that then asks for more takes the next frame's header hint for a
+// frame cut short). A sqlite file is a multiple of 4 KiB, so about one in 32 is such a file.
+TEST(ZstdBagCompression, AFileOfWholeOutputBlocksDecompressesWhole) {
+  test::TempDir tmp;
+  TemporaryFolderScope scope(tmp / "scratch");
+  for (size_t size : {ZSTD_DStreamOutSize(), 2 * ZSTD_DStreamOutSize(), 2 * ZSTD_DStreamOutSize() + 1}) {
+    std::string raw(size, '\0');
+    for (size_t i = 0; i < size; ++i) raw[i] = static_cast<char>((i * 7919) % 253);
+    auto packed = compressChunk(std::span(reinterpret_cast<const uint8_t*>(raw.data()), raw.size()), "zstd");
+    ASSERT_TRUE(packed);
+    const fs::path file = tmp / "x.db3.zstd";
+    test::writeBytes(file, std::string(packed->begin(), packed->end()));
+    auto out = DecompressedStorageFile::decompress(file.string());
+    ASSERT_TRUE(out) << size << ": " << out.status().message();
+    EXPECT_EQ(test::readBytes((*out)->path()), raw) << size;
+  }
+}
+
+TEST(ZstdBagCompression, ATemporaryFolderThatIsNoFolderIsRefusedNotReplaced) {
+  test::TempDir tmp;
+  test::writeBytes(tmp / "x.db3.zstd", "whatever");
+  TemporaryFolderScope scope(tmp / "scratch");
+  ::setenv("TMPDIR", (tmp / "missing").c_str(), 1);
+  auto out = DecompressedStorageFile::decompress((tmp / "x.db3.zstd").string());
+  ASSERT_FALSE(out);
+  EXPECT_EQ(out.status().code(), StatusCode::IoError);
+  EXPECT_NE(out.status().message().find("TMPDIR"), std::string::npos) << out.status().message();
+}
+
+TEST(ZstdBagCompression, AMessageCompressedFileGivenAloneIsDecompressed) {
+  for (BagStorage storage : {BagStorage::Sqlite3, BagStorage::Mcap}) {
+    test::TempDir tmp;
+    const fs::path bag = tmp / "rec";
+    writeBag(bag, storage, true);
+    expectSampleMessages(readAll(storageFileOf(bag, storage)));
+  }
+}
+
+// rosbag2 removes a split's plain file only after compressing it: both present means the compression was cut
+// short, and the plain file is the whole one.
+TEST(ZstdBagCompression, APlainSplitBesideItsCompressedTwinIsReadOnce) {
+  test::TempDir tmp;
+  const fs::path bag = tmp / "rec";
+  writeBag(bag, BagStorage::Sqlite3, false);
+  const std::string file = storageFileOf(bag, BagStorage::Sqlite3);
+  test::writeBytes(file + ".zstd", "cut short");
+  fs::remove(bag / "metadata.yaml");
+  auto reader = BagReader::open(bag.string());
+  ASSERT_TRUE(reader) << reader.status().message();
+  EXPECT_EQ((*reader)->files(), std::vector<std::string>{file});
+  expectSampleMessages(readAll(bag));
+}
+
 TEST(ZstdBagCompression, FramesOfKnownAndUnknownSizeDecompressWithinTheBound) {
   std::vector<uint8_t> raw(100000);
   for (size_t i = 0; i < raw.size(); ++i) raw[i] = static_cast<uint8_t>(i * 31 % 251);

@@ -194,6 +194,24 @@ TEST(SvddSelection, WhenNoCellPassesTheFallbackTakesTheBestBoundedCell) {
   EXPECT_NE(sel->warnings.back().find("1 cell(s) of higher acceptance accept points on the box's faces"),
             std::string::npos)
       << sel->warnings.back();
+  // The table does not depend on how many cells the fallback trained at once.
+  c.gammas = {1e-4, 0.5, 1.0, 2.0};
+  std::vector<SvddCvCell> first;
+  for (int threads : {1, 2, 3}) {
+    c.threads = threads;
+    auto run = selectSvdd(x, kFlags, c);
+    ASSERT_TRUE(run) << run.status().message();
+    if (first.empty()) {
+      first = run->table;
+      continue;
+    }
+    for (size_t i = 0; i < first.size(); ++i) {
+      EXPECT_EQ(run->table[i].support_vectors, first[i].support_vectors) << threads << " threads, cell " << i;
+      EXPECT_EQ(run->table[i].accepts_face, first[i].accepts_face) << threads << " threads, cell " << i;
+      EXPECT_EQ(std::isnan(run->table[i].volume), std::isnan(first[i].volume)) << threads << ", cell " << i;
+    }
+  }
+  c.threads = 2;
   // With only the unbounded cell there is nothing bounded to take: the highest acceptance, and it says so.
   c.gammas = {1e-4};
   sel = selectSvdd(x, kFlags, c);
