@@ -141,14 +141,19 @@ TEST(SvddSelection, SameSeedGivesTheSameTableForAnyThreadCount) {
   EXPECT_TRUE(differs);
 }
 
-TEST(SvddSelection, AWideKernelThatReachesTheBoxFacesIsRejected) {
-  // x in [0, 1] but y with sigma 3: with a tiny gamma the boundary is close to the smallest enclosing ball,
-  // radius about 9, which pokes far through the x face (at 1.5) of the box.
+/// x uniform in [0, 1], y normal with sigma 3: a tiny gamma's boundary, close to the smallest enclosing ball
+/// (radius about 9), pokes far through the x face (at 1.5) of the box.
+Eigen::MatrixXd narrowXWideY() {
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::normal_distribution<double> normal(0.0, 3.0);
   Eigen::MatrixXd x(3000, 2);
   for (int i = 0; i < 3000; ++i) x.row(i) << u(rng), normal(rng);
+  return x;
+}
+
+TEST(SvddSelection, AWideKernelThatReachesTheBoxFacesIsRejected) {
+  const Eigen::MatrixXd x = narrowXWideY();
   SvddSelectionConfig c = smallConfig();
   c.gammas = {1e-4, 1.0};
   c.nus = {0.003};
@@ -167,11 +172,7 @@ TEST(SvddSelection, AWideKernelThatReachesTheBoxFacesIsRejected) {
 // The fallback (no cell eligible) rejects unbounded cells too: the widest kernel has the highest acceptance
 // on a drive whose folds differ, and one that reaches past the box's faces would accept every large value.
 TEST(SvddSelection, WhenNoCellPassesTheFallbackTakesTheBestBoundedCell) {
-  std::mt19937_64 rng(8);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::normal_distribution<double> normal(0.0, 3.0);
-  Eigen::MatrixXd x(3000, 2);
-  for (int i = 0; i < 3000; ++i) x.row(i) << u(rng), normal(rng);
+  const Eigen::MatrixXd x = narrowXWideY();
   SvddSelectionConfig c = smallConfig();
   c.gammas = {1e-4, 1.0};
   c.nus = {0.003};
