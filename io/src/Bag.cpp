@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "BagMetadata.hpp"
 #include "FolderBagWriter.hpp"
@@ -80,16 +81,18 @@ std::string lowerCase(std::string s) {
   return s;
 }
 
-/// What metadata.yaml's compression_format and compression_mode declare (rosbag2 writes "zstd" and
-/// "FILE" or "MESSAGE"; an empty format is no compression).
-Expected<BagCompression> declaredCompression(const BagMetadata& m, const std::string& meta_path) {
-  if (m.compression_format.empty()) return BagCompression::None;
+/// Which messages metadata.yaml's compression_format and compression_mode say are zstd frames (rosbag2
+/// writes "zstd" and "FILE" or "MESSAGE"; an empty format is no compression). None for FILE: there the
+/// files are compressed, and their `.zstd` names say which.
+Expected<std::optional<CompressedMessages>> declaredMessageCompression(const BagMetadata& m,
+                                                                       const std::string& meta_path) {
+  if (m.compression_format.empty()) return std::optional<CompressedMessages>();
   if (lowerCase(m.compression_format) != "zstd")
     return Status::unsupported(meta_path + ": rosbag2 compression format '" + m.compression_format +
                                "' is not supported (zstd is)");
   const std::string mode = lowerCase(m.compression_mode);
-  if (mode == "file") return BagCompression::ZstdFile;
-  if (mode == "message") return BagCompression::ZstdMessage;
+  if (mode == "file") return std::optional<CompressedMessages>();
+  if (mode == "message") return std::optional(CompressedMessages::All);
   return Status::badInput(meta_path + ": compression_mode '" + m.compression_mode +
                           "' with compression_format zstd (FILE or MESSAGE)");
 }
@@ -106,11 +109,9 @@ Expected<std::unique_ptr<BagFileReader>> openPlainStorageFile(const std::string&
 }
 
 /// One storage file with its compression: a `.zstd` name is a file compressed whole (decompressed into a
-/// temporary first), a MESSAGE bag's messages are decompressed as they are read, and the messages of a bag
-/// without metadata.yaml (a folder rebuilt from its files, or one file given alone) are decompressed where
-/// they start with the zstd magic (nothing else tells there).
+/// temporary first), and `messages` says which of its messages to decompress as they are read.
 Expected<std::unique_ptr<BagFileReader>> openStorageFile(const fs::path& f, BagStorage storage,
-                                                         BagCompression declared, bool without_metadata) {
+                                                         std::optional<CompressedMessages> messages) {
   if (isZstdFile(f)) {
     auto temp = DecompressedStorageFile::decompress(f.string());
     if (!temp) return temp.status();
@@ -121,13 +122,9 @@ Expected<std::unique_ptr<BagFileReader>> openStorageFile(const fs::path& f, BagS
   }
   auto r = openPlainStorageFile(f.string(), storage);
   if (!r) return r.status();
-  if (declared == BagCompression::ZstdMessage)
-    return std::unique_ptr<BagFileReader>(
-        std::make_unique<ZstdMessageReader>(std::move(*r), f.string(), CompressedMessages::All));
-  if (without_metadata)
-    return std::unique_ptr<BagFileReader>(
-        std::make_unique<ZstdMessageReader>(std::move(*r), f.string(), CompressedMessages::WhenFramed));
-  return r;
+  if (!messages) return r;
+  return std::unique_ptr<BagFileReader>(
+      std::make_unique<ZstdMessageReader>(std::move(*r), f.string(), *messages));
 }
 
 }  // namespace
@@ -140,8 +137,9 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
   BagStorage storage = BagStorage::Sqlite3;
   int version = 0;
   bool reindexed = false;
-  BagCompression compression = BagCompression::None;
-  bool have_metadata = false;
+  // Without metadata.yaml (a folder rebuilt from its files, or one file given alone) nothing declares
+  // MESSAGE compression: messages that start with the zstd magic are decompressed.
+  std::optional<CompressedMessages> messages = CompressedMessages::WhenFramed;
   std::vector<BagTopic> declared;
   if (fs::is_directory(p, ec)) {
     const fs::path meta_path = p / "metadata.yaml";
@@ -151,7 +149,6 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
       auto meta = readBagMetadata(meta_path.string());
       if (!meta) return meta.status();
       version = meta->version;
-      have_metadata = true;
       declared = meta->topics;
       if (meta->storage_identifier == "sqlite3") {
         storage = BagStorage::Sqlite3;
@@ -161,9 +158,9 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
         return Status::unsupported(meta_path.string() + ": storage_identifier '" + meta->storage_identifier +
                                    "' is not supported (sqlite3, mcap)");
       }
-      auto declared = declaredCompression(*meta, meta_path.string());
-      if (!declared) return declared.status();
-      compression = *declared;
+      auto declared_messages = declaredMessageCompression(*meta, meta_path.string());
+      if (!declared_messages) return declared_messages.status();
+      messages = *declared_messages;
       for (const auto& rel : meta->relative_file_paths) {
         fs::path f = p / rel;
         // rosbag2 of some releases records paths with the bag folder name in front.
@@ -208,7 +205,7 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
   for (const auto& f : files) {
     if (Status s = checkInputFile(f.string()); !s) return s;
     names.push_back(f.string());
-    auto r = openStorageFile(f, storage, compression, /*without_metadata=*/!have_metadata);
+    auto r = openStorageFile(f, storage, messages);
     if (!r) return r.status();
     readers.push_back(std::move(*r));
   }

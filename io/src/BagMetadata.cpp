@@ -123,8 +123,7 @@ std::string renderBagMetadata(const BagMetadata& m) {
   YAML::Emitter out;
   out << YAML::BeginMap << YAML::Key << "rosbag2_bagfile_information" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "version" << YAML::Value << m.version;
-  out << YAML::Key << "storage_identifier" << YAML::Value;
-  emitText(out, m.storage_identifier);
+  out << YAML::Key << "storage_identifier" << YAML::Value << YamlText{m.storage_identifier};
   out << YAML::Key << "duration" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds" << YAML::Value
       << m.duration_ns << YAML::EndMap;
   out << YAML::Key << "starting_time" << YAML::Value << YAML::BeginMap << YAML::Key
@@ -133,12 +132,9 @@ std::string renderBagMetadata(const BagMetadata& m) {
   out << YAML::Key << "topics_with_message_count" << YAML::Value << YAML::BeginSeq;
   for (const auto& t : m.topics) {
     out << YAML::BeginMap << YAML::Key << "topic_metadata" << YAML::Value << YAML::BeginMap;
-    out << YAML::Key << "name" << YAML::Value;
-    emitText(out, t.name);
-    out << YAML::Key << "type" << YAML::Value;
-    emitText(out, t.type);
-    out << YAML::Key << "serialization_format" << YAML::Value;
-    emitText(out, t.serialization_format);
+    out << YAML::Key << "name" << YAML::Value << YamlText{t.name};
+    out << YAML::Key << "type" << YAML::Value << YamlText{t.type};
+    out << YAML::Key << "serialization_format" << YAML::Value << YamlText{t.serialization_format};
     out << YAML::Key << "offered_qos_profiles" << YAML::Value << YAML::DoubleQuoted << t.offered_qos_profiles;
     out << YAML::Key << "type_description_hash" << YAML::Value << YAML::DoubleQuoted
         << t.type_description_hash;
@@ -147,13 +143,10 @@ std::string renderBagMetadata(const BagMetadata& m) {
   out << YAML::EndSeq;
   out << YAML::Key << "compression_format" << YAML::Value << YAML::DoubleQuoted << m.compression_format;
   out << YAML::Key << "compression_mode" << YAML::Value << YAML::DoubleQuoted << m.compression_mode;
-  out << YAML::Key << "relative_file_paths" << YAML::Value << YAML::BeginSeq;
-  for (const auto& f : m.relative_file_paths) emitText(out, f);
-  out << YAML::EndSeq;
+  out << YAML::Key << "relative_file_paths" << YAML::Value << YamlTexts{m.relative_file_paths};
   out << YAML::Key << "files" << YAML::Value << YAML::BeginSeq;
   for (const auto& f : m.files) {
-    out << YAML::BeginMap << YAML::Key << "path" << YAML::Value;
-    emitText(out, f.path);
+    out << YAML::BeginMap << YAML::Key << "path" << YAML::Value << YamlText{f.path};
     out << YAML::Key << "starting_time" << YAML::Value << YAML::BeginMap << YAML::Key
         << "nanoseconds_since_epoch" << YAML::Value << f.start_ns << YAML::EndMap;
     out << YAML::Key << "duration" << YAML::Value << YAML::BeginMap << YAML::Key << "nanoseconds"

@@ -29,21 +29,12 @@ size_t recordSize(const BeamTableHeader& h) {
 
 std::string headerYaml(const BeamTableHeader& h) {
   YAML::Emitter out;
-  out << YAML::BeginMap << YAML::Key << "kind" << YAML::Value;
-  emitText(out, h.kind) << YAML::Key << "beam_count" << YAML::Value << h.beam_count << YAML::Key << "columns"
-                        << YAML::Value << YAML::BeginSeq;
-  for (const auto& c : h.columns) {
-    out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value;
-    emitText(out, c.name) << YAML::Key << "type" << YAML::Value
-                          << (c.type == BeamColumnType::U8 ? "u8" : "f32") << YAML::EndMap;
-  }
-  out << YAML::EndSeq << YAML::Key << "meta" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, v] : h.meta) {
-    out << YAML::Key;
-    emitText(out, k) << YAML::Value;
-    emitText(out, v);
-  }
-  out << YAML::EndMap << YAML::EndMap;
+  out << YAML::BeginMap << YAML::Key << "kind" << YAML::Value << YamlText{h.kind} << YAML::Key << "beam_count"
+      << YAML::Value << h.beam_count << YAML::Key << "columns" << YAML::Value << YAML::BeginSeq;
+  for (const auto& c : h.columns)
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << YamlText{c.name} << YAML::Key
+        << "type" << YAML::Value << (c.type == BeamColumnType::U8 ? "u8" : "f32") << YAML::EndMap;
+  out << YAML::EndSeq << YAML::Key << "meta" << YAML::Value << YamlTextMap{h.meta} << YAML::EndMap;
   return out.c_str();
 }
 

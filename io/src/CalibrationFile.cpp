@@ -40,8 +40,7 @@ Status saveCalibration(const std::string& path, const SensorCalibration& c) {
   YAML::Emitter out;
   out.SetDoublePrecision(9);
   out << YAML::BeginMap;
-  out << YAML::Key << "sensor_id" << YAML::Value;
-  emitText(out, c.sensor_id);
+  out << YAML::Key << "sensor_id" << YAML::Value << YamlText{c.sensor_id};
   out << YAML::Key << "preset" << YAML::Value << c.preset;
   out << YAML::Key << "beam_count" << YAML::Value << c.beam_count;
   out << YAML::Key << "angle_min" << YAML::Value << c.angle_min;

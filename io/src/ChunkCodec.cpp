@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <new>
 
 namespace tread {
 
@@ -119,34 +120,38 @@ Expected<std::vector<uint8_t>> decompressZstdFrames(std::span<const uint8_t> pac
   std::vector<uint8_t> out;
   out.reserve(static_cast<size_t>(
       std::min({bound, static_cast<unsigned long long>(max_bytes), kReserveRatio * packed.size()})));
-  std::unique_ptr<ZSTD_DCtx, size_t (*)(ZSTD_DCtx*)> ctx(ZSTD_createDCtx(), ZSTD_freeDCtx);
-  if (!ctx) return Status::internal("cannot create a zstd decompression context");
-  std::vector<uint8_t> block(ZSTD_DStreamOutSize());
-  ZSTD_inBuffer in{packed.data(), packed.size(), 0};
-  size_t left = 0;
-  while (in.pos < in.size) {
-    ZSTD_outBuffer o{block.data(), block.size(), 0};
-    left = ZSTD_decompressStream(ctx.get(), &o, &in);
-    if (ZSTD_isError(left))
-      return Status::badInput(std::string("corrupt zstd data: ") + ZSTD_getErrorName(left));
-    if (out.size() + o.pos > max_bytes)
+  ZstdStreamDecoder decoder;
+  const Status s = decoder.feed(packed, [&](std::span<const uint8_t> block) {
+    if (out.size() + block.size() > max_bytes)
       return Status::badInput("zstd data decompresses to more than " + std::to_string(max_bytes) + " bytes");
-    out.insert(out.end(), block.begin(), block.begin() + static_cast<std::ptrdiff_t>(o.pos));
-    if (o.pos == 0 && in.pos == in.size) break;
-  }
-  // Flush what the context still holds for the last frame.
-  while (left != 0) {
-    ZSTD_outBuffer o{block.data(), block.size(), 0};
-    left = ZSTD_decompressStream(ctx.get(), &o, &in);
-    if (ZSTD_isError(left))
-      return Status::badInput(std::string("corrupt zstd data: ") + ZSTD_getErrorName(left));
-    if (o.pos == 0) break;
-    if (out.size() + o.pos > max_bytes)
-      return Status::badInput("zstd data decompresses to more than " + std::to_string(max_bytes) + " bytes");
-    out.insert(out.end(), block.begin(), block.begin() + static_cast<std::ptrdiff_t>(o.pos));
-  }
-  if (left != 0) return Status::badInput("zstd data ends inside a frame (truncated)");
+    out.insert(out.end(), block.begin(), block.end());
+    return Status::ok();
+  });
+  if (!s) return s;
+  if (!decoder.atFrameEnd()) return Status::badInput("zstd data ends inside a frame (truncated)");
   return out;
+}
+
+ZstdStreamDecoder::ZstdStreamDecoder()
+    : ctx_(ZSTD_createDCtx(), ZSTD_freeDCtx), block_(ZSTD_DStreamOutSize()) {
+  if (!ctx_) throw std::bad_alloc();
+}
+
+Status ZstdStreamDecoder::feed(std::span<const uint8_t> input, const Sink& sink) {
+  if (input.empty()) return Status::ok();  // no call: with no input zstd would hint at a next frame's header
+  ZSTD_inBuffer in{input.data(), input.size(), 0};
+  while (true) {
+    ZSTD_outBuffer out{block_.data(), block_.size(), 0};
+    left_ = ZSTD_decompressStream(ctx_.get(), &out, &in);
+    if (ZSTD_isError(left_))
+      return Status::badInput(std::string("corrupt zstd data: ") + ZSTD_getErrorName(left_));
+    if (out.pos > 0)
+      if (Status s = sink({block_.data(), out.pos}); !s) return s;
+    // Done once the input is consumed and nothing waits in the context: the block was not filled, or the
+    // frame ended with it. (Calling again with no input at a frame's end would start on the next frame's
+    // header, and its size hint would read as a frame cut short.)
+    if (in.pos == in.size && (out.pos < out.size || left_ == 0)) return Status::ok();
+  }
 }
 
 }  // namespace tread

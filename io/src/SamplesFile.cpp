@@ -54,42 +54,28 @@ void decode(const uint8_t* p, Sample& s) {
   std::memcpy(&s.y, p + 40, 4);
 }
 
-void emitStrings(YAML::Emitter& out, const char* key, const std::vector<std::string>& v) {
-  out << YAML::Key << key << YAML::Value;
-  emitTexts(out, v);
-}
-
 std::string headerYaml(const SamplesHeader& h, size_t count) {
   YAML::Emitter out;
   out.SetDoublePrecision(17);  // exact round trip of the angle table
   out << YAML::BeginMap;
   out << YAML::Key << "format_version" << YAML::Value << h.format_version;
-  out << YAML::Key << "robot" << YAML::Value;
-  emitText(out, h.robot);
-  out << YAML::Key << "sensor_id" << YAML::Value;
-  emitText(out, h.sensor_id);
+  out << YAML::Key << "robot" << YAML::Value << YamlText{h.robot};
+  out << YAML::Key << "sensor_id" << YAML::Value << YamlText{h.sensor_id};
   out << YAML::Key << "beam_count" << YAML::Value << h.beam_count;
   out << YAML::Key << "angle_min" << YAML::Value << h.angle_min;
   out << YAML::Key << "angle_increment" << YAML::Value << h.angle_increment;
   out << YAML::Key << "feature_config_hash" << YAML::Value << h.feature_config_hash;
   out << YAML::Key << "calibration_hash" << YAML::Value << h.calibration_hash;
-  out << YAML::Key << "collection" << YAML::Value;
-  emitText(out, h.collection);
+  out << YAML::Key << "collection" << YAML::Value << YamlText{h.collection};
   out << YAML::Key << "margin" << YAML::Value << h.margin;
   out << YAML::Key << "horizon" << YAML::Value << h.horizon;
   out << YAML::Key << "features" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (const char* f : kSampleFeatureNames) out << f;
   out << YAML::EndSeq;
   out << YAML::Key << "samples" << YAML::Value << count;
-  emitStrings(out, "sources", h.sources);
-  emitStrings(out, "materials", h.materials);
-  out << YAML::Key << "meta" << YAML::Value << YAML::BeginMap;
-  for (const auto& [k, v] : h.meta) {
-    out << YAML::Key;
-    emitText(out, k) << YAML::Value;
-    emitText(out, v);
-  }
-  out << YAML::EndMap << YAML::EndMap;
+  out << YAML::Key << "sources" << YAML::Value << YamlTexts{h.sources};
+  out << YAML::Key << "materials" << YAML::Value << YamlTexts{h.materials};
+  out << YAML::Key << "meta" << YAML::Value << YamlTextMap{h.meta} << YAML::EndMap;
   return out.c_str();
 }
 

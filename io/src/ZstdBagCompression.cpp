@@ -19,20 +19,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Names the compressed file and the temporary. A full disk or a file-size limit is the user's to fix (exit 2
-/// with the reason), as for every output.
-Status temporaryWriteError(const std::string& path, const std::string& temp, int err) {
-  const std::string m =
-      path + ": cannot decompress into the temporary file " + temp + ": " + std::strerror(err);
+/// Names the temporary (the caller adds the compressed file). A full disk or a file-size limit is the user's
+/// to fix (exit 2 with the reason), as for every output.
+Status temporaryWriteError(const std::string& temp, int err) {
+  const std::string m = "cannot decompress into the temporary file " + temp + ": " + std::strerror(err);
   return err == ENOSPC || err == EFBIG || err == EDQUOT ? Status::badInput(m) : Status::ioError(m);
 }
 
-Status writeAll(int fd, const uint8_t* data, size_t n, const std::string& path, const std::string& temp) {
+Status writeAll(int fd, const uint8_t* data, size_t n, const std::string& temp) {
   while (n > 0) {
     const ssize_t w = ::write(fd, data, n);
     if (w < 0) {
       if (errno == EINTR) continue;
-      return temporaryWriteError(path, temp, errno);
+      return temporaryWriteError(temp, errno);
     }
     data += w;
     n -= static_cast<size_t>(w);
@@ -61,43 +60,26 @@ class FileDescriptor {
   int fd_;
 };
 
-/// Streams the zstd data of `in` into `fd`, at most kMaxDecompressedBagFileBytes.
-Status decompressStream(std::FILE* in, int fd, const std::string& path, const std::string& temp) {
-  std::unique_ptr<ZSTD_DCtx, size_t (*)(ZSTD_DCtx*)> ctx(ZSTD_createDCtx(), ZSTD_freeDCtx);
-  if (!ctx) return Status::internal("cannot create a zstd decompression context");
-  std::vector<uint8_t> packed(ZSTD_DStreamInSize()), block(ZSTD_DStreamOutSize());
+/// Streams the zstd data of `in` into `fd`, at most kMaxDecompressedBagFileBytes. Errors do not name the
+/// compressed file: the caller does.
+Status decompressStream(std::FILE* in, int fd, const std::string& temp) {
+  ZstdStreamDecoder decoder;
+  std::vector<uint8_t> packed(ZSTD_DStreamInSize());
   uint64_t read_total = 0, written = 0;
-  size_t left = 0;
-  auto drain = [&](ZSTD_inBuffer& buffer) -> Status {
-    do {
-      ZSTD_outBuffer o{block.data(), block.size(), 0};
-      left = ZSTD_decompressStream(ctx.get(), &o, &buffer);
-      if (ZSTD_isError(left))
-        return Status::badInput(path + ": not zstd data, or corrupt: " + ZSTD_getErrorName(left));
-      written += o.pos;
-      if (written > kMaxDecompressedBagFileBytes)
-        return Status::badInput(path + ": decompresses to more than " +
-                                std::to_string(kMaxDecompressedBagFileBytes) +
-                                " bytes (the bound for one "
-                                "storage file, doc/formats.md)");
-      if (Status s = writeAll(fd, block.data(), o.pos, path, temp); !s) return s;
-      // Done with this input once it is consumed and nothing waits in the context: the block was not filled,
-      // or the frame ended with it. (Calling again with no input at a frame's end would start reading the
-      // next frame's header, and its size hint would read as a frame cut short.)
-      if (buffer.pos == buffer.size && (o.pos < o.size || left == 0)) break;
-    } while (true);
-    return Status::ok();
+  const auto write = [&](std::span<const uint8_t> block) {
+    written += block.size();
+    if (written > kMaxDecompressedBagFileBytes)
+      return Status::badInput("decompresses to more than " + std::to_string(kMaxDecompressedBagFileBytes) +
+                              " bytes (the bound for one storage file, doc/formats.md)");
+    return writeAll(fd, block.data(), block.size(), temp);
   };
-  while (true) {
-    const size_t n = std::fread(packed.data(), 1, packed.size(), in);
-    if (n == 0) break;
+  while (const size_t n = std::fread(packed.data(), 1, packed.size(), in)) {
     read_total += n;
-    ZSTD_inBuffer buffer{packed.data(), n, 0};
-    if (Status s = drain(buffer); !s) return s;
+    if (Status s = decoder.feed({packed.data(), n}, write); !s) return s;
   }
-  if (std::ferror(in)) return Status::ioError(path + ": read error: " + std::strerror(errno));
-  if (read_total == 0) return Status::badInput(path + ": empty file, not zstd data");
-  if (left != 0) return Status::badInput(path + ": zstd data ends inside a frame (truncated file)");
+  if (std::ferror(in)) return Status::ioError(std::string("read error: ") + std::strerror(errno));
+  if (read_total == 0) return Status::badInput("empty file, not zstd data");
+  if (!decoder.atFrameEnd()) return Status::badInput("zstd data ends inside a frame (truncated file)");
   return Status::ok();
 }
 
@@ -136,28 +118,23 @@ Expected<std::unique_ptr<DecompressedStorageFile>> DecompressedStorageFile::deco
   if (ec)
     return Status::ioError(
         path + ": the temporary folder to decompress into (TMPDIR) is not a folder: " + ec.message());
+  // The owner first, so that the temporary is removed on every way out from the moment it exists.
+  std::unique_ptr<DecompressedStorageFile> file(new DecompressedStorageFile());
   std::string temp = (dir / "tread-bag-XXXXXX").string();
   FileDescriptor fd(::mkstemp(temp.data()));
-  if (fd.get() < 0) return temporaryWriteError(path, temp, errno);
-  std::unique_ptr<DecompressedStorageFile> file;
-  try {
-    file.reset(new DecompressedStorageFile(temp));  // owns the temporary from here on: removed on failure
-  } catch (...) {
-    std::error_code ignored;
-    fs::remove(temp, ignored);
-    throw;
-  }
+  if (fd.get() < 0) return temporaryWriteError(temp, errno).withContext(path);
+  file->temp_path_ = temp;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> in(std::fopen(path.c_str(), "rb"), std::fclose);
   if (!in) return Status::badInput(path + ": cannot open: " + std::strerror(errno));
-  Status s = decompressStream(in.get(), fd.get(), path, temp);
-  if (const int err = fd.close(); err != 0 && s) s = temporaryWriteError(path, temp, err);
-  if (!s) return s;
+  Status s = decompressStream(in.get(), fd.get(), temp);
+  if (const int err = fd.close(); err != 0 && s) s = temporaryWriteError(temp, err);
+  if (!s) return s.withContext(path);
   return file;
 }
 
 DecompressedStorageFile::~DecompressedStorageFile() {
   std::error_code ec;
-  fs::remove(temp_path_, ec);
+  if (!temp_path_.empty()) fs::remove(temp_path_, ec);
 }
 
 DecompressedFileReader::DecompressedFileReader(std::unique_ptr<BagFileReader> inner,

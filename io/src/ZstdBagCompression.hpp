@@ -12,13 +12,6 @@
 
 namespace tread {
 
-/// How metadata.yaml (or, without it, the file names) says the bag is compressed.
-enum class BagCompression {
-  None,
-  ZstdFile,     ///< each storage file is one zstd stream
-  ZstdMessage,  ///< each message is a zstd frame
-};
-
 /// Which messages of a storage file are zstd frames.
 enum class CompressedMessages {
   All,         ///< metadata.yaml says MESSAGE: a payload that is not a zstd frame is corrupt
@@ -59,8 +52,8 @@ class DecompressedStorageFile {
   const std::string& path() const { return temp_path_; }
 
  private:
-  explicit DecompressedStorageFile(std::string temp_path) : temp_path_(std::move(temp_path)) {}
-  std::string temp_path_;
+  DecompressedStorageFile() = default;
+  std::string temp_path_;  ///< empty until mkstemp made the file
 };
 
 /// `s` with the path `temp` replaced by "<original> (decompressed)": errors name the file the user gave.

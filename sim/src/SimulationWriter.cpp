@@ -87,11 +87,9 @@ std::string sensorYaml(const Scene& scene, const Simulator& sim) {
   out.SetDoublePrecision(10);
   out << YAML::BeginMap;
   out << YAML::Key << "preset" << YAML::Value << s.presetName();
-  out << YAML::Key << "id" << YAML::Value;
-  emitText(out, s.id());
+  out << YAML::Key << "id" << YAML::Value << YamlText{s.id()};
   out << YAML::Key << "serial" << YAML::Value << scene.sensor.serial;
-  out << YAML::Key << "frame_id" << YAML::Value;
-  emitText(out, scene.sensor.frame_id);
+  out << YAML::Key << "frame_id" << YAML::Value << YamlText{scene.sensor.frame_id};
   out << YAML::Key << "beam_count" << YAML::Value << s.beamCount();
   out << YAML::Key << "angle_min" << YAML::Value << s.angleMin();
   out << YAML::Key << "angle_increment" << YAML::Value << s.angleIncrement();
@@ -164,10 +162,8 @@ std::string lidar3dYaml(const RotatingLidar& l) {
   out.SetDoublePrecision(10);
   out << YAML::BeginMap;
   out << YAML::Key << "preset" << YAML::Value << s.preset;
-  out << YAML::Key << "topic" << YAML::Value;
-  emitText(out, s.topic);
-  out << YAML::Key << "frame_id" << YAML::Value;
-  emitText(out, s.frame_id);
+  out << YAML::Key << "topic" << YAML::Value << YamlText{s.topic};
+  out << YAML::Key << "frame_id" << YAML::Value << YamlText{s.frame_id};
   out << YAML::Key << "rings" << YAML::Value << l.rings();
   out << YAML::Key << "columns" << YAML::Value << l.columns();
   out << YAML::Key << "elevations" << YAML::Value << YAML::Flow << s.elevations;

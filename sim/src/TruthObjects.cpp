@@ -103,8 +103,7 @@ std::string truthObjectsYaml(const Scene& scene, const std::vector<TruthObject>&
   out << YAML::BeginMap;
   out << YAML::Key << "frame" << YAML::Value << "world";
   out << YAML::Key << "robot" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "name" << YAML::Value;
-  emitText(out, r.name);
+  out << YAML::Key << "name" << YAML::Value << YamlText{r.name};
   out << YAML::Key << "footprint" << YAML::Value;
   emitPolygon(out, r.footprint);
   out << YAML::Key << "wheel_radius" << YAML::Value << r.wheel_radius;

@@ -50,8 +50,7 @@ void emitEntry(YAML::Emitter& out, const BoundaryModelEntry& e) {
   out << YAML::Key << "present" << YAML::Value << e.present;
   out << YAML::Key << "samples_available" << YAML::Value << e.samples_available;
   if (!e.present) {
-    out << YAML::Key << "absent_reason" << YAML::Value;
-    emitText(out, e.absent_reason) << YAML::EndMap;
+    out << YAML::Key << "absent_reason" << YAML::Value << YamlText{e.absent_reason} << YAML::EndMap;
     return;
   }
   out << YAML::Key << "samples_used" << YAML::Value << e.samples_used;
@@ -71,8 +70,7 @@ void emitEntry(YAML::Emitter& out, const BoundaryModelEntry& e) {
   out << YAML::Key << "support_vectors" << YAML::Value << e.support_vectors;
   out << YAML::Key << "criterion_met" << YAML::Value << e.criterion_met;
   out << YAML::Key << "mirror_deviations" << YAML::Value << e.mirror_deviations;
-  out << YAML::Key << "warnings" << YAML::Value;
-  emitTexts(out, e.warnings);
+  out << YAML::Key << "warnings" << YAML::Value << YamlTexts{e.warnings};
   out << YAML::Key << "box" << YAML::Value << YAML::BeginMap << YAML::Key << "lower" << YAML::Value
       << YAML::Flow << e.box_lower << YAML::Key << "upper" << YAML::Value << YAML::Flow << e.box_upper
       << YAML::EndMap;
@@ -182,24 +180,17 @@ Status writeBoundaryManifest(const std::string& path, const BoundaryManifest& m)
   out.SetDoublePrecision(17);
   out << YAML::BeginMap;
   out << YAML::Key << "format_version" << YAML::Value << m.format_version;
-  out << YAML::Key << "key" << YAML::Value << YAML::BeginMap;
-  for (const auto& [name, value] : {std::pair<const char*, const std::string&>{"robot", m.key.robot},
-                                    {"sensor", m.key.sensor},
-                                    {"terrain", m.key.terrain}}) {
-    out << YAML::Key << name << YAML::Value;
-    emitText(out, value);
-  }
-  out << YAML::EndMap;
+  out << YAML::Key << "key" << YAML::Value << YAML::BeginMap << YAML::Key << "robot" << YAML::Value
+      << YamlText{m.key.robot} << YAML::Key << "sensor" << YAML::Value << YamlText{m.key.sensor} << YAML::Key
+      << "terrain" << YAML::Value << YamlText{m.key.terrain} << YAML::EndMap;
   out << YAML::Key << "sensor" << YAML::Value << YAML::BeginMap << YAML::Key << "beam_count" << YAML::Value
       << m.beam_count << YAML::Key << "angle_min" << YAML::Value << m.angle_min << YAML::Key
       << "angle_increment" << YAML::Value << m.angle_increment << YAML::EndMap;
   out << YAML::Key << "feature_config_hash" << YAML::Value << m.feature_config_hash;
   out << YAML::Key << "calibration_hash" << YAML::Value << m.calibration_hash;
   out << YAML::Key << "samples" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "files" << YAML::Value;
-  emitTexts(out, m.sample_files);
-  out << YAML::Key << "sources" << YAML::Value;
-  emitTexts(out, m.sources);
+  out << YAML::Key << "files" << YAML::Value << YamlTexts{m.sample_files};
+  out << YAML::Key << "sources" << YAML::Value << YamlTexts{m.sources};
   out << YAML::Key << "total" << YAML::Value << m.samples_total;
   out << YAML::Key << "with_d" << YAML::Value << m.samples_with_d;
   out << YAML::Key << "subsample" << YAML::Value << m.subsample;

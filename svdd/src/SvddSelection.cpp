@@ -265,13 +265,31 @@ SharedModels measurePassing(const RowMatrix& trained, const SvddSelectionConfig&
   return models;
 }
 
+/// The fallback's warning: which cell it took and why none met the criterion.
+void warnFallback(const SvddSelectionConfig& config, const SvddCvCell& c, int unbounded, bool bounded,
+                  SvddSelection& sel) {
+  std::string why;
+  if (!bounded)
+    why = " (every cell accepts points on the box's faces)";
+  else if (unbounded > 0)
+    why =
+        " (" + std::to_string(unbounded) + " cell(s) of higher acceptance accept points on the box's faces)";
+  sel.warnings.push_back("no (gamma, nu) cell met the criterion (held-out acceptance >= " +
+                         formatFixed("%.4f", config.min_acceptance) + ", bounded in the box, held-out >= " +
+                         std::to_string(config.min_heldout) + "); took the highest acceptance " +
+                         (bounded ? "of a bounded boundary " : "") + formatFixed("%.4f", c.acceptance) +
+                         " at gamma " + formatFixed("%g", c.gamma) + ", nu " + formatFixed("%g", c.nu) + why);
+}
+
 /// When no cell is eligible: the highest held-out acceptance among the cells whose all-rows model is bounded
 /// in the box. A model that accepts a point on a face of the box is unbounded in practice and is rejected as
 /// a candidate (doc/svdd.md, "Choosing gamma and nu"), in the fallback too: on a drive whose folds differ,
 /// the widest kernel has the highest acceptance and may reach past the faces, which would accept every large
-/// feature value on that side. The cells are tried in decreasing acceptance (ties in table order: the smaller
-/// gamma, then the smaller nu), `threads` at a time, until one is bounded. When every cell reaches a face,
-/// the highest acceptance. The warning says which.
+/// feature value on that side. The cells are trained in decreasing acceptance (ties in table order: the
+/// smaller gamma, then the smaller nu) until one is bounded, one at a time, so that which cells were trained
+/// (and the table that shows them) does not depend on the thread count; usually the first or second is.
+/// When every cell reaches a face, the highest acceptance. The warning says which. -1 when libsvm failed on
+/// every cell (`failure` says how).
 int chooseFallback(const RowMatrix& trained, const SvddSelectionConfig& config, const BoxPoints& points,
                    SharedModels& models, SvddSelection& sel, std::string& failure) {
   std::vector<int> order(sel.table.size());
@@ -279,65 +297,23 @@ int chooseFallback(const RowMatrix& trained, const SvddSelectionConfig& config, 
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     return sel.table[static_cast<size_t>(a)].acceptance > sel.table[static_cast<size_t>(b)].acceptance;
   });
-  const size_t batch = static_cast<size_t>(std::max(1, config.threads));
-  int chosen = -1, unbounded = 0, first_trained = -1;
-  size_t tried = 0;  // order[0, tried) were trained (or failed); what the outcome depends on ends at chosen
-  std::vector<size_t> trained_here;  // positions in `order` of the cells this fallback trained
-  for (size_t start = 0; start < order.size() && chosen < 0; start += batch) {
-    const size_t end = std::min(order.size(), start + batch);
-    std::vector<std::string> failures(end - start);
-    std::vector<uint8_t> trained_ok(end - start, 0);
-    for (size_t k = start; k < end; ++k)
-      if (!models[static_cast<size_t>(order[k])]) trained_here.push_back(k);
-    runParallel(static_cast<int>(end - start), config.threads, [&](int t) {
-      const auto index = static_cast<size_t>(order[start + static_cast<size_t>(t)]);
-      trained_ok[static_cast<size_t>(t)] =
-          trainAndMeasure(trained, points, index, models, sel, failures[static_cast<size_t>(t)]);
-    });
-    for (size_t t = 0; t < end - start && chosen < 0; ++t) {
-      tried = start + t + 1;
-      if (!failures[t].empty()) {
-        failure = failures[t];
-        sel.warnings.push_back("training on all rows failed: " + failures[t]);
-      }
-      if (!trained_ok[t]) continue;
-      const int index = order[start + t];
-      if (first_trained < 0) first_trained = index;
-      if (sel.table[static_cast<size_t>(index)].accepts_face) {
-        ++unbounded;
-        continue;
-      }
-      chosen = index;
+  int first_trained = -1, unbounded = 0;
+  for (int index : order) {
+    const auto i = static_cast<size_t>(index);
+    if (!trainAndMeasure(trained, points, i, models, sel, failure)) {
+      sel.warnings.push_back("training on all rows failed: " + failure);
+      continue;
     }
+    if (first_trained < 0) first_trained = index;
+    if (!sel.table[i].accepts_face) {
+      warnFallback(config, sel.table[i], unbounded, true, sel);
+      return index;
+    }
+    ++unbounded;
   }
-  // Cells of the last batch past the chosen one were trained only because `threads` ran at once: back to
-  // untrained, so that the table (and the manifest that stores it) does not depend on the thread count.
-  for (size_t k : trained_here) {
-    if (k < tried) continue;
-    const auto index = static_cast<size_t>(order[k]);
-    models[index].reset();
-    auto& cell = sel.table[index];
-    cell.support_vectors = 0;
-    cell.volume = cell.volume_se = NAN;
-    cell.accepts_face = false;
-  }
-  const bool bounded = chosen >= 0;
-  if (!bounded) chosen = first_trained;
-  if (chosen < 0) return -1;  // libsvm failed on every cell: `failure` says how
-  const auto& c = sel.table[static_cast<size_t>(chosen)];
-  const std::string what =
-      bounded ? "took the highest acceptance of a bounded boundary " : "took the highest acceptance ";
-  std::string why;
-  if (bounded && unbounded > 0)
-    why =
-        " (" + std::to_string(unbounded) + " cell(s) of higher acceptance accept points on the box's faces)";
-  if (!bounded) why = " (every cell accepts points on the box's faces)";
-  sel.warnings.push_back("no (gamma, nu) cell met the criterion (held-out acceptance >= " +
-                         formatFixed("%.4f", config.min_acceptance) +
-                         ", bounded in the box, held-out >= " + std::to_string(config.min_heldout) + "); " +
-                         what + formatFixed("%.4f", c.acceptance) + " at gamma " +
-                         formatFixed("%g", c.gamma) + ", nu " + formatFixed("%g", c.nu) + why);
-  return chosen;
+  if (first_trained >= 0)
+    warnFallback(config, sel.table[static_cast<size_t>(first_trained)], unbounded, false, sel);
+  return first_trained;
 }
 
 }  // namespace

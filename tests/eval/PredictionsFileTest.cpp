@@ -72,8 +72,9 @@ TEST(PredictionsFile, RejectsBadShapesAndLeavesNothing) {
 }
 
 TEST(PredictionsFile, TheStreamingWriterAppearsOnlyOnCloseWithTheSameBytes) {
-  // tread classify writes scan by scan: the file is the one writePredictions makes from the same scans, it is
-  // not at its path before close(), and a writer dropped without close() (a failed run) leaves nothing.
+  // tread classify writes scan by scan: the file is the predictions beam table of the same scans (written
+  // here by the generic beam-table writer), it is not at its path before close(), and a writer dropped
+  // without close() (a failed run) leaves nothing.
   test::TempDir tmp;
   Predictions p = test::smallPredictions(3, {0, 1, 2, 0}, {0.5f, -0.25f, NAN, 2.0f}, "svdd");
   p.has_sigma_h = p.has_level = true;

@@ -15,15 +15,21 @@ bool hasControlCharacter(const std::string& s) {
 
 }  // namespace
 
-YAML::Emitter& emitText(YAML::Emitter& out, const std::string& s) {
-  if (hasControlCharacter(s)) out << YAML::DoubleQuoted;
-  return out << s;
+YAML::Emitter& operator<<(YAML::Emitter& out, const YamlText& text) {
+  if (hasControlCharacter(text.value)) out << YAML::DoubleQuoted;
+  return out << text.value;
 }
 
-YAML::Emitter& emitTexts(YAML::Emitter& out, const std::vector<std::string>& v) {
+YAML::Emitter& operator<<(YAML::Emitter& out, const YamlTexts& texts) {
   out << YAML::BeginSeq;
-  for (const auto& s : v) emitText(out, s);
+  for (const auto& s : texts.values) out << YamlText{s};
   return out << YAML::EndSeq;
+}
+
+YAML::Emitter& operator<<(YAML::Emitter& out, const YamlTextMap& map) {
+  out << YAML::BeginMap;
+  for (const auto& [k, v] : map.entries) out << YAML::Key << YamlText{k} << YAML::Value << YamlText{v};
+  return out << YAML::EndMap;
 }
 
 }  // namespace tread

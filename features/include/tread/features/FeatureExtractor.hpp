@@ -24,6 +24,13 @@ namespace tread {
 /// Which ground-surface GP computes r.
 enum class GpMode { Fast, Exact };
 
+/// A beam's height variance from its range noise and |d_z| (gp.beam_noise): (sigma_r |d_z|)^2, 0 when not
+/// finite.
+inline double beamHeightVariance(double range_sigma, double vertical) {
+  const double sh = range_sigma * vertical;
+  return std::isfinite(sh) ? sh * sh : 0.0;
+}
+
 /// Computes d (rolling window, Eq. 4) and r (guarded GPR ground residual, Eq. 5) for every valid beam.
 ///
 /// r: the valid points are laid out as a height profile (arc length s along the scan line in x-y, height z),
@@ -37,13 +44,6 @@ enum class GpMode { Fast, Exact };
 /// h_i (every valid beam): the largest height difference to the valid beams within step.radius of arc length
 /// (LocalHeightStep). c_i = sqrt(|e_i - m_t| h_i) where r is available: the score a single scan classifies
 /// with while d is unavailable (doc/features.md, "Single-scan score").
-/// A beam's height variance from its range noise and |d_z| (gp.beam_noise): (sigma_r |d_z|)^2, 0 when not
-/// finite.
-inline double beamHeightVariance(double range_sigma, double vertical) {
-  const double sh = range_sigma * vertical;
-  return std::isfinite(sh) ? sh * sh : 0.0;
-}
-
 class FeatureExtractor {
  public:
   /// @param beam_count bins per scan. @param config parameters.
