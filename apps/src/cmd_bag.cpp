@@ -64,6 +64,20 @@ std::string scanText(const ScanStats& s) {
   return text;
 }
 
+/// rosbag2's compression as read: "none", or the files compressed whole and the messages compressed one by one.
+std::string compressionText(const BagInfo& info) {
+  const BagCompressionCounts& c = info.compression;
+  if (c.compressed_files == 0 && c.compressed_messages == 0) return "compression: none\n";
+  std::string text;
+  if (c.compressed_files > 0)
+    text += "compression: zstd, FILE mode: " + std::to_string(c.compressed_files) + " of " +
+            std::to_string(info.files.size()) + " storage files compressed whole\n";
+  if (c.compressed_messages > 0)
+    text += "compression: zstd, MESSAGE mode: " + std::to_string(c.compressed_messages) + " of " +
+            std::to_string(info.message_count) + " messages\n";
+  return text;
+}
+
 int carmenInfo(const std::string& path, bool json) {
   auto log = loadCarmenLog(path);
   if (!log) return reportStatus(log.status());
@@ -100,6 +114,8 @@ int bagInfo(const std::string& path, const std::string& topic, bool json) {
     for (size_t i = 0; i < info->files.size(); ++i) o << (i ? ", " : "") << jsonString(info->files[i]);
     o << "], \"metadata_version\": " << info->metadata_version
       << ", \"reindexed\": " << (info->reindexed ? "true" : "false")
+      << ", \"compression\": {\"compressed_files\": " << info->compression.compressed_files
+      << ", \"compressed_messages\": " << info->compression.compressed_messages << "}"
       << ", \"message_count\": " << info->message_count << ", \"start_ns\": " << info->start_ns
       << ", \"end_ns\": " << info->end_ns << ", \"duration_s\": " << duration << ", \"topics\": [";
     for (size_t i = 0; i < info->topics.size(); ++i) {
@@ -122,6 +138,7 @@ int bagInfo(const std::string& path, const std::string& topic, bool json) {
     std::cout << "metadata: none (no metadata.yaml: index rebuilt from the files)\n";
   else if (info->metadata_version > 0)
     std::cout << "metadata version: " << info->metadata_version << "\n";
+  std::cout << compressionText(*info);
   std::printf("messages: %lld\nduration: %.3f s\ntopics: %zu\n", static_cast<long long>(info->message_count),
               duration, info->topics.size());
   std::fflush(stdout);

@@ -2,6 +2,7 @@
 /// @file BagFileReader.hpp
 /// One storage file of a bag (a `.db3` or an `.mcap`), read in log-time order (private to the io module).
 
+#include <cstdint>
 #include <vector>
 
 #include "tread/core/Status.hpp"
@@ -19,6 +20,11 @@ class BagFileReader {
   /// @return true with the next message, false at the end, BadInput on corrupt data.
   virtual Expected<bool> next(BagMessage& msg) = 0;
   virtual Status rewind() = 0;
+  /// Messages among those read since the open or the last rewind that were zstd frames, decompressed as they
+  /// were read (rosbag2's MESSAGE compression).
+  virtual int64_t decompressedMessages() const { return 0; }
+  /// True when the file was compressed whole (rosbag2's FILE compression) and is read from a decompressed copy.
+  virtual bool compressedWhole() const { return false; }
 };
 
 }  // namespace tread

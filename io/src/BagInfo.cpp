@@ -88,6 +88,7 @@ Expected<BagInfo> inspectBag(const std::string& path, const std::string& only_to
     }
     ++index;
   }
+  info.compression = r.compression();
   for (auto& t : info.topics)
     if (auto it = scans.find(t.topic.name); it != scans.end()) t.scan = it->second.finish();
   return info;

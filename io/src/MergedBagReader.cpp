@@ -60,6 +60,15 @@ Expected<bool> MergedBagReader::next(BagMessage& msg) {
   return true;
 }
 
+BagCompressionCounts MergedBagReader::compression() const {
+  BagCompressionCounts c;
+  for (const auto& r : readers_) {
+    if (r->compressedWhole()) ++c.compressed_files;
+    c.compressed_messages += r->decompressedMessages();
+  }
+  return c;
+}
+
 Status MergedBagReader::rewind() {
   for (auto& r : readers_)
     if (Status s = r->rewind(); !s) return s;

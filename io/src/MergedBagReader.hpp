@@ -28,6 +28,7 @@ class MergedBagReader : public BagReader {
   bool reindexed() const override { return reindexed_; }
   Expected<bool> next(BagMessage& msg) override;
   Status rewind() override;
+  BagCompressionCounts compression() const override;
 
  private:
   /// The next unread message of one file.

@@ -106,7 +106,13 @@ Expected<bool> ZstdMessageReader::next(BagMessage& msg) {
   auto raw = decompressZstdFrames(msg.data, kMaxMessageBytes);
   if (!raw) return raw.status().withContext(path_ + ": a compressed message on " + msg.topic);
   msg.data = std::move(*raw);
+  ++decompressed_;
   return true;
+}
+
+Status ZstdMessageReader::rewind() {
+  decompressed_ = 0;
+  return inner_->rewind();
 }
 
 Expected<std::unique_ptr<DecompressedStorageFile>> DecompressedStorageFile::decompress(

@@ -27,12 +27,14 @@ class ZstdMessageReader : public BagFileReader {
   /// @return BadInput naming the file and topic for a payload that is corrupt, larger than kMaxMessageBytes
   ///   once decompressed, or (CompressedMessages::All) not a zstd frame.
   Expected<bool> next(BagMessage& msg) override;
-  Status rewind() override { return inner_->rewind(); }
+  Status rewind() override;
+  int64_t decompressedMessages() const override { return decompressed_; }
 
  private:
   std::unique_ptr<BagFileReader> inner_;
   std::string path_;
   CompressedMessages which_;
+  int64_t decompressed_ = 0;
 };
 
 /// A storage file decompressed into a temporary file of its own, removed when this object is destroyed.
@@ -69,6 +71,7 @@ class DecompressedFileReader : public BagFileReader {
   const std::vector<BagTopic>& topics() const override { return inner_->topics(); }
   Expected<bool> next(BagMessage& msg) override;
   Status rewind() override;
+  bool compressedWhole() const override { return true; }
 
  private:
   std::unique_ptr<BagFileReader> inner_;

@@ -45,6 +45,7 @@ TEST(BagCommandTest, InfoSaysWhenTheIndexWasRebuilt) {
       "bag info " + quoted(test::sharedDataDir() / "rosbag2-test-bags/mcap/multiple_files_no_metadata"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("no metadata.yaml"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("compression: none"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("messages: 3177"), std::string::npos) << r.out;
 }
 

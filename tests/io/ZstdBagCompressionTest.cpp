@@ -165,6 +165,66 @@ TEST(ZstdBagCompression, AMessageCompressedBagDecompressesEachMessage) {
   }
 }
 
+/// Reads the whole bag and returns what its reader counted of the compression.
+Expected<BagCompressionCounts> countsAfterReading(const fs::path& bag_path) {
+  auto bag = BagReader::open(bag_path.string());
+  if (!bag) return bag.status();
+  BagMessage m;
+  while (true) {
+    auto got = (*bag)->next(m);
+    if (!got) return got.status();
+    if (!*got) break;
+  }
+  return (*bag)->compression();
+}
+
+TEST(ZstdBagCompression, TheReaderCountsTheFilesAndMessagesThatWereCompressed) {
+  for (BagStorage storage : {BagStorage::Sqlite3, BagStorage::Mcap}) {
+    test::TempDir tmp;
+    TemporaryFolderScope scope(tmp / "scratch");
+    writeBag(tmp / "plain", storage, false);
+    auto plain = countsAfterReading(tmp / "plain");
+    ASSERT_TRUE(plain) << plain.status().message();
+    EXPECT_EQ(plain->compressed_files, 0);
+    EXPECT_EQ(plain->compressed_messages, 0);
+
+    writeBag(tmp / "messages", storage, true);
+    declareMessageCompression(tmp / "messages");
+    auto messages = countsAfterReading(tmp / "messages");
+    ASSERT_TRUE(messages) << messages.status().message();
+    EXPECT_EQ(messages->compressed_files, 0);
+    EXPECT_EQ(messages->compressed_messages, static_cast<int64_t>(sampleMessages().size()));
+    // Without metadata.yaml the frames found are counted the same way.
+    fs::remove(tmp / "messages" / "metadata.yaml");
+    auto framed = countsAfterReading(tmp / "messages");
+    ASSERT_TRUE(framed) << framed.status().message();
+    EXPECT_EQ(framed->compressed_messages, static_cast<int64_t>(sampleMessages().size()));
+
+    writeBag(tmp / "file", storage, false);
+    compressFile(tmp / "file", storage, true);
+    auto file = countsAfterReading(tmp / "file");
+    ASSERT_TRUE(file) << file.status().message();
+    EXPECT_EQ(file->compressed_files, 1);
+    EXPECT_EQ(file->compressed_messages, 0);
+  }
+}
+
+TEST(ZstdBagCompression, APassAfterARewindCountsTheMessagesOnce) {
+  test::TempDir tmp;
+  writeBag(tmp / "rec", BagStorage::Mcap, true);
+  declareMessageCompression(tmp / "rec");
+  auto bag = BagReader::open((tmp / "rec").string());
+  ASSERT_TRUE(bag) << bag.status().message();
+  BagMessage m;
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(*(*bag)->next(m));
+  ASSERT_TRUE((*bag)->rewind());
+  EXPECT_EQ((*bag)->compression().compressed_messages, 0);
+  int64_t read = 0;
+  while (*(*bag)->next(m)) ++read;
+  EXPECT_EQ(read, static_cast<int64_t>(sampleMessages().size()));
+  EXPECT_EQ((*bag)->compression().compressed_messages, read);
+}
+
 TEST(ZstdBagCompression, AMessageThatIsNoFrameOrACorruptFrameIsBadInputNamingFileAndTopic) {
   test::TempDir tmp;
   const fs::path bag = tmp / "rec";

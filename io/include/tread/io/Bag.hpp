@@ -35,6 +35,12 @@ struct BagMessage {
   std::vector<uint8_t> data;
 };
 
+/// What a reader found of rosbag2's zstd compression (doc/bags.md), counted from the files and the data.
+struct BagCompressionCounts {
+  int64_t compressed_files = 0;     ///< storage files compressed whole (FILE mode, `x_0.db3.zstd`)
+  int64_t compressed_messages = 0;  ///< messages read so far that were zstd frames (MESSAGE mode)
+};
+
 /// Reads a bag folder (metadata.yaml + files) or a single `.db3` / `.mcap` file, read-only: inputs are
 /// never modified (sqlite is opened immutable, so a WAL-mode file creates nothing beside it).
 class BagReader {
@@ -62,6 +68,10 @@ class BagReader {
   virtual Expected<bool> next(BagMessage& msg) = 0;
   /// Restarts from the first message.
   virtual Status rewind() = 0;
+  /// The storage files compressed whole, and the messages decompressed one by one among those read from the
+  /// files since the open or the last rewind (the merge reads one message ahead per file; a whole pass
+  /// gives the bag's total).
+  virtual BagCompressionCounts compression() const = 0;
 };
 
 /// Writes a bag folder as `ros2 bag record` does: `<folder>/<folder>_0.db3` or `.mcap` plus metadata.yaml.

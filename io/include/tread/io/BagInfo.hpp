@@ -55,6 +55,7 @@ struct BagInfo {
   int metadata_version = 0;
   bool reindexed = false;
   int64_t message_count = 0;
+  BagCompressionCounts compression;  ///< rosbag2's zstd compression, counted over the whole bag
   int64_t start_ns = 0, end_ns = 0;  ///< log times of the first and last message (0 when empty)
   std::vector<BagTopicInfo> topics;
 };
