@@ -64,7 +64,8 @@ std::string scanText(const ScanStats& s) {
   return text;
 }
 
-/// rosbag2's compression as read: "none", or the files compressed whole and the messages compressed one by one.
+/// rosbag2's compression as read: "none", or the files compressed whole and the messages compressed one by
+/// one.
 std::string compressionText(const BagInfo& info) {
   const BagCompressionCounts& c = info.compression;
   if (c.compressed_files == 0 && c.compressed_messages == 0) return "compression: none\n";

@@ -23,7 +23,8 @@ class BagFileReader {
   /// Messages among those read since the open or the last rewind that were zstd frames, decompressed as they
   /// were read (rosbag2's MESSAGE compression).
   virtual int64_t decompressedMessages() const { return 0; }
-  /// True when the file was compressed whole (rosbag2's FILE compression) and is read from a decompressed copy.
+  /// True when the file was compressed whole (rosbag2's FILE compression) and is read from a decompressed
+  /// copy.
   virtual bool compressedWhole() const { return false; }
 };
 
