@@ -99,9 +99,11 @@ Expected<AtomicFileWriter> AtomicFileWriter::create(const std::string& path) {
   std::random_device rd;
   AtomicFileWriter w;
   w.path_ = path;
-  w.tmp_ = (dir / ("." + target.filename().string() + ".tmp" + std::to_string(getpid()) + "_" +
-                   std::to_string(rd())))
-               .string();
+  // Appended, not a chain of operator+ from a literal: g++ 12 warns falsely on that (-Wrestrict).
+  std::string name = ".";
+  name.append(target.filename().string()).append(".tmp").append(std::to_string(getpid()));
+  name.append("_").append(std::to_string(rd()));
+  w.tmp_ = (dir / name).string();
   // An anonymous file (O_TMPFILE) has no name until commit(): a writer killed by SIGKILL or SIGXFSZ leaves
   // nothing behind. It is linked by /proc/self/fd, so without /proc the named temporary is used.
   int fd = -1;

@@ -101,8 +101,10 @@ RunResult runTread(const std::string& args) {
   TempDir tmp;
   const auto out = tmp / "out.txt";
   const auto err = tmp / "err.txt";
-  const std::string cmd =
-      "'" + treadExecutable().string() + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  // Appended, not a chain of operator+ from a literal: g++ 12 warns falsely on that (-Wrestrict).
+  std::string cmd = "'";
+  cmd.append(treadExecutable().string()).append("' ").append(args);
+  cmd.append(" >'").append(out.string()).append("' 2>'").append(err.string()).append("'");
   const int rc = std::system(cmd.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;

@@ -53,10 +53,13 @@ using PathElement = std::variant<std::string, size_t>;
 inline std::string render(const std::vector<PathElement>& path, size_t count) {
   std::string out;
   for (size_t i = 0; i < count; ++i) {
-    if (const auto* k = std::get_if<std::string>(&path[i]))
-      out += (out.empty() ? "" : ".") + *k;
-    else
-      out += "[" + std::to_string(std::get<size_t>(path[i])) + "]";
+    // Appended piece by piece: g++ 12 warns falsely on operator+ from a literal (-Wstringop-overflow).
+    if (const auto* k = std::get_if<std::string>(&path[i])) {
+      if (!out.empty()) out += '.';
+      out += *k;
+    } else {
+      out.append("[").append(std::to_string(std::get<size_t>(path[i]))).append("]");
+    }
   }
   return out;
 }

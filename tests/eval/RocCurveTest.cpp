@@ -88,7 +88,8 @@ TEST(RocCurve, LegendOfLongLabelsStaysInsideTheImage) {
   expectLegendInside(l, 640, 640);
   for (size_t i = 0; i < long_labels.size(); ++i) EXPECT_EQ(l.entries[i].text, long_labels[i]);
   // A label wider than the image at every font: shortened in the middle, its start and end kept.
-  const std::string huge = std::string(300, 'x') + "  AUC 0.5000";
+  std::string huge(300, 'x');
+  huge.append("  AUC 0.5000");
   const auto h = rocLegendLayout({"svdd  AUC 0.9", huge}, 640, 640);
   expectLegendInside(h, 640, 640);
   EXPECT_EQ(h.font_scale, 0.3);
