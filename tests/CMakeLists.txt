@@ -34,7 +34,7 @@ set(tread_test_extra_baseline tread_yaml)
 set(tread_test_extra_runtime tread_yaml tread_opencv)
 set(tread_test_extra_terrain tread_yaml)
 
-set(tread_unity_test_modules core sim features baseline eval runtime apps)
+set(tread_unity_test_modules core sim features baseline eval runtime apps io terrain calib svdd)
 foreach(module core io sim calib features baseline eval svdd runtime terrain apps)
   file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(NOT test_srcs)

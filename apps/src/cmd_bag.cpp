@@ -232,7 +232,7 @@ class BagCommand : public Command {
   bool json_ = false;
 };
 
-const bool registered = registerCommand([] { return std::make_unique<BagCommand>(); });
+const bool bag_registered = registerCommand([] { return std::make_unique<BagCommand>(); });
 
 }  // namespace
 

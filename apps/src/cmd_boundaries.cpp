@@ -325,7 +325,7 @@ class BoundariesCommand : public Command {
   bool json_ = false;
 };
 
-const bool registered = registerCommand([] { return std::make_unique<BoundariesCommand>(); });
+const bool boundaries_registered = registerCommand([] { return std::make_unique<BoundariesCommand>(); });
 
 }  // namespace
 }  // namespace tread::app

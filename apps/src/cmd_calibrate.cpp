@@ -206,7 +206,7 @@ class CalibrateCommand : public Command {
   bool json_ = false;
 };
 
-const bool registered = registerCommand([] { return std::make_unique<CalibrateCommand>(); });
+const bool calibrate_registered = registerCommand([] { return std::make_unique<CalibrateCommand>(); });
 
 }  // namespace
 }  // namespace tread::app

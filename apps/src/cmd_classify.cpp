@@ -556,7 +556,7 @@ class ClassifyCommand : public Command {
   bool json_ = false;
 };
 
-const bool registered = registerCommand([] { return std::make_unique<ClassifyCommand>(); });
+const bool classify_registered = registerCommand([] { return std::make_unique<ClassifyCommand>(); });
 
 }  // namespace
 }  // namespace tread::app

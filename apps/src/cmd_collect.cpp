@@ -307,7 +307,7 @@ class CollectCommand : public Command {
   int64_t skipped_labelled_ = 0;
 };
 
-const bool registered = registerCommand([] { return std::make_unique<CollectCommand>(); });
+const bool collect_registered = registerCommand([] { return std::make_unique<CollectCommand>(); });
 
 }  // namespace
 }  // namespace tread::app

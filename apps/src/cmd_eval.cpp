@@ -199,7 +199,7 @@ class EvalCommand : public Command {
   bool json_stdout_ = false;
 };
 
-const bool registered = registerCommand([] { return std::make_unique<EvalCommand>(); });
+const bool eval_registered = registerCommand([] { return std::make_unique<EvalCommand>(); });
 
 }  // namespace
 }  // namespace tread::app

@@ -233,7 +233,7 @@ class FeaturesCommand : public Command {
   CLI::App* fit_ = nullptr;
 };
 
-const bool registered = registerCommand([] { return std::make_unique<FeaturesCommand>(); });
+const bool features_registered = registerCommand([] { return std::make_unique<FeaturesCommand>(); });
 
 }  // namespace
 }  // namespace tread::app

@@ -77,7 +77,7 @@ class PlotBoundaryCommand : public Command {
   std::vector<std::string> terrains_;
 };
 
-const bool registered = registerCommand([] { return std::make_unique<PlotBoundaryCommand>(); });
+const bool plot_boundary_registered = registerCommand([] { return std::make_unique<PlotBoundaryCommand>(); });
 
 }  // namespace
 }  // namespace tread::app

@@ -157,7 +157,7 @@ class SensorCommand : public Command {
   bool json_ = false;
 };
 
-const bool registered = registerCommand([] { return std::make_unique<SensorCommand>(); });
+const bool sensor_registered = registerCommand([] { return std::make_unique<SensorCommand>(); });
 
 }  // namespace
 }  // namespace tread::app

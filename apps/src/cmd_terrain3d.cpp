@@ -681,7 +681,7 @@ class Terrain3dCommand : public Command {
   size_t level_samples_ = 40000;
 };
 
-const bool registered = registerCommand([] { return std::make_unique<Terrain3dCommand>(); });
+const bool terrain3d_registered = registerCommand([] { return std::make_unique<Terrain3dCommand>(); });
 
 }  // namespace
 }  // namespace tread::app

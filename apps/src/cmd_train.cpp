@@ -170,7 +170,7 @@ class TrainCommand : public Command {
   bool json_ = false;
 };
 
-const bool registered = registerCommand([] { return std::make_unique<TrainCommand>(); });
+const bool train_registered = registerCommand([] { return std::make_unique<TrainCommand>(); });
 
 }  // namespace
 }  // namespace tread::app

@@ -1,5 +1,8 @@
 // tread: terrain traversability from a tilted 2D lidar. This file only dispatches to the commands.
+#include <algorithm>
+#include <array>
 #include <iostream>
+#include <string_view>
 
 #include "Command.hpp"
 
@@ -34,6 +37,19 @@ std::string oneLine(const std::string& message) {
   return out;
 }
 
+namespace {
+
+/// Where `tread --help` lists a command: in the order of a user's work, not in the order the program's files
+/// happen to register themselves at start-up (which the build decides).
+size_t helpRank(const std::string& name) {
+  static constexpr std::array<std::string_view, 12> kOrder = {
+      "simulate",   "calibrate",     "sensor",   "features", "collect",   "train",
+      "boundaries", "plot-boundary", "classify", "eval",     "terrain3d", "bag"};
+  return static_cast<size_t>(std::find(kOrder.begin(), kOrder.end(), name) - kOrder.begin());
+}
+
+}  // namespace
+
 int reportStatus(const Status& status) {
   if (status.isOk()) return kExitOk;
   std::cerr << "tread: " << oneLine(status.message()) << "\n";
@@ -49,9 +65,13 @@ int main(int argc, char** argv) {
   CLI::App app{"tread: terrain traversability for mobile robots from a tilted 2D lidar"};
   app.set_version_flag("--version", std::string("tread ") + TREAD_VERSION);
   app.require_subcommand(1);
+  std::vector<std::unique_ptr<Command>> made;
+  for (auto& factory : commandFactories()) made.push_back(factory());
+  std::stable_sort(made.begin(), made.end(), [](const auto& a, const auto& b) {
+    return std::pair(helpRank(a->name()), a->name()) < std::pair(helpRank(b->name()), b->name());
+  });
   std::vector<std::pair<std::unique_ptr<Command>, CLI::App*>> commands;
-  for (auto& factory : commandFactories()) {
-    auto cmd = factory();
+  for (auto& cmd : made) {
     CLI::App* sub = app.add_subcommand(cmd->name(), cmd->description());
     cmd->setup(*sub);
     commands.emplace_back(std::move(cmd), sub);

@@ -7,13 +7,14 @@
 
 #include <gtest/gtest.h>
 
+#include "Angles.hpp"
 #include "TestData.hpp"
 #include "tread/io/CalibrationFile.hpp"
 
 namespace tread {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using test::kDeg;
 
 TEST(CalibrateAngleTable, AnOffsetTableIsCalibratedAtTheMeasuredAngles) {
   test::TempDir dir;

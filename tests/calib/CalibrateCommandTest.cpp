@@ -8,13 +8,14 @@
 
 #include <gtest/gtest.h>
 
+#include "Angles.hpp"
 #include "TestData.hpp"
 #include "tread/calib/MountFitter.hpp"
 #include "tread/io/CalibrationFile.hpp"
 #include "tread/io/DescriptionYaml.hpp"
-#include "tread/yaml/YamlMapReader.hpp"
 #include "tread/sim/Scene.hpp"
 #include "tread/sim/Simulator.hpp"
+#include "tread/yaml/YamlMapReader.hpp"
 
 namespace tread {
 namespace {
@@ -22,11 +23,11 @@ namespace {
 using test::runTread;
 using test::TempDir;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using test::kDeg;
 #ifdef TREAD_SANITIZE_BUILD
-constexpr double kSeconds = 8.0;
+constexpr double kBagSeconds = 8.0;
 #else
-constexpr double kSeconds = 30.0;
+constexpr double kBagSeconds = 30.0;
 #endif
 
 void writeText(const std::filesystem::path& p, const std::string& text) {
@@ -58,7 +59,7 @@ TEST(CalibrateCommand, MissingBagIsBadInputNamingIt) {
 TEST(CalibrateCommand, RecoversTheSimulatorsTruthFromAStaticBag) {
   TempDir dir;
   const double h = 0.40, tilt = 0.45;
-  const Scene scene = flatFloorScene("urg04lx", h, tilt, kSeconds, 7);
+  const Scene scene = flatFloorScene("urg04lx", h, tilt, kBagSeconds, 7);
   const std::string bag = (dir / "still").string();
   ASSERT_TRUE(writeSimulation(scene, 3, bag, BagStorage::Sqlite3).isOk());
   writeText(dir / "robot.yaml", kRobotYaml);

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "Angles.hpp"
 #include "FlatFloorWorld.hpp"
 #include "tread/core/ScanProjector.hpp"
 
@@ -16,7 +17,7 @@ using test::FlatFloorWorld;
 using test::HitKind;
 using test::TestBox;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using test::kDeg;
 constexpr double kHeight = 0.40;
 constexpr double kPitch = 0.45;
 constexpr double kRoll = 0.012;

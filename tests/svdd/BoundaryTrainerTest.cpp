@@ -15,7 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const BoundaryKey kKey{"isr-m1", "test-sensor", "asphalt"};
+const BoundaryKey kTrainedKey{"isr-m1", "test-sensor", "asphalt"};
 
 SensorModel testSensor() {
   return SensorModel::planar("test-sensor", -1.0, 0.01, 201);
@@ -43,8 +43,8 @@ class TrainedBoundaryFixture : public ::testing::Test {
  protected:
   void SetUp() override {
     sensor_ = testSensor();
-    auto t =
-        trainBoundary(test::syntheticSamples(sensor_, "isr-m1", 4000, 7), {"s.smp"}, kKey, quickConfig());
+    auto t = trainBoundary(test::syntheticSamples(sensor_, "isr-m1", 4000, 7), {"s.smp"}, kTrainedKey,
+                           quickConfig());
     ASSERT_TRUE(t) << t.status().message();
     trained_ = std::move(*t);
     dir_ = tmp_ / "v";
@@ -62,7 +62,7 @@ TEST_F(TrainedBoundaryFixture, BothModelsAreTrainedAndAcceptTheFloorTheyCameFrom
   EXPECT_TRUE(trained_.manifest.single_scan.present);
   EXPECT_EQ(trained_.manifest.moving.samples_used, 2000);
   EXPECT_EQ(trained_.manifest.samples_total, 4000);
-  auto b = Boundary::load(dir_.string(), kKey, expectationsOf(sensor_));
+  auto b = Boundary::load(dir_.string(), kTrainedKey, expectationsOf(sensor_));
   ASSERT_TRUE(b) << b.status().message();
   // The manifest says the folded deviations were mirrored in training, and says it after a round trip.
   EXPECT_TRUE(trained_.manifest.moving.mirror_deviations);
@@ -84,7 +84,7 @@ TEST_F(TrainedBoundaryFixture, LoadingRefusesATruncatedOrCorruptModelNamingTheFi
   const std::string bytes = test::readBytes(model);
   for (size_t cut : {size_t{0}, bytes.size() / 3, bytes.size() - 2}) {
     test::writeBytes(model, bytes.substr(0, cut));
-    auto b = Boundary::load(dir_.string(), kKey, expectationsOf(sensor_));
+    auto b = Boundary::load(dir_.string(), kTrainedKey, expectationsOf(sensor_));
     ASSERT_FALSE(b) << "cut at " << cut;
     EXPECT_EQ(b.status().code(), StatusCode::BadInput);
     EXPECT_NE(b.status().message().find(model.string()), std::string::npos) << b.status().message();
@@ -92,7 +92,7 @@ TEST_F(TrainedBoundaryFixture, LoadingRefusesATruncatedOrCorruptModelNamingTheFi
   std::string flipped = bytes;
   flipped[flipped.size() / 2] = flipped[flipped.size() / 2] == '1' ? '2' : '1';
   test::writeBytes(model, flipped);
-  auto b = Boundary::load(dir_.string(), kKey, expectationsOf(sensor_));
+  auto b = Boundary::load(dir_.string(), kTrainedKey, expectationsOf(sensor_));
   ASSERT_FALSE(b);
   EXPECT_NE(b.status().message().find("corrupt"), std::string::npos);
 }
@@ -103,7 +103,7 @@ TEST_F(TrainedBoundaryFixture, LoadingRefusesManifestValuesThatAreNotFiniteOrNot
   auto loadWith = [&](const std::regex& what, const std::string& by) {
     test::writeBytes(manifest,
                      std::regex_replace(original, what, by, std::regex_constants::format_first_only));
-    return Boundary::load(dir_.string(), kKey, expectationsOf(sensor_));
+    return Boundary::load(dir_.string(), kTrainedKey, expectationsOf(sensor_));
   };
   const std::pair<std::regex, std::string> cases[] = {
       {std::regex("scale: [-0-9.e+]+"), "scale: .nan"},
@@ -132,10 +132,10 @@ TEST_F(TrainedBoundaryFixture, LoadingValidatesKeysFormatBeamTableAndFeatureConf
             StatusCode::BadInput);
   BoundaryExpectations other_table = e;
   other_table.beam_count = 541;
-  EXPECT_EQ(Boundary::load(dir_.string(), kKey, other_table).status().code(), StatusCode::BadInput);
+  EXPECT_EQ(Boundary::load(dir_.string(), kTrainedKey, other_table).status().code(), StatusCode::BadInput);
   BoundaryExpectations other_config = e;
   other_config.feature_config_hash = "ffffffffffffffff";
-  auto b = Boundary::load(dir_.string(), kKey, other_config);
+  auto b = Boundary::load(dir_.string(), kTrainedKey, other_config);
   ASSERT_FALSE(b);
   EXPECT_NE(b.status().message().find("feature configuration"), std::string::npos);
   // Another calibration only warns.
@@ -143,14 +143,14 @@ TEST_F(TrainedBoundaryFixture, LoadingValidatesKeysFormatBeamTableAndFeatureConf
   BoundaryExpectations other_calib = e;
   other_calib.calibration_hash = "abc";
   other_calib.warn = [&](const std::string& w) { warning = w; };
-  EXPECT_TRUE(Boundary::load(dir_.string(), kKey, other_calib));
+  EXPECT_TRUE(Boundary::load(dir_.string(), kTrainedKey, other_calib));
   EXPECT_NE(warning.find("calibration"), std::string::npos);
   // A manifest from a newer tread.
   const fs::path manifest = dir_ / "boundary.yaml";
   std::string text = test::readBytes(manifest);
   text.replace(text.find("format_version: 1"), 17, "format_version: 2");
   test::writeBytes(manifest, text);
-  auto newer = Boundary::load(dir_.string(), kKey, e);
+  auto newer = Boundary::load(dir_.string(), kTrainedKey, e);
   ASSERT_FALSE(newer);
   EXPECT_NE(newer.status().message().find("newer"), std::string::npos);
 }
@@ -158,7 +158,8 @@ TEST_F(TrainedBoundaryFixture, LoadingValidatesKeysFormatBeamTableAndFeatureConf
 TEST(BoundaryTrainer, AModelWithTooFewSamplesIsAbsentAndRecorded) {
   const SensorModel sensor = testSensor();
   // 3000 samples, but only about 5 % with d: the moving model cannot be trained, the single-scan one can.
-  auto t = trainBoundary(test::syntheticSamples(sensor, "isr-m1", 3000, 3, 0.05), {"s"}, kKey, quickConfig());
+  auto t = trainBoundary(test::syntheticSamples(sensor, "isr-m1", 3000, 3, 0.05), {"s"}, kTrainedKey,
+                         quickConfig());
   ASSERT_TRUE(t) << t.status().message();
   EXPECT_FALSE(t->manifest.moving.present);
   EXPECT_NE(t->manifest.moving.absent_reason.find("minimum is 300"), std::string::npos);
@@ -167,20 +168,21 @@ TEST(BoundaryTrainer, AModelWithTooFewSamplesIsAbsentAndRecorded) {
 
 TEST(BoundaryTrainer, RefusesTooFewIdenticalOrNaNSamplesAndUnknownTerrainsOrFeatures) {
   const SensorModel sensor = testSensor();
-  auto few = trainBoundary(test::syntheticSamples(sensor, "isr-m1", 100, 3), {"s"}, kKey, quickConfig());
+  auto few =
+      trainBoundary(test::syntheticSamples(sensor, "isr-m1", 100, 3), {"s"}, kTrainedKey, quickConfig());
   ASSERT_FALSE(few);
   EXPECT_NE(few.status().message().find("100 samples"), std::string::npos) << few.status().message();
   EXPECT_NE(few.status().message().find("minimum is 300"), std::string::npos);
 
   SampleSet same = test::syntheticSamples(sensor, "isr-m1", 1000, 3);
   for (Sample& s : same.samples) s.features = same.samples[0].features;
-  auto identical = trainBoundary(same, {"s"}, kKey, quickConfig());
+  auto identical = trainBoundary(same, {"s"}, kTrainedKey, quickConfig());
   ASSERT_FALSE(identical);
   EXPECT_EQ(identical.status().code(), StatusCode::BadInput);
 
   SampleSet nan = test::syntheticSamples(sensor, "isr-m1", 1000, 3);
   nan.samples[500].features[4] = NAN;
-  auto with_nan = trainBoundary(nan, {"s"}, kKey, quickConfig());
+  auto with_nan = trainBoundary(nan, {"s"}, kTrainedKey, quickConfig());
   ASSERT_FALSE(with_nan);
   EXPECT_NE(with_nan.status().message().find("NaN"), std::string::npos) << with_nan.status().message();
 
@@ -191,7 +193,7 @@ TEST(BoundaryTrainer, RefusesTooFewIdenticalOrNaNSamplesAndUnknownTerrainsOrFeat
 
   BoundaryTrainingConfig bad = quickConfig();
   bad.moving_features = {"d", "colour"};
-  auto feature = trainBoundary(test::syntheticSamples(sensor, "isr-m1", 1000, 3), {"s"}, kKey, bad);
+  auto feature = trainBoundary(test::syntheticSamples(sensor, "isr-m1", 1000, 3), {"s"}, kTrainedKey, bad);
   ASSERT_FALSE(feature);
   EXPECT_NE(feature.status().message().find("colour"), std::string::npos);
 }
@@ -219,7 +221,7 @@ TEST(BoundaryTrainer, MirroringTheDeviationsCanBeSwitchedOffAndTheManifestSaysSo
   auto c = loadBoundaryTrainingConfig(yaml.string(), quickConfig());
   ASSERT_TRUE(c) << c.status().message();
   EXPECT_FALSE(c->mirror_deviations);
-  auto t = trainBoundary(test::syntheticSamples(testSensor(), "isr-m1", 4000, 7), {"s.smp"}, kKey, *c);
+  auto t = trainBoundary(test::syntheticSamples(testSensor(), "isr-m1", 4000, 7), {"s.smp"}, kTrainedKey, *c);
   ASSERT_TRUE(t) << t.status().message();
   EXPECT_FALSE(t->manifest.moving.mirror_deviations);
   EXPECT_FALSE(t->manifest.single_scan.mirror_deviations);

@@ -4,8 +4,8 @@
 #include "tread/terrain/BasicObstacleDetector.hpp"
 
 #include <cstdio>
-#include <limits>
 #include <functional>
+#include <limits>
 #include <map>
 
 #include <gtest/gtest.h>
@@ -22,7 +22,9 @@ TEST(BasicObstacleDetector, ThePointRuleJoinsThePlaneAndTheCell) {
   constexpr float ts = 0.05f, ti = 0.35f, h0 = 0.125f;
   const StepGridCell step{0.2f, 0.6f, 1}, flat{0.01f, 0.05f, 1}, unseen{0.2f, 0.6f, 0};
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
-  const auto state = [&](float h, const StepGridCell* c) { return pointObstacleRule(h, c, ts, ti, h0).state; };
+  const auto state = [&](float h, const StepGridCell* c) {
+    return pointObstacleRule(h, c, ts, ti, h0).state;
+  };
   constexpr auto kObstacle = PointObstacle::Obstacle, kFree = PointObstacle::Free;
   // Off the ground: an obstacle whatever the cell says (or without one).
   EXPECT_EQ(state(0.2f, &flat), kObstacle);
@@ -34,8 +36,8 @@ TEST(BasicObstacleDetector, ThePointRuleJoinsThePlaneAndTheCell) {
   EXPECT_EQ(state(0.1f, nullptr), kFree);
   EXPECT_EQ(state(0.1f, &unseen), kFree);
   EXPECT_EQ(state(0.04f, &step), kFree);
-  // Deeper than the ground's thickness below the plane on a step cell: the bottom of a hole or a drop-off. Off a
-  // step cell, or within the thickness, it is not.
+  // Deeper than the ground's thickness below the plane on a step cell: the bottom of a hole or a drop-off.
+  // Off a step cell, or within the thickness, it is not.
   EXPECT_EQ(state(-0.3f, &step), kObstacle);
   EXPECT_EQ(state(-0.1f, &step), kFree);
   EXPECT_EQ(state(-0.3f, &flat), kFree);
@@ -49,13 +51,16 @@ TEST(BasicObstacleDetector, ThePointRuleJoinsThePlaneAndTheCell) {
   // A step limit above the thickness (grass, 0.5 m) moves the plane's limit with it.
   EXPECT_EQ(pointObstacleRule(0.3f, &step, 0.5f, ti, h0).state, kFree);
   EXPECT_EQ(pointObstacleRule(0.6f, &flat, 0.5f, ti, h0).state, kObstacle);
-  // The margin: the smaller of the plane's (H - h) / H and, on a seen cell, max(the cell's, (T_s - |h|) / T_s).
-  const auto margin = [&](float h, const StepGridCell* c) { return pointObstacleRule(h, c, ts, ti, h0).margin; };
+  // The margin: the smaller of the plane's (H - h) / H and, on a seen cell, max(the cell's, (T_s - |h|) /
+  // T_s).
+  const auto margin = [&](float h, const StepGridCell* c) {
+    return pointObstacleRule(h, c, ts, ti, h0).margin;
+  };
   const float step_cell = std::max((ts - 0.2f) / ts, (ti - 0.6f) / ti);  // -0.714: the incline decides
-  EXPECT_NEAR(margin(0.2f, &flat), (h0 - 0.2f) / h0, 1e-6f);               // -0.6
+  EXPECT_NEAR(margin(0.2f, &flat), (h0 - 0.2f) / h0, 1e-6f);             // -0.6
   EXPECT_NEAR(margin(0.1f, &step), step_cell, 1e-6f);
-  EXPECT_NEAR(margin(0.04f, &step), (ts - 0.04f) / ts, 1e-6f);             // +0.2
-  EXPECT_NEAR(margin(0.04f, nullptr), (h0 - 0.04f) / h0, 1e-6f);           // +0.68
+  EXPECT_NEAR(margin(0.04f, &step), (ts - 0.04f) / ts, 1e-6f);    // +0.2
+  EXPECT_NEAR(margin(0.04f, nullptr), (h0 - 0.04f) / h0, 1e-6f);  // +0.68
   EXPECT_NEAR(margin(-0.3f, &step), step_cell, 1e-6f);
   EXPECT_NEAR(margin(-0.1f, &step), (h0 - 0.1f) / h0, 1e-6f);  // +0.2: within the thickness below
   EXPECT_NEAR(margin(nan, &flat), std::max((ts - 0.01f) / ts, (ti - 0.05f) / ti), 1e-6f);
@@ -99,8 +104,8 @@ TEST(BasicObstacleDetector, EveryInputPointGetsAStateAndTheCountsAddUp) {
   // The floor in the box's cells is on the ground plane: free, though its cells are step obstacles.
   EXPECT_EQ(floor_flagged, 0);
   EXPECT_GT(det.grid().obstacleCount(), 0u);
-  // The upper rings reach the floor 40 m away, beyond the 30 m half window but within the ground zones (80 m):
-  // the plane decides them. A point is unknown only without both a cell and a plane.
+  // The upper rings reach the floor 40 m away, beyond the 30 m half window but within the ground zones (80
+  // m): the plane decides them. A point is unknown only without both a cell and a plane.
   EXPECT_GT(det.outsideGrid(), 0u);
   for (size_t i = 0; i + 1 < pts.size(); ++i) {
     const bool no_cell = !det.cellOfPoint(i, Eigen::Isometry3f::Identity());
@@ -125,17 +130,19 @@ TEST(BasicObstacleDetector, EveryInputPointGetsAStateAndTheCountsAddUp) {
                           [](float h) { return std::isnan(h); }));
 }
 
-/// One labelled road or kerb point of the CASIA frames, rings 0-6, as the shipped casia-vlp16 terrain.yaml sees it.
+/// One labelled road or kerb point of the CASIA frames, rings 0-6, as the shipped casia-vlp16 terrain.yaml
+/// sees it.
 struct CasiaKerbPoint {
   int ring = 0;
-  bool road = false;          ///< road (traversable), else curb
-  double step = 0.0;          ///< stepHeight of its cell, the paper's search (K scaled, L = 2)
-  double along_step = 0.0;    ///< the same with the neighbours along the ring only (L = 0)
+  bool road = false;        ///< road (traversable), else curb
+  double step = 0.0;        ///< stepHeight of its cell, the paper's search (K scaled, L = 2)
+  double along_step = 0.0;  ///< the same with the neighbours along the ring only (L = 0)
   PointObstacle state = PointObstacle::Unknown;  ///< the per-point rule (ground planes and grid)
-  bool grid_obstacle = false;                     ///< its cell under the grid rule alone (the paper's)
+  bool grid_obstacle = false;                    ///< its cell under the grid rule alone (the paper's)
 };
 
-/// Runs the detector over every labelled CASIA frame and calls `visit` for each road and kerb point on rings 0-6.
+/// Runs the detector over every labelled CASIA frame and calls `visit` for each road and kerb point on rings
+/// 0-6.
 /// @return the detector's parameters (for the thresholds).
 TerrainParams forEachCasiaKerbPoint(const std::function<void(const CasiaKerbPoint&)>& visit) {
   auto params = loadTerrainConfig((test::sourceDir() / "terrain/config/casia-vlp16.yaml").string());
@@ -277,14 +284,15 @@ TEST(BasicObstacleDetector, StepHeightRanksTheCasiaKerbsAboveTheRoad) {
   const KerbRanking low = rankKerbs(road[0], kerb[0], 0.98), all = rankKerbs(road[1], kerb[1], 0.98),
                     along_low = rankKerbs(road_along, kerb_along, 0.98);
   std::printf(
-      "CASIA stepHeight, 10 frames: rings 0-1 (%zu road, %zu kerb): AUC %.4f, specificity %.3f at road recall "
+      "CASIA stepHeight, 10 frames: rings 0-1 (%zu road, %zu kerb): AUC %.4f, specificity %.3f at road "
+      "recall "
       "0.98; along the ring only: AUC %.4f, specificity %.3f; rings 0-6 (%zu road, %zu kerb): AUC %.4f, "
       "specificity %.3f\n",
       road[0].size(), kerb[0].size(), low.auc, low.specificity, along_low.auc, along_low.specificity,
       road[1].size(), kerb[1].size(), all.auc, all.specificity);
   // On the low rings stepHeight nearly separates kerb from road; over rings 0-6 it still ranks them, but the
-  // far rings' road points have neighbours across the rings metres away (doc/terrain3d.md), so a threshold that
-  // keeps 98 % of the road keeps most kerbs too.
+  // far rings' road points have neighbours across the rings metres away (doc/terrain3d.md), so a threshold
+  // that keeps 98 % of the road keeps most kerbs too.
   EXPECT_GT(low.auc, 0.95);
   EXPECT_GT(low.specificity, 0.9);
   EXPECT_GT(all.auc, 0.9);
@@ -314,8 +322,10 @@ TEST(BasicObstacleDetector, SeparatesTheLabelledKittiScan) {
     return n > 0 ? static_cast<double>(f) / n : -1.0;
   };
   std::printf(
-      "KITTI scan 0, the points with a state (a cell in the 60 m window or a ground plane): flagged road %.3f, "
-      "sidewalk %.3f, terrain %.3f, car %.3f, building %.3f, vegetation %.3f; %zu points outside the window\n",
+      "KITTI scan 0, the points with a state (a cell in the 60 m window or a ground plane): flagged road "
+      "%.3f, "
+      "sidewalk %.3f, terrain %.3f, car %.3f, building %.3f, vegetation %.3f; %zu points outside the "
+      "window\n",
       frac(40), frac(48), frac(72), frac(10), frac(50), frac(70), det.outsideGrid());
   EXPECT_LT(frac(40), 0.05);
   EXPECT_GT(frac(10), 0.5);

@@ -6,12 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include "Angles.hpp"
 #include "TerrainTestData.hpp"
 
 namespace tread {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using test::kPi;
 
 /// `rings` counter-clockwise turns from azimuth 0 (as KITTI writes them), ring r at elevation 2 - 0.4 r deg,
 /// keeping the firings `keep(ring, azimuth)` accepts.

@@ -9,13 +9,14 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
+#include "Angles.hpp"
 #include "TerrainTestData.hpp"
 #include "tread/terrain/ScanOrganizer.hpp"
 
 namespace tread {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using test::kPi;
 const float kNan = std::numeric_limits<float>::quiet_NaN();
 
 /// Parameters for hand computations: no smoothing, no scaling.

@@ -9,7 +9,7 @@
 namespace tread {
 namespace {
 
-constexpr float kPi = std::numbers::pi_v<float>;
+constexpr float kPiF = std::numbers::pi_v<float>;
 
 TEST(OrganizedScan, ResetGivesEmptyCellsRingMajor) {
   OrganizedScan s;
@@ -37,11 +37,11 @@ TEST(OrganizedScan, ColumnsSplitOneTurnStartingBehind) {
   OrganizedScan s;
   s.reset(1, 4);  // 90 deg columns: [-pi, -pi/2), [-pi/2, 0), [0, pi/2), [pi/2, pi)
   EXPECT_DOUBLE_EQ(s.azimuthIncrement(), std::numbers::pi / 2);
-  EXPECT_EQ(s.columnOf(-kPi), 0);
-  EXPECT_EQ(s.columnOf(-kPi / 2 - 0.01f), 0);
-  EXPECT_EQ(s.columnOf(-kPi / 2 + 0.01f), 1);
+  EXPECT_EQ(s.columnOf(-kPiF), 0);
+  EXPECT_EQ(s.columnOf(-kPiF / 2 - 0.01f), 0);
+  EXPECT_EQ(s.columnOf(-kPiF / 2 + 0.01f), 1);
   EXPECT_EQ(s.columnOf(0.01f), 2);
-  EXPECT_EQ(s.columnOf(kPi - 0.01f), 3);
+  EXPECT_EQ(s.columnOf(kPiF - 0.01f), 3);
   // atan2(+0, -1) is exactly +pi: straight behind is column 0 again, never a column past the end.
   EXPECT_EQ(s.columnOf(std::atan2(0.0f, -1.0f)), 0);
   EXPECT_EQ(s.columnOf(std::nanf("")), -1);
@@ -50,7 +50,7 @@ TEST(OrganizedScan, ColumnsSplitOneTurnStartingBehind) {
   // Every azimuth lands in the column whose centre is within half a step.
   s.reset(1, 2083);
   for (int k = 0; k < 10000; ++k) {
-    const float az = -kPi + 2 * kPi * static_cast<float>(k) / 10000.0f;
+    const float az = -kPiF + 2 * kPiF * static_cast<float>(k) / 10000.0f;
     const int c = s.columnOf(az);
     ASSERT_GE(c, 0);
     ASSERT_LT(c, 2083);

@@ -13,7 +13,7 @@
 namespace tread {
 namespace {
 
-const float kNan = std::numeric_limits<float>::quiet_NaN();
+const float kNoPoint = std::numeric_limits<float>::quiet_NaN();
 
 /// The definition: the mean of the valid cells c - h .. c + h (mod columns, each column once).
 Eigen::Vector3f bruteForce(const std::vector<Eigen::Vector3f>& ring, int c, int h) {
@@ -36,7 +36,7 @@ std::vector<Eigen::Vector3f> randomRings(int rings, int columns, double hole_fra
   std::bernoulli_distribution hole(hole_fraction);
   std::vector<Eigen::Vector3f> v(static_cast<size_t>(rings * columns));
   for (auto& p : v)
-    p = hole(rng) ? Eigen::Vector3f(kNan, kNan, kNan) : Eigen::Vector3f(u(rng), u(rng), u(rng));
+    p = hole(rng) ? Eigen::Vector3f(kNoPoint, kNoPoint, kNoPoint) : Eigen::Vector3f(u(rng), u(rng), u(rng));
   return v;
 }
 

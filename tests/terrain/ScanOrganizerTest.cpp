@@ -8,13 +8,14 @@
 
 #include <gtest/gtest.h>
 
+#include "Angles.hpp"
 #include "TerrainTestData.hpp"
 #include "tread/core/SensorModel.hpp"
 
 namespace tread {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
+using test::kPi;
 
 void expectCountsAddUp(const OrganizeCounts& c) {
   EXPECT_EQ(c.placed + c.invalid + c.no_ring + c.collided, c.input);

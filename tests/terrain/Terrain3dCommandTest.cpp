@@ -10,8 +10,8 @@
 
 #include "KittiSequence.hpp"
 #include "TerrainTestData.hpp"
-#include "tread/terrain/TraversabilityForest.hpp"
 #include "TestData.hpp"
+#include "tread/terrain/TraversabilityForest.hpp"
 
 namespace tread {
 namespace {
@@ -61,22 +61,23 @@ TEST(Terrain3dCommand, TrainTakesAnotherTerrainLabelMap) {
   {
     std::ofstream f(labels);
     f << "dataset: semantickitti\nstreet: [40, 44, 48, 60]\ndirt: [72]\n"
-         "other: [10, 11, 13, 15, 16, 18, 20, 30, 31, 32, 49, 50, 51, 52, 70, 71, 80, 81, 99, 252, 253, 254, 255, "
+         "other: [10, 11, 13, 15, 16, 18, 20, 30, 31, 32, 49, 50, 51, 52, 70, 71, 80, 81, 99, 252, 253, 254, "
+         "255, "
          "256, 257, 258, 259]\nnone: [0, 1]\n";
   }
-  auto r = test::runTread("terrain3d train --semantickitti " + kitti() + " --terrain-labels " + shellQuote(labels) +
-                          " --out " + shellQuote(dir / "forest.trf"));
+  auto r = test::runTread("terrain3d train --semantickitti " + kitti() + " --terrain-labels " +
+                          shellQuote(labels) + " --out " + shellQuote(dir / "forest.trf"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("street 12950 grass 0 dirt 148 other 5905"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("gives no label id for that class"), std::string::npos) << r.out;
-  // A map without an id the labels hold is exit 2 naming the label file and the id; so is a bad map, and a map of
-  // another data set with --levels-out (the derived levels read SemanticKITTI's classes).
+  // A map without an id the labels hold is exit 2 naming the label file and the id; so is a bad map, and a
+  // map of another data set with --levels-out (the derived levels read SemanticKITTI's classes).
   {
     std::ofstream f(labels, std::ios::trunc);
     f << "dataset: semantickitti\nstreet: [40, 44, 48, 60]\ngrass: [72]\nnone: [0, 1]\n";
   }
-  r = test::runTread("terrain3d train --semantickitti " + kitti() + " --terrain-labels " + shellQuote(labels) +
-                     " --out " + shellQuote(dir / "f2.trf"));
+  r = test::runTread("terrain3d train --semantickitti " + kitti() + " --terrain-labels " +
+                     shellQuote(labels) + " --out " + shellQuote(dir / "f2.trf"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("000000.label: point"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "f2.trf"));
@@ -84,8 +85,9 @@ TEST(Terrain3dCommand, TrainTakesAnotherTerrainLabelMap) {
     std::ofstream f(labels, std::ios::trunc);
     f << "dataset: rellis\nstreet: [1]\n";
   }
-  r = test::runTread("terrain3d train --semantickitti " + kitti() + " --terrain-labels " + shellQuote(labels) +
-                     " --out " + shellQuote(dir / "f3.trf") + " --levels-out " + shellQuote(dir / "l3.trf"));
+  r = test::runTread("terrain3d train --semantickitti " + kitti() + " --terrain-labels " +
+                     shellQuote(labels) + " --out " + shellQuote(dir / "f3.trf") + " --levels-out " +
+                     shellQuote(dir / "l3.trf"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("dataset 'rellis'"), std::string::npos) << r.err;
   r = test::runTread("terrain3d train --semantickitti " + kitti() + " --terrain-labels " +
@@ -162,7 +164,8 @@ TEST(Terrain3dCommand, TheLevelForestTrainsClassifiesAndScores) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--levels-out"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "f2.trf"));
-  // --levels needs the terrain model; a terrain forest is not a level forest; basic predictions have no level.
+  // --levels needs the terrain model; a terrain forest is not a level forest; basic predictions have no
+  // level.
   r = test::runTread("terrain3d classify --semantickitti " + kitti() + " --levels " + shellQuote(levels) +
                      " --out " + shellQuote(dir / "q.tbt"));
   EXPECT_EQ(r.exit_code, 2);
@@ -172,16 +175,17 @@ TEST(Terrain3dCommand, TheLevelForestTrainsClassifiesAndScores) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find(model.string()), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "q.tbt"));
-  ASSERT_EQ(test::runTread("terrain3d classify --semantickitti " + kitti() + " --out " + shellQuote(dir / "b.tbt"))
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      test::runTread("terrain3d classify --semantickitti " + kitti() + " --out " + shellQuote(dir / "b.tbt"))
+          .exit_code,
+      0);
   r = test::runTread("terrain3d score --pred " + shellQuote(dir / "b.tbt") + " --semantickitti " + kitti());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("`level` column"), std::string::npos) << r.err;
 }
 
-/// A camera channel for every frame of the shared folder: two classes (ground, obstacle), 0.9 for the labelled
-/// class of a labelled frame's point, 0.5 / 0.5 elsewhere: an "oracle camera".
+/// A camera channel for every frame of the shared folder: two classes (ground, obstacle), 0.9 for the
+/// labelled class of a labelled frame's point, 0.5 / 0.5 elsewhere: an "oracle camera".
 void writeOracleCamera(const fs::path& dir) {
   fs::create_directories(dir);
   for (const auto& bin : test::kittiScans()) {
@@ -216,8 +220,8 @@ TEST(Terrain3dCommand, TheLevelForestTakesTheCameraChannel) {
   auto forest = TraversabilityForest::load(levels.string());
   ASSERT_TRUE(forest) << forest.status().message();
   EXPECT_EQ(forest->semanticClasses(), 2);
-  const std::string classify = "terrain3d classify --semantickitti " + kitti() + " --model " + shellQuote(model) +
-                               " --levels " + shellQuote(levels);
+  const std::string classify = "terrain3d classify --semantickitti " + kitti() + " --model " +
+                               shellQuote(model) + " --levels " + shellQuote(levels);
   r = test::runTread(classify + camera + " --out " + shellQuote(pred));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = test::runTread("terrain3d score --pred " + shellQuote(pred) + " --semantickitti " + kitti());

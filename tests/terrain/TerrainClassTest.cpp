@@ -82,11 +82,11 @@ TEST(TerrainClass, ARobotNamesTheBoundaryOfEachClassInItsYaml) {
   auto named = loadRobotDescription(path);
   ASSERT_TRUE(named) << named.status().message();
   EXPECT_EQ(terrainMaterialNamesOf(*named), (std::vector<std::string>{"asphalt", "lawn", "dirt", "other"}));
-  for (const auto& [yaml, key] : std::vector<std::pair<std::string, std::string>>{
-           {"terrain_materials: {gravel: dirt}\n", "gravel"},
-           {"terrain_materials: {grass: ''}\n", "grass"},
-           {"terrain_materials: {grass: [a, b]}\n", "grass"},
-           {"terrain_materials: 3\n", "terrain_materials"}}) {
+  for (const auto& [yaml, key] :
+       std::vector<std::pair<std::string, std::string>>{{"terrain_materials: {gravel: dirt}\n", "gravel"},
+                                                        {"terrain_materials: {grass: ''}\n", "grass"},
+                                                        {"terrain_materials: {grass: [a, b]}\n", "grass"},
+                                                        {"terrain_materials: 3\n", "terrain_materials"}}) {
     std::ofstream(path, std::ios::trunc) << base << yaml;
     auto r = loadRobotDescription(path);
     ASSERT_FALSE(r) << yaml;

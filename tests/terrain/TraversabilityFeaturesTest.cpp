@@ -15,10 +15,12 @@ namespace {
 
 /// A grid of points z = f(x, y) over [x0, x1) x [y0, y1) with the given spacing.
 template <typename F>
-void addSurface(std::vector<DatasetPoint>& pts, double x0, double x1, double y0, double y1, double step, F f) {
+void addSurface(std::vector<DatasetPoint>& pts, double x0, double x1, double y0, double y1, double step,
+                F f) {
   for (double x = x0; x < x1; x += step)
     for (double y = y0; y < y1; y += step)
-      pts.push_back({Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y), static_cast<float>(f(x, y)))});
+      pts.push_back(
+          {Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y), static_cast<float>(f(x, y)))});
 }
 
 size_t nearest(const std::vector<DatasetPoint>& pts, const Eigen::Vector3f& q) {
@@ -41,12 +43,12 @@ TEST(TraversabilityFeatures, AFlatFloorIsFlatAndABoxStandsOut) {
   ASSERT_EQ(f.columns, 10);
   EXPECT_EQ(f.validCount(), pts.size());
   const auto floor = f.row(nearest(pts, {-2.0f, -2.0f, 0.0f}));
-  EXPECT_FLOAT_EQ(floor[0], 0.0f);  // cell step
-  EXPECT_FLOAT_EQ(floor[1], 0.0f);  // block step
-  EXPECT_FLOAT_EQ(floor[2], 0.0f);  // height above ground
-  EXPECT_NEAR(floor[3], 0.0f, 1e-5f);  // height above the bin's ground plane
-  EXPECT_NEAR(floor[4], 0.0f, 1e-4f);  // slope
-  EXPECT_NEAR(floor[5], 0.0f, 1e-4f);  // DoN
+  EXPECT_FLOAT_EQ(floor[0], 0.0f);                                   // cell step
+  EXPECT_FLOAT_EQ(floor[1], 0.0f);                                   // block step
+  EXPECT_FLOAT_EQ(floor[2], 0.0f);                                   // height above ground
+  EXPECT_NEAR(floor[3], 0.0f, 1e-5f);                                // height above the bin's ground plane
+  EXPECT_NEAR(floor[4], 0.0f, 1e-4f);                                // slope
+  EXPECT_NEAR(floor[5], 0.0f, 1e-4f);                                // DoN
   for (int c = 0; c < 4; ++c) EXPECT_FLOAT_EQ(floor[6 + c], 0.25f);  // no map: uniform
   const auto top = f.row(nearest(pts, {1.1f, 0.1f, 0.3f}));
   EXPECT_NEAR(top[1], 0.3f, 1e-6f);
@@ -75,7 +77,8 @@ TEST(TraversabilityFeatures, SlopeIsThePlaneAngleAndDoNSeesCurvature) {
   EXPECT_NEAR(r[5], 0.0, 1e-4);  // a plane: both supports give one normal
   // A bump of 0.5 m radius: the cell's normal tilts with the local slope, the 1 m block's less.
   std::vector<DatasetPoint> bump;
-  addSurface(bump, -2, 2, -2, 2, 0.03, [](double x, double y) { return 0.2 * std::exp(-(x * x + y * y) / 0.1); });
+  addSurface(bump, -2, 2, -2, 2, 0.03,
+             [](double x, double y) { return 0.2 * std::exp(-(x * x + y * y) / 0.1); });
   ASSERT_TRUE(ex.compute(bump, Eigen::Isometry3d::Identity(), nullptr, {}, 0, f));
   EXPECT_GT(f.row(nearest(bump, {0.3f, 0.1f, 0.0f}))[5], 0.05f);
   // The sensor pose places the points: a ramp seen by a sensor pitched by the same angle is level.
@@ -86,9 +89,9 @@ TEST(TraversabilityFeatures, SlopeIsThePlaneAngleAndDoNSeesCurvature) {
 }
 
 TEST(TraversabilityFeatures, TheGroundPlaneHeightIsTakenInTheLevelledSensorFrame) {
-  // A flat floor 1.7 m below a sensor pitched down by 50 deg, rolled by 5 deg and turned by 60 deg. Levelled by
-  // the pose (its yaw only turns the bins), every point lies on its bin's plane; unlevelled, the floor's planes
-  // are steeper than 45 deg and every bin is "not ground".
+  // A flat floor 1.7 m below a sensor pitched down by 50 deg, rolled by 5 deg and turned by 60 deg. Levelled
+  // by the pose (its yaw only turns the bins), every point lies on its bin's plane; unlevelled, the floor's
+  // planes are steeper than 45 deg and every bin is "not ground".
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.linear() = (Eigen::AngleAxisd(1.047, Eigen::Vector3d::UnitZ()) *
                    Eigen::AngleAxisd(0.8727, Eigen::Vector3d::UnitY()) *
@@ -99,7 +102,8 @@ TEST(TraversabilityFeatures, TheGroundPlaneHeightIsTakenInTheLevelledSensorFrame
   for (double r = 3.0; r < 30.0; r *= 1.03)
     for (int k = 0; k < 360; ++k) {
       const double az = 2.0 * std::numbers::pi * (k + 0.5) / 360.0;
-      const Eigen::Vector3d grid = pose.translation() + Eigen::Vector3d(r * std::cos(az), r * std::sin(az), -1.7);
+      const Eigen::Vector3d grid =
+          pose.translation() + Eigen::Vector3d(r * std::cos(az), r * std::sin(az), -1.7);
       pts.push_back({(pose.inverse() * grid).cast<float>()});
     }
   TraversabilityParams params;

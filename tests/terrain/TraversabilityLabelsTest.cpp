@@ -83,7 +83,8 @@ TEST(TraversabilityLabels, GroundOnASteepCellIsRisky) {
 TEST(TraversabilityLabels, RefusesLabelsThatDoNotFitAndBadBands) {
   Scene s;
   s.add(0, 0, 0, kRoad);
-  auto r = deriveTraversabilityLabels(s.points, Eigen::Isometry3d::Identity(), std::vector<int32_t>{}, {}, "x.label");
+  auto r = deriveTraversabilityLabels(s.points, Eigen::Isometry3d::Identity(), std::vector<int32_t>{}, {},
+                                      "x.label");
   ASSERT_FALSE(r);
   EXPECT_EQ(r.status().code(), StatusCode::BadInput);
   EXPECT_NE(r.status().message().find("x.label"), std::string::npos);
@@ -93,9 +94,10 @@ TEST(TraversabilityLabels, RefusesLabelsThatDoNotFitAndBadBands) {
   steep.slope_limit = 2.0;
   Eigen::Isometry3d nan_pose = Eigen::Isometry3d::Identity();
   nan_pose.translation().x() = NAN;
-  for (const auto& r : {deriveTraversabilityLabels(s.points, Eigen::Isometry3d::Identity(), s.labels, bad, "x.label"),
-                        deriveTraversabilityLabels(s.points, Eigen::Isometry3d::Identity(), s.labels, steep, "x.label"),
-                        deriveTraversabilityLabels(s.points, nan_pose, s.labels, {}, "x.label")}) {
+  for (const auto& r :
+       {deriveTraversabilityLabels(s.points, Eigen::Isometry3d::Identity(), s.labels, bad, "x.label"),
+        deriveTraversabilityLabels(s.points, Eigen::Isometry3d::Identity(), s.labels, steep, "x.label"),
+        deriveTraversabilityLabels(s.points, nan_pose, s.labels, {}, "x.label")}) {
     ASSERT_FALSE(r);
     EXPECT_EQ(r.status().code(), StatusCode::BadInput);
     EXPECT_NE(r.status().message().find("x.label"), std::string::npos) << r.status().message();

@@ -33,7 +33,7 @@ TEST(TraversabilityTraining, SubsamplingIsSeededAndKeepsRowsWhole) {
   for (size_t k = 0; k < a.size(); ++k) {
     const float id = a.rows[k * static_cast<size_t>(cols)];
     EXPECT_EQ(a.rows[k * static_cast<size_t>(cols) + static_cast<size_t>(cols) - 1], id);  // one row
-    EXPECT_EQ(static_cast<int>(a.labels[k]), static_cast<int>(id) % 3);                     // its label
+    EXPECT_EQ(static_cast<int>(a.labels[k]), static_cast<int>(id) % 3);                    // its label
     if (k) {
       EXPECT_GT(id, a.rows[(k - 1) * static_cast<size_t>(cols)]);  // no repeats
     }
@@ -79,19 +79,22 @@ TEST(TraversabilityTraining, SectorCrossValidationOnKittiScan0) {
   TerrainMapper collector(params.map, nullptr);
   std::vector<std::vector<CellFeature>> updates;
   for (const auto& s : seq)
-    if (collector.addScan(s.frame.points, s.pose, s.stamp_s, s.terrain)) updates.push_back(collector.lastFeatures());
+    if (collector.addScan(s.frame.points, s.pose, s.stamp_s, s.terrain))
+      updates.push_back(collector.lastFeatures());
   const auto terrain_features = labelCellFeatures(updates);
   LabelledScan scan{s0.frame.points, s0.pose, s0.stamp_s, s0.frame.labels, "scan 0"};
   auto r = traversabilitySectorCrossValidation(scan, terrain_features, params);
   ASSERT_TRUE(r) << r.status().message();
-  std::printf("derived levels, KITTI scan 0: safe %lld, risky %lld (near an obstacle %lld, kerb band %lld, slope "
-              "%lld), obstacle %lld, no label %lld\n",
-              static_cast<long long>(r->truth.safe), static_cast<long long>(r->truth.risky),
-              static_cast<long long>(r->truth.risky_near_obstacle), static_cast<long long>(r->truth.risky_kerb),
-              static_cast<long long>(r->truth.risky_slope), static_cast<long long>(r->truth.obstacle),
-              static_cast<long long>(r->truth.unknown));
-  std::printf("safe / risky / obstacle forest, 8-sector cross-validation, per point (smallest training set %zu):\n%s",
-              r->train_points_min, r->confusion.text().c_str());
+  std::printf(
+      "derived levels, KITTI scan 0: safe %lld, risky %lld (near an obstacle %lld, kerb band %lld, slope "
+      "%lld), obstacle %lld, no label %lld\n",
+      static_cast<long long>(r->truth.safe), static_cast<long long>(r->truth.risky),
+      static_cast<long long>(r->truth.risky_near_obstacle), static_cast<long long>(r->truth.risky_kerb),
+      static_cast<long long>(r->truth.risky_slope), static_cast<long long>(r->truth.obstacle),
+      static_cast<long long>(r->truth.unknown));
+  std::printf(
+      "safe / risky / obstacle forest, 8-sector cross-validation, per point (smallest training set %zu):\n%s",
+      r->train_points_min, r->confusion.text().c_str());
   // Obstacle against the rest, the per-point scores of the basic detector's table (doc/terrain3d.md).
   test::ObstacleScore forest, basic;
   BasicObstacleDetector det;
@@ -130,10 +133,11 @@ TEST(TraversabilityTraining, SectorCrossValidationOnKittiScan0) {
              r->predicted[i] == TraversabilityLevel::Unknown ? -1 : r->votes[i][2] >= k);
     std::printf("  obstacle votes >= %d: F1 %.4f, ground recall %.4f\n", k, at.f1(), at.groundRecall());
   }
-  std::printf("kerb band: %lld points; flagged obstacle by the basic detector %lld, by the forest %lld; risky by "
-              "the forest %lld\n",
-              static_cast<long long>(kerb), static_cast<long long>(kerb_basic),
-              static_cast<long long>(kerb_forest_obstacle), static_cast<long long>(kerb_forest_risky));
+  std::printf(
+      "kerb band: %lld points; flagged obstacle by the basic detector %lld, by the forest %lld; risky by "
+      "the forest %lld\n",
+      static_cast<long long>(kerb), static_cast<long long>(kerb_basic),
+      static_cast<long long>(kerb_forest_obstacle), static_cast<long long>(kerb_forest_risky));
   // Every labelled point is scored once (or counted without features); the levels are learnt (far above the
   // majority class's share).
   int64_t scored = r->labelled_without_features;
