@@ -247,6 +247,10 @@ class CollectCommand : public Command {
     std::set<int64_t> labelled;
     for (const auto& f : (*replay)->dataset().frames())
       if (!f.label.empty()) labelled.insert(f.stamp_ns);
+    if (labelled.size() == (*replay)->dataset().frames().size())
+      return Status::badInput(casia_ + ": all " + std::to_string(labelled.size()) +
+                              " frames are labelled, and collect takes its samples from the unlabelled frames "
+                              "only (labelled frames are for scoring): nothing to collect");
     CorridorCollector collector(*corridor, 0, labelled);
     Progress progress("collect", static_cast<int64_t>((*replay)->dataset().frames().size()));
     (*replay)->onProgress([&](int64_t done, int64_t) { progress.update(done); });

@@ -26,6 +26,11 @@ void Confusion::add(TruthLabel truth, PredictedLabel predicted) {
   }
 }
 
+void Confusion::addLost(TruthLabel truth) {
+  if (truth == TruthLabel::Traversable) ++lost_traversable;
+  if (truth == TruthLabel::Obstacle) ++lost_obstacle;
+}
+
 Confusion& Confusion::operator+=(const Confusion& o) {
   tp += o.tp;
   fn += o.fn;
@@ -33,6 +38,8 @@ Confusion& Confusion::operator+=(const Confusion& o) {
   tn += o.tn;
   unknown_traversable += o.unknown_traversable;
   unknown_obstacle += o.unknown_obstacle;
+  lost_traversable += o.lost_traversable;
+  lost_obstacle += o.lost_obstacle;
   return *this;
 }
 
@@ -40,13 +47,13 @@ double Confusion::precision() const {
   return ratio(tp, tp + fp);
 }
 double Confusion::recall() const {
-  return ratio(tp, tp + fn);
+  return ratio(tp, tp + fn + lost_traversable);
 }
 double Confusion::specificity() const {
-  return ratio(tn, tn + fp);
+  return ratio(tn, tn + fp + lost_obstacle);
 }
 double Confusion::accuracy() const {
-  return ratio(tp + tn, tp + fn + fp + tn);
+  return ratio(tp + tn, tp + fn + fp + tn + lost_traversable + lost_obstacle);
 }
 double Confusion::balancedAccuracy() const {
   return 0.5 * (recall() + specificity());

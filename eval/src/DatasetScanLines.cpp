@@ -132,6 +132,10 @@ Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const 
     return Status::badInput(dir + ": unknown dataset kind '" + kind + "' (known: casia, semantickitti)");
   }
   if (d.frames_.empty()) return Status::badInput(dir + ": no " + kind + " frames found");
+  // By stamp, not by file name: names of different lengths ("7.bin", "14.bin") sort otherwise as text.
+  std::stable_sort(
+      d.frames_.begin(), d.frames_.end(),
+      [](const DatasetFrameFile& a, const DatasetFrameFile& b) { return a.stamp_ns < b.stamp_ns; });
   if (Status s = checkLabelsHaveFrames(root, d.frames_); !s) return s;
   return d;
 }
@@ -159,22 +163,35 @@ Expected<std::vector<DatasetScanLine>> DatasetScanLines::read(size_t k, bool wit
     l.label.assign(static_cast<size_t>(n), DatasetScanLine::kNoLabel);
   }
   const bool labelled = !frame->labels.empty();
+  const auto lose = [](DatasetScanLine& l, int32_t label) {
+    if (label != DatasetScanLine::kNoLabel) l.lost_label.push_back(label);
+  };
   for (size_t i = 0; i < frame->points.size(); ++i) {
     const DatasetPoint& p = frame->points[i];
-    if (p.ring < 0 || p.ring >= ring_count_ || !p.xyz.allFinite()) continue;
-    const double az = std::atan2(p.xyz.y(), p.xyz.x());
-    const int bin = grid_.binOf(az);
-    if (bin < 0) continue;
-    // Two points in one bin: keep the one nearer the bin centre, as ScanBinner does for raw scans.
-    const auto off =
-        static_cast<float>(std::abs(std::remainder(az - grid_.angles()[static_cast<size_t>(bin)], 2 * M_PI)));
+    if (p.ring < 0 || p.ring >= ring_count_) continue;  // not one of the scan lines
     auto& l = lines[static_cast<size_t>(p.ring)];
-    auto& b = best[static_cast<size_t>(p.ring)][static_cast<size_t>(bin)];
-    if (off >= b) continue;
+    const int32_t label = labelled ? frame->labels[i] : DatasetScanLine::kNoLabel;
+    const double range = p.xyz.cast<double>().norm();
+    const bool returned = p.xyz.allFinite() && range >= grid_.rangeMin() && range <= grid_.rangeMax();
+    const double az = returned ? std::atan2(p.xyz.y(), p.xyz.x()) : 0.0;
+    const int bin = returned ? grid_.binOf(az) : -1;
+    if (bin < 0) {
+      lose(l, label);
+      continue;
+    }
+    // Two points in one bin: keep the one nearer the bin centre, as ScanBinner does for raw scans.
+    const auto k = static_cast<size_t>(bin);
+    const auto off = static_cast<float>(std::abs(std::remainder(az - grid_.angles()[k], 2 * M_PI)));
+    auto& b = best[static_cast<size_t>(p.ring)][k];
+    if (off >= b) {
+      lose(l, label);
+      continue;
+    }
+    if (l.valid[k]) lose(l, l.label[k]);
     b = off;
-    l.point[static_cast<size_t>(bin)] = p.xyz;
-    l.valid[static_cast<size_t>(bin)] = 1;
-    l.label[static_cast<size_t>(bin)] = labelled ? frame->labels[i] : DatasetScanLine::kNoLabel;
+    l.point[k] = p.xyz;
+    l.valid[k] = 1;
+    l.label[k] = label;
   }
   return lines;
 }

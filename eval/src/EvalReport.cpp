@@ -12,7 +12,7 @@
 namespace tread {
 namespace {
 
-constexpr int kLabelWidth = 30;
+constexpr size_t kLabelWidth = 30;
 constexpr size_t kColumnWidth = 24;
 
 std::string fixed(double v, int digits = 4) {
@@ -24,6 +24,16 @@ std::string fixed(double v, int digits = 4) {
 
 std::string ratioCell(double v, int64_t num, int64_t den) {
   return fixed(v) + " (" + std::to_string(num) + "/" + std::to_string(den) + ")";
+}
+
+/// Recall with its count: kept / (traversable with a known prediction + lost points).
+std::string recallCell(const Confusion& c) {
+  return ratioCell(c.recall(), c.tp, c.tp + c.fn + c.lost_traversable);
+}
+
+/// Specificity with its count: detected / (obstacles with a known prediction + lost points).
+std::string specificityCell(const Confusion& c) {
+  return ratioCell(c.specificity(), c.tn, c.tn + c.fp + c.lost_obstacle);
 }
 
 /// What a traversable beam of by_surface hit: obstacle type 0 is the open floor.
@@ -46,7 +56,8 @@ std::string confusionJson(const Confusion& c) {
   std::ostringstream s;
   s << "{\"tp\": " << c.tp << ", \"fn\": " << c.fn << ", \"fp\": " << c.fp << ", \"tn\": " << c.tn
     << ", \"unknown_traversable\": " << c.unknown_traversable
-    << ", \"unknown_obstacle\": " << c.unknown_obstacle << ", \"precision\": " << jsonNumber(c.precision())
+    << ", \"unknown_obstacle\": " << c.unknown_obstacle << ", \"lost_traversable\": " << c.lost_traversable
+    << ", \"lost_obstacle\": " << c.lost_obstacle << ", \"precision\": " << jsonNumber(c.precision())
     << ", \"recall\": " << jsonNumber(c.recall()) << ", \"specificity\": " << jsonNumber(c.specificity())
     << ", \"balanced_accuracy\": " << jsonNumber(c.balancedAccuracy())
     << ", \"coverage\": " << jsonNumber(c.coverage()) << "}";
@@ -57,18 +68,37 @@ class Table {
  public:
   Table(size_t columns, size_t width) : columns_(columns), width_(width) {}
   void row(const std::string& label, const std::vector<std::string>& cells) {
-    out_ << std::left << std::setw(kLabelWidth) << label;
-    for (const auto& c : cells) out_ << std::left << std::setw(static_cast<int>(width_)) << c;
-    out_ << "\n";
+    lines_.push_back({label, cells, false});
   }
-  void heading(const std::string& h) { out_ << h << "\n"; }
-  std::string str() const { return out_.str(); }
+  void heading(const std::string& h) { lines_.push_back({h, {}, true}); }
+  /// The table, its label column as wide as the longest label needs (at least kLabelWidth).
+  std::string str() const {
+    size_t label_width = kLabelWidth;
+    for (const auto& l : lines_)
+      if (!l.heading) label_width = std::max(label_width, l.label.size() + 2);
+    std::ostringstream out;
+    for (const auto& l : lines_) {
+      if (l.heading) {
+        out << l.label << "\n";
+        continue;
+      }
+      out << std::left << std::setw(static_cast<int>(label_width)) << l.label;
+      for (const auto& c : l.cells) out << std::left << std::setw(static_cast<int>(width_)) << c;
+      out << "\n";
+    }
+    return out.str();
+  }
   size_t columns() const { return columns_; }
 
  private:
+  struct Line {
+    std::string label;
+    std::vector<std::string> cells;
+    bool heading = false;
+  };
   size_t columns_;
   size_t width_;
-  std::ostringstream out_;
+  std::vector<Line> lines_;
 };
 
 }  // namespace
@@ -104,19 +134,21 @@ std::string EvalReport::text() const {
           const auto& c = r.pooled;
           return ratioCell(c.precision(), c.tp, c.tp + c.fp);
         }));
-  t.row("recall TP/(TP+FN)", each([](const EvalResult& r) {
-          const auto& c = r.pooled;
-          return ratioCell(c.recall(), c.tp, c.tp + c.fn);
-        }));
-  t.row("specificity TN/(TN+FP)", each([](const EvalResult& r) {
-          const auto& c = r.pooled;
-          return ratioCell(c.specificity(), c.tn, c.tn + c.fp);
-        }));
+  // A dataset's labelled points that no beam carries count as errors (doc/eval.md).
+  const std::string lost = truth_->dataset ? "+lost" : "";
+  t.row("recall TP/(TP+FN" + lost + ")", each([](const EvalResult& r) { return recallCell(r.pooled); }));
+  t.row("specificity TN/(TN+FP" + lost + ")",
+        each([](const EvalResult& r) { return specificityCell(r.pooled); }));
   t.row("balanced accuracy", each([](const EvalResult& r) { return fixed(r.pooled.balancedAccuracy()); }));
   t.row("AUC (beams with a score)", each([](const EvalResult& r) {
           return r.roc ? fixed(r.roc->auc()) + " (" + std::to_string(r.scored_with_score) + ")"
                        : std::string("-");
         }));
+  if (truth_->dataset)
+    t.row("labelled points lost (errors)", each([](const EvalResult& r) {
+            return std::to_string(r.pooled.lost_traversable) + " trav. / " +
+                   std::to_string(r.pooled.lost_obstacle) + " obst.";
+          }));
   t.heading("confusion (truth -> predicted traversable / obstacle / unknown)");
   t.row("  traversable", each([](const EvalResult& r) {
           const auto& c = r.pooled;
@@ -136,7 +168,7 @@ std::string EvalReport::text() const {
     t.row("  " + truth_->typeName(ty), each([&](const EvalResult& r) {
             auto it = r.by_type.find(ty);
             if (it == r.by_type.end()) return std::string("-");
-            return ratioCell(it->second.specificity(), it->second.tn, it->second.tn + it->second.fp);
+            return specificityCell(it->second);
           }));
   std::set<int> surfaces;
   for (const auto& r : results_)
@@ -150,7 +182,7 @@ std::string EvalReport::text() const {
             each([&](const EvalResult& r) {
               auto it = r.by_surface.find(ty);
               if (it == r.by_surface.end()) return std::string("-");
-              return ratioCell(it->second.recall(), it->second.tp, it->second.tp + it->second.fn);
+              return recallCell(it->second);
             }));
   }
   if (!truth_->material_names.empty()) {
@@ -164,7 +196,7 @@ std::string EvalReport::text() const {
             each([&](const EvalResult& r) {
               auto it = r.by_material.find(m);
               if (it == r.by_material.end()) return std::string("-");
-              return ratioCell(it->second.recall(), it->second.tp, it->second.tp + it->second.fn);
+              return recallCell(it->second);
             }));
     }
   }
@@ -175,10 +207,7 @@ std::string EvalReport::text() const {
     for (const auto& r : results_) any = any || r.by_height[b].obstacles() > 0;
     if (!any) continue;
     t.row("  " + (b < bins.size() ? bins[b].name : std::string("height unknown")),
-          each([&](const EvalResult& r) {
-            const auto& c = r.by_height[b];
-            return ratioCell(c.specificity(), c.tn, c.tn + c.fp);
-          }));
+          each([&](const EvalResult& r) { return specificityCell(r.by_height[b]); }));
   }
   const auto& sbins = Evaluator::sigmaBins();
   bool any_sigma = false;
@@ -188,8 +217,7 @@ std::string EvalReport::text() const {
     for (size_t b = 0; b < sbins.size(); ++b)
       t.row("  " + sbins[b].name, each([&](const EvalResult& r) {
               if (r.by_sigma.empty()) return std::string("-");
-              const auto& c = r.by_sigma[b];
-              return ratioCell(c.specificity(), c.tn, c.tn + c.fp);
+              return specificityCell(r.by_sigma[b]);
             }));
   }
   return t.str();

@@ -108,6 +108,16 @@ Expected<EvalResult> Evaluator::evaluate(const Predictions& pred, const std::str
       }
       if (std::isfinite(ps.score[b])) samples.emplace_back(ps.score[b], tc == TruthLabel::Traversable);
     }
+    // Labelled points no beam carries: errors, with no score for the ROC.
+    for (const TruthScan::LostPoint& lost : ts.lost) {
+      const auto tc = static_cast<TruthLabel>(lost.cls);
+      r.pooled.addLost(tc);
+      if (tc == TruthLabel::Traversable) r.by_surface[lost.type].addLost(tc);
+      if (tc == TruthLabel::Obstacle) {
+        r.by_type[lost.type].addLost(tc);
+        r.by_height[bins.size()].addLost(tc);  // a dataset's obstacle height is unknown
+      }
+    }
   }
   if (!truth.dataset) {
     for (size_t k = 0; k < pred.scans.size(); ++k)

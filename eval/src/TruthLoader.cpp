@@ -175,10 +175,18 @@ Expected<TruthSet> loadDatasetTruth(const std::string& dir, const LabelMap& map)
         if (!l.valid[i] || l.label[i] == DatasetScanLine::kNoLabel) continue;
         const auto cls = map.classify(l.label[i]);
         if (!cls)
-          return Status::badInput(map.file() + ": no entry for class " + std::to_string(l.label[i]) +
-                                  " found in " + f.label);
+          return Status::badInput(f.label + ": class " + std::to_string(l.label[i]) + " has no entry in " +
+                                  map.file());
         s.cls[i] = static_cast<uint8_t>(*cls);
         s.type[i] = map.obstacleType(l.label[i]);
+      }
+      for (const int32_t label : l.lost_label) {
+        const auto cls = map.classify(label);
+        if (!cls)
+          return Status::badInput(f.label + ": class " + std::to_string(label) + " has no entry in " +
+                                  map.file());
+        if (*cls != TruthLabel::Ignored)
+          s.lost.push_back({static_cast<uint8_t>(*cls), static_cast<uint8_t>(map.obstacleType(label))});
       }
       t.scans.push_back(std::move(s));
     }

@@ -46,6 +46,29 @@ TEST(Confusion, UnknownCountsOnlyAsCoverage) {
   EXPECT_EQ(c.obstacles(), 25);
 }
 
+TEST(Confusion, LostPointsAreErrorsInRecallAndSpecificity) {
+  Confusion c;
+  addN(c, TruthLabel::Traversable, PredictedLabel::Traversable, 90);
+  addN(c, TruthLabel::Obstacle, PredictedLabel::Obstacle, 18);
+  c.addLost(TruthLabel::Traversable);
+  c.addLost(TruthLabel::Obstacle);
+  c.addLost(TruthLabel::Obstacle);
+  c.addLost(TruthLabel::Ignored);
+  EXPECT_EQ(c.lost_traversable, 1);
+  EXPECT_EQ(c.lost_obstacle, 2);
+  EXPECT_EQ(c.scored(), 111);
+  EXPECT_DOUBLE_EQ(c.recall(), 90.0 / 91.0);
+  EXPECT_DOUBLE_EQ(c.specificity(), 18.0 / 20.0);
+  EXPECT_DOUBLE_EQ(c.precision(), 1.0) << "a lost point has no prediction to be precise about";
+  EXPECT_DOUBLE_EQ(c.coverage(), 108.0 / 111.0);
+  EXPECT_EQ(c.traversable(), 91);
+  EXPECT_EQ(c.obstacles(), 20);
+  Confusion sum;
+  sum += c;
+  EXPECT_EQ(sum.lost_traversable, 1);
+  EXPECT_EQ(sum.lost_obstacle, 2);
+}
+
 TEST(Confusion, IgnoredTruthIsNotCounted) {
   Confusion c;
   c.add(TruthLabel::Ignored, PredictedLabel::Obstacle);

@@ -125,7 +125,7 @@ TEST(DatasetScanLines, CasiaLinesHoldTheirRingsPointsAndLabels) {
   TREAD_REQUIRE_SHARED_DATA("casia-curb-vlp16");
   auto ds = DatasetScanLines::open(casiaDir().string(), "casia");
   ASSERT_TRUE(ds) << ds.status().message();
-  int road_bins = 0, curb_bins = 0, road_points = 0, curb_points = 0;
+  int road_bins = 0, curb_bins = 0, road_points = 0, curb_points = 0, road_lost = 0, curb_lost = 0;
   for (size_t k = 0; k < ds->frames().size(); ++k) {
     const auto& f = ds->frames()[k];
     if (f.label.empty()) continue;
@@ -160,6 +160,8 @@ TEST(DatasetScanLines, CasiaLinesHoldTheirRingsPointsAndLabels) {
         road_bins += l.label[b] == 0;
         curb_bins += l.label[b] == 1;
       }
+      road_lost += static_cast<int>(std::count(l.lost_label.begin(), l.lost_label.end(), 0));
+      curb_lost += static_cast<int>(std::count(l.lost_label.begin(), l.lost_label.end(), 1));
     }
   }
   // All 2,336 road and 381 curb points are on rings 0-6; a few lose their bin to a point nearer its centre.
@@ -169,6 +171,10 @@ TEST(DatasetScanLines, CasiaLinesHoldTheirRingsPointsAndLabels) {
   EXPECT_LE(curb_bins, curb_points);
   EXPECT_GE(road_bins, road_points * 9 / 10) << road_bins;
   EXPECT_GE(curb_bins, curb_points * 9 / 10) << curb_bins;
+  // Every labelled point is in a bin or among its line's lost points: none goes unscored unseen. (Exact for
+  // road and curb: the repeated points above are all on the vehicle.)
+  EXPECT_EQ(road_bins + road_lost, road_points);
+  EXPECT_EQ(curb_bins + curb_lost, curb_points);
   std::printf("CASIA labelled bins: road %d of %d points, curb %d of %d\n", road_bins, road_points, curb_bins,
               curb_points);
 }
@@ -434,6 +440,65 @@ TEST(DatasetScanLines, AFolderWithoutFramesIsBadInputNamingIt) {
   ASSERT_FALSE(ds);
   EXPECT_EQ(ds.status().code(), StatusCode::BadInput);
   EXPECT_NE(ds.status().message().find("nuscenes"), std::string::npos);
+}
+
+/// Writes a CASIA frame (x, y, z, intensity, ring as float32) and, when `labels` is not empty, its labels.
+void writeCasiaFrame(const fs::path& dir, const std::string& stem,
+                     const std::vector<Eigen::Vector4f>& xyz_ring, const std::vector<int8_t>& labels) {
+  fs::create_directories(dir / "frames");
+  std::ofstream bin(dir / "frames" / (stem + ".bin"), std::ios::binary);
+  for (const auto& p : xyz_ring) {
+    const float rec[5] = {p.x(), p.y(), p.z(), 10.0f, p.w()};
+    bin.write(reinterpret_cast<const char*>(rec), sizeof rec);
+  }
+  if (labels.empty()) return;
+  fs::create_directories(dir / "labels");
+  std::ofstream lab(dir / "labels" / (stem + ".label"), std::ios::binary);
+  lab.write(reinterpret_cast<const char*>(labels.data()), static_cast<std::streamsize>(labels.size()));
+}
+
+TEST(DatasetScanLines, LabelledPointsThatNoBinCarriesAreKeptAsLostAndFarPointsAreNoReturn) {
+  test::TempDir tmp;
+  const float y_in_bin = 0.0002f;  // 5 m ahead: 0.002 deg apart, one 0.2 deg bin
+  writeCasiaFrame(tmp.path(), "1000",
+                  {{5.0f, 0.0f, -0.7f, 0.0f},      // ring 0, bin centre: keeps the bin
+                   {5.0f, y_in_bin, -0.7f, 0.0f},  // same bin, farther from its centre: lost
+                   {0.0f, 0.0f, 0.0f, 1.0f},       // at the origin: no return
+                   {1e8f, 1e8f, 1e8f, 2.0f},       // beyond range_max: no return
+                   {NAN, 0.0f, 0.0f, 3.0f},        // not finite
+                   {0.0f, 4.0f, -0.7f, 3.0f},      // an ordinary point on ring 3
+                   {0.0f, -4.0f, -0.7f, 9.0f}},    // ring 9: not a scan line, not scored
+                  {1, 0, 0, 1, 0, 0, 1});
+  auto ds = DatasetScanLines::open(tmp.path().string(), "casia");
+  ASSERT_TRUE(ds) << ds.status().message();
+  auto lines = ds->read(0, true);
+  ASSERT_TRUE(lines) << lines.status().message();
+  checkLineShapes(*ds, *lines);
+  const auto& l = *lines;
+  EXPECT_EQ(validCount(l[0]), 1);
+  EXPECT_EQ(l[0].lost_label, std::vector<int32_t>{0});
+  EXPECT_EQ(validCount(l[1]), 0);
+  EXPECT_EQ(l[1].lost_label, std::vector<int32_t>{0});
+  EXPECT_EQ(validCount(l[2]), 0) << "a point beyond range_max is no return";
+  EXPECT_EQ(l[2].lost_label, std::vector<int32_t>{1});
+  EXPECT_EQ(validCount(l[3]), 1);
+  EXPECT_EQ(l[3].lost_label, std::vector<int32_t>{0});
+  for (int r : {4, 5, 6}) EXPECT_TRUE(l[static_cast<size_t>(r)].lost_label.empty());
+  // The same frame without labels loses nothing it has to score.
+  lines = ds->read(0, false);
+  ASSERT_TRUE(lines);
+  for (const auto& line : *lines) EXPECT_TRUE(line.lost_label.empty());
+}
+
+TEST(DatasetScanLines, CasiaFramesAreInTheOrderOfTheirStampsNotOfTheirNames) {
+  test::TempDir tmp;
+  for (const char* stem : {"14", "7", "133", "1000"})
+    writeCasiaFrame(tmp.path(), stem, {{5, 0, -0.7f, 0}}, {});
+  auto ds = DatasetScanLines::open(tmp.path().string(), "casia");
+  ASSERT_TRUE(ds) << ds.status().message();
+  std::vector<int64_t> stamps;
+  for (const auto& f : ds->frames()) stamps.push_back(f.stamp_ns);
+  EXPECT_EQ(stamps, (std::vector<int64_t>{7'000, 14'000, 133'000, 1'000'000}));
 }
 
 TEST(DatasetScanLines, BadFrameNamesAndFilesAreBadInputNamingTheFile) {

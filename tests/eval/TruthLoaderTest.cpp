@@ -27,6 +27,14 @@ TEST(TruthLoader, CasiaLabelledFramesAsRingScans) {
   EXPECT_LE(road, 2336);
   EXPECT_GT(curb, 350);
   EXPECT_LE(curb, 381);
+  // Those are kept as lost points, scored as errors: every labelled point counts.
+  for (const auto& s : t->scans)
+    for (const auto& lost : s.lost) {
+      road += lost.cls == static_cast<uint8_t>(TruthLabel::Traversable);
+      curb += lost.cls == static_cast<uint8_t>(TruthLabel::Obstacle);
+    }
+  EXPECT_EQ(road, 2336);
+  EXPECT_EQ(curb, 381);
   EXPECT_EQ(t->typeName(1), "curb");
 }
 

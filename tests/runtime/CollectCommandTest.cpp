@@ -400,5 +400,29 @@ TEST(CollectCommand, CasiaCorridorFromUnlabelledFrames) {
   }
 }
 
+TEST(CollectCommand, ACasiaFolderOfLabelledFramesOnlyIsExit2AndWritesNothing) {
+  TREAD_REQUIRE_SHARED_DATA("casia-curb-vlp16");
+  test::TempDir dir;
+  // Two labelled frames of the shared folder, linked.
+  const fs::path src = test::sharedDataDir() / "casia-curb-vlp16";
+  fs::create_directories(dir / "casia" / "frames");
+  fs::create_directories(dir / "casia" / "labels");
+  int linked = 0;
+  for (const auto& e : fs::directory_iterator(src / "labels")) {
+    if (linked == 2) break;
+    const std::string stem = e.path().stem().string();
+    fs::create_symlink(e.path(), dir / "casia" / "labels" / e.path().filename());
+    fs::create_symlink(src / "frames" / (stem + ".bin"), dir / "casia" / "frames" / (stem + ".bin"));
+    ++linked;
+  }
+  ASSERT_EQ(linked, 2);
+  auto r = test::runTread("collect --casia " + test::shellQuote(dir / "casia") + " --corridor " +
+                          test::shellQuote(test::sourceDir() / "data/casia/corridor.yaml") + " --robot " +
+                          robot("casia_vehicle.yaml") + " --terrain road --out " + test::shellQuote(dir / "c.smp"));
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("all 2 frames are labelled"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "c.smp"));
+}
+
 }  // namespace
 }  // namespace tread

@@ -28,10 +28,14 @@ struct DatasetScanLine {
   std::vector<Eigen::Vector3f> point;  ///< sensor frame [m]; NaN where no point fell in the bin
   std::vector<uint8_t> valid;          ///< 1 where the bin holds a point
   std::vector<int32_t> label;          ///< dataset class id, or kNoLabel
+  /// Labels of this ring's labelled points that no bin carries: the second point in an azimuth bin (the one
+  /// farther from the bin centre), or a point without a valid return (not finite, or its range outside the
+  /// grid's [range_min, range_max]). `tread eval` scores them as errors (doc/eval.md).
+  std::vector<int32_t> lost_label;
   static constexpr int32_t kNoLabel = INT32_MIN;
 };
 
-/// Lists a dataset folder and reads its frames as scan lines.
+/// Lists a dataset folder and reads its frames as scan lines, in the order of their stamps.
 class DatasetScanLines {
  public:
   /// @param dir the dataset folder (CASIA: frames/ and labels/; SemanticKITTI: velodyne/, labels/,
@@ -48,7 +52,8 @@ class DatasetScanLines {
   /// Rings used as scan lines (CASIA: 0-6, the labelled low rings; SemanticKITTI: all 64).
   int ringCount() const { return ring_count_; }
 
-  /// Reads frame k as scan lines.
+  /// Reads frame k as scan lines. A point whose range lies outside the grid's [range_min, range_max] (a
+  /// corrupt coordinate, a return at the origin) is no return: its bin stays invalid.
   /// @param k frame index. @param with_labels also read the label file (when the frame has one).
   /// @return BadInput naming the file for a malformed frame or label file.
   Expected<std::vector<DatasetScanLine>> read(size_t k, bool with_labels) const;

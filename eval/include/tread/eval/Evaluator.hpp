@@ -40,7 +40,7 @@ struct EvalResult {
   std::string name;  ///< column title (the method, or the file stem)
   std::string pred_file;
   Confusion pooled;
-  std::map<int, Confusion> by_type;      ///< truth obstacle beams by obstacle type
+  std::map<int, Confusion> by_type;  ///< truth obstacle beams by obstacle type
   /// Truth traversable beams by what they hit (the truth's obstacle_type column: 0 the open floor, else the
   /// top of a curb, box, ramp, ... that the truth calls traversable, e.g. wider than the footprint)
   std::map<int, Confusion> by_surface;

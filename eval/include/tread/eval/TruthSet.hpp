@@ -28,6 +28,13 @@ struct TruthScan {
   /// The beam's own hit height above the local support surface [m] (simulator truth `height`): what a
   /// per-beam feature can see, unlike the nominal height of the obstacle beside it. Empty when unknown.
   std::vector<float> own_height;
+  /// A labelled point that no beam of this scan carries (datasets: the second point in an azimuth bin, or a
+  /// point without a valid return). It is scored as an error (doc/eval.md).
+  struct LostPoint {
+    uint8_t cls = 0;   ///< TruthLabel::Traversable or TruthLabel::Obstacle
+    uint8_t type = 0;  ///< obstacle type id
+  };
+  std::vector<LostPoint> lost;
 };
 
 /// Ground truth of a whole log or dataset.
