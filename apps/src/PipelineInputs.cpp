@@ -45,10 +45,10 @@ Status checkRobotFiles(PathCheck& check, const PipelineInputs& in, const LoadedI
   if (!loaded.robot) return Status::ok();
   for (const auto& m : loaded.robot->sensors)
     if (!m.sensor.empty())
-      check.impliedInput("sensor file of --robot",
+      check.impliedInput("sensor file (named by --robot " + in.robot + ")",
                          (std::filesystem::path(in.robot).parent_path() / m.sensor).string());
   if (in.features_config.empty() && !loaded.features_file.empty())
-    check.impliedInput("features file of --robot", loaded.features_file);
+    check.impliedInput("features file (named by --robot " + in.robot + ")", loaded.features_file);
   return check.check();
 }
 

@@ -182,7 +182,7 @@ class CalibrateCommand : public Command {
       std::string held;
       for (const auto& h : calib.held) held += (held.empty() ? "" : ", ") + h;
       std::printf("  held: %s (height %.4f m from %s)\n", held.c_str(), calib.mount.z,
-                  in_.sensor.empty() ? in_.robot.c_str() : in_.sensor.c_str());
+                  inputs->mount_file.c_str());
       std::printf("  h/sin(tilt) = %.4f m +- %.5f; d tilt/d h = %.3f deg per cm of height error\n",
                   report->fit.height_over_sin_tilt, calib.height_over_sin_tilt_sigma,
                   calib.dtilt_dh * 0.01 * kRadToDeg);

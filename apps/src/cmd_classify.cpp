@@ -423,6 +423,11 @@ class ClassifyCommand : public Command {
     if (terrain_input_) topics.cloud = cloud_topic_;
     auto replay = BagReplay::open(in_.bag, topics);
     if (!replay) return replay.status();
+    // Said before the replay, not after it: the map places every beam by the robot's pose.
+    if (!map_out_.empty() && (*replay)->reader().odomTopic().empty())
+      return Status::badInput(in_.bag +
+                              ": has no odometry topic (nav_msgs/Odometry), and --map-out needs the " +
+                              "robot's poses to place the beams in a map (classify without --map-out works)");
     Classifier classifier(inputs.sensor, inputs.config, std::move(beams), params);
     if (inputs.calibration) {
       // The sizes were checked against the sensor when the calibration was loaded.

@@ -23,6 +23,7 @@
 #include "tread/runtime/DatasetReplay.hpp"
 #include "tread/runtime/FootprintCollector.hpp"
 #include "tread/runtime/MaterialMap.hpp"
+#include "tread/svdd/BoundaryStore.hpp"
 
 namespace tread::app {
 namespace {
@@ -121,6 +122,11 @@ class CollectCommand : public Command {
     auto loaded = loadInputs(in_, "collect", true);
     if (!loaded) return reportStatus(loaded.status());
     if (Status s = checkRobotFiles(paths, in_, *loaded); !s) return reportStatus(s);
+    // The samples train a boundary keyed by these names: said now, not after the drive is read.
+    if (Status s = checkBoundaryKeyPart(loaded->robot->name, "robot"); !s)
+      return reportStatus(s.withContext(in_.robot + ": name"));
+    if (Status s = checkBoundaryKeyPart(loaded->sensor.id(), "sensor"); !s)
+      return reportStatus(s.withContext((in_.sensor.empty() ? loaded->mount_file : in_.sensor) + ": id"));
     SampleSet set;
     set.header = baseHeader(*loaded);
     CollectSummary sum;
@@ -172,10 +178,19 @@ class CollectCommand : public Command {
     return h;
   }
 
+  /// Every material the samples are collected for must be able to key a boundary (tread train).
+  Status checkMaterialKeys(const std::vector<std::string>& materials) const {
+    for (const auto& m : materials)
+      if (Status s = checkBoundaryKeyPart(m, "terrain"); !s)
+        return s.withContext(terrain_.empty() ? material_map_ : "--terrain");
+    return Status::ok();
+  }
+
   Status collectBag(const LoadedInputs& loaded, SampleSet& set, CollectSummary& sum) {
     auto material = loadMaterialSource(terrain_, material_map_);
     if (!material) return material.status();
     set.header.materials = (*material)->names();
+    if (Status s = checkMaterialKeys(set.header.materials); !s) return s;
     auto replay = BagReplay::open(in_.bag, in_.topics());
     if (!replay) return replay.status();
     if ((*replay)->reader().odomTopic().empty())
@@ -243,14 +258,16 @@ class CollectCommand : public Command {
     set.header.angle_min = grid.angleMin();
     set.header.angle_increment = grid.angleIncrement();
     set.header.materials = {terrain_};
+    if (Status s = checkMaterialKeys(set.header.materials); !s) return s;
     set.header.meta["corridor"] = corridor_;
     std::set<int64_t> labelled;
     for (const auto& f : (*replay)->dataset().frames())
       if (!f.label.empty()) labelled.insert(f.stamp_ns);
     if (labelled.size() == (*replay)->dataset().frames().size())
-      return Status::badInput(casia_ + ": all " + std::to_string(labelled.size()) +
-                              " frames are labelled, and collect takes its samples from the unlabelled frames "
-                              "only (labelled frames are for scoring): nothing to collect");
+      return Status::badInput(
+          casia_ + ": all " + std::to_string(labelled.size()) +
+          " frames are labelled, and collect takes its samples from the unlabelled frames "
+          "only (labelled frames are for scoring): nothing to collect");
     CorridorCollector collector(*corridor, 0, labelled);
     Progress progress("collect", static_cast<int64_t>((*replay)->dataset().frames().size()));
     (*replay)->onProgress([&](int64_t done, int64_t) { progress.update(done); });

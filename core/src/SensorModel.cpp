@@ -173,7 +173,10 @@ Eigen::Vector3d SensorModel::directionAt(double angle) const {
 }
 
 bool SensorModel::fullTurn() const {
-  return std::abs(angle_increment_) * beamCount() >= 2.0 * std::numbers::pi - 1e-6;
+  // Within one bin of the circle: a 360 deg driver may publish n beams at 2 pi / (n + 1) (the RPLIDAR C1's
+  // 720 at 2 pi / 721), and its angles past the last bin still wrap to the first.
+  const double inc = std::abs(angle_increment_);
+  return inc * beamCount() >= 2.0 * std::numbers::pi - 1.5 * inc;
 }
 
 int SensorModel::binOf(double angle) const {

@@ -260,6 +260,13 @@ Expected<SensorModel> loadRobotSensor(const std::string& robot_path, const Robot
   return sensor;
 }
 
+std::string robotSensorMountFile(const std::string& robot_path, const RobotModel& robot) {
+  const SensorMount* entry = scanSensorEntry(robot);
+  if (!entry) return "";
+  if (entry->has_pose) return robot_path;
+  return (std::filesystem::path(robot_path).parent_path() / entry->sensor).string();
+}
+
 std::string robotFeaturesFile(const std::string& robot_path, const RobotModel& robot) {
   const SensorMount* entry = scanSensorEntry(robot);
   if (!entry || entry->features.empty()) return "";

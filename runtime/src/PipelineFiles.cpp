@@ -22,6 +22,7 @@ Expected<LoadedPipelineFiles> loadPipelineFiles(const PipelineFiles& files) {
       files.sensor.empty() ? loadRobotSensor(files.robot, *out.robot) : loadSensorDescription(files.sensor);
   if (!sensor) return sensor.status();
   out.sensor = std::move(*sensor);
+  out.mount_file = files.sensor.empty() ? robotSensorMountFile(files.robot, *out.robot) : files.sensor;
   if (!files.calib.empty()) {
     auto calib = loadCalibration(files.calib);
     if (!calib) return calib.status();

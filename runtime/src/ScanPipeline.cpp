@@ -53,6 +53,9 @@ std::string pipelineFaultsText(const PipelineStats& p) {
   if (f.nan + f.inf + f.negative + f.below_min + f.above_max > 0)
     out << "  faulty beams (unknown): " << f.nan << " nan, " << f.inf << " inf, " << f.negative
         << " negative, " << f.below_min << " below range_min, " << f.above_max << " above range_max\n";
+  if (f.unbinned > 0)
+    out << "  beams outside the sensor's table (unbinned, or a second beam in one bin): " << f.unbinned
+        << "\n";
   if (p.scans_without_pose + p.scans_without_attitude > 0)
     out << "  " << p.scans_without_pose << " scans without an odometry pose, " << p.scans_without_attitude
         << " without an IMU attitude (projected level)\n";
@@ -284,6 +287,7 @@ Status ScanPipeline::onScan(const LaserScan& scan, ScanResult& out, int64_t log_
   out.points.stamp_ns = stamp;
   deskew(out, duration);
   checkAngleOffsets(scan, out);
+  checkBeamsOutsideTable(scan, out);
   out.vertical_component = vertical_;
   finishScan(out);
   return Status::ok();
@@ -340,15 +344,39 @@ void ScanPipeline::checkAngleOffsets(const LaserScan& scan, ScanResult& out) {
   out.mean_angle_offset_bins = count > 0 && step > 0.0 ? sum / count / step : 0.0;
   if (angle_offset_reported_ || out.mean_angle_offset_bins <= config_.angle_offset_warning) return;
   angle_offset_reported_ = true;
-  report(PipelineProblem::Kind::AngleGridOffset, out.stamp_ns,
-         "the scans' beams lie a mean " + messageText(out.mean_angle_offset_bins) +
-             " bins off the bin centres of " + sensor().id() + " (measured angle_min " +
-             messageText(scan.angle_min) + " rad, angle_increment " + messageText(scan.angle_increment) +
-             " rad, " + std::to_string(scan.ranges.size()) +
-             " beams); beams are projected at their measured angles, but to bin them on their own grid put "
-             "these lines in the sensor YAML: 'angle_min: " +
-             messageText(scan.angle_min) + "', 'angle_increment: " + messageText(scan.angle_increment) +
-             "', 'beam_count: " + std::to_string(scan.ranges.size()) + "' (or run tread sensor init)");
+  report(
+      PipelineProblem::Kind::AngleGridOffset, out.stamp_ns,
+      "the scans' beams lie a mean " + messageText(out.mean_angle_offset_bins) +
+          " bins off the bin centres of " + sensor().id() + " (measured angle_min " +
+          messageText(scan.angle_min) + " rad, angle_increment " + messageText(scan.angle_increment) +
+          " rad, " + std::to_string(scan.ranges.size()) +
+          " beams); beams are projected at their measured angles, but to bin them on their own grid put "
+          "these lines in the sensor YAML: 'angle_min: " +
+          messageText(scan.angle_min) + "', 'angle_increment: " + messageText(scan.angle_increment) +
+          "', 'beam_count: " + std::to_string(scan.ranges.size()) +
+          "' (or run tread sensor init); if the table varies from scan to scan (tread bag info counts the "
+          "distinct angle_increment values), keep the preset: the beams are projected at their own angles");
+}
+
+void ScanPipeline::checkBeamsOutsideTable(const LaserScan& scan, const ScanResult& out) {
+  // 1 %: a driver's table and the sensor's agree beam for beam, so anything more is a table that does not
+  // match, not the odd beam that lands between two bins.
+  constexpr double kOutsideTableWarning = 0.01;
+  const auto raw = static_cast<double>(scan.ranges.size());
+  const auto outside = static_cast<double>(out.binned.faults.unbinned);
+  if (outside_table_reported_ || raw == 0.0 || outside <= kOutsideTableWarning * raw) return;
+  outside_table_reported_ = true;
+  char percent[32];
+  std::snprintf(percent, sizeof percent, "%.1f", 100.0 * outside / raw);
+  report(
+      PipelineProblem::Kind::BeamsOutsideTable, out.stamp_ns,
+      std::string(percent) + " % of a scan's " + std::to_string(scan.ranges.size()) + " beams (angle_min " +
+          messageText(scan.angle_min) + " rad, angle_increment " + messageText(scan.angle_increment) +
+          " rad) fit no bin of " + sensor().id() + "'s table (angle_min " + messageText(sensor().angleMin()) +
+          ", angle_increment " + messageText(sensor().angleIncrement()) + ", " +
+          std::to_string(sensor().beamCount()) +
+          " bins): they are dropped as unbinned; give a sensor description whose table matches the driver's "
+          "(tread sensor init writes one from the bag)");
 }
 
 void ScanPipeline::finishScan(ScanResult& out) {

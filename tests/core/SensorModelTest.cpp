@@ -61,6 +61,19 @@ TEST(SensorModel, FullTurnWraps) {
   EXPECT_EQ(s.binOf(4.0 * std::numbers::pi + 0.5 * 2.0 * std::numbers::pi / 360.0 * 0.9), 0);
 }
 
+TEST(SensorModel, ATableOneBinShortOfTheCircleStillWraps) {
+  // The RPLIDAR C1's driver: 720 beams at 2 pi / 721 from -3.124 rad.
+  const double inc = 2.0 * std::numbers::pi / 721.0;
+  auto s = SensorModel::planar("c1", -3.12413907, inc, 720);
+  EXPECT_TRUE(s.fullTurn());
+  EXPECT_EQ(s.binOf(-3.12413907 + 2.0 * std::numbers::pi), 0);
+  EXPECT_EQ(s.binOf(-3.12413907 + 2.0 * std::numbers::pi + 10 * inc), 10);
+  EXPECT_EQ(s.binOf(-3.12413907 + 719 * inc), 719);
+  EXPECT_EQ(s.binOf(-3.12413907 + 720 * inc), -1) << "the one angle the table has no bin for";
+  // Two bins short is a sector, not a turn.
+  EXPECT_FALSE(SensorModel::planar("sector", 0.0, inc, 719).fullTurn());
+}
+
 TEST(SensorModel, RejectsDegenerateTables) {
   EXPECT_THROW(SensorModel::planar("p", 0.0, 0.0, 10), std::invalid_argument);
   EXPECT_THROW(SensorModel::planar("p", 0.0, 0.01, 0), std::invalid_argument);

@@ -500,6 +500,40 @@ TEST(ScanPipeline, BeamsOffTheBinGridAreProjectedAtTheirMeasuredAngleAndReported
   EXPECT_GT(checked, 600);
 }
 
+TEST(ScanPipeline, ATableThatDoesNotMatchTheDriversIsReportedOnceAndItsLostBeamsCounted) {
+  // The RPLIDAR C1 preset (500 bins of 0.72 deg) against a driver that publishes 720 beams of 0.5 deg.
+  const SensorModel sensor = SensorModel::planar("c1", 0.0, 0.72 * kDeg, 500);
+  LaserScan scan;
+  scan.angle_min = 0.0f;
+  scan.angle_increment = static_cast<float>(0.5 * kDeg);
+  scan.range_max = 10.0f;
+  scan.ranges.assign(720, 3.0f);
+  ScanPipelineConfig cfg;
+  cfg.compute_features = false;
+  ScanPipeline p(sensor, cfg);
+  std::vector<PipelineProblem> problems;
+  p.setProblemCallback([&](const PipelineProblem& q) { problems.push_back(q); });
+  ScanResult r;
+  for (int k = 1; k <= 3; ++k) {
+    scan.stamp_ns = k;
+    ASSERT_TRUE(p.onScan(scan, r));
+  }
+  int outside = 0;
+  for (const auto& q : problems) outside += q.kind == PipelineProblem::Kind::BeamsOutsideTable;
+  ASSERT_EQ(outside, 1) << "once per run";
+  // At most one beam per bin: 220 of each scan's 720 find theirs taken.
+  EXPECT_EQ(p.stats().faults.unbinned, 3 * (720 - 500));
+  EXPECT_NE(pipelineFaultsText(p.stats()).find("beams outside the sensor's table"), std::string::npos);
+  // A matching table says nothing.
+  ScanPipeline q(SensorModel::planar("c1", 0.0, 0.5 * kDeg, 720), cfg);
+  int reports = 0;
+  q.setProblemCallback(
+      [&](const PipelineProblem& x) { reports += x.kind == PipelineProblem::Kind::BeamsOutsideTable; });
+  ASSERT_TRUE(q.onScan(scan, r));
+  EXPECT_EQ(reports, 0);
+  EXPECT_EQ(q.stats().faults.unbinned, 0);
+}
+
 TEST(ScanPipeline, ClockwiseScansBinAndProjectCorrectly) {
   // A driver sweeping clockwise publishes a negative angle_increment: beam k is at +0.5 - 0.01 k.
   const SensorModel sensor = SensorModel::planar("s", -0.5, 0.01, 101);

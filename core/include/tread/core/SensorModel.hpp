@@ -80,7 +80,7 @@ class SensorModel {
   double angleMin() const { return angle_min_; }
   double angleIncrement() const { return angle_increment_; }
   double elevation() const { return elevation_; }
-  /// True when the table spans a full turn, so angles wrap.
+  /// True when the table spans a full turn, one bin short at most, so angles wrap.
   bool fullTurn() const;
   const std::vector<double>& angles() const { return angles_; }
   /// Unit direction of beam i in the sensor frame.

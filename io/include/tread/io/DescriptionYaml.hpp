@@ -28,5 +28,8 @@ Expected<SensorModel> loadRobotSensor(const std::string& robot_path, const Robot
 /// The features.yaml named by the entry loadRobotSensor() takes (its `features`), resolved against the robot
 /// YAML's folder; "" when there is no such single entry or it names none.
 std::string robotFeaturesFile(const std::string& robot_path, const RobotModel& robot);
+/// The file whose mount loadRobotSensor() takes: the robot file when the entry gives a pose, else the sensor
+/// description it names (resolved against the robot file's folder); "" when no entry applies.
+std::string robotSensorMountFile(const std::string& robot_path, const RobotModel& robot);
 
 }  // namespace tread

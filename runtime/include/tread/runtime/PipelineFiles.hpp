@@ -30,6 +30,9 @@ struct PipelineFiles {
 struct LoadedPipelineFiles {
   std::optional<RobotModel> robot;  ///< empty when no robot file was given
   SensorModel sensor;
+  /// The file the sensor's mount comes from: the sensor description given, or the robot file's entry (its
+  /// pose, else the sensor file it names). What a message about the mount names.
+  std::string mount_file;
   std::optional<SensorCalibration> calibration;
   /// The pipeline configuration with the features file's values, `step.radius: wheel_radius` resolved by the
   /// robot's wheel radius.

@@ -63,7 +63,8 @@ struct PipelineProblem {
     OdometryOutOfOrder,  ///< odometry stamps went backwards; those poses are dropped (once per run; counted)
     TimeJumpedBack,      ///< a stamp jumped back past jump_back_restart: history cleared (once; then counted)
     OdometryNotFinite,   ///< an odometry pose with a non-finite x, y or yaw was dropped (once; then counted)
-    ImuWithoutOrientation  ///< IMU messages without a usable orientation (zeros) are ignored (once; counted)
+    ImuWithoutOrientation,  ///< IMU messages without a usable orientation (zeros) are ignored (once; counted)
+    BeamsOutsideTable  ///< more than 1 % of a scan's beams fit no bin of the sensor's table (once; counted)
   };
   Kind kind = Kind::AngleGridOffset;
   int64_t stamp_ns = 0;
@@ -166,6 +167,9 @@ class ScanPipeline {
   void updateVerticalComponents();
   void deskew(ScanResult& out, double duration_s);
   void checkAngleOffsets(const LaserScan& scan, ScanResult& out);
+  /// Reports once when more than kOutsideTableWarning of a scan's beams fit no bin (a beam table that does
+  /// not match the driver's): they are counted as unbinned faults either way.
+  void checkBeamsOutsideTable(const LaserScan& scan, const ScanResult& out);
   /// Features of a scan whose points and vertical_component (the mount's per bin, or a dataset's per point,
   /// which the ground GP's beam noise reads) are set.
   void finishScan(ScanResult& out);
@@ -188,6 +192,7 @@ class ScanPipeline {
   ProblemCallback problem_;
   PipelineStats stats_;
   bool angle_offset_reported_ = false;
+  bool outside_table_reported_ = false;
   bool log_time_reported_ = false;
 };
 
