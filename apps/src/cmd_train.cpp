@@ -120,7 +120,11 @@ class TrainCommand : public Command {
     if (!moving_.empty()) cfg->moving_features = moving_;
     if (!single_.empty()) cfg->single_scan_features = single_;
     if (subsample_) {
-      if (*subsample_ < 1) return reportStatus(Status::badInput("--subsample: must be at least 1"));
+      // A boundary is trained from at least min_samples samples: a smaller subsample would undercut it.
+      if (*subsample_ < cfg->min_samples)
+        return reportStatus(Status::badInput("--subsample " + std::to_string(*subsample_) +
+                                             ": below the training config's min_samples (" +
+                                             std::to_string(cfg->min_samples) + ")"));
       cfg->subsample = *subsample_;
     }
     if (seed_) cfg->selection.seed = *seed_;

@@ -21,6 +21,13 @@ double svddFarFieldDepth(const SvddModel& model) {
   return std::isfinite(depth) && depth > 0.0 ? depth : std::max(model.radiusSquared(), 1e-12);
 }
 
+double svddNormalisedMargin(const SvddModel& model, double score) {
+  if (score < 0.0) return score / svddFarFieldDepth(model);
+  // A centre outside the boundary (two modes) has no inside scale of its own: the outside's is kept.
+  const double inside = model.centreDepth() > 0.0 ? model.centreDepth() : svddFarFieldDepth(model);
+  return std::min(1.0, score / inside);
+}
+
 SvddBeamClassifier::SvddBeamClassifier(SvddBoundarySet boundaries,
                                        std::shared_ptr<const MaterialSource> material, SvddModelChoice choice,
                                        LevelParams levels)
@@ -87,7 +94,7 @@ void SvddBeamClassifier::classify(const ScanResult& scan, BeamDecisions& out) {
     const double s = boundary->score(kind, sampleFeatures(f, i));
     ++(moving ? moving_ : single_scan_);
     out.score[i] = static_cast<float>(s);
-    out.margin[i] = static_cast<float>(s / svddFarFieldDepth(boundary->model(kind)));
+    out.margin[i] = static_cast<float>(svddNormalisedMargin(boundary->model(kind), s));
     out.label[i] = labelCode(s >= 0.0 ? PredictedLabel::Traversable : PredictedLabel::Obstacle);
   }
 }

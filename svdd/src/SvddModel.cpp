@@ -29,8 +29,9 @@ struct SvddModel::Impl {
   Eigen::VectorXd beta;      ///< a_i / sum(a): the paper's alpha_i of eq. 8
   Eigen::VectorXd sv_norm2;  ///< |x_i|^2, for the blocked kernel of scoreRows
   double rho = 0.0, sum_coef = 0.0;
-  double beta_quad = 0.0;  ///< sum_ij beta_i beta_j K(x_i, x_j), the last term of eq. 8
-  double radius2 = 0.0;    ///< R^2
+  double beta_quad = 0.0;     ///< sum_ij beta_i beta_j K(x_i, x_j), the last term of eq. 8
+  double radius2 = 0.0;       ///< R^2
+  double centre_depth = 0.0;  ///< the highest score (see centreDepth())
 
   std::vector<svm_node> nodes;  ///< libsvm view: dims + 1 nodes per support vector (index -1 ends each)
   std::vector<svm_node*> sv_rows;
@@ -39,6 +40,9 @@ struct SvddModel::Impl {
   svm_model view{};
 
   void finish();
+  /// The highest score: mean-shift on sum_i beta_i K(z, x_i) from the weighted mean and from up to
+  /// kModeStarts support vectors, each climb ending on a mode.
+  double deepestScore() const;
   /// sum_i w_i K(z, x_i) over the support vectors.
   double kernelSum(const double* z, const Eigen::VectorXd& weights) const;
 };
@@ -95,6 +99,7 @@ void SvddModel::Impl::finish() {
       beta_quad += beta(i) * beta(j) * rbf(sv.row(i).data(), sv.row(j).data(), dims, params.gamma);
   // eq. 8 with libsvm's solution: R^2 = F at any margin SV, which gives 1 + sum beta beta K - 2 rho / sum(a).
   radius2 = 1.0 + beta_quad - 2.0 * rho / sum_coef;
+  centre_depth = deepestScore();
 
   nodes.resize(static_cast<size_t>(n * (dims + 1)));
   sv_rows.resize(static_cast<size_t>(n));
@@ -170,6 +175,35 @@ double SvddModel::Impl::kernelSum(const double* z, const Eigen::VectorXd& weight
   return sum;
 }
 
+double SvddModel::Impl::deepestScore() const {
+  // score(z) = R^2 - 1 - beta_quad + 2 sum_i beta_i K(z, x_i): its maxima are the modes of a kernel density
+  // with weights beta, which mean-shift climbs (z <- sum_i w_i x_i / sum_i w_i, w_i = beta_i K(z, x_i)).
+  // A wide kernel has one mode near the weighted mean; a narrow one several, near clusters of support
+  // vectors.
+  constexpr Eigen::Index kModeStarts = 64;
+  constexpr int kMaxSteps = 50;
+  const Eigen::Index n = sv.rows();
+  std::vector<Eigen::VectorXd> starts = {sv.transpose() * beta};
+  const Eigen::Index stride = std::max<Eigen::Index>(1, n / kModeStarts);
+  for (Eigen::Index i = 0; i < n; i += stride) starts.push_back(sv.row(i).transpose());
+  double deepest = -std::numeric_limits<double>::infinity();
+  Eigen::VectorXd w(n);
+  for (Eigen::VectorXd z : starts) {
+    for (int step = 0; step < kMaxSteps; ++step) {
+      for (Eigen::Index i = 0; i < n; ++i)
+        w(i) = beta(i) * rbf(z.data(), sv.row(i).data(), dims, params.gamma);
+      const double total = w.sum();
+      if (!(total > 0.0)) break;
+      const Eigen::VectorXd next = sv.transpose() * w / total;
+      const double moved = (next - z).norm();
+      z = next;
+      if (moved < 1e-9) break;
+    }
+    deepest = std::max(deepest, radius2 - (1.0 - 2.0 * kernelSum(z.data(), beta) + beta_quad));
+  }
+  return deepest;
+}
+
 double SvddModel::decisionValue(const double* z) const {
   return impl_->kernelSum(z, impl_->coef) - impl_->rho;
 }
@@ -209,6 +243,9 @@ double SvddModel::libsvmDecision(const double* z) const {
 
 double SvddModel::radiusSquared() const {
   return impl_->radius2;
+}
+double SvddModel::centreDepth() const {
+  return impl_->centre_depth;
 }
 double SvddModel::rho() const {
   return impl_->rho;

@@ -101,6 +101,25 @@ TEST(SvddModel, Eq8FormAgreesWithLibsvmInSignAndValue) {
   EXPECT_GT(model->radiusSquared(), 0.0);
 }
 
+TEST(SvddModel, TheCentreDepthIsAboutTheDeepestScoreInside) {
+  const Eigen::MatrixXd z = probes(20000, 3);
+  for (double gamma : {0.05, 0.5, 2.0}) {
+    auto m = SvddModel::train(cloud(1500, 1), {gamma, 0.01});
+    ASSERT_TRUE(m) << m.status().message();
+    Eigen::VectorXd s;
+    m->scoreRows(z, s);
+    const double deepest = s.maxCoeff();
+    EXPECT_GT(m->centreDepth(), 0.0) << gamma;
+    EXPECT_GE(m->centreDepth(), deepest - 1e-9) << gamma << ": no probe lies deeper than the modes";
+    EXPECT_LE(m->centreDepth(), 1.05 * deepest) << gamma << ": 20,000 random probes come within 5 %";
+    // Outside the scores fall to -2 rho / sum(a): for a wide kernel far deeper than the inside rises.
+    const double far = 2.0 * m->rho() / m->sumCoefficients();
+    if (gamma == 0.05) {
+      EXPECT_LT(m->centreDepth(), 0.2 * far);
+    }
+  }
+}
+
 TEST(SvddModel, ScoreRowsMatchesScore) {
   auto model = SvddModel::train(cloud(1000, 3), {1.0, 0.02});
   ASSERT_TRUE(model);

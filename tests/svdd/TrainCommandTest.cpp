@@ -113,6 +113,10 @@ TEST(TrainCommand, BadInputExitsTwoAndWritesNoBoundary) {
   const test::RunResult zero = test::runTread(f.trainArgs() + " --subsample 0");
   EXPECT_EQ(zero.exit_code, 2);
   EXPECT_NE(zero.err.find("--subsample"), std::string::npos) << zero.err;
+  // Below the minimum a boundary may be trained from: refused, not published from 10 samples.
+  const test::RunResult ten = test::runTread(f.trainArgs() + " --subsample 10");
+  EXPECT_EQ(ten.exit_code, 2);
+  EXPECT_NE(ten.err.find("min_samples (500)"), std::string::npos) << ten.err;
   test::writeBytes(f.tmp / "file", "x");
   const test::RunResult file_store = test::runTread(
       "train --samples " + test::shellQuote(f.samples) + " --robot " + test::shellQuote(f.robot) +

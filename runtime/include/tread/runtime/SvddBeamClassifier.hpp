@@ -82,7 +82,14 @@ class SvddBeamClassifier : public BeamClassifier {
 };
 
 /// The far-field depth of a model, 2 rho / sum(a) = (1 + sum_ij beta_i beta_j K_ij) - R^2: how far below R^2
-/// the score falls for a point far from every support vector. The normalised margin is score / this.
+/// the score falls for a point far from every support vector. A negative score's normalised margin is
+/// score / this (-1 as far outside as a beam can be).
 double svddFarFieldDepth(const SvddModel& model);
+
+/// The normalised margin of a score (doc/runtime.md, "Levels"): 0 on the boundary, -1 as far outside as a
+/// beam can be (score / svddFarFieldDepth), +1 at the boundary's centre (score / SvddModel::centreDepth,
+/// capped at 1). The two sides have their own scales: a wide kernel's inside is shallow against its outside,
+/// so one scale would put every beam inside it within a few hundredths of the boundary.
+double svddNormalisedMargin(const SvddModel& model, double score);
 
 }  // namespace tread
