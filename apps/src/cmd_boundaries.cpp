@@ -308,6 +308,8 @@ class BoundariesCommand : public Command {
     else if (pick.within_noise.size() > 1)
       std::cout << "; within " << messageText(params.noise_se) << " SE: " << tied
                 << ", whose volumes are not comparable (different features): the highest acceptance";
+    else if (pick.fits.size() == 1)
+      std::cout << "; the only boundary of this robot and sensor in the store, so nothing to compare with";
     else
       std::cout << "; every other boundary accepts less, by more than " << messageText(params.noise_se)
                 << " SE";

@@ -167,6 +167,9 @@ class ClassifyCommand : public Command {
     if (!model) return reportStatus(model.status());
     if (method_ != "svdd" && model_ != "auto")
       return reportStatus(Status::badInput("--model applies to --method svdd only"));
+    // The baseline has no boundaries and no materials: refused rather than ignored unseen.
+    if (method_ == "baseline" && (!store_.empty() || !terrain_.empty() || !material_map_.empty()))
+      return reportStatus(Status::badInput("--store, --terrain and --material-map apply to --method svdd only"));
     const int materials = !terrain_.empty() + !material_map_.empty() + !terrain_forest_.empty();
     if (method_ == "svdd" && (store_.empty() || materials != 1))
       return reportStatus(Status::badInput(

@@ -263,7 +263,7 @@ class CollectCommand : public Command {
     std::set<int64_t> labelled;
     for (const auto& f : (*replay)->dataset().frames())
       if (!f.label.empty()) labelled.insert(f.stamp_ns);
-    if (labelled.size() == (*replay)->dataset().frames().size())
+    if (corridor->skip_labelled_frames && labelled.size() == (*replay)->dataset().frames().size())
       return Status::badInput(
           casia_ + ": all " + std::to_string(labelled.size()) +
           " frames are labelled, and collect takes its samples from the unlabelled frames "

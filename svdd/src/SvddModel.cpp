@@ -29,9 +29,12 @@ struct SvddModel::Impl {
   Eigen::VectorXd beta;      ///< a_i / sum(a): the paper's alpha_i of eq. 8
   Eigen::VectorXd sv_norm2;  ///< |x_i|^2, for the blocked kernel of scoreRows
   double rho = 0.0, sum_coef = 0.0;
-  double beta_quad = 0.0;     ///< sum_ij beta_i beta_j K(x_i, x_j), the last term of eq. 8
-  double radius2 = 0.0;       ///< R^2
-  double centre_depth = 0.0;  ///< the highest score (see centreDepth())
+  double beta_quad = 0.0;  ///< sum_ij beta_i beta_j K(x_i, x_j), the last term of eq. 8
+  double radius2 = 0.0;    ///< R^2
+  /// The highest score (centreDepth()), found on first use: the selection's cross-validation trains
+  /// hundreds of models that never need it.
+  mutable std::once_flag centre_once;
+  mutable double centre_depth = 0.0;
 
   std::vector<svm_node> nodes;  ///< libsvm view: dims + 1 nodes per support vector (index -1 ends each)
   std::vector<svm_node*> sv_rows;
@@ -99,7 +102,6 @@ void SvddModel::Impl::finish() {
       beta_quad += beta(i) * beta(j) * rbf(sv.row(i).data(), sv.row(j).data(), dims, params.gamma);
   // eq. 8 with libsvm's solution: R^2 = F at any margin SV, which gives 1 + sum beta beta K - 2 rho / sum(a).
   radius2 = 1.0 + beta_quad - 2.0 * rho / sum_coef;
-  centre_depth = deepestScore();
 
   nodes.resize(static_cast<size_t>(n * (dims + 1)));
   sv_rows.resize(static_cast<size_t>(n));
@@ -245,7 +247,9 @@ double SvddModel::radiusSquared() const {
   return impl_->radius2;
 }
 double SvddModel::centreDepth() const {
-  return impl_->centre_depth;
+  const Impl& m = *impl_;
+  std::call_once(m.centre_once, [&m] { m.centre_depth = m.deepestScore(); });
+  return m.centre_depth;
 }
 double SvddModel::rho() const {
   return impl_->rho;

@@ -365,11 +365,18 @@ std::string formatCvTable(const std::vector<SvddCvCell>& table, double chosen_ga
       "     gamma        nu  acceptance  held-out  folds          volume +- se  face   SVs  eligible\n";
   for (const auto& c : table) {
     const bool is_chosen = c.gamma == chosen_gamma && c.nu == chosen_nu;
+    // A cell whose folds already missed the acceptance is never trained on all samples: no volume, face or
+    // support vectors to show.
+    const bool trained = c.support_vectors > 0;
+    char volume[40] = "             -        ";
+    if (trained) std::snprintf(volume, sizeof volume, "%10.5f +- %7.5f", c.volume, c.volume_se);
+    char svs[16] = "   -";
+    if (trained) std::snprintf(svs, sizeof svs, "%4d", c.support_vectors);
     char line[200];
-    std::snprintf(line, sizeof line, "%10.4g %9.4g  %10.5f  %8lld  %5d  %10.5f +- %7.5f  %4s  %4d  %8s%s\n",
-                  c.gamma, c.nu, c.acceptance, static_cast<long long>(c.heldout), c.folds_evaluated, c.volume,
-                  c.volume_se, c.accepts_face ? "yes" : (c.support_vectors > 0 ? "no" : "-"),
-                  c.support_vectors, c.eligible ? "yes" : "no", is_chosen ? "  <- chosen" : "");
+    std::snprintf(line, sizeof line, "%10.4g %9.4g  %10.5f  %8lld  %5d  %s  %4s  %s  %8s%s\n", c.gamma, c.nu,
+                  c.acceptance, static_cast<long long>(c.heldout), c.folds_evaluated, volume,
+                  c.accepts_face ? "yes" : (trained ? "no" : "-"), svs, c.eligible ? "yes" : "no",
+                  is_chosen ? "  <- chosen" : "");
     out += line;
   }
   return out;

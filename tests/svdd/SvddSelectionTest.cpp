@@ -64,6 +64,8 @@ TEST(SvddSelection, DefaultGridChoosesAnEligibleBoundedCell) {
   const std::string text = formatCvTable(*sel);
   EXPECT_NE(text.find("<- chosen"), std::string::npos);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), static_cast<long>(sel->table.size()) + 1);
+  // Cells never trained on all samples show "-", not a NaN volume and 0 support vectors.
+  EXPECT_EQ(text.find("nan"), std::string::npos) << text;
 }
 
 TEST(SvddSelection, OnlyLargeNuMissesTheCriterionAndSaysSo) {

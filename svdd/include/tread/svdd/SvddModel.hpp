@@ -41,9 +41,9 @@ class SvddModel {
   double libsvmDecision(const double* z) const;
 
   double radiusSquared() const;
-  /// The highest score (found by mean-shift climbs, computed once): how deep the boundary's inside is, the
-  /// scale of a positive score. A wide kernel has a shallow inside: its scores inside are a small fraction of
-  /// 2 rho / sum(a), the depth outside.
+  /// The highest score (found by mean-shift climbs on first use, thread-safe): how deep the boundary's inside
+  /// is, the scale of a positive score. A wide kernel has a shallow inside: its scores inside are a small
+  /// fraction of 2 rho / sum(a), the depth outside.
   double centreDepth() const;
   double rho() const;
   /// sum_i a_i; libsvm's one-class coefficients sum to nu * l (l = training rows).
