@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -46,7 +47,7 @@ TEST(Terrain3dCommand, TrainClassifyAndEvalOnSemanticKitti) {
   EXPECT_NE(r.out.find("terrain3d-basic"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("terrain3d-adaptive"), std::string::npos) << r.out;
   // Scan 0 as two records of 65,536 points; the other five scans are unlabelled.
-  EXPECT_NE(r.out.find("unlabelled scans (not scored) 10"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(unlabelled scans \(not scored\) +10 )"))) << r.out;
   std::printf("%s", r.out.substr(0, r.out.find("specificity by obstacle type")).c_str());
   // Per-point predictions need a label map.
   r = test::runTread("eval --pred " + shellQuote(basic) + " --truth " + kitti());
