@@ -466,24 +466,44 @@ TEST(ScanPipeline, ZeroStampTakesTheLogTimeAndLatencyIsRemoved) {
   EXPECT_EQ(reports, 1);  // once per run
 }
 
-TEST(ScanPipeline, BeamsOffTheBinGridAreProjectedAtTheirMeasuredAngleAndReportedOnce) {
-  // The sensor YAML's table says -120 deg; the driver's real angle_min is 0.47 deg off (urg_node).
-  const SensorModel sensor = SensorModel::planar("urg", -120.0 * kDeg, 0.3515625 * kDeg, 682);
+/// A scan of `beams` ranges of 3 m from angle_min in steps of `increment`.
+LaserScan flatScan(double angle_min, double increment, int beams) {
   LaserScan scan;
-  scan.angle_min = static_cast<float>(-2.0862);
-  scan.angle_increment = static_cast<float>(0.3515625 * kDeg);
+  scan.angle_min = static_cast<float>(angle_min);
+  scan.angle_increment = static_cast<float>(increment);
   scan.range_max = 10.0f;
-  scan.ranges.assign(682, 3.0f);
+  scan.ranges.assign(static_cast<size_t>(beams), 3.0f);
+  return scan;
+}
+
+/// What a pipeline without features made of three copies of a scan (stamps 1, 2, 3).
+struct ThreeScans {
+  std::vector<PipelineProblem> problems;
+  PipelineStats stats;
+  ScanResult last;
+};
+
+ThreeScans replayThreeScans(const SensorModel& sensor, LaserScan scan) {
   ScanPipelineConfig cfg;
   cfg.compute_features = false;
   ScanPipeline p(sensor, cfg);
-  std::vector<PipelineProblem> problems;
-  p.setProblemCallback([&](const PipelineProblem& q) { problems.push_back(q); });
-  ScanResult r;
+  ThreeScans out;
+  p.setProblemCallback([&](const PipelineProblem& q) { out.problems.push_back(q); });
   for (int k = 1; k <= 3; ++k) {
     scan.stamp_ns = k;
-    ASSERT_TRUE(p.onScan(scan, r));
+    EXPECT_TRUE(p.onScan(scan, out.last));
   }
+  out.stats = p.stats();
+  return out;
+}
+
+TEST(ScanPipeline, BeamsOffTheBinGridAreProjectedAtTheirMeasuredAngleAndReportedOnce) {
+  // The sensor YAML's table says -120 deg; the driver's real angle_min is 0.47 deg off (urg_node).
+  const SensorModel sensor = SensorModel::planar("urg", -120.0 * kDeg, 0.3515625 * kDeg, 682);
+  const LaserScan scan = flatScan(-2.0862, 0.3515625 * kDeg, 682);
+  const ThreeScans run = replayThreeScans(sensor, scan);
+  const auto& problems = run.problems;
+  const ScanResult& r = run.last;
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_EQ(problems[0].kind, PipelineProblem::Kind::AngleGridOffset);
   EXPECT_NE(problems[0].message.find("angle_min: -2.0862"), std::string::npos) << problems[0].message;
@@ -502,36 +522,20 @@ TEST(ScanPipeline, BeamsOffTheBinGridAreProjectedAtTheirMeasuredAngleAndReported
 
 TEST(ScanPipeline, ATableThatDoesNotMatchTheDriversIsReportedOnceAndItsLostBeamsCounted) {
   // The RPLIDAR C1 preset (500 bins of 0.72 deg) against a driver that publishes 720 beams of 0.5 deg.
-  const SensorModel sensor = SensorModel::planar("c1", 0.0, 0.72 * kDeg, 500);
-  LaserScan scan;
-  scan.angle_min = 0.0f;
-  scan.angle_increment = static_cast<float>(0.5 * kDeg);
-  scan.range_max = 10.0f;
-  scan.ranges.assign(720, 3.0f);
-  ScanPipelineConfig cfg;
-  cfg.compute_features = false;
-  ScanPipeline p(sensor, cfg);
-  std::vector<PipelineProblem> problems;
-  p.setProblemCallback([&](const PipelineProblem& q) { problems.push_back(q); });
-  ScanResult r;
-  for (int k = 1; k <= 3; ++k) {
-    scan.stamp_ns = k;
-    ASSERT_TRUE(p.onScan(scan, r));
-  }
-  int outside = 0;
-  for (const auto& q : problems) outside += q.kind == PipelineProblem::Kind::BeamsOutsideTable;
-  ASSERT_EQ(outside, 1) << "once per run";
+  const LaserScan scan = flatScan(0.0, 0.5 * kDeg, 720);
+  const auto outsideReports = [](const ThreeScans& run) {
+    return std::count_if(run.problems.begin(), run.problems.end(),
+                         [](const auto& q) { return q.kind == PipelineProblem::Kind::BeamsOutsideTable; });
+  };
+  const ThreeScans preset = replayThreeScans(SensorModel::planar("c1", 0.0, 0.72 * kDeg, 500), scan);
+  ASSERT_EQ(outsideReports(preset), 1) << "once per run";
   // At most one beam per bin: 220 of each scan's 720 find theirs taken.
-  EXPECT_EQ(p.stats().faults.unbinned, 3 * (720 - 500));
-  EXPECT_NE(pipelineFaultsText(p.stats()).find("beams outside the sensor's table"), std::string::npos);
+  EXPECT_EQ(preset.stats.faults.unbinned, 3 * (720 - 500));
+  EXPECT_NE(pipelineFaultsText(preset.stats).find("beams outside the sensor's table"), std::string::npos);
   // A matching table says nothing.
-  ScanPipeline q(SensorModel::planar("c1", 0.0, 0.5 * kDeg, 720), cfg);
-  int reports = 0;
-  q.setProblemCallback(
-      [&](const PipelineProblem& x) { reports += x.kind == PipelineProblem::Kind::BeamsOutsideTable; });
-  ASSERT_TRUE(q.onScan(scan, r));
-  EXPECT_EQ(reports, 0);
-  EXPECT_EQ(q.stats().faults.unbinned, 0);
+  const ThreeScans matching = replayThreeScans(SensorModel::planar("c1", 0.0, 0.5 * kDeg, 720), scan);
+  EXPECT_EQ(outsideReports(matching), 0);
+  EXPECT_EQ(matching.stats.faults.unbinned, 0);
 }
 
 TEST(ScanPipeline, ClockwiseScansBinAndProjectCorrectly) {
