@@ -32,6 +32,7 @@
 #include "tread/runtime/MaterialMap.hpp"
 #include "tread/runtime/RunBoundaries.hpp"
 #include "tread/runtime/SvddBeamClassifier.hpp"
+#include "tread/svdd/BoundaryStore.hpp"
 
 namespace tread::app {
 namespace {
@@ -171,9 +172,10 @@ class ClassifyCommand : public Command {
     if (method_ == "baseline" && (!store_.empty() || !terrain_.empty() || !material_map_.empty()))
       return reportStatus(Status::badInput("--store, --terrain and --material-map apply to --method svdd only"));
     const int materials = !terrain_.empty() + !material_map_.empty() + !terrain_forest_.empty();
-    if (method_ == "svdd" && (store_.empty() || materials != 1))
+    // With none of them, the store's only boundary of the robot and sensor is the terrain (once loaded).
+    if (method_ == "svdd" && (store_.empty() || materials > 1))
       return reportStatus(Status::badInput(
-          "--method svdd needs --store and one of --terrain, --material-map or --terrain-forest"));
+          "--method svdd needs --store and at most one of --terrain, --material-map or --terrain-forest"));
     if (Status s = checkTerrainOptions(); !s) return reportStatus(s);
     const int inputs = !in_.bag.empty() + !casia_.empty() + !kitti_.empty();
     if (inputs != 1)
@@ -216,6 +218,8 @@ class ClassifyCommand : public Command {
     auto loaded = loadInputs(in_, "classify", true);
     if (!loaded) return reportStatus(loaded.status());
     if (Status s = checkRobotFiles(paths, in_, *loaded); !s) return reportStatus(s);
+    if (method_ == "svdd" && materials == 0)
+      if (Status s = takeTheStoresOnlyTerrain(*loaded); !s) return reportStatus(s);
     setRobotStepLimits(runtime, *loaded->robot);
     if (Status s = makeCloudInput(*loaded); !s) return reportStatus(s);
     PredictionsOutput pred(out_);
@@ -353,6 +357,32 @@ class ClassifyCommand : public Command {
 
   /// The options of the 3D path: --cloud-sensor (a bag's clouds) with its --cloud-topic and --terrain-config;
   /// --terrain-forest needs it and svdd.
+  /// Without --terrain, --material-map or --terrain-forest: the store's one terrain of this robot and sensor
+  /// decides every beam (said on stderr); none, or several to choose from, is BadInput naming them.
+  Status takeTheStoresOnlyTerrain(const LoadedInputs& loaded) {
+    auto store = BoundaryStore::open(store_, false);
+    if (!store) return store.status();
+    const std::string robot = loaded.robot->name, sensor = loaded.sensor.id();
+    std::vector<std::string> terrains;
+    for (const BoundaryKey& k : store->list())
+      if (k.robot == robot && k.sensor == sensor) terrains.push_back(k.terrain);
+    if (terrains.size() == 1) {
+      terrain_ = terrains.front();
+      std::cerr << "classify: no --terrain or --material-map: " << store_ << " holds one boundary of " << robot
+                << "/" << sensor << ", '" << terrain_ << "', which decides every beam\n";
+      return Status::ok();
+    }
+    if (terrains.empty())
+      return Status::badInput(store_ + ": holds no boundary of robot '" + robot + "' and sensor '" + sensor +
+                              "' (tread boundaries list shows what it holds)");
+    std::string names;
+    for (const auto& t : terrains) names += (names.empty() ? "" : ", ") + t;
+    return Status::badInput(store_ + ": holds " + std::to_string(terrains.size()) + " terrains of " + robot + "/" +
+                            sensor + " (" + names +
+                            "): say which with --terrain, or give --material-map (tread boundaries pick "
+                            "reports which fits a drive)");
+  }
+
   Status checkTerrainOptions() const {
     if (!level_forest_.empty() && terrain_forest_.empty())
       return Status::badInput(
