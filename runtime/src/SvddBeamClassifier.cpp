@@ -22,7 +22,8 @@ double svddFarFieldDepth(const SvddModel& model) {
 }
 
 double svddNormalisedMargin(const SvddModel& model, double score) {
-  if (score < 0.0) return score / svddFarFieldDepth(model);
+  // NaN takes this branch too and stays NaN: no margin, so no grid evidence and no level from it.
+  if (!(score >= 0.0)) return score / svddFarFieldDepth(model);
   // A centre outside the boundary (two modes) has no inside scale of its own: the outside's is kept.
   const double inside = model.centreDepth() > 0.0 ? model.centreDepth() : svddFarFieldDepth(model);
   return std::min(1.0, score / inside);

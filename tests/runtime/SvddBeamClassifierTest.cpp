@@ -2,6 +2,7 @@
 // centre, -1 far outside, whatever the kernel's width.
 #include "tread/runtime/SvddBeamClassifier.hpp"
 
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -20,6 +21,7 @@ TEST(SvddBeamClassifier, TheMarginRunsFromMinusOneFarOutsideToPlusOneAtTheCentre
     EXPECT_DOUBLE_EQ(svddNormalisedMargin(*m, 0.0), 0.0);
     EXPECT_DOUBLE_EQ(svddNormalisedMargin(*m, m->centreDepth()), 1.0) << gamma;
     EXPECT_DOUBLE_EQ(svddNormalisedMargin(*m, 2.0 * m->centreDepth()), 1.0) << "capped";
+    EXPECT_TRUE(std::isnan(svddNormalisedMargin(*m, std::nan("")))) << "no score, no margin";
     const double far[2] = {1e3, 1e3};
     EXPECT_NEAR(svddNormalisedMargin(*m, m->score(far)), -1.0, 1e-9) << gamma;
     // The sample's middle is inside; for the wide kernel (the one training picks on real drives) it is deep
