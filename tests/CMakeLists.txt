@@ -70,9 +70,10 @@ foreach(module core io sim calib features baseline eval svdd runtime terrain app
   endif()
   # GoogleTest and Eigen are in nearly every test file: precompile them once per test binary.
   target_precompile_headers(test_${module} PRIVATE <gtest/gtest.h> <Eigen/Core> <vector> <string>)
-  # Unity build (five test files per translation unit): about half the compile time of a test binary, for the
-  # modules whose test files share no file-local name (two files of one batch may not both define a helper of
-  # the same name in their anonymous namespaces; the other modules' tests still do).
+  # Unity build (five test files per translation unit): about half the compile time of a test binary. Two test
+  # files of one module may not define a file-local helper of the same name (their anonymous namespaces meet
+  # in one translation unit, whichever batch a new file shifts them into): name helpers after their file's
+  # subject, and share common constants from tests/common/ (Angles.hpp). A clash is a compile error naming both.
   if(module IN_LIST tread_unity_test_modules)
     set_target_properties(test_${module} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 5)
   endif()

@@ -15,6 +15,7 @@
 #include "tread/core/NumberText.hpp"
 #include "tread/features/FeatureConfigFile.hpp"
 #include "tread/io/CalibrationFile.hpp"
+#include "tread/io/DescriptionYaml.hpp"
 #include "tread/io/JsonWriter.hpp"
 #include "tread/io/OutputPath.hpp"
 #include "tread/io/SamplesFile.hpp"
@@ -126,7 +127,8 @@ class CollectCommand : public Command {
     if (Status s = checkBoundaryKeyPart(loaded->robot->name, "robot"); !s)
       return reportStatus(s.withContext(in_.robot + ": name"));
     if (Status s = checkBoundaryKeyPart(loaded->sensor.id(), "sensor"); !s)
-      return reportStatus(s.withContext((in_.sensor.empty() ? loaded->mount_file : in_.sensor) + ": id"));
+      return reportStatus(s.withContext(
+          (in_.sensor.empty() ? robotSensorFile(in_.robot, *loaded->robot) : in_.sensor) + ": id"));
     SampleSet set;
     set.header = baseHeader(*loaded);
     CollectSummary sum;

@@ -119,13 +119,14 @@ class TrainCommand : public Command {
     if (!cfg) return reportStatus(cfg.status());
     if (!moving_.empty()) cfg->moving_features = moving_;
     if (!single_.empty()) cfg->single_scan_features = single_;
-    if (subsample_) {
-      // A boundary is trained from at least min_samples samples: a smaller subsample would undercut it.
-      if (*subsample_ < cfg->min_samples)
-        return reportStatus(Status::badInput("--subsample " + std::to_string(*subsample_) +
-                                             ": below the training config's min_samples (" +
-                                             std::to_string(cfg->min_samples) + ")"));
-      cfg->subsample = *subsample_;
+    if (subsample_) cfg->subsample = *subsample_;
+    // A boundary is trained from at least min_samples samples: a smaller subsample (from --subsample or the
+    // config; the defaults are 5000 and 500) would undercut it. Checked once both are known.
+    if (cfg->subsample < cfg->min_samples) {
+      const std::string what = subsample_ ? "--subsample" : config_ + ": subsample";
+      return reportStatus(Status::badInput(what + " " + std::to_string(cfg->subsample) +
+                                           ": below the training config's min_samples (" +
+                                           std::to_string(cfg->min_samples) + ")"));
     }
     if (seed_) cfg->selection.seed = *seed_;
     // A store path that is a file is refused now; the store itself is created only when there is a boundary

@@ -112,6 +112,7 @@ Expected<EvalResult> Evaluator::evaluate(const Predictions& pred, const std::str
     for (const TruthScan::LostPoint& lost : ts.lost) {
       const auto tc = static_cast<TruthLabel>(lost.cls);
       r.pooled.addLost(tc);
+      if (!ts.material.empty()) r.by_material[0].addLost(tc);  // a dataset's bins carry no material: 0
       if (tc == TruthLabel::Traversable) r.by_surface[lost.type].addLost(tc);
       if (tc == TruthLabel::Obstacle) {
         r.by_type[lost.type].addLost(tc);

@@ -260,11 +260,16 @@ Expected<SensorModel> loadRobotSensor(const std::string& robot_path, const Robot
   return sensor;
 }
 
-std::string robotSensorMountFile(const std::string& robot_path, const RobotModel& robot) {
+std::string robotSensorFile(const std::string& robot_path, const RobotModel& robot) {
   const SensorMount* entry = scanSensorEntry(robot);
   if (!entry) return "";
-  if (entry->has_pose) return robot_path;
   return (std::filesystem::path(robot_path).parent_path() / entry->sensor).string();
+}
+
+std::string robotSensorMountFile(const std::string& robot_path, const RobotModel& robot) {
+  const SensorMount* entry = scanSensorEntry(robot);
+  if (entry && entry->has_pose) return robot_path;
+  return robotSensorFile(robot_path, robot);
 }
 
 std::string robotFeaturesFile(const std::string& robot_path, const RobotModel& robot) {

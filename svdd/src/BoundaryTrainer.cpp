@@ -226,7 +226,6 @@ Expected<BoundaryTrainingConfig> loadBoundaryTrainingConfig(const std::string& p
   if (r.has("single_scan_features")) c.single_scan_features = r.getStrings("single_scan_features");
   c.subsample = r.getInt("subsample", static_cast<int>(c.subsample), 100, 1000000);
   c.min_samples = r.getInt("min_samples", static_cast<int>(c.min_samples), 10, 1000000);
-  if (c.subsample < c.min_samples) r.fail("subsample", "must be at least min_samples");
   YamlMapReader sel = r.childReader("selection");
   if (sel.has("gammas")) c.selection.gammas = sel.getDoubles("gammas", positiveRange(1e6));
   if (sel.has("nus")) c.selection.nus = sel.getDoubles("nus", ValueRange{0.0, 1.0, true});

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 using Record = test::BagRecord;
 using TopicKey = std::tuple<std::string, std::string, std::string, std::string, std::string>;
 
-std::vector<Record> readAll(const std::string& path) {
+std::vector<Record> readRecords(const std::string& path) {
   return test::readAllRecords(path);
 }
 
@@ -73,7 +73,7 @@ TEST(BagWriterTest, Db3ToMcapToDb3IsByteExactForEveryCompression) {
 #endif
   for (const auto& src_rel : sources) {
     const std::string src = (test::sharedDataDir() / src_rel).string();
-    const auto want = readAll(src);
+    const auto want = readRecords(src);
     const auto want_topics = topicsOf(src);
     ASSERT_FALSE(want.empty());
     for (const std::string compression : {"none", "lz4", "zstd"}) {
@@ -81,8 +81,8 @@ TEST(BagWriterTest, Db3ToMcapToDb3IsByteExactForEveryCompression) {
       test::TempDir tmp;
       ASSERT_TRUE(copyBag(src, (tmp / "m").string(), BagStorage::Mcap, compression));
       ASSERT_TRUE(copyBag((tmp / "m").string(), (tmp / "d").string(), BagStorage::Sqlite3, ""));
-      EXPECT_EQ(readAll((tmp / "m").string()), want);
-      EXPECT_EQ(readAll((tmp / "d").string()), want);
+      EXPECT_EQ(readRecords((tmp / "m").string()), want);
+      EXPECT_EQ(readRecords((tmp / "d").string()), want);
       EXPECT_EQ(topicsOf((tmp / "m").string()), want_topics);
       EXPECT_EQ(topicsOf((tmp / "d").string()), want_topics);
     }
@@ -221,7 +221,7 @@ TEST(BagWriterTest, McapHasChunksMessageIndexesAndASummaryWithStatistics) {
   EXPECT_EQ(ops[0x02], 1);          // Footer
   EXPECT_EQ(stats_messages, 20u);
   EXPECT_EQ(static_cast<int>(stats_chunks), ops[0x06]);
-  EXPECT_EQ(readAll((tmp / "bag").string()).size(), 20u);
+  EXPECT_EQ(readRecords((tmp / "bag").string()).size(), 20u);
 }
 
 }  // namespace

@@ -114,8 +114,8 @@ TEST(BeamTableFile, AnEmptyTableKeepsItsHeader) {
   EXPECT_EQ(r->header.meta.at("note"), "a: b, [c] #d");
 }
 
-// Found by fuzz/fuzz_bag_metadata: yaml-cpp writes a plain scalar holding a carriage return as it is and reads
-// that byte back as part of a line break. A bag path with one must survive the header.
+// Found by fuzz/fuzz_bag_metadata: yaml-cpp writes a plain scalar holding a carriage return as it is and
+// reads that byte back as part of a line break. A bag path with one must survive the header.
 TEST(BeamTableFile, HeaderTextWithControlCharactersReadsBackEqual) {
   test::TempDir tmp;
   const auto path = (tmp / "c.tbt").string();

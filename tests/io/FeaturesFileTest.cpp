@@ -30,7 +30,7 @@ std::vector<uint8_t>& flagColumn(FeatureScanRecord& r, int c) {
 }
 
 /// A scan whose every value tells its column, bin and scan apart.
-FeatureScanRecord sampleScan(int64_t stamp, int beams, int k) {
+FeatureScanRecord sampleFeatureScan(int64_t stamp, int beams, int k) {
   FeatureScanRecord r;
   r.stamp_ns = stamp;
   for (int c = 0; c < 9; ++c)
@@ -53,7 +53,7 @@ TEST(FeaturesFile, RoundTripOfEveryColumnAndTheMeta) {
   auto w = FeaturesFileWriter::create(path, 6, kMeta);
   ASSERT_TRUE(w) << w.status().message();
   std::vector<FeatureScanRecord> scans;
-  for (int k = 0; k < 50; ++k) scans.push_back(sampleScan(1'000'000'000LL + 25'000'000LL * k, 6, k));
+  for (int k = 0; k < 50; ++k) scans.push_back(sampleFeatureScan(1'000'000'000LL + 25'000'000LL * k, 6, k));
   scans[3].d[2] = NAN;
   scans[3].score[5] = -0.0f;
   for (const auto& s : scans) ASSERT_TRUE(w->append(s).isOk());
@@ -90,7 +90,7 @@ TEST(FeaturesFile, TheFileIsTheBeamTableTreadFeaturesHasAlwaysWritten) {
   const auto path = (tmp / "f.tbt").string();
   auto w = FeaturesFileWriter::create(path, 3, kMeta);
   ASSERT_TRUE(w);
-  const FeatureScanRecord s = sampleScan(42, 3, 1);
+  const FeatureScanRecord s = sampleFeatureScan(42, 3, 1);
   ASSERT_TRUE(w->append(s).isOk());
   ASSERT_TRUE(w->close().isOk());
   auto table = readBeamTable(path);
@@ -216,9 +216,9 @@ TEST(FeaturesFile, TheWriterRefusesWrongShapesAndRepeatedStamps) {
   EXPECT_EQ(FeaturesFileWriter::create(path, 0, kMeta).status().code(), StatusCode::BadInput);
   auto w = FeaturesFileWriter::create(path, 4, kMeta);
   ASSERT_TRUE(w);
-  ASSERT_TRUE(w->append(sampleScan(10, 4, 0)).isOk());
+  ASSERT_TRUE(w->append(sampleFeatureScan(10, 4, 0)).isOk());
   for (int c = 0; c < 13; ++c) {
-    FeatureScanRecord bad = sampleScan(20, 4, 1);
+    FeatureScanRecord bad = sampleFeatureScan(20, 4, 1);
     if (c < 9)
       floatColumn(bad, c).pop_back();
     else
@@ -232,18 +232,18 @@ TEST(FeaturesFile, TheWriterRefusesWrongShapesAndRepeatedStamps) {
               std::string::npos)
         << s.message();
   }
-  const Status dup = w->append(sampleScan(10, 4, 2));
+  const Status dup = w->append(sampleFeatureScan(10, 4, 2));
   EXPECT_EQ(dup.code(), StatusCode::BadInput);
   EXPECT_NE(dup.message().find("stamp 10 appended twice"), std::string::npos) << dup.message();
   // Refused scans wrote nothing: the file holds the two good ones and reads back.
-  ASSERT_TRUE(w->append(sampleScan(30, 4, 3)).isOk());
+  ASSERT_TRUE(w->append(sampleFeatureScan(30, 4, 3)).isOk());
   ASSERT_TRUE(w->close().isOk());
   auto f = readFeaturesFile(path);
   ASSERT_TRUE(f) << f.status().message();
   ASSERT_EQ(f->scans.size(), 2u);
   EXPECT_EQ(f->scans[0].stamp_ns, 10);
   EXPECT_EQ(f->scans[1].stamp_ns, 30);
-  EXPECT_EQ(f->scans[1].reason, sampleScan(30, 4, 3).reason);
+  EXPECT_EQ(f->scans[1].reason, sampleFeatureScan(30, 4, 3).reason);
 }
 
 TEST(FeaturesFile, NothingAppearsWithoutCloseOrInAMissingFolder) {
@@ -252,7 +252,7 @@ TEST(FeaturesFile, NothingAppearsWithoutCloseOrInAMissingFolder) {
   {
     auto w = FeaturesFileWriter::create(path, 2, kMeta);
     ASSERT_TRUE(w);
-    ASSERT_TRUE(w->append(sampleScan(1, 2, 0)).isOk());
+    ASSERT_TRUE(w->append(sampleFeatureScan(1, 2, 0)).isOk());
   }  // dropped without close()
   EXPECT_FALSE(fs::exists(path));
   EXPECT_EQ(test::strayEntries(tmp.path(), {}), std::vector<std::string>{});

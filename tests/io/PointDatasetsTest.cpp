@@ -42,7 +42,7 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-fs::path kittiDir() {
+fs::path sharedKittiDir() {
   return test::sharedDataDir() / "semantickitti-00";
 }
 fs::path casiaDir() {
@@ -55,7 +55,7 @@ TEST(PointDatasets, KittiScansHoldFileSizeOver16PointsBitForBit) {
   const std::map<std::string, size_t> counts = {{"000000", 124668}, {"000001", 124605}, {"000002", 124478},
                                                 {"000003", 124167}, {"000004", 123969}, {"000005", 123924}};
   for (const auto& [stem, count] : counts) {
-    const fs::path bin = kittiDir() / "velodyne" / (stem + ".bin");
+    const fs::path bin = sharedKittiDir() / "velodyne" / (stem + ".bin");
     auto f = readKittiScan(bin.string());
     ASSERT_TRUE(f) << f.status().message();
     EXPECT_EQ(f->path, bin.string());
@@ -91,9 +91,9 @@ TEST(PointDatasets, KittiScansHoldFileSizeOver16PointsBitForBit) {
 
 TEST(PointDatasets, SemanticKittiLabelsAreTheLower16Bits) {
   TREAD_REQUIRE_SHARED_DATA("semantickitti-00");
-  auto f = readKittiScan((kittiDir() / "velodyne/000000.bin").string());
+  auto f = readKittiScan((sharedKittiDir() / "velodyne/000000.bin").string());
   ASSERT_TRUE(f) << f.status().message();
-  const fs::path label = kittiDir() / "labels/000000.label";
+  const fs::path label = sharedKittiDir() / "labels/000000.label";
   ASSERT_TRUE(readSemanticKittiLabels(label.string(), *f).isOk());
   ASSERT_EQ(f->labels.size(), f->points.size());
   std::map<int32_t, int> count;
@@ -117,7 +117,7 @@ TEST(PointDatasets, SemanticKittiLabelsAreTheLower16Bits) {
   EXPECT_NEAR(median(sidewalk), -1.653, 0.01);
 
   // Scan 0's labels on scan 1: a count mismatch naming the label file.
-  auto other = readKittiScan((kittiDir() / "velodyne/000001.bin").string());
+  auto other = readKittiScan((sharedKittiDir() / "velodyne/000001.bin").string());
   ASSERT_TRUE(other);
   const Status s = readSemanticKittiLabels(label.string(), *other);
   EXPECT_EQ(s.code(), StatusCode::BadInput);

@@ -214,8 +214,8 @@ TEST(SamplesFile, HeaderLengthOrSampleCountBeyondTheFileIsBadInputBeforeAllocati
   std::string header = good.substr(12, len);
   header.replace(header.find("samples: 3"), 10, "samples: 1099511627776");  // 2^40, the largest accepted
   const auto n = static_cast<uint32_t>(header.size());
-  bad = good.substr(0, 8) + std::string(reinterpret_cast<const char*>(&n), 4) + header +
-        good.substr(12 + len);
+  bad =
+      good.substr(0, 8) + std::string(reinterpret_cast<const char*>(&n), 4) + header + good.substr(12 + len);
   s = readBytesAsSamples(dir, bad);
   EXPECT_EQ(s.code(), StatusCode::BadInput) << s.message();
   EXPECT_NE(s.message().find("announces 1099511627776 samples, the file holds 3"), std::string::npos)

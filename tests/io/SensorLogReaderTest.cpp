@@ -12,7 +12,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-BagTopic topic(const std::string& name, const std::string& type) {
+BagTopic makeTopic(const std::string& name, const std::string& type) {
   BagTopic t;
   t.name = name;
   t.type = type;
@@ -24,10 +24,10 @@ std::string makeBag(const test::TempDir& tmp) {
   const std::string path = (tmp / "bag").string();
   auto w = BagWriter::create(path, BagStorage::Mcap, "zstd");
   EXPECT_TRUE(w) << w.status().message();
-  EXPECT_TRUE((*w)->addTopic(topic("/scan", ros_types::kLaserScan)));
-  EXPECT_TRUE((*w)->addTopic(topic("/imu/data", ros_types::kImu)));
-  EXPECT_TRUE((*w)->addTopic(topic("/odom", ros_types::kOdometry)));
-  EXPECT_TRUE((*w)->addTopic(topic("/servo", ros_types::kInt32)));
+  EXPECT_TRUE((*w)->addTopic(makeTopic("/scan", ros_types::kLaserScan)));
+  EXPECT_TRUE((*w)->addTopic(makeTopic("/imu/data", ros_types::kImu)));
+  EXPECT_TRUE((*w)->addTopic(makeTopic("/odom", ros_types::kOdometry)));
+  EXPECT_TRUE((*w)->addTopic(makeTopic("/servo", ros_types::kInt32)));
   for (int i = 0; i < 3; ++i) {
     LaserScan s;
     s.stamp_ns = i * 100;
@@ -104,7 +104,7 @@ TEST(SensorLogReaderTest, UndecodableScanNamesTopicAndMessageIndex) {
   {
     auto w = BagWriter::create(path, BagStorage::Sqlite3);
     ASSERT_TRUE(w);
-    ASSERT_TRUE((*w)->addTopic(topic("/scan", ros_types::kLaserScan)));
+    ASSERT_TRUE((*w)->addTopic(makeTopic("/scan", ros_types::kLaserScan)));
     LaserScan s;
     s.ranges = {1.0f, 2.0f, 3.0f};
     auto good = encodeLaserScan(s);

@@ -101,7 +101,7 @@ void declareMessageCompression(const fs::path& dir) {
   test::writeBytes(dir / "metadata.yaml", renderBagMetadata(*meta));
 }
 
-Expected<std::vector<BagMessage>> readAll(const fs::path& dir) {
+Expected<std::vector<BagMessage>> readAllMessages(const fs::path& dir) {
   auto bag = BagReader::open(dir.string());
   if (!bag) return bag.status();
   std::vector<BagMessage> out;
@@ -144,9 +144,9 @@ TEST(ZstdBagCompression, AFileCompressedBagReadsAsTheOriginalAndLeavesNoTemporar
         EXPECT_EQ(std::distance(fs::directory_iterator(tmp / "scratch"), fs::directory_iterator()), 1);
       }
       EXPECT_TRUE(fs::is_empty(tmp / "scratch"));
-      expectSampleMessages(readAll(bag));
+      expectSampleMessages(readAllMessages(bag));
       // The single compressed file given alone reads too.
-      expectSampleMessages(readAll(storageFileOf(bag, storage) + ".zstd"));
+      expectSampleMessages(readAllMessages(storageFileOf(bag, storage) + ".zstd"));
       EXPECT_TRUE(fs::is_empty(tmp / "scratch"));
     }
   }
@@ -158,10 +158,10 @@ TEST(ZstdBagCompression, AMessageCompressedBagDecompressesEachMessage) {
     const fs::path bag = tmp / "rec";
     writeBag(bag, storage, true);
     declareMessageCompression(bag);
-    expectSampleMessages(readAll(bag));
+    expectSampleMessages(readAllMessages(bag));
     // Without metadata.yaml the frames are recognised by their magic number.
     fs::remove(bag / "metadata.yaml");
-    expectSampleMessages(readAll(bag));
+    expectSampleMessages(readAllMessages(bag));
   }
 }
 
@@ -230,7 +230,7 @@ TEST(ZstdBagCompression, AMessageThatIsNoFrameOrACorruptFrameIsBadInputNamingFil
   const fs::path bag = tmp / "rec";
   writeBag(bag, BagStorage::Sqlite3, false);  // plain payloads, declared compressed
   declareMessageCompression(bag);
-  auto got = readAll(bag);
+  auto got = readAllMessages(bag);
   ASSERT_FALSE(got);
   EXPECT_EQ(got.status().code(), StatusCode::BadInput);
   EXPECT_NE(got.status().message().find(storageFileOf(bag, BagStorage::Sqlite3)), std::string::npos);
@@ -253,7 +253,7 @@ TEST(ZstdBagCompression, AMessageThatIsNoFrameOrACorruptFrameIsBadInputNamingFil
     ASSERT_TRUE((*w)->close());
   }
   declareMessageCompression(cut);
-  got = readAll(cut);
+  got = readAllMessages(cut);
   ASSERT_FALSE(got);
   EXPECT_EQ(got.status().code(), StatusCode::BadInput);
   EXPECT_NE(got.status().message().find("a compressed message on /a"), std::string::npos)
@@ -347,7 +347,7 @@ TEST(ZstdBagCompression, AMessageCompressedFileGivenAloneIsDecompressed) {
     test::TempDir tmp;
     const fs::path bag = tmp / "rec";
     writeBag(bag, storage, true);
-    expectSampleMessages(readAll(storageFileOf(bag, storage)));
+    expectSampleMessages(readAllMessages(storageFileOf(bag, storage)));
   }
 }
 
@@ -363,7 +363,7 @@ TEST(ZstdBagCompression, APlainSplitBesideItsCompressedTwinIsReadOnce) {
   auto reader = BagReader::open(bag.string());
   ASSERT_TRUE(reader) << reader.status().message();
   EXPECT_EQ((*reader)->files(), std::vector<std::string>{file});
-  expectSampleMessages(readAll(bag));
+  expectSampleMessages(readAllMessages(bag));
 }
 
 TEST(ZstdBagCompression, FramesOfKnownAndUnknownSizeDecompressWithinTheBound) {

@@ -8,7 +8,7 @@
 namespace tread {
 namespace {
 
-Eigen::MatrixXd cloud(int n, int dims, uint64_t seed) {
+Eigen::MatrixXd gaussianCloud(int n, int dims, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   Eigen::MatrixXd x(n, dims);
@@ -59,7 +59,7 @@ Agreement compare(const SvddModel& model, const DecisionTable& table, const Feat
 }
 
 void expectAgreement(const SvddParams& params, int dims, int resolution) {
-  const Eigen::MatrixXd x = cloud(3000, dims, 21);
+  const Eigen::MatrixXd x = gaussianCloud(3000, dims, 21);
   auto trained = SvddModel::train(x, params);
   ASSERT_TRUE(trained) << trained.status().message();
   auto model = std::make_shared<const SvddModel>(std::move(*trained));
@@ -88,7 +88,7 @@ TEST(DecisionTable, OneDimensionalTableAgreesWithLibsvm) {
 }
 
 TEST(DecisionTable, MoreThanTwoDimensionsFallBackToExact) {
-  const Eigen::MatrixXd x = cloud(800, 3, 5);
+  const Eigen::MatrixXd x = gaussianCloud(800, 3, 5);
   auto trained = SvddModel::train(x, {0.5, 0.01});
   ASSERT_TRUE(trained);
   auto model = std::make_shared<const SvddModel>(std::move(*trained));
@@ -104,7 +104,7 @@ TEST(DecisionTable, MoreThanTwoDimensionsFallBackToExact) {
 }
 
 TEST(DecisionTable, OutsideTheBoxIsExact) {
-  const Eigen::MatrixXd x = cloud(1000, 2, 6);
+  const Eigen::MatrixXd x = gaussianCloud(1000, 2, 6);
   auto trained = SvddModel::train(x, {0.5, 0.01});
   ASSERT_TRUE(trained);
   auto model = std::make_shared<const SvddModel>(std::move(*trained));
@@ -119,7 +119,7 @@ TEST(DecisionTable, OutsideTheBoxIsExact) {
 }
 
 TEST(DecisionTable, BoxOfAnotherDimensionGivesTheExactPath) {
-  const Eigen::MatrixXd x = cloud(500, 2, 2);
+  const Eigen::MatrixXd x = gaussianCloud(500, 2, 2);
   auto trained = SvddModel::train(x, {0.5, 0.02});
   ASSERT_TRUE(trained);
   auto model = std::make_shared<const SvddModel>(std::move(*trained));

@@ -86,10 +86,10 @@ TEST(TrainCommand, TrainsListsShowsPlotsAndRemoves) {
   }
   // The single_scan model's [residual, step] with the square-rooted step: the samples land inside the axes
   // (they are drawn as grey dots; a wrong axis unit would put them all outside and draw none).
-  const test::RunResult single = test::runTread(
-      "plot-boundary --store " + test::shellQuote(f.store) + " --robot " + test::shellQuote(f.robot) +
-      " --terrain asphalt --model single_scan --out " + test::shellQuote(png) + " --samples " +
-      test::shellQuote(f.samples));
+  const test::RunResult single =
+      test::runTread("plot-boundary --store " + test::shellQuote(f.store) + " --robot " +
+                     test::shellQuote(f.robot) + " --terrain asphalt --model single_scan --out " +
+                     test::shellQuote(png) + " --samples " + test::shellQuote(f.samples));
   ASSERT_EQ(single.exit_code, 0) << single.err;
   const cv::Mat img = cv::imread(png, cv::IMREAD_COLOR);
   ASSERT_FALSE(img.empty());
@@ -117,6 +117,17 @@ TEST(TrainCommand, BadInputExitsTwoAndWritesNoBoundary) {
   const test::RunResult ten = test::runTread(f.trainArgs() + " --subsample 10");
   EXPECT_EQ(ten.exit_code, 2);
   EXPECT_NE(ten.err.find("min_samples (500)"), std::string::npos) << ten.err;
+  // The config's own subsample (default 5000) under its min_samples: refused naming the config; a
+  // --subsample that lifts it is checked after the override, so that run fails only for its 200 samples.
+  test::writeBytes(f.tmp / "strict.yaml", "min_samples: 6000\n");
+  const std::string strict = " --config " + test::shellQuote((f.tmp / "strict.yaml").string());
+  const test::RunResult under = test::runTread(f.trainArgs() + strict);
+  EXPECT_EQ(under.exit_code, 2);
+  EXPECT_NE(under.err.find("strict.yaml: subsample 5000: below"), std::string::npos) << under.err;
+  const test::RunResult lifted = test::runTread(f.trainArgs() + strict + " --subsample 10000");
+  EXPECT_EQ(lifted.exit_code, 2);
+  EXPECT_EQ(lifted.err.find("below the training config"), std::string::npos) << lifted.err;
+  EXPECT_NE(lifted.err.find("minimum is 6000"), std::string::npos) << lifted.err;
   test::writeBytes(f.tmp / "file", "x");
   const test::RunResult file_store = test::runTread(
       "train --samples " + test::shellQuote(f.samples) + " --robot " + test::shellQuote(f.robot) +

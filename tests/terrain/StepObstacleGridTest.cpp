@@ -9,8 +9,8 @@
 namespace tread {
 namespace {
 
-const float kNan = std::numeric_limits<float>::quiet_NaN();
-constexpr float kDeg = static_cast<float>(std::numbers::pi / 180.0);
+const float kNoValue = std::numeric_limits<float>::quiet_NaN();
+constexpr float kDegF = static_cast<float>(std::numbers::pi / 180.0);
 
 /// Measures of a few points (one ring), empty cells where a point is NaN.
 TerrainMeasures measuresOf(const std::vector<Eigen::Vector3f>& pts, const std::vector<float>& step,
@@ -36,14 +36,14 @@ TEST(StepObstacleGrid, ACellTakesTheLargestStepAndInclineOfItsPoints) {
   StepObstacleGrid g(smallGrid());
   // Three points in cell [0, 0.5) x [0, 0.5): the largest step and the largest incline come from different
   // points; one point in another cell; one empty cell.
-  const auto m =
-      measuresOf({{0.1f, 0.1f, 0}, {0.2f, 0.4f, 1}, {0.4f, 0.2f, -1}, {-1.2f, 0.3f, 0}, {kNan, kNan, kNan}},
-                 {0.02f, 0.09f, 0.01f, 0.2f, kNan}, {30 * kDeg, 5 * kDeg, 25 * kDeg, 10 * kDeg, kNan});
+  const auto m = measuresOf(
+      {{0.1f, 0.1f, 0}, {0.2f, 0.4f, 1}, {0.4f, 0.2f, -1}, {-1.2f, 0.3f, 0}, {kNoValue, kNoValue, kNoValue}},
+      {0.02f, 0.09f, 0.01f, 0.2f, kNoValue}, {30 * kDegF, 5 * kDegF, 25 * kDegF, 10 * kDegF, kNoValue});
   EXPECT_EQ(g.update(m, Eigen::Isometry3f::Identity()), 0u);
   const auto c = g.cellAt({0.25, 0.25});
   ASSERT_TRUE(c);
   EXPECT_FLOAT_EQ(c->step_height, 0.09f);
-  EXPECT_FLOAT_EQ(c->incline, 30 * kDeg);
+  EXPECT_FLOAT_EQ(c->incline, 30 * kDegF);
   // Both above their thresholds (0.05 m, 20.5 deg): an obstacle although no single point is both.
   EXPECT_TRUE(g.isObstacle(Eigen::Vector2d(0.25, 0.25)));
   // Step 0.2 m but 10 deg: not an obstacle (the sparse far rings give such steps on a flat road).

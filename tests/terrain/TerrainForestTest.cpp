@@ -13,7 +13,7 @@ namespace tread {
 namespace {
 
 /// Three well separated classes (street dark and smooth, grass bright and rough, other steep).
-std::vector<ForestSample> separable(int per_class, unsigned seed = 5) {
+std::vector<ForestSample> separableSamples(int per_class, unsigned seed = 5) {
   std::mt19937 rng(seed);
   std::normal_distribution<float> n(0.0f, 0.01f);
   std::vector<ForestSample> s;
@@ -29,7 +29,7 @@ std::vector<ForestSample> separable(int per_class, unsigned seed = 5) {
 }
 
 TEST(TerrainForest, TrainsThePapersForestAndVotesPerTree) {
-  const auto samples = separable(300);
+  const auto samples = separableSamples(300);
   auto forest = TerrainForest::train(samples);
   ASSERT_TRUE(forest) << forest.status().message();
   EXPECT_EQ(forest->trees(), 6);
@@ -49,7 +49,8 @@ TEST(TerrainForest, TrainsThePapersForestAndVotesPerTree) {
   // Deterministic, whatever ran before: the same samples give the same forest (the same model file).
   test::TempDir dir;
   ASSERT_TRUE(forest->save((dir / "a.trf").string()));
-  ASSERT_TRUE(TerrainForest::train(separable(50, 9)));  // moves OpenCV's generator on, were it not seeded
+  ASSERT_TRUE(
+      TerrainForest::train(separableSamples(50, 9)));  // moves OpenCV's generator on, were it not seeded
   auto again = TerrainForest::train(samples);
   ASSERT_TRUE(again);
   ASSERT_TRUE(again->save((dir / "b.trf").string()));
@@ -66,12 +67,12 @@ std::vector<ForestVotes> allVotes(const TerrainForest& forest, const std::vector
 }
 
 TEST(TerrainForest, AFirstDepthLimitGrowsTheSameForestAsNoLimit) {
-  // A denser, overlapping set than separable(): deeper trees.
-  std::vector<ForestSample> samples = separable(400, 11);
+  // A denser, overlapping set than separableSamples(): deeper trees.
+  std::vector<ForestSample> samples = separableSamples(400, 11);
   std::mt19937 rng(3);
   std::normal_distribution<float> wide(0.0f, 0.15f);
   for (auto& s : samples) s.f[0] += wide(rng);
-  const std::vector<ForestSample> probe = separable(100, 12);
+  const std::vector<ForestSample> probe = separableSamples(100, 12);
   // Two trees and a real limit of 20 rather than OpenCV's cap of 25 (2^25 nodes reserved per tree cost
   // seconds under AddressSanitizer): the claim is the same for any real limit.
   ForestParams two;
@@ -112,17 +113,17 @@ TEST(TerrainForest, RefusesUnusableTrainingSets) {
   EXPECT_FALSE(TerrainForest::train({}));
   std::vector<ForestSample> one(10, ForestSample{{0.1f, 0.1f, 0.1f, 0.1f, 0.1f}, TerrainClass::Street});
   EXPECT_FALSE(TerrainForest::train(one));
-  auto s = separable(10);
+  auto s = separableSamples(10);
   s[3].f[2] = NAN;
   auto r = TerrainForest::train(s);
   ASSERT_FALSE(r);
   EXPECT_NE(r.status().message().find("std_remission"), std::string::npos) << r.status().message();
-  EXPECT_FALSE(TerrainForest::train(separable(10), ForestParams{.trees = 0}));
-  EXPECT_FALSE(TerrainForest::train(separable(10), ForestParams{.active_vars = 6}));
+  EXPECT_FALSE(TerrainForest::train(separableSamples(10), ForestParams{.trees = 0}));
+  EXPECT_FALSE(TerrainForest::train(separableSamples(10), ForestParams{.active_vars = 6}));
 }
 
 TEST(TerrainForest, TheModelFileRoundTripsAndIsValidatedOnLoad) {
-  const auto samples = separable(200);
+  const auto samples = separableSamples(200);
   auto forest = TerrainForest::train(samples);
   ASSERT_TRUE(forest);
   test::TempDir dir;

@@ -18,16 +18,20 @@ Expected<SensorModel> loadSensorDescription(const std::string& path);
 /// Loads a robot description (footprint a simple polygon, limits in their documented ranges).
 /// @return BadInput naming the file, line and key on any error; NotFound if the file is absent.
 Expected<RobotModel> loadRobotDescription(const std::string& path);
-/// The robot's sensor: its one `sensors` entry with a sensor file (entries without one, such as a mixed-sensor
-/// robot's 3D lidar, do not count), loaded from that file (relative to the robot YAML) and placed at the
-/// robot's mount for it when the robot gives one (else at the sensor file's own mount).
+/// The robot's sensor: its one `sensors` entry with a sensor file (entries without one, such as a
+/// mixed-sensor robot's 3D lidar, do not count), loaded from that file (relative to the robot YAML) and
+/// placed at the robot's mount for it when the robot gives one (else at the sensor file's own mount).
 /// @param robot_path the robot YAML (for relative paths and messages). @param robot its parsed contents.
-/// @return BadInput naming the robot file if no entry or several entries have a sensor file; the sensor file's
+/// @return BadInput naming the robot file if no entry or several entries have a sensor file; the sensor
+/// file's
 ///   own errors otherwise.
 Expected<SensorModel> loadRobotSensor(const std::string& robot_path, const RobotModel& robot);
 /// The features.yaml named by the entry loadRobotSensor() takes (its `features`), resolved against the robot
 /// YAML's folder; "" when there is no such single entry or it names none.
 std::string robotFeaturesFile(const std::string& robot_path, const RobotModel& robot);
+/// The sensor description loadRobotSensor() reads (its `sensor`, resolved against the robot file's folder);
+/// "" when no entry applies.
+std::string robotSensorFile(const std::string& robot_path, const RobotModel& robot);
 /// The file whose mount loadRobotSensor() takes: the robot file when the entry gives a pose, else the sensor
 /// description it names (resolved against the robot file's folder); "" when no entry applies.
 std::string robotSensorMountFile(const std::string& robot_path, const RobotModel& robot);
