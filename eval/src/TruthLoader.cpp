@@ -171,20 +171,23 @@ Expected<TruthSet> loadDatasetTruth(const std::string& dir, const LabelMap& map)
       s.type.assign(nb, 0);
       s.material.assign(nb, 0);
       s.height.assign(nb, nan);
-      for (size_t i = 0; i < nb; ++i) {
-        if (!l.valid[i] || l.label[i] == DatasetScanLine::kNoLabel) continue;
-        const auto cls = map.classify(l.label[i]);
-        if (!cls)
-          return Status::badInput(f.label + ": class " + std::to_string(l.label[i]) + " has no entry in " +
-                                  map.file());
-        s.cls[i] = static_cast<uint8_t>(*cls);
-        s.type[i] = map.obstacleType(l.label[i]);
-      }
-      for (const int32_t label : l.lost_label) {
+      const auto classOf = [&](int32_t label) -> Expected<TruthLabel> {
         const auto cls = map.classify(label);
         if (!cls)
           return Status::badInput(f.label + ": class " + std::to_string(label) + " has no entry in " +
                                   map.file());
+        return *cls;
+      };
+      for (size_t i = 0; i < nb; ++i) {
+        if (!l.valid[i] || l.label[i] == DatasetScanLine::kNoLabel) continue;
+        const auto cls = classOf(l.label[i]);
+        if (!cls) return cls.status();
+        s.cls[i] = static_cast<uint8_t>(*cls);
+        s.type[i] = map.obstacleType(l.label[i]);
+      }
+      for (const int32_t label : l.lost_label) {
+        const auto cls = classOf(label);
+        if (!cls) return cls.status();
         if (*cls != TruthLabel::Ignored)
           s.lost.push_back({static_cast<uint8_t>(*cls), static_cast<uint8_t>(map.obstacleType(label))});
       }

@@ -48,6 +48,8 @@ struct SvddModel::Impl {
   double deepestScore() const;
   /// sum_i w_i K(z, x_i) over the support vectors.
   double kernelSum(const double* z, const Eigen::VectorXd& weights) const;
+  /// The paper's eq. 8 form R^2 - F(z) (SvddModel::score).
+  double score(const double* z) const;
 };
 
 namespace {
@@ -201,7 +203,7 @@ double SvddModel::Impl::deepestScore() const {
       z = next;
       if (moved < 1e-9) break;
     }
-    deepest = std::max(deepest, radius2 - (1.0 - 2.0 * kernelSum(z.data(), beta) + beta_quad));
+    deepest = std::max(deepest, score(z.data()));
   }
   return deepest;
 }
@@ -210,11 +212,14 @@ double SvddModel::decisionValue(const double* z) const {
   return impl_->kernelSum(z, impl_->coef) - impl_->rho;
 }
 
+double SvddModel::Impl::score(const double* z) const {
+  const double cross = kernelSum(z, beta);             // sum_i beta_i K(z, x_i)
+  const double f_eq8 = 1.0 - 2.0 * cross + beta_quad;  // eq. 8, with K(z, z) = 1
+  return radius2 - f_eq8;
+}
+
 double SvddModel::score(const double* z) const {
-  const Impl& m = *impl_;
-  const double cross = m.kernelSum(z, m.beta);           // sum_i beta_i K(z, x_i)
-  const double f_eq8 = 1.0 - 2.0 * cross + m.beta_quad;  // eq. 8, with K(z, z) = 1
-  return m.radius2 - f_eq8;
+  return impl_->score(z);
 }
 
 void SvddModel::scoreRows(const Eigen::MatrixXd& Z, Eigen::VectorXd& out) const {
