@@ -9,9 +9,12 @@ namespace tread::app {
 
 CLI::Option* PipelineInputs::addOptions(CLI::App& sub, const InputOptions& which) {
   CLI::Option* bag_opt = nullptr;
-  if (which.bag)
-    bag_opt = sub.add_option("--bag", bag, "ROS 2 bag (folder, .db3 or .mcap) with LaserScan, Odometry, Imu");
-  sub.add_option("--robot", robot, "Robot description YAML (footprint, limits, its sensor and mount)");
+  std::string bag_help = "ROS 2 bag (folder, .db3 or .mcap) with LaserScan, Odometry, Imu";
+  if (!which.bag_alternatives.empty()) bag_help += " (required unless " + which.bag_alternatives + ")";
+  if (which.bag) bag_opt = sub.add_option("--bag", bag, bag_help);
+  CLI::Option* robot_opt =
+      sub.add_option("--robot", robot, "Robot description YAML (footprint, limits, its sensor and mount)");
+  if (which.robot_required) robot_opt->required();
   sub.add_option("--sensor", sensor,
                  "Sensor description YAML (default: the one sensor --robot lists, at the robot's mount)");
   if (which.calibration)

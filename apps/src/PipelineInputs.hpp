@@ -30,6 +30,9 @@ struct InputOptions {
   bool bag = true;              ///< --bag (the caller may make it required)
   bool features_config = true;  ///< --config features.yaml
   bool calibration = true;      ///< --calib CALIB.yaml
+  bool robot_required = false;  ///< --robot must be given (shown as REQUIRED in --help)
+  /// The options that may stand in for --bag ("--casia"), said in --bag's help; empty when none.
+  std::string bag_alternatives;
 };
 
 /// The shared options as given on the command line.

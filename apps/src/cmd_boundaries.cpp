@@ -105,7 +105,9 @@ class BoundariesCommand : public Command {
     addKeyOptions(*remove_);
     pick_ = sub.add_subcommand("pick",
                                "which stored terrain's boundary best accepts the footprint beams of a drive");
-    pick_in_.addOptions(*pick_)->required();
+    InputOptions which;
+    which.robot_required = true;
+    pick_in_.addOptions(*pick_, which)->required();
     pick_->add_option("--store", store_, "boundary store folder")->required();
     pick_->add_option("--margin", margin_, "footprint shrink [m] (as tread collect)")->capture_default_str();
     pick_->add_option("--horizon", horizon_, "travel within which a beam must be driven over [m]")

@@ -52,7 +52,10 @@ class CalibrateCommand : public Command {
   }
   void setup(CLI::App& sub) override {
     // No --calib (this command makes one) and no features: calibration needs the binned ranges only.
-    in_.addOptions(sub, InputOptions{true, false, false})->required();
+    InputOptions which;
+    which.features_config = false;
+    which.calibration = false;
+    in_.addOptions(sub, which)->required();
     sub.add_option("--out", out_, "CALIB.yaml to write")->required();
     sub.add_option("--plot", plot_, "Write a PNG of per-beam floor height before and after");
     sub.add_option("--min-static", min_static_, "Shortest static stretch to use [s]")

@@ -109,7 +109,7 @@ class ClassifyCommand : public Command {
            "Classifier: svdd (the stored boundaries, doc/svdd.md) or baseline (the conventional cascade "
            "of height filters)")
         ->required();
-    sub.add_option("--store", store_, "svdd: boundary store folder");
+    sub.add_option("--store", store_, "svdd: boundary store folder (required with --method svdd)");
     sub.add_option("--terrain", terrain_, "svdd: one terrain for the whole run");
     sub.add_option("--material-map", material_map_, "svdd: material polygons in the odometry frame");
     sub.add_option(
@@ -139,7 +139,11 @@ class ClassifyCommand : public Command {
         "--features-config", in_.features_config,
         "svdd: features.yaml the boundaries were trained with (default: the one the robot's sensor "
         "entry names, else the built-in values)");
-    in_.addOptions(sub, InputOptions{true, false, true});
+    InputOptions which;
+    which.features_config = false;
+    which.robot_required = true;
+    which.bag_alternatives = "--casia or --semantickitti";
+    in_.addOptions(sub, which);
     sub.add_option("--casia", casia_, "Input CASIA frames folder (rings 0-6 as scan lines) instead of a bag");
     sub.add_option("--semantickitti", kitti_,
                    "Input SemanticKITTI folder (velodyne/, times.txt) instead of a bag");
@@ -170,7 +174,8 @@ class ClassifyCommand : public Command {
       return reportStatus(Status::badInput("--model applies to --method svdd only"));
     // The baseline has no boundaries and no materials: refused rather than ignored unseen.
     if (method_ == "baseline" && (!store_.empty() || !terrain_.empty() || !material_map_.empty()))
-      return reportStatus(Status::badInput("--store, --terrain and --material-map apply to --method svdd only"));
+      return reportStatus(
+          Status::badInput("--store, --terrain and --material-map apply to --method svdd only"));
     const int materials = !terrain_.empty() + !material_map_.empty() + !terrain_forest_.empty();
     // With none of them, the store's only boundary of the robot and sensor is the terrain (once loaded).
     if (method_ == "svdd" && (store_.empty() || materials > 1))
@@ -368,8 +373,8 @@ class ClassifyCommand : public Command {
       if (k.robot == robot && k.sensor == sensor) terrains.push_back(k.terrain);
     if (terrains.size() == 1) {
       terrain_ = terrains.front();
-      std::cerr << "classify: no --terrain or --material-map: " << store_ << " holds one boundary of " << robot
-                << "/" << sensor << ", '" << terrain_ << "', which decides every beam\n";
+      std::cerr << "classify: no --terrain or --material-map: " << store_ << " holds one boundary of "
+                << robot << "/" << sensor << ", '" << terrain_ << "', which decides every beam\n";
       return Status::ok();
     }
     if (terrains.empty())
@@ -377,8 +382,8 @@ class ClassifyCommand : public Command {
                               "' (tread boundaries list shows what it holds)");
     std::string names;
     for (const auto& t : terrains) names += (names.empty() ? "" : ", ") + t;
-    return Status::badInput(store_ + ": holds " + std::to_string(terrains.size()) + " terrains of " + robot + "/" +
-                            sensor + " (" + names +
+    return Status::badInput(store_ + ": holds " + std::to_string(terrains.size()) + " terrains of " + robot +
+                            "/" + sensor + " (" + names +
                             "): say which with --terrain, or give --material-map (tread boundaries pick "
                             "reports which fits a drive)");
   }
@@ -555,6 +560,8 @@ class ClassifyCommand : public Command {
     auto replay =
         DatasetReplay::open(dir, casia ? "casia" : "semantickitti", inputs.sensor.mount(), inputs.config);
     if (!replay) return replay.status();
+    if ((*replay)->dataset().nominalTimes())
+      std::cerr << "warning: " << dir << " has no times.txt: scans stamped at KITTI's nominal 10 Hz\n";
     pred.beam_count = (*replay)->sensor().beamCount();
     pred.meta["input"] = dir;
     Progress progress("classify", static_cast<int64_t>((*replay)->dataset().frames().size()));

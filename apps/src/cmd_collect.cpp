@@ -97,10 +97,16 @@ class CollectCommand : public Command {
   }
 
   void setup(CLI::App& sub) override {
-    in_.addOptions(sub);
+    InputOptions which;
+    which.robot_required = true;
+    which.bag_alternatives = "--casia";
+    in_.addOptions(sub, which);
     sub.add_option("--casia", casia_, "CASIA frames folder (rings as scan lines) instead of a bag");
-    sub.add_option("--corridor", corridor_, "corridor YAML for --casia (data/casia/corridor.yaml)");
-    sub.add_option("--terrain", terrain_, "material name of every sample (one terrain per drive)");
+    sub.add_option("--corridor", corridor_,
+                   "corridor YAML (data/casia/corridor.yaml; required with --casia)");
+    sub.add_option(
+        "--terrain", terrain_,
+        "material name of every sample (one terrain per drive; this or --material-map is required)");
     sub.add_option("--material-map", material_map_,
                    "material polygons in the odometry frame (doc/collect.md), instead of --terrain");
     sub.add_option("--margin", margin_, "footprint shrink [m]")->capture_default_str();

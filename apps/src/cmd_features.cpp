@@ -72,7 +72,9 @@ class FeaturesCommand : public Command {
     sub.add_flag("--exact", exact_, "use the exact GP reference instead of the fast path (slow)");
     sub.add_flag("--json", json_, "print a JSON summary on stdout");
     fit_ = sub.add_subcommand("fit-gp", "learn the GP hyperparameters by maximum marginal likelihood");
-    fin_.addOptions(*fit_, InputOptions{true, false, true})->required();
+    InputOptions fit_which;
+    fit_which.features_config = false;
+    fin_.addOptions(*fit_, fit_which)->required();
     fit_->add_option("--config", fin_.features_config,
                      "features.yaml to start from (default: built-in defaults)");
     fit_->add_option("--out", fit_out_, "features.yaml to write (default: --config)");

@@ -2,6 +2,7 @@
 // (doc/pipeline.md, "Beam angles"): a preset's table is the datasheet's, a driver's may be cropped or offset.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <set>
 #include <sstream>
@@ -78,7 +79,8 @@ class SensorCommand : public Command {
     init_->add_option("--preset", preset_, "Preset the sensor is (noise, rate; doc/descriptions.md)")
         ->required();
     init_->add_option("--id", id_, "Sensor id (default: the preset's name)");
-    init_->add_option("--out", out_, "SENSOR.yaml to write")->required();
+    init_->add_option("--out", out_, "SENSOR.yaml to write (must not exist, unless --force)")->required();
+    init_->add_flag("--force", force_, "Replace an existing --out (and the mount measured into it)");
     init_->add_flag("--json", json_, "Print the table as JSON on stdout");
   }
 
@@ -88,6 +90,12 @@ class SensorCommand : public Command {
     PathCheck paths;
     paths.input("--bag", bag_, InputKind::FileOrBag).output("--out", out_);
     if (Status s = paths.check(); !s) return reportStatus(s);
+    // The file written is the one the user then edits (the mount): a rerun must not replace it unasked.
+    std::error_code ec;
+    if (!force_ && std::filesystem::exists(std::filesystem::symlink_status(out_, ec)))
+      return reportStatus(Status::badInput("--out " + out_ +
+                                           ": exists (it may hold a measured mount); give --force to "
+                                           "replace it, or a new path"));
     SensorLogTopics topics;
     topics.scan = topic_;
     auto reader = SensorLogReader::open(bag_, topics);
@@ -154,7 +162,7 @@ class SensorCommand : public Command {
  private:
   CLI::App* init_ = nullptr;
   std::string bag_, topic_ = "/scan", preset_, id_, out_;
-  bool json_ = false;
+  bool json_ = false, force_ = false;
 };
 
 const bool sensor_registered = registerCommand([] { return std::make_unique<SensorCommand>(); });

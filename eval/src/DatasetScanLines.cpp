@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 
 #include "tread/io/PointDatasets.hpp"
 
@@ -74,6 +75,33 @@ void assignKittiRings(std::vector<DatasetPoint>& pts) {
   }
 }
 
+/// KITTI's times.txt: one time in seconds per line, line i for scan i. @return BadInput naming the line that
+/// is not one finite number (a time is never skipped: the lines after it would shift onto other scans).
+Expected<std::vector<double>> readKittiTimes(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) return Status::badInput(file.string() + ": cannot be read");
+  std::vector<double> times;
+  std::string line;
+  size_t blank = 0;  // the first blank line: allowed at the end only
+  const auto notATime = [&](size_t n, const std::string& text) {
+    return Status::badInput(file.string() + ": line " + std::to_string(n) + " '" + text.substr(0, 40) +
+                            "' is not a time in seconds");
+  };
+  for (size_t n = 1; std::getline(in, line); ++n) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) {
+      if (blank == 0) blank = n;
+      continue;
+    }
+    if (blank != 0) return notATime(blank, "");
+    std::istringstream fields(line);
+    double t = 0.0;
+    std::string rest;
+    if (!(fields >> t) || (fields >> rest) || !std::isfinite(t)) return notATime(n, line);
+    times.push_back(t);
+  }
+  return times;
+}
+
 }  // namespace
 
 Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const std::string& kind) {
@@ -106,9 +134,15 @@ Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const 
     if (!preset) return preset.status();
     d.grid_ = SensorModel::fromPreset(*preset, "kitti", 0);
     d.ring_count_ = kKittiRings;
+    const fs::path times_file = root / "times.txt";
+    std::error_code tec;
+    d.nominal_times_ = !fs::exists(times_file, tec);
     std::vector<double> times;
-    std::ifstream tin(root / "times.txt");
-    for (double t; tin >> t;) times.push_back(t);
+    if (!d.nominal_times_) {
+      auto read = readKittiTimes(times_file);
+      if (!read) return read.status();
+      times = std::move(*read);
+    }
     const auto bins = filesWithExtension(root / "velodyne", ".bin");
     if (!bins) return bins.status();
     for (const auto& bin : *bins) {
@@ -120,8 +154,12 @@ Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const 
       } catch (const std::exception&) {
         return Status::badInput(bin + ": KITTI scan names are NNNNNN.bin");
       }
-      // Without times.txt, KITTI's nominal 10 Hz.
-      const double t = index < times.size() ? times[index] : 0.1 * static_cast<double>(index);
+      // Without times.txt, KITTI's nominal 10 Hz. With it, every scan needs its line: a short file would
+      // otherwise give the later scans nominal stamps out of step with the rest (and reorder them).
+      if (!d.nominal_times_ && index >= times.size())
+        return Status::badInput(times_file.string() + ": " + std::to_string(times.size()) +
+                                " lines, but scan " + bin + " needs line " + std::to_string(index + 1));
+      const double t = d.nominal_times_ ? 0.1 * static_cast<double>(index) : times[index];
       f.stamp_ns = static_cast<int64_t>(std::llround(t * 1e9));
       f.bin = bin;
       const fs::path label = root / "labels" / (stem + ".label");

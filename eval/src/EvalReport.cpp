@@ -116,10 +116,22 @@ std::string EvalReport::text() const {
     for (const auto& r : results_) cells.push_back(f(r));
     return cells;
   };
-  t.heading("truth: " + truth_->source + " (" + std::to_string(truth_->scans.size()) + " scans, " +
-            std::to_string(truth_->beam_count) + " beams); positive class = traversable");
+  const std::string n_scans = std::to_string(truth_->scans.size()),
+                    n_beams = std::to_string(truth_->beam_count);
+  const std::string scans_are = !truth_->dataset        ? "scans"
+                                : truth_->point_records ? "records of points"
+                                                        : "scan lines";
+  if (truth_->dataset)
+    t.heading("truth: " + truth_->source + " (" + std::to_string(truth_->frame_files.size()) +
+              " labelled frames, " + n_scans + " " + scans_are + " of " + n_beams +
+              (truth_->point_records ? " points" : " bins") + "); positive class = traversable");
+  else
+    t.heading("truth: " + truth_->source + " (" + n_scans + " scans, " + n_beams +
+              " beams); positive class = traversable");
   t.row("", each([](const EvalResult& r) { return r.name; }));
-  t.row("scans scored", each([](const EvalResult& r) { return std::to_string(r.scans); }));
+  if (truth_->dataset)
+    t.row("labelled frames scored", each([](const EvalResult& r) { return std::to_string(r.frames); }));
+  t.row(scans_are + " scored", each([](const EvalResult& r) { return std::to_string(r.scans); }));
   if (truth_->dataset)
     t.row("unlabelled scans (not scored)",
           each([](const EvalResult& r) { return std::to_string(r.unlabelled_scans); }));
@@ -233,8 +245,8 @@ std::string EvalReport::json() const {
     const EvalResult& r = results_[k];
     s << (k ? ",\n" : "\n") << "    {\"name\": " << jsonString(r.name)
       << ", \"file\": " << jsonString(r.pred_file) << ", \"scans\": " << r.scans
-      << ", \"unlabelled_scans\": " << r.unlabelled_scans << ", \"ignored_beams\": " << r.ignored_beams
-      << ",\n     \"pooled\": " << confusionJson(r.pooled)
+      << ", \"frames\": " << r.frames << ", \"unlabelled_scans\": " << r.unlabelled_scans
+      << ", \"ignored_beams\": " << r.ignored_beams << ",\n     \"pooled\": " << confusionJson(r.pooled)
       << ",\n     \"auc\": " << (r.roc ? jsonNumber(r.roc->auc()) : "null")
       << ", \"scored_with_score\": " << r.scored_with_score << ",\n     \"by_type\": [";
     bool first = true;

@@ -79,10 +79,11 @@ Expected<EvalResult> Evaluator::evaluate(const Predictions& pred, const std::str
     const TruthScan& ts = truth.scans[k];
     const int pi = pred.find(ts.stamp_ns);
     if (pi < 0)
-      return Status::badInput(both + ": truth scan " + std::to_string(k) + " (stamp " +
-                              std::to_string(ts.stamp_ns) + ") has no prediction");
+      return Status::badInput(both + ": " + truth.scanName(k) + " has no prediction" +
+                              (truth.dataset ? " (were the predictions made from this folder?)" : ""));
     const PredictionScan& ps = pred.scans[static_cast<size_t>(pi)];
     ++r.scans;
+    if (ts.frame >= 0 && (k == 0 || truth.scans[k - 1].frame != ts.frame)) ++r.frames;
     for (int i = 0; i < truth.beam_count; ++i) {
       const auto b = static_cast<size_t>(i);
       const auto tc = static_cast<TruthLabel>(ts.cls[b]);

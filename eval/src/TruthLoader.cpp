@@ -163,9 +163,11 @@ Expected<TruthSet> loadDatasetTruth(const std::string& dir, const LabelMap& map)
     if (f.label.empty()) continue;  // unlabelled frames are not truth
     auto lines = ds->read(k, true);
     if (!lines) return lines.status();
+    t.frame_files.push_back(f.bin);
     for (const DatasetScanLine& l : *lines) {
       TruthScan s;
       s.stamp_ns = l.stamp_ns;
+      s.frame = static_cast<int>(t.frame_files.size()) - 1;
       const auto nb = l.valid.size();
       s.cls.assign(nb, static_cast<uint8_t>(TruthLabel::Ignored));
       s.type.assign(nb, 0);
@@ -195,7 +197,8 @@ Expected<TruthSet> loadDatasetTruth(const std::string& dir, const LabelMap& map)
     }
   }
   if (t.scans.empty()) return Status::badInput(dir + ": no labelled frames");
-  if (!t.index()) return Status::badInput(dir + ": two frames share a timestamp");
+  if (std::string repeated; !t.index(&repeated))
+    return Status::badInput(dir + ": two frames share a timestamp: " + repeated);
   return t;
 }
 
@@ -227,6 +230,7 @@ Expected<TruthSet> loadDatasetPointTruth(const std::string& dir, const LabelMap&
   t.source = dir;
   t.dataset = true;
   t.beam_count = kPointsPerRecord;
+  t.point_records = true;
   t.type_names = map.obstacleTypeNames();
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (const DatasetFrameFile& f : ds->frames()) {
@@ -240,9 +244,11 @@ Expected<TruthSet> loadDatasetPointTruth(const std::string& dir, const LabelMap&
       return Status::badInput(dir + ": frame " + f.bin + " has " + std::to_string(n) +
                               " points, the predictions " + std::to_string(it->second));
     const size_t records = (n + kPointsPerRecord - 1) / kPointsPerRecord;
+    t.frame_files.push_back(f.bin);
     for (size_t r = 0; r < records; ++r) {
       TruthScan s;
       s.stamp_ns = f.stamp_ns + static_cast<int64_t>(r);
+      s.frame = static_cast<int>(t.frame_files.size()) - 1;
       s.cls.assign(kPointsPerRecord, static_cast<uint8_t>(TruthLabel::Ignored));
       s.type.assign(kPointsPerRecord, 0);
       s.material.assign(kPointsPerRecord, 0);
@@ -260,7 +266,8 @@ Expected<TruthSet> loadDatasetPointTruth(const std::string& dir, const LabelMap&
     }
   }
   if (t.scans.empty()) return Status::badInput(dir + ": no labelled frames");
-  if (!t.index()) return Status::badInput(dir + ": two frames share a timestamp");
+  if (std::string repeated; !t.index(&repeated))
+    return Status::badInput(dir + ": two frames share a timestamp: " + repeated);
   return t;
 }
 

@@ -535,5 +535,62 @@ TEST(DatasetScanLines, BadFrameNamesAndFilesAreBadInputNamingTheFile) {
   EXPECT_NE(ds.status().message().find("3000.bin"), std::string::npos) << ds.status().message();
 }
 
+TEST(DatasetScanLines, EmptyFrameFilesAreBadInputNamingTheFile) {
+  // A 0-byte frame is a copy that stopped short: read as "no points", its labels would go unscored unseen.
+  test::TempDir tmp;
+  fs::create_directories(tmp / "frames");
+  std::ofstream(tmp / "frames" / "1000.bin") << "";
+  auto casia = DatasetScanLines::open(tmp.path().string(), "casia");
+  ASSERT_TRUE(casia) << casia.status().message();
+  auto lines = casia->read(0, false);
+  ASSERT_FALSE(lines);
+  EXPECT_EQ(lines.status().code(), StatusCode::BadInput);
+  EXPECT_NE(lines.status().message().find("1000.bin"), std::string::npos) << lines.status().message();
+  EXPECT_NE(lines.status().message().find("0 bytes"), std::string::npos) << lines.status().message();
+
+  fs::create_directories(tmp / "velodyne");
+  std::ofstream(tmp / "velodyne" / "000000.bin") << "";
+  auto kitti = DatasetScanLines::open(tmp.path().string(), "semantickitti");
+  ASSERT_TRUE(kitti) << kitti.status().message();
+  lines = kitti->read(0, false);
+  ASSERT_FALSE(lines);
+  EXPECT_NE(lines.status().message().find("000000.bin"), std::string::npos) << lines.status().message();
+}
+
+TEST(DatasetScanLines, KittiTimesMustHoldOneNumberPerScan) {
+  test::TempDir tmp;
+  fs::create_directories(tmp / "velodyne");
+  for (const char* name : {"000000.bin", "000001.bin", "000002.bin"})
+    writeSyntheticKittiScan(tmp / "velodyne" / name, 64, 2000, [](int, double) { return true; });
+  const auto open = [&](const std::string& times) {
+    std::ofstream(tmp / "times.txt") << times;
+    return DatasetScanLines::open(tmp.path().string(), "semantickitti");
+  };
+  // KITTI's own format, with a final newline and a blank line after it.
+  auto ds = open("0.000000e+00\n1.036e-01\n2.07e-01\n\n");
+  ASSERT_TRUE(ds) << ds.status().message();
+  EXPECT_FALSE(ds->nominalTimes());
+  EXPECT_EQ(ds->frames()[2].stamp_ns, 207'000'000);
+  // Too short: scan 2 has no line. Falling back to 10 Hz for it alone would put it out of step.
+  ds = open("0.0\n0.1036\n");
+  ASSERT_FALSE(ds);
+  EXPECT_EQ(ds.status().code(), StatusCode::BadInput);
+  EXPECT_NE(ds.status().message().find("times.txt"), std::string::npos) << ds.status().message();
+  EXPECT_NE(ds.status().message().find("000002.bin"), std::string::npos) << ds.status().message();
+  // A line that is not one number, and a blank line between times, are named by their line numbers.
+  for (const std::string& bad : {std::string("0.0\n0.1 0.2\n0.3\n"), std::string("0.0\nnan\n0.3\n"),
+                                 std::string("0.0\n\n0.1\n0.2\n"), std::string("0.0\nabc\n0.2\n")}) {
+    ds = open(bad);
+    ASSERT_FALSE(ds) << bad;
+    EXPECT_NE(ds.status().message().find("times.txt: line 2"), std::string::npos) << ds.status().message();
+  }
+  // Without the file: the nominal 10 Hz, said by nominalTimes() so that a command can warn.
+  fs::remove(tmp / "times.txt");
+  ds = DatasetScanLines::open(tmp.path().string(), "semantickitti");
+  ASSERT_TRUE(ds) << ds.status().message();
+  EXPECT_TRUE(ds->nominalTimes());
+  EXPECT_EQ(ds->frames()[2].stamp_ns, 200'000'000);
+}
+
 }  // namespace
 }  // namespace tread

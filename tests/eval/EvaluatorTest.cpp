@@ -134,5 +134,23 @@ TEST(Evaluator, DatasetTruthMayBeASubsetOfThePredictions) {
   EXPECT_EQ(r->unlabelled_scans, 3);
 }
 
+TEST(Evaluator, ADatasetFrameWithoutPredictionsIsNamedByItsFile) {
+  // Two scan lines of one frame file and one of another: frames are counted apart from scan lines.
+  TruthSet t = test::smallTruth(3);
+  t.dataset = true;
+  t.frame_files = {"frames/100.bin", "frames/200.bin"};
+  t.scans[0].frame = t.scans[1].frame = 0;
+  t.scans[2].frame = 1;
+  auto r = Evaluator::evaluate(test::smallPredictions(3, {0, 1, 1, 0}, {1, -1, -1, 1}, "b"), "pred.tbt", t);
+  ASSERT_TRUE(r) << r.status().message();
+  EXPECT_EQ(r->scans, 3);
+  EXPECT_EQ(r->frames, 2);
+  // Predictions made from another folder: the frame that has none is named, not only its stamp.
+  r = Evaluator::evaluate(test::smallPredictions(2, {0, 1, 1, 0}, {1, -1, -1, 1}, "b"), "pred.tbt", t);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.status().message().find("frames/200.bin"), std::string::npos) << r.status().message();
+  EXPECT_NE(r.status().message().find("this folder"), std::string::npos) << r.status().message();
+}
+
 }  // namespace
 }  // namespace tread

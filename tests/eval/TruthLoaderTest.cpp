@@ -36,6 +36,13 @@ TEST(TruthLoader, CasiaLabelledFramesAsRingScans) {
   EXPECT_EQ(road, 2336);
   EXPECT_EQ(curb, 381);
   EXPECT_EQ(t->typeName(1), "curb");
+  // Each scan line knows its frame file, so that a message can name it.
+  ASSERT_EQ(t->frame_files.size(), 10u);
+  EXPECT_EQ(t->scans[0].frame, 0);
+  EXPECT_EQ(t->scans[69].frame, 9);
+  const std::string name = t->scanName(8);
+  EXPECT_NE(name.find(t->frame_files[1]), std::string::npos) << name;
+  EXPECT_NE(name.find(std::to_string(t->scans[8].stamp_ns)), std::string::npos) << name;
 }
 
 TEST(TruthLoader, SemanticKittiPointByPoint) {
@@ -51,6 +58,9 @@ TEST(TruthLoader, SemanticKittiPointByPoint) {
   ASSERT_EQ(t->scans.size(), 2u);
   EXPECT_EQ(t->beam_count, kPointsPerRecord);
   EXPECT_EQ(t->scans[1].stamp_ns, 1);
+  EXPECT_TRUE(t->point_records);
+  ASSERT_EQ(t->frame_files.size(), 1u);
+  EXPECT_EQ(t->scans[1].frame, 0);
   int64_t ground = 0, obstacle = 0, ignored_tail = 0;
   for (const auto& s : t->scans)
     for (uint8_t c : s.cls) {

@@ -30,6 +30,18 @@ TEST(SensorInitCommand, WritesTheBagsBeamTableAndItLoads) {
   EXPECT_EQ(s->beamCount(), preset->beam_count);
   EXPECT_NEAR(s->angleMin(), preset->angle_min, 1e-6);
   EXPECT_NEAR(s->angleIncrement(), preset->angle_increment, 1e-9);
+
+  // The file is the one the user then edits (the mount): a rerun does not replace it unless --force.
+  { std::ofstream(dir / "s.yaml", std::ios::app) << "# measured mount\n"; }
+  const std::string again = "sensor init --bag " + test::shellQuote(dir / "bag") +
+                            " --preset urg04lx --out " + test::shellQuote(dir / "s.yaml");
+  r = test::runTread(again);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
+  EXPECT_NE(test::readBytes(dir / "s.yaml").find("# measured mount"), std::string::npos);
+  r = test::runTread(again + " --force");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(test::readBytes(dir / "s.yaml").find("# measured mount"), std::string::npos);
 }
 
 TEST(SensorInitCommand, UnknownPresetAndMissingBagAreBadInput) {

@@ -3,6 +3,8 @@
 // ClassifierSession emits for it, through the node's parameters, subscriptions, converter and service.
 #include "tread_ros/TreadNode.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -148,6 +150,51 @@ TEST(TreadNode, PublishesForABagWhatTheSessionEmitsAndSavesTheMapOnRequest) {
   const std_srvs::srv::Trigger::Response again = save->test_call({});
   EXPECT_FALSE(again.success);
   EXPECT_NE(again.message.find(saved.message), std::string::npos) << again.message;
+}
+
+TEST(TreadNode, FastInputsQueueDeeperNoCloudsWithoutACloudSensorAndAnOdometryFrameMismatchIsSaidOnce) {
+  test::TempDir dir;
+  auto node = std::make_shared<tread_ros::TreadNode>(baselineOptions(dir / "maps"));
+  auto scan = node->test_endpoint<LaserScanSub>("scan");
+  auto imu = node->test_endpoint<ImuSub>("imu");
+  auto odom = node->test_endpoint<OdometrySub>("odom");
+  ASSERT_TRUE(scan && imu && odom);
+  // One thread runs every callback: a 200 Hz IMU must not overflow its queue during a scan's work.
+  EXPECT_EQ(scan->test_qos().depth(), 5u);
+  EXPECT_EQ(imu->test_qos().depth(), 100u);
+  EXPECT_EQ(odom->test_qos().depth(), 100u);
+  EXPECT_FALSE(imu->test_qos().test_reliable());
+  // No cloud sensor configured: no subscription that would copy every cloud only to count it.
+  EXPECT_FALSE(node->test_endpoint<rclcpp::Subscription<sensor_msgs::msg::PointCloud2>>("points"));
+
+  const auto warnings = [] {
+    return std::count_if(rclcpp::double_detail::logLines().begin(), rclcpp::double_detail::logLines().end(),
+                         [](const std::string& l) { return l.find("set odom_frame") != std::string::npos; });
+  };
+  const auto before = warnings();
+  nav_msgs::msg::Odometry o;
+  o.header.frame_id = "robot1/odom";
+  o.pose.pose.orientation.w = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    o.header.stamp.sec = k;
+    node->get_clock()->test_set_now(int64_t{k} * 1'000'000'000);
+    odom->test_deliver(o);
+  }
+  EXPECT_EQ(warnings(), before + 1);
+}
+
+TEST(LogLimiter, SaysTheFirstLineAtOnceAndCountsWhatItHoldsBack) {
+  // rclcpp's throttle macros start at time 0: under simulated time the first error would be dropped.
+  tread_ros::LogLimiter limit(std::chrono::hours(1));
+  EXPECT_TRUE(limit.due());
+  EXPECT_EQ(limit.suppressedText(), "");
+  EXPECT_FALSE(limit.due());
+  EXPECT_FALSE(limit.due());
+  EXPECT_EQ(limit.suppressedText(), " (2 more like it since the last)");
+  EXPECT_EQ(limit.suppressedText(), "");
+  tread_ros::LogLimiter every(std::chrono::nanoseconds(0));
+  EXPECT_TRUE(every.due());
+  EXPECT_TRUE(every.due());
 }
 
 TEST(TreadNode, ABagPlayedInALoopGivesTheSameGridsAndCloudsOnEveryPass) {

@@ -48,6 +48,9 @@ TEST(Terrain3dCommand, TrainClassifyAndEvalOnSemanticKitti) {
   EXPECT_NE(r.out.find("terrain3d-adaptive"), std::string::npos) << r.out;
   // Scan 0 as two records of 65,536 points; the other five scans are unlabelled.
   EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(unlabelled scans \(not scored\) +10 )"))) << r.out;
+  // Frames and records are counted apart: one labelled frame, two records of its points.
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(labelled frames scored +1 )"))) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(records of points scored +2 )"))) << r.out;
   std::printf("%s", r.out.substr(0, r.out.find("specificity by obstacle type")).c_str());
   // Per-point predictions need a label map.
   r = test::runTread("eval --pred " + shellQuote(basic) + " --truth " + kitti());

@@ -2,6 +2,7 @@
 
     ros2 launch tread_ros tread.launch.py robot:=/abs/robot.yaml store:=/abs/store terrain:=pvc
     ros2 launch tread_ros tread.launch.py params_file:=/abs/my_tread.yaml use_sim_time:=true
+    ros2 launch tread_ros tread.launch.py namespace:=robot1 robot:=/abs/robot.yaml method:=baseline
 
 doc/ros.md lists the parameters.
 """
@@ -38,8 +39,9 @@ def _tread_node(context):
     # A bag played with `ros2 bag play BAG --clock` needs the node on the bag's clock.
     overrides['use_sim_time'] = LaunchConfiguration('use_sim_time').perform(context).lower() == 'true'
     params_file = LaunchConfiguration('params_file').perform(context)
-    return [Node(package='tread_ros', executable='tread_node', name='tread', output='screen',
-                 parameters=[params_file, overrides])]
+    namespace = LaunchConfiguration('namespace').perform(context)
+    return [Node(package='tread_ros', executable='tread_node', name='tread', namespace=namespace or None,
+                 output='screen', parameters=[params_file, overrides])]
 
 
 def generate_launch_description():
@@ -49,6 +51,8 @@ def generate_launch_description():
                               description='node parameters (config/tread.yaml)'),
         DeclareLaunchArgument('use_sim_time', default_value='false',
                               description='use the /clock of a played bag'),
+        DeclareLaunchArgument('namespace', default_value='',
+                              description='namespace of the node (its topics are relative to it)'),
     ]
     arguments += [DeclareLaunchArgument(name, default_value='', description=f'overrides the {name} parameter')
                   for name in FILE_PARAMETERS]

@@ -47,8 +47,13 @@ TreadNode::TreadNode(const rclcpp::NodeOptions& options) : rclcpp::Node("tread",
       files, [this](const std::string& w) { RCLCPP_WARN(get_logger(), "%s", w.c_str()); });
   if (!setup) throw std::runtime_error(setup.status().message());
   setup_ = std::move(*setup);
+  // Most problem kinds are said once per run by the pipeline: each is logged as it comes. Only a repeated
+  // stamp recurs, scan after scan; its own limiter keeps it from hiding the others.
   setup_.classifier->setProblemCallback([this](const tread::PipelineProblem& p) {
-    RCLCPP_WARN_THROTTLE(get_logger(), *get_clock(), 5000, "%s", p.message.c_str());
+    if (p.kind != tread::PipelineProblem::Kind::RepeatedStamp)
+      RCLCPP_WARN(get_logger(), "%s", p.message.c_str());
+    else if (repeated_stamp_log_.due())
+      RCLCPP_WARN(get_logger(), "%s%s", p.message.c_str(), repeated_stamp_log_.suppressedText().c_str());
   });
   auto session = tread::ClassifierSession::create(*setup_.classifier, session_options);
   if (!session) throw std::runtime_error("grid_rate_hz / odom_frame: " + session.status().message());
@@ -87,26 +92,46 @@ TreadNode::TreadNode(const rclcpp::NodeOptions& options) : rclcpp::Node("tread",
     return tread::Status::ok();
   });
 
-  // Inputs: sensor-data QoS (best effort, shallow), what lidar, IMU and odometry drivers publish.
-  const rclcpp::SensorDataQoS sensor_qos;
+  // Inputs: sensor-data QoS (best effort), what lidar, IMU and odometry drivers publish. One thread runs
+  // every callback, and a scan with its grid update (or a 3D cloud, or save_map) takes milliseconds: the
+  // fast IMU and odometry streams get a deeper queue than the sensor-data default of 5, so that they are
+  // not dropped meanwhile (200 Hz fills 5 slots in 25 ms).
+  const rclcpp::SensorDataQoS scan_qos;
+  const rclcpp::QoS fast_qos = rclcpp::SensorDataQoS().keep_last(kFastQueueDepth);
   scan_sub_ = create_subscription<sensor_msgs::msg::LaserScan>(
-      scan_topic, sensor_qos, [this](sensor_msgs::msg::LaserScan::ConstSharedPtr msg) {
+      scan_topic, scan_qos, [this](sensor_msgs::msg::LaserScan::ConstSharedPtr msg) {
         if (tread::Status s = session_->onScan(laserScanFromRos(*msg), now().nanoseconds()); !s)
-          RCLCPP_ERROR_THROTTLE(get_logger(), *get_clock(), 5000, "%s: %s", scan_sub_->get_topic_name(),
-                                s.message().c_str());
+          if (scan_error_log_.due())
+            RCLCPP_ERROR(get_logger(), "%s: %s%s", scan_sub_->get_topic_name(), s.message().c_str(),
+                         scan_error_log_.suppressedText().c_str());
       });
   imu_sub_ = create_subscription<sensor_msgs::msg::Imu>(
-      imu_topic, sensor_qos, [this](sensor_msgs::msg::Imu::ConstSharedPtr msg) {
+      imu_topic, fast_qos, [this](sensor_msgs::msg::Imu::ConstSharedPtr msg) {
         session_->onImu(imuFromRos(*msg), now().nanoseconds());
       });
   odom_sub_ = create_subscription<nav_msgs::msg::Odometry>(
-      odom_topic, sensor_qos, [this](nav_msgs::msg::Odometry::ConstSharedPtr msg) {
+      odom_topic, fast_qos,
+      [this, frame = session_options.frame_id](nav_msgs::msg::Odometry::ConstSharedPtr msg) {
+        // The grid and the cloud are published in odom_frame, placed by these poses: a different frame
+        // would put them in the wrong place in RViz and the planner without a word.
+        if (!odom_frame_checked_ && !msg->header.frame_id.empty()) {
+          odom_frame_checked_ = true;
+          if (msg->header.frame_id != frame)
+            RCLCPP_WARN(get_logger(),
+                        "%s is in frame '%s' but odom_frame is '%s': the grid and the cloud are published "
+                        "in '%s'; set odom_frame to the odometry's frame",
+                        odom_sub_->get_topic_name(), msg->header.frame_id.c_str(), frame.c_str(),
+                        frame.c_str());
+        }
         session_->onOdometry(odometryFromRos(*msg), now().nanoseconds());
       });
-  points_sub_ = create_subscription<sensor_msgs::msg::PointCloud2>(
-      points_topic, sensor_qos, [this](sensor_msgs::msg::PointCloud2::ConstSharedPtr msg) {
-        session_->onPointCloud(pointCloudFromRos(*msg), now().nanoseconds());
-      });
+  // The 3D clouds only when a cloud sensor is configured: otherwise the session would only count them, and
+  // each cloud of a busy topic would still be copied on the callback thread.
+  if (setup_.terrain_input)
+    points_sub_ = create_subscription<sensor_msgs::msg::PointCloud2>(
+        points_topic, scan_qos, [this](sensor_msgs::msg::PointCloud2::ConstSharedPtr msg) {
+          session_->onPointCloud(pointCloudFromRos(*msg), now().nanoseconds());
+        });
   // The drive's final map on request: map_dir/map_<stamp ns>/{map.pgm, map.yaml, overview.png}, written
   // whole or not at all. Same callback group as the subscriptions, so it never runs during a scan.
   save_map_srv_ = create_service<std_srvs::srv::Trigger>(

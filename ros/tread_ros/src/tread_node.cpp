@@ -8,14 +8,18 @@
 
 int main(int argc, char** argv) {
   rclcpp::init(argc, argv);
-  int exit_code = 0;
+  std::shared_ptr<tread_ros::TreadNode> node;
   try {
-    rclcpp::spin(std::make_shared<tread_ros::TreadNode>(rclcpp::NodeOptions()));
+    node = std::make_shared<tread_ros::TreadNode>(rclcpp::NodeOptions());
   } catch (const std::exception& e) {
     // Bad parameters or files: one line naming the file and the problem, as `tread classify` prints it.
     RCLCPP_FATAL(rclcpp::get_logger("tread"), "%s", e.what());
-    exit_code = 2;
+    rclcpp::shutdown();
+    return 2;
   }
+  // An exception from a callback is not a start-up error: it propagates as rclcpp's own would.
+  rclcpp::spin(node);
+  node.reset();  // its destructor logs the run's counts while logging still works
   rclcpp::shutdown();
-  return exit_code;
+  return 0;
 }

@@ -41,7 +41,8 @@ class DatasetScanLines {
   /// @param dir the dataset folder (CASIA: frames/ and labels/; SemanticKITTI: velodyne/, labels/,
   /// times.txt).
   /// @param kind "casia" or "semantickitti".
-  /// @return BadInput naming the folder when it holds no frames or the kind is unknown.
+  /// @return BadInput naming the folder when it holds no frames or the kind is unknown; naming times.txt
+  ///   when a line is not a time or the file has no line for a scan.
   static Expected<DatasetScanLines> open(const std::string& dir, const std::string& kind);
 
   const std::string& dir() const { return dir_; }
@@ -51,6 +52,9 @@ class DatasetScanLines {
   const SensorModel& grid() const { return grid_; }
   /// Rings used as scan lines (CASIA: 0-6, the labelled low rings; SemanticKITTI: all 64).
   int ringCount() const { return ring_count_; }
+  /// True for a SemanticKITTI folder without times.txt: the stamps are KITTI's nominal 10 Hz (scan i at
+  /// 0.1 i s), which a command says once.
+  bool nominalTimes() const { return nominal_times_; }
 
   /// Reads frame k as scan lines. A point whose range lies outside the grid's [range_min, range_max] (a
   /// corrupt coordinate, a return at the origin) is no return: its bin stays invalid.
@@ -63,6 +67,7 @@ class DatasetScanLines {
   std::vector<DatasetFrameFile> frames_;
   SensorModel grid_;
   int ring_count_ = 0;
+  bool nominal_times_ = false;
 };
 
 }  // namespace tread

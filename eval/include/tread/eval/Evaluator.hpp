@@ -50,7 +50,8 @@ struct EvalResult {
   /// Truth obstacle beams by Evaluator::sigmaBins() (own height |h| over the prediction's sigma_h); empty
   /// when the predictions carry no sigma_h column.
   std::vector<Confusion> by_sigma;
-  int64_t scans = 0;              ///< scans scored
+  int64_t scans = 0;              ///< scans scored (datasets: scan lines, or records of points)
+  int64_t frames = 0;             ///< datasets: labelled frames scored
   int64_t unlabelled_scans = 0;   ///< prediction scans without truth (datasets only: unlabelled frames)
   int64_t ignored_beams = 0;      ///< truth no-return / ignored beams left out
   int64_t scored_with_score = 0;  ///< scored beams with a finite score (the ROC's samples)

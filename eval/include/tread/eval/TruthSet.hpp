@@ -35,6 +35,9 @@ struct TruthScan {
     uint8_t type = 0;  ///< obstacle type id
   };
   std::vector<LostPoint> lost;
+  /// Datasets: the index of the frame file this scan line (or record) comes from in TruthSet::frame_files;
+  /// -1 for simulator truth.
+  int frame = -1;
 };
 
 /// Ground truth of a whole log or dataset.
@@ -43,7 +46,11 @@ struct TruthSet {
   bool dataset =
       false;  ///< true for a real labelled dataset: predictions may then hold extra, unlabelled scans
   int beam_count = 0;
+  /// Datasets scored point by point (meta `layout: points`): each scan is a record of beam_count points.
+  bool point_records = false;
   std::vector<TruthScan> scans;
+  /// Datasets: the labelled frames' point files, named in messages (TruthScan::frame indexes them).
+  std::vector<std::string> frame_files;
   std::map<int64_t, int> by_stamp;
   std::map<int, std::string> type_names;  ///< obstacle type id -> name
   std::map<int, std::string>
@@ -53,8 +60,11 @@ struct TruthSet {
   int find(int64_t stamp_ns) const;
   /// Name of an obstacle type ("type N" when unnamed).
   std::string typeName(int type) const;
-  /// Rebuilds by_stamp from scans. @return false if a stamp repeats.
-  bool index();
+  /// How a message names scan k: "truth scan k (stamp S)", for a dataset with its frame file.
+  std::string scanName(size_t k) const;
+  /// Rebuilds by_stamp from scans. @param repeated if not null, set to the two scans (scanName) that share a
+  /// stamp. @return false if a stamp repeats.
+  bool index(std::string* repeated = nullptr);
 };
 
 }  // namespace tread

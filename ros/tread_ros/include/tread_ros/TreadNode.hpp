@@ -19,6 +19,7 @@
 
 #include "tread/runtime/ClassifierSession.hpp"
 #include "tread/runtime/ClassifierSetup.hpp"
+#include "tread_ros/LogLimiter.hpp"
 
 namespace tread_ros {
 
@@ -42,6 +43,10 @@ class TreadNode : public rclcpp::Node {
   rclcpp::Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
   rclcpp::Subscription<sensor_msgs::msg::PointCloud2>::SharedPtr points_sub_;
   rclcpp::Service<std_srvs::srv::Trigger>::SharedPtr save_map_srv_;
+  /// Queue depth of the IMU and odometry subscriptions (doc/ros.md, "QoS").
+  static constexpr size_t kFastQueueDepth = 100;
+  LogLimiter repeated_stamp_log_, scan_error_log_;
+  bool odom_frame_checked_ = false;  ///< the first odometry's frame was compared with odom_frame
 };
 
 }  // namespace tread_ros

@@ -110,6 +110,10 @@ class QoS {
     transient_local_ = true;
     return *this;
   }
+  QoS& keep_last(size_t depth) {
+    depth_ = depth;
+    return *this;
+  }
   QoS& durability_volatile() {
     transient_local_ = false;
     return *this;
@@ -216,10 +220,12 @@ inline std::mutex& logMutex() {
   std::fprintf(stderr, "%s\n", line.c_str());
 }
 
-/// At most once per `period_ms` of `clock` time per call site (the call site's own `last`).
+/// At most once per `period_ms` of `clock` time per call site (the call site's own `last`), as rcutils does
+/// it: `last` starts at 0 and a line is logged only once `now >= last + period`, so in the first period of
+/// a clock that starts at 0 (simulated time) nothing is logged.
 inline bool throttleDue(int64_t& last, const Clock& clock, int64_t period_ms) {
   const int64_t now = clock.now().nanoseconds();
-  if (last != std::numeric_limits<int64_t>::min() && now - last < period_ms * 1'000'000) return false;
+  if (now < last + period_ms * 1'000'000) return false;
   last = now;
   return true;
 }
@@ -304,7 +310,7 @@ inline void shutdown() {}
 
 #define TREAD_ROS_DOUBLE_THROTTLED(level, logger, clock, period_ms, ...)                   \
   do {                                                                                     \
-    static int64_t tread_ros_double_last = std::numeric_limits<int64_t>::min();            \
+    static int64_t tread_ros_double_last = 0;                                              \
     if (::rclcpp::double_detail::throttleDue(tread_ros_double_last, (clock), (period_ms))) \
       ::rclcpp::double_detail::log(level, (logger), __VA_ARGS__);                          \
   } while (0)
