@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "tread/io/JsonWriter.hpp"
+#include "tread/runtime/DatasetReplay.hpp"
 
 namespace tread::app {
 
@@ -72,6 +73,14 @@ std::unique_ptr<ScanPipeline> makePipeline(const LoadedInputs& inputs) {
   }
   p->setProblemCallback(printProblem);
   return p;
+}
+
+void warnFramesWithoutPoints(const DatasetReplay& replay) {
+  if (const int64_t n = replay.framesWithoutPoints(); n > 0)
+    std::cerr << "warning: " << replay.dataset().dir() << ": " << n << " of "
+              << replay.dataset().frames().size()
+              << " frames put no point on the scan lines (an empty file, or every point out of range): read "
+                 "as scans without returns\n";
 }
 
 void printProblem(const PipelineProblem& problem) {

@@ -20,6 +20,7 @@
 #include "tread/runtime/ScanPipeline.hpp"
 
 namespace tread {
+class DatasetReplay;
 class JsonWriter;
 }  // namespace tread
 
@@ -64,6 +65,9 @@ Expected<LoadedInputs> loadInputs(const PipelineInputs& in, const std::string& c
 
 /// A pipeline on the loaded sensor with the calibration applied and problems printed as warnings on stderr.
 std::unique_ptr<ScanPipeline> makePipeline(const LoadedInputs& inputs);
+
+/// Prints one "warning:" line on stderr when frames of a dataset replay put no point on any scan line.
+void warnFramesWithoutPoints(const DatasetReplay& replay);
 
 /// Prints a pipeline problem as one "warning:" line on stderr.
 void printProblem(const PipelineProblem& problem);

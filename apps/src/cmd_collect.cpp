@@ -287,6 +287,7 @@ class CollectCommand : public Command {
         false);
     progress.finish();
     if (!s) return s;
+    warnFramesWithoutPoints(**replay);
     const CorridorCollectorStats& st = collector.stats();
     set.samples = collector.takeSamples();
     sum = {.scans = st.lines,

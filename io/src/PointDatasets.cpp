@@ -19,22 +19,14 @@ Expected<std::string> readSized(const std::string& path, size_t record, const ch
   return bytes;
 }
 
-/// A point file of no bytes holds no frame: a spinning lidar returns points every turn, so it is a copy that
-/// stopped short (or a placeholder), and scoring it would silently drop that frame's labels.
-Status checkHasPoints(const std::string& path, size_t points) {
-  if (points == 0) return Status::badInput(path + ": 0 bytes, no points (a truncated or placeholder file)");
-  return Status::ok();
-}
-
 }  // namespace
 
 Expected<DatasetFrame> readKittiScan(const std::string& path) {
   auto bytes = readSized(path, 16, "points");
   if (!bytes) return bytes.status();
-  const size_t n = bytes->size() / 16;
-  if (Status s = checkHasPoints(path, n); !s) return s;
   DatasetFrame f;
   f.path = path;
+  const size_t n = bytes->size() / 16;
   f.points.resize(n);
   for (size_t i = 0; i < n; ++i) {
     float v[4];
@@ -89,10 +81,9 @@ Expected<PointProbabilities> readPointProbabilities(const std::string& path, siz
 Expected<DatasetFrame> readCasiaFrame(const std::string& path) {
   auto bytes = readSized(path, 20, "points");
   if (!bytes) return bytes.status();
-  const size_t n = bytes->size() / 20;
-  if (Status s = checkHasPoints(path, n); !s) return s;
   DatasetFrame f;
   f.path = path;
+  const size_t n = bytes->size() / 20;
   f.points.resize(n);
   for (size_t i = 0; i < n; ++i) {
     float v[5];

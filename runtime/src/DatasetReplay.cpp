@@ -1,5 +1,7 @@
 #include "tread/runtime/DatasetReplay.hpp"
 
+#include <algorithm>
+
 namespace tread {
 
 Expected<std::unique_ptr<DatasetReplay>> DatasetReplay::open(const std::string& dir, const std::string& kind,
@@ -18,9 +20,13 @@ Expected<std::unique_ptr<DatasetReplay>> DatasetReplay::open(const std::string& 
 Status DatasetReplay::run(const LineCallback& on_line, bool with_labels) {
   ScanResult result;
   const auto total = static_cast<int64_t>(dataset_.frames().size());
+  frames_without_points_ = 0;
   for (size_t k = 0; k < dataset_.frames().size(); ++k) {
     auto lines = dataset_.read(k, with_labels);
     if (!lines) return lines.status();
+    frames_without_points_ += std::none_of(lines->begin(), lines->end(), [](const DatasetScanLine& l) {
+      return std::find(l.valid.begin(), l.valid.end(), uint8_t{1}) != l.valid.end();
+    });
     for (const DatasetScanLine& line : *lines) {
       if (line.ring < 0 || line.ring >= static_cast<int>(pipelines_.size())) continue;
       ScanPipeline& p = *pipelines_[static_cast<size_t>(line.ring)];

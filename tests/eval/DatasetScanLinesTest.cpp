@@ -535,28 +535,6 @@ TEST(DatasetScanLines, BadFrameNamesAndFilesAreBadInputNamingTheFile) {
   EXPECT_NE(ds.status().message().find("3000.bin"), std::string::npos) << ds.status().message();
 }
 
-TEST(DatasetScanLines, EmptyFrameFilesAreBadInputNamingTheFile) {
-  // A 0-byte frame is a copy that stopped short: read as "no points", its labels would go unscored unseen.
-  test::TempDir tmp;
-  fs::create_directories(tmp / "frames");
-  std::ofstream(tmp / "frames" / "1000.bin") << "";
-  auto casia = DatasetScanLines::open(tmp.path().string(), "casia");
-  ASSERT_TRUE(casia) << casia.status().message();
-  auto lines = casia->read(0, false);
-  ASSERT_FALSE(lines);
-  EXPECT_EQ(lines.status().code(), StatusCode::BadInput);
-  EXPECT_NE(lines.status().message().find("1000.bin"), std::string::npos) << lines.status().message();
-  EXPECT_NE(lines.status().message().find("0 bytes"), std::string::npos) << lines.status().message();
-
-  fs::create_directories(tmp / "velodyne");
-  std::ofstream(tmp / "velodyne" / "000000.bin") << "";
-  auto kitti = DatasetScanLines::open(tmp.path().string(), "semantickitti");
-  ASSERT_TRUE(kitti) << kitti.status().message();
-  lines = kitti->read(0, false);
-  ASSERT_FALSE(lines);
-  EXPECT_NE(lines.status().message().find("000000.bin"), std::string::npos) << lines.status().message();
-}
-
 TEST(DatasetScanLines, KittiTimesMustHoldOneNumberPerScan) {
   test::TempDir tmp;
   fs::create_directories(tmp / "velodyne");

@@ -27,7 +27,7 @@ struct DatasetFrame {
 };
 
 /// Reads a KITTI velodyne `.bin` (float32 x, y, z, remission). @return BadInput if the size is not a whole
-/// number of points, or is 0.
+/// number of points.
 Expected<DatasetFrame> readKittiScan(const std::string& bin_path);
 /// Adds SemanticKITTI labels (uint32 per point; the lower 16 bits are the class id, stored in labels).
 /// @return BadInput naming the file if the count differs from the frame's points.
@@ -46,8 +46,8 @@ struct PointProbabilities {
 /// of values per point, or a value outside [0, 1] (naming the point).
 Expected<PointProbabilities> readPointProbabilities(const std::string& path, size_t points);
 
-/// Reads a CASIA frame (float32 x, y, z, intensity, ring). @return BadInput on a partial point, an empty file
-/// or a ring outside 0..15.
+/// Reads a CASIA frame (float32 x, y, z, intensity, ring). @return BadInput on a partial point or a ring
+/// outside 0..15.
 Expected<DatasetFrame> readCasiaFrame(const std::string& bin_path);
 /// Adds CASIA labels (int8: -1 unlabelled, 0 road, 1 curb, 2 noise). @return BadInput on a count mismatch.
 Status readCasiaLabels(const std::string& label_path, DatasetFrame& frame);

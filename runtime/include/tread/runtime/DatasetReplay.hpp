@@ -37,6 +37,10 @@ class DatasetReplay {
   [[nodiscard]] Status run(const LineCallback& on_line, bool with_labels);
 
   const DatasetScanLines& dataset() const { return dataset_; }
+  /// Frames of the last run() that put no point on any scan line (a 0-byte file, or every point out of
+  /// range): replayed as scans without returns, like an empty LaserScan, and counted here so that a command
+  /// can say so.
+  int64_t framesWithoutPoints() const { return frames_without_points_; }
   /// The bin table of every ring's pipeline (the dataset grid at the given mount).
   const SensorModel& sensor() const { return pipelines_.front()->sensor(); }
 
@@ -46,6 +50,7 @@ class DatasetReplay {
   DatasetScanLines dataset_;
   std::vector<std::unique_ptr<ScanPipeline>> pipelines_;  ///< one per ring
   ProgressCallback progress_cb_;
+  int64_t frames_without_points_ = 0;
 };
 
 }  // namespace tread

@@ -1,0 +1,56 @@
+// DatasetReplay: every frame of a dataset folder through one pipeline per ring; a frame without points is a
+// scan without returns, replayed and counted.
+#include "tread/runtime/DatasetReplay.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "TestData.hpp"
+
+namespace tread {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A CASIA frame of `n` points on ring `ring`, 8 m ahead and spread over +-20 deg (float32 x, y, z,
+/// intensity, ring).
+void writeReplayCasiaFrame(const fs::path& file, int n, int ring) {
+  std::ofstream bin(file, std::ios::binary);
+  for (int i = 0; i < n; ++i) {
+    const float az = -0.35f + 0.7f * static_cast<float>(i) / static_cast<float>(n);
+    const float rec[5] = {8.0f * std::cos(az), 8.0f * std::sin(az), -1.8f, 10.0f, static_cast<float>(ring)};
+    bin.write(reinterpret_cast<const char*>(rec), sizeof rec);
+  }
+}
+
+TEST(DatasetReplay, AFrameWithoutPointsIsAScanWithoutReturnsAndIsCounted) {
+  test::TempDir tmp;
+  fs::create_directories(tmp / "frames");
+  writeReplayCasiaFrame(tmp / "frames" / "1000.bin", 200, 3);
+  std::ofstream(tmp / "frames" / "2000.bin") << "";  // a copy that stopped short
+  writeReplayCasiaFrame(tmp / "frames" / "3000.bin", 200, 3);
+  MountPose mount;
+  mount.z = 1.8;
+  auto replay = DatasetReplay::open(tmp.path().string(), "casia", mount, ScanPipelineConfig{});
+  ASSERT_TRUE(replay) << replay.status().message();
+  int64_t lines = 0, with_points = 0;
+  const Status s = (*replay)->run(
+      [&](const ScanResult&, const DatasetScanLine& line) {
+        ++lines;
+        with_points += std::count(line.valid.begin(), line.valid.end(), uint8_t{1}) > 0;
+        return Status::ok();
+      },
+      false);
+  ASSERT_TRUE(s) << s.message();
+  EXPECT_EQ((*replay)->framesWithoutPoints(), 1);
+  EXPECT_EQ(with_points, 2) << "ring 3 of the two frames with points";
+  EXPECT_GT(lines, with_points) << "the empty frame's lines are replayed too";
+}
+
+}  // namespace
+}  // namespace tread
