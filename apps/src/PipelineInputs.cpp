@@ -17,7 +17,9 @@ CLI::Option* PipelineInputs::addOptions(CLI::App& sub, const InputOptions& which
       sub.add_option("--robot", robot, "Robot description YAML (footprint, limits, its sensor and mount)");
   if (which.robot_required) robot_opt->required();
   sub.add_option("--sensor", sensor,
-                 "Sensor description YAML (default: the one sensor --robot lists, at the robot's mount)");
+                 std::string("Sensor description YAML (default: the one sensor --robot lists, at the robot's "
+                             "mount)") +
+                     (which.robot_required ? "" : "; this or --robot is required"));
   if (which.calibration)
     sub.add_option("--calib", calib, "CALIB.yaml from `tread calibrate` (mount and per-beam range bias)");
   if (which.features_config)

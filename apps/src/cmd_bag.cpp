@@ -209,7 +209,9 @@ class BagCommand : public Command {
     convert_->add_option("OUT", out_, "output bag folder (must not exist)")->required();
     convert_->add_option("--storage", storage_, "db3 or mcap (default: the other storage)")
         ->check(CLI::IsMember({"db3", "sqlite3", "mcap"}));
-    convert_->add_option("--compression", compression_, "MCAP chunk compression: none, lz4, zstd")
+    convert_
+        ->add_option("--compression", compression_,
+                     "MCAP chunk compression: none, lz4, zstd (default zstd; refused for a db3 output)")
         ->check(CLI::IsMember({"none", "lz4", "zstd"}));
   }
   int run(CLI::App&) override {

@@ -92,7 +92,7 @@ class BoundariesCommand : public Command {
  public:
   std::string name() const override { return "boundaries"; }
   std::string description() const override {
-    return "List, show or remove the boundaries of a boundary store";
+    return "List, show or remove the boundaries of a boundary store, or pick the one that fits a drive";
   }
   void setup(CLI::App& sub) override {
     sub.require_subcommand(1);

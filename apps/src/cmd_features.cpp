@@ -66,8 +66,11 @@ class FeaturesCommand : public Command {
            "h (local step), c (single-scan score)";
   }
   void setup(CLI::App& sub) override {
-    in_.addOptions(sub);
-    sub.add_option("--out", out_, "features beam table (kind features)");
+    // Not ->required(): the fit-gp subcommand has options of its own, and CLI11 would require these there.
+    InputOptions which;
+    which.bag_alternatives = "fit-gp";
+    in_.addOptions(sub, which);
+    sub.add_option("--out", out_, "features beam table (kind features; required unless fit-gp)");
     sub.add_option("--csv", csv_, "also write the table as CSV");
     sub.add_flag("--exact", exact_, "use the exact GP reference instead of the fast path (slow)");
     sub.add_flag("--json", json_, "print a JSON summary on stdout");

@@ -85,6 +85,19 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    // CLI11 says "A subcommand is required" for `tread bogus`: name the word it did not know instead.
+    if (argc > 1 && argv[1][0] != '-' && std::none_of(commands.begin(), commands.end(), [&](const auto& c) {
+          return c.first->name() == argv[1];
+        })) {
+      std::string known;
+      for (const auto& c : commands) {
+        if (!known.empty()) known += ", ";
+        known += c.first->name();
+      }
+      std::cerr << "tread: unknown command '" << argv[1] << "' (commands: " << known
+                << "; see tread --help)\n";
+      return kExitBadInput;
+    }
     std::cerr << "tread: " << e.what() << "\n";
     return kExitBadInput;
   }

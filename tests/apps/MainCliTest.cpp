@@ -31,5 +31,17 @@ TEST(MainCli, TheHelpListsEveryCommandInTheOrderOfAUsersWork) {
   EXPECT_EQ(lines, static_cast<int>(order.size())) << r.out;
 }
 
+TEST(MainCli, AnUnknownCommandIsOneLineNamingIt) {
+  auto r = test::runTread("bogus --bag x");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown command 'bogus'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("classify"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+  // A known command's own parse error is CLI11's message, as before.
+  r = test::runTread("classify --no-such-option");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.find("unknown command"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace tread
