@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -146,6 +147,7 @@ Expected<FloorCalibrationReport> FloorCalibrator::calibrateAtTableAngles(
   const double ht = fit->dtilt_dh * sensor_.mountHeightSigma();
   rep.pitch_sigma_with_height = std::sqrt(fit->pitch_sigma * fit->pitch_sigma + ht * ht);
   warnIfNotFlat(bins, rep);
+  warnIfFarFromNominalTilt(rep);
   return rep;
 }
 
@@ -384,6 +386,26 @@ void FloorCalibrator::warnIfNotFlat(const FloorBins& bins, FloorCalibrationRepor
   w << rejected << " of " << bins.candidates << " floor beams rejected as not floor (bins "
     << binList(rep.rejected) << "; " << rep.rejected_by_spread
     << " for range spread): is the floor flat and clear?";
+  rep.warnings.push_back(w.str());
+}
+
+// The floor fixes h / sin(tilt) (doc/calibration.md, "What a flat floor can tell"): with h held, a sensor
+// that reads long by a common offset fits as a shallower tilt. A tilt far from the nominal one may be either,
+// so say which offset it equals, at the floor straight ahead, L = h / sin(tilt).
+void FloorCalibrator::warnIfFarFromNominalTilt(FloorCalibrationReport& rep) const {
+  const MountPose& fitted = rep.calibration.mount;
+  const MountPose& nominal = sensor_.mount();
+  if (!(std::abs(fitted.pitch - nominal.pitch) > options_.nominal_tilt_warning)) return;
+  const double l_fitted = fitted.z / std::sin(fitted.pitch), l_nominal = fitted.z / std::sin(nominal.pitch);
+  std::ostringstream w;
+  w << std::fixed << std::setprecision(2) << "the fitted tilt " << degrees(fitted.pitch) << " deg is "
+    << degrees(std::abs(fitted.pitch - nominal.pitch)) << " deg from the nominal " << degrees(nominal.pitch)
+    << " deg. A flat floor cannot tell that from a common range offset of " << std::setprecision(1)
+    << 1e3 * (l_fitted - l_nominal) << " mm (h / sin(tilt) " << std::setprecision(4) << l_fitted
+    << " m against " << l_nominal
+    << " m): the floor comes out flat either way and heights above it differ by " << std::setprecision(1)
+    << 100.0 * std::abs(1.0 - l_nominal / l_fitted)
+    << " %, but check the mount before taking this tilt for the physical one";
   rep.warnings.push_back(w.str());
 }
 

@@ -1,8 +1,10 @@
 #include "tread/calib/FloorCalibrator.hpp"
 
 #include <cmath>
+#include <iomanip>
 #include <iostream>
 #include <numbers>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -280,6 +282,35 @@ TEST(FloorCalibrator, ReportsAStepUnderPartOfTheFieldOfView) {
   EXPECT_LE(calibrated_on_step, on_step / 8);
   ASSERT_EQ(rep->warnings.size(), 1u);
   EXPECT_NE(rep->warnings[0].find("is the floor flat and clear?"), std::string::npos) << rep->warnings[0];
+}
+
+TEST(FloorCalibrator, ATiltFarFromTheNominalIsSaidWithTheRangeOffsetItEquals) {
+  // A URG-04LX at 70 deg that reads 1.5 cm long everywhere, mounted exactly at its nominal tilt: with the
+  // height held the floor fits a shallower tilt (it fixes h / sin(tilt) only; at 70 deg a millimetre of range
+  // is a quarter of a degree), and the warning names the offset that equals.
+  constexpr double kSteep = 70.0 * std::numbers::pi / 180.0;
+  const SensorModel truth = withMount("urg04lx", 0.6, kSteep, 0.0);
+  const std::vector<double> offset(static_cast<size_t>(truth.beamCount()), 0.015);
+  FlatFloorWorld world(truth, offset, truth.rangeNoiseSigma(), 3);
+  auto rep = FloorCalibrator(truth).calibrate(world.staticScans(300));
+  ASSERT_TRUE(rep) << rep.status().message();
+  const double shift = kSteep - rep->calibration.mount.pitch;
+  EXPECT_GT(shift, 2.0 * std::numbers::pi / 180.0);
+  const double equivalent = 0.6 / std::sin(rep->calibration.mount.pitch) - 0.6 / std::sin(kSteep);
+  EXPECT_GT(equivalent, 0.010);
+  EXPECT_LE(equivalent, 0.0155);
+  ASSERT_FALSE(rep->warnings.empty());
+  const std::string& w = rep->warnings.back();
+  std::ostringstream mm;
+  mm << std::fixed << std::setprecision(1) << 1e3 * equivalent << " mm";
+  EXPECT_NE(w.find("common range offset of " + mm.str()), std::string::npos) << w;
+  EXPECT_NE(w.find("from the nominal 70.00 deg"), std::string::npos) << w;
+  // No common offset: the tilt stays at the nominal one and nothing is said of it.
+  FlatFloorWorld plain(truth, std::vector<double>(offset.size(), 0.0), truth.rangeNoiseSigma(), 3);
+  rep = FloorCalibrator(truth).calibrate(plain.staticScans(300));
+  ASSERT_TRUE(rep) << rep.status().message();
+  for (const std::string& line : rep->warnings)
+    EXPECT_EQ(line.find("fitted tilt"), std::string::npos) << line;
 }
 
 TEST(FloorCalibrator, OwnsItsSensorModel) {

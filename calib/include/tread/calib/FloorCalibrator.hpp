@@ -35,6 +35,9 @@ struct FloorCalibrationOptions {
   double max_rejected_fraction = 0.1;  ///< more rejected floor beams than this share gives a flatness warning
   double refuse_rejected_fraction =
       0.5;  ///< more than this share rejected: refuse (floor or nominal mount wrong)
+  /// A fitted tilt this far from the nominal one [rad] (1 deg) is said in a warning, with the common range
+  /// offset it is equivalent to: a flat floor cannot tell the two apart.
+  double nominal_tilt_warning = 0.017453292519943295;
 };
 
 /// Everything the calibration found, beyond what CALIB.yaml stores.
@@ -96,6 +99,7 @@ class FloorCalibrator {
   void storeBiasesAndResiduals(const FloorBins& bins, const BeamBiasFilter& filter, const MountPose& mount,
                                FloorCalibrationReport& rep) const;
   void warnIfNotFlat(const FloorBins& bins, FloorCalibrationReport& rep) const;
+  void warnIfFarFromNominalTilt(FloorCalibrationReport& rep) const;
 
   SensorModel sensor_;
   MountFitter fitter_;  ///< on sensor_'s beam table
