@@ -396,6 +396,8 @@ void FloorCalibrator::warnIfFarFromNominalTilt(FloorCalibrationReport& rep) cons
   const MountPose& fitted = rep.calibration.mount;
   const MountPose& nominal = sensor_.mount();
   if (!(std::abs(fitted.pitch - nominal.pitch) > options_.nominal_tilt_warning)) return;
+  // A mount that barely tilts down by pitch (a roll-tilted one) puts the floor far out: no offset to name.
+  if (std::abs(std::sin(fitted.pitch)) < 0.1 || std::abs(std::sin(nominal.pitch)) < 0.1) return;
   const double l_fitted = fitted.z / std::sin(fitted.pitch), l_nominal = fitted.z / std::sin(nominal.pitch);
   std::ostringstream w;
   w << std::fixed << std::setprecision(2) << "the fitted tilt " << degrees(fitted.pitch) << " deg is "

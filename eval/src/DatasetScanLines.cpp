@@ -137,6 +137,7 @@ Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const 
     const fs::path times_file = root / "times.txt";
     std::error_code tec;
     d.nominal_times_ = !fs::exists(times_file, tec);
+    if (tec) return Status::badInput(times_file.string() + ": cannot be examined (" + tec.message() + ")");
     std::vector<double> times;
     if (!d.nominal_times_) {
       auto read = readKittiTimes(times_file);

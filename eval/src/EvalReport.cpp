@@ -133,7 +133,7 @@ std::string EvalReport::text() const {
     t.row("labelled frames scored", each([](const EvalResult& r) { return std::to_string(r.frames); }));
   t.row(scans_are + " scored", each([](const EvalResult& r) { return std::to_string(r.scans); }));
   if (truth_->dataset)
-    t.row("unlabelled scans (not scored)",
+    t.row("unlabelled " + scans_are + " (not scored)",
           each([](const EvalResult& r) { return std::to_string(r.unlabelled_scans); }));
   t.row("beams scored", each([](const EvalResult& r) { return std::to_string(r.pooled.scored()); }));
   t.row(truth_->dataset ? "beams ignored (unlabelled)" : "beams ignored (no return)",

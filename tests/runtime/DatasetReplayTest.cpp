@@ -49,7 +49,7 @@ TEST(DatasetReplay, AFrameWithoutPointsIsAScanWithoutReturnsAndIsCounted) {
   ASSERT_TRUE(s) << s.message();
   EXPECT_EQ((*replay)->framesWithoutPoints(), 1);
   EXPECT_EQ(with_points, 2) << "ring 3 of the two frames with points";
-  EXPECT_GT(lines, with_points) << "the empty frame's lines are replayed too";
+  EXPECT_EQ(lines, 3 * 7) << "every frame's 7 scan lines are replayed, the empty frame's too";
 }
 
 }  // namespace

@@ -183,15 +183,55 @@ TEST(TreadNode, FastInputsQueueDeeperNoCloudsWithoutACloudSensorAndAnOdometryFra
   EXPECT_EQ(warnings(), before + 1);
 }
 
+TEST(TreadNode, TheFirstScanErrorIsLoggedAtClockZeroAndAConfiguredCloudSensorIsSubscribed) {
+  // Simulated time starts at 0, where rcutils' throttle (and the double's, which copies it) logs nothing for
+  // its first period: the node's own limiter must still say the first error.
+  test::TempDir dir;
+  auto node = std::make_shared<tread_ros::TreadNode>(baselineOptions(dir / "maps"));
+  auto scan = node->test_endpoint<LaserScanSub>("scan");
+  ASSERT_TRUE(scan);
+  auto preset = findSensorPreset("urg04lx");
+  ASSERT_TRUE(preset);
+  sensor_msgs::msg::LaserScan msg;
+  msg.header.stamp.sec = 3;
+  msg.angle_min = static_cast<float>(preset->angle_min);
+  msg.angle_increment = static_cast<float>(preset->angle_increment);
+  msg.angle_max = msg.angle_min + msg.angle_increment * static_cast<float>(preset->beam_count - 1);
+  msg.range_min = 0.02f;
+  msg.range_max = 5.6f;
+  msg.ranges.assign(static_cast<size_t>(preset->beam_count), 1.0f);
+  const auto errors = [] {
+    return std::count_if(
+        rclcpp::double_detail::logLines().begin(), rclcpp::double_detail::logLines().end(),
+        [](const std::string& l) { return l.rfind("ERROR", 0) == 0 && l.find("scan") != std::string::npos; });
+  };
+  const auto before = errors();
+  node->get_clock()->test_set_now(0);
+  scan->test_deliver(msg);
+  scan->test_deliver(msg);  // the same stamp again: refused under the default `stamps.repeated: error`
+  EXPECT_EQ(errors(), before + 1);
+
+  // With a cloud sensor the node subscribes to the clouds (without one it does not, above).
+  rclcpp::NodeOptions options = baselineOptions(dir / "maps");
+  std::vector<rclcpp::Parameter> overrides = options.parameter_overrides();
+  for (rclcpp::Parameter& p : overrides)
+    if (p.get_name() == "robot")
+      p = rclcpp::Parameter("robot", (test::sourceDir() / "data/robots/isr_m1_mixed.yaml").string());
+  overrides.emplace_back("cloud_sensor", "roof_lidar");
+  options.parameter_overrides(overrides);
+  auto mixed = std::make_shared<tread_ros::TreadNode>(options);
+  EXPECT_TRUE(mixed->test_endpoint<rclcpp::Subscription<sensor_msgs::msg::PointCloud2>>("points"));
+}
+
 TEST(LogLimiter, SaysTheFirstLineAtOnceAndCountsWhatItHoldsBack) {
   // rclcpp's throttle macros start at time 0: under simulated time the first error would be dropped.
   tread_ros::LogLimiter limit(std::chrono::hours(1));
   EXPECT_TRUE(limit.due());
-  EXPECT_EQ(limit.suppressedText(), "");
+  EXPECT_EQ(limit.suppressedText("scan errors"), "");
   EXPECT_FALSE(limit.due());
   EXPECT_FALSE(limit.due());
-  EXPECT_EQ(limit.suppressedText(), " (2 more like it since the last)");
-  EXPECT_EQ(limit.suppressedText(), "");
+  EXPECT_EQ(limit.suppressedText("scan errors"), " (2 more scan errors since the last)");
+  EXPECT_EQ(limit.suppressedText("scan errors"), "");
   tread_ros::LogLimiter every(std::chrono::nanoseconds(0));
   EXPECT_TRUE(every.due());
   EXPECT_TRUE(every.due());

@@ -47,7 +47,8 @@ TEST(Terrain3dCommand, TrainClassifyAndEvalOnSemanticKitti) {
   EXPECT_NE(r.out.find("terrain3d-basic"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("terrain3d-adaptive"), std::string::npos) << r.out;
   // Scan 0 as two records of 65,536 points; the other five scans are unlabelled.
-  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(unlabelled scans \(not scored\) +10 )"))) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(unlabelled records of points \(not scored\) +10 )")))
+      << r.out;
   // Frames and records are counted apart: one labelled frame, two records of its points.
   EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(labelled frames scored +1 )"))) << r.out;
   EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(records of points scored +2 )"))) << r.out;

@@ -53,7 +53,8 @@ TreadNode::TreadNode(const rclcpp::NodeOptions& options) : rclcpp::Node("tread",
     if (p.kind != tread::PipelineProblem::Kind::RepeatedStamp)
       RCLCPP_WARN(get_logger(), "%s", p.message.c_str());
     else if (repeated_stamp_log_.due())
-      RCLCPP_WARN(get_logger(), "%s%s", p.message.c_str(), repeated_stamp_log_.suppressedText().c_str());
+      RCLCPP_WARN(get_logger(), "%s%s", p.message.c_str(),
+                  repeated_stamp_log_.suppressedText("repeated stamps").c_str());
   });
   auto session = tread::ClassifierSession::create(*setup_.classifier, session_options);
   if (!session) throw std::runtime_error("grid_rate_hz / odom_frame: " + session.status().message());
@@ -103,7 +104,7 @@ TreadNode::TreadNode(const rclcpp::NodeOptions& options) : rclcpp::Node("tread",
         if (tread::Status s = session_->onScan(laserScanFromRos(*msg), now().nanoseconds()); !s)
           if (scan_error_log_.due())
             RCLCPP_ERROR(get_logger(), "%s: %s%s", scan_sub_->get_topic_name(), s.message().c_str(),
-                         scan_error_log_.suppressedText().c_str());
+                         scan_error_log_.suppressedText("scan errors").c_str());
       });
   imu_sub_ = create_subscription<sensor_msgs::msg::Imu>(
       imu_topic, fast_qos, [this](sensor_msgs::msg::Imu::ConstSharedPtr msg) {

@@ -30,11 +30,15 @@ class LogLimiter {
     return true;
   }
 
-  /// " (N more like it since the last)" for the lines held back since the last due() that returned true,
-  /// "" when none; resets the count.
-  std::string suppressedText() {
+  /// " (N more <what> since the last)" for the lines held back since the last due() that returned true,
+  /// "" when none; resets the count. @param what the kind of line, plural ("scan errors").
+  std::string suppressedText(const std::string& what) {
     if (held_back_ == 0) return "";
-    const std::string text = " (" + std::to_string(held_back_) + " more like it since the last)";
+    std::string text = " (";
+    text += std::to_string(held_back_);
+    text += " more ";
+    text += what;
+    text += " since the last)";
     held_back_ = 0;
     return text;
   }
