@@ -2,7 +2,6 @@
 // (doc/pipeline.md, "Beam angles"): a preset's table is the datasheet's, a driver's may be cropped or offset.
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <set>
 #include <sstream>
@@ -88,14 +87,11 @@ class SensorCommand : public Command {
     auto preset = findSensorPreset(preset_);
     if (!preset) return reportStatus(Status::badInput("--preset: " + preset.status().message()));
     PathCheck paths;
-    paths.input("--bag", bag_, InputKind::FileOrBag).output("--out", out_);
-    if (Status s = paths.check(); !s) return reportStatus(s);
     // The file written is the one the user then edits (the mount): a rerun must not replace it unasked.
-    std::error_code ec;
-    if (!force_ && std::filesystem::exists(std::filesystem::symlink_status(out_, ec)))
-      return reportStatus(Status::badInput("--out " + out_ +
-                                           ": exists (it may hold a measured mount); give --force to "
-                                           "replace it, or a new path"));
+    paths.input("--bag", bag_, InputKind::FileOrBag)
+        .output("--out", out_, force_ ? OutputKind::File : OutputKind::NewFile,
+                "it may hold a measured mount: give --force to replace it, or a new path");
+    if (Status s = paths.check(); !s) return reportStatus(s);
     SensorLogTopics topics;
     topics.scan = topic_;
     auto reader = SensorLogReader::open(bag_, topics);

@@ -43,17 +43,18 @@ struct InputFileId {
 }  // namespace
 
 PathCheck& PathCheck::input(std::string option, std::string path, InputKind kind) {
-  inputs_.push_back({std::move(option), std::move(path), static_cast<int>(kind), false});
+  inputs_.push_back({std::move(option), std::move(path), static_cast<int>(kind), false, ""});
   return *this;
 }
 
 PathCheck& PathCheck::impliedInput(std::string what, std::string path) {
-  inputs_.push_back({std::move(what), std::move(path), static_cast<int>(InputKind::File), true});
+  inputs_.push_back({std::move(what), std::move(path), static_cast<int>(InputKind::File), true, ""});
   return *this;
 }
 
-PathCheck& PathCheck::output(std::string option, std::string path, OutputKind kind) {
-  outputs_.push_back({std::move(option), std::move(path), static_cast<int>(kind), false});
+PathCheck& PathCheck::output(std::string option, std::string path, OutputKind kind, std::string if_exists) {
+  outputs_.push_back(
+      {std::move(option), std::move(path), static_cast<int>(kind), false, std::move(if_exists)});
   return *this;
 }
 
@@ -126,6 +127,12 @@ Status PathCheck::check() const {
           return Status::badInput(name + ": is " + f.path + " inside the input " + f.option + " " + f.input +
                                   " (give a new path)");
         }
+      // Not an input, but there although it is to be made new: refused before any work (StagedFolder would
+      // refuse a folder too, but only once the run is over).
+      if (kind != OutputKind::File)
+        return Status::badInput(name + ": already exists; refusing to overwrite it (" +
+                                (out.if_exists.empty() ? std::string("give a new path") : out.if_exists) +
+                                ")");
     }
     // 3. Not inside an input folder: a bag written into the input bag, a file among its storage files.
     std::error_code ec;

@@ -77,6 +77,22 @@ TEST(PathCheck, RefusesANewBagInsideAnyBagFolder) {
   EXPECT_TRUE(PathCheck().output("--out", (t.tmp / "b2").string(), OutputKind::NewFolder).check().isOk());
 }
 
+TEST(PathCheck, AnOutputThatMustBeNewIsRefusedWhenItExistsWithTheAdviceGiven) {
+  Tree t;
+  const fs::path f = t.tmp / "edited.yaml";
+  test::writeBytes(f, "edited by hand");
+  EXPECT_TRUE(PathCheck().output("--out", f.string(), OutputKind::File).check().isOk());
+  Status s = PathCheck().output("--out", f.string(), OutputKind::NewFile, "give --force").check();
+  EXPECT_EQ(s.code(), StatusCode::BadInput);
+  EXPECT_NE(s.message().find("already exists"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("(give --force)"), std::string::npos) << s.message();
+  // A folder made new, before any work: without advice, a new path is asked for.
+  s = PathCheck().output("--out", t.bag.string(), OutputKind::NewFolder).check();
+  EXPECT_EQ(s.code(), StatusCode::BadInput);
+  EXPECT_NE(s.message().find("(give a new path)"), std::string::npos) << s.message();
+  EXPECT_TRUE(PathCheck().output("--out", (t.tmp / "new.yaml").string(), OutputKind::NewFile).check().isOk());
+}
+
 TEST(PathCheck, RefusesTheSameOutputTwice) {
   Tree t;
   const std::string f = (t.tmp / "f.tbt").string();

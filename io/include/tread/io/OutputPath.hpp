@@ -23,6 +23,7 @@ enum class InputKind {
 /// What an output option names.
 enum class OutputKind {
   File,      ///< a file, written atomically; an existing regular file is replaced
+  NewFile,   ///< a file the user edits afterwards (a sensor description); it must not exist yet
   NewFolder  ///< a folder the command creates (a bag); it must not exist yet
 };
 
@@ -36,8 +37,11 @@ class PathCheck {
   /// Adds a file a command reads without an option of its own (a robot's sensor file): only compared with
   /// the outputs, its own problems are reported by its loader.
   PathCheck& impliedInput(std::string what, std::string path);
-  /// Adds an output. @param option the option's name for messages.
-  PathCheck& output(std::string option, std::string path, OutputKind kind = OutputKind::File);
+  /// Adds an output. @param option the option's name for messages. @param if_exists for a NewFile or
+  ///   NewFolder that exists: what the user can do instead, appended to the message ("give --force to
+  ///   replace it"); empty: "give a new path".
+  PathCheck& output(std::string option, std::string path, OutputKind kind = OutputKind::File,
+                    std::string if_exists = "");
 
   /// @return BadInput (NotFound for an absent input) naming the option and the path: an input that is not
   ///   what its kind says (a FIFO, a device, a folder where a file is expected, a link loop); an output that
@@ -51,6 +55,7 @@ class PathCheck {
     std::string option, path;
     int kind = 0;
     bool implied = false;
+    std::string if_exists;  ///< outputs that must be new: the advice when one exists
   };
   std::vector<Entry> inputs_, outputs_;
 };
