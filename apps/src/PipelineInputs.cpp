@@ -77,12 +77,17 @@ std::unique_ptr<ScanPipeline> makePipeline(const LoadedInputs& inputs) {
   return p;
 }
 
-void warnFramesWithoutPoints(const DatasetReplay& replay) {
+void warnDatasetFaults(const DatasetReplay& replay) {
   if (const int64_t n = replay.framesWithoutPoints(); n > 0)
     std::cerr << "warning: " << replay.dataset().dir() << ": " << n << " of "
               << replay.dataset().frames().size()
               << " frames put no point on the scan lines (an empty file, or every point out of range): read "
                  "as scans without returns\n";
+  if (const int64_t n = replay.pointsWithoutRing(); n > 0)
+    std::cerr << "warning: " << replay.dataset().dir() << ": " << n << " points in "
+              << replay.framesWithFaultyRings() << " of " << replay.dataset().frames().size()
+              << " frames have a ring field that is no ring of the sensor (not a number, or outside 0..15): "
+                 "left off the scan lines (a labelled one is scored as an error)\n";
 }
 
 void printProblem(const PipelineProblem& problem) {

@@ -66,8 +66,9 @@ Expected<LoadedInputs> loadInputs(const PipelineInputs& in, const std::string& c
 /// A pipeline on the loaded sensor with the calibration applied and problems printed as warnings on stderr.
 std::unique_ptr<ScanPipeline> makePipeline(const LoadedInputs& inputs);
 
-/// Prints one "warning:" line on stderr when frames of a dataset replay put no point on any scan line.
-void warnFramesWithoutPoints(const DatasetReplay& replay);
+/// Prints one "warning:" line on stderr when frames of a dataset replay put no point on any scan line, and
+/// one when points had a ring field that is no ring (both counted by the replay, neither fatal).
+void warnDatasetFaults(const DatasetReplay& replay);
 
 /// Prints a pipeline problem as one "warning:" line on stderr.
 void printProblem(const PipelineProblem& problem);

@@ -577,7 +577,7 @@ class ClassifyCommand : public Command {
         false);
     sum.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     progress.finish();
-    if (s) warnFramesWithoutPoints(**replay);
+    if (s) warnDatasetFaults(**replay);
     if (svdd_) {
       for (int64_t n : svdd_->borrowedBeams()) borrowed_beams_ += n;
       borrowed_beams_ += svdd_->noMaterialBeams();

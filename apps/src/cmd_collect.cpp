@@ -287,7 +287,7 @@ class CollectCommand : public Command {
         false);
     progress.finish();
     if (!s) return s;
-    warnFramesWithoutPoints(**replay);
+    warnDatasetFaults(**replay);
     const CorridorCollectorStats& st = collector.stats();
     set.samples = collector.takeSamples();
     sum = {.scans = st.lines,

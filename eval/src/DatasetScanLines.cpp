@@ -179,7 +179,8 @@ Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const 
   return d;
 }
 
-Expected<std::vector<DatasetScanLine>> DatasetScanLines::read(size_t k, bool with_labels) const {
+Expected<std::vector<DatasetScanLine>> DatasetScanLines::read(size_t k, bool with_labels,
+                                                              int64_t* points_without_ring) const {
   const DatasetFrameFile& f = frames_.at(k);
   auto frame = kind_ == "casia" ? readCasiaFrame(f.bin) : readKittiScan(f.bin);
   if (!frame) return frame.status();
@@ -188,6 +189,7 @@ Expected<std::vector<DatasetScanLine>> DatasetScanLines::read(size_t k, bool wit
     if (!s.isOk()) return s;
   }
   if (kind_ == "semantickitti") assignKittiRings(frame->points);
+  if (points_without_ring) *points_without_ring = frame->points_without_ring;
   const int n = grid_.beamCount();
   const float nan = std::numeric_limits<float>::quiet_NaN();
   std::vector<DatasetScanLine> lines(static_cast<size_t>(ring_count_));
@@ -207,9 +209,14 @@ Expected<std::vector<DatasetScanLine>> DatasetScanLines::read(size_t k, bool wit
   };
   for (size_t i = 0; i < frame->points.size(); ++i) {
     const DatasetPoint& p = frame->points[i];
-    if (p.ring < 0 || p.ring >= ring_count_) continue;  // not one of the scan lines
-    auto& l = lines[static_cast<size_t>(p.ring)];
     const int32_t label = labelled ? frame->labels[i] : DatasetScanLine::kNoLabel;
+    // A faulty ring field: the point's line is unknown, but a labelled point is still scored, as an error.
+    if (p.ring < 0) {
+      lose(lines.front(), label);
+      continue;
+    }
+    if (p.ring >= ring_count_) continue;  // not one of the scan lines
+    auto& l = lines[static_cast<size_t>(p.ring)];
     const double range = p.xyz.cast<double>().norm();
     const bool returned = p.xyz.allFinite() && range >= grid_.rangeMin() && range <= grid_.rangeMax();
     const double az = returned ? std::atan2(p.xyz.y(), p.xyz.x()) : 0.0;

@@ -8,6 +8,7 @@
 
 namespace tread {
 namespace {
+constexpr float kCasiaSensorRings = 16.0f;  // a VLP-16: rings 0..15
 
 Expected<std::string> readSized(const std::string& path, size_t record, const char* what) {
   // At most kMaxPointsPerCloud records, checked on the file's size before it is read.
@@ -91,9 +92,11 @@ Expected<DatasetFrame> readCasiaFrame(const std::string& path) {
     f.points[i].xyz = {v[0], v[1], v[2]};
     f.points[i].intensity = v[3];
     // Checked before the conversion: a NaN or huge float converted to int is undefined behaviour.
-    if (!(v[4] >= -0.5f && v[4] < 15.5f))
-      return Status::badInput(path + ": point " + std::to_string(i) + ": ring " + std::to_string(v[4]) +
-                              " outside 0..15");
+    if (!(v[4] >= -0.5f && v[4] < kCasiaSensorRings - 0.5f)) {
+      f.points[i].ring = -1;
+      ++f.points_without_ring;
+      continue;
+    }
     f.points[i].ring = static_cast<int>(v[4] + 0.5f);
   }
   return f;

@@ -1,7 +1,12 @@
 // The runtime issue's four CASIA commands, as it writes them (doc/svdd.md, "Development figures on CASIA"):
 // collect from the unlabelled frames, train, classify WITHOUT --terrain (the store's one boundary of the car
-// decides), eval with every labelled point scored. They will be run on labelled frames nobody here has.
+// decides), eval with every labelled point scored. They will be run on labelled frames nobody here has; a
+// faulty frame inside such a folder must not stop them.
+#include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <regex>
 #include <string>
 
@@ -57,6 +62,57 @@ TEST(CasiaCommands, TheIssuesFourCommandsRunAsWritten) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("(cobbles, road)"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "pred2.tbt"));
+}
+
+/// The labelled points of a CASIA label file that the label map scores (0 road, 1 kerb) among every
+/// `stride`-th point.
+int scoredEvery(const fs::path& label_file, size_t stride) {
+  std::ifstream in(label_file, std::ios::binary);
+  const std::string labels((std::istreambuf_iterator<char>(in)), {});
+  int n = 0;
+  for (size_t i = 0; i < labels.size(); i += stride) n += labels[i] == 0 || labels[i] == 1;
+  return n;
+}
+
+// Faulty frames inside a good folder: a frame file of 0 bytes and a frame whose ring field is garbage for
+// some points are counted in one warning each; the run goes on, and eval scores the faulty labelled points
+// as lost.
+TEST(CasiaCommands, FaultyFramesInsideAGoodFolderAreWarnedOfAndScoredNotFatal) {
+  TREAD_REQUIRE_SHARED_DATA("casia-curb-vlp16");
+  test::TempDir dir;
+  const fs::path casia = test::sharedDataDir() / "casia-curb-vlp16";
+  const fs::path folder = dir / "casia";
+  fs::create_directories(folder / "frames");
+  fs::create_directories(folder / "labels");
+  const std::string stem = "1526096352654186";  // a labelled frame of the shared folder
+  fs::copy_file(casia / "labels" / (stem + ".label"), folder / "labels" / (stem + ".label"));
+  std::ifstream in(casia / "frames" / (stem + ".bin"), std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  constexpr size_t kStride = 50;
+  const float nan = NAN;
+  size_t faulty = 0;
+  for (size_t i = 0; 20 * i + 20 <= bytes.size(); i += kStride, ++faulty)
+    std::memcpy(bytes.data() + 20 * i + 16, &nan, sizeof nan);  // the ring field of every 50th point
+  std::ofstream(folder / "frames" / (stem + ".bin"), std::ios::binary) << bytes;
+  std::ofstream(folder / "frames" / "1526096352754000.bin") << "";  // unlabelled, stopped short
+  const std::string robot = q(test::sourceDir() / "data/robots/casia_vehicle.yaml");
+  auto r = test::runTread("classify --method baseline --casia " + q(folder) + " --robot " + robot +
+                          " --sensor " + q(test::sourceDir() / "baseline/config/casia-vlp16.yaml") +
+                          " --out " + q(dir / "pred.tbt"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find(std::to_string(faulty) + " points in 1 of 2 frames have a ring field"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("1 of 2 frames put no point on the scan lines"), std::string::npos) << r.err;
+  r = test::runTread("eval --pred " + q(dir / "pred.tbt") + " --truth " + q(folder) + " --label-map " +
+                     q(test::sourceDir() / "data/label_maps/casia.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(
+      r.out, m, std::regex(R"(labelled points lost \(errors\) +([0-9]+) trav\. / ([0-9]+) obst\.)")))
+      << r.out;
+  EXPECT_GE(std::stoi(m[1]) + std::stoi(m[2]), scoredEvery(folder / "labels" / (stem + ".label"), kStride))
+      << "every labelled point with a faulty ring is an error";
 }
 
 }  // namespace

@@ -490,6 +490,30 @@ TEST(DatasetScanLines, LabelledPointsThatNoBinCarriesAreKeptAsLostAndFarPointsAr
   for (const auto& line : *lines) EXPECT_TRUE(line.lost_label.empty());
 }
 
+TEST(DatasetScanLines, APointWithAFaultyRingIsOnNoLineAndALabelledOneIsLost) {
+  test::TempDir tmp;
+  writeCasiaFrame(tmp.path(), "1000",
+                  {{5.0f, 0.0f, -0.7f, 2.0f},    // an ordinary point on ring 2
+                   {5.0f, 1.0f, -0.7f, NAN},     // faulty ring, labelled kerb: lost
+                   {5.0f, -1.0f, -0.7f, 40.0f},  // faulty ring, unlabelled: nothing to score
+                   {5.0f, 2.0f, -0.7f, -3.0f}},  // faulty ring, labelled road: lost
+                  {0, 1, -1, 0});
+  auto ds = DatasetScanLines::open(tmp.path().string(), "casia");
+  ASSERT_TRUE(ds) << ds.status().message();
+  int64_t without_ring = -1;
+  auto lines = ds->read(0, true, &without_ring);
+  ASSERT_TRUE(lines) << lines.status().message();
+  checkLineShapes(*ds, *lines);
+  EXPECT_EQ(without_ring, 3);
+  int on_lines = 0;
+  for (const auto& l : *lines) on_lines += validCount(l);
+  EXPECT_EQ(on_lines, 1) << "only the point with a ring is on a scan line";
+  EXPECT_EQ(validCount((*lines)[2]), 1);
+  EXPECT_EQ((*lines)[0].lost_label, (std::vector<int32_t>{1, -1, 0}))
+      << "every label of a point without a line is kept on the first line; eval ignores -1";
+  for (size_t r = 1; r < lines->size(); ++r) EXPECT_TRUE((*lines)[r].lost_label.empty());
+}
+
 TEST(DatasetScanLines, CasiaFramesAreInTheOrderOfTheirStampsNotOfTheirNames) {
   test::TempDir tmp;
   for (const char* stem : {"14", "7", "133", "1000"})

@@ -237,7 +237,7 @@ TEST(PointDatasets, CasiaLabelsSitOnRings0To6) {
   EXPECT_EQ(first[2], 7547);
 }
 
-TEST(PointDatasets, MalformedCasiaFilesAreRefusedNamingTheFile) {
+TEST(PointDatasets, MalformedCasiaFilesAreRefusedNamingTheFileAndAFaultyRingIsCounted) {
   test::TempDir tmp;
   const auto bin = tmp / "1.bin";
   test::writeBytes(bin, floatBytes({1, 0, -0.5f, 10, 0, 2, 0, -0.5f, 20, 15}));
@@ -248,13 +248,16 @@ TEST(PointDatasets, MalformedCasiaFilesAreRefusedNamingTheFile) {
   EXPECT_EQ(f->points[1].ring, 15);
   EXPECT_EQ(f->points[1].intensity, 20.0f);
 
-  for (float ring : {16.0f, -1.0f, NAN, 1e20f}) {
+  // A ring field that is no ring of a VLP-16 is a faulty point, not a refused frame: ring -1, counted.
+  for (float ring : {16.0f, -1.0f, NAN, 1e20f, -INFINITY}) {
     test::writeBytes(bin, floatBytes({1, 0, -0.5f, 10, 3, 2, 0, -0.5f, 20, ring}));
     f = readCasiaFrame(bin.string());
-    ASSERT_FALSE(f) << ring;
-    EXPECT_EQ(f.status().code(), StatusCode::BadInput);
-    EXPECT_NE(f.status().message().find(bin.string()), std::string::npos);
-    EXPECT_NE(f.status().message().find("point 1"), std::string::npos) << f.status().message();
+    ASSERT_TRUE(f) << ring << ": " << f.status().message();
+    ASSERT_EQ(f->points.size(), 2u);
+    EXPECT_EQ(f->points[0].ring, 3);
+    EXPECT_EQ(f->points[1].ring, -1) << ring;
+    EXPECT_EQ(f->points[1].xyz.x(), 2.0f) << "the rest of the point is read";
+    EXPECT_EQ(f->points_without_ring, 1) << ring;
   }
   test::writeBytes(bin, floatBytes({1, 0, -0.5f, 10, 3, 2, 0, -0.5f}));  // a partial point
   f = readCasiaFrame(bin.string());

@@ -1,5 +1,5 @@
 // DatasetReplay: every frame of a dataset folder through one pipeline per ring; a frame without points is a
-// scan without returns, replayed and counted.
+// scan without returns, replayed and counted, and so are points with a faulty ring field.
 #include "tread/runtime/DatasetReplay.hpp"
 
 #include <algorithm>
@@ -19,11 +19,11 @@ namespace fs = std::filesystem;
 
 /// A CASIA frame of `n` points on ring `ring`, 8 m ahead and spread over +-20 deg (float32 x, y, z,
 /// intensity, ring).
-void writeReplayCasiaFrame(const fs::path& file, int n, int ring) {
+void writeReplayCasiaFrame(const fs::path& file, int n, float ring) {
   std::ofstream bin(file, std::ios::binary);
   for (int i = 0; i < n; ++i) {
     const float az = -0.35f + 0.7f * static_cast<float>(i) / static_cast<float>(n);
-    const float rec[5] = {8.0f * std::cos(az), 8.0f * std::sin(az), -1.8f, 10.0f, static_cast<float>(ring)};
+    const float rec[5] = {8.0f * std::cos(az), 8.0f * std::sin(az), -1.8f, 10.0f, ring};
     bin.write(reinterpret_cast<const char*>(rec), sizeof rec);
   }
 }
@@ -31,9 +31,9 @@ void writeReplayCasiaFrame(const fs::path& file, int n, int ring) {
 TEST(DatasetReplay, AFrameWithoutPointsIsAScanWithoutReturnsAndIsCounted) {
   test::TempDir tmp;
   fs::create_directories(tmp / "frames");
-  writeReplayCasiaFrame(tmp / "frames" / "1000.bin", 200, 3);
+  writeReplayCasiaFrame(tmp / "frames" / "1000.bin", 200, 3.0f);
   std::ofstream(tmp / "frames" / "2000.bin") << "";  // a copy that stopped short
-  writeReplayCasiaFrame(tmp / "frames" / "3000.bin", 200, 3);
+  writeReplayCasiaFrame(tmp / "frames" / "3000.bin", 200, 3.0f);
   MountPose mount;
   mount.z = 1.8;
   auto replay = DatasetReplay::open(tmp.path().string(), "casia", mount, ScanPipelineConfig{});
@@ -50,6 +50,31 @@ TEST(DatasetReplay, AFrameWithoutPointsIsAScanWithoutReturnsAndIsCounted) {
   EXPECT_EQ((*replay)->framesWithoutPoints(), 1);
   EXPECT_EQ(with_points, 2) << "ring 3 of the two frames with points";
   EXPECT_EQ(lines, 3 * 7) << "every frame's 7 scan lines are replayed, the empty frame's too";
+  EXPECT_EQ((*replay)->pointsWithoutRing(), 0);
+}
+
+TEST(DatasetReplay, PointsWithAFaultyRingAreLeftOffTheLinesAndCountedWithoutStoppingTheRun) {
+  test::TempDir tmp;
+  fs::create_directories(tmp / "frames");
+  writeReplayCasiaFrame(tmp / "frames" / "1000.bin", 200, 3.0f);
+  writeReplayCasiaFrame(tmp / "frames" / "2000.bin", 50, NAN);  // a frame whose ring fields are garbage
+  writeReplayCasiaFrame(tmp / "frames" / "3000.bin", 200, 3.0f);
+  MountPose mount;
+  mount.z = 1.8;
+  auto replay = DatasetReplay::open(tmp.path().string(), "casia", mount, ScanPipelineConfig{});
+  ASSERT_TRUE(replay) << replay.status().message();
+  int64_t lines = 0;
+  const Status s = (*replay)->run(
+      [&](const ScanResult&, const DatasetScanLine&) {
+        ++lines;
+        return Status::ok();
+      },
+      false);
+  ASSERT_TRUE(s) << s.message();
+  EXPECT_EQ(lines, 3 * 7);
+  EXPECT_EQ((*replay)->pointsWithoutRing(), 50);
+  EXPECT_EQ((*replay)->framesWithFaultyRings(), 1);
+  EXPECT_EQ((*replay)->framesWithoutPoints(), 1) << "the faulty frame put no point on a line";
 }
 
 }  // namespace

@@ -30,7 +30,8 @@ struct DatasetScanLine {
   std::vector<int32_t> label;          ///< dataset class id, or kNoLabel
   /// Labels of this ring's labelled points that no bin carries: the second point in an azimuth bin (the one
   /// farther from the bin centre), or a point without a valid return (not finite, or its range outside the
-  /// grid's [range_min, range_max]). `tread eval` scores them as errors (doc/eval.md).
+  /// grid's [range_min, range_max]); on the first line also those of points with a faulty ring field.
+  /// `tread eval` scores them as errors (doc/eval.md).
   std::vector<int32_t> lost_label;
   static constexpr int32_t kNoLabel = INT32_MIN;
 };
@@ -57,10 +58,14 @@ class DatasetScanLines {
   bool nominalTimes() const { return nominal_times_; }
 
   /// Reads frame k as scan lines. A point whose range lies outside the grid's [range_min, range_max] (a
-  /// corrupt coordinate, a return at the origin) is no return: its bin stays invalid.
+  /// corrupt coordinate, a return at the origin) is no return: its bin stays invalid. A CASIA point whose
+  /// ring field is no ring (readCasiaFrame) is on no line; its label, when it has one, is lost on the first
+  /// line (scored as an error like every lost point).
   /// @param k frame index. @param with_labels also read the label file (when the frame has one).
+  /// @param points_without_ring when given, set to the frame's points whose ring field is no ring.
   /// @return BadInput naming the file for a malformed frame or label file.
-  Expected<std::vector<DatasetScanLine>> read(size_t k, bool with_labels) const;
+  Expected<std::vector<DatasetScanLine>> read(size_t k, bool with_labels,
+                                              int64_t* points_without_ring = nullptr) const;
 
  private:
   std::string dir_, kind_;

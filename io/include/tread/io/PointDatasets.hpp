@@ -16,7 +16,9 @@ namespace tread {
 struct DatasetPoint {
   Eigen::Vector3f xyz;
   float intensity = 0.0f;  ///< remission (KITTI 0..1) or intensity (CASIA 0..~120)
-  int ring = -1;           ///< laser ring when the format carries it (CASIA), else -1
+  /// Laser ring when the format carries it (CASIA), else -1; also -1 for a CASIA point whose ring field is no
+  /// ring of the sensor (not a number, outside 0..15): a faulty point, counted in DatasetFrame.
+  int ring = -1;
 };
 
 /// A frame with optional per-point labels.
@@ -24,6 +26,9 @@ struct DatasetFrame {
   std::string path;
   std::vector<DatasetPoint> points;
   std::vector<int32_t> labels;  ///< one per point when a label file was read, else empty
+  /// CASIA points whose ring field is no ring of the sensor: kept with ring -1 (on no scan line), not a
+  /// refused file, as a faulty beam inside good data is.
+  int64_t points_without_ring = 0;
 };
 
 /// Reads a KITTI velodyne `.bin` (float32 x, y, z, remission). @return BadInput if the size is not a whole
@@ -46,8 +51,9 @@ struct PointProbabilities {
 /// of values per point, or a value outside [0, 1] (naming the point).
 Expected<PointProbabilities> readPointProbabilities(const std::string& path, size_t points);
 
-/// Reads a CASIA frame (float32 x, y, z, intensity, ring). @return BadInput on a partial point or a ring
-/// outside 0..15.
+/// Reads a CASIA frame (float32 x, y, z, intensity, ring). A ring field that is not a number or outside
+/// 0..15 (rounded) gives the point ring -1, counted in points_without_ring. @return BadInput on a partial
+/// point.
 Expected<DatasetFrame> readCasiaFrame(const std::string& bin_path);
 /// Adds CASIA labels (int8: -1 unlabelled, 0 road, 1 curb, 2 noise). @return BadInput on a count mismatch.
 Status readCasiaLabels(const std::string& label_path, DatasetFrame& frame);
