@@ -7,6 +7,7 @@
 #include "BoundaryInputs.hpp"
 #include "Command.hpp"
 #include "PipelineInputs.hpp"
+#include "tread/core/JoinedText.hpp"
 #include "tread/core/NumberText.hpp"
 #include "tread/features/FeatureConfigFile.hpp"
 #include "tread/io/CalibrationFile.hpp"
@@ -287,8 +288,8 @@ class BoundariesCommand : public Command {
       printAcceptanceRow(f.terrain, "single_scan", f.single_scan);
       printAcceptanceRow(f.terrain, "auto", f.total);
     }
-    std::string tied;
-    for (size_t i : pick.within_noise) tied += (tied.empty() ? "" : ", ") + pick.fits[i].terrain;
+    const std::string tied = joinedText(pick.within_noise, ", ",
+                                        [&](size_t i) -> const std::string& { return pick.fits[i].terrain; });
     if (pick.too_short) {
       std::cout << "pick: none: the drive is too short to decide (" << pick.footprint_beams
                 << " footprint beams, fewer than " << params.min_beams << "); drive longer\n";

@@ -12,6 +12,7 @@
 #include "tread/calib/CalibrationPlot.hpp"
 #include "tread/calib/FloorCalibrator.hpp"
 #include "tread/calib/StaticSegmentFinder.hpp"
+#include "tread/core/JoinedText.hpp"
 #include "tread/core/PoseTrack.hpp"
 #include "tread/io/AtomicFile.hpp"
 #include "tread/io/Bag.hpp"
@@ -182,8 +183,7 @@ class CalibrateCommand : public Command {
                   calib.mount.pitch * kRadToDeg, calib.pitch_sigma * kRadToDeg,
                   report->pitch_sigma_with_height * kRadToDeg, calib.mount.roll * kRadToDeg,
                   calib.roll_sigma * kRadToDeg);
-      std::string held;
-      for (const auto& h : calib.held) held += (held.empty() ? "" : ", ") + h;
+      const std::string held = joinedText(calib.held);
       std::printf("  held: %s (height %.4f m from %s)\n", held.c_str(), calib.mount.z,
                   inputs->mount_file.c_str());
       std::printf("  h/sin(tilt) = %.4f m +- %.5f; d tilt/d h = %.3f deg per cm of height error\n",

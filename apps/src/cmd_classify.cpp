@@ -12,6 +12,7 @@
 #include "PipelineInputs.hpp"
 #include "Progress.hpp"
 #include "tread/baseline/CascadeConfigFile.hpp"
+#include "tread/core/JoinedText.hpp"
 #include "tread/core/NumberText.hpp"
 #include "tread/features/FeatureConfigFile.hpp"
 #include "tread/io/CalibrationFile.hpp"
@@ -380,10 +381,8 @@ class ClassifyCommand : public Command {
     if (terrains.empty())
       return Status::badInput(store_ + ": holds no boundary of robot '" + robot + "' and sensor '" + sensor +
                               "' (tread boundaries list shows what it holds)");
-    std::string names;
-    for (const auto& t : terrains) names += (names.empty() ? "" : ", ") + t;
     return Status::badInput(store_ + ": holds " + std::to_string(terrains.size()) + " terrains of " + robot +
-                            "/" + sensor + " (" + names +
+                            "/" + sensor + " (" + joinedText(terrains) +
                             "): say which with --terrain, or give --material-map (tread boundaries pick "
                             "reports which fits a drive)");
   }

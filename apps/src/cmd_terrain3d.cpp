@@ -1,7 +1,7 @@
 // tread terrain3d train | classify | score: the terrain-class map, the terrain-adaptive 3D obstacle detection
-// and the safe / risky / obstacle forest on SemanticKITTI folders (doc/terrain3d.md). `train` fits the terrain
-// forest to the labelled cells of the labelled frames (and, with --levels-out, the level forest to their
-// points' derived levels); `classify` runs registration, the terrain map (with --model), the obstacle
+// and the safe / risky / obstacle forest on SemanticKITTI folders (doc/terrain3d.md). `train` fits the
+// terrain forest to the labelled cells of the labelled frames (and, with --levels-out, the level forest to
+// their points' derived levels); `classify` runs registration, the terrain map (with --model), the obstacle
 // detection and the level forest (with --levels) on every frame and writes per-point predictions that
 // `tread eval` scores (obstacles) and `terrain3d score` scores (levels, the kerb band).
 #include <unistd.h>
@@ -12,6 +12,7 @@
 #include <map>
 
 #include "Command.hpp"
+#include "tread/core/JoinedText.hpp"
 #include "tread/core/Labels.hpp"
 #include "tread/eval/DatasetScanLines.hpp"
 #include "tread/eval/TruthLoader.hpp"
@@ -93,7 +94,8 @@ Eigen::Isometry3f levelledToGrid(const Eigen::Isometry3d& pose) {
 /// Reads a frame and, when it has a label file, its labels, every id checked to be a class of `map`: the
 /// terrain classes and the derived levels would both misread an unknown one. @param classes when given,
 /// receives the points' terrain classes (empty for an unlabelled frame).
-Expected<DatasetFrame> readFrame(const DatasetFrameFile& f, const TerrainLabelMap& map = TerrainLabelMap::semanticKitti(),
+Expected<DatasetFrame> readFrame(const DatasetFrameFile& f,
+                                 const TerrainLabelMap& map = TerrainLabelMap::semanticKitti(),
                                  std::vector<std::optional<TerrainClass>>* classes = nullptr) {
   auto frame = readKittiScan(f.bin);
   if (!frame) return frame.status();
@@ -115,13 +117,14 @@ Expected<PointProbabilities> readSemantic(const std::string& semantic_dir, const
   auto p = readPointProbabilities(path, points);
   if (!p) return p.status();
   if (classes != 0 && p->classes != classes)
-    return Status::badInput(path + ": " + std::to_string(p->classes) + " semantic classes per point, expected " +
-                            std::to_string(classes));
+    return Status::badInput(path + ": " + std::to_string(p->classes) +
+                            " semantic classes per point, expected " + std::to_string(classes));
   classes = p->classes;
   return p;
 }
 
-/// The level features' parameters: the defaults with terrain.yaml's ground planes (as the runtime takes them).
+/// The level features' parameters: the defaults with terrain.yaml's ground planes (as the runtime takes
+/// them).
 TraversabilityParams levelFeatureParams(const TerrainParams& params) {
   TraversabilityParams p;
   p.ground = params.ground;
@@ -129,12 +132,13 @@ TraversabilityParams levelFeatureParams(const TerrainParams& params) {
 }
 
 /// Collects the level forest's training points: every frame of a sequence through the terrain map of
-/// `forest` (as classify runs it), the labelled frames' points with their derived levels (subsampled per frame
-/// to `max_samples`, so that memory stays bounded on long sequences) and, with `semantic_dir`, their camera
-/// class probabilities.
+/// `forest` (as classify runs it), the labelled frames' points with their derived levels (subsampled per
+/// frame to `max_samples`, so that memory stays bounded on long sequences) and, with `semantic_dir`, their
+/// camera class probabilities.
 Status collectLevelSamples(const std::vector<KittiFrame>& seq, const TerrainParams& params,
                            const TerrainLabelMap& label_map, const TerrainForest& forest, size_t max_samples,
-                           const std::string& semantic_dir, int& semantic_classes, TraversabilityTrainingSet& set,
+                           const std::string& semantic_dir, int& semantic_classes,
+                           TraversabilityTrainingSet& set,
                            std::array<int64_t, kTraversabilityLevelCount>& per_level) {
   TerrainMapper mapper(params.class_map, &forest);
   TraversabilityFeatureExtractor extractor(levelFeatureParams(params));
@@ -149,8 +153,8 @@ Status collectLevelSamples(const std::vector<KittiFrame>& seq, const TerrainPara
     if (!levels) return levels.status();
     auto semantic = readSemantic(semantic_dir, f.file, frame->points.size(), semantic_classes);
     if (!semantic) return semantic.status();
-    if (Status s = extractor.compute(frame->points, f.pose, &mapper.map(), semantic->values, semantic->classes,
-                                     features);
+    if (Status s = extractor.compute(frame->points, f.pose, &mapper.map(), semantic->values,
+                                     semantic->classes, features);
         !s)
       return s;
     TraversabilityTrainingSet one;
@@ -191,23 +195,27 @@ class Terrain3dCommand : public Command {
     train_->add_option("--robot", robot_, "--bag: the robot YAML (the 3D lidar's mount, terrain_materials)");
     train_->add_option("--cloud-sensor", cloud_sensor_, "--bag: the robot's sensors entry of the 3D lidar");
     train_->add_option("--cloud-topic", cloud_topic_, "--bag: the PointCloud2 topic")->capture_default_str();
-    train_->add_option("--material-map", material_map_,
-                       "--bag: material polygons in the odometry frame (the format of collect --material-map); "
-                       "each material is the terrain class whose boundary name it is");
+    train_->add_option(
+        "--material-map", material_map_,
+        "--bag: material polygons in the odometry frame (the format of collect --material-map); "
+        "each material is the terrain class whose boundary name it is");
     train_->add_option("--config", config_,
                        "terrain.yaml (default: the built-in terrain/config/terrain.yaml)");
-    train_->add_option("--terrain-labels", terrain_labels_,
-                       "--semantickitti: the terrain-class label map (default: SemanticKITTI's, "
-                       "data/label_maps/semantickitti_terrain.yaml; another data set's ids or dirt need their own)");
+    train_->add_option(
+        "--terrain-labels", terrain_labels_,
+        "--semantickitti: the terrain-class label map (default: SemanticKITTI's, "
+        "data/label_maps/semantickitti_terrain.yaml; another data set's ids or dirt need their own)");
     train_->add_option("--out", out_, "forest model file to write")->required();
     train_->add_option("--levels-out", levels_out_,
                        "also train the safe / risky / obstacle forest on the labelled frames' derived levels "
                        "and write it here");
-    train_->add_option("--semantic", semantic_,
-                       "with --levels-out: folder of per-frame camera class probabilities (<frame>.prob, float32, "
-                       "k per point; doc/terrain3d.md), the level forest's optional channel");
-    train_->add_option("--level-samples", level_samples_,
-                       "training points of the level forest (uniform seeded subsample; default 40000)")
+    train_->add_option(
+        "--semantic", semantic_,
+        "with --levels-out: folder of per-frame camera class probabilities (<frame>.prob, float32, "
+        "k per point; doc/terrain3d.md), the level forest's optional channel");
+    train_
+        ->add_option("--level-samples", level_samples_,
+                     "training points of the level forest (uniform seeded subsample; default 40000)")
         ->check(CLI::Range(100, 100000000));
     classify_ = sub.add_subcommand("classify", "Per-point ground / obstacle and terrain class of every scan");
     classify_->add_option("--semantickitti", dir_, "SemanticKITTI folder")->required();
@@ -221,12 +229,14 @@ class Terrain3dCommand : public Command {
     classify_->add_option("--levels", levels_,
                           "safe / risky / obstacle forest (terrain3d train --levels-out; needs --model): "
                           "adds the `level` column");
-    classify_->add_option("--semantic", semantic_,
-                          "with --levels, for a level forest trained with --semantic: the frames' .prob folder");
+    classify_->add_option(
+        "--semantic", semantic_,
+        "with --levels, for a level forest trained with --semantic: the frames' .prob folder");
     classify_->add_option("--out", out_, "per-point predictions file to write (doc/terrain3d.md)")
         ->required();
     score_ = sub.add_subcommand(
-        "score", "Score the `level` column against the derived safe / risky / obstacle labels, and the kerb band");
+        "score",
+        "Score the `level` column against the derived safe / risky / obstacle labels, and the kerb band");
     score_->add_option("--pred", pred_, "per-point predictions (terrain3d classify)")->required();
     score_->add_option("--semantickitti", dir_, "the SemanticKITTI folder they were made from")->required();
   }
@@ -241,14 +251,17 @@ class Terrain3dCommand : public Command {
     if (train_dirs_.empty() == bags_.empty())
       return reportStatus(Status::badInput("terrain3d train: give --semantickitti folders or --bag bags"));
     if (!bags_.empty() && (robot_.empty() || cloud_sensor_.empty() || material_map_.empty()))
-      return reportStatus(Status::badInput("terrain3d train --bag needs --robot, --cloud-sensor and --material-map"));
+      return reportStatus(
+          Status::badInput("terrain3d train --bag needs --robot, --cloud-sensor and --material-map"));
     if (bags_.empty() && (!robot_.empty() || !cloud_sensor_.empty() || !material_map_.empty() ||
                           train_->count("--cloud-topic") > 0))
-      return reportStatus(Status::badInput(
-          "terrain3d train: --robot, --cloud-sensor, --cloud-topic and --material-map apply with --bag only"));
+      return reportStatus(
+          Status::badInput("terrain3d train: --robot, --cloud-sensor, --cloud-topic and --material-map apply "
+                           "with --bag only"));
     if (!bags_.empty() && !levels_out_.empty())
-      return reportStatus(Status::badInput(
-          "terrain3d train: --levels-out needs --semantickitti (the derived levels come from semantic labels)"));
+      return reportStatus(
+          Status::badInput("terrain3d train: --levels-out needs --semantickitti (the derived levels come "
+                           "from semantic labels)"));
     PathCheck paths;
     for (const auto& d : train_dirs_) paths.input("--semantickitti", d, InputKind::Folder);
     for (const auto& b : bags_) paths.input("--bag", b, InputKind::FileOrBag);
@@ -265,13 +278,15 @@ class Terrain3dCommand : public Command {
           Status::badInput("terrain3d train: --level-samples and --semantic apply with --levels-out only"));
     if (!terrain_labels_.empty()) {
       if (!bags_.empty())
-        return reportStatus(Status::badInput("terrain3d train: --terrain-labels applies with --semantickitti only"));
+        return reportStatus(
+            Status::badInput("terrain3d train: --terrain-labels applies with --semantickitti only"));
       auto map = TerrainLabelMap::load(terrain_labels_);
       if (!map) return reportStatus(map.status());
       // The derived levels read SemanticKITTI's own classes (road, sidewalk, the obstacle classes).
       if (!levels_out_.empty() && map->dataset() != "semantickitti")
-        return reportStatus(Status::badInput(terrain_labels_ + ": dataset '" + map->dataset() +
-                                             "': --levels-out derives its levels from SemanticKITTI's classes"));
+        return reportStatus(
+            Status::badInput(terrain_labels_ + ": dataset '" + map->dataset() +
+                             "': --levels-out derives its levels from SemanticKITTI's classes"));
       loaded_labels_ = std::move(*map);
       label_map_ = &*loaded_labels_;
     }
@@ -285,8 +300,7 @@ class Terrain3dCommand : public Command {
     const size_t frames = ts.frames, cells = ts.cells;
     auto forest = TerrainForest::train(samples, params->forest);
     if (!forest) {
-      std::string inputs;
-      for (const auto& d : bags_.empty() ? train_dirs_ : bags_) inputs += (inputs.empty() ? "" : ", ") + d;
+      std::string inputs = joinedText(bags_.empty() ? train_dirs_ : bags_);
       if (!bags_.empty()) inputs += " (labelled by " + material_map_ + ")";
       return reportStatus(Status(forest.status().code(), inputs + ": " + forest.status().message()));
     }
@@ -313,8 +327,8 @@ class Terrain3dCommand : public Command {
     std::cout << "forest: " << forest->trees() << " trees, deepest " << forest->depth() << ", written to "
               << out_ << "\n";
     if (levels)
-      std::cout << level_summary << "level forest: " << levels->trees() << " trees, deepest " << levels->depth()
-                << ", written to " << levels_out_ << "\n";
+      std::cout << level_summary << "level forest: " << levels->trees() << " trees, deepest "
+                << levels->depth() << ", written to " << levels_out_ << "\n";
     return kExitOk;
   }
 
@@ -360,8 +374,8 @@ class Terrain3dCommand : public Command {
     return Status::ok();
   }
 
-  /// Bags of a mixed-sensor robot: the clouds placed by odometry and the 3D lidar's mount, the points labelled
-  /// by the material map (doc/terrain3d.md, "Training from a bag").
+  /// Bags of a mixed-sensor robot: the clouds placed by odometry and the 3D lidar's mount, the points
+  /// labelled by the material map (doc/terrain3d.md, "Training from a bag").
   Status collectBagSamples(const TerrainParams& params, TrainingSamples& ts) const {
     auto robot = loadRobotDescription(robot_);
     if (!robot) return robot.status();
@@ -410,7 +424,8 @@ class Terrain3dCommand : public Command {
     if (s) fs::rename(forest_tmp, out_, ec);
     if (s && ec) s = Status::ioError(out_ + ": cannot rename the written model into place: " + ec.message());
     if (s && levels) fs::rename(levels_tmp, levels_out_, ec);
-    if (s && ec) s = Status::ioError(levels_out_ + ": cannot rename the written model into place: " + ec.message());
+    if (s && ec)
+      s = Status::ioError(levels_out_ + ": cannot rename the written model into place: " + ec.message());
     if (!s) discard();
     return s;
   }
@@ -425,8 +440,8 @@ class Terrain3dCommand : public Command {
     for (const auto& dir : train_dirs_) {
       auto seq = openSequence(dir, true);
       if (!seq) return seq.status();
-      if (Status s = collectLevelSamples(*seq, params, *label_map_, forest, level_samples_, semantic_, semantic_classes, set,
-                                         per_level);
+      if (Status s = collectLevelSamples(*seq, params, *label_map_, forest, level_samples_, semantic_,
+                                         semantic_classes, set, per_level);
           !s)
         return s;
     }
@@ -434,9 +449,7 @@ class Terrain3dCommand : public Command {
     subsampleTrainingSet(set, level_samples_, 0);
     auto levels = TraversabilityForest::train(set.rows, set.semantic_classes, set.labels, params.forest);
     if (!levels) {
-      std::string dirs;
-      for (const auto& d : train_dirs_) dirs += (dirs.empty() ? "" : ", ") + d;
-      return Status(levels.status().code(), dirs + ": " + levels.status().message());
+      return Status(levels.status().code(), joinedText(train_dirs_) + ": " + levels.status().message());
     }
     summary = "level forest: " + std::to_string(collected) + " labelled points (derived levels: safe " +
               std::to_string(per_level[0]) + ", risky " + std::to_string(per_level[1]) + ", obstacle " +
@@ -457,8 +470,9 @@ class Terrain3dCommand : public Command {
     if (!semantic_.empty() && levels_.empty())
       return reportStatus(Status::badInput("terrain3d classify: --semantic applies with --levels only"));
     if (!levels_.empty() && model_.empty())
-      return reportStatus(Status::badInput(
-          "terrain3d classify: --levels needs --model (the level forest's inputs include the terrain classes)"));
+      return reportStatus(
+          Status::badInput("terrain3d classify: --levels needs --model (the level forest's inputs include "
+                           "the terrain classes)"));
     auto params = loadParams(config_);
     if (!params) return reportStatus(params.status());
     TerrainThresholds thresholds;
@@ -483,7 +497,7 @@ class Terrain3dCommand : public Command {
                                              " semantic probabilities per point: give them with --semantic"));
       if (f->semanticClasses() == 0 && !semantic_.empty())
         return reportStatus(Status::badInput(levels_ + ": the level forest takes no semantic probabilities, "
-                                             "but --semantic was given"));
+                                                       "but --semantic was given"));
       level_forest = std::move(*f);
     }
     auto seq = openSequence(dir_, forest.has_value());
@@ -563,8 +577,7 @@ class Terrain3dCommand : public Command {
                                                                               : PredictedLabel::Unknown);
           rec.columns[1][b] = have ? scores[i] : std::nanf("");
           rec.columns[2][b] = have ? classes[i] : kNoTerrainClass;
-          if (level_forest)
-            rec.columns[3][b] = labelCode(have ? levels[i] : TraversabilityLevel::Unknown);
+          if (level_forest) rec.columns[3][b] = labelCode(have ? levels[i] : TraversabilityLevel::Unknown);
         }
         if (Status s = writer->append(rec); !s) return reportStatus(s);
       }
@@ -586,8 +599,8 @@ class Terrain3dCommand : public Command {
                   << by_class[static_cast<size_t>(c)];
     }
     if (level_forest)
-      std::cout << "; levels: safe " << by_level[0] << ", risky " << by_level[1] << ", obstacle " << by_level[2]
-                << ", unknown " << by_level[3];
+      std::cout << "; levels: safe " << by_level[0] << ", risky " << by_level[1] << ", obstacle "
+                << by_level[2] << ", unknown " << by_level[3];
     std::cout << "\nwritten to " << out_ << "\n";
     return kExitOk;
   }
@@ -622,21 +635,23 @@ class Terrain3dCommand : public Command {
   }
 
   /// Adds one labelled frame: its points' records (stamp + r for r = 0, 1, ...) against its derived levels.
-  Status scoreFrame(const Predictions& pred, const KittiFrame& f, const DatasetFrame& frame, LevelScore& score) {
+  Status scoreFrame(const Predictions& pred, const KittiFrame& f, const DatasetFrame& frame,
+                    LevelScore& score) {
     auto truth = deriveTraversabilityLabels(frame.points, f.pose, frame.labels, {}, f.file.label);
     if (!truth) return truth.status();
     const size_t n = frame.points.size();
     // The frames entry (stamp:points, comma-separated) tells a folder whose scans differ.
     const auto frames = pred.meta.find("frames");
     const std::string entry = std::to_string(f.file.stamp_ns) + ":" + std::to_string(n);
-    if (frames == pred.meta.end() || ("," + frames->second + ",").find("," + entry + ",") == std::string::npos)
-      return Status::badInput(pred_ + ": its frames do not list " + f.file.bin + " with " + std::to_string(n) +
-                              " points: made from another folder?");
+    if (frames == pred.meta.end() ||
+        ("," + frames->second + ",").find("," + entry + ",") == std::string::npos)
+      return Status::badInput(pred_ + ": its frames do not list " + f.file.bin + " with " +
+                              std::to_string(n) + " points: made from another folder?");
     for (size_t r = 0; r * kPointsPerRecord < n; ++r) {
       const int k = pred.find(f.file.stamp_ns + static_cast<int64_t>(r));
       if (k < 0)
-        return Status::badInput(pred_ + ": no predictions for " + f.file.bin + " (record " + std::to_string(r) +
-                                "): made from another folder?");
+        return Status::badInput(pred_ + ": no predictions for " + f.file.bin + " (record " +
+                                std::to_string(r) + "): made from another folder?");
       const PredictionScan& scan = pred.scans[static_cast<size_t>(k)];
       for (size_t b = 0; b < kPointsPerRecord && r * kPointsPerRecord + b < n; ++b) {
         const size_t i = r * kPointsPerRecord + b;

@@ -5,6 +5,7 @@
 #include "BoundaryInputs.hpp"
 #include "Command.hpp"
 #include "OptionChecks.hpp"
+#include "tread/core/JoinedText.hpp"
 #include "tread/io/JsonWriter.hpp"
 #include "tread/io/OutputPath.hpp"
 #include "tread/io/SamplesFile.hpp"
@@ -120,14 +121,10 @@ class TrainCommand : public Command {
     if (!moving_.empty()) cfg->moving_features = moving_;
     if (!single_.empty()) cfg->single_scan_features = single_;
     if (subsample_) cfg->subsample = *subsample_;
-    // A boundary is trained from at least min_samples samples: a smaller subsample (from --subsample or the
-    // config; the defaults are 5000 and 500) would undercut it. Checked once both are known.
-    if (cfg->subsample < cfg->min_samples) {
-      const std::string what = subsample_ ? "--subsample" : config_ + ": subsample";
-      return reportStatus(Status::badInput(what + " " + std::to_string(cfg->subsample) +
-                                           ": below the training config's min_samples (" +
-                                           std::to_string(cfg->min_samples) + ")"));
-    }
+    // Checked before the samples are read, once the subsample (--subsample or the config) and the config's
+    // min_samples are both known; the message says where the subsample came from.
+    if (Status s = checkSubsampleReachesMinimum(*cfg); !s)
+      return reportStatus(Status(s.code(), (subsample_ ? "--" : config_ + ": ") + s.message()));
     if (seed_) cfg->selection.seed = *seed_;
     // A store path that is a file is refused now; the store itself is created only when there is a boundary
     // to publish, so a failed run leaves no empty store behind.
@@ -160,11 +157,7 @@ class TrainCommand : public Command {
 
  private:
   /// The samples file, or the list of them, for messages.
-  std::string samplesName() const {
-    std::string names;
-    for (const std::string& f : samples_) names += (names.empty() ? "" : ", ") + f;
-    return names;
-  }
+  std::string samplesName() const { return joinedText(samples_); }
 
   std::vector<std::string> samples_;
   RobotSensorOptions rs_;

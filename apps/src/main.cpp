@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "Command.hpp"
+#include "tread/core/JoinedText.hpp"
 
 namespace tread::app {
 
@@ -89,11 +90,8 @@ int main(int argc, char** argv) {
     if (argc > 1 && argv[1][0] != '-' && std::none_of(commands.begin(), commands.end(), [&](const auto& c) {
           return c.first->name() == argv[1];
         })) {
-      std::string known;
-      for (const auto& c : commands) {
-        if (!known.empty()) known += ", ";
-        known += c.first->name();
-      }
+      const std::string known =
+          tread::joinedText(commands, ", ", [](const auto& c) { return c.first->name(); });
       std::cerr << "tread: unknown command '" << argv[1] << "' (commands: " << known
                 << "; see tread --help)\n";
       return kExitBadInput;

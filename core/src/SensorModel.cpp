@@ -4,6 +4,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "tread/core/JoinedText.hpp"
+
 namespace tread {
 namespace {
 
@@ -84,12 +86,10 @@ const std::vector<SensorPreset>& sensorPresets() {
 }
 
 Expected<SensorPreset> findSensorPreset(const std::string& name) {
-  std::string known;
-  for (const auto& p : sensorPresets()) {
+  for (const auto& p : sensorPresets())
     if (p.name == name) return p;
-    known += (known.empty() ? "" : ", ") + p.name;
-  }
-  return Status::notFound("unknown sensor preset '" + name + "' (known: " + known + ")");
+  return Status::notFound("unknown sensor preset '" + name +
+                          "' (known: " + joinedText(sensorPresets(), ", ", &SensorPreset::name) + ")");
 }
 
 namespace {

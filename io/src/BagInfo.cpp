@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include "tread/core/JoinedText.hpp"
 #include "tread/io/RosMessages.hpp"
 
 namespace tread {
@@ -65,8 +66,7 @@ Expected<BagInfo> inspectBag(const std::string& path, const std::string& only_to
     if (t.type == ros_types::kLaserScan) scans[t.name];
   }
   if (!only_topic.empty() && info.topics.empty()) {
-    std::string names;
-    for (const auto& t : r.topics()) names += (names.empty() ? "" : ", ") + t.name;
+    const std::string names = joinedText(r.topics(), ", ", &BagTopic::name);
     return Status::badInput(path + ": no topic " + only_topic +
                             " (topics: " + (names.empty() ? "none" : names) + ")");
   }

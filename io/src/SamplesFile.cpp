@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "tread/core/InputFile.hpp"
+#include "tread/core/JoinedText.hpp"
 #include "tread/core/Limits.hpp"
 #include "tread/io/AtomicFile.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
@@ -302,9 +303,7 @@ Expected<SampleSet> mergeSampleSets(std::vector<SampleSet> sets, const std::vect
     }
     set.samples = {};  // release as we go: merged sets can be large
   }
-  std::string from;
-  for (const auto& n : names) from += (from.empty() ? "" : ", ") + n;
-  out.header.meta["merged_from"] = from;
+  out.header.meta["merged_from"] = joinedText(names);
   return out;
 }
 

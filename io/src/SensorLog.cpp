@@ -3,13 +3,15 @@
 
 #include <algorithm>
 
+#include "tread/core/JoinedText.hpp"
+
 namespace tread {
 
 namespace {
 
 std::string topicList(const BagReader& bag) {
-  std::string out;
-  for (const auto& t : bag.topics()) out += (out.empty() ? "" : ", ") + t.name + " (" + t.type + ")";
+  const std::string out =
+      joinedText(bag.topics(), ", ", [](const BagTopic& t) { return t.name + " (" + t.type + ")"; });
   return out.empty() ? "none" : out;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "tread/core/JoinedText.hpp"
 #include "tread/svdd/BoundaryTightness.hpp"
 
 namespace tread {
@@ -14,8 +15,7 @@ Expected<RunBoundaries> loadRunBoundaries(const BoundaryStore& store, const std:
   std::vector<BoundaryKey> stored;
   for (const BoundaryKey& k : store.list())
     if (k.robot == robot && k.sensor == sensor) stored.push_back(k);
-  std::string asked;
-  for (const std::string& m : materials) asked += (asked.empty() ? "" : ", ") + m;
+  const std::string asked = joinedText(materials);
   if (stored.empty())
     return Status::badInput(store.root() + ": holds no boundary for robot '" + robot + "' and sensor '" +
                             sensor + "' (needed for terrain " + asked + "): train one with tread train");

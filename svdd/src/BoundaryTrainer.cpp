@@ -8,6 +8,7 @@
 #include <numeric>
 #include <random>
 
+#include "tread/core/JoinedText.hpp"
 #include "tread/svdd/Boundary.hpp"
 #include "tread/svdd/FeatureScaler.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
@@ -23,12 +24,6 @@ std::string utcNow() {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
-}
-
-std::string joined(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
 }
 
 /// A seeded subset of at most n of `rows`, back in their original (time) order: the CV folds are
@@ -136,8 +131,9 @@ Expected<ModelResult> trainModel(const SampleSet& set, int material, BoundaryKin
   e.box_upper.assign(selection->box.upper.data(), selection->box.upper.data() + selection->box.upper.size());
   e.cv = selection->table;
   out.model = selection->model;
-  out.report = std::string(kind_name) + " model [" + joined(names) + "] on " + std::to_string(rows.size()) +
-               " of " + std::to_string(all.size()) + " samples:\n" + formatCvTable(*selection);
+  out.report = std::string(kind_name) + " model [" + joinedText(names) + "] on " +
+               std::to_string(rows.size()) + " of " + std::to_string(all.size()) + " samples:\n" +
+               formatCvTable(*selection);
   return out;
 }
 
@@ -158,14 +154,21 @@ Status checkFiniteFeatures(const SampleSet& set, int material) {
 
 }  // namespace
 
+Status checkSubsampleReachesMinimum(const BoundaryTrainingConfig& config) {
+  if (config.subsample >= config.min_samples) return Status::ok();
+  return Status::badInput("subsample " + std::to_string(config.subsample) + ": below min_samples (" +
+                          std::to_string(config.min_samples) + ")");
+}
+
 Expected<TrainedBoundary> trainBoundary(const SampleSet& samples,
                                         const std::vector<std::string>& sample_files, const BoundaryKey& key,
                                         const BoundaryTrainingConfig& config) {
+  if (Status s = checkSubsampleReachesMinimum(config); !s) return s;
   const auto& mats = samples.header.materials;
   const auto it = std::find(mats.begin(), mats.end(), key.terrain);
   if (it == mats.end())
     return Status::badInput("no samples of terrain '" + key.terrain +
-                            "' (the samples hold: " + (mats.empty() ? "none" : joined(mats)) + ")");
+                            "' (the samples hold: " + (mats.empty() ? "none" : joinedText(mats)) + ")");
   const int material = static_cast<int>(it - mats.begin());
   if (Status s = checkFiniteFeatures(samples, material); !s) return s;
   TrainedBoundary out;

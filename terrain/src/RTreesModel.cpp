@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/ml.hpp>
 
+#include "tread/core/JoinedText.hpp"
 #include "tread/io/AtomicFile.hpp"
 #include "tread/io/ContentHash.hpp"
 
@@ -62,12 +63,6 @@ cv::Ptr<cv::ml::RTrees> trainRTrees(const cv::Ptr<cv::ml::TrainData>& data, cons
   const bool trained = m->train(data);
   cv::theRNG().state = saved;
   return trained ? m : cv::Ptr<cv::ml::RTrees>();
-}
-
-std::string joined(std::span<const std::string> names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : " ") + n;
-  return s;
 }
 
 }  // namespace
@@ -227,9 +222,9 @@ Expected<RTreesModel> RTreesModel::load(const std::string& path, const std::stri
   if (version != kFormatVersion)
     return bad("forest model format version " + std::to_string(version) + ", this tread reads version " +
                std::to_string(kFormatVersion));
-  if (!expected_features.empty() && joined(h.feature_names) != joined(expected_features))
-    return bad("the model's features are '" + joined(h.feature_names) + "', expected '" +
-               joined(expected_features) + "'");
+  if (!expected_features.empty() && joinedText(h.feature_names, " ") != joinedText(expected_features, " "))
+    return bad("the model's features are '" + joinedText(h.feature_names, " ") + "', expected '" +
+               joinedText(expected_features, " ") + "'");
   if (h.feature_names.empty()) return bad("the header names no features");
   if (h.trees < 1 || h.trees > 1000) return bad("trees must be in 1..1000");
   const std::string payload = s.substr(end + 2);
@@ -264,7 +259,8 @@ Expected<RTreesModel> RTreesModel::load(const std::string& path, const std::stri
       return bad("the trees vote for a class the header does not name");
   }
   if (sum != h.trees)
-    return bad("the model holds " + std::to_string(sum) + " trees, the header says " + std::to_string(h.trees));
+    return bad("the model holds " + std::to_string(sum) + " trees, the header says " +
+               std::to_string(h.trees));
   return forest;
 }
 

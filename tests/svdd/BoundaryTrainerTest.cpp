@@ -196,6 +196,16 @@ TEST(BoundaryTrainer, RefusesTooFewIdenticalOrNaNSamplesAndUnknownTerrainsOrFeat
   auto feature = trainBoundary(test::syntheticSamples(sensor, "isr-m1", 1000, 3), {"s"}, kTrainedKey, bad);
   ASSERT_FALSE(feature);
   EXPECT_NE(feature.status().message().find("colour"), std::string::npos);
+
+  // A subsample below min_samples would train from fewer samples than the minimum, however many there are.
+  BoundaryTrainingConfig small = quickConfig();
+  small.subsample = small.min_samples - 1;
+  auto undercut = trainBoundary(test::syntheticSamples(sensor, "isr-m1", 1000, 3), {"s"}, kTrainedKey, small);
+  ASSERT_FALSE(undercut);
+  EXPECT_EQ(undercut.status().code(), StatusCode::BadInput);
+  EXPECT_EQ(undercut.status().message(), "subsample 299: below min_samples (300)");
+  small.subsample = small.min_samples;
+  EXPECT_TRUE(checkSubsampleReachesMinimum(small));
 }
 
 TEST(BoundaryTrainer, TheShippedTrainingConfigHoldsTheDefaults) {

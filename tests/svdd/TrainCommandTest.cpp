@@ -126,7 +126,7 @@ TEST(TrainCommand, BadInputExitsTwoAndWritesNoBoundary) {
   EXPECT_NE(under.err.find("strict.yaml: subsample 5000: below"), std::string::npos) << under.err;
   const test::RunResult lifted = test::runTread(f.trainArgs() + strict + " --subsample 10000");
   EXPECT_EQ(lifted.exit_code, 2);
-  EXPECT_EQ(lifted.err.find("below the training config"), std::string::npos) << lifted.err;
+  EXPECT_EQ(lifted.err.find("below min_samples"), std::string::npos) << lifted.err;
   EXPECT_NE(lifted.err.find("minimum is 6000"), std::string::npos) << lifted.err;
   test::writeBytes(f.tmp / "file", "x");
   const test::RunResult file_store = test::runTread(

@@ -40,10 +40,16 @@ struct TrainedBoundary {
   }
 };
 
+/// A boundary is trained from at least min_samples samples, so a subsample below it would undercut the
+/// minimum. @return BadInput "subsample N: below min_samples (M)" then, for the caller to prefix with where
+///   the subsample came from.
+[[nodiscard]] Status checkSubsampleReachesMinimum(const BoundaryTrainingConfig& config);
+
 /// Trains both models that have at least config.min_samples samples.
 /// @param sample_files the files the samples came from (for the manifest).
 /// @return BadInput when the terrain has no samples, when neither model reaches the minimum (with the counts
-///   and the minimum), for NaN features, all-identical samples, or an unknown feature name.
+///   and the minimum), for NaN features, all-identical samples, an unknown feature name, or a subsample
+///   below min_samples (checkSubsampleReachesMinimum).
 Expected<TrainedBoundary> trainBoundary(const SampleSet& samples,
                                         const std::vector<std::string>& sample_files, const BoundaryKey& key,
                                         const BoundaryTrainingConfig& config);
