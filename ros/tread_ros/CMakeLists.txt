@@ -17,6 +17,7 @@ find_package(rclcpp REQUIRED)
 find_package(sensor_msgs REQUIRED)
 find_package(nav_msgs REQUIRED)
 find_package(std_srvs REQUIRED)
+find_package(rclcpp_components REQUIRED)
 
 # The tread repository root: two levels up from this package's real folder (a symlinked package resolves to
 # its checkout). Override with -DTREAD_SOURCE_DIR=... to build against another checkout.
@@ -29,14 +30,24 @@ endif()
 # Only the libraries: no GoogleTest suite, no benchmarks; EXCLUDE_FROM_ALL builds just what the node links.
 set(TREAD_BUILD_TESTS OFF CACHE BOOL "tread's tests are built by tread's own build, not here" FORCE)
 set(TREAD_BUILD_BENCH OFF CACHE BOOL "tread's benchmarks are built by tread's own build, not here" FORCE)
+# tread's static libraries go into the component's shared library, so they are compiled position-independent.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_subdirectory("${TREAD_SOURCE_DIR}" tread EXCLUDE_FROM_ALL)
 
-add_executable(tread_node src/tread_node.cpp src/TreadNode.cpp)
-target_include_directories(tread_node PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_options(tread_node PRIVATE -Wall -Wextra -Wno-unused-parameter)
-target_link_libraries(tread_node PRIVATE tread::runtime rclcpp::rclcpp ${sensor_msgs_TARGETS} ${nav_msgs_TARGETS}
-                      ${std_srvs_TARGETS})
+# The node class as a component (a container loads `tread_ros::TreadNode` from this library, doc/ros.md) ...
+add_library(tread_ros_component SHARED src/TreadNode.cpp)
+target_include_directories(tread_ros_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_options(tread_ros_component PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(tread_ros_component PUBLIC tread::runtime rclcpp::rclcpp rclcpp_components::component
+                      ${sensor_msgs_TARGETS} ${nav_msgs_TARGETS} ${std_srvs_TARGETS})
+rclcpp_components_register_nodes(tread_ros_component "tread_ros::TreadNode")
 
+# ... and in a process of its own: tread_node's main reports a start-up error in one line with exit code 2.
+add_executable(tread_node src/tread_node.cpp)
+target_compile_options(tread_node PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(tread_node PRIVATE tread_ros_component)
+
+install(TARGETS tread_ros_component ARCHIVE DESTINATION lib LIBRARY DESTINATION lib RUNTIME DESTINATION bin)
 install(TARGETS tread_node DESTINATION lib/${PROJECT_NAME})
 install(DIRECTORY launch config DESTINATION share/${PROJECT_NAME})
 

@@ -18,6 +18,7 @@
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
+#include <rclcpp_components/register_node_macro.hpp>
 
 #include "RosMessagesFromLog.hpp"
 #include "SessionReplay.hpp"
@@ -181,6 +182,30 @@ TEST(TreadNode, FastInputsQueueDeeperNoCloudsWithoutACloudSensorAndAnOdometryFra
     odom->test_deliver(o);
   }
   EXPECT_EQ(warnings(), before + 1);
+}
+
+TEST(TreadNode, AComponentContainerLoadsItByItsClassNameWithTheContainersOptions) {
+  test::TempDir dir;
+  const auto& registered = rclcpp_components::test_registered_nodes();
+  const auto it = registered.find("tread_ros::TreadNode");
+  ASSERT_NE(it, registered.end()) << "RCLCPP_COMPONENTS_REGISTER_NODE(tread_ros::TreadNode) in TreadNode.cpp";
+  const std::shared_ptr<rclcpp::Node> loaded = it->second(baselineOptions(dir / "maps"));
+  auto* node = dynamic_cast<tread_ros::TreadNode*>(loaded.get());
+  ASSERT_NE(node, nullptr);
+  EXPECT_TRUE(node->test_endpoint<LaserScanSub>("scan"));
+  EXPECT_TRUE(node->test_endpoint<GridPub>("tread/grid"));
+  // A start-up error reaches the container as the exception tread_node's main reports.
+  rclcpp::NodeOptions bad = baselineOptions(dir / "maps");
+  std::vector<rclcpp::Parameter> overrides = bad.parameter_overrides();
+  for (rclcpp::Parameter& p : overrides)
+    if (p.get_name() == "robot") p = {"robot", (dir / "no_such_robot.yaml").string()};
+  bad.parameter_overrides(overrides);
+  try {
+    (void)it->second(bad);
+    ADD_FAILURE() << "a missing robot file must stop the load";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_robot.yaml"), std::string::npos) << e.what();
+  }
 }
 
 TEST(TreadNode, TheFirstScanErrorIsLoggedAtClockZeroAndAConfiguredCloudSensorIsSubscribed) {

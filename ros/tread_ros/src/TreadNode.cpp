@@ -6,6 +6,8 @@
 #include <string>
 #include <system_error>
 
+#include <rclcpp_components/register_node_macro.hpp>
+
 #include "tread_ros/MessageConverter.hpp"
 
 namespace tread_ros {
@@ -184,3 +186,8 @@ TreadNode::~TreadNode() {
 }
 
 }  // namespace tread_ros
+
+// A component as well (rclcpp_components): a container loads it as `tread_ros::TreadNode` with the
+// container's NodeOptions, so that the node can share a process (and intra-process messages) with the
+// lidar driver; `tread_node` is the same class in its own process.
+RCLCPP_COMPONENTS_REGISTER_NODE(tread_ros::TreadNode)
