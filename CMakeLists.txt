@@ -91,6 +91,21 @@ foreach(module io sim calib features baseline eval svdd terrain runtime)
   endif()
 endforeach()
 add_subdirectory(apps)
+
+# `cmake --install build --prefix P`: the program in P/bin, and under P/share/tread the shipped descriptions
+# and configurations at the paths they have in the repository (P/share/tread/data/robots/tetra_ds.yaml,
+# P/share/tread/features/config/features.yaml, ...), so that the files they name relative to themselves are
+# found there too (doc/install.md). The libraries are not installed: a C++ user builds them from this tree
+# (ros/tread_ros does, with add_subdirectory).
+include(GNUInstallDirs)
+install(TARGETS tread RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set(TREAD_INSTALL_SHAREDIR ${CMAKE_INSTALL_DATADIR}/tread)
+install(DIRECTORY data/ DESTINATION ${TREAD_INSTALL_SHAREDIR}/data)
+foreach(module baseline features runtime svdd terrain)
+  install(DIRECTORY ${module}/config/ DESTINATION ${TREAD_INSTALL_SHAREDIR}/${module}/config)
+endforeach()
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY doc/ DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md")
 if(TREAD_FUZZ)
   # Coverage for libFuzzer on the parsers' libraries only: the tests link the same libraries, and the
   # instrumentation's hooks are no-ops outside a fuzzer (the sanitizer runtime defines them weakly).

@@ -11,7 +11,8 @@ target_compile_definitions(tread_test_common PUBLIC
   TREAD_SHARED_DATA_DIR="${TREAD_SHARED_DATA_DIR}"
   TREAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   TREAD_BINARY_DIR="${CMAKE_BINARY_DIR}"
-  TREAD_EXECUTABLE="$<TARGET_FILE:tread>")
+  TREAD_EXECUTABLE="$<TARGET_FILE:tread>"
+  TREAD_CMAKE_COMMAND="${CMAKE_COMMAND}")
 
 set(tread_test_deps_core core)
 set(tread_test_deps_io io)

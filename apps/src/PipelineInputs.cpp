@@ -3,7 +3,9 @@
 #include <filesystem>
 #include <iostream>
 
+#include "tread/core/JoinedText.hpp"
 #include "tread/io/JsonWriter.hpp"
+#include "tread/runtime/BagReplay.hpp"
 #include "tread/runtime/DatasetReplay.hpp"
 
 namespace tread::app {
@@ -88,6 +90,14 @@ void warnDatasetFaults(const DatasetReplay& replay) {
               << replay.framesWithFaultyRings() << " of " << replay.dataset().frames().size()
               << " frames have a ring field that is no ring of the sensor (not a number, or outside 0..15): "
                  "left off the scan lines (a labelled one is scored as an error)\n";
+}
+
+void warnServoTopics(const BagReplay& replay, const std::string& bag) {
+  const std::vector<std::string>& servos = replay.reader().servoTopics();
+  if (servos.empty()) return;
+  std::cerr << "warning: " << bag << ": " << joinedText(servos)
+            << " looks like a servo that moves the lidar; every scan is projected at the description's fixed "
+               "mount, so a nodding scan plane reads as sloping floor (README, \"What it does not do\")\n";
 }
 
 void printProblem(const PipelineProblem& problem) {

@@ -21,6 +21,7 @@
 
 namespace tread {
 class DatasetReplay;
+class BagReplay;
 class JsonWriter;
 }  // namespace tread
 
@@ -69,6 +70,10 @@ std::unique_ptr<ScanPipeline> makePipeline(const LoadedInputs& inputs);
 /// Prints one "warning:" line on stderr when frames of a dataset replay put no point on any scan line, and
 /// one when points had a ring field that is no ring (both counted by the replay, neither fatal).
 void warnDatasetFaults(const DatasetReplay& replay);
+
+/// Prints one "warning:" line on stderr when the bag has a topic of a servo that moves the lidar
+/// (SensorLogReader::servoTopics): every scan is projected at the description's fixed mount.
+void warnServoTopics(const BagReplay& replay, const std::string& bag);
 
 /// Prints a pipeline problem as one "warning:" line on stderr.
 void printProblem(const PipelineProblem& problem);

@@ -206,6 +206,7 @@ class BoundariesCommand : public Command {
     if (!boundaries) return reportStatus(boundaries.status());
     auto replay = BagReplay::open(pick_in_.bag, pick_in_.topics());
     if (!replay) return reportStatus(replay.status());
+    warnServoTopics(**replay, pick_in_.bag);
     auto pipeline = makePipeline(*loaded);
     FootprintCollectorConfig cfg;
     cfg.footprint = loaded->robot->footprint;

@@ -78,6 +78,7 @@ class CalibrateCommand : public Command {
     const SensorModel& sensor = inputs->sensor;
     auto replay = BagReplay::open(in_.bag, in_.topics());
     if (!replay) return reportStatus(replay.status());
+    warnServoTopics(**replay, in_.bag);
     auto pipeline = makePipeline(*inputs);
     std::vector<BinnedScan> scans;
     PoseTrack odom = PoseTrack::unbounded();  // the static-segment finder looks at the whole bag

@@ -23,6 +23,7 @@ Status replayFeatures(const LoadedInputs& inputs, const PipelineInputs& in, cons
                       PipelineStats& stats) {
   auto replay = BagReplay::open(in.bag, in.topics());
   if (!replay) return replay.status();
+  warnServoTopics(**replay, in.bag);
   auto pipeline = makePipeline(inputs);
   Progress progress(label, (*replay)->scanCount());
   (*replay)->onProgress([&](int64_t done, int64_t) { progress.update(done); });

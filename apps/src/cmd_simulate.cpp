@@ -80,6 +80,7 @@ class SimulateCommand : public tread::app::Command {
   bool json_ = false;
 };
 
-const bool simulate_registered = tread::app::registerCommand([] { return std::make_unique<SimulateCommand>(); });
+const bool simulate_registered =
+    tread::app::registerCommand([] { return std::make_unique<SimulateCommand>(); });
 
 }  // namespace

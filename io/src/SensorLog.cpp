@@ -2,6 +2,7 @@
 #include "tread/io/SensorLog.hpp"
 
 #include <algorithm>
+#include <cctype>
 
 #include "tread/core/JoinedText.hpp"
 
@@ -57,8 +58,13 @@ Expected<std::unique_ptr<SensorLogReader>> SensorLogReader::open(const std::stri
     if (Status s = resolve(**bag, bag_path, "point cloud", ros_types::kPointCloud2, false, r->topics_.cloud);
         !s)
       return s;
-  for (const auto& t : (*bag)->topics())
+  for (const auto& t : (*bag)->topics()) {
     if (t.name == r->topics_.scan) r->scan_count_ = t.message_count;
+    std::string lower = t.name;
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    if (lower.find("servo") != std::string::npos) r->servo_topics_.push_back(t.name + " (" + t.type + ")");
+  }
   r->bag_ = std::move(*bag);
   return r;
 }

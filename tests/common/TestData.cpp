@@ -75,6 +75,14 @@ std::filesystem::path treadExecutable() {
   return TREAD_EXECUTABLE;
 }
 
+std::filesystem::path binaryDir() {
+  return TREAD_BINARY_DIR;
+}
+
+std::filesystem::path cmakeCommand() {
+  return TREAD_CMAKE_COMMAND;
+}
+
 TempDir::TempDir() {
   static std::atomic<int> counter{0};
   std::random_device rd;
@@ -97,13 +105,12 @@ std::string slurp(const std::filesystem::path& p) {
 }
 }  // namespace
 
-RunResult runTread(const std::string& args) {
+RunResult runCommand(const std::string& command_line) {
   TempDir tmp;
   const auto out = tmp / "out.txt";
   const auto err = tmp / "err.txt";
   // Appended, not a chain of operator+ from a literal: g++ 12 warns falsely on that (-Wrestrict).
-  std::string cmd = "'";
-  cmd.append(treadExecutable().string()).append("' ").append(args);
+  std::string cmd = command_line;
   cmd.append(" >'").append(out.string()).append("' 2>'").append(err.string()).append("'");
   const int rc = std::system(cmd.c_str());
   RunResult r;
@@ -111,6 +118,10 @@ RunResult runTread(const std::string& args) {
   r.out = slurp(out);
   r.err = slurp(err);
   return r;
+}
+
+RunResult runTread(const std::string& args) {
+  return runCommand(shellQuote(treadExecutable()) + " " + args);
 }
 
 bool runTreadOk(const std::string& args) {

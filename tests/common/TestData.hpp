@@ -18,6 +18,9 @@ bool inCi();
 std::filesystem::path sourceDir();
 /// Path of the built `tread` program.
 std::filesystem::path treadExecutable();
+/// The build folder, and the cmake program that configured it (for `cmake --install`).
+std::filesystem::path binaryDir();
+std::filesystem::path cmakeCommand();
 /// A path single-quoted for the shell command line of runTread().
 std::string shellQuote(const std::filesystem::path& p);
 /// shellQuote() by a short name for command lines (`using test::q;` in a test file).
@@ -54,6 +57,8 @@ struct RunResult {
   std::string out;
   std::string err;
 };
+/// Runs a shell command line (its words shell-quoted by the caller), capturing stdout and stderr.
+RunResult runCommand(const std::string& command_line);
 /// Runs `tread <args>` (args are shell-quoted by the caller), capturing stdout and stderr.
 RunResult runTread(const std::string& args);
 /// Runs `tread <args>` and returns whether it exited 0; any other exit records a non-fatal test failure that

@@ -54,6 +54,7 @@ TEST(SensorLogReaderTest, DetectsImuAndOdometryTopicsAndDecodesInOrder) {
   EXPECT_EQ((*r)->imuTopic(), "/imu/data");
   EXPECT_EQ((*r)->odomTopic(), "/odom");
   EXPECT_EQ((*r)->scanCount(), 3);
+  EXPECT_EQ((*r)->servoTopics(), std::vector<std::string>{"/servo (std_msgs/msg/Int32)"});
   SensorLogEvent ev;
   std::vector<SensorLogEvent::Kind> kinds;
   int64_t last = -1;
@@ -132,6 +133,15 @@ TEST(SensorLogReaderTest, TurboslamBagsDecodeWithTheirImu) {
   EXPECT_EQ(log->scans.size(), 194u);
   EXPECT_EQ(log->imu.size(), 746u);
   EXPECT_TRUE(log->odom.empty());  // the README: no odometry in these bags
+  // The servo that nods the scan plane, named in any case; a bag without one has none.
+  auto servo = SensorLogReader::open(
+      (test::sharedDataDir() / "turboslam-tilted-rplidar/lidar_servoAngle_2.5hz_5hz").string(), {});
+  ASSERT_TRUE(servo) << servo.status().message();
+  EXPECT_EQ((*servo)->servoTopics(), std::vector<std::string>{"/lidar_servo_angle (std_msgs/msg/Int32)"});
+  auto fixed =
+      SensorLogReader::open((test::sharedDataDir() / "turboslam-tilted-rplidar/lidar_scan").string(), {});
+  ASSERT_TRUE(fixed) << fixed.status().message();
+  EXPECT_TRUE((*fixed)->servoTopics().empty());
 }
 
 }  // namespace

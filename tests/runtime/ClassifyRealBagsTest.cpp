@@ -54,17 +54,18 @@ TEST(ClassifyRealBags, EveryTurboslamBagRunsToTheEndWithEveryScan) {
   // Bags whose scan plane never nods toward the floor find no ground segment: their beams stay unknown.
   // The faults as the data's README states them: no NaN, inf only in lidar_scan, and an IMU in two bags whose
   // orientations are all-zero quaternions about two thirds of the time.
+  // Three bags record the servo that nods the scan plane (/lidar_servo_angle, std_msgs/Int32): said once.
   struct RealBag {
     const char* name;
     int scans;
-    bool sees_floor, has_inf, has_imu;
+    bool sees_floor, has_inf, has_imu, has_servo;
   };
-  const RealBag bags[] = {{"lidar_imu_servo_ultrasonic", 194, true, false, true},
-                          {"lidar_scan", 420, true, true, false},
-                          {"lidar_scan_microros", 353, false, false, false},
-                          {"lidar_servoAngle_2.5hz_5hz", 179, true, false, false},
-                          {"lidar_servoAngle_imu_3hz_8hz_8hz", 204, true, false, true}};
-  for (const auto& [name, scans, sees_floor, has_inf, has_imu] : bags) {
+  const RealBag bags[] = {{"lidar_imu_servo_ultrasonic", 194, true, false, true, true},
+                          {"lidar_scan", 420, true, true, false, false},
+                          {"lidar_scan_microros", 353, false, false, false, false},
+                          {"lidar_servoAngle_2.5hz_5hz", 179, true, false, false, true},
+                          {"lidar_servoAngle_imu_3hz_8hz_8hz", 204, true, false, true, true}};
+  for (const auto& [name, scans, sees_floor, has_inf, has_imu, has_servo] : bags) {
     SCOPED_TRACE(name);
     const fs::path bag = test::sharedDataDir() / "turboslam-tilted-rplidar" / name;
     const fs::path out = dir / (std::string(name) + ".tbt");
@@ -72,6 +73,8 @@ TEST(ClassifyRealBags, EveryTurboslamBagRunsToTheEndWithEveryScan) {
                               sensor + " --store " + q(dir / "store") + " --terrain pvc --out " + q(out) +
                               " --json");
     ASSERT_EQ(run.exit_code, 0) << run.err;
+    const std::string servo_warning = "/lidar_servo_angle (std_msgs/msg/Int32) looks like a servo";
+    EXPECT_EQ(run.err.find(servo_warning) != std::string::npos, has_servo) << run.err;
     auto pred = readPredictions(out.string());
     ASSERT_TRUE(pred) << pred.status().message();
     const auto number = [&](const std::string& key) {

@@ -53,6 +53,10 @@ class SensorLogReader {
   const std::string& odomTopic() const { return topics_.odom; }
   /// Number of scan messages the bag declares.
   int64_t scanCount() const { return scan_count_; }
+  /// Topics of the bag whose name says "servo" (any case), as "name (type)": a servo that moves the lidar
+  /// (the shared turboslam bags' /lidar_servo_angle nods the scan plane). tread projects every scan at the
+  /// description's fixed mount, so a command says so when there is one (README, "What it does not do").
+  const std::vector<std::string>& servoTopics() const { return servo_topics_; }
 
  private:
   std::string path_;
@@ -61,6 +65,7 @@ class SensorLogReader {
   BagMessage msg_;
   int64_t index_ = 0;
   int64_t scan_count_ = 0;
+  std::vector<std::string> servo_topics_;
 };
 
 /// A whole decoded log in memory.
