@@ -26,8 +26,8 @@ set(tread_test_extra_svdd tread_yaml tread_libsvm tread_opencv)
 set(tread_test_deps_runtime runtime features sim io)
 set(tread_test_deps_terrain terrain io eval)
 set(tread_test_deps_apps io)
-# Libraries that tests use directly but their module keeps private (the strict YAML reader, zlib, OpenCV).
-set(tread_test_extra_io tread_yaml ZLIB::ZLIB tread_opencv)
+# Libraries that tests use directly but their module keeps private (the strict YAML reader, zlib, OpenCV, sqlite3).
+set(tread_test_extra_io tread_yaml ZLIB::ZLIB tread_opencv PkgConfig::SQLITE3)
 set(tread_test_extra_sim tread_yaml)
 set(tread_test_extra_calib tread_yaml tread_opencv)
 set(tread_test_extra_features tread_yaml)

@@ -2,6 +2,8 @@
 
 #include <sqlite3.h>
 
+#include <stdlib.h>
+
 #include <cctype>
 #include <filesystem>
 
@@ -11,8 +13,8 @@ namespace tread {
 
 namespace {
 
-/// `file:` URI of a path: characters with a meaning in URIs are percent-encoded.
-std::string fileUri(const std::string& path) {
+/// `file:` URI of a path (characters with a meaning in URIs percent-encoded) with its query.
+std::string fileUri(const std::string& path, const char* query) {
   static const char* hex = "0123456789ABCDEF";
   std::string out = "file:";
   for (unsigned char c : std::filesystem::absolute(path).string()) {
@@ -24,7 +26,13 @@ std::string fileUri(const std::string& path) {
       out.push_back(hex[c & 15]);
     }
   }
-  return out + "?immutable=1";
+  return out + query;
+}
+
+/// A fresh private folder under the system's temporary folder, or "" when none can be made.
+std::string makePrivateFolder() {
+  std::string pattern = (std::filesystem::temp_directory_path() / "tread-wal-XXXXXX").string();
+  return ::mkdtemp(pattern.data()) ? pattern : std::string();
 }
 
 std::string columnText(sqlite3_stmt* st, int col) {
@@ -41,11 +49,31 @@ struct Statement {
 }  // namespace
 
 Expected<std::unique_ptr<SqliteFileReader>> SqliteFileReader::open(const std::string& path) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return Status::notFound(path + ": no such bag file");
+  if (!fs::is_regular_file(path, ec)) return Status::notFound(path + ": no such bag file");
   std::unique_ptr<SqliteFileReader> r(new SqliteFileReader(path));
-  if (sqlite3_open_v2(fileUri(path).c_str(), &r->db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr) !=
-      SQLITE_OK)
+  // A recorder that stopped without closing the file (killed, power lost) leaves its last messages in the
+  // write-ahead log beside it, which an immutable open ignores. Reading the log needs a shared-memory file
+  // beside the database, which must not appear in the user's (perhaps read-only) bag folder: the file and
+  // its log are read from a private copy instead.
+  const fs::path wal = path + "-wal";
+  std::string opened = path;
+  const char* query = "?immutable=1";
+  if (fs::is_regular_file(wal, ec) && fs::file_size(wal, ec) > 0 && !ec) {
+    r->private_copy_ = makePrivateFolder();
+    if (r->private_copy_.empty())
+      return Status::ioError(path + ": cannot make a folder to read its -wal log in");
+    opened = (fs::path(r->private_copy_) / fs::path(path).filename()).string();
+    fs::copy_file(path, opened, ec);
+    if (!ec) fs::copy_file(wal, opened + "-wal", ec);
+    if (ec)
+      return Status::ioError(path + ": cannot copy it with its -wal log to " + r->private_copy_ + " (" +
+                             ec.message() + ")");
+    query = "?mode=ro";
+  }
+  if (sqlite3_open_v2(fileUri(opened, query).c_str(), &r->db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI,
+                      nullptr) != SQLITE_OK)
     return r->error("cannot open as sqlite3");
   if (Status s = r->load(); !s) return s;
   return r;
@@ -54,6 +82,10 @@ Expected<std::unique_ptr<SqliteFileReader>> SqliteFileReader::open(const std::st
 SqliteFileReader::~SqliteFileReader() {
   sqlite3_finalize(iter_);
   sqlite3_close(db_);
+  if (!private_copy_.empty()) {
+    std::error_code ec;
+    std::filesystem::remove_all(private_copy_, ec);
+  }
 }
 
 Status SqliteFileReader::error(const std::string& what) const {

@@ -10,6 +10,8 @@
 #include <set>
 #include <tuple>
 
+#include <sqlite3.h>
+
 #include "BagRecords.hpp"
 #include "SqliteNomemMutant.hpp"
 #include "TestData.hpp"
@@ -198,6 +200,68 @@ TEST(BagReaderTest, WalModeFileIsReadWithoutCreatingFilesBesideIt) {
     EXPECT_EQ(listing(tmp / "empty_bag"), copy_before);
   }
   EXPECT_EQ(listing(tmp / "empty_bag"), copy_before);
+}
+
+// A recorder killed before it closed its .db3 leaves the last messages in the -wal log beside it (a WAL-mode
+// file): they are read, from a private copy, and nothing appears beside the bag.
+TEST(BagReaderTest, MessagesStillInTheWriteAheadLogOfAnUnclosedFileAreRead) {
+  test::TempDir tmp;
+  {
+    auto w = BagWriter::create((tmp / "bag").string(), BagStorage::Sqlite3, "none");
+    ASSERT_TRUE(w) << w.status().message();
+    BagTopic topic;
+    topic.name = "/n";
+    topic.type = "std_msgs/msg/Int32";
+    ASSERT_TRUE((*w)->addTopic(topic));
+    for (int i = 0; i < 10; ++i) ASSERT_TRUE((*w)->write({"/n", 1000 + i, std::vector<uint8_t>(8, 0x11)}));
+    ASSERT_TRUE((*w)->close());
+  }
+  fs::path db;
+  for (const auto& e : fs::directory_iterator(tmp / "bag"))
+    if (e.path().extension() == ".db3") db = e.path();
+  ASSERT_FALSE(db.empty());
+  fs::create_directory(tmp / "crashed");
+  const fs::path crashed = tmp / "crashed" / db.filename();
+  {
+    // 15 more messages written in WAL mode and never checkpointed; the files are copied while the writer
+    // still has them open, as a killed recorder leaves them.
+    sqlite3* conn = nullptr;
+    ASSERT_EQ(sqlite3_open(db.string().c_str(), &conn), SQLITE_OK);
+    const char* sql =
+        "PRAGMA journal_mode=WAL; PRAGMA wal_autocheckpoint=0; "
+        "WITH RECURSIVE k(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM k WHERE i < 15) "
+        "INSERT INTO messages (topic_id, timestamp, data) SELECT 1, 2000 + i, x'0011223344556677' FROM k;";
+    ASSERT_EQ(sqlite3_exec(conn, sql, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(conn);
+    ASSERT_GT(fs::file_size(db.string() + "-wal"), 0u);
+    fs::copy_file(db, crashed);
+    fs::copy_file(db.string() + "-wal", crashed.string() + "-wal");
+    sqlite3_close(conn);
+  }
+  const auto before = listing(tmp / "crashed");
+  const auto privateCopies = [] {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
+      n += e.path().filename().string().rfind("tread-wal-", 0) == 0;
+    return n;
+  };
+  const int copies_before = privateCopies();
+  {
+    auto bag = BagReader::open((tmp / "crashed").string());
+    ASSERT_TRUE(bag) << bag.status().message();
+    EXPECT_EQ(countOf(**bag, "/n"), 25);
+    BagMessage m;
+    int n = 0;
+    int64_t last = 0;
+    while (*(*bag)->next(m)) {
+      ++n;
+      last = m.log_time_ns;
+    }
+    EXPECT_EQ(n, 25) << "10 merged into the file, 15 only in its log";
+    EXPECT_EQ(last, 2015);
+    EXPECT_EQ(listing(tmp / "crashed"), before) << "no -shm beside the user's file";
+  }
+  EXPECT_EQ(listing(tmp / "crashed"), before);
+  EXPECT_EQ(privateCopies(), copies_before) << "the private copy goes with the reader";
 }
 
 TEST(BagReaderTest, FolderWithoutMetadataOrFilesIsBadInput) {
