@@ -92,12 +92,16 @@ void warnDatasetFaults(const DatasetReplay& replay) {
                  "left off the scan lines (a labelled one is scored as an error)\n";
 }
 
-void warnServoTopics(const BagReplay& replay, const std::string& bag) {
-  const std::vector<std::string>& servos = replay.reader().servoTopics();
-  if (servos.empty()) return;
-  std::cerr << "warning: " << bag << ": " << joinedText(servos)
-            << " looks like a servo that moves the lidar; every scan is projected at the description's fixed "
-               "mount, so a nodding scan plane reads as sloping floor (README, \"What it does not do\")\n";
+Expected<std::unique_ptr<BagReplay>> openBagReplay(const std::string& bag, const SensorLogTopics& topics) {
+  auto replay = BagReplay::open(bag, topics);
+  if (!replay) return replay.status();
+  (*replay)->onProblem(printProblem);
+  if (const std::vector<std::string>& servos = (*replay)->reader().servoTopics(); !servos.empty())
+    std::cerr
+        << "warning: " << bag << ": " << joinedText(servos)
+        << " looks like a servo that moves the lidar; every scan is projected at the description's fixed "
+           "mount, so a nodding scan plane reads as sloping floor (README, \"What it does not do\")\n";
+  return replay;
 }
 
 void printProblem(const PipelineProblem& problem) {
@@ -114,6 +118,7 @@ void writePipelineFaults(JsonWriter& j, const PipelineStats& p) {
       .field("below_min", f.below_min)
       .field("above_max", f.above_max)
       .field("unbinned", f.unbinned)
+      .field("unbinnable_scans", p.unbinnable_scans)
       .field("self_mask", f.self_mask)
       .field("scans_without_pose", p.scans_without_pose)
       .field("scans_without_attitude", p.scans_without_attitude)

@@ -71,9 +71,11 @@ std::unique_ptr<ScanPipeline> makePipeline(const LoadedInputs& inputs);
 /// one when points had a ring field that is no ring (both counted by the replay, neither fatal).
 void warnDatasetFaults(const DatasetReplay& replay);
 
-/// Prints one "warning:" line on stderr when the bag has a topic of a servo that moves the lidar
-/// (SensorLogReader::servoTopics): every scan is projected at the description's fixed mount.
-void warnServoTopics(const BagReplay& replay, const std::string& bag);
+/// Opens a bag's replay as every command reads a bag: problems as "warning:" lines (printProblem, the first
+/// rejected scan among them), and one warning when the bag has a topic of a servo that moves the lidar
+/// (SensorLogReader::servoTopics), since every scan is projected at the description's fixed mount.
+/// @return BagReplay::open's errors.
+Expected<std::unique_ptr<BagReplay>> openBagReplay(const std::string& bag, const SensorLogTopics& topics);
 
 /// Prints a pipeline problem as one "warning:" line on stderr.
 void printProblem(const PipelineProblem& problem);

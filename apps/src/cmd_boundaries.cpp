@@ -204,9 +204,8 @@ class BoundariesCommand : public Command {
     if (!store) return reportStatus(store.status());
     auto boundaries = loadPickBoundaries(*store, *loaded);
     if (!boundaries) return reportStatus(boundaries.status());
-    auto replay = BagReplay::open(pick_in_.bag, pick_in_.topics());
+    auto replay = openBagReplay(pick_in_.bag, pick_in_.topics());
     if (!replay) return reportStatus(replay.status());
-    warnServoTopics(**replay, pick_in_.bag);
     auto pipeline = makePipeline(*loaded);
     FootprintCollectorConfig cfg;
     cfg.footprint = loaded->robot->footprint;

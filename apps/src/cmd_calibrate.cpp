@@ -76,9 +76,8 @@ class CalibrateCommand : public Command {
     if (Status s = checkRobotFiles(paths, in_, *inputs); !s) return reportStatus(s);
     inputs->config.compute_features = false;
     const SensorModel& sensor = inputs->sensor;
-    auto replay = BagReplay::open(in_.bag, in_.topics());
+    auto replay = openBagReplay(in_.bag, in_.topics());
     if (!replay) return reportStatus(replay.status());
-    warnServoTopics(**replay, in_.bag);
     auto pipeline = makePipeline(*inputs);
     std::vector<BinnedScan> scans;
     PoseTrack odom = PoseTrack::unbounded();  // the static-segment finder looks at the whole bag

@@ -458,9 +458,8 @@ class ClassifyCommand : public Command {
                      const ClassifierParams& params, PredictionsOutput& pred, RunSummary& sum) {
     SensorLogTopics topics = in_.topics();
     if (terrain_input_) topics.cloud = cloud_topic_;
-    auto replay = BagReplay::open(in_.bag, topics);
+    auto replay = openBagReplay(in_.bag, topics);
     if (!replay) return replay.status();
-    warnServoTopics(**replay, in_.bag);
     // Said before the replay, not after it: the map places every beam by the robot's pose.
     if (!map_out_.empty() && (*replay)->reader().odomTopic().empty())
       return Status::badInput(in_.bag +

@@ -199,9 +199,8 @@ class CollectCommand : public Command {
     if (!material) return material.status();
     set.header.materials = (*material)->names();
     if (Status s = checkMaterialKeys(set.header.materials); !s) return s;
-    auto replay = BagReplay::open(in_.bag, in_.topics());
+    auto replay = openBagReplay(in_.bag, in_.topics());
     if (!replay) return replay.status();
-    warnServoTopics(**replay, in_.bag);
     if ((*replay)->reader().odomTopic().empty())
       return Status::badInput(in_.bag + ": has no odometry topic (nav_msgs/Odometry): collect needs the " +
                               "robot's motion to know which beams it drove over");

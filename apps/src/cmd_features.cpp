@@ -21,9 +21,8 @@ namespace {
 template <typename Fn>
 Status replayFeatures(const LoadedInputs& inputs, const PipelineInputs& in, const std::string& label, Fn fn,
                       PipelineStats& stats) {
-  auto replay = BagReplay::open(in.bag, in.topics());
+  auto replay = openBagReplay(in.bag, in.topics());
   if (!replay) return replay.status();
-  warnServoTopics(**replay, in.bag);
   auto pipeline = makePipeline(inputs);
   Progress progress(label, (*replay)->scanCount());
   (*replay)->onProgress([&](int64_t done, int64_t) { progress.update(done); });

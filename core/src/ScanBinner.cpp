@@ -41,8 +41,9 @@ Status ScanBinner::bin(const LaserScan& scan, BinnedScan& out) const {
 
   const double inc = scan.angle_increment;
   const double step = std::abs(sensor_.angleIncrement());
-  if (!std::isfinite(inc) || inc == 0.0 || std::abs(inc) < step / 4.0 || std::abs(inc) > step * 4.0 ||
-      !std::isfinite(scan.angle_min)) {
+  if (!std::isfinite(scan.angle_min))
+    return Status::badInput("angle_min " + std::to_string(scan.angle_min) + " is not a finite angle");
+  if (!std::isfinite(inc) || inc == 0.0 || std::abs(inc) < step / 4.0 || std::abs(inc) > step * 4.0) {
     return Status::badInput("angle_increment " + std::to_string(inc) + " fits no bin grid of step " +
                             std::to_string(step) + " rad");
   }

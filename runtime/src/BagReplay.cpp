@@ -48,15 +48,32 @@ Status BagReplay::replay(Sink& sink, const OnScan& on_scan) {
       }
     }
   }
+  // Every command reads a bag for its scans: none at all is not an empty result but the wrong bag or topic
+  // (a topic renamed in the data but not in metadata.yaml, a recording that never got a scan).
+  if (scans == 0) {
+    const int64_t declared = reader_->scanCount();
+    return Status::badInput(path_ + ": no message on the scan topic " + reader_->scanTopic() +
+                            (declared > 0 ? " (its metadata.yaml declares " + std::to_string(declared) + ")"
+                                          : std::string()));
+  }
   return Status::ok();
 }
 
 Status BagReplay::run(ScanPipeline& pipeline, const ScanCallback& on_scan) {
   ScanResult result;
   return replay(pipeline, [&](const SensorLogEvent& ev) {
-    if (Status s = pipeline.onScan(ev.scan, result, ev.log_time_ns); !s)
-      return s.withContext(path_ + ": " + reader_->scanTopic() + " message " +
-                           std::to_string(ev.message_index));
+    if (Status s = pipeline.onScan(ev.scan, result, ev.log_time_ns); !s) {
+      const Status where =
+          s.withContext(path_ + ": " + reader_->scanTopic() + " message " + std::to_string(ev.message_index));
+      if (!result.unbinnable) return where;
+      if (!rejection_told_ && problem_cb_)
+        problem_cb_({PipelineProblem::Kind::AngleGridOffset,
+                     ev.scan.stamp_ns != 0 ? ev.scan.stamp_ns : ev.log_time_ns,
+                     "scan rejected, no features from it: " + where.message() +
+                         " (said once; the run counts every rejected scan)"});
+      rejection_told_ = true;
+      return Status::ok();
+    }
     if (!result.skipped && on_scan) return on_scan(result, ev);
     return Status::ok();
   });

@@ -53,6 +53,9 @@ std::string pipelineFaultsText(const PipelineStats& p) {
   if (f.nan + f.inf + f.negative + f.below_min + f.above_max > 0)
     out << "  faulty beams (unknown): " << f.nan << " nan, " << f.inf << " inf, " << f.negative
         << " negative, " << f.below_min << " below range_min, " << f.above_max << " above range_max\n";
+  if (p.unbinnable_scans > 0)
+    out << "  " << p.unbinnable_scans
+        << " scans refused: their angle table fits no bin grid of the sensor (no features from them)\n";
   if (f.unbinned > 0)
     out << "  beams outside the sensor's table (unbinned, or a second beam in one bin): " << f.unbinned
         << "\n";
@@ -258,6 +261,7 @@ Status ScanPipeline::onScan(const LaserScan& scan, ScanResult& out, int64_t log_
   if (Status s = acceptStamp(stamp, out); !s || out.skipped) return s;
   if (Status s = binner_.bin(scan, out.binned); !s) {
     out.unbinnable = true;
+    ++stats_.unbinnable_scans;
     return s;
   }
   out.stamp_ns = stamp;

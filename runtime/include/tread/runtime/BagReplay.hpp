@@ -31,6 +31,8 @@ class BagReplay {
   using CloudCallback = std::function<void(const PointCloud2Message& cloud, int64_t log_time_ns)>;
   /// Called after each scan with (scans done, scans the bag declares).
   using ProgressCallback = std::function<void(int64_t done, int64_t total)>;
+  /// Told once of the first scan the pipeline rejects (run(ScanPipeline&)); the rest are counted.
+  using ProblemCallback = std::function<void(const PipelineProblem& problem)>;
 
   /// @return BadInput naming the bag when it cannot be opened or lacks the scan topic.
   static Expected<std::unique_ptr<BagReplay>> open(const std::string& bag_path,
@@ -40,14 +42,19 @@ class BagReplay {
   void onOdometry(OdometryCallback cb) { odom_cb_ = std::move(cb); }
   void onCloud(CloudCallback cb) { cloud_cb_ = std::move(cb); }
   void onProgress(ProgressCallback cb) { progress_cb_ = std::move(cb); }
+  void onProblem(ProblemCallback cb) { problem_cb_ = std::move(cb); }
 
-  /// Feeds the whole bag to `pipeline`.
-  /// @return the first error: an undecodable message or a scan the pipeline rejects (BadInput naming the bag,
-  ///   topic and message index), or what `on_scan` returns.
+  /// Feeds the whole bag to `pipeline`. A scan the pipeline cannot bin (another beam count or angle table, a
+  /// non-finite angle_min) is a faulty scan in good data, as in the Classifier: it gets no callback, the
+  /// pipeline counts it (PipelineStats::unbinnable_scans), and the first one is told to onProblem.
+  /// @return the first error: an undecodable message, a repeated stamp under RepeatedStamp::Error (BadInput
+  ///   naming the bag, topic and message index), what `on_scan` returns, or BadInput when the bag holds no
+  ///   message on the scan topic at all.
   [[nodiscard]] Status run(ScanPipeline& pipeline, const ScanCallback& on_scan);
   /// Feeds the whole bag to a Classifier, in the order the ROS 2 node makes the same calls; `on_scan` per
   /// classified scan. A scan the classifier rejects (another angle grid) is counted there, not an error.
-  /// @return an undecodable message, a repeated stamp under RepeatedStamp::Error, or what `on_scan` returns.
+  /// @return an undecodable message, a repeated stamp under RepeatedStamp::Error, what `on_scan` returns, or
+  ///   BadInput when the bag holds no message on the scan topic.
   [[nodiscard]] Status run(Classifier& classifier, const ClassifiedCallback& on_scan);
 
   const std::string& path() const { return path_; }
@@ -67,7 +74,9 @@ class BagReplay {
   OdometryCallback odom_cb_;
   CloudCallback cloud_cb_;
   ProgressCallback progress_cb_;
+  ProblemCallback problem_cb_;
   int64_t imu_messages_ = 0;
+  bool rejection_told_ = false;
   int64_t odom_messages_ = 0;
 };
 

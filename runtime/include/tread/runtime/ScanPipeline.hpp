@@ -73,8 +73,11 @@ struct PipelineProblem {
 
 /// Run totals.
 struct PipelineStats {
-  int64_t scans = 0;     ///< scans processed (not skipped)
-  int64_t skipped = 0;   ///< scans skipped for a repeated stamp
+  int64_t scans = 0;    ///< scans processed (not skipped)
+  int64_t skipped = 0;  ///< scans skipped for a repeated stamp
+  /// Scans onScan() could not bin (another beam count or angle table, a non-finite angle_min): refused with
+  /// ScanResult::unbinnable, and not among `scans`. A driver goes on past them (Classifier, BagReplay).
+  int64_t unbinnable_scans = 0;
   int64_t restarts = 0;  ///< times a stamp jumped back past StampPolicy::jump_back_restart (history cleared)
   int64_t stamps_from_log_time = 0;
   int64_t scans_without_pose = 0;      ///< no odometry covered the scan
