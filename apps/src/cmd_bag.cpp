@@ -1,4 +1,6 @@
 // `tread bag info` and `tread bag convert`: inspect ROS 2 bags (sqlite3, MCAP) and CARMEN logs, convert bags.
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -24,11 +26,14 @@ std::string storageName(BagStorage s) {
   return s == BagStorage::Mcap ? "mcap" : "sqlite3";
 }
 
+/// CARMEN's log names: `.log` and `.clf` (the "carmen log file" of its tools), plain or gzipped, any case.
 bool isCarmen(const std::string& path) {
+  std::string lower = path;
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
   auto ends = [&](const std::string& suf) {
-    return path.size() >= suf.size() && path.compare(path.size() - suf.size(), suf.size(), suf) == 0;
+    return lower.size() >= suf.size() && lower.compare(lower.size() - suf.size(), suf.size(), suf) == 0;
   };
-  return ends(".log.gz") || ends(".log");
+  return ends(".log.gz") || ends(".log") || ends(".clf.gz") || ends(".clf");
 }
 
 std::string scanJson(const ScanStats& s) {
@@ -197,10 +202,12 @@ class BagCommand : public Command {
   }
   void setup(CLI::App& sub) override {
     sub.require_subcommand(1);
-    info_ = sub.add_subcommand("info",
-                               "Storage, files, topics with counts, duration, LaserScan beam counts and "
-                               "invalid ranges of a bag folder, .db3, .mcap or CARMEN .log.gz");
-    info_->add_option("PATH", path_, "bag folder, .db3, .mcap, or CARMEN .log.gz")->required();
+    info_ = sub.add_subcommand(
+        "info",
+        "Storage, files, topics with counts, duration, LaserScan beam counts and "
+        "invalid ranges of a bag folder, .db3, .mcap or CARMEN .log / .clf (gzipped or not)");
+    info_->add_option("PATH", path_, "bag folder, .db3, .mcap, or CARMEN .log / .clf (gzipped or not)")
+        ->required();
     info_->add_option("--topic", topic_, "report only this topic");
     info_->add_flag("--json", json_, "machine-readable output");
     convert_ =

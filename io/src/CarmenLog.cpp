@@ -19,6 +19,7 @@ constexpr double kSentinels[] = {50.0, 51.2, 81.9};
 constexpr double kSentinelTolerance = 0.2;
 constexpr float kRangeMin = 0.01f;
 constexpr size_t kPoseFields = 6;
+constexpr double kMaxTimeSeconds = 9.0e9;  // int64 nanoseconds reach 9.2e9 s
 
 std::vector<std::string_view> split(std::string_view line) {
   std::vector<std::string_view> out;
@@ -31,6 +32,11 @@ std::vector<std::string_view> split(std::string_view line) {
     i = j;
   }
   return out;
+}
+
+/// A timestamp in seconds whose nanoseconds an int64_t holds (CARMEN's are Unix seconds).
+bool isTime(double t) {
+  return std::isfinite(t) && std::abs(t) < kMaxTimeSeconds;
 }
 
 bool toDouble(std::string_view s, double& v) {
@@ -63,8 +69,8 @@ Status parseFlaser(const std::vector<std::string_view>& tok, const std::string& 
   out.pose = {v[0], v[1], v[2]};
   out.odom_pose = {v[3], v[4], v[5]};
   size_t k = 2 + n + kPoseFields;
-  if (!toDouble(tok[k], out.ipc_timestamp))
-    return Status::badInput(where + ": FLASER ipc_timestamp is not a number");
+  if (!toDouble(tok[k], out.ipc_timestamp) || !isTime(out.ipc_timestamp))
+    return Status::badInput(where + ": FLASER ipc_timestamp is not a time in seconds");
   out.logger_timestamp = out.ipc_timestamp;
   ++k;
   // Optional: hostname, then logger timestamp; some logs have only the logger timestamp.
@@ -72,12 +78,23 @@ Status parseFlaser(const std::vector<std::string_view>& tok, const std::string& 
     double t;
     if (toDouble(tok[k], t)) {
       out.logger_timestamp = t;
+      ++k;
     } else {
       out.hostname = std::string(tok[k]);
       if (k + 1 < tok.size() && !toDouble(tok[k + 1], out.logger_timestamp))
         return Status::badInput(where + ": FLASER logger_timestamp is not a number");
+      k += k + 1 < tok.size() ? 2 : 1;
     }
+    if (!isTime(out.logger_timestamp))
+      return Status::badInput(where + ": FLASER logger_timestamp is not a time in seconds");
   }
+  // More fields than a hostname and a logger timestamp: the beam count does not match the ranges (one too
+  // low would shift a range into the pose and the pose into the timestamps).
+  if (k != tok.size())
+    return Status::badInput(where + ": FLASER declares " + std::to_string(n) + " beams, but the line has " +
+                            std::to_string(tok.size() - k) +
+                            " more fields than ranges, pose, timestamps and hostname take: is the beam count "
+                            "right?");
   // 180 deg field of view: 181/361 beams include both ends, 180/360 beams are 1 or 0.5 deg steps from -90
   // deg.
   const double fov = std::numbers::pi;
@@ -135,11 +152,15 @@ Expected<CarmenLog> loadCarmenLog(const std::string& path) {
     }
     pending.erase(0, start);
   }
-  // A truncated gzip stream reads as a short file without error; zlib reports it here.
+  // A truncated gzip stream (cut anywhere, its trailer included) reads as a short file; zlib says so only
+  // here, as Z_BUF_ERROR "unexpected end of file". A plain text log (read transparently) has no such end.
   int err = Z_OK;
   if (status.isOk()) {
     gzerror(gz, &err);
-    if (err != Z_OK && err != Z_BUF_ERROR)
+    if (err == Z_BUF_ERROR && !gzdirect(gz))
+      status = Status::badInput(path + ": the gzip data ends early (the file is truncated after line " +
+                                std::to_string(line_no) + ")");
+    else if (err != Z_OK && err != Z_BUF_ERROR)
       status = Status::badInput(path + ": corrupt gzip data after line " + std::to_string(line_no));
   }
   gzclose(gz);

@@ -92,10 +92,55 @@ TEST(CarmenLogTest, TruncatedGzipIsBadInput) {
   std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   test::TempDir tmp;
   const std::string p = (tmp / "cut.log.gz").string();
-  std::ofstream(p, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
-  auto log = loadCarmenLog(p);
-  ASSERT_FALSE(log);
-  EXPECT_EQ(log.status().code(), StatusCode::BadInput);
+  // Cut anywhere, the trailer (CRC and length) included: never read as a shorter log.
+  for (const size_t keep :
+       {bytes.size() / 2, size_t{20000}, size_t{1000}, bytes.size() - 4, bytes.size() - 1}) {
+    SCOPED_TRACE(keep);
+    std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes.substr(0, keep);
+    auto log = loadCarmenLog(p);
+    ASSERT_FALSE(log);
+    EXPECT_EQ(log.status().code(), StatusCode::BadInput);
+    EXPECT_NE(log.status().message().find(p + ": the gzip data ends early"), std::string::npos)
+        << log.status().message();
+  }
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes;
+  EXPECT_TRUE(loadCarmenLog(p)) << "the whole file still reads";
+}
+
+TEST(CarmenLogTest, APlainTextLogReadsAsItsGzipDoes) {
+  test::TempDir tmp;
+  const std::string text =
+      "FLASER 3 1.0 2.0 3.0 0 0 0 0 0 0 12.5 host 12.6\nODOM 0 0 0 0 0 0 12.7 host 12.7\n";
+  std::ofstream(tmp / "plain.clf") << text;
+  writeGz((tmp / "packed.clf.gz").string(), text);
+  auto plain = loadCarmenLog((tmp / "plain.clf").string());
+  auto packed = loadCarmenLog((tmp / "packed.clf.gz").string());
+  ASSERT_TRUE(plain) << plain.status().message();
+  ASSERT_TRUE(packed) << packed.status().message();
+  ASSERT_EQ(plain->scans.size(), 1u);
+  EXPECT_EQ(plain->scans[0].scan.ranges, packed->scans[0].scan.ranges);
+  EXPECT_EQ(plain->other_records, 1);
+}
+
+TEST(CarmenLogTest, ABeamCountThatDoesNotMatchTheRangesOrATimeThatIsNoTimeIsBadInput) {
+  test::TempDir tmp;
+  const std::string p = (tmp / "bad.log").string();
+  const std::string good = "FLASER 3 1.0 2.0 3.0 0.1 0.2 0.3 0.4 0.5 0.6 12.5 host 12.6\n";
+  std::ofstream(p) << good;
+  ASSERT_TRUE(loadCarmenLog(p));
+  // One beam too few: the last range would become x, the pose would shift into the timestamps.
+  for (const std::string& line :
+       {std::string("FLASER 2 1.0 2.0 3.0 0.1 0.2 0.3 0.4 0.5 0.6 12.5 host 12.6\n"),
+        std::string("FLASER 3 1.0 2.0 3.0 0.1 0.2 0.3 0.4 0.5 0.6 nan host 12.6\n"),
+        std::string("FLASER 3 1.0 2.0 3.0 0.1 0.2 0.3 0.4 0.5 0.6 1e300 host 12.6\n"),
+        std::string("FLASER 3 1.0 2.0 3.0 0.1 0.2 0.3 0.4 0.5 0.6 12.5 host inf\n")}) {
+    SCOPED_TRACE(line);
+    std::ofstream(p, std::ios::trunc) << good << line;
+    auto log = loadCarmenLog(p);
+    ASSERT_FALSE(log);
+    EXPECT_EQ(log.status().code(), StatusCode::BadInput);
+    EXPECT_NE(log.status().message().find(p + ":2: FLASER"), std::string::npos) << log.status().message();
+  }
 }
 
 TEST(CarmenLogTest, MissingFileIsNotFound) {
