@@ -98,8 +98,8 @@ int carmenInfo(const std::string& path, bool json) {
               << ", \"max_range_sentinel\": " << log->max_range_sentinel
               << ", \"duration_s\": " << (end - start) << ", \"flaser\": " << scanJson(st) << "}\n";
   } else {
-    std::cout << "log: " << path << "\nstorage: carmen (gzip text)\nFLASER scans: " << st.scans
-              << "\nother records skipped: " << log->other_records
+    std::cout << "log: " << path << "\nstorage: carmen (" << (log->gzip ? "gzip text" : "plain text")
+              << ")\nFLASER scans: " << st.scans << "\nother records skipped: " << log->other_records
               << "\nmax-range sentinel: " << log->max_range_sentinel << " m\nduration: " << (end - start)
               << " s\n"
               << scanText(st);

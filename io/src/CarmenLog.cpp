@@ -155,9 +155,10 @@ Expected<CarmenLog> loadCarmenLog(const std::string& path) {
   // A truncated gzip stream (cut anywhere, its trailer included) reads as a short file; zlib says so only
   // here, as Z_BUF_ERROR "unexpected end of file". A plain text log (read transparently) has no such end.
   int err = Z_OK;
+  log.gzip = !gzdirect(gz);
   if (status.isOk()) {
     gzerror(gz, &err);
-    if (err == Z_BUF_ERROR && !gzdirect(gz))
+    if (err == Z_BUF_ERROR && log.gzip)
       status = Status::badInput(path + ": the gzip data ends early (the file is truncated after line " +
                                 std::to_string(line_no) + ")");
     else if (err != Z_OK && err != Z_BUF_ERROR)

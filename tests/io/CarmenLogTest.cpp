@@ -120,6 +120,8 @@ TEST(CarmenLogTest, APlainTextLogReadsAsItsGzipDoes) {
   ASSERT_EQ(plain->scans.size(), 1u);
   EXPECT_EQ(plain->scans[0].scan.ranges, packed->scans[0].scan.ranges);
   EXPECT_EQ(plain->other_records, 1);
+  EXPECT_FALSE(plain->gzip);
+  EXPECT_TRUE(packed->gzip);
 }
 
 TEST(CarmenLogTest, ABeamCountThatDoesNotMatchTheRangesOrATimeThatIsNoTimeIsBadInput) {

@@ -29,6 +29,7 @@ struct CarmenLog {
   std::vector<CarmenScan> scans;
   int64_t other_records = 0;        ///< ODOM, PARAM, NEFF, comments, ...: skipped
   double max_range_sentinel = 0.0;  ///< 50, 51.2 or 81.9 when the log uses one, else 0
+  bool gzip = false;                ///< the file was gzip data (else plain text)
 };
 
 /// Reads a CARMEN log, gzip-compressed or plain (zlib reads both). Timestamps may be irregular (they are
