@@ -1,10 +1,12 @@
 #include "tread/eval/DatasetScanLines.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "tread/io/PointDatasets.hpp"
@@ -102,6 +104,26 @@ Expected<std::vector<double>> readKittiTimes(const fs::path& file) {
   return times;
 }
 
+/// A frame name that is a number: digits only (a copy named "000003 (copy)" is no frame name), at most
+/// `max`. std::nullopt otherwise.
+std::optional<int64_t> nameNumber(const std::string& stem, int64_t max) {
+  if (stem.empty() || stem.size() > 18 ||
+      !std::all_of(stem.begin(), stem.end(), [](unsigned char c) { return std::isdigit(c); }))
+    return std::nullopt;
+  const int64_t v = std::stoll(stem);  // 18 digits fit an int64_t
+  if (v > max) return std::nullopt;
+  return v;
+}
+
+/// Two frame files with one stamp would be one scan twice (a copy, or "7.bin" beside "007.bin").
+Status checkStampsDiffer(const std::vector<DatasetFrameFile>& sorted) {
+  for (size_t k = 1; k < sorted.size(); ++k)
+    if (sorted[k].stamp_ns == sorted[k - 1].stamp_ns)
+      return Status::badInput(sorted[k].bin + ": the same frame as " + sorted[k - 1].bin +
+                              " by its name (stamp " + std::to_string(sorted[k].stamp_ns) + " ns)");
+  return Status::ok();
+}
+
 }  // namespace
 
 Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const std::string& kind) {
@@ -119,11 +141,15 @@ Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const 
     for (const auto& bin : *bins) {
       DatasetFrameFile f;
       const std::string stem = fs::path(bin).stem().string();
-      try {
-        f.stamp_ns = std::stoll(stem) * 1000;
-      } catch (const std::exception&) {
-        return Status::badInput(bin + ": CASIA frame names are <timestamp_us>.bin");
-      }
+      // Microseconds: the stamp in nanoseconds must fit an int64_t (a 19-digit name is nanoseconds already).
+      const auto us = nameNumber(stem, std::numeric_limits<int64_t>::max() / 1000);
+      if (!us)
+        return Status::badInput(bin + ": CASIA frame names are <timestamp_us>.bin, digits only" +
+                                (stem.size() > 16
+                                     ? std::string(" (this one has ") + std::to_string(stem.size()) +
+                                           " characters: not microseconds?)"
+                                     : std::string()));
+      f.stamp_ns = *us * 1000;
       f.bin = bin;
       const fs::path label = root / "labels" / (stem + ".label");
       if (fs::exists(label)) f.label = label.string();
@@ -149,12 +175,9 @@ Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const 
     for (const auto& bin : *bins) {
       DatasetFrameFile f;
       const std::string stem = fs::path(bin).stem().string();
-      size_t index = 0;
-      try {
-        index = static_cast<size_t>(std::stoul(stem));
-      } catch (const std::exception&) {
-        return Status::badInput(bin + ": KITTI scan names are NNNNNN.bin");
-      }
+      const auto number = nameNumber(stem, std::numeric_limits<int32_t>::max());
+      if (!number) return Status::badInput(bin + ": KITTI scan names are NNNNNN.bin, digits only");
+      const auto index = static_cast<size_t>(*number);
       // Without times.txt, KITTI's nominal 10 Hz. With it, every scan needs its line: a short file would
       // otherwise give the later scans nominal stamps out of step with the rest (and reorder them).
       if (!d.nominal_times_ && index >= times.size())
@@ -175,6 +198,7 @@ Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const 
   std::stable_sort(
       d.frames_.begin(), d.frames_.end(),
       [](const DatasetFrameFile& a, const DatasetFrameFile& b) { return a.stamp_ns < b.stamp_ns; });
+  if (Status s = checkStampsDiffer(d.frames_); !s) return s;
   if (Status s = checkLabelsHaveFrames(root, d.frames_); !s) return s;
   return d;
 }

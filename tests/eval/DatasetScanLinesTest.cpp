@@ -525,6 +525,43 @@ TEST(DatasetScanLines, CasiaFramesAreInTheOrderOfTheirStampsNotOfTheirNames) {
   EXPECT_EQ(stamps, (std::vector<int64_t>{7'000, 14'000, 133'000, 1'000'000}));
 }
 
+TEST(DatasetScanLines, ACopyANanosecondNameOrTwoNamesOfOneStampAreBadInputNamingTheFile) {
+  const auto refused = [](const fs::path& dir, const std::string& kind, const std::string& file,
+                          const std::string& why) {
+    auto ds = DatasetScanLines::open(dir.string(), kind);
+    ASSERT_FALSE(ds) << file;
+    EXPECT_EQ(ds.status().code(), StatusCode::BadInput);
+    EXPECT_NE(ds.status().message().find(file), std::string::npos) << ds.status().message();
+    EXPECT_NE(ds.status().message().find(why), std::string::npos) << ds.status().message();
+  };
+  {
+    test::TempDir tmp;  // a file manager's copy: "1000 (copy)" is no timestamp, though it starts with one
+    writeCasiaFrame(tmp.path(), "1000", {{5, 0, -0.7f, 0}}, {});
+    writeCasiaFrame(tmp.path(), "1000 (copy)", {{5, 0, -0.7f, 0}}, {});
+    refused(tmp.path(), "casia", "1000 (copy).bin", "digits only");
+  }
+  {
+    test::TempDir tmp;  // nanoseconds: as microseconds its stamp would overflow an int64
+    writeCasiaFrame(tmp.path(), "1526096352654186000", {{5, 0, -0.7f, 0}}, {});
+    refused(tmp.path(), "casia", "1526096352654186000.bin", "not microseconds?");
+  }
+  {
+    test::TempDir tmp;  // "7" and "007" are one stamp
+    writeCasiaFrame(tmp.path(), "7", {{5, 0, -0.7f, 0}}, {});
+    writeCasiaFrame(tmp.path(), "007", {{5, 0, -0.7f, 0}}, {});
+    refused(tmp.path(), "casia", "7.bin: the same frame as ", "by its name");
+  }
+  {
+    test::TempDir tmp;
+    fs::create_directories(tmp / "velodyne");
+    writeSyntheticKittiScan(tmp / "velodyne/000003.bin", 64, 200, [](int, double) { return true; });
+    fs::copy_file(tmp / "velodyne/000003.bin", tmp / "velodyne/000003 (copy).bin");
+    refused(tmp.path(), "semantickitti", "000003 (copy).bin", "digits only");
+    fs::rename(tmp / "velodyne/000003 (copy).bin", tmp / "velodyne/3.bin");
+    refused(tmp.path(), "semantickitti", "the same frame as", "by its name");
+  }
+}
+
 TEST(DatasetScanLines, BadFrameNamesAndFilesAreBadInputNamingTheFile) {
   test::TempDir tmp;
   fs::create_directories(tmp / "frames");
