@@ -96,6 +96,7 @@ Expected<std::unique_ptr<BagReplay>> openBagReplay(const std::string& bag, const
   auto replay = BagReplay::open(bag, topics);
   if (!replay) return replay.status();
   (*replay)->onProblem(printProblem);
+  for (const std::string& note : (*replay)->reader().bagNotes()) std::cerr << "warning: " << note << "\n";
   if (const std::vector<std::string>& servos = (*replay)->reader().servoTopics(); !servos.empty())
     std::cerr
         << "warning: " << bag << ": " << joinedText(servos)

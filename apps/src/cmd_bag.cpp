@@ -133,6 +133,8 @@ int bagInfo(const std::string& path, const std::string& topic, bool json) {
       if (t.scan) o << ", \"scan\": " << scanJson(*t.scan);
       o << "}";
     }
+    o << "], \"notes\": [";
+    for (size_t i = 0; i < info->notes.size(); ++i) o << (i ? ", " : "") << jsonString(info->notes[i]);
     o << "]}\n";
     std::cout << o.str();
     return kExitOk;
@@ -153,6 +155,7 @@ int bagInfo(const std::string& path, const std::string& topic, bool json) {
               << t.topic.message_count << " messages\n";
     if (t.scan) std::cout << scanText(*t.scan);
   }
+  for (const std::string& n : info->notes) std::cout << "note: " << n << "\n";
   return kExitOk;
 }
 

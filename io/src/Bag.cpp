@@ -24,6 +24,8 @@ namespace {
 
 /// rosbag2's FILE compression appends this to each storage file's name when it compresses it.
 constexpr const char* kZstdFileSuffix = ".zstd";
+// The newest rosbag2 metadata.yaml version whose fields tread knows (doc/bags.md).
+constexpr int kNewestMetadataVersion = 9;
 
 bool isZstdFile(const fs::path& p) {
   return p.extension() == kZstdFileSuffix;
@@ -141,6 +143,7 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
   // MESSAGE compression: messages that start with the zstd magic are decompressed.
   std::optional<CompressedMessages> messages = CompressedMessages::WhenFramed;
   std::vector<BagTopic> declared;
+  std::vector<std::string> notes;
   if (fs::is_directory(p, ec)) {
     const fs::path meta_path = p / "metadata.yaml";
     // Present is anything but "no such entry": a metadata.yaml that is a folder or a link loop is refused by
@@ -171,6 +174,21 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
         files.push_back(f);
       }
       if (files.empty()) return Status::badInput(meta_path.string() + ": relative_file_paths lists no files");
+      if (version > kNewestMetadataVersion)
+        notes.push_back(meta_path.string() + ": metadata version " + std::to_string(version) +
+                        " is newer than the newest tread knows (" + std::to_string(kNewestMetadataVersion) +
+                        "): read by the fields it knows");
+      // A storage file that metadata.yaml does not list is not part of the bag for rosbag2 either; it is
+      // said, since it may hold a split the metadata missed (`ros2 bag reindex` adds it).
+      for (const auto& e : fs::directory_iterator(p, ec)) {
+        const fs::path ext = withoutZstdSuffix(e.path()).extension();
+        if (ext != ".db3" && ext != ".mcap") continue;
+        if (std::none_of(files.begin(), files.end(),
+                         [&](const fs::path& f) { return f.filename() == e.path().filename(); }))
+          notes.push_back(e.path().string() +
+                          ": not in metadata.yaml's files, so not read (`ros2 bag reindex` " +
+                          "rewrites the metadata from the files in the folder)");
+      }
     } else {
       // As `ros2 bag reindex`: the storage files found in the folder, in split order.
       std::vector<fs::path> db3, mcap;
@@ -210,7 +228,7 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
     readers.push_back(std::move(*r));
   }
   return std::unique_ptr<BagReader>(std::make_unique<MergedBagReader>(
-      storage, std::move(names), std::move(readers), version, reindexed, declared));
+      storage, std::move(names), std::move(readers), version, reindexed, declared, std::move(notes)));
 }
 
 Expected<std::unique_ptr<BagWriter>> BagWriter::create(const std::string& path, BagStorage storage,

@@ -6,12 +6,14 @@ namespace tread {
 
 MergedBagReader::MergedBagReader(BagStorage storage, std::vector<std::string> files,
                                  std::vector<std::unique_ptr<BagFileReader>> readers, int metadata_version,
-                                 bool reindexed, const std::vector<BagTopic>& declared)
+                                 bool reindexed, const std::vector<BagTopic>& declared,
+                                 std::vector<std::string> notes)
     : storage_(storage),
       files_(std::move(files)),
       readers_(std::move(readers)),
       metadata_version_(metadata_version),
       reindexed_(reindexed),
+      notes_(std::move(notes)),
       heads_(readers_.size()) {
   for (const auto& r : readers_) {
     for (const auto& t : r->topics()) {
@@ -29,7 +31,15 @@ MergedBagReader::MergedBagReader(BagStorage storage, std::vector<std::string> fi
     }
   }
   for (const auto& t : declared) {
-    if (std::none_of(topics_.begin(), topics_.end(), [&](const BagTopic& x) { return x.name == t.name; })) {
+    auto it =
+        std::find_if(topics_.begin(), topics_.end(), [&](const BagTopic& x) { return x.name == t.name; });
+    const int64_t held = it == topics_.end() ? 0 : it->message_count;
+    // A recorder that stopped early or an edited folder: the files are what is read.
+    if (t.message_count != held)
+      notes_.push_back("metadata.yaml declares " + std::to_string(t.message_count) + " messages on " +
+                       t.name + ", the files hold " + std::to_string(held) +
+                       " (read as the files have them)");
+    if (it == topics_.end()) {
       topics_.push_back(t);
       topics_.back().message_count = 0;
     }

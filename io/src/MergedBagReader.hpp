@@ -17,15 +17,19 @@ namespace tread {
 /// with count 0.
 class MergedBagReader : public BagReader {
  public:
+  /// @param declared the topics metadata.yaml lists, with its counts: a topic without messages in the files
+  ///   is still listed (count 0), and a count that differs from the files' is a note.
+  /// @param notes what the open noticed before (BagReader::notes).
   MergedBagReader(BagStorage storage, std::vector<std::string> files,
                   std::vector<std::unique_ptr<BagFileReader>> readers, int metadata_version, bool reindexed,
-                  const std::vector<BagTopic>& declared = {});
+                  const std::vector<BagTopic>& declared = {}, std::vector<std::string> notes = {});
 
   BagStorage storage() const override { return storage_; }
   const std::vector<BagTopic>& topics() const override { return topics_; }
   const std::vector<std::string>& files() const override { return files_; }
   int metadataVersion() const override { return metadata_version_; }
   bool reindexed() const override { return reindexed_; }
+  const std::vector<std::string>& notes() const override { return notes_; }
   Expected<bool> next(BagMessage& msg) override;
   Status rewind() override;
   BagCompressionCounts compression() const override;
@@ -44,6 +48,7 @@ class MergedBagReader : public BagReader {
   int metadata_version_;
   bool reindexed_;
   std::vector<BagTopic> topics_;
+  std::vector<std::string> notes_;
   std::vector<Head> heads_;
   bool primed_ = false;
 };

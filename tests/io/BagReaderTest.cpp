@@ -98,6 +98,7 @@ TEST(BagReaderTest, Rosbag2TestBagsMatchTheReadmeInBothStorages) {
       int64_t total = 0;
       for (const auto& t : (*bag)->topics()) total += t.message_count;
       EXPECT_EQ(total, b.messages);
+      EXPECT_TRUE((*bag)->notes().empty()) << (*bag)->notes().front();
       EXPECT_EQ(static_cast<int64_t>(
                     readAll(bagPath(std::string(kTestBags) + "/" + storage + "/" + b.name)).size()),
                 b.messages);
@@ -262,6 +263,50 @@ TEST(BagReaderTest, MessagesStillInTheWriteAheadLogOfAnUnclosedFileAreRead) {
   }
   EXPECT_EQ(listing(tmp / "crashed"), before);
   EXPECT_EQ(privateCopies(), copies_before) << "the private copy goes with the reader";
+}
+
+// What the metadata says and the folder holds may disagree; the bag is read as rosbag2 reads it, and the
+// disagreements are notes for a command to show.
+TEST(BagReaderTest, AnUnlistedFileANewerVersionAndStaleCountsAreNotedAndReadPast) {
+  test::TempDir tmp;
+  const fs::path bag = tmp / "bag";
+  {
+    auto w = BagWriter::create(bag.string(), BagStorage::Sqlite3, "none");
+    ASSERT_TRUE(w) << w.status().message();
+    BagTopic topic;
+    topic.name = "/n";
+    topic.type = "std_msgs/msg/Int32";
+    ASSERT_TRUE((*w)->addTopic(topic));
+    for (int i = 0; i < 4; ++i) ASSERT_TRUE((*w)->write({"/n", 1000 + i, encodeInt32(i)}));
+    ASSERT_TRUE((*w)->close());
+  }
+  {
+    auto clean = BagReader::open(bag.string());
+    ASSERT_TRUE(clean) << clean.status().message();
+    EXPECT_TRUE((*clean)->notes().empty());
+  }
+  fs::copy_file(bag / "bag_0.db3", bag / "stray_7.db3");
+  std::string meta = test::readBytes(bag / "metadata.yaml");
+  // The version, and the topic's count (the first message_count after topics_with_message_count).
+  const auto replace = [&](const std::string& from, const std::string& to, size_t after) {
+    const size_t at = meta.find(from, after);
+    ASSERT_NE(at, std::string::npos) << from;
+    meta.replace(at, from.size(), to);
+  };
+  replace("version: 8", "version: 12", 0);
+  replace("message_count: 4", "message_count: 9", meta.find("topics_with_message_count"));
+  test::writeBytes(bag / "metadata.yaml", meta);
+  auto noted = BagReader::open(bag.string());
+  ASSERT_TRUE(noted) << noted.status().message();
+  EXPECT_EQ(countOf(**noted, "/n"), 4) << "the listed file only, counted from the data";
+  const std::vector<std::string>& notes = (*noted)->notes();
+  const auto has = [&](const std::string& text) {
+    return std::any_of(notes.begin(), notes.end(),
+                       [&](const std::string& n) { return n.find(text) != std::string::npos; });
+  };
+  EXPECT_TRUE(has("metadata version 12 is newer than the newest tread knows (9)"));
+  EXPECT_TRUE(has("stray_7.db3: not in metadata.yaml's files, so not read"));
+  EXPECT_TRUE(has("metadata.yaml declares 9 messages on /n, the files hold 4"));
 }
 
 TEST(BagReaderTest, FolderWithoutMetadataOrFilesIsBadInput) {

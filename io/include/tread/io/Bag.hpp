@@ -63,6 +63,11 @@ class BagReader {
   virtual int metadataVersion() const = 0;
   /// True when the bag had no metadata.yaml and it was rebuilt from the files.
   virtual bool reindexed() const = 0;
+  /// What the open noticed and read past, one sentence each, for a command to show: a storage file in the
+  /// folder that metadata.yaml does not list (not read, as rosbag2 reads only the listed files), a metadata
+  /// version newer than the newest tread knows, a topic whose message count in metadata.yaml differs from
+  /// the files' (topics() has the files' count).
+  virtual const std::vector<std::string>& notes() const = 0;
   /// Next message in log-time order across all files.
   /// @return true and fills `msg`, false at the end, or BadInput on corrupt data.
   virtual Expected<bool> next(BagMessage& msg) = 0;

@@ -58,6 +58,7 @@ struct BagInfo {
   BagCompressionCounts compression;  ///< rosbag2's zstd compression, counted over the whole bag
   int64_t start_ns = 0, end_ns = 0;  ///< log times of the first and last message (0 when empty)
   std::vector<BagTopicInfo> topics;
+  std::vector<std::string> notes;  ///< BagReader::notes: what the open noticed and read past
 };
 
 /// Reads every message of a bag (decoding LaserScan topics) and summarizes it.

@@ -57,6 +57,8 @@ class SensorLogReader {
   /// (the shared turboslam bags' /lidar_servo_angle nods the scan plane). tread projects every scan at the
   /// description's fixed mount, so a command says so when there is one (README, "What it does not do").
   const std::vector<std::string>& servoTopics() const { return servo_topics_; }
+  /// What opening the bag noticed and read past (BagReader::notes).
+  const std::vector<std::string>& bagNotes() const { return bag_->notes(); }
 
  private:
   std::string path_;
