@@ -90,6 +90,10 @@ void warnDatasetFaults(const DatasetReplay& replay) {
               << replay.framesWithFaultyRings() << " of " << replay.dataset().frames().size()
               << " frames have a ring field that is no ring of the sensor (not a number, or outside 0..15): "
                  "left off the scan lines (a labelled one is scored as an error)\n";
+  if (const int64_t n = replay.faults().points_without_return; n > 0)
+    std::cerr << "note: " << replay.dataset().dir() << ": " << n
+              << " points on the scan lines' rings have no valid return (a coordinate not finite, or a range "
+                 "outside the ring preset's limits): their bins stay unknown\n";
 }
 
 Expected<std::unique_ptr<BagReplay>> openBagReplay(const std::string& bag, const SensorLogTopics& topics) {

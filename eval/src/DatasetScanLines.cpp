@@ -17,6 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int kCasiaRings = 7;  // rings 0-6 carry labels (data README)
+constexpr int32_t kCasiaUnlabelled = -1;
 constexpr int kKittiRings = 64;
 // A KITTI ring is one turn (at most ~2,083 points, far fewer where nothing returns: open sky, no target
 // behind the car). Within a turn the azimuth steps back by at most 0.12 rad (measured on the shared scans);
@@ -204,7 +205,7 @@ Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const 
 }
 
 Expected<std::vector<DatasetScanLine>> DatasetScanLines::read(size_t k, bool with_labels,
-                                                              int64_t* points_without_ring) const {
+                                                              DatasetFrameFaults* faults) const {
   const DatasetFrameFile& f = frames_.at(k);
   auto frame = kind_ == "casia" ? readCasiaFrame(f.bin) : readKittiScan(f.bin);
   if (!frame) return frame.status();
@@ -213,7 +214,8 @@ Expected<std::vector<DatasetScanLine>> DatasetScanLines::read(size_t k, bool wit
     if (!s.isOk()) return s;
   }
   if (kind_ == "semantickitti") assignKittiRings(frame->points);
-  if (points_without_ring) *points_without_ring = frame->points_without_ring;
+  DatasetFrameFaults counted;
+  counted.points_without_ring = frame->points_without_ring;
   const int n = grid_.beamCount();
   const float nan = std::numeric_limits<float>::quiet_NaN();
   std::vector<DatasetScanLine> lines(static_cast<size_t>(ring_count_));
@@ -239,12 +241,16 @@ Expected<std::vector<DatasetScanLine>> DatasetScanLines::read(size_t k, bool wit
       lose(lines.front(), label);
       continue;
     }
-    if (p.ring >= ring_count_) continue;  // not one of the scan lines
+    if (p.ring >= ring_count_) {  // not one of the scan lines
+      counted.labelled_off_the_lines += label != DatasetScanLine::kNoLabel && label != kCasiaUnlabelled;
+      continue;
+    }
     auto& l = lines[static_cast<size_t>(p.ring)];
     const double range = p.xyz.cast<double>().norm();
     const bool returned = p.xyz.allFinite() && range >= grid_.rangeMin() && range <= grid_.rangeMax();
     const double az = returned ? std::atan2(p.xyz.y(), p.xyz.x()) : 0.0;
     const int bin = returned ? grid_.binOf(az) : -1;
+    counted.points_without_return += !returned;
     if (bin < 0) {
       lose(l, label);
       continue;
@@ -263,6 +269,7 @@ Expected<std::vector<DatasetScanLine>> DatasetScanLines::read(size_t k, bool wit
     l.valid[k] = 1;
     l.label[k] = label;
   }
+  if (faults) *faults = counted;
   return lines;
 }
 

@@ -161,6 +161,9 @@ std::string EvalReport::text() const {
             return std::to_string(r.pooled.lost_traversable) + " trav. / " +
                    std::to_string(r.pooled.lost_obstacle) + " obst.";
           }));
+  if (truth_->labelled_off_the_lines > 0)
+    t.row("labelled points on rings that are no scan line (not scored)",
+          each([this](const EvalResult&) { return std::to_string(truth_->labelled_off_the_lines); }));
   t.heading("confusion (truth -> predicted traversable / obstacle / unknown)");
   t.row("  traversable", each([](const EvalResult& r) {
           const auto& c = r.pooled;

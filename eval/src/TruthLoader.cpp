@@ -161,8 +161,10 @@ Expected<TruthSet> loadDatasetTruth(const std::string& dir, const LabelMap& map)
   for (size_t k = 0; k < ds->frames().size(); ++k) {
     const DatasetFrameFile& f = ds->frames()[k];
     if (f.label.empty()) continue;  // unlabelled frames are not truth
-    auto lines = ds->read(k, true);
+    DatasetFrameFaults faults;
+    auto lines = ds->read(k, true, &faults);
     if (!lines) return lines.status();
+    t.labelled_off_the_lines += faults.labelled_off_the_lines;
     t.frame_files.push_back(f.bin);
     for (const DatasetScanLine& l : *lines) {
       TruthScan s;

@@ -21,14 +21,16 @@ Status DatasetReplay::run(const LineCallback& on_line, bool with_labels) {
   ScanResult result;
   const auto total = static_cast<int64_t>(dataset_.frames().size());
   frames_without_points_ = 0;
-  points_without_ring_ = 0;
+  faults_ = {};
   frames_with_faulty_rings_ = 0;
   for (size_t k = 0; k < dataset_.frames().size(); ++k) {
-    int64_t without_ring = 0;
-    auto lines = dataset_.read(k, with_labels, &without_ring);
+    DatasetFrameFaults faults;
+    auto lines = dataset_.read(k, with_labels, &faults);
     if (!lines) return lines.status();
-    points_without_ring_ += without_ring;
-    frames_with_faulty_rings_ += without_ring > 0;
+    faults_.points_without_ring += faults.points_without_ring;
+    faults_.points_without_return += faults.points_without_return;
+    faults_.labelled_off_the_lines += faults.labelled_off_the_lines;
+    frames_with_faulty_rings_ += faults.points_without_ring > 0;
     frames_without_points_ += std::none_of(lines->begin(), lines->end(), [](const DatasetScanLine& l) {
       return std::find(l.valid.begin(), l.valid.end(), uint8_t{1}) != l.valid.end();
     });

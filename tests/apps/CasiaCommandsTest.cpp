@@ -85,10 +85,20 @@ TEST(CasiaCommands, FaultyFramesInsideAGoodFolderAreWarnedOfAndScoredNotFatal) {
   fs::create_directories(folder / "frames");
   fs::create_directories(folder / "labels");
   const std::string stem = "1526096352654186";  // a labelled frame of the shared folder
-  fs::copy_file(casia / "labels" / (stem + ".label"), folder / "labels" / (stem + ".label"));
   std::ifstream in(casia / "frames" / (stem + ".bin"), std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), {});
   constexpr size_t kStride = 50;
+  // A label on ring 7 or above, which is no scan line (the README says those rings carry none): counted.
+  std::string labels = test::readBytes(casia / "labels" / (stem + ".label"));
+  for (size_t i = 1; 20 * i + 20 <= bytes.size(); ++i) {
+    float ring = 0.0f;
+    std::memcpy(&ring, bytes.data() + 20 * i + 16, sizeof ring);
+    if (ring >= 6.5f && i % kStride != 0 && labels[i] == -1) {
+      labels[i] = 0;
+      break;
+    }
+  }
+  test::writeBytes(folder / "labels" / (stem + ".label"), labels);
   const float nan = NAN;
   size_t faulty = 0;
   for (size_t i = 0; 20 * i + 20 <= bytes.size(); i += kStride, ++faulty)
@@ -113,6 +123,8 @@ TEST(CasiaCommands, FaultyFramesInsideAGoodFolderAreWarnedOfAndScoredNotFatal) {
       << r.out;
   EXPECT_GE(std::stoi(m[1]) + std::stoi(m[2]), scoredEvery(folder / "labels" / (stem + ".label"), kStride))
       << "every labelled point with a faulty ring is an error";
+  EXPECT_NE(r.out.find("labelled points on rings that are no scan line (not scored)  1 "), std::string::npos)
+      << r.out;
 }
 
 }  // namespace

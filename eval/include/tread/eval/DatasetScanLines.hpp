@@ -36,6 +36,15 @@ struct DatasetScanLine {
   static constexpr int32_t kNoLabel = INT32_MIN;
 };
 
+/// Faulty points of one frame, kept off the scan lines and counted (a faulty beam inside good data).
+struct DatasetFrameFaults {
+  int64_t points_without_ring = 0;    ///< CASIA: a ring field that is no ring of the sensor
+  int64_t points_without_return = 0;  ///< on a scan line's ring, but not finite or outside the range limits
+  /// Labelled points (a label other than the dataset's "unlabelled" -1 of CASIA) on rings that are no scan
+  /// line (CASIA rings 7-15, which the data's README says carry none): not scored.
+  int64_t labelled_off_the_lines = 0;
+};
+
 /// Lists a dataset folder and reads its frames as scan lines, in the order of their stamps.
 class DatasetScanLines {
  public:
@@ -62,10 +71,10 @@ class DatasetScanLines {
   /// ring field is no ring (readCasiaFrame) is on no line; its label, when it has one, is lost on the first
   /// line (scored as an error like every lost point).
   /// @param k frame index. @param with_labels also read the label file (when the frame has one).
-  /// @param points_without_ring when given, set to the frame's points whose ring field is no ring.
+  /// @param faults when given, set to the frame's faulty points.
   /// @return BadInput naming the file for a malformed frame or label file.
   Expected<std::vector<DatasetScanLine>> read(size_t k, bool with_labels,
-                                              int64_t* points_without_ring = nullptr) const;
+                                              DatasetFrameFaults* faults = nullptr) const;
 
  private:
   std::string dir_, kind_;

@@ -51,6 +51,9 @@ struct TruthSet {
   std::vector<TruthScan> scans;
   /// Datasets: the labelled frames' point files, named in messages (TruthScan::frame indexes them).
   std::vector<std::string> frame_files;
+  /// Datasets: points with a label on rings that are no scan line (CASIA rings 7-15, which should carry
+  /// none): not scored, counted so that eval can say so.
+  int64_t labelled_off_the_lines = 0;
   std::map<int64_t, int> by_stamp;
   std::map<int, std::string> type_names;  ///< obstacle type id -> name
   std::map<int, std::string>

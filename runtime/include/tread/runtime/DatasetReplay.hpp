@@ -41,9 +41,11 @@ class DatasetReplay {
   /// range): replayed as scans without returns, like an empty LaserScan, and counted here so that a command
   /// can say so.
   int64_t framesWithoutPoints() const { return frames_without_points_; }
-  /// Points of the last run() whose ring field is no ring of the sensor (CASIA, readCasiaFrame): on no scan
-  /// line, counted here, and in how many frames, so that a command can say so.
-  int64_t pointsWithoutRing() const { return points_without_ring_; }
+  /// The faulty points of the last run(), summed over its frames (DatasetFrameFaults: a ring field that is no
+  /// ring, no valid return on a scan line's ring), so that a command can say so, and in how many frames the
+  /// ring fields were faulty.
+  const DatasetFrameFaults& faults() const { return faults_; }
+  int64_t pointsWithoutRing() const { return faults_.points_without_ring; }
   int64_t framesWithFaultyRings() const { return frames_with_faulty_rings_; }
   /// The bin table of every ring's pipeline (the dataset grid at the given mount).
   const SensorModel& sensor() const { return pipelines_.front()->sensor(); }
@@ -55,7 +57,7 @@ class DatasetReplay {
   std::vector<std::unique_ptr<ScanPipeline>> pipelines_;  ///< one per ring
   ProgressCallback progress_cb_;
   int64_t frames_without_points_ = 0;
-  int64_t points_without_ring_ = 0;
+  DatasetFrameFaults faults_;
   int64_t frames_with_faulty_rings_ = 0;
 };
 
