@@ -83,8 +83,8 @@ void warnDatasetFaults(const DatasetReplay& replay) {
   if (const int64_t n = replay.framesWithoutPoints(); n > 0)
     std::cerr << "warning: " << replay.dataset().dir() << ": " << n << " of "
               << replay.dataset().frames().size()
-              << " frames put no point on the scan lines (an empty file, or every point out of range): read "
-                 "as scans without returns\n";
+              << " frames put no point on the scan lines (an empty file, or every point out of range or "
+                 "without a valid ring): read as scans without returns\n";
   if (const int64_t n = replay.pointsWithoutRing(); n > 0)
     std::cerr << "warning: " << replay.dataset().dir() << ": " << n << " points in "
               << replay.framesWithFaultyRings() << " of " << replay.dataset().frames().size()

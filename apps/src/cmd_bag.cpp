@@ -93,8 +93,9 @@ int carmenInfo(const std::string& path, bool json) {
   const double start = log->scans.empty() ? 0.0 : log->scans.front().ipc_timestamp;
   const double end = log->scans.empty() ? 0.0 : log->scans.back().ipc_timestamp;
   if (json) {
-    std::cout << "{\"path\": " << jsonString(path) << ", \"storage\": \"carmen\", \"scans\": " << st.scans
-              << ", \"other_records\": " << log->other_records
+    std::cout << "{\"path\": " << jsonString(path)
+              << ", \"storage\": \"carmen\", \"gzip\": " << (log->gzip ? "true" : "false")
+              << ", \"scans\": " << st.scans << ", \"other_records\": " << log->other_records
               << ", \"max_range_sentinel\": " << log->max_range_sentinel
               << ", \"duration_s\": " << (end - start) << ", \"flaser\": " << scanJson(st) << "}\n";
   } else {

@@ -1,6 +1,7 @@
 // tread calibrate: flat-floor calibration of one sensor's mount and per-beam range bias (doc/calibration.md).
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <numbers>
 #include <sstream>
@@ -117,6 +118,12 @@ class CalibrateCommand : public Command {
       auto bytes = readFile(f);
       if (!bytes) return reportStatus(bytes.status());
       hash.add(*bytes);
+      // The messages an unclosed .db3 still holds in its write-ahead log were read too (doc/bags.md).
+      if (std::error_code ec; std::filesystem::file_size(f + "-wal", ec) > 0 && !ec) {
+        auto wal = readFile(f + "-wal");
+        if (!wal) return reportStatus(wal.status());
+        hash.add(*wal);
+      }
     }
     for (const auto& f : {in_.sensor, in_.robot}) {
       if (f.empty()) continue;

@@ -329,9 +329,7 @@ class ClassifyCommand : public Command {
         std::cout
             << "  " << messageText(1e3 * sum.run_seconds / static_cast<double>(pred.scans))
             << " ms per scan (wall clock of the replay: reading, classifying, the grid and its outputs)\n";
-      if (sum.rejected_scans > 0)
-        std::cout << "  " << sum.rejected_scans << " scans could not be binned (another beam count or angle "
-                  << "grid): their beams are unknown\n";
+      // A scan that fits no bin grid is in the pipeline's faults ("scans refused"), its beams unknown.
       if (!in_.bag.empty()) std::cout << pipelineFaultsText(sum.pipeline);
       if (terrain_input_) {
         const TerrainCloudStats& t = terrain_input_->stats();

@@ -107,21 +107,25 @@ Expected<std::vector<double>> readKittiTimes(const fs::path& file) {
 
 /// A frame name that is a number: digits only (a copy named "000003 (copy)" is no frame name), at most
 /// `max`. std::nullopt otherwise.
+bool isDigits(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
+}
+
 std::optional<int64_t> nameNumber(const std::string& stem, int64_t max) {
-  if (stem.empty() || stem.size() > 18 ||
-      !std::all_of(stem.begin(), stem.end(), [](unsigned char c) { return std::isdigit(c); }))
-    return std::nullopt;
+  if (stem.size() > 18 || !isDigits(stem)) return std::nullopt;
   const int64_t v = std::stoll(stem);  // 18 digits fit an int64_t
   if (v > max) return std::nullopt;
   return v;
 }
 
-/// Two frame files with one stamp would be one scan twice (a copy, or "7.bin" beside "007.bin").
+/// Two frame files with one stamp would be one scan twice: a copy, "7.bin" beside "007.bin", or (KITTI)
+/// two equal lines of times.txt.
 Status checkStampsDiffer(const std::vector<DatasetFrameFile>& sorted) {
   for (size_t k = 1; k < sorted.size(); ++k)
     if (sorted[k].stamp_ns == sorted[k - 1].stamp_ns)
-      return Status::badInput(sorted[k].bin + ": the same frame as " + sorted[k - 1].bin +
-                              " by its name (stamp " + std::to_string(sorted[k].stamp_ns) + " ns)");
+      return Status::badInput(sorted[k].bin + ": has the same stamp as " + sorted[k - 1].bin + " (" +
+                              std::to_string(sorted[k].stamp_ns) +
+                              " ns): one scan twice, or two frames the stamps cannot tell apart");
   return Status::ok();
 }
 
@@ -146,9 +150,9 @@ Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const 
       const auto us = nameNumber(stem, std::numeric_limits<int64_t>::max() / 1000);
       if (!us)
         return Status::badInput(bin + ": CASIA frame names are <timestamp_us>.bin, digits only" +
-                                (stem.size() > 16
+                                (isDigits(stem) && stem.size() > 16
                                      ? std::string(" (this one has ") + std::to_string(stem.size()) +
-                                           " characters: not microseconds?)"
+                                           " digits: not microseconds?)"
                                      : std::string()));
       f.stamp_ns = *us * 1000;
       f.bin = bin;

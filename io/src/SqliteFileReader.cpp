@@ -2,9 +2,13 @@
 
 #include <sqlite3.h>
 
+#include <signal.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 #include <cctype>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 
 #include "tread/core/Limits.hpp"
@@ -29,9 +33,32 @@ std::string fileUri(const std::string& path, const char* query) {
   return out + query;
 }
 
-/// A fresh private folder under the system's temporary folder, or "" when none can be made.
+constexpr const char* kCopyPrefix = "tread-wal-";
+
+/// Removes the copies that readers of processes no longer running left behind (killed before their
+/// destructor ran): `tread-wal-<pid>-XXXXXX` whose pid is gone. A copy holds a whole .db3.
+void removeOrphanedCopies(const std::filesystem::path& tmp) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(tmp, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(kCopyPrefix, 0) != 0) continue;
+    const char* digits = name.c_str() + std::strlen(kCopyPrefix);
+    char* end = nullptr;
+    const long pid = std::strtol(digits, &end, 10);
+    if (end == digits || *end != '-' || pid <= 0) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove_all(e.path(), ec);
+  }
+}
+
+/// A fresh private folder under the system's temporary folder, named with this process's id so that a
+/// later reader can tell an orphan, or "" when none can be made.
 std::string makePrivateFolder() {
-  std::string pattern = (std::filesystem::temp_directory_path() / "tread-wal-XXXXXX").string();
+  std::error_code ec;
+  const std::filesystem::path tmp = std::filesystem::temp_directory_path(ec);
+  if (ec) return {};
+  removeOrphanedCopies(tmp);
+  std::string pattern = (tmp / (std::string(kCopyPrefix) + std::to_string(::getpid()) + "-XXXXXX")).string();
   return ::mkdtemp(pattern.data()) ? pattern : std::string();
 }
 

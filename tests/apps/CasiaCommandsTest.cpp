@@ -114,17 +114,40 @@ TEST(CasiaCommands, FaultyFramesInsideAGoodFolderAreWarnedOfAndScoredNotFatal) {
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("1 of 2 frames put no point on the scan lines"), std::string::npos) << r.err;
-  r = test::runTread("eval --pred " + q(dir / "pred.tbt") + " --truth " + q(folder) + " --label-map " +
-                     q(test::sourceDir() / "data/label_maps/casia.yaml"));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(
-      r.out, m, std::regex(R"(labelled points lost \(errors\) +([0-9]+) trav\. / ([0-9]+) obst\.)")))
-      << r.out;
-  EXPECT_GE(std::stoi(m[1]) + std::stoi(m[2]), scoredEvery(folder / "labels" / (stem + ".label"), kStride))
-      << "every labelled point with a faulty ring is an error";
-  EXPECT_NE(r.out.find("labelled points on rings that are no scan line (not scored)  1 "), std::string::npos)
-      << r.out;
+  const auto lostPoints = [&](const fs::path& pred, const fs::path& truth, std::string& out) {
+    const test::RunResult e =
+        test::runTread("eval --pred " + q(pred) + " --truth " + q(truth) + " --label-map " +
+                       q(test::sourceDir() / "data/label_maps/casia.yaml"));
+    EXPECT_EQ(e.exit_code, 0) << e.err;
+    out = e.out;
+    std::smatch m;
+    if (!std::regex_search(
+            e.out, m, std::regex(R"(labelled points lost \(errors\) +([0-9]+) trav\. / ([0-9]+) obst\.)")))
+      return -1;
+    return std::stoi(m[1]) + std::stoi(m[2]);
+  };
+  std::string out;
+  const int lost = lostPoints(dir / "pred.tbt", folder, out);
+  EXPECT_NE(out.find("labelled points on rings that are no scan line (not scored)  1 "), std::string::npos)
+      << out;
+  // The same frame unharmed loses a few points to binning: the faulty ones come on top, nearly all of them
+  // (a faulty point that shared a bin was lost before, and its bin may now carry a neighbour).
+  const fs::path clean = dir / "clean";
+  fs::create_directories(clean / "frames");
+  fs::create_directories(clean / "labels");
+  fs::copy_file(casia / "frames" / (stem + ".bin"), clean / "frames" / (stem + ".bin"));
+  fs::copy_file(casia / "labels" / (stem + ".label"), clean / "labels" / (stem + ".label"));
+  ASSERT_EQ(test::runTread("classify --method baseline --casia " + q(clean) + " --robot " + robot +
+                           " --sensor " + q(test::sourceDir() / "baseline/config/casia-vlp16.yaml") +
+                           " --out " + q(dir / "clean.tbt"))
+                .exit_code,
+            0);
+  const int lost_clean = lostPoints(dir / "clean.tbt", clean, out);
+  ASSERT_GE(lost_clean, 0) << out;
+  const int faulty_labelled = scoredEvery(folder / "labels" / (stem + ".label"), kStride);
+  ASSERT_GT(faulty_labelled, 10);
+  EXPECT_GE(lost - lost_clean, faulty_labelled * 8 / 10)
+      << lost << " lost against " << lost_clean << ": every labelled point with a faulty ring is an error";
 }
 
 }  // namespace

@@ -547,13 +547,18 @@ TEST(DatasetScanLines, ACopyANanosecondNameOrTwoNamesOfOneStampAreBadInputNaming
   {
     test::TempDir tmp;  // nanoseconds: as microseconds its stamp would overflow an int64
     writeCasiaFrame(tmp.path(), "1526096352654186000", {{5, 0, -0.7f, 0}}, {});
-    refused(tmp.path(), "casia", "1526096352654186000.bin", "not microseconds?");
+    refused(tmp.path(), "casia", "1526096352654186000.bin", "19 digits: not microseconds?");
+    // A copy of a real 16-digit name is a copy, not a time in other units.
+    fs::rename(tmp / "frames/1526096352654186000.bin", tmp / "frames/1526096352654186 (copy).bin");
+    auto copy = DatasetScanLines::open(tmp.path().string(), "casia");
+    ASSERT_FALSE(copy);
+    EXPECT_EQ(copy.status().message().find("microseconds?"), std::string::npos) << copy.status().message();
   }
   {
     test::TempDir tmp;  // "7" and "007" are one stamp
     writeCasiaFrame(tmp.path(), "7", {{5, 0, -0.7f, 0}}, {});
     writeCasiaFrame(tmp.path(), "007", {{5, 0, -0.7f, 0}}, {});
-    refused(tmp.path(), "casia", "7.bin: the same frame as ", "by its name");
+    refused(tmp.path(), "casia", "7.bin: has the same stamp as ", "one scan twice");
   }
   {
     test::TempDir tmp;
@@ -562,7 +567,7 @@ TEST(DatasetScanLines, ACopyANanosecondNameOrTwoNamesOfOneStampAreBadInputNaming
     fs::copy_file(tmp / "velodyne/000003.bin", tmp / "velodyne/000003 (copy).bin");
     refused(tmp.path(), "semantickitti", "000003 (copy).bin", "digits only");
     fs::rename(tmp / "velodyne/000003 (copy).bin", tmp / "velodyne/3.bin");
-    refused(tmp.path(), "semantickitti", "the same frame as", "by its name");
+    refused(tmp.path(), "semantickitti", "has the same stamp as", "one scan twice");
   }
 }
 

@@ -11,6 +11,8 @@
 #include <tuple>
 
 #include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "BagRecords.hpp"
 #include "SqliteNomemMutant.hpp"
@@ -245,7 +247,16 @@ TEST(BagReaderTest, MessagesStillInTheWriteAheadLogOfAnUnclosedFileAreRead) {
       n += e.path().filename().string().rfind("tread-wal-", 0) == 0;
     return n;
   };
-  const int copies_before = privateCopies();
+  // The copy a killed reader left (its process gone) is removed by the next one; a live process's stays.
+  const pid_t gone = ::fork();
+  if (gone == 0) ::_exit(0);
+  ASSERT_GT(gone, 0);
+  ::waitpid(gone, nullptr, 0);
+  const fs::path orphan = fs::temp_directory_path() / ("tread-wal-" + std::to_string(gone) + "-test");
+  const fs::path alive = fs::temp_directory_path() / ("tread-wal-" + std::to_string(::getpid()) + "-test");
+  fs::create_directory(orphan);
+  fs::create_directory(alive);
+  const int copies_before = privateCopies() - 2;  // without the two just made
   {
     auto bag = BagReader::open((tmp / "crashed").string());
     ASSERT_TRUE(bag) << bag.status().message();
@@ -262,6 +273,9 @@ TEST(BagReaderTest, MessagesStillInTheWriteAheadLogOfAnUnclosedFileAreRead) {
     EXPECT_EQ(listing(tmp / "crashed"), before) << "no -shm beside the user's file";
   }
   EXPECT_EQ(listing(tmp / "crashed"), before);
+  EXPECT_FALSE(fs::exists(orphan)) << "a dead reader's copy";
+  EXPECT_TRUE(fs::exists(alive));
+  fs::remove(alive);
   EXPECT_EQ(privateCopies(), copies_before) << "the private copy goes with the reader";
 }
 

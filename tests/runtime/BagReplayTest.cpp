@@ -79,6 +79,19 @@ TEST(BagReplay, AScanWhoseAngleTableFitsNoBinGridIsCountedToldOnceAndPassedOver)
       << pipelineFaultsText(r.stats);
 }
 
+TEST(BagReplay, EveryScanRefusedIsTheWrongSensorDescriptionNotFaultyData) {
+  test::TempDir dir;
+  const fs::path bag = writeScanBag(
+      dir.path(), [](int) { return 0.05; }, [](int) { return -0.5; });  // five times the sensor's step
+  const Replayed r = replayBag(bag);
+  ASSERT_FALSE(r.status);
+  EXPECT_EQ(r.status.code(), StatusCode::BadInput);
+  EXPECT_NE(r.status.message().find("/scan message 0: angle_increment 0.05"), std::string::npos)
+      << r.status.message();
+  EXPECT_NE(r.status.message().find("and so do the other 4 scans of the bag"), std::string::npos)
+      << r.status.message();
+}
+
 TEST(BagReplay, ANonFiniteAngleMinIsNamedAsWhatIsWrong) {
   test::TempDir dir;
   const fs::path bag = writeScanBag(

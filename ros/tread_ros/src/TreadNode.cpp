@@ -158,10 +158,10 @@ TreadNode::~TreadNode() {
   const tread::ClassifierSessionStats& st = session_->stats();
   RCLCPP_INFO(
       get_logger(),
-      "%ld scans (%ld rejected), %ld IMU, %ld odometry, %ld point clouds in; %ld clouds, %ld grids out",
-      static_cast<long>(st.scans), static_cast<long>(setup_.classifier->stats().rejected_scans),
-      static_cast<long>(st.imu), static_cast<long>(st.odometry), static_cast<long>(st.point_clouds),
-      static_cast<long>(st.clouds), static_cast<long>(st.grids));
+      "%ld scans, %ld IMU, %ld odometry, %ld point clouds in; %ld clouds, %ld grids out (refused scans are "
+      "among the faults)",
+      static_cast<long>(st.scans), static_cast<long>(st.imu), static_cast<long>(st.odometry),
+      static_cast<long>(st.point_clouds), static_cast<long>(st.clouds), static_cast<long>(st.grids));
   // The same lines `tread classify` prints: only the kinds of fault that occurred.
   if (const std::string faults = tread::pipelineFaultsText(setup_.classifier->pipeline().stats());
       !faults.empty())

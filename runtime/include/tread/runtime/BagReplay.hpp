@@ -46,13 +46,15 @@ class BagReplay {
 
   /// Feeds the whole bag to `pipeline`. A scan the pipeline cannot bin (another beam count or angle table, a
   /// non-finite angle_min) is a faulty scan in good data, as in the Classifier: it gets no callback, the
-  /// pipeline counts it (PipelineStats::unbinnable_scans), and the first one is told to onProblem.
+  /// pipeline counts it (PipelineStats::unbinnable_scans), and the first one is told to onProblem. Every
+  /// scan refused is the wrong sensor description, not faulty data: BadInput naming the first.
   /// @return the first error: an undecodable message, a repeated stamp under RepeatedStamp::Error (BadInput
   ///   naming the bag, topic and message index), what `on_scan` returns, or BadInput when the bag holds no
   ///   message on the scan topic at all.
   [[nodiscard]] Status run(ScanPipeline& pipeline, const ScanCallback& on_scan);
   /// Feeds the whole bag to a Classifier, in the order the ROS 2 node makes the same calls; `on_scan` per
-  /// classified scan. A scan the classifier rejects (another angle grid) is counted there, not an error.
+  /// classified scan. A scan the classifier rejects (another angle grid) is counted there, not an error,
+  /// unless every scan of the bag is (BadInput, as in run(ScanPipeline&)).
   /// @return an undecodable message, a repeated stamp under RepeatedStamp::Error, what `on_scan` returns, or
   ///   BadInput when the bag holds no message on the scan topic.
   [[nodiscard]] Status run(Classifier& classifier, const ClassifiedCallback& on_scan);
@@ -67,6 +69,8 @@ class BagReplay {
   /// The message loop: IMU and odometry to `sink`, each scan event to `on_scan`.
   template <typename Sink, typename OnScan>
   Status replay(Sink& sink, const OnScan& on_scan);
+  /// The error of a run whose `refused` scans were all refused, `first` the first refusal.
+  Status everyScanRefused(int64_t refused, const std::string& first) const;
 
   std::string path_;
   std::unique_ptr<SensorLogReader> reader_;
