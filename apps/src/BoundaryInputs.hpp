@@ -10,6 +10,7 @@
 
 #include "tread/core/SensorModel.hpp"
 #include "tread/core/Status.hpp"
+#include "tread/io/SamplesFile.hpp"
 #include "tread/svdd/BoundaryStore.hpp"
 
 namespace tread::app {
@@ -33,5 +34,9 @@ struct RobotSensor {
 Expected<RobotSensor> loadRobotSensorOptions(const RobotSensorOptions& options);
 /// The store key of a robot, sensor and terrain. @return BadInput when a part cannot name a folder.
 Expected<BoundaryKey> boundaryKeyOf(const RobotSensor& rs, const std::string& terrain);
+/// Samples are of the key's robot and of this sensor's beam table (train, plot-boundary).
+/// @param files the samples file or files, for the message. @return BadInput naming them and both sides.
+[[nodiscard]] Status checkSamplesMatch(const SamplesHeader& header, const BoundaryKey& key,
+                                       const SensorModel& sensor, const std::string& files);
 
 }  // namespace tread::app

@@ -146,21 +146,32 @@ class BoundariesCommand : public Command {
     s.add_flag("--json", json_, "print JSON on stdout");
   }
   int runList(const BoundaryStore& store) {
-    JsonWriter j;
-    j.beginArray();
+    // Every combination is read before anything is printed: a damaged one is the error, not a list cut
+    // off after the combinations before it.
+    struct Listed {
+      BoundaryKey key;
+      std::string dir;
+      BoundaryManifest manifest;
+      size_t versions = 0;
+    };
+    std::vector<Listed> listed;
     for (const BoundaryKey& key : store.list()) {
       auto dir = store.currentDir(key);
       auto m = dir ? readBoundaryManifest(manifestPath(*dir)) : Expected<BoundaryManifest>(dir.status());
       if (!m) return reportStatus(m.status());
-      const size_t versions = store.versions(key).size();
+      listed.push_back({key, *dir, std::move(*m), store.versions(key).size()});
+    }
+    JsonWriter j;
+    j.beginArray();
+    for (const Listed& l : listed) {
       if (json_) {
-        manifestJson(j, *m, *dir, false);
+        manifestJson(j, l.manifest, l.dir, false);
         continue;
       }
-      std::cout << key.str() << "  (" << versions << " version" << (versions == 1 ? "" : "s") << ", current "
-                << *dir << ", " << m->created << ")\n";
+      std::cout << l.key.str() << "  (" << l.versions << " version" << (l.versions == 1 ? "" : "s")
+                << ", current " << l.dir << ", " << l.manifest.created << ")\n";
       for (BoundaryKind kind : kBoundaryKinds)
-        std::cout << "  " << boundaryKindName(kind) << ": " << modelLine(m->entry(kind)) << "\n";
+        std::cout << "  " << boundaryKindName(kind) << ": " << modelLine(l.manifest.entry(kind)) << "\n";
     }
     j.endArray();
     if (json_) std::cout << j.str() << "\n";

@@ -62,6 +62,14 @@ class PlotBoundaryCommand : public Command {
     if (!samples_.empty()) {
       auto set = readSamplesFile(samples_);
       if (!set) return reportStatus(set.status());
+      // Samples of another robot, sensor or feature configuration would be drawn in another feature space.
+      auto key = boundaryKeyOf(*rs, terrains_.front());
+      if (!key) return reportStatus(key.status());
+      if (Status s = checkSamplesMatch(set->header, *key, rs->sensor, samples_); !s) return reportStatus(s);
+      if (set->header.feature_config_hash != boundaries.front().manifest().feature_config_hash)
+        return reportStatus(Status::badInput(samples_ + ": samples of feature configuration " +
+                                             set->header.feature_config_hash + ", the boundary's is " +
+                                             boundaries.front().manifest().feature_config_hash));
       for (const Sample& s : set->samples)
         if (kind == BoundaryKind::SingleScan || s.d_valid) rows.push_back(s.features);
     }

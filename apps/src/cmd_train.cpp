@@ -1,5 +1,6 @@
 // tread train: footprint samples -> a robot / sensor / terrain boundary (two libsvm models) in the boundary
 // store (doc/svdd.md).
+#include <filesystem>
 #include <iostream>
 
 #include "BoundaryInputs.hpp"
@@ -25,20 +26,6 @@ Expected<SampleSet> readAllSamples(const std::vector<std::string>& files) {
 }
 
 /// The samples must come from this robot and this sensor's beam table.
-Status checkSamplesMatch(const SamplesHeader& h, const BoundaryKey& key, const SensorModel& sensor,
-                         const std::string& files) {
-  if (h.robot != key.robot)
-    return Status::badInput(files + ": samples of robot '" + h.robot + "', not of '" + key.robot + "'");
-  const bool same_table = h.sensor_id == sensor.id() && h.beam_count == sensor.beamCount() &&
-                          std::abs(h.angle_min - sensor.angleMin()) < 1e-6 &&
-                          std::abs(h.angle_increment - sensor.angleIncrement()) < 1e-9;
-  if (!same_table)
-    return Status::badInput(files + ": samples of sensor '" + h.sensor_id + "' (" +
-                            std::to_string(h.beam_count) + " beams), not of '" + sensor.id() + "' (" +
-                            std::to_string(sensor.beamCount()) + " beams)");
-  return Status::ok();
-}
-
 void printSummary(const TrainedBoundary& t, const std::string& dir) {
   const BoundaryManifest& m = t.manifest;
   std::cout << t.cv_report;
@@ -111,6 +98,12 @@ class TrainCommand : public Command {
     for (const std::string& f : samples_) paths.input("--samples", f);
     paths.input("--robot", rs_.robot).input("--sensor", rs_.sensor).input("--config", config_);
     if (Status s = paths.check(); !s) return reportStatus(s);
+    // One file given twice would weigh its drive twice in the subsample.
+    for (size_t i = 0; i < samples_.size(); ++i)
+      for (size_t k = 0; k < i; ++k)
+        if (std::error_code ec; std::filesystem::equivalent(samples_[i], samples_[k], ec))
+          return reportStatus(
+              Status::badInput(samples_[i] + ": given twice to --samples (as " + samples_[k] + ")"));
     auto rs = loadRobotSensorOptions(rs_);
     if (!rs) return reportStatus(rs.status());
     auto key = boundaryKeyOf(*rs, terrain_);

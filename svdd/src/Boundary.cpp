@@ -19,10 +19,12 @@ Status checkBeamTable(const BoundaryManifest& m, const BoundaryExpectations& e, 
   const bool same = m.beam_count == e.beam_count && std::abs(m.angle_min - e.angle_min) < 1e-6 &&
                     std::abs(m.angle_increment - e.angle_increment) < 1e-9;
   if (same) return Status::ok();
+  // Nine significant digits: an increment that differs in the 8th digit must show as differing.
   return Status::badInput(file + ": the boundary was trained on a beam table of " +
-                          std::to_string(m.beam_count) + " beams from " + std::to_string(m.angle_min) +
-                          " rad, the sensor has " + std::to_string(e.beam_count) + " from " +
-                          std::to_string(e.angle_min) + " rad");
+                          std::to_string(m.beam_count) + " beams from " + messageText(m.angle_min) +
+                          " rad by " + messageText(m.angle_increment) + " rad, the sensor has " +
+                          std::to_string(e.beam_count) + " from " + messageText(e.angle_min) + " by " +
+                          messageText(e.angle_increment) + " rad");
 }
 
 }  // namespace
@@ -62,6 +64,9 @@ Expected<Boundary::Part> Boundary::loadPart(const std::string& dir, const Bounda
                             messageText(model->rho()) + ", " + messageText(model->radiusSquared()) +
                             ") are not the manifest's (" + messageText(entry.gamma) + ", " +
                             messageText(entry.rho) + ", " + messageText(entry.radius_squared) + ")");
+  if (model->supportVectorCount() != entry.support_vectors)
+    return Status::badInput(file + ": holds " + std::to_string(model->supportVectorCount()) +
+                            " support vectors, the manifest says " + std::to_string(entry.support_vectors));
   p.model = std::make_shared<const SvddModel>(std::move(*model));
   FeatureBox box;
   box.lower = Eigen::Map<const Eigen::VectorXd>(entry.box_lower.data(),

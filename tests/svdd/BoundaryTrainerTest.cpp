@@ -8,6 +8,7 @@
 
 #include "SyntheticSamples.hpp"
 #include "TestData.hpp"
+#include "tread/core/NumberText.hpp"
 #include "tread/svdd/Boundary.hpp"
 
 namespace tread {
@@ -124,6 +125,11 @@ TEST_F(TrainedBoundaryFixture, LoadingRefusesManifestValuesThatAreNotFiniteOrNot
   ASSERT_FALSE(other);
   EXPECT_NE(other.status().message().find("not the manifest's"), std::string::npos)
       << other.status().message();
+  // So is a support-vector count that is not the model file's (the model's own entry, not a CV cell).
+  auto count = loadWith(std::regex("\n    support_vectors: [0-9]+"), "\n    support_vectors: 9999");
+  ASSERT_FALSE(count);
+  EXPECT_NE(count.status().message().find("support vectors, the manifest says 9999"), std::string::npos)
+      << count.status().message();
 }
 
 TEST_F(TrainedBoundaryFixture, LoadingValidatesKeysFormatBeamTableAndFeatureConfig) {
@@ -133,6 +139,17 @@ TEST_F(TrainedBoundaryFixture, LoadingValidatesKeysFormatBeamTableAndFeatureConf
   BoundaryExpectations other_table = e;
   other_table.beam_count = 541;
   EXPECT_EQ(Boundary::load(dir_.string(), kTrainedKey, other_table).status().code(), StatusCode::BadInput);
+  // An increment that differs in its 7th digit alone: the message shows both, different.
+  BoundaryExpectations other_step = e;
+  other_step.angle_increment = e.angle_increment * (1.0 + 3e-7);
+  const Status step = Boundary::load(dir_.string(), kTrainedKey, other_step).status();
+  ASSERT_EQ(step.code(), StatusCode::BadInput);
+  EXPECT_NE(step.message().find("by " + messageText(e.angle_increment) + " rad, the sensor has"),
+            std::string::npos)
+      << step.message();
+  EXPECT_NE(step.message().find("by " + messageText(other_step.angle_increment) + " rad"), std::string::npos)
+      << step.message();
+  EXPECT_NE(messageText(e.angle_increment), messageText(other_step.angle_increment));
   BoundaryExpectations other_config = e;
   other_config.feature_config_hash = "ffffffffffffffff";
   auto b = Boundary::load(dir_.string(), kTrainedKey, other_config);

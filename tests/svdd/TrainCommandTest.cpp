@@ -97,6 +97,31 @@ TEST(TrainCommand, TrainsListsShowsPlotsAndRemoves) {
   for (int r = 0; r < img.rows; ++r)
     for (int c = 0; c < img.cols; ++c) grey += img.at<cv::Vec3b>(r, c) == cv::Vec3b(150, 150, 150);
   EXPECT_GT(grey, 500) << "sample dots drawn";
+  // Samples of another robot are drawn in no boundary's feature space: refused, as train refuses them.
+  const std::string other = (f.tmp / "other.smp").string();
+  ASSERT_TRUE(writeSamplesFile(other, test::syntheticSamples(f.sensor, "tetra-ds", 2000, 5, 1.0)));
+  const test::RunResult foreign =
+      test::runTread("plot-boundary --store " + test::shellQuote(f.store) + " --robot " +
+                     test::shellQuote(f.robot) + " --terrain asphalt --out " +
+                     test::shellQuote((f.tmp / "c.png").string()) + " --samples " + test::shellQuote(other));
+  EXPECT_EQ(foreign.exit_code, 2);
+  EXPECT_NE(foreign.err.find("samples of robot 'tetra-ds', not of 'isr-m1'"), std::string::npos)
+      << foreign.err;
+  EXPECT_FALSE(fs::exists(f.tmp / "c.png"));
+  {
+    // A damaged combination beside a good one: list says which and prints nothing of the rest (no list cut
+    // off half way), and the good one still loads on its own.
+    const fs::path asphalt = fs::path(f.store) / "isr-m1" / f.sensor.id() / "asphalt";
+    const fs::path broken = asphalt.parent_path() / "zz_broken";
+    fs::create_directories(broken);
+    fs::create_symlink("v000009", broken / "current");
+    const test::RunResult listed = test::runTread("boundaries list --store " + test::shellQuote(f.store));
+    EXPECT_EQ(listed.exit_code, 2);
+    EXPECT_TRUE(listed.out.empty()) << listed.out;
+    EXPECT_NE(listed.err.find("zz_broken"), std::string::npos) << listed.err;
+    EXPECT_EQ(test::runTread("boundaries show" + key_args).exit_code, 0);
+    fs::remove_all(broken);
+  }
   const test::RunResult rm = test::runTread("boundaries remove" + key_args);
   ASSERT_EQ(rm.exit_code, 0) << rm.err;
   EXPECT_EQ(test::runTread("boundaries show" + key_args).exit_code, 2);
@@ -110,6 +135,10 @@ TEST(TrainCommand, BadInputExitsTwoAndWritesNoBoundary) {
   EXPECT_NE(few.err.find("minimum is 500"), std::string::npos) << few.err;
   EXPECT_NE(few.err.find(f.samples), std::string::npos) << "names the samples file: " << few.err;
   EXPECT_FALSE(fs::exists(f.store)) << "a failed run creates no store";
+  // The same drive twice would count twice.
+  const test::RunResult twice = test::runTread(f.trainArgs() + " --samples " + test::shellQuote(f.samples));
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_NE(twice.err.find("given twice to --samples"), std::string::npos) << twice.err;
   const test::RunResult zero = test::runTread(f.trainArgs() + " --subsample 0");
   EXPECT_EQ(zero.exit_code, 2);
   EXPECT_NE(zero.err.find("--subsample"), std::string::npos) << zero.err;
