@@ -100,17 +100,21 @@ Expected<std::vector<double>> readKittiTimes(const fs::path& file) {
     double t = 0.0;
     std::string rest;
     if (!(fields >> t) || (fields >> rest) || !std::isfinite(t)) return notATime(n, line);
+    // Scan i is line i + 1: a time before the line above it reorders the scans (a damaged or spliced file).
+    if (!times.empty() && t < times.back())
+      return Status::badInput(file.string() + ": line " + std::to_string(n) + " (" + std::to_string(t) +
+                              " s) goes back from the line before (" + std::to_string(times.back()) + " s)");
     times.push_back(t);
   }
   return times;
 }
 
-/// A frame name that is a number: digits only (a copy named "000003 (copy)" is no frame name), at most
-/// `max`. std::nullopt otherwise.
 bool isDigits(const std::string& s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
 }
 
+/// A frame name that is a number: digits only (a copy named "000003 (copy)" is no frame name), at most
+/// `max`. std::nullopt otherwise.
 std::optional<int64_t> nameNumber(const std::string& stem, int64_t max) {
   if (stem.size() > 18 || !isDigits(stem)) return std::nullopt;
   const int64_t v = std::stoll(stem);  // 18 digits fit an int64_t

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <limits>
+#include <set>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -92,6 +93,30 @@ Status readClassesYaml(const fs::path& file, TruthSet& t) {
   return r.finish();
 }
 
+/// Every obstacle type and material the truth uses is named in classes.yaml, once: a table per type or
+/// material under names that are not the truth's would score the wrong things.
+Status checkIdsAreNamed(const TruthSet& t, const std::string& labels, const std::string& classes) {
+  for (const auto* names : {&t.type_names, &t.material_names}) {
+    std::set<std::string> seen;
+    for (const auto& [id, name] : *names)
+      if (!seen.insert(name).second)
+        return Status::badInput(classes + ": the name '" + name + "' is given to two ids");
+  }
+  for (size_t k = 0; k < t.scans.size(); ++k) {
+    const TruthScan& s = t.scans[k];
+    for (size_t i = 0; i < s.type.size(); ++i) {
+      if (s.type[i] != 0 && !t.type_names.count(s.type[i]))
+        return Status::badInput(labels + ": scan " + std::to_string(k) + " beam " + std::to_string(i) +
+                                ": obstacle_type " + std::to_string(s.type[i]) + " has no name in " +
+                                classes);
+      if (!t.material_names.empty() && s.material[i] != 0 && !t.material_names.count(s.material[i]))
+        return Status::badInput(labels + ": scan " + std::to_string(k) + " beam " + std::to_string(i) +
+                                ": material " + std::to_string(s.material[i]) + " has no name in " + classes);
+    }
+  }
+  return Status::ok();
+}
+
 }  // namespace
 
 bool isSimTruthFolder(const std::string& dir) {
@@ -145,6 +170,7 @@ Expected<TruthSet> loadSimTruth(const std::string& dir) {
   t.by_stamp = std::move(table->by_stamp);
   if (fs::exists(td / "classes.yaml")) {
     if (Status s = readClassesYaml(td / "classes.yaml", t); !s.isOk()) return s;
+    if (Status s = checkIdsAreNamed(t, file, (td / "classes.yaml").string()); !s.isOk()) return s;
   }
   return t;
 }

@@ -123,7 +123,15 @@ Expected<Predictions> readPredictions(const std::string& path) {
       s.label[i] = static_cast<uint8_t>(labels[i]);
     }
     s.score = r.columns[static_cast<size_t>(score_col)];
-    if (sigma_col >= 0) s.sigma_h = r.columns[static_cast<size_t>(sigma_col)];
+    if (sigma_col >= 0) {
+      s.sigma_h = r.columns[static_cast<size_t>(sigma_col)];
+      // A standard deviation: not negative and not infinite; NaN where a beam has none.
+      for (size_t i = 0; i < s.sigma_h.size(); ++i)
+        if (s.sigma_h[i] < 0.0f || std::isinf(s.sigma_h[i]))
+          return Status::badInput(path + ": scan " + std::to_string(k) + " beam " + std::to_string(i) +
+                                  ": sigma_h " + std::to_string(s.sigma_h[i]) +
+                                  " is no standard deviation (NaN where there is none)");
+    }
     if (level_col >= 0) {
       const auto& levels = r.columns[static_cast<size_t>(level_col)];
       s.level.resize(levels.size());

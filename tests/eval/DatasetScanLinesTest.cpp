@@ -625,9 +625,11 @@ TEST(DatasetScanLines, KittiTimesMustHoldOneNumberPerScan) {
   EXPECT_EQ(ds.status().code(), StatusCode::BadInput);
   EXPECT_NE(ds.status().message().find("times.txt"), std::string::npos) << ds.status().message();
   EXPECT_NE(ds.status().message().find("000002.bin"), std::string::npos) << ds.status().message();
-  // A line that is not one number, and a blank line between times, are named by their line numbers.
-  for (const std::string& bad : {std::string("0.0\n0.1 0.2\n0.3\n"), std::string("0.0\nnan\n0.3\n"),
-                                 std::string("0.0\n\n0.1\n0.2\n"), std::string("0.0\nabc\n0.2\n")}) {
+  // A line that is not one number, a blank line between times, and a time that goes back are named by
+  // their line numbers.
+  for (const std::string& bad :
+       {std::string("0.0\n0.1 0.2\n0.3\n"), std::string("0.0\nnan\n0.3\n"), std::string("0.0\n\n0.1\n0.2\n"),
+        std::string("0.0\nabc\n0.2\n"), std::string("0.2\n0.1\n0.3\n")}) {
     ds = open(bad);
     ASSERT_FALSE(ds) << bad;
     EXPECT_NE(ds.status().message().find("times.txt: line 2"), std::string::npos) << ds.status().message();

@@ -128,7 +128,7 @@ TEST(LabelMapMutation, HandWrittenClassesYamlShapes) {
   table.header.columns = {{"class", BeamColumnType::U8}, {"obstacle_type", BeamColumnType::U8}};
   BeamTableRecord rec;
   rec.stamp_ns = 1000;
-  rec.columns = {{0, 1}, {0, 2}};
+  rec.columns = {{0, 1}, {0, 7}};  // the second beam an obstacle of type 7, which classes.yaml names
   table.records.push_back(rec);
   ASSERT_TRUE(writeBeamTable((truth / "labels.tbt").string(), table).isOk());
   const auto load = [&](const std::string&) { return loadSimTruth(truth.string()); };
@@ -175,6 +175,19 @@ TEST(LabelMapMutation, HandWrittenClassesYamlShapes) {
     EXPECT_EQ(r.status().code(), StatusCode::BadInput) << bad_text;
     EXPECT_NE(r.status().message().find(path + ": line "), std::string::npos) << r.status().message();
     EXPECT_NE(r.status().message().find(named), std::string::npos) << r.status().message();
+  }
+  // The truth's obstacle type 7 must have a name, and a name belongs to one id.
+  const std::pair<std::string, std::string> unnamed[] = {
+      {"obstacle_types: [none, box]\n", "scan 0 beam 1: obstacle_type 7 has no name in"},
+      {"obstacle_types: {0: none, 1: box, 7: box}\n", "the name 'box' is given to two ids"},
+  };
+  for (const auto& [text, why] : unnamed) {
+    const std::string path = write(truth / "classes.yaml", text);
+    auto r = loadSimTruth(truth.string());
+    ASSERT_FALSE(r) << text;
+    EXPECT_EQ(r.status().code(), StatusCode::BadInput);
+    EXPECT_NE(r.status().message().find(why), std::string::npos) << r.status().message();
+    EXPECT_NE(r.status().message().find(path), std::string::npos) << r.status().message();
   }
 }
 

@@ -54,6 +54,15 @@ TEST(PredictionsFile, SigmaHColumnIsOptionalAndRoundTrips) {
   EXPECT_EQ(bad.code(), StatusCode::BadInput);
   EXPECT_NE(bad.message().find("sigma_h"), std::string::npos) << bad.message();
   EXPECT_FALSE(std::filesystem::exists(tmp / "q.tbt"));
+  // A negative or infinite sigma_h (a damaged file) would drop its beams from the sigma_h bins unseen.
+  for (const float sigma : {-0.001f, INFINITY}) {
+    p.scans[1].sigma_h = {0.01f, sigma, NAN, 0.0094f};
+    ASSERT_TRUE(writePredictions(path, p).isOk());
+    auto damaged = readPredictions(path);
+    ASSERT_FALSE(damaged) << sigma;
+    EXPECT_NE(damaged.status().message().find(path + ": scan 1 beam 1: sigma_h"), std::string::npos)
+        << damaged.status().message();
+  }
 }
 
 TEST(PredictionsFile, RejectsBadShapesAndLeavesNothing) {
