@@ -256,8 +256,11 @@ Expected<SampleSet> readSamplesFile(const std::string& path) {
   FilePtr f(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (ec || !f) return Status::ioError(path + ": cannot open");
   char pre[kPreambleBytes];
-  if (std::fread(pre, 1, kPreambleBytes, f.get()) != kPreambleBytes || std::memcmp(pre, kMagic, 8) != 0)
+  const size_t got = std::fread(pre, 1, kPreambleBytes, f.get());
+  if (got < sizeof kMagic || std::memcmp(pre, kMagic, sizeof kMagic) != 0)
     return Status::badInput(path + ": not a tread samples file (bad magic)");
+  if (got < kPreambleBytes)  // the magic, then the file ends before the header's length
+    return Status::badInput(path + ": truncated header (" + std::to_string(got) + " bytes)");
   uint32_t len = 0;
   std::memcpy(&len, pre + 8, 4);
   // The header length and the sample count come from the file: both are checked against its size before

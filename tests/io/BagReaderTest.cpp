@@ -55,6 +55,19 @@ std::set<std::string> listing(const fs::path& dir) {
   return out;
 }
 
+/// A bag of `n` std_msgs/Int32-typed messages on /n at log times 1000, 1001, ..., each `payload` bytes of
+/// 0x11 (the tests below damage or extend it).
+void writeSmallBag(const fs::path& bag, BagStorage storage, int n, size_t payload) {
+  auto w = BagWriter::create(bag.string(), storage, "none");
+  ASSERT_TRUE(w) << w.status().message();
+  BagTopic topic;
+  topic.name = "/n";
+  topic.type = "std_msgs/msg/Int32";
+  ASSERT_TRUE((*w)->addTopic(topic));
+  for (int i = 0; i < n; ++i) ASSERT_TRUE((*w)->write({"/n", 1000 + i, std::vector<uint8_t>(payload, 0x11)}));
+  ASSERT_TRUE((*w)->close());
+}
+
 TEST(BagReaderTest, TurboslamScanCountsMatchTheReadme) {
   TREAD_REQUIRE_SHARED_DATA(kTurboslam);
   const std::vector<std::pair<std::string, int64_t>> want = {{"lidar_imu_servo_ultrasonic", 194},
@@ -209,16 +222,7 @@ TEST(BagReaderTest, WalModeFileIsReadWithoutCreatingFilesBesideIt) {
 // file): they are read, from a private copy, and nothing appears beside the bag.
 TEST(BagReaderTest, MessagesStillInTheWriteAheadLogOfAnUnclosedFileAreRead) {
   test::TempDir tmp;
-  {
-    auto w = BagWriter::create((tmp / "bag").string(), BagStorage::Sqlite3, "none");
-    ASSERT_TRUE(w) << w.status().message();
-    BagTopic topic;
-    topic.name = "/n";
-    topic.type = "std_msgs/msg/Int32";
-    ASSERT_TRUE((*w)->addTopic(topic));
-    for (int i = 0; i < 10; ++i) ASSERT_TRUE((*w)->write({"/n", 1000 + i, std::vector<uint8_t>(8, 0x11)}));
-    ASSERT_TRUE((*w)->close());
-  }
+  writeSmallBag(tmp / "bag", BagStorage::Sqlite3, 10, 8);
   fs::path db;
   for (const auto& e : fs::directory_iterator(tmp / "bag"))
     if (e.path().extension() == ".db3") db = e.path();
@@ -284,16 +288,7 @@ TEST(BagReaderTest, MessagesStillInTheWriteAheadLogOfAnUnclosedFileAreRead) {
 TEST(BagReaderTest, AnUnlistedFileANewerVersionAndStaleCountsAreNotedAndReadPast) {
   test::TempDir tmp;
   const fs::path bag = tmp / "bag";
-  {
-    auto w = BagWriter::create(bag.string(), BagStorage::Sqlite3, "none");
-    ASSERT_TRUE(w) << w.status().message();
-    BagTopic topic;
-    topic.name = "/n";
-    topic.type = "std_msgs/msg/Int32";
-    ASSERT_TRUE((*w)->addTopic(topic));
-    for (int i = 0; i < 4; ++i) ASSERT_TRUE((*w)->write({"/n", 1000 + i, encodeInt32(i)}));
-    ASSERT_TRUE((*w)->close());
-  }
+  writeSmallBag(bag, BagStorage::Sqlite3, 4, 4);
   {
     auto clean = BagReader::open(bag.string());
     ASSERT_TRUE(clean) << clean.status().message();
@@ -449,16 +444,7 @@ TEST(BagReaderTest, CorruptMcapBytesAreDetected) {
 
 TEST(BagReaderTest, FlippedPayloadByteInAnUncompressedChunkFailsItsCrc) {
   test::TempDir tmp;
-  {
-    auto w = BagWriter::create((tmp / "bag").string(), BagStorage::Mcap, "none");
-    ASSERT_TRUE(w) << w.status().message();
-    BagTopic topic;
-    topic.name = "/n";
-    topic.type = "std_msgs/msg/Int32";
-    ASSERT_TRUE((*w)->addTopic(topic));
-    for (int i = 0; i < 10; ++i) ASSERT_TRUE((*w)->write({"/n", 1000 + i, std::vector<uint8_t>(64, 0x11)}));
-    ASSERT_TRUE((*w)->close());
-  }
+  writeSmallBag(tmp / "bag", BagStorage::Mcap, 10, 64);
   auto bytes = slurp(tmp / "bag" / "bag_0.mcap");
   const std::vector<uint8_t> payload(64, 0x11);
   auto it = std::search(bytes.begin(), bytes.end(), payload.begin(), payload.end());

@@ -170,6 +170,8 @@ TEST(SamplesFile, TruncatedBadMagicNewerVersionAndBadIndicesAreBadInputNamingThe
   expectBad(good.substr(0, good.size() - kSampleRecordBytes), "truncated");  // a whole record
   expectBad(good + std::string(kSampleRecordBytes, '\0'), "after");          // one record too many
   expectBad(good.substr(0, 20), "truncated header");
+  expectBad(good.substr(0, 10), "truncated header (10 bytes)");  // the magic, then part of the length
+  expectBad(good.substr(0, 5), "magic");                         // not even the whole magic
   std::string bad = good;
   bad[3] = 'X';
   expectBad(bad, "magic");
