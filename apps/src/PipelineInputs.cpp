@@ -85,7 +85,7 @@ void warnDatasetFaults(const DatasetReplay& replay) {
               << replay.dataset().frames().size()
               << " frames put no point on the scan lines (an empty file, or every point out of range or "
                  "without a valid ring): read as scans without returns\n";
-  if (const int64_t n = replay.pointsWithoutRing(); n > 0)
+  if (const int64_t n = replay.faults().points_without_ring; n > 0)
     std::cerr << "warning: " << replay.dataset().dir() << ": " << n << " points in "
               << replay.framesWithFaultyRings() << " of " << replay.dataset().frames().size()
               << " frames have a ring field that is no ring of the sensor (not a number, or outside 0..15): "

@@ -1,6 +1,4 @@
 // `tread bag info` and `tread bag convert`: inspect ROS 2 bags (sqlite3, MCAP) and CARMEN logs, convert bags.
-#include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -8,6 +6,7 @@
 
 #include "Command.hpp"
 #include "Progress.hpp"
+#include "tread/core/AsciiCase.hpp"
 #include "tread/io/Bag.hpp"
 #include "tread/io/BagInfo.hpp"
 #include "tread/io/CarmenLog.hpp"
@@ -28,8 +27,7 @@ std::string storageName(BagStorage s) {
 
 /// CARMEN's log names: `.log` and `.clf` (the "carmen log file" of its tools), plain or gzipped, any case.
 bool isCarmen(const std::string& path) {
-  std::string lower = path;
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string lower = asciiLowerCase(path);
   auto ends = [&](const std::string& suf) {
     return lower.size() >= suf.size() && lower.compare(lower.size() - suf.size(), suf.size(), suf) == 0;
   };

@@ -14,6 +14,7 @@
 #include "MergedBagReader.hpp"
 #include "SqliteFileReader.hpp"
 #include "ZstdBagCompression.hpp"
+#include "tread/core/AsciiCase.hpp"
 #include "tread/core/InputFile.hpp"
 
 namespace tread {
@@ -78,21 +79,16 @@ void dropInterruptedCompressions(std::vector<fs::path>& files) {
   });
 }
 
-std::string lowerCase(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 /// Which messages metadata.yaml's compression_format and compression_mode say are zstd frames (rosbag2
 /// writes "zstd" and "FILE" or "MESSAGE"; an empty format is no compression). None for FILE: there the
 /// files are compressed, and their `.zstd` names say which.
 Expected<std::optional<CompressedMessages>> declaredMessageCompression(const BagMetadata& m,
                                                                        const std::string& meta_path) {
   if (m.compression_format.empty()) return std::optional<CompressedMessages>();
-  if (lowerCase(m.compression_format) != "zstd")
+  if (asciiLowerCase(m.compression_format) != "zstd")
     return Status::unsupported(meta_path + ": rosbag2 compression format '" + m.compression_format +
                                "' is not supported (zstd is)");
-  const std::string mode = lowerCase(m.compression_mode);
+  const std::string mode = asciiLowerCase(m.compression_mode);
   if (mode == "file") return std::optional<CompressedMessages>();
   if (mode == "message") return std::optional(CompressedMessages::All);
   return Status::badInput(meta_path + ": compression_mode '" + m.compression_mode +

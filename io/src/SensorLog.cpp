@@ -2,8 +2,8 @@
 #include "tread/io/SensorLog.hpp"
 
 #include <algorithm>
-#include <cctype>
 
+#include "tread/core/AsciiCase.hpp"
 #include "tread/core/JoinedText.hpp"
 
 namespace tread {
@@ -60,10 +60,8 @@ Expected<std::unique_ptr<SensorLogReader>> SensorLogReader::open(const std::stri
       return s;
   for (const auto& t : (*bag)->topics()) {
     if (t.name == r->topics_.scan) r->scan_count_ = t.message_count;
-    std::string lower = t.name;
-    std::transform(lower.begin(), lower.end(), lower.begin(),
-                   [](unsigned char c) { return std::tolower(c); });
-    if (lower.find("servo") != std::string::npos) r->servo_topics_.push_back(t.name + " (" + t.type + ")");
+    if (asciiLowerCase(t.name).find("servo") != std::string::npos)
+      r->servo_topics_.push_back(t.name + " (" + t.type + ")");
   }
   r->bag_ = std::move(*bag);
   return r;

@@ -50,7 +50,7 @@ TEST(DatasetReplay, AFrameWithoutPointsIsAScanWithoutReturnsAndIsCounted) {
   EXPECT_EQ((*replay)->framesWithoutPoints(), 1);
   EXPECT_EQ(with_points, 2) << "ring 3 of the two frames with points";
   EXPECT_EQ(lines, 3 * 7) << "every frame's 7 scan lines are replayed, the empty frame's too";
-  EXPECT_EQ((*replay)->pointsWithoutRing(), 0);
+  EXPECT_EQ((*replay)->faults().points_without_ring, 0);
 }
 
 TEST(DatasetReplay, PointsWithAFaultyRingAreLeftOffTheLinesAndCountedWithoutStoppingTheRun) {
@@ -72,7 +72,7 @@ TEST(DatasetReplay, PointsWithAFaultyRingAreLeftOffTheLinesAndCountedWithoutStop
       false);
   ASSERT_TRUE(s) << s.message();
   EXPECT_EQ(lines, 3 * 7);
-  EXPECT_EQ((*replay)->pointsWithoutRing(), 50);
+  EXPECT_EQ((*replay)->faults().points_without_ring, 50);
   EXPECT_EQ((*replay)->framesWithFaultyRings(), 1);
   EXPECT_EQ((*replay)->framesWithoutPoints(), 1) << "the faulty frame put no point on a line";
 }

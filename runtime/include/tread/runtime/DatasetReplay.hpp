@@ -45,7 +45,6 @@ class DatasetReplay {
   /// ring, no valid return on a scan line's ring), so that a command can say so, and in how many frames the
   /// ring fields were faulty.
   const DatasetFrameFaults& faults() const { return faults_; }
-  int64_t pointsWithoutRing() const { return faults_.points_without_ring; }
   int64_t framesWithFaultyRings() const { return frames_with_faulty_rings_; }
   /// The bin table of every ring's pipeline (the dataset grid at the given mount).
   const SensorModel& sensor() const { return pipelines_.front()->sensor(); }
