@@ -15,6 +15,11 @@ option(TREAD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TREAD_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(TREAD_FUZZ "Also build the libFuzzer harnesses of fuzz/ (clang, with TREAD_SANITIZE)" OFF)
 option(TREAD_TSAN "Build with ThreadSanitizer (scripts/test --threads; not with TREAD_SANITIZE)" OFF)
+# As a subproject (ros/tread_ros adds this tree with add_subdirectory) tread installs nothing of its own: the
+# parent installs what it builds, and tread's program is not among it.
+option(TREAD_INSTALL "Install the program, the libraries as a CMake package and the shipped files"
+       ${PROJECT_IS_TOP_LEVEL})
+include(GNUInstallDirs)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(TREAD_SANITIZE)
@@ -75,16 +80,30 @@ get_filename_component(TREAD_SHARED_DATA_DIR "${TREAD_SHARED_DATA_DIR}" ABSOLUTE
 # A module is a library target; its public headers live under <module>/include/tread/<module>/.
 # DEPS are public: libraries the module's public headers include (their users need them too). PRIVATE_DEPS are
 # used by the sources only, so a user of the module neither sees their headers nor depends on their API.
+# Installed, it is tread::<name> of the `tread` CMake package (doc/install.md), its headers under include/tread/.
 function(tread_module name)
   cmake_parse_arguments(M "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
   add_library(tread_${name} STATIC ${srcs})
-  target_include_directories(tread_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_include_directories(tread_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(tread_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+  set_target_properties(tread_${name} PROPERTIES EXPORT_NAME ${name})
   add_library(tread::${name} ALIAS tread_${name})
+  if(TREAD_INSTALL)
+    install(TARGETS tread_${name} EXPORT treadTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+    install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
 endfunction()
 
 add_subdirectory(core)
+# A program linking sanitized static libraries needs the sanitizer's run time: an installed sanitizer build
+# hands it on to its users (in this tree add_link_options already gives it to every target).
+if(TREAD_SANITIZE)
+  target_link_options(tread_core INTERFACE -fsanitize=address,undefined)
+elseif(TREAD_TSAN)
+  target_link_options(tread_core INTERFACE -fsanitize=thread)
+endif()
 foreach(module io sim calib features baseline eval svdd terrain runtime)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
@@ -92,20 +111,36 @@ foreach(module io sim calib features baseline eval svdd terrain runtime)
 endforeach()
 add_subdirectory(apps)
 
-# `cmake --install build --prefix P`: the program in P/bin, and under P/share/tread the shipped descriptions
-# and configurations at the paths they have in the repository (P/share/tread/data/robots/tetra_ds.yaml,
-# P/share/tread/features/config/features.yaml, ...), so that the files they name relative to themselves are
-# found there too (doc/install.md). The libraries are not installed: a C++ user builds them from this tree
-# (ros/tread_ros does, with add_subdirectory).
-include(GNUInstallDirs)
-install(TARGETS tread RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-set(TREAD_INSTALL_SHAREDIR ${CMAKE_INSTALL_DATADIR}/tread)
-install(DIRECTORY data/ DESTINATION ${TREAD_INSTALL_SHAREDIR}/data)
-foreach(module baseline features runtime svdd terrain)
-  install(DIRECTORY ${module}/config/ DESTINATION ${TREAD_INSTALL_SHAREDIR}/${module}/config)
-endforeach()
-install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
-install(DIRECTORY doc/ DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md")
+# `cmake --install build --prefix P` (doc/install.md): the program in P/bin; under P/share/tread the shipped
+# descriptions and configurations at the paths they have in the repository (P/share/tread/data/robots/
+# tetra_ds.yaml, P/share/tread/features/config/features.yaml, ...), so that the files they name relative to
+# themselves are found there too; and the libraries as the CMake package `tread` (find_package(tread), targets
+# tread::core ... tread::runtime, static, their headers in P/include/tread/).
+if(TREAD_INSTALL)
+  install(TARGETS tread RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  set(TREAD_INSTALL_SHAREDIR ${CMAKE_INSTALL_DATADIR}/tread)
+  install(DIRECTORY data/ DESTINATION ${TREAD_INSTALL_SHAREDIR}/data)
+  foreach(module baseline features runtime svdd terrain)
+    install(DIRECTORY ${module}/config/ DESTINATION ${TREAD_INSTALL_SHAREDIR}/${module}/config)
+  endforeach()
+  install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+  install(DIRECTORY doc/ DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md")
+  # The two groups of system libraries found by path above travel with the package as they were found (Debian
+  # 12's paths); the config finds every other dependency again (cmake/treadConfig.cmake.in).
+  set_target_properties(tread_opencv PROPERTIES EXPORT_NAME opencv)
+  set_target_properties(tread_libsvm PROPERTIES EXPORT_NAME libsvm)
+  install(TARGETS tread_opencv tread_libsvm EXPORT treadTargets)
+  set(TREAD_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/tread)
+  install(EXPORT treadTargets NAMESPACE tread:: DESTINATION ${TREAD_INSTALL_CMAKEDIR})
+  include(CMakePackageConfigHelpers)
+  configure_package_config_file(cmake/treadConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/treadConfig.cmake
+                                INSTALL_DESTINATION ${TREAD_INSTALL_CMAKEDIR})
+  # 0.x: a new minor version may change the API.
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/treadConfigVersion.cmake
+                                   COMPATIBILITY SameMinorVersion)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/treadConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/treadConfigVersion.cmake
+          DESTINATION ${TREAD_INSTALL_CMAKEDIR})
+endif()
 if(TREAD_FUZZ)
   # Coverage for libFuzzer on the parsers' libraries only: the tests link the same libraries, and the
   # instrumentation's hooks are no-ops outside a fuzzer (the sanitizer runtime defines them weakly).

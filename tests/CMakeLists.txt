@@ -12,7 +12,9 @@ target_compile_definitions(tread_test_common PUBLIC
   TREAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   TREAD_BINARY_DIR="${CMAKE_BINARY_DIR}"
   TREAD_EXECUTABLE="$<TARGET_FILE:tread>"
-  TREAD_CMAKE_COMMAND="${CMAKE_COMMAND}")
+  TREAD_CMAKE_COMMAND="${CMAKE_COMMAND}"
+  TREAD_CXX_COMPILER="${CMAKE_CXX_COMPILER}"
+  TREAD_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 
 set(tread_test_deps_core core)
 set(tread_test_deps_io io)

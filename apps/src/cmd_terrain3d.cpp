@@ -541,7 +541,7 @@ class Terrain3dCommand : public Command {
     TraversabilityFeatures features;
     std::vector<TraversabilityLevel> levels;
     std::array<size_t, kTraversabilityLevelCount + 1> by_level{};
-    size_t points = 0, obstacles = 0, unknown = 0, updates = 0;
+    size_t points = 0, obstacles = 0, unknown = 0, not_finite = 0, updates = 0;
     std::array<size_t, kTerrainClassCount> by_class{};
     for (size_t k = 0; k < seq->size(); ++k) {
       const KittiFrame& f = (*seq)[k];
@@ -585,13 +585,14 @@ class Terrain3dCommand : public Command {
       for (size_t i = 0; i < n; ++i) {
         obstacles += state[i] == PointObstacle::Obstacle;
         unknown += state[i] == PointObstacle::Unknown;
+        not_finite += !frame.points[i].xyz.allFinite();  // a faulty point: unknown, counted here
         if (classes[i] != kNoTerrainClass) ++by_class[classes[i]];
       }
     }
     if (Status s = writer->close(); !s) return reportStatus(s);
     std::cout << "terrain3d classify (" << header.meta["method"] << "): " << seq->size() << " frames, "
               << points << " points: " << obstacles << " obstacle, " << points - obstacles - unknown
-              << " ground, " << unknown << " unknown";
+              << " ground, " << unknown << " unknown (" << not_finite << " of them not a finite point)";
     if (mapper) {
       std::cout << "; " << updates << " terrain updates; points by terrain class:";
       for (int c = 0; c < kTerrainClassCount; ++c)

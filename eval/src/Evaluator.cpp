@@ -107,7 +107,9 @@ Expected<EvalResult> Evaluator::evaluate(const Predictions& pred, const std::str
           if (const int sb = sigmaBinOf(ts.own_height[b], ps.sigma_h[b]); sb >= 0)
             r.by_sigma[static_cast<size_t>(sb)].add(tc, pl);
       }
-      if (std::isfinite(ps.score[b])) samples.emplace_back(ps.score[b], tc == TruthLabel::Traversable);
+      // An infinite score is a rank like any other (a cascade with no filter to apply is as sure as it
+      // gets); only NaN, which has no order, stays out of the ROC.
+      if (!std::isnan(ps.score[b])) samples.emplace_back(ps.score[b], tc == TruthLabel::Traversable);
     }
     // Labelled points no beam carries: errors, with no score for the ROC.
     for (const TruthScan::LostPoint& lost : ts.lost) {

@@ -1,6 +1,7 @@
 // `cmake --install`: the program and the shipped descriptions and configurations under a prefix, at the
 // paths they have in the repository, so that an installed robot file still finds the files it names and the
 // installed program runs a command from any folder (doc/install.md).
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -33,6 +34,7 @@ TEST(Install, TheProgramAndItsShippedFilesRunFromThePrefix) {
     EXPECT_EQ(test::readBytes(share / file), test::readBytes(test::sourceDir() / file));
   }
   EXPECT_TRUE(fs::exists(prefix / "share" / "doc" / "tread" / "README.md"));
+  EXPECT_TRUE(fs::exists(prefix / "share" / "doc" / "tread" / "LICENSE"));
 
   // The installed program, run from a folder that is neither the build nor the source, on installed files
   // only: the scene names its robot (../robots/tetra_ds.yaml) relative to itself.
@@ -48,6 +50,37 @@ TEST(Install, TheProgramAndItsShippedFilesRunFromThePrefix) {
                          q(share / "data/sensors/urg04lx.yaml") + " --out calib.yaml");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_TRUE(fs::exists(dir / "calib.yaml"));
+}
+
+TEST(Install, ACMakeProjectBuildsAgainstTheInstalledLibraries) {
+  test::TempDir dir;
+  const fs::path prefix = dir / "prefix";
+  const std::string cmake = q(test::cmakeCommand());
+  auto run = test::runCommand(cmake + " --install " + q(test::binaryDir()) + " --prefix " + q(prefix));
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_TRUE(fs::exists(prefix / "lib" / "cmake" / "tread" / "treadConfig.cmake"));
+  EXPECT_TRUE(fs::exists(prefix / "include" / "tread" / "runtime" / "Classifier.hpp"));
+  // tests/install_consumer: find_package(tread), one program linking tread::runtime and tread::sim, built
+  // with this build's compiler (a sanitizer build's libraries need its run time) outside both trees.
+  const fs::path build = dir / "consumer";
+  run = test::runCommand(cmake + " -S " + q(test::sourceDir() / "tests" / "install_consumer") + " -B " +
+                         q(build) + " -DCMAKE_PREFIX_PATH=" + q(prefix) + " -DCMAKE_CXX_COMPILER=" +
+                         q(test::cxxCompiler()) + " -DCMAKE_BUILD_TYPE=" + test::buildType());
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  run = test::runCommand(cmake + " --build " + q(build));
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  run = test::runCommand("cd " + q(dir.path()) + " && " + q(build / "flat_floor_baseline") + " " +
+                         q(prefix / "share" / "tread"));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  // 30 s of the URG-04LX at 10 Hz on one flat floor: every scan classified, the floor beams traversable.
+  long long scans = -1, beams = -1, traversable = -1, obstacle = -1, unknown = -1;
+  ASSERT_EQ(std::sscanf(run.out.c_str(), "scans %lld beams %lld traversable %lld obstacle %lld unknown %lld",
+                        &scans, &beams, &traversable, &obstacle, &unknown),
+            5)
+      << run.out;
+  EXPECT_EQ(scans, 300) << run.out;
+  EXPECT_EQ(traversable + obstacle + unknown, beams) << run.out;
+  EXPECT_GT(traversable, 9 * obstacle) << run.out;
 }
 
 }  // namespace

@@ -83,6 +83,14 @@ std::filesystem::path cmakeCommand() {
   return TREAD_CMAKE_COMMAND;
 }
 
+std::filesystem::path cxxCompiler() {
+  return TREAD_CXX_COMPILER;
+}
+
+std::string buildType() {
+  return TREAD_BUILD_TYPE;
+}
+
 TempDir::TempDir() {
   static std::atomic<int> counter{0};
   std::random_device rd;

@@ -21,6 +21,9 @@ std::filesystem::path treadExecutable();
 /// The build folder, and the cmake program that configured it (for `cmake --install`).
 std::filesystem::path binaryDir();
 std::filesystem::path cmakeCommand();
+/// The C++ compiler and build type of this build (a project built against its installed libraries uses them).
+std::filesystem::path cxxCompiler();
+std::string buildType();
 /// A path single-quoted for the shell command line of runTread().
 std::string shellQuote(const std::filesystem::path& p);
 /// shellQuote() by a short name for command lines (`using test::q;` in a test file).

@@ -1,5 +1,7 @@
 #include "tread/eval/Evaluator.hpp"
 
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "EvalFixtures.hpp"
@@ -90,6 +92,23 @@ TEST(Evaluator, SigmaBinsUseTheBeamsOwnHeightAndNoise) {
   auto no_sigma = Evaluator::evaluate(p, "pred.tbt", t);
   ASSERT_TRUE(no_sigma);
   EXPECT_EQ(no_sigma->by_sigma.back().obstacles(), 0);
+}
+
+TEST(Evaluator, InfiniteScoresAreRankedAndNaNScoresLeftOutOfTheRoc) {
+  const TruthSet t = test::smallTruth(1);
+  // Beam 0 (traversable) is as sure as a score gets, beams 1 and 2 (obstacles) the opposite and NaN.
+  const float inf = std::numeric_limits<float>::infinity();
+  const Predictions p = test::smallPredictions(1, {0, 1, 1, 2}, {inf, -inf, std::nanf(""), 0.0f}, "b");
+  auto r = Evaluator::evaluate(p, "pred.tbt", t);
+  ASSERT_TRUE(r) << r.status().message();
+  ASSERT_TRUE(r->roc.has_value());
+  EXPECT_EQ(r->scored_with_score, 2) << "the NaN beam has no rank; the two infinite ones have";
+  EXPECT_DOUBLE_EQ(r->roc->auc(), 1.0);
+  // The same two beams the other way round rank the obstacle first.
+  const Predictions q = test::smallPredictions(1, {1, 0, 1, 2}, {-inf, inf, std::nanf(""), 0.0f}, "b");
+  auto w = Evaluator::evaluate(q, "pred.tbt", t);
+  ASSERT_TRUE(w && w->roc.has_value());
+  EXPECT_DOUBLE_EQ(w->roc->auc(), 0.0);
 }
 
 TEST(Evaluator, UnknownPredictionsAreCoverage) {

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <sstream>
 
@@ -56,6 +57,28 @@ TEST(Terrain3dCommand, TrainClassifyAndEvalOnSemanticKitti) {
   // Per-point predictions need a label map.
   r = test::runTread("eval --pred " + shellQuote(basic) + " --truth " + kitti());
   EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(Terrain3dCommand, PointsThatAreNotFiniteAreUnknownAndCounted) {
+  TREAD_REQUIRE_SHARED_DATA("semantickitti-00");
+  test::TempDir dir;
+  const fs::path copy = dir / "kitti";
+  fs::copy(test::kittiDir(), copy, fs::copy_options::recursive);
+  // Three points of scan 2 (x, y, z, reflectance as float32) lose a coordinate: NaN, +inf, -inf.
+  const fs::path scan2 = copy / "velodyne" / "000002.bin";
+  fs::permissions(scan2, fs::perms::owner_write, fs::perm_options::add);
+  std::string bytes = test::readBytes(scan2);
+  const float faults[] = {std::nanf(""), std::numeric_limits<float>::infinity(),
+                          -std::numeric_limits<float>::infinity()};
+  for (size_t k = 0; k < 3; ++k) std::memcpy(&bytes[(100 + 1000 * k) * 16 + 4 * k], &faults[k], 4);
+  test::writeBytes(scan2, bytes);
+  auto r = test::runTread("terrain3d classify --semantickitti " + shellQuote(copy) + " --out " +
+                          shellQuote(dir / "p.tbt"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(3 of them not a finite point)"), std::string::npos) << r.out;
+  r = test::runTread("terrain3d classify --semantickitti " + kitti() + " --out " + shellQuote(dir / "q.tbt"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(0 of them not a finite point)"), std::string::npos) << r.out;
 }
 
 TEST(Terrain3dCommand, TrainTakesAnotherTerrainLabelMap) {

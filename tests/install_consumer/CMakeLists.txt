@@ -1,0 +1,9 @@
+# A program outside tread's tree built against an installed tread (tests/apps/InstallTest.cpp): what a user's
+# own CMake project does with `find_package(tread)` (doc/install.md).
+cmake_minimum_required(VERSION 3.22)
+project(tread_consumer LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+find_package(tread 0.1 REQUIRED CONFIG)
+add_executable(flat_floor_baseline flat_floor_baseline.cpp)
+target_link_libraries(flat_floor_baseline PRIVATE tread::runtime tread::sim)
