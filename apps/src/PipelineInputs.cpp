@@ -65,7 +65,19 @@ Expected<LoadedInputs> loadInputs(const PipelineInputs& in, const std::string& c
     return Status::badInput(command + ": --robot ROBOT.yaml is required");
   if (in.sensor.empty() && in.robot.empty())
     return Status::badInput(command + ": give --sensor SENSOR.yaml or --robot ROBOT.yaml");
-  return loadPipelineFiles({in.robot, in.sensor, in.calib, in.features_config, in.pipeline_config});
+  auto loaded = loadPipelineFiles({in.robot, in.sensor, in.calib, in.features_config, in.pipeline_config});
+  if (loaded && !loaded->calibration) warnIfPlaceholderMount(loaded->sensor, loaded->mount_file);
+  return loaded;
+}
+
+void warnIfPlaceholderMount(const SensorModel& sensor, const std::string& mount_file) {
+  const MountPose& m = sensor.mount();
+  if (m.x != 0.0 || m.y != 0.0 || m.z != 0.0 || m.roll != 0.0 || m.pitch != 0.0 || m.yaw != 0.0) return;
+  std::cerr
+      << "warning: " << mount_file
+      << ": the sensor's mount is all zero (on the floor, looking level: the placeholder `tread sensor "
+         "init` writes), so no beam meets the floor where it is; measure the mount into the file, or "
+         "name the file in the robot's sensors entry, whose mount replaces it, and leave --sensor out\n";
 }
 
 std::unique_ptr<ScanPipeline> makePipeline(const LoadedInputs& inputs) {

@@ -60,6 +60,11 @@ using LoadedInputs = LoadedPipelineFiles;
 ///   is given.
 Expected<LoadedInputs> loadInputs(const PipelineInputs& in, const std::string& command, bool robot_required);
 
+/// Warns on stderr when the mount in use (read from `mount_file`) is all zero: the placeholder of `tread
+/// sensor init`, which puts a tilted lidar on the floor looking level. loadInputs calls it when no
+/// calibration replaces the mount.
+void warnIfPlaceholderMount(const SensorModel& sensor, const std::string& mount_file);
+
 /// Adds the files the robot YAML implied (its sensor files, and its features file when --config did not
 /// name one) to the input/output check, and runs the check again: an output must not overwrite them either.
 [[nodiscard]] Status checkRobotFiles(PathCheck& check, const PipelineInputs& in, const LoadedInputs& loaded);

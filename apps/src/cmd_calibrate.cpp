@@ -26,6 +26,26 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
+/// A calibration is per bin of the description's table: when a tenth of the beams fit none of its bins (the
+/// pipeline warns from 1 %), the description is another sensor's or another driver setting's, and a
+/// calibration of it would be written for a table the bag does not have. The share counts every bin of every
+/// scan as a beam, so it is at most the true share.
+Status refuseOtherTable(const BeamFaultCounts& faults, size_t scans, const SensorModel& sensor) {
+  constexpr double kRefuseUnbinnedShare = 0.1;
+  const double beams = static_cast<double>(faults.unbinned) +
+                       static_cast<double>(scans) * static_cast<double>(sensor.beamCount());
+  if (!(static_cast<double>(faults.unbinned) > kRefuseUnbinnedShare * beams)) return Status::ok();
+  std::ostringstream m;
+  m.setf(std::ios::fixed);
+  m.precision(1);
+  m << faults.unbinned << " of the scans' beams (at least "
+    << 100.0 * static_cast<double>(faults.unbinned) / beams << " %) fit no bin of " << sensor.id()
+    << "'s table (" << sensor.beamCount()
+    << " bins): the sensor description is not this bag's sensor; give the one whose table the driver "
+       "publishes (tread sensor init writes it from the bag)";
+  return Status::badInput(m.str());
+}
+
 // FNV-1a 64: identifies the inputs a calibration came from (not a security hash).
 class InputHash {
  public:
@@ -103,6 +123,8 @@ class CalibrateCommand : public Command {
     }
     if (scans.empty())
       return reportStatus(Status::badInput(in_.bag + ": no scans on topic " + in_.scan_topic));
+    if (Status s = refuseOtherTable(faults, scans.size(), sensor); !s)
+      return reportStatus(s.withContext(in_.bag));
 
     StaticSegmentOptions so;
     so.min_duration_s = min_static_;

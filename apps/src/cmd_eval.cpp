@@ -17,6 +17,24 @@
 namespace tread::app {
 namespace {
 
+/// The simulator's stamps start at the same epoch for every seed, so predictions of another drive of the
+/// same scene line up with a truth by stamp: compare the bag they were classified from (the predictions'
+/// `input`, when it still exists) with the truth's bag. @param truth_dir the truth folder or its bag.
+Status checkPredictionsOfTruthBag(const Predictions& pred, const std::string& pred_file,
+                                  const std::string& truth_dir) {
+  namespace fs = std::filesystem;
+  const auto input = pred.meta.find("input");
+  std::error_code ec;
+  if (input == pred.meta.end() || !fs::exists(input->second, ec)) return Status::ok();
+  fs::path truth = fs::path(truth_dir).lexically_normal();
+  if (!truth.has_filename()) truth = truth.parent_path();  // "bag/truth/"
+  const fs::path bag =
+      truth.filename() == "truth" || fs::exists(truth / "labels.tbt", ec) ? truth.parent_path() : truth;
+  if (fs::equivalent(input->second, bag, ec) || fs::equivalent(input->second, truth, ec)) return Status::ok();
+  return Status::badInput(pred_file + ": predictions of " + input->second + ", not of the truth's bag " +
+                          bag.string());
+}
+
 class EvalCommand : public Command {
  public:
   std::string name() const override { return "eval"; }
@@ -83,6 +101,8 @@ class EvalCommand : public Command {
     } else if (points) {
       return reportStatus(Status::badInput(preds_[0] + ": per-point predictions need --label-map"));
     } else if (isSimTruthFolder(truth_)) {
+      for (size_t k = 0; k < preds.size(); ++k)
+        if (Status s = checkPredictionsOfTruthBag(preds[k], preds_[k], truth_); !s) return reportStatus(s);
       truth = loadSimTruth(truth_);
     } else {
       return reportStatus(
@@ -161,17 +181,7 @@ class EvalCommand : public Command {
       if (!preds_.empty()) {
         auto pred = readPredictions(preds_[k]);
         if (!pred) return reportStatus(pred.status());
-        // The simulator's stamps start at the same epoch for every seed, so predictions of another drive of
-        // the same scene would line up by stamp: compare the bag they were classified from.
-        const std::filesystem::path truth_dir(truth->dir);
-        const auto input = pred->meta.find("input");
-        std::error_code ec;
-        if (input != pred->meta.end() && std::filesystem::exists(input->second, ec) &&
-            !std::filesystem::equivalent(input->second, truth_dir.parent_path(), ec) &&
-            !std::filesystem::equivalent(input->second, truth_dir, ec))
-          return reportStatus(Status::badInput(preds_[k] + ": predictions of " + input->second +
-                                               ", not of the truth's bag " +
-                                               truth_dir.parent_path().string()));
+        if (Status s = checkPredictionsOfTruthBag(*pred, preds_[k], truth->dir); !s) return reportStatus(s);
         if (Status s = evaluator.addPredictions(*pred, preds_[k]); !s.isOk()) return reportStatus(s);
         if (auto m = pred->meta.find("method"); m != pred->meta.end()) name = m->second;
       }

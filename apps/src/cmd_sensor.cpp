@@ -97,6 +97,7 @@ class SensorCommand : public Command {
     auto reader = SensorLogReader::open(bag_, topics);
     if (!reader) return reportStatus(reader.status());
     AngleTable t;
+    int64_t empty_scans = 0;
     SensorLogEvent ev;
     Progress progress("reading " + bag_, (*reader)->scanCount());
     for (;;) {
@@ -104,11 +105,19 @@ class SensorCommand : public Command {
       if (!more) return reportStatus(more.status());
       if (!*more) break;
       if (ev.kind != SensorLogEvent::Kind::Scan) continue;
+      // A scan without beams (drivers publish them between revolutions) says nothing about the table.
+      if (ev.scan.ranges.empty()) {
+        ++empty_scans;
+        continue;
+      }
       addScan(t, ev.scan, t.scans);
-      progress.update(t.scans);
+      progress.update(t.scans + empty_scans);
     }
     progress.finish();
-    if (t.scans == 0) return reportStatus(Status::badInput(bag_ + ": no scans on topic " + topic_));
+    if (t.scans == 0)
+      return reportStatus(Status::badInput(
+          bag_ + ": no scans with beams on topic " + topic_ +
+          (empty_scans > 0 ? " (" + std::to_string(empty_scans) + " empty ones)" : std::string())));
     if (!t.first_change.empty())
       return reportStatus(Status::badInput(bag_ + ": the angle table varies from scan to scan (" +
                                            t.first_change + "; " + std::to_string(t.increments.size()) +
@@ -144,13 +153,19 @@ class SensorCommand : public Command {
           .field("angle_min", t.angle_min)
           .field("angle_increment", t.angle_increment)
           .field("beam_count", t.count)
+          .field("empty_scans", empty_scans)
           .field("range_min", t.range_min)
           .field("range_max", t.range_max)
           .endObject();
       std::cout << j.str() << "\n";
     } else {
       std::cout << "sensor init: " << t.count << " beams from " << num(t.angle_min) << " rad every "
-                << num(t.angle_increment) << " rad (" << t.scans << " scans) -> " << out_ << "\n";
+                << num(t.angle_increment) << " rad (" << t.scans << " scans"
+                << (empty_scans > 0 ? ", " + std::to_string(empty_scans) + " empty ones skipped"
+                                    : std::string())
+                << ") -> " << out_
+                << "; its mount is a placeholder: measure it in, or name the file in the "
+                   "robot's sensors entry, whose mount replaces it\n";
     }
     return kExitOk;
   }

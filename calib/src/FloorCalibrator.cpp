@@ -120,6 +120,7 @@ Expected<FloorCalibrationReport> FloorCalibrator::calibrateAtTableAngles(
   FloorCalibrationReport rep;
   if (Status st = selectFloorCandidates(bins, rep); !st.isOk()) return st;
   const double sigma = estimateRangeNoise(bins);
+  if (Status st = refuseNoisierThanTheSensor(sigma); !st.isOk()) return st;
   const double noise_sigma = options_.estimate_noise ? sigma : sensor_.rangeNoiseSigma();
   gateMovingBeams(sigma, bins, rep);
   auto robust = fitRobustMount(bins);
@@ -128,6 +129,7 @@ Expected<FloorCalibrationReport> FloorCalibrator::calibrateAtTableAngles(
   if (Status st = refuseMostlyRejected(bins, rep); !st.isOk()) return st;
   auto fit = fitFinalMount(bins, robust->mount, noise_sigma);
   if (!fit) return fit.status();
+  if (Status st = refuseOtherFloor(fit->mount); !st.isOk()) return st;
   rep.fit = *fit;
   const BeamBiasFilter filter = filterBeamHeights(scans, segments, bins, fit->mount, noise_sigma);
 
@@ -183,6 +185,7 @@ Status FloorCalibrator::selectFloorCandidates(FloorBins& bins, FloorCalibrationR
   bins.candidate.assign(nz, 0);
   bins.mean_range.assign(nz, kNaN);
   bins.candidates = 0;
+  int pointing_at_floor = 0;  // beams the nominal mount points at the floor within range, valid or not
   for (int i = 0; i < n; ++i) {
     const auto ii = static_cast<size_t>(i);
     const BinStats& st = bins.stats[ii];
@@ -193,6 +196,7 @@ Status FloorCalibrator::selectFloorCandidates(FloorBins& bins, FloorCalibrationR
     }
     if (dz > -options_.min_down) continue;
     if (-nominal.z / dz > sensor_.rangeMax()) continue;
+    ++pointing_at_floor;
     if (static_cast<double>(st.n) < options_.min_valid_fraction * static_cast<double>(bins.used_scans))
       continue;
     bins.candidate[ii] = 1;
@@ -200,6 +204,14 @@ Status FloorCalibrator::selectFloorCandidates(FloorBins& bins, FloorCalibrationR
   }
   if (bins.candidates >= 3) return Status::ok();
   std::ostringstream m;
+  if (pointing_at_floor >= 3) {
+    // The mount points them at the floor: what is missing is their returns.
+    m << "of the " << pointing_at_floor << " beams the nominal mount points at the floor, only "
+      << bins.candidates << " return a valid range in at least " << 100.0 * options_.min_valid_fraction
+      << " % of the " << bins.used_scans
+      << " still scans: the sensor drops most of its floor returns (a dark or shiny floor, a dirty window)";
+    return Status::badInput(m.str());
+  }
   m << "only " << bins.candidates << " beams see the floor often enough with the nominal mount (pitch "
     << degrees(nominal.pitch) << " deg, height " << nominal.z
     << " m): is the sensor tilted toward a flat floor?";
@@ -387,6 +399,39 @@ void FloorCalibrator::warnIfNotFlat(const FloorBins& bins, FloorCalibrationRepor
     << binList(rep.rejected) << "; " << rep.rejected_by_spread
     << " for range spread): is the floor flat and clear?";
   rep.warnings.push_back(w.str());
+}
+
+// The still scans of one place on one floor spread by the sensor's noise; far more is two places pooled (a
+// robot that stopped twice) or motion the still-stretch finder could not see.
+Status FloorCalibrator::refuseNoisierThanTheSensor(double sigma) const {
+  const double datasheet = sensor_.rangeNoiseSigma();
+  if (!(datasheet > 0.0) || !(sigma > options_.max_noise_ratio * datasheet)) return Status::ok();
+  std::ostringstream m;
+  m << std::fixed << std::setprecision(1) << "the floor beams' ranges spread " << 1e3 * sigma
+    << " mm over the still scans (median per beam), " << sigma / datasheet << " times the sensor's "
+    << 1e3 * datasheet
+    << " mm: the robot moved, or still stretches of different places were pooled; record "
+       "one still stretch on one flat floor (--min-static picks the stretches)";
+  return Status::badInput(m.str());
+}
+
+// With h held the floor fixes h / sin(tilt): a tilt far from the nominal one that also moves the floor ahead,
+// L = h / sin(tilt), further than any plausible common range offset is another floor.
+Status FloorCalibrator::refuseOtherFloor(const MountPose& fitted) const {
+  const MountPose& nominal = sensor_.mount();
+  if (!(std::abs(fitted.pitch - nominal.pitch) > options_.refuse_tilt_from_nominal)) return Status::ok();
+  if (std::abs(std::sin(fitted.pitch)) < 0.1 || std::abs(std::sin(nominal.pitch)) < 0.1) return Status::ok();
+  const double shift = fitted.z / std::sin(fitted.pitch) - fitted.z / std::sin(nominal.pitch);
+  if (!(std::abs(shift) > options_.max_range_bias)) return Status::ok();
+  std::ostringstream m;
+  m << std::fixed << std::setprecision(2) << "the fitted tilt " << degrees(fitted.pitch) << " deg is "
+    << degrees(std::abs(fitted.pitch - nominal.pitch)) << " deg from the nominal " << degrees(nominal.pitch)
+    << " deg and puts the floor ahead " << std::setprecision(0) << 1e3 * std::abs(shift) << " mm "
+    << (shift > 0.0 ? "further" : "nearer") << " than the nominal mount does, more than the "
+    << 1e3 * options_.max_range_bias
+    << " mm a range offset explains: the scan line sees another floor (a step down, stairs, a ramp) or the "
+       "nominal mount is wrong";
+  return Status::badInput(m.str());
 }
 
 // The floor fixes h / sin(tilt) (doc/calibration.md, "What a flat floor can tell"): with h held, a sensor

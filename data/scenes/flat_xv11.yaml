@@ -1,6 +1,7 @@
 # Flat-floor calibration scene for the xv11: the robot stands still on one PVC floor for 30 s.
 # The true mount differs from the nominal one in ../sensors/xv11.yaml by a few mm and tenths of a degree, as a
-# hand-measured mount does; the calibration must recover it and the per-beam bias.
+# hand-measured mount does; the calibration must recover it and the per-beam bias up to what a flat floor
+# cannot tell apart (h / sin(tilt) against a common range offset, doc/calibration.md).
 name: flat_xv11
 duration: 30
 robot: ../robots/tetra_ds.yaml

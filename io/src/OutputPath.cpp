@@ -1,9 +1,11 @@
 #include "tread/io/OutputPath.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 
@@ -39,6 +41,25 @@ struct InputFileId {
   std::string input;        ///< the input's path
   bool bag_folder = false;  ///< the input is a bag folder (InputKind::FileOrBag naming a folder)
 };
+
+/// Makes an empty file in `folder` and removes it. An unnamed one (O_TMPFILE) first, which a run killed at
+/// any moment cannot leave behind; a file system without those gets a named one, removed at once.
+/// @return BadInput naming the output option and the folder when no file can be made there.
+Status probeCreate(const std::string& name, const fs::path& folder) {
+  int fd = ::open(folder.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0600);
+  if (fd >= 0) {
+    ::close(fd);
+    return Status::ok();
+  }
+  std::string probe = (folder / ".tread-probe-XXXXXX").string();
+  if (errno == EOPNOTSUPP || errno == EISDIR || errno == EINVAL) fd = ::mkstemp(probe.data());
+  if (fd < 0)
+    return Status::badInput(name + ": cannot create a file in folder " + folder.string() + " (" +
+                            std::strerror(errno) + ")");
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return Status::ok();
+}
 
 }  // namespace
 
@@ -167,8 +188,10 @@ Status PathCheck::check() const {
         return Status::badInput(name + ": is also " + other.option + " " + other.path +
                                 " (each output needs its own path)");
     }
-    // 5. A folder to go into, writable.
-    fs::path parent = fs::path(out.path).parent_path();
+    // 5. A folder to go into, writable. "OUT/" names the folder OUT, whose parent is what it goes into.
+    fs::path named = out.path;
+    if (!named.has_filename()) named = named.parent_path();
+    fs::path parent = named.parent_path();
     if (parent.empty()) parent = ".";
     struct stat pst {};
     if (::stat(parent.c_str(), &pst) != 0)
@@ -177,6 +200,9 @@ Status PathCheck::check() const {
     if (::access(parent.c_str(), W_OK | X_OK) != 0)
       return Status::badInput(name + ": folder " + parent.string() + " is not writable (" +
                               std::strerror(errno) + ")");
+    // access() answers from the permission bits, which root passes and a file system that makes no files
+    // (/proc, /sys) does not keep: make and remove an empty file there, as the output's writer will.
+    if (Status s = probeCreate(name, parent); !s) return s;
   }
   return Status::ok();
 }

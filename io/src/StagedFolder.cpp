@@ -11,11 +11,7 @@ namespace tread {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-/// Removes ".<name>.partial-<pid>" folders of writers that were killed (their process is gone): a killed
-/// `bag convert` or `simulate` must not leave its partial output beside the target for good.
-void removeStalePartials(const fs::path& parent, const std::string& name) {
+void removeStaleStagingFolders(const std::string& parent, const std::string& name) {
   const std::string prefix = "." + name + ".partial-";
   std::error_code ec;
   for (auto it = fs::directory_iterator(parent, ec); !ec && it != fs::directory_iterator();
@@ -32,8 +28,6 @@ void removeStalePartials(const fs::path& parent, const std::string& name) {
   }
 }
 
-}  // namespace
-
 Expected<std::unique_ptr<StagedFolder>> StagedFolder::create(const std::string& path) {
   std::error_code ec;
   fs::path target = fs::absolute(path, ec);
@@ -47,7 +41,7 @@ Expected<std::unique_ptr<StagedFolder>> StagedFolder::create(const std::string& 
   f->path_ = target.string();
   const std::string name = target.filename().string();
   f->staging_ = (parent / ("." + name + ".partial-" + std::to_string(::getpid()))).string();
-  removeStalePartials(parent, name);
+  removeStaleStagingFolders(parent.string(), name);
   fs::remove_all(f->staging_, ec);
   if (!fs::create_directory(f->staging_, ec)) {
     const std::string why = f->staging_ + ": cannot create temporary folder: " + ec.message();

@@ -380,7 +380,10 @@ void ScanPipeline::checkBeamsOutsideTable(const LaserScan& scan, const ScanResul
           ", angle_increment " + messageText(sensor().angleIncrement()) + ", " +
           std::to_string(sensor().beamCount()) +
           " bins): they are dropped as unbinned; give a sensor description whose table matches the driver's "
-          "(tread sensor init writes one from the bag)");
+          "(tread sensor init writes one from the bag; when the table varies from scan to scan, tread bag "
+          "info "
+          "counts the distinct angle_increment values and sensor init refuses: keep a preset whose table "
+          "covers the driver's angles)");
 }
 
 void ScanPipeline::finishScan(ScanResult& out) {

@@ -10,6 +10,7 @@
 
 #include "tread/io/AtomicFile.hpp"
 #include "tread/io/BeamTableFile.hpp"
+#include "tread/io/StagedFolder.hpp"
 #include "tread/sim/Simulator.hpp"
 #include "tread/sim/TruthObjects.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
@@ -299,8 +300,10 @@ Status writeSimulation(const Scene& scene, uint64_t seed, const std::string& bag
   const fs::path target(bag_path);
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   if (!fs::is_directory(parent, ec)) return Status::badInput(bag_path + ": parent folder does not exist");
-  const fs::path truth_tmp =
-      parent / ("." + target.filename().string() + ".truth-partial-" + std::to_string(::getpid()));
+  // Staged as the bag is (io/StagedFolder): one left by a killed run is removed by the next of that name.
+  const std::string truth_name = target.filename().string() + ".truth";
+  const fs::path truth_tmp = parent / ("." + truth_name + ".partial-" + std::to_string(::getpid()));
+  removeStaleStagingFolders(parent.string(), truth_name);
   fs::remove_all(truth_tmp, ec);
   if (!fs::create_directory(truth_tmp, ec))
     return Status::ioError(truth_tmp.string() + ": cannot create folder");

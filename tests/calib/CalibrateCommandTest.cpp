@@ -135,8 +135,19 @@ TEST(CalibrateCommand, RealNoddingRplidarBagsAreRefusedWithTheReason) {
   const auto root = test::sharedDataDir() / "turboslam-tilted-rplidar";
   const std::string common = " --robot " + (dir / "robot.yaml").string() + " --sensor " +
                              (dir / "sensor.yaml").string() + " --out " + (dir / "c.yaml").string();
-  for (const char* name : {"lidar_imu_servo_ultrasonic", "lidar_scan", "lidar_scan_microros",
-                           "lidar_servoAngle_2.5hz_5hz", "lidar_servoAngle_imu_3hz_8hz_8hz"}) {
+  // lidar_scan's driver publishes a fixed table of 720 beams, finer than the preset's 500 bins: on the
+  // preset's table 30 % of its beams fit no bin, and a calibration of that table is refused; with its own
+  // table (what `tread sensor init` writes from it) it is refused for the reason the others are.
+  const auto preset_table = runTread("calibrate --bag " + (root / "lidar_scan").string() + common);
+  EXPECT_EQ(preset_table.exit_code, 2) << preset_table.err;
+  EXPECT_NE(preset_table.err.find("fit no bin of rplidar_c1's table"), std::string::npos) << preset_table.err;
+  writeText(dir / "lidar_scan.yaml",
+            "preset: rplidar_c1\nangle_min: -3.12413907\nangle_increment: 0.0087145092\nbeam_count: 720\n"
+            "mount: {x: 0.1, z: 0.15, pitch: 0.35}\n");
+  const std::string own_table = " --robot " + (dir / "robot.yaml").string() + " --sensor " +
+                                (dir / "lidar_scan.yaml").string() + " --out " + (dir / "c.yaml").string();
+  for (const char* name : {"lidar_imu_servo_ultrasonic", "lidar_scan_microros", "lidar_servoAngle_2.5hz_5hz",
+                           "lidar_servoAngle_imu_3hz_8hz_8hz"}) {
     const auto r = runTread("calibrate --bag " + (root / name).string() + common);
     EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
     EXPECT_NE(r.err.find("never stands still for 5 s"), std::string::npos) << name << ": " << r.err;
@@ -146,12 +157,15 @@ TEST(CalibrateCommand, RealNoddingRplidarBagsAreRefusedWithTheReason) {
   // The IMU bags: the zero quaternions are noticed, not trusted.
   const auto imu = runTread("calibrate --bag " + (root / "lidar_imu_servo_ultrasonic").string() + common);
   EXPECT_NE(imu.err.find("IMU not trusted"), std::string::npos) << imu.err;
-  // lidar_scan (no servo) holds still stretches of about 4 s; accepting them, the floor check refuses: with
-  // any plausible nominal tilt most beams that should see a floor do not.
-  const auto shortest =
-      runTread("calibrate --bag " + (root / "lidar_scan").string() + common + " --min-static 3");
-  EXPECT_EQ(shortest.exit_code, 2) << shortest.err;
-  EXPECT_NE(shortest.err.find("beams that should see the floor"), std::string::npos) << shortest.err;
+  // lidar_scan (no servo) on its own table holds still stretches the scans judge still; the floor check
+  // refuses them: with any plausible nominal tilt most beams that should see a floor do not (so it does with
+  // the shorter stretches of --min-static 3).
+  for (const char* min_static : {"", " --min-static 3"}) {
+    const auto r = runTread("calibrate --bag " + (root / "lidar_scan").string() + own_table + min_static);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("beams that should see the floor"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "c.yaml"));
+  }
   // A bag without any LaserScan topic names what it has.
   const auto pcl = runTread("calibrate --bag " + (root / "raw_pcl").string() + common);
   EXPECT_EQ(pcl.exit_code, 2);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -338,6 +339,59 @@ TEST(FloorCalibrator, RefusesASensorThatDoesNotSeeTheFloor) {
   ASSERT_FALSE(rep);
   EXPECT_EQ(rep.status().code(), StatusCode::BadInput);
   EXPECT_NE(rep.status().message().find("tilted toward a flat floor"), std::string::npos)
+      << rep.status().message();
+}
+
+TEST(FloorCalibrator, RefusesRangesFarNoisierThanTheSensor) {
+  // Two still stretches of different places pooled, or a robot that moved: the floor beams spread far more
+  // than the datasheet says. Calibrated, the spread would become bias and noise.
+  const SensorModel truth = withMount("urg04lx", kHeight, kPitch, kRoll);
+  FlatFloorWorld world(truth, std::vector<double>(static_cast<size_t>(truth.beamCount()), 0.0),
+                       5.0 * truth.rangeNoiseSigma(), 1);
+  auto rep = FloorCalibrator(truth).calibrate(world.staticScans(100));
+  ASSERT_FALSE(rep);
+  EXPECT_EQ(rep.status().code(), StatusCode::BadInput);
+  EXPECT_NE(rep.status().message().find("times the sensor's 10.0 mm"), std::string::npos)
+      << rep.status().message();
+  // Twice the datasheet is a noisy sensor, not a refusal.
+  FlatFloorWorld noisy(truth, std::vector<double>(static_cast<size_t>(truth.beamCount()), 0.0),
+                       2.0 * truth.rangeNoiseSigma(), 1);
+  EXPECT_TRUE(FloorCalibrator(truth).calibrate(noisy.staticScans(100)));
+}
+
+TEST(FloorCalibrator, RefusesAFloorAtAnotherHeightThanTheOneTheRobotStandsOn) {
+  // Parked in front of stairs down: the scan line meets a floor 17 cm below the wheels. With the height held
+  // that fits a tilt 20-odd degrees off the nominal, which no common range offset explains.
+  constexpr double kSteep = 70.0 * std::numbers::pi / 180.0;
+  const SensorModel truth = withMount("urg04lx", 0.6 + 0.17, kSteep, 0.0);
+  FlatFloorWorld world(truth, std::vector<double>(static_cast<size_t>(truth.beamCount()), 0.0),
+                       truth.rangeNoiseSigma(), 3);
+  auto rep = FloorCalibrator(withMount("urg04lx", 0.6, kSteep, 0.0)).calibrate(world.staticScans(100));
+  ASSERT_FALSE(rep);
+  EXPECT_EQ(rep.status().code(), StatusCode::BadInput);
+  EXPECT_NE(rep.status().message().find("sees another floor"), std::string::npos) << rep.status().message();
+  // 2 cm higher (a thick mat, a mismeasured height) stays a calibration with a warning.
+  const SensorModel mat = withMount("urg04lx", 0.6 + 0.02, kSteep, 0.0);
+  FlatFloorWorld on_mat(mat, std::vector<double>(static_cast<size_t>(mat.beamCount()), 0.0),
+                        mat.rangeNoiseSigma(), 3);
+  EXPECT_TRUE(FloorCalibrator(withMount("urg04lx", 0.6, kSteep, 0.0)).calibrate(on_mat.staticScans(100)));
+}
+
+TEST(FloorCalibrator, SaysWhenTheFloorBeamsDropTheirReturns) {
+  const SensorModel truth = withMount("urg04lx", kHeight, kPitch, kRoll);
+  FlatFloorWorld world(truth, std::vector<double>(static_cast<size_t>(truth.beamCount()), 0.0),
+                       truth.rangeNoiseSigma(), 1);
+  auto scans = world.staticScans(100);
+  // Every beam returns in only four scans of ten (a dark floor).
+  for (size_t k = 0; k < scans.size(); ++k)
+    for (int i = 0; i < scans[k].size(); ++i)
+      if ((k + static_cast<size_t>(i)) % 10 >= 4) {
+        scans[k].range[static_cast<size_t>(i)] = std::numeric_limits<float>::quiet_NaN();
+        scans[k].fault[static_cast<size_t>(i)] = BeamFault::NotANumber;
+      }
+  auto rep = FloorCalibrator(truth).calibrate(scans);
+  ASSERT_FALSE(rep);
+  EXPECT_NE(rep.status().message().find("drops most of its floor returns"), std::string::npos)
       << rep.status().message();
 }
 

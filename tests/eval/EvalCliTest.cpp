@@ -78,6 +78,30 @@ TEST_F(EvalCli, MismatchedScanCountNamesBothFiles) {
   EXPECT_NE(r.err.find("scan count"), std::string::npos) << r.err;
 }
 
+TEST_F(EvalCli, PredictionsOfAnotherBagAreRefusedThoughTheirStampsLineUp) {
+  // Every simulation starts at the same epoch, so another drive's scans have the same stamps: the
+  // predictions' input names the bag they came from.
+  writeTruthFolder(tmp / "other", 3);
+  Predictions p = test::smallPredictions(3, {0, 1, 0, 2}, {1, -1, 0.5f, NAN}, "baseline");
+  p.meta["input"] = (tmp / "other").string();
+  ASSERT_TRUE(writePredictions((tmp / "o.tbt").string(), p).isOk());
+  auto r = test::runTread("eval --pred " + test::shellQuote(tmp / "o.tbt") + " --truth " +
+                          test::shellQuote(tmp / "bag"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("o.tbt: predictions of " + (tmp / "other").string() + ", not of the truth's bag " +
+                       (tmp / "bag").string()),
+            std::string::npos)
+      << r.err;
+  // Of the truth's own bag, named as the bag or as its truth folder: scored.
+  for (const char* truth : {"bag", "bag/truth", "bag/truth/"}) {
+    p.meta["input"] = (tmp / "bag").string();
+    ASSERT_TRUE(writePredictions((tmp / "o.tbt").string(), p).isOk());
+    r = test::runTread("eval --pred " + test::shellQuote(tmp / "o.tbt") + " --truth " +
+                       test::shellQuote(tmp.path().string() + "/" + truth));
+    EXPECT_EQ(r.exit_code, 0) << truth << ": " << r.err;
+  }
+}
+
 TEST_F(EvalCli, BadInputs) {
   auto r = test::runTread("eval --pred " + test::shellQuote(tmp / "missing.tbt") + " --truth " +
                           test::shellQuote(tmp / "bag"));

@@ -7,6 +7,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <iterator>
 
 #include <gtest/gtest.h>
 
@@ -170,6 +171,33 @@ TEST(PathCheck, RefusesAnOutputWithoutAWritableFolder) {
     EXPECT_NE(ro.message().find("not writable"), std::string::npos) << ro.message();
     fs::permissions(t.tmp / "ro", fs::perms::owner_all);
   }
+  // A folder whose permission bits allow writing (to root) but whose file system makes no files: refused by
+  // name before any work, as a folder output or a file output; nothing is left in a writable folder.
+  if (fs::is_directory("/proc")) {
+    for (OutputKind kind : {OutputKind::File, OutputKind::NewFolder}) {
+      const Status proc = PathCheck().output("--out", "/proc/tread-out", kind).check();
+      EXPECT_EQ(proc.code(), StatusCode::BadInput);
+      EXPECT_NE(proc.message().find("--out /proc/tread-out: cannot create a file in folder /proc"),
+                std::string::npos)
+          << proc.message();
+    }
+  }
+  EXPECT_TRUE(t.inputs().output("--out", (t.tmp / "new").string(), OutputKind::NewFolder).check());
+  const size_t entries = static_cast<size_t>(std::distance(fs::directory_iterator(t.tmp.path()), {}));
+  EXPECT_TRUE(t.inputs().output("--out", (t.tmp / "o.tbt").string()).check());
+  EXPECT_EQ(static_cast<size_t>(std::distance(fs::directory_iterator(t.tmp.path()), {})), entries);
+}
+
+TEST(PathCheck, AFolderOutputWithATrailingSlashGoesIntoItsParent) {
+  Tree t;
+  // "OUT/" names the folder OUT: its parent must exist, OUT itself is what the command makes.
+  EXPECT_TRUE(t.inputs().output("OUT", (t.tmp / "out").string() + "/", OutputKind::NewFolder).check());
+  const Status missing =
+      t.inputs().output("OUT", (t.tmp / "absent" / "out").string() + "/", OutputKind::NewFolder).check();
+  EXPECT_EQ(missing.code(), StatusCode::BadInput);
+  EXPECT_NE(missing.message().find("folder " + (t.tmp / "absent").string() + " does not exist"),
+            std::string::npos)
+      << missing.message();
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
-// YamlMapReader, the strict reader over yaml-cpp behind every YAML file tread reads: the integer readers.
+// YamlMapReader, the strict reader over yaml-cpp behind every YAML file tread reads: the integer readers, and
+// loadYamlFile on a file that is not text.
 #include "tread/yaml/YamlMapReader.hpp"
 
 #include <cstdint>
@@ -6,6 +7,8 @@
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
+
+#include "TestData.hpp"
 
 namespace tread {
 namespace {
@@ -42,6 +45,18 @@ TEST(YamlMapReader, UnsignedIntegersTakeTheWholeRangeAndRefuseASign) {
   YamlMapReader negative(YAML::Load("seed: -1\n"), "m.yaml");
   EXPECT_EQ(negative.getUint64("seed", 1), 1u) << "not wrapped to 2^64 - 1";
   EXPECT_NE(negative.status().message().find("seed"), std::string::npos) << negative.status().message();
+}
+
+TEST(YamlMapReader, ABinaryFileIsNotYamlTextAndItsMessageHoldsNoNulByte) {
+  test::TempDir dir;
+  const std::string bytes("TBT1\0\0\x05key: \"\\0\"\n", 17);
+  test::writeBytes(dir / "table.tbt", bytes);
+  auto node = loadYamlFile((dir / "table.tbt").string());
+  ASSERT_FALSE(node);
+  EXPECT_EQ(node.status().code(), StatusCode::BadInput);
+  const std::string m = node.status().message();
+  EXPECT_NE(m.find("table.tbt: not a YAML text file (a NUL byte at byte 4)"), std::string::npos) << m;
+  EXPECT_EQ(m.find('\0'), std::string::npos);
 }
 
 }  // namespace

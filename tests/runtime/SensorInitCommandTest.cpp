@@ -1,11 +1,14 @@
 // tread sensor init: the beam table written is the bag's, and a bag whose table varies is refused.
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "../common/TestData.hpp"
+#include "tread/io/Bag.hpp"
 #include "tread/io/DescriptionYaml.hpp"
+#include "tread/io/RosMessages.hpp"
 
 namespace tread {
 namespace {
@@ -42,6 +45,52 @@ TEST(SensorInitCommand, WritesTheBagsBeamTableAndItLoads) {
   r = test::runTread(again + " --force");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(test::readBytes(dir / "s.yaml").find("# measured mount"), std::string::npos);
+  // Its mount is a placeholder (all zero): used as it is, every command says so, naming the file.
+  r = test::runTread("features --bag " + test::shellQuote(dir / "bag") + " --sensor " +
+                     test::shellQuote(dir / "s.yaml") + " --out " + test::shellQuote(dir / "f.tbt"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find((dir / "s.yaml").string() + ": the sensor's mount is all zero"), std::string::npos)
+      << r.err;
+  r = test::runTread("features --bag " + test::shellQuote(dir / "bag") + " --robot " +
+                     test::shellQuote(test::sourceDir() / "data/robots/tetra_ds.yaml") + " --out " +
+                     test::shellQuote(dir / "g.tbt"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("mount is all zero"), std::string::npos) << r.err;
+}
+
+TEST(SensorInitCommand, ScansWithoutBeamsAreSkippedAndCounted) {
+  test::TempDir dir;
+  const std::filesystem::path bag = dir / "bag";
+  {
+    auto w = BagWriter::create(bag.string(), BagStorage::Sqlite3, "none");
+    ASSERT_TRUE(w) << w.status().message();
+    BagTopic topic;
+    topic.name = "/scan";
+    topic.type = ros_types::kLaserScan;
+    ASSERT_TRUE((*w)->addTopic(topic));
+    // Ten 101-beam scans; the first and every third have no beams (and a driver's junk increment).
+    for (int k = 0; k < 10; ++k) {
+      LaserScan s;
+      s.stamp_ns = 1'000'000'000 + k * 100'000'000LL;
+      const bool empty = k % 3 == 0;
+      s.angle_min = -0.5f;
+      s.angle_increment = empty ? std::numeric_limits<float>::infinity() : 0.01f;
+      s.range_min = 0.05f;
+      s.range_max = 10.0f;
+      if (!empty) s.ranges.assign(101, 2.0f);
+      ASSERT_TRUE((*w)->write({"/scan", s.stamp_ns, encodeLaserScan(s)}));
+    }
+    ASSERT_TRUE((*w)->close());
+  }
+  auto r = test::runTread("sensor init --bag " + test::shellQuote(bag) + " --preset urg04lx --out " +
+                          test::shellQuote(dir / "s.yaml") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"beam_count\":101"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"scans\":6"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"empty_scans\":4"), std::string::npos) << r.out;
+  auto s = loadSensorDescription((dir / "s.yaml").string());
+  ASSERT_TRUE(s) << s.status().message();
+  EXPECT_NEAR(s->angleIncrement(), 0.01, 1e-7);
 }
 
 TEST(SensorInitCommand, UnknownPresetAndMissingBagAreBadInput) {

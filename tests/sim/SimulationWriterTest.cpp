@@ -1,3 +1,5 @@
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -48,6 +50,23 @@ TEST(SimulationWriter, SameSceneAndSeedGiveByteIdenticalBags) {
     // storage file, metadata.yaml, truth/labels.tbt, sensor.yaml, classes.yaml, objects.yaml, poses.tbt
     EXPECT_GE(files, 7);
   }
+}
+
+TEST(SimulationWriter, TheStagingFoldersOfAKilledRunAreRemovedByTheNext) {
+  test::TempDir dir;
+  // A run killed halfway leaves the bag's and the truth's staging folders beside the target; pid 2^22 + 1 is
+  // above Linux's pid_max, so no such process runs. One of a running process (this one) stays.
+  const fs::path bag_stale = dir / ".bag.partial-4194305", truth_stale = dir / ".bag.truth.partial-4194305";
+  const fs::path running = dir / (".other.truth.partial-" + std::to_string(::getpid()));
+  for (const fs::path& p : {bag_stale, truth_stale, running}) fs::create_directory(p);
+  ASSERT_TRUE(writeSimulation(shortScene(), 3, (dir / "bag").string(), BagStorage::Sqlite3).isOk());
+  EXPECT_TRUE(fs::exists(dir / "bag" / "truth" / "labels.tbt"));
+  EXPECT_FALSE(fs::exists(bag_stale));
+  EXPECT_FALSE(fs::exists(truth_stale));
+  EXPECT_TRUE(fs::exists(running));
+  // And the run leaves no staging folder of its own.
+  for (const auto& e : fs::directory_iterator(dir.path()))
+    EXPECT_TRUE(e.path() == dir / "bag" || e.path() == running) << e.path();
 }
 
 TEST(SimulationWriter, WritesTopicsAndTruthKeyedByScanStamp) {

@@ -93,6 +93,12 @@ TEST(BoundaryStore, RefusesAFileAsStoreAndKeysThatCannotNameAFolder) {
   EXPECT_EQ(s.status().code(), StatusCode::BadInput);
   EXPECT_NE(s.status().message().find("not a folder"), std::string::npos);
   EXPECT_EQ(BoundaryStore::open((tmp / "absent").string(), false).status().code(), StatusCode::NotFound);
+  // A place where no folder can be made (under a file; /proc) is the user's to fix: BadInput, not IoError.
+  EXPECT_EQ(BoundaryStore::open((tmp / "file" / "store").string(), true).status().code(),
+            StatusCode::BadInput);
+  if (fs::is_directory("/proc")) {
+    EXPECT_EQ(BoundaryStore::open("/proc/tread-store", true).status().code(), StatusCode::BadInput);
+  }
   auto store = BoundaryStore::open((tmp / "store").string(), true);
   ASSERT_TRUE(store);
   for (const std::string& bad :

@@ -36,6 +36,9 @@ Expected<YAML::Node> loadYamlFile(const std::string& path) {
   // failing inside the stream (or blocking), and the size bound holds before the parser allocates.
   auto text = readInputFile(path, kMaxYamlBytes);
   if (!text) return text.status();
+  // A binary file (a predictions table given for a YAML) would reach the message below as a NUL byte.
+  if (const size_t nul = text->find('\0'); nul != std::string::npos)
+    return Status::badInput(path + ": not a YAML text file (a NUL byte at byte " + std::to_string(nul) + ")");
   try {
     return YAML::Load(*text);
   } catch (const YAML::ParserException& e) {

@@ -38,6 +38,14 @@ struct FloorCalibrationOptions {
   /// A fitted tilt this far from the nominal one [rad] (1 deg) is said in a warning, with the common range
   /// offset it is equivalent to: a flat floor cannot tell the two apart.
   double nominal_tilt_warning = 0.017453292519943295;
+  /// Refuse a fitted tilt further than this from the nominal one [rad] (5 deg: the operator's pitch "only
+  /// needs to be within a few degrees") when it also moves the floor straight ahead by more than
+  /// max_range_bias, more than any common range offset explains: the floor seen is not the one the robot
+  /// stands on (a step down, stairs, a ramp ahead), or the nominal mount is wrong.
+  double refuse_tilt_from_nominal = 0.08726646259971647;
+  /// Refuse when the floor beams' median range spread exceeds this many datasheet sigmas: still stretches
+  /// recorded in different places pooled, or a robot that moved; the calibration would absorb it as bias.
+  double max_noise_ratio = 3.0;
 };
 
 /// Everything the calibration found, beyond what CALIB.yaml stores.
@@ -100,6 +108,8 @@ class FloorCalibrator {
                                FloorCalibrationReport& rep) const;
   void warnIfNotFlat(const FloorBins& bins, FloorCalibrationReport& rep) const;
   void warnIfFarFromNominalTilt(FloorCalibrationReport& rep) const;
+  Status refuseNoisierThanTheSensor(double sigma) const;
+  Status refuseOtherFloor(const MountPose& fitted) const;
 
   SensorModel sensor_;
   MountFitter fitter_;  ///< on sensor_'s beam table

@@ -4,6 +4,7 @@
 /// lowest y, origin = the lower-left corner of cell (0, 0). What the obstacle grid hands to the planner
 /// message, the nav2 map files and the overview image.
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 

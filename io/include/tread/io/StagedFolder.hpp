@@ -11,6 +11,11 @@
 
 namespace tread {
 
+/// Removes the staging folders `.<name>.partial-<pid>` in `parent` whose process is gone (a writer killed
+/// halfway); those of running processes stay. StagedFolder::create calls it for its own name; a writer that
+/// stages a second folder of its own (simulate's truth) calls it for that name.
+void removeStaleStagingFolders(const std::string& parent, const std::string& name);
+
 class StagedFolder {
  public:
   /// @param path the folder to create; it must not exist. @return BadInput when it exists or the file
