@@ -21,19 +21,25 @@ bool isContinuation(unsigned char b) {
 
 }  // namespace
 
+size_t utf8SequenceLength(std::string_view s, size_t i) {
+  if (i >= s.size()) return 0;
+  const auto lead = static_cast<unsigned char>(s[i]);
+  const size_t n = sequenceLength(lead);
+  if (n == 0 || i + n > s.size()) return 0;
+  for (size_t k = 1; k < n; ++k)
+    if (!isContinuation(static_cast<unsigned char>(s[i + k]))) return 0;
+  const auto second = n > 1 ? static_cast<unsigned char>(s[i + 1]) : 0;
+  if (lead == 0xE0 && second < 0xA0) return 0;   // overlong three-byte form
+  if (lead == 0xED && second >= 0xA0) return 0;  // UTF-16 surrogates U+D800..U+DFFF
+  if (lead == 0xF0 && second < 0x90) return 0;   // overlong four-byte form
+  if (lead == 0xF4 && second >= 0x90) return 0;  // beyond U+10FFFF
+  return n;
+}
+
 bool isValidUtf8(std::string_view s) {
-  size_t i = 0;
-  while (i < s.size()) {
-    const auto lead = static_cast<unsigned char>(s[i]);
-    const size_t n = sequenceLength(lead);
-    if (n == 0 || i + n > s.size()) return false;
-    for (size_t k = 1; k < n; ++k)
-      if (!isContinuation(static_cast<unsigned char>(s[i + k]))) return false;
-    const auto second = n > 1 ? static_cast<unsigned char>(s[i + 1]) : 0;
-    if (lead == 0xE0 && second < 0xA0) return false;   // overlong three-byte form
-    if (lead == 0xED && second >= 0xA0) return false;  // UTF-16 surrogates U+D800..U+DFFF
-    if (lead == 0xF0 && second < 0x90) return false;   // overlong four-byte form
-    if (lead == 0xF4 && second >= 0x90) return false;  // beyond U+10FFFF
+  for (size_t i = 0; i < s.size();) {
+    const size_t n = utf8SequenceLength(s, i);
+    if (n == 0) return false;
     i += n;
   }
   return true;

@@ -5,6 +5,7 @@
 #include "BagMetadata.hpp"
 #include "McapFileWriter.hpp"
 #include "SqliteFileWriter.hpp"
+#include "tread/core/Utf8.hpp"
 #include "tread/io/AtomicFile.hpp"
 #include "tread/io/StagedFolder.hpp"
 
@@ -15,6 +16,14 @@ namespace fs = std::filesystem;
 Expected<std::unique_ptr<FolderBagWriter>> FolderBagWriter::create(const std::string& path,
                                                                    BagStorage storage,
                                                                    const std::string& mcap_compression) {
+  // metadata.yaml names the storage file after the folder, and a bag's YAML is UTF-8: a folder name in
+  // another encoding would write a bag that no reader (this one included) opens.
+  fs::path named(path);
+  if (!named.has_filename()) named = named.parent_path();  // "out/bag/"
+  if (!isValidUtf8(named.filename().string()))
+    return Status::badInput(path +
+                            ": a bag's folder name must be UTF-8 text (metadata.yaml names its files "
+                            "after it)");
   auto folder = StagedFolder::create(path);
   if (!folder) return folder.status();
   std::unique_ptr<FolderBagWriter> w(new FolderBagWriter());

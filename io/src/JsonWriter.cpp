@@ -4,13 +4,28 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "tread/core/Utf8.hpp"
+
 namespace tread {
 
 std::string JsonWriter::quote(std::string_view s) {
   std::string o;
   o.reserve(s.size() + 2);
   o += '"';
-  for (char c : s) {
+  for (size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (static_cast<unsigned char>(c) >= 0x80) {
+      // JSON text is UTF-8 (RFC 8259, section 8.1): a byte that starts no well-formed sequence (a path in
+      // another encoding) becomes U+FFFD, the rest of a sequence passes through unchanged.
+      const size_t n = utf8SequenceLength(s, i);
+      if (n == 0) {
+        o += "\\ufffd";
+      } else {
+        o.append(s.substr(i, n));
+        i += n - 1;
+      }
+      continue;
+    }
     switch (c) {
       case '"':
         o += "\\\"";
@@ -33,7 +48,7 @@ std::string JsonWriter::quote(std::string_view s) {
           std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
           o += buf;
         } else {
-          o += c;  // UTF-8 bytes pass through unchanged
+          o += c;
         }
     }
   }

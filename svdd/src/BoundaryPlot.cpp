@@ -13,11 +13,11 @@ namespace tread {
 
 namespace {
 
-constexpr int kPanel = 520;  ///< panel side [px]
-constexpr int kMargin = 70;  ///< room for the axis labels [px]
+constexpr int kPanel = 520;           ///< panel side [px]
+constexpr int kMargin = 70;           ///< room for the axis labels [px]
 constexpr double kTitleScale = 0.45;  ///< a panel title's font scale when it fits over the panel
-constexpr int kTitle = 40;   ///< room for the panel title [px]
-constexpr int kGrid = 200;   ///< boundary evaluation grid per axis
+constexpr int kTitle = 40;            ///< room for the panel title [px]
+constexpr int kGrid = 200;            ///< boundary evaluation grid per axis
 
 const cv::Scalar kColours[] = {{200, 60, 20}, {30, 120, 230}, {40, 160, 40}, {150, 40, 160}, {20, 170, 200}};
 const cv::Scalar kBlack{0, 0, 0};
@@ -180,7 +180,10 @@ Status checkLayers(const std::vector<BoundaryPlotLayer>& layers, BoundaryKind ki
   if (layers.empty()) return Status::badInput("no boundary to plot");
   for (const auto& l : layers) {
     if (!l.boundary || !l.boundary->has(kind))
-      return Status::badInput(l.label + ": the boundary has no " + boundaryKindName(kind) + " model");
+      return Status::badInput(
+          l.label + ": the boundary has no " + boundaryKindName(kind) + " model (its training had too few " +
+          (kind == BoundaryKind::Moving ? "samples with d; plot the other with --model single_scan)"
+                                        : "samples without d; plot the other with --model moving)"));
     if (l.boundary->scaler(kind).names() != layers[0].boundary->scaler(kind).names())
       return Status::badInput(l.label + ": its " + boundaryKindName(kind) +
                               " model uses other features than " + layers[0].label +

@@ -29,5 +29,17 @@ TEST(Utf8, RefusesStrayTruncatedOverlongSurrogateAndTooLarge) {
   EXPECT_FALSE(isValidUtf8("\xFF"));
 }
 
+TEST(Utf8, SequenceLengthAtEachByte) {
+  const std::string_view s = "a\xc3\xa9\xe2\x82\xac\xf0\x9f\x98\x80\xff";
+  EXPECT_EQ(utf8SequenceLength(s, 0), 1u);
+  EXPECT_EQ(utf8SequenceLength(s, 1), 2u);
+  EXPECT_EQ(utf8SequenceLength(s, 2), 0u) << "a continuation byte starts nothing";
+  EXPECT_EQ(utf8SequenceLength(s, 3), 3u);
+  EXPECT_EQ(utf8SequenceLength(s, 6), 4u);
+  EXPECT_EQ(utf8SequenceLength(s, 10), 0u);
+  EXPECT_EQ(utf8SequenceLength(s, 11), 0u) << "past the end";
+  EXPECT_EQ(utf8SequenceLength("\xe2\x82", 0), 0u) << "cut short";
+}
+
 }  // namespace
 }  // namespace tread

@@ -142,6 +142,21 @@ TEST(BagWriterTest, RefusesAnExistingPath) {
   EXPECT_NE(w.status().message().find("already exists"), std::string::npos);
 }
 
+TEST(BagWriterTest, RefusesAFolderNameThatIsNotUtf8) {
+  // metadata.yaml names the storage file after the folder; a Latin-1 name would make a bag nothing opens.
+  test::TempDir tmp;
+  auto w = BagWriter::create((tmp / "caf\xe9").string(), BagStorage::Mcap);
+  ASSERT_FALSE(w);
+  EXPECT_EQ(w.status().code(), StatusCode::BadInput);
+  EXPECT_NE(w.status().message().find("must be UTF-8"), std::string::npos) << w.status().message();
+  EXPECT_TRUE(fs::is_empty(tmp.path()));
+  // A UTF-8 name is a name like any other.
+  auto ok = BagWriter::create((tmp / "caf\xc3\xa9").string(), BagStorage::Mcap);
+  ASSERT_TRUE(ok) << ok.status().message();
+  EXPECT_TRUE((*ok)->close());
+  EXPECT_TRUE(BagReader::open((tmp / "caf\xc3\xa9").string()));
+}
+
 TEST(BagWriterTest, UnclosedWriterLeavesNothingBehind) {
   test::TempDir tmp;
   for (const auto storage : {BagStorage::Sqlite3, BagStorage::Mcap}) {

@@ -23,6 +23,16 @@ TEST(JsonWriter, EscapesQuotesBackslashesAndControlCharacters) {
   EXPECT_EQ(JsonWriter::quote("\xc3\xa9"), "\"\xc3\xa9\"");  // UTF-8 passes through
 }
 
+TEST(JsonWriter, BytesThatAreNotUtf8BecomeTheReplacementCharacter) {
+  // A path in Latin-1 ("caf\xe9"), a lone continuation byte, a truncated sequence; well-formed UTF-8 (e
+  // acute, a euro sign) passes through as it is.
+  EXPECT_EQ(JsonWriter::quote("caf\xe9/x"), "\"caf\\ufffd/x\"");
+  EXPECT_EQ(JsonWriter::quote("\x80"
+                              "a\xe2\x82"),
+            "\"\\ufffda\\ufffd\\ufffd\"");
+  EXPECT_EQ(JsonWriter::quote("caf\xc3\xa9 \xe2\x82\xac"), "\"caf\xc3\xa9 \xe2\x82\xac\"");
+}
+
 TEST(JsonWriter, NonFiniteNumbersAreNull) {
   JsonWriter j;
   j.beginArray()
