@@ -121,6 +121,20 @@ Expected<std::unique_ptr<BagReplay>> openBagReplay(const std::string& bag, const
   return replay;
 }
 
+DatasetFaultCounts datasetFaultCounts(const DatasetReplay& replay) {
+  return {replay.framesWithoutPoints(), replay.faults()};
+}
+
+void writeDatasetFaults(JsonWriter& j, const DatasetFaultCounts& c) {
+  j.key("dataset_faults")
+      .beginObject()
+      .field("frames_without_points", c.frames_without_points)
+      .field("points_without_ring", c.points.points_without_ring)
+      .field("points_without_return", c.points.points_without_return)
+      .field("labelled_off_the_lines", c.points.labelled_off_the_lines)
+      .endObject();
+}
+
 void printProblem(const PipelineProblem& problem) {
   std::cerr << "warning: " << problem.message << "\n";
 }

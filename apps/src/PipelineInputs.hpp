@@ -4,6 +4,7 @@
 /// --scan-topic), loaded the same way everywhere: the sensor comes from --sensor, else from the one sensor
 /// the robot lists; the calibration must match the sensor.
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -14,6 +15,7 @@
 #include "tread/core/SensorCalibration.hpp"
 #include "tread/core/SensorModel.hpp"
 #include "tread/core/Status.hpp"
+#include "tread/eval/DatasetScanLines.hpp"
 #include "tread/io/OutputPath.hpp"
 #include "tread/io/SensorLog.hpp"
 #include "tread/runtime/PipelineFiles.hpp"
@@ -75,6 +77,15 @@ std::unique_ptr<ScanPipeline> makePipeline(const LoadedInputs& inputs);
 /// Prints one "warning:" line on stderr when frames of a dataset replay put no point on any scan line, and
 /// one when points had a ring field that is no ring (both counted by the replay, neither fatal).
 void warnDatasetFaults(const DatasetReplay& replay);
+
+/// What warnDatasetFaults reports, kept for a command's --json summary.
+struct DatasetFaultCounts {
+  int64_t frames_without_points = 0;
+  DatasetFrameFaults points;
+};
+DatasetFaultCounts datasetFaultCounts(const DatasetReplay& replay);
+/// The counts as a "dataset_faults" object (every field, zeros included).
+void writeDatasetFaults(JsonWriter& json, const DatasetFaultCounts& counts);
 
 /// Opens a bag's replay as every command reads a bag: problems as "warning:" lines (printProblem, the first
 /// rejected scan among them), and one warning when the bag has a topic of a servo that moves the lidar

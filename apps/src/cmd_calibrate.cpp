@@ -201,6 +201,7 @@ class CalibrateCommand : public Command {
           .field("rejected_by_spread", report->rejected_by_spread)
           .field("faulty_beams", faults.total())
           .field("input_hash", calib.input_hash);
+      writePipelineFaults(j, pipeline->stats());
       j.key("warnings").beginArray();
       for (const auto& w : report->warnings) j.value(w);
       j.endArray().endObject();
@@ -225,6 +226,7 @@ class CalibrateCommand : public Command {
           "rejected\n",
           calib.residual_rms_before * 1e3, calib.residual_rms_after * 1e3, floor_beams,
           calib.uncalibrated.size(), report->rejected.size());
+      std::printf("%s", pipelineFaultsText(pipeline->stats()).c_str());
       for (const auto& w : report->warnings) std::printf("  warning: %s\n", w.c_str());
       std::printf("  wrote %s\n", out_.c_str());
     }

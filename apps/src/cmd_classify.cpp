@@ -311,6 +311,7 @@ class ClassifyCommand : public Command {
           .field("time_per_scan_ms",
                  pred.scans == 0 ? 0.0 : 1e3 * sum.run_seconds / static_cast<double>(pred.scans));
       if (!in_.bag.empty()) writePipelineFaults(j, sum.pipeline);  // datasets have no pipeline stats
+      if (dataset_faults_) writeDatasetFaults(j, *dataset_faults_);
       if (svdd_ && !in_.bag.empty()) j.field("health_refused_beams", sum.health_refused);
       j.key("health").beginArray();
       for (size_t m = 0; m < sum.health.size(); ++m)
@@ -549,6 +550,8 @@ class ClassifyCommand : public Command {
     return writeMapOutputs(classifier, session->trajectory(), sum);
   }
 
+  std::optional<DatasetFaultCounts> dataset_faults_;  ///< --casia / --semantickitti runs
+
   Status classifyDataset(const LoadedInputs& inputs, BeamClassifier& classifier, const LevelParams& levels,
                          PredictionsOutput& pred, RunSummary& sum) {
     const bool casia = !casia_.empty();
@@ -575,6 +578,7 @@ class ClassifyCommand : public Command {
     sum.run_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     progress.finish();
     if (s) warnDatasetFaults(**replay);
+    dataset_faults_ = datasetFaultCounts(**replay);
     if (svdd_) {
       for (int64_t n : svdd_->borrowedBeams()) borrowed_beams_ += n;
       borrowed_beams_ += svdd_->noMaterialBeams();

@@ -288,6 +288,7 @@ class CollectCommand : public Command {
     progress.finish();
     if (!s) return s;
     warnDatasetFaults(**replay);
+    dataset_faults_ = datasetFaultCounts(**replay);
     const CorridorCollectorStats& st = collector.stats();
     set.samples = collector.takeSamples();
     sum = {.scans = st.lines,
@@ -317,6 +318,7 @@ class CollectCommand : public Command {
           .field("dropped_no_material", s.dropped_no_material)
           .field("lines_skipped_labelled", skipped_labelled_);
       if (s.has_distance) writePipelineFaults(j, s.pipeline);
+      if (dataset_faults_) writeDatasetFaults(j, *dataset_faults_);
       j.endObject();
       std::cout << j.str() << "\n";
       return;
@@ -331,6 +333,7 @@ class CollectCommand : public Command {
   }
 
   PipelineInputs in_;
+  std::optional<DatasetFaultCounts> dataset_faults_;  ///< --casia runs
   std::string casia_, corridor_, terrain_, material_map_, out_;
   double margin_ = 0.02, horizon_ = 3.0;
   bool json_ = false;

@@ -114,6 +114,15 @@ TEST(CasiaCommands, FaultyFramesInsideAGoodFolderAreWarnedOfAndScoredNotFatal) {
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("1 of 2 frames put no point on the scan lines"), std::string::npos) << r.err;
+  // --json carries the same counts.
+  r = test::runTread("classify --method baseline --casia " + q(folder) + " --robot " + robot + " --sensor " +
+                     q(test::sourceDir() / "baseline/config/casia-vlp16.yaml") + " --out " +
+                     q(dir / "pred-j.tbt") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"dataset_faults\":{\"frames_without_points\":1,\"points_without_ring\":" +
+                       std::to_string(faulty)),
+            std::string::npos)
+      << r.out;
   const auto lostPoints = [&](const fs::path& pred, const fs::path& truth, std::string& out) {
     const test::RunResult e =
         test::runTread("eval --pred " + q(pred) + " --truth " + q(truth) + " --label-map " +

@@ -72,6 +72,7 @@ TEST(CalibrateCommand, RecoversTheSimulatorsTruthFromAStaticBag) {
                           (dir / "calib.png").string() + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("\"motion_source\":\"odometry\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"faults\":{\"nan\":"), std::string::npos) << r.out;  // as every bag command's
   EXPECT_TRUE(std::filesystem::file_size(dir / "calib.png") > 1000);
   auto calib = loadCalibration(out);
   ASSERT_TRUE(calib) << calib.status().message();
