@@ -50,10 +50,16 @@ void modelJson(JsonWriter& j, const BoundaryModelEntry& e, bool with_cv) {
   j.endObject();
 }
 
-void manifestJson(JsonWriter& j, const BoundaryManifest& m, const std::string& dir, bool with_cv) {
+/// @param versions the combination's stored versions (listed with every boundary).
+void manifestJson(JsonWriter& j, const BoundaryManifest& m, const std::string& dir, size_t versions,
+                  bool with_cv) {
   j.beginObject().field("robot", m.key.robot).field("sensor", m.key.sensor).field("terrain", m.key.terrain);
-  j.field("version_dir", dir).field("created", m.created).field("tool_version", m.tool_version);
+  j.field("version_dir", dir).field("versions", versions).field("created", m.created);
+  j.field("tool_version", m.tool_version);
   j.field("samples", m.samples_total).field("samples_with_d", m.samples_with_d);
+  j.key("sources").beginArray();
+  for (const std::string& s : m.sources) j.value(s);
+  j.endArray();
   j.field("calibration_hash", m.calibration_hash).field("feature_config_hash", m.feature_config_hash);
   for (BoundaryKind kind : kBoundaryKinds) {
     j.key(boundaryKindName(kind));
@@ -165,7 +171,7 @@ class BoundariesCommand : public Command {
     j.beginArray();
     for (const Listed& l : listed) {
       if (json_) {
-        manifestJson(j, l.manifest, l.dir, false);
+        manifestJson(j, l.manifest, l.dir, l.versions, false);
         continue;
       }
       std::cout << l.key.str() << "  (" << l.versions << " version" << (l.versions == 1 ? "" : "s")
@@ -184,7 +190,7 @@ class BoundariesCommand : public Command {
     if (!m) return reportStatus(m.status());
     if (json_) {
       JsonWriter j;
-      manifestJson(j, *m, *dir, true);
+      manifestJson(j, *m, *dir, store.versions(key).size(), true);
       std::cout << j.str() << "\n";
       return kExitOk;
     }

@@ -300,6 +300,7 @@ class ClassifyCommand : public Command {
           .field("risky", risky)
           .field("rejected_scans", sum.rejected_scans)
           .field("drops", sum.drops)
+          .field("grid_messages", sum.grid_messages)
           .field("borrowed_boundary_beams", borrowed_beams_)
           .field("clouds_placed", terrain_input_ ? terrain_input_->stats().placed : 0)
           .field("clouds_queued", terrain_input_ ? terrain_input_->stats().submitted : 0)

@@ -151,9 +151,9 @@ class FeaturesCommand : public Command {
       j.endObject();
       std::cout << j.str() << "\n";
     } else {
-      std::cerr << "features: " << scans << " scans, " << valid << " beams with r, " << d_valid
+      std::cout << "features: " << scans << " scans, " << valid << " beams with r, " << d_valid
                 << " with d -> " << out_ << "\n";
-      std::cerr << pipelineFaultsText(stats);
+      std::cout << pipelineFaultsText(stats);
     }
     return kExitOk;
   }
@@ -203,7 +203,6 @@ class FeaturesCommand : public Command {
         },
         stats);
     if (!st) return reportStatus(st);
-    std::cerr << pipelineFaultsText(stats);
     if (sets.empty())
       return reportStatus(Status::badInput(fin_.bag + ": no scan with ground points to fit the GP on"));
     const FeatureConfig& start = inputs->config.features;
@@ -221,12 +220,14 @@ class FeaturesCommand : public Command {
           .field("noise_sigma", res.hyper.noise_sigma)
           .field("log_likelihood", res.log_likelihood)
           .field("scans", sets.size())
-          .field("out", out)
-          .endObject();
+          .field("out", out);
+      writePipelineFaults(j, stats);
+      j.endObject();
       std::cout << j.str() << "\n";
     } else {
-      std::cerr << "fit-gp: sf " << res.hyper.signal_sigma << " m, l " << res.hyper.length_scale << " m, sn "
+      std::cout << "fit-gp: sf " << res.hyper.signal_sigma << " m, l " << res.hyper.length_scale << " m, sn "
                 << res.hyper.noise_sigma << " m from " << sets.size() << " scans -> " << out << "\n";
+      std::cout << pipelineFaultsText(stats);
     }
     return kExitOk;
   }
