@@ -88,6 +88,8 @@ function(tread_module name)
   target_include_directories(tread_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(tread_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+  # The headers use C++20 (<span>, <numbers>, ranges): a program that includes them needs it too.
+  target_compile_features(tread_${name} PUBLIC cxx_std_20)
   set_target_properties(tread_${name} PROPERTIES EXPORT_NAME ${name})
   add_library(tread::${name} ALIAS tread_${name})
   if(TREAD_INSTALL)

@@ -42,7 +42,8 @@ Status refuseOtherTable(const BeamFaultCounts& faults, size_t scans, const Senso
     << 100.0 * static_cast<double>(faults.unbinned) / beams << " %) fit no bin of " << sensor.id()
     << "'s table (" << sensor.beamCount()
     << " bins): the sensor description is not this bag's sensor; give the one whose table the driver "
-       "publishes (tread sensor init writes it from the bag)";
+       "publishes (tread sensor init writes it from the bag; for a driver whose table varies from scan to "
+       "scan, write a table at least as fine as its densest scans: angle_min, angle_increment, beam_count)";
   return Status::badInput(m.str());
 }
 

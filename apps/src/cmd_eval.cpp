@@ -26,7 +26,7 @@ Status checkPredictionsOfTruthBag(const Predictions& pred, const std::string& pr
   const auto input = pred.meta.find("input");
   std::error_code ec;
   if (input == pred.meta.end() || !fs::exists(input->second, ec)) return Status::ok();
-  fs::path truth = fs::path(truth_dir).lexically_normal();
+  fs::path truth = fs::absolute(truth_dir, ec).lexically_normal();
   if (!truth.has_filename()) truth = truth.parent_path();  // "bag/truth/"
   const fs::path bag =
       truth.filename() == "truth" || fs::exists(truth / "labels.tbt", ec) ? truth.parent_path() : truth;

@@ -209,7 +209,8 @@ Status FloorCalibrator::selectFloorCandidates(FloorBins& bins, FloorCalibrationR
     m << "of the " << pointing_at_floor << " beams the nominal mount points at the floor, only "
       << bins.candidates << " return a valid range in at least " << 100.0 * options_.min_valid_fraction
       << " % of the " << bins.used_scans
-      << " still scans: the sensor drops most of its floor returns (a dark or shiny floor, a dirty window)";
+      << " still scans: most floor returns are missing (a dark or shiny floor, a dirty window, the robot's "
+         "own body in the way, or a nominal mount that points those beams elsewhere)";
     return Status::badInput(m.str());
   }
   m << "only " << bins.candidates << " beams see the floor often enough with the nominal mount (pitch "
@@ -411,7 +412,7 @@ Status FloorCalibrator::refuseNoisierThanTheSensor(double sigma) const {
     << " mm over the still scans (median per beam), " << sigma / datasheet << " times the sensor's "
     << 1e3 * datasheet
     << " mm: the robot moved, or still stretches of different places were pooled; record "
-       "one still stretch on one flat floor (--min-static picks the stretches)";
+       "one still stretch on one flat floor (--min-static sets the shortest stretch that counts)";
   return Status::badInput(m.str());
 }
 

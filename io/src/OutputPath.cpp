@@ -47,15 +47,19 @@ struct InputFileId {
 /// @return BadInput naming the output option and the folder when no file can be made there.
 Status probeCreate(const std::string& name, const fs::path& folder) {
   int fd = ::open(folder.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0600);
+  int err = errno;
   if (fd >= 0) {
     ::close(fd);
     return Status::ok();
   }
   std::string probe = (folder / ".tread-probe-XXXXXX").string();
-  if (errno == EOPNOTSUPP || errno == EISDIR || errno == EINVAL) fd = ::mkstemp(probe.data());
+  if (err == EOPNOTSUPP || err == EISDIR || err == EINVAL) {
+    fd = ::mkstemp(probe.data());
+    err = errno;
+  }
   if (fd < 0)
     return Status::badInput(name + ": cannot create a file in folder " + folder.string() + " (" +
-                            std::strerror(errno) + ")");
+                            std::strerror(err) + ")");
   ::close(fd);
   ::unlink(probe.c_str());
   return Status::ok();
@@ -188,9 +192,10 @@ Status PathCheck::check() const {
         return Status::badInput(name + ": is also " + other.option + " " + other.path +
                                 " (each output needs its own path)");
     }
-    // 5. A folder to go into, writable. "OUT/" names the folder OUT, whose parent is what it goes into.
+    // 5. A folder to go into, writable. A new folder "OUT/" is OUT, which goes into OUT's parent (a file's
+    // path ending in "/" names no file, and its writer refuses it).
     fs::path named = out.path;
-    if (!named.has_filename()) named = named.parent_path();
+    if (kind == OutputKind::NewFolder && !named.has_filename()) named = named.parent_path();
     fs::path parent = named.parent_path();
     if (parent.empty()) parent = ".";
     struct stat pst {};

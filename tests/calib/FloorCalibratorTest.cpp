@@ -391,7 +391,7 @@ TEST(FloorCalibrator, SaysWhenTheFloorBeamsDropTheirReturns) {
       }
   auto rep = FloorCalibrator(truth).calibrate(scans);
   ASSERT_FALSE(rep);
-  EXPECT_NE(rep.status().message().find("drops most of its floor returns"), std::string::npos)
+  EXPECT_NE(rep.status().message().find("most floor returns are missing"), std::string::npos)
       << rep.status().message();
 }
 

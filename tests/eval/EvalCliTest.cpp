@@ -100,6 +100,11 @@ TEST_F(EvalCli, PredictionsOfAnotherBagAreRefusedThoughTheirStampsLineUp) {
                        test::shellQuote(tmp.path().string() + "/" + truth));
     EXPECT_EQ(r.exit_code, 0) << truth << ": " << r.err;
   }
+  // ... and as a path relative to where eval runs: the truth folder itself, ".".
+  r = test::runCommand("cd " + test::shellQuote(tmp / "bag" / "truth") + " && " +
+                       test::shellQuote(test::treadExecutable()) + " eval --pred " +
+                       test::shellQuote(tmp / "o.tbt") + " --truth .");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
 TEST_F(EvalCli, BadInputs) {

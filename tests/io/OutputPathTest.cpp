@@ -171,15 +171,16 @@ TEST(PathCheck, RefusesAnOutputWithoutAWritableFolder) {
     EXPECT_NE(ro.message().find("not writable"), std::string::npos) << ro.message();
     fs::permissions(t.tmp / "ro", fs::perms::owner_all);
   }
-  // A folder whose permission bits allow writing (to root) but whose file system makes no files: refused by
-  // name before any work, as a folder output or a file output; nothing is left in a writable folder.
+  // A folder whose permission bits allow writing to root but whose file system makes no files: refused by
+  // name before any work, as a folder output or a file output (for another user the bits refuse it already);
+  // nothing is left in a writable folder.
   if (fs::is_directory("/proc")) {
+    const std::string why =
+        ::geteuid() == 0 ? "--out /proc/tread-out: cannot create a file in folder /proc" : "is not writable";
     for (OutputKind kind : {OutputKind::File, OutputKind::NewFolder}) {
       const Status proc = PathCheck().output("--out", "/proc/tread-out", kind).check();
       EXPECT_EQ(proc.code(), StatusCode::BadInput);
-      EXPECT_NE(proc.message().find("--out /proc/tread-out: cannot create a file in folder /proc"),
-                std::string::npos)
-          << proc.message();
+      EXPECT_NE(proc.message().find(why), std::string::npos) << proc.message();
     }
   }
   EXPECT_TRUE(t.inputs().output("--out", (t.tmp / "new").string(), OutputKind::NewFolder).check());

@@ -55,7 +55,7 @@ TEST(YamlMapReader, ABinaryFileIsNotYamlTextAndItsMessageHoldsNoNulByte) {
   ASSERT_FALSE(node);
   EXPECT_EQ(node.status().code(), StatusCode::BadInput);
   const std::string m = node.status().message();
-  EXPECT_NE(m.find("table.tbt: not a YAML text file (a NUL byte at byte 4)"), std::string::npos) << m;
+  EXPECT_NE(m.find("table.tbt: not a YAML text file (a NUL byte at offset 4)"), std::string::npos) << m;
   EXPECT_EQ(m.find('\0'), std::string::npos);
 }
 

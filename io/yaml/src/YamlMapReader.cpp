@@ -36,9 +36,13 @@ Expected<YAML::Node> loadYamlFile(const std::string& path) {
   // failing inside the stream (or blocking), and the size bound holds before the parser allocates.
   auto text = readInputFile(path, kMaxYamlBytes);
   if (!text) return text.status();
-  // A binary file (a predictions table given for a YAML) would reach the message below as a NUL byte.
-  if (const size_t nul = text->find('\0'); nul != std::string::npos)
-    return Status::badInput(path + ": not a YAML text file (a NUL byte at byte " + std::to_string(nul) + ")");
+  // A binary file (a predictions table given for a YAML) would reach the message below as a NUL byte. UTF-16
+  // and UTF-32 text, which yaml-cpp reads, start with a byte-order mark and hold NUL bytes of their own.
+  const bool wide = text->rfind("\xFF\xFE", 0) == 0 || text->rfind("\xFE\xFF", 0) == 0 ||
+                    text->rfind(std::string("\0\0\xFE\xFF", 4), 0) == 0;
+  if (const size_t nul = text->find('\0'); nul != std::string::npos && !wide)
+    return Status::badInput(path + ": not a YAML text file (a NUL byte at offset " + std::to_string(nul) +
+                            ")");
   try {
     return YAML::Load(*text);
   } catch (const YAML::ParserException& e) {
