@@ -26,24 +26,26 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-/// A calibration is per bin of the description's table: when a tenth of the beams fit none of its bins (the
-/// pipeline warns from 1 %), the description is another sensor's or another driver setting's, and a
-/// calibration of it would be written for a table the bag does not have. The share counts every bin of every
-/// scan as a beam, so it is at most the true share.
+/// A calibration is per bin of the description's table: when a tenth of the beams fall into a bin that a
+/// nearer beam took, the bins are coarser than the driver's beams and the description is another sensor's or
+/// another driver setting's (the pipeline warns from 1 %); a calibration of it would be written for a table
+/// the bag does not have. Beams beyond the bins' span are no reason: the described bins are calibrated as
+/// they are. The share counts every bin of every scan as a beam, so it is at most the true share.
 Status refuseOtherTable(const BeamFaultCounts& faults, size_t scans, const SensorModel& sensor) {
-  constexpr double kRefuseUnbinnedShare = 0.1;
-  const double beams = static_cast<double>(faults.unbinned) +
-                       static_cast<double>(scans) * static_cast<double>(sensor.beamCount());
-  if (!(static_cast<double>(faults.unbinned) > kRefuseUnbinnedShare * beams)) return Status::ok();
+  constexpr double kRefuseSharedShare = 0.1;
+  const auto shared = static_cast<double>(faults.unbinned_shared);
+  const double beams = shared + static_cast<double>(scans) * static_cast<double>(sensor.beamCount());
+  if (!(shared > kRefuseSharedShare * beams)) return Status::ok();
   std::ostringstream m;
   m.setf(std::ios::fixed);
   m.precision(1);
-  m << faults.unbinned << " of the scans' beams (at least "
-    << 100.0 * static_cast<double>(faults.unbinned) / beams << " %) fit no bin of " << sensor.id()
-    << "'s table (" << sensor.beamCount()
-    << " bins): the sensor description is not this bag's sensor; give the one whose table the driver "
-       "publishes (tread sensor init writes it from the bag; for a driver whose table varies from scan to "
-       "scan, write a table at least as fine as its densest scans: angle_min, angle_increment, beam_count)";
+  m << faults.unbinned_shared << " of the scans' beams (at least " << 100.0 * shared / beams
+    << " %) fall into a bin of " << sensor.id() << "'s table (" << sensor.beamCount()
+    << " bins) that a nearer beam took: the bins are coarser than the driver's beams, so the sensor "
+       "description is not this bag's sensor; give the one whose table the driver publishes (tread sensor "
+       "init writes it from the bag; for a driver whose table varies from scan to scan, write a table at "
+       "least "
+       "as fine as its densest scans: angle_min, angle_increment, beam_count)";
   return Status::badInput(m.str());
 }
 

@@ -62,9 +62,13 @@ Status ScanBinner::bin(const LaserScan& scan, BinnedScan& out) const {
     const auto bi = static_cast<size_t>(b);
     if (off >= best_offset_[bi]) {
       ++out.faults.unbinned;
+      ++out.faults.unbinned_shared;
       continue;
     }
-    if (std::isfinite(best_offset_[bi])) ++out.faults.unbinned;  // the beam it displaces
+    if (std::isfinite(best_offset_[bi])) {  // the beam it displaces
+      ++out.faults.unbinned;
+      ++out.faults.unbinned_shared;
+    }
     best_offset_[bi] = off;
     const float r = scan.ranges[k];
     BeamFault f;

@@ -126,6 +126,36 @@ TEST(CalibrateCommand, RecoversTheSimulatorsTruthFromAStaticBag) {
   EXPECT_NE(other_id.message().find("urg04lx-spare"), std::string::npos) << other_id.message();
 }
 
+TEST(CalibrateCommand, ADescriptionOfPartOfTheTurnCalibratesButCoarserBinsAreRefused) {
+  TempDir dir;
+  const Scene scene = flatFloorScene("urg04lx", 0.40, 0.45, 8.0, 7);
+  const std::string bag = (dir / "still").string();
+  ASSERT_TRUE(writeSimulation(scene, 3, bag, BagStorage::Sqlite3).isOk());
+  const std::string mount = "mount: {x: 0.2, z: 0.40, pitch: 0.45}\n";
+  // The middle half of the URG-04LX's table (341 of its 682 bins): the other beams lie beyond the bins' span,
+  // and the bins described are calibrated.
+  writeText(dir / "half.yaml",
+            "preset: urg04lx\nid: urg04lx\nangle_min: -1.04719758\nangle_increment: "
+            "0.00613592332\nbeam_count: 341\n" +
+                mount);
+  auto r = runTread("calibrate --bag " + bag + " --sensor " + (dir / "half.yaml").string() + " --out " +
+                    (dir / "half-calib.yaml").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto calib = loadCalibration((dir / "half-calib.yaml").string());
+  ASSERT_TRUE(calib) << calib.status().message();
+  EXPECT_EQ(calib->range_bias.size(), 341u);
+  // The same span in bins twice as wide: every second beam falls into a bin a nearer one took.
+  writeText(dir / "coarse.yaml",
+            "preset: urg04lx\nid: urg04lx\nangle_min: -2.09132720\nangle_increment: "
+            "0.01227184664\nbeam_count: 341\n" +
+                mount);
+  r = runTread("calibrate --bag " + bag + " --sensor " + (dir / "coarse.yaml").string() + " --out " +
+               (dir / "coarse-calib.yaml").string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("that a nearer beam took"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "coarse-calib.yaml"));
+}
+
 // The shared RPLIDAR bags: a servo nods the lidar, there is no odometry and the IMU's orientations are mostly
 // all-zero. Every bag with a /scan topic must be refused with the reason (exit 2), never crash.
 TEST(CalibrateCommand, RealNoddingRplidarBagsAreRefusedWithTheReason) {
@@ -141,7 +171,8 @@ TEST(CalibrateCommand, RealNoddingRplidarBagsAreRefusedWithTheReason) {
   // table (what `tread sensor init` writes from it) it is refused for the reason the others are.
   const auto preset_table = runTread("calibrate --bag " + (root / "lidar_scan").string() + common);
   EXPECT_EQ(preset_table.exit_code, 2) << preset_table.err;
-  EXPECT_NE(preset_table.err.find("fit no bin of rplidar_c1's table"), std::string::npos) << preset_table.err;
+  EXPECT_NE(preset_table.err.find("rplidar_c1's table (500 bins) that a nearer beam took"), std::string::npos)
+      << preset_table.err;
   writeText(dir / "lidar_scan.yaml",
             "preset: rplidar_c1\nangle_min: -3.12413907\nangle_increment: 0.0087145092\nbeam_count: 720\n"
             "mount: {x: 0.1, z: 0.15, pitch: 0.35}\n");

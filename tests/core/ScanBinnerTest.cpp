@@ -72,6 +72,20 @@ TEST(ScanBinner, FinerScanKeepsNearestBeamPerBin) {
   ASSERT_TRUE(binner.bin(makeScan(0.0f, 0.06f, {1, 2, 3, 4}), out).isOk());
   EXPECT_FLOAT_EQ(out.range[1], 3.0f);
   EXPECT_EQ(out.faults.unbinned, 1);
+  EXPECT_EQ(out.faults.unbinned_shared, 1) << "lost to a nearer beam in its bin";
+}
+
+TEST(ScanBinner, BeamsBeyondTheTablesSpanAreUnbinnedButShareNoBin) {
+  // A driver that publishes more of the turn than the description covers: the beams past the last bin fit
+  // no bin, and none of them competes for one (the described bins are binned one to one).
+  auto sensor = SensorModel::planar("p", 0.0, 0.1, 3);
+  ScanBinner binner(sensor);
+  BinnedScan out;
+  ASSERT_TRUE(binner.bin(makeScan(-0.2f, 0.1f, {1, 2, 3, 4, 5, 6, 7}), out).isOk());
+  EXPECT_EQ(out.validCount(), 3);
+  EXPECT_FLOAT_EQ(out.range[0], 3.0f);
+  EXPECT_EQ(out.faults.unbinned, 4);
+  EXPECT_EQ(out.faults.unbinned_shared, 0);
 }
 
 TEST(ScanBinner, EmptyScanIsValidWithNoBeams) {

@@ -27,7 +27,11 @@ struct BeamFaultCounts {
   int64_t negative = 0;
   int64_t below_min = 0;
   int64_t above_max = 0;
-  int64_t unbinned = 0;   ///< raw beams whose angle fits no bin, or lost to a nearer beam in the same bin
+  int64_t unbinned = 0;  ///< raw beams whose angle fits no bin, or lost to a nearer beam in the same bin
+  /// Of `unbinned`, those lost to a nearer beam in the same bin: bins coarser than the driver's beams
+  /// (another table), where beams outside the bins' span only say the table covers less than the driver
+  /// publishes.
+  int64_t unbinned_shared = 0;
   int64_t self_mask = 0;  ///< bins masked as the robot's own body
   int64_t total() const { return nan + inf + negative + below_min + above_max + unbinned + self_mask; }
   BeamFaultCounts& operator+=(const BeamFaultCounts& o) {
@@ -37,6 +41,7 @@ struct BeamFaultCounts {
     below_min += o.below_min;
     above_max += o.above_max;
     unbinned += o.unbinned;
+    unbinned_shared += o.unbinned_shared;
     self_mask += o.self_mask;
     return *this;
   }
