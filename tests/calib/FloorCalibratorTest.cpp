@@ -347,15 +347,15 @@ TEST(FloorCalibrator, RefusesRangesFarNoisierThanTheSensor) {
   // than the datasheet says. Calibrated, the spread would become bias and noise.
   const SensorModel truth = withMount("urg04lx", kHeight, kPitch, kRoll);
   FlatFloorWorld world(truth, std::vector<double>(static_cast<size_t>(truth.beamCount()), 0.0),
-                       5.0 * truth.rangeNoiseSigma(), 1);
+                       8.0 * truth.rangeNoiseSigma(), 1);
   auto rep = FloorCalibrator(truth).calibrate(world.staticScans(100));
   ASSERT_FALSE(rep);
   EXPECT_EQ(rep.status().code(), StatusCode::BadInput);
   EXPECT_NE(rep.status().message().find("times the sensor's 10.0 mm"), std::string::npos)
       << rep.status().message();
-  // Twice the datasheet is a noisy sensor, not a refusal.
+  // Three times the datasheet is a noisy sensor, not a refusal.
   FlatFloorWorld noisy(truth, std::vector<double>(static_cast<size_t>(truth.beamCount()), 0.0),
-                       2.0 * truth.rangeNoiseSigma(), 1);
+                       3.0 * truth.rangeNoiseSigma(), 1);
   EXPECT_TRUE(FloorCalibrator(truth).calibrate(noisy.staticScans(100)));
 }
 

@@ -44,8 +44,10 @@ struct FloorCalibrationOptions {
   /// stands on (a step down, stairs, a ramp ahead), or the nominal mount is wrong.
   double refuse_tilt_from_nominal = 0.08726646259971647;
   /// Refuse when the floor beams' median range spread exceeds this many datasheet sigmas: still stretches
-  /// recorded in different places pooled, or a robot that moved; the calibration would absorb it as bias.
-  double max_noise_ratio = 3.0;
+  /// recorded in different places pooled, or a robot that moved; the calibration would absorb it as bias. A
+  /// cheap lidar on a dark floor may be two or three times noisier than its datasheet, which stays a
+  /// calibration (with the noise it measured); two places pooled were ten times.
+  double max_noise_ratio = 5.0;
 };
 
 /// Everything the calibration found, beyond what CALIB.yaml stores.
