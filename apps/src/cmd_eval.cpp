@@ -13,6 +13,7 @@
 #include "tread/io/DescriptionYaml.hpp"
 #include "tread/io/OutputPath.hpp"
 #include "tread/io/PredictionsFile.hpp"
+#include "tread/io/StagedFolder.hpp"
 
 namespace tread::app {
 namespace {
@@ -26,8 +27,7 @@ Status checkPredictionsOfTruthBag(const Predictions& pred, const std::string& pr
   const auto input = pred.meta.find("input");
   std::error_code ec;
   if (input == pred.meta.end() || !fs::exists(input->second, ec)) return Status::ok();
-  fs::path truth = fs::absolute(truth_dir, ec).lexically_normal();
-  if (!truth.has_filename()) truth = truth.parent_path();  // "bag/truth/"
+  const fs::path truth = withoutTrailingSeparator(fs::absolute(truth_dir, ec).lexically_normal());
   const fs::path bag =
       truth.filename() == "truth" || fs::exists(truth / "labels.tbt", ec) ? truth.parent_path() : truth;
   if (fs::equivalent(input->second, bag, ec) || fs::equivalent(input->second, truth, ec)) return Status::ok();

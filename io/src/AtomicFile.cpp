@@ -28,11 +28,6 @@ bool userFixable(int err) {
          err == ENOENT || err == ENOTDIR || err == EISDIR || err == ENAMETOOLONG || err == ELOOP;
 }
 
-Status writeError(const std::string& message, int err) {
-  const std::string m = message + ": " + std::strerror(err);
-  return userFixable(err) ? Status::badInput(m) : Status::ioError(m);
-}
-
 /// Removes the named temporaries of `target` left by writers that were killed (their process is gone), so
 /// that killed runs do not pile up beside the output. Names: ".<file>.tmp<pid>_<random>".
 void removeStaleTemporaries(const fs::path& dir, const std::string& file) {
@@ -55,6 +50,11 @@ void removeStaleTemporaries(const fs::path& dir, const std::string& file) {
 }
 
 }  // namespace
+
+Status fileSystemError(const std::string& message, int err) {
+  const std::string m = message + ": " + std::strerror(err);
+  return userFixable(err) ? Status::badInput(m) : Status::ioError(m);
+}
 
 AtomicFileWriter::~AtomicFileWriter() {
   abandon();
@@ -110,7 +110,7 @@ Expected<AtomicFileWriter> AtomicFileWriter::create(const std::string& path) {
   if (::access("/proc/self/fd", X_OK) == 0) fd = ::open(dir.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0644);
   w.anonymous_ = fd >= 0;
   if (fd < 0) fd = ::open(w.tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) return writeError(path + ": cannot create a file in " + dir.string(), errno);
+  if (fd < 0) return fileSystemError(path + ": cannot create a file in " + dir.string(), errno);
   w.file_ = ::fdopen(fd, "wb");
   if (!w.file_) {
     ::close(fd);
@@ -142,14 +142,14 @@ Status AtomicFileWriter::commit() {
       const int err = errno;
       std::fclose(file_);
       file_ = nullptr;
-      return writeError(path_ + ": cannot link the written file", err);
+      return fileSystemError(path_ + ": cannot link the written file", err);
     }
   }
   const bool closed = std::fclose(file_) == 0;
   file_ = nullptr;
   if (!ok || !closed) {
     if (named) fs::remove(tmp_, ec);
-    return writeError(path_ + ": write failed", ok ? errno : why);
+    return fileSystemError(path_ + ": write failed", ok ? errno : why);
   }
   fs::rename(tmp_, path_, ec);
   if (ec) {

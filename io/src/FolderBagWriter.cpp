@@ -18,9 +18,7 @@ Expected<std::unique_ptr<FolderBagWriter>> FolderBagWriter::create(const std::st
                                                                    const std::string& mcap_compression) {
   // metadata.yaml names the storage file after the folder, and a bag's YAML is UTF-8: a folder name in
   // another encoding would write a bag that no reader (this one included) opens.
-  fs::path named(path);
-  if (!named.has_filename()) named = named.parent_path();  // "out/bag/"
-  if (!isValidUtf8(named.filename().string()))
+  if (!isValidUtf8(withoutTrailingSeparator(path).filename().string()))
     return Status::badInput(path +
                             ": a bag's folder name must be UTF-8 text (metadata.yaml names its files "
                             "after it)");

@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "tread/core/InputFile.hpp"
+#include "tread/io/StagedFolder.hpp"
 
 namespace tread {
 
@@ -194,8 +195,8 @@ Status PathCheck::check() const {
     }
     // 5. A folder to go into, writable. A new folder "OUT/" is OUT, which goes into OUT's parent (a file's
     // path ending in "/" names no file, and its writer refuses it).
-    fs::path named = out.path;
-    if (kind == OutputKind::NewFolder && !named.has_filename()) named = named.parent_path();
+    const fs::path named =
+        kind == OutputKind::NewFolder ? withoutTrailingSeparator(out.path) : fs::path(out.path);
     fs::path parent = named.parent_path();
     if (parent.empty()) parent = ".";
     struct stat pst {};

@@ -7,9 +7,17 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "tread/io/AtomicFile.hpp"
+
 namespace tread {
 
 namespace fs = std::filesystem;
+
+fs::path withoutTrailingSeparator(fs::path path) {
+  while (!path.has_filename() && path.has_parent_path() && path != path.parent_path())
+    path = path.parent_path();
+  return path;
+}
 
 void removeStaleStagingFolders(const std::string& parent, const std::string& name) {
   const std::string prefix = "." + name + ".partial-";
@@ -30,9 +38,7 @@ void removeStaleStagingFolders(const std::string& parent, const std::string& nam
 
 Expected<std::unique_ptr<StagedFolder>> StagedFolder::create(const std::string& path) {
   std::error_code ec;
-  fs::path target = fs::absolute(path, ec);
-  while (!target.has_filename() && target.has_parent_path() && target != target.parent_path())
-    target = target.parent_path();  // "out/bag/" -> "out/bag"
+  const fs::path target = withoutTrailingSeparator(fs::absolute(path, ec));
   if (fs::exists(fs::symlink_status(target, ec)))
     return Status::badInput(path + ": already exists; refusing to overwrite it");
   const fs::path parent = target.parent_path();
@@ -44,13 +50,8 @@ Expected<std::unique_ptr<StagedFolder>> StagedFolder::create(const std::string& 
   removeStaleStagingFolders(parent.string(), name);
   fs::remove_all(f->staging_, ec);
   if (!fs::create_directory(f->staging_, ec)) {
-    const std::string why = f->staging_ + ": cannot create temporary folder: " + ec.message();
-    // A read-only or full file system is the user's to fix, not an internal error.
-    const int err = ec.value();
     f->committed_ = true;  // nothing to remove
-    return err == EACCES || err == EPERM || err == EROFS || err == ENOSPC || err == EDQUOT
-               ? Status::badInput(why)
-               : Status::ioError(why);
+    return fileSystemError(f->staging_ + ": cannot create temporary folder", ec.value());
   }
   return f;
 }

@@ -297,8 +297,7 @@ Status writeSimulation(const Scene& scene, uint64_t seed, const std::string& bag
   if (Status s = validateScene(scene); !s.isOk()) return s;
   std::error_code ec;
   if (fs::exists(bag_path, ec)) return Status::badInput(bag_path + ": output already exists");
-  fs::path target(bag_path);
-  if (!target.has_filename()) target = target.parent_path();  // "out/bag/" is the bag "out/bag"
+  const fs::path target = withoutTrailingSeparator(bag_path);
   const fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   if (!fs::is_directory(parent, ec)) return Status::badInput(bag_path + ": parent folder does not exist");
   // Staged as the bag is (io/StagedFolder): one left by a killed run is removed by the next of that name.

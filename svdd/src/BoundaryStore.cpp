@@ -139,14 +139,7 @@ Expected<BoundaryStore> BoundaryStore::open(const std::string& root, bool create
   }
   if (!create) return Status::notFound(root + ": no such boundary store");
   fs::create_directories(root, ec);
-  if (ec) {
-    const std::string why = root + ": cannot create the boundary store: " + ec.message();
-    // A place where the user cannot make folders (read-only, full, not theirs, /proc) is the user's to fix.
-    const int err = ec.value();
-    const bool users = err == EACCES || err == EPERM || err == EROFS || err == ENOSPC || err == EDQUOT ||
-                       err == ENOENT || err == ENOTDIR;
-    return users ? Status::badInput(why) : Status::ioError(why);
-  }
+  if (ec) return fileSystemError(root + ": cannot create the boundary store", ec.value());
   return BoundaryStore(root);
 }
 

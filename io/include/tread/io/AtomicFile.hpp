@@ -54,6 +54,10 @@ Status writeFileAtomic(const std::string& path, const std::string& text);
 /// fsyncs a file or a folder (a folder after a rename in it, so the rename survives a power cut).
 /// @return IoError naming the path.
 Status syncPath(const std::string& path);
+
+/// A failed file-system call as a Status: "message: strerror(err)", BadInput when the user can fix it (a full
+/// disk, a file-size limit, a read-only, missing or forbidden folder), IoError otherwise.
+[[nodiscard]] Status fileSystemError(const std::string& message, int err);
 /// Reads a whole regular file (core/InputFile.hpp). @param max_bytes the largest accepted size.
 /// @return NotFound naming the path when absent; BadInput naming it for a folder, FIFO, device, link loop or
 /// a

@@ -4,12 +4,16 @@
 /// place when complete: a reader sees the whole folder or nothing, and a run killed halfway leaves only a
 /// staging folder that the next writer of the same name removes (its process is gone).
 
+#include <filesystem>
 #include <memory>
 #include <string>
 
 #include "tread/core/Status.hpp"
 
 namespace tread {
+
+/// `path` without the separators it ends in ("out/bag/" is the folder "out/bag"; "/" stays "/").
+std::filesystem::path withoutTrailingSeparator(std::filesystem::path path);
 
 /// Removes the staging folders `.<name>.partial-<pid>` in `parent` whose process is gone (a writer killed
 /// halfway); those of running processes stay. StagedFolder::create calls it for its own name; a writer that
