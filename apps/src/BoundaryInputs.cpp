@@ -16,7 +16,7 @@ Expected<RobotSensor> loadRobotSensorOptions(const RobotSensorOptions& o) {
   if (!robot) return robot.status();
   auto sensor = o.sensor.empty() ? loadRobotSensor(o.robot, *robot) : loadSensorDescription(o.sensor);
   if (!sensor) return sensor.status();
-  return RobotSensor{robot->name, std::move(*sensor)};
+  return RobotSensor{robot->name, std::move(*sensor), robotTrainingFile(o.robot, *robot)};
 }
 
 Expected<BoundaryKey> boundaryKeyOf(const RobotSensor& rs, const std::string& terrain) {

@@ -27,6 +27,8 @@ struct RobotSensorOptions {
 struct RobotSensor {
   std::string robot_name;
   SensorModel sensor;
+  /// The training.yaml the robot names for its sensor (robotTrainingFile), "" for none.
+  std::string training_file;
 };
 
 /// Loads the robot YAML and the sensor (--sensor, else the robot's one sensor). @return BadInput naming the

@@ -558,8 +558,7 @@ class ClassifyCommand : public Command {
     const bool casia = !casia_.empty();
     const std::string dir = casia ? casia_ : kitti_;
     // Dataset points are in the sensor frame; the sensor description's mount puts them on the road.
-    auto replay =
-        DatasetReplay::open(dir, casia ? "casia" : "semantickitti", inputs.sensor.mount(), inputs.config);
+    auto replay = DatasetReplay::open(dir, casia ? "casia" : "semantickitti", inputs.sensor, inputs.config);
     if (!replay) return replay.status();
     if ((*replay)->dataset().nominalTimes())
       std::cerr << "warning: " << dir << " has no times.txt: scans stamped at KITTI's nominal 10 Hz\n";

@@ -257,7 +257,7 @@ class CollectCommand : public Command {
     auto corridor = loadCorridorConfig(corridor_);
     if (!corridor) return corridor.status();
     // Dataset points are in the sensor frame; the robot's mount puts them on the road (as classify --casia).
-    auto replay = DatasetReplay::open(casia_, "casia", loaded.sensor.mount(), loaded.config);
+    auto replay = DatasetReplay::open(casia_, "casia", loaded.sensor, loaded.config);
     if (!replay) return replay.status();
     const SensorModel& grid = (*replay)->sensor();
     // The store key is the description's id; the bin table is the dataset grid the rings are binned on.

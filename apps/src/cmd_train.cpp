@@ -108,8 +108,21 @@ class TrainCommand : public Command {
     if (!rs) return reportStatus(rs.status());
     auto key = boundaryKeyOf(*rs, terrain_);
     if (!key) return reportStatus(key.status());
-    auto cfg = config_.empty() ? Expected<BoundaryTrainingConfig>(BoundaryTrainingConfig{})
-                               : loadBoundaryTrainingConfig(config_);
+    // The robot's training file for its sensor is the default (doc/descriptions.md), as its features file
+    // is for the pipeline; with --sensor the sensor is another one, whose training the robot does not name.
+    const std::string config_file = !config_.empty()     ? config_
+                                    : rs_.sensor.empty() ? rs->training_file
+                                                         : std::string();
+    if (config_.empty() && !config_file.empty()) {
+      PathCheck implied;
+      implied.impliedInput("training file (named by --robot " + rs_.robot + ")", config_file);
+      if (Status s = implied.check(); !s) return reportStatus(s);
+      std::cerr << "train: training parameters from "
+                << std::filesystem::path(config_file).lexically_normal().string()
+                << " (the robot's for sensor '" << rs->sensor.id() << "')\n";
+    }
+    auto cfg = config_file.empty() ? Expected<BoundaryTrainingConfig>(BoundaryTrainingConfig{})
+                                   : loadBoundaryTrainingConfig(config_file);
     if (!cfg) return reportStatus(cfg.status());
     if (!moving_.empty()) cfg->moving_features = moving_;
     if (!single_.empty()) cfg->single_scan_features = single_;
@@ -117,7 +130,7 @@ class TrainCommand : public Command {
     // Checked before the samples are read, once the subsample (--subsample or the config) and the config's
     // min_samples are both known; the message says where the subsample came from.
     if (Status s = checkSubsampleReachesMinimum(*cfg); !s)
-      return reportStatus(Status(s.code(), (subsample_ ? "--" : config_ + ": ") + s.message()));
+      return reportStatus(Status(s.code(), (subsample_ ? "--" : config_file + ": ") + s.message()));
     if (seed_) cfg->selection.seed = *seed_;
     // A store path that is a file is refused now; the store itself is created only when there is a boundary
     // to publish, so a failed run leaves no empty store behind.

@@ -20,4 +20,6 @@ sensors:
     sensor: ../sensors/casia_vlp16.yaml
     # The feature parameters for this sensor on this car (ring reach, range noise): every command's default.
     features: ../casia/features.yaml
+    # The training parameters for this sensor on this car (the subsample): train's default.
+    training: ../casia/training.yaml
     mount: {x: 0.0, y: 0.0, z: 0.68, roll: 0.0, pitch: 0.0, yaw: 0.0}

@@ -16,7 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kCasiaRings = 7;  // rings 0-6 carry labels (data README)
+constexpr int kCasiaRings = 7;     // rings 0-6 carry labels (data README)
+constexpr int kCasiaBinSplit = 2;  // azimuth bins per preset step
 constexpr int32_t kCasiaUnlabelled = -1;
 constexpr int kKittiRings = 64;
 // A KITTI ring is one turn (at most ~2,083 points, far fewer where nothing returns: open sky, no target
@@ -135,15 +136,34 @@ Status checkStampsDiffer(const std::vector<DatasetFrameFile>& sorted) {
 
 }  // namespace
 
+Expected<SensorModel> DatasetScanLines::gridOf(const std::string& kind) {
+  if (kind == "casia") {
+    auto preset = findSensorPreset("vlp16_ring");
+    if (!preset) return preset.status();
+    // Half the preset's 0.2 deg step: the firing azimuths of a turn jitter around that step, and on the
+    // 0.2 deg table 50 labelled points of the shared frames met a nearer point in their bin and were lost;
+    // on 0.1 deg bins each return keeps a bin of its own (doc/features.md measures the kerbs on this grid).
+    preset->angle_increment /= kCasiaBinSplit;
+    preset->beam_count *= kCasiaBinSplit;
+    return SensorModel::fromPreset(*preset, "casia", 0);
+  }
+  if (kind == "semantickitti") {
+    auto preset = findSensorPreset("hdl64e_ring");
+    if (!preset) return preset.status();
+    return SensorModel::fromPreset(*preset, "kitti", 0);
+  }
+  return Status::badInput("unknown dataset kind '" + kind + "' (known: casia, semantickitti)");
+}
+
 Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const std::string& kind) {
   DatasetScanLines d;
   d.dir_ = dir;
   d.kind_ = kind;
   const fs::path root(dir);
+  auto grid = gridOf(kind);
+  if (!grid) return Status::badInput(dir + ": " + grid.status().message());
+  d.grid_ = std::move(*grid);
   if (kind == "casia") {
-    auto preset = findSensorPreset("vlp16_ring");
-    if (!preset) return preset.status();
-    d.grid_ = SensorModel::fromPreset(*preset, "casia", 0);
     d.ring_count_ = kCasiaRings;
     auto bins = filesWithExtension(root / "frames", ".bin");
     if (!bins) return bins.status();
@@ -165,9 +185,6 @@ Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const 
       d.frames_.push_back(f);
     }
   } else if (kind == "semantickitti") {
-    auto preset = findSensorPreset("hdl64e_ring");
-    if (!preset) return preset.status();
-    d.grid_ = SensorModel::fromPreset(*preset, "kitti", 0);
     d.ring_count_ = kKittiRings;
     const fs::path times_file = root / "times.txt";
     std::error_code tec;
@@ -199,8 +216,6 @@ Expected<DatasetScanLines> DatasetScanLines::open(const std::string& dir, const 
       if (fs::exists(label)) f.label = label.string();
       d.frames_.push_back(f);
     }
-  } else {
-    return Status::badInput(dir + ": unknown dataset kind '" + kind + "' (known: casia, semantickitti)");
   }
   if (d.frames_.empty()) return Status::badInput(dir + ": no " + kind + " frames found");
   // By stamp, not by file name: names of different lengths ("7.bin", "14.bin") sort otherwise as text.

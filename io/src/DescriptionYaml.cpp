@@ -220,6 +220,7 @@ Expected<RobotModel> parseRobotDescription(const YAML::Node& node, const std::st
       sm.name = sr.requireString("name");
       sm.sensor = sr.getString("sensor", "");
       sm.features = sr.getString("features", "");
+      sm.training = sr.getString("training", "");
       sm.has_pose = sr.has("mount");
       auto mr = sr.childReader("mount");
       sm.pose = readMountPose(mr);
@@ -276,6 +277,12 @@ std::string robotFeaturesFile(const std::string& robot_path, const RobotModel& r
   const SensorMount* entry = scanSensorEntry(robot);
   if (!entry || entry->features.empty()) return "";
   return (std::filesystem::path(robot_path).parent_path() / entry->features).string();
+}
+
+std::string robotTrainingFile(const std::string& robot_path, const RobotModel& robot) {
+  const SensorMount* entry = scanSensorEntry(robot);
+  if (!entry || entry->training.empty()) return "";
+  return (std::filesystem::path(robot_path).parent_path() / entry->training).string();
 }
 
 Expected<SensorModel> loadSensorDescription(const std::string& path) {

@@ -1,17 +1,45 @@
 #include "tread/runtime/DatasetReplay.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "tread/core/NumberText.hpp"
 
 namespace tread {
 
+namespace {
+
+std::string tableText(const SensorModel& s) {
+  return std::to_string(s.beamCount()) + " bins of " + messageText(s.angleIncrement() * 180.0 / M_PI) +
+         " deg from " + messageText(s.angleMin() * 180.0 / M_PI) + " deg";
+}
+
+}  // namespace
+
+Status checkDescribesDatasetGrid(const SensorModel& sensor, const SensorModel& grid,
+                                 const std::string& kind) {
+  // The bins of a boundary, a samples file and the truth must be one table; the folder's is fixed.
+  constexpr double kAngleTolerance = 1e-9;  // [rad] a description's text rounds the angles
+  if (sensor.beamCount() == grid.beamCount() &&
+      std::abs(sensor.angleMin() - grid.angleMin()) <= kAngleTolerance &&
+      std::abs(sensor.angleIncrement() - grid.angleIncrement()) <= kAngleTolerance)
+    return Status::ok();
+  return Status::badInput("a " + kind + " folder is binned onto " + tableText(grid) + ", but sensor '" +
+                          sensor.id() + "' describes " + tableText(sensor) +
+                          ": give a description with the folder's table (angle_min, angle_increment, "
+                          "beam_count; doc/eval.md)");
+}
+
 Expected<std::unique_ptr<DatasetReplay>> DatasetReplay::open(const std::string& dir, const std::string& kind,
-                                                             const MountPose& mount,
+                                                             const SensorModel& sensor,
                                                              const ScanPipelineConfig& config) {
   auto ds = DatasetScanLines::open(dir, kind);
   if (!ds) return ds.status();
+  if (Status s = checkDescribesDatasetGrid(sensor, ds->grid(), kind); !s) return s.withContext(dir);
   auto replay = std::unique_ptr<DatasetReplay>(new DatasetReplay(std::move(*ds)));
   SensorModel grid = replay->dataset_.grid();
-  grid.setMount(mount);
+  grid.setMount(sensor.mount());
   for (int r = 0; r < replay->dataset_.ringCount(); ++r)
     replay->pipelines_.push_back(std::make_unique<ScanPipeline>(grid, config));
   return replay;

@@ -111,7 +111,7 @@ TEST_F(ClassifyCli, CasiaFramesAsScanLines) {
   auto p = readPredictions(out.string());
   ASSERT_TRUE(p);
   EXPECT_EQ(p->scans.size(), 73u * 7u) << "73 frames, rings 0-6";
-  EXPECT_EQ(p->beam_count, 1800);
+  EXPECT_EQ(p->beam_count, 3600);
 }
 
 }  // namespace

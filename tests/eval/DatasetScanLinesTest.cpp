@@ -81,7 +81,7 @@ TEST(DatasetScanLines, CasiaFolderGivesSevenLinesPerFrameWithUniqueStamps) {
   ASSERT_TRUE(ds) << ds.status().message();
   EXPECT_EQ(ds->kind(), "casia");
   EXPECT_EQ(ds->ringCount(), 7);
-  EXPECT_EQ(ds->grid().beamCount(), 1800);
+  EXPECT_EQ(ds->grid().beamCount(), 3600);
   ASSERT_EQ(ds->frames().size(), 73u);
   int labelled = 0;
   for (size_t k = 0; k < ds->frames().size(); ++k) {
@@ -110,7 +110,7 @@ TEST(DatasetScanLines, CasiaFolderGivesSevenLinesPerFrameWithUniqueStamps) {
       const auto& l = (*lines)[static_cast<size_t>(r)];
       EXPECT_EQ(l.stamp_ns, ds->frames()[k].stamp_ns + r);
       stamps.insert(l.stamp_ns);
-      // ~1,750-1,820 points per ring on 1,800 bins of 0.2 deg: most bins hold a point (measured below).
+      // ~1,750-1,820 points per ring on 3,600 bins of 0.1 deg: about every other bin holds a point.
       EXPECT_GT(validCount(l), 1200) << "frame " << k << " ring " << r;
       for (size_t i = 0; i < l.label.size(); ++i) ASSERT_EQ(l.label[i], DatasetScanLine::kNoLabel);
     }
@@ -459,7 +459,7 @@ void writeCasiaFrame(const fs::path& dir, const std::string& stem,
 
 TEST(DatasetScanLines, LabelledPointsThatNoBinCarriesAreKeptAsLostAndFarPointsAreNoReturn) {
   test::TempDir tmp;
-  const float y_in_bin = 0.0002f;  // 5 m ahead: 0.002 deg apart, one 0.2 deg bin
+  const float y_in_bin = 0.0002f;  // 5 m ahead: 0.002 deg apart, one 0.1 deg bin
   writeCasiaFrame(tmp.path(), "1000",
                   {{5.0f, 0.0f, -0.7f, 0.0f},      // ring 0, bin centre: keeps the bin
                    {5.0f, y_in_bin, -0.7f, 0.0f},  // same bin, farther from its centre: lost

@@ -15,19 +15,18 @@ TEST(TruthLoader, CasiaLabelledFramesAsRingScans) {
   ASSERT_TRUE(t) << t.status().message();
   EXPECT_TRUE(t->dataset);
   EXPECT_EQ(t->scans.size(), 70u) << "10 labelled frames x rings 0-6";
-  EXPECT_EQ(t->beam_count, 1800);
+  EXPECT_EQ(t->beam_count, 3600);
   int64_t road = 0, curb = 0;
   for (const auto& s : t->scans)
     for (uint8_t c : s.cls) {
       road += c == static_cast<uint8_t>(TruthLabel::Traversable);
       curb += c == static_cast<uint8_t>(TruthLabel::Obstacle);
     }
-  // README: 2,336 road and 381 curb points; a few share an azimuth bin with a nearer point.
-  EXPECT_GT(road, 2200);
-  EXPECT_LE(road, 2336);
-  EXPECT_GT(curb, 350);
-  EXPECT_LE(curb, 381);
-  // Those are kept as lost points, scored as errors: every labelled point counts.
+  // README: 2,336 road and 381 curb points. On 0.1 deg bins each has a bin of its own (on the VLP-16's
+  // nominal 0.2 deg, 42 road and 8 curb points shared a bin with a point nearer its centre and were lost).
+  EXPECT_EQ(road, 2336);
+  EXPECT_EQ(curb, 381);
+  // A point that does lose its bin is kept as a lost point, scored as an error: every labelled point counts.
   for (const auto& s : t->scans)
     for (const auto& lost : s.lost) {
       road += lost.cls == static_cast<uint8_t>(TruthLabel::Traversable);

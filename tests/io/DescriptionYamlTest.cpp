@@ -64,15 +64,17 @@ TEST(DescriptionYaml, RobotWithoutExactlyOneSensorFileIsBadInputNamingIt) {
   }
 }
 
-TEST(DescriptionYaml, AMixedSensorRobotsScanSensorIsItsOneEntryWithAFileAndNamesItsFeatures) {
+TEST(DescriptionYaml, AMixedSensorRobotsScanSensorIsItsOneEntryWithAFileAndNamesItsFeaturesAndTraining) {
   test::TempDir dir;
   std::ofstream(dir / "s.yaml") << "preset: urg04lx\nid: s\n";
   const std::string fp = "footprint: [[-0.2, -0.2], [0.2, -0.2], [0.2, 0.2], [-0.2, 0.2]]\n";
   const std::string path = (dir / "mixed.yaml").string();
-  std::ofstream(path) << "name: m\n"
-                      << fp
-                      << "sensors:\n  - {name: velodyne, mount: {z: 1.1}}\n"
-                         "  - {name: front, sensor: s.yaml, features: f/features.yaml, mount: {z: 0.3}}\n";
+  std::ofstream(path)
+      << "name: m\n"
+      << fp
+      << "sensors:\n  - {name: velodyne, mount: {z: 1.1}}\n"
+         "  - {name: front, sensor: s.yaml, features: f/features.yaml, training: t/training.yaml,\n"
+         "     mount: {z: 0.3}}\n";
   auto robot = loadRobotDescription(path);
   ASSERT_TRUE(robot) << robot.status().message();
   auto sensor = loadRobotSensor(path, *robot);
@@ -80,8 +82,11 @@ TEST(DescriptionYaml, AMixedSensorRobotsScanSensorIsItsOneEntryWithAFileAndNames
   EXPECT_EQ(sensor->id(), "s");
   EXPECT_DOUBLE_EQ(sensor->mount().z, 0.3);
   EXPECT_EQ(robotFeaturesFile(path, *robot), (dir / "f/features.yaml").string());
+  EXPECT_EQ(robotTrainingFile(path, *robot), (dir / "t/training.yaml").string());
   robot->sensors[1].features.clear();
   EXPECT_EQ(robotFeaturesFile(path, *robot), "");
+  robot->sensors[1].training.clear();
+  EXPECT_EQ(robotTrainingFile(path, *robot), "");
 }
 
 TEST(DescriptionYaml, EveryShippedDescriptionLoads) {

@@ -390,7 +390,7 @@ TEST(CollectCommand, CasiaCorridorFromUnlabelledFrames) {
   auto set = readSamplesFile((dir / "c.smp").string());
   ASSERT_TRUE(set) << set.status().message();
   EXPECT_EQ(set->header.collection, "corridor");
-  EXPECT_EQ(set->header.beam_count, 1800);
+  EXPECT_EQ(set->header.beam_count, 3600);
   EXPECT_GT(set->samples.size(), 1000u);
   EXPECT_NE(r.out.find("\"lines_skipped_labelled\":70"), std::string::npos)
       << "10 frames x 7 rings: " << r.out;
@@ -418,7 +418,8 @@ TEST(CollectCommand, ACasiaFolderOfLabelledFramesOnlyIsExit2AndWritesNothing) {
   ASSERT_EQ(linked, 2);
   auto r = test::runTread("collect --casia " + test::shellQuote(dir / "casia") + " --corridor " +
                           test::shellQuote(test::sourceDir() / "data/casia/corridor.yaml") + " --robot " +
-                          robot("casia_vehicle.yaml") + " --terrain road --out " + test::shellQuote(dir / "c.smp"));
+                          robot("casia_vehicle.yaml") + " --terrain road --out " +
+                          test::shellQuote(dir / "c.smp"));
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
   EXPECT_NE(r.err.find("all 2 frames are labelled"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "c.smp"));

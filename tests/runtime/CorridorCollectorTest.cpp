@@ -75,8 +75,8 @@ TEST(CorridorCollector, CasiaSamplesComeFromUnlabelledFramesInsideTheCorridor) {
   EXPECT_NEAR(sensor->mount().z, 0.68, 1e-9) << "the mount classify --casia uses";
   auto cfg = loadCorridorConfig((test::sourceDir() / "data/casia/corridor.yaml").string());
   ASSERT_TRUE(cfg);
-  auto replay = DatasetReplay::open((test::sharedDataDir() / "casia-curb-vlp16").string(), "casia",
-                                    sensor->mount(), ScanPipelineConfig{});
+  auto replay = DatasetReplay::open((test::sharedDataDir() / "casia-curb-vlp16").string(), "casia", *sensor,
+                                    ScanPipelineConfig{});
   ASSERT_TRUE(replay) << replay.status().message();
   std::set<int64_t> labelled;
   for (const auto& f : (*replay)->dataset().frames())

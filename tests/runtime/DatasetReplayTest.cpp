@@ -17,6 +17,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// A description of the CASIA folder's table, 1.8 m above the road.
+SensorModel casiaSensor() {
+  auto grid = DatasetScanLines::gridOf("casia");
+  EXPECT_TRUE(grid) << grid.status().message();
+  MountPose mount;
+  mount.z = 1.8;
+  grid->setMount(mount);
+  return *grid;
+}
+
 /// A CASIA frame of `n` points on ring `ring`, 8 m ahead and spread over +-20 deg (float32 x, y, z,
 /// intensity, ring).
 void writeReplayCasiaFrame(const fs::path& file, int n, float ring) {
@@ -34,9 +44,7 @@ TEST(DatasetReplay, AFrameWithoutPointsIsAScanWithoutReturnsAndIsCounted) {
   writeReplayCasiaFrame(tmp / "frames" / "1000.bin", 200, 3.0f);
   std::ofstream(tmp / "frames" / "2000.bin") << "";  // a copy that stopped short
   writeReplayCasiaFrame(tmp / "frames" / "3000.bin", 200, 3.0f);
-  MountPose mount;
-  mount.z = 1.8;
-  auto replay = DatasetReplay::open(tmp.path().string(), "casia", mount, ScanPipelineConfig{});
+  auto replay = DatasetReplay::open(tmp.path().string(), "casia", casiaSensor(), ScanPipelineConfig{});
   ASSERT_TRUE(replay) << replay.status().message();
   int64_t lines = 0, with_points = 0;
   const Status s = (*replay)->run(
@@ -59,9 +67,7 @@ TEST(DatasetReplay, PointsWithAFaultyRingAreLeftOffTheLinesAndCountedWithoutStop
   writeReplayCasiaFrame(tmp / "frames" / "1000.bin", 200, 3.0f);
   writeReplayCasiaFrame(tmp / "frames" / "2000.bin", 50, NAN);  // a frame whose ring fields are garbage
   writeReplayCasiaFrame(tmp / "frames" / "3000.bin", 200, 3.0f);
-  MountPose mount;
-  mount.z = 1.8;
-  auto replay = DatasetReplay::open(tmp.path().string(), "casia", mount, ScanPipelineConfig{});
+  auto replay = DatasetReplay::open(tmp.path().string(), "casia", casiaSensor(), ScanPipelineConfig{});
   ASSERT_TRUE(replay) << replay.status().message();
   int64_t lines = 0;
   const Status s = (*replay)->run(
@@ -75,6 +81,26 @@ TEST(DatasetReplay, PointsWithAFaultyRingAreLeftOffTheLinesAndCountedWithoutStop
   EXPECT_EQ((*replay)->faults().points_without_ring, 50);
   EXPECT_EQ((*replay)->framesWithFaultyRings(), 1);
   EXPECT_EQ((*replay)->framesWithoutPoints(), 1) << "the faulty frame put no point on a line";
+}
+
+TEST(DatasetReplay, ADescriptionOfAnotherTableIsRefusedNamingTheFolderAndBothTables) {
+  test::TempDir tmp;
+  fs::create_directories(tmp / "frames");
+  writeReplayCasiaFrame(tmp / "frames" / "1000.bin", 200, 3.0f);
+  // The VLP-16 preset as it is: 1,800 bins of 0.2 deg, where the folder's bins are 0.1 deg.
+  auto preset = findSensorPreset("vlp16_ring");
+  ASSERT_TRUE(preset);
+  const SensorModel coarse = SensorModel::fromPreset(*preset, "casia-vlp16");
+  auto replay = DatasetReplay::open(tmp.path().string(), "casia", coarse, ScanPipelineConfig{});
+  ASSERT_FALSE(replay);
+  EXPECT_EQ(replay.status().code(), StatusCode::BadInput);
+  const std::string m = replay.status().message();
+  EXPECT_EQ(m.rfind(tmp.path().string() + ": ", 0), 0u) << m;
+  EXPECT_NE(m.find("3600 bins of 0.1 deg from -180 deg"), std::string::npos) << m;
+  EXPECT_NE(m.find("sensor 'casia-vlp16' describes 1800 bins of 0.2 deg"), std::string::npos) << m;
+  EXPECT_EQ(m.find('\n'), std::string::npos) << "one line";
+  // The folder's own table, at any mount, is taken.
+  EXPECT_TRUE(DatasetReplay::open(tmp.path().string(), "casia", casiaSensor(), ScanPipelineConfig{}));
 }
 
 }  // namespace

@@ -180,6 +180,54 @@ TEST(TrainCommand, BadInputExitsTwoAndWritesNoBoundary) {
   EXPECT_TRUE(!fs::exists(f.store) || BoundaryStore::open(f.store, false)->list().empty());
 }
 
+TEST(TrainCommand, TheRobotsTrainingFileForItsSensorIsTheDefaultOfConfig) {
+  Fixture f(3000);
+  // isr_m1.yaml with a training file named in its sensor entry (relative to the robot file).
+  std::string robot = test::readBytes(f.robot);
+  const std::string entry = "    sensor: ../sensors/lms111.yaml\n";
+  const size_t at = robot.find(entry);
+  ASSERT_NE(at, std::string::npos) << robot;
+  robot.replace(at, entry.size(),
+                "    sensor: " + (test::sourceDir() / "data/sensors/lms111.yaml").string() +
+                    "\n    training: cfg/small.yaml\n");
+  const fs::path robot_file = f.tmp / "robot.yaml";
+  test::writeBytes(robot_file, robot);
+  fs::create_directories(f.tmp / "cfg");
+  test::writeBytes(
+      f.tmp / "cfg/small.yaml",
+      "subsample: 1500\nselection: {gammas: [0.1, 0.5], nus: [0.002, 0.01], volume_points: 20000}\n");
+  const auto train = [&](const std::string& extra) {
+    return test::runTread("train --samples " + test::shellQuote(f.samples) + " --robot " +
+                          test::shellQuote(robot_file) + " --terrain asphalt --store " +
+                          test::shellQuote(f.store) + " --json " + extra);
+  };
+  const auto samplesUsed = [](const std::string& json) {
+    const std::string k = "\"samples_used\":";
+    const size_t p = json.find(k);
+    return p == std::string::npos ? -1 : std::stoi(json.substr(p + k.size()));
+  };
+  const test::RunResult robots = train("");
+  ASSERT_EQ(robots.exit_code, 0) << robots.err;
+  EXPECT_EQ(samplesUsed(robots.out), 1500) << robots.out;
+  // --config replaces the robot's file; --sensor names another sensor, whose training the robot does not
+  // name.
+  test::writeBytes(f.tmp / "other.yaml", "subsample: 1200\nselection: {gammas: [0.1], nus: [0.01]}\n");
+  const test::RunResult config = train("--config " + test::shellQuote(f.tmp / "other.yaml"));
+  ASSERT_EQ(config.exit_code, 0) << config.err;
+  EXPECT_EQ(samplesUsed(config.out), 1200) << config.out;
+  const test::RunResult sensor =
+      train("--sensor " + test::shellQuote(test::sourceDir() / "data/sensors/lms111.yaml"));
+  ASSERT_EQ(sensor.exit_code, 0) << sensor.err;
+  EXPECT_EQ(samplesUsed(sensor.out), 3000) << "the default subsample (5000) takes all: " << sensor.out;
+  // A training file the robot names but that is not there: exit 2 naming it, no boundary written.
+  fs::remove(f.tmp / "cfg/small.yaml");
+  const size_t versions = BoundaryStore::open(f.store, false)->list().size();
+  const test::RunResult missing = train("");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("small.yaml"), std::string::npos) << missing.err;
+  EXPECT_EQ(BoundaryStore::open(f.store, false)->list().size(), versions);
+}
+
 // 24 kills in the Release run; under the sanitizers a few cover the same paths (see KillDuringWriteTest).
 #ifdef TREAD_SANITIZE_BUILD
 constexpr int kTrainKills = 6;

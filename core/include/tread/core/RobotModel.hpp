@@ -19,6 +19,9 @@ struct SensorMount {
   /// features.yaml for this sensor on this robot (relative to the robot YAML), or empty: the default of every
   /// command's --config, since the feature parameters depend on the mount and the ranges it sees
   std::string features;
+  /// training.yaml of `tread train` for this sensor on this robot (relative to the robot YAML), or empty: the
+  /// default of train's --config, since how many samples a boundary needs depends on what the drive holds
+  std::string training;
   MountPose pose;
   bool has_pose = false;  ///< the robot YAML gives the mount (else pose is all zero)
 };

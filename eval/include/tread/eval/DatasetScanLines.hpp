@@ -54,6 +54,11 @@ class DatasetScanLines {
   /// @return BadInput naming the folder when it holds no frames or the kind is unknown; naming times.txt
   ///   when a line is not a time or the file has no line for a scan.
   static Expected<DatasetScanLines> open(const std::string& dir, const std::string& kind);
+  /// The azimuth bin table of a dataset kind (mount zero): CASIA 3,600 bins of 0.1 deg from -180 deg, half
+  /// the VLP-16's nominal step, so that two returns of one turn rarely share a bin; SemanticKITTI the
+  /// `hdl64e_ring` preset's 2,083 bins. A sensor description used with such a folder must have this table.
+  /// @return BadInput for an unknown kind.
+  static Expected<SensorModel> gridOf(const std::string& kind);
 
   const std::string& dir() const { return dir_; }
   const std::string& kind() const { return kind_; }

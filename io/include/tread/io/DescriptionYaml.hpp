@@ -29,6 +29,8 @@ Expected<SensorModel> loadRobotSensor(const std::string& robot_path, const Robot
 /// The features.yaml named by the entry loadRobotSensor() takes (its `features`), resolved against the robot
 /// YAML's folder; "" when there is no such single entry or it names none.
 std::string robotFeaturesFile(const std::string& robot_path, const RobotModel& robot);
+/// The training.yaml of that entry (its `training`), resolved the same way; "" as robotFeaturesFile.
+std::string robotTrainingFile(const std::string& robot_path, const RobotModel& robot);
 /// The sensor description loadRobotSensor() reads (its `sensor`, resolved against the robot file's folder);
 /// "" when no entry applies.
 std::string robotSensorFile(const std::string& robot_path, const RobotModel& robot);

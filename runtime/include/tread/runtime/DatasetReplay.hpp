@@ -15,6 +15,11 @@
 
 namespace tread {
 
+/// OK when `sensor` describes the bin table `grid` of a dataset folder of `kind` (beam count, first angle and
+/// step); else BadInput naming both tables, since samples, boundaries and truth of the folder are on `grid`.
+[[nodiscard]] Status checkDescribesDatasetGrid(const SensorModel& sensor, const SensorModel& grid,
+                                               const std::string& kind);
+
 /// Replays every frame of a dataset folder, ring by ring.
 class DatasetReplay {
  public:
@@ -24,11 +29,13 @@ class DatasetReplay {
   using ProgressCallback = std::function<void(int64_t frames_done, int64_t frames_total)>;
 
   /// @param dir the folder. @param kind "casia" or "semantickitti".
-  /// @param mount the sensor's pose above the road (the dataset's points are in the sensor frame).
+  /// @param sensor the sensor description: its mount is the sensor's pose above the road (the dataset's
+  ///   points are in the sensor frame), and its table must be the folder's (DatasetScanLines::gridOf).
   /// @param config pipeline policies and feature parameters, the same for every ring.
-  /// @return BadInput naming the folder when it holds no frames or the kind is unknown.
+  /// @return BadInput naming the folder when it holds no frames or the kind is unknown; BadInput when the
+  ///   description's table is another (checkDescribesDatasetGrid).
   static Expected<std::unique_ptr<DatasetReplay>> open(const std::string& dir, const std::string& kind,
-                                                       const MountPose& mount,
+                                                       const SensorModel& sensor,
                                                        const ScanPipelineConfig& config);
 
   void onProgress(ProgressCallback cb) { progress_cb_ = std::move(cb); }
