@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "tread/io/DescriptionYaml.hpp"
+#include "tread/io/JsonWriter.hpp"
 
 namespace tread::app {
 
@@ -37,6 +38,32 @@ Status checkSamplesMatch(const SamplesHeader& h, const BoundaryKey& key, const S
                             std::to_string(h.beam_count) + " beams), not of '" + sensor.id() + "' (" +
                             std::to_string(sensor.beamCount()) + " beams)");
   return Status::ok();
+}
+
+void boundaryModelJson(JsonWriter& j, const BoundaryModelEntry& e, bool with_cv) {
+  j.beginObject().field("present", e.present).field("samples_available", e.samples_available);
+  if (!e.present) {
+    j.field("absent_reason", e.absent_reason).endObject();
+    return;
+  }
+  j.key("features").beginArray();
+  for (const FeatureScale& s : e.scales) j.value(s.name);
+  j.endArray();
+  j.field("gamma", e.gamma).field("nu", e.nu).field("radius_squared", e.radius_squared);
+  j.field("support_vectors", e.support_vectors).field("samples_used", e.samples_used);
+  j.field("criterion_met", e.criterion_met).field("mirror_deviations", e.mirror_deviations);
+  if (with_cv) {
+    j.key("cv").beginArray();
+    for (const SvddCvCell& c : e.cv) {
+      j.beginObject().field("gamma", c.gamma).field("nu", c.nu).field("acceptance", c.acceptance);
+      j.field("heldout", c.heldout).field("volume", c.volume).field("volume_se", c.volume_se);
+      j.field("folds", c.folds_evaluated).field("accepts_face", c.accepts_face);
+      j.field("support_vectors", c.support_vectors);
+      j.field("eligible", c.eligible).field("chosen", c.gamma == e.gamma && c.nu == e.nu).endObject();
+    }
+    j.endArray();
+  }
+  j.endObject();
 }
 
 }  // namespace tread::app

@@ -10,7 +10,9 @@
 
 #include "tread/core/SensorModel.hpp"
 #include "tread/core/Status.hpp"
+#include "tread/io/JsonWriter.hpp"
 #include "tread/io/SamplesFile.hpp"
+#include "tread/svdd/BoundaryManifest.hpp"
 #include "tread/svdd/BoundaryStore.hpp"
 
 namespace tread::app {
@@ -40,5 +42,11 @@ Expected<BoundaryKey> boundaryKeyOf(const RobotSensor& rs, const std::string& te
 /// @param files the samples file or files, for the message. @return BadInput naming them and both sides.
 [[nodiscard]] Status checkSamplesMatch(const SamplesHeader& header, const BoundaryKey& key,
                                        const SensorModel& sensor, const std::string& files);
+
+/// One model of a boundary as a JSON object (train --json, boundaries list/show --json): present, the
+/// features, gamma, nu, R^2, support vectors, samples, the criterion; the absent reason when not trained;
+/// with `with_cv` the whole CV table, each cell with its acceptance, volume, eligibility and whether it was
+/// chosen.
+void boundaryModelJson(JsonWriter& j, const BoundaryModelEntry& e, bool with_cv);
 
 }  // namespace tread::app

@@ -24,32 +24,6 @@ std::string manifestPath(const std::string& dir) {
   return dir + "/boundary.yaml";
 }
 
-void modelJson(JsonWriter& j, const BoundaryModelEntry& e, bool with_cv) {
-  j.beginObject().field("present", e.present).field("samples_available", e.samples_available);
-  if (!e.present) {
-    j.field("absent_reason", e.absent_reason).endObject();
-    return;
-  }
-  j.key("features").beginArray();
-  for (const FeatureScale& s : e.scales) j.value(s.name);
-  j.endArray();
-  j.field("gamma", e.gamma).field("nu", e.nu).field("radius_squared", e.radius_squared);
-  j.field("support_vectors", e.support_vectors).field("samples_used", e.samples_used);
-  j.field("criterion_met", e.criterion_met).field("mirror_deviations", e.mirror_deviations);
-  if (with_cv) {
-    j.key("cv").beginArray();
-    for (const SvddCvCell& c : e.cv) {
-      j.beginObject().field("gamma", c.gamma).field("nu", c.nu).field("acceptance", c.acceptance);
-      j.field("heldout", c.heldout).field("volume", c.volume).field("volume_se", c.volume_se);
-      j.field("folds", c.folds_evaluated).field("accepts_face", c.accepts_face);
-      j.field("support_vectors", c.support_vectors);
-      j.field("eligible", c.eligible).endObject();
-    }
-    j.endArray();
-  }
-  j.endObject();
-}
-
 /// @param versions the combination's stored versions (listed with every boundary).
 void manifestJson(JsonWriter& j, const BoundaryManifest& m, const std::string& dir, size_t versions,
                   bool with_cv) {
@@ -63,7 +37,7 @@ void manifestJson(JsonWriter& j, const BoundaryManifest& m, const std::string& d
   j.field("calibration_hash", m.calibration_hash).field("feature_config_hash", m.feature_config_hash);
   for (BoundaryKind kind : kBoundaryKinds) {
     j.key(boundaryKindName(kind));
-    modelJson(j, m.entry(kind), with_cv);
+    boundaryModelJson(j, m.entry(kind), with_cv);
   }
   j.endObject();
 }

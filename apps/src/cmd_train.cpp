@@ -51,16 +51,8 @@ std::string summaryJson(const TrainedBoundary& t, const std::string& dir) {
   j.beginObject().field("robot", m.key.robot).field("sensor", m.key.sensor).field("terrain", m.key.terrain);
   j.field("version_dir", dir).field("samples", m.samples_total).field("samples_with_d", m.samples_with_d);
   for (BoundaryKind kind : kBoundaryKinds) {
-    const BoundaryModelEntry& e = m.entry(kind);
-    j.key(boundaryKindName(kind)).beginObject().field("present", e.present);
-    if (e.present) {
-      j.field("gamma", e.gamma).field("nu", e.nu).field("radius_squared", e.radius_squared);
-      j.field("support_vectors", e.support_vectors).field("samples_used", e.samples_used);
-      j.field("criterion_met", e.criterion_met);
-    } else {
-      j.field("absent_reason", e.absent_reason);
-    }
-    j.endObject();
+    j.key(boundaryKindName(kind));
+    boundaryModelJson(j, m.entry(kind), true);  // the CV table as printed on stdout
   }
   j.endObject();
   return j.str();
@@ -87,7 +79,8 @@ class TrainCommand : public Command {
     sub.add_option("--single-scan-features", single_, "single_scan model's features (no d), comma separated")
         ->delimiter(',');
     sub.add_option("--config", config_,
-                   "training parameters YAML (default: svdd/config/training.yaml values)");
+                   "training parameters YAML (default: the one the robot names for its sensor, else "
+                   "svdd/config/training.yaml values)");
     sub.add_option("--subsample", subsample_, "samples per model after seeded subsampling");
     sub.add_option("--seed", seed_, "seed of the subsampling, the folds' volume points")->check(unsigned64());
     sub.add_flag("--json", json_, "print a JSON summary on stdout");
@@ -113,17 +106,16 @@ class TrainCommand : public Command {
     const std::string config_file = !config_.empty()     ? config_
                                     : rs_.sensor.empty() ? rs->training_file
                                                          : std::string();
-    if (config_.empty() && !config_file.empty()) {
-      PathCheck implied;
-      implied.impliedInput("training file (named by --robot " + rs_.robot + ")", config_file);
-      if (Status s = implied.check(); !s) return reportStatus(s);
+    const bool robots_file = config_.empty() && !config_file.empty();
+    auto cfg = config_file.empty() ? Expected<BoundaryTrainingConfig>(BoundaryTrainingConfig{})
+                                   : loadBoundaryTrainingConfig(config_file);
+    if (!cfg && robots_file)
+      return reportStatus(cfg.status().withContext("training file named by --robot " + rs_.robot));
+    if (!cfg) return reportStatus(cfg.status());
+    if (robots_file)
       std::cerr << "train: training parameters from "
                 << std::filesystem::path(config_file).lexically_normal().string()
                 << " (the robot's for sensor '" << rs->sensor.id() << "')\n";
-    }
-    auto cfg = config_file.empty() ? Expected<BoundaryTrainingConfig>(BoundaryTrainingConfig{})
-                                   : loadBoundaryTrainingConfig(config_file);
-    if (!cfg) return reportStatus(cfg.status());
     if (!moving_.empty()) cfg->moving_features = moving_;
     if (!single_.empty()) cfg->single_scan_features = single_;
     if (subsample_) cfg->subsample = *subsample_;

@@ -24,6 +24,6 @@ gp:
   beam_noise: false
 step:
   # 0.4 m, not the car's wheel radius (0.32 m): CASIA's curb label covers a kerb's whole rise, which on these
-  # rings spans more arc than the wheel radius; with 0.32 m the single_scan boundary keeps 0.85 of the labelled
-  # kerb points instead of 0.91 (doc/svdd.md, "Step window"). 0.4 m is the window the held-back frames checked.
+  # rings spans more arc than the wheel radius; with 0.32 m the single_scan boundary keeps 0.82 of the labelled
+  # kerb points instead of 0.90 (doc/svdd.md, "Step window"). 0.4 m is the window the held-back frames checked.
   radius: 0.4

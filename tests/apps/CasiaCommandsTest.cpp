@@ -46,12 +46,14 @@ TEST(CasiaCommands, TheIssuesFourCommandsRunAsWritten) {
                      q(test::sourceDir() / "data/label_maps/casia.yaml"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Every labelled point of the README (2,336 road, 381 kerb) is scored; the development figures are recall
-  // 0.945, specificity 0.892, AUC 0.975 (doc/svdd.md; a 2,000-sample subsample gives 0.74 and 0.937).
+  // 0.958, specificity 0.898, AUC 0.971 (doc/svdd.md: 0.953-0.958 / 0.895-0.906 / 0.966-0.971 over six
+  // training draws, scripts/eval-casia), so the floors below leave room for another draw's data.
   EXPECT_NE(r.out.find("/2336)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("/381)"), std::string::npos) << r.out;
-  EXPECT_GT(figure(r.out, R"(recall TP/\(TP\+FN\+lost\))"), 0.92) << r.out;
-  EXPECT_GT(figure(r.out, R"(specificity TN/\(TN\+FP\+lost\))"), 0.85) << r.out;
-  EXPECT_GT(figure(r.out, R"(AUC \(beams with a score\))"), 0.96) << r.out;
+  EXPECT_GT(figure(r.out, R"(recall TP/\(TP\+FN\+lost\))"), 0.95) << r.out;
+  EXPECT_GE(figure(r.out, R"(specificity TN/\(TN\+FP\+lost\))"), 0.88)
+      << "the goal's kerb specificity: " << r.out;
+  EXPECT_GT(figure(r.out, R"(AUC \(beams with a score\))"), 0.965) << r.out;
   // A store of two terrains of the car leaves the choice to the user, naming both.
   const fs::path road = dir / "store" / "casia-vehicle" / "casia-vlp16" / "road";
   ASSERT_TRUE(fs::is_directory(road));

@@ -1,4 +1,5 @@
 // `tread classify` end to end on a small simulated bag, and its bad-input paths.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -112,6 +113,34 @@ TEST_F(ClassifyCli, CasiaFramesAsScanLines) {
   ASSERT_TRUE(p);
   EXPECT_EQ(p->scans.size(), 73u * 7u) << "73 frames, rings 0-6";
   EXPECT_EQ(p->beam_count, 3600);
+}
+
+TEST_F(ClassifyCli, KittiScansTakeADescriptionOfTheFoldersTable) {
+  TREAD_REQUIRE_SHARED_DATA("semantickitti-00");
+  const auto kitti = test::shellQuote(test::sharedDataDir() / "semantickitti-00");
+  const auto robot = test::shellQuote(test::sourceDir() / "data/robots/kitti_car.yaml");
+  const auto out = tmp / "kitti.tbt";
+  auto r =
+      test::runTread("classify --method baseline --semantickitti " + kitti + " --robot " + robot +
+                     " --sensor " + test::shellQuote(test::sourceDir() / "data/sensors/kitti_hdl64e.yaml") +
+                     " --out " + test::shellQuote(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto p = readPredictions(out.string());
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->beam_count, 2083);
+  EXPECT_EQ(p->scans.size() % 64, 0u) << "64 rings per scan";
+  // A description of another sensor's table: one line naming the folder and both tables, nothing written.
+  const auto refused = tmp / "refused.tbt";
+  r = test::runTread("classify --method baseline --semantickitti " + kitti + " --robot " + robot +
+                     " --sensor " + test::shellQuote(test::sourceDir() / "data/sensors/lms111.yaml") +
+                     " --out " + test::shellQuote(refused));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("semantickitti-00: a semantickitti folder is binned onto 2083 bins"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("describes 541 bins of 0.5 deg"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(refused));
 }
 
 }  // namespace

@@ -99,8 +99,20 @@ TEST(DatasetReplay, ADescriptionOfAnotherTableIsRefusedNamingTheFolderAndBothTab
   EXPECT_NE(m.find("3600 bins of 0.1 deg from -180 deg"), std::string::npos) << m;
   EXPECT_NE(m.find("sensor 'casia-vlp16' describes 1800 bins of 0.2 deg"), std::string::npos) << m;
   EXPECT_EQ(m.find('\n'), std::string::npos) << "one line";
-  // The folder's own table, at any mount, is taken.
+  // The folder's own table, at any mount, is taken, with angle_min rounded to 9 digits as a description's
+  // text may write it (within the 1e-6 rad the samples' and boundaries' table checks allow).
   EXPECT_TRUE(DatasetReplay::open(tmp.path().string(), "casia", casiaSensor(), ScanPipelineConfig{}));
+  const SensorModel grid = casiaSensor();
+  const SensorModel rounded = SensorModel::ring("casia-vlp16", grid.elevation(), -3.14159265,
+                                                grid.angleIncrement(), grid.beamCount());
+  EXPECT_TRUE(DatasetReplay::open(tmp.path().string(), "casia", rounded, ScanPipelineConfig{}));
+  // A step 1e-8 rad off is another table, and the message shows the difference.
+  const SensorModel off = SensorModel::ring("casia-vlp16", grid.elevation(), grid.angleMin(),
+                                            grid.angleIncrement() + 1e-8, grid.beamCount());
+  auto refused = DatasetReplay::open(tmp.path().string(), "casia", off, ScanPipelineConfig{});
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.status().message().find("3600 bins of 0.100000573 deg"), std::string::npos)
+      << refused.status().message();
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <random>
@@ -56,6 +57,13 @@ TEST(TrainCommand, TrainsListsShowsPlotsAndRemoves) {
   const test::RunResult t = test::runTread(f.trainArgs("--json"));
   ASSERT_EQ(t.exit_code, 0) << t.err;
   EXPECT_NE(t.out.find("\"moving\":{\"present\":true"), std::string::npos) << t.out;
+  // The CV tables as printed, one chosen cell in each model's.
+  size_t chosen = 0;
+  for (size_t at = t.out.find("\"chosen\":true"); at != std::string::npos;
+       at = t.out.find("\"chosen\":true", at + 1))
+    ++chosen;
+  EXPECT_EQ(chosen, 2u) << t.out;
+  EXPECT_NE(t.out.find("\"cv\":[{\"gamma\":"), std::string::npos) << t.out;
   const test::RunResult list = test::runTread("boundaries list --store " + test::shellQuote(f.store));
   ASSERT_EQ(list.exit_code, 0) << list.err;
   EXPECT_NE(list.out.find("isr-m1/" + f.sensor.id() + "/asphalt"), std::string::npos) << list.out;
@@ -224,7 +232,9 @@ TEST(TrainCommand, TheRobotsTrainingFileForItsSensorIsTheDefaultOfConfig) {
   const size_t versions = BoundaryStore::open(f.store, false)->list().size();
   const test::RunResult missing = train("");
   EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("training file named by --robot"), std::string::npos) << missing.err;
   EXPECT_NE(missing.err.find("small.yaml"), std::string::npos) << missing.err;
+  EXPECT_EQ(std::count(missing.err.begin(), missing.err.end(), '\n'), 1) << "one line: " << missing.err;
   EXPECT_EQ(BoundaryStore::open(f.store, false)->list().size(), versions);
 }
 
