@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <numeric>
 #include <random>
+#include <utility>
 
 #include "tread/core/JoinedText.hpp"
+#include "tread/core/NumberText.hpp"
 #include "tread/svdd/Boundary.hpp"
 #include "tread/svdd/FeatureScaler.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
@@ -246,6 +248,13 @@ Expected<BoundaryTrainingConfig> loadBoundaryTrainingConfig(const std::string& p
   if (Status s = r.finish(); !s) return s;
   if (c.selection.gammas.empty() || c.selection.nus.empty())
     return Status::badInput(path + ": selection.gammas and selection.nus must not be empty");
+  // A value twice would be one cell twice: trained twice, and two rows of the CV table both the chosen one.
+  for (const auto& [key, list] :
+       {std::pair{"gammas", &c.selection.gammas}, std::pair{"nus", &c.selection.nus}})
+    for (size_t i = 0; i < list->size(); ++i)
+      if (std::find(list->begin(), list->begin() + static_cast<std::ptrdiff_t>(i), (*list)[i]) !=
+          list->begin() + static_cast<std::ptrdiff_t>(i))
+        return Status::badInput(path + ": selection." + key + " lists " + messageText((*list)[i]) + " twice");
   for (const auto* list : {&c.moving_features, &c.single_scan_features})
     if (auto cols = featureColumns(*list, "listed"); !cols)
       return Status::badInput(path + ": " + cols.status().message());

@@ -254,5 +254,19 @@ TEST(BoundaryTrainer, MirroringTheDeviationsCanBeSwitchedOffAndTheManifestSaysSo
   EXPECT_FALSE(t->manifest.single_scan.mirror_deviations);
 }
 
+TEST(BoundaryTrainer, AGridValueListedTwiceIsBadInputNamingTheFileAndKey) {
+  test::TempDir tmp;
+  const fs::path yaml = tmp / "training.yaml";
+  for (const char* text : {"selection: {gammas: [0.1, 0.5, 0.1]}\n", "selection: {nus: [0.002, 0.002]}\n"}) {
+    std::ofstream(yaml) << text;
+    auto c = loadBoundaryTrainingConfig(yaml.string());
+    ASSERT_FALSE(c) << text;
+    EXPECT_EQ(c.status().code(), StatusCode::BadInput);
+    EXPECT_NE(c.status().message().find(yaml.string() + ": selection."), std::string::npos)
+        << c.status().message();
+    EXPECT_NE(c.status().message().find(" twice"), std::string::npos) << c.status().message();
+  }
+}
+
 }  // namespace
 }  // namespace tread
