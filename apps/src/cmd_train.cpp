@@ -103,9 +103,10 @@ class TrainCommand : public Command {
     if (!key) return reportStatus(key.status());
     // The robot's training file for its sensor is the default (doc/descriptions.md), as its features file
     // is for the pipeline; with --sensor the sensor is another one, whose training the robot does not name.
-    const std::string config_file = !config_.empty()     ? config_
-                                    : rs_.sensor.empty() ? rs->training_file
-                                                         : std::string();
+    const std::string config_file = !config_.empty() ? config_
+                                    : rs_.sensor.empty()
+                                        ? std::filesystem::path(rs->training_file).lexically_normal().string()
+                                        : std::string();
     const bool robots_file = config_.empty() && !config_file.empty();
     auto cfg = config_file.empty() ? Expected<BoundaryTrainingConfig>(BoundaryTrainingConfig{})
                                    : loadBoundaryTrainingConfig(config_file);
@@ -113,16 +114,18 @@ class TrainCommand : public Command {
       return reportStatus(cfg.status().withContext("training file named by --robot " + rs_.robot));
     if (!cfg) return reportStatus(cfg.status());
     if (robots_file)
-      std::cerr << "train: training parameters from "
-                << std::filesystem::path(config_file).lexically_normal().string()
-                << " (the robot's for sensor '" << rs->sensor.id() << "')\n";
+      std::cerr << "train: training parameters from " << config_file << " (the robot's for sensor '"
+                << rs->sensor.id() << "')\n";
     if (!moving_.empty()) cfg->moving_features = moving_;
     if (!single_.empty()) cfg->single_scan_features = single_;
     if (subsample_) cfg->subsample = *subsample_;
     // Checked before the samples are read, once the subsample (--subsample or the config) and the config's
     // min_samples are both known; the message says where the subsample came from.
     if (Status s = checkSubsampleReachesMinimum(*cfg); !s)
-      return reportStatus(Status(s.code(), (subsample_ ? "--" : config_file + ": ") + s.message()));
+      return reportStatus(Status(s.code(), (subsample_            ? std::string("--")
+                                            : config_file.empty() ? std::string("the training defaults: ")
+                                                                  : config_file + ": ") +
+                                               s.message()));
     if (seed_) cfg->selection.seed = *seed_;
     // A store path that is a file is refused now; the store itself is created only when there is a boundary
     // to publish, so a failed run leaves no empty store behind.

@@ -8,5 +8,6 @@
 #   one road from 63 frames; on 5,000 of them the kerb specificity on the labelled frames moved with the
 #   subsample's seed alone from 0.87 to 0.91 (AUC 0.950-0.971, six seeds), on 20,000 within 0.895-0.906
 #   (doc/svdd.md, "Development figures on CASIA"). Training takes about 5 s. The default stays 5,000 for
-#   robots that drive: a whole drive's training must stay within its time budget (doc/svdd.md, "Speed").
+#   robots that drive: on the simulated campus 20,000 cost 2.2 points of specificity for 6-10 times the
+#   training time (doc/svdd.md, "Subsample size").
 subsample: 20000

@@ -164,13 +164,12 @@ TEST(DatasetScanLines, CasiaLinesHoldTheirRingsPointsAndLabels) {
       curb_lost += static_cast<int>(std::count(l.lost_label.begin(), l.lost_label.end(), 1));
     }
   }
-  // All 2,336 road and 381 curb points are on rings 0-6; a few lose their bin to a point nearer its centre.
+  // All 2,336 road and 381 curb points are on rings 0-6, and on the 0.1 deg bins each keeps a bin of its own
+  // (on 0.2 deg bins 42 road and 8 curb points lost theirs to a point nearer the bin's centre).
   EXPECT_EQ(road_points, 2336);
   EXPECT_EQ(curb_points, 381);
-  EXPECT_LE(road_bins, road_points);
-  EXPECT_LE(curb_bins, curb_points);
-  EXPECT_GE(road_bins, road_points * 9 / 10) << road_bins;
-  EXPECT_GE(curb_bins, curb_points * 9 / 10) << curb_bins;
+  EXPECT_EQ(road_bins, road_points);
+  EXPECT_EQ(curb_bins, curb_points);
   // Every labelled point is in a bin or among its line's lost points: none goes unscored unseen. (Exact for
   // road and curb: the repeated points above are all on the vehicle.)
   EXPECT_EQ(road_bins + road_lost, road_points);
