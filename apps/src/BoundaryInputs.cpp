@@ -30,9 +30,8 @@ Status checkSamplesMatch(const SamplesHeader& h, const BoundaryKey& key, const S
                          const std::string& files) {
   if (h.robot != key.robot)
     return Status::badInput(files + ": samples of robot '" + h.robot + "', not of '" + key.robot + "'");
-  const bool same_table = h.sensor_id == sensor.id() && h.beam_count == sensor.beamCount() &&
-                          std::abs(h.angle_min - sensor.angleMin()) < 1e-6 &&
-                          std::abs(h.angle_increment - sensor.angleIncrement()) < 1e-9;
+  const bool same_table = h.sensor_id == sensor.id() &&
+                          BinTable{h.beam_count, h.angle_min, h.angle_increment}.sameAs(sensor.table());
   if (!same_table)
     return Status::badInput(files + ": samples of sensor '" + h.sensor_id + "' (" +
                             std::to_string(h.beam_count) + " beams), not of '" + sensor.id() + "' (" +

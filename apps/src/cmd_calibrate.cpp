@@ -44,8 +44,7 @@ Status refuseOtherTable(const BeamFaultCounts& faults, size_t scans, const Senso
     << " bins) that a nearer beam took: the bins are coarser than the driver's beams, so the sensor "
        "description is not this bag's sensor; give the one whose table the driver publishes (tread sensor "
        "init writes it from the bag; for a driver whose table varies from scan to scan, write a table at "
-       "least "
-       "as fine as its densest scans: angle_min, angle_increment, beam_count)";
+       "least as fine as its densest scans: angle_min, angle_increment, beam_count)";
   return Status::badInput(m.str());
 }
 

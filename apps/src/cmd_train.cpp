@@ -121,11 +121,12 @@ class TrainCommand : public Command {
     if (subsample_) cfg->subsample = *subsample_;
     // Checked before the samples are read, once the subsample (--subsample or the config) and the config's
     // min_samples are both known; the message says where the subsample came from.
-    if (Status s = checkSubsampleReachesMinimum(*cfg); !s)
-      return reportStatus(Status(s.code(), (subsample_            ? std::string("--")
-                                            : config_file.empty() ? std::string("the training defaults: ")
-                                                                  : config_file + ": ") +
-                                               s.message()));
+    if (Status s = checkSubsampleReachesMinimum(*cfg); !s) {
+      const std::string source = subsample_            ? "--"
+                                 : config_file.empty() ? "the training defaults: "
+                                                       : config_file + ": ";
+      return reportStatus(Status(s.code(), source + s.message()));
+    }
     if (seed_) cfg->selection.seed = *seed_;
     // A store path that is a file is refused now; the store itself is created only when there is a boundary
     // to publish, so a failed run leaves no empty store behind.

@@ -172,6 +172,11 @@ Eigen::Vector3d SensorModel::directionAt(double angle) const {
   return {ce * std::cos(angle), ce * std::sin(angle), se};
 }
 
+bool BinTable::sameAs(const BinTable& o) const {
+  return beam_count == o.beam_count && std::abs(angle_min - o.angle_min) < 1e-6 &&
+         std::abs(angle_increment - o.angle_increment) < 1e-9;
+}
+
 bool SensorModel::fullTurn() const {
   // Within one bin of the circle: a 360 deg driver may publish n beams at 2 pi / (n + 1) (the RPLIDAR C1's
   // 720 at 2 pi / 721), and its angles past the last bin still wrap to the first.

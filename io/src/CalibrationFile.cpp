@@ -130,8 +130,7 @@ Status checkCalibrationMatches(const SensorCalibration& c, const SensorModel& s,
   if (c.beam_count != s.beamCount())
     return Status::badInput(file + ": calibration has " + std::to_string(c.beam_count) + " beams, sensor '" +
                             s.id() + "' has " + std::to_string(s.beamCount()));
-  if (std::abs(c.angle_min - s.angleMin()) > 1e-6 ||
-      std::abs(c.angle_increment - s.angleIncrement()) > 1e-9) {
+  if (!BinTable{c.beam_count, c.angle_min, c.angle_increment}.sameAs(s.table())) {
     std::ostringstream m;
     m << file << ": calibration angle table (min " << c.angle_min << ", step " << c.angle_increment
       << ") differs from sensor '" << s.id() << "' (min " << s.angleMin() << ", step " << s.angleIncrement()

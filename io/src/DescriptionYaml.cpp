@@ -273,16 +273,24 @@ std::string robotSensorMountFile(const std::string& robot_path, const RobotModel
   return robotSensorFile(robot_path, robot);
 }
 
-std::string robotFeaturesFile(const std::string& robot_path, const RobotModel& robot) {
+namespace {
+
+/// A file the scan sensor's entry names (`member`), resolved against the robot file's folder; "" for none.
+std::string scanSensorEntryFile(const std::string& robot_path, const RobotModel& robot,
+                                std::string SensorMount::*member) {
   const SensorMount* entry = scanSensorEntry(robot);
-  if (!entry || entry->features.empty()) return "";
-  return (std::filesystem::path(robot_path).parent_path() / entry->features).string();
+  if (!entry || (entry->*member).empty()) return "";
+  return (std::filesystem::path(robot_path).parent_path() / (entry->*member)).string();
+}
+
+}  // namespace
+
+std::string robotFeaturesFile(const std::string& robot_path, const RobotModel& robot) {
+  return scanSensorEntryFile(robot_path, robot, &SensorMount::features);
 }
 
 std::string robotTrainingFile(const std::string& robot_path, const RobotModel& robot) {
-  const SensorMount* entry = scanSensorEntry(robot);
-  if (!entry || entry->training.empty()) return "";
-  return (std::filesystem::path(robot_path).parent_path() / entry->training).string();
+  return scanSensorEntryFile(robot_path, robot, &SensorMount::training);
 }
 
 Expected<SensorModel> loadSensorDescription(const std::string& path) {

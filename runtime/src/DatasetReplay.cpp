@@ -19,14 +19,9 @@ std::string tableText(const SensorModel& s) {
 
 Status checkDescribesDatasetGrid(const SensorModel& sensor, const SensorModel& grid,
                                  const std::string& kind) {
-  // The bins of a boundary, a samples file and the truth must be one table; the folder's is fixed. The
-  // tolerances are those of the samples' and the boundaries' table checks (a description's text rounds).
-  constexpr double kAngleMinTolerance = 1e-6, kIncrementTolerance = 1e-9;  // [rad]
-  if (sensor.beamCount() == grid.beamCount() &&
-      std::abs(sensor.angleMin() - grid.angleMin()) <= kAngleMinTolerance &&
-      std::abs(sensor.angleIncrement() - grid.angleIncrement()) <= kIncrementTolerance)
-    return Status::ok();
-  // Nine digits of degrees show any difference beyond those tolerances (1e-9 rad is 6e-8 deg).
+  // The bins of a boundary, a samples file and the truth must be one table; the folder's is fixed.
+  if (sensor.table().sameAs(grid.table())) return Status::ok();
+  // Nine digits of degrees show any difference beyond sameAs's tolerances (1e-9 rad is 6e-8 deg).
   return Status::badInput("a " + kind + " folder is binned onto " + tableText(grid) + ", but sensor '" +
                           sensor.id() + "' describes " + tableText(sensor) +
                           ": give a description with the folder's table (angle_min, angle_increment, "

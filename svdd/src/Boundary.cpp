@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "tread/core/NumberText.hpp"
+#include "tread/core/SensorModel.hpp"
 #include "tread/io/SamplesFile.hpp"
 
 namespace tread {
@@ -16,9 +17,9 @@ namespace {
 /// The beam table must be the sensor's: a boundary trained on other bins scores the wrong beams.
 Status checkBeamTable(const BoundaryManifest& m, const BoundaryExpectations& e, const std::string& file) {
   if (e.beam_count == 0) return Status::ok();
-  const bool same = m.beam_count == e.beam_count && std::abs(m.angle_min - e.angle_min) < 1e-6 &&
-                    std::abs(m.angle_increment - e.angle_increment) < 1e-9;
-  if (same) return Status::ok();
+  if (BinTable{m.beam_count, m.angle_min, m.angle_increment}.sameAs(
+          {e.beam_count, e.angle_min, e.angle_increment}))
+    return Status::ok();
   // Nine significant digits: an increment that differs in the 8th digit must show as differing.
   return Status::badInput(file + ": the boundary was trained on a beam table of " +
                           std::to_string(m.beam_count) + " beams from " + messageText(m.angle_min) +

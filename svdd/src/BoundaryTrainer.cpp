@@ -6,8 +6,8 @@
 #include <ctime>
 #include <filesystem>
 #include <numeric>
+#include <optional>
 #include <random>
-#include <utility>
 
 #include "tread/core/JoinedText.hpp"
 #include "tread/core/NumberText.hpp"
@@ -222,6 +222,17 @@ Status writeTrainedBoundary(const TrainedBoundary& boundary, const std::string& 
   return writeBoundaryManifest((std::filesystem::path(dir) / "boundary.yaml").string(), manifest);
 }
 
+namespace {
+
+/// A value that `values` holds more than once, if any.
+std::optional<double> repeatedValue(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const auto it = std::adjacent_find(values.begin(), values.end());
+  return it == values.end() ? std::nullopt : std::optional<double>(*it);
+}
+
+}  // namespace
+
 Expected<BoundaryTrainingConfig> loadBoundaryTrainingConfig(const std::string& path,
                                                             BoundaryTrainingConfig c) {
   auto root = loadYamlFile(path);
@@ -249,12 +260,10 @@ Expected<BoundaryTrainingConfig> loadBoundaryTrainingConfig(const std::string& p
   if (c.selection.gammas.empty() || c.selection.nus.empty())
     return Status::badInput(path + ": selection.gammas and selection.nus must not be empty");
   // A value twice would be one cell twice: trained twice, and two rows of the CV table both the chosen one.
-  for (const auto& [key, list] :
-       {std::pair{"gammas", &c.selection.gammas}, std::pair{"nus", &c.selection.nus}})
-    for (size_t i = 0; i < list->size(); ++i)
-      if (std::find(list->begin(), list->begin() + static_cast<std::ptrdiff_t>(i), (*list)[i]) !=
-          list->begin() + static_cast<std::ptrdiff_t>(i))
-        return Status::badInput(path + ": selection." + key + " lists " + messageText((*list)[i]) + " twice");
+  if (const auto g = repeatedValue(c.selection.gammas))
+    return Status::badInput(path + ": selection.gammas lists " + messageText(*g) + " twice");
+  if (const auto nu = repeatedValue(c.selection.nus))
+    return Status::badInput(path + ": selection.nus lists " + messageText(*nu) + " twice");
   for (const auto* list : {&c.moving_features, &c.single_scan_features})
     if (auto cols = featureColumns(*list, "listed"); !cols)
       return Status::badInput(path + ": " + cols.status().message());

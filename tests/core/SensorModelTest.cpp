@@ -79,5 +79,15 @@ TEST(SensorModel, RejectsDegenerateTables) {
   EXPECT_THROW(SensorModel::planar("p", 0.0, 0.01, 0), std::invalid_argument);
 }
 
+TEST(BinTable, TheSameBinsWithinWhatADecimalTextRoundsAway) {
+  const BinTable t = SensorModel::planar("s", -2.0943951, 0.00613592315, 682).table();
+  EXPECT_EQ(t.beam_count, 682);
+  EXPECT_TRUE(t.sameAs(t));
+  EXPECT_TRUE(t.sameAs({682, -2.09439510, 0.00613592315 + 5e-10}));  // a 9-digit first angle, a rounded step
+  EXPECT_FALSE(t.sameAs({681, t.angle_min, t.angle_increment}));
+  EXPECT_FALSE(t.sameAs({682, t.angle_min + 2e-6, t.angle_increment}));
+  EXPECT_FALSE(t.sameAs({682, t.angle_min, t.angle_increment + 2e-9}));  // 1.4e-6 rad at the last beam
+}
+
 }  // namespace
 }  // namespace tread

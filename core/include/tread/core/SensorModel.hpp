@@ -56,6 +56,16 @@ struct SelfBodyMask {
   bool masksAngle(double angle) const;
 };
 
+/// A beam table as a file records it: what a calibration, a samples file or a boundary was made on.
+struct BinTable {
+  int beam_count = 0;
+  double angle_min = 0.0;        ///< [rad]
+  double angle_increment = 0.0;  ///< [rad]
+  /// The same bins: equal counts, and angles equal within what a file's decimal text rounds away (1e-6 rad
+  /// for the first angle; 1e-9 rad for the step, whose error grows with the beam index).
+  bool sameAs(const BinTable& other) const;
+};
+
 /// A fixed table of beams (scan angle and unit direction in the sensor frame) and a mount pose.
 /// Beam identity is the index into this table (the "bin"); scans are binned onto it.
 class SensorModel {
@@ -104,6 +114,7 @@ class SensorModel {
   double rangeNoiseSigma() const { return range_noise_sigma_; }
   double rateHz() const { return rate_hz_; }
   const MountPose& mount() const { return mount_; }
+  BinTable table() const { return {beamCount(), angle_min_, angle_increment_}; }
   /// Standard deviation of the operator's measurement of the mount height [m].
   double mountHeightSigma() const { return mount_height_sigma_; }
 
