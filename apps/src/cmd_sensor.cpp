@@ -1,10 +1,12 @@
 // tread sensor init: writes a sensor description whose beam table is the one a bag's scans really have
 // (doc/pipeline.md, "Beam angles"): a preset's table is the datasheet's, a driver's may be cropped or offset.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "Command.hpp"
 #include "Progress.hpp"
@@ -18,15 +20,20 @@
 namespace tread::app {
 namespace {
 
-/// The angle table of a run of scans, and whether it stays the same.
-struct AngleTable {
-  int64_t scans = 0;
+/// One beam table a scan can have. Tables agree when the first angle is within 1 urad and the increment
+/// within 1e-6 of itself: float stamps of one driver repeat exactly, so this only tolerates float rounding.
+struct ScanTable {
   double angle_min = 0.0, angle_increment = 0.0;
   size_t count = 0;
-  double range_min = 0.0, range_max = 0.0;
-  int64_t first_stamp = 0, last_stamp = 0;
-  std::set<float> increments;  ///< distinct angle_increment values (floats as published)
-  std::string first_change;    ///< how the first scan that differs differs ("" if none)
+  int64_t scans = 0;       ///< scans with this table
+  int64_t first_scan = 0;  ///< index (among the scans with beams) of the first one
+
+  bool matches(const LaserScan& s) const {
+    return std::abs(s.angle_min - angle_min) <= 1e-6 &&
+           std::abs(s.angle_increment - angle_increment) <= 1e-6 * std::abs(angle_increment) &&
+           s.ranges.size() == count;
+  }
+  std::string describe() const;
 };
 
 std::string num(double v) {
@@ -35,32 +42,52 @@ std::string num(double v) {
   return buf;
 }
 
-/// Adds one scan. Tables agree when the first angle is within 1 urad and the increment within 1e-6 of
-/// itself: float stamps of one driver repeat exactly, so this only tolerates float rounding.
-void addScan(AngleTable& t, const LaserScan& s, int64_t index) {
-  if (t.scans++ == 0) {
-    t.angle_min = s.angle_min;
-    t.angle_increment = s.angle_increment;
-    t.count = s.ranges.size();
-    t.range_min = s.range_min;
-    t.range_max = s.range_max;
-    t.first_stamp = s.stamp_ns;
+std::string ScanTable::describe() const {
+  return std::to_string(count) + " beams from " + num(angle_min) + " rad every " + num(angle_increment) +
+         " rad";
+}
+
+/// The tables of a run of scans, how often each occurs, and the range limits they claim.
+struct AngleTables {
+  /// Distinct tables kept apart; a bag with more (a driver whose table follows the beams it got) is
+  /// counted in `other_scans` beyond this, and refused anyway.
+  static constexpr size_t kMaxDistinct = 64;
+  /// The share of the scans the most common table must hold to describe the sensor. The rest (a short first
+  /// turn, a glitch) are faulty scans in good data: the runtime counts their beams as unbinned or their scan
+  /// as one it cannot bin.
+  static constexpr double kMinModalShare = 0.9;
+
+  std::vector<ScanTable> tables;
+  int64_t scans = 0, other_scans = 0;
+  double range_min = 0.0, range_max = 0.0;
+  std::set<float> increments;  ///< distinct angle_increment values (floats as published)
+
+  void add(const LaserScan& s);
+  const ScanTable& modal() const {
+    return *std::max_element(tables.begin(), tables.end(),
+                             [](const ScanTable& a, const ScanTable& b) { return a.scans < b.scans; });
   }
-  t.last_stamp = s.stamp_ns;
+};
+
+void AngleTables::add(const LaserScan& s) {
+  if (scans == 0) {
+    range_min = s.range_min;
+    range_max = s.range_max;
+  }
   // A NaN would break the set's ordering; such a scan cannot be binned anyway (the pipeline rejects it).
-  if (std::isfinite(s.angle_increment)) t.increments.insert(s.angle_increment);
+  if (std::isfinite(s.angle_increment)) increments.insert(s.angle_increment);
   // The tightest limits any scan claims.
-  t.range_min = std::max(t.range_min, static_cast<double>(s.range_min));
-  if (s.range_max > 0.0f) t.range_max = std::min(t.range_max, static_cast<double>(s.range_max));
-  std::string diff;
-  if (std::abs(s.angle_min - t.angle_min) > 1e-6)
-    diff = "angle_min " + num(s.angle_min) + " instead of " + num(t.angle_min);
-  else if (std::abs(s.angle_increment - t.angle_increment) > 1e-6 * std::abs(t.angle_increment)) {
-    diff = "angle_increment " + num(s.angle_increment) + " instead of " + num(t.angle_increment);
-  } else if (s.ranges.size() != t.count)
-    diff = std::to_string(s.ranges.size()) + " beams instead of " + std::to_string(t.count);
-  if (!diff.empty() && t.first_change.empty())
-    t.first_change = "scan " + std::to_string(index) + " has " + diff;
+  range_min = std::max(range_min, static_cast<double>(s.range_min));
+  if (s.range_max > 0.0f) range_max = std::min(range_max, static_cast<double>(s.range_max));
+  const int64_t index = scans++;
+  auto it = std::find_if(tables.begin(), tables.end(), [&](const ScanTable& t) { return t.matches(s); });
+  if (it != tables.end()) {
+    ++it->scans;
+  } else if (tables.size() < kMaxDistinct) {
+    tables.push_back({s.angle_min, s.angle_increment, s.ranges.size(), 1, index});
+  } else {
+    ++other_scans;
+  }
 }
 
 class SensorCommand : public Command {
@@ -96,7 +123,7 @@ class SensorCommand : public Command {
     topics.scan = topic_;
     auto reader = SensorLogReader::open(bag_, topics);
     if (!reader) return reportStatus(reader.status());
-    AngleTable t;
+    AngleTables t;
     int64_t empty_scans = 0;
     SensorLogEvent ev;
     Progress progress("reading " + bag_, (*reader)->scanCount());
@@ -110,7 +137,7 @@ class SensorCommand : public Command {
         ++empty_scans;
         continue;
       }
-      addScan(t, ev.scan, t.scans);
+      t.add(ev.scan);
       progress.update(t.scans + empty_scans);
     }
     progress.finish();
@@ -118,14 +145,26 @@ class SensorCommand : public Command {
       return reportStatus(Status::badInput(
           bag_ + ": no scans with beams on topic " + topic_ +
           (empty_scans > 0 ? " (" + std::to_string(empty_scans) + " empty ones)" : std::string())));
-    if (!t.first_change.empty())
-      return reportStatus(Status::badInput(bag_ + ": the angle table varies from scan to scan (" +
-                                           t.first_change + "; " + std::to_string(t.increments.size()) +
-                                           " distinct" +
-                                           " angle_increment values), so no fixed beam table describes it: "
-                                           "scans are binned onto the preset's table"));
-    if (t.count == 0 || !(t.angle_increment != 0.0) || !std::isfinite(t.angle_min))
+    const ScanTable& table = t.modal();
+    const int64_t differing = t.scans - table.scans;
+    if (static_cast<double>(table.scans) < AngleTables::kMinModalShare * static_cast<double>(t.scans))
+      return reportStatus(Status::badInput(
+          bag_ + ": the angle table varies from scan to scan (the most common, " + table.describe() +
+          ", holds " + std::to_string(table.scans) + " of " + std::to_string(t.scans) + " scans; " +
+          std::to_string(t.increments.size()) +
+          " distinct angle_increment values), so no fixed beam table describes it: scans are binned onto "
+          "the preset's table"));
+    if (table.count == 0 || !(table.angle_increment != 0.0) || !std::isfinite(table.angle_min) ||
+        !std::isfinite(table.angle_increment))
       return reportStatus(Status::badInput(bag_ + ": the scans carry no usable angle table"));
+    if (differing > 0) {
+      const auto first_other =
+          std::find_if(t.tables.begin(), t.tables.end(), [&](const ScanTable& o) { return &o != &table; });
+      std::cerr << "warning: " << bag_ << ": " << differing << " of " << t.scans
+                << " scans have another table than the " << table.describe() << " written (first: scan "
+                << first_other->first_scan << ", " << first_other->describe()
+                << "); the runtime counts their beams as faults\n";
+    }
     const std::string id = id_.empty() ? preset->name : id_;
     std::ostringstream y;
     y << "# Written by `tread sensor init` from " << bag_ << " (" << t.scans << " scans on " << topic_
@@ -133,9 +172,9 @@ class SensorCommand : public Command {
       << "# Measure the mount and fill it in (doc/descriptions.md, doc/conventions.md).\n"
       << "preset: " << JsonWriter::quote(preset->name) << "\n"
       << "id: " << JsonWriter::quote(id) << "\n"
-      << "angle_min: " << num(t.angle_min) << "\n"
-      << "angle_increment: " << num(t.angle_increment) << "\n"
-      << "beam_count: " << t.count << "\n";
+      << "angle_min: " << num(table.angle_min) << "\n"
+      << "angle_increment: " << num(table.angle_increment) << "\n"
+      << "beam_count: " << table.count << "\n";
     if (t.range_min > 0.0) y << "range_min: " << num(t.range_min) << "\n";
     if (t.range_max > t.range_min) y << "range_max: " << num(t.range_max) << "\n";
     y << "mount: {x: 0, y: 0, z: 0, roll: 0, pitch: 0, yaw: 0}\n";
@@ -150,17 +189,17 @@ class SensorCommand : public Command {
       j.beginObject()
           .field("out", out_)
           .field("scans", t.scans)
-          .field("angle_min", t.angle_min)
-          .field("angle_increment", t.angle_increment)
-          .field("beam_count", t.count)
+          .field("angle_min", table.angle_min)
+          .field("angle_increment", table.angle_increment)
+          .field("beam_count", table.count)
+          .field("other_table_scans", differing)
           .field("empty_scans", empty_scans)
           .field("range_min", t.range_min)
           .field("range_max", t.range_max)
           .endObject();
       std::cout << j.str() << "\n";
     } else {
-      std::cout << "sensor init: " << t.count << " beams from " << num(t.angle_min) << " rad every "
-                << num(t.angle_increment) << " rad (" << t.scans << " scans"
+      std::cout << "sensor init: " << table.describe() << " (" << table.scans << " of " << t.scans << " scans"
                 << (empty_scans > 0 ? ", " + std::to_string(empty_scans) + " empty ones skipped"
                                     : std::string())
                 << ") -> " << out_

@@ -1,4 +1,5 @@
-// tread sensor init: the beam table written is the bag's, and a bag whose table varies is refused.
+// tread sensor init: the beam table written is the bag's most common one, a few scans of another table are
+// counted, and a bag whose table varies is refused.
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -91,6 +92,43 @@ TEST(SensorInitCommand, ScansWithoutBeamsAreSkippedAndCounted) {
   auto s = loadSensorDescription((dir / "s.yaml").string());
   ASSERT_TRUE(s) << s.status().message();
   EXPECT_NEAR(s->angleIncrement(), 0.01, 1e-7);
+}
+
+TEST(SensorInitCommand, AFewScansOfAnotherTableAreCountedAndTheCommonOneWritten) {
+  test::TempDir dir;
+  const std::filesystem::path bag = dir / "bag";
+  {
+    auto w = BagWriter::create(bag.string(), BagStorage::Sqlite3, "none");
+    ASSERT_TRUE(w) << w.status().message();
+    BagTopic topic;
+    topic.name = "/scan";
+    topic.type = ros_types::kLaserScan;
+    ASSERT_TRUE((*w)->addTopic(topic));
+    // Twenty 101-beam scans; the driver's first turn is short (99 beams) and scan 12 starts elsewhere.
+    for (int k = 0; k < 20; ++k) {
+      LaserScan s;
+      s.stamp_ns = 1'000'000'000 + k * 100'000'000LL;
+      s.angle_min = k == 12 ? -0.4f : -0.5f;
+      s.angle_increment = 0.01f;
+      s.range_min = 0.05f;
+      s.range_max = 10.0f;
+      s.ranges.assign(k == 0 ? 99 : 101, 2.0f);
+      ASSERT_TRUE((*w)->write({"/scan", s.stamp_ns, encodeLaserScan(s)}));
+    }
+    ASSERT_TRUE((*w)->close());
+  }
+  auto r = test::runTread("sensor init --bag " + test::shellQuote(bag) + " --preset urg04lx --out " +
+                          test::shellQuote(dir / "s.yaml") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"beam_count\":101"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"other_table_scans\":2"), std::string::npos) << r.out;
+  // One warning line, naming the bag, the count and the first scan that differs.
+  EXPECT_NE(r.err.find(bag.string() + ": 2 of 20 scans have another table"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("first: scan 0, 99 beams"), std::string::npos) << r.err;
+  auto s = loadSensorDescription((dir / "s.yaml").string());
+  ASSERT_TRUE(s) << s.status().message();
+  EXPECT_EQ(s->beamCount(), 101);
+  EXPECT_NEAR(s->angleMin(), -0.5, 1e-7);
 }
 
 TEST(SensorInitCommand, UnknownPresetAndMissingBagAreBadInput) {
