@@ -92,7 +92,7 @@ class CalibrateCommand : public Command {
     // Every input and both outputs, before anything is opened or written (io/OutputPath.hpp).
     PathCheck paths;
     in_.addTo(paths);
-    paths.output("--out", out_).output("--plot", plot_);
+    paths.output("--out", out_).output("--plot", plot_).extension("--plot", plot_, ".png", "a PNG image");
     if (Status s = paths.check(); !s) return reportStatus(s);
     auto inputs = loadInputs(in_, "calibrate", false);
     if (!inputs) return reportStatus(inputs.status());

@@ -78,7 +78,8 @@ class EvalCommand : public Command {
     paths.input("--truth", truth_, InputKind::Folder)
         .input("--label-map", label_map_)
         .output("--json-out", json_)
-        .output("--roc", roc_);
+        .output("--roc", roc_)
+        .extension("--roc", roc_, ".png", "a PNG image");
     if (Status s = paths.check(); !s) return reportStatus(s);
     // Per-point predictions of a 3D dataset (`layout: points`, doc/terrain3d.md) are scored point by point.
     std::vector<Predictions> preds;

@@ -35,7 +35,8 @@ class PlotBoundaryCommand : public Command {
         .input("--robot", rs_.robot)
         .input("--sensor", rs_.sensor)
         .input("--samples", samples_)
-        .output("--out", out_);
+        .output("--out", out_)
+        .extension("--out", out_, ".png", "a PNG image");
     if (Status s = paths.check(); !s) return reportStatus(s);
     auto rs = loadRobotSensorOptions(rs_);
     if (!rs) return reportStatus(rs.status());

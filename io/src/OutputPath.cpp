@@ -4,6 +4,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -84,6 +86,28 @@ PathCheck& PathCheck::output(std::string option, std::string path, OutputKind ki
   return *this;
 }
 
+PathCheck& PathCheck::extension(std::string option, std::string path, std::string extension,
+                                std::string format) {
+  extensions_.push_back({std::move(option), std::move(path), std::move(extension), std::move(format)});
+  return *this;
+}
+
+Status PathCheck::checkExtensions() const {
+  for (const Extension& e : extensions_) {
+    if (e.path.empty()) continue;
+    const std::string name = std::filesystem::path(e.path).filename().string();
+    const bool ends =
+        name.size() > e.extension.size() &&
+        std::equal(e.extension.rbegin(), e.extension.rend(), name.rbegin(), [](char a, char b) {
+          return std::tolower(static_cast<unsigned char>(a)) == std::tolower(static_cast<unsigned char>(b));
+        });
+    if (!ends)
+      return Status::badInput(e.option + " " + e.path + ": writes " + e.format +
+                              ", so its name must end in " + e.extension);
+  }
+  return Status::ok();
+}
+
 Status PathCheck::check() const {
   // 1. Each input is what its option expects. An absent input is left to its loader, whose message knows
   // what the file is for ("no such bag").
@@ -106,7 +130,7 @@ Status PathCheck::check() const {
       return Status::badInput(in.option + " " + in.path + ": is " + fileTypeText(st.st_mode) +
                               ", not a regular file");
   }
-  if (outputs_.empty()) return Status::ok();
+  if (outputs_.empty()) return checkExtensions();
 
   // 2. Every file the inputs name, by identity; folders with every file below them.
   std::vector<InputFileId> files;
@@ -210,7 +234,8 @@ Status PathCheck::check() const {
     // (/proc, /sys) does not keep: make and remove an empty file there, as the output's writer will.
     if (Status s = probeCreate(name, parent); !s) return s;
   }
-  return Status::ok();
+  // 6. Each output that has one format is named for it (last: an output that is an input says that first).
+  return checkExtensions();
 }
 
 }  // namespace tread

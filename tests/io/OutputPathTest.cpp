@@ -189,6 +189,21 @@ TEST(PathCheck, RefusesAnOutputWithoutAWritableFolder) {
   EXPECT_EQ(static_cast<size_t>(std::distance(fs::directory_iterator(t.tmp.path()), {})), entries);
 }
 
+TEST(PathCheck, AnOutputOfOneFormatIsNamedForIt) {
+  Tree t;
+  const std::string jpg = (t.tmp / "plot.jpg").string();
+  const Status wrong = t.inputs().output("--out", jpg).extension("--out", jpg, ".png", "a PNG image").check();
+  EXPECT_EQ(wrong.code(), StatusCode::BadInput);
+  EXPECT_EQ(wrong.message(), "--out " + jpg + ": writes a PNG image, so its name must end in .png");
+  // ".png" alone names no file; the case of the extension does not matter; an option not given is skipped.
+  const std::string bare = (t.tmp / ".png").string();
+  EXPECT_FALSE(t.inputs().output("--out", bare).extension("--out", bare, ".png", "a PNG image").check());
+  const std::string upper = (t.tmp / "plot.PNG").string();
+  EXPECT_TRUE(t.inputs().output("--out", upper).extension("--out", upper, ".png", "a PNG image").check());
+  EXPECT_TRUE(PathCheck().extension("--roc", "", ".png", "a PNG image").check());
+  EXPECT_FALSE(std::filesystem::exists(jpg));
+}
+
 TEST(PathCheck, AFolderOutputWithATrailingSlashGoesIntoItsParent) {
   Tree t;
   // "OUT/" names the folder OUT: its parent must exist, OUT itself is what the command makes.

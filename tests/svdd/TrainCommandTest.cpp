@@ -116,6 +116,14 @@ TEST(TrainCommand, TrainsListsShowsPlotsAndRemoves) {
   EXPECT_NE(foreign.err.find("samples of robot 'tetra-ds', not of 'isr-m1'"), std::string::npos)
       << foreign.err;
   EXPECT_FALSE(fs::exists(f.tmp / "c.png"));
+  // The plot is a PNG whatever the name says: a name of another format is refused before anything is drawn.
+  const test::RunResult jpg = test::runTread(
+      "plot-boundary --store " + test::shellQuote(f.store) + " --robot " + test::shellQuote(f.robot) +
+      " --terrain asphalt --out " + test::shellQuote((f.tmp / "c.jpg").string()));
+  EXPECT_EQ(jpg.exit_code, 2);
+  EXPECT_NE(jpg.err.find("c.jpg: writes a PNG image, so its name must end in .png"), std::string::npos)
+      << jpg.err;
+  EXPECT_FALSE(fs::exists(f.tmp / "c.jpg"));
   {
     // A damaged combination beside a good one: list says which and prints nothing of the rest (no list cut
     // off half way), and the good one still loads on its own.

@@ -43,7 +43,13 @@ class PathCheck {
   PathCheck& output(std::string option, std::string path, OutputKind kind = OutputKind::File,
                     std::string if_exists = "");
 
-  /// @return BadInput (NotFound for an absent input) naming the option and the path: an input that is not
+  /// Requires an output's name to end in `extension` (".png", compared without case): a command that writes
+  /// one format must not leave it under another format's name, which viewers would open as that format.
+  /// @param format the format's name for the message ("a PNG image").
+  PathCheck& extension(std::string option, std::string path, std::string extension, std::string format);
+
+  /// @return BadInput (NotFound for an absent input) naming the option and the path: an output whose name
+  ///   lacks its required extension; an input that is not
   ///   what its kind says (a FIFO, a device, a folder where a file is expected, a link loop); an output that
   ///   is an input, lies inside an input folder, is another output, exists and is not a regular file (a
   ///   device, FIFO, socket or folder), exists although it must be new, or whose folder does not exist or is
@@ -58,6 +64,12 @@ class PathCheck {
     std::string if_exists;  ///< outputs that must be new: the advice when one exists
   };
   std::vector<Entry> inputs_, outputs_;
+  struct Extension {
+    std::string option, path, extension, format;
+  };
+  std::vector<Extension> extensions_;
+
+  [[nodiscard]] Status checkExtensions() const;
 };
 
 }  // namespace tread
