@@ -3,6 +3,7 @@
 // (the conventional cascade). Bags run through the runtime's Classifier (pipeline, levels, drops, obstacle
 // grid); dataset folders through the ScanPipeline ring by ring (no odometry, so no grid).
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -37,6 +38,14 @@
 
 namespace tread::app {
 namespace {
+
+/// The predictions' `input`: the bag or folder as an absolute path, so that `tread eval` run from another
+/// folder compares the truth with the input classified, not with whatever the relative path names there.
+std::string inputProvenance(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::absolute(path, ec);
+  return ec ? path : withoutTrailingSeparator(abs.lexically_normal()).string();
+}
 
 /// The predictions file of a run, written scan by scan (a long bag holds no scan in memory), with the counts
 /// the summary prints. Opened at the first scan, when the header's provenance is complete; nothing appears at
@@ -502,7 +511,7 @@ class ClassifyCommand : public Command {
           terrain_input_->onCloud(cloud, log_time_ns, classifier);
       });
     pred.beam_count = inputs.sensor.beamCount();
-    pred.meta["input"] = in_.bag;
+    pred.meta["input"] = inputProvenance(in_.bag);
     // Health while driving: footprint beams labelled obstacle (svdd: the collector needs the features).
     std::optional<FootprintHealth> health;
     if (svdd_) {
@@ -563,7 +572,7 @@ class ClassifyCommand : public Command {
     if ((*replay)->dataset().nominalTimes())
       std::cerr << "warning: " << dir << " has no times.txt: scans stamped at KITTI's nominal 10 Hz\n";
     pred.beam_count = (*replay)->sensor().beamCount();
-    pred.meta["input"] = dir;
+    pred.meta["input"] = inputProvenance(dir);
     Progress progress("classify", static_cast<int64_t>((*replay)->dataset().frames().size()));
     (*replay)->onProgress([&](int64_t done, int64_t) { progress.update(done); });
     BeamDecisions d;

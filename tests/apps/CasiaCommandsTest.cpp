@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "TestData.hpp"
+#include "tread/io/PredictionsFile.hpp"
 
 namespace tread {
 namespace {
@@ -148,11 +149,18 @@ TEST(CasiaCommands, FaultyFramesInsideAGoodFolderAreWarnedOfAndScoredNotFatal) {
   fs::create_directories(clean / "labels");
   fs::copy_file(casia / "frames" / (stem + ".bin"), clean / "frames" / (stem + ".bin"));
   fs::copy_file(casia / "labels" / (stem + ".label"), clean / "labels" / (stem + ".label"));
-  ASSERT_EQ(test::runTread("classify --method baseline --casia " + q(clean) + " --robot " + robot +
-                           " --sensor " + q(test::sourceDir() / "baseline/config/casia-vlp16.yaml") +
-                           " --out " + q(dir / "clean.tbt"))
-                .exit_code,
-            0);
+  // Classified from the temporary folder by relative paths: the predictions name their input absolutely, so
+  // that eval run from anywhere else compares the truth with the folder classified.
+  const test::RunResult relative =
+      test::runCommand("cd " + q(dir.path()) + " && " + q(test::treadExecutable()) +
+                       " classify --method baseline --casia clean --robot " + robot + " --sensor " +
+                       q(test::sourceDir() / "baseline/config/casia-vlp16.yaml") + " --out clean.tbt");
+  ASSERT_EQ(relative.exit_code, 0) << relative.err;
+  auto clean_pred = readPredictions((dir / "clean.tbt").string());
+  ASSERT_TRUE(clean_pred) << clean_pred.status().message();
+  const fs::path input = clean_pred->meta["input"];
+  EXPECT_TRUE(input.is_absolute()) << input;
+  EXPECT_TRUE(fs::equivalent(input, clean)) << input;
   const int lost_clean = lostPoints(dir / "clean.tbt", clean, out);
   ASSERT_GE(lost_clean, 0) << out;
   const int faulty_labelled = scoredEvery(folder / "labels" / (stem + ".label"), kStride);
