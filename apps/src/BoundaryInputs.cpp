@@ -1,6 +1,7 @@
 #include "BoundaryInputs.hpp"
 
 #include <cmath>
+#include <filesystem>
 
 #include "tread/io/DescriptionYaml.hpp"
 #include "tread/io/JsonWriter.hpp"
@@ -17,7 +18,17 @@ Expected<RobotSensor> loadRobotSensorOptions(const RobotSensorOptions& o) {
   if (!robot) return robot.status();
   auto sensor = o.sensor.empty() ? loadRobotSensor(o.robot, *robot) : loadSensorDescription(o.sensor);
   if (!sensor) return sensor.status();
-  return RobotSensor{robot->name, std::move(*sensor), robotTrainingFile(o.robot, *robot)};
+  RobotSensor rs{robot->name, std::move(*sensor), robotTrainingFile(o.robot, *robot), {}};
+  const std::filesystem::path folder = std::filesystem::path(o.robot).parent_path();
+  for (const auto& m : robot->sensors)
+    for (const std::string* named : {&m.sensor, &m.features, &m.training})
+      if (!named->empty()) rs.named_files.push_back((folder / *named).string());
+  return rs;
+}
+
+Status checkRobotNamedFiles(PathCheck& check, const RobotSensorOptions& options, const RobotSensor& rs) {
+  for (const std::string& f : rs.named_files) check.impliedInput("file named by --robot " + options.robot, f);
+  return check.check();
 }
 
 Expected<BoundaryKey> boundaryKeyOf(const RobotSensor& rs, const std::string& terrain) {

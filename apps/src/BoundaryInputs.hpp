@@ -5,12 +5,14 @@
 /// and the terrain name (doc/svdd.md).
 
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "tread/core/SensorModel.hpp"
 #include "tread/core/Status.hpp"
 #include "tread/io/JsonWriter.hpp"
+#include "tread/io/OutputPath.hpp"
 #include "tread/io/SamplesFile.hpp"
 #include "tread/svdd/BoundaryManifest.hpp"
 #include "tread/svdd/BoundaryStore.hpp"
@@ -31,7 +33,15 @@ struct RobotSensor {
   SensorModel sensor;
   /// The training.yaml the robot names for its sensor (robotTrainingFile), "" for none.
   std::string training_file;
+  /// Every file the robot YAML names (its sensors' descriptions, features and training files), with the
+  /// robot's folder in front: inputs as much as --robot itself, so no output may be one of them.
+  std::vector<std::string> named_files;
 };
+
+/// Adds the robot's named files to `check` as implied inputs and runs it: for a command whose outputs were
+/// checked before the robot was read. @return the check's status.
+[[nodiscard]] Status checkRobotNamedFiles(PathCheck& check, const RobotSensorOptions& options,
+                                          const RobotSensor& rs);
 
 /// Loads the robot YAML and the sensor (--sensor, else the robot's one sensor). @return BadInput naming the
 /// file.

@@ -40,6 +40,7 @@ class PlotBoundaryCommand : public Command {
     if (Status s = paths.check(); !s) return reportStatus(s);
     auto rs = loadRobotSensorOptions(rs_);
     if (!rs) return reportStatus(rs.status());
+    if (Status s = checkRobotNamedFiles(paths, rs_, *rs); !s) return reportStatus(s);
     auto store = BoundaryStore::open(store_, false);
     if (!store) return reportStatus(store.status());
     const BoundaryKind kind = model_ == "moving" ? BoundaryKind::Moving : BoundaryKind::SingleScan;

@@ -161,6 +161,14 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
       if (!declared_messages) return declared_messages.status();
       messages = *declared_messages;
       for (const auto& rel : meta->relative_file_paths) {
+        // rosbag2 writes its storage files into the bag folder; a path out of it (absolute, or through
+        // "..") would have every command read, and its output checks miss, a file of another bag.
+        const fs::path rel_path(rel);
+        if (rel_path.is_absolute() ||
+            std::any_of(rel_path.begin(), rel_path.end(), [](const fs::path& c) { return c == ".."; }))
+          return Status::badInput(meta_path.string() + ": lists " + rel +
+                                  ", which lies outside the bag folder " + path +
+                                  " (a bag's storage files are in its folder)");
         fs::path f = p / rel;
         // rosbag2 of some releases records paths with the bag folder name in front.
         if (!fs::exists(f, ec) && fs::exists(p / fs::path(rel).filename(), ec))

@@ -139,14 +139,28 @@ Status PathCheck::check() const {
     FileId id;
     mode_t mode = 0;
     if (!identify(in.path, id, &mode)) continue;
-    const bool bag = static_cast<InputKind>(in.kind) == InputKind::FileOrBag && S_ISDIR(mode);
-    files.push_back({id, in.path, in.option, in.path, bag});
-    if (!S_ISDIR(mode)) continue;
+    const bool bag_or_file = static_cast<InputKind>(in.kind) == InputKind::FileOrBag;
+    files.push_back({id, in.path, in.option, in.path, bag_or_file && S_ISDIR(mode)});
+    std::string folder = S_ISDIR(mode) ? in.path : std::string();
+    // A bag named by one of its storage files (`--bag B/B_0.db3`) is still the bag folder B: metadata.yaml
+    // and the truth beside the file are as much the input as the file.
     std::error_code ec;
-    for (auto it = fs::recursive_directory_iterator(in.path, ec);
+    if (bag_or_file && !S_ISDIR(mode)) {
+      fs::path parent = fs::path(in.path).parent_path();
+      if (parent.empty()) parent = ".";
+      FileId pid;
+      mode_t pmode = 0;
+      if (fs::exists(fs::symlink_status(parent / "metadata.yaml", ec)) &&
+          identify(parent.string(), pid, &pmode)) {
+        files.push_back({pid, parent.string(), in.option, parent.string(), true});
+        folder = parent.string();
+      }
+    }
+    if (folder.empty()) continue;
+    for (auto it = fs::recursive_directory_iterator(folder, ec);
          !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
       FileId fid;
-      if (identify(it->path().string(), fid)) files.push_back({fid, it->path().string(), in.option, in.path});
+      if (identify(it->path().string(), fid)) files.push_back({fid, it->path().string(), in.option, folder});
     }
   }
 

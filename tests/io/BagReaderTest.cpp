@@ -345,6 +345,30 @@ TEST(BagReaderTest, MetadataListingAMissingFileIsBadInput) {
   EXPECT_NE(bag.status().message().find("wbag_0.db3"), std::string::npos) << bag.status().message();
 }
 
+TEST(BagReaderTest, MetadataListingAFileOutsideTheBagFolderIsBadInput) {
+  TREAD_REQUIRE_SHARED_DATA(kTestBags);
+  test::TempDir tmp;
+  const fs::path shared = test::sharedDataDir() / kTestBags / "sqlite3" / "wbag";
+  fs::create_directories(tmp / "bag");
+  fs::create_directories(tmp / "other");
+  fs::copy_file(shared / "wbag_0.db3", tmp / "other" / "wbag_0.db3");
+  std::string meta = test::readBytes(shared / "metadata.yaml");
+  for (const std::string& outside :
+       {std::string("../other/wbag_0.db3"), (tmp / "other" / "wbag_0.db3").string()}) {
+    std::string m = meta;
+    for (size_t at = m.find("wbag_0.db3"); at != std::string::npos;
+         at = m.find("wbag_0.db3", at + outside.size()))
+      m.replace(at, 10, outside);
+    test::writeBytes(tmp / "bag" / "metadata.yaml", m);
+    auto bag = BagReader::open((tmp / "bag").string());
+    ASSERT_FALSE(bag) << outside;
+    EXPECT_EQ(bag.status().code(), StatusCode::BadInput);
+    EXPECT_NE(bag.status().message().find("lists " + outside + ", which lies outside the bag folder"),
+              std::string::npos)
+        << bag.status().message();
+  }
+}
+
 TEST(BagReaderTest, MalformedMetadataIsBadInputNamingTheLine) {
   test::TempDir tmp;
   fs::create_directory(tmp / "bag");

@@ -189,6 +189,30 @@ TEST(PathCheck, RefusesAnOutputWithoutAWritableFolder) {
   EXPECT_EQ(static_cast<size_t>(std::distance(fs::directory_iterator(t.tmp.path()), {})), entries);
 }
 
+TEST(PathCheck, ABagNamedByItsStorageFileIsItsWholeFolder) {
+  Tree t;
+  test::writeBytes(t.bag / "metadata.yaml", "m");
+  fs::create_directory(t.bag / "truth");
+  test::writeBytes(t.bag / "truth" / "labels.tbt", "l");
+  PathCheck by_file;
+  by_file.input("--bag", t.db3.string(), InputKind::FileOrBag);
+  // metadata.yaml and the truth beside the storage file are the bag too, and so is a new file among them.
+  for (const fs::path& out : {t.bag / "metadata.yaml", t.bag / "truth" / "labels.tbt", t.bag / "new.tbt"}) {
+    PathCheck c = by_file;
+    const Status s = c.output("--out", out.string()).check();
+    EXPECT_EQ(s.code(), StatusCode::BadInput) << out;
+    EXPECT_NE(s.message().find("--bag " + t.bag.string()), std::string::npos) << s.message();
+  }
+  EXPECT_EQ(test::readBytes(t.bag / "metadata.yaml"), "m");
+  // A lone storage file (no metadata.yaml beside it) protects only itself: a report beside it is fine.
+  const fs::path lone = t.tmp / "lone.mcap";
+  test::writeBytes(lone, "mcap");
+  EXPECT_TRUE(PathCheck()
+                  .input("--bag", lone.string(), InputKind::FileOrBag)
+                  .output("--out", (t.tmp / "report.tbt").string())
+                  .check());
+}
+
 TEST(PathCheck, AnOutputOfOneFormatIsNamedForIt) {
   Tree t;
   const std::string jpg = (t.tmp / "plot.jpg").string();

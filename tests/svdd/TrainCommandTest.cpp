@@ -125,6 +125,24 @@ TEST(TrainCommand, TrainsListsShowsPlotsAndRemoves) {
       << jpg.err;
   EXPECT_FALSE(fs::exists(f.tmp / "c.jpg"));
   {
+    // The sensor file the robot names is an input as much as --robot: never the plot (here a description
+    // named like a PNG, which the extension check lets through).
+    fs::create_directories(f.tmp / "robots");
+    std::string robot = test::readBytes(f.robot);
+    robot.replace(robot.find("../sensors/lms111.yaml"), 22, "lidar.png");
+    test::writeBytes(f.tmp / "robots" / "isr_m1.yaml", robot);
+    fs::copy_file(test::sourceDir() / "data/sensors/lms111.yaml", f.tmp / "robots" / "lidar.png");
+    const std::string before = test::readBytes(f.tmp / "robots" / "lidar.png");
+    const test::RunResult named =
+        test::runTread("plot-boundary --store " + test::shellQuote(f.store) + " --robot " +
+                       test::shellQuote(f.tmp / "robots" / "isr_m1.yaml") + " --terrain asphalt --out " +
+                       test::shellQuote(f.tmp / "robots" / "lidar.png"));
+    EXPECT_EQ(named.exit_code, 2);
+    EXPECT_EQ(std::count(named.err.begin(), named.err.end(), '\n'), 1) << named.err;
+    EXPECT_NE(named.err.find("named by --robot"), std::string::npos) << named.err;
+    EXPECT_EQ(test::readBytes(f.tmp / "robots" / "lidar.png"), before);
+  }
+  {
     // A damaged combination beside a good one: list says which and prints nothing of the rest (no list cut
     // off half way), and the good one still loads on its own.
     const fs::path asphalt = fs::path(f.store) / "isr-m1" / f.sensor.id() / "asphalt";
