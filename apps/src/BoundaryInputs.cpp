@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "tread/core/NumberText.hpp"
 #include "tread/io/DescriptionYaml.hpp"
 #include "tread/io/JsonWriter.hpp"
 
@@ -43,10 +44,19 @@ Status checkSamplesMatch(const SamplesHeader& h, const BoundaryKey& key, const S
     return Status::badInput(files + ": samples of robot '" + h.robot + "', not of '" + key.robot + "'");
   const bool same_table = h.sensor_id == sensor.id() &&
                           BinTable{h.beam_count, h.angle_min, h.angle_increment}.sameAs(sensor.table());
-  if (!same_table)
+  if (!same_table) {
+    // The same id and count on another table (a cropped or offset driver): the angles are the difference.
+    const auto table = [&](int count, double angle_min, double increment) {
+      std::string t = std::to_string(count) + " beams";
+      if (h.sensor_id == sensor.id() && h.beam_count == sensor.beamCount())
+        t += " from angle_min " + messageText(angle_min) + " rad every " + messageText(increment) + " rad";
+      return t;
+    };
     return Status::badInput(files + ": samples of sensor '" + h.sensor_id + "' (" +
-                            std::to_string(h.beam_count) + " beams), not of '" + sensor.id() + "' (" +
-                            std::to_string(sensor.beamCount()) + " beams)");
+                            table(h.beam_count, h.angle_min, h.angle_increment) + "), not of '" +
+                            sensor.id() + "' (" +
+                            table(sensor.beamCount(), sensor.angleMin(), sensor.angleIncrement()) + ")");
+  }
   return Status::ok();
 }
 

@@ -156,6 +156,14 @@ Status checkFiniteFeatures(const SampleSet& set, int material) {
 
 }  // namespace
 
+Status checkSingleScanFeatures(const BoundaryTrainingConfig& config) {
+  const auto& f = config.single_scan_features;
+  if (std::find(f.begin(), f.end(), "d") == f.end()) return Status::ok();
+  return Status::badInput(
+      "single_scan features list d: that model decides the beams whose d is not available (a cold start, a "
+      "robot standing still), so it cannot use d");
+}
+
 Status checkSubsampleReachesMinimum(const BoundaryTrainingConfig& config) {
   if (config.subsample >= config.min_samples) return Status::ok();
   return Status::badInput("subsample " + std::to_string(config.subsample) + ": below min_samples (" +
@@ -166,6 +174,7 @@ Expected<TrainedBoundary> trainBoundary(const SampleSet& samples,
                                         const std::vector<std::string>& sample_files, const BoundaryKey& key,
                                         const BoundaryTrainingConfig& config) {
   if (Status s = checkSubsampleReachesMinimum(config); !s) return s;
+  if (Status s = checkSingleScanFeatures(config); !s) return s;
   const auto& mats = samples.header.materials;
   const auto it = std::find(mats.begin(), mats.end(), key.terrain);
   if (it == mats.end())
@@ -267,6 +276,7 @@ Expected<BoundaryTrainingConfig> loadBoundaryTrainingConfig(const std::string& p
   for (const auto* list : {&c.moving_features, &c.single_scan_features})
     if (auto cols = featureColumns(*list, "listed"); !cols)
       return Status::badInput(path + ": " + cols.status().message());
+  if (Status s = checkSingleScanFeatures(c); !s) return Status::badInput(path + ": " + s.message());
   return c;
 }
 

@@ -191,6 +191,16 @@ TEST(TrainCommand, BadInputExitsTwoAndWritesNoBoundary) {
   EXPECT_EQ(lifted.exit_code, 2);
   EXPECT_EQ(lifted.err.find("below min_samples"), std::string::npos) << lifted.err;
   EXPECT_NE(lifted.err.find("minimum is 6000"), std::string::npos) << lifted.err;
+  // The single_scan model is for the beams without d: d in its features is refused, by flag or by file.
+  const test::RunResult d_flag = test::runTread(f.trainArgs() + " --single-scan-features d,step");
+  EXPECT_EQ(d_flag.exit_code, 2);
+  EXPECT_NE(d_flag.err.find("single_scan features list d"), std::string::npos) << d_flag.err;
+  test::writeBytes(f.tmp / "with_d.yaml", "single_scan_features: [d, step]\n");
+  const test::RunResult d_file =
+      test::runTread(f.trainArgs() + " --config " + test::shellQuote((f.tmp / "with_d.yaml").string()));
+  EXPECT_EQ(d_file.exit_code, 2);
+  EXPECT_NE(d_file.err.find("with_d.yaml: single_scan features list d"), std::string::npos) << d_file.err;
+  EXPECT_FALSE(fs::exists(f.store));
   test::writeBytes(f.tmp / "file", "x");
   const test::RunResult file_store = test::runTread(
       "train --samples " + test::shellQuote(f.samples) + " --robot " + test::shellQuote(f.robot) +
@@ -211,6 +221,17 @@ TEST(TrainCommand, BadInputExitsTwoAndWritesNoBoundary) {
                      " --terrain asphalt --store " + test::shellQuote(f.store));
   EXPECT_EQ(mixed.exit_code, 2);
   EXPECT_NE(mixed.err.find("sensor"), std::string::npos) << mixed.err;
+  // The same id and beam count on another angle table: the message says the tables.
+  const std::string shifted = (f.tmp / "shifted.smp").string();
+  ASSERT_TRUE(writeSamplesFile(
+      shifted, test::syntheticSamples(SensorModel::planar(f.sensor.id(), f.sensor.angleMin() + 0.01,
+                                                          f.sensor.angleIncrement(), f.sensor.beamCount()),
+                                      "isr-m1", 2000, 1)));
+  const test::RunResult table =
+      test::runTread("train --samples " + test::shellQuote(shifted) + " --robot " +
+                     test::shellQuote(f.robot) + " --terrain asphalt --store " + test::shellQuote(f.store));
+  EXPECT_EQ(table.exit_code, 2);
+  EXPECT_NE(table.err.find("angle_min"), std::string::npos) << table.err;
   EXPECT_TRUE(!fs::exists(f.store) || BoundaryStore::open(f.store, false)->list().empty());
 }
 

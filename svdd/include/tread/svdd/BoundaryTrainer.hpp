@@ -45,6 +45,9 @@ struct TrainedBoundary {
 ///   the subsample came from.
 [[nodiscard]] Status checkSubsampleReachesMinimum(const BoundaryTrainingConfig& config);
 
+/// The single_scan model decides the beams without d. @return BadInput when its feature list names d.
+[[nodiscard]] Status checkSingleScanFeatures(const BoundaryTrainingConfig& config);
+
 /// Trains both models that have at least config.min_samples samples.
 /// @param sample_files the files the samples came from (for the manifest).
 /// @return BadInput when the terrain has no samples, when neither model reaches the minimum (with the counts
