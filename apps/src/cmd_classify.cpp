@@ -166,7 +166,8 @@ class ClassifyCommand : public Command {
     sub.add_option("--map-out", map_out_,
                    "bag input: a new folder for the grid outputs: classified/ (a ROS 2 bag of the "
                    "OccupancyGrid and labelled PointCloud2), map.pgm + map.yaml (nav2), overview.png");
-    sub.add_option("--grid-rate", grid_rate_, "OccupancyGrid messages per second of scan time (default 5)");
+    grid_rate_option_ = sub.add_option("--grid-rate", grid_rate_,
+                                       "OccupancyGrid messages per second of scan time (default 5)");
     sub.add_flag(
         "--grid-rate-only", grid_rate_only_,
         "Publish the grid at --grid-rate only, not also right after a scan that made a new obstacle cell");
@@ -199,6 +200,16 @@ class ClassifyCommand : public Command {
       return reportStatus(Status::badInput("--calib applies to --bag input only"));
     if (!map_out_.empty() && in_.bag.empty())
       return reportStatus(Status::badInput("--map-out needs --bag input (the grid needs odometry)"));
+    // The grid's messages go to --map-out only: a rate given without it would be ignored unseen.
+    if (map_out_.empty() && (grid_rate_option_->count() > 0 || grid_rate_only_))
+      return reportStatus(Status::badInput("--grid-rate and --grid-rate-only apply to --map-out only"));
+    if (!(grid_rate_ > 0.0 && grid_rate_ <= 100.0))
+      return reportStatus(
+          Status::badInput("--grid-rate " + messageText(grid_rate_) + ": must lie in (0, 100] Hz"));
+    // The terrain names a store folder: a key that cannot (a path, a typo of characters) is refused here as
+    // train and boundaries refuse it, not looked up and replaced by the fallback boundary.
+    if (!terrain_.empty())
+      if (Status s = checkBoundaryKeyPart(terrain_, "--terrain: terrain"); !s) return reportStatus(s);
     // Every input and the output, before anything is opened or written (io/OutputPath.hpp).
     PathCheck paths;
     in_.addTo(paths, "--features-config");
@@ -603,6 +614,7 @@ class ClassifyCommand : public Command {
   CLI::Option* cloud_topic_option_ = nullptr;
   std::shared_ptr<TerrainCloudInput> terrain_input_;  ///< --terrain-forest: the clouds' way into the map
   double grid_rate_ = 5.0;
+  CLI::Option* grid_rate_option_ = nullptr;
   bool grid_rate_only_ = false;
   SvddBeamClassifier* svdd_ = nullptr;  ///< the svdd classifier while it runs (for its counts)
   std::shared_ptr<const MaterialSource> material_source_;
