@@ -14,15 +14,12 @@
 #include "tread/io/JsonWriter.hpp"
 #include "tread/io/OutputPath.hpp"
 #include "tread/runtime/BoundaryPicker.hpp"
+#include "tread/svdd/Boundary.hpp"
 #include "tread/svdd/BoundaryManifest.hpp"
 #include "tread/svdd/FeatureScaler.hpp"
 
 namespace tread::app {
 namespace {
-
-std::string manifestPath(const std::string& dir) {
-  return dir + "/boundary.yaml";
-}
 
 /// @param versions the combination's stored versions (listed with every boundary).
 void manifestJson(JsonWriter& j, const BoundaryManifest& m, const std::string& dir, size_t versions,
@@ -115,7 +112,7 @@ class BoundariesCommand : public Command {
         std::cout << "removed " << key->str() << " from " << store_ << "\n";
       return kExitOk;
     }
-    return runShow(*store, *key);
+    return runShow(*store, *key, rs->sensor);
   }
 
  private:
@@ -137,9 +134,12 @@ class BoundariesCommand : public Command {
     std::vector<Listed> listed;
     for (const BoundaryKey& key : store.list()) {
       auto dir = store.currentDir(key);
-      auto m = dir ? readBoundaryManifest(manifestPath(*dir)) : Expected<BoundaryManifest>(dir.status());
-      if (!m) return reportStatus(m.status());
-      listed.push_back({key, *dir, std::move(*m), store.versions(key).size()});
+      if (!dir) return reportStatus(dir.status());
+      // Loaded whole, as classify loads it: a listed boundary is one that can be used (its keys, its model
+      // files' sizes and CRCs, libsvm's reading of them), not only a manifest that parses.
+      auto b = Boundary::load(*dir, key, BoundaryExpectations{});
+      if (!b) return reportStatus(b.status());
+      listed.push_back({key, *dir, b->manifest(), store.versions(key).size()});
     }
     JsonWriter j;
     j.beginArray();
@@ -157,11 +157,17 @@ class BoundariesCommand : public Command {
     if (json_) std::cout << j.str() << "\n";
     return kExitOk;
   }
-  int runShow(const BoundaryStore& store, const BoundaryKey& key) {
+  int runShow(const BoundaryStore& store, const BoundaryKey& key, const SensorModel& sensor) {
     auto dir = store.currentDir(key);
     if (!dir) return reportStatus(dir.status());
-    auto m = readBoundaryManifest(manifestPath(*dir));
-    if (!m) return reportStatus(m.status());
+    // Loaded whole against the sensor given, as classify would load it (beam table included).
+    BoundaryExpectations expect;
+    expect.beam_count = sensor.beamCount();
+    expect.angle_min = sensor.angleMin();
+    expect.angle_increment = sensor.angleIncrement();
+    auto b = Boundary::load(*dir, key, expect);
+    if (!b) return reportStatus(b.status());
+    const BoundaryManifest* m = &b->manifest();
     if (json_) {
       JsonWriter j;
       manifestJson(j, *m, *dir, store.versions(key).size(), true);

@@ -88,9 +88,11 @@ Expected<Boundary> Boundary::load(const std::string& version_dir, const Boundary
     return Status::badInput(file + ": holds the boundary of " + manifest->key.str() + ", not " + key.str());
   if (Status s = checkBeamTable(*manifest, expect, file); !s) return s;
   if (!expect.feature_config_hash.empty() && manifest->feature_config_hash != expect.feature_config_hash)
-    return Status::badInput(file + ": trained with another feature configuration (hash " +
-                            manifest->feature_config_hash + ", this run's is " + expect.feature_config_hash +
-                            "): the features would not mean the same; pass the --config it was trained with");
+    return Status::badInput(
+        file + ": trained with another feature configuration (hash " + manifest->feature_config_hash +
+        ", this run's is " + expect.feature_config_hash +
+        "): the features would not mean the same; use the features configuration it was trained "
+        "with");
   if (manifest->calibration_hash != expect.calibration_hash && expect.warn)
     expect.warn(file + ": trained under another calibration (hash '" + manifest->calibration_hash +
                 "', this run's is '" + expect.calibration_hash + "'); its scores may be shifted");

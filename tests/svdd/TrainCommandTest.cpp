@@ -155,6 +155,21 @@ TEST(TrainCommand, TrainsListsShowsPlotsAndRemoves) {
     EXPECT_NE(listed.err.find("zz_broken"), std::string::npos) << listed.err;
     EXPECT_EQ(test::runTread("boundaries show" + key_args).exit_code, 0);
     fs::remove_all(broken);
+    // A model file cut short in a copy of the store: list and show load the boundary as classify does, so
+    // both refuse it naming the file, not only a manifest that parses.
+    const fs::path copy = f.tmp / "store-copy";
+    fs::copy(f.store, copy, fs::copy_options::recursive | fs::copy_options::copy_symlinks);
+    const fs::path svm =
+        fs::canonical(copy / "isr-m1" / f.sensor.id() / "asphalt" / "current") / "moving.svm";
+    fs::resize_file(svm, fs::file_size(svm) / 2);
+    for (const std::string& command : {"boundaries list --store " + test::shellQuote(copy),
+                                       "boundaries show --store " + test::shellQuote(copy) + " --robot " +
+                                           test::shellQuote(f.robot) + " --terrain asphalt"}) {
+      const test::RunResult damaged = test::runTread(command);
+      EXPECT_EQ(damaged.exit_code, 2) << command;
+      EXPECT_TRUE(damaged.out.empty()) << damaged.out;
+      EXPECT_NE(damaged.err.find(svm.string() + ": truncated or corrupt"), std::string::npos) << damaged.err;
+    }
   }
   const test::RunResult rm = test::runTread("boundaries remove" + key_args);
   ASSERT_EQ(rm.exit_code, 0) << rm.err;
