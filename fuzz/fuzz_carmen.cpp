@@ -9,7 +9,10 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace tread;
-  const std::string path = fuzz::writeInput({data, size}, "input.log.gz");
+  // Named as a user's file would be: .gz for gzip data (its magic), .log for the rest, so that plain text
+  // reaches the parser rather than the refusal of a gzip name on plain text.
+  const bool gzip = size >= 2 && data[0] == 0x1f && data[1] == 0x8b;
+  const std::string path = fuzz::writeInput({data, size}, gzip ? "input.log.gz" : "input.log");
   auto log = loadCarmenLog(path);
   if (!log) {
     fuzz::checkRefusal(log.status(), "loadCarmenLog", path);

@@ -6,9 +6,12 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
 #include <string_view>
+
+#include "tread/core/AsciiCase.hpp"
 
 namespace tread {
 
@@ -122,6 +125,17 @@ Expected<CarmenLog> loadCarmenLog(const std::string& path) {
   Status status;
   auto handle = [&](std::string_view line) -> Status {
     ++line_no;
+    // A CARMEN log is text: a control byte (random data, a binary file named .log) is no record of it.
+    const auto binary = std::find_if(line.begin(), line.end(), [](char ch) {
+      const auto c = static_cast<unsigned char>(ch);
+      return (c < 0x20 && c != '\t' && c != '\r' && c != '\f' && c != '\v') || c == 0x7f;
+    });
+    if (binary != line.end()) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned char>(*binary));
+      return Status::badInput(path + ":" + std::to_string(line_no) + ": holds the byte " + hex +
+                              ", which no CARMEN text log holds (not a CARMEN log, or corrupt)");
+    }
     const auto tok = split(line);
     if (tok.empty()) return Status::ok();
     if (tok[0] != "FLASER") {
@@ -167,6 +181,10 @@ Expected<CarmenLog> loadCarmenLog(const std::string& path) {
   gzclose(gz);
   if (status.isOk() && !pending.empty()) status = handle(pending);
   if (!status) return status;
+  // zlib reads a file that is not gzip as plain text: under a gzip name that is a damaged or misnamed file.
+  const std::string ext = asciiLowerCase(std::filesystem::path(path).extension().string());
+  if (!log.gzip && ext == ".gz") return Status::badInput(path + ": named .gz but holds no gzip data");
+  if (line_no == 0) return Status::badInput(path + ": is empty (no CARMEN records)");
 
   float largest = 0.0f;
   for (const auto& s : log.scans)

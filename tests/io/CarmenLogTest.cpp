@@ -145,6 +145,40 @@ TEST(CarmenLogTest, ABeamCountThatDoesNotMatchTheRangesOrATimeThatIsNoTimeIsBadI
   }
 }
 
+TEST(CarmenLogTest, AFileThatIsNoCarmenTextLogIsBadInput) {
+  test::TempDir tmp;
+  const auto refused = [](const std::string& path, const std::string& why) {
+    auto log = loadCarmenLog(path);
+    ASSERT_FALSE(log) << path;
+    EXPECT_EQ(log.status().code(), StatusCode::BadInput);
+    EXPECT_NE(log.status().message().find(path + why), std::string::npos) << log.status().message();
+  };
+  // Binary bytes (random data, plain or inside gzip) are no text log: named with the line they are on.
+  std::string bytes = "ODOM 0 0 0 0 0 0 1 h 1\n";
+  bytes += std::string("\x01\x9c\x00\xff", 4) + "\n";
+  const std::string plain = (tmp / "binary.log").string();
+  std::ofstream(plain, std::ios::binary) << bytes;
+  refused(plain, ":2: holds the byte 0x01");
+  const std::string zipped = (tmp / "binary.log.gz").string();
+  writeGz(zipped, bytes);
+  refused(zipped, ":2: holds the byte 0x01");
+  // A gzip name on plain text, and an empty file, plain or gzip.
+  const std::string misnamed = (tmp / "text.log.gz").string();
+  std::ofstream(misnamed) << "ODOM 0 0 0 0 0 0 1 h 1\n";
+  refused(misnamed, ": named .gz but holds no gzip data");
+  const std::string empty = (tmp / "empty.log").string();
+  std::ofstream{empty};
+  refused(empty, ": is empty");
+  const std::string empty_gz = (tmp / "empty.clf.gz").string();
+  writeGz(empty_gz, "");
+  refused(empty_gz, ": is empty");
+  // Tabs, carriage returns and non-ASCII comment text are text.
+  const std::string crlf = (tmp / "crlf.log").string();
+  std::ofstream(crlf, std::ios::binary) << "# r\xc3\xa9sum\xc3\xa9\tcomment\r\nODOM 0 0 0 0 0 0 1 h 1\r\n";
+  auto ok = loadCarmenLog(crlf);
+  EXPECT_TRUE(ok) << ok.status().message();
+}
+
 TEST(CarmenLogTest, MissingFileIsNotFound) {
   auto log = loadCarmenLog("/nonexistent.log.gz");
   ASSERT_FALSE(log);
