@@ -121,6 +121,7 @@ class SensorCommand : public Command {
     if (Status s = paths.check(); !s) return reportStatus(s);
     SensorLogTopics topics;
     topics.scan = topic_;
+    topics.scans_only = true;  // the table is all it reads: a damaged /odom or /imu does not stop it
     auto reader = SensorLogReader::open(bag_, topics);
     if (!reader) return reportStatus(reader.status());
     AngleTables t;

@@ -51,9 +51,14 @@ Expected<std::unique_ptr<SensorLogReader>> SensorLogReader::open(const std::stri
   if (!r->topics_.scan.empty())
     if (Status s = resolve(**bag, bag_path, "scan", ros_types::kLaserScan, true, r->topics_.scan); !s)
       return s;
-  if (Status s = resolve(**bag, bag_path, "IMU", ros_types::kImu, false, r->topics_.imu); !s) return s;
-  if (Status s = resolve(**bag, bag_path, "odometry", ros_types::kOdometry, false, r->topics_.odom); !s)
-    return s;
+  if (r->topics_.scans_only) {
+    r->topics_.imu.clear();
+    r->topics_.odom.clear();
+  } else {
+    if (Status s = resolve(**bag, bag_path, "IMU", ros_types::kImu, false, r->topics_.imu); !s) return s;
+    if (Status s = resolve(**bag, bag_path, "odometry", ros_types::kOdometry, false, r->topics_.odom); !s)
+      return s;
+  }
   if (!r->topics_.cloud.empty())
     if (Status s = resolve(**bag, bag_path, "point cloud", ros_types::kPointCloud2, false, r->topics_.cloud);
         !s)

@@ -94,7 +94,7 @@ TEST(SensorInitCommand, ScansWithoutBeamsAreSkippedAndCounted) {
   EXPECT_NEAR(s->angleIncrement(), 0.01, 1e-7);
 }
 
-TEST(SensorInitCommand, AFewScansOfAnotherTableAreCountedAndTheCommonOneWritten) {
+TEST(SensorInitCommand, AFewScansOfAnotherTableAreCountedAndTheCommonOneWrittenAndOdometryIsNotRead) {
   test::TempDir dir;
   const std::filesystem::path bag = dir / "bag";
   {
@@ -104,6 +104,12 @@ TEST(SensorInitCommand, AFewScansOfAnotherTableAreCountedAndTheCommonOneWritten)
     topic.name = "/scan";
     topic.type = ros_types::kLaserScan;
     ASSERT_TRUE((*w)->addTopic(topic));
+    // An odometry topic whose one message does not decode: sensor init reads the scans alone.
+    BagTopic odom;
+    odom.name = "/odom";
+    odom.type = ros_types::kOdometry;
+    ASSERT_TRUE((*w)->addTopic(odom));
+    ASSERT_TRUE((*w)->write({"/odom", 1'000'000'000, {1, 2, 3}}));
     // Twenty 101-beam scans; the driver's first turn is short (99 beams) and scan 12 starts elsewhere.
     for (int k = 0; k < 20; ++k) {
       LaserScan s;

@@ -24,6 +24,9 @@ struct SensorLogTopics {
   /// A mixed-sensor robot's 3D lidar (sensor_msgs/PointCloud2); empty: not read (clouds are large, and only
   /// the terrain-class path uses them).
   std::string cloud;
+  /// Read the scans alone: no IMU or odometry topic is looked for or decoded (a reader of the beam table,
+  /// `sensor init`, which a damaged odometry topic must not stop).
+  bool scans_only = false;
 };
 
 /// One decoded message.
