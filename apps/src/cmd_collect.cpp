@@ -260,6 +260,11 @@ class CollectCommand : public Command {
     auto replay = DatasetReplay::open(casia_, "casia", loaded.sensor, loaded.config);
     if (!replay) return replay.status();
     const SensorModel& grid = (*replay)->sensor();
+    // A ring past the folder's scan lines is never read: the corridor would promise rings it cannot give.
+    if (const int rings = (*replay)->dataset().ringCount(); corridor->max_ring >= rings)
+      return Status::badInput(corridor_ + ": max_ring " + std::to_string(corridor->max_ring) +
+                              " lies beyond the folder's scan lines (rings 0-" + std::to_string(rings - 1) +
+                              ")");
     // The store key is the description's id; the bin table is the dataset grid the rings are binned on.
     set.header.sensor_id = loaded.sensor.id();
     set.header.beam_count = grid.beamCount();

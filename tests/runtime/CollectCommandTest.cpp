@@ -423,6 +423,18 @@ TEST(CollectCommand, ACasiaFolderOfLabelledFramesOnlyIsExit2AndWritesNothing) {
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
   EXPECT_NE(r.err.find("all 2 frames are labelled"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "c.smp"));
+  // A corridor on a ring the folder's scan lines do not reach (rings 0-6) promises rings it cannot give.
+  std::string corridor = test::readBytes(test::sourceDir() / "data/casia/corridor.yaml");
+  corridor.replace(corridor.find("max_ring: 6"), 11, "max_ring: 9");
+  test::writeBytes(dir / "corridor.yaml", corridor);
+  r = test::runTread("collect --casia " + test::shellQuote(dir / "casia") + " --corridor " +
+                     test::shellQuote(dir / "corridor.yaml") + " --robot " + robot("casia_vehicle.yaml") +
+                     " --terrain road --out " + test::shellQuote(dir / "c.smp"));
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("corridor.yaml: max_ring 9 lies beyond the folder's scan lines (rings 0-6)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "c.smp"));
 }
 
 }  // namespace
