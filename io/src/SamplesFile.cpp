@@ -14,6 +14,7 @@
 #include "tread/core/InputFile.hpp"
 #include "tread/core/JoinedText.hpp"
 #include "tread/core/Limits.hpp"
+#include "tread/core/NumberText.hpp"
 #include "tread/io/AtomicFile.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
 #include "tread/yaml/YamlText.hpp"
@@ -97,6 +98,10 @@ Status checkRecords(const std::string& path, const SamplesHeader& h, const std::
                               std::to_string(h.beam_count) + " beams)");
     if (s.d_valid > 1)
       return Status::badInput(which(i) + "d_valid " + std::to_string(s.d_valid) + " is neither 0 nor 1");
+    // The collector stores d as 0 where it is not available: another value there is a damaged record.
+    if (s.d_valid == 0 && s.features[0] != 0.0f)
+      return Status::badInput(which(i) + "d " + messageText(s.features[0]) +
+                              " with d_valid 0 (a sample without d stores d as 0)");
     for (size_t f = 0; f < s.features.size(); ++f)
       if (!std::isfinite(s.features[f]))
         return Status::badInput(which(i) + "feature '" + std::string(kSampleFeatureNames[f]) +

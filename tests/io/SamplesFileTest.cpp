@@ -272,6 +272,9 @@ TEST(SamplesFile, RecordsWithABinOffTheTableAnImpossibleDFlagOrANonFiniteFeature
   EXPECT_NE(m.find(path), std::string::npos) << m;
   m = refusedWith(record + 15, std::string(1, '\x07'));
   EXPECT_NE(m.find("d_valid 7"), std::string::npos) << m;
+  // The third sample has d 1: flagged as without d, it is a damaged record.
+  m = refusedWith(record + 15, std::string(1, '\0'));
+  EXPECT_NE(m.find("sample 2: d 1 with d_valid 0"), std::string::npos) << m;
   m = refusedWith(record + 16 + 4 * 2, std::string(reinterpret_cast<const char*>(&nan), 4));
   EXPECT_NE(m.find("'residual'"), std::string::npos) << m;
   // A header whose beam table has no angle step cannot name a sensor's bins.
