@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include "HeldStderr.hpp"
+
 namespace tread::app {
 
 Progress::Progress(std::string label, int64_t total)
@@ -16,6 +18,8 @@ Progress::~Progress() {
 }
 
 void Progress::update(int64_t done) {
+  // The work has started: warnings of the inputs are no longer held back for a refusal (HeldStderr.hpp).
+  releaseHeldStderr();
   done_ = done;
   const auto now = std::chrono::steady_clock::now();
   const auto since = std::chrono::duration<double>(now - last_).count();

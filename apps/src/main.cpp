@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "Command.hpp"
+#include "HeldStderr.hpp"
 #include "tread/core/JoinedText.hpp"
 
 namespace tread::app {
@@ -99,14 +100,26 @@ int main(int argc, char** argv) {
     std::cerr << "tread: " << e.what() << "\n";
     return kExitBadInput;
   }
+  // Warnings written while the inputs load are held until the work starts (HeldStderr.hpp): a run refused
+  // as bad input then prints its one error line alone.
+  HeldStderr held(std::cerr.rdbuf());
+  std::cerr.rdbuf(&held);
+  setHeldStderr(&held);
+  int exit_code = kExitInternal;
   try {
     for (auto& [cmd, sub] : commands)
-      if (sub->parsed()) return cmd->run(*sub);
+      if (sub->parsed()) {
+        exit_code = cmd->run(*sub);
+        break;
+      }
   } catch (const tread::StatusError& e) {
-    return reportStatus(e.status());
+    exit_code = reportStatus(e.status());
   } catch (const std::exception& e) {
     std::cerr << "tread: internal error: " << oneLine(e.what()) << "\n";
-    return kExitInternal;
+    exit_code = kExitInternal;
   }
-  return kExitInternal;
+  held.finish(exit_code);
+  setHeldStderr(nullptr);
+  std::cerr.rdbuf(held.realBuffer());
+  return exit_code;
 }

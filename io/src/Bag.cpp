@@ -175,6 +175,10 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
           f = p / fs::path(rel).filename();
         if (!fs::exists(fs::symlink_status(f, ec)))
           return Status::badInput(meta_path.string() + ": lists " + rel + " which does not exist in " + path);
+        // The same file twice would replay every message twice (each scan stamp repeated).
+        if (std::any_of(files.begin(), files.end(),
+                        [&](const fs::path& g) { return fs::equivalent(f, g, ec); }))
+          return Status::badInput(meta_path.string() + ": lists " + rel + " twice");
         files.push_back(f);
       }
       if (files.empty()) return Status::badInput(meta_path.string() + ": relative_file_paths lists no files");

@@ -369,6 +369,25 @@ TEST(BagReaderTest, MetadataListingAFileOutsideTheBagFolderIsBadInput) {
   }
 }
 
+TEST(BagReaderTest, MetadataListingAFileTwiceIsBadInput) {
+  TREAD_REQUIRE_SHARED_DATA(kTestBags);
+  test::TempDir tmp;
+  const fs::path shared = test::sharedDataDir() / kTestBags / "sqlite3" / "wbag";
+  fs::create_directories(tmp / "bag");
+  for (const char* f : {"wbag_0.db3", "wbag_1.db3", "wbag_2.db3"}) fs::copy_file(shared / f, tmp / "bag" / f);
+  std::string meta = test::readBytes(shared / "metadata.yaml");
+  const std::string entry = "    - wbag_0.db3\n";
+  const size_t at = meta.find(entry);
+  ASSERT_NE(at, std::string::npos) << meta;
+  meta.insert(at, entry);
+  test::writeBytes(tmp / "bag" / "metadata.yaml", meta);
+  auto bag = BagReader::open((tmp / "bag").string());
+  ASSERT_FALSE(bag);
+  EXPECT_EQ(bag.status().code(), StatusCode::BadInput);
+  EXPECT_NE(bag.status().message().find("lists wbag_0.db3 twice"), std::string::npos)
+      << bag.status().message();
+}
+
 TEST(BagReaderTest, MalformedMetadataIsBadInputNamingTheLine) {
   test::TempDir tmp;
   fs::create_directory(tmp / "bag");

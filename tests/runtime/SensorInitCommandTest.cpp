@@ -1,5 +1,6 @@
 // tread sensor init: the beam table written is the bag's most common one, a few scans of another table are
 // counted, and a bag whose table varies is refused.
+#include <algorithm>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -52,6 +53,12 @@ TEST(SensorInitCommand, WritesTheBagsBeamTableAndItLoads) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find((dir / "s.yaml").string() + ": the sensor's mount is all zero"), std::string::npos)
       << r.err;
+  // The same warning before a refusal is held back: a run refused as bad input prints its one error line.
+  r = test::runTread("features --bag " + test::shellQuote(dir / "no-bag") + " --sensor " +
+                     test::shellQuote(dir / "s.yaml") + " --out " + test::shellQuote(dir / "h.tbt"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("no-bag"), std::string::npos) << r.err;
   r = test::runTread("features --bag " + test::shellQuote(dir / "bag") + " --robot " +
                      test::shellQuote(test::sourceDir() / "data/robots/tetra_ds.yaml") + " --out " +
                      test::shellQuote(dir / "g.tbt"));
