@@ -35,6 +35,18 @@ std::string shellQuote(const std::filesystem::path& p) {
   return s;
 }
 
+std::string withTopLevelKey(std::string yaml, const std::string& key, const std::string& value) {
+  const std::string line = key + ": " + value + "\n";
+  for (size_t at = 0; at < yaml.size();) {
+    const size_t end = yaml.find('\n', at);
+    const size_t stop = end == std::string::npos ? yaml.size() : end + 1;
+    if (yaml.compare(at, key.size() + 1, key + ":") == 0) return yaml.replace(at, stop - at, line);
+    at = stop;
+  }
+  if (!yaml.empty() && yaml.back() != '\n') yaml += '\n';
+  return yaml + line;
+}
+
 std::filesystem::path shortHallScene(const std::filesystem::path& dir, double seconds) {
   std::ifstream in(sourceDir() / "data/scenes/indoor_hall.yaml");
   std::stringstream ss;
@@ -42,7 +54,7 @@ std::filesystem::path shortHallScene(const std::filesystem::path& dir, double se
   std::string text = ss.str();
   const std::string key = "robot: ../robots/";
   text.replace(text.find(key), key.size(), "robot: " + (sourceDir() / "data/robots").string() + "/");
-  text += "\nduration: " + std::to_string(seconds) + "\n";
+  text = withTopLevelKey(text, "duration", std::to_string(seconds));
   const std::filesystem::path p = dir / "hall.yaml";
   std::ofstream(p) << text;
   return p;

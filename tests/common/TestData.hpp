@@ -34,6 +34,9 @@ inline std::string q(const std::filesystem::path& p) {
 std::string readBytes(const std::filesystem::path& p);
 /// Replaces the file with these bytes.
 void writeBytes(const std::filesystem::path& p, const std::string& bytes);
+/// `yaml` with its top-level `key` set to `value`: the key's line replaced, or appended when absent (a YAML
+/// file with a key twice is refused, so a test cannot override a key by appending it).
+std::string withTopLevelKey(std::string yaml, const std::string& key, const std::string& value);
 /// A copy of data/scenes/indoor_hall.yaml in `dir` (hall.yaml) shortened to `seconds`, its robot path made
 /// absolute so that the copy simulates from anywhere.
 std::filesystem::path shortHallScene(const std::filesystem::path& dir, double seconds);

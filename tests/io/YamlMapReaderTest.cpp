@@ -38,6 +38,23 @@ TEST(YamlMapReader, ARequiredIntegerIsReadAndItsAbsenceNamed) {
   EXPECT_NE(r.status().message().find("missing"), std::string::npos) << r.status().message();
 }
 
+TEST(YamlMapReader, AKeyGivenTwiceIsRefusedAtItsSecondLine) {
+  // yaml-cpp keeps both and answers with the first; the second, the one a user's edit added, would be lost.
+  YamlMapReader r(YAML::Load("name: a\nsize: 2\nname: b\n"), "robot.yaml");
+  (void)r.getString("name", "");
+  (void)r.getInt("size", 0);
+  const Status s = r.finish();
+  EXPECT_EQ(s.code(), StatusCode::BadInput);
+  EXPECT_NE(s.message().find("robot.yaml"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("line 3"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("key 'name' appears twice"), std::string::npos) << s.message();
+  YamlMapReader nested(YAML::Load("mount: {x: 1, x: 2}\n"), "s.yaml");
+  YamlMapReader mount = nested.childReader("mount");
+  (void)mount.getDouble("x", 0.0);
+  EXPECT_NE(mount.finish().message().find("key 'mount.x' appears twice"), std::string::npos)
+      << mount.finish().message();
+}
+
 TEST(YamlMapReader, UnsignedIntegersTakeTheWholeRangeAndRefuseASign) {
   YamlMapReader r(YAML::Load("seed: 18446744073709551615\n"), "m.yaml");
   EXPECT_EQ(r.getUint64("seed", 1), UINT64_MAX);

@@ -40,7 +40,7 @@ fs::path shortScene(const test::TempDir& dir, const std::string& name, double se
   const std::string key = "robot: ../robots/";
   const size_t at = text.find(key);
   text.replace(at, key.size(), "robot: " + (test::sourceDir() / "data/robots").string() + "/");
-  if (seconds > 0.0) text += "\nduration: " + std::to_string(seconds) + "\n";
+  if (seconds > 0.0) text = test::withTopLevelKey(text, "duration", std::to_string(seconds));
   const fs::path p = dir / (name + ".yaml");
   std::ofstream(p) << text;
   return p;

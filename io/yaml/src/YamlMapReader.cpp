@@ -1,6 +1,7 @@
 #include "tread/yaml/YamlMapReader.hpp"
 
 #include <algorithm>
+#include <set>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -360,6 +361,7 @@ YamlMapReader YamlMapReader::childReader(const std::string& key) {
 
 Status YamlMapReader::finish() {
   if (!status_.isOk() || !node_ || !node_.IsMap()) return status_;
+  std::set<std::string> seen;
   for (const auto& kv : node_) {
     if (!kv.first.IsScalar()) {
       failAt(kv.first, "keys of " + (where_.empty() ? std::string("the document") : "'" + where_ + "'") +
@@ -369,6 +371,12 @@ Status YamlMapReader::finish() {
     const std::string& k = kv.first.Scalar();
     if (std::find(known_.begin(), known_.end(), k) == known_.end()) {
       failAt(kv.first, "unknown key '" + path(k) + "'");
+      break;
+    }
+    // yaml-cpp keeps both entries of a repeated key and answers with the first: the second, which a user
+    // editing the file meant, would be ignored unseen.
+    if (!seen.insert(k).second) {
+      failAt(kv.first, "key '" + path(k) + "' appears twice");
       break;
     }
   }
