@@ -19,6 +19,10 @@ Expected<RobotSensor> loadRobotSensorOptions(const RobotSensorOptions& o) {
   if (!robot) return robot.status();
   auto sensor = o.sensor.empty() ? loadRobotSensor(o.robot, *robot) : loadSensorDescription(o.sensor);
   if (!sensor) return sensor.status();
+  // The name and the id are store keys: a file whose name cannot be one is named in the refusal.
+  if (Status s = checkBoundaryKeyPart(robot->name, "robot"); !s) return s.withContext(o.robot + ": name");
+  if (Status s = checkBoundaryKeyPart(sensor->id(), "sensor"); !s)
+    return s.withContext((o.sensor.empty() ? "the sensor --robot " + o.robot + " names" : o.sensor) + ": id");
   RobotSensor rs{robot->name, std::move(*sensor), robotTrainingFile(o.robot, *robot), {}};
   const std::filesystem::path folder = std::filesystem::path(o.robot).parent_path();
   for (const auto& m : robot->sensors)
