@@ -2,6 +2,8 @@
 // terrains in the feature plane (doc/svdd.md).
 #include <iostream>
 
+#include <algorithm>
+
 #include "BoundaryInputs.hpp"
 #include "Command.hpp"
 #include "tread/io/OutputPath.hpp"
@@ -38,6 +40,11 @@ class PlotBoundaryCommand : public Command {
         .output("--out", out_)
         .extension("--out", out_, ".png", "a PNG image");
     if (Status s = paths.check(); !s) return reportStatus(s);
+    // A terrain twice would draw one boundary twice, under two legend entries of the same name.
+    for (size_t i = 0; i < terrains_.size(); ++i)
+      if (std::find(terrains_.begin(), terrains_.begin() + static_cast<std::ptrdiff_t>(i), terrains_[i]) !=
+          terrains_.begin() + static_cast<std::ptrdiff_t>(i))
+        return reportStatus(Status::badInput("--terrain: " + terrains_[i] + " is given twice"));
     auto rs = loadRobotSensorOptions(rs_);
     if (!rs) return reportStatus(rs.status());
     if (Status s = checkRobotNamedFiles(paths, rs_, *rs); !s) return reportStatus(s);

@@ -16,6 +16,7 @@
 #include "tread/io/JsonWriter.hpp"
 #include "tread/io/OutputPath.hpp"
 #include "tread/io/SensorLog.hpp"
+#include "tread/svdd/BoundaryStore.hpp"
 
 namespace tread::app {
 namespace {
@@ -167,6 +168,16 @@ class SensorCommand : public Command {
                 << "); the runtime counts their beams as faults\n";
     }
     const std::string id = id_.empty() ? preset->name : id_;
+    // The id is the store key of every boundary trained for this sensor.
+    if (Status s = checkBoundaryKeyPart(id, "sensor"); !s) return reportStatus(s.withContext("--id"));
+    // The preset gives the noise and rate, the bag the table; a table far from the preset's field of view
+    // suggests another sensor (a 360-degree preset for a 240-degree scanner, or the reverse).
+    const double fov = std::abs(table.angle_increment) * static_cast<double>(table.count);
+    const double preset_fov = std::abs(preset->angle_increment) * static_cast<double>(preset->beam_count);
+    if (preset_fov > 0.0 && std::abs(fov - preset_fov) > 0.25 * preset_fov)
+      std::cerr << "warning: " << bag_ << ": the bag's table spans " << num(fov * 180.0 / M_PI)
+                << " deg, the preset " << preset->name << "'s " << num(preset_fov * 180.0 / M_PI)
+                << " deg: check that --preset names this sensor (its noise and rate are the preset's)\n";
     std::ostringstream y;
     y << "# Written by `tread sensor init` from " << bag_ << " (" << t.scans << " scans on " << topic_
       << "): the beam table the driver publishes.\n"

@@ -124,7 +124,12 @@ Expected<BeamTable> readBeamTable(const std::string& path) {
   try {
     const YAML::Node h = YAML::Load(b.substr(12, len));
     t.header.kind = h["kind"].as<std::string>();
-    t.header.beam_count = h["beam_count"].as<int>();
+    // Read wide, so that a count past an int is named as such rather than as yaml-cpp's "bad conversion".
+    const auto beam_count = h["beam_count"].as<int64_t>();
+    if (beam_count < 0 || beam_count > kMaxRangesPerScan)
+      return Status::badInput(path + ": beam_count " + std::to_string(beam_count) + " outside [0, " +
+                              std::to_string(kMaxRangesPerScan) + "]");
+    t.header.beam_count = static_cast<int>(beam_count);
     for (const auto& c : h["columns"]) {
       const auto type = c["type"].as<std::string>();
       if (type != "u8" && type != "f32") return Status::badInput(path + ": unknown column type " + type);

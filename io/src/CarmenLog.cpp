@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "tread/core/AsciiCase.hpp"
+#include "tread/core/Limits.hpp"
 
 namespace tread {
 
@@ -49,8 +50,11 @@ bool toDouble(std::string_view s, double& v) {
 
 Status parseFlaser(const std::vector<std::string_view>& tok, const std::string& where, CarmenScan& out) {
   double n_d = 0;
-  if (tok.size() < 2 || !toDouble(tok[1], n_d) || n_d < 1 || n_d > 100000 || n_d != std::floor(n_d))
+  if (tok.size() < 2 || !toDouble(tok[1], n_d) || n_d < 1 || n_d != std::floor(n_d))
     return Status::badInput(where + ": FLASER beam count is missing or not a positive integer");
+  if (n_d > static_cast<double>(kMaxRangesPerScan))
+    return Status::badInput(where + ": FLASER beam count " + std::string(tok[1]) + " is above the " +
+                            std::to_string(kMaxRangesPerScan) + " a scan may hold");
   const auto n = static_cast<size_t>(n_d);
   // n ranges + 6 pose values + at least the ipc timestamp.
   if (tok.size() < 2 + n + kPoseFields + 1)
