@@ -142,6 +142,13 @@ TEST(SensorInitCommand, AFewScansOfAnotherTableAreCountedAndTheCommonOneWrittenA
   ASSERT_TRUE(s) << s.status().message();
   EXPECT_EQ(s->beamCount(), 101);
   EXPECT_NEAR(s->angleMin(), -0.5, 1e-7);
+  // The id is a store key; and this 57-degree table is far from the URG-04LX preset's 240 degrees: said.
+  EXPECT_NE(r.err.find("the preset urg04lx's 239.7"), std::string::npos) << r.err;
+  r = test::runTread("sensor init --bag " + test::shellQuote(bag) + " --preset urg04lx --id ../x --out " +
+                     test::shellQuote(dir / "t.yaml"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--id: sensor key '../x' cannot name"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "t.yaml"));
 }
 
 TEST(SensorInitCommand, UnknownPresetAndMissingBagAreBadInput) {

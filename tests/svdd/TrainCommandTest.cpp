@@ -124,6 +124,12 @@ TEST(TrainCommand, TrainsListsShowsPlotsAndRemoves) {
   EXPECT_NE(jpg.err.find("c.jpg: writes a PNG image, so its name must end in .png"), std::string::npos)
       << jpg.err;
   EXPECT_FALSE(fs::exists(f.tmp / "c.jpg"));
+  const test::RunResult twice_terrain = test::runTread(
+      "plot-boundary --store " + test::shellQuote(f.store) + " --robot " + test::shellQuote(f.robot) +
+      " --terrain asphalt asphalt --out " + test::shellQuote((f.tmp / "c.png").string()));
+  EXPECT_EQ(twice_terrain.exit_code, 2);
+  EXPECT_NE(twice_terrain.err.find("--terrain: asphalt is given twice"), std::string::npos)
+      << twice_terrain.err;
   {
     // The sensor file the robot names is an input as much as --robot: never the plot (here a description
     // named like a PNG, which the extension check lets through).
