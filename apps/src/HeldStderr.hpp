@@ -5,6 +5,7 @@
 /// hold ends when the work starts (the first progress update) or when the command ends: then the held text
 /// is written in order and everything after passes straight through.
 
+#include <mutex>
 #include <streambuf>
 #include <string>
 
@@ -28,9 +29,14 @@ class HeldStderr : public std::streambuf {
   int sync() override;
 
  private:
+  void releaseLocked();
+
   std::streambuf* real_;
   std::string held_;
   bool passing_ = false;
+  // A callback of a worker thread (the terrain path) may write while the main thread does: std::cerr's own
+  // buffer is stdio's, which locks; this one must too.
+  mutable std::mutex mutex_;
 };
 
 /// Releases the hold of the running command, if any (Progress calls it when the work starts).
