@@ -13,6 +13,7 @@
 #include "KittiSequence.hpp"
 #include "TerrainTestData.hpp"
 #include "TestData.hpp"
+#include "tread/terrain/TerrainForest.hpp"
 #include "tread/terrain/TraversabilityForest.hpp"
 
 namespace tread {
@@ -128,9 +129,17 @@ TEST(Terrain3dCommand, ABadModelFileIsExitTwoNamingIt) {
   TREAD_REQUIRE_SHARED_DATA("semantickitti-00");
   test::TempDir dir;
   const auto model = dir / "forest.trf";
-  ASSERT_EQ(
-      test::runTread("terrain3d train --semantickitti " + kitti() + " --out " + shellQuote(model)).exit_code,
-      0);
+  // A small forest of two separable classes, saved as `terrain3d train` saves one: the damage is the test,
+  // not the training (which TrainClassifyAndEvalOnSemanticKitti runs on the folder).
+  std::vector<ForestSample> samples;
+  for (int i = 0; i < 40; ++i) {
+    const float u = 0.001f * static_cast<float>(i);
+    samples.push_back({{0.3f + u, 0.2f, 0.05f, 1e-4f, 0.05f + u}, TerrainClass::Street});
+    samples.push_back({{0.6f + u, 0.4f, 0.15f, 4e-3f, 0.3f + u}, TerrainClass::Grass});
+  }
+  auto forest = TerrainForest::train(samples);
+  ASSERT_TRUE(forest) << forest.status().message();
+  ASSERT_TRUE(forest->save(model.string()));
   const std::string bytes = test::readBytes(model);
   const auto bad = dir / "bad.trf";
   std::string v9 = bytes;
