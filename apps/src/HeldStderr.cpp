@@ -1,5 +1,7 @@
 #include "HeldStderr.hpp"
 
+#include <algorithm>
+
 #include "Command.hpp"
 
 namespace tread::app {
@@ -22,14 +24,23 @@ void HeldStderr::releaseLocked() {
   real_->pubsync();
 }
 
-void HeldStderr::finish(int exit_code) {
+void HeldStderr::finish(int exit_code, bool verbose) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  if (!passing_ && exit_code == kExitBadInput) {
-    // The error line is the last one written; a warning before it would make the refusal two lines.
+  if (!passing_ && exit_code == kExitBadInput && !verbose) {
+    // The error line is the last one written; the warnings before it would make the refusal several lines.
+    // They are counted on it, and `tread --verbose` shows them.
     std::string text = held_;
     while (!text.empty() && text.back() == '\n') text.pop_back();
     const size_t start = text.rfind('\n');
-    held_ = text.empty() ? text : (start == std::string::npos ? text : text.substr(start + 1)) + "\n";
+    std::string line = start == std::string::npos ? text : text.substr(start + 1);
+    const auto earlier =
+        start == std::string::npos
+            ? 0
+            : std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(start) + 1, '\n');
+    if (earlier > 0)
+      line += " (after " + std::to_string(earlier) + " warning line" + (earlier == 1 ? "" : "s") +
+              " while loading the inputs: tread --verbose shows them)";
+    held_ = line.empty() ? line : line + "\n";
   }
   releaseLocked();
 }

@@ -18,8 +18,9 @@ class HeldStderr : public std::streambuf {
   /// Writes what is held and passes everything through from now on.
   void release();
   /// Ends the hold for a run that exits with `exit_code`: bad input (2) keeps only the last line held (the
-  /// error, which reportStatus writes last), anything else releases the whole text.
-  void finish(int exit_code);
+  /// error, which reportStatus writes last), with the count of the lines before it; `verbose` or any other
+  /// exit releases the whole text.
+  void finish(int exit_code, bool verbose);
   /// The stream buffer it writes to, for std::cerr once the run is over.
   std::streambuf* realBuffer() const { return real_; }
 
@@ -34,8 +35,8 @@ class HeldStderr : public std::streambuf {
   std::streambuf* real_;
   std::string held_;
   bool passing_ = false;
-  // A callback of a worker thread (the terrain path) may write while the main thread does: std::cerr's own
-  // buffer is stdio's, which locks; this one must too.
+  // std::cerr may be written from any thread (no library writes to it today, but a command's callback may
+  // run on a worker): std::cerr's own buffer is stdio's, which locks, so this one does too.
   mutable std::mutex mutex_;
 };
 

@@ -57,6 +57,10 @@ Status checkRobotFiles(PathCheck& check, const PipelineInputs& in, const LoadedI
                          (std::filesystem::path(in.robot).parent_path() / m.sensor).string());
   if (in.features_config.empty() && !loaded.features_file.empty())
     check.impliedInput("features file (named by --robot " + in.robot + ")", loaded.features_file);
+  for (const auto& m : loaded.robot->sensors)
+    if (!m.training.empty())
+      check.impliedInput("training file (named by --robot " + in.robot + ")",
+                         (std::filesystem::path(in.robot).parent_path() / m.training).string());
   return check.check();
 }
 

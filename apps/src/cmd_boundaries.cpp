@@ -112,7 +112,7 @@ class BoundariesCommand : public Command {
         std::cout << "removed " << key->str() << " from " << store_ << "\n";
       return kExitOk;
     }
-    return runShow(*store, *key, rs->sensor);
+    return runShow(*store, *key);
   }
 
  private:
@@ -157,15 +157,12 @@ class BoundariesCommand : public Command {
     if (json_) std::cout << j.str() << "\n";
     return kExitOk;
   }
-  int runShow(const BoundaryStore& store, const BoundaryKey& key, const SensorModel& sensor) {
+  int runShow(const BoundaryStore& store, const BoundaryKey& key) {
     auto dir = store.currentDir(key);
     if (!dir) return reportStatus(dir.status());
-    // Loaded whole against the sensor given, as classify would load it (beam table included).
-    BoundaryExpectations expect;
-    expect.beam_count = sensor.beamCount();
-    expect.angle_min = sensor.angleMin();
-    expect.angle_increment = sensor.angleIncrement();
-    auto b = Boundary::load(*dir, key, expect);
+    // Loaded whole (model files, keys), but not against the sensor's beam table: a boundary of another
+    // table is what a user runs show to look at.
+    auto b = Boundary::load(*dir, key, BoundaryExpectations{});
     if (!b) return reportStatus(b.status());
     const BoundaryManifest* m = &b->manifest();
     if (json_) {

@@ -40,11 +40,17 @@ namespace tread::app {
 namespace {
 
 /// The predictions' `input`: the bag or folder as an absolute path, so that `tread eval` run from another
-/// folder compares the truth with the input classified, not with whatever the relative path names there.
+/// folder compares the truth with the input classified, not with whatever the relative path names there. A
+/// bag named by its storage file is its folder (where its truth lies).
 std::string inputProvenance(const std::string& path) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  const std::filesystem::path abs = std::filesystem::absolute(path, ec);
-  return ec ? path : withoutTrailingSeparator(abs.lexically_normal()).string();
+  fs::path abs = fs::absolute(path, ec);
+  if (ec) return path;
+  abs = withoutTrailingSeparator(abs.lexically_normal());
+  if (fs::is_regular_file(abs, ec) && fs::exists(abs.parent_path() / "metadata.yaml", ec))
+    abs = abs.parent_path();
+  return abs.string();
 }
 
 /// The predictions file of a run, written scan by scan (a long bag holds no scan in memory), with the counts

@@ -1,8 +1,7 @@
 // tread plot-boundary: the SVDD paper's Fig. 9, training samples and decision boundaries of one or more
 // terrains in the feature plane (doc/svdd.md).
-#include <iostream>
-
 #include <algorithm>
+#include <iostream>
 
 #include "BoundaryInputs.hpp"
 #include "Command.hpp"

@@ -114,6 +114,9 @@ class SensorCommand : public Command {
   int run(CLI::App&) override {
     auto preset = findSensorPreset(preset_);
     if (!preset) return reportStatus(Status::badInput("--preset: " + preset.status().message()));
+    // The id is the store key of every boundary trained for this sensor: checked before the bag is read.
+    const std::string id = id_.empty() ? preset->name : id_;
+    if (Status s = checkBoundaryKeyPart(id, "sensor"); !s) return reportStatus(s.withContext("--id"));
     PathCheck paths;
     // The file written is the one the user then edits (the mount): a rerun must not replace it unasked.
     paths.input("--bag", bag_, InputKind::FileOrBag)
@@ -167,9 +170,6 @@ class SensorCommand : public Command {
                 << first_other->first_scan << ", " << first_other->describe()
                 << "); the runtime counts their beams as faults\n";
     }
-    const std::string id = id_.empty() ? preset->name : id_;
-    // The id is the store key of every boundary trained for this sensor.
-    if (Status s = checkBoundaryKeyPart(id, "sensor"); !s) return reportStatus(s.withContext("--id"));
     // The preset gives the noise and rate, the bag the table; a table far from the preset's field of view
     // suggests another sensor (a 360-degree preset for a 240-degree scanner, or the reverse).
     const double fov = std::abs(table.angle_increment) * static_cast<double>(table.count);

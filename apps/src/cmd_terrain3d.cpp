@@ -517,7 +517,8 @@ class Terrain3dCommand : public Command {
     header.meta["method"] = forest ? "terrain3d-adaptive" : "terrain3d-basic";
     header.meta["layout"] = "points";
     header.meta["points_per_record"] = std::to_string(kPointsPerRecord);
-    header.meta["input"] = dir_;
+    // Absolute, as classify writes it: eval may run from another folder.
+    header.meta["input"] = std::filesystem::absolute(dir_).lexically_normal().string();
     header.meta["model"] = model_;
     header.meta["robot"] = robot_;
     header.meta["config"] = config_;

@@ -5,6 +5,7 @@
 
 #include "BoundaryInputs.hpp"
 #include "Command.hpp"
+#include "HeldStderr.hpp"
 #include "OptionChecks.hpp"
 #include "tread/core/JoinedText.hpp"
 #include "tread/io/JsonWriter.hpp"
@@ -118,6 +119,10 @@ class TrainCommand : public Command {
                 << rs->sensor.id() << "')\n";
     if (!moving_.empty()) cfg->moving_features = moving_;
     if (!single_.empty()) cfg->single_scan_features = single_;
+    // A config file's list was checked as it loaded; the flag's is checked here, before any sample is read.
+    if (!single_.empty())
+      if (Status s = checkSingleScanFeatures(*cfg); !s)
+        return reportStatus(Status::badInput("--single-scan-features: " + s.message()));
     if (subsample_) cfg->subsample = *subsample_;
     // Checked before the samples are read, once the subsample (--subsample or the config) and the config's
     // min_samples are both known; the message says where the subsample came from.
@@ -137,6 +142,8 @@ class TrainCommand : public Command {
     if (!samples) return reportStatus(samples.status());
     if (Status s = checkSamplesMatch(samples->header, *key, rs->sensor, samples_.front()); !s)
       return reportStatus(s);
+    // The inputs are read and agree: the training is the work, and what was said so far is shown now.
+    releaseHeldStderr();
     auto trained = trainBoundary(*samples, samples_, *key, *cfg);
     // The trainer speaks of samples and terrains: say which files they came from.
     if (!trained)

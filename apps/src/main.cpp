@@ -66,6 +66,9 @@ int main(int argc, char** argv) {
   using namespace tread::app;
   CLI::App app{"tread: terrain traversability for mobile robots from a tilted 2D lidar"};
   app.set_version_flag("--version", std::string("tread ") + TREAD_VERSION);
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose,
+               "With a run refused as bad input, print the warnings written before the refusal too");
   app.require_subcommand(1);
   std::vector<std::unique_ptr<Command>> made;
   for (auto& factory : commandFactories()) made.push_back(factory());
@@ -118,7 +121,7 @@ int main(int argc, char** argv) {
     std::cerr << "tread: internal error: " << oneLine(e.what()) << "\n";
     exit_code = kExitInternal;
   }
-  held.finish(exit_code);
+  held.finish(exit_code, verbose);
   setHeldStderr(nullptr);
   std::cerr.rdbuf(held.realBuffer());
   return exit_code;

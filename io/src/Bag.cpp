@@ -23,6 +23,19 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// Whether `file` (links resolved) lies in `folder` or below it.
+bool isInsideFolder(const fs::path& file, const fs::path& folder) {
+  std::error_code ec;
+  const fs::path f = fs::weakly_canonical(fs::absolute(file, ec), ec);
+  const fs::path d = fs::weakly_canonical(fs::absolute(folder, ec), ec);
+  auto fi = f.begin();
+  for (auto di = d.begin(); di != d.end(); ++di, ++fi) {
+    if (di->empty()) continue;  // the empty last element of a path ending in a separator
+    if (fi == f.end() || *fi != *di) return false;
+  }
+  return fi != f.end();
+}
+
 /// rosbag2's FILE compression appends this to each storage file's name when it compresses it.
 constexpr const char* kZstdFileSuffix = ".zstd";
 // The newest rosbag2 metadata.yaml version whose fields tread knows (doc/bags.md).
@@ -161,19 +174,23 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
       if (!declared_messages) return declared_messages.status();
       messages = *declared_messages;
       for (const auto& rel : meta->relative_file_paths) {
-        // rosbag2 writes its storage files into the bag folder; a path out of it (absolute, or through
-        // "..") would have every command read, and its output checks miss, a file of another bag.
+        // rosbag2 writes its storage files into the bag folder; releases before metadata version 4 put the
+        // path given to `-o` in front (relative, absolute, or through ".."), so the file of that name in the
+        // folder is the one meant when the path itself is not in it. A file only outside the folder would
+        // be another bag's, which no output check protects: refused.
         const fs::path rel_path(rel);
-        if (rel_path.is_absolute() ||
-            std::any_of(rel_path.begin(), rel_path.end(), [](const fs::path& c) { return c == ".."; }))
+        const fs::path named = rel_path.is_absolute() ? rel_path : p / rel_path;
+        const fs::path in_folder = p / rel_path.filename();
+        fs::path f;
+        if (fs::exists(fs::symlink_status(named, ec)) && isInsideFolder(named, p))
+          f = named;
+        else if (fs::exists(fs::symlink_status(in_folder, ec)))
+          f = in_folder;
+        else if (fs::exists(fs::symlink_status(named, ec)))
           return Status::badInput(meta_path.string() + ": lists " + rel +
                                   ", which lies outside the bag folder " + path +
                                   " (a bag's storage files are in its folder)");
-        fs::path f = p / rel;
-        // rosbag2 of some releases records paths with the bag folder name in front.
-        if (!fs::exists(f, ec) && fs::exists(p / fs::path(rel).filename(), ec))
-          f = p / fs::path(rel).filename();
-        if (!fs::exists(fs::symlink_status(f, ec)))
+        else
           return Status::badInput(meta_path.string() + ": lists " + rel + " which does not exist in " + path);
         // The same file twice would replay every message twice (each scan stamp repeated).
         if (std::any_of(files.begin(), files.end(),

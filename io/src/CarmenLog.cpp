@@ -126,21 +126,28 @@ Expected<CarmenLog> loadCarmenLog(const std::string& path) {
   std::string pending;
   std::vector<char> buf(1 << 16);
   int64_t line_no = 0;
+  std::string first_binary;  ///< where the first line with a control byte is, "" for none
   Status status;
   auto handle = [&](std::string_view line) -> Status {
     ++line_no;
-    // A CARMEN log is text: a control byte (random data, a binary file named .log) is no record of it.
+    // A CARMEN log is text. A control byte in a FLASER record means the record is damaged; elsewhere (a
+    // comment, NUL padding, a DOS end-of-file mark) the line is skipped like any other record, but a file
+    // with such lines and no FLASER record at all is no CARMEN log (random data, a binary file).
     const auto binary = std::find_if(line.begin(), line.end(), [](char ch) {
       const auto c = static_cast<unsigned char>(ch);
       return (c < 0x20 && c != '\t' && c != '\r' && c != '\f' && c != '\v') || c == 0x7f;
     });
+    const auto tok = split(line);
     if (binary != line.end()) {
       char hex[8];
       std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned char>(*binary));
-      return Status::badInput(path + ":" + std::to_string(line_no) + ": holds the byte " + hex +
-                              ", which no CARMEN text log holds (not a CARMEN log, or corrupt)");
+      const std::string where = path + ":" + std::to_string(line_no) + ": holds the byte " + hex;
+      if (!tok.empty() && tok[0] == "FLASER")
+        return Status::badInput(where + " in its FLASER record, which is text (the record is corrupt)");
+      if (first_binary.empty()) first_binary = where;
+      log.other_records++;
+      return Status::ok();
     }
-    const auto tok = split(line);
     if (tok.empty()) return Status::ok();
     if (tok[0] != "FLASER") {
       log.other_records++;
@@ -189,6 +196,8 @@ Expected<CarmenLog> loadCarmenLog(const std::string& path) {
   const std::string ext = asciiLowerCase(std::filesystem::path(path).extension().string());
   if (!log.gzip && ext == ".gz") return Status::badInput(path + ": named .gz but holds no gzip data");
   if (line_no == 0) return Status::badInput(path + ": is empty (no CARMEN records)");
+  if (log.scans.empty() && !first_binary.empty())
+    return Status::badInput(first_binary + ", and the file holds no FLASER record: not a CARMEN text log");
 
   float largest = 0.0f;
   for (const auto& s : log.scans)

@@ -143,16 +143,16 @@ Status PathCheck::check() const {
     files.push_back({id, in.path, in.option, in.path, bag_or_file && S_ISDIR(mode)});
     std::string folder = S_ISDIR(mode) ? in.path : std::string();
     // A bag named by one of its storage files (`--bag B/B_0.db3`) is still the bag folder B: metadata.yaml
-    // and the truth beside the file are as much the input as the file.
+    // and the truth beside the file are as much the input as the file. Messages name the input as given.
     std::error_code ec;
     if (bag_or_file && !S_ISDIR(mode)) {
-      fs::path parent = fs::path(in.path).parent_path();
-      if (parent.empty()) parent = ".";
+      // The folder of the file itself, links resolved: `--bag link.db3` is the bag its target lies in.
+      const fs::path parent = fs::weakly_canonical(fs::absolute(in.path, ec), ec).parent_path();
       FileId pid;
       mode_t pmode = 0;
-      if (fs::exists(fs::symlink_status(parent / "metadata.yaml", ec)) &&
+      if (!parent.empty() && fs::exists(fs::symlink_status(parent / "metadata.yaml", ec)) &&
           identify(parent.string(), pid, &pmode)) {
-        files.push_back({pid, parent.string(), in.option, parent.string(), true});
+        files.push_back({pid, parent.string(), in.option, in.path, true});
         folder = parent.string();
       }
     }
@@ -160,7 +160,7 @@ Status PathCheck::check() const {
     for (auto it = fs::recursive_directory_iterator(folder, ec);
          !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
       FileId fid;
-      if (identify(it->path().string(), fid)) files.push_back({fid, it->path().string(), in.option, folder});
+      if (identify(it->path().string(), fid)) files.push_back({fid, it->path().string(), in.option, in.path});
     }
   }
 

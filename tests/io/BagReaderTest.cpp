@@ -367,6 +367,18 @@ TEST(BagReaderTest, MetadataListingAFileOutsideTheBagFolderIsBadInput) {
               std::string::npos)
         << bag.status().message();
   }
+  // rosbag2 before metadata version 4 put the path given to -o in front: when the folder holds a file of that
+  // name, that file is the one meant (a moved bag, or one recorded with an absolute or ".." output path).
+  for (const char* f : {"wbag_0.db3", "wbag_1.db3", "wbag_2.db3", "wbag_3.db3", "wbag_4.db3"})
+    fs::copy_file(shared / f, tmp / "bag" / f);
+  for (const std::string& legacy : {std::string("/recorded/elsewhere/wbag_0.db3"),
+                                    std::string("../bag/wbag_0.db3"), std::string("../other/wbag_0.db3")}) {
+    std::string m = meta;
+    m.replace(m.find("wbag_0.db3"), 10, legacy);
+    test::writeBytes(tmp / "bag" / "metadata.yaml", m);
+    auto bag = BagReader::open((tmp / "bag").string());
+    EXPECT_TRUE(bag) << legacy << ": " << bag.status().message();
+  }
 }
 
 TEST(BagReaderTest, MetadataListingAFileTwiceIsBadInput) {

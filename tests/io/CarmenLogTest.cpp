@@ -153,15 +153,27 @@ TEST(CarmenLogTest, AFileThatIsNoCarmenTextLogIsBadInput) {
     EXPECT_EQ(log.status().code(), StatusCode::BadInput);
     EXPECT_NE(log.status().message().find(path + why), std::string::npos) << log.status().message();
   };
-  // Binary bytes (random data, plain or inside gzip) are no text log: named with the line they are on.
+  // Binary bytes and no FLASER record (random data, plain or inside gzip) are no text log: named with the
+  // first line they are on.
   std::string bytes = "ODOM 0 0 0 0 0 0 1 h 1\n";
   bytes += std::string("\x01\x9c\x00\xff", 4) + "\n";
   const std::string plain = (tmp / "binary.log").string();
   std::ofstream(plain, std::ios::binary) << bytes;
-  refused(plain, ":2: holds the byte 0x01");
+  refused(plain, ":2: holds the byte 0x01, and the file holds no FLASER record");
   const std::string zipped = (tmp / "binary.log.gz").string();
   writeGz(zipped, bytes);
-  refused(zipped, ":2: holds the byte 0x01");
+  refused(zipped, ":2: holds the byte 0x01, and the file holds no FLASER record");
+  // A control byte inside a FLASER record: that record is corrupt.
+  const std::string flaser = (tmp / "flaser.log").string();
+  std::ofstream(flaser, std::ios::binary) << "FLASER 3 1.0 2\x01.0 3.0 0 0 0 0 0 0 1 h 1\n";
+  refused(flaser, ":1: holds the byte 0x01 in its FLASER record");
+  // Outside the records (NUL padding, a DOS end-of-file mark) a log with scans still reads.
+  const std::string padded = (tmp / "padded.log").string();
+  std::ofstream(padded, std::ios::binary) << "FLASER 3 1.0 2.0 3.0 0 0 0 0 0 0 1 h 1\n"
+                                          << std::string("\0\0\0\x1a", 4);
+  auto read_padded = loadCarmenLog(padded);
+  ASSERT_TRUE(read_padded) << read_padded.status().message();
+  EXPECT_EQ(read_padded->scans.size(), 1u);
   // A gzip name on plain text, and an empty file, plain or gzip.
   const std::string misnamed = (tmp / "text.log.gz").string();
   std::ofstream(misnamed) << "ODOM 0 0 0 0 0 0 1 h 1\n";

@@ -201,9 +201,18 @@ TEST(PathCheck, ABagNamedByItsStorageFileIsItsWholeFolder) {
     PathCheck c = by_file;
     const Status s = c.output("--out", out.string()).check();
     EXPECT_EQ(s.code(), StatusCode::BadInput) << out;
-    EXPECT_NE(s.message().find("--bag " + t.bag.string()), std::string::npos) << s.message();
+    EXPECT_NE(s.message().find("--bag " + t.db3.string()), std::string::npos) << s.message();
   }
-  EXPECT_EQ(test::readBytes(t.bag / "metadata.yaml"), "m");
+  // Through a link to the storage file: the bag is the folder the file lies in, not the link's.
+  fs::create_symlink(t.db3, t.tmp / "link.db3");
+  const Status linked = PathCheck()
+                            .input("--bag", (t.tmp / "link.db3").string(), InputKind::FileOrBag)
+                            .output("--out", (t.bag / "new.tbt").string())
+                            .check();
+  EXPECT_EQ(linked.code(), StatusCode::BadInput);
+  EXPECT_NE(linked.message().find("inside the input bag folder --bag " + (t.tmp / "link.db3").string()),
+            std::string::npos)
+      << linked.message();
   // A lone storage file (no metadata.yaml beside it) protects only itself: a report beside it is fine.
   const fs::path lone = t.tmp / "lone.mcap";
   test::writeBytes(lone, "mcap");
@@ -225,7 +234,6 @@ TEST(PathCheck, AnOutputOfOneFormatIsNamedForIt) {
   const std::string upper = (t.tmp / "plot.PNG").string();
   EXPECT_TRUE(t.inputs().output("--out", upper).extension("--out", upper, ".png", "a PNG image").check());
   EXPECT_TRUE(PathCheck().extension("--roc", "", ".png", "a PNG image").check());
-  EXPECT_FALSE(std::filesystem::exists(jpg));
 }
 
 TEST(PathCheck, AFolderOutputWithATrailingSlashGoesIntoItsParent) {

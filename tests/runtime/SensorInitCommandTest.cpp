@@ -148,6 +148,7 @@ TEST(SensorInitCommand, AFewScansOfAnotherTableAreCountedAndTheCommonOneWrittenA
                      test::shellQuote(dir / "t.yaml"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--id: sensor key '../x' cannot name"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "t.yaml"));
 }
 

@@ -215,7 +215,8 @@ TEST(TrainCommand, BadInputExitsTwoAndWritesNoBoundary) {
   // The single_scan model is for the beams without d: d in its features is refused, by flag or by file.
   const test::RunResult d_flag = test::runTread(f.trainArgs() + " --single-scan-features d,step");
   EXPECT_EQ(d_flag.exit_code, 2);
-  EXPECT_NE(d_flag.err.find("single_scan features list d"), std::string::npos) << d_flag.err;
+  EXPECT_NE(d_flag.err.find("tread: --single-scan-features: single_scan features list d"), std::string::npos)
+      << d_flag.err;
   test::writeBytes(f.tmp / "with_d.yaml", "single_scan_features: [d, step]\n");
   const test::RunResult d_file =
       test::runTread(f.trainArgs() + " --config " + test::shellQuote((f.tmp / "with_d.yaml").string()));

@@ -1,11 +1,11 @@
 #include "tread/yaml/YamlMapReader.hpp"
 
 #include <algorithm>
-#include <set>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <numbers>
+#include <set>
 #include <sstream>
 
 #include "tread/core/InputFile.hpp"
