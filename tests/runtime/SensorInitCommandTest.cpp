@@ -15,6 +15,34 @@
 namespace tread {
 namespace {
 
+/// A bag of `count` LaserScans on /scan, 10 Hz from t = 1 s, each made by `scan(k)` (which sets the table
+/// and ranges; the stamp and range limits are set here), and with `garbage_odom` an /odom topic whose one
+/// message does not decode.
+template <typename MakeScan>
+void writeScanBag(const std::filesystem::path& bag, int count, MakeScan scan, bool garbage_odom = false) {
+  auto w = BagWriter::create(bag.string(), BagStorage::Sqlite3, "none");
+  ASSERT_TRUE(w) << w.status().message();
+  BagTopic topic;
+  topic.name = "/scan";
+  topic.type = ros_types::kLaserScan;
+  ASSERT_TRUE((*w)->addTopic(topic));
+  if (garbage_odom) {
+    BagTopic odom;
+    odom.name = "/odom";
+    odom.type = ros_types::kOdometry;
+    ASSERT_TRUE((*w)->addTopic(odom));
+    ASSERT_TRUE((*w)->write({"/odom", 1'000'000'000, {1, 2, 3}}));
+  }
+  for (int k = 0; k < count; ++k) {
+    LaserScan s = scan(k);
+    s.stamp_ns = 1'000'000'000 + k * 100'000'000LL;
+    s.range_min = 0.05f;
+    s.range_max = 10.0f;
+    ASSERT_TRUE((*w)->write({"/scan", s.stamp_ns, encodeLaserScan(s)}));
+  }
+  ASSERT_TRUE((*w)->close());
+}
+
 TEST(SensorInitCommand, WritesTheBagsBeamTableAndItLoads) {
   test::TempDir dir;
   const auto scene = test::sourceDir() / "data/scenes/flat_urg04lx.yaml";
@@ -69,27 +97,16 @@ TEST(SensorInitCommand, WritesTheBagsBeamTableAndItLoads) {
 TEST(SensorInitCommand, ScansWithoutBeamsAreSkippedAndCounted) {
   test::TempDir dir;
   const std::filesystem::path bag = dir / "bag";
-  {
-    auto w = BagWriter::create(bag.string(), BagStorage::Sqlite3, "none");
-    ASSERT_TRUE(w) << w.status().message();
-    BagTopic topic;
-    topic.name = "/scan";
-    topic.type = ros_types::kLaserScan;
-    ASSERT_TRUE((*w)->addTopic(topic));
-    // Ten 101-beam scans; the first and every third have no beams (and a driver's junk increment).
-    for (int k = 0; k < 10; ++k) {
-      LaserScan s;
-      s.stamp_ns = 1'000'000'000 + k * 100'000'000LL;
-      const bool empty = k % 3 == 0;
-      s.angle_min = -0.5f;
-      s.angle_increment = empty ? std::numeric_limits<float>::infinity() : 0.01f;
-      s.range_min = 0.05f;
-      s.range_max = 10.0f;
-      if (!empty) s.ranges.assign(101, 2.0f);
-      ASSERT_TRUE((*w)->write({"/scan", s.stamp_ns, encodeLaserScan(s)}));
-    }
-    ASSERT_TRUE((*w)->close());
-  }
+  // Ten 101-beam scans; the first and every third have no beams (and a driver's junk increment).
+  writeScanBag(bag, 10, [](int k) {
+    LaserScan s;
+    const bool empty = k % 3 == 0;
+    s.angle_min = -0.5f;
+    s.angle_increment = empty ? std::numeric_limits<float>::infinity() : 0.01f;
+    if (!empty) s.ranges.assign(101, 2.0f);
+    return s;
+  });
+  if (HasFatalFailure()) return;
   auto r = test::runTread("sensor init --bag " + test::shellQuote(bag) + " --preset urg04lx --out " +
                           test::shellQuote(dir / "s.yaml") + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -104,32 +121,19 @@ TEST(SensorInitCommand, ScansWithoutBeamsAreSkippedAndCounted) {
 TEST(SensorInitCommand, AFewScansOfAnotherTableAreCountedAndTheCommonOneWrittenAndOdometryIsNotRead) {
   test::TempDir dir;
   const std::filesystem::path bag = dir / "bag";
-  {
-    auto w = BagWriter::create(bag.string(), BagStorage::Sqlite3, "none");
-    ASSERT_TRUE(w) << w.status().message();
-    BagTopic topic;
-    topic.name = "/scan";
-    topic.type = ros_types::kLaserScan;
-    ASSERT_TRUE((*w)->addTopic(topic));
-    // An odometry topic whose one message does not decode: sensor init reads the scans alone.
-    BagTopic odom;
-    odom.name = "/odom";
-    odom.type = ros_types::kOdometry;
-    ASSERT_TRUE((*w)->addTopic(odom));
-    ASSERT_TRUE((*w)->write({"/odom", 1'000'000'000, {1, 2, 3}}));
-    // Twenty 101-beam scans; the driver's first turn is short (99 beams) and scan 12 starts elsewhere.
-    for (int k = 0; k < 20; ++k) {
-      LaserScan s;
-      s.stamp_ns = 1'000'000'000 + k * 100'000'000LL;
-      s.angle_min = k == 12 ? -0.4f : -0.5f;
-      s.angle_increment = 0.01f;
-      s.range_min = 0.05f;
-      s.range_max = 10.0f;
-      s.ranges.assign(k == 0 ? 99 : 101, 2.0f);
-      ASSERT_TRUE((*w)->write({"/scan", s.stamp_ns, encodeLaserScan(s)}));
-    }
-    ASSERT_TRUE((*w)->close());
-  }
+  // Twenty 101-beam scans; the driver's first turn is short (99 beams) and scan 12 starts elsewhere. The
+  // odometry topic's one message does not decode: sensor init reads the scans alone.
+  writeScanBag(
+      bag, 20,
+      [](int k) {
+        LaserScan s;
+        s.angle_min = k == 12 ? -0.4f : -0.5f;
+        s.angle_increment = 0.01f;
+        s.ranges.assign(k == 0 ? 99 : 101, 2.0f);
+        return s;
+      },
+      true);
+  if (HasFatalFailure()) return;
   auto r = test::runTread("sensor init --bag " + test::shellQuote(bag) + " --preset urg04lx --out " +
                           test::shellQuote(dir / "s.yaml") + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
