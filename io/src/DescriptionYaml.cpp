@@ -1,4 +1,5 @@
 #include "tread/io/DescriptionYaml.hpp"
+#include "tread/core/Polygon.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -30,59 +31,6 @@ constexpr double kMaxReactionTime = 10.0;     // [s]
 Status firstError(const YamlMapReader& parent, Status child) {
   if (!parent.status().isOk()) return parent.status();
   return child;
-}
-
-double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
-
-// Sign of the turn o -> a -> b: 1 left, -1 right, 0 collinear.
-int orientation(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const double c = cross(a - o, b - o);
-  return (c > 0.0) - (c < 0.0);
-}
-
-bool onSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) &&
-         std::min(a.y(), b.y()) <= p.y() && p.y() <= std::max(a.y(), b.y());
-}
-
-// Closed segments ab and cd share a point (touching counts: a footprint that touches itself is not simple).
-bool segmentsMeet(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
-                  const Eigen::Vector2d& d) {
-  const int o1 = orientation(a, b, c), o2 = orientation(a, b, d), o3 = orientation(c, d, a),
-            o4 = orientation(c, d, b);
-  if (o1 != o2 && o3 != o4) return true;
-  return (o1 == 0 && onSegment(c, a, b)) || (o2 == 0 && onSegment(d, a, b)) ||
-         (o3 == 0 && onSegment(a, c, d)) || (o4 == 0 && onSegment(b, c, d));
-}
-
-// Why a polygon is not simple, or "" if it is. The footprint test (even-odd rule) and the ground truth's
-// wheel disc assume a simple polygon; a crossing one has an inside that depends on the rule.
-std::string polygonProblem(const std::vector<Eigen::Vector2d>& p) {
-  const size_t n = p.size();
-  for (size_t i = 0; i < n; ++i)
-    if (p[i] == p[(i + 1) % n])
-      return "repeats point " + std::to_string(i) + " as point " + std::to_string((i + 1) % n) +
-             " (list each corner once; the polygon closes itself)";
-  for (size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d& a = p[i];
-    const Eigen::Vector2d& b = p[(i + 1) % n];
-    const Eigen::Vector2d& c = p[(i + 2) % n];
-    // Adjacent edges only share their common corner, unless the outline turns back along itself.
-    if (orientation(a, b, c) == 0 && (c - b).dot(b - a) < 0.0)
-      return "folds back on itself at point " + std::to_string((i + 1) % n);
-    for (size_t j = i + 2; j < n; ++j) {
-      if ((j + 1) % n == i) continue;  // edge j ends where edge i starts: adjacent
-      if (segmentsMeet(a, b, p[j], p[(j + 1) % n]))
-        return "crosses itself (edge " + std::to_string(i) + "-" + std::to_string((i + 1) % n) +
-               " meets edge " + std::to_string(j) + "-" + std::to_string((j + 1) % n) + ")";
-    }
-  }
-  double area2 = 0.0;
-  for (size_t i = 0; i < n; ++i) area2 += cross(p[i], p[(i + 1) % n]);
-  if (area2 == 0.0) return "has zero area";
-  return "";
 }
 
 // `self_mask: {angles: [[first, last], ...], box: {min: [x, y, z], max: [x, y, z]}}`.
@@ -186,7 +134,7 @@ Expected<RobotModel> parseRobotDescription(const YAML::Node& node, const std::st
     if (m.footprint.size() < 3)
       r.fail("footprint",
              "must list at least three [x, y] points (has " + std::to_string(m.footprint.size()) + ")");
-    else if (const std::string why = polygonProblem(m.footprint); !why.empty())
+    else if (const std::string why = simplePolygonProblem(m.footprint); !why.empty())
       r.fail("footprint", why);
   }
   // Optional: {street|grass|dirt|other: {max_step_height, max_incline}} (doc/descriptions.md).

@@ -43,6 +43,7 @@ struct InputFileId {
   std::string option;       ///< the input's option
   std::string input;        ///< the input's path
   bool bag_folder = false;  ///< the input is a bag folder (InputKind::FileOrBag naming a folder)
+  bool folder = false;      ///< the input is a folder (a bag, a dataset, a truth folder, a store)
 };
 
 /// Makes an empty file in `folder` and removes it. An unnamed one (O_TMPFILE) first, which a run killed at
@@ -140,7 +141,7 @@ Status PathCheck::check() const {
     mode_t mode = 0;
     if (!identify(in.path, id, &mode)) continue;
     const bool bag_or_file = static_cast<InputKind>(in.kind) == InputKind::FileOrBag;
-    files.push_back({id, in.path, in.option, in.path, bag_or_file && S_ISDIR(mode)});
+    files.push_back({id, in.path, in.option, in.path, bag_or_file && S_ISDIR(mode), S_ISDIR(mode)});
     std::string folder = S_ISDIR(mode) ? in.path : std::string();
     // A bag named by one of its storage files (`--bag B/B_0.db3`) is still the bag folder B: metadata.yaml
     // and the truth beside the file are as much the input as the file. Messages name the input as given.
@@ -152,7 +153,7 @@ Status PathCheck::check() const {
       mode_t pmode = 0;
       if (!parent.empty() && fs::exists(fs::symlink_status(parent / "metadata.yaml", ec)) &&
           identify(parent.string(), pid, &pmode)) {
-        files.push_back({pid, parent.string(), in.option, in.path, true});
+        files.push_back({pid, parent.string(), in.option, in.path, true, true});
         folder = parent.string();
       }
     }
@@ -198,18 +199,19 @@ Status PathCheck::check() const {
                                 (out.if_exists.empty() ? std::string("give a new path") : out.if_exists) +
                                 ")");
     }
-    // 3. Not inside an input folder: a bag written into the input bag, a file among its storage files.
+    // 3. Not inside an input folder: a bag written into the input bag, a file among its storage files, a
+    // "frame" among a dataset's frames, a file in a truth folder or a boundary store. A reader of the folder
+    // takes every file below it for its own.
     std::error_code ec;
     const fs::path absolute = fs::absolute(out.path, ec).lexically_normal();
     for (fs::path up = absolute.parent_path(); !up.empty(); up = up.parent_path()) {
       FileId uid;
       if (identify(up.string(), uid))
         for (const InputFileId& f : files)
-          // Only bag folders are protected this way: a file in a bag folder becomes part of the bag (and a
-          // bag in it a nested bag), a report beside a dataset's frames is harmless.
-          if (f.bag_folder && f.id == uid)
-            return Status::badInput(name + ": is inside the input bag folder " + f.option + " " + f.input +
-                                    " (write it elsewhere)");
+          if (f.folder && f.id == uid)
+            return Status::badInput(name + ": is inside the input " +
+                                    (f.bag_folder ? std::string("bag folder ") : std::string("folder ")) +
+                                    f.option + " " + f.input + " (write it elsewhere)");
       // A new bag inside any bag folder (one with a metadata.yaml) nests one bag in another, input or not
       // (`simulate --out B/sub`).
       std::error_code mec;

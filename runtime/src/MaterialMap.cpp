@@ -2,6 +2,7 @@
 
 #include "tread/core/Polygon.hpp"
 #include "tread/runtime/FixedMaterialSource.hpp"
+#include "tread/svdd/BoundaryStore.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
 
 namespace tread {
@@ -22,6 +23,11 @@ Status readRegion(const YAML::Node& node, const std::string& path, size_t i, Mat
     poly.emplace_back(t[0], t[1]);
   if (r.status().isOk() && poly.size() < 3)
     r.fail("polygon", "must list at least three [x, y] points (has " + std::to_string(poly.size()) + ")");
+  else if (const std::string why = r.status().isOk() ? simplePolygonProblem(poly) : ""; !why.empty())
+    r.fail("polygon", why + ": a material region must be a simple polygon");
+  // The name is the boundary store's terrain key: one that cannot be a key would never find its boundary.
+  if (r.status().isOk())
+    if (Status s = checkBoundaryKeyPart(name, "material"); !s) r.fail("name", s.message());
   if (Status s = r.finish(); !s) return s;
   map.add(name, std::move(poly));
   if (map.names().size() > kMaxMaterials) {

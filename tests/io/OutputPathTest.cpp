@@ -50,7 +50,7 @@ TEST(PathCheck, RefusesAnInputByLinkHardLinkOrAnotherSpelling) {
   EXPECT_EQ(test::readBytes(t.sensor), "s");
 }
 
-TEST(PathCheck, RefusesAnOutputInsideAnInputBagButNotBesideADataset) {
+TEST(PathCheck, RefusesAnOutputInsideAnInputBagOrFolder) {
   Tree t;
   for (const auto kind : {OutputKind::File, OutputKind::NewFolder}) {
     const Status s = t.inputs().output("OUT", (t.bag / "out").string(), kind).check();
@@ -60,9 +60,20 @@ TEST(PathCheck, RefusesAnOutputInsideAnInputBagButNotBesideADataset) {
   }
   const Status same = t.inputs().output("OUT", t.bag.string(), OutputKind::NewFolder).check();
   EXPECT_EQ(same.code(), StatusCode::BadInput);
-  PathCheck dataset;
-  dataset.input("--casia", t.bag.string(), InputKind::Folder).output("--out", (t.bag / "p.tbt").string());
-  EXPECT_TRUE(dataset.check().isOk());
+  // Inside a dataset, truth or store folder, at any depth: its reader would take the file for one of its own
+  // (a "frame" among the frames). Beside it is fine.
+  fs::create_directory(t.bag / "frames");
+  for (const fs::path& out : {t.bag / "p.tbt", t.bag / "frames" / "new.bin"}) {
+    PathCheck dataset;
+    const Status s =
+        dataset.input("--casia", t.bag.string(), InputKind::Folder).output("--out", out.string()).check();
+    EXPECT_EQ(s.code(), StatusCode::BadInput) << out;
+    EXPECT_NE(s.message().find("inside the input folder --casia " + t.bag.string()), std::string::npos)
+        << s.message();
+  }
+  PathCheck beside;
+  beside.input("--casia", t.bag.string(), InputKind::Folder).output("--out", (t.tmp / "p.tbt").string());
+  EXPECT_TRUE(beside.check().isOk());
 }
 
 TEST(PathCheck, RefusesANewBagInsideAnyBagFolder) {

@@ -58,6 +58,12 @@ TEST(MaterialMap, BadFilesNameFileLineAndKey) {
   bad("materials:\n  - {name: pvc, polygon: [[0, 0], [1, 0], [0, 1]]}\nextra: 1\n", "extra");
   bad("materials:\n  - {name: pvc, polygon: [[0, 0], [1, 0], [0, 1]]}\n  - {name: x, polygon: 3}\n",
       "line 3");
+  // A region must be a simple polygon (the even-odd test of a crossing one depends on the rule), and its
+  // name a store key.
+  bad("materials:\n  - {name: pvc, polygon: [[0, 0], [10, 10], [10, 0], [0, 10]]}\n", "crosses itself");
+  bad("materials:\n  - {name: pvc, polygon: [[0, 0], [1, 0], [2, 0]]}\n", "folds back on itself");
+  bad("materials:\n  - {name: pvc, polygon: [[0, 0], [0, 0], [1, 1]]}\n", "repeats point 0");
+  bad("materials:\n  - {name: ../x, polygon: [[0, 0], [1, 0], [0, 1]]}\n", "material key '../x'");
 }
 
 TEST(MaterialMap, MissingFileIsNotFound) {
