@@ -466,7 +466,8 @@ class ClassifyCommand : public Command {
     std::unique_ptr<SvddBeamClassifier> svdd = std::move(run->classifier);
     const std::vector<std::string> names = material_source_->names();
     svdd->setNoticeCallback([this, names](int material) {
-      const std::string what = material < 0 ? "no material" : names[static_cast<size_t>(material)];
+      const std::string what =
+          material < 0 ? "points outside every material region" : names[static_cast<size_t>(material)];
       borrowed_terrains_ += (borrowed_terrains_.empty() ? "" : ", ") + what;
     });
     svdd_ = svdd.get();

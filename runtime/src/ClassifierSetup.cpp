@@ -84,7 +84,8 @@ Expected<SvddRunClassifier> makeSvddRunClassifier(const std::string& store,
   expect.warn = [warn](const std::string& w) {
     if (warn) warn(w);
   };
-  auto run = loadRunBoundaries(*opened, robot_name, sensor.id(), source->names(), expect);
+  auto run = loadRunBoundaries(*opened, robot_name, sensor.id(), source->names(), expect,
+                               source->pointsWithoutMaterialAreUnknownTerrain());
   if (!run) return run.status();
   SvddRunClassifier made;
   made.source = source;

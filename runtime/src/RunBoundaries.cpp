@@ -10,7 +10,8 @@ namespace tread {
 Expected<RunBoundaries> loadRunBoundaries(const BoundaryStore& store, const std::string& robot,
                                           const std::string& sensor,
                                           const std::vector<std::string>& materials,
-                                          const BoundaryExpectations& expect) {
+                                          const BoundaryExpectations& expect,
+                                          bool no_material_needs_fallback) {
   RunBoundaries run;
   std::vector<BoundaryKey> stored;
   for (const BoundaryKey& k : store.list())
@@ -35,7 +36,7 @@ Expected<RunBoundaries> loadRunBoundaries(const BoundaryStore& store, const std:
     if (!b) return b.status();
     run.set.by_material.emplace_back(std::move(*b));
   }
-  if (run.missing.empty()) return run;
+  if (run.missing.empty() && !no_material_needs_fallback) return run;
   // The fallback: the tightest of every stored boundary of this robot and sensor.
   std::vector<Boundary> candidates;
   std::vector<BoundaryManifest> manifests;
@@ -49,8 +50,10 @@ Expected<RunBoundaries> loadRunBoundaries(const BoundaryStore& store, const std:
   }
   const auto best = tightestBoundary(manifests);
   if (!best)
-    return Status::badInput(store.root() + ": terrain " + run.missing.front() +
-                            " has no boundary for robot '" + robot +
+    return Status::badInput(store.root() + ": " +
+                            (run.missing.empty() ? std::string("points outside every material region")
+                                                 : "terrain " + run.missing.front()) +
+                            " have no boundary for robot '" + robot +
                             "', and the stored ones use different features, so none is the tightest");
   run.fallback_terrain = candidates[*best].manifest().key.terrain;
   run.set.fallback = std::move(candidates[*best]);

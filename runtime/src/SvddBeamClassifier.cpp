@@ -59,9 +59,9 @@ const Boundary* SvddBeamClassifier::boundaryFor(int material, bool& borrowed) {
     ++borrowed_[static_cast<size_t>(material)];
   } else {
     material = -1;
-    ++no_material_;
   }
-  if (!boundaries_.fallback) return nullptr;
+  if (!boundaries_.fallback) return nullptr;  // not yet known (a terrain-class map's unobserved cell)
+  if (material < 0) ++no_material_;
   borrowed = true;
   noteBorrowed(material);
   return &*boundaries_.fallback;

@@ -125,6 +125,20 @@ TEST(SvddClassifyCommand, CollectTrainClassifyLabelsEveryValidBeam) {
           << "scan " << scan.stamp_ns << " beam " << b;
     }
   EXPECT_GT(decided, 10000);
+  // A material map without default: its points outside every polygon are unknown terrain, scored with the
+  // tightest boundary (here the store's only one, though every named material has its own) and said once.
+  test::writeBytes(
+      dir / "half.yaml",
+      "materials:\n  - {name: pvc, polygon: [[-100, -100], [1, -100], [1, 100], [-100, 100]]}\n");
+  auto half = test::runTread("classify --method svdd --bag " + q(dir / "test") + " --robot " + robot +
+                             " --store " + q(dir / "store") + " --material-map " + q(dir / "half.yaml") +
+                             " --out " + q(dir / "h.tbt") + " --json");
+  ASSERT_EQ(half.exit_code, 0) << half.err;
+  EXPECT_NE(half.err.find("(points outside every material region): they were scored with the tightest stored "
+                          "boundary ('pvc')"),
+            std::string::npos)
+      << half.err;
+  EXPECT_EQ(half.out.find("\"borrowed_boundary_beams\":0"), std::string::npos) << half.out;
   // A robot the store holds nothing for is refused.
   const fs::path other_robot = dir / "other.yaml";
   {
@@ -149,9 +163,9 @@ TEST(SvddClassifyCommand, CollectTrainClassifyLabelsEveryValidBeam) {
   ASSERT_EQ(mapped.exit_code, 0) << mapped.err;
   for (const char* f : {"classified/metadata.yaml", "map.pgm", "map.yaml", "overview.png"})
     EXPECT_TRUE(fs::exists(dir / "map" / f)) << f;
-  const auto stray =
-      test::strayEntries(dir.path(), {"hall.yaml", "train", "test", "s.smp", "store", "p.tbt", "moving.tbt",
-                                      "single_scan.tbt", "g.tbt", "other.yaml", "m.tbt", "map"});
+  const auto stray = test::strayEntries(
+      dir.path(), {"hall.yaml", "train", "test", "s.smp", "store", "p.tbt", "moving.tbt", "single_scan.tbt",
+                   "g.tbt", "half.yaml", "h.tbt", "other.yaml", "m.tbt", "map"});
   EXPECT_TRUE(stray.empty()) << stray.front();
   auto again = test::runTread("classify --method svdd --bag " + q(dir / "test") + " --robot " + robot +
                               " --store " + q(dir / "store") + " --terrain pvc --out " + q(dir / "m2.tbt") +

@@ -42,6 +42,8 @@ class MaterialMap final : public MaterialSource {
   const std::vector<std::string>& names() const override { return names_; }
   const std::vector<MaterialRegion>& regions() const { return regions_; }
   std::optional<int> defaultMaterial() const { return default_; }
+  /// Outside every polygon of a map without default is unknown terrain.
+  bool pointsWithoutMaterialAreUnknownTerrain() const override { return !default_.has_value(); }
 
  private:
   int indexOf(const std::string& name);

@@ -31,6 +31,11 @@ class MaterialSource {
   /// once per scan rather than locked per beam (TerrainClassMaterialSource); nullptr, the default, means the
   /// source itself never changes: ask it.
   virtual std::shared_ptr<const MaterialSource> scanView() const { return nullptr; }
+  /// Whether a point this source gives no material (-1) is unknown terrain, scored with the tightest stored
+  /// boundary and at least risky (doc/runtime.md, "Unknown terrain"): a material map's points outside every
+  /// polygon without a default. The default, false: such points are not yet known (a terrain-class map's
+  /// unobserved cells) and their beams stay unknown.
+  virtual bool pointsWithoutMaterialAreUnknownTerrain() const { return false; }
 };
 
 }  // namespace tread

@@ -22,12 +22,16 @@ struct RunBoundaries {
 
 /// @param store the boundary store. @param robot, sensor the store keys. @param materials the material
 ///   source's names. @param expect what every boundary must match (beam table, feature configuration).
+/// @param no_material_needs_fallback the source may give points no material that are unknown terrain
+///   (MaterialSource::pointsWithoutMaterialAreUnknownTerrain): the fallback is loaded even when every
+///   named material has its own boundary.
 /// @return BadInput when the store holds no boundary at all for the robot and sensor (naming them and the
 ///   materials asked for), when no stored boundaries are comparable for the fallback while one is needed,
 ///   or what Boundary::load returns for a stored boundary that does not fit this run.
 Expected<RunBoundaries> loadRunBoundaries(const BoundaryStore& store, const std::string& robot,
                                           const std::string& sensor,
                                           const std::vector<std::string>& materials,
-                                          const BoundaryExpectations& expect);
+                                          const BoundaryExpectations& expect,
+                                          bool no_material_needs_fallback = false);
 
 }  // namespace tread
