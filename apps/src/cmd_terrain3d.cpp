@@ -49,6 +49,9 @@ struct KittiFrame {
 Expected<std::vector<KittiFrame>> openSequence(const std::string& dir, bool need_poses) {
   auto ds = DatasetScanLines::open(dir, "semantickitti");
   if (!ds) return ds.status();
+  // As classify --semantickitti says it: the frame stamps (and the terrain map's decay) come from there.
+  if (ds->nominalTimes())
+    std::cerr << "warning: " << dir << " has no times.txt: scans stamped at KITTI's nominal 10 Hz\n";
   const fs::path poses_path = fs::path(dir) / "poses.txt", calib_path = fs::path(dir) / "calib.txt";
   std::vector<Eigen::Isometry3d> poses;
   KittiCalibration calib;
@@ -60,6 +63,16 @@ Expected<std::vector<KittiFrame>> openSequence(const std::string& dir, bool need
     poses = std::move(*p);
     calib = *c;
   }
+  // An empty scan file is a faulty frame in good data (a driver that wrote nothing): counted and said once,
+  // as classify --casia says its frames without points.
+  std::vector<std::string> empty;
+  for (const DatasetFrameFile& f : ds->frames())
+    if (std::error_code ec; fs::file_size(f.bin, ec) == 0 && !ec)
+      empty.push_back(fs::path(f.bin).filename().string());
+  if (!empty.empty())
+    std::cerr << "warning: " << dir << ": " << empty.size() << " of " << ds->frames().size()
+              << " frames hold no point (first: " << empty.front()
+              << "): they give no point to learn or classify\n";
   std::vector<KittiFrame> out;
   for (const DatasetFrameFile& f : ds->frames()) {
     KittiFrame k;
@@ -616,6 +629,14 @@ class Terrain3dCommand : public Command {
     if (!pred->has_level || pred->beam_count != kPointsPerRecord)
       return reportStatus(Status::badInput(
           pred_ + ": not per-point predictions with a `level` column (terrain3d classify --levels)"));
+    // The folder classified, when it still exists, must be this one: a copy with the same point counts but
+    // other points (a damaged or edited copy) would otherwise be scored against the original's predictions.
+    if (const auto input = pred->meta.find("input"); input != pred->meta.end()) {
+      std::error_code ec;
+      if (fs::exists(input->second, ec) && !fs::equivalent(input->second, dir_, ec))
+        return reportStatus(Status::badInput(pred_ + ": predictions of " + input->second + ", not of " +
+                                             dir_ + " (made from another folder)"));
+    }
     auto seq = openSequence(dir_, false);
     if (!seq) return reportStatus(seq.status());
     LevelScore score;

@@ -73,10 +73,19 @@ TEST(Terrain3dCommand, PointsThatAreNotFiniteAreUnknownAndCounted) {
                           -std::numeric_limits<float>::infinity()};
   for (size_t k = 0; k < 3; ++k) std::memcpy(&bytes[(100 + 1000 * k) * 16 + 4 * k], &faults[k], 4);
   test::writeBytes(scan2, bytes);
+  // Scan 4 is an empty file and times.txt is gone: faults in good data, each said once.
+  const fs::path scan4 = copy / "velodyne" / "000004.bin";
+  fs::permissions(scan4, fs::perms::owner_write, fs::perm_options::add);
+  test::writeBytes(scan4, "");
+  fs::permissions(copy, fs::perms::owner_write, fs::perm_options::add);
+  fs::remove(copy / "times.txt");
   auto r = test::runTread("terrain3d classify --semantickitti " + shellQuote(copy) + " --out " +
                           shellQuote(dir / "p.tbt"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("(3 of them not a finite point)"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("1 of 6 frames hold no point (first: 000004.bin)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("has no times.txt: scans stamped at KITTI's nominal 10 Hz"), std::string::npos)
+      << r.err;
   r = test::runTread("terrain3d classify --semantickitti " + kitti() + " --out " + shellQuote(dir / "q.tbt"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("(0 of them not a finite point)"), std::string::npos) << r.out;
