@@ -204,10 +204,23 @@ class FeaturesCommand : public Command {
         stats);
     if (!st) return reportStatus(st);
     if (sets.empty())
-      return reportStatus(Status::badInput(fin_.bag + ": no scan with ground points to fit the GP on"));
+      return reportStatus(Status::badInput(
+          fin_.bag + ": no scan with 10 ground points to fit the GP on" +
+          (max_points_ < 10
+               ? " (--max-points " + std::to_string(max_points_) + " keeps fewer per scan)"
+               : std::string(" (is the mount right? a scan line that meets no floor has none)"))));
     const FeatureConfig& start = inputs->config.features;
     const GpFitResult res = GpHyperparameterFit::fit(sets, start.gp.hyper);
-    if (!res.converged) return reportStatus(Status::internal("features fit-gp: the optimiser failed"));
+    // The data decide whether the likelihood has an optimum: a failure is the input's (too few or degenerate
+    // ground points, a mount that puts them all on one line), not the program's.
+    if (!res.converged) {
+      size_t points = 0;
+      for (const GpTrainingSet& set : sets) points += set.xy.size();
+      return reportStatus(Status::badInput(
+          fin_.bag + ": the GP hyperparameter fit found no optimum on the ground points of " +
+          std::to_string(sets.size()) + " scans (" + std::to_string(points) +
+          " points): check the sensor's mount, or give a drive with more floor in view"));
+    }
     // Written back as the file said it: `step.radius: wheel_radius` stays the word, not this robot's number.
     FeatureConfig cfg = inputs->features_as_written;
     cfg.gp.hyper = res.hyper;
