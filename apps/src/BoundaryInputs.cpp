@@ -1,7 +1,6 @@
 #include "BoundaryInputs.hpp"
 
 #include <cmath>
-#include <filesystem>
 
 #include "tread/core/NumberText.hpp"
 #include "tread/io/DescriptionYaml.hpp"
@@ -23,16 +22,13 @@ Expected<RobotSensor> loadRobotSensorOptions(const RobotSensorOptions& o) {
   if (Status s = checkBoundaryKeyPart(robot->name, "robot"); !s) return s.withContext(o.robot + ": name");
   if (Status s = checkBoundaryKeyPart(sensor->id(), "sensor"); !s)
     return s.withContext((o.sensor.empty() ? "the sensor --robot " + o.robot + " names" : o.sensor) + ": id");
-  RobotSensor rs{robot->name, std::move(*sensor), robotTrainingFile(o.robot, *robot), {}};
-  const std::filesystem::path folder = std::filesystem::path(o.robot).parent_path();
-  for (const auto& m : robot->sensors)
-    for (const std::string* named : {&m.sensor, &m.features, &m.training})
-      if (!named->empty()) rs.named_files.push_back((folder / *named).string());
-  return rs;
+  return RobotSensor{robot->name, std::move(*sensor), robotTrainingFile(o.robot, *robot),
+                     robotNamedFiles(o.robot, *robot)};
 }
 
 Status checkRobotNamedFiles(PathCheck& check, const RobotSensorOptions& options, const RobotSensor& rs) {
-  for (const std::string& f : rs.named_files) check.impliedInput("file named by --robot " + options.robot, f);
+  for (const auto& [what, file] : rs.named_files)
+    check.impliedInput(what + " (named by --robot " + options.robot + ")", file);
   return check.check();
 }
 

@@ -5,6 +5,7 @@
 /// and the terrain name (doc/svdd.md).
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -33,9 +34,8 @@ struct RobotSensor {
   SensorModel sensor;
   /// The training.yaml the robot names for its sensor (robotTrainingFile), "" for none.
   std::string training_file;
-  /// Every file the robot YAML names (its sensors' descriptions, features and training files), with the
-  /// robot's folder in front: inputs as much as --robot itself, so no output may be one of them.
-  std::vector<std::string> named_files;
+  /// Every file the robot YAML names (robotNamedFiles: what it is, its path): inputs as much as --robot.
+  std::vector<std::pair<std::string, std::string>> named_files;
 };
 
 /// Adds the robot's named files to `check` as implied inputs and runs it: for a command whose outputs were

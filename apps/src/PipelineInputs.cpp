@@ -51,16 +51,8 @@ void PipelineInputs::addTo(PathCheck& check, const std::string& features_option)
 
 Status checkRobotFiles(PathCheck& check, const PipelineInputs& in, const LoadedInputs& loaded) {
   if (!loaded.robot) return Status::ok();
-  for (const auto& m : loaded.robot->sensors)
-    if (!m.sensor.empty())
-      check.impliedInput("sensor file (named by --robot " + in.robot + ")",
-                         (std::filesystem::path(in.robot).parent_path() / m.sensor).string());
-  if (in.features_config.empty() && !loaded.features_file.empty())
-    check.impliedInput("features file (named by --robot " + in.robot + ")", loaded.features_file);
-  for (const auto& m : loaded.robot->sensors)
-    if (!m.training.empty())
-      check.impliedInput("training file (named by --robot " + in.robot + ")",
-                         (std::filesystem::path(in.robot).parent_path() / m.training).string());
+  for (const auto& [what, file] : robotNamedFiles(in.robot, *loaded.robot))
+    check.impliedInput(what + " (named by --robot " + in.robot + ")", file);
   return check.check();
 }
 

@@ -164,19 +164,19 @@ class BoundariesCommand : public Command {
     // table is what a user runs show to look at.
     auto b = Boundary::load(*dir, key, BoundaryExpectations{});
     if (!b) return reportStatus(b.status());
-    const BoundaryManifest* m = &b->manifest();
+    const BoundaryManifest& m = b->manifest();
     if (json_) {
       JsonWriter j;
-      manifestJson(j, *m, *dir, store.versions(key).size(), true);
+      manifestJson(j, m, *dir, store.versions(key).size(), true);
       std::cout << j.str() << "\n";
       return kExitOk;
     }
-    std::cout << key.str() << ": " << *dir << "\n  created " << m->created << " by tread " << m->tool_version
-              << "\n  " << m->samples_total << " samples (" << m->samples_with_d << " with d) from "
-              << m->sources.size() << " source(s)\n";
+    std::cout << key.str() << ": " << *dir << "\n  created " << m.created << " by tread " << m.tool_version
+              << "\n  " << m.samples_total << " samples (" << m.samples_with_d << " with d) from "
+              << m.sources.size() << " source(s)\n";
     for (BoundaryKind kind : kBoundaryKinds) {
-      std::cout << boundaryKindName(kind) << ": " << modelLine(m->entry(kind)) << "\n";
-      const BoundaryModelEntry& e = m->entry(kind);
+      std::cout << boundaryKindName(kind) << ": " << modelLine(m.entry(kind)) << "\n";
+      const BoundaryModelEntry& e = m.entry(kind);
       if (e.present) std::cout << formatCvTable(e.cv, e.gamma, e.nu);
     }
     return kExitOk;

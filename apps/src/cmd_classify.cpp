@@ -3,7 +3,6 @@
 // (the conventional cascade). Bags run through the runtime's Classifier (pipeline, levels, drops, obstacle
 // grid); dataset folders through the ScanPipeline ring by ring (no odometry, so no grid).
 #include <chrono>
-#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -16,6 +15,7 @@
 #include "tread/core/JoinedText.hpp"
 #include "tread/core/NumberText.hpp"
 #include "tread/features/FeatureConfigFile.hpp"
+#include "tread/io/Bag.hpp"
 #include "tread/io/CalibrationFile.hpp"
 #include "tread/io/JsonWriter.hpp"
 #include "tread/io/Nav2MapFile.hpp"
@@ -38,20 +38,6 @@
 
 namespace tread::app {
 namespace {
-
-/// The predictions' `input`: the bag or folder as an absolute path, so that `tread eval` run from another
-/// folder compares the truth with the input classified, not with whatever the relative path names there. A
-/// bag named by its storage file is its folder (where its truth lies).
-std::string inputProvenance(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::path abs = fs::absolute(path, ec);
-  if (ec) return path;
-  abs = withoutTrailingSeparator(abs.lexically_normal());
-  if (fs::is_regular_file(abs, ec) && fs::exists(abs.parent_path() / "metadata.yaml", ec))
-    abs = abs.parent_path();
-  return abs.string();
-}
 
 /// The predictions file of a run, written scan by scan (a long bag holds no scan in memory), with the counts
 /// the summary prints. Opened at the first scan, when the header's provenance is complete; nothing appears at
@@ -209,9 +195,6 @@ class ClassifyCommand : public Command {
     // The grid's messages go to --map-out only: a rate given without it would be ignored unseen.
     if (map_out_.empty() && (grid_rate_option_->count() > 0 || grid_rate_only_))
       return reportStatus(Status::badInput("--grid-rate and --grid-rate-only apply to --map-out only"));
-    if (!(grid_rate_ > 0.0 && grid_rate_ <= 100.0))
-      return reportStatus(
-          Status::badInput("--grid-rate " + messageText(grid_rate_) + ": must lie in (0, 100] Hz"));
     // The terrain names a store folder: a key that cannot (a path, a typo of characters) is refused here as
     // train and boundaries refuse it, not looked up and replaced by the fallback boundary.
     if (!terrain_.empty())
@@ -508,7 +491,8 @@ class ClassifyCommand : public Command {
       options.grid_rate_hz = grid_rate_;
       options.grid_on_new_obstacle = !grid_rate_only_;
       auto made = ClassifierSession::create(classifier, options);
-      if (!made) return made.status();
+      // The session checks its options; the grid rate is the one this command takes from the user.
+      if (!made) return made.status().withContext("--grid-rate " + messageText(grid_rate_));
       session = std::move(*made);
       auto folder = StagedFolder::create(map_out_);
       if (!folder) return folder.status();
@@ -529,7 +513,7 @@ class ClassifyCommand : public Command {
           terrain_input_->onCloud(cloud, log_time_ns, classifier);
       });
     pred.beam_count = inputs.sensor.beamCount();
-    pred.meta["input"] = inputProvenance(in_.bag);
+    pred.meta["input"] = bagPathOf(in_.bag).string();  // absolute: eval may run from another folder
     // Health while driving: footprint beams labelled obstacle (svdd: the collector needs the features).
     std::optional<FootprintHealth> health;
     if (svdd_) {
@@ -590,7 +574,7 @@ class ClassifyCommand : public Command {
     if ((*replay)->dataset().nominalTimes())
       std::cerr << "warning: " << dir << " has no times.txt: scans stamped at KITTI's nominal 10 Hz\n";
     pred.beam_count = (*replay)->sensor().beamCount();
-    pred.meta["input"] = inputProvenance(dir);
+    pred.meta["input"] = bagPathOf(dir).string();
     Progress progress("classify", static_cast<int64_t>((*replay)->dataset().frames().size()));
     (*replay)->onProgress([&](int64_t done, int64_t) { progress.update(done); });
     BeamDecisions d;

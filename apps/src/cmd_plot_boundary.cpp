@@ -1,7 +1,7 @@
 // tread plot-boundary: the SVDD paper's Fig. 9, training samples and decision boundaries of one or more
 // terrains in the feature plane (doc/svdd.md).
-#include <algorithm>
 #include <iostream>
+#include <set>
 
 #include "BoundaryInputs.hpp"
 #include "Command.hpp"
@@ -40,10 +40,9 @@ class PlotBoundaryCommand : public Command {
         .extension("--out", out_, ".png", "a PNG image");
     if (Status s = paths.check(); !s) return reportStatus(s);
     // A terrain twice would draw one boundary twice, under two legend entries of the same name.
-    for (size_t i = 0; i < terrains_.size(); ++i)
-      if (std::find(terrains_.begin(), terrains_.begin() + static_cast<std::ptrdiff_t>(i), terrains_[i]) !=
-          terrains_.begin() + static_cast<std::ptrdiff_t>(i))
-        return reportStatus(Status::badInput("--terrain: " + terrains_[i] + " is given twice"));
+    for (std::set<std::string> seen; const std::string& t : terrains_)
+      if (!seen.insert(t).second)
+        return reportStatus(Status::badInput("--terrain: " + t + " is given twice"));
     auto rs = loadRobotSensorOptions(rs_);
     if (!rs) return reportStatus(rs.status());
     if (Status s = checkRobotNamedFiles(paths, rs_, *rs); !s) return reportStatus(s);

@@ -50,8 +50,8 @@ std::string ScanTable::describe() const {
 
 /// The tables of a run of scans, how often each occurs, and the range limits they claim.
 struct AngleTables {
-  /// Distinct tables kept apart; a bag with more (a driver whose table follows the beams it got) is
-  /// counted in `other_scans` beyond this, and refused anyway.
+  /// Distinct tables kept apart; the scans of a bag with more (a driver whose table follows the beams it
+  /// got) count in `scans` only, and it is refused anyway.
   static constexpr size_t kMaxDistinct = 64;
   /// The share of the scans the most common table must hold to describe the sensor. The rest (a short first
   /// turn, a glitch) are faulty scans in good data: the runtime counts their beams as unbinned or their scan
@@ -59,7 +59,7 @@ struct AngleTables {
   static constexpr double kMinModalShare = 0.9;
 
   std::vector<ScanTable> tables;
-  int64_t scans = 0, other_scans = 0;
+  int64_t scans = 0;
   double range_min = 0.0, range_max = 0.0;
   std::set<float> increments;  ///< distinct angle_increment values (floats as published)
 
@@ -82,13 +82,10 @@ void AngleTables::add(const LaserScan& s) {
   if (s.range_max > 0.0f) range_max = std::min(range_max, static_cast<double>(s.range_max));
   const int64_t index = scans++;
   auto it = std::find_if(tables.begin(), tables.end(), [&](const ScanTable& t) { return t.matches(s); });
-  if (it != tables.end()) {
+  if (it != tables.end())
     ++it->scans;
-  } else if (tables.size() < kMaxDistinct) {
+  else if (tables.size() < kMaxDistinct)
     tables.push_back({s.angle_min, s.angle_increment, s.ranges.size(), 1, index});
-  } else {
-    ++other_scans;
-  }
 }
 
 class SensorCommand : public Command {

@@ -16,6 +16,7 @@
 #include "tread/core/Labels.hpp"
 #include "tread/eval/DatasetScanLines.hpp"
 #include "tread/eval/TruthLoader.hpp"
+#include "tread/io/Bag.hpp"
 #include "tread/io/BeamTableFile.hpp"
 #include "tread/io/DescriptionYaml.hpp"
 #include "tread/io/KittiOdometry.hpp"
@@ -530,8 +531,7 @@ class Terrain3dCommand : public Command {
     header.meta["method"] = forest ? "terrain3d-adaptive" : "terrain3d-basic";
     header.meta["layout"] = "points";
     header.meta["points_per_record"] = std::to_string(kPointsPerRecord);
-    // Absolute, as classify writes it: eval may run from another folder.
-    header.meta["input"] = std::filesystem::absolute(dir_).lexically_normal().string();
+    header.meta["input"] = bagPathOf(dir_).string();  // absolute, as classify writes it
     header.meta["model"] = model_;
     header.meta["robot"] = robot_;
     header.meta["config"] = config_;

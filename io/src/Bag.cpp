@@ -140,6 +140,14 @@ Expected<std::unique_ptr<BagFileReader>> openStorageFile(const fs::path& f, BagS
 
 }  // namespace
 
+fs::path bagPathOf(const std::string& path) {
+  std::error_code ec;
+  const fs::path p = fs::weakly_canonical(fs::absolute(path, ec), ec);
+  if (!fs::is_directory(p, ec) && fs::exists(fs::symlink_status(p.parent_path() / "metadata.yaml", ec)))
+    return p.parent_path();
+  return p;
+}
+
 Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
   std::error_code ec;
   const fs::path p(path);

@@ -1,5 +1,4 @@
 #include "tread/io/DescriptionYaml.hpp"
-#include "tread/core/Polygon.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,6 +6,7 @@
 #include <numbers>
 
 #include "tread/core/Limits.hpp"
+#include "tread/core/Polygon.hpp"
 #include "tread/yaml/YamlMapReader.hpp"
 
 namespace tread {
@@ -239,6 +239,18 @@ std::string robotFeaturesFile(const std::string& robot_path, const RobotModel& r
 
 std::string robotTrainingFile(const std::string& robot_path, const RobotModel& robot) {
   return scanSensorEntryFile(robot_path, robot, &SensorMount::training);
+}
+
+std::vector<std::pair<std::string, std::string>> robotNamedFiles(const std::string& robot_path,
+                                                                 const RobotModel& robot) {
+  const std::filesystem::path folder = std::filesystem::path(robot_path).parent_path();
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const SensorMount& m : robot.sensors)
+    for (const auto& [what, named] :
+         {std::pair{"sensor file", &m.sensor}, std::pair{"features file", &m.features},
+          std::pair{"training file", &m.training}})
+      if (!named->empty()) out.emplace_back(what, (folder / *named).string());
+  return out;
 }
 
 Expected<SensorModel> loadSensorDescription(const std::string& path) {

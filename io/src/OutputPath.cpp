@@ -4,14 +4,14 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <algorithm>
-#include <cctype>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 
+#include "tread/core/AsciiCase.hpp"
 #include "tread/core/InputFile.hpp"
+#include "tread/io/Bag.hpp"
 #include "tread/io/StagedFolder.hpp"
 
 namespace tread {
@@ -96,13 +96,8 @@ PathCheck& PathCheck::extension(std::string option, std::string path, std::strin
 Status PathCheck::checkExtensions() const {
   for (const Extension& e : extensions_) {
     if (e.path.empty()) continue;
-    const std::string name = std::filesystem::path(e.path).filename().string();
-    const bool ends =
-        name.size() > e.extension.size() &&
-        std::equal(e.extension.rbegin(), e.extension.rend(), name.rbegin(), [](char a, char b) {
-          return std::tolower(static_cast<unsigned char>(a)) == std::tolower(static_cast<unsigned char>(b));
-        });
-    if (!ends)
+    const std::string name = asciiLowerCase(std::filesystem::path(e.path).filename().string());
+    if (name.size() <= e.extension.size() || !name.ends_with(asciiLowerCase(e.extension)))
       return Status::badInput(e.option + " " + e.path + ": writes " + e.format +
                               ", so its name must end in " + e.extension);
   }
@@ -147,14 +142,11 @@ Status PathCheck::check() const {
     // and the truth beside the file are as much the input as the file. Messages name the input as given.
     std::error_code ec;
     if (bag_or_file && !S_ISDIR(mode)) {
-      // The folder of the file itself, links resolved: `--bag link.db3` is the bag its target lies in.
-      const fs::path parent = fs::weakly_canonical(fs::absolute(in.path, ec), ec).parent_path();
-      FileId pid;
-      mode_t pmode = 0;
-      if (!parent.empty() && fs::exists(fs::symlink_status(parent / "metadata.yaml", ec)) &&
-          identify(parent.string(), pid, &pmode)) {
-        files.push_back({pid, parent.string(), in.option, in.path, true, true});
-        folder = parent.string();
+      const fs::path bag = bagPathOf(in.path);  // the bag folder of a storage file, links resolved
+      FileId bid;
+      if (fs::is_directory(bag, ec) && identify(bag.string(), bid)) {
+        files.push_back({bid, bag.string(), in.option, in.path, true, true});
+        folder = bag.string();
       }
     }
     if (folder.empty()) continue;

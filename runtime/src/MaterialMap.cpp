@@ -21,13 +21,15 @@ Status readRegion(const YAML::Node& node, const std::string& path, size_t i, Mat
   std::vector<Eigen::Vector2d> poly;
   for (const auto& t : r.getDoubleTuples("polygon", 2, closedRange(-kMaxCoordinate, kMaxCoordinate)))
     poly.emplace_back(t[0], t[1]);
-  if (r.status().isOk() && poly.size() < 3)
-    r.fail("polygon", "must list at least three [x, y] points (has " + std::to_string(poly.size()) + ")");
-  else if (const std::string why = r.status().isOk() ? simplePolygonProblem(poly) : ""; !why.empty())
-    r.fail("polygon", why + ": a material region must be a simple polygon");
-  // The name is the boundary store's terrain key: one that cannot be a key would never find its boundary.
-  if (r.status().isOk())
-    if (Status s = checkBoundaryKeyPart(name, "material"); !s) r.fail("name", s.message());
+  if (r.status().isOk()) {
+    if (poly.size() < 3)
+      r.fail("polygon", "must list at least three [x, y] points (has " + std::to_string(poly.size()) + ")");
+    else if (const std::string why = simplePolygonProblem(poly); !why.empty())
+      r.fail("polygon", why + ": a material region must be a simple polygon");
+    // The name is the boundary store's terrain key: one that cannot be a key would never find its boundary.
+    else if (Status s = checkBoundaryKeyPart(name, "material"); !s)
+      r.fail("name", s.message());
+  }
   if (Status s = r.finish(); !s) return s;
   map.add(name, std::move(poly));
   if (map.names().size() > kMaxMaterials) {

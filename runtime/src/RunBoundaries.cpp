@@ -51,9 +51,9 @@ Expected<RunBoundaries> loadRunBoundaries(const BoundaryStore& store, const std:
   const auto best = tightestBoundary(manifests);
   if (!best)
     return Status::badInput(store.root() + ": " +
-                            (run.missing.empty() ? std::string("points outside every material region")
-                                                 : "terrain " + run.missing.front()) +
-                            " have no boundary for robot '" + robot +
+                            (run.missing.empty() ? std::string("points outside every material region have")
+                                                 : "terrain " + run.missing.front() + " has") +
+                            " no boundary for robot '" + robot +
                             "', and the stored ones use different features, so none is the tightest");
   run.fallback_terrain = candidates[*best].manifest().key.terrain;
   run.set.fallback = std::move(candidates[*best]);

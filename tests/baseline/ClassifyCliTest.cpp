@@ -98,15 +98,19 @@ TEST_F(ClassifyCli, BadInputsExitTwoWithOneLine) {
                      " --k -1 --out " + test::shellQuote(tmp / "p.tbt"));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(tmp / "p.tbt"));
-  // Options that would be ignored or looked up as a path: refused, each on one line naming the option.
+  // Options that would be ignored or looked up as a path: refused, each on one line naming the option (the
+  // grid rate by the session that would publish at it, so on a real bag).
+  writeBoxBag((tmp / "bag").string(), 0.3);
   const std::string base = "classify --method baseline --bag a --robot " + robot + " --sensor " + sensor +
                            " --out " + test::shellQuote(tmp / "p.tbt");
   const std::string store = test::shellQuote(tmp / "store");
   for (const auto& [args, why] : std::vector<std::pair<std::string, std::string>>{
            {base + " --grid-rate 2", "--grid-rate and --grid-rate-only apply to --map-out only"},
            {base + " --grid-rate-only", "--grid-rate and --grid-rate-only apply to --map-out only"},
-           {base + " --map-out " + test::shellQuote(tmp / "m") + " --grid-rate nan",
-            "--grid-rate nan: must lie in"},
+           {"classify --method baseline --bag " + test::shellQuote(tmp / "bag") + " --robot " + robot +
+                " --sensor " + sensor + " --out " + test::shellQuote(tmp / "p.tbt") + " --map-out " +
+                test::shellQuote(tmp / "m") + " --grid-rate nan",
+            "--grid-rate nan: grid rate: must lie in (0, 100] Hz"},
            {"classify --method svdd --bag a --robot " + robot + " --store " + store +
                 " --terrain ../pvc --out " + test::shellQuote(tmp / "p.tbt"),
             "--terrain: terrain key '../pvc' cannot name a boundary folder"}}) {

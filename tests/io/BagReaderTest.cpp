@@ -345,6 +345,21 @@ TEST(BagReaderTest, MetadataListingAMissingFileIsBadInput) {
   EXPECT_NE(bag.status().message().find("wbag_0.db3"), std::string::npos) << bag.status().message();
 }
 
+TEST(BagReaderTest, TheBagAPathNamesIsItsFolderOrTheLoneFile) {
+  test::TempDir tmp;
+  fs::create_directories(tmp / "bag");
+  test::writeBytes(tmp / "bag" / "metadata.yaml", "m");
+  test::writeBytes(tmp / "bag" / "bag_0.db3", "d");
+  test::writeBytes(tmp / "lone.mcap", "m");
+  fs::create_symlink(tmp / "bag" / "bag_0.db3", tmp / "link.db3");
+  const fs::path folder = fs::canonical(tmp / "bag");
+  EXPECT_EQ(bagPathOf((tmp / "bag").string()), folder);
+  EXPECT_EQ(bagPathOf((tmp / "bag" / "bag_0.db3").string()), folder) << "a storage file is its bag folder";
+  EXPECT_EQ(bagPathOf((tmp / "link.db3").string()), folder) << "through a link, the target's folder";
+  EXPECT_EQ(bagPathOf((tmp / "lone.mcap").string()), fs::canonical(tmp / "lone.mcap"));
+  EXPECT_TRUE(bagPathOf("relative/none").is_absolute());
+}
+
 TEST(BagReaderTest, MetadataListingAFileOutsideTheBagFolderIsBadInput) {
   TREAD_REQUIRE_SHARED_DATA(kTestBags);
   test::TempDir tmp;

@@ -3,6 +3,7 @@
 /// One reader and one writer interface for ROS 2 bags in both storages (sqlite3 `.db3` and MCAP).
 
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -40,6 +41,11 @@ struct BagCompressionCounts {
   int64_t compressed_files = 0;     ///< storage files compressed whole (FILE mode, `x_0.db3.zstd`)
   int64_t compressed_messages = 0;  ///< messages read so far that were zstd frames (MESSAGE mode)
 };
+
+/// The bag a bag path names, as an absolute path with links resolved: a folder as it is; a storage file in a
+/// folder that holds metadata.yaml, that folder (`B/B_0.db3` is the bag B, its truth and metadata beside it);
+/// anything else (a lone `.db3` / `.mcap`), the file itself.
+std::filesystem::path bagPathOf(const std::string& path);
 
 /// Reads a bag folder (metadata.yaml + files) or a single `.db3` / `.mcap` file, read-only: inputs are
 /// never modified (sqlite is opened immutable, so a WAL-mode file creates nothing beside it).

@@ -3,6 +3,8 @@
 /// Sensor and robot description files (doc/descriptions.md documents every key and its accepted range).
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tread/core/RobotModel.hpp"
 #include "tread/core/SensorModel.hpp"
@@ -34,6 +36,11 @@ std::string robotTrainingFile(const std::string& robot_path, const RobotModel& r
 /// The sensor description loadRobotSensor() reads (its `sensor`, resolved against the robot file's folder);
 /// "" when no entry applies.
 std::string robotSensorFile(const std::string& robot_path, const RobotModel& robot);
+/// What a robot YAML names beside itself, one entry per file: ("sensor file", path), ("features file", ...),
+/// ("training file", ...) of every sensors entry, each resolved against the robot file's folder. These are
+/// inputs as much as the robot file, so no output may be one of them.
+std::vector<std::pair<std::string, std::string>> robotNamedFiles(const std::string& robot_path,
+                                                                 const RobotModel& robot);
 /// The file whose mount loadRobotSensor() takes: the robot file when the entry gives a pose, else the sensor
 /// description it names (resolved against the robot file's folder); "" when no entry applies.
 std::string robotSensorMountFile(const std::string& robot_path, const RobotModel& robot);
