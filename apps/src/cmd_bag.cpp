@@ -132,7 +132,13 @@ int bagInfo(const std::string& path, const std::string& topic, bool json) {
       if (t.scan) o << ", \"scan\": " << scanJson(*t.scan);
       o << "}";
     }
-    o << "], \"notes\": [";
+    o << "], \"custom_data\": {";
+    bool first = true;
+    for (const auto& [key, value] : info->custom_data) {
+      o << (first ? "" : ", ") << jsonString(key) << ": " << jsonString(value);
+      first = false;
+    }
+    o << "}, \"notes\": [";
     for (size_t i = 0; i < info->notes.size(); ++i) o << (i ? ", " : "") << jsonString(info->notes[i]);
     o << "]}\n";
     std::cout << o.str();
@@ -154,6 +160,8 @@ int bagInfo(const std::string& path, const std::string& topic, bool json) {
               << t.topic.message_count << " messages\n";
     if (t.scan) std::cout << scanText(*t.scan);
   }
+  if (!info->custom_data.empty()) std::cout << "custom data:\n";
+  for (const auto& [key, value] : info->custom_data) std::cout << "  " << key << ": " << value << "\n";
   for (const std::string& n : info->notes) std::cout << "note: " << n << "\n";
   return kExitOk;
 }
@@ -175,6 +183,7 @@ int bagConvert(const std::string& in, const std::string& out, const std::string&
                                          " would be a db3 bag, written uncompressed"));
   auto writer = BagWriter::create(out, storage, compression);
   if (!writer) return reportStatus(writer.status());
+  (*writer)->setCustomData((*reader)->customData());  // the bag's own notes travel with it
   int64_t total = 0;
   for (const auto& t : (*reader)->topics()) {
     total += t.message_count;

@@ -497,7 +497,9 @@ class ClassifyCommand : public Command {
       auto folder = StagedFolder::create(map_out_);
       if (!folder) return folder.status();
       sum.map = std::move(*folder);
-      auto w = ClassifiedBagWriter::create(sum.map->dir() + "/classified");
+      ClassifiedBagOptions bag_options;
+      bag_options.custom_data = {{"tread.input", bagPathOf(in_.bag).string()}, {"tread.method", method_}};
+      auto w = ClassifiedBagWriter::create(sum.map->dir() + "/classified", bag_options);
       if (!w) return w.status();
       bag = std::move(*w);
       session->setCloudCallback([&bag](const PointCloud2Message& m) { return bag->writeCloud(m); });

@@ -10,6 +10,7 @@
 #include "tread/eval/LabelMap.hpp"
 #include "tread/eval/TruthLoader.hpp"
 #include "tread/io/AtomicFile.hpp"
+#include "tread/io/Bag.hpp"
 #include "tread/io/DescriptionYaml.hpp"
 #include "tread/io/OutputPath.hpp"
 #include "tread/io/PredictionsFile.hpp"
@@ -18,21 +19,37 @@
 namespace tread::app {
 namespace {
 
-/// The simulator's stamps start at the same epoch for every seed, so predictions of another drive of the
-/// same scene line up with a truth by stamp: compare the bag they were classified from (the predictions'
-/// `input`, when it still exists) with the truth's bag. @param truth_dir the truth folder or its bag.
-Status checkPredictionsOfTruthBag(const Predictions& pred, const std::string& pred_file,
-                                  const std::string& truth_dir) {
+/// The simulator's stamps start at the same epoch for every seed, so predictions or a grid of another drive
+/// of the same scene line up with a truth by stamp: compare the bag they were classified from (`input`, when
+/// it still exists) with the truth's bag. @param what "predictions" or "grid", for the message.
+/// @param truth_dir the truth folder or its bag.
+Status checkInputIsTruthBag(const std::string& input, const std::string& file, const std::string& what,
+                            const std::string& truth_dir) {
   namespace fs = std::filesystem;
-  const auto input = pred.meta.find("input");
   std::error_code ec;
-  if (input == pred.meta.end() || !fs::exists(input->second, ec)) return Status::ok();
+  if (input.empty() || !fs::exists(input, ec)) return Status::ok();
   const fs::path truth = withoutTrailingSeparator(fs::absolute(truth_dir, ec).lexically_normal());
   const fs::path bag =
       truth.filename() == "truth" || fs::exists(truth / "labels.tbt", ec) ? truth.parent_path() : truth;
-  if (fs::equivalent(input->second, bag, ec) || fs::equivalent(input->second, truth, ec)) return Status::ok();
-  return Status::badInput(pred_file + ": predictions of " + input->second + ", not of the truth's bag " +
-                          bag.string());
+  if (fs::equivalent(input, bag, ec) || fs::equivalent(input, truth, ec)) return Status::ok();
+  return Status::badInput(file + ": " + what + " of " + input + ", not of the truth's bag " + bag.string());
+}
+
+Status checkPredictionsOfTruthBag(const Predictions& pred, const std::string& pred_file,
+                                  const std::string& truth_dir) {
+  const auto input = pred.meta.find("input");
+  return checkInputIsTruthBag(input == pred.meta.end() ? "" : input->second, pred_file, "predictions",
+                              truth_dir);
+}
+
+/// A classified bag names the bag it was classified from in its metadata's custom_data (`tread.input`,
+/// written by `tread classify --map-out`; absent in bags written before, which are not checked).
+Status checkGridOfTruthBag(const std::string& grid_bag, const std::string& truth_dir) {
+  auto reader = BagReader::open(grid_bag);
+  if (!reader) return reader.status();
+  const BagCustomData& custom = (*reader)->customData();
+  const auto input = custom.find("tread.input");
+  return checkInputIsTruthBag(input == custom.end() ? "" : input->second, grid_bag, "grid", truth_dir);
 }
 
 class EvalCommand : public Command {
@@ -178,6 +195,7 @@ class EvalCommand : public Command {
     for (size_t k = 0; k < grids_.size(); ++k) {
       GridEvaluator evaluator(*truth, params);
       if (Status s = evaluator.addBag(grids_[k]); !s.isOk()) return reportStatus(s);
+      if (Status s = checkGridOfTruthBag(grids_[k], truth->dir); !s) return reportStatus(s);
       std::string name = std::filesystem::path(grids_[k]).lexically_normal().string();
       if (!preds_.empty()) {
         auto pred = readPredictions(preds_[k]);

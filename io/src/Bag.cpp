@@ -161,6 +161,7 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
   std::optional<CompressedMessages> messages = CompressedMessages::WhenFramed;
   std::vector<BagTopic> declared;
   std::vector<std::string> notes;
+  BagCustomData custom_data;
   if (fs::is_directory(p, ec)) {
     const fs::path meta_path = p / "metadata.yaml";
     // Present is anything but "no such entry": a metadata.yaml that is a folder or a link loop is refused by
@@ -170,6 +171,7 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
       if (!meta) return meta.status();
       version = meta->version;
       declared = meta->topics;
+      custom_data = meta->custom_data;
       if (meta->storage_identifier == "sqlite3") {
         storage = BagStorage::Sqlite3;
       } else if (meta->storage_identifier == "mcap") {
@@ -260,8 +262,9 @@ Expected<std::unique_ptr<BagReader>> BagReader::open(const std::string& path) {
     if (!r) return r.status();
     readers.push_back(std::move(*r));
   }
-  return std::unique_ptr<BagReader>(std::make_unique<MergedBagReader>(
-      storage, std::move(names), std::move(readers), version, reindexed, declared, std::move(notes)));
+  return std::unique_ptr<BagReader>(
+      std::make_unique<MergedBagReader>(storage, std::move(names), std::move(readers), version, reindexed,
+                                        declared, std::move(notes), std::move(custom_data)));
 }
 
 Expected<std::unique_ptr<BagWriter>> BagWriter::create(const std::string& path, BagStorage storage,

@@ -60,6 +60,7 @@ Expected<BagInfo> inspectBag(const std::string& path, const std::string& only_to
   info.metadata_version = r.metadataVersion();
   info.reindexed = r.reindexed();
   info.notes = r.notes();
+  info.custom_data = r.customData();
   std::map<std::string, ScanStatsAccumulator> scans;
   for (const auto& t : r.topics()) {
     if (!only_topic.empty() && t.name != only_topic) continue;

@@ -108,6 +108,22 @@ Expected<BagMetadata> readBagMetadata(const std::string& path) {
         m.files.push_back(std::move(fi));
       }
     }
+    if (const YAML::Node custom = info["custom_data"]; custom && !custom.IsNull()) {
+      // rosbag2 keeps it as a map of strings; anything else would not load there either.
+      if (!custom.IsMap())
+        return Status::badInput(path + lineOf(custom) + ": metadata.yaml key 'custom_data' is not a map");
+      for (const auto& kv : custom) {
+        if (!kv.second.IsScalar())
+          return Status::badInput(path + lineOf(kv.second) + ": metadata.yaml custom_data '" +
+                                  kv.first.as<std::string>() + "' is not a string");
+        const std::string key = kv.first.as<std::string>();
+        requireUtf8(key, kv.first, "custom_data", path);
+        requireUtf8(kv.second.as<std::string>(), kv.second, "custom_data", path);
+        if (!m.custom_data.emplace(key, kv.second.as<std::string>()).second)
+          return Status::badInput(path + lineOf(kv.first) + ": metadata.yaml custom_data '" + key +
+                                  "' is given twice");
+      }
+    }
     // Version 4 has relative_file_paths only; later versions also `files`. Either names the storage files.
     if (m.relative_file_paths.empty())
       for (const auto& f : m.files) m.relative_file_paths.push_back(f.path);
@@ -154,7 +170,11 @@ std::string renderBagMetadata(const BagMetadata& m) {
     out << YAML::Key << "message_count" << YAML::Value << f.message_count << YAML::EndMap;
   }
   out << YAML::EndSeq;
-  out << YAML::Key << "custom_data" << YAML::Value << YAML::Null;
+  out << YAML::Key << "custom_data" << YAML::Value;
+  if (m.custom_data.empty())
+    out << YAML::Null;
+  else
+    out << YamlTextMap{m.custom_data};
   out << YAML::Key << "ros_distro" << YAML::Value << YAML::DoubleQuoted << m.ros_distro;
   out << YAML::EndMap << YAML::EndMap;
   return std::string(out.c_str()) + "\n";

@@ -32,6 +32,7 @@ struct BagMetadata {
   std::string compression_format;
   std::string compression_mode;
   std::string ros_distro;
+  BagCustomData custom_data;  ///< `custom_data` (version >= 6); rendered `~` when empty, as rosbag2 does
 };
 
 /// Parses metadata.yaml. @return BadInput naming the file (and line) for malformed YAML or missing keys.

@@ -84,6 +84,7 @@ Status FolderBagWriter::close() {
   m.message_count = count_;
   m.topics = topics_;
   m.files = {BagFileInfo{file_name_, start_ns_, end_ns_ - start_ns_, count_}};
+  m.custom_data = custom_data_;
   const std::string yaml = renderBagMetadata(m);
   if (Status s = file_->finish(yaml); !s) return s;
   file_.reset();

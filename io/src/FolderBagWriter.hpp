@@ -26,6 +26,7 @@ class FolderBagWriter : public BagWriter {
   Status addTopic(const BagTopic& topic) override;
   Status write(const BagMessage& msg) override;
   Status close() override;
+  void setCustomData(BagCustomData data) override { custom_data_ = std::move(data); }
 
  private:
   FolderBagWriter() = default;
@@ -36,6 +37,7 @@ class FolderBagWriter : public BagWriter {
   std::unique_ptr<BagFileWriter> file_;
   std::vector<BagTopic> topics_;
   std::map<std::string, uint16_t> id_of_topic_;
+  BagCustomData custom_data_;
   int64_t start_ns_ = 0, end_ns_ = 0, count_ = 0;
   bool closed_ = false;
 };

@@ -7,13 +7,14 @@ namespace tread {
 MergedBagReader::MergedBagReader(BagStorage storage, std::vector<std::string> files,
                                  std::vector<std::unique_ptr<BagFileReader>> readers, int metadata_version,
                                  bool reindexed, const std::vector<BagTopic>& declared,
-                                 std::vector<std::string> notes)
+                                 std::vector<std::string> notes, BagCustomData custom_data)
     : storage_(storage),
       files_(std::move(files)),
       readers_(std::move(readers)),
       metadata_version_(metadata_version),
       reindexed_(reindexed),
       notes_(std::move(notes)),
+      custom_data_(std::move(custom_data)),
       heads_(readers_.size()) {
   for (const auto& r : readers_) {
     for (const auto& t : r->topics()) {

@@ -22,7 +22,8 @@ class MergedBagReader : public BagReader {
   /// @param notes what the open noticed before (BagReader::notes).
   MergedBagReader(BagStorage storage, std::vector<std::string> files,
                   std::vector<std::unique_ptr<BagFileReader>> readers, int metadata_version, bool reindexed,
-                  const std::vector<BagTopic>& declared = {}, std::vector<std::string> notes = {});
+                  const std::vector<BagTopic>& declared = {}, std::vector<std::string> notes = {},
+                  BagCustomData custom_data = {});
 
   BagStorage storage() const override { return storage_; }
   const std::vector<BagTopic>& topics() const override { return topics_; }
@@ -30,6 +31,7 @@ class MergedBagReader : public BagReader {
   int metadataVersion() const override { return metadata_version_; }
   bool reindexed() const override { return reindexed_; }
   const std::vector<std::string>& notes() const override { return notes_; }
+  const BagCustomData& customData() const override { return custom_data_; }
   Expected<bool> next(BagMessage& msg) override;
   Status rewind() override;
   BagCompressionCounts compression() const override;
@@ -49,6 +51,7 @@ class MergedBagReader : public BagReader {
   bool reindexed_;
   std::vector<BagTopic> topics_;
   std::vector<std::string> notes_;
+  BagCustomData custom_data_;
   std::vector<Head> heads_;
   bool primed_ = false;
 };

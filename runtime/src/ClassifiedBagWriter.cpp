@@ -13,6 +13,7 @@ Expected<std::unique_ptr<ClassifiedBagWriter>> ClassifiedBagWriter::create(
   auto w = std::unique_ptr<ClassifiedBagWriter>(new ClassifiedBagWriter());
   w->options_ = options;
   w->bag_ = std::move(*bag);
+  w->bag_->setCustomData(options.custom_data);
   for (const auto& [name, type, definition] :
        {std::tuple{options.grid_topic, ros_types::kOccupancyGrid, &occupancyGridDefinition()},
         std::tuple{options.cloud_topic, ros_types::kPointCloud2, &pointCloud2Definition()}}) {

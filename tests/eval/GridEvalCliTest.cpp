@@ -102,9 +102,22 @@ TEST(GridEvalCli, TheClassifiedGridDetectsATallBoxBeforeTheStoppingDistance) {
   ASSERT_EQ(test::runTread("simulate --scene " + q(dir / "box.yaml") + " --seed 8 --out " + q(dir / "bag8"))
                 .exit_code,
             0);
+  // The grid of another drive, alone: the classified bag names the bag it was classified from.
+  refused("--grid " + q(dir / "map/classified") + " --truth " + q(dir / "bag8"), "map/classified: grid of");
+  // The grid of the truth's drive with the predictions of another.
+  ASSERT_EQ(test::runTread("classify --method baseline --bag " + q(dir / "bag8") + " --robot " + robot +
+                           " --out " + q(dir / "p8.tbt") + " --map-out " + q(dir / "map8"))
+                .exit_code,
+            0);
   refused(
-      "--grid " + q(dir / "map/classified") + " --pred " + q(dir / "p.tbt") + " --truth " + q(dir / "bag8"),
-      "p.tbt");
+      "--grid " + q(dir / "map8/classified") + " --pred " + q(dir / "p.tbt") + " --truth " + q(dir / "bag8"),
+      "p.tbt: predictions of");
+  // The classified bag says what it was classified from, as rosbag2 custom_data.
+  auto info = test::runTread("bag info " + q(dir / "map8/classified") + " --json");
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const YAML::Node custom = YAML::Load(info.out)["custom_data"];
+  EXPECT_EQ(fs::path(custom["tread.input"].as<std::string>()), fs::weakly_canonical(dir / "bag8"));
+  EXPECT_EQ(custom["tread.method"].as<std::string>(), "baseline");
   // A truth folder without objects.yaml.
   fs::create_directories(dir / "old/truth");
   fs::copy_file(dir / "bag/truth/labels.tbt", dir / "old/truth/labels.tbt");

@@ -73,6 +73,29 @@ TEST(BagCommandTest, ConvertKeepsEveryMessage) {
   EXPECT_FALSE(fs::exists(tmp / "d"));
 }
 
+// rosbag2 metadata's custom_data (what a recorder or tread classify noted about the bag) is shown by info and
+// kept by convert.
+TEST(BagCommandTest, InfoShowsTheCustomDataAndConvertKeepsIt) {
+  TREAD_REQUIRE_SHARED_DATA("rosbag2-test-bags");
+  test::TempDir tmp;
+  const auto src = test::sharedDataDir() / "rosbag2-test-bags/sqlite3/convert_a";
+  fs::create_directories(tmp / "a");
+  fs::copy_file(src / "rewriter_a_0.db3", tmp / "a/rewriter_a_0.db3");
+  std::ifstream in(src / "metadata.yaml");
+  std::string meta((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(tmp / "a/metadata.yaml")
+      << meta << "  custom_data:\n    site: lab 2\n    operator: \"r. k\"\n";
+  auto r = test::runTread("bag info " + quoted(tmp / "a"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("custom data:\n  operator: r. k\n  site: lab 2\n"), std::string::npos) << r.out;
+  r = test::runTread("bag convert " + quoted(tmp / "a") + " " + quoted(tmp / "m"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = test::runTread("bag info --json " + quoted(tmp / "m"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"custom_data\": {\"operator\": \"r. k\", \"site\": \"lab 2\"}"), std::string::npos)
+      << r.out;
+}
+
 TEST(BagCommandTest, BadInputsExitTwoWithOneLineNamingTheFile) {
   test::TempDir tmp;
   fs::create_directory(tmp / "nometa");

@@ -77,5 +77,40 @@ TEST(BagMetadataTest, AStringThatIsNotUtf8IsBadInputNamingTheFileAndKey) {
       << m.status().message();
 }
 
+// custom_data (rosbag2 metadata version >= 6, a map of strings): empty is `~`, as rosbag2 writes it; pairs
+// read back equal, whatever their text.
+TEST(BagMetadataTest, CustomDataReadsBackEqualAndEmptyIsNull) {
+  test::TempDir tmp;
+  const std::string plain = renderBagMetadata(scanBagMetadata());
+  EXPECT_NE(plain.find("custom_data: ~\n"), std::string::npos) << plain;
+  auto none = readBack(tmp, plain);
+  ASSERT_TRUE(none) << none.status().message();
+  EXPECT_TRUE(none->custom_data.empty());
+
+  BagMetadata m = scanBagMetadata();
+  m.custom_data = {{"tread.input", "/data/bags/drive 1"}, {"tread.method", "svdd"}, {"note", "a: b\tc"}};
+  const std::string text = renderBagMetadata(m);
+  auto back = readBack(tmp, text);
+  ASSERT_TRUE(back) << back.status().message();
+  EXPECT_EQ(back->custom_data, m.custom_data);
+  EXPECT_EQ(renderBagMetadata(*back), text);
+}
+
+TEST(BagMetadataTest, CustomDataThatIsNoMapOfStringsIsBadInputNamingTheFile) {
+  test::TempDir tmp;
+  const std::string plain = renderBagMetadata(scanBagMetadata());
+  for (const auto& [value, says] : {std::pair{"[a, b]", "'custom_data' is not a map"},
+                                    std::pair{"{a: [1, 2]}", "custom_data 'a' is not a string"},
+                                    std::pair{"{a: 1, a: 2}", "custom_data 'a' is given twice"}}) {
+    std::string text = plain;
+    text.replace(text.find("custom_data: ~"), 14, std::string("custom_data: ") + value);
+    auto m = readBack(tmp, text);
+    ASSERT_FALSE(m) << value;
+    EXPECT_EQ(m.status().code(), StatusCode::BadInput);
+    EXPECT_NE(m.status().message().find((tmp / "metadata.yaml").string()), std::string::npos);
+    EXPECT_NE(m.status().message().find(says), std::string::npos) << m.status().message();
+  }
+}
+
 }  // namespace
 }  // namespace tread

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,6 +43,10 @@ struct BagCompressionCounts {
   int64_t compressed_messages = 0;  ///< messages read so far that were zstd frames (MESSAGE mode)
 };
 
+/// metadata.yaml's `custom_data` (rosbag2 metadata version >= 6): free string pairs a writer stores with the
+/// bag. tread's own keys start with `tread.` (doc/bags.md).
+using BagCustomData = std::map<std::string, std::string>;
+
 /// The bag a bag path names, as an absolute path with links resolved: a folder as it is; a storage file in a
 /// folder that holds metadata.yaml, that folder (`B/B_0.db3` is the bag B, its truth and metadata beside it);
 /// anything else (a lone `.db3` / `.mcap`), the file itself.
@@ -74,6 +79,8 @@ class BagReader {
   /// version newer than the newest tread knows, a topic whose message count in metadata.yaml differs from
   /// the files' (topics() has the files' count).
   virtual const std::vector<std::string>& notes() const = 0;
+  /// metadata.yaml's `custom_data` (empty without metadata.yaml, or when it has none).
+  virtual const BagCustomData& customData() const = 0;
   /// Next message in log-time order across all files.
   /// @return true and fills `msg`, false at the end, or BadInput on corrupt data.
   virtual Expected<bool> next(BagMessage& msg) = 0;
@@ -100,6 +107,8 @@ class BagWriter {
   virtual Status addTopic(const BagTopic& topic) = 0;
   /// Appends one message to a declared topic.
   virtual Status write(const BagMessage& msg) = 0;
+  /// Sets what metadata.yaml's `custom_data` will hold (written on close()).
+  virtual void setCustomData(BagCustomData data) = 0;
   /// Finishes the files, writes metadata.yaml and moves the bag into place.
   virtual Status close() = 0;
 };

@@ -59,6 +59,7 @@ struct BagInfo {
   int64_t start_ns = 0, end_ns = 0;  ///< log times of the first and last message (0 when empty)
   std::vector<BagTopicInfo> topics;
   std::vector<std::string> notes;  ///< BagReader::notes: what the open noticed and read past
+  BagCustomData custom_data;       ///< metadata.yaml's custom_data
 };
 
 /// Reads every message of a bag (decoding LaserScan topics) and summarizes it.

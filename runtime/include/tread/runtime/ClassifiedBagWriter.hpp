@@ -19,6 +19,9 @@ struct ClassifiedBagOptions {
   BagStorage storage = BagStorage::Mcap;
   std::string grid_topic = "/tread/grid";
   std::string cloud_topic = "/tread/classified_points";
+  /// metadata.yaml's custom_data: `tread classify` records the bag it classified (`tread.input`) and the
+  /// method (`tread.method`), so `tread eval --grid` can tell a grid of another drive (doc/eval.md).
+  BagCustomData custom_data;
 };
 
 /// Writes the session's messages into a new ROS 2 bag folder, whole or not at all (file comment).
