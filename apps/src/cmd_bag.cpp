@@ -71,7 +71,14 @@ std::string scanText(const ScanStats& s) {
 /// one.
 std::string compressionText(const BagInfo& info) {
   const BagCompressionCounts& c = info.compression;
-  if (c.compressed_files == 0 && c.compressed_messages == 0) return "compression: none\n";
+  // MCAP's chunk compression is the storage file's own, beside rosbag2's: said on a line of its own, so
+  // "compression: none" (rosbag2's) does not read as uncompressed chunks.
+  std::string chunks;
+  for (const auto& [compression, n] : c.mcap_chunks)
+    chunks += (chunks.empty() ? "" : ", ") + std::to_string(n) + " " +
+              (compression.empty() ? std::string("uncompressed") : compression);
+  if (!chunks.empty()) chunks = "mcap chunks: " + chunks + "\n";
+  if (c.compressed_files == 0 && c.compressed_messages == 0) return "compression: none\n" + chunks;
   std::string text;
   if (c.compressed_files > 0)
     text += "compression: zstd, FILE mode: " + std::to_string(c.compressed_files) + " of " +
@@ -79,7 +86,7 @@ std::string compressionText(const BagInfo& info) {
   if (c.compressed_messages > 0)
     text += "compression: zstd, MESSAGE mode: " + std::to_string(c.compressed_messages) + " of " +
             std::to_string(info.message_count) + " messages\n";
-  return text;
+  return text + chunks;
 }
 
 int carmenInfo(const std::string& path, bool json) {
@@ -120,7 +127,13 @@ int bagInfo(const std::string& path, const std::string& topic, bool json) {
     o << "], \"metadata_version\": " << info->metadata_version
       << ", \"reindexed\": " << (info->reindexed ? "true" : "false")
       << ", \"compression\": {\"compressed_files\": " << info->compression.compressed_files
-      << ", \"compressed_messages\": " << info->compression.compressed_messages << "}"
+      << ", \"compressed_messages\": " << info->compression.compressed_messages << ", \"mcap_chunks\": {";
+    bool first_chunk = true;
+    for (const auto& [compression, n] : info->compression.mcap_chunks) {
+      o << (first_chunk ? "" : ", ") << jsonString(compression.empty() ? "none" : compression) << ": " << n;
+      first_chunk = false;
+    }
+    o << "}}"
       << ", \"message_count\": " << info->message_count << ", \"start_ns\": " << info->start_ns
       << ", \"end_ns\": " << info->end_ns << ", \"duration_s\": " << duration << ", \"topics\": [";
     for (size_t i = 0; i < info->topics.size(); ++i) {

@@ -3,6 +3,8 @@
 /// One storage file of a bag (a `.db3` or an `.mcap`), read in log-time order (private to the io module).
 
 #include <cstdint>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "tread/core/Status.hpp"
@@ -26,6 +28,8 @@ class BagFileReader {
   /// True when the file was compressed whole (rosbag2's FILE compression) and is read from a decompressed
   /// copy.
   virtual bool compressedWhole() const { return false; }
+  /// MCAP chunks by compression ("" for uncompressed, "lz4", "zstd"); empty for sqlite3.
+  virtual std::map<std::string, int64_t> chunkCompressions() const { return {}; }
 };
 
 }  // namespace tread

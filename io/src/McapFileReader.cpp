@@ -239,6 +239,12 @@ void McapFileReader::parseRecord(uint8_t op, std::span<const uint8_t> content, i
   }
 }
 
+std::map<std::string, int64_t> McapFileReader::chunkCompressions() const {
+  std::map<std::string, int64_t> out;
+  for (const auto& c : chunks_) ++out[c.compression];
+  return out;
+}
+
 Status McapFileReader::rewind() {
   cursor_ = 0;
   return Status::ok();

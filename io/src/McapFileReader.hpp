@@ -33,6 +33,7 @@ class McapFileReader : public BagFileReader {
   const std::vector<BagTopic>& topics() const override { return topics_; }
   Expected<bool> next(BagMessage& msg) override;
   Status rewind() override;
+  std::map<std::string, int64_t> chunkCompressions() const override;
   /// Header profile ("ros2" for rosbag2 files).
   const std::string& profile() const { return profile_; }
 

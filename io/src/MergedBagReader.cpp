@@ -76,6 +76,7 @@ BagCompressionCounts MergedBagReader::compression() const {
   for (const auto& r : readers_) {
     if (r->compressedWhole()) ++c.compressed_files;
     c.compressed_messages += r->decompressedMessages();
+    for (const auto& [compression, n] : r->chunkCompressions()) c.mcap_chunks[compression] += n;
   }
   return c;
 }

@@ -29,6 +29,7 @@ class ZstdMessageReader : public BagFileReader {
   Expected<bool> next(BagMessage& msg) override;
   Status rewind() override;
   int64_t decompressedMessages() const override { return decompressed_; }
+  std::map<std::string, int64_t> chunkCompressions() const override { return inner_->chunkCompressions(); }
 
  private:
   std::unique_ptr<BagFileReader> inner_;
@@ -72,6 +73,7 @@ class DecompressedFileReader : public BagFileReader {
   Expected<bool> next(BagMessage& msg) override;
   Status rewind() override;
   bool compressedWhole() const override { return true; }
+  std::map<std::string, int64_t> chunkCompressions() const override { return inner_->chunkCompressions(); }
 
  private:
   std::unique_ptr<BagFileReader> inner_;

@@ -46,6 +46,8 @@ TEST(BagCommandTest, InfoSaysWhenTheIndexWasRebuilt) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("no metadata.yaml"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("compression: none"), std::string::npos) << r.out;
+  // rosbag2 compressed nothing; MCAP's own chunks are zstd, and said apart.
+  EXPECT_NE(r.out.find("mcap chunks: 3 zstd\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("messages: 3177"), std::string::npos) << r.out;
 }
 
@@ -60,6 +62,7 @@ TEST(BagCommandTest, ConvertKeepsEveryMessage) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("\"storage\": \"mcap\""), std::string::npos);
   EXPECT_NE(r.out.find("\"message_count\": 150"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"mcap_chunks\": {\"lz4\": "), std::string::npos) << r.out;
   // A second convert to the same place is refused, and the first bag is untouched.
   r = test::runTread("bag convert " + quoted(src) + " " + quoted(tmp / "m"));
   EXPECT_EQ(r.exit_code, 2);

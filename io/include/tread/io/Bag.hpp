@@ -41,6 +41,9 @@ struct BagMessage {
 struct BagCompressionCounts {
   int64_t compressed_files = 0;     ///< storage files compressed whole (FILE mode, `x_0.db3.zstd`)
   int64_t compressed_messages = 0;  ///< messages read so far that were zstd frames (MESSAGE mode)
+  /// MCAP's own chunk compression, inside the storage files (not rosbag2's): chunks by compression, ""
+  /// for uncompressed chunks. Empty for sqlite3 and for MCAP files without chunks.
+  std::map<std::string, int64_t> mcap_chunks;
 };
 
 /// metadata.yaml's `custom_data` (rosbag2 metadata version >= 6): free string pairs a writer stores with the
