@@ -55,6 +55,19 @@ TEST(YamlMapReader, AKeyGivenTwiceIsRefusedAtItsSecondLine) {
       << mount.finish().message();
 }
 
+// yaml-cpp marks an empty value at the next token, the next key's line; the message names the key's line.
+TEST(YamlMapReader, AnEmptyValueIsNamedAtItsKeysLine) {
+  YamlMapReader r(YAML::Load("name: a\nmax_speed:\nsize: 2\n"), "robot.yaml");
+  (void)r.getDouble("max_speed", 0.0);
+  EXPECT_NE(r.status().message().find("robot.yaml: line 2: key 'max_speed' must be a number"),
+            std::string::npos)
+      << r.status().message();
+  YamlMapReader text(YAML::Load("name:\n\n\nsize: 2\n"), "robot.yaml");
+  (void)text.requireInt64("size", 0, 10);
+  (void)text.getInt("name", 0);
+  EXPECT_NE(text.status().message().find("line 1: key 'name'"), std::string::npos) << text.status().message();
+}
+
 TEST(YamlMapReader, UnsignedIntegersTakeTheWholeRangeAndRefuseASign) {
   YamlMapReader r(YAML::Load("seed: 18446744073709551615\n"), "m.yaml");
   EXPECT_EQ(r.getUint64("seed", 1), UINT64_MAX);

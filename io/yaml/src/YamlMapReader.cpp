@@ -67,7 +67,16 @@ std::string YamlMapReader::lineOf(const YAML::Node& n) const {
 
 void YamlMapReader::failAt(const YAML::Node& at, const std::string& message) {
   if (!status_.isOk()) return;
-  status_ = Status::badInput(file_ + ": " + lineOf(at) + message);
+  status_ = Status::badInput(file_ + ": " + lineOf(reported(at)) + message);
+}
+
+YAML::Node YamlMapReader::reported(const YAML::Node& at) const {
+  // yaml-cpp marks an empty value ("key:" and nothing after it) where the next token starts, the next key's
+  // line: the key's own line is the one to name.
+  if (at && at.IsNull() && node_ && node_.IsMap())
+    for (const auto& kv : node_)
+      if (kv.second.is(at)) return kv.first;
+  return at;
 }
 
 bool YamlMapReader::has(const std::string& key) const {

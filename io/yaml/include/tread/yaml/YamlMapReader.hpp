@@ -122,6 +122,8 @@ class YamlMapReader {
 
  private:
   std::string lineOf(const YAML::Node& n) const;
+  /// The node whose line a message about `at` names: the key of an empty value, else `at`.
+  YAML::Node reported(const YAML::Node& at) const;
   /// The value of a key being read (marks it known); an undefined node when absent.
   YAML::Node take(const std::string& key);
   /// Converts a scalar number; records BadInput naming the key (and `entry`, if given) on failure.
