@@ -69,6 +69,25 @@ std::string scanText(const ScanStats& s) {
 
 /// rosbag2's compression as read: "none", or the files compressed whole and the messages compressed one by
 /// one.
+/// A bag's own text on one line: control characters shown as escapes (a value with a newline would print a
+/// line that reads like one of bag info's own).
+std::string visibleText(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\\') {
+      out += "\\\\";
+    } else if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 std::string compressionText(const BagInfo& info) {
   const BagCompressionCounts& c = info.compression;
   // MCAP's chunk compression is the storage file's own, beside rosbag2's: said on a line of its own, so
@@ -174,7 +193,8 @@ int bagInfo(const std::string& path, const std::string& topic, bool json) {
     if (t.scan) std::cout << scanText(*t.scan);
   }
   if (!info->custom_data.empty()) std::cout << "custom data:\n";
-  for (const auto& [key, value] : info->custom_data) std::cout << "  " << key << ": " << value << "\n";
+  for (const auto& [key, value] : info->custom_data)
+    std::cout << "  " << visibleText(key) << ": " << visibleText(value) << "\n";
   for (const std::string& n : info->notes) std::cout << "note: " << n << "\n";
   return kExitOk;
 }

@@ -14,6 +14,7 @@
 #include "tread/baseline/CascadeConfigFile.hpp"
 #include "tread/core/JoinedText.hpp"
 #include "tread/core/NumberText.hpp"
+#include "tread/core/Utf8.hpp"
 #include "tread/features/FeatureConfigFile.hpp"
 #include "tread/io/Bag.hpp"
 #include "tread/io/CalibrationFile.hpp"
@@ -498,7 +499,10 @@ class ClassifyCommand : public Command {
       if (!folder) return folder.status();
       sum.map = std::move(*folder);
       ClassifiedBagOptions bag_options;
-      bag_options.custom_data = {{"tread.input", bagPathOf(in_.bag).string()}, {"tread.method", method_}};
+      bag_options.custom_data = {{"tread.method", method_}};
+      // metadata.yaml is UTF-8 text: a path that is not has no place there (eval --grid then cannot check).
+      if (const std::string input = bagPathOf(in_.bag).string(); isValidUtf8(input))
+        bag_options.custom_data["tread.input"] = input;
       auto w = ClassifiedBagWriter::create(sum.map->dir() + "/classified", bag_options);
       if (!w) return w.status();
       bag = std::move(*w);

@@ -11,6 +11,7 @@
 #include "tread/eval/TruthLoader.hpp"
 #include "tread/io/AtomicFile.hpp"
 #include "tread/io/Bag.hpp"
+#include "tread/io/BeamTableFile.hpp"
 #include "tread/io/DescriptionYaml.hpp"
 #include "tread/io/OutputPath.hpp"
 #include "tread/io/PredictionsFile.hpp"
@@ -32,6 +33,13 @@ Status checkInputIsTruthBag(const std::string& input, const std::string& file, c
   const fs::path bag =
       truth.filename() == "truth" || fs::exists(truth / "labels.tbt", ec) ? truth.parent_path() : truth;
   if (fs::equivalent(input, bag, ec) || fs::equivalent(input, truth, ec)) return Status::ok();
+  // A copy of the drive (the bag or its truth folder moved or copied elsewhere) is the same drive: the
+  // simulator's truth says which (scene, seed, sensor, robot) in its meta.
+  const fs::path truth_labels =
+      fs::exists(truth / "labels.tbt", ec) ? truth / "labels.tbt" : truth / "truth/labels.tbt";
+  auto given = readBeamTableHeader(truth_labels.string());
+  auto of_input = readBeamTableHeader((fs::path(input) / "truth/labels.tbt").string());
+  if (given && of_input && !given->meta.empty() && given->meta == of_input->meta) return Status::ok();
   return Status::badInput(file + ": " + what + " of " + input + ", not of the truth's bag " + bag.string());
 }
 

@@ -108,21 +108,21 @@ Expected<BagMetadata> readBagMetadata(const std::string& path) {
         m.files.push_back(std::move(fi));
       }
     }
-    if (const YAML::Node custom = info["custom_data"]; custom && !custom.IsNull()) {
-      // rosbag2 keeps it as a map of strings; anything else would not load there either.
-      if (!custom.IsMap())
-        return Status::badInput(path + lineOf(custom) + ": metadata.yaml key 'custom_data' is not a map");
+    // As rosbag2 reads it (rosbag2_storage's yaml.hpp): from version 6 on, a map of strings; a scalar in its
+    // place is no data, an empty value the empty string, and of a key given twice the first counts.
+    if (const YAML::Node custom = info["custom_data"]; m.version >= 6 && custom && custom.IsMap()) {
       for (const auto& kv : custom) {
-        if (!kv.second.IsScalar())
-          return Status::badInput(path + lineOf(kv.second) + ": metadata.yaml custom_data '" +
-                                  kv.first.as<std::string>() + "' is not a string");
+        if (!kv.first.IsScalar() || !(kv.second.IsScalar() || kv.second.IsNull()))
+          return Status::badInput(path + lineOf(kv.first) +
+                                  ": metadata.yaml custom_data holds an entry that is not a string pair");
         const std::string key = kv.first.as<std::string>();
+        const std::string value = kv.second.IsNull() ? std::string() : kv.second.as<std::string>();
         requireUtf8(key, kv.first, "custom_data", path);
-        requireUtf8(kv.second.as<std::string>(), kv.second, "custom_data", path);
-        if (!m.custom_data.emplace(key, kv.second.as<std::string>()).second)
-          return Status::badInput(path + lineOf(kv.first) + ": metadata.yaml custom_data '" + key +
-                                  "' is given twice");
+        requireUtf8(value, kv.first, "custom_data", path);
+        m.custom_data.emplace(key, value);
       }
+    } else if (m.version >= 6 && custom && custom.IsSequence()) {
+      return Status::badInput(path + lineOf(custom) + ": metadata.yaml key 'custom_data' is not a map");
     }
     // Version 4 has relative_file_paths only; later versions also `files`. Either names the storage files.
     if (m.relative_file_paths.empty())

@@ -111,6 +111,53 @@ Status BeamTableWriter::close() {
   return file_.commit();
 }
 
+namespace {
+
+/// The header YAML of a table (the bytes after the magic and length). @return BadInput naming the file.
+Expected<BeamTableHeader> parseHeader(const std::string& path, const std::string& yaml) {
+  BeamTableHeader header;
+  try {
+    const YAML::Node h = YAML::Load(yaml);
+    header.kind = h["kind"].as<std::string>();
+    // Read wide, so that a count past an int is named as such rather than as yaml-cpp's "bad conversion".
+    const auto beam_count = h["beam_count"].as<int64_t>();
+    if (beam_count < 0 || beam_count > kMaxRangesPerScan)
+      return Status::badInput(path + ": beam_count " + std::to_string(beam_count) + " outside [0, " +
+                              std::to_string(kMaxRangesPerScan) + "]");
+    header.beam_count = static_cast<int>(beam_count);
+    for (const auto& c : h["columns"]) {
+      const auto type = c["type"].as<std::string>();
+      if (type != "u8" && type != "f32") return Status::badInput(path + ": unknown column type " + type);
+      header.columns.push_back(
+          {c["name"].as<std::string>(), type == "u8" ? BeamColumnType::U8 : BeamColumnType::F32});
+    }
+    if (h["meta"])
+      for (const auto& kv : h["meta"]) header.meta[kv.first.as<std::string>()] = kv.second.as<std::string>();
+  } catch (const YAML::Exception& e) {
+    return Status::badInput(path + ": bad header: " + e.what());
+  }
+  if (header.beam_count > kMaxBeamCount)
+    return Status::badInput(path + ": beam_count " + std::to_string(header.beam_count) + " above the " +
+                            std::to_string(kMaxBeamCount) + " accepted");
+  return header;
+}
+
+}  // namespace
+
+Expected<BeamTableHeader> readBeamTableHeader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::notFound(path + ": cannot open");
+  char head[12];
+  if (!in.read(head, sizeof head) || std::memcmp(head, kMagic, 8) != 0)
+    return Status::badInput(path + ": not a tread beam table (bad magic)");
+  uint32_t len = 0;
+  std::memcpy(&len, head + 8, 4);
+  if (len > kMaxYamlBytes) return Status::badInput(path + ": header of " + std::to_string(len) + " bytes");
+  std::string yaml(len, '\0');
+  if (!in.read(yaml.data(), len)) return Status::badInput(path + ": truncated header");
+  return parseHeader(path, yaml);
+}
+
 Expected<BeamTable> readBeamTable(const std::string& path) {
   auto bytes = readFile(path);
   if (!bytes) return bytes.status();
@@ -121,31 +168,9 @@ Expected<BeamTable> readBeamTable(const std::string& path) {
   std::memcpy(&len, b.data() + 8, 4);
   if (12 + static_cast<size_t>(len) > b.size()) return Status::badInput(path + ": truncated header");
   BeamTable t;
-  try {
-    const YAML::Node h = YAML::Load(b.substr(12, len));
-    t.header.kind = h["kind"].as<std::string>();
-    // Read wide, so that a count past an int is named as such rather than as yaml-cpp's "bad conversion".
-    const auto beam_count = h["beam_count"].as<int64_t>();
-    if (beam_count < 0 || beam_count > kMaxRangesPerScan)
-      return Status::badInput(path + ": beam_count " + std::to_string(beam_count) + " outside [0, " +
-                              std::to_string(kMaxRangesPerScan) + "]");
-    t.header.beam_count = static_cast<int>(beam_count);
-    for (const auto& c : h["columns"]) {
-      const auto type = c["type"].as<std::string>();
-      if (type != "u8" && type != "f32") return Status::badInput(path + ": unknown column type " + type);
-      t.header.columns.push_back(
-          {c["name"].as<std::string>(), type == "u8" ? BeamColumnType::U8 : BeamColumnType::F32});
-    }
-    if (h["meta"])
-      for (const auto& kv : h["meta"])
-        t.header.meta[kv.first.as<std::string>()] = kv.second.as<std::string>();
-  } catch (const YAML::Exception& e) {
-    return Status::badInput(path + ": bad header: " + e.what());
-  }
-  if (t.header.beam_count < 0) return Status::badInput(path + ": negative beam_count");
-  if (t.header.beam_count > kMaxBeamCount)
-    return Status::badInput(path + ": beam_count " + std::to_string(t.header.beam_count) + " above the " +
-                            std::to_string(kMaxBeamCount) + " accepted");
+  auto header = parseHeader(path, b.substr(12, len));
+  if (!header) return header.status();
+  t.header = std::move(*header);
   const size_t rs = recordSize(t.header);
   const size_t body = b.size() - 12 - len;
   if (body % rs != 0)

@@ -5,6 +5,7 @@
 #include "BagMetadata.hpp"
 #include "McapFileWriter.hpp"
 #include "SqliteFileWriter.hpp"
+#include "tread/core/Limits.hpp"
 #include "tread/core/Utf8.hpp"
 #include "tread/io/AtomicFile.hpp"
 #include "tread/io/StagedFolder.hpp"
@@ -85,7 +86,17 @@ Status FolderBagWriter::close() {
   m.topics = topics_;
   m.files = {BagFileInfo{file_name_, start_ns_, end_ns_ - start_ns_, count_}};
   m.custom_data = custom_data_;
+  // What the readers refuse must not be written: custom data that is no UTF-8 text, a metadata.yaml past
+  // the YAML bound (a huge custom_data carried through bag convert).
+  for (const auto& [key, value] : custom_data_)
+    if (!isValidUtf8(key) || !isValidUtf8(value))
+      return Status::badInput(path_ + ": custom_data '" + (isValidUtf8(key) ? key : std::string("?")) +
+                              "' is not valid UTF-8 text, which metadata.yaml cannot carry");
   const std::string yaml = renderBagMetadata(m);
+  if (yaml.size() > kMaxYamlBytes)
+    return Status::badInput(path_ + ": metadata.yaml would be " + std::to_string(yaml.size()) +
+                            " bytes, more than the " + std::to_string(kMaxYamlBytes) +
+                            " a reader accepts (its custom_data is too large)");
   if (Status s = file_->finish(yaml); !s) return s;
   file_.reset();
   if (Status s = writeFileAtomic((fs::path(tmp_) / "metadata.yaml").string(), yaml); !s) return s;

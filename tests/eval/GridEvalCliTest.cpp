@@ -104,6 +104,12 @@ TEST(GridEvalCli, TheClassifiedGridDetectsATallBoxBeforeTheStoppingDistance) {
             0);
   // The grid of another drive, alone: the classified bag names the bag it was classified from.
   refused("--grid " + q(dir / "map/classified") + " --truth " + q(dir / "bag8"), "map/classified: grid of");
+  // A copy of the drive's truth elsewhere is the same drive (the truth's meta names scene and seed).
+  fs::create_directories(dir / "copy");
+  fs::copy(dir / "bag/truth", dir / "copy/truth", fs::copy_options::recursive);
+  auto copied = test::runTread("eval --grid " + q(dir / "map/classified") + " --pred " + q(dir / "p.tbt") +
+                               " --truth " + q(dir / "copy/truth"));
+  EXPECT_EQ(copied.exit_code, 0) << copied.err;
   // The grid of the truth's drive with the predictions of another.
   ASSERT_EQ(test::runTread("classify --method baseline --bag " + q(dir / "bag8") + " --robot " + robot +
                            " --out " + q(dir / "p8.tbt") + " --map-out " + q(dir / "map8"))

@@ -86,17 +86,21 @@ TEST(BagCommandTest, InfoShowsTheCustomDataAndConvertKeepsIt) {
   fs::copy_file(src / "rewriter_a_0.db3", tmp / "a/rewriter_a_0.db3");
   std::ifstream in(src / "metadata.yaml");
   std::string meta((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // rosbag2 reads custom_data from metadata version 6 on: this version 5 file is made a version 8 one.
+  meta.replace(meta.find("version: 5"), 10, "version: 8");
   std::ofstream(tmp / "a/metadata.yaml")
-      << meta << "  custom_data:\n    site: lab 2\n    operator: \"r. k\"\n";
+      << meta << "  custom_data:\n    site: lab 2\n    operator: \"r. k\"\n    forged: \"x\\nnote: y\"\n";
   auto r = test::runTread("bag info " + quoted(tmp / "a"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("custom data:\n  operator: r. k\n  site: lab 2\n"), std::string::npos) << r.out;
+  // A line break in a value is shown as an escape: it cannot print a line that reads like bag info's own.
+  EXPECT_NE(r.out.find("custom data:\n  forged: x\\x0anote: y\n  operator: r. k\n  site: lab 2\n"),
+            std::string::npos)
+      << r.out;
   r = test::runTread("bag convert " + quoted(tmp / "a") + " " + quoted(tmp / "m"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = test::runTread("bag info --json " + quoted(tmp / "m"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("\"custom_data\": {\"operator\": \"r. k\", \"site\": \"lab 2\"}"), std::string::npos)
-      << r.out;
+  EXPECT_NE(r.out.find("\"operator\": \"r. k\", \"site\": \"lab 2\"}"), std::string::npos) << r.out;
 }
 
 TEST(BagCommandTest, BadInputsExitTwoWithOneLineNamingTheFile) {

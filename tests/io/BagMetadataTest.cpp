@@ -96,19 +96,35 @@ TEST(BagMetadataTest, CustomDataReadsBackEqualAndEmptyIsNull) {
   EXPECT_EQ(renderBagMetadata(*back), text);
 }
 
-TEST(BagMetadataTest, CustomDataThatIsNoMapOfStringsIsBadInputNamingTheFile) {
+// As rosbag2 reads it (rosbag2_storage's yaml.hpp): an empty value is "", the first of a key given twice
+// counts, a scalar is no data, and before version 6 the key is not read at all; a sequence or a nested entry
+// is refused, naming the file.
+TEST(BagMetadataTest, CustomDataIsReadAsRosbag2ReadsIt) {
   test::TempDir tmp;
   const std::string plain = renderBagMetadata(scanBagMetadata());
-  for (const auto& [value, says] : {std::pair{"[a, b]", "'custom_data' is not a map"},
-                                    std::pair{"{a: [1, 2]}", "custom_data 'a' is not a string"},
-                                    std::pair{"{a: 1, a: 2}", "custom_data 'a' is given twice"}}) {
+  const auto with = [&](const std::string& value, const std::string& version = "8") {
     std::string text = plain;
-    text.replace(text.find("custom_data: ~"), 14, std::string("custom_data: ") + value);
-    auto m = readBack(tmp, text);
-    ASSERT_FALSE(m) << value;
-    EXPECT_EQ(m.status().code(), StatusCode::BadInput);
-    EXPECT_NE(m.status().message().find((tmp / "metadata.yaml").string()), std::string::npos);
-    EXPECT_NE(m.status().message().find(says), std::string::npos) << m.status().message();
+    text.replace(text.find("custom_data: ~"), 14, "custom_data: " + value);
+    text.replace(text.find("version: 8"), 10, "version: " + version);
+    return readBack(tmp, text);
+  };
+  auto m = with("{a: ~, b: 1, b: 2}");
+  ASSERT_TRUE(m) << m.status().message();
+  EXPECT_EQ(m->custom_data, (BagCustomData{{"a", ""}, {"b", "1"}}));
+  m = with("just text");
+  ASSERT_TRUE(m) << m.status().message();
+  EXPECT_TRUE(m->custom_data.empty());
+  m = with("{a: b}", "5");
+  ASSERT_TRUE(m) << m.status().message();
+  EXPECT_TRUE(m->custom_data.empty());
+  for (const auto& [value, says] :
+       {std::pair{"[a, b]", "'custom_data' is not a map"},
+        std::pair{"{a: [1, 2]}", "custom_data holds an entry that is not a string pair"}}) {
+    auto bad = with(value);
+    ASSERT_FALSE(bad) << value;
+    EXPECT_EQ(bad.status().code(), StatusCode::BadInput);
+    EXPECT_NE(bad.status().message().find((tmp / "metadata.yaml").string()), std::string::npos);
+    EXPECT_NE(bad.status().message().find(says), std::string::npos) << bad.status().message();
   }
 }
 

@@ -116,6 +116,7 @@ TEST(BagWriterTest, WrittenBagHasRosbag2LayoutAndMetadata) {
     ASSERT_TRUE((*w)->addTopic(topic("/unused", ros_types::kImu)));
     for (int i = 0; i < 5; ++i)
       ASSERT_TRUE((*w)->write({"/servo", 2'000'000'000LL + i * 1000, encodeInt32(70 + i)}));
+    (*w)->setCustomData({{"tread.input", "/bags/drive 1"}, {"tread.method", "svdd"}});
     ASSERT_TRUE((*w)->close());
     EXPECT_TRUE(fs::exists(tmp / name / "metadata.yaml"));
     EXPECT_TRUE(fs::exists(tmp / name / (name + (storage == BagStorage::Mcap ? "_0.mcap" : "_0.db3"))));
@@ -126,6 +127,8 @@ TEST(BagWriterTest, WrittenBagHasRosbag2LayoutAndMetadata) {
     ASSERT_EQ((*r)->topics().size(), 2u);
     EXPECT_EQ((*r)->topics()[0].message_count, 5);
     EXPECT_EQ((*r)->topics()[1].message_count, 0);
+    EXPECT_EQ((*r)->customData(),
+              (BagCustomData{{"tread.input", "/bags/drive 1"}, {"tread.method", "svdd"}}));
     BagMessage m;
     ASSERT_TRUE(*(*r)->next(m));
     EXPECT_EQ(*decodeInt32(m.data), 70);
@@ -155,6 +158,20 @@ TEST(BagWriterTest, RefusesAFolderNameThatIsNotUtf8) {
   ASSERT_TRUE(ok) << ok.status().message();
   EXPECT_TRUE((*ok)->close());
   EXPECT_TRUE(BagReader::open((tmp / "caf\xc3\xa9").string()));
+}
+
+// metadata.yaml is UTF-8 text; custom data that is not would make a bag the readers refuse.
+TEST(BagWriterTest, CustomDataThatIsNotUtf8IsRefusedOnCloseAndNothingIsLeft) {
+  test::TempDir tmp;
+  auto w = BagWriter::create((tmp / "bag").string(), BagStorage::Mcap);
+  ASSERT_TRUE(w);
+  (*w)->setCustomData({{"tread.input", "/bags/caf\xe9"}});
+  const Status s = (*w)->close();
+  EXPECT_EQ(s.code(), StatusCode::BadInput);
+  EXPECT_NE(s.message().find("custom_data 'tread.input' is not valid UTF-8"), std::string::npos)
+      << s.message();
+  w->reset();
+  EXPECT_TRUE(fs::is_empty(tmp.path()));
 }
 
 TEST(BagWriterTest, UnclosedWriterLeavesNothingBehind) {

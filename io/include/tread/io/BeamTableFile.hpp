@@ -75,6 +75,8 @@ struct BeamTable {
 
 /// Reads a table. @return BadInput naming the file for a bad magic, header or truncated records.
 Expected<BeamTable> readBeamTable(const std::string& path);
+/// Reads a table's header only (kind, columns, meta), without its records.
+Expected<BeamTableHeader> readBeamTableHeader(const std::string& path);
 /// Writes a table in one go (atomically).
 Status writeBeamTable(const std::string& path, const BeamTable& table);
 /// Writes the table as CSV: stamp_ns, bin, one column per table column (rows of all-NaN f32 kept).
