@@ -33,6 +33,11 @@ grid:
   # looks at a low box decide it where each beam alone is noise.
   height_test: true
   height_z: 3.09
+  # [s] Floor offsets (doc/runtime.md, "Floor offsets"): each floor material's learned read offset above the
+  # support plane is left out of the floor line, so a box on a floor that reads high (granite after a
+  # calibration on PVC) is measured from where the floor is. Off (0) by default: on the simulated hall it
+  # finds every granite 2 cm box at 0.3 m/s but takes the false-occupied cells to 0.55-1.46 %.
+  floor_offset_time_constant: 0
 drops:
   enabled: true
   min_depth: 0.05           # a return this far below the floor is over-long [m]

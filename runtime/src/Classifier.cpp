@@ -22,7 +22,8 @@ Classifier::Classifier(SensorModel sensor, ScanPipelineConfig config,
       classifier_(std::move(classifier)),
       pipeline_(std::make_unique<ScanPipeline>(sensor, withFeatures(std::move(config), classifier_.get()))),
       drops_(sensor, sensor.mount(), params.drops),
-      grid_(params.grid) {
+      grid_(params.grid),
+      floor_offsets_(MaterialFloorOffsetsParams{params.grid.floor_offset_time_constant}) {
   if (Status s = validateLevelParams(params_.levels); !s) throw std::invalid_argument(s.message());
 }
 
@@ -74,7 +75,11 @@ void Classifier::rejectScan(const LaserScan& scan, const Status& why, int64_t lo
 void Classifier::addHeightsToGrid() {
   // Each beam's height above the scan line's robust floor line, with the range noise along the beam's
   // vertical direction as its standard deviation (sigma_h,i = sigma |d_z,i|, doc/svdd.md).
-  if (!scan_line_.heightsAboveLine(result_.points, heights_)) return;
+  // The line leaves out what each beam's floor material is learned to read above the support plane, so a
+  // box on a floor that reads high is measured from where the floor is (MaterialFloorOffsets.hpp).
+  floor_offsets_.offsetsOf(decisions_.material, beam_offsets_);
+  if (!scan_line_.heightsAboveLine(result_.points, heights_, beam_offsets_)) return;
+  floor_offsets_.update(result_.stamp_ns, result_.points, heights_, decisions_.material);
   const size_t n = std::min(heights_.size(), result_.vertical_component.size());
   sigmas_.assign(heights_.size(), std::numeric_limits<float>::quiet_NaN());
   const double range_sigma = pipeline_->sensor().rangeNoiseSigma();
@@ -101,6 +106,7 @@ void Classifier::classifyResult() {
   // stretch before.
   if (pipeline_->stats().restarts != pipeline_restarts_) {
     grid_.clearWindow();
+    floor_offsets_.clear();
     pipeline_restarts_ = pipeline_->stats().restarts;
   }
   if (result_.has_pose) {

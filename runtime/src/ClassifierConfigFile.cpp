@@ -32,6 +32,8 @@ Status readGrid(YamlMapReader r, ObstacleGridParams& p) {
   p.global_map = r.getBool("global_map", p.global_map);
   p.height_test = r.getBool("height_test", p.height_test);
   p.height_z = r.getDouble("height_z", p.height_z, closedRange(0.0, 10.0));
+  p.floor_offset_time_constant =
+      r.getDouble("floor_offset_time_constant", p.floor_offset_time_constant, closedRange(0.0, 1e6));
   return r.finish();
 }
 

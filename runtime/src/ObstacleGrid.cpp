@@ -41,6 +41,8 @@ Status validateObstacleGridParams(const ObstacleGridParams& p) {
     return bad("occupied_thresh: must lie in (0.5, 1)");
   if (p.risky_value < 1 || p.risky_value > 99) return bad("risky_value: must lie in 1 .. 99");
   if (!(p.height_z >= 0.0 && p.height_z <= 10.0)) return bad("height_z: must lie in [0, 10]");
+  if (!(p.floor_offset_time_constant >= 0.0 && p.floor_offset_time_constant <= 1e6))
+    return bad("floor_offset_time_constant: must lie in [0, 1e6]");
   if (!(p.max_step_up >= 0.0 && p.max_step_up <= 10.0 && p.max_step_down >= 0.0 && p.max_step_down <= 10.0))
     return bad("max_step_up / max_step_down: must lie in [0, 10] m");
   return Status::ok();

@@ -6,13 +6,18 @@
 
 namespace tread {
 
+float ScanLineGround::fitHeight(const BeamPoints& p, int k) const {
+  const float z = p.point[static_cast<size_t>(k)].z();
+  return offsets_.size() == static_cast<size_t>(p.size()) ? z - offsets_[static_cast<size_t>(k)] : z;
+}
+
 bool ScanLineGround::refit(const BeamPoints& p, double band) {
   // Normal equations of z = a + b y.
   double n = 0.0, sy = 0.0, sz = 0.0, syy = 0.0, syz = 0.0;
   for (int k = 0; k < p.size(); ++k) {
     if (!p.valid[static_cast<size_t>(k)]) continue;
     const Eigen::Vector3f& q = p.point[static_cast<size_t>(k)];
-    const double y = q.y(), z = q.z();
+    const double y = q.y(), z = fitHeight(p, k);
     if (!std::isfinite(y) || !std::isfinite(z) || !(std::abs(z - a_ - b_ * y) < band)) continue;
     n += 1.0;
     sy += y;
@@ -28,8 +33,10 @@ bool ScanLineGround::refit(const BeamPoints& p, double band) {
   return true;
 }
 
-bool ScanLineGround::heightsAboveLine(const BeamPoints& p, std::vector<float>& heights) {
+bool ScanLineGround::heightsAboveLine(const BeamPoints& p, std::vector<float>& heights,
+                                      std::span<const float> floor_offsets) {
   heights.assign(static_cast<size_t>(p.size()), std::numeric_limits<float>::quiet_NaN());
+  offsets_ = floor_offsets;
   a_ = b_ = 0.0;
   if (!refit(p, params_.search_band)) return false;
   for (int it = 0; it < params_.iterations; ++it) {
@@ -38,7 +45,7 @@ bool ScanLineGround::heightsAboveLine(const BeamPoints& p, std::vector<float>& h
     for (int k = 0; k < p.size(); ++k) {
       if (!p.valid[static_cast<size_t>(k)]) continue;
       const Eigen::Vector3f& q = p.point[static_cast<size_t>(k)];
-      const float d = std::abs(q.z() - static_cast<float>(a_ + b_ * q.y()));
+      const float d = std::abs(fitHeight(p, k) - static_cast<float>(a_ + b_ * q.y()));
       if (d < params_.search_band) deviations_.push_back(d);
     }
     if (deviations_.empty()) return false;

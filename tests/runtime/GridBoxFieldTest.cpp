@@ -55,6 +55,28 @@ TEST(GridBoxField, AtAFifthOfAMetrePerSecondTheGridFindsThe2cmBoxesInTime) {
   EXPECT_GE(granite, 3);
   EXPECT_LE(grid["grid_false_occupied_fraction"].as<double>(), 0.01);
   EXPECT_GT(grid["corridor_cells"].as<int>(), 1000);
+
+  // With the floor offsets learned (doc/runtime.md, "Floor offsets"), the granite's 5 mm of read offset is
+  // left out of the floor line and its boxes read as on PVC: seeds 201-210 then detect 60 of 60 on each
+  // floor.
+  std::FILE* config = std::fopen((dir / "runtime.yaml").string().c_str(), "w");
+  ASSERT_NE(config, nullptr);
+  std::fputs("grid:\n  floor_offset_time_constant: 5\n", config);
+  std::fclose(config);
+  ASSERT_TRUE(run("classify --method svdd --bag " + q(dir / "test") + " --robot " + robot + calib +
+                  " --store " + q(dir / "store") + " --material-map " +
+                  q(src / "data/material_maps/box_field.yaml") + " --runtime-config " +
+                  q(dir / "runtime.yaml") + " --out " + q(dir / "offsets.tbt") + " --map-out " +
+                  q(dir / "offsets")));
+  ASSERT_TRUE(run("eval --grid " + q(dir / "offsets/classified") + " --pred " + q(dir / "offsets.tbt") +
+                  " --truth " + q(dir / "test") + " --json-out " + q(dir / "offsets.json")));
+  const YAML::Node with = YAML::LoadFile((dir / "offsets.json").string())["grids"][0];
+  int detected = 0;
+  for (const auto& object : with["objects"])
+    if (object["type"].as<std::string>() == "box" && object["reach_s"] && object["grid_detected"].as<bool>())
+      ++detected;
+  EXPECT_EQ(detected, 12);
+  EXPECT_LE(with["grid_false_occupied_fraction"].as<double>(), 0.01);
 }
 
 }  // namespace

@@ -73,5 +73,49 @@ TEST(ScanLineGround, TooFewFloorBeamsGiveNoLineAndNoHeights) {
   EXPECT_TRUE(h.empty());
 }
 
+// With each beam's floor offset left out of the fit, the line follows the attitude alone: on a floor of two
+// materials, one reading 5 mm high, the line is the attitude's, the high floor reads its 5 mm and a box on it
+// its own height above the attitude (as on the calibration floor).
+TEST(ScanLineGround, FloorOffsetsLeaveTheMaterialOutOfTheLine) {
+  BeamPoints p = tiltedFloorScan(0.01, 0.0, 0.002, 5);
+  std::vector<float> offsets(400, 0.0f);
+  for (int k = 0; k < 400; ++k) {
+    const double y = -1.0 + 2.0 * k / 399;
+    // The high-reading floor from y = -0.1 on; the box on it keeps its reading (the offset is the floor's).
+    if (y >= -0.1 && y < 0.8) {
+      offsets[static_cast<size_t>(k)] = 0.005f;
+      if (!(y >= 0.2 && y <= 0.3)) p.point[static_cast<size_t>(k)].z() += 0.005f;
+    }
+  }
+  ScanLineGround ground;
+  std::vector<float> h;
+  ASSERT_TRUE(ground.heightsAboveLine(p, h, offsets));
+  EXPECT_NEAR(ground.intercept(), 0.01, 0.001);
+  EXPECT_NEAR(ground.slope(), 0.0, 0.002);
+  double box = 0.0, high = 0.0;
+  int nb = 0, nh = 0;
+  for (int k = 0; k < 400; ++k) {
+    const double y = -1.0 + 2.0 * k / 399;
+    if (!p.valid[static_cast<size_t>(k)]) continue;
+    if (y >= 0.2 && y <= 0.3) {
+      box += h[static_cast<size_t>(k)];
+      ++nb;
+    } else if (y >= -0.1 && y < 0.8) {
+      high += h[static_cast<size_t>(k)];
+      ++nh;
+    }
+  }
+  EXPECT_NEAR(box / nb, 0.02, 0.002);
+  EXPECT_NEAR(high / nh, 0.005, 0.001);
+  // Without the offsets the line takes part of the high floor, and the box reads lower than it is.
+  ASSERT_TRUE(ground.heightsAboveLine(p, h));
+  double box_plain = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    const double y = -1.0 + 2.0 * k / 399;
+    if (p.valid[static_cast<size_t>(k)] && y >= 0.2 && y <= 0.3) box_plain += h[static_cast<size_t>(k)];
+  }
+  EXPECT_LT(box_plain / nb, 0.02 - 0.0015);
+}
+
 }  // namespace
 }  // namespace tread

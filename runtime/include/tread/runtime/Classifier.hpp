@@ -15,6 +15,7 @@
 #include "tread/core/Status.hpp"
 #include "tread/runtime/BeamClassifier.hpp"
 #include "tread/runtime/DropDetector.hpp"
+#include "tread/runtime/MaterialFloorOffsets.hpp"
 #include "tread/runtime/ObstacleGrid.hpp"
 #include "tread/runtime/ScanLineGround.hpp"
 #include "tread/runtime/ScanPipeline.hpp"
@@ -109,6 +110,8 @@ class Classifier {
   BeamDecisions decisions_;
   std::vector<Eigen::Vector2d> drop_points_;
   ScanLineGround scan_line_;
+  MaterialFloorOffsets floor_offsets_;
+  std::vector<float> beam_offsets_;      ///< per beam, its material's floor offset (reused buffer)
   std::vector<float> heights_, sigmas_;  ///< per beam, for the grid's height test (reused buffers)
   ResultCallback on_result_;
   ProblemCallback on_problem_;

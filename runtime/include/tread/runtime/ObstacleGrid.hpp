@@ -53,6 +53,9 @@ struct ObstacleGridParams {
   /// tested again at every scan that sees it (about ten), which keeps its chance of ever passing near 1 %.
   bool height_test = true;
   double height_z = 3.09;
+  /// [s] time constant of each floor material's learned read offset, which the height test's floor line
+  /// leaves out (MaterialFloorOffsets, doc/runtime.md "Floor offsets"); 0: none.
+  double floor_offset_time_constant = 0.0;
   /// The robot's step limits [m] (RobotModel's max_step_up / max_step_down, set by the setup); 0: no test.
   double max_step_up = 0.0, max_step_down = 0.0;
 };

@@ -7,6 +7,7 @@
 /// barely moves it. The features' GP residual would not do: neighbouring beams' residuals correlate (0.4 at
 /// one beam on the simulated hall), so averaging them gains little.
 
+#include <span>
 #include <vector>
 
 #include "tread/core/BeamPoints.hpp"
@@ -30,8 +31,12 @@ class ScanLineGround {
 
   /// Fits the line to the scan's floor beams and writes every valid beam's height above it.
   /// @param heights receives one entry per beam: the height above the line [m], NaN for an invalid beam or
-  ///   when no line could be fitted. @return whether a line was fitted.
-  bool heightsAboveLine(const BeamPoints& points, std::vector<float>& heights);
+  ///   when no line could be fitted. @param floor_offsets empty, or one entry per beam: how high its floor
+  ///   material reads (MaterialFloorOffsets); the line is fitted to the heights less these, so that it
+  ///   follows the attitude and not the materials, and each height is the beam's own above it.
+  /// @return whether a line was fitted.
+  bool heightsAboveLine(const BeamPoints& points, std::vector<float>& heights,
+                        std::span<const float> floor_offsets = {});
 
   double intercept() const { return a_; }  ///< a [m]
   double slope() const { return b_; }      ///< b [m per m of y]
@@ -40,11 +45,14 @@ class ScanLineGround {
  private:
   /// Least squares z = a + b y over the beams whose |z - (a + b y)| < band for the current line.
   bool refit(const BeamPoints& points, double band);
+  /// The beam's height less its floor material's offset: what the line is fitted to.
+  float fitHeight(const BeamPoints& points, int k) const;
 
   ScanLineGroundParams params_;
   double a_ = 0.0, b_ = 0.0;
   int used_ = 0;
-  std::vector<float> deviations_;  ///< reused buffer
+  std::vector<float> deviations_;   ///< reused buffer
+  std::span<const float> offsets_;  ///< the call's floor offsets (empty: none)
 };
 
 }  // namespace tread

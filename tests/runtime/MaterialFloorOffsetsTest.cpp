@@ -1,0 +1,100 @@
+// MaterialFloorOffsets: each floor material's read offset above the support plane, learned over scans.
+#include "tread/runtime/MaterialFloorOffsets.hpp"
+
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace tread {
+namespace {
+
+constexpr int64_t kScanNs = 100'000'000;  // 10 Hz
+
+/// One scan: `beams` beams on material 0 reading `offset0` high and the rest on material 1 reading
+/// `offset1`, all shifted by the scan's attitude error; heights above the corrected line are the
+/// offsets (the line takes the attitude).
+struct Scan {
+  BeamPoints points;
+  std::vector<float> heights;
+  std::vector<int16_t> materials;
+};
+
+Scan twoMaterialScan(int beams0, int beams1, double offset0, double offset1, double attitude,
+                     std::mt19937& rng) {
+  std::normal_distribution<double> noise(0.0, 0.004);
+  Scan s;
+  const int n = beams0 + beams1;
+  s.points.reset(n);
+  for (int k = 0; k < n; ++k) {
+    const bool first = k < beams0;
+    const double e = noise(rng);
+    const double z = attitude + (first ? offset0 : offset1) + e;
+    s.points.point[static_cast<size_t>(k)] = Eigen::Vector3f(0.6f, 0.0f, static_cast<float>(z));
+    s.points.valid[static_cast<size_t>(k)] = 1;
+    s.heights.push_back(static_cast<float>((first ? offset0 : offset1) + e));
+    s.materials.push_back(first ? 0 : 1);
+  }
+  return s;
+}
+
+TEST(MaterialFloorOffsets, LearnsEachMaterialsOffsetThroughTheAttitudeNoise) {
+  MaterialFloorOffsetsParams params;
+  params.time_constant_s = 5.0;
+  MaterialFloorOffsets offsets(params);
+  EXPECT_EQ(offsets.offsetOf(0), 0.0) << "unseen: reads as the calibration floor";
+  std::mt19937 rng(3);
+  std::normal_distribution<double> attitude(0.0, 0.003);
+  for (int scan = 0; scan < 300; ++scan) {
+    const Scan s = twoMaterialScan(200, 200, 0.005, 0.0, attitude(rng), rng);
+    offsets.update(scan * kScanNs, s.points, s.heights, s.materials);
+  }
+  EXPECT_NEAR(offsets.offsetOf(0), 0.005, 0.0012);
+  EXPECT_NEAR(offsets.offsetOf(1), 0.0, 0.0012);
+  std::vector<float> per_beam;
+  const std::vector<int16_t> materials{1, 0, -1};
+  offsets.offsetsOf(materials, per_beam);
+  ASSERT_EQ(per_beam.size(), 3u);
+  EXPECT_FLOAT_EQ(per_beam[1], static_cast<float>(offsets.offsetOf(0)));
+  EXPECT_EQ(per_beam[2], 0.0f);
+  offsets.clear();
+  EXPECT_EQ(offsets.offsetOf(0), 0.0);
+}
+
+// A scan weighs by its floor beams: a few scans that see only a sliver of a material (a strip along a wall,
+// whose base reads high) barely move what whole floors of it said.
+TEST(MaterialFloorOffsets, SliversOfAMaterialWeighLessThanItsWholeFloors) {
+  MaterialFloorOffsetsParams params;
+  params.time_constant_s = 5.0;
+  MaterialFloorOffsets offsets(params);
+  std::mt19937 rng(4);
+  int64_t t = 0;
+  for (int scan = 0; scan < 50; ++scan, t += kScanNs) {
+    const Scan s = twoMaterialScan(300, 0, 0.0, 0.0, 0.0, rng);
+    offsets.update(t, s.points, s.heights, s.materials);
+  }
+  for (int scan = 0; scan < 20; ++scan, t += kScanNs) {
+    const Scan s = twoMaterialScan(12, 300, 0.012, 0.0, 0.0, rng);
+    offsets.update(t, s.points, s.heights, s.materials);
+  }
+  EXPECT_LT(offsets.offsetOf(0), 0.003);
+  // Fewer floor beams than min_beams say nothing at all.
+  MaterialFloorOffsets fresh(params);
+  const Scan few = twoMaterialScan(5, 300, 0.012, 0.0, 0.0, rng);
+  fresh.update(0, few.points, few.heights, few.materials);
+  EXPECT_EQ(fresh.offsetOf(0), 0.0);
+}
+
+TEST(MaterialFloorOffsets, AZeroTimeConstantTurnsThemOff) {
+  MaterialFloorOffsets offsets;  // the default: off
+  std::mt19937 rng(5);
+  const Scan s = twoMaterialScan(200, 0, 0.005, 0.0, 0.0, rng);
+  offsets.update(0, s.points, s.heights, s.materials);
+  std::vector<float> per_beam;
+  offsets.offsetsOf(s.materials, per_beam);
+  EXPECT_EQ(offsets.offsetOf(0), 0.0);
+  EXPECT_EQ(per_beam[0], 0.0f);
+}
+
+}  // namespace
+}  // namespace tread
