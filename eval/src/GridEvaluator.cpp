@@ -400,7 +400,13 @@ GridEvaluation GridEvaluator::result(const std::string& name) const {
     const uint8_t f = corridor_[i];
     if ((f & (kCorridor | kExcluded)) != kCorridor) continue;
     ++e.corridor_cells;
-    e.grid_false_occupied += (f & kGridOccupied) != 0;
+    if ((f & kGridOccupied) != 0) {
+      ++e.grid_false_occupied;
+      const auto row = static_cast<int>(i / static_cast<size_t>(corridor_w_));
+      const auto col = static_cast<int>(i % static_cast<size_t>(corridor_w_));
+      e.grid_false_cells.push_back({corridor_origin_.x() + (col + 0.5) * params_.corridor_cell,
+                                    corridor_origin_.y() + (row + 0.5) * params_.corridor_cell});
+    }
     e.scan_false_occupied += (f & kScanOccupied) != 0;
     cell_scores.push_back(cell_min_score_[i]);
   }
@@ -576,6 +582,9 @@ std::string gridEvaluationJson(const std::vector<GridEvaluation>& results, const
         .field("corridor_cells", e.corridor_cells)
         .field("grid_false_occupied", e.grid_false_occupied)
         .field("grid_false_occupied_fraction", e.gridFalseOccupiedFraction());
+    j.key("grid_false_cells").beginArray();
+    for (const auto& c : e.grid_false_cells) j.beginArray().value(c[0]).value(c[1]).endArray();
+    j.endArray();
     if (e.has_scans) {
       j.field("scan_false_occupied", e.scan_false_occupied)
           .field("scan_false_occupied_fraction", e.scanFalseOccupiedFraction())

@@ -33,11 +33,14 @@ grid:
   # looks at a low box decide it where each beam alone is noise.
   height_test: true
   height_z: 3.09
-  # [s] Floor offsets (doc/runtime.md, "Floor offsets"): each floor material's learned read offset above the
-  # support plane is left out of the floor line, so a box on a floor that reads high (granite after a
-  # calibration on PVC) is measured from where the floor is. Off (0) by default: on the simulated hall it
-  # finds every granite 2 cm box at 0.3 m/s but takes the false-occupied cells to 0.55-1.46 %.
-  floor_offset_time_constant: 0
+  # [s] Floor offsets (doc/runtime.md, "Floor offsets"): each floor material's read offset above the support
+  # plane, learned over this time constant, is left out of the floor line, so a box on a floor that reads
+  # high (granite after a calibration on PVC) is measured from where the floor is. 0: off.
+  floor_offset_time_constant: 5.0
+  # [rad] The attitude error the floor line leaves: each beam's height sd is sqrt((sigma |d_z|)^2 + (this x
+  # its horizontal reach)^2), so a far, grazing beam does not count as a precise one. 1.5 mrad: the flat-floor
+  # height noise beyond the range noise on the simulated scenes (doc/svdd.md).
+  height_attitude_sigma: 0.0015
 drops:
   enabled: true
   min_depth: 0.05           # a return this far below the floor is over-long [m]

@@ -74,7 +74,8 @@ void Classifier::rejectScan(const LaserScan& scan, const Status& why, int64_t lo
 
 void Classifier::addHeightsToGrid() {
   // Each beam's height above the scan line's robust floor line, with the range noise along the beam's
-  // vertical direction as its standard deviation (sigma_h,i = sigma |d_z,i|, doc/svdd.md).
+  // vertical direction (sigma_h,i = sigma |d_z,i|, doc/svdd.md) and the attitude error times its reach as
+  // its standard deviation: a far, grazing beam has a small sigma_h but not a small error.
   // The line leaves out what each beam's floor material is learned to read above the support plane, so a
   // box on a floor that reads high is measured from where the floor is (MaterialFloorOffsets.hpp).
   floor_offsets_.offsetsOf(decisions_.material, beam_offsets_);
@@ -83,7 +84,13 @@ void Classifier::addHeightsToGrid() {
   const size_t n = std::min(heights_.size(), result_.vertical_component.size());
   sigmas_.assign(heights_.size(), std::numeric_limits<float>::quiet_NaN());
   const double range_sigma = pipeline_->sensor().rangeNoiseSigma();
-  for (size_t b = 0; b < n; ++b) sigmas_[b] = static_cast<float>(range_sigma * result_.vertical_component[b]);
+  const MountPose& mount = pipeline_->mount();
+  for (size_t b = 0; b < n; ++b) {
+    const Eigen::Vector3f& q = result_.points.point[b];
+    const double reach = std::hypot(q.x() - mount.x, q.y() - mount.y);
+    sigmas_[b] = static_cast<float>(
+        heightSigma(range_sigma, result_.vertical_component[b], reach, params_.grid.height_attitude_sigma));
+  }
   grid_.addHeights(result_.stamp_ns, result_.point_odom, heights_, sigmas_);
 }
 

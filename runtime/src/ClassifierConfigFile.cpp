@@ -34,6 +34,8 @@ Status readGrid(YamlMapReader r, ObstacleGridParams& p) {
   p.height_z = r.getDouble("height_z", p.height_z, closedRange(0.0, 10.0));
   p.floor_offset_time_constant =
       r.getDouble("floor_offset_time_constant", p.floor_offset_time_constant, closedRange(0.0, 1e6));
+  p.height_attitude_sigma =
+      r.getDouble("height_attitude_sigma", p.height_attitude_sigma, closedRange(0.0, 0.1));
   return r.finish();
 }
 

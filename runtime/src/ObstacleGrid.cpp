@@ -43,6 +43,8 @@ Status validateObstacleGridParams(const ObstacleGridParams& p) {
   if (!(p.height_z >= 0.0 && p.height_z <= 10.0)) return bad("height_z: must lie in [0, 10]");
   if (!(p.floor_offset_time_constant >= 0.0 && p.floor_offset_time_constant <= 1e6))
     return bad("floor_offset_time_constant: must lie in [0, 1e6]");
+  if (!(p.height_attitude_sigma >= 0.0 && p.height_attitude_sigma <= 0.1))
+    return bad("height_attitude_sigma: must lie in [0, 0.1]");
   if (!(p.max_step_up >= 0.0 && p.max_step_up <= 10.0 && p.max_step_down >= 0.0 && p.max_step_down <= 10.0))
     return bad("max_step_up / max_step_down: must lie in [0, 10] m");
   return Status::ok();
@@ -57,6 +59,12 @@ double beamLogOdds(uint8_t label, float margin, bool at_least_risky, const Obsta
 
 bool heightTestOn(const ObstacleGridParams& p) {
   return p.height_test && (p.max_step_up > 0.0 || p.max_step_down > 0.0);
+}
+
+double heightSigma(double range_sigma, double vertical_component, double reach, double attitude_sigma) {
+  const double range_part = range_sigma * vertical_component;
+  const double attitude_part = attitude_sigma * reach;
+  return std::sqrt(range_part * range_part + attitude_part * attitude_part);
 }
 
 bool exceedsStepLimit(const EvidenceCell& c, const ObstacleGridParams& p) {

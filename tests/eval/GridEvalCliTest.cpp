@@ -68,6 +68,9 @@ TEST(GridEvalCli, TheClassifiedGridDetectsATallBoxBeforeTheStoppingDistance) {
   EXPECT_GE(box["grid_spare"].as<double>(), 0.0);
   EXPECT_TRUE(box["scan_detected"].as<bool>()) << eval.out;
   EXPECT_GT(grid["corridor_cells"].as<int>(), 300);
+  // Where the grid was wrong: one world centre per false-occupied cell.
+  ASSERT_TRUE(grid["grid_false_cells"].IsSequence());
+  EXPECT_EQ(grid["grid_false_cells"].size(), grid["grid_false_occupied"].as<size_t>());
   EXPECT_EQ(grid["by_height"][0]["grid_detected"].as<int>(), 1);
   // The text table names the box's row.
   auto text = test::runTread("eval --grid " + q(dir / "map/classified") + " --truth " + q(dir / "bag"));

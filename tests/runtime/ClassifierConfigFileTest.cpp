@@ -33,6 +33,7 @@ TEST(ClassifierConfigFile, TheShippedFileHoldsTheBuiltInDefaults) {
   EXPECT_EQ(c->grid.height_test, d.grid.height_test);
   EXPECT_EQ(c->grid.height_z, d.grid.height_z);
   EXPECT_EQ(c->grid.floor_offset_time_constant, d.grid.floor_offset_time_constant);
+  EXPECT_EQ(c->grid.height_attitude_sigma, d.grid.height_attitude_sigma);
   EXPECT_EQ(c->drops.enabled, d.drops.enabled);
   EXPECT_EQ(c->drops.min_depth, d.drops.min_depth);
   EXPECT_EQ(c->drops.max_range_fraction, d.drops.max_range_fraction);

@@ -43,40 +43,41 @@ TEST(GridBoxField, AtAFifthOfAMetrePerSecondTheGridFindsThe2cmBoxesInTime) {
     const bool on_pvc = object["reach_s"].as<double>() < 6.2;
     if (object["grid_detected"].as<bool>()) ++(on_pvc ? pvc : granite);
   }
-  // 12 boxes reached; at 0.2 m/s seeds 201-210 detect 60 of 60 on PVC and 51 of 60 on granite, where the 2 cm
-  // box reads 15 mm above its floor (doc/runtime.md, "Many boxes", which quotes this line's figures for seed
-  // 201); the largest false-occupied fraction of the ten seeds is 0.63 %.
+  // 12 boxes reached; at 0.2 m/s seeds 201-210 detect 60 of 60 on each floor (doc/runtime.md, "Many boxes",
+  // which quotes this line's figures for seed 201), at most 0.27 % false-occupied cells.
   std::printf(
       "box field, seed 201, 0.2 m/s: %d boxes reached, %d of 6 on PVC and %d of 6 on granite detected in "
       "time, %.2f %% false-occupied corridor cells\n",
       reached, pvc, granite, 100.0 * grid["grid_false_occupied_fraction"].as<double>());
   EXPECT_EQ(reached, 12);
   EXPECT_EQ(pvc, 6);
-  EXPECT_GE(granite, 3);
+  EXPECT_EQ(granite, 6);
   EXPECT_LE(grid["grid_false_occupied_fraction"].as<double>(), 0.01);
   EXPECT_GT(grid["corridor_cells"].as<int>(), 1000);
 
-  // With the floor offsets learned (doc/runtime.md, "Floor offsets"), the granite's 5 mm of read offset is
-  // left out of the floor line and its boxes read as on PVC: seeds 201-210 then detect 60 of 60 on each
-  // floor.
+  // Without the floor offsets (doc/runtime.md, "Floor offsets") the granite's 5 mm of read offset stays in
+  // the floor line, and a 2 cm box on it reads 15 mm above its floor: the same drive finds fewer granite
+  // boxes.
   std::FILE* config = std::fopen((dir / "runtime.yaml").string().c_str(), "w");
   ASSERT_NE(config, nullptr);
-  std::fputs("grid:\n  floor_offset_time_constant: 5\n", config);
+  std::fputs("grid:\n  floor_offset_time_constant: 0\n", config);
   std::fclose(config);
   ASSERT_TRUE(run("classify --method svdd --bag " + q(dir / "test") + " --robot " + robot + calib +
                   " --store " + q(dir / "store") + " --material-map " +
                   q(src / "data/material_maps/box_field.yaml") + " --runtime-config " +
-                  q(dir / "runtime.yaml") + " --out " + q(dir / "offsets.tbt") + " --map-out " +
-                  q(dir / "offsets")));
-  ASSERT_TRUE(run("eval --grid " + q(dir / "offsets/classified") + " --pred " + q(dir / "offsets.tbt") +
-                  " --truth " + q(dir / "test") + " --json-out " + q(dir / "offsets.json")));
-  const YAML::Node with = YAML::LoadFile((dir / "offsets.json").string())["grids"][0];
-  int detected = 0;
-  for (const auto& object : with["objects"])
-    if (object["type"].as<std::string>() == "box" && object["reach_s"] && object["grid_detected"].as<bool>())
-      ++detected;
-  EXPECT_EQ(detected, 12);
-  EXPECT_LE(with["grid_false_occupied_fraction"].as<double>(), 0.01);
+                  q(dir / "runtime.yaml") + " --out " + q(dir / "no-offsets.tbt") + " --map-out " +
+                  q(dir / "no-offsets")));
+  ASSERT_TRUE(run("eval --grid " + q(dir / "no-offsets/classified") + " --pred " + q(dir / "no-offsets.tbt") +
+                  " --truth " + q(dir / "test") + " --json-out " + q(dir / "no-offsets.json")));
+  const YAML::Node without = YAML::LoadFile((dir / "no-offsets.json").string())["grids"][0];
+  int granite_without = 0;
+  for (const auto& object : without["objects"])
+    if (object["type"].as<std::string>() == "box" && object["reach_s"] &&
+        object["reach_s"].as<double>() >= 6.2 && object["grid_detected"].as<bool>())
+      ++granite_without;
+  std::printf("without the floor offsets: %d of 6 on granite\n", granite_without);
+  EXPECT_LT(granite_without, 6);
+  EXPECT_LE(without["grid_false_occupied_fraction"].as<double>(), 0.01);
 }
 
 }  // namespace

@@ -86,7 +86,9 @@ TEST(MaterialFloorOffsets, SliversOfAMaterialWeighLessThanItsWholeFloors) {
 }
 
 TEST(MaterialFloorOffsets, AZeroTimeConstantTurnsThemOff) {
-  MaterialFloorOffsets offsets;  // the default: off
+  MaterialFloorOffsetsParams params;
+  params.time_constant_s = 0.0;
+  MaterialFloorOffsets offsets(params);
   std::mt19937 rng(5);
   const Scan s = twoMaterialScan(200, 0, 0.005, 0.0, 0.0, rng);
   offsets.update(0, s.points, s.heights, s.materials);

@@ -298,5 +298,14 @@ TEST(ObstacleGrid, ManyNoisyLooksAtALowBoxMakeItAnObstacleWhereEachBeamSaysTrave
   EXPECT_NE(fading.valueAt(1.02, 0.02, 3 * kSecond), kOccupancyObstacle);
 }
 
+// A beam's height sd: the range noise along its vertical direction and the attitude error times its reach.
+TEST(ObstacleGrid, HeightSigmaAddsTheAttitudeErrorTimesTheReach) {
+  // A steep near beam: the range noise dominates (URG-04LX, 10 mm, |d_z| 0.94, 0.5 m of reach).
+  EXPECT_NEAR(heightSigma(0.010, 0.94, 0.5, 0.0015), std::hypot(0.0094, 0.00075), 1e-12);
+  // A grazing beam 5.5 m out: sigma_h is 1 mm, the attitude's 1.5 mrad x 5.5 m is 8.25 mm.
+  EXPECT_NEAR(heightSigma(0.010, 0.1, 5.5, 0.0015), std::hypot(0.001, 0.00825), 1e-12);
+  EXPECT_EQ(heightSigma(0.010, 0.5, 3.0, 0.0), 0.005);
+}
+
 }  // namespace
 }  // namespace tread

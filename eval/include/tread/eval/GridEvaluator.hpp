@@ -4,6 +4,7 @@
 /// truth obstacles a cell overlapping them marked occupied while the robot could still stop before them, the
 /// false-occupied fraction of the swept corridor, and the same figures for the single-scan labels.
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -80,6 +81,8 @@ struct GridEvaluation {
   std::vector<GridDetectionRow> rows;  ///< by type, then height
   int64_t corridor_cells = 0;          ///< traversable cells of the swept corridor
   int64_t grid_false_occupied = 0;     ///< of those, occupied in some published grid
+  /// Their centres in the world frame [m], row by row: where the grid was wrong.
+  std::vector<std::array<double, 2>> grid_false_cells;
   bool has_scans = false;
   int64_t scan_false_occupied = 0;  ///< corridor cells hit by a beam labelled obstacle
   double threshold_at_grid_rate = std::numeric_limits<double>::quiet_NaN();  ///< score threshold

@@ -20,7 +20,7 @@ namespace tread {
 /// Parameters of the running estimate.
 struct MaterialFloorOffsetsParams {
   /// [s] time constant of the running mean; 0 turns the offsets off (every material reads 0).
-  double time_constant_s = 0.0;
+  double time_constant_s = 5.0;
   /// [m] beams within this of the corrected floor line are floor beams of their material.
   double floor_band = 0.02;
   int min_beams = 10;  ///< fewer floor beams of a material in a scan: that scan says nothing about it

@@ -55,7 +55,12 @@ struct ObstacleGridParams {
   double height_z = 3.09;
   /// [s] time constant of each floor material's learned read offset, which the height test's floor line
   /// leaves out (MaterialFloorOffsets, doc/runtime.md "Floor offsets"); 0: none.
-  double floor_offset_time_constant = 0.0;
+  double floor_offset_time_constant = 5.0;
+  /// [rad] the attitude error the scan's floor line leaves (vibration within a sweep, the IMU's noise): a
+  /// beam's height above the line errs by it times the beam's horizontal reach, which the range noise
+  /// sigma |d_z| leaves out; 0.0015 is what the flat-floor height noise says on the simulated scenes
+  /// (doc/svdd.md, "Height noise on the flat floor": 1.1-1.8 mrad beyond the range noise).
+  double height_attitude_sigma = 0.0015;
   /// The robot's step limits [m] (RobotModel's max_step_up / max_step_down, set by the setup); 0: no test.
   double max_step_up = 0.0, max_step_down = 0.0;
 };
@@ -88,6 +93,11 @@ bool heightTestOn(const ObstacleGridParams& params);
 /// h = sum(h / sigma^2) / sum(1 / sigma^2), of standard deviation 1 / sqrt(sum(1 / sigma^2)), exceeds a step
 /// limit by more than height_z standard deviations.
 bool exceedsStepLimit(const EvidenceCell& cell, const ObstacleGridParams& params);
+
+/// The standard deviation of a beam's height above its scan's floor line (doc/runtime.md, "Height evidence"):
+/// sqrt((range_sigma |d_z|)^2 + (attitude_sigma reach)^2), the range noise along the beam's vertical
+/// direction and the attitude error times its horizontal reach from the sensor.
+double heightSigma(double range_sigma, double vertical_component, double reach, double attitude_sigma);
 
 /// The log-odds step of one classified beam (the inverse sensor model of ObstacleGridParams), 0 for an
 /// unknown beam or a NaN margin.
