@@ -39,7 +39,8 @@ grid:
   floor_offset_time_constant: 5.0
   # [rad] The attitude error the floor line leaves: each beam's height sd is sqrt((sigma |d_z|)^2 + (this x
   # its horizontal reach)^2), so a far, grazing beam does not count as a precise one. 1.5 mrad: the flat-floor
-  # height noise beyond the range noise on the simulated scenes (doc/svdd.md).
+  # height noise beyond the range noise on the simulated scenes, 0.9-1.8 mrad where the reach is 1.9 m or
+  # more (doc/svdd.md, "Height noise on the flat floor").
   height_attitude_sigma: 0.0015
 drops:
   enabled: true

@@ -22,7 +22,7 @@ void MaterialFloorOffsets::offsetsOf(std::span<const int16_t> materials, std::ve
 }
 
 void MaterialFloorOffsets::update(int64_t stamp_ns, const BeamPoints& points, std::span<const float> heights,
-                                  std::span<const int16_t> materials) {
+                                  std::span<const int16_t> materials, double line_slope) {
   if (!(params_.time_constant_s > 0.0)) return;
   for (auto& [m, v] : scan_heights_) v.clear();
   const size_t n = std::min({heights.size(), materials.size(), static_cast<size_t>(points.size())});
@@ -30,7 +30,10 @@ void MaterialFloorOffsets::update(int64_t stamp_ns, const BeamPoints& points, st
     if (!points.valid[b] || !std::isfinite(heights[b])) continue;
     // A floor beam of material m lies off_m above the corrected line (MaterialFloorOffsets.hpp).
     if (std::abs(heights[b] - offsetOf(materials[b])) < params_.floor_band)
-      scan_heights_[materials[b]].push_back(points.point[b].z());
+      // Less the scan's cross slope (its roll error): a material seen on one side only in a turn would
+      // take it for its own offset. The level (the pitch error) stays: it averages out over the scans.
+      scan_heights_[materials[b]].push_back(points.point[b].z() -
+                                            static_cast<float>(line_slope * points.point[b].y()));
   }
   for (auto& [m, z] : scan_heights_) {
     if (static_cast<int>(z.size()) < params_.min_beams) continue;

@@ -35,8 +35,14 @@ bool ScanLineGround::refit(const BeamPoints& p, double band) {
 
 bool ScanLineGround::heightsAboveLine(const BeamPoints& p, std::vector<float>& heights,
                                       std::span<const float> floor_offsets) {
-  heights.assign(static_cast<size_t>(p.size()), std::numeric_limits<float>::quiet_NaN());
   offsets_ = floor_offsets;
+  const bool fitted = fitAndMeasure(p, heights);
+  offsets_ = {};  // the caller's buffer is the call's only
+  return fitted;
+}
+
+bool ScanLineGround::fitAndMeasure(const BeamPoints& p, std::vector<float>& heights) {
+  heights.assign(static_cast<size_t>(p.size()), std::numeric_limits<float>::quiet_NaN());
   a_ = b_ = 0.0;
   if (!refit(p, params_.search_band)) return false;
   for (int it = 0; it < params_.iterations; ++it) {

@@ -1,6 +1,8 @@
 // MaterialFloorOffsets: each floor material's read offset above the support plane, learned over scans.
 #include "tread/runtime/MaterialFloorOffsets.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -96,6 +98,39 @@ TEST(MaterialFloorOffsets, AZeroTimeConstantTurnsThemOff) {
   offsets.offsetsOf(s.materials, per_beam);
   EXPECT_EQ(offsets.offsetOf(0), 0.0);
   EXPECT_EQ(per_beam[0], 0.0f);
+}
+
+// The running mean forgets with its time constant: after a step in what a floor reads, about 1 - 1/e of the
+// step is learned one time constant later; a stamp that goes back decays nothing; and beams without a
+// material
+// (-1, the baseline's) share one offset of their own.
+TEST(MaterialFloorOffsets, FollowsAStepWithItsTimeConstant) {
+  MaterialFloorOffsetsParams params;
+  params.time_constant_s = 2.0;
+  MaterialFloorOffsets offsets(params);
+  std::mt19937 rng(6);
+  int64_t t = 0;
+  for (int scan = 0; scan < 200; ++scan, t += kScanNs) {
+    const Scan s = twoMaterialScan(200, 0, 0.0, 0.0, 0.0, rng);
+    offsets.update(t, s.points, s.heights, s.materials);
+  }
+  for (int scan = 0; scan < 20; ++scan, t += kScanNs) {  // 2 s = one time constant at 10 Hz
+    const Scan s = twoMaterialScan(200, 0, 0.010, 0.0, 0.0, rng);
+    offsets.update(t, s.points, s.heights, s.materials);
+  }
+  EXPECT_NEAR(offsets.offsetOf(0), 0.010 * (1.0 - std::exp(-1.0)), 0.0008);
+  // A stamp before the last one (a looped log the pipeline did not restart for): no decay, no harm.
+  const double before = offsets.offsetOf(0);
+  const Scan back = twoMaterialScan(200, 0, 0.010, 0.0, 0.0, rng);
+  offsets.update(t - 50 * kScanNs, back.points, back.heights, back.materials);
+  EXPECT_GT(offsets.offsetOf(0), before);
+  EXPECT_LT(offsets.offsetOf(0), 0.010);
+  // Beams without a material learn their own shared offset.
+  Scan none = twoMaterialScan(200, 0, 0.004, 0.0, 0.0, rng);
+  std::fill(none.materials.begin(), none.materials.end(), int16_t{-1});
+  for (int scan = 0; scan < 100; ++scan, t += kScanNs)
+    offsets.update(t, none.points, none.heights, none.materials);
+  EXPECT_NEAR(offsets.offsetOf(-1), 0.004, 0.0008);
 }
 
 }  // namespace

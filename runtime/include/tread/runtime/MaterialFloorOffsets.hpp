@@ -2,11 +2,11 @@
 /// @file MaterialFloorOffsets.hpp
 /// How high each floor material reads above the support plane, learned while driving (doc/runtime.md,
 /// "Floor offsets"). A lidar's range bias depends on the surface (the SVDD paper's Fig. 6): calibrated on one
-/// floor, another floor reads a few millimetres high or low (the hall's granite, 3 mm short in range, reads
-/// 5 mm high at the URG-04LX's tilt). The scan line's floor line takes that offset with the attitude error,
-/// so a box on that floor, which reads as on the calibration floor, seems lower by the floor's offset. One
-/// scan cannot tell the two apart; over many scans the attitude error averages out (the IMU's high-pass keeps
-/// the support plane), and what stays is the material's offset.
+/// floor, another floor reads a few millimetres high or low (the simulated hall's granite, 7 mm shorter in
+/// range than the PVC the URG-04LX was calibrated on, reads about 5 mm high). The scan line's floor line
+/// takes that offset with the attitude error, so a box on that floor, which reads as on the calibration
+/// floor, seems lower by the floor's offset. One scan cannot tell the two apart; over many scans the attitude
+/// error averages out (the IMU's high-pass keeps the support plane), and what stays is the material's offset.
 
 #include <cstdint>
 #include <map>
@@ -35,11 +35,14 @@ class MaterialFloorOffsets {
   double offsetOf(int material) const;
   /// Each beam's offset by its material. @param materials one entry per beam (-1: none).
   void offsetsOf(std::span<const int16_t> materials, std::vector<float>& out) const;
-  /// Adds one scan: the median height above the support plane of each material's floor beams.
+  /// Adds one scan: the median height above the support plane of each material's floor beams, less the
+  /// scan line's cross slope. Beams without a material (-1: the baseline's, points outside a map without a
+  /// default) share one offset, the recent floor's, which follows a change of floor within the time constant.
   /// @param points the levelled base-frame hit points. @param heights each beam's height above the scan's
   ///   corrected floor line (NaN: none). @param materials one entry per beam (-1: none).
+  /// @param line_slope the corrected floor line's slope across the scan (ScanLineGround::slope).
   void update(int64_t stamp_ns, const BeamPoints& points, std::span<const float> heights,
-              std::span<const int16_t> materials);
+              std::span<const int16_t> materials, double line_slope = 0.0);
   /// Forgets every material (time started over).
   void clear() { means_.clear(); }
 

@@ -59,7 +59,8 @@ struct ObstacleGridParams {
   /// [rad] the attitude error the scan's floor line leaves (vibration within a sweep, the IMU's noise): a
   /// beam's height above the line errs by it times the beam's horizontal reach, which the range noise
   /// sigma |d_z| leaves out; 0.0015 is what the flat-floor height noise says on the simulated scenes
-  /// (doc/svdd.md, "Height noise on the flat floor": 1.1-1.8 mrad beyond the range noise).
+  /// (doc/svdd.md, "Height noise on the flat floor": 0.9-1.8 mrad beyond the range noise in the bins
+  /// that reach 1.9 m and farther).
   double height_attitude_sigma = 0.0015;
   /// The robot's step limits [m] (RobotModel's max_step_up / max_step_down, set by the setup); 0: no test.
   double max_step_up = 0.0, max_step_down = 0.0;

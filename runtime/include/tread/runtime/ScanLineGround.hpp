@@ -45,6 +45,8 @@ class ScanLineGround {
  private:
   /// Least squares z = a + b y over the beams whose |z - (a + b y)| < band for the current line.
   bool refit(const BeamPoints& points, double band);
+  /// heightsAboveLine with offsets_ set for the call.
+  bool fitAndMeasure(const BeamPoints& points, std::vector<float>& heights);
   /// The beam's height less its floor material's offset: what the line is fitted to.
   float fitHeight(const BeamPoints& points, int k) const;
 
@@ -52,7 +54,7 @@ class ScanLineGround {
   double a_ = 0.0, b_ = 0.0;
   int used_ = 0;
   std::vector<float> deviations_;   ///< reused buffer
-  std::span<const float> offsets_;  ///< the call's floor offsets (empty: none)
+  std::span<const float> offsets_;  ///< the floor offsets during a heightsAboveLine call (else empty)
 };
 
 }  // namespace tread
