@@ -52,10 +52,9 @@ Status checkPredictionsOfTruthBag(const Predictions& pred, const std::string& pr
 
 /// A classified bag names the bag it was classified from in its metadata's custom_data (`tread.input`,
 /// written by `tread classify --map-out`; absent in bags written before, which are not checked).
-Status checkGridOfTruthBag(const std::string& grid_bag, const std::string& truth_dir) {
-  auto reader = BagReader::open(grid_bag);
-  if (!reader) return reader.status();
-  const BagCustomData& custom = (*reader)->customData();
+Status checkGridOfTruthBag(const BagReader& reader, const std::string& grid_bag,
+                           const std::string& truth_dir) {
+  const BagCustomData& custom = reader.customData();
   const auto input = custom.find("tread.input");
   return checkInputIsTruthBag(input == custom.end() ? "" : input->second, grid_bag, "grid", truth_dir);
 }
@@ -202,8 +201,11 @@ class EvalCommand : public Command {
     std::vector<GridEvaluation> results;
     for (size_t k = 0; k < grids_.size(); ++k) {
       GridEvaluator evaluator(*truth, params);
-      if (Status s = evaluator.addBag(grids_[k]); !s.isOk()) return reportStatus(s);
-      if (Status s = checkGridOfTruthBag(grids_[k], truth->dir); !s) return reportStatus(s);
+      // Opened once: its metadata says which drive it is, checked before its grids are read.
+      auto reader = BagReader::open(grids_[k]);
+      if (!reader) return reportStatus(reader.status());
+      if (Status s = checkGridOfTruthBag(**reader, grids_[k], truth->dir); !s) return reportStatus(s);
+      if (Status s = evaluator.addBag(**reader, grids_[k]); !s.isOk()) return reportStatus(s);
       std::string name = std::filesystem::path(grids_[k]).lexically_normal().string();
       if (!preds_.empty()) {
         auto pred = readPredictions(preds_[k]);

@@ -321,10 +321,14 @@ Status GridEvaluator::addGrid(const GridFrame& g) {
 Status GridEvaluator::addBag(const std::string& bag_path, const std::string& topic) {
   auto reader = BagReader::open(bag_path);
   if (!reader) return reader.status();
+  return addBag(**reader, bag_path, topic);
+}
+
+Status GridEvaluator::addBag(BagReader& reader, const std::string& bag_path, const std::string& topic) {
   BagMessage msg;
   int64_t count = 0;
   for (;;) {
-    auto more = (*reader)->next(msg);
+    auto more = reader.next(msg);
     if (!more) return more.status();
     if (!*more) break;
     if (msg.topic != topic) continue;

@@ -80,7 +80,8 @@ void Classifier::addHeightsToGrid() {
   // box on a floor that reads high is measured from where the floor is (MaterialFloorOffsets.hpp).
   floor_offsets_.offsetsOf(decisions_.material, beam_offsets_);
   if (!scan_line_.heightsAboveLine(result_.points, heights_, beam_offsets_)) return;
-  floor_offsets_.update(result_.stamp_ns, result_.points, heights_, decisions_.material, scan_line_.slope());
+  floor_offsets_.update(result_.stamp_ns, result_.points, heights_, decisions_.material, beam_offsets_,
+                        scan_line_.slope());
   const size_t n = std::min(heights_.size(), result_.vertical_component.size());
   sigmas_.assign(heights_.size(), std::numeric_limits<float>::quiet_NaN());
   const double range_sigma = pipeline_->sensor().rangeNoiseSigma();

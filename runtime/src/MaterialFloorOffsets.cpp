@@ -22,14 +22,16 @@ void MaterialFloorOffsets::offsetsOf(std::span<const int16_t> materials, std::ve
 }
 
 void MaterialFloorOffsets::update(int64_t stamp_ns, const BeamPoints& points, std::span<const float> heights,
-                                  std::span<const int16_t> materials, double line_slope) {
+                                  std::span<const int16_t> materials, std::span<const float> beam_offsets,
+                                  double line_slope) {
   if (!(params_.time_constant_s > 0.0)) return;
   for (auto& [m, v] : scan_heights_) v.clear();
-  const size_t n = std::min({heights.size(), materials.size(), static_cast<size_t>(points.size())});
+  const size_t n =
+      std::min({heights.size(), materials.size(), beam_offsets.size(), static_cast<size_t>(points.size())});
   for (size_t b = 0; b < n; ++b) {
     if (!points.valid[b] || !std::isfinite(heights[b])) continue;
     // A floor beam of material m lies off_m above the corrected line (MaterialFloorOffsets.hpp).
-    if (std::abs(heights[b] - offsetOf(materials[b])) < params_.floor_band)
+    if (std::abs(heights[b] - beam_offsets[b]) < params_.floor_band)
       // Less the scan's cross slope (its roll error): a material seen on one side only in a turn would
       // take it for its own offset. The level (the pitch error) stays: it averages out over the scans.
       scan_heights_[materials[b]].push_back(points.point[b].z() -

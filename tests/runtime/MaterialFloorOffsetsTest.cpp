@@ -40,17 +40,36 @@ Scan twoMaterialScan(int beams0, int beams1, double offset0, double offset1, dou
   return s;
 }
 
-TEST(MaterialFloorOffsets, LearnsEachMaterialsOffsetThroughTheAttitudeNoise) {
+/// One scan through the offsets as the Classifier gives it: the beams' offsets looked up, then the update
+/// (a level line: slope 0).
+void addScan(MaterialFloorOffsets& offsets, int64_t stamp_ns, const Scan& s) {
+  std::vector<float> beam_offsets;
+  offsets.offsetsOf(s.materials, beam_offsets);
+  offsets.update(stamp_ns, s.points, s.heights, s.materials, beam_offsets, 0.0);
+}
+
+/// `scans` scans at 10 Hz from `t` on, each with an attitude error of sd `attitude_sd`. @return the next
+/// stamp.
+int64_t addScans(MaterialFloorOffsets& offsets, int64_t t, int scans, int beams0, int beams1, double offset0,
+                 double offset1, std::mt19937& rng, double attitude_sd = 0.0) {
+  std::normal_distribution<double> attitude(0.0, attitude_sd);
+  for (int scan = 0; scan < scans; ++scan, t += kScanNs)
+    addScan(offsets, t,
+            twoMaterialScan(beams0, beams1, offset0, offset1, attitude_sd > 0.0 ? attitude(rng) : 0.0, rng));
+  return t;
+}
+
+MaterialFloorOffsets withTimeConstant(double seconds) {
   MaterialFloorOffsetsParams params;
-  params.time_constant_s = 5.0;
-  MaterialFloorOffsets offsets(params);
+  params.time_constant_s = seconds;
+  return MaterialFloorOffsets(params);
+}
+
+TEST(MaterialFloorOffsets, LearnsEachMaterialsOffsetThroughTheAttitudeNoise) {
+  MaterialFloorOffsets offsets = withTimeConstant(5.0);
   EXPECT_EQ(offsets.offsetOf(0), 0.0) << "unseen: reads as the calibration floor";
   std::mt19937 rng(3);
-  std::normal_distribution<double> attitude(0.0, 0.003);
-  for (int scan = 0; scan < 300; ++scan) {
-    const Scan s = twoMaterialScan(200, 200, 0.005, 0.0, attitude(rng), rng);
-    offsets.update(scan * kScanNs, s.points, s.heights, s.materials);
-  }
+  addScans(offsets, 0, 300, 200, 200, 0.005, 0.0, rng, 0.003);
   EXPECT_NEAR(offsets.offsetOf(0), 0.005, 0.0012);
   EXPECT_NEAR(offsets.offsetOf(1), 0.0, 0.0012);
   std::vector<float> per_beam;
@@ -66,34 +85,22 @@ TEST(MaterialFloorOffsets, LearnsEachMaterialsOffsetThroughTheAttitudeNoise) {
 // A scan weighs by its floor beams: a few scans that see only a sliver of a material (a strip along a wall,
 // whose base reads high) barely move what whole floors of it said.
 TEST(MaterialFloorOffsets, SliversOfAMaterialWeighLessThanItsWholeFloors) {
-  MaterialFloorOffsetsParams params;
-  params.time_constant_s = 5.0;
-  MaterialFloorOffsets offsets(params);
+  MaterialFloorOffsets offsets = withTimeConstant(5.0);
   std::mt19937 rng(4);
-  int64_t t = 0;
-  for (int scan = 0; scan < 50; ++scan, t += kScanNs) {
-    const Scan s = twoMaterialScan(300, 0, 0.0, 0.0, 0.0, rng);
-    offsets.update(t, s.points, s.heights, s.materials);
-  }
-  for (int scan = 0; scan < 20; ++scan, t += kScanNs) {
-    const Scan s = twoMaterialScan(12, 300, 0.012, 0.0, 0.0, rng);
-    offsets.update(t, s.points, s.heights, s.materials);
-  }
+  int64_t t = addScans(offsets, 0, 50, 300, 0, 0.0, 0.0, rng);
+  addScans(offsets, t, 20, 12, 300, 0.012, 0.0, rng);
   EXPECT_LT(offsets.offsetOf(0), 0.003);
   // Fewer floor beams than min_beams say nothing at all.
-  MaterialFloorOffsets fresh(params);
-  const Scan few = twoMaterialScan(5, 300, 0.012, 0.0, 0.0, rng);
-  fresh.update(0, few.points, few.heights, few.materials);
+  MaterialFloorOffsets fresh = withTimeConstant(5.0);
+  addScan(fresh, 0, twoMaterialScan(5, 300, 0.012, 0.0, 0.0, rng));
   EXPECT_EQ(fresh.offsetOf(0), 0.0);
 }
 
 TEST(MaterialFloorOffsets, AZeroTimeConstantTurnsThemOff) {
-  MaterialFloorOffsetsParams params;
-  params.time_constant_s = 0.0;
-  MaterialFloorOffsets offsets(params);
+  MaterialFloorOffsets offsets = withTimeConstant(0.0);
   std::mt19937 rng(5);
   const Scan s = twoMaterialScan(200, 0, 0.005, 0.0, 0.0, rng);
-  offsets.update(0, s.points, s.heights, s.materials);
+  addScan(offsets, 0, s);
   std::vector<float> per_beam;
   offsets.offsetsOf(s.materials, per_beam);
   EXPECT_EQ(offsets.offsetOf(0), 0.0);
@@ -102,34 +109,22 @@ TEST(MaterialFloorOffsets, AZeroTimeConstantTurnsThemOff) {
 
 // The running mean forgets with its time constant: after a step in what a floor reads, about 1 - 1/e of the
 // step is learned one time constant later; a stamp that goes back decays nothing; and beams without a
-// material
-// (-1, the baseline's) share one offset of their own.
+// material (-1, the baseline's) share one offset of their own.
 TEST(MaterialFloorOffsets, FollowsAStepWithItsTimeConstant) {
-  MaterialFloorOffsetsParams params;
-  params.time_constant_s = 2.0;
-  MaterialFloorOffsets offsets(params);
+  MaterialFloorOffsets offsets = withTimeConstant(2.0);
   std::mt19937 rng(6);
-  int64_t t = 0;
-  for (int scan = 0; scan < 200; ++scan, t += kScanNs) {
-    const Scan s = twoMaterialScan(200, 0, 0.0, 0.0, 0.0, rng);
-    offsets.update(t, s.points, s.heights, s.materials);
-  }
-  for (int scan = 0; scan < 20; ++scan, t += kScanNs) {  // 2 s = one time constant at 10 Hz
-    const Scan s = twoMaterialScan(200, 0, 0.010, 0.0, 0.0, rng);
-    offsets.update(t, s.points, s.heights, s.materials);
-  }
+  int64_t t = addScans(offsets, 0, 200, 200, 0, 0.0, 0.0, rng);
+  t = addScans(offsets, t, 20, 200, 0, 0.010, 0.0, rng);  // 2 s = one time constant at 10 Hz
   EXPECT_NEAR(offsets.offsetOf(0), 0.010 * (1.0 - std::exp(-1.0)), 0.0008);
   // A stamp before the last one (a looped log the pipeline did not restart for): no decay, no harm.
   const double before = offsets.offsetOf(0);
-  const Scan back = twoMaterialScan(200, 0, 0.010, 0.0, 0.0, rng);
-  offsets.update(t - 50 * kScanNs, back.points, back.heights, back.materials);
+  addScan(offsets, t - 50 * kScanNs, twoMaterialScan(200, 0, 0.010, 0.0, 0.0, rng));
   EXPECT_GT(offsets.offsetOf(0), before);
   EXPECT_LT(offsets.offsetOf(0), 0.010);
   // Beams without a material learn their own shared offset.
   Scan none = twoMaterialScan(200, 0, 0.004, 0.0, 0.0, rng);
   std::fill(none.materials.begin(), none.materials.end(), int16_t{-1});
-  for (int scan = 0; scan < 100; ++scan, t += kScanNs)
-    offsets.update(t, none.points, none.heights, none.materials);
+  for (int scan = 0; scan < 100; ++scan, t += kScanNs) addScan(offsets, t, none);
   EXPECT_NEAR(offsets.offsetOf(-1), 0.004, 0.0008);
 }
 

@@ -14,6 +14,7 @@
 
 #include "tread/core/Status.hpp"
 #include "tread/eval/GridTruth.hpp"
+#include "tread/io/Bag.hpp"
 #include "tread/io/PredictionsFile.hpp"
 
 namespace tread {
@@ -111,6 +112,10 @@ class GridEvaluator {
   /// Adds every /tread/grid message of a bag (`tread classify --map-out DIR`: DIR/classified).
   /// @return the reader's status, BadInput naming the bag for an undecodable message or no grid at all.
   [[nodiscard]] Status addBag(const std::string& bag_path, const std::string& topic = "/tread/grid");
+  /// The same from a bag already open (read from its current position to its end); `bag_path` names it in
+  /// messages.
+  [[nodiscard]] Status addBag(BagReader& reader, const std::string& bag_path,
+                              const std::string& topic = "/tread/grid");
   /// Adds the single-scan predictions of the same drive (truth hit points from labels.tbt).
   /// @return BadInput naming the file for a beam count other than the truth's or a scan the truth lacks.
   [[nodiscard]] Status addPredictions(const Predictions& predictions, const std::string& file);

@@ -40,9 +40,10 @@ class MaterialFloorOffsets {
   /// default) share one offset, the recent floor's, which follows a change of floor within the time constant.
   /// @param points the levelled base-frame hit points. @param heights each beam's height above the scan's
   ///   corrected floor line (NaN: none). @param materials one entry per beam (-1: none).
+  /// @param beam_offsets the offsets the line was corrected by (offsetsOf before this scan's update).
   /// @param line_slope the corrected floor line's slope across the scan (ScanLineGround::slope).
   void update(int64_t stamp_ns, const BeamPoints& points, std::span<const float> heights,
-              std::span<const int16_t> materials, double line_slope = 0.0);
+              std::span<const int16_t> materials, std::span<const float> beam_offsets, double line_slope);
   /// Forgets every material (time started over).
   void clear() { means_.clear(); }
 

@@ -43,18 +43,13 @@ class ScanLineGround {
   int beamsInFit() const { return used_; }
 
  private:
-  /// Least squares z = a + b y over the beams whose |z - (a + b y)| < band for the current line.
-  bool refit(const BeamPoints& points, double band);
-  /// heightsAboveLine with offsets_ set for the call.
-  bool fitAndMeasure(const BeamPoints& points, std::vector<float>& heights);
-  /// The beam's height less its floor material's offset: what the line is fitted to.
-  float fitHeight(const BeamPoints& points, int k) const;
+  /// Least squares z = a + b y over the beams whose |z - offset - (a + b y)| < band for the current line.
+  bool refit(const BeamPoints& points, std::span<const float> offsets, double band);
 
   ScanLineGroundParams params_;
   double a_ = 0.0, b_ = 0.0;
   int used_ = 0;
-  std::vector<float> deviations_;   ///< reused buffer
-  std::span<const float> offsets_;  ///< the floor offsets during a heightsAboveLine call (else empty)
+  std::vector<float> deviations_;  ///< reused buffer
 };
 
 }  // namespace tread
